@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(occloop VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(OCCLOOP_BUILD_TESTS "Build the gtest targets" ON)
+option(OCCLOOP_BUILD_BENCH "Build the Google Benchmark executables" ON)
+option(OCCLOOP_WERROR "Treat warnings in project code as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(OccLoopDependencies)
+include(OccLoopTargets)
+
+# Every include in the project is rooted at the source tree: "core/geometry/transform.hpp".
+add_subdirectory(core)
+add_subdirectory(perception)
+add_subdirectory(planning)
+add_subdirectory(sim)
+add_subdirectory(apps)
+
+if(OCCLOOP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(OCCLOOP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,9 @@
+add_executable(occloop
+  main.cpp
+  cmd_info.cpp
+  cmd_render.cpp
+  cmd_convert_occ.cpp
+)
+target_link_libraries(occloop PRIVATE occloop_core occloop_perception occloop_planning occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+occloop_target_defaults(occloop)
+set_target_properties(occloop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

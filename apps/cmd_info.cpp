@@ -1,0 +1,144 @@
+// occloop info DATAROOT: what a nuScenes-layout dataset holds, and what is wrong with it.
+
+#include <algorithm>
+#include <ctime>
+#include <iostream>
+#include <map>
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.hpp"
+#include "core/classes/class_tables.hpp"
+#include "core/formats/nuscenes/dataset.hpp"
+#include "core/log/log.hpp"
+
+namespace occloop::apps {
+namespace {
+
+struct InfoArgs {
+  std::string dataroot;
+  std::string version = "v1.0-mini";
+  bool check_files = false;
+  bool json = false;
+};
+
+std::string utcTime(std::int64_t t_us) {
+  const std::time_t s = static_cast<std::time_t>(t_us / 1000000);
+  std::tm tm{};
+  gmtime_r(&s, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%d %H:%M:%S", &tm);
+  return buf;
+}
+
+int runInfo(const InfoArgs& args) {
+  Stopwatch watch;
+  nuscenes::DatasetOptions opts;
+  opts.check_files = args.check_files;
+  const auto ds = nuscenes::Dataset::load(args.dataroot, args.version, opts);
+  const double load_s = watch.seconds();
+  const auto& t = ds.tables();
+
+  std::size_t key_frames = 0, sweeps = 0;
+  std::map<std::string, std::pair<std::size_t, std::size_t>> per_channel;  // key frames, sweeps
+  for (const auto& sd : t.sample_data) {
+    const std::string channel = ds.sensorOf(sd).channel;
+    if (sd.is_key_frame) {
+      ++key_frames;
+      ++per_channel[channel].first;
+    } else {
+      ++sweeps;
+      ++per_channel[channel].second;
+    }
+  }
+  std::map<std::string, std::size_t> per_category, per_detection;
+  std::size_t not_evaluated = 0;
+  for (const auto& a : t.sample_annotation) {
+    const auto& cat = ds.category(ds.instance(a.instance_token).category_token).name;
+    ++per_category[cat];
+    if (auto d = detectionClassOfCategory(cat)) {
+      ++per_detection[std::string(toString(*d))];
+    } else {
+      ++not_evaluated;
+    }
+  }
+  std::int64_t t_min = 0, t_max = 0;
+  if (!t.sample.empty()) {
+    const auto [lo, hi] = std::minmax_element(t.sample.begin(), t.sample.end(),
+                                              [](const auto& a, const auto& b) { return a.timestamp < b.timestamp; });
+    t_min = lo->timestamp;
+    t_max = hi->timestamp;
+  }
+  double scene_seconds = 0;
+  for (const auto& sc : t.scene) {
+    const auto samples = ds.samplesOf(sc);
+    if (samples.size() > 1) scene_seconds += 1e-6 * double(samples.back()->timestamp - samples.front()->timestamp);
+  }
+
+  if (args.json) {
+    nlohmann::ordered_json j;
+    j["dataroot"] = args.dataroot;
+    j["version"] = args.version;
+    j["load_seconds"] = load_s;
+    j["scenes"] = t.scene.size();
+    j["samples"] = t.sample.size();
+    j["sample_data"] = t.sample_data.size();
+    j["key_frame_sample_data"] = key_frames;
+    j["sweeps"] = sweeps;
+    j["annotations"] = t.sample_annotation.size();
+    j["instances"] = t.instance.size();
+    j["lidarseg"] = t.lidarseg.size();
+    j["annotations_per_category"] = per_category;
+    j["annotations_per_detection_class"] = per_detection;
+    j["first_sample_utc"] = utcTime(t_min);
+    j["last_sample_utc"] = utcTime(t_max);
+    j["scene_seconds"] = scene_seconds;
+    j["problems"] = ds.problems();
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+
+  std::cout << "dataset   " << args.dataroot << " (" << args.version << "), loaded in " << fmt::format("{:.2f}", load_s)
+            << " s\n";
+  std::cout << "scenes    " << t.scene.size() << "   samples " << t.sample.size() << "   logs " << t.log.size()
+            << "   maps " << t.map.size() << "\n";
+  std::cout << "sample_data " << t.sample_data.size() << " (" << key_frames << " at key frames, " << sweeps
+            << " sweeps)   ego poses " << t.ego_pose.size() << "\n";
+  std::cout << "annotations " << t.sample_annotation.size() << " of " << t.instance.size() << " instances   lidarseg "
+            << t.lidarseg.size() << "\n";
+  std::cout << "time span " << utcTime(t_min) << " .. " << utcTime(t_max) << " UTC, "
+            << fmt::format("{:.1f}", scene_seconds) << " s of scenes\n";
+  std::cout << "\nsensors\n";
+  for (const auto& s : t.sensor) {
+    const auto& pc = per_channel[s.channel];
+    std::cout << fmt::format("  {:<18} {:<7} key frames {:>8}  sweeps {:>8}\n", s.channel, s.modality, pc.first,
+                             pc.second);
+  }
+  std::cout << "\nannotations per detection class\n";
+  for (const auto& [name, n] : per_detection) std::cout << fmt::format("  {:<22} {:>8}\n", name, n);
+  if (not_evaluated) std::cout << fmt::format("  {:<22} {:>8}\n", "(not evaluated)", not_evaluated);
+  std::cout << "\nannotations per category\n";
+  for (const auto& [name, n] : per_category) std::cout << fmt::format("  {:<38} {:>8}\n", name, n);
+  std::cout << "\nproblems: " << (ds.problems().empty() ? "none" : std::to_string(ds.problems().size())) << "\n";
+  for (const auto& p : ds.problems()) std::cout << "  " << p << "\n";
+  if (!args.check_files) std::cout << "(sensor files not checked; pass --check-files)\n";
+  return 0;
+}
+
+}  // namespace
+
+Command addInfoCommand(CLI::App& app) {
+  auto args = std::make_shared<InfoArgs>();
+  CLI::App* sub = app.add_subcommand("info", "Counts and problems of a nuScenes-layout dataset");
+  sub->add_option("dataroot", args->dataroot, "Dataset root (holds the version folder, samples/, sweeps/)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--version", args->version, "Table version folder, e.g. v1.0-mini or v1.0-trainval")
+      ->capture_default_str();
+  sub->add_flag("--check-files", args->check_files, "Also check that every sample_data file exists");
+  sub->add_flag("--json", args->json, "Print JSON instead of text");
+  return {sub, [args] { return runInfo(*args); }};
+}
+
+}  // namespace occloop::apps

@@ -1,0 +1,20 @@
+#pragma once
+// One function per subcommand: it adds its options to the app and returns the code to run once
+// the command line is parsed.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace occloop::apps {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command addInfoCommand(CLI::App& app);
+Command addRenderCommand(CLI::App& app);
+Command addConvertOccCommand(CLI::App& app);
+
+}  // namespace occloop::apps

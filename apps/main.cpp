@@ -1,0 +1,37 @@
+// occloop: the command-line front end. Each subcommand lives in its own cmd_*.cpp.
+
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "apps/commands.hpp"
+#include "core/log/log.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"OccLoop: closed-loop motion planning with 3-D occupancy"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")->capture_default_str();
+  const std::vector<occloop::apps::Command> commands = {
+      occloop::apps::addInfoCommand(app),
+      occloop::apps::addRenderCommand(app),
+      occloop::apps::addConvertOccCommand(app),
+  };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    occloop::setLogLevel(log_level);
+    for (const auto& c : commands) {
+      if (c.app->parsed()) return c.run();
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,32 @@
+# Helpers that give every project target the same warnings and include root.
+
+set(OCCLOOP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+
+function(occloop_target_defaults target)
+  target_compile_options(${target} PRIVATE ${OCCLOOP_WARNINGS})
+  if(OCCLOOP_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# occloop_library(NAME SOURCES ... LINK ...): a static library rooted at the source tree.
+function(occloop_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  occloop_target_defaults(${name})
+endfunction()
+
+# occloop_test(NAME SOURCES ... LINK ...): one gtest executable registered with ctest.
+function(occloop_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LINK} occloop_test_support GTest::gtest GTest::gtest_main)
+  occloop_target_defaults(${name})
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES ENVIRONMENT "OCCLOOP_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,382 @@
+#include "core/formats/nuscenes/dataset.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+
+#include "core/log/log.hpp"
+
+namespace occloop::nuscenes {
+namespace {
+constexpr std::size_t kMaxListedProblems = 50;
+}
+
+void TokenIndex::build(std::vector<std::pair<Token, std::uint32_t>> entries, std::vector<Token>* duplicates) {
+  std::sort(entries.begin(), entries.end());
+  for (std::size_t i = 1; i < entries.size(); ++i) {
+    if (entries[i].first == entries[i - 1].first && duplicates) duplicates->push_back(entries[i].first);
+  }
+  entries_ = std::move(entries);
+}
+
+std::optional<std::uint32_t> TokenIndex::find(const Token& t) const {
+  auto it = std::lower_bound(entries_.begin(), entries_.end(), t,
+                             [](const auto& e, const Token& key) { return e.first < key; });
+  if (it == entries_.end() || !(it->first == t)) return std::nullopt;
+  return it->second;
+}
+
+namespace {
+template <class Row>
+void buildIndex(const std::vector<Row>& rows, TokenIndex& index, const char* table,
+                const std::function<void(std::string)>& report) {
+  std::vector<std::pair<Token, std::uint32_t>> entries;
+  entries.reserve(rows.size());
+  for (std::uint32_t i = 0; i < rows.size(); ++i) entries.emplace_back(rows[i].token, i);
+  std::vector<Token> dups;
+  index.build(std::move(entries), &dups);
+  for (const auto& d : dups) report(std::string(table) + ": duplicate token " + d.str());
+}
+}  // namespace
+
+Dataset Dataset::load(const std::filesystem::path& dataroot, const std::string& version,
+                      const DatasetOptions& options) {
+  if (!std::filesystem::is_directory(dataroot)) {
+    throw DatasetError(dataroot.string() + ": dataroot does not exist or is not a folder");
+  }
+  const auto version_dir = dataroot / version;
+  if (!std::filesystem::is_directory(version_dir)) {
+    std::string found;
+    for (const auto& e : std::filesystem::directory_iterator(dataroot)) {
+      if (e.is_directory() && e.path().filename().string().rfind("v1.0", 0) == 0) {
+        found += (found.empty() ? "" : ", ") + e.path().filename().string();
+      }
+    }
+    throw DatasetError(version_dir.string() + ": no such version folder" +
+                       (found.empty() ? std::string() : " (found: " + found + ")"));
+  }
+  Dataset ds;
+  ds.dataroot_ = dataroot;
+  ds.version_ = version;
+  ds.tables_ = readTables(version_dir, TableReadOptions{options.threads});
+  ds.index();
+  if (options.check_files) {
+    std::size_t missing = 0;
+    for (const auto& sd : ds.tables_.sample_data) {
+      if (!std::filesystem::exists(dataroot / sd.filename)) {
+        ++missing;
+        ds.problem("sample_data " + sd.token.str() + ": file missing: " + sd.filename);
+      }
+    }
+    if (missing) occloop::log().warn("{} of {} sample_data files are missing", missing, ds.tables_.sample_data.size());
+  }
+  return ds;
+}
+
+void Dataset::problem(std::string text) {
+  ++problem_count_;
+  if (problems_.size() < kMaxListedProblems) {
+    problems_.push_back(std::move(text));
+  } else if (problems_.size() == kMaxListedProblems) {
+    problems_.push_back("... further problems not listed");
+  }
+}
+
+void Dataset::index() {
+  auto report = [this](std::string s) { problem(std::move(s)); };
+  const Tables& t = tables_;
+  buildIndex(t.scene, scene_index_, "scene", report);
+  buildIndex(t.sample, sample_index_, "sample", report);
+  buildIndex(t.sample_data, sample_data_index_, "sample_data", report);
+  buildIndex(t.sample_annotation, annotation_index_, "sample_annotation", report);
+  buildIndex(t.instance, instance_index_, "instance", report);
+  buildIndex(t.category, category_index_, "category", report);
+  buildIndex(t.ego_pose, ego_pose_index_, "ego_pose", report);
+  buildIndex(t.calibrated_sensor, calibrated_sensor_index_, "calibrated_sensor", report);
+  buildIndex(t.sensor, sensor_index_, "sensor", report);
+  buildIndex(t.log, log_index_, "log", report);
+  {
+    std::vector<std::pair<Token, std::uint32_t>> by_sd;
+    for (std::uint32_t i = 0; i < t.lidarseg.size(); ++i) by_sd.emplace_back(t.lidarseg[i].sample_data_token, i);
+    lidarseg_by_sd_.build(std::move(by_sd), nullptr);
+  }
+
+  sample_key_data_.assign(t.sample.size(), {});
+  sample_annotations_.assign(t.sample.size(), {});
+  for (std::uint32_t i = 0; i < t.sample_data.size(); ++i) {
+    const SampleData& sd = t.sample_data[i];
+    auto s = sample_index_.find(sd.sample_token);
+    if (!s) {
+      problem("sample_data " + sd.token.str() + ": sample_token " + sd.sample_token.str() + " not in sample");
+    } else if (sd.is_key_frame) {
+      sample_key_data_[*s].push_back(i);
+    }
+    if (!ego_pose_index_.find(sd.ego_pose_token)) {
+      problem("sample_data " + sd.token.str() + ": ego_pose_token " + sd.ego_pose_token.str() + " not in ego_pose");
+    }
+    auto cs = calibrated_sensor_index_.find(sd.calibrated_sensor_token);
+    if (!cs) {
+      problem("sample_data " + sd.token.str() + ": calibrated_sensor_token " + sd.calibrated_sensor_token.str() +
+              " not in calibrated_sensor");
+    }
+    if (!sd.next.empty()) {
+      auto n = sample_data_index_.find(sd.next);
+      if (!n) {
+        problem("sample_data " + sd.token.str() + ": next " + sd.next.str() + " not in sample_data");
+      } else if (!(t.sample_data[*n].prev == sd.token)) {
+        problem("sample_data " + sd.token.str() + ": next " + sd.next.str() + " does not point back (prev)");
+      }
+    }
+  }
+  for (std::uint32_t i = 0; i < t.sample_annotation.size(); ++i) {
+    const SampleAnnotation& a = t.sample_annotation[i];
+    auto s = sample_index_.find(a.sample_token);
+    if (!s) {
+      problem("sample_annotation " + a.token.str() + ": sample_token " + a.sample_token.str() + " not in sample");
+    } else {
+      sample_annotations_[*s].push_back(i);
+    }
+    auto inst = instance_index_.find(a.instance_token);
+    if (!inst) {
+      problem("sample_annotation " + a.token.str() + ": instance_token " + a.instance_token.str() +
+              " not in instance");
+    }
+    if (!a.next.empty()) {
+      auto n = annotation_index_.find(a.next);
+      if (!n) {
+        problem("sample_annotation " + a.token.str() + ": next " + a.next.str() + " not in sample_annotation");
+      } else if (!(t.sample_annotation[*n].prev == a.token)) {
+        problem("sample_annotation " + a.token.str() + ": next does not point back (prev)");
+      }
+    }
+  }
+  for (const Instance& inst : t.instance) {
+    if (!category_index_.find(inst.category_token)) {
+      problem("instance " + inst.token.str() + ": category_token " + inst.category_token.str() + " not in category");
+    }
+    if (!annotation_index_.find(inst.first_annotation_token)) {
+      problem("instance " + inst.token.str() + ": first_annotation_token not in sample_annotation");
+    }
+  }
+  for (const CalibratedSensor& cs : t.calibrated_sensor) {
+    if (!sensor_index_.find(cs.sensor_token)) {
+      problem("calibrated_sensor " + cs.token.str() + ": sensor_token " + cs.sensor_token.str() + " not in sensor");
+    }
+  }
+  for (const Scene& sc : t.scene) {
+    if (!log_index_.find(sc.log_token)) problem("scene " + sc.name + ": log_token not in log");
+    int n = 0;
+    Token cur = sc.first_sample_token;
+    std::set<Token> seen;
+    while (!cur.empty()) {
+      auto s = sample_index_.find(cur);
+      if (!s) {
+        problem("scene " + sc.name + ": sample chain reaches " + cur.str() + ", not in sample");
+        break;
+      }
+      if (!seen.insert(cur).second) {
+        problem("scene " + sc.name + ": sample chain has a cycle at " + cur.str());
+        break;
+      }
+      ++n;
+      if (cur == sc.last_sample_token) break;
+      cur = t.sample[*s].next;
+    }
+    if (n != sc.nbr_samples) {
+      problem("scene " + sc.name + ": nbr_samples is " + std::to_string(sc.nbr_samples) + " but the chain has " +
+              std::to_string(n));
+    }
+  }
+  // Key-frame sample_data in a stable order: by channel name.
+  for (auto& list : sample_key_data_) {
+    std::sort(list.begin(), list.end(), [this](std::uint32_t a, std::uint32_t b) {
+      return sensorOf(tables_.sample_data[a]).channel < sensorOf(tables_.sample_data[b]).channel;
+    });
+  }
+}
+
+template <class Row>
+const Row& Dataset::lookup(const std::vector<Row>& rows, const TokenIndex& idx, const Token& t,
+                           const char* table) const {
+  auto i = idx.find(t);
+  if (!i) throw DatasetError(std::string(table) + ": no row with token '" + t.str() + "'");
+  return rows[*i];
+}
+
+const Scene& Dataset::scene(const Token& t) const { return lookup(tables_.scene, scene_index_, t, "scene"); }
+const Sample& Dataset::sample(const Token& t) const { return lookup(tables_.sample, sample_index_, t, "sample"); }
+const SampleData& Dataset::sampleData(const Token& t) const {
+  return lookup(tables_.sample_data, sample_data_index_, t, "sample_data");
+}
+const SampleAnnotation& Dataset::annotation(const Token& t) const {
+  return lookup(tables_.sample_annotation, annotation_index_, t, "sample_annotation");
+}
+const Instance& Dataset::instance(const Token& t) const {
+  return lookup(tables_.instance, instance_index_, t, "instance");
+}
+const Category& Dataset::category(const Token& t) const {
+  return lookup(tables_.category, category_index_, t, "category");
+}
+const EgoPose& Dataset::egoPose(const Token& t) const {
+  return lookup(tables_.ego_pose, ego_pose_index_, t, "ego_pose");
+}
+const CalibratedSensor& Dataset::calibratedSensor(const Token& t) const {
+  return lookup(tables_.calibrated_sensor, calibrated_sensor_index_, t, "calibrated_sensor");
+}
+const Sensor& Dataset::sensor(const Token& t) const { return lookup(tables_.sensor, sensor_index_, t, "sensor"); }
+const Log& Dataset::log(const Token& t) const { return lookup(tables_.log, log_index_, t, "log"); }
+
+std::vector<const Sample*> Dataset::samplesOf(const Scene& sc) const {
+  std::vector<const Sample*> out;
+  Token cur = sc.first_sample_token;
+  while (!cur.empty() && out.size() <= tables_.sample.size()) {
+    const Sample& s = sample(cur);
+    out.push_back(&s);
+    if (cur == sc.last_sample_token) break;
+    cur = s.next;
+  }
+  return out;
+}
+
+const Sensor& Dataset::sensorOf(const SampleData& sd) const {
+  return sensor(calibratedSensor(sd.calibrated_sensor_token).sensor_token);
+}
+
+const SampleData* Dataset::sampleDataOf(const Sample& s, const std::string& channel) const {
+  const auto i = sample_index_.find(s.token);
+  if (!i) throw DatasetError("sample: no row with token '" + s.token.str() + "'");
+  for (std::uint32_t k : sample_key_data_[*i]) {
+    if (sensorOf(tables_.sample_data[k]).channel == channel) return &tables_.sample_data[k];
+  }
+  return nullptr;
+}
+
+std::vector<const SampleData*> Dataset::sampleDataOf(const Sample& s) const {
+  const auto i = sample_index_.find(s.token);
+  if (!i) throw DatasetError("sample: no row with token '" + s.token.str() + "'");
+  std::vector<const SampleData*> out;
+  for (std::uint32_t k : sample_key_data_[*i]) out.push_back(&tables_.sample_data[k]);
+  return out;
+}
+
+std::vector<const SampleAnnotation*> Dataset::annotationsOf(const Sample& s) const {
+  const auto i = sample_index_.find(s.token);
+  if (!i) throw DatasetError("sample: no row with token '" + s.token.str() + "'");
+  std::vector<const SampleAnnotation*> out;
+  for (std::uint32_t k : sample_annotations_[*i]) out.push_back(&tables_.sample_annotation[k]);
+  return out;
+}
+
+std::vector<std::string> Dataset::channels() const {
+  std::set<std::string> names;
+  for (const auto& s : tables_.sensor) names.insert(s.channel);
+  return {names.begin(), names.end()};
+}
+
+std::vector<const SampleData*> Dataset::sweepsBefore(const SampleData& key, int max_sweeps) const {
+  std::vector<const SampleData*> out;
+  Token cur = key.prev;
+  while (!cur.empty() && static_cast<int>(out.size()) < max_sweeps) {
+    const SampleData& sd = sampleData(cur);
+    out.push_back(&sd);
+    cur = sd.prev;
+  }
+  return out;
+}
+
+SE3 Dataset::globalFromEgo(const SampleData& sd) const {
+  const EgoPose& p = egoPose(sd.ego_pose_token);
+  return SE3::fromNuScenes(p.translation, p.rotation);
+}
+
+SE3 Dataset::egoFromSensor(const SampleData& sd) const {
+  const CalibratedSensor& c = calibratedSensor(sd.calibrated_sensor_token);
+  return SE3::fromNuScenes(c.translation, c.rotation);
+}
+
+PinholeCamera Dataset::camera(const SampleData& sd) const {
+  const CalibratedSensor& c = calibratedSensor(sd.calibrated_sensor_token);
+  if (c.camera_intrinsic.size() != 9) {
+    throw DatasetError("sample_data " + sd.token.str() + ": not a camera (calibrated_sensor " + c.token.str() +
+                       " has no camera_intrinsic)");
+  }
+  PinholeCamera cam;
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) cam.intrinsic(r, k) = c.camera_intrinsic[r * 3 + k];
+  }
+  cam.width = sd.width > 0 ? sd.width : 1600;
+  cam.height = sd.height > 0 ? sd.height : 900;
+  cam.ego_from_camera = SE3::fromNuScenes(c.translation, c.rotation);
+  return cam;
+}
+
+Eigen::Vector3d Dataset::velocity(const SampleAnnotation& cur, double max_time_diff) const {
+  const bool has_prev = !cur.prev.empty(), has_next = !cur.next.empty();
+  const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (!has_prev && !has_next) return nan;
+  const SampleAnnotation& first = has_prev ? annotation(cur.prev) : cur;
+  const SampleAnnotation& last = has_next ? annotation(cur.next) : cur;
+  const Eigen::Vector3d diff = Eigen::Vector3d(last.translation[0], last.translation[1], last.translation[2]) -
+                               Eigen::Vector3d(first.translation[0], first.translation[1], first.translation[2]);
+  const double dt = 1e-6 * double(sample(last.sample_token).timestamp - sample(first.sample_token).timestamp);
+  if (has_prev && has_next) max_time_diff *= 2;
+  if (dt > max_time_diff || dt <= 0) return nan;
+  return diff / dt;
+}
+
+Box3D Dataset::box(const SampleAnnotation& a) const {
+  Box3D b;
+  b.center = Eigen::Vector3d(a.translation[0], a.translation[1], a.translation[2]);
+  b.size = Box3D::sizeFromNuScenes(a.size);
+  b.rotation = quaternionFromWxyz(a.rotation);
+  b.velocity = velocity(a);
+  b.token = a.token.str();
+  b.instance = a.instance_token.str();
+  if (auto inst = instance_index_.find(a.instance_token)) {
+    if (auto cat = category_index_.find(tables_.instance[*inst].category_token)) {
+      b.category = tables_.category[*cat].name;
+    }
+  }
+  return b;
+}
+
+std::vector<Box3D> Dataset::boxes(const Sample& s, BoxFrame frame, const SampleData* reference) const {
+  if (frame != BoxFrame::Global && reference == nullptr) {
+    reference = sampleDataOf(s, "LIDAR_TOP");
+    if (!reference) {
+      throw DatasetError("sample " + s.token.str() + ": no LIDAR_TOP key frame to define the " +
+                         std::string(frame == BoxFrame::Ego ? "ego" : "sensor") + " frame");
+    }
+  }
+  SE3 target_from_global;
+  if (frame == BoxFrame::Ego) target_from_global = globalFromEgo(*reference).inverse();
+  if (frame == BoxFrame::Sensor) target_from_global = globalFromSensor(*reference).inverse();
+  std::vector<Box3D> out;
+  for (const SampleAnnotation* a : annotationsOf(s)) out.push_back(box(*a).transformed(target_from_global));
+  return out;
+}
+
+std::filesystem::path Dataset::pathOf(const SampleData& sd) const {
+  auto p = dataroot_ / sd.filename;
+  if (!std::filesystem::exists(p)) {
+    throw DatasetError("sample_data " + sd.token.str() + ": file not found: " + p.string());
+  }
+  return p;
+}
+
+LidarPointCloud Dataset::loadLidar(const SampleData& sd) const { return readPcdBin(pathOf(sd), 5); }
+
+ImageRGB Dataset::loadImage(const SampleData& sd) const { return readJpeg(pathOf(sd)); }
+
+std::optional<std::vector<std::uint8_t>> Dataset::loadLidarseg(const SampleData& sd) const {
+  auto i = lidarseg_by_sd_.find(sd.token);
+  if (!i) return std::nullopt;
+  const Lidarseg& l = tables_.lidarseg[*i];
+  const auto path = dataroot_ / l.filename;
+  if (!std::filesystem::exists(path)) {
+    throw DatasetError("lidarseg " + l.token.str() + ": file not found: " + path.string());
+  }
+  return readLidarseg(path, loadLidar(sd).size());
+}
+
+}  // namespace occloop::nuscenes

@@ -1,0 +1,155 @@
+#include "core/grid/occupancy_volume.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace occloop {
+
+std::string_view toString(VolumeFrame frame) { return frame == VolumeFrame::Lidar ? "lidar" : "ego"; }
+
+VolumeFrame volumeFrameFromString(std::string_view name) {
+  if (name == "lidar") return VolumeFrame::Lidar;
+  if (name == "ego") return VolumeFrame::Ego;
+  throw std::invalid_argument("unknown volume frame '" + std::string(name) + "' (known: lidar, ego)");
+}
+
+OccupancyVolume::OccupancyVolume(VoxelGridSpec spec, VolumeFrame frame, ClassScheme scheme)
+    : spec_(std::move(spec)), frame_(frame), scheme_(scheme) {
+  labels_.assign(static_cast<std::size_t>(spec_.numVoxels()), occloop::freeLabel(scheme_));
+}
+
+const std::vector<Eigen::Vector2f>& OccupancyVolume::flow() const {
+  if (!flow_) throw std::logic_error("occupancy volume has no flow");
+  return *flow_;
+}
+
+std::vector<Eigen::Vector2f>& OccupancyVolume::enableFlow() {
+  if (!flow_) flow_.emplace(labels_.size(), Eigen::Vector2f::Zero());
+  return *flow_;
+}
+
+const std::vector<std::uint8_t>& OccupancyVolume::cameraMask() const {
+  if (!mask_camera_) throw std::logic_error("occupancy volume has no camera mask");
+  return *mask_camera_;
+}
+
+const std::vector<std::uint8_t>& OccupancyVolume::lidarMask() const {
+  if (!mask_lidar_) throw std::logic_error("occupancy volume has no lidar mask");
+  return *mask_lidar_;
+}
+
+std::vector<std::uint8_t>& OccupancyVolume::enableCameraMask(std::uint8_t fill) {
+  if (!mask_camera_) mask_camera_.emplace(labels_.size(), fill);
+  return *mask_camera_;
+}
+
+std::vector<std::uint8_t>& OccupancyVolume::enableLidarMask(std::uint8_t fill) {
+  if (!mask_lidar_) mask_lidar_.emplace(labels_.size(), fill);
+  return *mask_lidar_;
+}
+
+std::int64_t OccupancyVolume::numOccupied() const {
+  const std::uint8_t free = freeLabel();
+  return std::count_if(labels_.begin(), labels_.end(), [free](std::uint8_t l) { return l != free; });
+}
+
+std::vector<std::int64_t> OccupancyVolume::classCounts() const {
+  std::vector<std::int64_t> counts(numLabels(scheme_), 0);
+  for (std::uint8_t l : labels_) {
+    if (l >= counts.size()) {
+      throw std::out_of_range("label " + std::to_string(l) + " is outside the " + std::string(toString(scheme_)) +
+                              " class table");
+    }
+    ++counts[l];
+  }
+  return counts;
+}
+
+OccupancyVolume OccupancyVolume::withScheme(ClassScheme target, std::int64_t* unmapped) const {
+  OccupancyVolume out = *this;
+  out.scheme_ = target;
+  std::int64_t lost = 0;
+  if (target != scheme_) {
+    std::array<std::uint8_t, 256> table{};
+    const std::uint8_t target_free = occloop::freeLabel(target);
+    for (int l = 0; l < numLabels(scheme_); ++l) {
+      if (scheme_ == ClassScheme::Occ3D) {
+        table[l] = occ3dToOpenOcc(static_cast<std::uint8_t>(l)).value_or(target_free);
+      } else {
+        table[l] = openOccToOcc3d(static_cast<std::uint8_t>(l));
+      }
+    }
+    const int n_source = numLabels(scheme_);
+    for (std::size_t i = 0; i < labels_.size(); ++i) {
+      const std::uint8_t l = labels_[i];
+      if (l >= n_source) {
+        throw std::out_of_range("voxel " + std::to_string(i) + " has label " + std::to_string(l) +
+                                ", outside the " + std::string(toString(scheme_)) + " class table");
+      }
+      if (scheme_ == ClassScheme::Occ3D && l == occ3d::kOthers) ++lost;
+      out.labels_[i] = table[l];
+    }
+  }
+  if (unmapped) *unmapped = lost;
+  return out;
+}
+
+OccupancyVolume OccupancyVolume::resampled(const VoxelGridSpec& target_spec, VolumeFrame target_frame,
+                                           const SE3& target_from_source) const {
+  OccupancyVolume out(target_spec, target_frame, scheme_);
+  const SE3 source_from_target = target_from_source.inverse();
+  const double ratio = (target_spec.voxel_size.cwiseQuotient(spec_.voxel_size)).maxCoeff();
+  const int k = std::max(2, static_cast<int>(std::ceil(ratio)) * 2);
+  const std::uint8_t free = freeLabel();
+  const int n_labels = numLabels(scheme_);
+  if (flow_) out.enableFlow();
+  const Eigen::Matrix2f rot2 = target_from_source.rotationMatrix().topLeftCorner<2, 2>().cast<float>();
+
+  std::vector<int> votes(n_labels);
+  std::vector<std::int64_t> sample_flat(static_cast<std::size_t>(k) * k * k);
+  std::vector<std::uint8_t> sample_label(sample_flat.size());
+  for (int z = 0; z < target_spec.dims.z(); ++z) {
+    for (int y = 0; y < target_spec.dims.y(); ++y) {
+      for (int x = 0; x < target_spec.dims.x(); ++x) {
+        std::fill(votes.begin(), votes.end(), 0);
+        int s = 0;
+        for (int dz = 0; dz < k; ++dz) {
+          for (int dy = 0; dy < k; ++dy) {
+            for (int dx = 0; dx < k; ++dx, ++s) {
+              const Eigen::Vector3d frac((x + (dx + 0.5) / k), (y + (dy + 0.5) / k), (z + (dz + 0.5) / k));
+              const Eigen::Vector3d p_target = target_spec.min + target_spec.voxel_size.cwiseProduct(frac);
+              const auto idx = spec_.indexOf(source_from_target * p_target);
+              sample_flat[s] = idx ? spec_.flatIndex(*idx) : -1;
+              sample_label[s] = idx ? labels_[sample_flat[s]] : free;
+              ++votes[sample_label[s]];
+            }
+          }
+        }
+        int best = -1;
+        for (int l = 0; l < n_labels; ++l) {
+          if (l != free && votes[l] > 0 && (best < 0 || votes[l] > votes[best])) best = l;
+        }
+        if (best < 0 || votes[best] < votes[free]) best = free;
+        const std::int64_t flat = target_spec.flatIndex(x, y, z);
+        out.labels_[flat] = static_cast<std::uint8_t>(best);
+        if (flow_ && best != free) {
+          Eigen::Vector2f sum = Eigen::Vector2f::Zero();
+          int n = 0;
+          for (std::size_t i = 0; i < sample_flat.size(); ++i) {
+            if (sample_label[i] == best && sample_flat[i] >= 0) {
+              sum += (*flow_)[sample_flat[i]];
+              ++n;
+            }
+          }
+          if (n > 0) (*out.flow_)[flat] = rot2 * (sum / static_cast<float>(n));
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace occloop

@@ -1,0 +1,7 @@
+# The only perception code that includes torch.
+occloop_library(occloop_occnet
+  SOURCES
+    volume_tensor.cpp
+  PUBLIC
+    occloop_perception ${TORCH_LIBRARIES}
+)

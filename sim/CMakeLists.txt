@@ -1,0 +1,9 @@
+# Simulation: SUMO traffic, the synthetic world and the evaluation loops.
+occloop_library(occloop_sim
+  SOURCES
+    traffic/sumo_environment.cpp
+  PUBLIC
+    occloop_core
+  PRIVATE
+    SUMO::libsumocpp TBB::tbb
+)

@@ -1,0 +1,49 @@
+include(GoogleTest)
+
+add_library(occloop_test_support STATIC support/test_support.cpp)
+target_include_directories(occloop_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(occloop_test_support PUBLIC occloop_core GTest::gtest)
+occloop_target_defaults(occloop_test_support)
+
+occloop_test(occloop_core_tests
+  SOURCES
+    core/transform_test.cpp
+    core/box_test.cpp
+    core/voxel_grid_test.cpp
+    core/class_tables_test.cpp
+    core/yaml_config_test.cpp
+    core/npy_test.cpp
+    core/image_io_test.cpp
+    core/occupancy_io_test.cpp
+    core/nuscenes_fixture_test.cpp
+    core/nuscenes_roundtrip_test.cpp
+    core/nuscenes_errors_test.cpp
+    core/expansions_test.cpp
+    core/progress_test.cpp
+  LINK occloop_core nlohmann_json::nlohmann_json
+)
+
+occloop_test(occloop_perception_tests
+  SOURCES
+    perception/occupancy_metrics_test.cpp
+    perception/volume_tensor_test.cpp
+  LINK occloop_perception occloop_occnet
+)
+
+occloop_test(occloop_planning_tests
+  SOURCES planning/box_collision_test.cpp
+  LINK occloop_planning
+)
+
+occloop_test(occloop_sim_tests
+  SOURCES sim/sumo_environment_test.cpp
+  LINK occloop_sim
+)
+
+# The command-line front end, run as a user would.
+occloop_test(occloop_apps_tests
+  SOURCES apps/cli_test.cpp
+  LINK occloop_core
+)
+target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")
+add_dependencies(occloop_apps_tests occloop)
