@@ -61,7 +61,14 @@ struct NpyArray {
   }
   template <class T>
   static NpyArray from(std::vector<std::size_t> shape, const std::vector<T>& values) {
-    return from<T>(std::move(shape), std::span<const T>(values));
+    if constexpr (std::is_same_v<T, bool>) {  // std::vector<bool> is packed: copy it out
+      std::vector<std::uint8_t> bytes(values.begin(), values.end());
+      NpyArray a = from<std::uint8_t>(std::move(shape), std::span<const std::uint8_t>(bytes));
+      a.dtype = DType::Bool;
+      return a;
+    } else {
+      return from<T>(std::move(shape), std::span<const T>(values));
+    }
   }
 
   // Elements converted to T from whatever numeric dtype the array holds.

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The test command of README.md: installs what is missing, builds, runs every test with ctest.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$root/scripts/env.sh"
+"$root/scripts/install-deps.sh"
+start=$(date +%s)
+"$root/scripts/build.sh"
+echo "build: $(( $(date +%s) - start )) s"
+cd "${BUILD_DIR:-$root/build}"
+ctest --output-on-failure -j "$(nproc)" --timeout 600

@@ -1,0 +1,117 @@
+// The occloop command run as a user runs it: exit codes, output, files.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+
+#include "core/formats/image_io.hpp"
+#include "core/formats/occupancy_io.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+CliRun occloop(const std::string& args) {
+  const std::string cmd = std::string(OCCLOOP_BINARY) + " " + args + " 2>&1";
+  std::FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+TEST(Cli, HelpListsTheSubcommands) {
+  const CliRun r = occloop("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* cmd : {"info", "render", "convert-occ"}) EXPECT_NE(r.out.find(cmd), std::string::npos) << r.out;
+  EXPECT_EQ(occloop("convert-occ --help").code, 0);
+  const CliRun bad = occloop("no-such-command");
+  EXPECT_NE(bad.code, 0);
+}
+
+TEST(Cli, InfoOnTheFixture) {
+  const auto root = testing::fixture("nuscenes-1frame");
+  if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
+  const CliRun r = occloop("info " + root->string() + " --check-files");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("scenes    1   samples 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sample_data 7"), std::string::npos);
+  EXPECT_NE(r.out.find("annotations 68"), std::string::npos);
+  EXPECT_NE(r.out.find("pedestrian                   30"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("problems: none"), std::string::npos);
+  const CliRun json = occloop("info " + root->string() + " --json");
+  EXPECT_NE(json.out.find("\"annotations\": 68"), std::string::npos) << json.out;
+}
+
+TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
+  testing::TempDir dir;
+  const CliRun r = occloop("info " + dir.path().string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("error: "), std::string::npos);
+  EXPECT_NE(r.out.find("no such version folder"), std::string::npos) << r.out;
+  const CliRun missing = occloop("info /nonexistent/dataroot");
+  EXPECT_NE(missing.code, 0);
+  EXPECT_NE(missing.out.find("/nonexistent/dataroot"), std::string::npos) << missing.out;
+}
+
+TEST(Cli, RenderWritesTheBevAndSixCameras) {
+  const auto root = testing::fixture("nuscenes-1frame");
+  if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
+  testing::TempDir dir;
+  const CliRun r = occloop("render " + root->string() + " --sample ca9a282c9e77460f8360f564131a8af5 --out " +
+                        dir.path().string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const ImageRGB bev = readPng(dir / "ca9a282c9e77460f8360f564131a8af5_lidar_bev.png");
+  EXPECT_EQ(bev.width, 800);
+  const ImageRGB front = readPng(dir / "ca9a282c9e77460f8360f564131a8af5_CAM_FRONT.png");
+  EXPECT_EQ(front.width, 1600);
+  EXPECT_EQ(front.height, 900);
+  EXPECT_NE(r.out.find("CAM_FRONT.png  (46 box centres in view)"), std::string::npos) << r.out;
+  int pngs = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, 7);
+  const CliRun bad = occloop("render " + root->string() + " --sample 00000000000000000000000000000000 --out " +
+                          dir.path().string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("sample: no row with token"), std::string::npos) << bad.out;
+}
+
+TEST(Cli, ConvertOccRoundTripsOcc3dThroughOpenOccV1) {
+  const auto root = testing::fixture("occ3d-1frame");
+  if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("occ3d-1frame");
+  testing::TempDir dir;
+  const CliRun to_v1 = occloop("convert-occ " + (*root / "labels.npz").string() + " " + (dir / "v1").string() +
+                            " --to openocc_v1 --scene scene-0001 --sample tok");
+  ASSERT_EQ(to_v1.code, 0) << to_v1.out;
+  EXPECT_NE(to_v1.out.find("169 voxels of Occ3D class 'others'"), std::string::npos) << to_v1.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "v1" / "scene-0001" / "tok_occ.npy"));
+  const CliRun back = occloop("convert-occ " + (dir / "v1").string() + " " + (dir / "back.npz").string() + " --to occ3d");
+  ASSERT_EQ(back.code, 0) << back.out;
+  const OccupancyVolume original = readOcc3d(*root / "labels.npz");
+  const OccupancyVolume result = readOcc3d(dir / "back.npz");
+  std::int64_t differ = 0;
+  for (std::size_t i = 0; i < original.labels().size(); ++i) {
+    if (original.labels()[i] != occ3d::kOthers) differ += original.labels()[i] != result.labels()[i];
+  }
+  EXPECT_EQ(differ, 0);
+  // Explicit resampling onto the OpenOcc v1 grid keeps the occupied structure.
+  const CliRun resampled = occloop("convert-occ " + (*root / "labels.npz").string() + " " + (dir / "rs").string() +
+                                " --to openocc_v1 --resample-to openocc_v1 --transform 0,0,0,0");
+  ASSERT_EQ(resampled.code, 0) << resampled.out;
+  const OccupancyVolume rs = readOccupancyFile(dir / "rs");
+  EXPECT_TRUE(rs.spec().sameGrid(VoxelGridSpec::preset("openocc_v1")));
+  EXPECT_GT(rs.numOccupied(), 10000);
+  const CliRun bad = occloop("convert-occ " + (dir / "nothing.npz").string() + " " + (dir / "x").string() + " --to occ3d");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("nothing.npz"), std::string::npos) << bad.out;
+}
+
+}  // namespace
+}  // namespace occloop

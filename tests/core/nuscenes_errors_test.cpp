@@ -1,0 +1,100 @@
+// Bad nuScenes input gets an error that names the table, the row's token and the field.
+
+#include <gtest/gtest.h>
+
+#include "core/formats/nuscenes/dataset.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop::nuscenes {
+namespace {
+
+class BrokenDataset : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto root = testing::fixture("nuscenes-1frame");
+    if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
+    testing::copyTree(*root, dir_.path());
+  }
+  std::filesystem::path table(const std::string& name) const { return dir_.path() / "v1.0-mini" / (name + ".json"); }
+  void replaceInTable(const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = testing::readText(table(name));
+    const auto pos = text.find(from);
+    ASSERT_NE(pos, std::string::npos) << from;
+    text.replace(pos, from.size(), to);
+    testing::writeText(table(name), text);
+  }
+  testing::TempDir dir_;
+};
+
+TEST_F(BrokenDataset, MissingFieldNamesTableTokenAndField) {
+  replaceInTable("sample_data", "\"filename\":", "\"file_name\":");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "sample_data.json", "row 0",
+                            "token 2c65458849c3b0a317d8d6256b8c6f84", "missing field 'filename'");
+}
+
+TEST_F(BrokenDataset, WrongTypeNamesTheField) {
+  replaceInTable("ego_pose", "\"timestamp\": 1532402927647951", "\"timestamp\": \"yesterday\"");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "ego_pose.json", "row 0",
+                            "expected an integer in field 'timestamp'");
+}
+
+TEST_F(BrokenDataset, SyntaxErrorNamesTheTable) {
+  replaceInTable("sample_annotation", "\"num_lidar_pts\": 1,", "\"num_lidar_pts\": 1,,");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "sample_annotation.json", "syntax error");
+}
+
+TEST_F(BrokenDataset, MissingTableFileNamesThePath) {
+  std::filesystem::remove(table("instance"));
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "instance.json", "cannot open");
+}
+
+TEST_F(BrokenDataset, AbsentSensorFileNamesSampleDataAndPath) {
+  const Dataset ds = Dataset::load(dir_.path());
+  const SampleData& lidar = *ds.sampleDataOf(ds.tables().sample.front(), "LIDAR_TOP");
+  std::filesystem::remove(dir_.path() / lidar.filename);
+  OCCLOOP_EXPECT_THROW_WITH(ds.loadLidar(lidar), DatasetError, "sample_data 2c65458849c3b0a317d8d6256b8c6f84",
+                            "file not found", "LIDAR_TOP");
+  // With --check-files the loader lists it as a problem instead.
+  DatasetOptions opts;
+  opts.check_files = true;
+  const Dataset checked = Dataset::load(dir_.path(), "v1.0-mini", opts);
+  ASSERT_EQ(checked.problems().size(), 1u);
+  EXPECT_NE(checked.problems()[0].find("file missing"), std::string::npos);
+}
+
+TEST_F(BrokenDataset, DanglingReferencesAreProblemsNotCrashes) {
+  replaceInTable("sample_annotation", "\"instance_token\": \"3cc4f443c5d64865673008b6874bdad8\"",
+                 "\"instance_token\": \"00000000000000000000000000000000\"");
+  const Dataset ds = Dataset::load(dir_.path());
+  ASSERT_FALSE(ds.problems().empty());
+  EXPECT_NE(ds.problems()[0].find("instance_token 00000000000000000000000000000000 not in instance"),
+            std::string::npos)
+      << ds.problems()[0];
+  OCCLOOP_EXPECT_THROW_WITH(ds.instance(Token::fromString("00000000000000000000000000000000")), DatasetError,
+                            "instance: no row with token '00000000000000000000000000000000'");
+}
+
+TEST(NuScenesDataset, MissingVersionFolderListsWhatExists) {
+  const auto root = testing::fixture("nuscenes-1frame");
+  if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(*root, "v1.0-trainval"), DatasetError, "v1.0-trainval",
+                            "no such version folder", "v1.0-mini");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load("/nonexistent/nuscenes"), DatasetError, "/nonexistent/nuscenes",
+                            "does not exist");
+}
+
+TEST(NuScenesToken, ParsesHexAndLiteralsExactly) {
+  const auto t = Token::fromString("ca9a282c9e77460f8360f564131a8af5");
+  EXPECT_EQ(t.str(), "ca9a282c9e77460f8360f564131a8af5");
+  EXPECT_EQ(Token::fromString("4").str(), "4");
+  EXPECT_TRUE(Token::fromString("").empty());
+  EXPECT_FALSE(Token::parse("this-text-is-far-too-long-to-be-a-token"));
+  EXPECT_FALSE(Token::parse("CA9A282C9E77460F8360F564131A8AF5"));  // tokens are lower-case hex
+  OCCLOOP_EXPECT_THROW_WITH(Token::fromString("not/a/token/at/all/really"), std::invalid_argument, "not a nuScenes token");
+  EXPECT_EQ(Token::fromName("x"), Token::fromName("x"));
+  EXPECT_NE(Token::fromName("x"), Token::fromName("y"));
+  EXPECT_EQ(Token::fromName("x").str().size(), 32u);
+}
+
+}  // namespace
+}  // namespace occloop::nuscenes

@@ -1,0 +1,83 @@
+#include "core/grid/voxel_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/grid/occupancy_volume.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+TEST(VoxelGridSpec, PresetsMatchTheReference) {
+  const auto v1 = VoxelGridSpec::preset("openocc_v1");
+  EXPECT_EQ(v1.dims, Eigen::Vector3i(200, 200, 16));
+  OCCLOOP_EXPECT_VEC_NEAR(v1.min, Eigen::Vector3d(-50, -50, -5), 1e-12);
+  OCCLOOP_EXPECT_VEC_NEAR(v1.max(), Eigen::Vector3d(50, 50, 3), 1e-12);
+  const auto o3 = VoxelGridSpec::preset("occ3d");
+  EXPECT_EQ(o3.dims, Eigen::Vector3i(200, 200, 16));
+  OCCLOOP_EXPECT_VEC_NEAR(o3.max(), Eigen::Vector3d(40, 40, 5.4), 1e-9);
+  EXPECT_TRUE(o3.sameGrid(VoxelGridSpec::preset("openocc_v2")));
+  EXPECT_FALSE(o3.sameGrid(v1));
+  OCCLOOP_EXPECT_THROW_WITH(VoxelGridSpec::preset("kitti"), std::invalid_argument, "kitti", "openocc_v1", "occ3d");
+}
+
+TEST(VoxelGridSpec, FlatIndexIsTheOpenOccOne) {
+  const auto s = VoxelGridSpec::preset("openocc_v1");
+  EXPECT_EQ(s.flatIndex(3, 7, 2), 2 * 40000 + 7 * 200 + 3);
+  EXPECT_EQ(s.unflatten(2 * 40000 + 7 * 200 + 3), Eigen::Vector3i(3, 7, 2));
+  EXPECT_EQ(s.numVoxels(), 640000);
+}
+
+TEST(VoxelGridSpec, PointIndexRoundTrip) {
+  const auto s = VoxelGridSpec::preset("occ3d");
+  const Eigen::Vector3i i(17, 150, 3);
+  const auto back = s.indexOf(s.centerOf(i));
+  ASSERT_TRUE(back);
+  EXPECT_EQ(*back, i);
+  EXPECT_EQ(*s.indexOf({-40.0, -40.0, -1.0}), Eigen::Vector3i(0, 0, 0));  // min corner inside
+  EXPECT_FALSE(s.indexOf({40.0, 0, 0}));                                  // max excluded
+  EXPECT_FALSE(s.indexOf({0, 0, -1.01}));
+  EXPECT_FALSE(s.indexOf({std::nan(""), 0, 0}));
+  OCCLOOP_EXPECT_VEC_NEAR(s.centerOf({0, 0, 0}), Eigen::Vector3d(-39.8, -39.8, -0.8), 1e-12);
+}
+
+TEST(BevGridSpec, Stp3GridHasItsFirstCellCentreAtMinus49_75) {
+  const BevGridSpec g = BevGridSpec::stp3();
+  EXPECT_EQ(g.nx, 200);
+  OCCLOOP_EXPECT_VEC_NEAR(g.centerOf(0, 0), Eigen::Vector2d(-49.75, -49.75), 1e-12);
+  EXPECT_EQ(*g.cellOf({0.1, -0.1}), Eigen::Vector2i(100, 99));
+  EXPECT_FALSE(g.cellOf({50.0, 0}));
+}
+
+TEST(OccupancyVolume, CountsAndResamplesByMajority) {
+  const auto fine = VoxelGridSpec::fromRange({0, 0, 0}, {4, 4, 2}, {1, 1, 1});
+  OccupancyVolume v(fine, VolumeFrame::Ego, ClassScheme::OpenOcc);
+  // The 2x2x2 block of coarse voxel (0,0,0): 4 cars, 1 truck, 3 free -> car.
+  v.setLabel(0, 0, 0, openocc::kCar);
+  v.setLabel(1, 0, 0, openocc::kCar);
+  v.setLabel(0, 1, 0, openocc::kCar);
+  v.setLabel(1, 1, 0, openocc::kCar);
+  v.setLabel(0, 0, 1, openocc::kTruck);
+  // Coarse voxel (1,0,0): 4 trucks and 4 free -> a tie, which the occupied label wins.
+  for (int x = 2; x < 4; ++x) {
+    for (int y = 0; y < 2; ++y) v.setLabel(x, y, 1, openocc::kTruck);
+  }
+  // Coarse voxel (1,1,0): one car among 7 free -> free.
+  v.setLabel(3, 3, 1, openocc::kCar);
+  EXPECT_EQ(v.numOccupied(), 10);
+  EXPECT_EQ(v.classCounts()[openocc::kCar], 5);
+  const auto coarse = VoxelGridSpec::fromRange({0, 0, 0}, {4, 4, 2}, {2, 2, 2});
+  const auto r = v.resampled(coarse, VolumeFrame::Ego, SE3());
+  EXPECT_EQ(r.label(0, 0, 0), openocc::kCar);
+  EXPECT_EQ(r.label(1, 0, 0), openocc::kTruck);
+  EXPECT_EQ(r.label(1, 1, 0), openocc::kFree);
+  EXPECT_EQ(r.numOccupied(), 2);
+  // A shift by one coarse voxel moves the block.
+  const auto shifted = v.resampled(coarse, VolumeFrame::Ego, SE3(Eigen::Quaterniond::Identity(), {2, 0, 0}));
+  EXPECT_EQ(shifted.label(1, 0, 0), openocc::kCar);
+  EXPECT_EQ(shifted.label(0, 0, 0), openocc::kFree);
+  EXPECT_EQ(shifted.numOccupied(), 1);  // the truck block moved out of the grid
+}
+
+}  // namespace
+}  // namespace occloop
