@@ -3,6 +3,7 @@ add_executable(occloop
   cmd_info.cpp
   cmd_render.cpp
   cmd_convert_occ.cpp
+  cmd_render_occ.cpp
 )
 target_link_libraries(occloop PRIVATE occloop_core occloop_perception occloop_planning occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 occloop_target_defaults(occloop)

@@ -16,5 +16,6 @@ struct Command {
 Command addInfoCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addConvertOccCommand(CLI::App& app);
+Command addRenderOccCommand(CLI::App& app);
 
 }  // namespace occloop::apps

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       occloop::apps::addInfoCommand(app),
       occloop::apps::addRenderCommand(app),
       occloop::apps::addConvertOccCommand(app),
+      occloop::apps::addRenderOccCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -20,6 +20,7 @@ occloop_test(occloop_core_tests
     core/nuscenes_errors_test.cpp
     core/expansions_test.cpp
     core/progress_test.cpp
+    core/bev_render_test.cpp
   LINK occloop_core nlohmann_json::nlohmann_json
 )
 

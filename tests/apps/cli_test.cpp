@@ -30,7 +30,7 @@ CliRun occloop(const std::string& args) {
 TEST(Cli, HelpListsTheSubcommands) {
   const CliRun r = occloop("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"info", "render", "convert-occ"}) EXPECT_NE(r.out.find(cmd), std::string::npos) << r.out;
+  for (const char* cmd : {"info", "render", "convert-occ", "render-occ"}) EXPECT_NE(r.out.find(cmd), std::string::npos) << r.out;
   EXPECT_EQ(occloop("convert-occ --help").code, 0);
   const CliRun bad = occloop("no-such-command");
   EXPECT_NE(bad.code, 0);
@@ -108,6 +108,9 @@ TEST(Cli, ConvertOccRoundTripsOcc3dThroughOpenOccV1) {
   const OccupancyVolume rs = readOccupancyFile(dir / "rs");
   EXPECT_TRUE(rs.spec().sameGrid(VoxelGridSpec::preset("openocc_v1")));
   EXPECT_GT(rs.numOccupied(), 10000);
+  const CliRun png = occloop("render-occ " + (*root / "labels.npz").string() + " --out " + (dir / "occ.png").string());
+  ASSERT_EQ(png.code, 0) << png.out;
+  EXPECT_EQ(readPng(dir / "occ.png").width, 800);
   const CliRun bad = occloop("convert-occ " + (dir / "nothing.npz").string() + " " + (dir / "x").string() + " --to occ3d");
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.out.find("nothing.npz"), std::string::npos) << bad.out;
