@@ -10,6 +10,8 @@ occloop_library(occloop_core
     log/log.cpp
     image/image.cpp
     image/canvas.cpp
+    formats/file_io.cpp
+    formats/json_io.cpp
     formats/npy.cpp
     formats/image_io.cpp
     formats/lidar_io.cpp
@@ -21,7 +23,7 @@ occloop_library(occloop_core
     formats/nuscenes/map_expansion.cpp
     viz/bev_render.cpp
   PUBLIC
-    Eigen3::Eigen yaml-cpp spdlog::spdlog fmt::fmt
+    Eigen3::Eigen yaml-cpp spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE
-    nlohmann_json::nlohmann_json PkgConfig::LIBZIP PNG::PNG libjpeg-turbo::turbojpeg PkgConfig::CAIRO Threads::Threads
+    PkgConfig::LIBZIP PNG::PNG libjpeg-turbo::turbojpeg PkgConfig::CAIRO Threads::Threads
 )

@@ -1,5 +1,7 @@
 #include "core/formats/image_io.hpp"
 
+#include "core/formats/file_io.hpp"
+
 #include <png.h>
 #include <turbojpeg.h>
 
@@ -136,10 +138,8 @@ ImageRGB decodeJpeg(const std::vector<unsigned char>& bytes, const std::string& 
 }
 
 ImageRGB readJpeg(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FormatError(path.string() + ": cannot open (does the file exist?)");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return decodeJpeg(bytes, path.string());
+  const auto raw = readFileBytes(path);
+  return decodeJpeg(std::vector<unsigned char>(raw.begin(), raw.end()), path.string());
 }
 
 void writeJpeg(const std::filesystem::path& path, const ImageRGB& image, int quality) {
@@ -153,14 +153,7 @@ void writeJpeg(const std::filesystem::path& path, const ImageRGB& image, int qua
     throw FormatError(path.string() + ": JPEG encoding failed (" + tjGetErrorStr2(tj) + ")");
   }
   std::unique_ptr<unsigned char, decltype(&tjFree)> buf_guard(buf, &tjFree);
-  const auto tmp = std::filesystem::path(path.string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw FormatError(path.string() + ": cannot open for writing");
-    out.write(reinterpret_cast<const char*>(buf), static_cast<std::streamsize>(size));
-    if (!out) throw FormatError(path.string() + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(buf), size));
 }
 
 }  // namespace occloop

@@ -1,31 +1,13 @@
 #include "core/formats/lidar_io.hpp"
 
+#include "core/formats/file_io.hpp"
+
 #include <cmath>
-#include <fstream>
 
 namespace occloop {
-namespace {
-std::vector<char> readAll(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FormatError(path.string() + ": cannot open (does the file exist?)");
-  return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void writeAll(const std::filesystem::path& path, const char* data, std::size_t size) {
-  const auto tmp = std::filesystem::path(path.string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw FormatError(path.string() + ": cannot open for writing");
-    out.write(data, static_cast<std::streamsize>(size));
-    if (!out) throw FormatError(path.string() + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
-}
-}  // namespace
-
 LidarPointCloud readPcdBin(const std::filesystem::path& path, int dims) {
   if (dims < 3) throw std::invalid_argument("readPcdBin: dims must be at least 3");
-  const auto bytes = readAll(path);
+  const auto bytes = readFileBytes(path);
   const std::size_t stride = sizeof(float) * dims;
   if (bytes.size() % stride != 0) {
     throw FormatError(path.string() + ": " + std::to_string(bytes.size()) + " bytes is not a whole number of " +
@@ -60,11 +42,11 @@ void writePcdBin(const std::filesystem::path& path, const LidarPointCloud& cloud
     p[3] = cloud.intensity[i];
     p[4] = static_cast<float>(cloud.ring[i]);
   }
-  writeAll(path, reinterpret_cast<const char*>(buf.data()), buf.size() * sizeof(float));
+  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size() * sizeof(float)));
 }
 
 std::vector<std::uint8_t> readLidarseg(const std::filesystem::path& path, std::size_t expected_points) {
-  const auto bytes = readAll(path);
+  const auto bytes = readFileBytes(path);
   if (bytes.size() != expected_points) {
     throw FormatError(path.string() + ": lidarseg has " + std::to_string(bytes.size()) + " labels, the sweep has " +
                       std::to_string(expected_points) + " points");
@@ -73,7 +55,7 @@ std::vector<std::uint8_t> readLidarseg(const std::filesystem::path& path, std::s
 }
 
 void writeLidarseg(const std::filesystem::path& path, const std::vector<std::uint8_t>& labels) {
-  writeAll(path, reinterpret_cast<const char*>(labels.data()), labels.size());
+  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(labels.data()), labels.size()));
 }
 
 }  // namespace occloop

@@ -1,11 +1,12 @@
 #include "core/formats/npy.hpp"
 
+#include "core/formats/file_io.hpp"
+
 #include <zip.h>
 
 #include <algorithm>
 #include <bit>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <numeric>
 #include <sstream>
@@ -80,18 +81,6 @@ std::vector<std::byte> fortranToC(const std::vector<std::byte>& src, const std::
     }
   }
   return dst;
-}
-
-std::vector<std::byte> readFileBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FormatError(path.string() + ": cannot open (does the file exist?)");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(in.tellg());
-  in.seekg(0);
-  std::vector<std::byte> bytes(size);
-  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
-  if (!in) throw FormatError(path.string() + ": read failed");
-  return bytes;
 }
 
 std::string zipErrorString(int code) {
@@ -212,19 +201,12 @@ std::vector<std::byte> serializeNpy(const NpyArray& array) {
 
 NpyArray readNpy(const std::filesystem::path& path) {
   const auto bytes = readFileBytes(path);
-  return parseNpy(bytes, path.string());
+  return parseNpy(std::as_bytes(std::span<const char>(bytes)), path.string());
 }
 
 void writeNpy(const std::filesystem::path& path, const NpyArray& array) {
   const auto bytes = serializeNpy(array);
-  const auto tmp = std::filesystem::path(path.string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw FormatError(path.string() + ": cannot open for writing");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw FormatError(path.string() + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 NpzArchive readNpz(const std::filesystem::path& path) {

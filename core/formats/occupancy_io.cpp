@@ -1,8 +1,7 @@
 #include "core/formats/occupancy_io.hpp"
 
-#include <fstream>
-#include <nlohmann/json.hpp>
 
+#include "core/formats/json_io.hpp"
 #include "core/log/log.hpp"
 
 namespace occloop {
@@ -285,14 +284,7 @@ OpenOccV1Files writeOpenOccV1(const fs::path& prefix, const OccupancyVolume& v) 
 }
 
 OpenOccIndex readOpenOccIndex(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw FormatError(path.string() + ": cannot open the OpenOcc index (does the file exist?)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw FormatError(path.string() + ": not valid JSON: " + e.what());
-  }
+  nlohmann::json j = readJsonFile(path);
   OpenOccIndex index;
   const nlohmann::json* scenes = &j;
   if (j.contains("scenes")) {
@@ -341,13 +333,7 @@ void writeOpenOccIndex(const fs::path& path, const OpenOccIndex& index) {
                               {"frame", std::string(toString(index.frame))},
                               {"grid", gridJson(index.spec)},
                               {"scenes", scenes}};
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw FormatError(path.string() + ": cannot open for writing");
-    out << j.dump(1) << "\n";
-  }
-  fs::rename(tmp, path);
+  writeJsonFile(path, j, 1);
 }
 
 OccupancyVolume readOpenOccV1Entry(const fs::path& index_json, const OpenOccIndex& index,

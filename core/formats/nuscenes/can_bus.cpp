@@ -1,34 +1,13 @@
 #include "core/formats/nuscenes/can_bus.hpp"
 
-#include <fstream>
-#include <nlohmann/json.hpp>
 
+#include "core/formats/json_io.hpp"
 #include "core/formats/npy.hpp"  // FormatError
 
 namespace occloop::nuscenes {
 namespace fs = std::filesystem;
 
 namespace {
-nlohmann::json readJson(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw FormatError(file.string() + ": cannot open (does the file exist?)");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw FormatError(file.string() + ": not valid JSON: " + e.what());
-  }
-}
-
-void writeJson(const fs::path& file, const nlohmann::json& j) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw FormatError(file.string() + ": cannot open for writing");
-    out << j.dump() << "\n";
-  }
-  fs::rename(tmp, file);
-}
-
 template <std::size_t N>
 std::array<double, N> arr(const nlohmann::json& m, const char* key, const fs::path& file, std::size_t i) {
   try {
@@ -53,7 +32,7 @@ std::optional<fs::path> findCanBusFile(const fs::path& dir, const std::string& s
 }
 
 std::vector<CanBusPose> readCanBusPose(const fs::path& file) {
-  const nlohmann::json j = readJson(file);
+  const nlohmann::json j = readJsonFile(file);
   if (!j.is_array()) throw FormatError(file.string() + ": expected a list of pose messages");
   std::vector<CanBusPose> out;
   out.reserve(j.size());
@@ -73,7 +52,7 @@ std::vector<CanBusPose> readCanBusPose(const fs::path& file) {
 }
 
 std::vector<CanBusSteer> readCanBusSteer(const fs::path& file) {
-  const nlohmann::json j = readJson(file);
+  const nlohmann::json j = readJsonFile(file);
   if (!j.is_array()) throw FormatError(file.string() + ": expected a list of steering messages");
   std::vector<CanBusSteer> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
@@ -87,7 +66,7 @@ std::vector<CanBusSteer> readCanBusSteer(const fs::path& file) {
 }
 
 void writeCanBusPose(const fs::path& file, const std::vector<CanBusPose>& poses) {
-  nlohmann::json j = nlohmann::json::array();
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const auto& p : poses) {
     j.push_back({{"utime", p.utime},
                  {"pos", p.pos},
@@ -96,13 +75,13 @@ void writeCanBusPose(const fs::path& file, const std::vector<CanBusPose>& poses)
                  {"accel", p.accel},
                  {"rotation_rate", p.rotation_rate}});
   }
-  writeJson(file, j);
+  writeJsonFile(file, j);
 }
 
 void writeCanBusSteer(const fs::path& file, const std::vector<CanBusSteer>& steer) {
-  nlohmann::json j = nlohmann::json::array();
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const auto& s : steer) j.push_back({{"utime", s.utime}, {"value", s.value}});
-  writeJson(file, j);
+  writeJsonFile(file, j);
 }
 
 }  // namespace occloop::nuscenes

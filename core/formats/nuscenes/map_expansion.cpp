@@ -1,8 +1,7 @@
 #include "core/formats/nuscenes/map_expansion.hpp"
 
-#include <fstream>
-#include <nlohmann/json.hpp>
 
+#include "core/formats/json_io.hpp"
 #include "core/formats/npy.hpp"  // FormatError
 
 namespace occloop::nuscenes {
@@ -47,14 +46,7 @@ std::vector<const MapLine*> MapExpansion::linesOf(const std::string& layer) cons
 }
 
 MapExpansion readMapExpansion(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw FormatError(file.string() + ": cannot open the map expansion (does the file exist?)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw FormatError(file.string() + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = readJsonFile(file);
   MapExpansion m;
   try {
     m.version = j.value("version", std::string());
@@ -155,13 +147,7 @@ void writeMapExpansion(const fs::path& file, const MapExpansion& m) {
   }
   j["arcline_path_3"] = nlohmann::ordered_json::object();
   j["connectivity"] = nlohmann::ordered_json::object();
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw FormatError(file.string() + ": cannot open for writing");
-    out << j.dump() << "\n";
-  }
-  fs::rename(tmp, file);
+  writeJsonFile(file, j);
 }
 
 }  // namespace occloop::nuscenes

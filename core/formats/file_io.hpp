@@ -1,0 +1,17 @@
+#pragma once
+// Whole-file reading and crash-safe writing (a temporary name, then a rename), shared by the
+// format writers so an interrupted write never leaves half a file under the real name.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace occloop {
+
+// Throws FormatError naming the path when the file cannot be opened or read.
+std::vector<char> readFileBytes(const std::filesystem::path& path);
+std::string readFileText(const std::filesystem::path& path);
+void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
+
+}  // namespace occloop

@@ -1,0 +1,14 @@
+#pragma once
+// JSON documents read and written whole (small files: indices, CAN bus, maps). Large tables use
+// the streaming reader in nuscenes/table_io instead.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace occloop {
+
+// Throws FormatError naming the path on a missing file or a syntax error.
+nlohmann::json readJsonFile(const std::filesystem::path& path);
+void writeJsonFile(const std::filesystem::path& path, const nlohmann::ordered_json& json, int indent = -1);
+
+}  // namespace occloop
