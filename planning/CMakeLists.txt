@@ -1,10 +1,19 @@
-# The planning core: plain data in, plain data out. OMPL and Ceres are linked here for the
-# samplers and refiners; FCL for exact box-vs-box checks.
+# The planning core: plain data in, plain data out (no torch: the GRU lives in planning/gru).
 occloop_library(occloop_planning
   SOURCES
+    core/planning_input.cpp
+    raster/rasterizer.cpp
+    sampling/trajectory_sampler.cpp
+    sampling/ompl_curves_sampler.cpp
+    costs/footprint.cpp
+    costs/cost_context.cpp
+    costs/cost_terms.cpp
+    costs/normalization.cpp
+    refine/refiner.cpp
+    planners/sampling_planner.cpp
     collision/box_collision.cpp
   PUBLIC
-    occloop_core
+    occloop_core occloop_perception
   PRIVATE
     fcl occloop::ompl Ceres::ceres
 )

@@ -32,7 +32,14 @@ occloop_test(occloop_perception_tests
 )
 
 occloop_test(occloop_planning_tests
-  SOURCES planning/box_collision_test.cpp
+  SOURCES
+    planning/box_collision_test.cpp
+    planning/footprint_test.cpp
+    planning/cost_terms_test.cpp
+    planning/sampler_test.cpp
+    planning/rasterizer_test.cpp
+    planning/planner_test.cpp
+    planning/planner_contract_test.cpp
   LINK occloop_planning
 )
 

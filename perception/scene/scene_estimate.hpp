@@ -1,0 +1,44 @@
+#pragma once
+// What a perception source knows of the scene at one key frame, in the ego frame of that key frame
+// (x forward, y left, origin at the rear-axle midpoint). Every representation is optional: a box
+// source fills `boxes`, an occupancy source `occupancy`, a segmentation source `segmentation`;
+// the map layers come from the dataset or world where one exists.
+
+#include <optional>
+#include <vector>
+
+#include "core/geometry/box.hpp"
+#include "core/geometry/transform.hpp"
+#include "core/grid/occupancy_volume.hpp"
+#include "core/grid/voxel_grid.hpp"
+
+namespace occloop {
+
+// BEV rasters on one grid. `obstacle` holds one layer per future step t = k * dt (k = 0..steps-1),
+// values in [0, 1] (probabilities or 0/1); `drivable` and `lane_divider` are single layers.
+// Cell (i, j) of a layer is at index j * nx + i (BevGridSpec::flatIndex).
+struct BevSegmentation {
+  BevGridSpec grid;
+  int steps = 7;
+  double dt = 0.5;
+  std::vector<float> obstacle;                // steps * nx * ny
+  std::optional<std::vector<float>> drivable;  // nx * ny
+  std::optional<std::vector<float>> lane_divider;
+};
+
+// Static map layers rasterized in the ego frame (from a map expansion or the synthetic world).
+struct MapRaster {
+  BevGridSpec grid;
+  std::vector<float> drivable;      // 1 = drivable
+  std::vector<float> lane_divider;  // 1 = a divider line passes the cell
+};
+
+struct SceneEstimate {
+  std::vector<Box3D> boxes;                 // ego frame, velocities in the ego frame (NaN = unknown)
+  std::optional<OccupancyVolume> occupancy;  // in its own frame...
+  SE3 ego_from_occupancy;                   // ...mapped into the ego frame by this transform
+  std::optional<BevSegmentation> segmentation;
+  std::optional<MapRaster> map;
+};
+
+}  // namespace occloop

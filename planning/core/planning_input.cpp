@@ -1,0 +1,100 @@
+#include "planning/core/planning_input.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "planning/core/trajectory.hpp"
+
+namespace occloop {
+
+std::string_view toString(Command c) {
+  switch (c) {
+    case Command::Left:
+      return "left";
+    case Command::Forward:
+      return "forward";
+    case Command::Right:
+      return "right";
+  }
+  return "?";
+}
+
+Command commandFromString(std::string_view name) {
+  if (name == "left") return Command::Left;
+  if (name == "forward") return Command::Forward;
+  if (name == "right") return Command::Right;
+  throw std::invalid_argument("unknown command '" + std::string(name) + "' (known: left, forward, right)");
+}
+
+Command commandFromFinalOffset(double final_y, double threshold_m) {
+  if (final_y >= threshold_m) return Command::Left;
+  if (final_y <= -threshold_m) return Command::Right;
+  return Command::Forward;
+}
+
+BevLayers BevLayers::empty(const BevGridSpec& grid, int steps, double dt) {
+  BevLayers b;
+  b.grid = grid;
+  b.steps = steps;
+  b.dt = dt;
+  b.obstacle.assign(static_cast<std::size_t>(steps * grid.numCells()), 0.f);
+  b.drivable.assign(static_cast<std::size_t>(grid.numCells()), 1.f);
+  b.lane_divider.assign(static_cast<std::size_t>(grid.numCells()), 0.f);
+  return b;
+}
+
+void BevLayers::validate() const {
+  const auto n = static_cast<std::size_t>(cells());
+  if (steps < 1) throw std::invalid_argument("bev.steps must be at least 1");
+  if (obstacle.size() != n * steps) {
+    throw std::invalid_argument("bev.obstacle has " + std::to_string(obstacle.size()) + " values, expected " +
+                                std::to_string(n * steps) + " (steps x cells)");
+  }
+  if (drivable.size() != n) throw std::invalid_argument("bev.drivable size does not match the grid");
+  if (lane_divider.size() != n) throw std::invalid_argument("bev.lane_divider size does not match the grid");
+}
+
+void PlanningInput::validate() const {
+  auto check = [](double v, const char* name) {
+    if (!std::isfinite(v)) throw std::invalid_argument(std::string("planning input: ") + name + " is not finite");
+  };
+  check(ego.speed, "ego.speed");
+  check(ego.acceleration, "ego.acceleration");
+  check(ego.yaw_rate, "ego.yaw_rate");
+  if (ego.steering_angle) check(*ego.steering_angle, "ego.steering_angle");
+  if (target) {
+    check(target->x(), "target.x");
+    check(target->y(), "target.y");
+  }
+  bev.validate();
+}
+
+bool Trajectory::allFinite() const {
+  for (const auto& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw) || !std::isfinite(p.v)) return false;
+  }
+  return true;
+}
+
+Trajectory CandidateSet::trajectory(int c) const {
+  Trajectory t;
+  for (int k = 0; k < steps; ++k) {
+    const int i = index(c, k);
+    t.points.push_back({(k + 1) * dt, x[i], y[i], yaw[i], v[i]});
+  }
+  return t;
+}
+
+void CandidateSet::append(const Trajectory& t, float v0) {
+  if (static_cast<int>(t.size()) != steps) throw std::invalid_argument("CandidateSet::append: wrong number of poses");
+  for (const auto& p : t.points) {
+    x.push_back(static_cast<float>(p.x));
+    y.push_back(static_cast<float>(p.y));
+    yaw.push_back(static_cast<float>(p.yaw));
+    v.push_back(static_cast<float>(p.v));
+  }
+  initial_speed.push_back(v0);
+}
+
+}  // namespace occloop

@@ -1,0 +1,218 @@
+#include "planning/costs/cost_terms.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace occloop {
+
+float CostTerm::evaluateOne(CostContext& ctx, const Trajectory& t, float initial_speed) const {
+  CandidateSet one;
+  one.steps = static_cast<int>(t.size());
+  one.dt = t.size() > 0 ? t.points[0].t : 0.5;
+  one.append(t, initial_speed);
+  std::vector<float> out;
+  evaluate(ctx, one, out);
+  return out.at(0);
+}
+
+namespace {
+
+inline float clamp0(float v, double hi) { return std::clamp(v, 0.f, static_cast<float>(hi)); }
+
+class SafetyCost : public CostTerm {
+ public:
+  SafetyCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
+    ParamReader p(params, "cost term 'safety'");
+    margin_ = p.get("margin_m", 1.0);
+    speed_scale_ = p.get("speed_scale", 1.0);
+    p.finish();
+  }
+  std::string name() const override { return "safety"; }
+  void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
+    const int n = c.size();
+    out.assign(n, 0.f);
+    for (int k = 0; k < c.steps; ++k) {
+      const LayerPrefixSum& occ = ctx.obstacle(k, c.dt);
+      for (int i = 0; i < n; ++i) {
+        const int q = c.index(i, k);
+        const float base = occ.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], c.yaw[q]));
+        const float grown = occ.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], c.yaw[q], margin_));
+        out[i] += clamp0(base + grown * static_cast<float>(speed_scale_) * c.v[q], clamp_);
+      }
+    }
+  }
+
+ private:
+  double clamp_, margin_, speed_scale_;
+};
+
+class HeadwayCost : public CostTerm {
+ public:
+  HeadwayCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
+    ParamReader p(params, "cost term 'headway'");
+    distance_ = p.get("distance_m", 10.0);
+    p.finish();
+  }
+  std::string name() const override { return "headway"; }
+  void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
+    const int n = c.size();
+    out.assign(n, 0.f);
+    for (int k = 0; k < c.steps; ++k) {
+      const LayerPrefixSum& map = ctx.obstacleOnDrivable(k, c.dt);
+      for (int i = 0; i < n; ++i) {
+        const int q = c.index(i, k);
+        out[i] += clamp0(map.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], c.yaw[q], 0.0, distance_)), clamp_);
+      }
+    }
+  }
+
+ private:
+  double clamp_, distance_;
+};
+
+// A per-pose term on a static layer under the footprint.
+class StaticLayerCost : public CostTerm {
+ public:
+  StaticLayerCost(std::string name, double clamp, std::function<const LayerPrefixSum&(CostContext&)> layer)
+      : name_(std::move(name)), clamp_(clamp), layer_(std::move(layer)) {}
+  std::string name() const override { return name_; }
+  void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
+    const int n = c.size();
+    out.assign(n, 0.f);
+    const LayerPrefixSum& map = layer_(ctx);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < c.steps; ++k) {
+        const int q = c.index(i, k);
+        out[i] += clamp0(map.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], c.yaw[q])), clamp_);
+      }
+    }
+  }
+
+ private:
+  std::string name_;
+  double clamp_;
+  std::function<const LayerPrefixSum&(CostContext&)> layer_;
+};
+
+class ComfortCost : public CostTerm {
+ public:
+  ComfortCost(const std::map<std::string, double>& params, double) {
+    ParamReader p(params, "cost term 'comfort'");
+    lat_ = p.get("max_lateral_accel", 3.0);
+    lon_ = p.get("max_longitudinal_accel", 3.0);
+    jerk_ = p.get("max_jerk", 1.0);
+    curvature_rate_weight_ = p.get("curvature_rate_weight", 0.0);
+    from_ego_speed_ = p.get("from_ego_speed", 1.0) != 0.0;
+    p.finish();
+  }
+  std::string name() const override { return "comfort"; }
+  void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
+    const int n = c.size();
+    out.assign(n, 0.f);
+    const double dt = c.dt;
+    const double ego_speed = ctx.input().ego.speed;
+    for (int i = 0; i < n; ++i) {
+      double max_lat = 0, max_lon = 0, max_jerk = 0, max_dk = 0;
+      // The first acceleration is taken from the ego's actual speed, so a candidate that starts at
+      // another speed pays for the jump (from_ego_speed: 0 uses the candidate's own initial speed).
+      double prev_v = from_ego_speed_ ? ego_speed : c.initial_speed[i], prev_yaw = 0, prev_a = std::nan(""), prev_k = std::nan("");
+      double px = 0, py = 0;
+      for (int k = 0; k < c.steps; ++k) {
+        const int q = c.index(i, k);
+        const double v = c.v[q], yaw = c.yaw[q];
+        const double yaw_rate = wrapDiff(yaw, prev_yaw) / dt;
+        const double a_lon = (v - prev_v) / dt;
+        max_lat = std::max(max_lat, std::abs(0.5 * (v + prev_v) * yaw_rate));
+        max_lon = std::max(max_lon, std::abs(a_lon));
+        if (!std::isnan(prev_a)) max_jerk = std::max(max_jerk, std::abs(a_lon - prev_a) / dt);
+        const double ds = std::hypot(c.x[q] - px, c.y[q] - py);
+        if (ds > 1e-3) {
+          const double kappa = wrapDiff(yaw, prev_yaw) / ds;
+          if (!std::isnan(prev_k)) max_dk = std::max(max_dk, std::abs(kappa - prev_k) / ds);
+          prev_k = kappa;
+        }
+        prev_v = v;
+        prev_yaw = yaw;
+        prev_a = a_lon;
+        px = c.x[q];
+        py = c.y[q];
+      }
+      const double a = std::clamp(max_lat - lat_, 0.0, 30.0), b = std::clamp(max_lon - lon_, 0.0, 30.0),
+                   j = std::clamp(max_jerk - jerk_, 0.0, 20.0);
+      out[i] = static_cast<float>(a * a + b * b + j * j + curvature_rate_weight_ * max_dk);
+    }
+  }
+
+ private:
+  static double wrapDiff(double a, double b) { return std::remainder(a - b, 2 * M_PI); }
+  double lat_, lon_, jerk_, curvature_rate_weight_;
+  bool from_ego_speed_ = true;
+};
+
+class ProgressCost : public CostTerm {
+ public:
+  ProgressCost(const std::map<std::string, double>& params, double) {
+    ParamReader p(params, "cost term 'progress'");
+    target_weight_ = p.get("target_weight", 1.0);
+    p.finish();
+  }
+  std::string name() const override { return "progress"; }
+  void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
+    const int n = c.size();
+    out.assign(n, 0.f);
+    const auto& target = ctx.input().target;
+    for (int i = 0; i < n; ++i) {
+      float forward = 0.f;
+      for (int k = 0; k < c.steps; ++k) forward = std::max(forward, c.x[c.index(i, k)]);
+      out[i] = -forward;
+      if (target) {
+        const int q = c.index(i, c.steps - 1);
+        out[i] += static_cast<float>(target_weight_ * std::hypot(c.x[q] - target->x(), c.y[q] - target->y()));
+      }
+    }
+  }
+
+ private:
+  double target_weight_;
+};
+
+}  // namespace
+
+Registry<CostTermFactory>& costTermRegistry() {
+  static Registry<CostTermFactory> registry("cost term");
+  return registry;
+}
+
+void registerBuiltinCostTerms() {
+  auto& r = costTermRegistry();
+  r.add("safety", [](const auto& p, double clamp) { return std::make_unique<SafetyCost>(p, clamp); });
+  r.add("headway", [](const auto& p, double clamp) { return std::make_unique<HeadwayCost>(p, clamp); });
+  r.add("drivable", [](const auto& p, double clamp) -> std::unique_ptr<CostTerm> {
+    ParamReader(p, "cost term 'drivable'").finish();
+    return std::make_unique<StaticLayerCost>("drivable", clamp, [](CostContext& c) -> const LayerPrefixSum& {
+      return c.nonDrivable();
+    });
+  });
+  r.add("lane_divider", [](const auto& p, double clamp) -> std::unique_ptr<CostTerm> {
+    ParamReader reader(p, "cost term 'lane_divider'");
+    const double radius = reader.get("radius_m", 1.0);
+    reader.finish();
+    return std::make_unique<StaticLayerCost>("lane_divider", clamp, [radius](CostContext& c) -> const LayerPrefixSum& {
+      return c.laneDividerCost(radius);
+    });
+  });
+  r.add("comfort", [](const auto& p, double clamp) { return std::make_unique<ComfortCost>(p, clamp); });
+  r.add("progress", [](const auto& p, double clamp) { return std::make_unique<ProgressCost>(p, clamp); });
+}
+
+std::vector<CostTermSpec> defaultCostTerms() {
+  return {{"safety", 1.0, 100.0, {}},   {"headway", 1.0, 100.0, {}}, {"drivable", 5.0, 100.0, {}},
+          {"lane_divider", 1.0, 100.0, {}}, {"comfort", 0.1, 100.0, {}}, {"progress", 0.5, 100.0, {}}};
+}
+
+std::unique_ptr<CostTerm> makeCostTerm(const CostTermSpec& spec) {
+  registerBuiltinCostTerms();
+  return costTermRegistry().get(spec.name)(spec.params, spec.clamp);
+}
+
+}  // namespace occloop

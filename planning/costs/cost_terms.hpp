@@ -1,0 +1,65 @@
+#pragma once
+// Cost terms of the sampling planner (reference.md section 5), named in a registry.
+//
+// Per-pose terms (safety, headway, drivable, lane_divider) clamp each pose's value to
+// [0, clamp] and sum over the poses; per-trajectory terms (comfort, progress) are computed once.
+// evaluate() writes the raw, unweighted value of every candidate; the planner applies weights
+// and normalization.
+//
+//   safety        sum_fp(occ) + sum_{fp grown by margin_m}(occ) * v           (margin_m = 1)
+//   headway       sum over the footprint shifted distance_m ahead of occ * drivable (distance_m = 10)
+//   drivable      sum_fp(1 - drivable)                                        (the "rule" term)
+//   lane_divider  sum_fp((1 - d)^2) for cells within radius_m of a divider    (radius_m = 1)
+//   comfort       clamp(max|a_lat| - 3, 0, 30)^2 + clamp(max|a_lon| - 3, 0, 30)^2
+//                 + clamp(max|jerk| - 1, 0, 20)^2 + curvature_rate_weight * max|dkappa/ds|,
+//                 the first acceleration measured from the ego's current speed (from_ego_speed = 1)
+//   progress      -max forward distance + target_weight * distance of the end to the target
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/registry/registry.hpp"
+#include "planning/core/trajectory.hpp"
+#include "planning/costs/cost_context.hpp"
+
+namespace occloop {
+
+class CostTerm {
+ public:
+  virtual ~CostTerm() = default;
+  virtual std::string name() const = 0;
+  // Raw value per candidate into `out` (resized to the number of candidates).
+  virtual void evaluate(CostContext& ctx, const CandidateSet& candidates, std::vector<float>& out) const = 0;
+  // Raw value of one trajectory (e.g. the expert's), with the same definition.
+  float evaluateOne(CostContext& ctx, const Trajectory& t, float initial_speed) const;
+};
+
+using CostTermFactory =
+    std::function<std::unique_ptr<CostTerm>(const std::map<std::string, double>& params, double clamp)>;
+Registry<CostTermFactory>& costTermRegistry();
+void registerBuiltinCostTerms();
+
+// How a term enters the planner: name, weight, per-pose clamp and parameters.
+struct CostTermSpec {
+  std::string name;
+  double weight = 1.0;
+  double clamp = 100.0;
+  std::map<std::string, double> params;
+  template <class A>
+  void visit(A& a) {
+    a.required("name", name);
+    a("weight", weight);
+    a("clamp", clamp);
+    a("params", params);
+  }
+};
+
+// The ST-P3 defaults: safety 1, headway 1, drivable (rule) 5, lane_divider 1, comfort 0.1, progress 0.5.
+std::vector<CostTermSpec> defaultCostTerms();
+
+std::unique_ptr<CostTerm> makeCostTerm(const CostTermSpec& spec);
+
+}  // namespace occloop

@@ -1,0 +1,42 @@
+#include "planning/costs/footprint.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace occloop {
+
+OrientedRect footprintRect(const EgoFootprint& fp, double x, double y, double yaw, double margin, double ahead) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const double along = fp.center_ahead_of_rear_axle + ahead;
+  return {x + c * along, y + s * along, c, s, 0.5 * fp.length + margin, 0.5 * fp.width + margin};
+}
+
+void LayerPrefixSum::build(const float* layer, const BevGridSpec& grid) {
+  grid_ = grid;
+  const int nx = grid.nx, ny = grid.ny;
+  prefix_.resize(static_cast<std::size_t>(ny) * (nx + 1));
+  for (int j = 0; j < ny; ++j) {
+    float* p = prefix_.data() + static_cast<std::size_t>(j) * (nx + 1);
+    const float* row = layer + static_cast<std::size_t>(j) * nx;
+    p[0] = 0.f;
+    for (int i = 0; i < nx; ++i) p[i + 1] = p[i] + row[i];
+  }
+}
+
+float LayerPrefixSum::sum(const OrientedRect& r) const {
+  float total = 0.f;
+  const int stride = grid_.nx + 1;
+  forEachRectRow(grid_, r, [&](int j, int i0, int i1) {
+    const float* p = prefix_.data() + static_cast<std::size_t>(j) * stride;
+    total += p[i1 + 1] - p[i0];
+  });
+  return total;
+}
+
+int LayerPrefixSum::count(const OrientedRect& r) const {
+  int n = 0;
+  forEachRectRow(grid_, r, [&](int, int i0, int i1) { n += i1 - i0 + 1; });
+  return n;
+}
+
+}  // namespace occloop

@@ -1,0 +1,109 @@
+#pragma once
+// Planners: one entry point, plan(input) -> Plan, named in a registry and configured by YAML.
+//
+//   sampling           sampler -> cost terms (+ normalization) -> argmin within the command's
+//                      candidates -> refiner (the ST-P3 planner)
+//   ompl_curves        the same scoring over OMPL Dubins / Reeds-Shepp candidates (a second
+//                      planner family)
+//   constant_velocity  keeps the current speed and yaw rate (baseline)
+//   stop               brakes to a stop at a fixed deceleration (baseline)
+//
+// plan() throws std::invalid_argument naming the field for a malformed input (NaN ego state,
+// BEV sizes that do not match the grid).
+
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "core/registry/registry.hpp"
+#include "planning/core/planning_input.hpp"
+#include "planning/core/trajectory.hpp"
+#include "planning/costs/cost_terms.hpp"
+#include "planning/costs/footprint.hpp"
+#include "planning/costs/normalization.hpp"
+#include "planning/refine/refiner.hpp"
+#include "planning/sampling/trajectory_sampler.hpp"
+
+namespace occloop {
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string name() const = 0;
+  virtual Plan plan(const PlanningInput& input) const = 0;
+};
+
+// `params` is the planner's YAML mapping (may be null for defaults); `source` names it in errors.
+using PlannerFactory = std::function<std::unique_ptr<Planner>(const YAML::Node& params, const std::string& source)>;
+Registry<PlannerFactory>& plannerRegistry();
+void registerBuiltinPlanners();
+std::unique_ptr<Planner> makePlanner(const std::string& name, const YAML::Node& params = YAML::Node(),
+                                     const std::string& source = "<defaults>");
+
+struct SamplerSpec {
+  std::string name = "stp3";
+  Stp3SamplerParams stp3;
+  LatticeSamplerParams lattice;
+  OmplCurvesSamplerParams ompl_curves;
+  template <class A>
+  void visit(A& a) {
+    a.oneOf("name", name, {"stp3", "lattice", "ompl_curves"});
+    a("stp3", stp3);
+    a("lattice", lattice);
+    a("ompl_curves", ompl_curves);
+  }
+};
+
+struct NormalizationSpec {
+  std::string strategy = "none";
+  std::vector<std::string> terms = {"safety"};
+  template <class A>
+  void visit(A& a) {
+    a.oneOf("strategy", strategy, {"none", "max", "density", "rank"});
+    a("terms", terms);
+  }
+};
+
+struct SamplingPlannerParams {
+  SamplerSpec sampler;
+  EgoFootprint footprint;
+  std::vector<CostTermSpec> costs = defaultCostTerms();
+  NormalizationSpec normalization;
+  RefinerSpec refiner;
+  template <class A>
+  void visit(A& a) {
+    a("sampler", sampler);
+    a("footprint", footprint);
+    a("costs", costs);
+    a("normalization", normalization);
+    a("refiner", refiner);
+  }
+};
+
+class SamplingPlanner : public Planner {
+ public:
+  explicit SamplingPlanner(SamplingPlannerParams params);
+  std::string name() const override { return params_.sampler.name == "ompl_curves" ? "ompl_curves" : "sampling"; }
+  Plan plan(const PlanningInput& input) const override;
+  const SamplingPlannerParams& params() const { return params_; }
+
+  // Scores given candidates (used by plan() and by cost-weight learning): fills plan.costs.
+  void score(CostContext& ctx, const CandidateSet& candidates, CostBreakdown& out) const;
+  // Raw (unweighted, unnormalized) value of each term for one trajectory.
+  std::vector<float> rawTermValues(CostContext& ctx, const Trajectory& t, float initial_speed) const;
+
+ private:
+  SamplingPlannerParams params_;
+  std::unique_ptr<TrajectorySampler> sampler_;
+  std::vector<std::unique_ptr<CostTerm>> terms_;
+  std::vector<bool> normalized_;
+  std::unique_ptr<Normalization> normalization_;
+  std::unique_ptr<Refiner> refiner_;
+};
+
+// Kinematic roll-out of constant acceleration and yaw rate from the origin (baselines, tests).
+Trajectory rollOut(double v0, double accel, double yaw_rate, int steps, double dt);
+
+}  // namespace occloop

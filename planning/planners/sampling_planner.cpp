@@ -1,0 +1,194 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "core/config/yaml_config.hpp"
+#include "planning/planners/planner.hpp"
+
+namespace occloop {
+namespace {
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+SamplingPlanner::SamplingPlanner(SamplingPlannerParams params) : params_(std::move(params)) {
+  if (params_.sampler.name == "stp3") {
+    sampler_ = makeStp3Sampler(params_.sampler.stp3);
+  } else if (params_.sampler.name == "lattice") {
+    sampler_ = makeLatticeSampler(params_.sampler.lattice);
+  } else {
+    sampler_ = makeOmplCurvesSampler(params_.sampler.ompl_curves);
+  }
+  if (params_.costs.empty()) throw std::invalid_argument("sampling planner: no cost terms configured");
+  for (const auto& spec : params_.costs) {
+    terms_.push_back(makeCostTerm(spec));
+    const auto& t = params_.normalization.terms;
+    normalized_.push_back(std::find(t.begin(), t.end(), spec.name) != t.end());
+  }
+  for (const auto& t : params_.normalization.terms) {
+    const bool configured =
+        std::any_of(params_.costs.begin(), params_.costs.end(), [&](const auto& s) { return s.name == t; });
+    if (!configured) throw std::invalid_argument("sampling planner: normalization names '" + t + "', not a configured cost term");
+  }
+  normalization_ = makeNormalization(params_.normalization.strategy);
+  refiner_ = makeRefiner(params_.refiner);
+}
+
+void SamplingPlanner::score(CostContext& ctx, const CandidateSet& c, CostBreakdown& out) const {
+  const int n = c.size();
+  out.terms.clear();
+  out.values.assign(terms_.size(), {});
+  out.total.assign(n, 0.f);
+  for (std::size_t t = 0; t < terms_.size(); ++t) {
+    out.terms.push_back(terms_[t]->name());
+    std::vector<float>& v = out.values[t];
+    terms_[t]->evaluate(ctx, c, v);
+    if (normalized_[t]) normalization_->apply(ctx, c, v);
+    const float w = static_cast<float>(params_.costs[t].weight);
+    for (int i = 0; i < n; ++i) {
+      v[i] *= w;
+      out.total[i] += v[i];
+    }
+  }
+}
+
+std::vector<float> SamplingPlanner::rawTermValues(CostContext& ctx, const Trajectory& t, float initial_speed) const {
+  std::vector<float> out;
+  for (const auto& term : terms_) out.push_back(term->evaluateOne(ctx, t, initial_speed));
+  return out;
+}
+
+Plan SamplingPlanner::plan(const PlanningInput& input) const {
+  input.validate();
+  auto t0 = std::chrono::steady_clock::now();
+  Plan plan;
+  plan.candidates = sampler_->sample(input);
+  plan.timings_ms["sample"] = msSince(t0);
+  t0 = std::chrono::steady_clock::now();
+  CostContext ctx(input, params_.footprint);
+  score(ctx, plan.candidates, plan.costs);
+  plan.timings_ms["score"] = msSince(t0);
+  plan.allowed = candidatesForCommand(plan.candidates, input.command);
+  float best = std::numeric_limits<float>::infinity();
+  for (int i : plan.allowed) {
+    if (plan.costs.total[i] < best) {
+      best = plan.costs.total[i];
+      plan.chosen = i;
+    }
+  }
+  if (plan.chosen < 0) throw std::logic_error("sampling planner: the command allowed no candidate");
+  plan.selected = plan.candidates.trajectory(plan.chosen);
+  t0 = std::chrono::steady_clock::now();
+  plan.trajectory = refiner_->refine(ctx, plan.selected, plan.candidates.initial_speed[plan.chosen]);
+  plan.timings_ms["refine"] = msSince(t0);
+  return plan;
+}
+
+Trajectory rollOut(double v0, double accel, double yaw_rate, int steps, double dt) {
+  Trajectory t;
+  double x = 0, y = 0, yaw = 0, v = std::max(0.0, v0);
+  const int sub = 10;
+  const double h = dt / sub;
+  for (int k = 0; k < steps; ++k) {
+    for (int s = 0; s < sub; ++s) {
+      const double v_next = std::max(0.0, v + accel * h);
+      const double v_mid = 0.5 * (v + v_next);
+      const double yaw_mid = yaw + 0.5 * yaw_rate * h * (v_mid > 0 ? 1.0 : 0.0);
+      x += v_mid * h * std::cos(yaw_mid);
+      y += v_mid * h * std::sin(yaw_mid);
+      if (v_mid > 0) yaw += yaw_rate * h;
+      v = v_next;
+    }
+    t.points.push_back({(k + 1) * dt, x, y, yaw, v});
+  }
+  return t;
+}
+
+namespace {
+
+struct BaselineParams {
+  int steps = 6;
+  double dt = 0.5;
+  double deceleration = 3.0;  // stop: m/s^2
+  template <class A>
+  void visit(A& a) {
+    a("steps", steps);
+    a("dt", dt);
+    a("deceleration", deceleration);
+  }
+};
+
+class ConstantVelocityPlanner : public Planner {
+ public:
+  explicit ConstantVelocityPlanner(BaselineParams p) : p_(p) {}
+  std::string name() const override { return "constant_velocity"; }
+  Plan plan(const PlanningInput& input) const override {
+    input.validate();
+    Plan plan;
+    plan.trajectory = plan.selected = rollOut(input.ego.speed, 0.0, input.ego.yaw_rate, p_.steps, p_.dt);
+    return plan;
+  }
+
+ private:
+  BaselineParams p_;
+};
+
+class StopPlanner : public Planner {
+ public:
+  explicit StopPlanner(BaselineParams p) : p_(p) {}
+  std::string name() const override { return "stop"; }
+  Plan plan(const PlanningInput& input) const override {
+    input.validate();
+    Plan plan;
+    plan.trajectory = plan.selected = rollOut(input.ego.speed, -std::abs(p_.deceleration), 0.0, p_.steps, p_.dt);
+    return plan;
+  }
+
+ private:
+  BaselineParams p_;
+};
+
+template <class Params>
+Params readParams(const YAML::Node& node, const std::string& source) {
+  Params p;
+  if (node && !node.IsNull()) readYaml(node, source, p);
+  return p;
+}
+
+}  // namespace
+
+Registry<PlannerFactory>& plannerRegistry() {
+  static Registry<PlannerFactory> registry("planner");
+  return registry;
+}
+
+void registerBuiltinPlanners() {
+  auto& r = plannerRegistry();
+  r.add("sampling", [](const YAML::Node& n, const std::string& src) {
+    return std::make_unique<SamplingPlanner>(readParams<SamplingPlannerParams>(n, src));
+  });
+  r.add("ompl_curves", [](const YAML::Node& n, const std::string& src) {
+    SamplingPlannerParams p;
+    p.sampler.name = "ompl_curves";
+    if (n && !n.IsNull()) readYaml(n, src, p);
+    if (p.sampler.name != "ompl_curves") {
+      throw ConfigError(src + ": planner 'ompl_curves' uses sampler 'ompl_curves', not '" + p.sampler.name + "'");
+    }
+    return std::make_unique<SamplingPlanner>(p);
+  });
+  r.add("constant_velocity", [](const YAML::Node& n, const std::string& src) {
+    return std::make_unique<ConstantVelocityPlanner>(readParams<BaselineParams>(n, src));
+  });
+  r.add("stop", [](const YAML::Node& n, const std::string& src) {
+    return std::make_unique<StopPlanner>(readParams<BaselineParams>(n, src));
+  });
+}
+
+std::unique_ptr<Planner> makePlanner(const std::string& name, const YAML::Node& params, const std::string& source) {
+  registerBuiltinPlanners();
+  return plannerRegistry().get(name)(params, source);
+}
+
+}  // namespace occloop

@@ -1,0 +1,127 @@
+#pragma once
+// Candidate trajectories for the sampling planner.
+//
+//  - "stp3": the ST-P3 sampler (reference.md section 5): straight lines, circles and clothoids with
+//    random speed, acceleration and curvature; every range and proportion is a parameter.
+//  - "lattice": a deterministic grid over speed x acceleration x curvature (reproducible ablations).
+//  - "ompl_curves": Dubins / Reeds-Shepp curves to goals sampled along the drivable area.
+//
+// Candidates start at the origin heading +x (the ego frame of the current key frame). Samplers
+// are pure functions of their parameters and the input: the generator is seeded from `seed` on
+// every call, so the same input gives the same candidates in any order or thread.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planning/core/planning_input.hpp"
+#include "planning/core/trajectory.hpp"
+
+namespace occloop {
+
+struct Stp3SamplerParams {
+  int num_samples = 1800;
+  int steps = 6;
+  double dt = 0.5;
+  double straight_fraction = 0.2;  // of all samples
+  double circle_fraction = 0.2;    // of the curves; the rest are clothoids
+  double mirror_fraction = 0.5;    // of the curves, mirrored to the right
+  std::array<double, 2> clothoid_scale = {6.0, 80.0};  // A in kappa(s) = kappa0 + s / A^2
+  std::array<double, 2> acceleration = {-3.0, 7.0};    // m/s^2
+  std::array<double, 2> speed = {0.0, 15.0};           // m/s
+  double current_speed_fraction = 0.2;                 // samples that keep the current speed
+  double max_steering = 0.5;                           // rad, for circle curvatures
+  double steering_to_curvature = 2.0 / 2.588;          // kappa = this * steering (reference.md)
+  std::uint64_t seed = 0;
+
+  template <class A>
+  void visit(A& a) {
+    a("num_samples", num_samples);
+    a("steps", steps);
+    a("dt", dt);
+    a("straight_fraction", straight_fraction);
+    a("circle_fraction", circle_fraction);
+    a("mirror_fraction", mirror_fraction);
+    a("clothoid_scale", clothoid_scale);
+    a("acceleration", acceleration);
+    a("speed", speed);
+    a("current_speed_fraction", current_speed_fraction);
+    a("max_steering", max_steering);
+    a("steering_to_curvature", steering_to_curvature);
+    a("seed", seed);
+  }
+};
+
+struct LatticeSamplerParams {
+  int steps = 6;
+  double dt = 0.5;
+  std::vector<double> speeds = {0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 15.0};
+  std::vector<double> accelerations = {-3.0, -1.5, 0.0, 1.5, 3.0};
+  std::vector<double> curvatures = {-0.2, -0.12, -0.06, -0.03, -0.01, 0.0, 0.01, 0.03, 0.06, 0.12, 0.2};
+  std::vector<double> curvature_rates = {-0.004, 0.0, 0.004};  // 1/m^2, clothoid sharpness
+  bool include_current_speed = true;
+
+  template <class A>
+  void visit(A& a) {
+    a("steps", steps);
+    a("dt", dt);
+    a("speeds", speeds);
+    a("accelerations", accelerations);
+    a("curvatures", curvatures);
+    a("curvature_rates", curvature_rates);
+    a("include_current_speed", include_current_speed);
+  }
+};
+
+struct OmplCurvesSamplerParams {
+  int steps = 6;
+  double dt = 0.5;
+  std::string curve = "dubins";  // or "reeds_shepp"
+  double turning_radius = 6.0;   // m
+  std::vector<double> goal_distances = {5, 10, 15, 20, 28, 36};
+  std::vector<double> goal_lateral_offsets = {-5.25, -3.5, -1.75, 0, 1.75, 3.5, 5.25};
+  std::vector<double> goal_headings = {-0.25, 0.0, 0.25};  // rad, relative to the ego heading
+  std::vector<double> speeds = {0.0, 3.0, 6.0, 9.0, 12.0};   // plus the current speed
+  std::vector<double> accelerations = {-2.0, 1.0};
+
+  template <class A>
+  void visit(A& a) {
+    a("steps", steps);
+    a("dt", dt);
+    a.oneOf("curve", curve, {"dubins", "reeds_shepp"});
+    a("turning_radius", turning_radius);
+    a("goal_distances", goal_distances);
+    a("goal_lateral_offsets", goal_lateral_offsets);
+    a("goal_headings", goal_headings);
+    a("speeds", speeds);
+    a("accelerations", accelerations);
+  }
+};
+
+// The initial curvature of the ego: from the steering angle where known, else yaw_rate / speed
+// (0 below 0.5 m/s).
+double initialCurvature(const EgoState& ego, double steering_to_curvature);
+
+// Poses along the path kappa(s) = kappa0 + rate * s (heading 0 at the origin) for a speed profile
+// v(t) = max(0, v0 + a t), at t = dt .. steps * dt. Appends to `out`.
+void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, double rate, int steps, double dt,
+                                     CandidateSet& out);
+
+class TrajectorySampler {
+ public:
+  virtual ~TrajectorySampler() = default;
+  virtual std::string name() const = 0;
+  virtual CandidateSet sample(const PlanningInput& input) const = 0;
+};
+
+std::unique_ptr<TrajectorySampler> makeStp3Sampler(const Stp3SamplerParams& params);
+std::unique_ptr<TrajectorySampler> makeLatticeSampler(const LatticeSamplerParams& params);
+// Dubins or Reeds-Shepp curves (OMPL state spaces) from the ego to goal poses on the drivable area,
+// each followed with several speed profiles.
+std::unique_ptr<TrajectorySampler> makeOmplCurvesSampler(const OmplCurvesSamplerParams& params);
+
+// Sorts candidates by final lateral offset (ascending y: right to left) and returns the indices the
+// command allows: RIGHT the lowest third, FORWARD the middle, LEFT the highest (ST-P3).
+std::vector<int> candidatesForCommand(const CandidateSet& candidates, Command command);
+
+}  // namespace occloop

@@ -1,0 +1,198 @@
+// Every cost term against values worked out by hand on small maps.
+
+#include "planning/costs/cost_terms.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "planning/costs/normalization.hpp"
+
+namespace occloop {
+namespace {
+
+// A straight trajectory at constant speed v along +x.
+Trajectory straight(double v, int steps = 6, double dt = 0.5) {
+  Trajectory t;
+  for (int k = 0; k < steps; ++k) t.points.push_back({(k + 1) * dt, v * (k + 1) * dt, 0.0, 0.0, v});
+  return t;
+}
+
+float evaluate(const std::string& term, const PlanningInput& in, const Trajectory& t, float v0,
+               std::map<std::string, double> params = {}) {
+  CostContext ctx(in, EgoFootprint{});
+  return makeCostTerm({term, 1.0, 100.0, std::move(params)})->evaluateOne(ctx, t, v0);
+}
+
+TEST(CostTerms, SafetyCountsFootprintAndGrownFootprintTimesSpeed) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  std::fill(in.bev.obstacle.begin(), in.bev.obstacle.end(), 1.f);  // everything occupied
+  // Standing still: 32 cells per pose, 6 poses.
+  EXPECT_FLOAT_EQ(evaluate("safety", in, straight(0.0), 0.f), 6 * 32.f);
+  // At 0.5 m/s: 32 + 96 * 0.5 = 80 per pose.
+  EXPECT_FLOAT_EQ(evaluate("safety", in, straight(0.5), 0.5f), 6 * 80.f);
+  // At 1 m/s: 128, clamped to 100 per pose.
+  EXPECT_FLOAT_EQ(evaluate("safety", in, straight(1.0), 1.f), 6 * 100.f);
+  // A free map costs nothing.
+  in.bev = BevLayers::empty();
+  EXPECT_FLOAT_EQ(evaluate("safety", in, straight(3.0), 3.f), 0.f);
+}
+
+TEST(CostTerms, SafetyReadsTheLayerOfEachPoseTime) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  // Only the t = 1.5 s layer (index 3) is occupied: only pose 3 (t = 1.5 s) pays.
+  std::fill(in.bev.obstacleLayer(3), in.bev.obstacleLayer(3) + in.bev.cells(), 1.f);
+  EXPECT_FLOAT_EQ(evaluate("safety", in, straight(0.0), 0.f), 32.f);
+}
+
+TEST(CostTerms, HeadwayLooksTenMetresAheadOnDrivableCells) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  const BevGridSpec& g = in.bev.grid;
+  // An obstacle block covering x in [10, 16] m, |y| < 2 m, at every time.
+  for (int k = 0; k < in.bev.steps; ++k) {
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
+        const auto c = g.centerOf(i, j);
+        if (c.x() > 10 && c.x() < 16 && std::abs(c.y()) < 2) in.bev.obstacleLayer(k)[g.flatIndex(i, j)] = 1.f;
+      }
+    }
+  }
+  // Standing at the origin: the footprint shifted 10 m covers x in [9.4, 13.5] -> centres 9.75 (free) and
+  // 10.25 .. 13.25 (7 occupied columns) x 4 rows = 28 cells per pose.
+  EXPECT_FLOAT_EQ(evaluate("headway", in, straight(0.0), 0.f), 6 * 28.f);
+  // Where the block is not drivable, headway ignores it.
+  std::fill(in.bev.drivable.begin(), in.bev.drivable.end(), 0.f);
+  EXPECT_FLOAT_EQ(evaluate("headway", in, straight(0.0), 0.f), 0.f);
+}
+
+TEST(CostTerms, DrivableCountsCellsOffTheRoad) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  const BevGridSpec& g = in.bev.grid;
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      if (g.centerOf(i, j).y() > 0) in.bev.drivable[g.flatIndex(i, j)] = 0.f;  // left half off-road
+    }
+  }
+  // Half of the 4 footprint rows (y = 0.25, 0.75) are off-road: 16 cells per pose.
+  EXPECT_FLOAT_EQ(evaluate("drivable", in, straight(0.0), 0.f), 6 * 16.f);
+}
+
+TEST(CostTerms, LaneDividerPenalisesCellsWithinOneMetre) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  const BevGridSpec& g = in.bev.grid;
+  const int j_line = g.cellOf({0, 1.25})->y();
+  for (int i = 0; i < g.nx; ++i) in.bev.lane_divider[g.flatIndex(i, j_line)] = 1.f;  // a line at y = 1.25
+  // Footprint row y = 0.75 is 0.5 m from it: (1 - 0.5)^2 = 0.25 on 8 cells; row 0.25 is 1 m away: 0.
+  EXPECT_FLOAT_EQ(evaluate("lane_divider", in, straight(0.0), 0.f), 6 * 8 * 0.25f);
+}
+
+TEST(CostTerms, ComfortPenalisesAccelerationAboveThreeMetresPerSecondSquared) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  in.ego.speed = 5.0;
+  EXPECT_FLOAT_EQ(evaluate("comfort", in, straight(5.0), 5.f), 0.f);
+  // A candidate starting at 9 m/s while the ego drives 5: a_lon = 8 at the start -> (8 - 3)^2 = 25,
+  // then jerk 16 -> 225; measured from the candidate's own speed it would be free.
+  EXPECT_NEAR(evaluate("comfort", in, straight(9.0), 9.f), 25.f + 225.f, 1e-3);
+  EXPECT_FLOAT_EQ(evaluate("comfort", in, straight(9.0), 9.f, {{"from_ego_speed", 0.0}}), 0.f);
+  in.ego.speed = 0.0;
+  // Constant 5 m/s^2 from rest: a_lon = 5 -> (5 - 3)^2 = 4; jerk 0.
+  Trajectory accel;
+  for (int k = 0; k < 6; ++k) {
+    const double t = (k + 1) * 0.5;
+    accel.points.push_back({t, 2.5 * t * t, 0, 0, 5 * t});
+  }
+  EXPECT_NEAR(evaluate("comfort", in, accel, 0.f), 4.f, 1e-4);
+  // A speed step of 4 m/s in one interval: a_lon 8 -> 25, jerk (8 - 0)/0.5 = 16 -> (16 - 1)^2 = 225.
+  in.ego.speed = 2.0;
+  Trajectory step = straight(2.0);
+  for (int k = 2; k < 6; ++k) step.points[k].v = 6.0;
+  EXPECT_NEAR(evaluate("comfort", in, step, 2.f), 25.f + 225.f, 1e-3);
+}
+
+TEST(CostTerms, ProgressRewardsForwardDistanceAndTargets) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  EXPECT_FLOAT_EQ(evaluate("progress", in, straight(4.0), 4.f), -12.f);
+  in.target = Eigen::Vector2d(12, 3);
+  EXPECT_FLOAT_EQ(evaluate("progress", in, straight(4.0), 4.f, {{"target_weight", 2.0}}), -12.f + 2 * 3.f);
+}
+
+TEST(CostTerms, UnknownNamesAndParametersAreErrors) {
+  EXPECT_THROW(makeCostTerm({"speeding", 1, 100, {}}), std::invalid_argument);
+  try {
+    makeCostTerm({"safety", 1, 100, {{"margin", 1.0}}});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown parameter 'margin' (known: margin_m, speed_scale)"),
+              std::string::npos)
+        << e.what();
+  }
+  registerBuiltinCostTerms();
+  EXPECT_EQ(costTermRegistry().names().size(), 6u);
+}
+
+CandidateSet threeCandidates() {
+  CandidateSet c;
+  for (double v : {0.0, 2.0, 4.0}) c.append(straight(v), static_cast<float>(v));
+  return c;
+}
+
+TEST(Normalization, HandComputedValuesAndTheirPromises) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  CostContext ctx(in, EgoFootprint{});
+  const CandidateSet c = threeCandidates();
+  std::vector<float> v = {10.f, 40.f, 20.f};
+  makeNormalization("none")->apply(ctx, c, v);
+  EXPECT_EQ(v, (std::vector<float>{10.f, 40.f, 20.f}));
+  makeNormalization("max")->apply(ctx, c, v);
+  EXPECT_EQ(v, (std::vector<float>{0.25f, 1.f, 0.5f}));
+  v = {10.f, 40.f, 10.f};
+  makeNormalization("rank")->apply(ctx, c, v);
+  EXPECT_EQ(v, (std::vector<float>{0.25f, 1.f, 0.25f}));  // ties share ranks 0 and 1 -> 0.5 / 2
+  EXPECT_THROW(makeNormalization("zscore"), std::invalid_argument);
+}
+
+TEST(Normalization, DensityDividesByTheOccupiedFractionOfTheReachableArea) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  const BevGridSpec& g = in.bev.grid;
+  // Occupy every other column: half of any area is occupied.
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; i += 2) in.bev.obstacleLayer(1)[g.flatIndex(i, j)] = 1.f;
+  }
+  CostContext ctx(in, EgoFootprint{});
+  const CandidateSet c = threeCandidates();
+  EXPECT_NEAR(reachableOccupiedFraction(ctx, c), 0.5, 0.03);
+  std::vector<float> v = {1.f, 2.f};
+  makeNormalization("density")->apply(ctx, c, v);
+  EXPECT_NEAR(v[1], 2.f / reachableOccupiedFraction(ctx, c), 1e-5);
+}
+
+// `max` bounds the normalized safety term by 1 whatever the density of the map.
+TEST(Normalization, MaxBoundsSafetyByOneOnSparseAndDenseMaps) {
+  for (float density : {0.02f, 0.3f, 0.9f}) {
+    PlanningInput in;
+    in.bev = BevLayers::empty();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0, 1);
+    for (auto& x : in.bev.obstacle) x = u(rng) < density ? 1.f : 0.f;
+    CostContext ctx(in, EgoFootprint{});
+    CandidateSet c;
+    for (int i = 0; i < 50; ++i) c.append(straight(0.3 * i), 0.3f * i);
+    std::vector<float> v;
+    makeCostTerm({"safety", 1, 100, {}})->evaluate(ctx, c, v);
+    makeNormalization("max")->apply(ctx, c, v);
+    EXPECT_FLOAT_EQ(*std::max_element(v.begin(), v.end()), 1.f) << density;
+    EXPECT_GE(*std::min_element(v.begin(), v.end()), 0.f);
+  }
+}
+
+}  // namespace
+}  // namespace occloop

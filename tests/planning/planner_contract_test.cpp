@@ -1,0 +1,99 @@
+// Every registered planner through the same sequence of inputs.
+
+#include <gtest/gtest.h>
+
+#include "planning/planners/planner.hpp"
+#include "tests/planning/planning_scenes.hpp"
+
+namespace occloop {
+namespace {
+
+class PlannerContract : public ::testing::TestWithParam<std::string> {};
+
+PlanningInput withBoxes(const std::vector<Box3D>& boxes, double speed, Command command) {
+  SceneEstimate s;
+  s.boxes = boxes;
+  PlanningInput in;
+  in.ego.speed = speed;
+  in.command = command;
+  in.bev = makeRasterizer("boxes")->rasterize(s, BevGridSpec::stp3());
+  in.boxes = boxes;
+  return in;
+}
+
+void expectWellFormed(const Plan& plan, const std::string& what) {
+  ASSERT_EQ(plan.trajectory.size(), 6u) << what;
+  EXPECT_TRUE(plan.trajectory.allFinite()) << what;
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(plan.trajectory.points[k].t, 0.5 * (k + 1), 1e-9) << what;
+    EXPECT_GE(plan.trajectory.points[k].v, 0.0) << what;
+  }
+}
+
+bool costBased(const std::string& name) { return name == "sampling" || name == "ompl_curves"; }
+
+TEST_P(PlannerContract, EmptySceneObstacleAheadObstacleLeftAndNaN) {
+  const auto planner = makePlanner(GetParam());
+  EXPECT_EQ(planner->name(), GetParam());
+
+  // Empty scene: well-formed and deterministic.
+  const PlanningInput empty = withBoxes({}, 6.0, Command::Forward);
+  const Plan a = planner->plan(empty), b = planner->plan(empty);
+  expectWellFormed(a, "empty");
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_EQ(a.trajectory.points[k].x, b.trajectory.points[k].x);
+    EXPECT_EQ(a.trajectory.points[k].y, b.trajectory.points[k].y);
+  }
+
+  // Obstacle ahead: cost-based planners keep clear of it.
+  const std::vector<Box3D> ahead = {testing::carBox(15, 0)};
+  const Plan blocked = planner->plan(withBoxes(ahead, 6.0, Command::Forward));
+  expectWellFormed(blocked, "obstacle ahead");
+  if (costBased(GetParam())) {
+    EXPECT_EQ(testing::footprintOverlap(testing::boxLayer(ahead), BevGridSpec::stp3(), blocked.trajectory), 0.f);
+  }
+
+  // Obstacle on the left with command LEFT: the plan comes from the left candidates and stays clear.
+  const std::vector<Box3D> left = {testing::carBox(10, 4.5)};
+  const Plan turn = planner->plan(withBoxes(left, 6.0, Command::Left));
+  expectWellFormed(turn, "obstacle left");
+  if (costBased(GetParam())) {
+    EXPECT_NE(std::find(turn.allowed.begin(), turn.allowed.end(), turn.chosen), turn.allowed.end());
+    EXPECT_GT(turn.selected.points.back().y, blocked.selected.points.back().y - 1e-6);
+    EXPECT_EQ(testing::footprintOverlap(testing::boxLayer(left), BevGridSpec::stp3(), turn.trajectory), 0.f);
+  }
+
+  // NaN in the ego state: invalid_argument naming the field.
+  PlanningInput bad = empty;
+  bad.ego.speed = std::nan("");
+  try {
+    planner->plan(bad);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ego.speed"), std::string::npos) << e.what();
+  }
+  bad = empty;
+  bad.ego.yaw_rate = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(planner->plan(bad), std::invalid_argument);
+  bad = empty;
+  bad.bev.obstacle.pop_back();
+  EXPECT_THROW(planner->plan(bad), std::invalid_argument);
+}
+
+std::vector<std::string> plannerNames() {
+  registerBuiltinPlanners();
+  return plannerRegistry().names();
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract, ::testing::ValuesIn(plannerNames()),
+                         [](const auto& param_info) { return param_info.param; });
+
+TEST(PlannerRegistry, ListsTheBuiltins) {
+  const auto names = plannerNames();
+  for (const char* n : {"sampling", "ompl_curves", "constant_velocity", "stop"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  }
+}
+
+}  // namespace
+}  // namespace occloop

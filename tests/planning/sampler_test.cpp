@@ -1,0 +1,136 @@
+#include "planning/sampling/trajectory_sampler.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+namespace occloop {
+namespace {
+
+PlanningInput inputAt(double speed) {
+  PlanningInput in;
+  in.ego.speed = speed;
+  in.bev = BevLayers::empty();
+  return in;
+}
+
+TEST(Stp3Sampler, StatisticsMatchTheConfiguredDistributions) {
+  Stp3SamplerParams p;
+  p.seed = 11;
+  const CandidateSet c = makeStp3Sampler(p)->sample(inputAt(6.0));
+  ASSERT_EQ(c.size(), 1800);
+  int straight = 0, kept_speed = 0, mirrored = 0, curves = 0;
+  double speed_sum = 0;
+  int speed_n = 0;
+  for (int i = 0; i < c.size(); ++i) {
+    const float y_end = c.y[c.index(i, 5)];
+    if (std::abs(c.yaw[c.index(i, 5)]) < 1e-6f && std::abs(y_end) < 1e-4f) ++straight;
+    if (std::abs(c.initial_speed[i] - 6.0f) < 1e-6f) {
+      ++kept_speed;
+    } else {
+      speed_sum += c.initial_speed[i];
+      ++speed_n;
+    }
+    if (i >= 360) {
+      ++curves;
+      mirrored += c.yaw[c.index(i, 5)] < 0;
+    }
+  }
+  // 20% straight lines (the first 360), plus curves of (near) zero length.
+  EXPECT_GE(straight, 360);
+  EXPECT_LE(straight, 400);
+  EXPECT_NEAR(kept_speed / 1800.0, 0.2, 0.03);
+  EXPECT_NEAR(speed_sum / speed_n, 7.5, 0.4);  // U(0, 15)
+  EXPECT_NEAR(double(mirrored) / curves, 0.5, 0.05);
+  // Acceleration U(-3, 7): estimate from speeds at t = 0.5 of the candidates that did not stop.
+  double accel_sum = 0;
+  int accel_n = 0;
+  for (int i = 0; i < c.size(); ++i) {
+    const double a = (c.v[c.index(i, 0)] - c.initial_speed[i]) / 0.5;
+    if (c.v[c.index(i, 0)] > 0) {
+      accel_sum += a;
+      ++accel_n;
+    }
+  }
+  EXPECT_NEAR(accel_sum / accel_n, 2.0, 0.5);
+}
+
+TEST(Stp3Sampler, IsAPureFunctionOfSeedAndInput) {
+  Stp3SamplerParams p;
+  p.seed = 3;
+  const auto s = makeStp3Sampler(p);
+  const CandidateSet a = s->sample(inputAt(5)), b = s->sample(inputAt(5));
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  p.seed = 4;
+  EXPECT_NE(makeStp3Sampler(p)->sample(inputAt(5)).x, a.x);
+}
+
+TEST(Sampler, CirclesLieOnTheirCircle) {
+  CandidateSet c;
+  const double kappa = 0.1;
+  appendCurvatureProfileCandidate(5.0, 0.0, kappa, 0.0, 6, 0.5, c);
+  for (int k = 0; k < 6; ++k) {
+    const double s = 5.0 * (k + 1) * 0.5;
+    EXPECT_NEAR(c.x[k], std::sin(kappa * s) / kappa, 2e-3);
+    EXPECT_NEAR(c.y[k], (1 - std::cos(kappa * s)) / kappa, 2e-3);
+    EXPECT_NEAR(c.yaw[k], kappa * s, 1e-6);
+  }
+  // Braking stops the vehicle rather than reversing it.
+  CandidateSet stop;
+  appendCurvatureProfileCandidate(2.0, -3.0, 0.0, 0.0, 6, 0.5, stop);
+  EXPECT_NEAR(stop.x[5], 2.0 * 2.0 / (2 * 3.0), 1e-4);
+  EXPECT_EQ(stop.v[5], 0.f);
+}
+
+TEST(Sampler, CommandsTakeThirdsByFinalLateralOffset) {
+  Stp3SamplerParams p;
+  const CandidateSet c = makeStp3Sampler(p)->sample(inputAt(8));
+  const auto left = candidatesForCommand(c, Command::Left), right = candidatesForCommand(c, Command::Right),
+             fwd = candidatesForCommand(c, Command::Forward);
+  EXPECT_EQ(left.size(), 600u);
+  EXPECT_EQ(right.size(), 600u);
+  EXPECT_EQ(fwd.size(), 600u);
+  float min_left = 1e9, max_right = -1e9;
+  for (int i : left) min_left = std::min(min_left, c.y[c.index(i, 5)]);
+  for (int i : right) max_right = std::max(max_right, c.y[c.index(i, 5)]);
+  EXPECT_GE(min_left, max_right);
+  EXPECT_EQ(commandFromFinalOffset(2.0), Command::Left);
+  EXPECT_EQ(commandFromFinalOffset(-2.5), Command::Right);
+  EXPECT_EQ(commandFromFinalOffset(1.9), Command::Forward);
+}
+
+TEST(LatticeSampler, IsTheFullGrid) {
+  LatticeSamplerParams p;
+  p.include_current_speed = false;
+  const CandidateSet c = makeLatticeSampler(p)->sample(inputAt(3));
+  EXPECT_EQ(c.size(), static_cast<int>(p.speeds.size() * p.accelerations.size() * p.curvatures.size() *
+                                       p.curvature_rates.size()));
+}
+
+TEST(OmplCurvesSampler, FollowsCurvesToDrivableGoalsOnly) {
+  OmplCurvesSamplerParams p;
+  PlanningInput in = inputAt(5);
+  const auto sampler = makeOmplCurvesSampler(p);
+  // 6 distances x 7 offsets x 3 headings goals, each with 6 speeds (5 + the current) x 2 accelerations.
+  EXPECT_EQ(sampler->sample(in).size(), 6 * 7 * 3 * 6 * 2);
+  const BevGridSpec& g = in.bev.grid;
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      if (g.centerOf(i, j).y() > 2.0) in.bev.drivable[g.flatIndex(i, j)] = 0.f;  // nothing drivable left of y = 2
+    }
+  }
+  const CandidateSet c = sampler->sample(in);
+  EXPECT_EQ(c.size(), 6 * 5 * 3 * 6 * 2);  // goals at y = 3.5 and 5.25 rejected
+  // A Dubins path leaves the origin tangent to +x: the first pose of a slow candidate is almost straight ahead.
+  for (int i = 0; i < c.size(); ++i) {
+    const float x0 = c.x[c.index(i, 0)], y0 = c.y[c.index(i, 0)];
+    if (x0 > 0.1f && x0 < 2.0f) {
+      EXPECT_LT(std::abs(y0), 0.5f * x0) << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace occloop
