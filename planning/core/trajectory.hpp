@@ -45,6 +45,7 @@ struct CostBreakdown {
   std::vector<std::string> terms;
   std::vector<std::vector<float>> values;  // [term][candidate]
   std::vector<float> total;                // [candidate]
+  std::vector<double> term_ms;             // [term] evaluation time (ms), prefix sums included
 };
 
 struct Plan {

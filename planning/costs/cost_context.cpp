@@ -1,5 +1,7 @@
 #include "planning/costs/cost_context.hpp"
 
+#include "core/math/fast_trig.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -63,6 +65,35 @@ const LayerPrefixSum& CostContext::laneDividerCost(double radius_m) {
     lane_radius_ = radius_m;
   }
   return *lane_;
+}
+
+const CostContext::PoseGeometry& CostContext::geometry(const CandidateSet& c) {
+  if (geometry_for_ == &c && geometry_size_ == c.x.size()) return geometry_;
+  const std::size_t n = c.x.size();
+  geometry_.cos_yaw.resize(n);
+  geometry_.sin_yaw.resize(n);
+  geometry_.span_begin.resize(n + 1);
+  // A footprint covers at most ceil(diagonal / resolution) + 1 rows.
+  const BevGridSpec& g = grid();
+  const int max_rows =
+      static_cast<int>(std::ceil(std::hypot(footprint_.length, footprint_.width) / g.resolution)) + 2;
+  geometry_.spans.resize(n * max_rows);
+  RowSpan* out = geometry_.spans.data();
+  std::int32_t used = 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    double sn, cs;
+    fastSinCos(c.yaw[q], sn, cs);
+    geometry_.cos_yaw[q] = static_cast<float>(cs);
+    geometry_.sin_yaw[q] = static_cast<float>(sn);
+    geometry_.span_begin[q] = used;
+    forEachRectRow(g, footprintRect(footprint_, c.x[q], c.y[q], cs, sn, 0.0, 0.0), [&](int j, int i0, int i1) {
+      out[used++] = {static_cast<std::int16_t>(j), static_cast<std::int16_t>(i0), static_cast<std::int16_t>(i1)};
+    });
+  }
+  geometry_.span_begin[n] = used;
+  geometry_for_ = &c;
+  geometry_size_ = n;
+  return geometry_;
 }
 
 }  // namespace occloop

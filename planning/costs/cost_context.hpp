@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "planning/core/planning_input.hpp"
+#include "planning/core/trajectory.hpp"
 #include "planning/costs/footprint.hpp"
 
 namespace occloop {
@@ -30,6 +31,16 @@ class CostContext {
   // BEV layer index of trajectory pose k.
   int layerOf(int pose, double traj_dt) const;
 
+  // Per-call caches over one candidate set (rebuilt when another set is passed): the heading's
+  // cosine and sine of every pose, and the row spans of the plain footprint at every pose, shared
+  // by the terms that sum layers under it.
+  struct PoseGeometry {
+    std::vector<float> cos_yaw, sin_yaw;       // per pose (candidate-major)
+    std::vector<RowSpan> spans;                // footprint spans of all poses
+    std::vector<std::int32_t> span_begin;      // per pose, into spans; one extra at the end
+  };
+  const PoseGeometry& geometry(const CandidateSet& candidates);
+
  private:
   const PlanningInput& input_;
   EgoFootprint footprint_;
@@ -37,6 +48,9 @@ class CostContext {
   std::optional<LayerPrefixSum> non_drivable_;
   std::optional<LayerPrefixSum> lane_;
   double lane_radius_ = -1;
+  const CandidateSet* geometry_for_ = nullptr;
+  std::size_t geometry_size_ = 0;
+  PoseGeometry geometry_;
 };
 
 }  // namespace occloop

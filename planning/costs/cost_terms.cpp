@@ -31,12 +31,14 @@ class SafetyCost : public CostTerm {
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     const int n = c.size();
     out.assign(n, 0.f);
+    const auto& geo = ctx.geometry(c);
     for (int k = 0; k < c.steps; ++k) {
       const LayerPrefixSum& occ = ctx.obstacle(k, c.dt);
       for (int i = 0; i < n; ++i) {
         const int q = c.index(i, k);
-        const float base = occ.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], c.yaw[q]));
-        const float grown = occ.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], c.yaw[q], margin_));
+        const float base = occ.sum(geo.spans.data() + geo.span_begin[q], geo.span_begin[q + 1] - geo.span_begin[q]);
+        const float grown =
+            occ.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], geo.cos_yaw[q], geo.sin_yaw[q], margin_, 0.0));
         out[i] += clamp0(base + grown * static_cast<float>(speed_scale_) * c.v[q], clamp_);
       }
     }
@@ -57,11 +59,14 @@ class HeadwayCost : public CostTerm {
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     const int n = c.size();
     out.assign(n, 0.f);
+    const auto& geo = ctx.geometry(c);
     for (int k = 0; k < c.steps; ++k) {
       const LayerPrefixSum& map = ctx.obstacleOnDrivable(k, c.dt);
       for (int i = 0; i < n; ++i) {
         const int q = c.index(i, k);
-        out[i] += clamp0(map.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], c.yaw[q], 0.0, distance_)), clamp_);
+        out[i] += clamp0(
+            map.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], geo.cos_yaw[q], geo.sin_yaw[q], 0.0, distance_)),
+            clamp_);
       }
     }
   }
@@ -80,10 +85,11 @@ class StaticLayerCost : public CostTerm {
     const int n = c.size();
     out.assign(n, 0.f);
     const LayerPrefixSum& map = layer_(ctx);
+    const auto& geo = ctx.geometry(c);
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < c.steps; ++k) {
         const int q = c.index(i, k);
-        out[i] += clamp0(map.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], c.yaw[q])), clamp_);
+        out[i] += clamp0(map.sum(geo.spans.data() + geo.span_begin[q], geo.span_begin[q + 1] - geo.span_begin[q]), clamp_);
       }
     }
   }
@@ -125,7 +131,8 @@ class ComfortCost : public CostTerm {
         max_lat = std::max(max_lat, std::abs(0.5 * (v + prev_v) * yaw_rate));
         max_lon = std::max(max_lon, std::abs(a_lon));
         if (!std::isnan(prev_a)) max_jerk = std::max(max_jerk, std::abs(a_lon - prev_a) / dt);
-        const double ds = std::hypot(c.x[q] - px, c.y[q] - py);
+        const double ddx = c.x[q] - px, ddy = c.y[q] - py;
+        const double ds = std::sqrt(ddx * ddx + ddy * ddy);
         if (ds > 1e-3) {
           const double kappa = wrapDiff(yaw, prev_yaw) / ds;
           if (!std::isnan(prev_k)) max_dk = std::max(max_dk, std::abs(kappa - prev_k) / ds);
@@ -144,7 +151,12 @@ class ComfortCost : public CostTerm {
   }
 
  private:
-  static double wrapDiff(double a, double b) { return std::remainder(a - b, 2 * M_PI); }
+  static double wrapDiff(double a, double b) {
+    double d = a - b;  // consecutive headings differ by far less than a turn: two branches suffice
+    if (d > M_PI) d -= 2 * M_PI;
+    if (d < -M_PI) d += 2 * M_PI;
+    return d;
+  }
   double lat_, lon_, jerk_, curvature_rate_weight_;
   bool from_ego_speed_ = true;
 };

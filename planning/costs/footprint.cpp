@@ -15,8 +15,29 @@ void LayerPrefixSum::build(const float* layer, const BevGridSpec& grid) {
   grid_ = grid;
   const int nx = grid.nx, ny = grid.ny;
   prefix_.resize(static_cast<std::size_t>(ny) * (nx + 1));
-  for (int j = 0; j < ny; ++j) {
-    float* p = prefix_.data() + static_cast<std::size_t>(j) * (nx + 1);
+  // Four rows at a time: four independent dependency chains keep the adder busy.
+  int j = 0;
+  const std::size_t stride = nx + 1;
+  for (; j + 4 <= ny; j += 4) {
+    float* p0 = prefix_.data() + j * stride;
+    float* p1 = p0 + stride;
+    float* p2 = p1 + stride;
+    float* p3 = p2 + stride;
+    const float* r0 = layer + static_cast<std::size_t>(j) * nx;
+    const float* r1 = r0 + nx;
+    const float* r2 = r1 + nx;
+    const float* r3 = r2 + nx;
+    float a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+    p0[0] = p1[0] = p2[0] = p3[0] = 0.f;
+    for (int i = 0; i < nx; ++i) {
+      p0[i + 1] = a0 += r0[i];
+      p1[i + 1] = a1 += r1[i];
+      p2[i + 1] = a2 += r2[i];
+      p3[i + 1] = a3 += r3[i];
+    }
+  }
+  for (; j < ny; ++j) {
+    float* p = prefix_.data() + j * stride;
     const float* row = layer + static_cast<std::size_t>(j) * nx;
     p[0] = 0.f;
     for (int i = 0; i < nx; ++i) p[i + 1] = p[i] + row[i];

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "core/grid/voxel_grid.hpp"
@@ -38,6 +39,18 @@ struct OrientedRect {
 // and shifted `ahead` metres along the heading.
 OrientedRect footprintRect(const EgoFootprint& fp, double x, double y, double yaw, double margin = 0.0,
                            double ahead = 0.0);
+// The same with the heading's cosine and sine already known.
+inline OrientedRect footprintRect(const EgoFootprint& fp, double x, double y, double cos_yaw, double sin_yaw,
+                                  double margin, double ahead) {
+  const double along = fp.center_ahead_of_rear_axle + ahead;
+  return {x + cos_yaw * along, y + sin_yaw * along, cos_yaw, sin_yaw, 0.5 * fp.length + margin,
+          0.5 * fp.width + margin};
+}
+
+// The covered cells of a rectangle as row spans (j, i0..i1), to sum several layers over one footprint.
+struct RowSpan {
+  std::int16_t j, i0, i1;
+};
 
 // Calls f(j, i0, i1) for every grid row j the rectangle covers, with the inclusive column range of
 // the cells whose centres lie inside it.
@@ -55,6 +68,16 @@ class LayerPrefixSum {
   float sum(const OrientedRect& r) const;
   // How many cells the rectangle covers (the same cells `sum` adds).
   int count(const OrientedRect& r) const;
+  // Sum over precomputed spans.
+  float sum(const RowSpan* spans, int n) const {
+    float total = 0.f;
+    const int stride = grid_.nx + 1;
+    for (int k = 0; k < n; ++k) {
+      const float* p = prefix_.data() + static_cast<std::size_t>(spans[k].j) * stride;
+      total += p[spans[k].i1 + 1] - p[spans[k].i0];
+    }
+    return total;
+  }
   const BevGridSpec& grid() const { return grid_; }
 
  private:
@@ -63,31 +86,39 @@ class LayerPrefixSum {
 };
 
 namespace footprint_detail {
-// Narrows [lo, hi] to the x where |alpha + beta x| <= h; false when empty.
-inline bool slab(double alpha, double beta, double h, double& lo, double& hi) {
-  if (beta < 1e-12 && beta > -1e-12) return alpha <= h && alpha >= -h;
-  double a = (-h - alpha) / beta, b = (h - alpha) / beta;
-  if (a > b) std::swap(a, b);
-  lo = std::max(lo, a);
-  hi = std::min(hi, b);
-  return lo <= hi;
-}
+// floor for |x| < 2^20, without a libm call (the build targets baseline x86-64).
+inline int fastFloor(double x) { return static_cast<int>(x + 1048576.0) - 1048576; }
+inline int fastCeil(double x) { return -fastFloor(-x); }
 }  // namespace footprint_detail
 
 template <class F>
 void forEachRectRow(const BevGridSpec& g, const OrientedRect& r, F&& f) {
+  using footprint_detail::fastCeil;
+  using footprint_detail::fastFloor;
+  constexpr double kEps = 1e-9;
   const double res = g.resolution, inv = 1.0 / res;
-  const double ext_y = std::abs(r.sin_yaw) * r.half_length + std::abs(r.cos_yaw) * r.half_width;
-  const int j0 = std::max(0, static_cast<int>(std::ceil((r.cy - ext_y - g.min_y) * inv - 0.5)));
-  const int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((r.cy + ext_y - g.min_y) * inv - 0.5)));
+  const double c = r.cos_yaw, s = r.sin_yaw;
+  const double ext_y = std::abs(s) * r.half_length + std::abs(c) * r.half_width;
+  const int j0 = std::max(0, fastCeil((r.cy - ext_y - g.min_y) * inv - 0.5));
+  const int j1 = std::min(g.ny - 1, fastFloor((r.cy + ext_y - g.min_y) * inv - 0.5));
+  if (j0 > j1) return;
+  // For row j, dy = y_j - cy is linear in j. The cell-centre column range is the intersection of
+  //   |c (x - cx) + s dy| <= hl  and  |-s (x - cx) + c dy| <= hw,
+  // each an interval of x whose centre moves linearly with dy. All in column-index units.
+  const double dy0 = g.min_y + (j0 + 0.5) * res - r.cy;
+  const double cx_idx = (r.cx - g.min_x) * inv - 0.5;
+  const bool u_vertical = std::abs(c) < kEps, w_vertical = std::abs(s) < kEps;
+  const double a_slope = u_vertical ? 0.0 : -s / c * inv, a_half = u_vertical ? 1e30 : r.half_length / std::abs(c) * inv;
+  const double b_slope = w_vertical ? 0.0 : c / s * inv, b_half = w_vertical ? 1e30 : r.half_width / std::abs(s) * inv;
   for (int j = j0; j <= j1; ++j) {
-    const double dy = g.min_y + (j + 0.5) * res - r.cy;
-    // Along the heading: u = cos (x - cx) + sin dy; across: w = -sin (x - cx) + cos dy.
-    double lo = -1e30, hi = 1e30;
-    if (!footprint_detail::slab(r.sin_yaw * dy - r.cos_yaw * r.cx, r.cos_yaw, r.half_length, lo, hi)) continue;
-    if (!footprint_detail::slab(r.cos_yaw * dy + r.sin_yaw * r.cx, -r.sin_yaw, r.half_width, lo, hi)) continue;
-    const int i0 = std::max(0, static_cast<int>(std::ceil((lo - g.min_x) * inv - 0.5)));
-    const int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((hi - g.min_x) * inv - 0.5)));
+    const double dy = dy0 + (j - j0) * res;
+    // A constraint that does not depend on x (heading along an axis) restricts the rows only.
+    if (u_vertical && std::abs(s * dy) > r.half_length) continue;
+    if (w_vertical && std::abs(c * dy) > r.half_width) continue;
+    const double ua = cx_idx + a_slope * dy, ub = cx_idx + b_slope * dy;
+    const double lo = std::max(ua - a_half, ub - b_half), hi = std::min(ua + a_half, ub + b_half);
+    const int i0 = std::max(0, fastCeil(std::max(lo, -1e5)));
+    const int i1 = std::min(g.nx - 1, fastFloor(std::min(hi, 1e5)));
     if (i0 <= i1) f(j, i0, i1);
   }
 }

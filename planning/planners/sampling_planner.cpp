@@ -41,10 +41,13 @@ void SamplingPlanner::score(CostContext& ctx, const CandidateSet& c, CostBreakdo
   out.terms.clear();
   out.values.assign(terms_.size(), {});
   out.total.assign(n, 0.f);
+  out.term_ms.clear();
   for (std::size_t t = 0; t < terms_.size(); ++t) {
     out.terms.push_back(terms_[t]->name());
     std::vector<float>& v = out.values[t];
+    const auto t0 = std::chrono::steady_clock::now();
     terms_[t]->evaluate(ctx, c, v);
+    out.term_ms.push_back(msSince(t0));
     if (normalized_[t]) normalization_->apply(ctx, c, v);
     const float w = static_cast<float>(params_.costs[t].weight);
     for (int i = 0; i < n; ++i) {
@@ -70,6 +73,9 @@ Plan SamplingPlanner::plan(const PlanningInput& input) const {
   CostContext ctx(input, params_.footprint);
   score(ctx, plan.candidates, plan.costs);
   plan.timings_ms["score"] = msSince(t0);
+  for (std::size_t t = 0; t < plan.costs.terms.size(); ++t) {
+    plan.timings_ms["term:" + plan.costs.terms[t]] = plan.costs.term_ms[t];
+  }
   plan.allowed = candidatesForCommand(plan.candidates, input.command);
   float best = std::numeric_limits<float>::infinity();
   for (int i : plan.allowed) {

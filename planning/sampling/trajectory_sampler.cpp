@@ -1,10 +1,11 @@
 #include "planning/sampling/trajectory_sampler.hpp"
 
+#include "core/math/random.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numeric>
-#include <random>
 #include <stdexcept>
 
 namespace occloop {
@@ -30,9 +31,10 @@ void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, dou
   const double s_end = s[steps - 1];
   // heading(s) = kappa0 s + rate s^2 / 2; integrate (cos, sin) with the midpoint rule on a uniform
   // grid, the heading increments advanced by complex multiplication (no trigonometry per step).
-  constexpr int kNodes = 48;
+  constexpr int kNodes = 32;
   const double h = s_end / kNodes;
   std::array<double, kNodes + 1> nx{}, ny{};
+  std::array<std::complex<double>, kNodes> dir{};  // direction of segment m (heading at its midpoint)
   if (h > 0) {
     const double theta0 = kappa0 * 0.5 * h + 0.5 * rate * 0.25 * h * h;  // heading at the first midpoint
     const double c0 = kappa0 * h + rate * h * h;                        // first increment
@@ -40,6 +42,7 @@ void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, dou
     std::complex<double> e = std::polar(1.0, theta0), r = std::polar(1.0, c0);
     const std::complex<double> dr = std::polar(1.0, c1);
     for (int m = 0; m < kNodes; ++m) {
+      dir[m] = e;
       nx[m + 1] = nx[m] + h * e.real();
       ny[m + 1] = ny[m] + h * e.imag();
       e *= r;
@@ -52,8 +55,13 @@ void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, dou
       const double f = std::clamp(s[k] / h, 0.0, double(kNodes));
       const int m = std::min(static_cast<int>(f), kNodes - 1);
       const double w = f - m;
-      px = nx[m] * (1 - w) + nx[m + 1] * w;
-      py = ny[m] * (1 - w) + ny[m + 1] * w;
+      // A partial segment of length w h heads along the heading at its own midpoint, which differs
+      // from segment m's by (w - 1) h / 2 * kappa: rotate by that small angle (first order).
+      const double kappa_mid = kappa0 + rate * (m + 0.5) * h;
+      const double delta = (w - 1.0) * 0.5 * h * kappa_mid;
+      const std::complex<double> d = dir[m] * std::complex<double>(1.0, delta);
+      px = nx[m] + w * h * d.real();
+      py = ny[m] + w * h * d.imag();
     }
     out.x.push_back(static_cast<float>(px));
     out.y.push_back(static_cast<float>(py));
@@ -76,9 +84,9 @@ class Stp3Sampler : public TrajectorySampler {
   std::string name() const override { return "stp3"; }
 
   CandidateSet sample(const PlanningInput& input) const override {
-    std::mt19937_64 rng(p_.seed);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    auto uniform = [&](const std::array<double, 2>& r) { return r[0] + (r[1] - r[0]) * unit(rng); };
+    Random rng(p_.seed);
+    auto unit = [&](Random& r) { return r.uniform(); };
+    auto uniform = [&](const std::array<double, 2>& r) { return rng.uniform(r[0], r[1]); };
     const double kappa0 = initialCurvature(input.ego, p_.steering_to_curvature);
     CandidateSet out;
     out.steps = p_.steps;

@@ -1,0 +1,134 @@
+// The planning core's hot paths on one core: a whole plan() call and the rasterizers.
+//
+//   BM_PlanSampling        1800 ST-P3 candidates x 6 poses, all six cost terms, everything per call
+//                          (sampling, prefix sums of the BEV stack, scoring, argmin); no refinement.
+//   BM_PlanSampling/ceres  the same with the Ceres smoother.
+//   BM_RasterizeOccupancy  a 200 x 200 x 16 semantic volume with flow -> the 7-layer BEV stack.
+//   BM_RasterizeBoxes      60 boxes -> the BEV stack.
+// Run with --benchmark_repetitions=10 --benchmark_report_aggregates_only=true for medians.
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "planning/planners/planner.hpp"
+#include "planning/raster/rasterizer.hpp"
+
+namespace {
+using namespace occloop;
+
+// A street scene: a 10 m road along x with dividers, buildings and trees beside it, parked and
+// moving cars, on the OpenOcc v1 grid in the ego frame.
+OccupancyVolume streetVolume() {
+  OccupancyVolume v(VoxelGridSpec::fromRange({-50, -50, -1}, {50, 50, 7}, {0.5, 0.5, 0.5}, "bench"), VolumeFrame::Ego,
+                    ClassScheme::OpenOcc);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto& s = v.spec();
+  auto& flow = v.enableFlow();
+  for (int y = 0; y < s.dims.y(); ++y) {
+    for (int x = 0; x < s.dims.x(); ++x) {
+      const Eigen::Vector3d c = s.centerOf({x, y, 0});
+      const double ay = std::abs(c.y());
+      v.setLabel(x, y, 0, ay < 5 ? openocc::kDriveableSurface : ay < 8 ? openocc::kSidewalk : openocc::kTerrain);
+      int height = 0;
+      std::uint8_t label = openocc::kFree;
+      if (ay > 12 && u(rng) < 0.6) {
+        height = 10;
+        label = openocc::kManmade;
+      } else if (ay > 8 && ay < 12 && u(rng) < 0.3) {
+        height = 6;
+        label = openocc::kVegetation;
+      }
+      for (int z = 1; z <= height && z < s.dims.z(); ++z) v.setLabel(x, y, z, label);
+    }
+  }
+  for (int car = 0; car < 25; ++car) {
+    const double cx = -45 + 90 * u(rng), cy = (u(rng) < 0.5 ? -1 : 1) * (1.5 + 2.5 * u(rng));
+    const float vx = u(rng) < 0.5 ? 0.f : static_cast<float>(8 * u(rng));
+    for (int y = 0; y < s.dims.y(); ++y) {
+      for (int x = 0; x < s.dims.x(); ++x) {
+        const Eigen::Vector3d c = s.centerOf({x, y, 0});
+        if (std::abs(c.x() - cx) > 2.2 || std::abs(c.y() - cy) > 0.9) continue;
+        for (int z = 1; z <= 3; ++z) {
+          v.setLabel(x, y, z, openocc::kCar);
+          flow[s.flatIndex(x, y, z)] = {vx, 0.f};
+        }
+      }
+    }
+  }
+  return v;
+}
+
+PlanningInput streetInput() {
+  SceneEstimate scene;
+  scene.occupancy = streetVolume();
+  RasterizerParams p;
+  p.classes = "full";
+  PlanningInput in;
+  in.bev = makeRasterizer("occupancy", p)->rasterize(scene, BevGridSpec::stp3());
+  // Lane dividers at y = 0 (dashed) on the road.
+  const BevGridSpec& g = in.bev.grid;
+  const int j = g.cellOf({0, 0.1})->y();
+  for (int i = 0; i < g.nx; ++i) {
+    if ((i / 4) % 2 == 0) in.bev.lane_divider[g.flatIndex(i, j)] = 1.f;
+  }
+  in.ego.speed = 7.0;
+  in.ego.yaw_rate = 0.02;
+  return in;
+}
+
+void BM_PlanSampling(benchmark::State& state) {
+  const PlanningInput in = streetInput();
+  const char* yaml = state.range(0) == 0 ? "refiner: {name: none}\n" : "refiner: {name: ceres}\n";
+  const auto planner = makePlanner("sampling", YAML::Load(yaml), "bench");
+  std::map<std::string, double> ms;
+  for (auto _ : state) {
+    const Plan plan = planner->plan(in);
+    benchmark::DoNotOptimize(plan.chosen);
+    for (const auto& [k, v] : plan.timings_ms) ms[k] += v;
+  }
+  state.counters["candidates"] = 1800;
+  for (const auto& [k, v] : ms) state.counters[k + "_ms"] = v / state.iterations();
+  state.SetLabel(state.range(0) == 0 ? "no refinement" : "ceres");
+}
+BENCHMARK(BM_PlanSampling)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_RasterizeOccupancy(benchmark::State& state) {
+  SceneEstimate scene;
+  scene.occupancy = streetVolume();
+  RasterizerParams p;
+  p.classes = state.range(0) == 0 ? "vehicle_pedestrian" : "full";
+  const auto r = makeRasterizer("occupancy", p);
+  for (auto _ : state) {
+    BevLayers b = r->rasterize(scene, BevGridSpec::stp3());
+    benchmark::DoNotOptimize(b.obstacle.data());
+  }
+  state.SetLabel(p.classes);
+}
+BENCHMARK(BM_RasterizeOccupancy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_RasterizeBoxes(benchmark::State& state) {
+  SceneEstimate scene;
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-45, 45);
+  for (int i = 0; i < 60; ++i) {
+    Box3D b;
+    b.center = {u(rng), u(rng), 0.8};
+    b.size = {4.5, 1.9, 1.6};
+    b.rotation = quaternionFromYaw(u(rng) / 10);
+    b.velocity = {3, 0, 0};
+    b.category = "vehicle.car";
+    scene.boxes.push_back(b);
+  }
+  const auto r = makeRasterizer("boxes");
+  for (auto _ : state) {
+    BevLayers b = r->rasterize(scene, BevGridSpec::stp3());
+    benchmark::DoNotOptimize(b.obstacle.data());
+  }
+}
+BENCHMARK(BM_RasterizeBoxes)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
