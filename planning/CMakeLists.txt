@@ -11,9 +11,11 @@ occloop_library(occloop_planning
     costs/normalization.cpp
     refine/refiner.cpp
     planners/sampling_planner.cpp
+    learn/cost_weight_learning.cpp
     collision/box_collision.cpp
   PUBLIC
     occloop_core occloop_perception
   PRIVATE
     fcl occloop::ompl Ceres::ceres
 )
+add_subdirectory(gru)

@@ -40,7 +40,13 @@ occloop_test(occloop_planning_tests
     planning/rasterizer_test.cpp
     planning/planner_test.cpp
     planning/planner_contract_test.cpp
+    planning/cost_weight_learning_test.cpp
   LINK occloop_planning
+)
+
+occloop_test(occloop_gru_tests
+  SOURCES planning/gru_refiner_test.cpp
+  LINK occloop_gru
 )
 
 occloop_test(occloop_sim_tests

@@ -93,6 +93,10 @@ class SamplingPlanner : public Planner {
   void score(CostContext& ctx, const CandidateSet& candidates, CostBreakdown& out) const;
   // Raw (unweighted, unnormalized) value of each term for one trajectory.
   std::vector<float> rawTermValues(CostContext& ctx, const Trajectory& t, float initial_speed) const;
+  // Per-term values of every candidate after normalization, before weighting: [term][candidate].
+  // The planner's total is sum_t weight_t * features[t][c] (what cost-weight learning fits).
+  std::vector<std::vector<float>> termFeatures(CostContext& ctx, const CandidateSet& candidates) const;
+  std::vector<std::string> termNames() const;
 
  private:
   SamplingPlannerParams params_;

@@ -63,6 +63,21 @@ std::vector<float> SamplingPlanner::rawTermValues(CostContext& ctx, const Trajec
   return out;
 }
 
+std::vector<std::vector<float>> SamplingPlanner::termFeatures(CostContext& ctx, const CandidateSet& c) const {
+  std::vector<std::vector<float>> out(terms_.size());
+  for (std::size_t t = 0; t < terms_.size(); ++t) {
+    terms_[t]->evaluate(ctx, c, out[t]);
+    if (normalized_[t]) normalization_->apply(ctx, c, out[t]);
+  }
+  return out;
+}
+
+std::vector<std::string> SamplingPlanner::termNames() const {
+  std::vector<std::string> names;
+  for (const auto& t : terms_) names.push_back(t->name());
+  return names;
+}
+
 Plan SamplingPlanner::plan(const PlanningInput& input) const {
   input.validate();
   auto t0 = std::chrono::steady_clock::now();
