@@ -17,5 +17,9 @@ Command addInfoCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addConvertOccCommand(CLI::App& app);
 Command addRenderOccCommand(CLI::App& app);
+Command addPlanVizCommand(CLI::App& app);
+
+// Fills every registry (planners, rasterizers, cost terms, normalizations, refiners incl. the GRU).
+void registerAll();
 
 }  // namespace occloop::apps

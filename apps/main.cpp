@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       occloop::apps::addRenderCommand(app),
       occloop::apps::addConvertOccCommand(app),
       occloop::apps::addRenderOccCommand(app),
+      occloop::apps::addPlanVizCommand(app),
   };
   try {
     app.parse(argc, argv);
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   }
   try {
     occloop::setLogLevel(log_level);
+    occloop::apps::registerAll();
     for (const auto& c : commands) {
       if (c.app->parsed()) return c.run();
     }

@@ -11,8 +11,10 @@ occloop_library(occloop_planning
     costs/normalization.cpp
     refine/refiner.cpp
     planners/sampling_planner.cpp
+    planners/planner_config.cpp
     learn/cost_weight_learning.cpp
     collision/box_collision.cpp
+    viz/plan_render.cpp
   PUBLIC
     occloop_core occloop_perception
   PRIVATE

@@ -161,6 +161,29 @@ class ComfortCost : public CostTerm {
   bool from_ego_speed_ = true;
 };
 
+class SpeedLimitCost : public CostTerm {
+ public:
+  SpeedLimitCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
+    ParamReader p(params, "cost term 'speed_limit'");
+    limit_ = p.get("limit_mps", 13.9);
+    p.finish();
+  }
+  std::string name() const override { return "speed_limit"; }
+  void evaluate(CostContext&, const CandidateSet& c, std::vector<float>& out) const override {
+    const int n = c.size();
+    out.assign(n, 0.f);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < c.steps; ++k) {
+        const float over = std::max(0.f, c.v[c.index(i, k)] - static_cast<float>(limit_));
+        out[i] += clamp0(over * over, clamp_);
+      }
+    }
+  }
+
+ private:
+  double clamp_, limit_;
+};
+
 class ProgressCost : public CostTerm {
  public:
   ProgressCost(const std::map<std::string, double>& params, double) {
@@ -215,6 +238,7 @@ void registerBuiltinCostTerms() {
   });
   r.add("comfort", [](const auto& p, double clamp) { return std::make_unique<ComfortCost>(p, clamp); });
   r.add("progress", [](const auto& p, double clamp) { return std::make_unique<ProgressCost>(p, clamp); });
+  r.add("speed_limit", [](const auto& p, double clamp) { return std::make_unique<SpeedLimitCost>(p, clamp); });
 }
 
 std::vector<CostTermSpec> defaultCostTerms() {

@@ -30,7 +30,7 @@ CliRun occloop(const std::string& args) {
 TEST(Cli, HelpListsTheSubcommands) {
   const CliRun r = occloop("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"info", "render", "convert-occ", "render-occ"}) EXPECT_NE(r.out.find(cmd), std::string::npos) << r.out;
+  for (const char* cmd : {"info", "render", "convert-occ", "render-occ", "plan-viz"}) EXPECT_NE(r.out.find(cmd), std::string::npos) << r.out;
   EXPECT_EQ(occloop("convert-occ --help").code, 0);
   const CliRun bad = occloop("no-such-command");
   EXPECT_NE(bad.code, 0);
@@ -81,6 +81,24 @@ TEST(Cli, RenderWritesTheBevAndSixCameras) {
                           dir.path().string());
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.out.find("sample: no row with token"), std::string::npos) << bad.out;
+}
+
+TEST(Cli, PlanVizDrawsAPlanOnOccupancyAndOnBoxes) {
+  const auto occ = testing::fixture("occ3d-1frame");
+  const auto nus = testing::fixture("nuscenes-1frame");
+  if (!occ || !nus) GTEST_SKIP() << testing::fixtureMissingMessage("occ3d-1frame / nuscenes-1frame");
+  testing::TempDir dir;
+  const CliRun a = occloop("plan-viz --occupancy " + (*occ / "labels.npz").string() + " --classes full --speed 6 --out " +
+                           (dir / "occ.png").string() + " --planner " +
+                           (testing::projectRoot() / "configs/planners/stp3_ceres.yaml").string());
+  ASSERT_EQ(a.code, 0) << a.out;
+  EXPECT_NE(a.out.find("end of plan"), std::string::npos);
+  EXPECT_EQ(readPng(dir / "occ.png").width, 800);
+  const CliRun b = occloop("plan-viz --dataroot " + nus->string() + " --command left --out " + (dir / "box.png").string());
+  ASSERT_EQ(b.code, 0) << b.out;
+  const CliRun bad = occloop("plan-viz --out " + (dir / "x.png").string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("needs --occupancy FILE or --dataroot DIR"), std::string::npos) << bad.out;
 }
 
 TEST(Cli, ConvertOccRoundTripsOcc3dThroughOpenOccV1) {

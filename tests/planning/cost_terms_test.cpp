@@ -123,6 +123,13 @@ TEST(CostTerms, ProgressRewardsForwardDistanceAndTargets) {
   EXPECT_FLOAT_EQ(evaluate("progress", in, straight(4.0), 4.f, {{"target_weight", 2.0}}), -12.f + 2 * 3.f);
 }
 
+TEST(CostTerms, SpeedLimitPenalisesSpeedAboveTheLimit) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  EXPECT_FLOAT_EQ(evaluate("speed_limit", in, straight(10.0), 10.f), 0.f);
+  EXPECT_FLOAT_EQ(evaluate("speed_limit", in, straight(12.0), 12.f, {{"limit_mps", 10.0}}), 6 * 4.f);
+}
+
 TEST(CostTerms, UnknownNamesAndParametersAreErrors) {
   EXPECT_THROW(makeCostTerm({"speeding", 1, 100, {}}), std::invalid_argument);
   try {
@@ -134,7 +141,7 @@ TEST(CostTerms, UnknownNamesAndParametersAreErrors) {
         << e.what();
   }
   registerBuiltinCostTerms();
-  EXPECT_EQ(costTermRegistry().names().size(), 6u);
+  EXPECT_EQ(costTermRegistry().names().size(), 7u);
 }
 
 CandidateSet threeCandidates() {

@@ -1,0 +1,19 @@
+// Fills every registry once, for all subcommands (the only app file that includes torch headers).
+
+#include "apps/commands.hpp"
+#include "planning/gru/gru_refiner.hpp"
+#include "planning/planners/planner.hpp"
+#include "planning/raster/rasterizer.hpp"
+
+namespace occloop::apps {
+
+void registerAll() {
+  registerBuiltinPlanners();
+  registerBuiltinRasterizers();
+  registerBuiltinCostTerms();
+  registerBuiltinNormalizations();
+  registerBuiltinRefiners();
+  registerGruRefiner();
+}
+
+}  // namespace occloop::apps

@@ -1,0 +1,2 @@
+# Baseline: keep the current speed and yaw rate.
+planner: constant_velocity

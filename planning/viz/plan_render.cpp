@@ -1,0 +1,110 @@
+#include "planning/viz/plan_render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numeric>
+
+#include "core/image/canvas.hpp"
+#include "core/viz/bev_render.hpp"
+
+namespace occloop {
+
+ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::string& title,
+                    const PlanRenderOptions& options) {
+  BevView view;
+  view.half_range_m = options.half_range_m;
+  view.pixels_per_m = options.pixels_per_m;
+  const int size = view.size();
+  const int legend_h = 70;
+  ImageRGB img(size, size + legend_h, {255, 255, 255});
+  const BevLayers& b = input.bev;
+  const BevGridSpec& g = b.grid;
+  // Layers, cell by cell: off-road grey, road white, dividers yellow, future obstacles faint red,
+  // obstacles at t = 0 dark.
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const std::int64_t c = g.flatIndex(i, j);
+      Rgb color = b.drivable[c] >= 0.5f ? Rgb{245, 245, 245} : Rgb{200, 200, 200};
+      if (b.lane_divider[c] >= 0.5f) color = {235, 200, 40};
+      float future = 0;
+      for (int k = 1; k < b.steps; ++k) future = std::max(future, b.obstacleLayer(k)[c]);
+      if (future > 0) {
+        color = {static_cast<std::uint8_t>(255 - 40 * future), static_cast<std::uint8_t>(255 - 150 * future),
+                 static_cast<std::uint8_t>(255 - 150 * future)};
+      }
+      const float now = b.obstacleLayer(0)[c];
+      if (now > 0) {
+        const auto v = static_cast<std::uint8_t>(200 * (1 - now));
+        color = {v, v, v};
+      }
+      const Eigen::Vector2d centre = g.centerOf(i, j);
+      const Eigen::Vector2d p0 = view.toPixel(centre + Eigen::Vector2d(g.resolution / 2, g.resolution / 2));
+      const Eigen::Vector2d p1 = view.toPixel(centre - Eigen::Vector2d(g.resolution / 2, g.resolution / 2));
+      for (int y = std::max(0, int(p0.y())); y < std::min(size, int(std::ceil(p1.y()))); ++y) {
+        for (int x = std::max(0, int(p0.x())); x < std::min(size, int(std::ceil(p1.x()))); ++x) img.set(x, y, color);
+      }
+    }
+  }
+  Canvas canvas(img);
+  // Candidates by total cost: colour from the 5th to the 95th percentile, cheapest drawn last.
+  const CandidateSet& c = plan.candidates;
+  const int n = c.size();
+  if (n > 0 && plan.costs.total.size() == static_cast<std::size_t>(n)) {
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b2) { return plan.costs.total[a] > plan.costs.total[b2]; });
+    std::vector<float> sorted = plan.costs.total;
+    std::sort(sorted.begin(), sorted.end());
+    const float lo = sorted[n / 20], hi = std::max(sorted[(19 * n) / 20], lo + 1e-6f);
+    std::vector<bool> allowed(n, false);
+    for (int i : plan.allowed) allowed[i] = true;
+    const int stride = std::max(1, n / std::max(1, options.max_candidates_drawn));
+    for (int r = 0; r < n; r += stride) {
+      const int i = order[r];
+      std::vector<Eigen::Vector2d> pts = {view.toPixel({0, 0})};
+      for (int k = 0; k < c.steps; ++k) pts.push_back(view.toPixel({c.x[c.index(i, k)], c.y[c.index(i, k)]}));
+      const double t = std::clamp((plan.costs.total[i] - lo) / (hi - lo), 0.f, 1.f);
+      canvas.polyline(pts, heightColor(t), allowed[i] ? 1.2 : 0.6, false, allowed[i] ? 0.55 : 0.15);
+    }
+  }
+  auto drawTrajectory = [&](const Trajectory& t, Rgb color, double width) {
+    if (t.points.empty()) return;
+    std::vector<Eigen::Vector2d> pts = {view.toPixel({0, 0})};
+    for (const auto& p : t.points) pts.push_back(view.toPixel({p.x, p.y}));
+    canvas.polyline(pts, {0, 0, 0}, width + 2.0);
+    canvas.polyline(pts, color, width);
+    for (const auto& p : pts) canvas.circle(p, width, color);
+  };
+  drawTrajectory(plan.selected, {220, 30, 30}, 3.0);
+  drawTrajectory(plan.trajectory, {20, 170, 240}, 2.0);
+  drawBevBoxes(canvas, view, input.boxes, 1.5);
+  drawBevDecorations(canvas, view, title);
+
+  // Legend.
+  const double y0 = size + 20;
+  canvas.fillRect(0, size, size, legend_h, {255, 255, 255});
+  canvas.line({10, y0}, {40, y0}, {220, 30, 30}, 3.0);
+  canvas.text(46, y0 + 4, "selected (argmin)", {0, 0, 0}, 12);
+  canvas.line({190, y0}, {220, y0}, {20, 170, 240}, 2.0);
+  canvas.text(226, y0 + 4, "refined", {0, 0, 0}, 12);
+  canvas.text(300, y0 + 4, "candidate cost", {0, 0, 0}, 12);
+  const double bar = 395;
+  canvas.text(bar, y0 + 4, "low", {0, 0, 0}, 11);
+  for (int k = 0; k < 100; ++k) canvas.fillRect(bar + 24 + k * 1.2, y0 - 6, 1.3, 12, heightColor(k / 99.0));
+  canvas.text(bar + 148, y0 + 4, "high (thin, faint: not allowed by the command)", {0, 0, 0}, 11);
+  if (plan.chosen >= 0) {
+    canvas.text(10, y0 + 24,
+                fmt::format("chosen #{} of {} candidates ({} allowed), total cost {:.2f}", plan.chosen, n,
+                            plan.allowed.size(), plan.costs.total[plan.chosen]),
+                {0, 0, 0}, 11);
+    std::string terms;
+    for (std::size_t t = 0; t < plan.costs.terms.size(); ++t) {
+      terms += fmt::format("{}{} {:.2f}", t ? "   " : "", plan.costs.terms[t], plan.costs.values[t][plan.chosen]);
+    }
+    canvas.text(10, y0 + 42, terms, {0, 0, 0}, 11);
+  }
+  return canvas.toImage();
+}
+
+}  // namespace occloop

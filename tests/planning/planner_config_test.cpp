@@ -1,0 +1,47 @@
+// Every planner config shipped in configs/planners loads and plans.
+
+#include "planning/planners/planner_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/config/yaml_config.hpp"
+#include "tests/planning/planning_scenes.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+TEST(PlannerConfigs, EveryShippedConfigLoadsAndPlans) {
+  const auto dir = testing::projectRoot() / "configs" / "planners";
+  ASSERT_TRUE(std::filesystem::exists(dir)) << dir;
+  SceneEstimate scene;
+  scene.boxes = {testing::carBox(14, 0)};
+  PlanningInput in;
+  in.ego.speed = 6;
+  in.bev = makeRasterizer("boxes")->rasterize(scene, BevGridSpec::stp3());
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    const auto planner = makePlanner(loadPlannerConfig(e.path()));
+    const Plan plan = planner->plan(in);
+    EXPECT_EQ(plan.trajectory.size(), 6u) << e.path();
+    EXPECT_TRUE(plan.trajectory.allFinite()) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 7);
+}
+
+TEST(PlannerConfigs, ErrorsNameFileLineAndKey) {
+  testing::TempDir dir;
+  testing::writeText(dir / "bad.yaml", "planner: sampling\nparms: {}\n");
+  OCCLOOP_EXPECT_THROW_WITH(loadPlannerConfig(dir / "bad.yaml"), ConfigError, "bad.yaml:2:", "unknown key 'parms'");
+  testing::writeText(dir / "name.yaml", "planner: rrt\n");
+  OCCLOOP_EXPECT_THROW_WITH(loadPlannerConfig(dir / "name.yaml"), ConfigError, "name.yaml:1:", "unknown planner 'rrt'",
+                            "sampling");
+  testing::writeText(dir / "deep.yaml", "planner: sampling\nparams:\n  sampler:\n    stp3: {num_sample: 10}\n");
+  OCCLOOP_EXPECT_THROW_WITH(makePlanner(loadPlannerConfig(dir / "deep.yaml")), ConfigError, "deep.yaml:4:",
+                            "unknown key 'sampler.stp3.num_sample'");
+}
+
+}  // namespace
+}  // namespace occloop
