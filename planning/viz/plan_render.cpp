@@ -68,23 +68,24 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
       canvas.polyline(pts, heightColor(t), allowed[i] ? 1.2 : 0.6, false, allowed[i] ? 0.55 : 0.15);
     }
   }
-  auto drawTrajectory = [&](const Trajectory& t, Rgb color, double width) {
+  auto drawTrajectory = [&](const Trajectory& t, Rgb color, double width, bool outline) {
     if (t.points.empty()) return;
     std::vector<Eigen::Vector2d> pts = {view.toPixel({0, 0})};
     for (const auto& p : t.points) pts.push_back(view.toPixel({p.x, p.y}));
-    canvas.polyline(pts, {0, 0, 0}, width + 2.0);
+    if (outline) canvas.polyline(pts, {0, 0, 0}, width + 2.0);
     canvas.polyline(pts, color, width);
-    for (const auto& p : pts) canvas.circle(p, width, color);
+    for (const auto& p : pts) canvas.circle(p, 0.8 * width, color);
   };
-  drawTrajectory(plan.selected, {220, 30, 30}, 3.0);
-  drawTrajectory(plan.trajectory, {20, 170, 240}, 2.0);
+  // The refined trajectory is drawn thinner on top, so the selected one shows around it.
+  drawTrajectory(plan.selected, {220, 30, 30}, 6.0, true);
+  drawTrajectory(plan.trajectory, {20, 170, 240}, 2.0, false);
   drawBevBoxes(canvas, view, input.boxes, 1.5);
   drawBevDecorations(canvas, view, title);
 
   // Legend.
   const double y0 = size + 20;
   canvas.fillRect(0, size, size, legend_h, {255, 255, 255});
-  canvas.line({10, y0}, {40, y0}, {220, 30, 30}, 3.0);
+  canvas.line({10, y0}, {40, y0}, {220, 30, 30}, 6.0);
   canvas.text(46, y0 + 4, "selected (argmin)", {0, 0, 0}, 12);
   canvas.line({190, y0}, {220, y0}, {20, 170, 240}, 2.0);
   canvas.text(226, y0 + 4, "refined", {0, 0, 0}, 12);
@@ -92,7 +93,7 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
   const double bar = 395;
   canvas.text(bar, y0 + 4, "low", {0, 0, 0}, 11);
   for (int k = 0; k < 100; ++k) canvas.fillRect(bar + 24 + k * 1.2, y0 - 6, 1.3, 12, heightColor(k / 99.0));
-  canvas.text(bar + 148, y0 + 4, "high (thin, faint: not allowed by the command)", {0, 0, 0}, 11);
+  canvas.text(bar + 148, y0 + 4, "high (faint: not allowed)", {0, 0, 0}, 11);
   if (plan.chosen >= 0) {
     canvas.text(10, y0 + 24,
                 fmt::format("chosen #{} of {} candidates ({} allowed), total cost {:.2f}", plan.chosen, n,
