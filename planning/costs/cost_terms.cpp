@@ -1,5 +1,7 @@
 #include "planning/costs/cost_terms.hpp"
 
+#include "planning/collision/box_collision.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -161,6 +163,58 @@ class ComfortCost : public CostTerm {
   bool from_ego_speed_ = true;
 };
 
+// Exact ego-box vs obstacle-box checks (FCL) where the input carries boxes: per pose, 1 for each
+// obstacle box (moved with its velocity to the pose's time) that the rotated ego box intersects.
+class BoxCollisionCost : public CostTerm {
+ public:
+  BoxCollisionCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
+    ParamReader p(params, "cost term 'box_collision'");
+    height_ = p.get("ego_height_m", 1.56);
+    p.finish();
+  }
+  std::string name() const override { return "box_collision"; }
+  void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
+    const int n = c.size();
+    out.assign(n, 0.f);
+    const auto& boxes = ctx.input().boxes;
+    if (boxes.empty()) return;
+    const EgoFootprint& fp = ctx.footprint();
+    const double reach = 0.5 * std::hypot(fp.length, fp.width);
+    for (int k = 0; k < c.steps; ++k) {
+      const double t = (k + 1) * c.dt;
+      std::vector<Box3D> moved;
+      std::vector<double> radius;
+      for (const Box3D& b : boxes) {
+        Box3D m = b;
+        if (b.hasVelocity()) m.center += b.velocity * t;
+        moved.push_back(m);
+        radius.push_back(0.5 * std::hypot(b.length(), b.width()));
+      }
+      for (int i = 0; i < n; ++i) {
+        const int q = c.index(i, k);
+        Box3D ego;
+        const double yaw = c.yaw[q];
+        ego.size = {fp.length, fp.width, height_};
+        ego.rotation = quaternionFromYaw(yaw);
+        ego.center = {c.x[q] + std::cos(yaw) * fp.center_ahead_of_rear_axle,
+                      c.y[q] + std::sin(yaw) * fp.center_ahead_of_rear_axle, 0.5 * height_};
+        float hits = 0;
+        for (std::size_t b = 0; b < moved.size(); ++b) {
+          if ((moved[b].center.head<2>() - ego.center.head<2>()).norm() > reach + radius[b]) continue;
+          Box3D flat = moved[b];  // compare footprints: both boxes span the same heights
+          flat.center.z() = ego.center.z();
+          flat.size.z() = ego.size.z();
+          hits += boxesCollide(ego, flat) ? 1.f : 0.f;
+        }
+        out[i] += clamp0(hits, clamp_);
+      }
+    }
+  }
+
+ private:
+  double clamp_, height_;
+};
+
 class SpeedLimitCost : public CostTerm {
  public:
   SpeedLimitCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
@@ -238,6 +292,7 @@ void registerBuiltinCostTerms() {
   });
   r.add("comfort", [](const auto& p, double clamp) { return std::make_unique<ComfortCost>(p, clamp); });
   r.add("progress", [](const auto& p, double clamp) { return std::make_unique<ProgressCost>(p, clamp); });
+  r.add("box_collision", [](const auto& p, double clamp) { return std::make_unique<BoxCollisionCost>(p, clamp); });
   r.add("speed_limit", [](const auto& p, double clamp) { return std::make_unique<SpeedLimitCost>(p, clamp); });
 }
 

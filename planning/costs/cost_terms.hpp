@@ -14,6 +14,8 @@
 //                 + clamp(max|jerk| - 1, 0, 20)^2 + curvature_rate_weight * max|dkappa/ds|,
 //                 the first acceleration measured from the ego's current speed (from_ego_speed = 1)
 //   progress      -max forward distance + target_weight * distance of the end to the target
+//   box_collision per pose, the obstacle boxes (moved with their velocities) that the rotated ego box
+//                 intersects, checked exactly with FCL (needs PlanningInput::boxes; not a default)
 //   speed_limit   sum over poses of max(0, v - limit_mps)^2 (not in the ST-P3 defaults; limit 13.9 m/s)
 
 #include <functional>

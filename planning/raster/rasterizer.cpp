@@ -114,35 +114,53 @@ class OccupancyRasterizer : public Rasterizer {
     const double q = 0.25 * spec.voxel_size.x();
     const std::array<Eigen::Vector2d, 4> offsets = {Eigen::Vector2d(-q, -q), Eigen::Vector2d(q, -q),
                                                     Eigen::Vector2d(-q, q), Eigen::Vector2d(q, q)};
+    // One sample per voxel suffices when voxels are no larger than cells and the volume's axes
+    // are aligned with the grid (each cell then holds at least one voxel centre); otherwise four
+    // sub-points per voxel keep thin structures from falling between cells.
+    const bool axis_aligned = std::abs(R(0, 0)) > 1 - 1e-6 || std::abs(R(0, 1)) > 1 - 1e-6;
+    const bool single_point = axis_aligned && spec.voxel_size.head<2>().maxCoeff() <= grid.resolution + 1e-9;
+    auto cellIndex = [&](double x, double y) -> int {
+      const int i = footprint_detail::fastFloor((x - grid.min_x) * inv_res);
+      const int j = footprint_detail::fastFloor((y - grid.min_y) * inv_res);
+      return (i >= 0 && j >= 0 && i < grid.nx && j < grid.ny) ? j * grid.nx + i : -1;
+    };
     auto mark = [&](float* layer, double x, double y) {
+      if (single_point) {
+        if (const int c = cellIndex(x, y); c >= 0) layer[c] = 1.f;
+        return;
+      }
       for (const auto& o : offsets) {
-        const int i = static_cast<int>(std::floor((x + o.x() - grid.min_x) * inv_res));
-        const int j = static_cast<int>(std::floor((y + o.y() - grid.min_y) * inv_res));
-        if (i >= 0 && j >= 0 && i < grid.nx && j < grid.ny) layer[j * grid.nx + i] = 1.f;
+        if (const int c = cellIndex(x + o.x(), y + o.y()); c >= 0) layer[c] = 1.f;
       }
     };
+    const Eigen::Vector3d step_x = R.col(0) * spec.voxel_size.x();
     for (int z = 0; z < spec.dims.z(); ++z) {
       const double vz = spec.min.z() + (z + 0.5) * spec.voxel_size.z();
-      // With an upright transform, skip layers above the band: they hold no obstacle and no ground.
-      if (upright && R(2, 2) * vz + T.translation().z() > p_.z_max + spec.voxel_size.z()) continue;
+      // With an upright transform the height is the same for the whole layer: decide once whether
+      // the layer can hold obstacles (inside the band) or ground (at or below its top).
+      bool obstacles_here = true, ground_here = true;
+      if (upright) {
+        const double ez = R(2, 2) * vz + T.translation().z();
+        obstacles_here = ez >= p_.z_min && ez <= p_.z_max;
+        ground_here = ez <= p_.z_max;
+        if (!obstacles_here && !ground_here) continue;
+      }
       for (int y = 0; y < spec.dims.y(); ++y) {
         const double vy = spec.min.y() + (y + 0.5) * spec.voxel_size.y();
         const std::int64_t base = spec.flatIndex(0, y, z);
-        for (int x = 0; x < spec.dims.x(); ++x) {
+        Eigen::Vector3d e = T * Eigen::Vector3d(spec.min.x() + 0.5 * spec.voxel_size.x(), vy, vz);
+        for (int x = 0; x < spec.dims.x(); ++x, e += step_x) {
           const std::uint8_t r = role[labels[base + x]];
           if (r == 0) continue;
-          const double vx = spec.min.x() + (x + 0.5) * spec.voxel_size.x();
-          const Eigen::Vector3d e = T * Eigen::Vector3d(vx, vy, vz);
           if (r >= 3) {
-            if (e.z() > p_.z_max) continue;
-            const int i = static_cast<int>(std::floor((e.x() - grid.min_x) * inv_res));
-            const int j = static_cast<int>(std::floor((e.y() - grid.min_y) * inv_res));
-            if (i < 0 || j < 0 || i >= grid.nx || j >= grid.ny) continue;
-            float& g = ground_state[j * grid.nx + i];
+            if (!ground_here || e.z() > p_.z_max) continue;
+            const int c = cellIndex(e.x(), e.y());
+            if (c < 0) continue;
+            float& g = ground_state[c];
             g = std::max(g, r == 3 ? 1.f : 0.f);  // drivable wins where a column has both
             continue;
           }
-          if (e.z() < p_.z_min || e.z() > p_.z_max) continue;
+          if (!obstacles_here || e.z() < p_.z_min || e.z() > p_.z_max) continue;
           if (r == 1 || flow.empty()) {
             mark(static_only.data(), e.x(), e.y());
             continue;

@@ -130,6 +130,25 @@ TEST(CostTerms, SpeedLimitPenalisesSpeedAboveTheLimit) {
   EXPECT_FLOAT_EQ(evaluate("speed_limit", in, straight(12.0), 12.f, {{"limit_mps", 10.0}}), 6 * 4.f);
 }
 
+TEST(CostTerms, BoxCollisionChecksRotatedBoxesExactly) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  Box3D car;
+  car.center = {10, 2.6, 0.8};
+  car.size = {4.0, 1.8, 1.6};
+  car.velocity = {0, 0, 0};
+  in.boxes = {car};
+  // Driving straight at y = 0: the ego box (|y| <= 0.925) clears the car (y >= 1.7).
+  EXPECT_FLOAT_EQ(evaluate("box_collision", in, straight(4.0), 4.f), 0.f);
+  // Drifting left to y = 1.0 at x = 8..12 overlaps it.
+  Trajectory drift = straight(4.0);
+  for (auto& p : drift.points) p.y = 1.0;
+  EXPECT_GT(evaluate("box_collision", in, drift, 4.f), 0.f);
+  // A car moving away at 8 m/s is never reached.
+  in.boxes[0].velocity = {8, 0, 0};
+  EXPECT_FLOAT_EQ(evaluate("box_collision", in, drift, 4.f), 0.f);
+}
+
 TEST(CostTerms, UnknownNamesAndParametersAreErrors) {
   EXPECT_THROW(makeCostTerm({"speeding", 1, 100, {}}), std::invalid_argument);
   try {
@@ -141,7 +160,7 @@ TEST(CostTerms, UnknownNamesAndParametersAreErrors) {
         << e.what();
   }
   registerBuiltinCostTerms();
-  EXPECT_EQ(costTermRegistry().names().size(), 7u);
+  EXPECT_EQ(costTermRegistry().names().size(), 8u);
 }
 
 CandidateSet threeCandidates() {
