@@ -2,6 +2,8 @@
 occloop_library(occloop_sim
   SOURCES
     traffic/sumo_environment.cpp
+    traffic/traffic_sim.cpp
+    traffic/scenario_generation.cpp
   PUBLIC
     occloop_core
   PRIVATE

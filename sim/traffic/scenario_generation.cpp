@@ -1,0 +1,92 @@
+#include "sim/traffic/scenario_generation.hpp"
+
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "sim/traffic/sumo_environment.hpp"
+
+namespace occloop {
+namespace fs = std::filesystem;
+
+namespace {
+// Single-quotes a word for the shell.
+std::string quote(const std::string& s) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  out.push_back('\'');
+  for (char c : s) {
+    if (c == '\'') {
+      out.append("'\\''");
+    } else {
+      out.push_back(c);
+    }
+  }
+  out.push_back('\'');
+  return out;
+}
+
+std::string tail(const fs::path& log, std::size_t max_chars = 2000) {
+  std::ifstream in(log);
+  std::stringstream s;
+  s << in.rdbuf();
+  std::string text = s.str();
+  return text.size() > max_chars ? "..." + text.substr(text.size() - max_chars) : text;
+}
+}  // namespace
+
+void runTool(const std::string& command, const fs::path& log, const std::string& what) {
+  ensureSumoHome();
+  const std::string full = command + " > " + quote(log.string()) + " 2>&1";
+  const int status = std::system(full.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code != 0) {
+    throw std::runtime_error(what + " failed (exit " + std::to_string(code) + "): " + command + "\n" + tail(log));
+  }
+}
+
+void generateNet(const NetGenerationParams& p, const fs::path& net_file) {
+  if (net_file.has_parent_path()) fs::create_directories(net_file.parent_path());
+  std::string cmd = quote(sumoBinary("netgenerate").string());
+  if (p.kind == "grid") {
+    cmd += fmt::format(" --grid --grid.number {} --grid.length {}", p.grid_number, p.grid_length);
+  } else if (p.kind == "spider") {
+    cmd += fmt::format(" --spider --spider.arm-number {} --spider.circle-number {} --spider.space-radius {}",
+                       p.spider_arms, p.spider_circles, p.spider_space);
+  } else if (p.kind == "rand") {
+    cmd += fmt::format(" --rand --rand.iterations {}", p.rand_iterations);
+  } else {
+    throw std::invalid_argument("generateNet: unknown kind '" + p.kind + "' (known: grid, spider, rand)");
+  }
+  cmd += fmt::format(" --default.lanenumber {} --default.speed {} --seed {} --no-turnarounds true", p.lanes,
+                     p.speed_limit, p.seed);
+  if (p.sidewalks) cmd += " --sidewalks.guess true";
+  if (p.crossings) cmd += " --crossings.guess true";
+  cmd += " -o " + quote(net_file.string());
+  runTool(cmd, net_file.string() + ".log", "netgenerate");
+}
+
+std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerationParams& p, const fs::path& stem) {
+  if (!fs::exists(net_file)) throw std::runtime_error("generateRoutes: net not found: " + net_file.string());
+  const std::string python = "python3 " + quote(sumoTool("randomTrips.py").string());
+  std::vector<fs::path> out;
+  const fs::path vehicles = stem.string() + ".rou.xml";
+  runTool(fmt::format("{} -n {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate",
+                      python, quote(net_file.string()), quote(stem.string() + ".trips.xml"), quote(vehicles.string()),
+                      p.begin, p.end, p.vehicle_period, p.fringe_factor, p.seed),
+          stem.string() + ".trips.log", "randomTrips.py (vehicles)");
+  out.push_back(vehicles);
+  if (p.pedestrians) {
+    const fs::path persons = stem.string() + ".ped.rou.xml";
+    runTool(fmt::format("{} -n {} -o {} -r {} -b {} -e {} -p {} --seed {} --pedestrians --prefix ped --max-distance 2000",
+                        python, quote(net_file.string()), quote(stem.string() + ".ped.trips.xml"),
+                        quote(persons.string()), p.begin, p.end, p.pedestrian_period, p.seed + 1),
+            stem.string() + ".ped.log", "randomTrips.py (pedestrians)");
+    out.push_back(persons);
+  }
+  return out;
+}
+
+}  // namespace occloop

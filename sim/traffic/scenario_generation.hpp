@@ -1,0 +1,71 @@
+#pragma once
+// SUMO scenarios made at run time: nets from netgenerate (grid, spider, random) and routes from
+// randomTrips.py, both seeded, so the same parameters give the same files.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace occloop {
+
+struct NetGenerationParams {
+  std::string kind = "grid";  // grid | spider | rand
+  int grid_number = 4;        // grid: junctions per side
+  double grid_length = 150;   // grid: edge length (m)
+  int spider_arms = 6;
+  int spider_circles = 4;
+  double spider_space = 80;
+  int rand_iterations = 60;
+  int lanes = 2;
+  double speed_limit = 13.89;  // m/s
+  bool sidewalks = true;       // --sidewalks.guess
+  bool crossings = true;       // --crossings.guess
+  std::uint64_t seed = 1;
+  template <class A>
+  void visit(A& a) {
+    a.oneOf("kind", kind, {"grid", "spider", "rand"});
+    a("grid_number", grid_number);
+    a("grid_length", grid_length);
+    a("spider_arms", spider_arms);
+    a("spider_circles", spider_circles);
+    a("spider_space", spider_space);
+    a("rand_iterations", rand_iterations);
+    a("lanes", lanes);
+    a("speed_limit", speed_limit);
+    a("sidewalks", sidewalks);
+    a("crossings", crossings);
+    a("seed", seed);
+  }
+};
+
+struct TripGenerationParams {
+  double begin = 0;
+  double end = 300;              // s
+  double vehicle_period = 1.0;   // s between departures
+  bool pedestrians = true;       // person trips (needs sidewalks)
+  double pedestrian_period = 2.0;
+  double fringe_factor = 5.0;
+  std::uint64_t seed = 1;
+  template <class A>
+  void visit(A& a) {
+    a("begin", begin);
+    a("end", end);
+    a("vehicle_period", vehicle_period);
+    a("pedestrians", pedestrians);
+    a("pedestrian_period", pedestrian_period);
+    a("fringe_factor", fringe_factor);
+    a("seed", seed);
+  }
+};
+
+// Runs netgenerate; throws std::runtime_error with the tool's output when it fails.
+void generateNet(const NetGenerationParams& params, const std::filesystem::path& net_file);
+// Runs randomTrips.py (and duarouter through it) for vehicles, and again for pedestrians when asked.
+// Returns the route files written: <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.
+std::vector<std::filesystem::path> generateRoutes(const std::filesystem::path& net_file, const TripGenerationParams& params,
+                                                  const std::filesystem::path& stem);
+
+// Runs a command line, its output to `log`; throws naming the command and the log's tail on failure.
+void runTool(const std::string& command, const std::filesystem::path& log, const std::string& what);
+
+}  // namespace occloop

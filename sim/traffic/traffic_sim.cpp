@@ -1,0 +1,202 @@
+#include "sim/traffic/traffic_sim.hpp"
+
+#include <libsumo/libsumo.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fstream>
+
+#include "sim/traffic/sumo_environment.hpp"
+
+namespace occloop {
+namespace fs = std::filesystem;
+
+namespace {
+std::atomic<bool> g_open{false};
+
+void requireFile(const fs::path& p, const char* what) {
+  if (!fs::exists(p)) throw std::runtime_error(std::string(what) + " not found: " + p.string());
+}
+
+std::string joinPaths(const std::vector<fs::path>& paths) {
+  std::string s;
+  for (const auto& p : paths) s += (s.empty() ? "" : ",") + p.string();
+  return s;
+}
+}  // namespace
+
+double yawFromSumoAngle(double angle_deg) {
+  double yaw = (90.0 - angle_deg) * M_PI / 180.0;
+  yaw = std::remainder(yaw, 2 * M_PI);
+  return yaw;
+}
+
+double sumoAngleFromYaw(double yaw) {
+  double a = 90.0 - yaw * 180.0 / M_PI;
+  a = std::fmod(a, 360.0);
+  if (a < 0) a += 360.0;
+  return a;
+}
+
+Eigen::Vector2d ActorState::frontBumper() const {
+  return center.head<2>() + 0.5 * length * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+}
+
+std::unique_ptr<TrafficSim> TrafficSim::open(const SumoScenarioFiles& files, const TrafficSimParams& params) {
+  if (g_open.exchange(true)) {
+    throw std::logic_error("a TrafficSim is already open in this process (libsumo runs one simulation per process)");
+  }
+  std::unique_ptr<TrafficSim> sim(new TrafficSim(params));
+  try {
+    ensureSumoHome();
+    std::vector<std::string> cmd = {"sumo"};
+    if (!files.sumocfg.empty()) {
+      requireFile(files.sumocfg, "SUMO config");
+      cmd.insert(cmd.end(), {"-c", files.sumocfg.string()});
+    } else {
+      if (files.net.empty()) throw std::invalid_argument("TrafficSim: give a .sumocfg or a net file");
+      requireFile(files.net, "SUMO net");
+      cmd.insert(cmd.end(), {"-n", files.net.string()});
+      for (const auto& r : files.routes) requireFile(r, "SUMO route file");
+      for (const auto& a : files.additional) requireFile(a, "SUMO additional file");
+      if (!files.routes.empty()) cmd.insert(cmd.end(), {"-r", joinPaths(files.routes)});
+      if (!files.additional.empty()) cmd.insert(cmd.end(), {"-a", joinPaths(files.additional)});
+    }
+    cmd.insert(cmd.end(), {"--step-length", std::to_string(params.step_length), "--seed", std::to_string(params.seed),
+                           "--collision.action", params.collision_action, "--collision.check-junctions",
+                           params.check_junction_collisions ? "true" : "false", "--no-step-log", "true",
+                           "--no-warnings", "true", "--duration-log.disable", "true", "--xml-validation", "never",
+                           "--xml-validation.net", "never", "--xml-validation.routes", "never"});
+    cmd.insert(cmd.end(), params.extra_args.begin(), params.extra_args.end());
+    libsumo::Simulation::start(cmd);
+  } catch (const std::logic_error&) {
+    g_open = false;
+    throw;
+  } catch (const std::exception& e) {
+    g_open = false;
+    const std::string what = files.sumocfg.empty() ? files.net.string() + " / " + joinPaths(files.routes)
+                                                   : files.sumocfg.string();
+    throw std::runtime_error("SUMO could not load " + what + ": " + e.what());
+  }
+  return sim;
+}
+
+TrafficSim::~TrafficSim() {
+  try {
+    libsumo::Simulation::close();
+  } catch (...) {
+  }
+  g_open = false;
+}
+
+double TrafficSim::time() const { return libsumo::Simulation::getTime(); }
+
+void TrafficSim::step() { libsumo::Simulation::step(); }
+
+void TrafficSim::stepUntil(double t) {
+  while (time() + 1e-9 < t) step();
+}
+
+namespace {
+ActorState vehicleState(const std::string& id) {
+  ActorState s;
+  s.id = id;
+  s.kind = ActorKind::Vehicle;
+  s.type_id = libsumo::Vehicle::getTypeID(id);
+  s.vehicle_class = libsumo::Vehicle::getVehicleClass(id);
+  const auto p = libsumo::Vehicle::getPosition3D(id);
+  s.yaw = yawFromSumoAngle(libsumo::Vehicle::getAngle(id));
+  s.length = libsumo::Vehicle::getLength(id);
+  s.width = libsumo::Vehicle::getWidth(id);
+  s.height = libsumo::Vehicle::getHeight(id);
+  s.speed = libsumo::Vehicle::getSpeed(id);
+  s.acceleration = libsumo::Vehicle::getAcceleration(id);
+  const Eigen::Vector2d back = Eigen::Vector2d(p.x, p.y) - 0.5 * s.length * Eigen::Vector2d(std::cos(s.yaw), std::sin(s.yaw));
+  s.center = Eigen::Vector3d(back.x(), back.y(), p.z);
+  return s;
+}
+
+ActorState personState(const std::string& id) {
+  ActorState s;
+  s.id = id;
+  s.kind = ActorKind::Person;
+  s.type_id = libsumo::Person::getTypeID(id);
+  s.vehicle_class = libsumo::Person::getVehicleClass(id);
+  const auto p = libsumo::Person::getPosition3D(id);
+  s.yaw = yawFromSumoAngle(libsumo::Person::getAngle(id));
+  s.length = libsumo::Person::getLength(id);
+  s.width = libsumo::Person::getWidth(id);
+  s.height = libsumo::Person::getHeight(id);
+  s.speed = libsumo::Person::getSpeed(id);
+  // Persons report their front too: move back by half their length.
+  const Eigen::Vector2d back = Eigen::Vector2d(p.x, p.y) - 0.5 * s.length * Eigen::Vector2d(std::cos(s.yaw), std::sin(s.yaw));
+  s.center = Eigen::Vector3d(back.x(), back.y(), p.z);
+  return s;
+}
+}  // namespace
+
+std::vector<ActorState> TrafficSim::actors() const {
+  std::vector<std::string> vehicles = libsumo::Vehicle::getIDList(), persons = libsumo::Person::getIDList();
+  std::sort(vehicles.begin(), vehicles.end());
+  std::sort(persons.begin(), persons.end());
+  std::vector<ActorState> out;
+  out.reserve(vehicles.size() + persons.size());
+  for (const auto& id : vehicles) out.push_back(vehicleState(id));
+  for (const auto& id : persons) out.push_back(personState(id));
+  return out;
+}
+
+std::optional<ActorState> TrafficSim::actor(const std::string& id) const {
+  const auto v = libsumo::Vehicle::getIDList();
+  if (std::find(v.begin(), v.end(), id) != v.end()) return vehicleState(id);
+  const auto p = libsumo::Person::getIDList();
+  if (std::find(p.begin(), p.end(), id) != p.end()) return personState(id);
+  return std::nullopt;
+}
+
+std::vector<TrafficCollision> TrafficSim::collisions() const {
+  std::vector<TrafficCollision> out;
+  for (const auto& c : libsumo::Simulation::getCollisions()) out.push_back({c.collider, c.victim, c.type, c.lane, c.pos});
+  return out;
+}
+
+int TrafficSim::expectedVehicles() const { return libsumo::Simulation::getMinExpectedNumber(); }
+
+std::vector<std::string> TrafficSim::edgeIds() const {
+  std::vector<std::string> out;
+  for (const auto& e : libsumo::Edge::getIDList()) {
+    if (!e.empty() && e[0] != ':') out.push_back(e);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void TrafficSim::addEgo(const std::string& id, const std::vector<std::string>& route_edges, const std::string& type_id,
+                        bool external) {
+  try {
+    const std::string route = id + "_route";
+    libsumo::Route::add(route, route_edges);
+    libsumo::Vehicle::add(id, route, type_id, "now");
+    if (external) {
+      libsumo::Vehicle::setSpeedMode(id, 0);
+      libsumo::Vehicle::setLaneChangeMode(id, 0);
+    }
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: cannot add ego '" + id + "': " + e.what());
+  }
+}
+
+void TrafficSim::moveVehicle(const std::string& id, const Eigen::Vector2d& center, double yaw, double speed) {
+  try {
+    const double length = libsumo::Vehicle::getLength(id);
+    const Eigen::Vector2d front = center + 0.5 * length * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+    // keepRoute 2: exactly this position, also off the road.
+    libsumo::Vehicle::moveToXY(id, "", -1, front.x(), front.y(), sumoAngleFromYaw(yaw), 2);
+    libsumo::Vehicle::setSpeed(id, std::max(0.0, speed));
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: cannot move '" + id + "': " + e.what());
+  }
+}
+
+}  // namespace occloop

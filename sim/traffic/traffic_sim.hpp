@@ -1,0 +1,102 @@
+#pragma once
+// SUMO traffic in-process (libsumo), behind one class that owns the simulation's lifetime.
+//
+// libsumo is static and one-simulation-per-process: at most one TrafficSim may be open at a time
+// (a second open() throws); run parallel simulations as separate processes.
+//
+// Frames (reference.md section 7): the world frame is SUMO's net frame (x east, y north, z up, m).
+// SUMO reports a vehicle's front-bumper centre and an angle clockwise from north; this class
+// converts once, here: ActorState holds the body centre and yaw counter-clockwise from east.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace occloop {
+
+struct TrafficSimParams {
+  double step_length = 0.1;   // s
+  std::uint64_t seed = 42;
+  std::string collision_action = "warn";  // none | warn | teleport | remove
+  bool check_junction_collisions = true;
+  std::vector<std::string> extra_args;    // appended to the SUMO command line
+  template <class A>
+  void visit(A& a) {
+    a("step_length", step_length);
+    a("seed", seed);
+    a.oneOf("collision_action", collision_action, {"none", "warn", "teleport", "remove"});
+    a("check_junction_collisions", check_junction_collisions);
+    a("extra_args", extra_args);
+  }
+};
+
+// What to load: a .sumocfg, or a net with route and additional files.
+struct SumoScenarioFiles {
+  std::filesystem::path sumocfg;
+  std::filesystem::path net;
+  std::vector<std::filesystem::path> routes;
+  std::vector<std::filesystem::path> additional;
+};
+
+enum class ActorKind { Vehicle, Person };
+
+struct ActorState {
+  std::string id;
+  ActorKind kind = ActorKind::Vehicle;
+  std::string type_id;
+  std::string vehicle_class;  // SUMO vClass: passenger, truck, bus, trailer, motorcycle, bicycle, pedestrian, ...
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // body centre, world frame
+  double yaw = 0.0;           // rad, counter-clockwise from east
+  double speed = 0.0;         // m/s
+  double acceleration = 0.0;  // m/s^2
+  double length = 0.0, width = 0.0, height = 0.0;
+  Eigen::Vector2d frontBumper() const;
+};
+
+struct TrafficCollision {
+  std::string collider, victim, type, lane;
+  double position = 0.0;
+};
+
+// SUMO angle (degrees clockwise from north) <-> yaw (radians counter-clockwise from east).
+double yawFromSumoAngle(double angle_deg);
+double sumoAngleFromYaw(double yaw);
+
+class TrafficSim {
+ public:
+  // Starts SUMO on the scenario; throws std::runtime_error naming the missing or malformed file.
+  static std::unique_ptr<TrafficSim> open(const SumoScenarioFiles& files, const TrafficSimParams& params = {});
+  ~TrafficSim();
+  TrafficSim(const TrafficSim&) = delete;
+  TrafficSim& operator=(const TrafficSim&) = delete;
+
+  double time() const;  // s
+  double stepLength() const { return params_.step_length; }
+  void step();
+  void stepUntil(double t);
+
+  // Vehicles and persons in the simulation now, sorted by id (deterministic order).
+  std::vector<ActorState> actors() const;
+  std::optional<ActorState> actor(const std::string& id) const;
+  // Collisions SUMO detected in the last step.
+  std::vector<TrafficCollision> collisions() const;
+  int expectedVehicles() const;  // still to depart or running
+  std::vector<std::string> edgeIds() const;  // the net's edges, internal (junction) edges excluded
+
+  // The ego: a vehicle of type `type_id` on the route of edges, inserted now. With `external`
+  // set, SUMO neither drives it nor keeps its speed safe: moveEgo places it every step.
+  void addEgo(const std::string& id, const std::vector<std::string>& route_edges, const std::string& type_id,
+              bool external = true);
+  // Places a vehicle with its body centre at `center` (world frame) heading `yaw`; effective at
+  // the next step (moveToXY semantics), anywhere, also off the road.
+  void moveVehicle(const std::string& id, const Eigen::Vector2d& center, double yaw, double speed);
+
+ private:
+  TrafficSim(TrafficSimParams params) : params_(std::move(params)) {}
+  TrafficSimParams params_;
+};
+
+}  // namespace occloop
