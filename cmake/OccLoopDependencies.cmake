@@ -18,6 +18,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # programs, which live in other packages, and fails without them.
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(TBB REQUIRED)
+find_package(pugixml REQUIRED)
 
 # Planning.
 find_package(ompl REQUIRED)  # lower case: Debian's config is ompl-config.cmake

@@ -4,8 +4,12 @@ occloop_library(occloop_sim
     traffic/sumo_environment.cpp
     traffic/traffic_sim.cpp
     traffic/scenario_generation.cpp
+    world/sumo_net.cpp
+    world/world.cpp
+    world/actor_shapes.cpp
+    world/voxelizer.cpp
   PUBLIC
     occloop_core
   PRIVATE
-    SUMO::libsumocpp TBB::tbb
+    SUMO::libsumocpp TBB::tbb pugixml::pugixml
 )

@@ -44,9 +44,9 @@ void writeText(const std::filesystem::path& path, const std::string& text);
     bool occloop_thrown = false;                                                                \
     try {                                                                                       \
       statement;                                                                                \
-    } catch (const Exception& e) {                                                              \
+    } catch (const Exception& occloop_exception) {                                              \
       occloop_thrown = true;                                                                    \
-      const std::string occloop_msg = e.what();                                                 \
+      const std::string occloop_msg = occloop_exception.what();                                 \
       for (const char* fragment : {__VA_ARGS__}) {                                              \
         EXPECT_NE(occloop_msg.find(fragment), std::string::npos)                                \
             << "message '" << occloop_msg << "' lacks '" << fragment << "'";                    \

@@ -1,0 +1,99 @@
+#include "sim/world/sumo_net.hpp"
+
+#include <pugixml.hpp>
+
+#include <sstream>
+#include <stdexcept>
+
+namespace occloop {
+namespace {
+std::vector<Eigen::Vector2d> parseShape(const std::string& text, const std::string& where) {
+  std::vector<Eigen::Vector2d> pts;
+  std::istringstream in(text);
+  std::string pair;
+  while (in >> pair) {
+    const auto comma = pair.find(',');
+    if (comma == std::string::npos) throw std::runtime_error(where + ": malformed shape point '" + pair + "'");
+    try {
+      pts.emplace_back(std::stod(pair.substr(0, comma)), std::stod(pair.substr(comma + 1)));
+    } catch (const std::exception&) {
+      throw std::runtime_error(where + ": malformed shape point '" + pair + "'");
+    }
+  }
+  return pts;
+}
+}  // namespace
+
+double SumoLane::length() const {
+  double l = 0;
+  for (std::size_t i = 1; i < shape.size(); ++i) l += (shape[i] - shape[i - 1]).norm();
+  return l;
+}
+
+SumoNet SumoNet::load(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) throw std::runtime_error("SUMO net not found: " + file.string());
+  pugi::xml_document doc;
+  const pugi::xml_parse_result res = doc.load_file(file.c_str());
+  if (!res) {
+    throw std::runtime_error(file.string() + ": not a readable SUMO net (" + res.description() + " at byte " +
+                             std::to_string(res.offset) + ")");
+  }
+  const pugi::xml_node root = doc.child("net");
+  if (!root) throw std::runtime_error(file.string() + ": no <net> element");
+  SumoNet net;
+  net.min = Eigen::Vector2d::Constant(1e30);
+  net.max = Eigen::Vector2d::Constant(-1e30);
+  auto grow = [&](const std::vector<Eigen::Vector2d>& pts) {
+    for (const auto& p : pts) {
+      net.min = net.min.cwiseMin(p);
+      net.max = net.max.cwiseMax(p);
+    }
+  };
+  for (const pugi::xml_node e : root.children("edge")) {
+    SumoEdge edge;
+    edge.id = e.attribute("id").as_string();
+    edge.function = e.attribute("function").as_string();
+    edge.from = e.attribute("from").as_string();
+    edge.to = e.attribute("to").as_string();
+    for (const pugi::xml_node l : e.children("lane")) {
+      SumoLane lane;
+      lane.id = l.attribute("id").as_string();
+      lane.index = l.attribute("index").as_int();
+      lane.width = l.attribute("width").as_double(3.2);
+      lane.speed = l.attribute("speed").as_double(13.89);
+      lane.pedestrian_only = std::string(l.attribute("allow").as_string()) == "pedestrian";
+      lane.shape = parseShape(l.attribute("shape").as_string(), file.string() + ": lane " + lane.id);
+      if (lane.shape.size() < 2) throw std::runtime_error(file.string() + ": lane " + lane.id + " has no shape");
+      grow(lane.shape);
+      edge.lanes.push_back(std::move(lane));
+    }
+    net.edges.push_back(std::move(edge));
+  }
+  for (const pugi::xml_node j : root.children("junction")) {
+    SumoJunction junction;
+    junction.id = j.attribute("id").as_string();
+    junction.type = j.attribute("type").as_string();
+    junction.position = {j.attribute("x").as_double(), j.attribute("y").as_double()};
+    junction.shape = parseShape(j.attribute("shape").as_string(), file.string() + ": junction " + junction.id);
+    grow(junction.shape);
+    net.junctions.push_back(std::move(junction));
+  }
+  if (net.edges.empty()) throw std::runtime_error(file.string() + ": the net has no edges");
+  return net;
+}
+
+const SumoEdge* SumoNet::edge(const std::string& id) const {
+  for (const auto& e : edges) {
+    if (e.id == id) return &e;
+  }
+  return nullptr;
+}
+
+const SumoJunction* SumoNet::junction(const std::string& id) const {
+  for (const auto& j : junctions) {
+    if (j.id == id) return &j;
+  }
+  return nullptr;
+}
+
+}  // namespace occloop

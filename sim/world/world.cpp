@@ -1,0 +1,299 @@
+#include "sim/world/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/classes/class_tables.hpp"
+#include "core/math/random.hpp"
+
+namespace occloop {
+
+GroundMap::GroundMap(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double resolution, std::uint8_t fill)
+    : min_(min), res_(resolution) {
+  nx_ = static_cast<int>(std::ceil((max.x() - min.x()) / resolution));
+  ny_ = static_cast<int>(std::ceil((max.y() - min.y()) / resolution));
+  labels_.assign(static_cast<std::size_t>(nx_) * ny_, fill);
+}
+
+std::uint8_t GroundMap::at(double x, double y) const {
+  const int i = static_cast<int>(std::floor((x - min_.x()) / res_));
+  const int j = static_cast<int>(std::floor((y - min_.y()) / res_));
+  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return openocc::kTerrain;
+  return labels_[static_cast<std::size_t>(j) * nx_ + i];
+}
+
+bool GroundMap::isDrivable(double x, double y) const { return at(x, y) == openocc::kDriveableSurface; }
+
+void GroundMap::fillPolygon(const std::vector<Eigen::Vector2d>& poly, std::uint8_t label) {
+  if (poly.size() < 3) return;
+  double ymin = 1e30, ymax = -1e30;
+  for (const auto& p : poly) {
+    ymin = std::min(ymin, p.y());
+    ymax = std::max(ymax, p.y());
+  }
+  const int j0 = std::max(0, static_cast<int>(std::floor((ymin - min_.y()) / res_)));
+  const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((ymax - min_.y()) / res_)));
+  std::vector<double> xs;
+  for (int j = j0; j <= j1; ++j) {
+    const double y = min_.y() + (j + 0.5) * res_;
+    xs.clear();
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+      const Eigen::Vector2d& a = poly[k];
+      const Eigen::Vector2d& b = poly[(k + 1) % poly.size()];
+      if ((a.y() <= y) != (b.y() <= y)) xs.push_back(a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
+    }
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      const int i0 = std::max(0, static_cast<int>(std::ceil((xs[k] - min_.x()) / res_ - 0.5)));
+      const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((xs[k + 1] - min_.x()) / res_ - 0.5)));
+      for (int i = i0; i <= i1; ++i) labels_[static_cast<std::size_t>(j) * nx_ + i] = label;
+    }
+  }
+}
+
+void GroundMap::fillStrip(const std::vector<Eigen::Vector2d>& line, double width, std::uint8_t label) {
+  for (std::size_t k = 1; k < line.size(); ++k) {
+    const Eigen::Vector2d a = line[k - 1], b = line[k];
+    const Eigen::Vector2d d = b - a;
+    if (d.norm() < 1e-6) continue;
+    const Eigen::Vector2d n = Eigen::Vector2d(-d.y(), d.x()).normalized() * (0.5 * width);
+    // Extend each segment by half a width so consecutive segments leave no gap at bends.
+    const Eigen::Vector2d e = d.normalized() * std::min(0.5 * width, 0.5 * d.norm());
+    fillPolygon({a - e + n, b + e + n, b + e - n, a - e - n}, label);
+  }
+}
+
+std::vector<std::int64_t> GroundMap::classCounts() const {
+  std::vector<std::int64_t> c(openocc::kNumLabels, 0);
+  for (auto l : labels_) ++c[l];
+  return c;
+}
+
+namespace {
+
+// A point and direction along a polyline at arc length s.
+struct Station {
+  Eigen::Vector2d point, dir;
+};
+Station stationAt(const std::vector<Eigen::Vector2d>& line, double s) {
+  for (std::size_t k = 1; k < line.size(); ++k) {
+    const Eigen::Vector2d d = line[k] - line[k - 1];
+    const double len = d.norm();
+    if (s <= len || k + 1 == line.size()) {
+      const Eigen::Vector2d u = len > 0 ? Eigen::Vector2d(d / len) : Eigen::Vector2d(1, 0);
+      return {line[k - 1] + u * std::min(s, len), u};
+    }
+    s -= len;
+  }
+  return {line.front(), {1, 0}};
+}
+double polylineLength(const std::vector<Eigen::Vector2d>& line) {
+  double l = 0;
+  for (std::size_t k = 1; k < line.size(); ++k) l += (line[k] - line[k - 1]).norm();
+  return l;
+}
+
+Box3D makeBox(const Eigen::Vector2d& centre, double z0, const Eigen::Vector2d& dir, double length, double width,
+              double height) {
+  Box3D b;
+  b.center = Eigen::Vector3d(centre.x(), centre.y(), z0 + 0.5 * height);
+  b.size = Eigen::Vector3d(length, width, height);
+  b.rotation = quaternionFromYaw(std::atan2(dir.y(), dir.x()));
+  return b;
+}
+
+WorldPart part(const Box3D& b, std::uint8_t label, std::uint8_t lidarseg, float intensity) {
+  return WorldPart{b, label, lidarseg, intensity};
+}
+
+// Footprint corners (and centre) of a box lie on terrain, away from what was placed before.
+class Placement {
+ public:
+  Placement(const GroundMap& g) : ground_(g) {}
+  bool free(const Box3D& b, double clearance) const {
+    Box3D grown = b;
+    grown.size.head<2>() += Eigen::Vector2d::Constant(2 * clearance);
+    const auto c = grown.bevCorners();
+    for (int k = 0; k < 4; ++k) {
+      if (ground_.at(c(0, k), c(1, k)) != openocc::kTerrain) return false;
+    }
+    if (ground_.at(b.center.x(), b.center.y()) != openocc::kTerrain) return false;
+    for (const auto& o : placed_) {
+      if ((o.center.head<2>() - b.center.head<2>()).norm() <
+          0.5 * (o.size.head<2>().norm() + grown.size.head<2>().norm())) {
+        if (overlaps(o, grown)) return false;
+      }
+    }
+    return true;
+  }
+  void add(const Box3D& b) { placed_.push_back(b); }
+
+ private:
+  // Separating-axis test of two footprints.
+  static bool overlaps(const Box3D& a, const Box3D& b) {
+    const auto ca = a.bevCorners(), cb = b.bevCorners();
+    for (const auto* poly : {&ca, &cb}) {
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector2d e = poly->col((k + 1) % 4) - poly->col(k);
+        const Eigen::Vector2d n(-e.y(), e.x());
+        double amin = 1e30, amax = -1e30, bmin = 1e30, bmax = -1e30;
+        for (int m = 0; m < 4; ++m) {
+          amin = std::min(amin, n.dot(ca.col(m)));
+          amax = std::max(amax, n.dot(ca.col(m)));
+          bmin = std::min(bmin, n.dot(cb.col(m)));
+          bmax = std::max(bmax, n.dot(cb.col(m)));
+        }
+        if (amax < bmin || bmax < amin) return false;
+      }
+    }
+    return true;
+  }
+  const GroundMap& ground_;
+  std::vector<Box3D> placed_;
+};
+
+}  // namespace
+
+World buildWorld(const SumoNet& net, const WorldParams& p) {
+  using namespace openocc;
+  World world;
+  world.ground = GroundMap(net.min - Eigen::Vector2d::Constant(p.margin), net.max + Eigen::Vector2d::Constant(p.margin),
+                           p.ground_resolution, kTerrain);
+  GroundMap& g = world.ground;
+  // Ground: junctions and vehicle lanes are driveable, pedestrian lanes and walking areas sidewalk,
+  // crossings driveable (painted on the road); later fills win.
+  for (const auto& j : net.junctions) g.fillPolygon(j.shape, kDriveableSurface);
+  for (const auto& e : net.edges) {
+    for (const auto& l : e.lanes) {
+      if (e.function == "walkingarea") {
+        g.fillPolygon(l.shape, kSidewalk);
+      } else if (e.function == "crossing") {
+        continue;
+      } else {
+        g.fillStrip(l.shape, l.width, l.pedestrian_only ? kSidewalk : kDriveableSurface);
+      }
+    }
+  }
+  for (const auto& e : net.edges) {
+    if (e.function != "crossing") continue;
+    for (const auto& l : e.lanes) g.fillStrip(l.shape, l.width, kDriveableSurface);
+  }
+
+  Random rng(p.seed);
+  Placement placement(g);
+  int next_id = 0;
+  auto newId = [&](const char* kind) { return std::string(kind) + "-" + std::to_string(next_id++); };
+  const std::uint8_t seg_manmade = 28, seg_vegetation = 30, seg_barrier = 9, seg_cone = 12;
+
+  for (const auto& e : net.edges) {
+    if (!e.isNormal() || e.lanes.empty()) continue;
+    // Lane 0 is the rightmost: a sidewalk where the net has them.
+    const SumoLane& outer = e.lanes.front();
+    const SumoLane* rightmost_road = nullptr;
+    for (const auto& l : e.lanes) {
+      if (!l.pedestrian_only) {
+        rightmost_road = &l;
+        break;
+      }
+    }
+    if (!rightmost_road) continue;
+    const double length = polylineLength(outer.shape);
+    // Dividers between this edge's vehicle lanes; the carriageway's right border.
+    for (std::size_t k = 1; k < e.lanes.size(); ++k) {
+      if (e.lanes[k - 1].pedestrian_only || e.lanes[k].pedestrian_only) continue;
+      std::vector<Eigen::Vector2d> div;
+      for (std::size_t m = 0; m < e.lanes[k].shape.size() && m < e.lanes[k - 1].shape.size(); ++m) {
+        div.push_back(0.5 * (e.lanes[k].shape[m] + e.lanes[k - 1].shape[m]));
+      }
+      world.lane_dividers.push_back(div);
+    }
+    {
+      std::vector<Eigen::Vector2d> border;
+      for (double s = 0; s <= polylineLength(rightmost_road->shape); s += 5) {
+        const Station st = stationAt(rightmost_road->shape, s);
+        border.push_back(st.point + Eigen::Vector2d(st.dir.y(), -st.dir.x()) * (0.5 * rightmost_road->width));
+      }
+      world.road_edges.push_back(border);
+    }
+    const double outer_edge = 0.5 * outer.width;  // from the outer lane's centre to its right border
+    auto right = [](const Station& st) { return Eigen::Vector2d(st.dir.y(), -st.dir.x()); };
+
+    // Buildings beyond the sidewalk.
+    for (double s = rng.uniform(0, 8); s < length;) {
+      const double bl = rng.uniform(p.building_length[0], p.building_length[1]);
+      const double depth = rng.uniform(p.building_depth[0], p.building_depth[1]);
+      const double height = rng.uniform(p.building_height[0], p.building_height[1]);
+      const double setback = rng.uniform(p.building_setback[0], p.building_setback[1]);
+      const Station st = stationAt(outer.shape, s + 0.5 * bl);
+      const Eigen::Vector2d c = st.point + right(st) * (outer_edge + setback + 0.5 * depth);
+      const Box3D b = makeBox(c, 0.0, st.dir, bl, depth, height);
+      if (rng.bernoulli(p.building_probability) && placement.free(b, 0.5)) {
+        placement.add(b);
+        world.objects.push_back({newId("building"), "static.manmade", {part(b, kManmade, seg_manmade, 40.f)}, {}});
+      }
+      s += bl + rng.uniform(p.building_gap[0], p.building_gap[1]);
+    }
+    // Trees at the outer edge of the sidewalk, canopies over the kerb.
+    for (double s = rng.uniform(2, 8); s < length - 2; s += rng.uniform(p.tree_spacing[0], p.tree_spacing[1])) {
+      if (!rng.bernoulli(p.tree_probability)) continue;
+      const Station st = stationAt(outer.shape, s);
+      const Eigen::Vector2d trunk_xy = st.point + right(st) * (outer_edge - 0.35);
+      const double trunk_h = rng.uniform(2.2, 3.2), canopy = rng.uniform(p.canopy_diameter[0], p.canopy_diameter[1]);
+      const Box3D trunk = makeBox(trunk_xy, 0.0, st.dir, 0.35, 0.35, trunk_h);
+      const Box3D crown = makeBox(trunk_xy, trunk_h, st.dir, canopy, canopy, rng.uniform(2.0, 4.0));
+      world.objects.push_back({newId("tree"), "static.vegetation",
+                               {part(trunk, kVegetation, seg_vegetation, 25.f), part(crown, kVegetation, seg_vegetation, 15.f)},
+                               {}});
+    }
+    // Street lights on the kerb side of the sidewalk, arms over the road.
+    for (double s = rng.uniform(5, p.pole_spacing); s < length - 5; s += p.pole_spacing) {
+      const Station st = stationAt(outer.shape, s);
+      const Eigen::Vector2d base = st.point - right(st) * (outer_edge - 0.3);
+      const Box3D pole = makeBox(base, 0.0, st.dir, 0.2, 0.2, 6.5);
+      const Box3D arm = makeBox(base - right(st) * 1.4, 6.2, st.dir, 0.15, 2.8, 0.15);
+      world.objects.push_back({newId("pole"), "static.manmade",
+                               {part(pole, kManmade, seg_manmade, 60.f), part(arm, kManmade, seg_manmade, 60.f)}, {}});
+    }
+    // A sign before the junction the edge leads to.
+    if (length > 20 && rng.bernoulli(p.sign_probability)) {
+      const Station st = stationAt(outer.shape, length - 6);
+      const Eigen::Vector2d base = st.point - right(st) * (outer_edge - 0.4);
+      const Box3D post = makeBox(base, 0.0, st.dir, 0.08, 0.08, 2.2);
+      const Box3D plate = makeBox(base, 2.2, st.dir, 0.05, 0.75, 0.75);
+      world.objects.push_back({newId("sign"), "static.manmade",
+                               {part(post, kManmade, seg_manmade, 80.f), part(plate, kManmade, seg_manmade, 200.f)}, {}});
+    }
+    // Construction zones: cones and barriers along the right border of the road, reaching up to
+    // 0.6 m into the outer lane (SUMO's traffic keeps to the lane centre and passes them).
+    const double road_length = polylineLength(rightmost_road->shape);
+    const double expected = road_length / 1000.0 * p.construction_zones_per_km;
+    if (road_length > 40 && rng.bernoulli(std::min(1.0, expected))) {
+      const double zone = rng.uniform(10, 20), s0 = rng.uniform(10, std::max(10.0, road_length - zone - 10));
+      const double intrude = rng.uniform(0.2, 0.6);
+      const double offset = 0.5 * rightmost_road->width - intrude;  // from the lane centre to the right
+      for (double s = s0; s < s0 + zone; s += 2.5) {
+        const Station st = stationAt(rightmost_road->shape, s);
+        const bool cone = static_cast<int>((s - s0) / 2.5) % 2 == 0;
+        const Eigen::Vector2d c = st.point + right(st) * (offset + (cone ? 0.2 : 0.25));
+        if (cone) {
+          const Box3D b = makeBox(c, 0.0, st.dir, 0.4, 0.4, 0.7);
+          world.objects.push_back({newId("cone"), "movable_object.trafficcone", {part(b, kTrafficCone, seg_cone, 120.f)}, b});
+        } else {
+          const Box3D b = makeBox(c, 0.0, st.dir, 2.0, 0.5, 1.0);
+          world.objects.push_back({newId("barrier"), "movable_object.barrier", {part(b, kBarrier, seg_barrier, 90.f)}, b});
+        }
+      }
+    }
+  }
+  for (auto& o : world.objects) {
+    for (auto& pt : o.parts) pt.box.category = o.category;
+    if (o.annotation) {
+      o.annotation->category = o.category;
+      o.annotation->token = o.id;
+      o.annotation->velocity = Eigen::Vector3d::Zero();
+    }
+  }
+  return world;
+}
+
+}  // namespace occloop

@@ -1,0 +1,104 @@
+#pragma once
+// The 3-D world the synthetic logs and the closed loop run in: a flat ground whose class comes
+// from the SUMO net (driveable surface, sidewalks, other flat, terrain) and static objects built
+// around it by a seeded procedural placement (buildings, walls, poles, signs, trees with canopies
+// that may overhang the road, construction zones with cones and barriers). Every object is a
+// union of oriented boxes with a class; objects of detection classes also carry an annotation box.
+// World frame = SUMO net frame (x east, y north, z up; the ground at z = 0).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/geometry/box.hpp"
+#include "sim/world/sumo_net.hpp"
+
+namespace occloop {
+
+struct WorldPart {
+  Box3D box;                  // world frame
+  std::uint8_t label = 14;    // OpenOcc class
+  std::uint8_t lidarseg = 28;  // nuScenes lidarseg category index
+  float intensity = 30.f;     // LiDAR return intensity (0-255)
+};
+
+struct WorldObject {
+  std::string id;
+  std::string category;           // nuScenes category name, e.g. "static.manmade", "movable_object.barrier"
+  std::vector<WorldPart> parts;
+  std::optional<Box3D> annotation;  // for detection classes (barriers, cones)
+};
+
+// Ground classes on a regular raster.
+class GroundMap {
+ public:
+  GroundMap() = default;
+  GroundMap(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double resolution, std::uint8_t fill);
+  std::uint8_t at(double x, double y) const;  // OpenOcc label; terrain outside the map
+  bool isDrivable(double x, double y) const;
+  void fillPolygon(const std::vector<Eigen::Vector2d>& polygon, std::uint8_t label);
+  // Fills a polyline thickened to `width` (a lane from its centre line).
+  void fillStrip(const std::vector<Eigen::Vector2d>& line, double width, std::uint8_t label);
+  const Eigen::Vector2d& min() const { return min_; }
+  double resolution() const { return res_; }
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  std::vector<std::int64_t> classCounts() const;  // per OpenOcc label
+
+ private:
+  Eigen::Vector2d min_ = Eigen::Vector2d::Zero();
+  double res_ = 0.2;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint8_t> labels_;
+};
+
+struct WorldParams {
+  double ground_resolution = 0.2;  // m
+  double margin = 40.0;            // terrain beyond the net's bounds (m)
+  // Buildings along both sides of every road, set back from the sidewalk.
+  double building_probability = 0.8;
+  std::array<double, 2> building_length = {8, 25}, building_depth = {8, 16}, building_height = {4, 18};
+  std::array<double, 2> building_gap = {2, 10}, building_setback = {1.5, 5};
+  // Trees on the outer edge of sidewalks; canopies reach over the kerb.
+  std::array<double, 2> tree_spacing = {7, 14};
+  std::array<double, 2> canopy_diameter = {3, 6};
+  double tree_probability = 0.7;
+  // Street lights (pole + arm over the road) and signs near junctions.
+  double pole_spacing = 30;
+  double sign_probability = 0.5;
+  // Construction zones: a row of cones and barriers closing part of the outer lane.
+  double construction_zones_per_km = 6;
+  std::uint64_t seed = 1;
+  template <class A>
+  void visit(A& a) {
+    a("ground_resolution", ground_resolution);
+    a("margin", margin);
+    a("building_probability", building_probability);
+    a("building_length", building_length);
+    a("building_depth", building_depth);
+    a("building_height", building_height);
+    a("building_gap", building_gap);
+    a("building_setback", building_setback);
+    a("tree_spacing", tree_spacing);
+    a("canopy_diameter", canopy_diameter);
+    a("tree_probability", tree_probability);
+    a("pole_spacing", pole_spacing);
+    a("sign_probability", sign_probability);
+    a("construction_zones_per_km", construction_zones_per_km);
+    a("seed", seed);
+  }
+};
+
+struct World {
+  GroundMap ground;
+  std::vector<WorldObject> objects;
+  std::vector<std::vector<Eigen::Vector2d>> lane_dividers;  // between lanes of one edge
+  std::vector<std::vector<Eigen::Vector2d>> road_edges;     // outer borders of the carriageway
+};
+
+// Deterministic for a net and params (the placement draws from a generator seeded by params.seed).
+World buildWorld(const SumoNet& net, const WorldParams& params);
+
+}  // namespace occloop
