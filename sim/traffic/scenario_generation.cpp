@@ -72,10 +72,42 @@ std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerat
   if (!fs::exists(net_file)) throw std::runtime_error("generateRoutes: net not found: " + net_file.string());
   const std::string python = "python3 " + quote(sumoTool("randomTrips.py").string());
   std::vector<fs::path> out;
+  // Vehicle types: dimensions per type (SUMO's length and width cover the full extent).
+  struct TypeDims {
+    const char* vclass;
+    double length, width, height;
+  };
+  const std::map<std::string, TypeDims> dims = {
+      {"car", {"passenger", 4.6, 1.9, 1.5}},        {"truck", {"truck", 8.5, 2.5, 3.4}},
+      {"truck_pipes", {"truck", 11.0, 2.5, 3.0}},   {"bus", {"bus", 12.0, 2.55, 3.2}},
+      {"trailer", {"trailer", 14.0, 2.55, 3.6}},    {"trailer_overhang", {"trailer", 12.5, 2.5, 2.2}},
+      {"construction_crane", {"truck", 10.5, 2.5, 3.2}}, {"motorcycle", {"motorcycle", 2.2, 0.9, 1.4}},
+      {"bicycle", {"bicycle", 1.8, 0.65, 1.7}}};
+  std::ostringstream types;
+  types << "<additional>\n  <vTypeDistribution id=\"mix\">\n";
+  for (const auto& [name, prob] : p.vehicle_mix) {
+    auto it = dims.find(name);
+    if (it == dims.end()) {
+      std::string known;
+      for (const auto& [n, d] : dims) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("vehicle_mix: unknown vehicle type '" + name + "' (known: " + known + ")");
+    }
+    types << fmt::format("    <vType id=\"{}\" vClass=\"{}\" length=\"{}\" width=\"{}\" height=\"{}\" probability=\"{}\"/>\n",
+                         name, it->second.vclass, it->second.length, it->second.width, it->second.height, prob);
+  }
+  types << "  </vTypeDistribution>\n</additional>\n";
+  const fs::path types_file = stem.string() + ".types.add.xml";
+  std::ofstream(types_file) << types.str();
+  const fs::path ego_file = stem.string() + ".ego.add.xml";
+  std::ofstream(ego_file) << "<additional>\n  <vType id=\"ego\" vClass=\"passenger\" length=\"4.084\" width=\"1.85\" "
+                             "height=\"1.56\" minGap=\"2.0\"/>\n</additional>\n";
+  out.push_back(ego_file);
   const fs::path vehicles = stem.string() + ".rou.xml";
-  runTool(fmt::format("{} -n {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate",
-                      python, quote(net_file.string()), quote(stem.string() + ".trips.xml"), quote(vehicles.string()),
-                      p.begin, p.end, p.vehicle_period, p.fringe_factor, p.seed),
+  runTool(fmt::format("{} -n {} -a {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate "
+                      "--trip-attributes {}",
+                      python, quote(net_file.string()), quote(types_file.string()), quote(stem.string() + ".trips.xml"),
+                      quote(vehicles.string()), p.begin, p.end, p.vehicle_period, p.fringe_factor, p.seed,
+                      quote("type=\"mix\"")),
           stem.string() + ".trips.log", "randomTrips.py (vehicles)");
   out.push_back(vehicles);
   if (p.pedestrians) {

@@ -3,6 +3,7 @@
 // randomTrips.py, both seeded, so the same parameters give the same files.
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,9 +46,17 @@ struct TripGenerationParams {
   bool pedestrians = true;       // person trips (needs sidewalks)
   double pedestrian_period = 2.0;
   double fringe_factor = 5.0;
+  // Vehicle types by probability: every type of sim/world/actor_shapes has a shape; "truck_pipes",
+  // "construction_crane" and "trailer_overhang" are the irregular ones.
+  std::map<std::string, double> vehicle_mix = {{"car", 0.70},         {"truck", 0.07},
+                                               {"truck_pipes", 0.05}, {"bus", 0.04},
+                                               {"trailer", 0.02},     {"trailer_overhang", 0.03},
+                                               {"construction_crane", 0.03}, {"motorcycle", 0.03},
+                                               {"bicycle", 0.03}};
   std::uint64_t seed = 1;
   template <class A>
   void visit(A& a) {
+    a("vehicle_mix", vehicle_mix);
     a("begin", begin);
     a("end", end);
     a("vehicle_period", vehicle_period);
@@ -60,8 +69,9 @@ struct TripGenerationParams {
 
 // Runs netgenerate; throws std::runtime_error with the tool's output when it fails.
 void generateNet(const NetGenerationParams& params, const std::filesystem::path& net_file);
-// Runs randomTrips.py (and duarouter through it) for vehicles, and again for pedestrians when asked.
-// Returns the route files written: <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.
+// Runs randomTrips.py (and duarouter through it) for vehicles of the configured mix, and again for
+// pedestrians when asked. Returns the files to load, in order: <stem>.ego.add.xml (the ego's vType
+// "ego", 4.084 x 1.85 m), <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.
 std::vector<std::filesystem::path> generateRoutes(const std::filesystem::path& net_file, const TripGenerationParams& params,
                                                   const std::filesystem::path& stem);
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "sim/traffic/scenario_generation.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -50,7 +52,7 @@ TEST(SumoFrames, AnglesConvertToYaw) {
 }
 
 TEST_F(TrafficSimTest, RunsVehiclesAndPedestriansDeterministically) {
-  ASSERT_EQ(routes_->size(), 2u);
+  ASSERT_EQ(routes_->size(), 3u);
   const auto a = runTo(30.0, 7);
   const auto b = runTo(30.0, 7);
   ASSERT_FALSE(a.empty());
@@ -68,6 +70,12 @@ TEST_F(TrafficSimTest, RunsVehiclesAndPedestriansDeterministically) {
   }
   EXPECT_GT(persons, 0);
   EXPECT_LT(persons, static_cast<int>(a.size()));
+  // The vehicle mix shows up: more than one vehicle type.
+  std::set<std::string> types;
+  for (const auto& x : a) {
+    if (x.kind == ActorKind::Vehicle) types.insert(x.type_id);
+  }
+  EXPECT_GE(types.size(), 2u);
 }
 
 TEST_F(TrafficSimTest, BodyCentreIsHalfALengthBehindTheFrontBumper) {
@@ -93,7 +101,7 @@ TEST_F(TrafficSimTest, EgoIsPlacedWhereItIsMovedAndCollisionsAreReported) {
   });
   ASSERT_NE(victim, actors.end());
   // Any edge will do for the ego's route: it is placed by moveVehicle from then on.
-  sim->addEgo("ego", {sim->edgeIds().front()}, "DEFAULT_VEHTYPE");
+  sim->addEgo("ego", {sim->edgeIds().front()}, "ego");
   sim->step();
   const Eigen::Vector2d target(60.0, 0.0);
   sim->moveVehicle("ego", target, 0.0, 5.0);
