@@ -8,6 +8,10 @@ occloop_library(occloop_sim
     world/world.cpp
     world/actor_shapes.cpp
     world/voxelizer.cpp
+    sensors/sensor_rig.cpp
+    sensors/ray_caster.cpp
+    sensors/lidar_sim.cpp
+    sensors/camera_visibility.cpp
   PUBLIC
     occloop_core
   PRIVATE

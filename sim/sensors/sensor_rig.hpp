@@ -1,0 +1,70 @@
+#pragma once
+// The sensor rig of the synthetic ego: LIDAR_TOP and six pinhole cameras with nuScenes' real
+// extrinsics and intrinsics (configs/sensors/nuscenes_rig.yaml).
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/geometry/camera.hpp"
+#include "core/geometry/transform.hpp"
+
+namespace occloop {
+
+struct LidarSpec {
+  std::string channel = "LIDAR_TOP";
+  std::array<double, 3> translation = {0.9437130093574524, 0.0, 1.8402299880981445};
+  std::array<double, 4> rotation = {0.7077955191216102, -0.006492242234382663, 0.010646214453855012,
+                                    -0.7063073070696231};
+  int beams = 32;
+  std::array<double, 2> vertical_fov_deg = {-30.67, 10.67};
+  int azimuth_steps = 1084;
+  double max_range_m = 70.0;
+  double range_noise_m = 0.02;
+  double dropout = 0.05;
+  SE3 egoFromLidar() const { return SE3::fromNuScenes(translation, rotation); }
+  template <class A>
+  void visit(A& a) {
+    a("channel", channel);
+    a("translation", translation);
+    a("rotation", rotation);
+    a("beams", beams);
+    a("vertical_fov_deg", vertical_fov_deg);
+    a("azimuth_steps", azimuth_steps);
+    a("max_range_m", max_range_m);
+    a("range_noise_m", range_noise_m);
+    a("dropout", dropout);
+  }
+};
+
+struct CameraSpec {
+  std::string channel;
+  std::array<double, 3> translation{};
+  std::array<double, 4> rotation{1, 0, 0, 0};
+  std::array<double, 9> intrinsic{};
+  int width = 1600, height = 900;
+  PinholeCamera camera(double scale = 1.0) const;
+  template <class A>
+  void visit(A& a) {
+    a.required("channel", channel);
+    a.required("translation", translation);
+    a.required("rotation", rotation);
+    a.required("intrinsic", intrinsic);
+    a("width", width);
+    a("height", height);
+  }
+};
+
+struct SensorRig {
+  LidarSpec lidar;
+  std::vector<CameraSpec> cameras;
+  template <class A>
+  void visit(A& a) {
+    a("lidar", lidar);
+    a("cameras", cameras);
+  }
+  static SensorRig load(const std::filesystem::path& yaml);
+};
+
+}  // namespace occloop

@@ -1,0 +1,106 @@
+#include <gtest/gtest.h>
+
+#include "core/classes/class_tables.hpp"
+#include "sim/sensors/camera_visibility.hpp"
+#include "sim/sensors/lidar_sim.hpp"
+#include "sim/sensors/ray_caster.hpp"
+#include "sim/sensors/sensor_rig.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+WorldPart wall(double x, double y, double length, double width, double height, std::uint8_t label = openocc::kManmade) {
+  WorldPart p;
+  p.box.center = {x, y, 0.5 * height};
+  p.box.size = {length, width, height};
+  p.label = label;
+  p.lidarseg = label == openocc::kManmade ? 28 : 17;
+  p.intensity = 100.f;
+  return p;
+}
+
+TEST(RayScene, HitsTheNearestBoxOrTheGround) {
+  GroundMap ground({-100, -100}, {100, 100}, 0.5, openocc::kDriveableSurface);
+  const RayScene scene({wall(20, 0, 1, 10, 5), wall(30, 0, 1, 10, 5), wall(0, 40, 4, 4, 2)}, &ground, 4.0);
+  const auto h = scene.cast({0, 0, 1}, {1, 0, 0}, 100);
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(h->distance, 19.5, 1e-9);
+  EXPECT_EQ(h->part, 0);
+  const auto back = scene.cast({50, 0, 1}, {-1, 0, 0}, 100);  // from outside the bucket grid
+  ASSERT_TRUE(back);
+  EXPECT_NEAR(back->distance, 19.5, 1e-9);
+  EXPECT_EQ(back->part, 1);
+  const Eigen::Vector3d down = Eigen::Vector3d(1, 0, -1).normalized();
+  const auto g = scene.cast({0, 0, 1}, down, 100);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->part, -1);
+  EXPECT_NEAR(g->distance, std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(g->lidarseg, 24);
+  EXPECT_FALSE(scene.cast({0, 0, 1}, {0, -1, 0}, 100));  // nothing that way, no ground either
+  EXPECT_FALSE(scene.cast({0, 0, 1}, {1, 0, 0}, 10));    // beyond the range
+}
+
+TEST(LidarSim, SweepHasNuScenesDensityAndCountsPointsOnObjects) {
+  GroundMap ground({-100, -100}, {100, 100}, 0.5, openocc::kDriveableSurface);
+  const RayScene scene({wall(15, 0, 4.5, 1.9, 1.6, openocc::kCar), wall(0, 25, 60, 1, 6)}, &ground);
+  const LidarSpec spec;
+  const SE3 world_from_lidar(quaternionFromYaw(0.0), Eigen::Vector3d(0, 0, 1.84));
+  const LidarSweep a = simulateLidar(scene, spec, world_from_lidar, 3), b = simulateLidar(scene, spec, world_from_lidar, 3);
+  EXPECT_EQ(a.rays, 32 * 1084);
+  // Most downward beams reach the ground within range: nuScenes sweeps hold ~34k points.
+  EXPECT_GT(a.cloud.size(), 12000u);
+  EXPECT_EQ(a.cloud.size(), b.cloud.size());
+  EXPECT_EQ(a.cloud.xyz, b.cloud.xyz);  // the same seed gives the same sweep
+  int on_car = 0, on_wall = 0;
+  for (std::size_t i = 0; i < a.cloud.size(); ++i) {
+    on_car += a.part[i] == 0;
+    on_wall += a.part[i] == 1;
+    EXPECT_LE(a.cloud.xyz.col(i).cast<double>().norm(), spec.max_range_m + 0.2);
+  }
+  EXPECT_GT(on_car, 50);
+  EXPECT_GT(on_wall, 200);
+  // Rings 0-31; the top beams (up to +10.67 deg) see only sky above the 6 m wall.
+  EXPECT_EQ(*std::min_element(a.cloud.ring.begin(), a.cloud.ring.end()), 0);
+  EXPECT_GE(*std::max_element(a.cloud.ring.begin(), a.cloud.ring.end()), 28);
+  EXPECT_LE(*std::max_element(a.cloud.ring.begin(), a.cloud.ring.end()), 31);
+}
+
+TEST(CameraVisibility, SeenVoxelsAreMarkedAndThoseBehindAWallAreNot) {
+  OccupancyVolume v(VoxelGridSpec::preset("occ3d"), VolumeFrame::Ego, ClassScheme::OpenOcc);
+  // A wall 10 m ahead, 0.4 m thick, 8 m wide, 4 m high.
+  for (int z = 0; z < 16; ++z) {
+    for (int y = 0; y < 200; ++y) {
+      for (int x = 0; x < 200; ++x) {
+        const Eigen::Vector3d c = v.spec().centerOf({x, y, z});
+        if (std::abs(c.x() - 10.2) < 0.2 && std::abs(c.y()) < 4 && c.z() < 3) v.setLabel(x, y, z, openocc::kManmade);
+      }
+    }
+  }
+  const SensorRig rig = SensorRig::load(testing::projectRoot() / "configs" / "sensors" / "nuscenes_rig.yaml");
+  std::vector<PinholeCamera> cams;
+  for (const auto& c : rig.cameras) cams.push_back(c.camera());
+  markCameraVisibility(v, cams, SE3(), 8);
+  const auto& m = v.cameraMask();
+  auto at = [&](double x, double y, double z) { return m[v.spec().flatIndex(*v.spec().indexOf({x, y, z}))]; };
+  EXPECT_EQ(at(5.0, 0.0, 1.5), 1);   // free air between the front camera and the wall
+  EXPECT_EQ(at(10.2, 0.0, 1.5), 1);  // the wall's face
+  EXPECT_EQ(at(14.0, 0.0, 1.0), 0);  // behind the wall
+  EXPECT_EQ(at(-10.0, 0.0, 1.5), 1); // the back camera sees behind the ego
+  EXPECT_EQ(at(14.0, 0.0, 5.0), 1);  // above the wall's top
+}
+
+TEST(SensorRig, ReadsTheNuScenesRig) {
+  const SensorRig rig = SensorRig::load(testing::projectRoot() / "configs" / "sensors" / "nuscenes_rig.yaml");
+  ASSERT_EQ(rig.cameras.size(), 6u);
+  EXPECT_EQ(rig.cameras[0].channel, "CAM_FRONT");
+  const PinholeCamera front = rig.cameras[0].camera();
+  // The front camera looks along the ego's +x: a point 10 m ahead projects near the image centre.
+  const auto px = front.project(front.ego_from_camera.inverse() * Eigen::Vector3d(10, 0, 1.5));
+  ASSERT_TRUE(px);
+  EXPECT_NEAR(px->pixel.x(), 816, 30);
+  EXPECT_NEAR(rig.lidar.egoFromLidar().translation().z(), 1.84, 1e-3);
+}
+
+}  // namespace
+}  // namespace occloop
