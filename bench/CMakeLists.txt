@@ -7,3 +7,8 @@ add_executable(occloop_bench_planning planning_bench.cpp)
 target_link_libraries(occloop_bench_planning PRIVATE occloop_planning benchmark::benchmark)
 occloop_target_defaults(occloop_bench_planning)
 set_target_properties(occloop_bench_planning PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_executable(occloop_bench_sim sim_bench.cpp)
+target_link_libraries(occloop_bench_sim PRIVATE occloop_sim TBB::tbb benchmark::benchmark)
+occloop_target_defaults(occloop_bench_sim)
+set_target_properties(occloop_bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

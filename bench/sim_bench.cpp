@@ -1,0 +1,100 @@
+// Ray casting, the simulator's hot path: LiDAR sweeps and camera-visibility masks in a generated
+// town (3 x 3 grid of 150 m blocks with buildings, trees, poles and construction zones).
+//
+//   BM_LidarSweep/threads      one 32 x 1084 ray sweep; counter rays_per_s
+//   BM_CameraVisibility        six cameras at a stride of 8 px into the Occ3D grid; rays_per_s
+//   BM_Voxelize                exact occupancy of the OpenOcc v1 grid with traffic
+
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include "sim/sensors/camera_visibility.hpp"
+#include "sim/sensors/lidar_sim.hpp"
+#include "sim/sensors/sensor_rig.hpp"
+#include "sim/traffic/scenario_generation.hpp"
+#include "sim/world/voxelizer.hpp"
+
+namespace {
+using namespace occloop;
+
+struct Town {
+  World world;
+  std::vector<WorldPart> parts;
+  Town() {
+    const auto dir = std::filesystem::temp_directory_path() / "occloop-bench-town";
+    std::filesystem::create_directories(dir);
+    NetGenerationParams p;
+    p.grid_number = 3;
+    p.grid_length = 150;
+    generateNet(p, dir / "grid.net.xml");
+    world = buildWorld(SumoNet::load(dir / "grid.net.xml"), WorldParams{});
+    for (const auto& o : world.objects) parts.insert(parts.end(), o.parts.begin(), o.parts.end());
+    // Traffic: a row of cars along the road the sensors sit on.
+    for (int i = 0; i < 20; ++i) {
+      ActorState a;
+      a.id = "car" + std::to_string(i);
+      a.type_id = i % 5 == 0 ? "truck_pipes" : "car";
+      a.center = {151.6 + (i % 2 ? 3.2 : 0.0), 20.0 + 6.5 * i, 0};
+      a.yaw = M_PI / 2;
+      a.length = i % 5 == 0 ? 11.0 : 4.6;
+      a.width = 1.9;
+      a.height = 1.5;
+      for (const auto& part : actorShape(a).parts) parts.push_back(part);
+    }
+  }
+};
+
+const Town& town() {
+  static Town t;
+  return t;
+}
+
+void BM_LidarSweep(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
+  const RayScene scene(town().parts, &town().world.ground);
+  const LidarSpec spec;
+  const SE3 pose(quaternionFromYaw(M_PI / 2), Eigen::Vector3d(148.4, 75, 1.84));
+  std::size_t points = 0;
+  for (auto _ : state) {
+    const LidarSweep s = simulateLidar(scene, spec, pose, 1);
+    points = s.cloud.size();
+    benchmark::DoNotOptimize(points);
+  }
+  state.counters["rays_per_s"] = benchmark::Counter(double(spec.beams * spec.azimuth_steps) * state.iterations(),
+                                                     benchmark::Counter::kIsRate);
+  state.counters["points"] = double(points);
+}
+BENCHMARK(BM_LidarSweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_CameraVisibility(benchmark::State& state) {
+  const SensorRig rig = SensorRig::load("configs/sensors/nuscenes_rig.yaml");
+  std::vector<PinholeCamera> cams;
+  for (const auto& c : rig.cameras) cams.push_back(c.camera());
+  VoxelizeRequest r;
+  r.spec = VoxelGridSpec::preset("occ3d");
+  r.world_from_volume = SE3(quaternionFromYaw(M_PI / 2), Eigen::Vector3d(148.4, 75, 0));
+  OccupancyVolume v = voxelize(town().world, {}, r);
+  for (auto _ : state) {
+    v.dropCameraMask();
+    markCameraVisibility(v, cams, SE3(), 8);
+    benchmark::DoNotOptimize(v.cameraMask().data());
+  }
+  const double rays = 6.0 * (1600 / 8) * (900 / 8 + 1);
+  state.counters["rays_per_s"] = benchmark::Counter(rays * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CameraVisibility)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Voxelize(benchmark::State& state) {
+  VoxelizeRequest r;
+  r.spec = VoxelGridSpec::preset("openocc_v1");
+  r.world_from_volume = SE3(quaternionFromYaw(M_PI / 2), Eigen::Vector3d(148.4, 75, 1.84));
+  for (auto _ : state) {
+    OccupancyVolume v = voxelize(town().world, {}, r);
+    benchmark::DoNotOptimize(v.labels().data());
+  }
+}
+BENCHMARK(BM_Voxelize)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
