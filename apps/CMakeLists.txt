@@ -5,8 +5,9 @@ add_executable(occloop
   cmd_convert_occ.cpp
   cmd_render_occ.cpp
   cmd_plan_viz.cpp
+  cmd_synth.cpp
   registries.cpp
 )
-target_link_libraries(occloop PRIVATE occloop_core occloop_perception occloop_planning occloop_gru occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(occloop PRIVATE occloop_core occloop_perception occloop_planning occloop_gru occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 occloop_target_defaults(occloop)
 set_target_properties(occloop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

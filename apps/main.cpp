@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       occloop::apps::addConvertOccCommand(app),
       occloop::apps::addRenderOccCommand(app),
       occloop::apps::addPlanVizCommand(app),
+      occloop::apps::addSynthCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -12,8 +12,9 @@ occloop_library(occloop_sim
     sensors/ray_caster.cpp
     sensors/lidar_sim.cpp
     sensors/camera_visibility.cpp
+    synth/synth_logs.cpp
   PUBLIC
-    occloop_core
+    occloop_core nlohmann_json::nlohmann_json
   PRIVATE
     SUMO::libsumocpp TBB::tbb pugixml::pugixml
 )

@@ -258,12 +258,13 @@ OpenOccV1Files writeOpenOccV1(const fs::path& prefix, const OccupancyVolume& v) 
   }
   const OpenOccV1Files files = OpenOccV1Files::fromPath(prefix);
   if (files.occ.has_parent_path()) fs::create_directories(files.occ.parent_path());
-  std::vector<std::int64_t> rows;
+  // int32 rows and indices: flat indices of a 200 x 200 x 16 grid fit, and the files halve.
+  std::vector<std::int32_t> rows;
   std::vector<float> flow;
   const std::uint8_t free = v.freeLabel();
   for (std::size_t i = 0; i < v.labels().size(); ++i) {
     if (v.labels()[i] == free) continue;
-    rows.push_back(static_cast<std::int64_t>(i));
+    rows.push_back(static_cast<std::int32_t>(i));
     rows.push_back(v.labels()[i]);
     if (v.hasFlow()) {
       flow.push_back(v.flow()[i].x());
@@ -274,9 +275,9 @@ OpenOccV1Files writeOpenOccV1(const fs::path& prefix, const OccupancyVolume& v) 
   writeNpy(files.occ, NpyArray::from({n, 2}, rows));
   if (v.hasFlow()) writeNpy(files.flow, NpyArray::from({n, 2}, flow));
   if (v.hasCameraMask()) {
-    std::vector<std::int64_t> invalid;
+    std::vector<std::int32_t> invalid;
     for (std::size_t i = 0; i < v.cameraMask().size(); ++i) {
-      if (!v.cameraMask()[i]) invalid.push_back(static_cast<std::int64_t>(i));
+      if (!v.cameraMask()[i]) invalid.push_back(static_cast<std::int32_t>(i));
     }
     writeNpy(files.invalid, NpyArray::from({invalid.size()}, invalid));
   }

@@ -163,6 +163,15 @@ std::vector<TrafficCollision> TrafficSim::collisions() const {
 
 int TrafficSim::expectedVehicles() const { return libsumo::Simulation::getMinExpectedNumber(); }
 
+TrafficSim::Route TrafficSim::findRoute(const std::string& from, const std::string& to, const std::string& type) const {
+  try {
+    const libsumo::TraCIStage stage = libsumo::Simulation::findRoute(from, to, type);
+    return {stage.edges, stage.length};
+  } catch (const libsumo::TraCIException&) {
+    return {};
+  }
+}
+
 std::vector<std::string> TrafficSim::edgeIds() const {
   std::vector<std::string> out;
   for (const auto& e : libsumo::Edge::getIDList()) {

@@ -85,6 +85,12 @@ class TrafficSim {
   std::vector<TrafficCollision> collisions() const;
   int expectedVehicles() const;  // still to depart or running
   std::vector<std::string> edgeIds() const;  // the net's edges, internal (junction) edges excluded
+  // The fastest route between two edges for a vehicle type; empty when there is none.
+  struct Route {
+    std::vector<std::string> edges;
+    double length = 0.0;
+  };
+  Route findRoute(const std::string& from_edge, const std::string& to_edge, const std::string& type_id) const;
 
   // The ego: a vehicle of type `type_id` on the route of edges, inserted now. With `external`
   // set, SUMO neither drives it nor keeps its speed safe: moveEgo places it every step.

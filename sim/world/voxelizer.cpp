@@ -18,11 +18,15 @@ void voxelizeParts(const std::vector<WorldPart>& parts, const SE3& volume_from_w
     if ((i0.array() > i1.array()).any()) continue;
     const Eigen::Matrix3d local_from_volume = b.rotation.conjugate().toRotationMatrix();
     const Eigen::Vector3d half = 0.5 * b.size;
+    const Eigen::Vector3d inner = (half.array() - double(part.shell)).matrix();
     for (int z = i0.z(); z <= i1.z(); ++z) {
       for (int y = i0.y(); y <= i1.y(); ++y) {
         for (int x = i0.x(); x <= i1.x(); ++x) {
           const Eigen::Vector3d l = local_from_volume * (spec.centerOf({x, y, z}) - b.center);
           if (std::abs(l.x()) > half.x() || std::abs(l.y()) > half.y() || std::abs(l.z()) > half.z()) continue;
+          if (part.shell > 0 && std::abs(l.x()) < inner.x() && std::abs(l.y()) < inner.y() && std::abs(l.z()) < inner.z()) {
+            continue;  // inside a shell
+          }
           const std::int64_t flat = spec.flatIndex(x, y, z);
           volume.labels()[flat] = part.label;
           if (with_flow) volume.enableFlow()[flat] = flow;

@@ -229,7 +229,9 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
       const Box3D b = makeBox(c, 0.0, st.dir, bl, depth, height);
       if (rng.bernoulli(p.building_probability) && placement.free(b, 0.5)) {
         placement.add(b);
-        world.objects.push_back({newId("building"), "static.manmade", {part(b, kManmade, seg_manmade, 40.f)}, {}});
+        WorldPart walls = part(b, kManmade, seg_manmade, 40.f);
+        walls.shell = 1.0f;  // the occupancy of a building is its walls and roof, not its inside
+        world.objects.push_back({newId("building"), "static.manmade", {walls}, {}});
       }
       s += bl + rng.uniform(p.building_gap[0], p.building_gap[1]);
     }

@@ -22,6 +22,8 @@ struct WorldPart {
   std::uint8_t label = 14;    // OpenOcc class
   std::uint8_t lidarseg = 28;  // nuScenes lidarseg category index
   float intensity = 30.f;     // LiDAR return intensity (0-255)
+  // Voxelized as a shell of this thickness (m) instead of solid (buildings); 0 = solid.
+  float shell = 0.f;
 };
 
 struct WorldObject {

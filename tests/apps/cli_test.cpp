@@ -101,6 +101,47 @@ TEST(Cli, PlanVizDrawsAPlanOnOccupancyAndOnBoxes) {
   EXPECT_NE(bad.out.find("needs --occupancy FILE or --dataroot DIR"), std::string::npos) << bad.out;
 }
 
+// FNV-1a over every file's relative path and bytes, in path order.
+std::string treeHash(const std::filesystem::path& root) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
+    const auto rel = std::filesystem::relative(e.path(), root);
+    if (e.is_regular_file() && rel.string().rfind(".parts", 0) != 0) files.push_back(rel);
+  }
+  std::sort(files.begin(), files.end());
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&](const std::string& bytes) {
+    for (unsigned char c : bytes) {
+      h ^= c;
+      h *= 1099511628211ULL;
+    }
+  };
+  for (const auto& f : files) {
+    mix(f.string());
+    mix(testing::readText(root / f));
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// The tiny synthetic set is byte-identical in two processes with different thread counts, and
+// matches the golden hash committed here (regenerate it deliberately when generation changes).
+TEST(Cli, SynthIsDeterministicAcrossProcessesAndThreads) {
+  const std::string kGolden = "bd93827f355603c6";  // Debian 12: SUMO 1.15, GCC 12
+  testing::TempDir dir;
+  const std::string config = (testing::projectRoot() / "configs/synth/tiny.yaml").string();
+  const CliRun a = occloop("synth --config " + config + " --out " + (dir / "a").string() + " --threads 1");
+  ASSERT_EQ(a.code, 0) << a.out;
+  const CliRun b = occloop("synth --config " + config + " --out " + (dir / "b").string() + " --threads 2");
+  ASSERT_EQ(b.code, 0) << b.out;
+  const std::string ha = treeHash(dir / "a"), hb = treeHash(dir / "b");
+  EXPECT_EQ(ha, hb);
+  EXPECT_EQ(ha, kGolden) << "the tiny set changed; if intended, set kGolden to " << ha;
+  const CliRun info = occloop("info " + (dir / "a").string() + " --version v1.0-synth");
+  EXPECT_NE(info.out.find("problems: none"), std::string::npos) << info.out;
+}
+
 TEST(Cli, ConvertOccRoundTripsOcc3dThroughOpenOccV1) {
   const auto root = testing::fixture("occ3d-1frame");
   if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("occ3d-1frame");

@@ -105,6 +105,7 @@ TEST(OpenOccV1, SparseFilesFollowTheReference) {
   writeOpenOccV1(tmp / "000", v);
   const NpyArray occ = readNpy(tmp / "000_occ.npy");
   ASSERT_EQ(occ.shape, (std::vector<std::size_t>{2, 2}));
+  EXPECT_EQ(occ.dtype, DType::I32);
   const auto rows = occ.toVector<std::int64_t>();
   EXPECT_EQ(rows[0], 2 * 40000 + 7 * 200 + 3);
   EXPECT_EQ(rows[1], openocc::kCar);

@@ -1,0 +1,20 @@
+# The embedded default set of the main job: enough scenes for planning statistics (>= 1,500 key
+# frames with 6 future key frames each), key-frame LiDAR and exact occupancy, no camera images or
+# intermediate sweeps, so that it generates quickly.
+version: v1.0-synth
+scenes: 40
+scene_seconds: 20.0
+warmup_seconds: 40.0
+keyframe_interval: 0.5
+sweeps: false
+val_fraction: 0.25
+annotation_policy: body
+annotation_range_m: 60.0
+sensor_rig: configs/sensors/nuscenes_rig.yaml
+seed: 1
+net: {kind: grid, grid_number: 4, grid_length: 150, lanes: 2}
+trips: {vehicle_period: 0.6, pedestrian_period: 2.0}
+world: {construction_zones_per_km: 8}
+# Camera-visibility masks cost ~50 ms and ~2 MB a key frame; the planning comparison does not use
+# them (configs/synth/perception.yaml writes them).
+camera_visibility: false

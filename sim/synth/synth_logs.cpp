@@ -1,0 +1,527 @@
+#include "sim/synth/synth_logs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/classes/class_tables.hpp"
+#include "core/config/yaml_config.hpp"
+#include "core/formats/file_io.hpp"
+#include "core/formats/image_io.hpp"
+#include "core/formats/json_io.hpp"
+#include "core/formats/lidar_io.hpp"
+#include "core/formats/nuscenes/can_bus.hpp"
+#include "core/formats/nuscenes/map_expansion.hpp"
+#include "core/formats/nuscenes/table_io.hpp"
+#include "core/formats/occupancy_io.hpp"
+#include "core/log/log.hpp"
+#include "core/math/random.hpp"
+#include "sim/sensors/camera_visibility.hpp"
+#include "sim/sensors/lidar_sim.hpp"
+#include "sim/sensors/sensor_rig.hpp"
+#include "sim/world/actor_shapes.hpp"
+#include "sim/world/voxelizer.hpp"
+
+namespace occloop {
+namespace fs = std::filesystem;
+using nuscenes::Token;
+
+namespace {
+
+// The ego's rear axle lies this far behind its body centre (the planner's footprint convention).
+constexpr double kRearAxleToCenter = 1.44;
+constexpr std::int64_t kEpochUs = 1'700'000'000'000'000;
+
+const std::vector<std::string> kAttributes = {"vehicle.moving",      "vehicle.stopped",
+                                              "vehicle.parked",      "cycle.with_rider",
+                                              "cycle.without_rider", "pedestrian.sitting_lying_down",
+                                              "pedestrian.standing", "pedestrian.moving"};
+
+Token tok(const std::string& name) { return Token::fromName(name); }
+
+std::array<double, 3> arr3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+fs::path resolvePath(const std::string& p, const fs::path& config_dir) {
+  if (fs::path(p).is_absolute() || fs::exists(p)) return p;
+  for (fs::path d = fs::absolute(config_dir); !d.empty(); d = d.parent_path()) {
+    if (fs::exists(d / p)) return d / p;
+    if (d == d.parent_path()) break;
+  }
+  throw std::runtime_error("file not found: " + p + " (relative to the working directory or " + config_dir.string() +
+                           ")");
+}
+
+// Tables shared by every scene (identical rows; deduplicated at assembly).
+void addSharedTables(nuscenes::Tables& t, const SensorRig& rig) {
+  for (int i = 0; i < lidarseg::kNumCategories; ++i) {
+    const std::string name(lidarseg::kCategoryNames[i]);
+    t.category.push_back({tok("category/" + name), name, "synthetic " + name, i});
+  }
+  for (const auto& a : kAttributes) t.attribute.push_back({tok("attribute/" + a), a, a});
+  const char* levels[] = {"v0-40", "v40-60", "v60-80", "v80-100"};
+  const char* descr[] = {"visibility of whole object is between 0 and 40%", "visibility of whole object is between 40 and 60%",
+                         "visibility of whole object is between 60 and 80%", "visibility of whole object is between 80 and 100%"};
+  for (int i = 0; i < 4; ++i) t.visibility.push_back({Token::fromString(std::to_string(i + 1)), levels[i], descr[i]});
+  t.sensor.push_back({tok("sensor/" + rig.lidar.channel), rig.lidar.channel, "lidar"});
+  for (const auto& c : rig.cameras) t.sensor.push_back({tok("sensor/" + c.channel), c.channel, "camera"});
+}
+
+std::string attributeOf(const ActorShape& s, double speed) {
+  if (s.category.rfind("human.pedestrian", 0) == 0) return speed > 0.3 ? "pedestrian.moving" : "pedestrian.standing";
+  if (s.category == "vehicle.bicycle" || s.category == "vehicle.motorcycle") return "cycle.with_rider";
+  return speed > 0.5 ? "vehicle.moving" : "vehicle.stopped";
+}
+
+// The map expansion of a town: drivable areas (junctions and carriageways), lanes, walkways, dividers.
+nuscenes::MapExpansion mapExpansionOf(const SumoNet& net, const World& world) {
+  nuscenes::MapExpansion m;
+  m.version = "1.3";
+  int id = 0;
+  auto polygonOf = [&](const std::vector<Eigen::Vector2d>& exterior) {
+    const std::string token = "polygon-" + std::to_string(id++);
+    m.polygons[token] = {token, exterior, {}};
+    return token;
+  };
+  auto strip = [](const std::vector<Eigen::Vector2d>& line, double width) {
+    std::vector<Eigen::Vector2d> left, right;
+    for (std::size_t k = 0; k < line.size(); ++k) {
+      const Eigen::Vector2d d = (k + 1 < line.size() ? line[k + 1] - line[k] : line[k] - line[k - 1]).normalized();
+      const Eigen::Vector2d n(-d.y(), d.x());
+      left.push_back(line[k] + 0.5 * width * n);
+      right.push_back(line[k] - 0.5 * width * n);
+    }
+    std::reverse(right.begin(), right.end());
+    left.insert(left.end(), right.begin(), right.end());
+    return left;
+  };
+  nuscenes::MapRecord drivable{"drivable-area", {}, "", {}, {}};
+  for (const auto& j : net.junctions) {
+    if (j.shape.size() >= 3) drivable.polygon_tokens.push_back(polygonOf(j.shape));
+  }
+  for (const auto& e : net.edges) {
+    if (!e.isNormal()) continue;
+    for (const auto& l : e.lanes) {
+      const std::string poly = polygonOf(strip(l.shape, l.width));
+      if (l.pedestrian_only) {
+        m.layers["walkway"].push_back({"walkway-" + l.id, {poly}, "", {}, {}});
+      } else {
+        drivable.polygon_tokens.push_back(poly);
+        m.layers["lane"].push_back({"lane-" + l.id, {poly}, "", {{"lane_type", "CAR"}},
+                                    {{"from_edge_line_token", "null"}, {"to_edge_line_token", "null"},
+                                     {"left_lane_divider_segments", "[]"}, {"right_lane_divider_segments", "[]"}}});
+      }
+    }
+  }
+  m.layers["drivable_area"].push_back(drivable);
+  for (std::size_t k = 0; k < world.lane_dividers.size(); ++k) {
+    const std::string line = "line-" + std::to_string(k);
+    m.lines[line] = {line, world.lane_dividers[k]};
+    m.layers["lane_divider"].push_back({"lane-divider-" + std::to_string(k), {}, line, {}, {{"lane_divider_segments", "[]"}}});
+  }
+  return m;
+}
+
+// The semantic prior PNG of the map table: drivable area at 0.1 m per pixel (255 drivable).
+void writeSemanticPrior(const World& world, const fs::path& file) {
+  const double res = 0.1;
+  const GroundMap& g = world.ground;
+  ImageGray img;
+  img.width = static_cast<int>(g.nx() * g.resolution() / res);
+  img.height = static_cast<int>(g.ny() * g.resolution() / res);
+  img.pixels.resize(static_cast<std::size_t>(img.width) * img.height);
+  for (int r = 0; r < img.height; ++r) {
+    // Image rows go north to south.
+    const double y = g.min().y() + (img.height - 1 - r + 0.5) * res;
+    for (int c = 0; c < img.width; ++c) {
+      const double x = g.min().x() + (c + 0.5) * res;
+      img.pixels[static_cast<std::size_t>(r) * img.width + c] = g.isDrivable(x, y) ? 255 : 0;
+    }
+  }
+  writePngGray(file, img);
+}
+
+struct SceneResult {
+  std::int64_t key_frames = 0, annotations = 0, points = 0;
+};
+
+class SceneGenerator {
+ public:
+  SceneGenerator(const SynthConfig& cfg, const SensorRig& rig, const fs::path& out, int index)
+      : cfg_(cfg), rig_(rig), out_(out), index_(index), name_(fmt::format("synth-{:04d}", index)),
+        seed_(cfg.seed * 1000003ULL + static_cast<std::uint64_t>(index)) {}
+
+  SceneResult run(const fs::path& part_dir) {
+    const fs::path work = part_dir / "work";
+    fs::create_directories(work);
+    NetGenerationParams np = cfg_.net;
+    np.seed = seed_;
+    generateNet(np, work / "town.net.xml");
+    TripGenerationParams tp = cfg_.trips;
+    tp.seed = seed_;
+    tp.end = cfg_.warmup_seconds + cfg_.scene_seconds + 30;
+    const auto routes = generateRoutes(work / "town.net.xml", tp, work / "town");
+    net_ = SumoNet::load(work / "town.net.xml");
+    WorldParams wp = cfg_.world;
+    wp.seed = seed_;
+    world_ = buildWorld(net_, wp);
+    for (std::size_t o = 0; o < world_.objects.size(); ++o) {
+      for (const auto& p : world_.objects[o].parts) {
+        static_parts_.push_back(p);
+        static_owner_.push_back("static/" + world_.objects[o].id);
+      }
+    }
+    TrafficSimParams trp = cfg_.traffic;
+    trp.seed = seed_;
+    trp.step_length = cfg_.sweeps ? 0.05 : 0.1;
+    auto sim = TrafficSim::open({"", work / "town.net.xml", routes, {}}, trp);
+    sim->stepUntil(cfg_.warmup_seconds);
+    addEgo(*sim);
+    writeStaticFiles();
+    record(*sim);
+    nuscenes::writeTables(tables_, part_dir / "tables");
+    writeJsonFile(part_dir / "occupancy_index.json", occ_index_);
+    std::error_code ec;
+    fs::remove_all(work, ec);
+    return result_;
+  }
+
+ private:
+  void addEgo(TrafficSim& sim) {
+    Random rng(seed_ ^ 0xe90ULL);
+    std::vector<std::string> edges;
+    for (const auto& id : sim.edgeIds()) {
+      const SumoEdge* e = net_.edge(id);
+      if (e && std::any_of(e->lanes.begin(), e->lanes.end(), [](const SumoLane& l) { return !l.pedestrian_only; })) {
+        edges.push_back(id);
+      }
+    }
+    if (edges.size() < 2) throw std::runtime_error(name_ + ": the town has too few roads for an ego route");
+    TrafficSim::Route best;
+    for (int attempt = 0; attempt < 60; ++attempt) {
+      const std::string& a = edges[rng.next() % edges.size()];
+      const std::string& b = edges[rng.next() % edges.size()];
+      if (a == b) continue;
+      const auto r = sim.findRoute(a, b, "ego");
+      if (r.length > best.length) best = r;
+      if (best.length >= cfg_.scene_seconds * 10.0) break;
+    }
+    if (best.edges.empty()) throw std::runtime_error(name_ + ": no route for the ego");
+    sim.addEgo("ego", best.edges, "ego", /*external=*/false);
+    const double give_up = sim.time() + 30.0;
+    while (!sim.actor("ego") && sim.time() < give_up) sim.step();
+    if (!sim.actor("ego")) throw std::runtime_error(name_ + ": the ego could not depart within 30 s");
+  }
+
+  void writeStaticFiles() {
+    const std::string location = "occloop-town-" + name_;
+    log_token_ = tok(name_ + "/log");
+    tables_.log.push_back({log_token_, "occloop-" + name_, "occloop-ego", "2026-12-12", location});
+    const Token map_token = tok(name_ + "/map");
+    const std::string map_file = "maps/" + map_token.str() + ".png";
+    fs::create_directories(out_ / "maps" / "expansion");
+    writeSemanticPrior(world_, out_ / map_file);
+    tables_.map.push_back({map_token, {log_token_}, "semantic_prior", map_file});
+    nuscenes::writeMapExpansion(out_ / "maps" / "expansion" / (location + ".json"), mapExpansionOf(net_, world_));
+    lidar_calib_ = tok(name_ + "/calib/" + rig_.lidar.channel);
+    tables_.calibrated_sensor.push_back(
+        {lidar_calib_, tok("sensor/" + rig_.lidar.channel), rig_.lidar.translation, rig_.lidar.rotation, {}});
+    for (const auto& c : rig_.cameras) {
+      tables_.calibrated_sensor.push_back({tok(name_ + "/calib/" + c.channel), tok("sensor/" + c.channel), c.translation,
+                                           c.rotation, std::vector<double>(c.intrinsic.begin(), c.intrinsic.end())});
+      cameras_.push_back(c.camera());
+    }
+  }
+
+  // The ego's rear-axle pose from its SUMO state.
+  static SE3 egoPose(const ActorState& ego) {
+    const Eigen::Vector2d dir(std::cos(ego.yaw), std::sin(ego.yaw));
+    const Eigen::Vector2d rear = ego.center.head<2>() - kRearAxleToCenter * dir;
+    return SE3(quaternionFromYaw(ego.yaw), Eigen::Vector3d(rear.x(), rear.y(), 0.0));
+  }
+
+  void record(TrafficSim& sim) {
+    const double dt = sim.stepLength();
+    const double t_start = sim.time();
+    const int key_every = static_cast<int>(std::lround(cfg_.keyframe_interval / dt));
+    const int lidar_every = cfg_.sweeps ? 1 : key_every;
+    const int steps = static_cast<int>(std::lround(cfg_.scene_seconds / dt));
+    const SE3 ego_from_lidar = rig_.lidar.egoFromLidar();
+    std::vector<nuscenes::CanBusPose> can;
+    double prev_speed = 0, prev_yaw = 0;
+    Progress progress(name_, steps + 1);
+    for (int k = 0; k <= steps; ++k, progress.advance()) {
+      if (k > 0) sim.step();
+      const auto ego = sim.actor("ego");
+      if (!ego) break;  // arrived: the scene ends early
+      const std::int64_t ts = kEpochUs + static_cast<std::int64_t>(index_) * 1'000'000'000 +
+                              static_cast<std::int64_t>(std::llround((sim.time() - t_start) * 1e6));
+      const SE3 world_from_ego = egoPose(*ego);
+      // CAN bus pose at every simulation step.
+      {
+        nuscenes::CanBusPose p;
+        p.utime = ts;
+        p.pos = arr3(world_from_ego.translation());
+        p.orientation = quaternionToWxyz(world_from_ego.rotation());
+        p.vel = {ego->speed, 0, 0};
+        p.accel = {k > 0 ? (ego->speed - prev_speed) / dt : 0.0, 0, 9.81};
+        p.rotation_rate = {0, 0, k > 0 ? wrapAngle(ego->yaw - prev_yaw) / dt : 0.0};
+        can.push_back(p);
+        prev_speed = ego->speed;
+        prev_yaw = ego->yaw;
+      }
+      if (k % lidar_every != 0) continue;
+      const bool key = k % key_every == 0;
+      frame(sim, world_from_ego, ego_from_lidar, ts, key);
+    }
+    progress.finish();
+    fs::create_directories(out_ / "can_bus");
+    nuscenes::writeCanBusPose(out_ / "can_bus" / (name_ + "_pose.json"), can);
+    // Chains: samples, LiDAR sample_data, annotations per instance.
+    for (std::size_t i = 0; i < tables_.sample.size(); ++i) {
+      if (i > 0) tables_.sample[i].prev = tables_.sample[i - 1].token;
+      if (i + 1 < tables_.sample.size()) tables_.sample[i].next = tables_.sample[i + 1].token;
+    }
+    for (std::size_t i = 0; i < tables_.sample_data.size(); ++i) {
+      if (i > 0) tables_.sample_data[i].prev = tables_.sample_data[i - 1].token;
+      if (i + 1 < tables_.sample_data.size()) tables_.sample_data[i].next = tables_.sample_data[i + 1].token;
+    }
+    // Sweeps belong to the next key frame's sample (the last ones to the last sample).
+    Token next_sample = tables_.sample.empty() ? Token{} : tables_.sample.back().token;
+    for (auto it = tables_.sample_data.rbegin(); it != tables_.sample_data.rend(); ++it) {
+      if (it->is_key_frame) {
+        next_sample = it->sample_token;
+      } else {
+        it->sample_token = next_sample;
+      }
+    }
+    for (auto& [instance, anns] : instance_annotations_) {
+      for (std::size_t i = 0; i < anns.size(); ++i) {
+        auto& a = tables_.sample_annotation[anns[i]];
+        if (i > 0) a.prev = tables_.sample_annotation[anns[i - 1]].token;
+        if (i + 1 < anns.size()) a.next = tables_.sample_annotation[anns[i + 1]].token;
+      }
+      tables_.instance.push_back({tok(name_ + "/instance/" + instance), instance_category_[instance],
+                                  static_cast<int>(anns.size()), tables_.sample_annotation[anns.front()].token,
+                                  tables_.sample_annotation[anns.back()].token});
+    }
+    if (tables_.sample.empty()) throw std::runtime_error(name_ + ": no key frame was recorded");
+    tables_.scene.push_back({tok(name_ + "/scene"), log_token_, static_cast<int>(tables_.sample.size()),
+                             tables_.sample.front().token, tables_.sample.back().token, name_,
+                             fmt::format("synthetic town {}, seed {}", name_, seed_)});
+    for (auto& s : tables_.sample) s.scene_token = tables_.scene.back().token;
+  }
+
+  void frame(TrafficSim& sim, const SE3& world_from_ego, const SE3& ego_from_lidar, std::int64_t ts, bool key) {
+    const SE3 world_from_lidar = world_from_ego * ego_from_lidar;
+    // The scene the sensors see: the static world and every actor but the ego.
+    std::vector<ActorShape> shapes;
+    std::vector<WorldPart> parts = static_parts_;
+    std::vector<std::string> owner = static_owner_;
+    for (const auto& a : sim.actors()) {
+      if (a.id == "ego") continue;
+      ActorShape s = actorShape(a);
+      for (const auto& p : s.parts) {
+        parts.push_back(p);
+        owner.push_back(a.id);
+      }
+      shapes.push_back(std::move(s));
+    }
+    const RayScene scene(parts, &world_.ground);
+    const LidarSweep sweep = simulateLidar(scene, rig_.lidar, world_from_lidar, seed_ * 7919ULL + static_cast<std::uint64_t>(ts));
+    const std::string sd_name = fmt::format("{}/lidar/{}", name_, ts);
+    const Token sd_token = tok(sd_name), ego_token = tok(sd_name + "/ego_pose");
+    const std::string file = fmt::format("{}/{}/occloop-{}__{}__{}.pcd.bin", key ? "samples" : "sweeps",
+                                         rig_.lidar.channel, name_, rig_.lidar.channel, ts);
+    fs::create_directories((out_ / file).parent_path());
+    writePcdBin(out_ / file, sweep.cloud);
+    tables_.ego_pose.push_back({ego_token, ts, arr3(world_from_ego.translation()), quaternionToWxyz(world_from_ego.rotation())});
+    Token sample_token;
+    if (key) sample_token = tok(fmt::format("{}/sample/{}", name_, tables_.sample.size()));
+    tables_.sample_data.push_back(
+        {sd_token, sample_token, ego_token, lidar_calib_, ts, "pcd", key, 0, 0, file, Token{}, Token{}});
+    result_.points += static_cast<std::int64_t>(sweep.cloud.size());
+    if (!key) return;
+
+    const int frame_index = static_cast<int>(tables_.sample.size());
+    tables_.sample.push_back({sample_token, ts, Token{}, Token{}, Token{}});
+    ++result_.key_frames;
+    // lidarseg of the key frame.
+    const std::string seg_file = fmt::format("lidarseg/{}/{}_lidarseg.bin", cfg_.version, sd_token.str());
+    fs::create_directories((out_ / seg_file).parent_path());
+    writeLidarseg(out_ / seg_file, sweep.lidarseg);
+    tables_.lidarseg.push_back({tok(sd_name + "/lidarseg"), sd_token, seg_file});
+
+    // Annotations: actors and static detection-class objects near the ego.
+    const Eigen::Matrix3Xd points_world =
+        world_from_lidar.transformPoints(sweep.cloud.xyz.cast<double>());
+    const AnnotationPolicy policy = annotationPolicyFromString(cfg_.annotation_policy);
+    auto annotate = [&](const std::string& instance, const std::string& category, const Box3D& box, const std::string& attribute,
+                        const std::string& owner_id) {
+      if ((box.center.head<2>() - world_from_ego.translation().head<2>()).norm() > cfg_.annotation_range_m) return;
+      int n_points = 0;
+      for (Eigen::Index i = 0; i < points_world.cols(); ++i) n_points += box.contains(points_world.col(i));
+      const std::string vis = std::to_string(visibilityLevel(scene, owner, owner_id, world_from_ego, box));
+      const Token ann = tok(fmt::format("{}/ann/{}/{}", name_, frame_index, instance));
+      std::vector<Token> attrs;
+      if (!attribute.empty()) attrs.push_back(tok("attribute/" + attribute));
+      tables_.sample_annotation.push_back({ann, sample_token, tok(name_ + "/instance/" + instance), Token::fromString(vis),
+                                           attrs, arr3(box.center), Box3D::sizeToNuScenes(box.size),
+                                           quaternionToWxyz(box.rotation), Token{}, Token{}, n_points, 0});
+      instance_annotations_[instance].push_back(tables_.sample_annotation.size() - 1);
+      instance_category_[instance] = tok("category/" + category);
+      ++result_.annotations;
+    };
+    for (const auto& s : shapes) annotate(s.id, s.category, s.annotation(policy), attributeOf(s, s.velocity.norm()), s.id);
+    for (const auto& o : world_.objects) {
+      if (o.annotation) annotate("static-" + o.id, o.category, *o.annotation, "", "static/" + o.id);
+    }
+
+    // The exact occupancy in the LiDAR frame (OpenOcc v1) with flow and camera visibility.
+    VoxelizeRequest req;
+    req.spec = VoxelGridSpec::preset("openocc_v1");
+    req.frame = VolumeFrame::Lidar;
+    req.world_from_volume = world_from_lidar;
+    OccupancyVolume occ = voxelize(world_, shapes, req);
+    if (cfg_.camera_visibility) markCameraVisibility(occ, cameras_, ego_from_lidar.inverse(), cfg_.visibility_pixel_stride);
+    // Index paths are relative to the index files in occupancy/openocc_v1/.
+    const std::string occ_prefix = fmt::format("{}/{:03d}", name_, frame_index);
+    writeOpenOccV1(out_ / "occupancy" / "openocc_v1" / occ_prefix, occ);
+    auto& entry = occ_index_[name_][sample_token.str()];
+    entry = {{"occ_path", occ_prefix + "_occ.npy"}, {"flow_path", occ_prefix + "_flow.npy"}};
+    if (cfg_.camera_visibility) entry["invalid_path"] = occ_prefix + "_occ_invalid.npy";
+  }
+
+  // Fraction of the box's centre and shrunken corners that some camera sees unoccluded -> token 1-4.
+  int visibilityLevel(const RayScene& scene, const std::vector<std::string>& owner, const std::string& owner_id,
+                      const SE3& world_from_ego, const Box3D& box) const {
+    std::vector<Eigen::Vector3d> pts = {box.center};
+    const auto corners = box.corners();
+    for (int k = 0; k < 8; ++k) pts.push_back(box.center + 0.8 * (corners.col(k) - box.center));
+    int seen = 0;
+    for (const auto& p : pts) {
+      bool visible = false;
+      for (const auto& cam : cameras_) {
+        const SE3 world_from_cam = world_from_ego * cam.ego_from_camera;
+        const Eigen::Vector3d pc = world_from_cam.inverse() * p;
+        const auto px = cam.project(pc);
+        if (!px || !cam.inImage(px->pixel)) continue;
+        const Eigen::Vector3d o = world_from_cam.translation();
+        const double dist = (p - o).norm();
+        const auto hit = scene.cast(o, (p - o) / dist, dist);
+        if (!hit || hit->distance > dist - 0.3 || (hit->part >= 0 && owner[hit->part] == owner_id)) {
+          visible = true;
+          break;
+        }
+      }
+      seen += visible;
+    }
+    const double f = seen / 9.0;
+    return f < 0.4 ? 1 : f < 0.6 ? 2 : f < 0.8 ? 3 : 4;
+  }
+
+  const SynthConfig& cfg_;
+  const SensorRig& rig_;
+  fs::path out_;
+  int index_;
+  std::string name_;
+  std::uint64_t seed_;
+  SumoNet net_;
+  World world_;
+  std::vector<WorldPart> static_parts_;
+  std::vector<std::string> static_owner_;
+  std::vector<PinholeCamera> cameras_;
+  nuscenes::Tables tables_;
+  Token log_token_, lidar_calib_;
+  std::map<std::string, std::vector<std::size_t>> instance_annotations_;
+  std::map<std::string, Token> instance_category_;
+  nlohmann::ordered_json occ_index_ = nlohmann::ordered_json::object();
+  SceneResult result_;
+};
+
+template <class Row>
+void appendUnique(std::vector<Row>& into, const std::vector<Row>& rows, std::set<Token>& seen) {
+  for (const auto& r : rows) {
+    if (seen.insert(r.token).second) into.push_back(r);
+  }
+}
+
+}  // namespace
+
+SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, const fs::path& config_dir) {
+  Stopwatch watch;
+  if (cfg.scenes < 1) throw std::invalid_argument("synth: scenes must be at least 1");
+  const SensorRig rig = SensorRig::load(resolvePath(cfg.sensor_rig, config_dir));
+  fs::create_directories(out / ".parts");
+  saveYamlFile(toYaml(cfg), out / "synth.resolved.yaml");
+  SynthSummary summary;
+  std::vector<std::string> names;
+  for (int i = 0; i < cfg.scenes; ++i) {
+    const std::string name = fmt::format("synth-{:04d}", i);
+    names.push_back(name);
+    const fs::path part = out / ".parts" / name;
+    if (fs::exists(part / "DONE")) {
+      ++summary.scenes_reused;
+      continue;
+    }
+    fs::remove_all(part);
+    fs::create_directories(part);
+    log().info("synth: scene {} ({}/{})", name, i + 1, cfg.scenes);
+    const SceneResult r = SceneGenerator(cfg, rig, out, i).run(part);
+    writeFileAtomically(part / "DONE", fmt::format("{} {} {}\n", r.key_frames, r.annotations, r.points));
+    ++summary.scenes_written;
+  }
+  // Assemble the version folder from the parts.
+  nuscenes::Tables all;
+  addSharedTables(all, rig);
+  std::set<Token> seen;
+  nlohmann::ordered_json occ_train = nlohmann::ordered_json::object(), occ_val = nlohmann::ordered_json::object();
+  const int n_val = std::max(1, static_cast<int>(std::lround(cfg.scenes * cfg.val_fraction)));
+  for (int i = 0; i < cfg.scenes; ++i) {
+    const fs::path part = out / ".parts" / names[i];
+    const nuscenes::Tables t = nuscenes::readTables(part / "tables");
+    auto append = [&](auto& into, const auto& rows) { into.insert(into.end(), rows.begin(), rows.end()); };
+    appendUnique(all.calibrated_sensor, t.calibrated_sensor, seen);
+    append(all.ego_pose, t.ego_pose);
+    append(all.instance, t.instance);
+    append(all.log, t.log);
+    append(all.map, t.map);
+    append(all.sample, t.sample);
+    append(all.sample_annotation, t.sample_annotation);
+    append(all.sample_data, t.sample_data);
+    append(all.scene, t.scene);
+    append(all.lidarseg, t.lidarseg);
+    summary.key_frames += static_cast<std::int64_t>(t.sample.size());
+    summary.annotations += static_cast<std::int64_t>(t.sample_annotation.size());
+    const bool val = i >= cfg.scenes - n_val;
+    (val ? summary.val_scenes : summary.train_scenes).push_back(names[i]);
+    const auto idx = readJsonFile(part / "occupancy_index.json");
+    for (const auto& [scene, samples] : idx.items()) (val ? occ_val : occ_train)[scene] = samples;
+  }
+  nuscenes::writeTables(all, out / cfg.version);
+  const nlohmann::ordered_json grid = {{"name", "openocc_v1"}, {"min", {-50.0, -50.0, -5.0}},
+                                       {"voxel_size", {0.5, 0.5, 0.5}}, {"dims", {200, 200, 16}}};
+  for (const auto& [file, scenes] : {std::pair{"occ_gt_train.json", occ_train}, std::pair{"occ_gt_val.json", occ_val}}) {
+    writeJsonFile(out / "occupancy" / "openocc_v1" / file,
+                  {{"format", "openocc_v1"}, {"class_order", "openocc"}, {"frame", "lidar"}, {"grid", grid},
+                   {"scenes", scenes}},
+                  1);
+  }
+  YAML::Node splits;
+  splits["synth_train"] = summary.train_scenes;
+  splits["synth_val"] = summary.val_scenes;
+  saveYamlFile(splits, out / "splits.yaml");
+  for (const auto& name : names) {
+    std::int64_t k = 0, a = 0, p = 0;
+    std::istringstream(readFileText(out / ".parts" / name / "DONE")) >> k >> a >> p;
+    summary.lidar_points += p;
+  }
+  summary.seconds = watch.seconds();
+  writeFileAtomically(out / "COMPLETE", fmt::format("{} scenes, {} key frames\n", cfg.scenes, summary.key_frames));
+  return summary;
+}
+
+}  // namespace occloop

@@ -1,0 +1,72 @@
+#pragma once
+// Synthetic logs in the nuScenes format (`occloop synth`): per scene a seeded town and traffic
+// (SUMO), an ego vehicle driven by SUMO on a route (the expert), 2 Hz key frames with a simulated
+// LIDAR_TOP sweep (optionally 20 Hz sweeps), every table of nuScenes v1.0 with all fields
+// (annotations with instance chains, num_lidar_pts counted from the written sweep, visibility,
+// attributes), lidarseg files, CAN-bus pose JSON, a map expansion and a semantic-prior map per
+// town, and the exact occupancy of every key frame in OpenOcc v1 format with flow and camera
+// visibility. Scenes are written one by one into a parts folder and assembled at the end, so an
+// interrupted run keeps its finished scenes and resumes.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/traffic/scenario_generation.hpp"
+#include "sim/traffic/traffic_sim.hpp"
+#include "sim/world/world.hpp"
+
+namespace occloop {
+
+struct SynthConfig {
+  std::string version = "v1.0-synth";
+  int scenes = 4;
+  double scene_seconds = 20.0;
+  double warmup_seconds = 40.0;
+  double keyframe_interval = 0.5;
+  bool sweeps = false;  // 20 Hz LiDAR sweeps between key frames
+  double val_fraction = 0.25;
+  std::string annotation_policy = "body";
+  double annotation_range_m = 60.0;
+  std::string sensor_rig = "configs/sensors/nuscenes_rig.yaml";
+  int visibility_pixel_stride = 8;
+  bool camera_visibility = true;  // write the camera-visibility mask (_occ_invalid.npy) with the occupancy
+  std::uint64_t seed = 1;
+  NetGenerationParams net;
+  TripGenerationParams trips;
+  WorldParams world;
+  TrafficSimParams traffic;
+  template <class A>
+  void visit(A& a) {
+    a("version", version);
+    a("scenes", scenes);
+    a("scene_seconds", scene_seconds);
+    a("warmup_seconds", warmup_seconds);
+    a("keyframe_interval", keyframe_interval);
+    a("sweeps", sweeps);
+    a("val_fraction", val_fraction);
+    a.oneOf("annotation_policy", annotation_policy, {"body", "full_extent"});
+    a("annotation_range_m", annotation_range_m);
+    a("sensor_rig", sensor_rig);
+    a("visibility_pixel_stride", visibility_pixel_stride);
+    a("camera_visibility", camera_visibility);
+    a("seed", seed);
+    a("net", net);
+    a("trips", trips);
+    a("world", world);
+    a("traffic", traffic);
+  }
+};
+
+struct SynthSummary {
+  int scenes_written = 0, scenes_reused = 0;
+  std::int64_t key_frames = 0, annotations = 0, lidar_points = 0;
+  double seconds = 0;
+  std::vector<std::string> train_scenes, val_scenes;
+};
+
+// Generates (or resumes) the set into `out`. `config_dir` resolves relative paths in the config.
+SynthSummary generateSynthLogs(const SynthConfig& config, const std::filesystem::path& out,
+                               const std::filesystem::path& config_dir = ".");
+
+}  // namespace occloop

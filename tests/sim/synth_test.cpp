@@ -1,0 +1,100 @@
+// The synthetic logs read back through the same nuScenes reader as real data.
+
+#include "sim/synth/synth_logs.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/config/yaml_config.hpp"
+#include "core/formats/nuscenes/dataset.hpp"
+#include "core/formats/occupancy_io.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+class SynthTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir();
+    const auto cfg = loadYamlFile<SynthConfig>(testing::projectRoot() / "configs/synth/tiny.yaml");
+    summary_ = new SynthSummary(generateSynthLogs(cfg, dir_->path(), testing::projectRoot()));
+  }
+  static void TearDownTestSuite() {
+    delete summary_;
+    delete dir_;
+  }
+  static testing::TempDir* dir_;
+  static SynthSummary* summary_;
+};
+testing::TempDir* SynthTest::dir_ = nullptr;
+SynthSummary* SynthTest::summary_ = nullptr;
+
+TEST_F(SynthTest, TablesReadBackWithoutProblems) {
+  nuscenes::DatasetOptions opts;
+  opts.check_files = true;
+  const auto ds = nuscenes::Dataset::load(dir_->path(), "v1.0-synth", opts);
+  EXPECT_TRUE(ds.problems().empty()) << ds.problems().front();
+  const auto& t = ds.tables();
+  EXPECT_EQ(t.scene.size(), 2u);
+  EXPECT_EQ(t.sample.size(), static_cast<std::size_t>(summary_->key_frames));
+  EXPECT_GE(t.sample.size(), 12u);  // 2 scenes of 3 s at 2 Hz: 7 key frames each
+  EXPECT_EQ(t.category.size(), 32u);
+  EXPECT_EQ(t.lidarseg.size(), t.sample.size());
+  EXPECT_GT(t.sample_annotation.size(), 20u);
+  EXPECT_EQ(summary_->train_scenes.size(), 1u);
+  for (const auto& sc : t.scene) EXPECT_EQ(ds.samplesOf(sc).size(), static_cast<std::size_t>(sc.nbr_samples));
+  // Instance chains: annotations of one instance link prev/next across key frames.
+  int linked = 0;
+  for (const auto& a : t.sample_annotation) linked += !a.next.empty();
+  EXPECT_GT(linked, 0);
+}
+
+// num_lidar_pts equals a count made from the stored .pcd.bin files, not the generator's memory.
+TEST_F(SynthTest, NumLidarPtsMatchesTheStoredSweeps) {
+  const auto ds = nuscenes::Dataset::load(dir_->path(), "v1.0-synth");
+  int checked = 0, with_points = 0;
+  for (const auto& s : ds.tables().sample) {
+    const auto* sd = ds.sampleDataOf(s, "LIDAR_TOP");
+    ASSERT_NE(sd, nullptr);
+    const auto cloud = ds.loadLidar(*sd);
+    const Eigen::Matrix3Xd pts = ds.globalFromSensor(*sd).transformPoints(cloud.xyz.cast<double>());
+    ASSERT_EQ(ds.loadLidarseg(*sd)->size(), cloud.size());
+    for (const auto* a : ds.annotationsOf(s)) {
+      const Box3D box = ds.box(*a);
+      int n = 0;
+      for (Eigen::Index i = 0; i < pts.cols(); ++i) n += box.contains(pts.col(i));
+      EXPECT_EQ(n, a->num_lidar_pts) << a->token.str();
+      ++checked;
+      with_points += n > 0;
+    }
+  }
+  EXPECT_GT(checked, 20);
+  EXPECT_GT(with_points, 5);
+}
+
+TEST_F(SynthTest, OccupancyOfEveryKeyFrameIsIndexed) {
+  const auto index_file = dir_->path() / "occupancy/openocc_v1/occ_gt_train.json";
+  const OpenOccIndex index = readOpenOccIndex(index_file);
+  ASSERT_FALSE(index.entries.empty());
+  EXPECT_EQ(index.frame, VolumeFrame::Lidar);
+  const OccupancyVolume v = readOpenOccV1Entry(index_file, index, index.entries.front());
+  ASSERT_TRUE(v.hasFlow());
+  ASSERT_TRUE(v.hasCameraMask());
+  const auto counts = v.classCounts();
+  EXPECT_GT(counts[openocc::kDriveableSurface], 1000);
+  EXPECT_GT(counts[openocc::kManmade], 1000);
+  std::int64_t fg = 0, bg = 0;
+  for (int l = 0; l < 16; ++l) (openocc::isForeground(l) ? fg : bg) += counts[l];
+  EXPECT_GT(bg, fg);  // background dominates
+}
+
+TEST_F(SynthTest, RerunReusesFinishedScenes) {
+  const auto cfg = loadYamlFile<SynthConfig>(testing::projectRoot() / "configs/synth/tiny.yaml");
+  const SynthSummary again = generateSynthLogs(cfg, dir_->path(), testing::projectRoot());
+  EXPECT_EQ(again.scenes_written, 0);
+  EXPECT_EQ(again.scenes_reused, 2);
+  EXPECT_EQ(again.key_frames, summary_->key_frames);
+}
+
+}  // namespace
+}  // namespace occloop
