@@ -1,18 +1,33 @@
 #!/usr/bin/env bash
-# The main job of README.md: installs what is missing, builds, and runs `occloop info` (and a
-# render of the first key frame) on a nuScenes-layout dataroot.
-#   scripts/main.sh DATAROOT [VERSION]
+# The main job of README.md: installs what is missing, builds, generates (or reuses) the embedded
+# default synthetic set, and shows it: `occloop info`, a render of its first key frame (LiDAR BEV),
+# the exact occupancy of that frame and one plan on it. Pictures go to results/main/.
+#   scripts/main.sh                  the embedded default (configs/synth/default.yaml)
+#   scripts/main.sh DATAROOT [VER]   a nuScenes-layout dataroot of your own instead
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$root/scripts/env.sh"
-if [[ $# -lt 1 ]]; then
-  echo "usage: scripts/main.sh DATAROOT [VERSION]   (a nuScenes-layout folder, e.g. /data/nuscenes v1.0-mini)" >&2
-  exit 2
-fi
-dataroot="$1"
-version="${2:-v1.0-mini}"
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh"
 occloop="${BUILD_DIR:-$root/build}/bin/occloop"
+out="$root/results/main"
+mkdir -p "$out"
+cd "$root"
+if [[ $# -ge 1 ]]; then
+  dataroot="$1"
+  version="${2:-v1.0-mini}"
+else
+  config="configs/synth/default.yaml"
+  # The cache folder is keyed by the config's content, so an edited config makes a new set.
+  key="$(sha1sum "$config" | cut -c1-10)"
+  dataroot="${OCCLOOP_CACHE:-$root/.cache}/synth-default-$key"
+  version="v1.0-synth"
+  "$occloop" synth --config "$config" --out "$dataroot"
+fi
 "$occloop" info "$dataroot" --version "$version"
-"$occloop" render "$dataroot" --version "$version" --out "$root/results/render"
+"$occloop" render "$dataroot" --version "$version" --out "$out"
+if [[ -f "$dataroot/occupancy/openocc_v1/occ_gt_train.json" ]]; then
+  "$occloop" render-occ "$dataroot/occupancy/openocc_v1/occ_gt_train.json" --out "$out/occupancy_bev.png"
+fi
+"$occloop" plan-viz --dataroot "$dataroot" --version "$version" --out "$out/plan.png"
+echo "pictures in $out"

@@ -1,9 +1,9 @@
-# The embedded default set of the main job: enough scenes for planning statistics (>= 1,500 key
-# frames with 6 future key frames each), key-frame LiDAR and exact occupancy, no camera images or
-# intermediate sweeps, so that it generates quickly.
+# The embedded default set of the main job: enough scenes for planning statistics (40 scenes of
+# 51 key frames: 1,800 key frames with 6 future key frames each), key-frame LiDAR and exact
+# occupancy, no camera images or intermediate sweeps, so that it generates quickly.
 version: v1.0-synth
 scenes: 40
-scene_seconds: 20.0
+scene_seconds: 25.0
 warmup_seconds: 40.0
 keyframe_interval: 0.5
 sweeps: false
@@ -14,7 +14,7 @@ sensor_rig: configs/sensors/nuscenes_rig.yaml
 seed: 1
 net: {kind: grid, grid_number: 4, grid_length: 150, lanes: 2}
 trips: {vehicle_period: 0.6, pedestrian_period: 2.0}
-world: {construction_zones_per_km: 8}
+world: {construction_zones_per_km: 4}
 # Camera-visibility masks cost ~50 ms and ~2 MB a key frame; the planning comparison does not use
 # them (configs/synth/perception.yaml writes them).
 camera_visibility: false

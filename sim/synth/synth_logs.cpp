@@ -456,7 +456,14 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
   if (cfg.scenes < 1) throw std::invalid_argument("synth: scenes must be at least 1");
   const SensorRig rig = SensorRig::load(resolvePath(cfg.sensor_rig, config_dir));
   fs::create_directories(out / ".parts");
-  saveYamlFile(toYaml(cfg), out / "synth.resolved.yaml");
+  // A folder holds one set: resuming with another config would mix scenes of both.
+  const std::string resolved = emitYaml(toYaml(cfg));
+  const fs::path resolved_file = out / "synth.resolved.yaml";
+  if (fs::exists(resolved_file) && readFileText(resolved_file) != resolved) {
+    throw std::runtime_error(out.string() + " holds a synthetic set made with another config (see " +
+                             resolved_file.string() + "); choose another --out or delete the folder");
+  }
+  writeFileAtomically(resolved_file, resolved);
   SynthSummary summary;
   std::vector<std::string> names;
   for (int i = 0; i < cfg.scenes; ++i) {

@@ -51,7 +51,7 @@ struct TripGenerationParams {
   std::map<std::string, double> vehicle_mix = {{"car", 0.70},         {"truck", 0.07},
                                                {"truck_pipes", 0.05}, {"bus", 0.04},
                                                {"trailer", 0.02},     {"trailer_overhang", 0.03},
-                                               {"construction_crane", 0.03}, {"motorcycle", 0.03},
+                                               {"construction_crane", 0.06}, {"motorcycle", 0.03},
                                                {"bicycle", 0.03}};
   std::uint64_t seed = 1;
   template <class A>

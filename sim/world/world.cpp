@@ -270,12 +270,12 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
     const double road_length = polylineLength(rightmost_road->shape);
     const double expected = road_length / 1000.0 * p.construction_zones_per_km;
     if (road_length > 40 && rng.bernoulli(std::min(1.0, expected))) {
-      const double zone = rng.uniform(10, 20), s0 = rng.uniform(10, std::max(10.0, road_length - zone - 10));
+      const double zone = rng.uniform(8, 16), s0 = rng.uniform(10, std::max(10.0, road_length - zone - 10));
       const double intrude = rng.uniform(0.2, 0.6);
       const double offset = 0.5 * rightmost_road->width - intrude;  // from the lane centre to the right
-      for (double s = s0; s < s0 + zone; s += 2.5) {
+      for (double s = s0; s < s0 + zone; s += 3.0) {
         const Station st = stationAt(rightmost_road->shape, s);
-        const bool cone = static_cast<int>((s - s0) / 2.5) % 2 == 0;
+        const bool cone = static_cast<int>((s - s0) / 3.0) % 2 == 0;
         const Eigen::Vector2d c = st.point + right(st) * (offset + (cone ? 0.2 : 0.25));
         if (cone) {
           const Box3D b = makeBox(c, 0.0, st.dir, 0.4, 0.4, 0.7);

@@ -71,7 +71,7 @@ struct WorldParams {
   double pole_spacing = 30;
   double sign_probability = 0.5;
   // Construction zones: a row of cones and barriers closing part of the outer lane.
-  double construction_zones_per_km = 6;
+  double construction_zones_per_km = 4;
   std::uint64_t seed = 1;
   template <class A>
   void visit(A& a) {

@@ -1,0 +1,16 @@
+# The set for annotation and model training: 20 Hz LiDAR sweeps between the key frames and
+# camera-visibility masks with the occupancy (fewer scenes). Camera images are not rendered yet.
+version: v1.0-synth
+scenes: 8
+scene_seconds: 20.0
+warmup_seconds: 40.0
+keyframe_interval: 0.5
+sweeps: true
+camera_visibility: true
+visibility_pixel_stride: 8
+val_fraction: 0.25
+annotation_policy: body
+seed: 2
+net: {kind: grid, grid_number: 4, grid_length: 150, lanes: 2}
+trips: {vehicle_period: 0.6, pedestrian_period: 2.0}
+world: {construction_zones_per_km: 4}
