@@ -13,8 +13,8 @@ annotation_range_m: 60.0
 sensor_rig: configs/sensors/nuscenes_rig.yaml
 seed: 1
 net: {kind: grid, grid_number: 4, grid_length: 150, lanes: 2}
-trips: {vehicle_period: 0.6, pedestrian_period: 2.0}
-world: {construction_zones_per_km: 4}
+trips: {vehicle_period: 0.35, pedestrian_period: 1.5}
+world: {construction_zones_per_km: 4, building_probability: 0.9, parking_lot_probability: 0.5}
 # Camera-visibility masks cost ~50 ms and ~2 MB a key frame; the planning comparison does not use
 # them (configs/synth/perception.yaml writes them).
 camera_visibility: false

@@ -12,5 +12,5 @@ val_fraction: 0.25
 annotation_policy: body
 seed: 2
 net: {kind: grid, grid_number: 4, grid_length: 150, lanes: 2}
-trips: {vehicle_period: 0.6, pedestrian_period: 2.0}
-world: {construction_zones_per_km: 4}
+trips: {vehicle_period: 0.35, pedestrian_period: 1.5}
+world: {construction_zones_per_km: 4, building_probability: 0.9, parking_lot_probability: 0.5}

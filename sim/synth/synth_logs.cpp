@@ -377,7 +377,7 @@ class SceneGenerator {
     };
     for (const auto& s : shapes) annotate(s.id, s.category, s.annotation(policy), attributeOf(s, s.velocity.norm()), s.id);
     for (const auto& o : world_.objects) {
-      if (o.annotation) annotate("static-" + o.id, o.category, *o.annotation, "", "static/" + o.id);
+      if (o.annotation) annotate("static-" + o.id, o.category, *o.annotation, o.attribute, "static/" + o.id);
     }
 
     // The exact occupancy in the LiDAR frame (OpenOcc v1) with flow and camera visibility.

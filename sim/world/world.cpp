@@ -5,6 +5,7 @@
 
 #include "core/classes/class_tables.hpp"
 #include "core/math/random.hpp"
+#include "sim/world/actor_shapes.hpp"
 
 namespace occloop {
 
@@ -218,6 +219,37 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
     const double outer_edge = 0.5 * outer.width;  // from the outer lane's centre to its right border
     auto right = [](const Station& st) { return Eigen::Vector2d(st.dir.y(), -st.dir.x()); };
 
+    // Parking lots between the sidewalk and the buildings: parked cars nose-in to the road.
+    for (double s = rng.uniform(5, 30); s < length - 20; s += rng.uniform(40, 90)) {
+      if (!rng.bernoulli(p.parking_lot_probability)) continue;
+      const int bays = static_cast<int>(rng.uniform(p.parked_cars[0], p.parked_cars[1] + 1));
+      const double bay = 2.7, lot_length = bays * bay;
+      const Station mid = stationAt(outer.shape, s + 0.5 * lot_length);
+      const Eigen::Vector2d lot_centre = mid.point + right(mid) * (outer_edge + 1.0 + 2.6);
+      const Box3D lot = makeBox(lot_centre, 0.0, mid.dir, lot_length + 1.0, 5.6, 2.0);
+      if (!placement.free(lot, 0.2)) continue;
+      placement.add(lot);
+      for (int k = 0; k < bays; ++k) {
+        if (!rng.bernoulli(p.parked_occupancy)) continue;
+        const Station st = stationAt(outer.shape, s + (k + 0.5) * bay);
+        ActorState car;
+        car.id = newId("parked");
+        car.type_id = "car";
+        car.vehicle_class = "passenger";
+        car.length = rng.uniform(4.2, 4.9);
+        car.width = rng.uniform(1.75, 1.95);
+        car.height = 1.5;
+        const Eigen::Vector2d c = st.point + right(st) * (outer_edge + 1.0 + 0.5 * car.length + rng.uniform(0.0, 0.4));
+        car.center = Eigen::Vector3d(c.x(), c.y(), 0.0);
+        // Nose towards the road, a little askew.
+        const Eigen::Vector2d to_road = -right(st);
+        car.yaw = std::atan2(to_road.y(), to_road.x()) + rng.uniform(-0.08, 0.08) + (rng.bernoulli(0.3) ? M_PI : 0.0);
+        const ActorShape shape = actorShape(car);
+        WorldObject o{car.id, shape.category, shape.parts, shape.body, "vehicle.parked"};
+        o.annotation->velocity = Eigen::Vector3d::Zero();
+        world.objects.push_back(std::move(o));
+      }
+    }
     // Buildings beyond the sidewalk.
     for (double s = rng.uniform(0, 8); s < length;) {
       const double bl = rng.uniform(p.building_length[0], p.building_length[1]);
@@ -231,7 +263,7 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
         placement.add(b);
         WorldPart walls = part(b, kManmade, seg_manmade, 40.f);
         walls.shell = 1.0f;  // the occupancy of a building is its walls and roof, not its inside
-        world.objects.push_back({newId("building"), "static.manmade", {walls}, {}});
+        world.objects.push_back({newId("building"), "static.manmade", {walls}, {}, ""});
       }
       s += bl + rng.uniform(p.building_gap[0], p.building_gap[1]);
     }
@@ -245,7 +277,8 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
       const Box3D crown = makeBox(trunk_xy, trunk_h, st.dir, canopy, canopy, rng.uniform(2.0, 4.0));
       world.objects.push_back({newId("tree"), "static.vegetation",
                                {part(trunk, kVegetation, seg_vegetation, 25.f), part(crown, kVegetation, seg_vegetation, 15.f)},
-                               {}});
+                               {},
+                               ""});
     }
     // Street lights on the kerb side of the sidewalk, arms over the road.
     for (double s = rng.uniform(5, p.pole_spacing); s < length - 5; s += p.pole_spacing) {
@@ -254,7 +287,7 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
       const Box3D pole = makeBox(base, 0.0, st.dir, 0.2, 0.2, 6.5);
       const Box3D arm = makeBox(base - right(st) * 1.4, 6.2, st.dir, 0.15, 2.8, 0.15);
       world.objects.push_back({newId("pole"), "static.manmade",
-                               {part(pole, kManmade, seg_manmade, 60.f), part(arm, kManmade, seg_manmade, 60.f)}, {}});
+                               {part(pole, kManmade, seg_manmade, 60.f), part(arm, kManmade, seg_manmade, 60.f)}, {}, ""});
     }
     // A sign before the junction the edge leads to.
     if (length > 20 && rng.bernoulli(p.sign_probability)) {
@@ -263,7 +296,7 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
       const Box3D post = makeBox(base, 0.0, st.dir, 0.08, 0.08, 2.2);
       const Box3D plate = makeBox(base, 2.2, st.dir, 0.05, 0.75, 0.75);
       world.objects.push_back({newId("sign"), "static.manmade",
-                               {part(post, kManmade, seg_manmade, 80.f), part(plate, kManmade, seg_manmade, 200.f)}, {}});
+                               {part(post, kManmade, seg_manmade, 80.f), part(plate, kManmade, seg_manmade, 200.f)}, {}, ""});
     }
     // Construction zones: cones and barriers along the right border of the road, reaching up to
     // 0.6 m into the outer lane (SUMO's traffic keeps to the lane centre and passes them).
@@ -279,10 +312,10 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
         const Eigen::Vector2d c = st.point + right(st) * (offset + (cone ? 0.2 : 0.25));
         if (cone) {
           const Box3D b = makeBox(c, 0.0, st.dir, 0.4, 0.4, 0.7);
-          world.objects.push_back({newId("cone"), "movable_object.trafficcone", {part(b, kTrafficCone, seg_cone, 120.f)}, b});
+          world.objects.push_back({newId("cone"), "movable_object.trafficcone", {part(b, kTrafficCone, seg_cone, 120.f)}, b, ""});
         } else {
           const Box3D b = makeBox(c, 0.0, st.dir, 2.0, 0.5, 1.0);
-          world.objects.push_back({newId("barrier"), "movable_object.barrier", {part(b, kBarrier, seg_barrier, 90.f)}, b});
+          world.objects.push_back({newId("barrier"), "movable_object.barrier", {part(b, kBarrier, seg_barrier, 90.f)}, b, ""});
         }
       }
     }

@@ -30,7 +30,8 @@ struct WorldObject {
   std::string id;
   std::string category;           // nuScenes category name, e.g. "static.manmade", "movable_object.barrier"
   std::vector<WorldPart> parts;
-  std::optional<Box3D> annotation;  // for detection classes (barriers, cones)
+  std::optional<Box3D> annotation;  // for detection classes (barriers, cones, parked cars)
+  std::string attribute;            // nuScenes attribute of the annotation, e.g. "vehicle.parked"
 };
 
 // Ground classes on a regular raster.
@@ -72,6 +73,10 @@ struct WorldParams {
   double sign_probability = 0.5;
   // Construction zones: a row of cones and barriers closing part of the outer lane.
   double construction_zones_per_km = 4;
+  // Parking lots beside the sidewalk: rows of parked cars nose-in to the road.
+  double parking_lot_probability = 0.35;  // per candidate lot
+  std::array<int, 2> parked_cars = {3, 8};
+  double parked_occupancy = 0.75;  // fraction of the bays taken
   std::uint64_t seed = 1;
   template <class A>
   void visit(A& a) {
@@ -89,6 +94,9 @@ struct WorldParams {
     a("pole_spacing", pole_spacing);
     a("sign_probability", sign_probability);
     a("construction_zones_per_km", construction_zones_per_km);
+    a("parking_lot_probability", parking_lot_probability);
+    a("parked_cars", parked_cars);
+    a("parked_occupancy", parked_occupancy);
     a("seed", seed);
   }
 };
