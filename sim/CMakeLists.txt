@@ -12,6 +12,7 @@ occloop_library(occloop_sim
     sensors/ray_caster.cpp
     sensors/lidar_sim.cpp
     sensors/camera_visibility.cpp
+    sensors/camera_render.cpp
     synth/synth_logs.cpp
   PUBLIC
     occloop_core nlohmann_json::nlohmann_json

@@ -1,11 +1,13 @@
-# The set for annotation and model training: 20 Hz LiDAR sweeps between the key frames and
-# camera-visibility masks with the occupancy (fewer scenes). Camera images are not rendered yet.
+# The set for annotation and model training: 20 Hz LiDAR sweeps between the key frames, the six
+# cameras at key frames (800 x 450) and camera-visibility masks with the occupancy (fewer scenes).
 version: v1.0-synth
 scenes: 8
 scene_seconds: 20.0
 warmup_seconds: 40.0
 keyframe_interval: 0.5
 sweeps: true
+cameras: true
+camera_scale: 0.5
 camera_visibility: true
 visibility_pixel_stride: 8
 val_fraction: 0.25

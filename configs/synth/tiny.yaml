@@ -7,3 +7,5 @@ val_fraction: 0.5
 seed: 7
 net: {kind: grid, grid_number: 3, grid_length: 120, lanes: 2}
 trips: {vehicle_period: 1.0, pedestrian_period: 3.0}
+cameras: true
+camera_scale: 0.125

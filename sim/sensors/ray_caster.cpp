@@ -55,10 +55,12 @@ RayScene::RayScene(std::vector<WorldPart> parts, const GroundMap* ground, double
   }
 }
 
-bool RayScene::intersect(const PackedBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t) const {
+bool RayScene::intersect(const PackedBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t,
+                         int& axis) const {
   const Eigen::Vector3d lo = b.local_from_world * (o - b.center);
   const Eigen::Vector3d ld = b.local_from_world * d;
   double t0 = 0.0, t1 = t;
+  int entry = 2;
   for (int a = 0; a < 3; ++a) {
     if (std::abs(ld[a]) < 1e-12) {
       if (std::abs(lo[a]) > b.half[a]) return false;
@@ -67,17 +69,21 @@ bool RayScene::intersect(const PackedBox& b, const Eigen::Vector3d& o, const Eig
     const double inv = 1.0 / ld[a];
     double ta = (-b.half[a] - lo[a]) * inv, tb = (b.half[a] - lo[a]) * inv;
     if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
+    if (ta > t0) {
+      t0 = ta;
+      entry = a;
+    }
     t1 = std::min(t1, tb);
     if (t0 > t1) return false;
   }
   t = t0;
+  axis = entry;
   return true;
 }
 
 std::optional<RayHit> RayScene::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range) const {
   double best = max_range;
-  int best_part = -2;
+  int best_part = -2, best_axis = 2;
   // The ground plane z = 0.
   if (ground_ && d.z() < -1e-12 && o.z() > 0) {
     const double tg = -o.z() / d.z();
@@ -103,9 +109,11 @@ std::optional<RayHit> RayScene::cast(const Eigen::Vector3d& o, const Eigen::Vect
       if (cx >= 0 && cy >= 0 && cx < nx_ && cy < ny_) {
         for (int i : cells_[static_cast<std::size_t>(cy) * nx_ + cx]) {
           double t = best;
-          if (intersect(boxes_[i], o, d, t) && t < best) {
+          int axis = 2;
+          if (intersect(boxes_[i], o, d, t, axis) && t < best) {
             best = t;
             best_part = i;
+            best_axis = axis;
           }
         }
       } else if ((cx < 0 && sx < 0) || (cy < 0 && sy < 0) || (cx >= nx_ && sx > 0) || (cy >= ny_ && sy > 0)) {
@@ -137,6 +145,11 @@ std::optional<RayHit> RayScene::cast(const Eigen::Vector3d& o, const Eigen::Vect
     hit.label = part.label;
     hit.lidarseg = part.lidarseg;
     hit.intensity = part.intensity;
+    // The entry face's normal, turned towards the ray's origin.
+    const PackedBox& b = boxes_[best_part];
+    Eigen::Vector3d n = b.local_from_world.row(best_axis).transpose();
+    if (n.dot(d) > 0) n = -n;
+    hit.normal = n.cast<float>();
   }
   return hit;
 }

@@ -18,6 +18,7 @@ struct RayHit {
   std::uint8_t label = 0;      // OpenOcc class
   std::uint8_t lidarseg = 0;   // nuScenes lidarseg category
   float intensity = 0.f;
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // world frame, facing the ray's origin
 };
 
 class RayScene {
@@ -33,7 +34,8 @@ class RayScene {
     Eigen::Matrix3d local_from_world;
     Eigen::Vector3d center, half;
   };
-  bool intersect(const PackedBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t) const;
+  // On a hit, t becomes the entry distance and axis the local axis of the entry face.
+  bool intersect(const PackedBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t, int& axis) const;
 
   std::vector<WorldPart> parts_;
   std::vector<PackedBox> boxes_;

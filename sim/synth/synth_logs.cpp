@@ -20,6 +20,7 @@
 #include "core/formats/occupancy_io.hpp"
 #include "core/log/log.hpp"
 #include "core/math/random.hpp"
+#include "sim/sensors/camera_render.hpp"
 #include "sim/sensors/camera_visibility.hpp"
 #include "sim/sensors/lidar_sim.hpp"
 #include "sim/sensors/sensor_rig.hpp"
@@ -230,9 +231,16 @@ class SceneGenerator {
     tables_.calibrated_sensor.push_back(
         {lidar_calib_, tok("sensor/" + rig_.lidar.channel), rig_.lidar.translation, rig_.lidar.rotation, {}});
     for (const auto& c : rig_.cameras) {
-      tables_.calibrated_sensor.push_back({tok(name_ + "/calib/" + c.channel), tok("sensor/" + c.channel), c.translation,
-                                           c.rotation, std::vector<double>(c.intrinsic.begin(), c.intrinsic.end())});
+      // Images are rendered at camera_scale: the intrinsics written are those of the images.
+      const PinholeCamera image_cam = c.camera(cfg_.cameras ? cfg_.camera_scale : 1.0);
+      std::vector<double> k;
+      for (int r = 0; r < 3; ++r) {
+        for (int col = 0; col < 3; ++col) k.push_back(image_cam.intrinsic(r, col));
+      }
+      tables_.calibrated_sensor.push_back(
+          {tok(name_ + "/calib/" + c.channel), tok("sensor/" + c.channel), c.translation, c.rotation, k});
       cameras_.push_back(c.camera());
+      image_cameras_.push_back(image_cam);
     }
   }
 
@@ -285,16 +293,25 @@ class SceneGenerator {
       if (i > 0) tables_.sample[i].prev = tables_.sample[i - 1].token;
       if (i + 1 < tables_.sample.size()) tables_.sample[i].next = tables_.sample[i + 1].token;
     }
-    for (std::size_t i = 0; i < tables_.sample_data.size(); ++i) {
-      if (i > 0) tables_.sample_data[i].prev = tables_.sample_data[i - 1].token;
-      if (i + 1 < tables_.sample_data.size()) tables_.sample_data[i].next = tables_.sample_data[i + 1].token;
+    {
+      // prev/next per sensor channel, in time order.
+      std::map<Token, std::vector<std::size_t>> by_sensor;
+      for (std::size_t i = 0; i < tables_.sample_data.size(); ++i) {
+        by_sensor[tables_.sample_data[i].calibrated_sensor_token].push_back(i);
+      }
+      for (auto& [calib, rows] : by_sensor) {
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+          if (k > 0) tables_.sample_data[rows[k]].prev = tables_.sample_data[rows[k - 1]].token;
+          if (k + 1 < rows.size()) tables_.sample_data[rows[k]].next = tables_.sample_data[rows[k + 1]].token;
+        }
+      }
     }
     // Sweeps belong to the next key frame's sample (the last ones to the last sample).
     Token next_sample = tables_.sample.empty() ? Token{} : tables_.sample.back().token;
     for (auto it = tables_.sample_data.rbegin(); it != tables_.sample_data.rend(); ++it) {
       if (it->is_key_frame) {
         next_sample = it->sample_token;
-      } else {
+      } else if (it->sample_token.empty()) {
         it->sample_token = next_sample;
       }
     }
@@ -348,6 +365,22 @@ class SceneGenerator {
 
     const int frame_index = static_cast<int>(tables_.sample.size());
     tables_.sample.push_back({sample_token, ts, Token{}, Token{}, Token{}});
+    if (cfg_.cameras) {
+      for (std::size_t c = 0; c < image_cameras_.size(); ++c) {
+        const std::string& channel = rig_.cameras[c].channel;
+        const PinholeCamera& cam = image_cameras_[c];
+        const CameraImages img = renderCamera(scene, cam, world_from_ego * cam.ego_from_camera);
+        const std::string cam_name = fmt::format("{}/{}/{}", name_, channel, ts);
+        const std::string cam_file = fmt::format("samples/{}/occloop-{}__{}__{}.jpg", channel, name_, channel, ts);
+        fs::create_directories((out_ / cam_file).parent_path());
+        writeJpeg(out_ / cam_file, img.rgb, 90);
+        const Token cam_ego = tok(cam_name + "/ego_pose");
+        tables_.ego_pose.push_back(
+            {cam_ego, ts, arr3(world_from_ego.translation()), quaternionToWxyz(world_from_ego.rotation())});
+        tables_.sample_data.push_back({tok(cam_name), sample_token, cam_ego, tok(name_ + "/calib/" + channel), ts, "jpg",
+                                       true, cam.height, cam.width, cam_file, Token{}, Token{}});
+      }
+    }
     ++result_.key_frames;
     // lidarseg of the key frame.
     const std::string seg_file = fmt::format("lidarseg/{}/{}_lidarseg.bin", cfg_.version, sd_token.str());
@@ -433,7 +466,8 @@ class SceneGenerator {
   World world_;
   std::vector<WorldPart> static_parts_;
   std::vector<std::string> static_owner_;
-  std::vector<PinholeCamera> cameras_;
+  std::vector<PinholeCamera> cameras_;        // full size, for visibility
+  std::vector<PinholeCamera> image_cameras_;  // at camera_scale, for the images
   nuscenes::Tables tables_;
   Token log_token_, lidar_calib_;
   std::map<std::string, std::vector<std::size_t>> instance_annotations_;

@@ -25,6 +25,8 @@ struct SynthConfig {
   double warmup_seconds = 40.0;
   double keyframe_interval = 0.5;
   bool sweeps = false;  // 20 Hz LiDAR sweeps between key frames
+  bool cameras = false;  // render the six cameras at key frames (JPEG)
+  double camera_scale = 0.5;  // image size relative to 1600 x 900 (intrinsics scaled to match)
   double val_fraction = 0.25;
   std::string annotation_policy = "body";
   double annotation_range_m = 60.0;
@@ -44,6 +46,8 @@ struct SynthConfig {
     a("warmup_seconds", warmup_seconds);
     a("keyframe_interval", keyframe_interval);
     a("sweeps", sweeps);
+    a("cameras", cameras);
+    a("camera_scale", camera_scale);
     a("val_fraction", val_fraction);
     a.oneOf("annotation_policy", annotation_policy, {"body", "full_extent"});
     a("annotation_range_m", annotation_range_m);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/classes/class_tables.hpp"
+#include "sim/sensors/camera_render.hpp"
 #include "sim/sensors/camera_visibility.hpp"
 #include "sim/sensors/lidar_sim.hpp"
 #include "sim/sensors/ray_caster.hpp"
@@ -100,6 +101,38 @@ TEST(SensorRig, ReadsTheNuScenesRig) {
   ASSERT_TRUE(px);
   EXPECT_NEAR(px->pixel.x(), 816, 30);
   EXPECT_NEAR(rig.lidar.egoFromLidar().translation().z(), 1.84, 1e-3);
+}
+
+}  // namespace
+}  // namespace occloop
+
+namespace occloop {
+namespace {
+
+TEST(CameraRender, ObjectsSkyAndGroundLandWhereTheyShould) {
+  GroundMap ground({-100, -100}, {100, 100}, 0.5, openocc::kDriveableSurface);
+  WorldPart car;
+  car.box.center = {12, 0, 0.8};
+  car.box.size = {4.5, 1.9, 1.6};
+  car.label = openocc::kCar;
+  const RayScene scene({car}, &ground);
+  const SensorRig rig = SensorRig::load(testing::projectRoot() / "configs" / "sensors" / "nuscenes_rig.yaml");
+  const PinholeCamera cam = rig.cameras[0].camera(0.25);  // CAM_FRONT, 400 x 225
+  const CameraImages img = renderCamera(scene, cam, cam.ego_from_camera);
+  ASSERT_EQ(img.rgb.width, 400);
+  ASSERT_EQ(img.rgb.height, 225);
+  // The car's rear face at 9.75 m: where its centre projects the image shows the car.
+  const auto px = cam.project(cam.ego_from_camera.inverse() * Eigen::Vector3d(9.75, 0, 0.8));
+  ASSERT_TRUE(px);
+  const int u = static_cast<int>(px->pixel.x()), v = static_cast<int>(px->pixel.y());
+  const std::size_t at = static_cast<std::size_t>(v) * 400 + u;
+  EXPECT_EQ(img.semantic[at], openocc::kCar);
+  EXPECT_NEAR(img.depth[at], 9.75 - 1.70, 0.3);  // z-depth from the camera 1.70 m ahead of the axle
+  EXPECT_EQ(img.semantic[5 * 400 + 200], 255);    // sky at the top
+  EXPECT_EQ(img.semantic[220 * 400 + 20], openocc::kDriveableSurface);  // road at the bottom
+  // Sky is bluer than the road.
+  const auto sky = img.rgb.get(200, 5), road = img.rgb.get(20, 220);
+  EXPECT_GT(sky[2], road[2]);
 }
 
 }  // namespace
