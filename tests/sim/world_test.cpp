@@ -167,3 +167,34 @@ TEST_F(WorldTest, OccupancyHoldsTheExactShapeAndTheBodyBoxMissesTheLoad) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// A real city net shipped with sumo-tools (Braunschweig, from OpenStreetMap).
+TEST(RealCityNet, BuildsAWorldAndRunsTraffic) {
+  const std::filesystem::path net_file = "/usr/share/sumo/tools/game/bs3d/bs.net.xml";
+  if (!std::filesystem::exists(net_file)) GTEST_SKIP() << net_file << " is absent (install sumo-tools)";
+  const SumoNet net = SumoNet::load(net_file);
+  EXPECT_GT(net.edges.size(), 100u);
+  const World w = buildWorld(net, WorldParams{});
+  const auto counts = w.ground.classCounts();
+  EXPECT_GT(counts[openocc::kDriveableSurface], 10000);
+  EXPECT_GT(w.objects.size(), 50u);
+  testing::TempDir dir;
+  TripGenerationParams trips;
+  trips.end = 40;
+  trips.pedestrians = false;
+  const auto routes = generateRoutes(net_file, trips, dir / "bs");
+  auto sim = TrafficSim::open({"", net_file, routes, {}});
+  sim->stepUntil(30);
+  const auto actors = sim->actors();
+  EXPECT_FALSE(actors.empty());
+  for (const auto& a : actors) {
+    EXPECT_GE(a.center.x(), net.min.x() - 50);
+    EXPECT_LE(a.center.x(), net.max.x() + 50);
+  }
+}
+
+}  // namespace
+}  // namespace occloop
