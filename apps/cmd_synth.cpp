@@ -33,6 +33,11 @@ int runSynth(const SynthArgs& args) {
                            s.lidar_points, s.seconds);
   std::cout << "splits: " << s.train_scenes.size() << " synth_train, " << s.val_scenes.size()
             << " synth_val (splits.yaml)\n";
+  if (s.key_frames > 0) {
+    std::cout << fmt::format("key frames with an irregular actor within 30 m: {:.1f}%, with a static obstacle "
+                             "(cone/barrier) within 30 m: {:.1f}%\n",
+                             100.0 * s.irregular_frames / s.key_frames, 100.0 * s.obstacle_frames / s.key_frames);
+  }
   return 0;
 }
 

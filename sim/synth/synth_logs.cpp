@@ -147,6 +147,7 @@ void writeSemanticPrior(const World& world, const fs::path& file) {
 
 struct SceneResult {
   std::int64_t key_frames = 0, annotations = 0, points = 0;
+  std::int64_t irregular_frames = 0, obstacle_frames = 0;  // key frames with one within 30 m
 };
 
 class SceneGenerator {
@@ -338,7 +339,22 @@ class SceneGenerator {
     std::vector<ActorShape> shapes;
     std::vector<WorldPart> parts = static_parts_;
     std::vector<std::string> owner = static_owner_;
-    for (const auto& a : sim.actors()) {
+    std::vector<ActorState> actors = sim.actors();
+    for (const Walker& w : world_.walkers) {
+      ActorState a;
+      a.id = w.id;
+      a.kind = ActorKind::Person;
+      a.vehicle_class = "pedestrian";
+      Eigen::Vector2d p, v;
+      w.poseAt(sim.time(), p, a.yaw, v);
+      a.center = Eigen::Vector3d(p.x(), p.y(), 0);
+      a.speed = v.norm();
+      a.length = 0.3;
+      a.width = 0.5;
+      a.height = 1.75;
+      actors.push_back(a);
+    }
+    for (const auto& a : actors) {
       if (a.id == "ego") continue;
       ActorShape s = actorShape(a);
       for (const auto& p : s.parts) {
@@ -409,6 +425,15 @@ class SceneGenerator {
       ++result_.annotations;
     };
     for (const auto& s : shapes) annotate(s.id, s.category, s.annotation(policy), attributeOf(s, s.velocity.norm()), s.id);
+    // Rates the planning comparison depends on: irregular actors and static obstacles near the ego.
+    const Eigen::Vector2d ego_xy = world_from_ego.translation().head<2>();
+    bool irregular = false, obstacle = false;
+    for (const auto& sh : shapes) irregular = irregular || (sh.irregular && (sh.body.center.head<2>() - ego_xy).norm() < 30);
+    for (const auto& o : world_.objects) {
+      obstacle = obstacle || (o.annotation && o.attribute.empty() && (o.annotation->center.head<2>() - ego_xy).norm() < 30);
+    }
+    result_.irregular_frames += irregular;
+    result_.obstacle_frames += obstacle;
     for (const auto& o : world_.objects) {
       if (o.annotation) annotate("static-" + o.id, o.category, *o.annotation, o.attribute, "static/" + o.id);
     }
@@ -512,7 +537,8 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
     fs::create_directories(part);
     log().info("synth: scene {} ({}/{})", name, i + 1, cfg.scenes);
     const SceneResult r = SceneGenerator(cfg, rig, out, i).run(part);
-    writeFileAtomically(part / "DONE", fmt::format("{} {} {}\n", r.key_frames, r.annotations, r.points));
+    writeFileAtomically(part / "DONE", fmt::format("{} {} {} {} {}\n", r.key_frames, r.annotations, r.points,
+                                                   r.irregular_frames, r.obstacle_frames));
     ++summary.scenes_written;
   }
   // Assemble the version folder from the parts.
@@ -556,9 +582,11 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
   splits["synth_val"] = summary.val_scenes;
   saveYamlFile(splits, out / "splits.yaml");
   for (const auto& name : names) {
-    std::int64_t k = 0, a = 0, p = 0;
-    std::istringstream(readFileText(out / ".parts" / name / "DONE")) >> k >> a >> p;
+    std::int64_t k = 0, a = 0, p = 0, irr = 0, obs = 0;
+    std::istringstream(readFileText(out / ".parts" / name / "DONE")) >> k >> a >> p >> irr >> obs;
     summary.lidar_points += p;
+    summary.irregular_frames += irr;
+    summary.obstacle_frames += obs;
   }
   summary.seconds = watch.seconds();
   writeFileAtomically(out / "COMPLETE", fmt::format("{} scenes, {} key frames\n", cfg.scenes, summary.key_frames));

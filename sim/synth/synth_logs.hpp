@@ -65,6 +65,8 @@ struct SynthConfig {
 struct SynthSummary {
   int scenes_written = 0, scenes_reused = 0;
   std::int64_t key_frames = 0, annotations = 0, lidar_points = 0;
+  // Key frames with an irregular actor / a static obstacle (cone, barrier) within 30 m of the ego.
+  std::int64_t irregular_frames = 0, obstacle_frames = 0;
   double seconds = 0;
   std::vector<std::string> train_scenes, val_scenes;
 };

@@ -64,6 +64,21 @@ void GroundMap::fillStrip(const std::vector<Eigen::Vector2d>& line, double width
   }
 }
 
+void Walker::poseAt(double t, Eigen::Vector2d& position, double& yaw, Eigen::Vector2d& velocity) const {
+  const Eigen::Vector2d d = end - start;
+  const double len = std::max(d.norm(), 1e-6);
+  const double period = 2.0 * len / speed;
+  double s = std::fmod(t + phase, period);
+  if (s < 0) s += period;
+  const double along = s * speed;
+  const bool back = along > len;
+  const double pos = back ? 2 * len - along : along;
+  const Eigen::Vector2d u = d / len;
+  position = start + u * pos;
+  velocity = (back ? -u : u) * speed;
+  yaw = std::atan2(velocity.y(), velocity.x());
+}
+
 std::vector<std::int64_t> GroundMap::classCounts() const {
   std::vector<std::int64_t> c(openocc::kNumLabels, 0);
   for (auto l : labels_) ++c[l];
@@ -217,6 +232,17 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
       world.road_edges.push_back(border);
     }
     const double outer_edge = 0.5 * outer.width;  // from the outer lane's centre to its right border
+    if (!outer.pedestrian_only) {
+      // No sidewalk: walkers on the verge, 1 m beyond the road's border.
+      const double n_walkers = length / 1000.0 * p.walkers_per_km;
+      for (double w = rng.uniform(0, 1); w < n_walkers; w += 1.0) {
+        const double s0 = rng.uniform(0, std::max(1.0, length - 20)), span = rng.uniform(8, 20);
+        const Station a = stationAt(outer.shape, s0), b = stationAt(outer.shape, std::min(length, s0 + span));
+        const Eigen::Vector2d off(a.dir.y(), -a.dir.x());
+        world.walkers.push_back({newId("walker"), a.point + off * (outer_edge + 1.0), b.point + off * (outer_edge + 1.0),
+                                 rng.uniform(0.9, 1.6), rng.uniform(0, 30)});
+      }
+    }
     auto right = [](const Station& st) { return Eigen::Vector2d(st.dir.y(), -st.dir.x()); };
 
     // Parking lots between the sidewalk and the buildings: parked cars nose-in to the road.
@@ -229,6 +255,10 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
       const Box3D lot = makeBox(lot_centre, 0.0, mid.dir, lot_length + 1.0, 5.6, 2.0);
       if (!placement.free(lot, 0.2)) continue;
       placement.add(lot);
+      {
+        const auto c = lot.bevCorners();
+        g.fillPolygon({c.col(0), c.col(1), c.col(2), c.col(3)}, kOtherFlat);  // the lot is paved
+      }
       for (int k = 0; k < bays; ++k) {
         if (!rng.bernoulli(p.parked_occupancy)) continue;
         const Station st = stationAt(outer.shape, s + (k + 0.5) * bay);

@@ -77,6 +77,8 @@ struct WorldParams {
   double parking_lot_probability = 0.35;  // per candidate lot
   std::array<int, 2> parked_cars = {3, 8};
   double parked_occupancy = 0.75;  // fraction of the bays taken
+  // Walkers beside roads that have no sidewalk lane (SUMO persons need sidewalks).
+  double walkers_per_km = 20;
   std::uint64_t seed = 1;
   template <class A>
   void visit(A& a) {
@@ -97,13 +99,26 @@ struct WorldParams {
     a("parking_lot_probability", parking_lot_probability);
     a("parked_cars", parked_cars);
     a("parked_occupancy", parked_occupancy);
+    a("walkers_per_km", walkers_per_km);
     a("seed", seed);
   }
+};
+
+// A walker placed by the scenario (for nets without sidewalks, where SUMO has no persons): it
+// walks back and forth along a straight stretch beside the road.
+struct Walker {
+  std::string id;
+  Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero();
+  double speed = 1.3;   // m/s
+  double phase = 0.0;   // s
+  // Position and heading at time t (s).
+  void poseAt(double t, Eigen::Vector2d& position, double& yaw, Eigen::Vector2d& velocity) const;
 };
 
 struct World {
   GroundMap ground;
   std::vector<WorldObject> objects;
+  std::vector<Walker> walkers;
   std::vector<std::vector<Eigen::Vector2d>> lane_dividers;  // between lanes of one edge
   std::vector<std::vector<Eigen::Vector2d>> road_edges;     // outer borders of the carriageway
 };

@@ -198,3 +198,34 @@ TEST(RealCityNet, BuildsAWorldAndRunsTraffic) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+TEST(WalkersAndLots, NetsWithoutSidewalksGetScenarioWalkersAndLotsArePaved) {
+  testing::TempDir dir;
+  NetGenerationParams p;
+  p.grid_number = 3;
+  p.grid_length = 150;
+  p.sidewalks = false;
+  p.crossings = false;
+  generateNet(p, dir / "bare.net.xml");
+  WorldParams wp;
+  wp.parking_lot_probability = 1.0;
+  const World w = buildWorld(SumoNet::load(dir / "bare.net.xml"), wp);
+  ASSERT_FALSE(w.walkers.empty());
+  Eigen::Vector2d a, b, v;
+  double yaw;
+  const Walker& walker = w.walkers.front();
+  walker.poseAt(0.0, a, yaw, v);
+  walker.poseAt(1.0, b, yaw, v);
+  EXPECT_NEAR((b - a).norm(), walker.speed, 1e-6);  // 1 s of walking, away from the turn points
+  EXPECT_EQ(w.ground.at(a.x(), a.y()), openocc::kTerrain);  // on the verge, off the road
+  EXPECT_GT(w.ground.classCounts()[openocc::kOtherFlat], 100);
+  int parked = 0;
+  for (const auto& o : w.objects) parked += o.attribute == "vehicle.parked";
+  EXPECT_GT(parked, 5);
+}
+
+}  // namespace
+}  // namespace occloop
