@@ -8,6 +8,8 @@ keyframe_interval: 0.5
 sweeps: true
 cameras: true
 camera_scale: 0.5
+camera_depth: true
+camera_semantic: true
 camera_visibility: true
 visibility_pixel_stride: 8
 val_fraction: 0.25

@@ -16,6 +16,7 @@
 #include "core/formats/lidar_io.hpp"
 #include "core/formats/nuscenes/can_bus.hpp"
 #include "core/formats/nuscenes/map_expansion.hpp"
+#include "core/formats/npy.hpp"
 #include "core/formats/nuscenes/table_io.hpp"
 #include "core/formats/occupancy_io.hpp"
 #include "core/log/log.hpp"
@@ -390,6 +391,17 @@ class SceneGenerator {
         const std::string cam_file = fmt::format("samples/{}/occloop-{}__{}__{}.jpg", channel, name_, channel, ts);
         fs::create_directories((out_ / cam_file).parent_path());
         writeJpeg(out_ / cam_file, img.rgb, 90);
+        const std::string stem = fs::path(cam_file).stem().string();
+        if (cfg_.camera_depth) {
+          const fs::path f = out_ / "depth" / channel / (stem + ".npy");
+          fs::create_directories(f.parent_path());
+          writeNpy(f, NpyArray::from<float>({std::size_t(cam.height), std::size_t(cam.width)}, img.depth));
+        }
+        if (cfg_.camera_semantic) {
+          const fs::path f = out_ / "semantic" / channel / (stem + ".png");
+          fs::create_directories(f.parent_path());
+          writePngGray(f, ImageGray{cam.width, cam.height, img.semantic});
+        }
         const Token cam_ego = tok(cam_name + "/ego_pose");
         tables_.ego_pose.push_back(
             {cam_ego, ts, arr3(world_from_ego.translation()), quaternionToWxyz(world_from_ego.rotation())});

@@ -27,6 +27,8 @@ struct SynthConfig {
   bool sweeps = false;  // 20 Hz LiDAR sweeps between key frames
   bool cameras = false;  // render the six cameras at key frames (JPEG)
   double camera_scale = 0.5;  // image size relative to 1600 x 900 (intrinsics scaled to match)
+  bool camera_depth = false;     // also depth/<CAM>/<image>.npy (float32 z-depth in m, 0 = sky)
+  bool camera_semantic = false;  // also semantic/<CAM>/<image>.png (OpenOcc label, 255 = sky)
   double val_fraction = 0.25;
   std::string annotation_policy = "body";
   double annotation_range_m = 60.0;
@@ -48,6 +50,8 @@ struct SynthConfig {
     a("sweeps", sweeps);
     a("cameras", cameras);
     a("camera_scale", camera_scale);
+    a("camera_depth", camera_depth);
+    a("camera_semantic", camera_semantic);
     a("val_fraction", val_fraction);
     a.oneOf("annotation_policy", annotation_policy, {"body", "full_extent"});
     a("annotation_range_m", annotation_range_m);

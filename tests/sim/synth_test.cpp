@@ -43,6 +43,18 @@ TEST_F(SynthTest, TablesReadBackWithoutProblems) {
   EXPECT_GT(t.sample_annotation.size(), 20u);
   EXPECT_EQ(summary_->train_scenes.size(), 1u);
   for (const auto& sc : t.scene) EXPECT_EQ(ds.samplesOf(sc).size(), static_cast<std::size_t>(sc.nbr_samples));
+  // The six cameras at every key frame (tiny.yaml renders them at 1/8 scale: 200 x 112).
+  int camera_rows = 0;
+  for (const auto& sd : t.sample_data) {
+    if (ds.sensorOf(sd).modality != "camera") continue;
+    ++camera_rows;
+    EXPECT_EQ(sd.width, 200);
+    EXPECT_EQ(ds.camera(sd).width, 200);
+  }
+  EXPECT_EQ(camera_rows, 6 * static_cast<int>(t.sample.size()));
+  const auto* front = ds.sampleDataOf(t.sample.front(), "CAM_FRONT");
+  ASSERT_NE(front, nullptr);
+  EXPECT_EQ(ds.loadImage(*front).width, 200);
   // Instance chains: annotations of one instance link prev/next across key frames.
   int linked = 0;
   for (const auto& a : t.sample_annotation) linked += !a.next.empty();
