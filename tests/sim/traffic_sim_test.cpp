@@ -141,3 +141,26 @@ TEST(TrafficSimErrors, MissingAndMalformedFilesAreNamed) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+TEST(NetKinds, SpiderAndRandomNetsRunTraffic) {
+  for (const char* kind : {"spider", "rand"}) {
+    testing::TempDir dir;
+    NetGenerationParams p;
+    p.kind = kind;
+    p.spider_circles = 3;
+    p.rand_iterations = 30;
+    generateNet(p, dir / "n.net.xml");
+    TripGenerationParams trips;
+    trips.end = 30;
+    const auto routes = generateRoutes(dir / "n.net.xml", trips, dir / "n");
+    auto sim = TrafficSim::open({"", dir / "n.net.xml", routes, {}});
+    sim->stepUntil(20);
+    EXPECT_FALSE(sim->actors().empty()) << kind;
+  }
+}
+
+}  // namespace
+}  // namespace occloop
