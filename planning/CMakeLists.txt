@@ -15,6 +15,7 @@ occloop_library(occloop_planning
     learn/cost_weight_learning.cpp
     collision/box_collision.cpp
     viz/plan_render.cpp
+    metrics/open_loop_metrics.cpp
   PUBLIC
     occloop_core occloop_perception
   PRIVATE

@@ -42,6 +42,7 @@ occloop_test(occloop_planning_tests
     planning/planner_contract_test.cpp
     planning/cost_weight_learning_test.cpp
     planning/planner_config_test.cpp
+    planning/open_loop_metrics_test.cpp
   LINK occloop_planning
 )
 
