@@ -19,6 +19,7 @@ Command addConvertOccCommand(CLI::App& app);
 Command addRenderOccCommand(CLI::App& app);
 Command addPlanVizCommand(CLI::App& app);
 Command addSynthCommand(CLI::App& app);
+Command addOpenLoopCommand(CLI::App& app);
 
 // Fills every registry (planners, rasterizers, cost terms, normalizations, refiners incl. the GRU).
 void registerAll();

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       occloop::apps::addRenderOccCommand(app),
       occloop::apps::addPlanVizCommand(app),
       occloop::apps::addSynthCommand(app),
+      occloop::apps::addOpenLoopCommand(app),
   };
   try {
     app.parse(argc, argv);

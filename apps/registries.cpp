@@ -3,6 +3,7 @@
 #include "apps/commands.hpp"
 #include "planning/gru/gru_refiner.hpp"
 #include "planning/planners/planner.hpp"
+#include "perception/sources/perception_source.hpp"
 #include "planning/raster/rasterizer.hpp"
 
 namespace occloop::apps {
@@ -14,6 +15,7 @@ void registerAll() {
   registerBuiltinNormalizations();
   registerBuiltinRefiners();
   registerGruRefiner();
+  registerBuiltinPerceptionSources();
 }
 
 }  // namespace occloop::apps

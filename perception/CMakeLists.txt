@@ -1,6 +1,7 @@
 occloop_library(occloop_perception
   SOURCES
     metrics/occupancy_metrics.cpp
+    sources/perception_source.cpp
   PUBLIC
     occloop_core
 )

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job of README.md: installs what is missing, builds, generates (or reuses) the embedded
 # default synthetic set, and shows it: `occloop info`, a render of its first key frame (LiDAR BEV),
-# the exact occupancy of that frame and one plan on it. Pictures go to results/main/.
+# the exact occupancy of that frame, one plan on it, and the open-loop comparison table of box,
+# occupancy and segmentation inputs (results/main/compare/summary.md). Output goes to results/main/.
 #   scripts/main.sh                  the embedded default (configs/synth/default.yaml)
 #   scripts/main.sh DATAROOT [VER]   a nuScenes-layout dataroot of your own instead
 set -euo pipefail
@@ -30,4 +31,8 @@ if [[ -f "$dataroot/occupancy/openocc_v1/occ_gt_train.json" ]]; then
   "$occloop" render-occ "$dataroot/occupancy/openocc_v1/occ_gt_train.json" --out "$out/occupancy_bev.png"
 fi
 "$occloop" plan-viz --dataroot "$dataroot" --version "$version" --out "$out/plan.png"
-echo "pictures in $out"
+if [[ $# -lt 1 ]]; then
+  # The open-loop comparison of box, occupancy and segmentation inputs on the validation split.
+  "$occloop" openloop --config configs/experiments/compare.yaml --dataroot "$dataroot" --out "$out/compare"
+fi
+echo "pictures and tables in $out"

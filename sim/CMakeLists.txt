@@ -14,8 +14,10 @@ occloop_library(occloop_sim
     sensors/camera_visibility.cpp
     sensors/camera_render.cpp
     synth/synth_logs.cpp
+    openloop/sample_builder.cpp
+    openloop/openloop_experiment.cpp
   PUBLIC
-    occloop_core nlohmann_json::nlohmann_json
+    occloop_core occloop_perception occloop_planning nlohmann_json::nlohmann_json
   PRIVATE
     SUMO::libsumocpp TBB::tbb pugixml::pugixml
 )

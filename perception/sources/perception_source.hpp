@@ -1,0 +1,45 @@
+#pragma once
+// Perception sources, by name: what the planner is told about the scene at one key frame. Every
+// source reads the same Observation in the open loop (logs) and the closed loop (simulation):
+//   gt_boxes         the annotated boxes
+//   gt_occupancy     the ground-truth (exact or annotated) occupancy volume
+//   gt_segmentation  BEV segmentation rasterized from the boxes and the map
+// Predictions from files and the OccNet model are further sources with the same interface.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/registry/registry.hpp"
+#include "perception/scene/scene_estimate.hpp"
+
+namespace occloop {
+
+// What the ego may know at time t, in the ego frame of that key frame.
+struct Observation {
+  std::string scene, sample_token;
+  std::int64_t timestamp_us = 0;
+  SE3 global_from_ego;
+  SE3 ego_from_lidar;
+  std::vector<Box3D> gt_boxes;                 // ego frame, velocities in the ego frame
+  std::optional<OccupancyVolume> gt_occupancy;  // in its own frame...
+  SE3 ego_from_occupancy;                      // ...mapped into the ego frame by this
+  std::optional<MapRaster> map;
+};
+
+class PerceptionSource {
+ public:
+  virtual ~PerceptionSource() = default;
+  virtual std::string name() const = 0;
+  // Throws std::invalid_argument when the observation lacks what the source reads.
+  virtual SceneEstimate estimate(const Observation& observation) const = 0;
+};
+
+using PerceptionSourceFactory = std::function<std::unique_ptr<PerceptionSource>()>;
+Registry<PerceptionSourceFactory>& perceptionSourceRegistry();
+void registerBuiltinPerceptionSources();
+std::unique_ptr<PerceptionSource> makePerceptionSource(const std::string& name);
+
+}  // namespace occloop

@@ -1,0 +1,277 @@
+#include "sim/openloop/openloop_experiment.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/config/yaml_config.hpp"
+#include "core/formats/file_io.hpp"
+#include "core/formats/json_io.hpp"
+#include "core/log/log.hpp"
+#include "core/math/random.hpp"
+#include "planning/metrics/open_loop_metrics.hpp"
+#include "planning/planners/planner_config.hpp"
+#include "planning/raster/rasterizer.hpp"
+
+namespace occloop {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> splitScenes(const fs::path& dataroot, const std::string& split) {
+  if (split == "all") return {};
+  const fs::path file = dataroot / "splits.yaml";
+  const YAML::Node node = parseYamlFile(file);
+  if (!node[split]) throw ConfigError(file.string() + ": no split named '" + split + "'");
+  std::vector<std::string> scenes;
+  for (const auto& n : node[split]) scenes.push_back(n.as<std::string>());
+  return scenes;
+}
+
+std::vector<float> layerOf(const BevLayers& b, int k) {
+  return std::vector<float>(b.obstacleLayer(k), b.obstacleLayer(k) + b.cells());
+}
+
+// Metric GT: vehicle + pedestrian boxes of every future step, in the ego and in the LiDAR frame.
+void boxObstacles(const OpenLoopSample& s, OpenLoopMetricInput& in) {
+  const auto raster = makeRasterizer("boxes", RasterizerParams{1, 0.5, "vehicle_pedestrian", 0.1, 2.0});
+  const SE3 lidar_from_ego = s.observation.ego_from_lidar.inverse();
+  for (const auto& boxes : s.future_boxes) {
+    SceneEstimate e, l;
+    for (const auto& b : boxes) {
+      Box3D still = b;
+      still.velocity = Eigen::Vector3d::Zero();
+      e.boxes.push_back(still);
+      l.boxes.push_back(still.transformed(lidar_from_ego));
+    }
+    in.obstacles.push_back(layerOf(raster->rasterize(e, in.grid), 0));
+    in.obstacles_lidar.push_back(layerOf(raster->rasterize(l, in.grid), 0));
+  }
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / v.size();
+}
+
+// Mean and 95% interval by resampling scenes.
+std::pair<double, std::array<double, 2>> bootstrap(const std::map<std::string, std::vector<double>>& by_scene, int n,
+                                                   std::uint64_t seed) {
+  std::vector<const std::vector<double>*> scenes;
+  std::vector<double> all;
+  for (const auto& [k, v] : by_scene) {
+    scenes.push_back(&v);
+    all.insert(all.end(), v.begin(), v.end());
+  }
+  const double m = mean(all);
+  if (scenes.size() < 2 || n <= 0) return {m, {m, m}};
+  Random rng(seed);
+  std::vector<double> means;
+  for (int b = 0; b < n; ++b) {
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+      const auto* sc = scenes[rng.next() % scenes.size()];
+      for (double x : *sc) sum += x;
+      count += sc->size();
+    }
+    means.push_back(count ? sum / count : 0.0);
+  }
+  std::sort(means.begin(), means.end());
+  return {m, {means[static_cast<std::size_t>(0.025 * (n - 1))], means[static_cast<std::size_t>(0.975 * (n - 1))]}};
+}
+
+}  // namespace
+
+std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs::path& dataroot, const fs::path& out) {
+  if (cfg.rows.empty()) throw ConfigError("open-loop config: no rows");
+  fs::create_directories(out);
+  saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
+  const auto ds = nuscenes::Dataset::load(dataroot, cfg.version);
+  SampleBuilderParams sp = cfg.samples;
+  if (sp.scenes.empty()) sp.scenes = splitScenes(dataroot, cfg.split);
+  const SampleBuilder builder(ds, sp);
+  std::vector<nuscenes::Token> tokens = builder.tokens();
+  if (cfg.max_samples > 0 && static_cast<int>(tokens.size()) > cfg.max_samples) tokens.resize(cfg.max_samples);
+
+  // Results already in results.jsonl (a resumed run) are kept and skipped.
+  const fs::path results = out / "results.jsonl";
+  std::set<std::pair<std::string, std::string>> done;
+  std::vector<nlohmann::json> lines;
+  if (fs::exists(results)) {
+    std::ifstream in(results);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      const auto j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_discarded()) continue;  // a line cut by an interruption
+      done.insert({j["row"].get<std::string>(), j["sample"].get<std::string>()});
+      lines.push_back(j);
+    }
+  }
+  std::vector<std::unique_ptr<Planner>> planners;
+  std::vector<std::unique_ptr<PerceptionSource>> sources;
+  std::vector<std::unique_ptr<Rasterizer>> rasterizers;
+  std::vector<std::string> missing(cfg.rows.size());
+  for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
+    const auto& row = cfg.rows[r];
+    planners.push_back(makePlanner(loadPlannerConfig(row.planner)));
+    RasterizerParams rp;
+    rp.classes = row.classes;
+    rasterizers.push_back(makeRasterizer(row.rasterizer, rp));
+    registerBuiltinPerceptionSources();
+    if (perceptionSourceRegistry().contains(row.source)) {
+      sources.push_back(makePerceptionSource(row.source));
+    } else {
+      sources.push_back(nullptr);
+      missing[r] = "perception source '" + row.source + "' is not available (known: " +
+                   fmt::format("{}", fmt::join(perceptionSourceRegistry().names(), ", ")) + ")";
+    }
+  }
+  std::ofstream append(results, std::ios::app);
+  const auto occ_metric_raster = makeRasterizer("occupancy", RasterizerParams{7, 0.5, "full", 0.1, 2.0});
+  Progress progress("openloop", static_cast<std::int64_t>(tokens.size()));
+  for (const auto& token : tokens) {
+    progress.advance();
+    bool all_done = true;
+    for (const auto& row : cfg.rows) all_done = all_done && done.count({row.name, token.str()});
+    if (all_done) continue;
+    const OpenLoopSample s = builder.build(token);
+    OpenLoopMetricInput metric;
+    metric.gt = s.gt_future;
+    metric.ego_from_lidar = s.observation.ego_from_lidar;
+    boxObstacles(s, metric);
+    // The occupancy-based collision GT: the exact volume's obstacles (full classes) moved by flow.
+    std::vector<std::vector<float>> occ_layers;
+    if (s.observation.gt_occupancy) {
+      SceneEstimate e;
+      e.occupancy = s.observation.gt_occupancy;
+      e.ego_from_occupancy = s.observation.ego_from_occupancy;
+      const BevLayers b = occ_metric_raster->rasterize(e, metric.grid);
+      for (int k = 1; k <= static_cast<int>(s.gt_future.size()); ++k) occ_layers.push_back(layerOf(b, std::min(k, b.steps - 1)));
+    }
+    for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
+      const auto& row = cfg.rows[r];
+      if (!sources[r] || done.count({row.name, token.str()})) continue;
+      SceneEstimate estimate;
+      try {
+        estimate = sources[r]->estimate(s.observation);
+      } catch (const std::invalid_argument& e) {
+        missing[r] = e.what();
+        continue;
+      }
+      PlanningInput input;
+      input.ego = s.ego;
+      input.command = s.command;
+      input.bev = rasterizers[r]->rasterize(estimate, BevGridSpec::stp3());
+      input.boxes = estimate.boxes;
+      const Plan plan = planners[r]->plan(input);
+      metric.plan = plan.trajectory;
+      const StepMetrics stp3 = stepMetrics(metric, "stp3");
+      nlohmann::json j = {{"row", row.name}, {"sample", token.str()}, {"scene", s.observation.scene},
+                          {"command", std::string(toString(s.command))}, {"l2", stp3.l2}};
+      std::vector<int> col;
+      for (bool c : stp3.collision) col.push_back(c);
+      j["col_stp3"] = col;
+      if (!occ_layers.empty()) {
+        OpenLoopMetricInput occ = metric;
+        occ.obstacles = occ_layers;
+        occ.obstacles_lidar.clear();
+        std::vector<int> c2;
+        for (bool c : stepMetrics(occ, "stp3").collision) c2.push_back(c);
+        j["col_occ"] = c2;
+      }
+      append << j.dump() << "\n";
+      append.flush();
+      lines.push_back(j);
+    }
+  }
+  progress.finish();
+
+  // Summary per row.
+  std::vector<OpenLoopSummaryRow> summary;
+  for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
+    OpenLoopSummaryRow row;
+    row.name = cfg.rows[r].name;
+    std::array<std::map<std::string, std::vector<double>>, 3> l2, col, col_occ;
+    for (const auto& j : lines) {
+      if (j["row"] != row.name) continue;
+      ++row.samples;
+      const std::string scene = j["scene"];
+      const auto l = j["l2"].get<std::vector<double>>();
+      const auto c = j["col_stp3"].get<std::vector<int>>();
+      for (int h = 0; h < 3; ++h) {
+        const int steps = 2 * (h + 1);
+        double ls = 0, cs = 0;
+        for (int k = 0; k < steps; ++k) {
+          ls += l[k];
+          cs += c[k];
+        }
+        l2[h][scene].push_back(ls / steps);
+        col[h][scene].push_back(cs / steps);
+        if (j.contains("col_occ")) {
+          const auto co = j["col_occ"].get<std::vector<int>>();
+          double os = 0;
+          for (int k = 0; k < steps; ++k) os += co[k];
+          col_occ[h][scene].push_back(os / steps);
+          row.has_occ_metric = true;
+        }
+      }
+    }
+    if (row.samples == 0) {
+      row.missing = missing[r].empty() ? "no sample" : missing[r];
+    }
+    for (int h = 0; h < 3; ++h) {
+      std::tie(row.l2[h], row.l2_ci[h]) = bootstrap(l2[h], cfg.bootstrap, cfg.seed + h);
+      std::tie(row.col[h], row.col_ci[h]) = bootstrap(col[h], cfg.bootstrap, cfg.seed + 10 + h);
+      std::tie(row.col_occ[h], row.col_occ_ci[h]) = bootstrap(col_occ[h], cfg.bootstrap, cfg.seed + 20 + h);
+    }
+    summary.push_back(row);
+  }
+  nlohmann::ordered_json js = nlohmann::ordered_json::array();
+  for (const auto& row : summary) {
+    js.push_back({{"row", row.name}, {"samples", row.samples}, {"l2_m", row.l2}, {"l2_ci", row.l2_ci},
+                  {"collision_stp3", row.col}, {"collision_stp3_ci", row.col_ci}, {"collision_occupancy", row.col_occ},
+                  {"collision_occupancy_ci", row.col_occ_ci}, {"missing", row.missing}});
+  }
+  writeJsonFile(out / "summary.json", js, 1);
+  writeFileAtomically(out / "summary.md", summaryMarkdown(summary));
+  return summary;
+}
+
+std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows) {
+  std::string md =
+      "| row | samples | L2 1s | L2 2s | L2 3s | Col 1s % | Col 2s % | Col 3s % | Col-occ 1s % | Col-occ 2s % | Col-occ 3s % |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    if (r.samples == 0) {
+      md += fmt::format("| {} | missing: {} |||||||||\n", r.name, r.missing);
+      continue;
+    }
+    md += fmt::format("| {} | {} ", r.name, r.samples);
+    for (int h = 0; h < 3; ++h) md += fmt::format("| {:.2f} [{:.2f}, {:.2f}] ", r.l2[h], r.l2_ci[h][0], r.l2_ci[h][1]);
+    for (int h = 0; h < 3; ++h) {
+      md += fmt::format("| {:.2f} [{:.2f}, {:.2f}] ", 100 * r.col[h], 100 * r.col_ci[h][0], 100 * r.col_ci[h][1]);
+    }
+    for (int h = 0; h < 3; ++h) {
+      if (r.has_occ_metric) {
+        md += fmt::format("| {:.2f} [{:.2f}, {:.2f}] ", 100 * r.col_occ[h], 100 * r.col_occ_ci[h][0],
+                          100 * r.col_occ_ci[h][1]);
+      } else {
+        md += "| - ";
+      }
+    }
+    md += "|\n";
+  }
+  md += "\nL2 and Col: the stp3 convention (LiDAR-origin tracks, unrotated ego box, vehicle + pedestrian box GT); "
+        "Col-occ: the same box against the exact occupancy (foreground, manmade, vegetation). "
+        "[a, b]: 95% bootstrap interval over scenes.\n";
+  return md;
+}
+
+}  // namespace occloop

@@ -1,0 +1,65 @@
+#pragma once
+// Open-loop comparison (`occloop openloop`): rows of (perception source, rasterizer, planner) over
+// the samples of a split; per sample and row the field's L2 and collision metrics, written to
+// results.jsonl as they finish (a rerun skips what is done); a summary table with 95% bootstrap
+// confidence intervals over scenes.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/openloop/sample_builder.hpp"
+
+namespace occloop {
+
+struct OpenLoopRowConfig {
+  std::string name;                 // e.g. "Bbox GT"
+  std::string source = "gt_boxes";  // a perception source
+  std::string rasterizer = "boxes";
+  std::string classes = "vehicle_pedestrian";
+  std::string planner = "configs/planners/stp3.yaml";
+  template <class A>
+  void visit(A& a) {
+    a.required("name", name);
+    a("source", source);
+    a.oneOf("rasterizer", rasterizer, {"boxes", "occupancy", "segmentation"});
+    a.oneOf("classes", classes, {"vehicle_pedestrian", "vehicle", "all", "full"});
+    a("planner", planner);
+  }
+};
+
+struct OpenLoopConfig {
+  std::string version = "v1.0-synth";
+  std::string split = "synth_val";  // a list of <dataroot>/splits.yaml, or "all"
+  SampleBuilderParams samples;
+  std::vector<OpenLoopRowConfig> rows;
+  int max_samples = 0;  // 0: all
+  int bootstrap = 1000;
+  std::uint64_t seed = 0;
+  template <class A>
+  void visit(A& a) {
+    a("version", version);
+    a("split", split);
+    a("samples", samples);
+    a("rows", rows);
+    a("max_samples", max_samples);
+    a("bootstrap", bootstrap);
+    a("seed", seed);
+  }
+};
+
+struct OpenLoopSummaryRow {
+  std::string name;
+  int samples = 0;
+  // [horizon 1, 2, 3 s]: mean and 95% CI.
+  std::array<double, 3> l2{}, col{}, col_occ{};
+  std::array<std::array<double, 2>, 3> l2_ci{}, col_ci{}, col_occ_ci{};
+  bool has_occ_metric = false;
+  std::string missing;  // why the row has no numbers
+};
+
+std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& config, const std::filesystem::path& dataroot,
+                                            const std::filesystem::path& out_dir);
+std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows);
+
+}  // namespace occloop

@@ -1,0 +1,104 @@
+#include "sim/openloop/sample_builder.hpp"
+
+#include <cmath>
+
+namespace occloop {
+using nuscenes::Token;
+
+SampleBuilder::SampleBuilder(const nuscenes::Dataset& ds, SampleBuilderParams params) : ds_(ds), params_(std::move(params)) {
+  for (const auto& sc : ds_.tables().scene) {
+    if (!params_.scenes.empty() &&
+        std::find(params_.scenes.begin(), params_.scenes.end(), sc.name) == params_.scenes.end()) {
+      continue;
+    }
+    const auto samples = ds_.samplesOf(sc);
+    for (int i = params_.past; i + params_.future < static_cast<int>(samples.size()); ++i) {
+      if (ds_.sampleDataOf(*samples[i], "LIDAR_TOP")) tokens_.push_back(samples[i]->token);
+    }
+  }
+  if (!params_.occupancy_index.empty()) {
+    std::filesystem::path p = params_.occupancy_index;
+    if (!p.is_absolute() && !std::filesystem::exists(p)) p = ds_.dataroot() / p;
+    occ_index_file_ = p;
+    occ_index_ = readOpenOccIndex(p);
+    for (std::size_t i = 0; i < occ_index_->entries.size(); ++i) occ_by_token_[occ_index_->entries[i].sample_token] = i;
+  }
+}
+
+namespace {
+struct KeyPose {
+  SE3 global_from_ego;
+  double t = 0;
+};
+}  // namespace
+
+OpenLoopSample SampleBuilder::build(const Token& token) const {
+  const nuscenes::Sample& s = ds_.sample(token);
+  const nuscenes::SampleData* lidar = ds_.sampleDataOf(s, "LIDAR_TOP");
+  if (!lidar) throw std::runtime_error("sample " + token.str() + ": no LIDAR_TOP key frame");
+  OpenLoopSample out;
+  Observation& o = out.observation;
+  o.scene = ds_.sceneOf(s).name;
+  o.sample_token = token.str();
+  o.timestamp_us = s.timestamp;
+  o.global_from_ego = ds_.globalFromEgo(*lidar);
+  o.ego_from_lidar = ds_.egoFromSensor(*lidar);
+  o.gt_boxes = ds_.boxes(s, nuscenes::BoxFrame::Ego, lidar);
+  const SE3 ego_from_global = o.global_from_ego.inverse();
+
+  // Key-frame ego poses around the sample.
+  auto poseOf = [&](const nuscenes::Sample& x) {
+    const nuscenes::SampleData* l = ds_.sampleDataOf(x, "LIDAR_TOP");
+    if (!l) throw std::runtime_error("sample " + x.token.str() + ": no LIDAR_TOP key frame");
+    return KeyPose{ds_.globalFromEgo(*l), 1e-6 * double(x.timestamp)};
+  };
+  std::vector<KeyPose> past;  // newest first
+  const nuscenes::Sample* cur = &s;
+  for (int k = 0; k < std::max(2, params_.past) && !cur->prev.empty(); ++k) {
+    cur = &ds_.sample(cur->prev);
+    past.push_back(poseOf(*cur));
+  }
+  const KeyPose now = poseOf(s);
+  if (!past.empty()) {
+    const double dt = now.t - past[0].t;
+    const Eigen::Vector3d d = now.global_from_ego.translation() - past[0].global_from_ego.translation();
+    out.ego.speed = dt > 0 ? d.head<2>().norm() / dt : 0.0;
+    out.ego.yaw_rate = dt > 0 ? wrapAngle(now.global_from_ego.yaw() - past[0].global_from_ego.yaw()) / dt : 0.0;
+    if (past.size() >= 2) {
+      const double dt2 = past[0].t - past[1].t;
+      const double v_prev =
+          dt2 > 0 ? (past[0].global_from_ego.translation() - past[1].global_from_ego.translation()).head<2>().norm() / dt2
+                  : out.ego.speed;
+      out.ego.acceleration = dt > 0 ? (out.ego.speed - v_prev) / dt : 0.0;
+    }
+  }
+  // The future: poses in the current ego frame, boxes of each future key frame.
+  cur = &s;
+  Eigen::Vector2d prev_xy = Eigen::Vector2d::Zero();
+  double prev_t = now.t;
+  for (int k = 0; k < params_.future; ++k) {
+    if (cur->next.empty()) throw std::runtime_error("sample " + token.str() + ": fewer than the required future key frames");
+    cur = &ds_.sample(cur->next);
+    const KeyPose f = poseOf(*cur);
+    const SE3 rel = ego_from_global * f.global_from_ego;
+    const Eigen::Vector2d xy = rel.translation().head<2>();
+    const double dt = f.t - prev_t;
+    out.gt_future.points.push_back({0.5 * (k + 1), xy.x(), xy.y(), rel.yaw(), dt > 0 ? (xy - prev_xy).norm() / dt : 0.0});
+    prev_xy = xy;
+    prev_t = f.t;
+    std::vector<Box3D> boxes;
+    for (const Box3D& b : ds_.boxes(*cur, nuscenes::BoxFrame::Global)) boxes.push_back(b.transformed(ego_from_global));
+    out.future_boxes.push_back(std::move(boxes));
+  }
+  out.command = commandFromFinalOffset(out.gt_future.points.back().y);
+  if (occ_index_) {
+    auto it = occ_by_token_.find(token.str());
+    if (it != occ_by_token_.end()) {
+      o.gt_occupancy = readOpenOccV1Entry(occ_index_file_, *occ_index_, occ_index_->entries[it->second]);
+      o.ego_from_occupancy = o.gt_occupancy->frame() == VolumeFrame::Lidar ? o.ego_from_lidar : SE3();
+    }
+  }
+  return out;
+}
+
+}  // namespace occloop

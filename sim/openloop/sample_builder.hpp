@@ -1,0 +1,62 @@
+#pragma once
+// Open-loop planning samples from any nuScenes-layout dataroot (real nuScenes or synthetic logs):
+// key frames with `past` earlier and `future` later key frames in the same scene (the ST-P3
+// filter), the ego state from the ego poses, the GT future trajectory in the ego frame of the
+// current key frame, the GT command by the ST-P3 rule, the observation perception sources read,
+// and the GT obstacle boxes of every future step for the metrics.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/formats/nuscenes/dataset.hpp"
+#include "core/formats/occupancy_io.hpp"
+#include "perception/sources/perception_source.hpp"
+#include "planning/core/planning_input.hpp"
+#include "planning/core/trajectory.hpp"
+
+namespace occloop {
+
+struct SampleBuilderParams {
+  int past = 3;
+  int future = 6;
+  std::vector<std::string> scenes;  // empty: all scenes
+  // Where the GT occupancy is: an OpenOcc v1 index JSON (or folder of them); empty: none.
+  std::string occupancy_index;
+  template <class A>
+  void visit(A& a) {
+    a("past", past);
+    a("future", future);
+    a("scenes", scenes);
+    a("occupancy_index", occupancy_index);
+  }
+};
+
+struct OpenLoopSample {
+  Observation observation;
+  EgoState ego;
+  Command command = Command::Forward;
+  Trajectory gt_future;  // ego frame, t = 0.5 .. future * 0.5
+  // GT boxes at each future key frame, in the ego frame of the current one.
+  std::vector<std::vector<Box3D>> future_boxes;
+};
+
+class SampleBuilder {
+ public:
+  SampleBuilder(const nuscenes::Dataset& dataset, SampleBuilderParams params);
+  // Sample tokens that pass the filter, in scene and time order.
+  const std::vector<nuscenes::Token>& tokens() const { return tokens_; }
+  // Builds one sample (loads its occupancy when an index is configured).
+  OpenLoopSample build(const nuscenes::Token& sample_token) const;
+
+ private:
+  const nuscenes::Dataset& ds_;
+  SampleBuilderParams params_;
+  std::vector<nuscenes::Token> tokens_;
+  std::optional<OpenOccIndex> occ_index_;
+  std::filesystem::path occ_index_file_;
+  std::map<std::string, std::size_t> occ_by_token_;
+};
+
+}  // namespace occloop

@@ -1,0 +1,50 @@
+// The open-loop comparison on the tiny synthetic set: rows, metrics, incremental results, resume.
+
+#include "sim/openloop/openloop_experiment.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/config/yaml_config.hpp"
+#include "sim/synth/synth_logs.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
+  testing::TempDir dir;
+  const auto synth = loadYamlFile<SynthConfig>(testing::projectRoot() / "configs/synth/tiny.yaml");
+  generateSynthLogs(synth, dir / "data", testing::projectRoot());
+  OpenLoopConfig cfg;
+  cfg.split = "all";
+  cfg.samples.past = 0;  // tiny scenes hold 7 key frames: one sample each with 6 future ones
+  cfg.bootstrap = 50;
+  const std::string planner = (testing::projectRoot() / "configs/planners/stp3.yaml").string();
+  cfg.rows = {{"Bbox GT", "gt_boxes", "boxes", "vehicle_pedestrian", planner},
+              {"Occupancy GT", "gt_occupancy", "occupancy", "vehicle_pedestrian", planner},
+              {"Model", "no_such_model", "occupancy", "vehicle_pedestrian", planner}};
+  // The occupancy index of the whole set: train and val entries.
+  cfg.samples.occupancy_index = "occupancy/openocc_v1/occ_gt_train.json";
+  const auto rows = runOpenLoop(cfg, dir / "data", dir / "out");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].samples, 2);
+  EXPECT_TRUE(std::isfinite(rows[0].l2[2]));
+  EXPECT_GE(rows[0].l2[2], rows[0].l2[0]);  // errors grow with the horizon
+  // Occupancy GT has the train scene's occupancy only (val is in the other index file).
+  EXPECT_EQ(rows[1].samples, 1);
+  EXPECT_TRUE(rows[1].has_occ_metric);
+  EXPECT_EQ(rows[2].samples, 0);
+  EXPECT_NE(rows[2].missing.find("no_such_model"), std::string::npos);
+  const std::string jsonl = testing::readText(dir / "out" / "results.jsonl");
+  EXPECT_EQ(std::count(jsonl.begin(), jsonl.end(), '\n'), 3);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.md"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "config.resolved.yaml"));
+  // A rerun keeps the lines and computes nothing again.
+  const auto again = runOpenLoop(cfg, dir / "data", dir / "out");
+  EXPECT_EQ(testing::readText(dir / "out" / "results.jsonl"), jsonl);
+  EXPECT_EQ(again[0].samples, 2);
+  EXPECT_DOUBLE_EQ(again[0].l2[2], rows[0].l2[2]);
+}
+
+}  // namespace
+}  // namespace occloop
