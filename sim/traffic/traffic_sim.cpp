@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <type_traits>
 
 #include "sim/traffic/sumo_environment.hpp"
 
@@ -21,7 +22,10 @@ void requireFile(const fs::path& p, const char* what) {
 
 std::string joinPaths(const std::vector<fs::path>& paths) {
   std::string s;
-  for (const auto& p : paths) s += (s.empty() ? "" : ",") + p.string();
+  for (const auto& p : paths) {
+    if (!s.empty()) s.push_back(',');
+    s.append(p.string());
+  }
   return s;
 }
 }  // namespace
@@ -99,41 +103,28 @@ void TrafficSim::stepUntil(double t) {
 }
 
 namespace {
-ActorState vehicleState(const std::string& id) {
+// Vehicles and persons answer the same getters (libsumo::Vehicle, libsumo::Person). SUMO reports
+// the front of either; the body centre lies half a length behind it.
+template <class Api>
+ActorState stateOf(const std::string& id, ActorKind kind) {
   ActorState s;
   s.id = id;
-  s.kind = ActorKind::Vehicle;
-  s.type_id = libsumo::Vehicle::getTypeID(id);
-  s.vehicle_class = libsumo::Vehicle::getVehicleClass(id);
-  const auto p = libsumo::Vehicle::getPosition3D(id);
-  s.yaw = yawFromSumoAngle(libsumo::Vehicle::getAngle(id));
-  s.length = libsumo::Vehicle::getLength(id);
-  s.width = libsumo::Vehicle::getWidth(id);
-  s.height = libsumo::Vehicle::getHeight(id);
-  s.speed = libsumo::Vehicle::getSpeed(id);
-  s.acceleration = libsumo::Vehicle::getAcceleration(id);
+  s.kind = kind;
+  s.type_id = Api::getTypeID(id);
+  s.vehicle_class = Api::getVehicleClass(id);
+  const auto p = Api::getPosition3D(id);
+  s.yaw = yawFromSumoAngle(Api::getAngle(id));
+  s.length = Api::getLength(id);
+  s.width = Api::getWidth(id);
+  s.height = Api::getHeight(id);
+  s.speed = Api::getSpeed(id);
+  if constexpr (std::is_same_v<Api, libsumo::Vehicle>) s.acceleration = Api::getAcceleration(id);
   const Eigen::Vector2d back = Eigen::Vector2d(p.x, p.y) - 0.5 * s.length * Eigen::Vector2d(std::cos(s.yaw), std::sin(s.yaw));
   s.center = Eigen::Vector3d(back.x(), back.y(), p.z);
   return s;
 }
-
-ActorState personState(const std::string& id) {
-  ActorState s;
-  s.id = id;
-  s.kind = ActorKind::Person;
-  s.type_id = libsumo::Person::getTypeID(id);
-  s.vehicle_class = libsumo::Person::getVehicleClass(id);
-  const auto p = libsumo::Person::getPosition3D(id);
-  s.yaw = yawFromSumoAngle(libsumo::Person::getAngle(id));
-  s.length = libsumo::Person::getLength(id);
-  s.width = libsumo::Person::getWidth(id);
-  s.height = libsumo::Person::getHeight(id);
-  s.speed = libsumo::Person::getSpeed(id);
-  // Persons report their front too: move back by half their length.
-  const Eigen::Vector2d back = Eigen::Vector2d(p.x, p.y) - 0.5 * s.length * Eigen::Vector2d(std::cos(s.yaw), std::sin(s.yaw));
-  s.center = Eigen::Vector3d(back.x(), back.y(), p.z);
-  return s;
-}
+ActorState vehicleState(const std::string& id) { return stateOf<libsumo::Vehicle>(id, ActorKind::Vehicle); }
+ActorState personState(const std::string& id) { return stateOf<libsumo::Person>(id, ActorKind::Person); }
 }  // namespace
 
 std::vector<ActorState> TrafficSim::actors() const {
