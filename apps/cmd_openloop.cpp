@@ -17,11 +17,13 @@ struct OpenLoopArgs {
   std::string dataroot;
   std::string out = "results/openloop";
   int max_samples = -1;
+  std::string export_dir;
 };
 
 int runOpenLoopCommand(const OpenLoopArgs& args) {
   auto config = loadYamlFile<OpenLoopConfig>(args.config);
   if (args.max_samples >= 0) config.max_samples = args.max_samples;
+  if (!args.export_dir.empty()) config.export_dir = args.export_dir;
   const auto rows = runOpenLoop(config, args.dataroot, args.out);
   std::cout << summaryMarkdown(rows);
   std::cout << "\nwritten: " << args.out << "/{results.jsonl, summary.json, summary.md, config.resolved.yaml}\n";
@@ -37,6 +39,7 @@ Command addOpenLoopCommand(CLI::App& app) {
   sub->add_option("--dataroot", args->dataroot, "Dataroot (e.g. a synthetic set)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--out", args->out, "Results folder (a rerun resumes)")->capture_default_str();
   sub->add_option("--max-samples", args->max_samples, "Limit the number of samples (0: all)");
+  sub->add_option("--export", args->export_dir, "Write what the metrics consumed per sample as .npz into this folder");
   return {sub, [args] { return runOpenLoopCommand(*args); }};
 }
 

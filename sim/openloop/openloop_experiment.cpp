@@ -11,6 +11,7 @@
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/formats/json_io.hpp"
+#include "core/formats/npy.hpp"
 #include "core/log/log.hpp"
 #include "core/math/random.hpp"
 #include "planning/metrics/open_loop_metrics.hpp"
@@ -51,6 +52,42 @@ void boxObstacles(const OpenLoopSample& s, OpenLoopMetricInput& in) {
     in.obstacles.push_back(layerOf(raster->rasterize(e, in.grid), 0));
     in.obstacles_lidar.push_back(layerOf(raster->rasterize(l, in.grid), 0));
   }
+}
+
+// What the metrics consumed, for scoring with other toolkits: <dir>/<row>/<sample>.npz with
+// plan and gt (6 x 3: x, y, yaw in the ego frame of the key frame), plan_lidar and gt_lidar
+// (6 x 2: LiDAR-origin tracks in the LiDAR frame), obstacles (6 x 200 x 200, the GT box occupancy
+// of each future step in the LiDAR frame, [step][j][i] with i along x), and command (0 left,
+// 1 forward, 2 right).
+void exportSample(const fs::path& dir, const std::string& row, const OpenLoopSample& s, const OpenLoopMetricInput& m) {
+  std::string safe;
+  for (char c : row) safe.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
+  const fs::path folder = dir / safe;
+  fs::create_directories(folder);
+  auto poses = [](const Trajectory& t) {
+    std::vector<double> v;
+    for (const auto& p : t.points) v.insert(v.end(), {p.x, p.y, p.yaw});
+    return v;
+  };
+  auto track = [](const std::vector<Eigen::Vector2d>& t) {
+    std::vector<double> v;
+    for (const auto& p : t) v.insert(v.end(), {p.x(), p.y()});
+    return v;
+  };
+  const std::size_t n = m.plan.size();
+  NpzArchive npz;
+  npz["plan"] = NpyArray::from<double>({n, 3}, poses(m.plan));
+  npz["gt"] = NpyArray::from<double>({n, 3}, poses(m.gt));
+  npz["plan_lidar"] = NpyArray::from<double>({n, 2}, track(lidarOriginTrack(m.plan, m.ego_from_lidar)));
+  npz["gt_lidar"] = NpyArray::from<double>({n, 2}, track(lidarOriginTrack(m.gt, m.ego_from_lidar)));
+  std::vector<std::uint8_t> occ;
+  for (const auto& layer : m.obstacles_lidar) {
+    for (float v : layer) occ.push_back(v > 0.5f ? 1 : 0);
+  }
+  npz["obstacles"] = NpyArray::from<std::uint8_t>(
+      {m.obstacles_lidar.size(), std::size_t(m.grid.ny), std::size_t(m.grid.nx)}, occ);
+  npz["command"] = NpyArray::from<std::int32_t>({}, std::vector<std::int32_t>{static_cast<std::int32_t>(s.command)});
+  writeNpz(folder / (s.observation.sample_token + ".npz"), npz);
 }
 
 double mean(const std::vector<double>& v) {
@@ -186,6 +223,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
         for (bool c : stepMetrics(occ, "stp3").collision) c2.push_back(c);
         j["col_occ"] = c2;
       }
+      if (!cfg.export_dir.empty()) exportSample(cfg.export_dir, row.name, s, metric);
       append << j.dump() << "\n";
       append.flush();
       lines.push_back(j);

@@ -34,6 +34,7 @@ struct OpenLoopConfig {
   SampleBuilderParams samples;
   std::vector<OpenLoopRowConfig> rows;
   int max_samples = 0;  // 0: all
+  std::string export_dir;  // when set: per sample and row, what the metrics consumed, as .npz
   int bootstrap = 1000;
   std::uint64_t seed = 0;
   template <class A>
@@ -43,6 +44,7 @@ struct OpenLoopConfig {
     a("samples", samples);
     a("rows", rows);
     a("max_samples", max_samples);
+    a("export_dir", export_dir);
     a("bootstrap", bootstrap);
     a("seed", seed);
   }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/config/yaml_config.hpp"
+#include "core/formats/npy.hpp"
 #include "sim/synth/synth_logs.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -19,6 +20,7 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   cfg.split = "all";
   cfg.samples.past = 0;  // tiny scenes hold 7 key frames: one sample each with 6 future ones
   cfg.bootstrap = 50;
+  cfg.export_dir = (dir / "export").string();
   const std::string planner = (testing::projectRoot() / "configs/planners/stp3.yaml").string();
   cfg.rows = {{"Bbox GT", "gt_boxes", "boxes", "vehicle_pedestrian", planner},
               {"Occupancy GT", "gt_occupancy", "occupancy", "vehicle_pedestrian", planner},
@@ -39,6 +41,14 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   EXPECT_EQ(std::count(jsonl.begin(), jsonl.end(), '\n'), 3);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.md"));
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "config.resolved.yaml"));
+  // The export holds what the metrics consumed.
+  int exported = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir / "export")) exported += e.path().extension() == ".npz";
+  EXPECT_EQ(exported, 3);
+  const NpzArchive npz = readNpz(*std::filesystem::directory_iterator(dir / "export" / "Bbox_GT"));
+  EXPECT_EQ(npz.at("plan").shape, (std::vector<std::size_t>{6, 3}));
+  EXPECT_EQ(npz.at("obstacles").shape, (std::vector<std::size_t>{6, 200, 200}));
+  EXPECT_EQ(npz.at("command").size(), 1u);
   // A rerun keeps the lines and computes nothing again.
   const auto again = runOpenLoop(cfg, dir / "data", dir / "out");
   EXPECT_EQ(testing::readText(dir / "out" / "results.jsonl"), jsonl);
