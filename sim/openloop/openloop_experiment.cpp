@@ -212,9 +212,11 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       const StepMetrics stp3 = stepMetrics(metric, "stp3");
       nlohmann::json j = {{"row", row.name}, {"sample", token.str()}, {"scene", s.observation.scene},
                           {"command", std::string(toString(s.command))}, {"l2", stp3.l2}};
-      std::vector<int> col;
+      std::vector<int> col, col_any;
       for (bool c : stp3.collision) col.push_back(c);
+      for (bool c : stepMetrics(metric, "any").collision) col_any.push_back(c);
       j["col_stp3"] = col;
+      j["col_any"] = col_any;
       if (!occ_layers.empty()) {
         OpenLoopMetricInput occ = metric;
         occ.obstacles = occ_layers;
@@ -236,7 +238,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
     OpenLoopSummaryRow row;
     row.name = cfg.rows[r].name;
-    std::array<std::map<std::string, std::vector<double>>, 3> l2, col, col_occ;
+    std::array<std::map<std::string, std::vector<double>>, 3> l2, col, col_occ, l2_u, col_u, col_a;
     for (const auto& j : lines) {
       if (j["row"] != row.name) continue;
       ++row.samples;
@@ -252,6 +254,14 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
         }
         l2[h][scene].push_back(ls / steps);
         col[h][scene].push_back(cs / steps);
+        l2_u[h][scene].push_back(l[steps - 1]);
+        col_u[h][scene].push_back(c[steps - 1]);
+        if (j.contains("col_any")) {
+          const auto ca = j["col_any"].get<std::vector<int>>();
+          bool any = false;
+          for (int k = 0; k < steps; ++k) any = any || ca[k];
+          col_a[h][scene].push_back(any ? 1.0 : 0.0);
+        }
         if (j.contains("col_occ")) {
           const auto co = j["col_occ"].get<std::vector<int>>();
           double os = 0;
@@ -268,6 +278,9 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       std::tie(row.l2[h], row.l2_ci[h]) = bootstrap(l2[h], cfg.bootstrap, cfg.seed + h);
       std::tie(row.col[h], row.col_ci[h]) = bootstrap(col[h], cfg.bootstrap, cfg.seed + 10 + h);
       std::tie(row.col_occ[h], row.col_occ_ci[h]) = bootstrap(col_occ[h], cfg.bootstrap, cfg.seed + 20 + h);
+      std::tie(row.l2_uniad[h], row.l2_uniad_ci[h]) = bootstrap(l2_u[h], cfg.bootstrap, cfg.seed + 30 + h);
+      std::tie(row.col_uniad[h], row.col_uniad_ci[h]) = bootstrap(col_u[h], cfg.bootstrap, cfg.seed + 40 + h);
+      std::tie(row.col_any[h], row.col_any_ci[h]) = bootstrap(col_a[h], cfg.bootstrap, cfg.seed + 50 + h);
     }
     summary.push_back(row);
   }
@@ -275,7 +288,8 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   for (const auto& row : summary) {
     js.push_back({{"row", row.name}, {"samples", row.samples}, {"l2_m", row.l2}, {"l2_ci", row.l2_ci},
                   {"collision_stp3", row.col}, {"collision_stp3_ci", row.col_ci}, {"collision_occupancy", row.col_occ},
-                  {"collision_occupancy_ci", row.col_occ_ci}, {"missing", row.missing}});
+                  {"collision_occupancy_ci", row.col_occ_ci}, {"l2_uniad_m", row.l2_uniad},
+                  {"collision_uniad", row.col_uniad}, {"collision_any", row.col_any}, {"missing", row.missing}});
   }
   writeJsonFile(out / "summary.json", js, 1);
   writeFileAtomically(out / "summary.md", summaryMarkdown(summary));
@@ -306,9 +320,20 @@ std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows) {
     }
     md += "|\n";
   }
+  md += "\n| row | L2 1s (uniad) | L2 2s | L2 3s | Col 1s % (uniad) | Col 2s % | Col 3s % | Col 1s % (any) | Col 2s % | Col 3s % |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    if (r.samples == 0) continue;
+    md += "| " + r.name + " ";
+    for (int h = 0; h < 3; ++h) md += fmt::format("| {:.2f} ", r.l2_uniad[h]);
+    for (int h = 0; h < 3; ++h) md += fmt::format("| {:.2f} ", 100 * r.col_uniad[h]);
+    for (int h = 0; h < 3; ++h) md += fmt::format("| {:.2f} ", 100 * r.col_any[h]);
+    md += "|\n";
+  }
   md += "\nL2 and Col: the stp3 convention (LiDAR-origin tracks, unrotated ego box, vehicle + pedestrian box GT); "
         "Col-occ: the same box against the exact occupancy (foreground, manmade, vegetation). "
-        "[a, b]: 95% bootstrap interval over scenes.\n";
+        "[a, b]: 95% bootstrap interval over scenes. uniad: the value at step 2T; any: any collision up to T with "
+        "the ego box rotated with the pose (box GT).\n";
   return md;
 }
 

@@ -56,6 +56,9 @@ struct OpenLoopSummaryRow {
   // [horizon 1, 2, 3 s]: mean and 95% CI.
   std::array<double, 3> l2{}, col{}, col_occ{};
   std::array<std::array<double, 2>, 3> l2_ci{}, col_ci{}, col_occ_ci{};
+  // The other conventions: uniad (the value at step 2T) and any (any collision up to T, rotated box).
+  std::array<double, 3> l2_uniad{}, col_uniad{}, col_any{};
+  std::array<std::array<double, 2>, 3> l2_uniad_ci{}, col_uniad_ci{}, col_any_ci{};
   bool has_occ_metric = false;
   std::string missing;  // why the row has no numbers
 };
