@@ -20,6 +20,7 @@ Command addRenderOccCommand(CLI::App& app);
 Command addPlanVizCommand(CLI::App& app);
 Command addSynthCommand(CLI::App& app);
 Command addOpenLoopCommand(CLI::App& app);
+Command addCompareCommand(CLI::App& app);
 
 // Fills every registry (planners, rasterizers, cost terms, normalizations, refiners incl. the GRU).
 void registerAll();

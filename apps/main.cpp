@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       occloop::apps::addPlanVizCommand(app),
       occloop::apps::addSynthCommand(app),
       occloop::apps::addOpenLoopCommand(app),
+      occloop::apps::addCompareCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -18,12 +18,12 @@ if [[ $# -ge 1 ]]; then
   dataroot="$1"
   version="${2:-v1.0-mini}"
 else
-  config="configs/synth/default.yaml"
-  # The cache folder is keyed by the config's content, so an edited config makes a new set.
-  key="$(sha1sum "$config" | cut -c1-10)"
-  dataroot="${OCCLOOP_CACHE:-$root/.cache}/synth-default-$key"
+  # Generates (or reuses) the default set in the cache, keyed by its resolved config, and runs the
+  # open-loop comparison of box, occupancy and segmentation inputs.
+  export OCCLOOP_CACHE="${OCCLOOP_CACHE:-$root/.cache}"
+  "$occloop" compare --out "$out/compare" | tee "$out/compare.log"
+  dataroot="$(sed -n 's/^default set \(.*\): .* key frames.*/\1/p' "$out/compare.log")"
   version="v1.0-synth"
-  "$occloop" synth --config "$config" --out "$dataroot"
 fi
 "$occloop" info "$dataroot" --version "$version"
 "$occloop" render "$dataroot" --version "$version" --out "$out"
@@ -31,8 +31,4 @@ if [[ -f "$dataroot/occupancy/openocc_v1/occ_gt_train.json" ]]; then
   "$occloop" render-occ "$dataroot/occupancy/openocc_v1/occ_gt_train.json" --out "$out/occupancy_bev.png"
 fi
 "$occloop" plan-viz --dataroot "$dataroot" --version "$version" --out "$out/plan.png"
-if [[ $# -lt 1 ]]; then
-  # The open-loop comparison of box, occupancy and segmentation inputs on the validation split.
-  "$occloop" openloop --config configs/experiments/compare.yaml --dataroot "$dataroot" --out "$out/compare"
-fi
 echo "pictures and tables in $out"

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -104,6 +106,10 @@ std::pair<double, std::array<double, 2>> bootstrap(const std::map<std::string, s
   for (const auto& [k, v] : by_scene) {
     scenes.push_back(&v);
     all.insert(all.end(), v.begin(), v.end());
+  }
+  if (all.empty()) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {nan, {nan, nan}};  // no value (e.g. results written before the metric existed)
   }
   const double m = mean(all);
   if (scenes.size() < 2 || n <= 0) return {m, {m, m}};
@@ -325,9 +331,10 @@ std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows) {
   for (const auto& r : rows) {
     if (r.samples == 0) continue;
     md += "| " + r.name + " ";
-    for (int h = 0; h < 3; ++h) md += fmt::format("| {:.2f} ", r.l2_uniad[h]);
-    for (int h = 0; h < 3; ++h) md += fmt::format("| {:.2f} ", 100 * r.col_uniad[h]);
-    for (int h = 0; h < 3; ++h) md += fmt::format("| {:.2f} ", 100 * r.col_any[h]);
+    auto cell = [](double v, double scale) { return std::isnan(v) ? std::string("| - ") : fmt::format("| {:.2f} ", scale * v); };
+    for (int h = 0; h < 3; ++h) md += cell(r.l2_uniad[h], 1.0);
+    for (int h = 0; h < 3; ++h) md += cell(r.col_uniad[h], 100.0);
+    for (int h = 0; h < 3; ++h) md += cell(r.col_any[h], 100.0);
     md += "|\n";
   }
   md += "\nL2 and Col: the stp3 convention (LiDAR-origin tracks, unrotated ego box, vehicle + pedestrian box GT); "

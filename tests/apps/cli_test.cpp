@@ -142,6 +142,20 @@ TEST(Cli, SynthIsDeterministicAcrossProcessesAndThreads) {
   EXPECT_NE(info.out.find("problems: none"), std::string::npos) << info.out;
 }
 
+// compare wires generation (into the cache) and the comparison; tiny scenes are too short for the
+// 3 past + 6 future key frames of compare.yaml, so its rows report that they have no sample.
+TEST(Cli, CompareGeneratesIntoTheCacheAndReportsEveryRow) {
+  testing::TempDir dir;
+  const std::string root = testing::projectRoot().string();
+  const CliRun r = occloop("compare --synth-config " + root + "/configs/synth/tiny.yaml --config " + root +
+                           "/configs/experiments/compare.yaml --cache " + (dir / "cache").string() + " --out " +
+                           (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("default set " + (dir / "cache").string()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| Bbox GT | missing: no sample"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.md"));
+}
+
 TEST(Cli, ConvertOccRoundTripsOcc3dThroughOpenOccV1) {
   const auto root = testing::fixture("occ3d-1frame");
   if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("occ3d-1frame");
