@@ -132,8 +132,8 @@ VoxelGridSpec gridFromJson(const nlohmann::json& j, const std::string& what) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-OccupancyVolume readOcc3d(const fs::path& path) {
-  const NpzArchive npz = readNpz(path);
+namespace {
+OccupancyVolume occ3dFrom(const NpzArchive& npz, const fs::path& path) {
   const VoxelGridSpec spec = VoxelGridSpec::preset("occ3d");
   const NpyArray& sem = npzMember(npz, "semantics", path);
   checkDense(sem, spec, path.string() + ":semantics");
@@ -153,6 +153,8 @@ OccupancyVolume readOcc3d(const fs::path& path) {
   return v;
 }
 
+}  // namespace
+
 void writeOcc3d(const fs::path& path, const OccupancyVolume& v) {
   requireGridShape(v, path.string());
   if (v.scheme() != ClassScheme::Occ3D) {
@@ -167,8 +169,8 @@ void writeOcc3d(const fs::path& path, const OccupancyVolume& v) {
   writeNpz(path, npz, true);
 }
 
-OccupancyVolume readOpenOccV2(const fs::path& path) {
-  const NpzArchive npz = readNpz(path);
+namespace {
+OccupancyVolume openOccV2From(const NpzArchive& npz, const fs::path& path) {
   const VoxelGridSpec spec = VoxelGridSpec::preset("openocc_v2");
   const NpyArray& sem = npzMember(npz, "semantics", path);
   checkDense(sem, spec, path.string() + ":semantics");
@@ -182,6 +184,11 @@ OccupancyVolume readOpenOccV2(const fs::path& path) {
   }
   return v;
 }
+
+}  // namespace
+
+OccupancyVolume readOcc3d(const fs::path& path) { return occ3dFrom(readNpz(path), path); }
+OccupancyVolume readOpenOccV2(const fs::path& path) { return openOccV2From(readNpz(path), path); }
 
 void writeOpenOccV2(const fs::path& path, const OccupancyVolume& v) {
   requireGridShape(v, path.string());
@@ -381,10 +388,10 @@ OccupancyVolume readOccupancyFile(const fs::path& path, OccFormat* detected) {
     const NpzArchive npz = readNpz(p);
     if (npz.count("mask_camera") || npz.count("mask_lidar") || !npz.count("flow")) {
       if (detected) *detected = OccFormat::Occ3D;
-      return readOcc3d(p);
+      return occ3dFrom(npz, p);
     }
     if (detected) *detected = OccFormat::OpenOccV2;
-    return readOpenOccV2(p);
+    return openOccV2From(npz, p);
   }
   throw FormatError(path.string() + ": unknown occupancy file (expected an OpenOcc index .json, an _occ.npy or a "
                                     "labels.npz)");
