@@ -1,5 +1,7 @@
 #include "core/config/yaml_config.hpp"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -43,8 +45,7 @@ void YamlReader::oneOf(const char* key, std::string& value, std::initializer_lis
   for (std::string_view c : choices) {
     if (value == c) return;
   }
-  std::string known;
-  for (std::string_view c : choices) known += (known.empty() ? "" : ", ") + std::string(c);
+  const std::string known = fmt::format("{}", fmt::join(choices.begin(), choices.end(), ", "));
   const YAML::Node child = std::as_const(node_)[key];
   throw ConfigError(yaml_detail::where(source_, child.IsDefined() ? child : node_) + "key '" +
                     yaml_detail::joinKey(prefix_, key) + "': '" + value + "' is not one of: " + known);
@@ -54,8 +55,7 @@ void YamlReader::finish() const {
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
     if (seen_.count(key)) continue;
-    std::string known;
-    for (const auto& k : seen_) known += (known.empty() ? "" : ", ") + k;
+    const std::string known = fmt::format("{}", fmt::join(seen_, ", "));
     throw ConfigError(yaml_detail::where(source_, kv.first) + "unknown key '" + yaml_detail::joinKey(prefix_, key) +
                       "' (known keys" + (prefix_.empty() ? "" : " of '" + prefix_ + "'") + ": " + known + ")");
   }

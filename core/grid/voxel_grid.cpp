@@ -1,5 +1,7 @@
 #include "core/grid/voxel_grid.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -27,8 +29,7 @@ VoxelGridSpec VoxelGridSpec::preset(const std::string& name) {
   if (name == "occ3d" || name == "openocc_v2") {
     return fromRange({-40, -40, -1}, {40, 40, 5.4}, {0.4, 0.4, 0.4}, name);
   }
-  std::string known;
-  for (const auto& n : presetNames()) known += (known.empty() ? "" : ", ") + n;
+  const std::string known = fmt::format("{}", fmt::join(presetNames(), ", "));
   throw std::invalid_argument("unknown voxel grid preset '" + name + "' (known: " + known + ")");
 }
 

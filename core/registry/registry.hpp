@@ -4,6 +4,8 @@
 // static self-registration, which the linker drops from static libraries). Asking for an unknown
 // name throws std::invalid_argument listing the known names.
 
+#include <fmt/format.h>
+
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -28,8 +30,7 @@ class Registry {
   const Factory& get(const std::string& name) const {
     auto it = factories_.find(name);
     if (it == factories_.end()) {
-      std::string known;
-      for (const auto& [n, f] : factories_) known += (known.empty() ? "" : ", ") + n;
+      const std::string known = fmt::format("{}", fmt::join(names(), ", "));
       throw std::invalid_argument("unknown " + kind_ + " '" + name + "' (known: " + (known.empty() ? "none" : known) +
                                   ")");
     }
@@ -57,8 +58,7 @@ class ParamReader {
       bool ok = false;
       for (const auto& n : known_) ok = ok || n == k;
       if (!ok) {
-        std::string known;
-        for (const auto& n : known_) known += (known.empty() ? "" : ", ") + n;
+        const std::string known = fmt::format("{}", fmt::join(known_, ", "));
         throw std::invalid_argument(owner_ + ": unknown parameter '" + k + "' (known: " +
                                     (known.empty() ? "none" : known) + ")");
       }

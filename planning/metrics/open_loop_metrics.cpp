@@ -54,10 +54,8 @@ bool stp3BoxHits(const std::vector<float>& layer, const BevGridSpec& g, const Ei
   return false;
 }
 
-bool rotatedBoxHits(const std::vector<float>& layer, const BevGridSpec& g, const TrajectoryPoint& p,
-                    const EgoFootprint& fp) {
-  const LayerPrefixSum sum(layer.data(), g);
-  return sum.sum(footprintRect(fp, p.x, p.y, p.yaw)) > 0.5f;
+bool rotatedBoxHits(const LayerPrefixSum& layer, const TrajectoryPoint& p, const EgoFootprint& fp) {
+  return layer.sum(footprintRect(fp, p.x, p.y, p.yaw)) > 0.5f;
 }
 
 }  // namespace
@@ -82,8 +80,9 @@ StepMetrics stepMetrics(const OpenLoopMetricInput& in, const std::string& conven
       hit = stp3BoxHits(layer, in.grid, plan_track[k], in.ego_from_lidar, fp, own);
       gt_hit = stp3BoxHits(layer, in.grid, gt_track[k], in.ego_from_lidar, fp, own);
     } else {
-      hit = rotatedBoxHits(in.obstacles[k], in.grid, in.plan.points[k], fp);
-      gt_hit = rotatedBoxHits(in.obstacles[k], in.grid, in.gt.points[k], fp);
+      const LayerPrefixSum layer(in.obstacles[k].data(), in.grid);  // once per step, for plan and GT
+      hit = rotatedBoxHits(layer, in.plan.points[k], fp);
+      gt_hit = rotatedBoxHits(layer, in.gt.points[k], fp);
     }
     m.gt_collides.push_back(gt_hit);
     m.collision.push_back(hit && !gt_hit);
