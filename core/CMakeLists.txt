@@ -8,6 +8,7 @@ occloop_library(occloop_core
     classes/class_tables.cpp
     config/yaml_config.cpp
     log/log.cpp
+    math/fast_trig.cpp
     image/image.cpp
     image/canvas.cpp
     formats/file_io.cpp

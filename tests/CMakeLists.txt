@@ -21,6 +21,7 @@ occloop_test(occloop_core_tests
     core/expansions_test.cpp
     core/progress_test.cpp
     core/bev_render_test.cpp
+    core/fast_trig_test.cpp
   LINK occloop_core nlohmann_json::nlohmann_json
 )
 

@@ -34,4 +34,8 @@ inline void fastSinCos(double x, double& s, double& c) {
   }
 }
 
+// fastSinCos of every element, cast to float; vectorised (AVX2, four at a time) where the CPU has
+// it, with the same operations as the scalar function, so the results are the same on every CPU.
+void fastSinCosBatch(const float* x, float* s, float* c, int n);
+
 }  // namespace occloop

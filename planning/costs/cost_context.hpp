@@ -24,30 +24,49 @@ class CostContext {
   const LayerPrefixSum& obstacle(int pose, double traj_dt);
   // Obstacle x drivable at pose k (the headway term's map).
   const LayerPrefixSum& obstacleOnDrivable(int pose, double traj_dt);
-  const LayerPrefixSum& nonDrivable();
-  // (1 - d)^2 for cells within `radius_m` of a divider (d in metres), else 0.
-  const LayerPrefixSum& laneDividerCost(double radius_m);
+  // The static layers' sums under the plain footprint at every pose of `c`, both channels from one
+  // pass over one interleaved prefix table: 1 - drivable, and the lane-divider cost (1 - d / r)^2
+  // for cells within r = laneRadius() of a divider (d in metres), else 0. [k * n + p], in
+  // geometry() order.
+  struct StaticSums {
+    std::vector<float> non_drivable, lane;
+  };
+  const StaticSums& staticFootprintSums(const CandidateSet& c);
+  // The lane-divider cost's radius (the lane_divider term sets its own in prepare(); default 1 m).
+  void setLaneRadius(double radius_m);
+  double laneRadius() const { return lane_radius_; }
 
   // BEV layer index of trajectory pose k.
   int layerOf(int pose, double traj_dt) const;
 
-  // Per-call caches over one candidate set (rebuilt when another set is passed): the heading's
-  // cosine and sine of every pose, and the row spans of the plain footprint at every pose, shared
-  // by the terms that sum layers under it.
+  // Per-call cache over one candidate set (rebuilt when another set is passed): the poses in
+  // time-major order with their headings' cosines and sines, so that the terms sum one BEV layer
+  // over a whole time step in one batch. Within a step the poses are ordered by how many grid rows
+  // the footprint covers (so that a vector of poses iterates over similar row counts):
+  // position p of step k is candidate order[k * candidates + p].
   struct PoseGeometry {
-    std::vector<float> cos_yaw, sin_yaw;       // per pose (candidate-major)
-    std::vector<RowSpan> spans;                // footprint spans of all poses
-    std::vector<std::int32_t> span_begin;      // per pose, into spans; one extra at the end
+    int candidates = 0, steps = 0;
+    std::vector<float> x, y, cos_yaw, sin_yaw, v;  // [k * candidates + p]
+    std::vector<std::int32_t> order;               // [k * candidates + p] -> candidate
+    PoseBatch step(int k) const {
+      const std::size_t o = static_cast<std::size_t>(k) * candidates;
+      return {x.data() + o, y.data() + o, cos_yaw.data() + o, sin_yaw.data() + o, candidates};
+    }
+    const float* speed(int k) const { return v.data() + static_cast<std::size_t>(k) * candidates; }
+    const std::int32_t* candidateOf(int k) const { return order.data() + static_cast<std::size_t>(k) * candidates; }
   };
   const PoseGeometry& geometry(const CandidateSet& candidates);
+  // Drops the per-candidate-set caches (for callers that score several short-lived sets).
+  void forgetCandidates();
 
  private:
   const PlanningInput& input_;
   EgoFootprint footprint_;
   std::vector<std::optional<LayerPrefixSum>> obstacle_, headway_;
-  std::optional<LayerPrefixSum> non_drivable_;
-  std::optional<LayerPrefixSum> lane_;
-  double lane_radius_ = -1;
+  std::optional<LayerPrefixSum> static_layers_;
+  double lane_radius_ = 1.0;
+  bool static_sums_valid_ = false;
+  StaticSums static_sums_;
   const CandidateSet* geometry_for_ = nullptr;
   std::size_t geometry_size_ = 0;
   PoseGeometry geometry_;

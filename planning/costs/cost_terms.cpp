@@ -13,7 +13,9 @@ float CostTerm::evaluateOne(CostContext& ctx, const Trajectory& t, float initial
   one.dt = t.size() > 0 ? t.points[0].t : 0.5;
   one.append(t, initial_speed);
   std::vector<float> out;
+  prepare(ctx);
   evaluate(ctx, one, out);
+  ctx.forgetCandidates();  // `one` dies here; its address may be reused by the next set
   return out.at(0);
 }
 
@@ -34,15 +36,16 @@ class SafetyCost : public CostTerm {
     const int n = c.size();
     out.assign(n, 0.f);
     const auto& geo = ctx.geometry(c);
+    std::vector<float> base(n), grown(n);
+    const RectShape plain = footprintShape(ctx.footprint()), enlarged = footprintShape(ctx.footprint(), margin_);
     for (int k = 0; k < c.steps; ++k) {
       const LayerPrefixSum& occ = ctx.obstacle(k, c.dt);
-      for (int i = 0; i < n; ++i) {
-        const int q = c.index(i, k);
-        const float base = occ.sum(geo.spans.data() + geo.span_begin[q], geo.span_begin[q + 1] - geo.span_begin[q]);
-        const float grown =
-            occ.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], geo.cos_yaw[q], geo.sin_yaw[q], margin_, 0.0));
-        out[i] += clamp0(base + grown * static_cast<float>(speed_scale_) * c.v[q], clamp_);
-      }
+      occ.sumBatch(geo.step(k), plain, base.data());
+      occ.sumBatch(geo.step(k), enlarged, grown.data());
+      const float* v = geo.speed(k);
+      const std::int32_t* cand = geo.candidateOf(k);
+      const float scale = static_cast<float>(speed_scale_);
+      for (int p = 0; p < n; ++p) out[cand[p]] += clamp0(base[p] + grown[p] * scale * v[p], clamp_);
     }
   }
 
@@ -62,14 +65,12 @@ class HeadwayCost : public CostTerm {
     const int n = c.size();
     out.assign(n, 0.f);
     const auto& geo = ctx.geometry(c);
+    std::vector<float> sums(n);
+    const RectShape ahead = footprintShape(ctx.footprint(), 0.0, distance_);
     for (int k = 0; k < c.steps; ++k) {
-      const LayerPrefixSum& map = ctx.obstacleOnDrivable(k, c.dt);
-      for (int i = 0; i < n; ++i) {
-        const int q = c.index(i, k);
-        out[i] += clamp0(
-            map.sum(footprintRect(ctx.footprint(), c.x[q], c.y[q], geo.cos_yaw[q], geo.sin_yaw[q], 0.0, distance_)),
-            clamp_);
-      }
+      ctx.obstacleOnDrivable(k, c.dt).sumBatch(geo.step(k), ahead, sums.data());
+      const std::int32_t* cand = geo.candidateOf(k);
+      for (int p = 0; p < n; ++p) out[cand[p]] += clamp0(sums[p], clamp_);
     }
   }
 
@@ -77,29 +78,33 @@ class HeadwayCost : public CostTerm {
   double clamp_, distance_;
 };
 
-// A per-pose term on a static layer under the footprint.
+// A per-pose term on one of the context's static layers under the footprint.
 class StaticLayerCost : public CostTerm {
  public:
-  StaticLayerCost(std::string name, double clamp, std::function<const LayerPrefixSum&(CostContext&)> layer)
-      : name_(std::move(name)), clamp_(clamp), layer_(std::move(layer)) {}
+  using Channel = std::vector<float> CostContext::StaticSums::*;
+  StaticLayerCost(std::string name, double clamp, Channel channel, double lane_radius = 0.0)
+      : name_(std::move(name)), clamp_(clamp), channel_(channel), lane_radius_(lane_radius) {}
   std::string name() const override { return name_; }
+  void prepare(CostContext& ctx) const override {
+    if (lane_radius_ > 0) ctx.setLaneRadius(lane_radius_);
+  }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     const int n = c.size();
     out.assign(n, 0.f);
-    const LayerPrefixSum& map = layer_(ctx);
     const auto& geo = ctx.geometry(c);
-    for (int i = 0; i < n; ++i) {
-      for (int k = 0; k < c.steps; ++k) {
-        const int q = c.index(i, k);
-        out[i] += clamp0(map.sum(geo.spans.data() + geo.span_begin[q], geo.span_begin[q + 1] - geo.span_begin[q]), clamp_);
-      }
+    const std::vector<float>& sums = ctx.staticFootprintSums(c).*channel_;
+    for (int k = 0; k < c.steps; ++k) {
+      const std::int32_t* cand = geo.candidateOf(k);
+      const float* s = sums.data() + static_cast<std::size_t>(k) * n;
+      for (int p = 0; p < n; ++p) out[cand[p]] += clamp0(s[p], clamp_);
     }
   }
 
  private:
   std::string name_;
   double clamp_;
-  std::function<const LayerPrefixSum&(CostContext&)> layer_;
+  Channel channel_;
+  double lane_radius_;
 };
 
 class ComfortCost : public CostTerm {
@@ -278,17 +283,14 @@ void registerBuiltinCostTerms() {
   r.add("headway", [](const auto& p, double clamp) { return std::make_unique<HeadwayCost>(p, clamp); });
   r.add("drivable", [](const auto& p, double clamp) -> std::unique_ptr<CostTerm> {
     ParamReader(p, "cost term 'drivable'").finish();
-    return std::make_unique<StaticLayerCost>("drivable", clamp, [](CostContext& c) -> const LayerPrefixSum& {
-      return c.nonDrivable();
-    });
+    return std::make_unique<StaticLayerCost>("drivable", clamp, &CostContext::StaticSums::non_drivable);
   });
   r.add("lane_divider", [](const auto& p, double clamp) -> std::unique_ptr<CostTerm> {
     ParamReader reader(p, "cost term 'lane_divider'");
     const double radius = reader.get("radius_m", 1.0);
     reader.finish();
-    return std::make_unique<StaticLayerCost>("lane_divider", clamp, [radius](CostContext& c) -> const LayerPrefixSum& {
-      return c.laneDividerCost(radius);
-    });
+    if (!(radius > 0)) throw std::invalid_argument("cost term 'lane_divider': radius_m must be positive");
+    return std::make_unique<StaticLayerCost>("lane_divider", clamp, &CostContext::StaticSums::lane, radius);
   });
   r.add("comfort", [](const auto& p, double clamp) { return std::make_unique<ComfortCost>(p, clamp); });
   r.add("progress", [](const auto& p, double clamp) { return std::make_unique<ProgressCost>(p, clamp); });

@@ -36,6 +36,8 @@ class CostTerm {
   virtual std::string name() const = 0;
   // Raw value per candidate into `out` (resized to the number of candidates).
   virtual void evaluate(CostContext& ctx, const CandidateSet& candidates, std::vector<float>& out) const = 0;
+  // Declares what the term needs from the context before any evaluate() (e.g. a layer parameter).
+  virtual void prepare(CostContext&) const {}
   // Raw value of one trajectory (e.g. the expert's), with the same definition.
   float evaluateOne(CostContext& ctx, const Trajectory& t, float initial_speed) const;
 };

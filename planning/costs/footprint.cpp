@@ -11,45 +11,30 @@ OrientedRect footprintRect(const EgoFootprint& fp, double x, double y, double ya
   return {x + c * along, y + s * along, c, s, 0.5 * fp.length + margin, 0.5 * fp.width + margin};
 }
 
-void LayerPrefixSum::build(const float* layer, const BevGridSpec& grid) {
+void LayerPrefixSum::build(const float* layer0, const float* layer1, const BevGridSpec& grid) {
   grid_ = grid;
+  channels_ = 2;
   const int nx = grid.nx, ny = grid.ny;
-  prefix_.resize(static_cast<std::size_t>(ny) * (nx + 1));
-  // Four rows at a time: four independent dependency chains keep the adder busy.
-  int j = 0;
-  const std::size_t stride = nx + 1;
-  for (; j + 4 <= ny; j += 4) {
-    float* p0 = prefix_.data() + j * stride;
-    float* p1 = p0 + stride;
-    float* p2 = p1 + stride;
-    float* p3 = p2 + stride;
-    const float* r0 = layer + static_cast<std::size_t>(j) * nx;
-    const float* r1 = r0 + nx;
-    const float* r2 = r1 + nx;
-    const float* r3 = r2 + nx;
-    float a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-    p0[0] = p1[0] = p2[0] = p3[0] = 0.f;
+  float* prefix = allocate(static_cast<std::size_t>(ny) * (nx + 1) * 2);
+  for (int j = 0; j < ny; ++j) {
+    float* p = prefix + static_cast<std::size_t>(j) * (nx + 1) * 2;
+    const float* r0 = layer0 + static_cast<std::size_t>(j) * nx;
+    const float* r1 = layer1 + static_cast<std::size_t>(j) * nx;
+    float a0 = 0, a1 = 0;
+    p[0] = p[1] = 0.f;
     for (int i = 0; i < nx; ++i) {
-      p0[i + 1] = a0 += r0[i];
-      p1[i + 1] = a1 += r1[i];
-      p2[i + 1] = a2 += r2[i];
-      p3[i + 1] = a3 += r3[i];
+      p[2 * i + 2] = a0 += r0[i];
+      p[2 * i + 3] = a1 += r1[i];
     }
-  }
-  for (; j < ny; ++j) {
-    float* p = prefix_.data() + j * stride;
-    const float* row = layer + static_cast<std::size_t>(j) * nx;
-    p[0] = 0.f;
-    for (int i = 0; i < nx; ++i) p[i + 1] = p[i] + row[i];
   }
 }
 
 float LayerPrefixSum::sum(const OrientedRect& r) const {
   float total = 0.f;
-  const int stride = grid_.nx + 1;
+  const int stride = grid_.nx + 1, ch = channels_;
   forEachRectRow(grid_, r, [&](int j, int i0, int i1) {
-    const float* p = prefix_.data() + static_cast<std::size_t>(j) * stride;
-    total += p[i1 + 1] - p[i0];
+    const float* p = prefix_.get() + static_cast<std::size_t>(j) * stride * ch;
+    total += p[(i1 + 1) * ch] - p[i0 * ch];
   });
   return total;
 }
@@ -58,6 +43,210 @@ int LayerPrefixSum::count(const OrientedRect& r) const {
   int n = 0;
   forEachRectRow(grid_, r, [&](int, int i0, int i1) { n += i1 - i0 + 1; });
   return n;
+}
+
+}  // namespace occloop
+
+// ---- batches of poses --------------------------------------------------------------------------
+//
+// Single precision, the same operations in the same order on both paths (no fused multiply-add),
+// so the vectorised and the portable path pick the same cells on every CPU. A cell centre is
+// classified correctly unless it lies within ~1e-6 m of the rectangle's edge: the x-interval of a
+// nearly axis-parallel edge loses digits, but only along that edge, where the perpendicular
+// distance, which decides, stays accurate.
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define OCCLOOP_HAVE_AVX2_PATH 1
+#endif
+
+namespace occloop {
+namespace {
+
+constexpr float kAxisEps = 1e-7f;  // |cos| or |sin| below this: that edge pair is axis-parallel
+
+// Per-pose set-up shared by both paths, in index units of the grid.
+struct BatchConstants {
+  float res, inv, min_x, min_y, hl, hw, along;
+  int nx, ny, stride;
+  BatchConstants(const BevGridSpec& g, const RectShape& s)
+      : res(static_cast<float>(g.resolution)),
+        inv(static_cast<float>(1.0 / g.resolution)),
+        min_x(static_cast<float>(g.min_x)),
+        min_y(static_cast<float>(g.min_y)),
+        hl(static_cast<float>(s.half_length)),
+        hw(static_cast<float>(s.half_width)),
+        along(static_cast<float>(s.along)),
+        nx(g.nx),
+        ny(g.ny),
+        stride(g.nx + 1) {}
+};
+
+// Sums of L interleaved channels under one pose's rectangle, added to out[c][q].
+template <int L>
+void sumOnePose(const float* prefix, const BatchConstants& k, const PoseBatch& p, int q, float* const* out) {
+  const float c = p.cos_yaw[q], s = p.sin_yaw[q];
+  const float cx = p.x[q] + c * k.along, cy = p.y[q] + s * k.along;
+  const float abs_c = std::abs(c), abs_s = std::abs(s);
+  const float ext_y = abs_s * k.hl + abs_c * k.hw;
+  const float j0 = std::max(std::ceil((cy - ext_y - k.min_y) * k.inv - 0.5f), 0.f);
+  const float j1 = std::min(std::floor((cy + ext_y - k.min_y) * k.inv - 0.5f), static_cast<float>(k.ny - 1));
+  const float dy0 = (k.min_y + (j0 + 0.5f) * k.res) - cy;
+  const float cx_idx = (cx - k.min_x) * k.inv - 0.5f;
+  const bool u_vertical = abs_c < kAxisEps, w_vertical = abs_s < kAxisEps;
+  const float a_slope = u_vertical ? 0.f : -s / c * k.inv, a_half = u_vertical ? 1e30f : k.hl / abs_c * k.inv;
+  const float b_slope = w_vertical ? 0.f : c / s * k.inv, b_half = w_vertical ? 1e30f : k.hw / abs_s * k.inv;
+  float total[L] = {};
+  for (float j = j0, step = 0.f; j <= j1; j += 1.f, step += 1.f) {
+    const float dy = dy0 + step * k.res;
+    if (u_vertical && std::abs(s * dy) > k.hl) continue;
+    if (w_vertical && std::abs(c * dy) > k.hw) continue;
+    const float ua = cx_idx + a_slope * dy, ub = cx_idx + b_slope * dy;
+    const float lo = std::max(ua - a_half, ub - b_half), hi = std::min(ua + a_half, ub + b_half);
+    const float i0 = std::min(std::max(std::ceil(lo), 0.f), static_cast<float>(k.nx));
+    const float i1 = std::max(std::min(std::floor(hi), static_cast<float>(k.nx - 1)), -1.f);
+    if (i0 > i1) continue;
+    const float row = j * static_cast<float>(k.stride);
+    const float* hi_entry = prefix + static_cast<int>(row + i1 + 1.f) * L;
+    const float* lo_entry = prefix + static_cast<int>(row + i0) * L;
+    for (int ch = 0; ch < L; ++ch) total[ch] += hi_entry[ch] - lo_entry[ch];
+  }
+  for (int ch = 0; ch < L; ++ch) out[ch][q] = total[ch];
+}
+
+#ifdef OCCLOOP_HAVE_AVX2_PATH
+// Eight poses at a time: per grid row, the column interval of every pose, then a gather of the two
+// prefix entries (one float per lane for one channel, a float pair for two). Lanes past their last
+// row or with an empty interval read entry 0 twice and so add nothing.
+template <int L>
+__attribute__((target("avx2"))) void sumBatchAvx2(const float* prefix, const BatchConstants& k, const PoseBatch& p,
+                                                  float* const* out, int count) {
+  static_assert(L == 1 || L == 2, "one or two channels");
+  const __m256 res = _mm256_set1_ps(k.res), inv = _mm256_set1_ps(k.inv);
+  const __m256 min_x = _mm256_set1_ps(k.min_x), min_y = _mm256_set1_ps(k.min_y);
+  const __m256 hl = _mm256_set1_ps(k.hl), hw = _mm256_set1_ps(k.hw), along = _mm256_set1_ps(k.along);
+  const __m256 half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.f);
+  const __m256 eps = _mm256_set1_ps(kAxisEps), huge = _mm256_set1_ps(1e30f), sign = _mm256_set1_ps(-0.f);
+  const __m256 nx_f = _mm256_set1_ps(static_cast<float>(k.nx)), nx_last = _mm256_set1_ps(static_cast<float>(k.nx - 1));
+  const __m256 ny_last = _mm256_set1_ps(static_cast<float>(k.ny - 1)), minus_one = _mm256_set1_ps(-1.f);
+  const __m256 stride = _mm256_set1_ps(static_cast<float>(k.stride));
+  for (int b = 0; b < count; b += 8) {
+    const __m256 c = _mm256_loadu_ps(p.cos_yaw + b), s = _mm256_loadu_ps(p.sin_yaw + b);
+    const __m256 cx = _mm256_add_ps(_mm256_loadu_ps(p.x + b), _mm256_mul_ps(c, along));
+    const __m256 cy = _mm256_add_ps(_mm256_loadu_ps(p.y + b), _mm256_mul_ps(s, along));
+    const __m256 abs_c = _mm256_andnot_ps(sign, c), abs_s = _mm256_andnot_ps(sign, s);
+    const __m256 ext_y = _mm256_add_ps(_mm256_mul_ps(abs_s, hl), _mm256_mul_ps(abs_c, hw));
+    const __m256 j0 = _mm256_max_ps(
+        _mm256_ceil_ps(_mm256_sub_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_sub_ps(cy, ext_y), min_y), inv), half)), zero);
+    const __m256 j1 = _mm256_min_ps(
+        _mm256_floor_ps(_mm256_sub_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_add_ps(cy, ext_y), min_y), inv), half)), ny_last);
+    alignas(32) float rows[8];
+    _mm256_store_ps(rows, _mm256_sub_ps(j1, j0));
+    const int max_rows = static_cast<int>(*std::max_element(rows, rows + 8)) + 1;
+    const __m256 dy0 = _mm256_sub_ps(_mm256_add_ps(min_y, _mm256_mul_ps(_mm256_add_ps(j0, half), res)), cy);
+    const __m256 cx_idx = _mm256_sub_ps(_mm256_mul_ps(_mm256_sub_ps(cx, min_x), inv), half);
+    const __m256 u_vertical = _mm256_cmp_ps(abs_c, eps, _CMP_LT_OQ), w_vertical = _mm256_cmp_ps(abs_s, eps, _CMP_LT_OQ);
+    const __m256 a_slope = _mm256_blendv_ps(_mm256_mul_ps(_mm256_div_ps(_mm256_xor_ps(s, sign), c), inv), zero, u_vertical);
+    const __m256 a_half = _mm256_blendv_ps(_mm256_mul_ps(_mm256_div_ps(hl, abs_c), inv), huge, u_vertical);
+    const __m256 b_slope = _mm256_blendv_ps(_mm256_mul_ps(_mm256_div_ps(c, s), inv), zero, w_vertical);
+    const __m256 b_half = _mm256_blendv_ps(_mm256_mul_ps(_mm256_div_ps(hw, abs_s), inv), huge, w_vertical);
+    __m256 acc0 = zero, acc1 = zero, j = j0, step = zero;
+    for (int r = 0; r < max_rows; ++r) {
+      // The portable path's operations in its order (no fused multiply-add).
+      const __m256 dy = _mm256_add_ps(dy0, _mm256_mul_ps(step, res));
+      const __m256 ua = _mm256_add_ps(cx_idx, _mm256_mul_ps(a_slope, dy));
+      const __m256 ub = _mm256_add_ps(cx_idx, _mm256_mul_ps(b_slope, dy));
+      const __m256 lo = _mm256_max_ps(_mm256_sub_ps(ua, a_half), _mm256_sub_ps(ub, b_half));
+      const __m256 hi = _mm256_min_ps(_mm256_add_ps(ua, a_half), _mm256_add_ps(ub, b_half));
+      const __m256 i0 = _mm256_min_ps(_mm256_max_ps(_mm256_ceil_ps(lo), zero), nx_f);
+      const __m256 i1 = _mm256_max_ps(_mm256_min_ps(_mm256_floor_ps(hi), nx_last), minus_one);
+      __m256 valid = _mm256_and_ps(_mm256_cmp_ps(j, j1, _CMP_LE_OQ), _mm256_cmp_ps(i0, i1, _CMP_LE_OQ));
+      const __m256 sdy = _mm256_andnot_ps(sign, _mm256_mul_ps(s, dy)), cdy = _mm256_andnot_ps(sign, _mm256_mul_ps(c, dy));
+      valid = _mm256_andnot_ps(_mm256_and_ps(u_vertical, _mm256_cmp_ps(sdy, hl, _CMP_GT_OQ)), valid);
+      valid = _mm256_andnot_ps(_mm256_and_ps(w_vertical, _mm256_cmp_ps(cdy, hw, _CMP_GT_OQ)), valid);
+      const __m256 row = _mm256_mul_ps(j, stride);
+      const __m256i lo_idx = _mm256_cvttps_epi32(_mm256_and_ps(valid, _mm256_add_ps(row, i0)));
+      const __m256i hi_idx = _mm256_cvttps_epi32(_mm256_and_ps(valid, _mm256_add_ps(_mm256_add_ps(row, i1), one)));
+      if constexpr (L == 1) {
+        const __m256 v_hi = _mm256_mask_i32gather_ps(zero, prefix, hi_idx, valid, 4);
+        const __m256 v_lo = _mm256_mask_i32gather_ps(zero, prefix, lo_idx, valid, 4);
+        acc0 = _mm256_add_ps(acc0, _mm256_sub_ps(v_hi, v_lo));
+      } else {
+        // A float pair per lane, gathered as one 64-bit element: lanes 0-3, then 4-7.
+        const double* pairs = reinterpret_cast<const double*>(prefix);
+        const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), none = _mm256_setzero_pd();
+        const __m256d h0 = _mm256_mask_i32gather_pd(none, pairs, _mm256_castsi256_si128(hi_idx), all, 8);
+        const __m256d l0 = _mm256_mask_i32gather_pd(none, pairs, _mm256_castsi256_si128(lo_idx), all, 8);
+        const __m256d h1 = _mm256_mask_i32gather_pd(none, pairs, _mm256_extracti128_si256(hi_idx, 1), all, 8);
+        const __m256d l1 = _mm256_mask_i32gather_pd(none, pairs, _mm256_extracti128_si256(lo_idx, 1), all, 8);
+        acc0 = _mm256_add_ps(acc0, _mm256_sub_ps(_mm256_castpd_ps(h0), _mm256_castpd_ps(l0)));
+        acc1 = _mm256_add_ps(acc1, _mm256_sub_ps(_mm256_castpd_ps(h1), _mm256_castpd_ps(l1)));
+      }
+      j = _mm256_add_ps(j, one);
+      step = _mm256_add_ps(step, one);
+    }
+    if constexpr (L == 1) {
+      _mm256_storeu_ps(out[0] + b, acc0);
+    } else {
+      alignas(32) float v[16];  // (channel 0, channel 1) of lanes 0..7
+      _mm256_store_ps(v, acc0);
+      _mm256_store_ps(v + 8, acc1);
+      for (int l = 0; l < 8; ++l) {
+        out[0][b + l] = v[2 * l];
+        out[1][b + l] = v[2 * l + 1];
+      }
+    }
+  }
+}
+
+bool cpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
+}  // namespace
+
+void LayerPrefixSum::sumBatchScalar(const PoseBatch& p, const RectShape& shape, float* const* out) const {
+  const BatchConstants k(grid_, shape);
+  for (int q = 0; q < p.n; ++q) {
+    if (channels_ == 1) {
+      sumOnePose<1>(prefix_.get(), k, p, q, out);
+    } else {
+      sumOnePose<2>(prefix_.get(), k, p, q, out);
+    }
+  }
+}
+
+bool LayerPrefixSum::vectorised() {
+#ifdef OCCLOOP_HAVE_AVX2_PATH
+  return cpuHasAvx2();
+#else
+  return false;
+#endif
+}
+
+void LayerPrefixSum::sumBatch(const PoseBatch& p, const RectShape& shape, float* const* out) const {
+#ifdef OCCLOOP_HAVE_AVX2_PATH
+  if (cpuHasAvx2()) {
+    const BatchConstants k(grid_, shape);
+    const int whole = p.n / 8 * 8;
+    if (channels_ == 1) {
+      sumBatchAvx2<1>(prefix_.get(), k, p, out, whole);
+    } else {
+      sumBatchAvx2<2>(prefix_.get(), k, p, out, whole);
+    }
+    for (int q = whole; q < p.n; ++q) {
+      if (channels_ == 1) {
+        sumOnePose<1>(prefix_.get(), k, p, q, out);
+      } else {
+        sumOnePose<2>(prefix_.get(), k, p, q, out);
+      }
+    }
+    return;
+  }
+#endif
+  sumBatchScalar(p, shape, out);
 }
 
 }  // namespace occloop

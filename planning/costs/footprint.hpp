@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/grid/voxel_grid.hpp"
@@ -47,9 +48,22 @@ inline OrientedRect footprintRect(const EgoFootprint& fp, double x, double y, do
           0.5 * fp.width + margin};
 }
 
-// The covered cells of a rectangle as row spans (j, i0..i1), to sum several layers over one footprint.
-struct RowSpan {
-  std::int16_t j, i0, i1;
+// A rectangle's shape relative to a pose: half sizes, and how far its centre lies ahead of the pose
+// along the heading. Many poses with one shape are summed in one batch.
+struct RectShape {
+  double half_length, half_width, along;
+};
+inline RectShape footprintShape(const EgoFootprint& fp, double margin = 0.0, double ahead = 0.0) {
+  return {0.5 * fp.length + margin, 0.5 * fp.width + margin, fp.center_ahead_of_rear_axle + ahead};
+}
+
+// Poses as parallel arrays (x, y and the heading's cosine and sine).
+struct PoseBatch {
+  const float* x;
+  const float* y;
+  const float* cos_yaw;
+  const float* sin_yaw;
+  int n;
 };
 
 // Calls f(j, i0, i1) for every grid row j the rectangle covers, with the inclusive column range of
@@ -57,33 +71,89 @@ struct RowSpan {
 template <class F>
 void forEachRectRow(const BevGridSpec& grid, const OrientedRect& r, F&& f);
 
-// Row prefix sums of one layer (cell (i, j) at j * nx + i).
+// Row prefix sums of one layer, or of two layers interleaved so that one lookup serves both
+// (cell (i, j) of a layer at j * nx + i).
 class LayerPrefixSum {
  public:
   LayerPrefixSum() = default;
   LayerPrefixSum(const float* layer, const BevGridSpec& grid) { build(layer, grid); }
-  void build(const float* layer, const BevGridSpec& grid);
+  LayerPrefixSum(const float* layer0, const float* layer1, const BevGridSpec& grid) { build(layer0, layer1, grid); }
+  void build(const float* layer, const BevGridSpec& grid) {
+    buildFrom(grid, [layer](std::size_t cell) { return layer[cell]; });
+  }
+  // From a function of the flat cell index (e.g. a product of two layers, without a temporary).
+  template <class CellValue>
+  void buildFrom(const BevGridSpec& grid, CellValue value);
+  // Two layers (e.g. two static cost maps summed under the same footprints).
+  void build(const float* layer0, const float* layer1, const BevGridSpec& grid);
+  int channels() const { return channels_; }
 
-  // Sum of the layer over the cells whose centres lie inside `r`.
+  // Sum of layer 0 over the cells whose centres lie inside `r` (double precision).
   float sum(const OrientedRect& r) const;
   // How many cells the rectangle covers (the same cells `sum` adds).
   int count(const OrientedRect& r) const;
-  // Sum over precomputed spans.
-  float sum(const RowSpan* spans, int n) const {
-    float total = 0.f;
-    const int stride = grid_.nx + 1;
-    for (int k = 0; k < n; ++k) {
-      const float* p = prefix_.data() + static_cast<std::size_t>(spans[k].j) * stride;
-      total += p[spans[k].i1 + 1] - p[spans[k].i0];
-    }
-    return total;
+
+  // Batches (single precision; see footprint.cpp for what that means for boundary cells):
+  // out[c][p] = the sum of layer c under the rectangle of `shape` at pose p. `out` holds
+  // channels() arrays of poses.n. Vectorised (AVX2, chosen at run time) where the CPU has it.
+  void sumBatch(const PoseBatch& poses, const RectShape& shape, float* const* out) const;
+  void sumBatch(const PoseBatch& poses, const RectShape& shape, float* out) const {
+    float* outs[1] = {out};
+    sumBatch(poses, shape, outs);
   }
+  // The portable path of sumBatch, for tests and CPUs without AVX2; the same results bit for bit.
+  void sumBatchScalar(const PoseBatch& poses, const RectShape& shape, float* const* out) const;
+  // Whether sumBatch takes the vectorised path on this CPU.
+  static bool vectorised();
+
   const BevGridSpec& grid() const { return grid_; }
 
  private:
   BevGridSpec grid_;
-  std::vector<float> prefix_;  // ny rows of nx + 1
+  int channels_ = 1;
+  // ny rows of nx + 1 entries of `channels_` floats; every entry is written by build (no zero fill)
+  std::unique_ptr<float[]> prefix_;
+  std::size_t capacity_ = 0;
+  float* allocate(std::size_t n) {
+    if (n > capacity_) {
+      prefix_.reset(new float[n]);
+      capacity_ = n;
+    }
+    return prefix_.get();
+  }
 };
+
+template <class CellValue>
+void LayerPrefixSum::buildFrom(const BevGridSpec& grid, CellValue value) {
+  grid_ = grid;
+  channels_ = 1;
+  const int nx = grid.nx, ny = grid.ny;
+  const std::size_t stride = nx + 1;
+  float* prefix = allocate(static_cast<std::size_t>(ny) * stride);
+  // Four rows at a time: four independent dependency chains keep the adder busy.
+  int j = 0;
+  for (; j + 4 <= ny; j += 4) {
+    float* p0 = prefix + j * stride;
+    float* p1 = p0 + stride;
+    float* p2 = p1 + stride;
+    float* p3 = p2 + stride;
+    const std::size_t r0 = static_cast<std::size_t>(j) * nx, r1 = r0 + nx, r2 = r1 + nx, r3 = r2 + nx;
+    float a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+    p0[0] = p1[0] = p2[0] = p3[0] = 0.f;
+    for (int i = 0; i < nx; ++i) {
+      p0[i + 1] = a0 += value(r0 + i);
+      p1[i + 1] = a1 += value(r1 + i);
+      p2[i + 1] = a2 += value(r2 + i);
+      p3[i + 1] = a3 += value(r3 + i);
+    }
+  }
+  for (; j < ny; ++j) {
+    float* p = prefix + j * stride;
+    const std::size_t row = static_cast<std::size_t>(j) * nx;
+    p[0] = 0.f;
+    for (int i = 0; i < nx; ++i) p[i + 1] = p[i] + value(row + i);
+  }
+}
 
 namespace footprint_detail {
 // floor for |x| < 2^20, without a libm call (the build targets baseline x86-64).

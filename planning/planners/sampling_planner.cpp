@@ -42,6 +42,7 @@ void SamplingPlanner::score(CostContext& ctx, const CandidateSet& c, CostBreakdo
   out.values.assign(terms_.size(), {});
   out.total.assign(n, 0.f);
   out.term_ms.clear();
+  for (const auto& term : terms_) term->prepare(ctx);
   for (std::size_t t = 0; t < terms_.size(); ++t) {
     out.terms.push_back(terms_[t]->name());
     std::vector<float>& v = out.values[t];
@@ -65,6 +66,7 @@ std::vector<float> SamplingPlanner::rawTermValues(CostContext& ctx, const Trajec
 
 std::vector<std::vector<float>> SamplingPlanner::termFeatures(CostContext& ctx, const CandidateSet& c) const {
   std::vector<std::vector<float>> out(terms_.size());
+  for (const auto& term : terms_) term->prepare(ctx);
   for (std::size_t t = 0; t < terms_.size(); ++t) {
     terms_[t]->evaluate(ctx, c, out[t]);
     if (normalized_[t]) normalization_->apply(ctx, c, out[t]);

@@ -120,8 +120,9 @@ std::unique_ptr<TrajectorySampler> makeLatticeSampler(const LatticeSamplerParams
 // each followed with several speed profiles.
 std::unique_ptr<TrajectorySampler> makeOmplCurvesSampler(const OmplCurvesSamplerParams& params);
 
-// Sorts candidates by final lateral offset (ascending y: right to left) and returns the indices the
-// command allows: RIGHT the lowest third, FORWARD the middle, LEFT the highest (ST-P3).
+// Splits candidates into thirds by final lateral offset (ascending y: right to left; ties by index)
+// and returns, in index order, those the command allows: RIGHT the lowest third, FORWARD the
+// middle, LEFT the highest (ST-P3).
 std::vector<int> candidatesForCommand(const CandidateSet& candidates, Command command);
 
 }  // namespace occloop

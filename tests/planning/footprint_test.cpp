@@ -55,3 +55,88 @@ TEST(Footprint, PrefixSumsAreExactForRotatedRectangles) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+struct RandomPoses {
+  std::vector<float> x, y, c, s;
+  PoseBatch batch() const { return {x.data(), y.data(), c.data(), s.data(), static_cast<int>(x.size())}; }
+};
+
+// Random poses over the grid and beyond its edge, a quarter of them on the axes (the batch path's
+// special case) and some a hair off them.
+RandomPoses randomPoses(int n, std::mt19937& rng) {
+  std::uniform_real_distribution<float> pos(-55, 55), ang(-3.14159f, 3.14159f), u(0, 1);
+  RandomPoses p;
+  for (int i = 0; i < n; ++i) {
+    float yaw = ang(rng);
+    if (u(rng) < 0.25f) yaw = static_cast<float>(M_PI / 2) * static_cast<float>(i % 4 - 1);
+    if (u(rng) < 0.05f) yaw += 1e-7f;
+    p.x.push_back(pos(rng));
+    p.y.push_back(pos(rng));
+    p.c.push_back(static_cast<float>(std::cos(yaw)));
+    p.s.push_back(static_cast<float>(std::sin(yaw)));
+    if (i % 4 == 1) p.c.back() = 0.f, p.s.back() = 1.f;  // exactly vertical
+    if (i % 4 == 3) p.c.back() = 1.f, p.s.back() = 0.f;  // exactly horizontal
+  }
+  return p;
+}
+
+// Brute force over cell centres with the rectangle grown by `margin` (negative shrinks it).
+double bruteSum(const BevGridSpec& g, const std::vector<float>& layer, double cx, double cy, double c, double s,
+                double hl, double hw, double margin) {
+  double total = 0;
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const Eigen::Vector2d p = g.centerOf(i, j);
+      const double dx = p.x() - cx, dy = p.y() - cy;
+      if (std::abs(c * dx + s * dy) <= hl + margin && std::abs(-s * dx + c * dy) <= hw + margin) {
+        total += layer[g.flatIndex(i, j)];
+      }
+    }
+  }
+  return total;
+}
+
+// The batch path (single precision) classifies every cell centre farther than 1e-5 m from the edge
+// as the exact rule does, whatever the heading; the vectorised and the portable path agree bit for
+// bit; two interleaved channels give what two single layers give.
+TEST(Footprint, BatchesAreExactAwayFromTheEdgeAndTheSameOnBothPaths) {
+  const BevGridSpec g = BevGridSpec::stp3();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> val(0.f, 1.f);
+  std::vector<float> a(g.numCells()), b(g.numCells());
+  for (auto& v : a) v = val(rng) < 0.4f ? val(rng) : 0.f;
+  for (auto& v : b) v = val(rng) < 0.2f ? 1.f : 0.f;
+  const LayerPrefixSum pa(a.data(), g), pb(b.data(), g), pab(a.data(), b.data(), g);
+  ASSERT_EQ(pab.channels(), 2);
+  const RandomPoses poses = randomPoses(203, rng);  // not a multiple of 8: the tail takes the portable path
+  const PoseBatch batch = poses.batch();
+  const std::vector<RectShape> shapes = {footprintShape(EgoFootprint{}), footprintShape(EgoFootprint{}, 1.0),
+                                         footprintShape(EgoFootprint{}, 0.0, 10.0), {0.2, 0.2, 0.0}, {7.0, 0.3, -2.0}};
+  const std::size_t n = poses.x.size();
+  for (const RectShape& shape : shapes) {
+    std::vector<float> fast(n), portable(n), ch0(n), ch1(n), single_b(n);
+    pa.sumBatch(batch, shape, fast.data());
+    float* portable_out[1] = {portable.data()};
+    pa.sumBatchScalar(batch, shape, portable_out);
+    float* two[2] = {ch0.data(), ch1.data()};
+    pab.sumBatch(batch, shape, two);
+    pb.sumBatch(batch, shape, single_b.data());
+    for (std::size_t q = 0; q < n; ++q) {
+      ASSERT_EQ(fast[q], portable[q]) << "pose " << q;
+      ASSERT_EQ(ch0[q], fast[q]) << "pose " << q;
+      ASSERT_EQ(ch1[q], single_b[q]) << "pose " << q;
+      const double c = poses.c[q], s = poses.s[q];
+      const double cx = poses.x[q] + c * shape.along, cy = poses.y[q] + s * shape.along;
+      const double inner = bruteSum(g, a, cx, cy, c, s, shape.half_length, shape.half_width, -1e-5);
+      const double outer = bruteSum(g, a, cx, cy, c, s, shape.half_length, shape.half_width, 1e-5);
+      EXPECT_GE(fast[q], inner - 1e-3) << "pose " << q;
+      EXPECT_LE(fast[q], outer + 1e-3) << "pose " << q;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace occloop

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <random>
 
 namespace occloop {
 namespace {
@@ -82,6 +83,46 @@ TEST(Sampler, CirclesLieOnTheirCircle) {
   appendCurvatureProfileCandidate(2.0, -3.0, 0.0, 0.0, 6, 0.5, stop);
   EXPECT_NEAR(stop.x[5], 2.0 * 2.0 / (2 * 3.0), 1e-4);
   EXPECT_EQ(stop.v[5], 0.f);
+}
+
+// Clothoids over ST-P3's ranges against a 20000-node midpoint reference: the 24-node integration
+// with per-segment curvature (sinc) is within millimetres on average, centimetres at worst for the
+// clothoid scales A >= 20 m, and a few decimetres at most on the sharpest spirals (A = 6 m, whose
+// heading turns by tens of radians in 3 s).
+TEST(Sampler, ClothoidsMatchAFineReference) {
+  const auto reference = [](double k0, double r, double s) {
+    const int n = 20000;
+    const double h = s / n;
+    double x = 0, y = 0;
+    for (int m = 0; m < n; ++m) {
+      const double sm = (m + 0.5) * h, th = k0 * sm + 0.5 * r * sm * sm;
+      x += h * std::cos(th);
+      y += h * std::sin(th);
+    }
+    return Eigen::Vector2d(x, y);
+  };
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0, 1);
+  double worst = 0, worst_gentle = 0, total = 0;
+  int n = 0;
+  for (int t = 0; t < 300; ++t) {
+    const double v = 15 * u(rng), a = -3 + 10 * u(rng), scale = 6 + 74 * u(rng);
+    const double rate = (u(rng) < 0.5 ? -1 : 1) / (scale * scale), k0 = 0.02 * (u(rng) - 0.5);
+    CandidateSet c;
+    appendCurvatureProfileCandidate(v, a, k0, rate, 6, 0.5, c);
+    const double t_stop = a < 0 ? v / -a : 1e9;
+    for (int k = 0; k < 6; ++k) {
+      const double tk = std::min((k + 1) * 0.5, t_stop), s = v * tk + 0.5 * a * tk * tk;
+      const double e = (reference(k0, rate, s) - Eigen::Vector2d(c.x[k], c.y[k])).norm();
+      worst = std::max(worst, e);
+      if (scale >= 20) worst_gentle = std::max(worst_gentle, e);
+      total += e;
+      ++n;
+    }
+  }
+  EXPECT_LT(total / n, 0.005);
+  EXPECT_LT(worst_gentle, 0.05);
+  EXPECT_LT(worst, 0.3);
 }
 
 TEST(Sampler, CommandsTakeThirdsByFinalLateralOffset) {
