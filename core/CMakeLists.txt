@@ -23,6 +23,7 @@ occloop_library(occloop_core
     formats/nuscenes/can_bus.cpp
     formats/nuscenes/map_expansion.cpp
     viz/bev_render.cpp
+    viz/charts.cpp
   PUBLIC
     Eigen3::Eigen yaml-cpp spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE

@@ -2,6 +2,8 @@ occloop_library(occloop_perception
   SOURCES
     metrics/occupancy_metrics.cpp
     sources/perception_source.cpp
+    scene/map_raster.cpp
+    sources/noisy_source.cpp
   PUBLIC
     occloop_core
 )

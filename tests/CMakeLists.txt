@@ -28,6 +28,8 @@ occloop_test(occloop_core_tests
 occloop_test(occloop_perception_tests
   SOURCES
     perception/occupancy_metrics_test.cpp
+    perception/map_raster_test.cpp
+    perception/noisy_source_test.cpp
     perception/volume_tensor_test.cpp
   LINK occloop_perception occloop_occnet
 )

@@ -13,6 +13,14 @@ rows:
   - {name: "Occupancy GT", source: gt_occupancy, rasterizer: occupancy, classes: vehicle_pedestrian}
   - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full}
   - {name: "Segmentation GT", source: gt_segmentation, rasterizer: segmentation}
+  # Noisy GT: each representation's sensitivity to perception errors without a trained model.
+  - {name: "Bbox GT", source: gt_boxes, rasterizer: boxes,
+     noise: {name: "detector: drop 20%, 0.5 m, 1 FP", drop: 0.2, position_sigma_m: 0.5, yaw_sigma_rad: 0.05, false_positives: 1}}
+  - {name: "Occupancy GT", source: gt_occupancy, rasterizer: occupancy, classes: vehicle_pedestrian,
+     noise: {erode: 1}}
+  - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full, noise: {erode: 1}}
+  - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full, noise: {dilate: 1}}
+  - {name: "Segmentation GT", source: gt_segmentation, rasterizer: segmentation, noise: {erode: 1}}
   - {name: "Bbox GT, ompl_curves", source: gt_boxes, rasterizer: boxes, planner: configs/planners/ompl_curves.yaml}
   - {name: "Constant velocity", source: gt_boxes, rasterizer: boxes, planner: configs/planners/constant_velocity.yaml}
   - {name: "Stop", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stop.yaml}

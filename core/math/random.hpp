@@ -3,6 +3,7 @@
 // seed gives the same stream on every platform and standard library (std::uniform_*_distribution
 // is implementation-defined; these helpers are not).
 
+#include <cmath>
 #include <cstdint>
 
 namespace occloop {
@@ -36,6 +37,12 @@ class Random {
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   bool bernoulli(double p) { return uniform() < p; }
+  // Standard normal by Box-Muller (one value per call; no cached second value, so the stream
+  // depends only on the number of calls).
+  double normal() {
+    const double u1 = 1.0 - uniform(), u2 = uniform();  // u1 in (0, 1]
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

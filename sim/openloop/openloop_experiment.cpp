@@ -19,6 +19,10 @@
 #include "planning/metrics/open_loop_metrics.hpp"
 #include "planning/planners/planner_config.hpp"
 #include "planning/raster/rasterizer.hpp"
+#include "planning/viz/plan_render.hpp"
+#include "core/formats/image_io.hpp"
+#include "core/image/canvas.hpp"
+#include "core/viz/charts.hpp"
 
 namespace occloop {
 namespace fs = std::filesystem;
@@ -129,7 +133,64 @@ std::pair<double, std::array<double, 2>> bootstrap(const std::map<std::string, s
   return {m, {means[static_cast<std::size_t>(0.025 * (n - 1))], means[static_cast<std::size_t>(0.975 * (n - 1))]}};
 }
 
+// Bar charts of the summary: collision per horizon (box metric and occupancy metric, with their
+// intervals) and L2 per horizon.
+std::vector<std::string> writeCharts(const std::vector<OpenLoopSummaryRow>& summary, const fs::path& dir) {
+  std::vector<std::string> cats;
+  std::vector<const OpenLoopSummaryRow*> rows;
+  for (const auto& r : summary) {
+    if (r.samples == 0) continue;
+    cats.push_back(r.name);
+    rows.push_back(&r);
+  }
+  std::vector<std::string> files;
+  if (rows.empty()) return files;
+  for (int h = 0; h < 3; ++h) {
+    BarSeries box{"Col (stp3: box GT)", {90, 130, 200}, {}, {}, {}}, occ{"Col-occ (exact occupancy)", {220, 120, 50}, {}, {}, {}};
+    for (const auto* r : rows) {
+      box.value.push_back(100 * r->col[h]);
+      box.lo.push_back(100 * r->col_ci[h][0]);
+      box.hi.push_back(100 * r->col_ci[h][1]);
+      const double nan = std::nan("");
+      occ.value.push_back(r->has_occ_metric ? 100 * r->col_occ[h] : nan);
+      occ.lo.push_back(r->has_occ_metric ? 100 * r->col_occ_ci[h][0] : nan);
+      occ.hi.push_back(r->has_occ_metric ? 100 * r->col_occ_ci[h][1] : nan);
+    }
+    const std::string file = fmt::format("collision_{}s.png", h + 1);
+    writePng(dir / file, barChart(fmt::format("Collision rate at {} s (mean of the steps up to {} s, 95% CI over scenes)", h + 1, h + 1),
+                                  "collision rate (%)", cats, {box, occ}));
+    files.push_back(file);
+  }
+  std::vector<BarSeries> l2;
+  const Rgb colors[3] = {{150, 200, 150}, {80, 160, 90}, {30, 100, 40}};
+  for (int h = 0; h < 3; ++h) {
+    BarSeries s{fmt::format("L2 {} s", h + 1), colors[h], {}, {}, {}};
+    for (const auto* r : rows) {
+      s.value.push_back(r->l2[h]);
+      s.lo.push_back(r->l2_ci[h][0]);
+      s.hi.push_back(r->l2_ci[h][1]);
+    }
+    l2.push_back(s);
+  }
+  writePng(dir / "l2.png", barChart("L2 to the GT trajectory (stp3 convention, 95% CI over scenes)", "L2 (m)", cats, l2));
+  files.push_back("l2.png");
+  return files;
+}
+
+bool anyOcc(const nlohmann::json& j) {
+  if (!j.contains("col_occ")) return false;
+  for (int c : j["col_occ"].get<std::vector<int>>()) {
+    if (c) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+std::string rowLabel(const OpenLoopRowConfig& row) {
+  if (!row.noise.active() || row.name.find("noisy GT") != std::string::npos) return row.name;
+  return row.name + " - noisy GT (" + row.noise.label() + ")";
+}
 
 std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs::path& dataroot, const fs::path& out) {
   if (cfg.rows.empty()) throw ConfigError("open-loop config: no rows");
@@ -160,7 +221,13 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   std::vector<std::unique_ptr<Planner>> planners;
   std::vector<std::unique_ptr<PerceptionSource>> sources;
   std::vector<std::unique_ptr<Rasterizer>> rasterizers;
-  std::vector<std::string> missing(cfg.rows.size());
+  std::vector<std::string> missing(cfg.rows.size()), labels;
+  for (const auto& row : cfg.rows) {
+    labels.push_back(rowLabel(row));
+    if (std::count(labels.begin(), labels.end(), labels.back()) > 1) {
+      throw ConfigError("open-loop config: two rows are labelled '" + labels.back() + "'");
+    }
+  }
   for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
     const auto& row = cfg.rows[r];
     planners.push_back(makePlanner(loadPlannerConfig(row.planner)));
@@ -169,7 +236,9 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     rasterizers.push_back(makeRasterizer(row.rasterizer, rp));
     registerBuiltinPerceptionSources();
     if (perceptionSourceRegistry().contains(row.source)) {
-      sources.push_back(makePerceptionSource(row.source));
+      auto source = makePerceptionSource(row.source);
+      if (row.noise.active()) source = makeNoisySource(std::move(source), row.noise);
+      sources.push_back(std::move(source));
     } else {
       sources.push_back(nullptr);
       missing[r] = "perception source '" + row.source + "' is not available (known: " +
@@ -182,7 +251,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   for (const auto& token : tokens) {
     progress.advance();
     bool all_done = true;
-    for (const auto& row : cfg.rows) all_done = all_done && done.count({row.name, token.str()});
+    for (const auto& label : labels) all_done = all_done && done.count({label, token.str()});
     if (all_done) continue;
     const OpenLoopSample s = builder.build(token);
     OpenLoopMetricInput metric;
@@ -199,8 +268,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       for (int k = 1; k <= static_cast<int>(s.gt_future.size()); ++k) occ_layers.push_back(layerOf(b, std::min(k, b.steps - 1)));
     }
     for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
-      const auto& row = cfg.rows[r];
-      if (!sources[r] || done.count({row.name, token.str()})) continue;
+      if (!sources[r] || done.count({labels[r], token.str()})) continue;
       SceneEstimate estimate;
       try {
         estimate = sources[r]->estimate(s.observation);
@@ -216,7 +284,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       const Plan plan = planners[r]->plan(input);
       metric.plan = plan.trajectory;
       const StepMetrics stp3 = stepMetrics(metric, "stp3");
-      nlohmann::json j = {{"row", row.name}, {"sample", token.str()}, {"scene", s.observation.scene},
+      nlohmann::json j = {{"row", labels[r]}, {"sample", token.str()}, {"scene", s.observation.scene},
                           {"command", std::string(toString(s.command))}, {"l2", stp3.l2}};
       std::vector<int> col, col_any;
       for (bool c : stp3.collision) col.push_back(c);
@@ -231,7 +299,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
         for (bool c : stepMetrics(occ, "stp3").collision) c2.push_back(c);
         j["col_occ"] = c2;
       }
-      if (!cfg.export_dir.empty()) exportSample(cfg.export_dir, row.name, s, metric);
+      if (!cfg.export_dir.empty()) exportSample(cfg.export_dir, labels[r], s, metric);
       append << j.dump() << "\n";
       append.flush();
       lines.push_back(j);
@@ -243,7 +311,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   std::vector<OpenLoopSummaryRow> summary;
   for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
     OpenLoopSummaryRow row;
-    row.name = cfg.rows[r].name;
+    row.name = labels[r];
     std::array<std::map<std::string, std::vector<double>>, 3> l2, col, col_occ, l2_u, col_u, col_a;
     for (const auto& j : lines) {
       if (j["row"] != row.name) continue;
@@ -299,6 +367,70 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   }
   writeJsonFile(out / "summary.json", js, 1);
   writeFileAtomically(out / "summary.md", summaryMarkdown(summary));
+
+  // The report: charts, and snapshots of samples where the two compared rows disagree.
+  const fs::path report = out / "report";
+  fs::create_directories(report);
+  const std::vector<std::string> charts = writeCharts(summary, report);
+  std::vector<std::string> compare = cfg.report.compare;
+  if (compare.empty()) {
+    for (std::size_t r = 0; r < labels.size() && compare.size() < 2; ++r) compare.push_back(labels[r]);
+  }
+  if (compare.size() != 2) throw ConfigError("open-loop config: report.compare names two rows");
+  std::array<int, 2> idx{-1, -1};
+  for (int k = 0; k < 2; ++k) {
+    const auto it = std::find(labels.begin(), labels.end(), compare[k]);
+    if (it == labels.end()) throw ConfigError("open-loop config: report.compare names no row '" + compare[k] + "'");
+    idx[k] = static_cast<int>(it - labels.begin());
+  }
+  std::map<std::string, std::array<int, 2>> verdict;  // sample -> [row] 1 collides, 0 not, -1 unknown
+  std::vector<std::string> order;
+  for (const auto& j : lines) {
+    for (int k = 0; k < 2; ++k) {
+      if (j["row"] != compare[k] || !j.contains("col_occ")) continue;
+      const std::string sample = j["sample"];
+      if (!verdict.count(sample)) {
+        verdict[sample] = {-1, -1};
+        order.push_back(sample);
+      }
+      verdict[sample][k] = anyOcc(j) ? 1 : 0;
+    }
+  }
+  std::vector<std::string> snapshots;
+  for (const auto& sample : order) {
+    if (static_cast<int>(snapshots.size()) >= cfg.report.snapshots) break;
+    const auto v = verdict[sample];
+    if (v[0] < 0 || v[1] < 0 || v[0] == v[1]) continue;
+    const OpenLoopSample s = builder.build(nuscenes::Token::fromString(sample));
+    std::vector<ImageRGB> panels;
+    for (int k = 0; k < 2; ++k) {
+      const int r = idx[k];
+      if (!sources[r]) break;
+      PlanningInput input;
+      input.ego = s.ego;
+      input.command = s.command;
+      input.bev = rasterizers[r]->rasterize(sources[r]->estimate(s.observation), BevGridSpec::stp3());
+      input.boxes = s.observation.gt_boxes;
+      const Plan plan = planners[r]->plan(input);
+      panels.push_back(renderPlan(input, plan,
+                                  fmt::format("{}: {} (occupancy-based collision: {})", labels[r], sample.substr(0, 8),
+                                              v[k] ? "yes" : "no"),
+                                  PlanRenderOptions{30.0, 10.0, 300}));
+    }
+    if (panels.size() != 2) continue;
+    Canvas both(panels[0].width + panels[1].width, std::max(panels[0].height, panels[1].height));
+    both.blit(panels[0], 0, 0);
+    both.blit(panels[1], panels[0].width, 0);
+    const std::string file = "snapshot_" + sample.substr(0, 12) + ".png";
+    writePng(report / file, both.toImage());
+    snapshots.push_back(file);
+  }
+  std::string md = "# Open-loop comparison\n\n" + summaryMarkdown(summary) + "\n";
+  for (const auto& f : charts) md += "![" + f + "](" + f + ")\n\n";
+  md += fmt::format("## Samples where '{}' and '{}' disagree (occupancy-based collision)\n\n", compare[0], compare[1]);
+  if (snapshots.empty()) md += "None among the samples run.\n";
+  for (const auto& f : snapshots) md += "![" + f + "](" + f + ")\n\n";
+  writeFileAtomically(report / "README.md", md);
   return summary;
 }
 

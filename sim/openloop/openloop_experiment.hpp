@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "perception/sources/noisy_source.hpp"
 #include "sim/openloop/sample_builder.hpp"
 
 namespace occloop {
@@ -18,13 +19,27 @@ struct OpenLoopRowConfig {
   std::string rasterizer = "boxes";
   std::string classes = "vehicle_pedestrian";
   std::string planner = "configs/planners/stp3.yaml";
+  NoiseModel noise;  // when set: the source's output perturbed; the row is labelled "noisy GT (...)"
   template <class A>
   void visit(A& a) {
     a.required("name", name);
     a("source", source);
+    a("noise", noise);
     a.oneOf("rasterizer", rasterizer, {"boxes", "occupancy", "segmentation"});
     a.oneOf("classes", classes, {"vehicle_pedestrian", "vehicle", "all", "full"});
     a("planner", planner);
+  }
+};
+
+// The report folder (<out>/report): bar charts per horizon, an L2 chart, and BEV snapshots of
+// samples where the two compared rows disagree on the occupancy-based collision.
+struct OpenLoopReportConfig {
+  std::vector<std::string> compare;  // two row labels; empty: the first two rows
+  int snapshots = 4;
+  template <class A>
+  void visit(A& a) {
+    a("compare", compare);
+    a("snapshots", snapshots);
   }
 };
 
@@ -37,8 +52,10 @@ struct OpenLoopConfig {
   std::string export_dir;  // when set: per sample and row, what the metrics consumed, as .npz
   int bootstrap = 1000;
   std::uint64_t seed = 0;
+  OpenLoopReportConfig report;
   template <class A>
   void visit(A& a) {
+    a("report", report);
     a("version", version);
     a("split", split);
     a("samples", samples);
@@ -62,6 +79,10 @@ struct OpenLoopSummaryRow {
   bool has_occ_metric = false;
   std::string missing;  // why the row has no numbers
 };
+
+// The label a row is reported under: its name, with " - noisy GT (<model>)" appended when a noise
+// model is set and the name does not say so already.
+std::string rowLabel(const OpenLoopRowConfig& row);
 
 std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& config, const std::filesystem::path& dataroot,
                                             const std::filesystem::path& out_dir);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "perception/scene/map_raster.hpp"
+
 namespace occloop {
 using nuscenes::Token;
 
@@ -10,6 +12,12 @@ SampleBuilder::SampleBuilder(const nuscenes::Dataset& ds, SampleBuilderParams pa
     if (!params_.scenes.empty() &&
         std::find(params_.scenes.begin(), params_.scenes.end(), sc.name) == params_.scenes.end()) {
       continue;
+    }
+    if (params_.map) {
+      const std::string location = ds_.log(sc.log_token).location;
+      location_of_scene_[sc.name] = location;
+      const std::filesystem::path file = ds_.dataroot() / "maps" / "expansion" / (location + ".json");
+      if (!maps_.count(location) && std::filesystem::exists(file)) maps_.emplace(location, nuscenes::readMapExpansion(file));
     }
     const auto samples = ds_.samplesOf(sc);
     for (int i = params_.past; i + params_.future < static_cast<int>(samples.size()); ++i) {
@@ -91,6 +99,11 @@ OpenLoopSample SampleBuilder::build(const Token& token) const {
     out.future_boxes.push_back(std::move(boxes));
   }
   out.command = commandFromFinalOffset(out.gt_future.points.back().y);
+  if (const auto loc = location_of_scene_.find(o.scene); loc != location_of_scene_.end()) {
+    if (const auto m = maps_.find(loc->second); m != maps_.end()) {
+      o.map = rasterizeMap(m->second, o.global_from_ego, BevGridSpec::stp3());
+    }
+  }
   if (occ_index_) {
     auto it = occ_by_token_.find(token.str());
     if (it != occ_by_token_.end()) {

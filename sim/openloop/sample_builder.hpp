@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/formats/nuscenes/dataset.hpp"
+#include "core/formats/nuscenes/map_expansion.hpp"
 #include "core/formats/occupancy_io.hpp"
 #include "perception/sources/perception_source.hpp"
 #include "planning/core/planning_input.hpp"
@@ -24,8 +25,12 @@ struct SampleBuilderParams {
   std::vector<std::string> scenes;  // empty: all scenes
   // Where the GT occupancy is: an OpenOcc v1 index JSON (or folder of them); empty: none.
   std::string occupancy_index;
+  // Rasterize the map expansion (maps/expansion/<location>.json, where present) into each
+  // observation, so that every representation's planner sees the same drivable area and dividers.
+  bool map = true;
   template <class A>
   void visit(A& a) {
+    a("map", map);
     a("past", past);
     a("future", future);
     a("scenes", scenes);
@@ -57,6 +62,8 @@ class SampleBuilder {
   std::optional<OpenOccIndex> occ_index_;
   std::filesystem::path occ_index_file_;
   std::map<std::string, std::size_t> occ_by_token_;
+  std::map<std::string, nuscenes::MapExpansion> maps_;  // by location
+  std::map<std::string, std::string> location_of_scene_;
 };
 
 }  // namespace occloop

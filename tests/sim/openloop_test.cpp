@@ -22,13 +22,24 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   cfg.bootstrap = 50;
   cfg.export_dir = (dir / "export").string();
   const std::string planner = (testing::projectRoot() / "configs/planners/stp3.yaml").string();
-  cfg.rows = {{"Bbox GT", "gt_boxes", "boxes", "vehicle_pedestrian", planner},
-              {"Occupancy GT", "gt_occupancy", "occupancy", "vehicle_pedestrian", planner},
-              {"Model", "no_such_model", "occupancy", "vehicle_pedestrian", planner}};
+  const auto row = [&](std::string name, std::string source, std::string rasterizer) {
+    OpenLoopRowConfig r;
+    r.name = std::move(name);
+    r.source = std::move(source);
+    r.rasterizer = std::move(rasterizer);
+    r.planner = planner;
+    return r;
+  };
+  OpenLoopRowConfig noisy = row("Bbox GT", "gt_boxes", "boxes");
+  noisy.noise.drop = 1.0;  // every box dropped: the planner sees an empty road
+  cfg.rows = {row("Bbox GT", "gt_boxes", "boxes"), row("Occupancy GT", "gt_occupancy", "occupancy"),
+              row("Model", "no_such_model", "occupancy"), noisy};
   // The occupancy index of the whole set: train and val entries.
   cfg.samples.occupancy_index = "occupancy/openocc_v1/occ_gt_train.json";
   const auto rows = runOpenLoop(cfg, dir / "data", dir / "out");
-  ASSERT_EQ(rows.size(), 3u);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[3].name, "Bbox GT - noisy GT (drop 100%)");
+  EXPECT_EQ(rows[3].samples, 2);
   EXPECT_EQ(rows[0].samples, 2);
   EXPECT_TRUE(std::isfinite(rows[0].l2[2]));
   EXPECT_GE(rows[0].l2[2], rows[0].l2[0]);  // errors grow with the horizon
@@ -38,13 +49,13 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   EXPECT_EQ(rows[2].samples, 0);
   EXPECT_NE(rows[2].missing.find("no_such_model"), std::string::npos);
   const std::string jsonl = testing::readText(dir / "out" / "results.jsonl");
-  EXPECT_EQ(std::count(jsonl.begin(), jsonl.end(), '\n'), 3);
+  EXPECT_EQ(std::count(jsonl.begin(), jsonl.end(), '\n'), 5);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.md"));
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "config.resolved.yaml"));
   // The export holds what the metrics consumed.
   int exported = 0;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir / "export")) exported += e.path().extension() == ".npz";
-  EXPECT_EQ(exported, 3);
+  EXPECT_EQ(exported, 5);
   const NpzArchive npz = readNpz(*std::filesystem::directory_iterator(dir / "export" / "Bbox_GT"));
   EXPECT_EQ(npz.at("plan").shape, (std::vector<std::size_t>{6, 3}));
   EXPECT_EQ(npz.at("obstacles").shape, (std::vector<std::size_t>{6, 200, 200}));

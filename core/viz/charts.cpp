@@ -1,0 +1,132 @@
+#include "core/viz/charts.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace occloop {
+namespace {
+
+// A "nice" axis maximum: 1, 2 or 5 times a power of ten at or above v.
+double niceMax(double v) {
+  if (!(v > 0)) return 1.0;
+  const double p = std::pow(10.0, std::floor(std::log10(v)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= v) return m * p;
+  }
+  return 10 * p;
+}
+
+std::string tick(double v) { return fmt::format("{:g}", std::abs(v) < 1e-12 ? 0.0 : v); }
+
+}  // namespace
+
+ImageRGB barChart(const std::string& title, const std::string& axis_label, const std::vector<std::string>& categories,
+                  const std::vector<BarSeries>& series, int width) {
+  const double bar_h = 14, group_gap = 10, top = 60, bottom = 50;
+  const double group_h = bar_h * std::max<std::size_t>(1, series.size()) + group_gap;
+  const int height = static_cast<int>(top + bottom + group_h * categories.size());
+  Canvas c(width, height);
+  double label_w = 0;
+  for (const auto& cat : categories) label_w = std::max(label_w, c.textWidth(cat, 12));
+  const double left = std::min(label_w + 20, 0.55 * width), right = width - 30.0;
+  double vmax = 0;
+  for (const auto& s : series) {
+    for (std::size_t i = 0; i < s.value.size(); ++i) {
+      if (std::isfinite(s.value[i])) vmax = std::max(vmax, s.value[i]);
+      if (i < s.hi.size() && std::isfinite(s.hi[i])) vmax = std::max(vmax, s.hi[i]);
+    }
+  }
+  vmax = niceMax(vmax);
+  const auto xOf = [&](double v) { return left + (right - left) * std::clamp(v / vmax, 0.0, 1.0); };
+  c.text(10, 22, title, {20, 20, 20}, 16, true);
+  // Legend.
+  double lx = 10;
+  for (const auto& s : series) {
+    c.fillRect(lx, 34, 12, 12, s.color);
+    c.text(lx + 16, 45, s.name, {40, 40, 40}, 12);
+    lx += 16 + c.textWidth(s.name, 12) + 20;
+  }
+  // Grid and ticks.
+  const double plot_bottom = height - bottom;
+  for (int t = 0; t <= 5; ++t) {
+    const double v = vmax * t / 5, x = xOf(v);
+    c.line({x, top - 4}, {x, plot_bottom}, {220, 220, 220}, 1.0);
+    const std::string s = tick(v);
+    c.text(x - 0.5 * c.textWidth(s, 11), plot_bottom + 16, s, {60, 60, 60}, 11);
+  }
+  c.text(0.5 * (left + right) - 0.5 * c.textWidth(axis_label, 12), plot_bottom + 36, axis_label, {40, 40, 40}, 12);
+  for (std::size_t g = 0; g < categories.size(); ++g) {
+    const double y0 = top + g * group_h;
+    c.text(left - 10 - c.textWidth(categories[g], 12), y0 + 0.5 * (group_h - group_gap) + 4, categories[g], {30, 30, 30}, 12);
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const BarSeries& s = series[k];
+      const double y = y0 + k * bar_h;
+      const double v = g < s.value.size() ? s.value[g] : std::nan("");
+      if (!std::isfinite(v)) {
+        c.text(left + 4, y + bar_h - 3, "n/a", {150, 150, 150}, 10);
+        continue;
+      }
+      c.fillRect(left, y + 1, xOf(v) - left, bar_h - 2, s.color);
+      if (g < s.lo.size() && g < s.hi.size() && std::isfinite(s.lo[g]) && std::isfinite(s.hi[g])) {
+        const double ym = y + 0.5 * bar_h;
+        c.line({xOf(s.lo[g]), ym}, {xOf(s.hi[g]), ym}, {20, 20, 20}, 1.2);
+        c.line({xOf(s.lo[g]), ym - 4}, {xOf(s.lo[g]), ym + 4}, {20, 20, 20}, 1.2);
+        c.line({xOf(s.hi[g]), ym - 4}, {xOf(s.hi[g]), ym + 4}, {20, 20, 20}, 1.2);
+      }
+    }
+  }
+  c.line({left, top - 4}, {left, plot_bottom}, {80, 80, 80}, 1.0);
+  return c.toImage();
+}
+
+ImageRGB scatterPlot(const std::string& title, const std::string& x_label, const std::string& y_label,
+                     const std::vector<ScatterPoint>& points, int width, int height) {
+  Canvas c(width, height);
+  const double left = 70, right = width - 30.0, top = 50, bottom = height - 60.0;
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+  bool first = true;
+  for (const auto& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    if (first) {
+      x_lo = x_hi = p.x;
+      y_lo = y_hi = p.y;
+      first = false;
+    }
+    x_lo = std::min(x_lo, p.x);
+    x_hi = std::max(x_hi, p.x);
+    y_lo = std::min(y_lo, p.y);
+    y_hi = std::max(y_hi, p.y);
+  }
+  const double px = std::max(1e-9, 0.08 * (x_hi - x_lo)), py = std::max(1e-9, 0.08 * (y_hi - y_lo));
+  x_lo -= px, x_hi += px, y_lo -= py, y_hi += py;
+  if (x_hi - x_lo < 1e-6) x_lo -= 1, x_hi += 1;
+  if (y_hi - y_lo < 1e-6) y_lo -= 1, y_hi += 1;
+  const auto toPx = [&](double x, double y) {
+    return Eigen::Vector2d(left + (x - x_lo) / (x_hi - x_lo) * (right - left), bottom - (y - y_lo) / (y_hi - y_lo) * (bottom - top));
+  };
+  c.text(10, 24, title, {20, 20, 20}, 16, true);
+  for (int t = 0; t <= 5; ++t) {
+    const double x = x_lo + (x_hi - x_lo) * t / 5, y = y_lo + (y_hi - y_lo) * t / 5;
+    const Eigen::Vector2d a = toPx(x, y_lo), b = toPx(x_lo, y);
+    c.line({a.x(), top}, {a.x(), bottom}, {225, 225, 225});
+    c.line({left, b.y()}, {right, b.y()}, {225, 225, 225});
+    const std::string sx = fmt::format("{:.3g}", x), sy = fmt::format("{:.3g}", y);
+    c.text(a.x() - 0.5 * c.textWidth(sx, 11), bottom + 16, sx, {60, 60, 60}, 11);
+    c.text(left - 8 - c.textWidth(sy, 11), b.y() + 4, sy, {60, 60, 60}, 11);
+  }
+  c.line({left, bottom}, {right, bottom}, {80, 80, 80});
+  c.line({left, top}, {left, bottom}, {80, 80, 80});
+  c.text(0.5 * (left + right) - 0.5 * c.textWidth(x_label, 12), bottom + 40, x_label, {40, 40, 40}, 12);
+  c.text(10, top - 12, y_label, {40, 40, 40}, 12);
+  for (const auto& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    const Eigen::Vector2d q = toPx(p.x, p.y);
+    c.circle(q, 5, p.color);
+    c.text(q.x() + 8, q.y() - 6, p.label, {30, 30, 30}, 11);
+  }
+  return c.toImage();
+}
+
+}  // namespace occloop

@@ -1,0 +1,31 @@
+#pragma once
+// Charts for reports: horizontal grouped bars with interval whiskers, and a labelled scatter plot.
+// Missing values (NaN) are drawn as "n/a".
+
+#include <string>
+#include <vector>
+
+#include "core/image/canvas.hpp"
+#include "core/image/image.hpp"
+
+namespace occloop {
+
+struct BarSeries {
+  std::string name;
+  Rgb color;
+  std::vector<double> value, lo, hi;  // per category; lo/hi may be empty (no whiskers)
+};
+
+ImageRGB barChart(const std::string& title, const std::string& axis_label, const std::vector<std::string>& categories,
+                  const std::vector<BarSeries>& series, int width = 1100);
+
+struct ScatterPoint {
+  std::string label;
+  double x, y;
+  Rgb color{40, 90, 200};
+};
+
+ImageRGB scatterPlot(const std::string& title, const std::string& x_label, const std::string& y_label,
+                     const std::vector<ScatterPoint>& points, int width = 900, int height = 700);
+
+}  // namespace occloop
