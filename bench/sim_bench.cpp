@@ -4,10 +4,20 @@
 //   BM_LidarSweep/threads      one 32 x 1084 ray sweep; counter rays_per_s
 //   BM_CameraVisibility        six cameras at a stride of 8 px into the Occ3D grid; rays_per_s
 //   BM_Voxelize                exact occupancy of the OpenOcc v1 grid with traffic
+//   BM_OpenLoop/row/samples    `occloop openloop` on a generated set (OCCLOOP_BENCH_DATAROOT, e.g.
+//                              the default set in .cache/synth-*): one row (0 Bbox GT, 1 Occupancy
+//                              GT (full)) over the first N validation samples, every metric, results
+//                              written; counter samples_per_s. N = 1 measures the fixed cost (loading
+//                              the tables, the occupancy index, the map), so that
+//                              per-sample cost = (t(N) - t(1)) / (N - 1).
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <cstdlib>
+
+#include "core/log/log.hpp"
+#include "sim/openloop/openloop_experiment.hpp"
 #include "sim/sensors/camera_visibility.hpp"
 #include "sim/sensors/lidar_sim.hpp"
 #include "sim/sensors/sensor_rig.hpp"
@@ -96,5 +106,37 @@ void BM_Voxelize(benchmark::State& state) {
 BENCHMARK(BM_Voxelize)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+void BM_OpenLoop(benchmark::State& state) {
+  const char* root = std::getenv("OCCLOOP_BENCH_DATAROOT");
+  if (!root) {
+    state.SkipWithError("set OCCLOOP_BENCH_DATAROOT to a generated set (e.g. .cache/synth-<hash>)");
+    return;
+  }
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  setLogLevel("warn");
+  OpenLoopConfig cfg;
+  cfg.samples.occupancy_index = "occupancy/openocc_v1/occ_gt_val.json";
+  cfg.max_samples = static_cast<int>(state.range(1));
+  cfg.bootstrap = 0;
+  OpenLoopRowConfig row;
+  row.name = state.range(0) == 0 ? "Bbox GT" : "Occupancy GT (full)";
+  row.source = state.range(0) == 0 ? "gt_boxes" : "gt_occupancy";
+  row.rasterizer = state.range(0) == 0 ? "boxes" : "occupancy";
+  row.classes = state.range(0) == 0 ? "vehicle_pedestrian" : "full";
+  row.planner = std::string(OCCLOOP_SOURCE_DIR) + "/configs/planners/stp3.yaml";
+  cfg.rows = {row};
+  cfg.report.snapshots = 0;
+  const auto out = std::filesystem::temp_directory_path() / "occloop-bench-openloop";
+  for (auto _ : state) {
+    std::filesystem::remove_all(out);
+    const auto rows = runOpenLoop(cfg, root, out);
+    benchmark::DoNotOptimize(rows.data());
+  }
+  state.counters["samples_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()) * cfg.max_samples,
+                                                       benchmark::Counter::kIsRate);
+  state.SetLabel(row.name);
+}
+BENCHMARK(BM_OpenLoop)->Args({0, 1})->Args({0, 100})->Args({1, 1})->Args({1, 100})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -376,7 +376,10 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   if (compare.empty()) {
     for (std::size_t r = 0; r < labels.size() && compare.size() < 2; ++r) compare.push_back(labels[r]);
   }
-  if (compare.size() != 2) throw ConfigError("open-loop config: report.compare names two rows");
+  if (!cfg.report.compare.empty() && compare.size() != 2) {
+    throw ConfigError("open-loop config: report.compare names two rows, not " + std::to_string(compare.size()));
+  }
+  if (compare.size() < 2) compare.assign(2, labels[0]);  // one row: nothing can disagree
   std::array<int, 2> idx{-1, -1};
   for (int k = 0; k < 2; ++k) {
     const auto it = std::find(labels.begin(), labels.end(), compare[k]);
