@@ -177,6 +177,21 @@ std::vector<std::string> writeCharts(const std::vector<OpenLoopSummaryRow>& summ
   return files;
 }
 
+// Bumped whenever the evaluation itself changes (what an observation holds, how a metric is
+// computed), so that a resumed run does not mix lines computed by an older evaluation.
+constexpr int kEvaluationVersion = 2;  // 2: the map expansion in every observation
+
+// What a row's results depend on: the row, the planner file's content, the sample parameters and
+// the evaluation version. Lines of results.jsonl with another fingerprint are recomputed.
+std::string rowFingerprint(const OpenLoopConfig& cfg, const OpenLoopRowConfig& row) {
+  std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.samples)) + "\n" + cfg.version + "\n" +
+                     std::to_string(kEvaluationVersion) + "\n";
+  if (fs::exists(row.planner)) text += readFileText(row.planner);
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  return fmt::format("{:016x}", h);
+}
+
 bool anyOcc(const nlohmann::json& j) {
   if (!j.contains("col_occ")) return false;
   for (int c : j["col_occ"].get<std::vector<int>>()) {
@@ -203,21 +218,6 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   std::vector<nuscenes::Token> tokens = builder.tokens();
   if (cfg.max_samples > 0 && static_cast<int>(tokens.size()) > cfg.max_samples) tokens.resize(cfg.max_samples);
 
-  // Results already in results.jsonl (a resumed run) are kept and skipped.
-  const fs::path results = out / "results.jsonl";
-  std::set<std::pair<std::string, std::string>> done;
-  std::vector<nlohmann::json> lines;
-  if (fs::exists(results)) {
-    std::ifstream in(results);
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      const auto j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_discarded()) continue;  // a line cut by an interruption
-      done.insert({j["row"].get<std::string>(), j["sample"].get<std::string>()});
-      lines.push_back(j);
-    }
-  }
   std::vector<std::unique_ptr<Planner>> planners;
   std::vector<std::unique_ptr<PerceptionSource>> sources;
   std::vector<std::unique_ptr<Rasterizer>> rasterizers;
@@ -243,6 +243,39 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       sources.push_back(nullptr);
       missing[r] = "perception source '" + row.source + "' is not available (known: " +
                    fmt::format("{}", fmt::join(perceptionSourceRegistry().names(), ", ")) + ")";
+    }
+  }
+  // Results already in results.jsonl (a resumed run) are kept and skipped when they were computed
+  // for the same row definition; others (an edited row or planner, a newer evaluation) are moved to
+  // results.jsonl.stale and recomputed.
+  const fs::path results = out / "results.jsonl";
+  std::map<std::string, std::string> fingerprint;  // label -> fingerprint
+  for (std::size_t r = 0; r < cfg.rows.size(); ++r) fingerprint[labels[r]] = rowFingerprint(cfg, cfg.rows[r]);
+  std::set<std::pair<std::string, std::string>> done;
+  std::vector<nlohmann::json> lines;
+  if (fs::exists(results)) {
+    std::ifstream in(results);
+    std::string line, stale;
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      const auto j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_discarded()) continue;  // a line cut by an interruption
+      const auto fp = fingerprint.find(j.value("row", ""));
+      if (fp == fingerprint.end() || j.value("fp", "") != fp->second) {
+        stale += line + "\n";
+        continue;
+      }
+      done.insert({j["row"].get<std::string>(), j["sample"].get<std::string>()});
+      lines.push_back(j);
+    }
+    in.close();
+    if (!stale.empty()) {
+      log().warn("{}: {} lines from another row definition or evaluation version moved to {}.stale; recomputing",
+                 results.string(), std::count(stale.begin(), stale.end(), '\n'), results.filename().string());
+      std::ofstream(fs::path(results.string() + ".stale"), std::ios::app) << stale;
+      std::string kept;
+      for (const auto& j : lines) kept += j.dump() + "\n";
+      writeFileAtomically(results, kept);
     }
   }
   std::ofstream append(results, std::ios::app);
@@ -284,7 +317,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       const Plan plan = planners[r]->plan(input);
       metric.plan = plan.trajectory;
       const StepMetrics stp3 = stepMetrics(metric, "stp3");
-      nlohmann::json j = {{"row", labels[r]}, {"sample", token.str()}, {"scene", s.observation.scene},
+      nlohmann::json j = {{"row", labels[r]}, {"fp", fingerprint[labels[r]]}, {"sample", token.str()}, {"scene", s.observation.scene},
                           {"command", std::string(toString(s.command))}, {"l2", stp3.l2}};
       std::vector<int> col, col_any;
       for (bool c : stp3.collision) col.push_back(c);

@@ -65,6 +65,15 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   EXPECT_EQ(testing::readText(dir / "out" / "results.jsonl"), jsonl);
   EXPECT_EQ(again[0].samples, 2);
   EXPECT_DOUBLE_EQ(again[0].l2[2], rows[0].l2[2]);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "results.jsonl.stale"));
+  // An edited row keeps its label but not its results: they move to results.jsonl.stale.
+  cfg.rows[0].classes = "all";
+  const auto edited = runOpenLoop(cfg, dir / "data", dir / "out");
+  EXPECT_EQ(edited[0].samples, 2);
+  const std::string stale = testing::readText(dir / "out" / "results.jsonl.stale");
+  EXPECT_EQ(std::count(stale.begin(), stale.end(), '\n'), 2);
+  const std::string now = testing::readText(dir / "out" / "results.jsonl");
+  EXPECT_EQ(std::count(now.begin(), now.end(), '\n'), 5);
 }
 
 }  // namespace
