@@ -1,5 +1,6 @@
 #include "perception/sources/noisy_source.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/classes/class_tables.hpp"
@@ -45,7 +46,7 @@ TEST(NoisySource, BoxNoiseIsSeededBySampleAndDropsJittersAndAddsBoxes) {
   EXPECT_TRUE(c.boxes.size() != a.boxes.size() || c.boxes[0].center != a.boxes[0].center);
   // Over many samples: about half the 40 boxes kept, about 3 false positives added.
   double kept = 0;
-  for (int s = 0; s < 200; ++s) kept += src->estimate(observation("t" + std::to_string(s))).boxes.size();
+  for (int s = 0; s < 200; ++s) kept += src->estimate(observation(fmt::format("t{}", s))).boxes.size();
   EXPECT_NEAR(kept / 200, 20 + 3, 1.5);
   m.drop = 1.0;
   m.false_positives = 0;
