@@ -3,6 +3,7 @@
 //   BM_PlanSampling        1800 ST-P3 candidates x 6 poses, all six cost terms, everything per call
 //                          (sampling, prefix sums of the BEV stack, scoring, argmin); no refinement.
 //   BM_PlanSampling/ceres  the same with the Ceres smoother.
+//   BM_SampleStp3          the ST-P3 sampler alone (1800 candidates x 6 poses).
 //   BM_RasterizeOccupancy  a 200 x 200 x 16 semantic volume with flow -> the 7-layer BEV stack.
 //   BM_RasterizeBoxes      60 boxes -> the BEV stack.
 // Run with --benchmark_repetitions=10 --benchmark_report_aggregates_only=true for medians.
@@ -12,6 +13,7 @@
 #include <random>
 
 #include "planning/planners/planner.hpp"
+#include "planning/sampling/trajectory_sampler.hpp"
 #include "planning/raster/rasterizer.hpp"
 
 namespace {
@@ -93,6 +95,18 @@ void BM_PlanSampling(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "no refinement" : "ceres");
 }
 BENCHMARK(BM_PlanSampling)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_SampleStp3(benchmark::State& state) {
+  PlanningInput in;
+  in.ego.speed = 7.0;
+  in.ego.yaw_rate = 0.02;
+  const auto sampler = makeStp3Sampler(Stp3SamplerParams{});
+  for (auto _ : state) {
+    const CandidateSet c = sampler->sample(in);
+    benchmark::DoNotOptimize(c.x.data());
+  }
+}
+BENCHMARK(BM_SampleStp3)->Unit(benchmark::kMicrosecond);
 
 void BM_RasterizeOccupancy(benchmark::State& state) {
   SceneEstimate scene;

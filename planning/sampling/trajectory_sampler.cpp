@@ -1,6 +1,7 @@
 #include "planning/sampling/trajectory_sampler.hpp"
 
 #include "core/math/fast_trig.hpp"
+#include "core/math/fast_trig_avx2.hpp"
 #include "core/math/random.hpp"
 
 #include <algorithm>
@@ -37,54 +38,33 @@ void circlePoint(double k, double s, double& x, double& y) {
 
 }  // namespace
 
-void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, double rate, int steps, double dt,
-                                     CandidateSet& out) {
-  if (steps > 64) throw std::invalid_argument("at most 64 steps");
-  // Arc length and speed at each output time; the vehicle stops rather than reverses.
-  const double v_start = std::max(0.0, v0);
-  const double t_stop = accel < 0 ? v_start / -accel : std::numeric_limits<double>::infinity();
-  std::array<double, 64> s;  // no zero fill: only steps entries are used, all written
-  const std::size_t first = out.x.size();
-  out.x.resize(first + steps);
-  out.y.resize(first + steps);
-  out.yaw.resize(first + steps);
-  out.v.resize(first + steps);
-  float* ox = out.x.data() + first;
-  float* oy = out.y.data() + first;
-  for (int k = 0; k < steps; ++k) {
-    const double t = std::min((k + 1) * dt, t_stop);
-    s[k] = v_start * t + 0.5 * accel * t * t;
-    out.v[first + k] = static_cast<float>(std::max(0.0, v_start + accel * (k + 1) * dt));
-    out.yaw[first + k] = static_cast<float>(kappa0 * s[k] + 0.5 * rate * s[k] * s[k]);
-  }
-  out.initial_speed.push_back(static_cast<float>(v_start));
-  if (rate == 0.0) {  // a line or a circle: closed form
-    for (int k = 0; k < steps; ++k) {
-      double px, py;
-      circlePoint(kappa0, s[k], px, py);
-      ox[k] = static_cast<float>(px);
-      oy[k] = static_cast<float>(py);
-    }
-    return;
-  }
-  // A clothoid: heading(s) = kappa0 s + rate s^2 / 2. Integrate (cos, sin) over a uniform grid, the
-  // heading at the segment midpoints advanced by complex multiplication (no trigonometry per node),
-  // each segment's integral taken exactly for the curvature at its midpoint (the midpoint value
-  // times sinc(kappa h / 2)). 24 nodes this way beat 32 plain midpoint nodes (ST-P3's ranges, vs a
-  // 20000-node reference: mean error 4.3 vs 6.6 mm, worst 0.07 vs 0.39 m on the sharpest spirals).
-  constexpr int kNodes = 24;
-  const double s_end = s[steps - 1];
-  const double h = s_end / kNodes;
+namespace {
+
+constexpr int kNodes = 24;  // clothoid integration nodes (see clothoidPoints)
+constexpr double kC6 = 1.0 / 6.0, kC12 = 1.0 / 12.0, kC20 = 1.0 / 20.0, kC30 = 1.0 / 30.0, kC42 = 1.0 / 42.0,
+                 kC56 = 1.0 / 56.0, kC72 = 1.0 / 72.0, kC90 = 1.0 / 90.0;
+
+// sinc by its Taylor polynomial to x^6: exact to 1e-4 relative for |x| < 1.4 (|kappa| h < 2.8, far
+// beyond the sampled ranges except on the sharpest spirals' last metres).
+inline double sinc(double x) {
+  const double x2 = x * x;
+  return 1.0 - x2 * kC6 * (1.0 - x2 * kC20 * (1.0 - x2 * kC42));
+}
+
+// A clothoid: heading(s) = kappa0 s + rate s^2 / 2, positions at the arc lengths s[0..steps).
+// Integrate (cos, sin) over kNodes uniform segments, the heading at the segment midpoints advanced
+// by complex multiplication (no trigonometry per node), each segment's integral taken exactly for
+// the curvature at its midpoint (the midpoint value times sinc(kappa h / 2)); the last, partial
+// segment turned by the heading change to its own midpoint. 24 nodes this way beat 32 plain
+// midpoint nodes (ST-P3's ranges vs a 20000-node reference: mean error 3.2 vs 6.6 mm, worst 0.09 vs
+// 0.39 m on the sharpest spirals). clothoidPoints4 does the same on four clothoids with the same
+// operations in the same order.
+void clothoidPoints(double kappa0, double rate, const double* s, int steps, float* ox, float* oy) {
+  const double h = s[steps - 1] / kNodes;
   if (!(h > 0)) {
     for (int k = 0; k < steps; ++k) ox[k] = oy[k] = 0.f;
     return;
   }
-  // sinc by its Taylor polynomial to x^6: exact to 1e-4 relative for |x| < 1.4 (|kappa| h < 2.8,
-  // far beyond the sampled ranges except on the sharpest spirals' last metres).
-  const auto sinc = [](double x) {
-    const double x2 = x * x;
-    return 1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0)));
-  };
   std::array<double, kNodes + 1> nx, ny;  // every entry written below (no zero fill)
   std::array<double, kNodes> dre, dim;     // direction of segment m (heading at its midpoint)
   nx[0] = ny[0] = 0.0;
@@ -110,26 +90,182 @@ void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, dou
     ri = ri2;
   }
   for (int k = 0; k < steps; ++k) {
-    const double f = std::clamp(s[k] / h, 0.0, double(kNodes));
+    const double f = std::min(std::max(s[k] / h, 0.0), double(kNodes));
     const int m = std::min(static_cast<int>(f), kNodes - 1);
-    const double w = f - m;
-    // A partial segment of length w h heads along the heading at its own midpoint, which differs
-    // from segment m's by delta = (w - 1) h / 2 times the mean curvature between the two midpoints.
-    const double kappa_between = kappa0 + rate * (m * h + 0.25 * (w + 1.0) * h);
+    const double md = m, w = f - md;
+    // The partial segment's midpoint heading differs from segment m's by delta = (w - 1) h / 2
+    // times the mean curvature between the two midpoints.
+    const double kappa_between = kappa0 + rate * (md * h + 0.25 * (w + 1.0) * h);
     const double delta = (w - 1.0) * 0.5 * h * kappa_between;
     double sd, cd;
     if (std::abs(delta) < 1.0) {  // Taylor to the 9th / 10th power: error below 3e-8
       const double d2 = delta * delta;
-      sd = delta * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0) * (1.0 - d2 * (1.0 / 72.0)))));
-      cd = 1.0 - 0.5 * d2 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0) * (1.0 - d2 * (1.0 / 90.0)))));
+      sd = delta * (1.0 - d2 * kC6 * (1.0 - d2 * kC20 * (1.0 - d2 * kC42 * (1.0 - d2 * kC72))));
+      cd = 1.0 - 0.5 * d2 * (1.0 - d2 * kC12 * (1.0 - d2 * kC30 * (1.0 - d2 * kC56 * (1.0 - d2 * kC90))));
     } else {
       fastSinCos(delta, sd, cd);
     }
-    const double len = sinc(0.5 * w * h * (kappa0 + rate * (m * h + 0.5 * w * h)));
+    const double len = sinc(0.5 * w * h * (kappa0 + rate * (md * h + 0.5 * w * h)));
     const double d_re = len * (dre[m] * cd - dim[m] * sd), d_im = len * (dim[m] * cd + dre[m] * sd);
     ox[k] = static_cast<float>(nx[m] + w * h * d_re);
     oy[k] = static_cast<float>(ny[m] + w * h * d_im);
   }
+}
+
+#ifdef OCCLOOP_HAVE_AVX2_PATH
+__attribute__((target("avx2"))) inline __m256d set(double v) { return _mm256_set1_pd(v); }
+__attribute__((target("avx2"))) inline __m256d add(__m256d a, __m256d b) { return _mm256_add_pd(a, b); }
+__attribute__((target("avx2"))) inline __m256d sub(__m256d a, __m256d b) { return _mm256_sub_pd(a, b); }
+__attribute__((target("avx2"))) inline __m256d mul(__m256d a, __m256d b) { return _mm256_mul_pd(a, b); }
+__attribute__((target("avx2"))) inline __m256d gather(const double* base, __m128i idx) {
+  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, idx, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
+}
+// 1 - a * (...), the nested form of the Taylor polynomials, innermost first.
+__attribute__((target("avx2"))) inline __m256d oneMinus(__m256d a, __m256d inner) { return sub(set(1.0), mul(a, inner)); }
+__attribute__((target("avx2"))) inline __m256d sincPoly(__m256d x) {
+  const __m256d x2 = mul(x, x);
+  return oneMinus(mul(x2, set(kC6)), oneMinus(mul(x2, set(kC20)), sub(set(1.0), mul(x2, set(kC42)))));
+}
+
+// clothoidPoints on four clothoids at once: lane l has kappa0[l], rate[l] and arc lengths
+// s[k * 4 + l]; writes ox[l][k], oy[l][k].
+__attribute__((target("avx2"))) void clothoidPoints4(const double* kappa0_in, const double* rate_in, const double* s,
+                                                     int steps, float* const* ox, float* const* oy) {
+  const __m256d kappa0 = _mm256_loadu_pd(kappa0_in), rate = _mm256_loadu_pd(rate_in);
+  const __m256d one = set(1.0), half = set(0.5), quarter = set(0.25), zero = _mm256_setzero_pd();
+  const __m256d h = _mm256_div_pd(_mm256_loadu_pd(s + (steps - 1) * 4), set(kNodes));
+  const __m256d valid = _mm256_cmp_pd(h, zero, _CMP_GT_OQ);
+  const __m256d hs = _mm256_blendv_pd(one, h, valid);  // keeps invalid lanes finite; zeroed at the end
+  alignas(32) double nx[(kNodes + 1) * 4], ny[(kNodes + 1) * 4], dre[kNodes * 4], dim[kNodes * 4];
+  _mm256_store_pd(nx, zero);
+  _mm256_store_pd(ny, zero);
+  const __m256d theta0 = add(mul(mul(kappa0, half), hs), mul(mul(mul(mul(half, rate), quarter), hs), hs));
+  const __m256d c0 = add(mul(kappa0, hs), mul(mul(rate, hs), hs));
+  const __m256d c1 = mul(mul(rate, hs), hs);
+  __m256d er, ei, rr, ri, dr, di;
+  fastSinCos4(theta0, ei, er);
+  fastSinCos4(c0, ri, rr);
+  fastSinCos4(c1, di, dr);
+  const __m256d x_mid = mul(mul(half, hs), add(kappa0, mul(mul(half, rate), hs)));
+  const __m256d x_step = mul(mul(mul(half, rate), hs), hs);
+  for (int m = 0; m < kNodes; ++m) {
+    _mm256_store_pd(dre + 4 * m, er);
+    _mm256_store_pd(dim + 4 * m, ei);
+    const __m256d len = mul(hs, sincPoly(add(x_mid, mul(set(m), x_step))));
+    _mm256_store_pd(nx + 4 * (m + 1), add(_mm256_load_pd(nx + 4 * m), mul(len, er)));
+    _mm256_store_pd(ny + 4 * (m + 1), add(_mm256_load_pd(ny + 4 * m), mul(len, ei)));
+    const __m256d er2 = sub(mul(er, rr), mul(ei, ri)), ei2 = add(mul(er, ri), mul(ei, rr));
+    const __m256d rr2 = sub(mul(rr, dr), mul(ri, di)), ri2 = add(mul(rr, di), mul(ri, dr));
+    er = er2;
+    ei = ei2;
+    rr = rr2;
+    ri = ri2;
+  }
+  const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+  const __m256d sign = set(-0.0);
+  for (int k = 0; k < steps; ++k) {
+    const __m256d f = _mm256_min_pd(_mm256_max_pd(_mm256_div_pd(_mm256_loadu_pd(s + 4 * k), hs), zero), set(kNodes));
+    const __m256d md = _mm256_min_pd(_mm256_floor_pd(f), set(kNodes - 1));
+    const __m256d w = sub(f, md);
+    const __m128i idx = _mm_add_epi32(_mm_slli_epi32(_mm256_cvtpd_epi32(md), 2), lane);  // m * 4 + lane
+    const __m256d kappa_between = add(kappa0, mul(rate, add(mul(md, hs), mul(mul(quarter, add(w, one)), hs))));
+    const __m256d delta = mul(mul(mul(sub(w, one), half), hs), kappa_between);
+    const __m256d d2 = mul(delta, delta);
+    const __m256d sd_poly = mul(
+        delta, oneMinus(mul(d2, set(kC6)),
+                        oneMinus(mul(d2, set(kC20)), oneMinus(mul(d2, set(kC42)), sub(one, mul(d2, set(kC72)))))));
+    const __m256d cd_poly = oneMinus(
+        mul(half, d2), oneMinus(mul(d2, set(kC12)),
+                                oneMinus(mul(d2, set(kC30)), oneMinus(mul(d2, set(kC56)), sub(one, mul(d2, set(kC90)))))));
+    __m256d sd_trig, cd_trig;
+    fastSinCos4(delta, sd_trig, cd_trig);
+    const __m256d small = _mm256_cmp_pd(_mm256_andnot_pd(sign, delta), one, _CMP_LT_OQ);
+    const __m256d sd = _mm256_blendv_pd(sd_trig, sd_poly, small), cd = _mm256_blendv_pd(cd_trig, cd_poly, small);
+    const __m256d len = sincPoly(mul(mul(mul(half, w), hs), add(kappa0, mul(rate, add(mul(md, hs), mul(mul(half, w), hs))))));
+    const __m256d g_re = gather(dre, idx), g_im = gather(dim, idx);
+    const __m256d d_re = mul(len, sub(mul(g_re, cd), mul(g_im, sd))), d_im = mul(len, add(mul(g_im, cd), mul(g_re, sd)));
+    const __m256d px = add(gather(nx, idx), mul(mul(w, hs), d_re));
+    const __m256d py = add(gather(ny, idx), mul(mul(w, hs), d_im));
+    alignas(32) double xs[4], ys[4];
+    _mm256_store_pd(xs, _mm256_and_pd(px, valid));
+    _mm256_store_pd(ys, _mm256_and_pd(py, valid));
+    for (int l = 0; l < 4; ++l) {
+      ox[l][k] = static_cast<float>(xs[l]);
+      oy[l][k] = static_cast<float>(ys[l]);
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+void appendCurvatureProfileCandidates(const std::vector<CurveProfile>& profiles, int steps, double dt, CandidateSet& out,
+                                      bool vectorised) {
+  if (steps > 64) throw std::invalid_argument("at most 64 steps");
+  const std::size_t first = out.x.size(), n = profiles.size();
+  const std::size_t total = first + n * steps;
+  out.x.resize(total);
+  out.y.resize(total);
+  out.yaw.resize(total);
+  out.v.resize(total);
+  std::vector<double> arc(n * steps);
+  std::vector<std::size_t> clothoids;
+  for (std::size_t c = 0; c < n; ++c) {
+    const CurveProfile& p = profiles[c];
+    // Arc length and speed at each output time; the vehicle stops rather than reverses.
+    const double v_start = std::max(0.0, p.v0);
+    const double t_stop = p.accel < 0 ? v_start / -p.accel : std::numeric_limits<double>::infinity();
+    const std::size_t o = first + c * steps;
+    double* s = arc.data() + c * steps;
+    for (int k = 0; k < steps; ++k) {
+      const double t = std::min((k + 1) * dt, t_stop);
+      s[k] = v_start * t + 0.5 * p.accel * t * t;
+      out.v[o + k] = static_cast<float>(std::max(0.0, v_start + p.accel * (k + 1) * dt));
+      out.yaw[o + k] = static_cast<float>(p.kappa0 * s[k] + 0.5 * p.rate * s[k] * s[k]);
+    }
+    out.initial_speed.push_back(static_cast<float>(v_start));
+    if (p.rate != 0.0) {
+      clothoids.push_back(c);
+      continue;
+    }
+    for (int k = 0; k < steps; ++k) {  // a line or a circle: closed form
+      double px, py;
+      circlePoint(p.kappa0, s[k], px, py);
+      out.x[o + k] = static_cast<float>(px);
+      out.y[o + k] = static_cast<float>(py);
+    }
+  }
+  std::size_t done = 0;
+#ifdef OCCLOOP_HAVE_AVX2_PATH
+  if (vectorised && __builtin_cpu_supports("avx2")) {
+    std::vector<double> lane_s(4 * static_cast<std::size_t>(steps));
+    for (; done + 4 <= clothoids.size(); done += 4) {
+      double k0[4], rate[4];
+      float *ox[4], *oy[4];
+      for (int l = 0; l < 4; ++l) {
+        const std::size_t c = clothoids[done + l];
+        k0[l] = profiles[c].kappa0;
+        rate[l] = profiles[c].rate;
+        for (int k = 0; k < steps; ++k) lane_s[4 * k + l] = arc[c * steps + k];
+        ox[l] = out.x.data() + first + c * steps;
+        oy[l] = out.y.data() + first + c * steps;
+      }
+      clothoidPoints4(k0, rate, lane_s.data(), steps, ox, oy);
+    }
+  }
+#else
+  (void)vectorised;
+#endif
+  for (; done < clothoids.size(); ++done) {
+    const std::size_t c = clothoids[done];
+    clothoidPoints(profiles[c].kappa0, profiles[c].rate, arc.data() + c * steps, steps, out.x.data() + first + c * steps,
+                   out.y.data() + first + c * steps);
+  }
+}
+
+void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, double rate, int steps, double dt,
+                                     CandidateSet& out) {
+  appendCurvatureProfileCandidates({{v0, accel, kappa0, rate}}, steps, dt, out);
 }
 
 namespace {
@@ -158,6 +294,8 @@ class Stp3Sampler : public TrajectorySampler {
     out.yaw.reserve(reserve);
     out.v.reserve(reserve);
     const int n_straight = static_cast<int>(std::lround(p_.num_samples * p_.straight_fraction));
+    std::vector<CurveProfile> profiles;
+    profiles.reserve(p_.num_samples);
     for (int i = 0; i < p_.num_samples; ++i) {
       const double v0 = unit(rng) < p_.current_speed_fraction ? input.ego.speed : uniform(p_.speed);
       const double accel = uniform(p_.acceleration);
@@ -173,8 +311,9 @@ class Stp3Sampler : public TrajectorySampler {
           rate = sign / (a * a);
         }
       }
-      appendCurvatureProfileCandidate(v0, accel, k0, rate, p_.steps, p_.dt, out);
+      profiles.push_back({v0, accel, k0, rate});
     }
+    appendCurvatureProfileCandidates(profiles, p_.steps, p_.dt, out);
     return out;
   }
 
@@ -197,13 +336,15 @@ class LatticeSampler : public TrajectorySampler {
     CandidateSet out;
     out.steps = p_.steps;
     out.dt = p_.dt;
+    std::vector<CurveProfile> profiles;
     for (double v : speeds) {
       for (double a : p_.accelerations) {
         for (double k : p_.curvatures) {
-          for (double r : p_.curvature_rates) appendCurvatureProfileCandidate(v, a, k, r, p_.steps, p_.dt, out);
+          for (double r : p_.curvature_rates) profiles.push_back({v, a, k, r});
         }
       }
     }
+    appendCurvatureProfileCandidates(profiles, p_.steps, p_.dt, out);
     return out;
   }
 

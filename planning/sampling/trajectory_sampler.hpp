@@ -107,6 +107,15 @@ double initialCurvature(const EgoState& ego, double steering_to_curvature);
 void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, double rate, int steps, double dt,
                                      CandidateSet& out);
 
+// The parameters of one such candidate.
+struct CurveProfile {
+  double v0, accel, kappa0, rate;
+};
+// Many at once: lines and circles in closed form, clothoids four at a time with AVX2 where the CPU
+// has it (`vectorised`), giving the same numbers as one at a time.
+void appendCurvatureProfileCandidates(const std::vector<CurveProfile>& profiles, int steps, double dt, CandidateSet& out,
+                                      bool vectorised = true);
+
 class TrajectorySampler {
  public:
   virtual ~TrajectorySampler() = default;

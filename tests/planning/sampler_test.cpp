@@ -125,6 +125,28 @@ TEST(Sampler, ClothoidsMatchAFineReference) {
   EXPECT_LT(worst, 0.3);
 }
 
+// The batch (clothoids four at a time where the CPU has AVX2) gives the same bits as the portable
+// path, for lines, circles, clothoids, stopping profiles and standing starts.
+TEST(Sampler, BatchedCandidatesEqualThePortablePath) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<CurveProfile> profiles;
+  for (int i = 0; i < 203; ++i) {
+    const double kind = u(rng);
+    const double rate = kind < 0.6 ? (u(rng) - 0.5) / 18.0 : 0.0;  // down to A = 4.2 m: sharp spirals too
+    profiles.push_back({i % 17 == 0 ? 0.0 : 15 * u(rng), -3 + 10 * u(rng), kind < 0.8 ? 0.4 * (u(rng) - 0.5) : 0.0, rate});
+  }
+  CandidateSet fast, portable;
+  appendCurvatureProfileCandidates(profiles, 6, 0.5, fast, true);
+  appendCurvatureProfileCandidates(profiles, 6, 0.5, portable, false);
+  EXPECT_EQ(fast.x, portable.x);
+  EXPECT_EQ(fast.y, portable.y);
+  EXPECT_EQ(fast.yaw, portable.yaw);
+  EXPECT_EQ(fast.v, portable.v);
+  EXPECT_EQ(fast.size(), 203);
+  for (float v : fast.x) EXPECT_TRUE(std::isfinite(v));
+}
+
 TEST(Sampler, CommandsTakeThirdsByFinalLateralOffset) {
   Stp3SamplerParams p;
   const CandidateSet c = makeStp3Sampler(p)->sample(inputAt(8));
