@@ -122,34 +122,40 @@ class ComfortCost : public CostTerm {
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     const int n = c.size();
     out.assign(n, 0.f);
-    const double dt = c.dt;
+    const double inv_dt = 1.0 / c.dt;
     const double ego_speed = ctx.input().ego.speed;
+    const bool curvature = curvature_rate_weight_ != 0.0;  // the path terms only when weighted
     for (int i = 0; i < n; ++i) {
       double max_lat = 0, max_lon = 0, max_jerk = 0, max_dk = 0;
       // The first acceleration is taken from the ego's actual speed, so a candidate that starts at
       // another speed pays for the jump (from_ego_speed: 0 uses the candidate's own initial speed).
-      double prev_v = from_ego_speed_ ? ego_speed : c.initial_speed[i], prev_yaw = 0, prev_a = std::nan(""), prev_k = std::nan("");
+      double prev_v = from_ego_speed_ ? ego_speed : c.initial_speed[i], prev_yaw = 0, prev_a = 0, prev_k = 0;
+      bool have_k = false;
       double px = 0, py = 0;
+      const int q0 = c.index(i, 0);
       for (int k = 0; k < c.steps; ++k) {
-        const int q = c.index(i, k);
+        const int q = q0 + k;
         const double v = c.v[q], yaw = c.yaw[q];
-        const double yaw_rate = wrapDiff(yaw, prev_yaw) / dt;
-        const double a_lon = (v - prev_v) / dt;
-        max_lat = std::max(max_lat, std::abs(0.5 * (v + prev_v) * yaw_rate));
+        const double dyaw = wrapDiff(yaw, prev_yaw);
+        const double a_lon = (v - prev_v) * inv_dt;
+        max_lat = std::max(max_lat, std::abs(0.5 * (v + prev_v) * dyaw * inv_dt));
         max_lon = std::max(max_lon, std::abs(a_lon));
-        if (!std::isnan(prev_a)) max_jerk = std::max(max_jerk, std::abs(a_lon - prev_a) / dt);
-        const double ddx = c.x[q] - px, ddy = c.y[q] - py;
-        const double ds = std::sqrt(ddx * ddx + ddy * ddy);
-        if (ds > 1e-3) {
-          const double kappa = wrapDiff(yaw, prev_yaw) / ds;
-          if (!std::isnan(prev_k)) max_dk = std::max(max_dk, std::abs(kappa - prev_k) / ds);
-          prev_k = kappa;
+        if (k > 0) max_jerk = std::max(max_jerk, std::abs(a_lon - prev_a) * inv_dt);
+        if (curvature) {
+          const double ddx = c.x[q] - px, ddy = c.y[q] - py;
+          const double ds = std::sqrt(ddx * ddx + ddy * ddy);
+          if (ds > 1e-3) {
+            const double kappa = dyaw / ds;
+            if (have_k) max_dk = std::max(max_dk, std::abs(kappa - prev_k) / ds);
+            prev_k = kappa;
+            have_k = true;
+          }
+          px = c.x[q];
+          py = c.y[q];
         }
         prev_v = v;
         prev_yaw = yaw;
         prev_a = a_lon;
-        px = c.x[q];
-        py = c.y[q];
       }
       const double a = std::clamp(max_lat - lat_, 0.0, 30.0), b = std::clamp(max_lon - lon_, 0.0, 30.0),
                    j = std::clamp(max_jerk - jerk_, 0.0, 20.0);
