@@ -29,7 +29,7 @@ const LayerPrefixSum& CostContext::obstacleOnDrivable(int pose, double traj_dt) 
     const float* occ = input_.bev.obstacleLayer(k);
     const float* drivable = input_.bev.drivable.data();
     headway_[k].emplace();
-    headway_[k]->buildFrom(grid(), [occ, drivable](std::size_t cell) { return occ[cell] * drivable[cell]; });
+    headway_[k]->buildProduct(occ, drivable, grid());
   }
   return *headway_[k];
 }

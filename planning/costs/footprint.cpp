@@ -11,24 +11,6 @@ OrientedRect footprintRect(const EgoFootprint& fp, double x, double y, double ya
   return {x + c * along, y + s * along, c, s, 0.5 * fp.length + margin, 0.5 * fp.width + margin};
 }
 
-void LayerPrefixSum::build(const float* layer0, const float* layer1, const BevGridSpec& grid) {
-  grid_ = grid;
-  channels_ = 2;
-  const int nx = grid.nx, ny = grid.ny;
-  float* prefix = allocate(static_cast<std::size_t>(ny) * (nx + 1) * 2);
-  for (int j = 0; j < ny; ++j) {
-    float* p = prefix + static_cast<std::size_t>(j) * (nx + 1) * 2;
-    const float* r0 = layer0 + static_cast<std::size_t>(j) * nx;
-    const float* r1 = layer1 + static_cast<std::size_t>(j) * nx;
-    float a0 = 0, a1 = 0;
-    p[0] = p[1] = 0.f;
-    for (int i = 0; i < nx; ++i) {
-      p[2 * i + 2] = a0 += r0[i];
-      p[2 * i + 3] = a1 += r1[i];
-    }
-  }
-}
-
 float LayerPrefixSum::sum(const OrientedRect& r) const {
   float total = 0.f;
   const int stride = grid_.nx + 1, ch = channels_;
@@ -206,6 +188,103 @@ bool cpuHasAvx2() {
 #endif
 
 }  // namespace
+
+namespace {
+
+// One row's prefix sums, out[0] = 0, out[i + 1] = sum of the first i + 1 values, in blocks of eight:
+// within each half of a block, x[k] += x[k - 1], then x[k] += x[k - 2]; the upper half adds the lower
+// half's total; the block adds the running total. The rest of the row, sequentially.
+inline void prefixRowPortable(const float* a, const float* b, float* out, int nx) {
+  out[0] = 0.f;
+  float carry = 0.f;
+  int i = 0;
+  for (; i + 8 <= nx; i += 8) {
+    float x[8];
+    for (int k = 0; k < 8; ++k) x[k] = b ? a[i + k] * b[i + k] : a[i + k];
+    for (int half = 0; half < 8; half += 4) {
+      float* h = x + half;
+      const float s1[4] = {h[0], h[1] + h[0], h[2] + h[1], h[3] + h[2]};
+      h[0] = s1[0];
+      h[1] = s1[1];
+      h[2] = s1[2] + s1[0];
+      h[3] = s1[3] + s1[1];
+    }
+    for (int k = 4; k < 8; ++k) x[k] = x[k] + x[3];
+    for (int k = 0; k < 8; ++k) out[i + k + 1] = x[k] + carry;
+    carry = out[i + 8];
+  }
+  for (; i < nx; ++i) out[i + 1] = out[i] + (b ? a[i] * b[i] : a[i]);
+}
+
+#ifdef OCCLOOP_HAVE_AVX2_PATH
+__attribute__((target("avx2"))) void prefixRowAvx2(const float* a, const float* b, float* out, int nx) {
+  out[0] = 0.f;
+  __m256 carry = _mm256_setzero_ps();
+  int i = 0;
+  for (; i + 8 <= nx; i += 8) {
+    __m256 x = _mm256_loadu_ps(a + i);
+    if (b) x = _mm256_mul_ps(x, _mm256_loadu_ps(b + i));
+    x = _mm256_add_ps(x, _mm256_castsi256_ps(_mm256_slli_si256(_mm256_castps_si256(x), 4)));
+    x = _mm256_add_ps(x, _mm256_castsi256_ps(_mm256_slli_si256(_mm256_castps_si256(x), 8)));
+    const __m256 low_total = _mm256_permute_ps(x, 0xFF);  // element 3 of each half, broadcast in it
+    x = _mm256_add_ps(x, _mm256_permute2f128_ps(low_total, low_total, 0x08));  // (0, low total)
+    x = _mm256_add_ps(x, carry);
+    _mm256_storeu_ps(out + i + 1, x);
+    const __m256 last = _mm256_permute_ps(x, 0xFF);
+    carry = _mm256_permute2f128_ps(last, last, 0x11);  // element 7 everywhere
+  }
+  for (; i < nx; ++i) out[i + 1] = out[i] + (b ? a[i] * b[i] : a[i]);
+}
+#endif
+
+}  // namespace
+
+void LayerPrefixSum::buildProduct(const float* layer, const float* factor, const BevGridSpec& grid) {
+  grid_ = grid;
+  channels_ = 1;
+  const int nx = grid.nx, ny = grid.ny;
+  const std::size_t stride = nx + 1;
+  float* prefix = allocate(static_cast<std::size_t>(ny) * stride);
+#ifdef OCCLOOP_HAVE_AVX2_PATH
+  if (cpuHasAvx2()) {
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t row = static_cast<std::size_t>(j) * nx;
+      prefixRowAvx2(layer + row, factor ? factor + row : nullptr, prefix + j * stride, nx);
+    }
+    return;
+  }
+#endif
+  for (int j = 0; j < ny; ++j) {
+    const std::size_t row = static_cast<std::size_t>(j) * nx;
+    prefixRowPortable(layer + row, factor ? factor + row : nullptr, prefix + j * stride, nx);
+  }
+}
+
+void LayerPrefixSum::build(const float* layer0, const float* layer1, const BevGridSpec& grid) {
+  // Each layer's rows as the single-layer build sums them (the same bits), then interleaved.
+  LayerPrefixSum a, b;
+  a.build(layer0, grid);
+  b.build(layer1, grid);
+  grid_ = grid;
+  channels_ = 2;
+  const std::size_t entries = static_cast<std::size_t>(grid.ny) * (grid.nx + 1);
+  float* prefix = allocate(2 * entries);
+  for (std::size_t e = 0; e < entries; ++e) {
+    prefix[2 * e] = a.prefix_[e];
+    prefix[2 * e + 1] = b.prefix_[e];
+  }
+}
+
+void LayerPrefixSum::buildPortable(const float* layer, const float* factor, const BevGridSpec& grid) {
+  grid_ = grid;
+  channels_ = 1;
+  const std::size_t stride = grid.nx + 1;
+  float* prefix = allocate(static_cast<std::size_t>(grid.ny) * stride);
+  for (int j = 0; j < grid.ny; ++j) {
+    const std::size_t row = static_cast<std::size_t>(j) * grid.nx;
+    prefixRowPortable(layer + row, factor ? factor + row : nullptr, prefix + j * stride, grid.nx);
+  }
+}
 
 void LayerPrefixSum::sumBatchScalar(const PoseBatch& p, const RectShape& shape, float* const* out) const {
   const BatchConstants k(grid_, shape);

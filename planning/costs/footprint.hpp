@@ -78,12 +78,13 @@ class LayerPrefixSum {
   LayerPrefixSum() = default;
   LayerPrefixSum(const float* layer, const BevGridSpec& grid) { build(layer, grid); }
   LayerPrefixSum(const float* layer0, const float* layer1, const BevGridSpec& grid) { build(layer0, layer1, grid); }
-  void build(const float* layer, const BevGridSpec& grid) {
-    buildFrom(grid, [layer](std::size_t cell) { return layer[cell]; });
-  }
-  // From a function of the flat cell index (e.g. a product of two layers, without a temporary).
-  template <class CellValue>
-  void buildFrom(const BevGridSpec& grid, CellValue value);
+  void build(const float* layer, const BevGridSpec& grid) { buildProduct(layer, nullptr, grid); }
+  // Of the cell-wise product of two layers (factor == nullptr: of `layer` alone), without a
+  // temporary. Rows are summed in blocks of eight with a fixed association order (vectorised with
+  // AVX2 where the CPU has it, the same order in the portable path), so both give the same bits.
+  void buildProduct(const float* layer, const float* factor, const BevGridSpec& grid);
+  // The portable path of buildProduct (for tests).
+  void buildPortable(const float* layer, const float* factor, const BevGridSpec& grid);
   // Two layers (e.g. two static cost maps summed under the same footprints).
   void build(const float* layer0, const float* layer1, const BevGridSpec& grid);
   int channels() const { return channels_; }
@@ -122,38 +123,6 @@ class LayerPrefixSum {
     return prefix_.get();
   }
 };
-
-template <class CellValue>
-void LayerPrefixSum::buildFrom(const BevGridSpec& grid, CellValue value) {
-  grid_ = grid;
-  channels_ = 1;
-  const int nx = grid.nx, ny = grid.ny;
-  const std::size_t stride = nx + 1;
-  float* prefix = allocate(static_cast<std::size_t>(ny) * stride);
-  // Four rows at a time: four independent dependency chains keep the adder busy.
-  int j = 0;
-  for (; j + 4 <= ny; j += 4) {
-    float* p0 = prefix + j * stride;
-    float* p1 = p0 + stride;
-    float* p2 = p1 + stride;
-    float* p3 = p2 + stride;
-    const std::size_t r0 = static_cast<std::size_t>(j) * nx, r1 = r0 + nx, r2 = r1 + nx, r3 = r2 + nx;
-    float a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-    p0[0] = p1[0] = p2[0] = p3[0] = 0.f;
-    for (int i = 0; i < nx; ++i) {
-      p0[i + 1] = a0 += value(r0 + i);
-      p1[i + 1] = a1 += value(r1 + i);
-      p2[i + 1] = a2 += value(r2 + i);
-      p3[i + 1] = a3 += value(r3 + i);
-    }
-  }
-  for (; j < ny; ++j) {
-    float* p = prefix + j * stride;
-    const std::size_t row = static_cast<std::size_t>(j) * nx;
-    p[0] = 0.f;
-    for (int i = 0; i < nx; ++i) p[i + 1] = p[i] + value(row + i);
-  }
-}
 
 namespace footprint_detail {
 // floor for |x| < 2^20, without a libm call (the build targets baseline x86-64).

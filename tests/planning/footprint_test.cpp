@@ -99,6 +99,37 @@ double bruteSum(const BevGridSpec& g, const std::vector<float>& layer, double cx
   return total;
 }
 
+// Prefix tables: the vectorised and the portable build agree bit for bit, on fractional values and
+// products too, and both sum a row to within float rounding of the exact sum.
+TEST(Footprint, PrefixBuildsAgreeOnBothPaths) {
+  const BevGridSpec g = BevGridSpec::stp3();
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> val(0.f, 1.f);
+  std::vector<float> a(g.numCells()), b(g.numCells());
+  for (auto& v : a) v = val(rng);
+  for (auto& v : b) v = val(rng) < 0.5f ? 1.f : val(rng);
+  LayerPrefixSum fast, portable;
+  fast.buildProduct(a.data(), b.data(), g);
+  portable.buildPortable(a.data(), b.data(), g);
+  const OrientedRect whole_row{0.0, g.min_y + 0.25, 1.0, 0.0, 50.0, 0.1};  // the first row, all columns
+  double exact = 0;
+  for (int i = 0; i < g.nx; ++i) exact += double(a[i]) * b[i];
+  EXPECT_NEAR(fast.sum(whole_row), exact, 1e-3);
+  std::mt19937 prng(8);
+  const RandomPoses poses = randomPoses(64, prng);
+  std::vector<float> x(64), y(64);
+  fast.sumBatch(poses.batch(), footprintShape(EgoFootprint{}, 1.0), x.data());
+  float* outs[1] = {y.data()};
+  portable.sumBatchScalar(poses.batch(), footprintShape(EgoFootprint{}, 1.0), outs);
+  EXPECT_EQ(x, y);
+  for (int j = 0; j < g.ny; j += 37) {
+    for (int i = 0; i < g.nx; i += 13) {
+      const OrientedRect cell{g.min_x + (i + 0.5) * g.resolution, g.min_y + (j + 0.5) * g.resolution, 1, 0, 0.1, 0.1};
+      ASSERT_EQ(fast.sum(cell), portable.sum(cell)) << i << ", " << j;
+    }
+  }
+}
+
 // The batch path (single precision) classifies every cell centre farther than 1e-5 m from the edge
 // as the exact rule does, whatever the heading; the vectorised and the portable path agree bit for
 // bit; two interleaved channels give what two single layers give.
