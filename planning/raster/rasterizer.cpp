@@ -1,5 +1,9 @@
 #include "planning/raster/rasterizer.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -28,6 +32,19 @@ bool occupancyClassSelected(std::uint8_t l, const std::string& subset) {
 }
 
 namespace {
+
+// Whether 16 consecutive labels all equal `value` (SSE2, part of every x86-64 CPU).
+inline bool allEqual16(const std::uint8_t* p, std::uint8_t value) {
+#if defined(__SSE2__)
+  const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  return _mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_set1_epi8(static_cast<char>(value)))) == 0xFFFF;
+#else
+  for (int i = 0; i < 16; ++i) {
+    if (p[i] != value) return false;
+  }
+  return true;
+#endif
+}
 
 void applyMap(const SceneEstimate& scene, BevLayers& out) {
   if (!scene.map) return;
@@ -134,41 +151,115 @@ class OccupancyRasterizer : public Rasterizer {
       }
     };
     const Eigen::Vector3d step_x = R.col(0) * spec.voxel_size.x();
-    for (int z = 0; z < spec.dims.z(); ++z) {
-      const double vz = spec.min.z() + (z + 0.5) * spec.voxel_size.z();
-      // With an upright transform the height is the same for the whole layer: decide once whether
-      // the layer can hold obstacles (inside the band) or ground (at or below its top).
-      bool obstacles_here = true, ground_here = true;
-      if (upright) {
-        const double ez = R(2, 2) * vz + T.translation().z();
-        obstacles_here = ez >= p_.z_min && ez <= p_.z_max;
-        ground_here = ez <= p_.z_max;
-        if (!obstacles_here && !ground_here) continue;
+    const auto moving = [&](std::int64_t voxel, const Eigen::Vector3d& e) {
+      const Eigen::Vector2d f = R2 * flow[voxel].cast<double>();
+      for (int k = 0; k < p_.steps; ++k) {
+        const double t = k * p_.dt;
+        mark(out.obstacleLayer(k), e.x() + f.x() * t, e.y() + f.y() * t);
       }
-      for (int y = 0; y < spec.dims.y(); ++y) {
+    };
+    if (upright && single_point) {
+      // The common case (an upright volume, voxels no larger than cells, axes along the grid's):
+      // every voxel of a column lands in the same cell at every height, so the cell of each
+      // column is found once and each height layer is a pass over labels.
+      // Branch-free per voxel (the labels' mix is unpredictable): cells outside the grid map to a
+      // spare entry, and every voxel takes the max of its role's value in the static-obstacle and
+      // ground layers; only moving obstacles (rare) branch.
+      const int dx = spec.dims.x(), dy = spec.dims.y();
+      const std::int32_t spare = static_cast<std::int32_t>(grid.numCells());
+      std::vector<std::int32_t> column_cell(static_cast<std::size_t>(dx) * dy);
+      for (int y = 0; y < dy; ++y) {
         const double vy = spec.min.y() + (y + 0.5) * spec.voxel_size.y();
-        const std::int64_t base = spec.flatIndex(0, y, z);
-        Eigen::Vector3d e = T * Eigen::Vector3d(spec.min.x() + 0.5 * spec.voxel_size.x(), vy, vz);
-        for (int x = 0; x < spec.dims.x(); ++x, e += step_x) {
-          const std::uint8_t r = role[labels[base + x]];
-          if (r == 0) continue;
-          if (r >= 3) {
-            if (!ground_here || e.z() > p_.z_max) continue;
-            const int c = cellIndex(e.x(), e.y());
-            if (c < 0) continue;
-            float& g = ground_state[c];
-            g = std::max(g, r == 3 ? 1.f : 0.f);  // drivable wins where a column has both
-            continue;
+        Eigen::Vector3d e = T * Eigen::Vector3d(spec.min.x() + 0.5 * spec.voxel_size.x(), vy, 0.0);
+        for (int x = 0; x < dx; ++x, e += step_x) {
+          const int c = cellIndex(e.x(), e.y());
+          column_cell[static_cast<std::size_t>(y) * dx + x] = c >= 0 ? c : spare;
+        }
+      }
+      // Bytes combined with | (no branches): static 1 = a static obstacle; ground bits 1 = not
+      // drivable seen, 2 = drivable seen (drivable wins where a column has both).
+      std::array<std::uint8_t, 256> static_value{}, ground_code{}, is_moving{};
+      for (int l = 0; l < 256; ++l) {
+        static_value[l] = role[l] == 1 || (role[l] == 2 && flow.empty()) ? 1 : 0;
+        is_moving[l] = role[l] == 2 && !flow.empty();
+        ground_code[l] = role[l] == 3 ? 2 : role[l] == 4 ? 1 : 0;
+      }
+      std::vector<std::uint8_t> statics(static_cast<std::size_t>(spare) + 1, 0), grounds(static_cast<std::size_t>(spare) + 1, 0);
+      for (int z = 0; z < spec.dims.z(); ++z) {
+        const double vz = spec.min.z() + (z + 0.5) * spec.voxel_size.z();
+        const double ez = R(2, 2) * vz + T.translation().z();
+        const bool obstacles_here = ez >= p_.z_min && ez <= p_.z_max, ground_here = ez <= p_.z_max;
+        if (!obstacles_here && !ground_here) continue;
+        const std::int64_t base = spec.flatIndex(0, 0, z);
+        const std::uint8_t* layer_labels = labels.data() + base;
+        const std::size_t n = column_cell.size();
+        const std::uint8_t free = vol.freeLabel();
+        if (ground_here) {
+          for (std::size_t start = 0; start < n; start += 16) {
+            const std::size_t end = std::min(n, start + 16);
+            if (end - start == 16 && allEqual16(layer_labels + start, free)) continue;
+            for (std::size_t col = start; col < end; ++col) {
+              grounds[column_cell[col]] |= ground_code[layer_labels[col]];
+            }
           }
-          if (!obstacles_here || e.z() < p_.z_min || e.z() > p_.z_max) continue;
-          if (r == 1 || flow.empty()) {
-            mark(static_only.data(), e.x(), e.y());
-            continue;
+        }
+        if (!obstacles_here) continue;
+        bool any_moving = false;
+        for (std::size_t start = 0; start < n; start += 16) {
+          const std::size_t end = std::min(n, start + 16);
+          if (end - start == 16 && allEqual16(layer_labels + start, free)) continue;  // most of a volume is free
+          for (std::size_t col = start; col < end; ++col) {
+            const std::uint8_t l = layer_labels[col];
+            statics[column_cell[col]] |= static_value[l];
+            any_moving |= is_moving[l] != 0;
           }
-          const Eigen::Vector2d f = R2 * flow[base + x].cast<double>();
-          for (int k = 0; k < p_.steps; ++k) {
-            const double t = k * p_.dt;
-            mark(out.obstacleLayer(k), e.x() + f.x() * t, e.y() + f.y() * t);
+        }
+        if (!any_moving) continue;
+        for (std::size_t col = 0; col < n; ++col) {
+          if (!is_moving[layer_labels[col]]) continue;
+          const int x = static_cast<int>(col % dx), y = static_cast<int>(col / dx);
+          moving(base + static_cast<std::int64_t>(col),
+                 T * Eigen::Vector3d(spec.min.x() + (x + 0.5) * spec.voxel_size.x(),
+                                     spec.min.y() + (y + 0.5) * spec.voxel_size.y(), vz));
+        }
+      }
+      for (std::int32_t c = 0; c < spare; ++c) {
+        static_only[c] = statics[c] ? 1.f : 0.f;
+        ground_state[c] = grounds[c] & 2 ? 1.f : grounds[c] ? 0.f : -1.f;
+      }
+    } else {
+      for (int z = 0; z < spec.dims.z(); ++z) {
+        const double vz = spec.min.z() + (z + 0.5) * spec.voxel_size.z();
+        // With an upright transform the height is the same for the whole layer: decide once
+        // whether the layer can hold obstacles (inside the band) or ground (at or below its top).
+        bool obstacles_here = true, ground_here = true;
+        if (upright) {
+          const double ez = R(2, 2) * vz + T.translation().z();
+          obstacles_here = ez >= p_.z_min && ez <= p_.z_max;
+          ground_here = ez <= p_.z_max;
+          if (!obstacles_here && !ground_here) continue;
+        }
+        for (int y = 0; y < spec.dims.y(); ++y) {
+          const double vy = spec.min.y() + (y + 0.5) * spec.voxel_size.y();
+          const std::int64_t base = spec.flatIndex(0, y, z);
+          Eigen::Vector3d e = T * Eigen::Vector3d(spec.min.x() + 0.5 * spec.voxel_size.x(), vy, vz);
+          for (int x = 0; x < spec.dims.x(); ++x, e += step_x) {
+            const std::uint8_t r = role[labels[base + x]];
+            if (r == 0) continue;
+            if (r >= 3) {
+              if (!ground_here || e.z() > p_.z_max) continue;
+              const int c = cellIndex(e.x(), e.y());
+              if (c < 0) continue;
+              float& g = ground_state[c];
+              g = std::max(g, r == 3 ? 1.f : 0.f);  // drivable wins where a column has both
+              continue;
+            }
+            if (!obstacles_here || e.z() < p_.z_min || e.z() > p_.z_max) continue;
+            if (r == 1 || flow.empty()) {
+              mark(static_only.data(), e.x(), e.y());
+              continue;
+            }
+            moving(base + x, e);
           }
         }
       }
