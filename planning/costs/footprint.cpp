@@ -132,6 +132,8 @@ __attribute__((target("avx2"))) void sumBatchAvx2(const float* prefix, const Bat
     const __m256 a_half = _mm256_blendv_ps(_mm256_mul_ps(_mm256_div_ps(hl, abs_c), inv), huge, u_vertical);
     const __m256 b_slope = _mm256_blendv_ps(_mm256_mul_ps(_mm256_div_ps(c, s), inv), zero, w_vertical);
     const __m256 b_half = _mm256_blendv_ps(_mm256_mul_ps(_mm256_div_ps(hw, abs_s), inv), huge, w_vertical);
+    // Lanes with an axis-parallel heading need the row-only constraints; most groups have none.
+    const bool any_axis = _mm256_movemask_ps(_mm256_or_ps(u_vertical, w_vertical)) != 0;
     __m256 acc0 = zero, acc1 = zero, j = j0, step = zero;
     for (int r = 0; r < max_rows; ++r) {
       // The portable path's operations in its order (no fused multiply-add).
@@ -143,17 +145,22 @@ __attribute__((target("avx2"))) void sumBatchAvx2(const float* prefix, const Bat
       const __m256 i0 = _mm256_min_ps(_mm256_max_ps(_mm256_ceil_ps(lo), zero), nx_f);
       const __m256 i1 = _mm256_max_ps(_mm256_min_ps(_mm256_floor_ps(hi), nx_last), minus_one);
       __m256 valid = _mm256_and_ps(_mm256_cmp_ps(j, j1, _CMP_LE_OQ), _mm256_cmp_ps(i0, i1, _CMP_LE_OQ));
-      const __m256 sdy = _mm256_andnot_ps(sign, _mm256_mul_ps(s, dy)), cdy = _mm256_andnot_ps(sign, _mm256_mul_ps(c, dy));
-      valid = _mm256_andnot_ps(_mm256_and_ps(u_vertical, _mm256_cmp_ps(sdy, hl, _CMP_GT_OQ)), valid);
-      valid = _mm256_andnot_ps(_mm256_and_ps(w_vertical, _mm256_cmp_ps(cdy, hw, _CMP_GT_OQ)), valid);
+      if (any_axis) {
+        const __m256 sdy = _mm256_andnot_ps(sign, _mm256_mul_ps(s, dy)), cdy = _mm256_andnot_ps(sign, _mm256_mul_ps(c, dy));
+        valid = _mm256_andnot_ps(_mm256_and_ps(u_vertical, _mm256_cmp_ps(sdy, hl, _CMP_GT_OQ)), valid);
+        valid = _mm256_andnot_ps(_mm256_and_ps(w_vertical, _mm256_cmp_ps(cdy, hw, _CMP_GT_OQ)), valid);
+      }
       const __m256 row = _mm256_mul_ps(j, stride);
-      const __m256i lo_idx = _mm256_cvttps_epi32(_mm256_and_ps(valid, _mm256_add_ps(row, i0)));
-      const __m256i hi_idx = _mm256_cvttps_epi32(_mm256_and_ps(valid, _mm256_add_ps(_mm256_add_ps(row, i1), one)));
       if constexpr (L == 1) {
+        // Masked gathers: invalid lanes load nothing and add zero.
+        const __m256i lo_idx = _mm256_cvttps_epi32(_mm256_add_ps(row, i0));
+        const __m256i hi_idx = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_add_ps(row, i1), one));
         const __m256 v_hi = _mm256_mask_i32gather_ps(zero, prefix, hi_idx, valid, 4);
         const __m256 v_lo = _mm256_mask_i32gather_ps(zero, prefix, lo_idx, valid, 4);
         acc0 = _mm256_add_ps(acc0, _mm256_sub_ps(v_hi, v_lo));
       } else {
+        const __m256i lo_idx = _mm256_cvttps_epi32(_mm256_and_ps(valid, _mm256_add_ps(row, i0)));
+        const __m256i hi_idx = _mm256_cvttps_epi32(_mm256_and_ps(valid, _mm256_add_ps(_mm256_add_ps(row, i1), one)));
         // A float pair per lane, gathered as one 64-bit element: lanes 0-3, then 4-7.
         const double* pairs = reinterpret_cast<const double*>(prefix);
         const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), none = _mm256_setzero_pd();
