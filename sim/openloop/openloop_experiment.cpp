@@ -183,9 +183,9 @@ constexpr int kEvaluationVersion = 2;  // 2: the map expansion in every observat
 
 // What a row's results depend on: the row, the planner file's content, the sample parameters and
 // the evaluation version. Lines of results.jsonl with another fingerprint are recomputed.
-std::string rowFingerprint(const OpenLoopConfig& cfg, const OpenLoopRowConfig& row) {
+std::string rowFingerprint(const OpenLoopConfig& cfg, const OpenLoopRowConfig& row, const std::string& dataset) {
   std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.samples)) + "\n" + cfg.version + "\n" +
-                     std::to_string(kEvaluationVersion) + "\n";
+                     std::to_string(kEvaluationVersion) + "\n" + dataset + "\n";
   if (fs::exists(row.planner)) text += readFileText(row.planner);
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
@@ -249,8 +249,15 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   // for the same row definition; others (an edited row or planner, a newer evaluation) are moved to
   // results.jsonl.stale and recomputed.
   const fs::path results = out / "results.jsonl";
+  // The dataset's identity: where it is and the sizes of its tables (a set regenerated elsewhere or
+  // in place with other content has other results).
+  std::string dataset = fs::weakly_canonical(dataroot).string();
+  for (const char* table : {"scene.json", "sample.json", "sample_annotation.json", "ego_pose.json"}) {
+    const fs::path f = dataroot / cfg.version / table;
+    dataset += fmt::format(" {}:{}", table, fs::exists(f) ? static_cast<long long>(fs::file_size(f)) : -1LL);
+  }
   std::map<std::string, std::string> fingerprint;  // label -> fingerprint
-  for (std::size_t r = 0; r < cfg.rows.size(); ++r) fingerprint[labels[r]] = rowFingerprint(cfg, cfg.rows[r]);
+  for (std::size_t r = 0; r < cfg.rows.size(); ++r) fingerprint[labels[r]] = rowFingerprint(cfg, cfg.rows[r], dataset);
   std::set<std::pair<std::string, std::string>> done;
   std::vector<nlohmann::json> lines;
   if (fs::exists(results)) {
@@ -340,14 +347,17 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   }
   progress.finish();
 
-  // Summary per row.
+  // Summary per row, over this run's samples only (a resumed file may hold more, e.g. from a run
+  // with a larger max_samples).
+  std::set<std::string> wanted;
+  for (const auto& t : tokens) wanted.insert(t.str());
   std::vector<OpenLoopSummaryRow> summary;
   for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
     OpenLoopSummaryRow row;
     row.name = labels[r];
     std::array<std::map<std::string, std::vector<double>>, 3> l2, col, col_occ, l2_u, col_u, col_a;
     for (const auto& j : lines) {
-      if (j["row"] != row.name) continue;
+      if (j["row"] != row.name || !wanted.count(j["sample"].get<std::string>())) continue;
       ++row.samples;
       const std::string scene = j["scene"];
       const auto l = j["l2"].get<std::vector<double>>();
@@ -425,6 +435,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     for (int k = 0; k < 2; ++k) {
       if (j["row"] != compare[k] || !j.contains("col_occ")) continue;
       const std::string sample = j["sample"];
+      if (!wanted.count(sample)) continue;
       if (!verdict.count(sample)) {
         verdict[sample] = {-1, -1};
         order.push_back(sample);

@@ -332,7 +332,9 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
     // 0.6 m into the outer lane (SUMO's traffic keeps to the lane centre and passes them).
     const double road_length = polylineLength(rightmost_road->shape);
     const double expected = road_length / 1000.0 * p.construction_zones_per_km;
-    if (road_length > 40 && rng.bernoulli(std::min(1.0, expected))) {
+    // floor(expected) zones, plus one more with the fractional part's probability.
+    const int zones = road_length > 40 ? static_cast<int>(expected) + (rng.bernoulli(expected - std::floor(expected)) ? 1 : 0) : 0;
+    for (int z = 0; z < zones; ++z) {
       const double zone = rng.uniform(8, 16), s0 = rng.uniform(10, std::max(10.0, road_length - zone - 10));
       const double intrude = rng.uniform(0.2, 0.6);
       const double offset = 0.5 * rightmost_road->width - intrude;  // from the lane centre to the right

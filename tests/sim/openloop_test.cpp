@@ -74,6 +74,15 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   EXPECT_EQ(std::count(stale.begin(), stale.end(), '\n'), 2);
   const std::string now = testing::readText(dir / "out" / "results.jsonl");
   EXPECT_EQ(std::count(now.begin(), now.end(), '\n'), 5);
+  // A run over fewer samples reports only those, though the file holds more.
+  cfg.max_samples = 1;
+  EXPECT_EQ(runOpenLoop(cfg, dir / "data", dir / "out")[0].samples, 1);
+  // The same rows on another copy of the data are not taken from this file.
+  std::filesystem::copy(dir / "data", dir / "copy", std::filesystem::copy_options::recursive);
+  cfg.max_samples = 0;
+  runOpenLoop(cfg, dir / "copy", dir / "out");
+  const std::string stale2 = testing::readText(dir / "out" / "results.jsonl.stale");
+  EXPECT_EQ(std::count(stale2.begin(), stale2.end(), '\n'), 2 + 5);
 }
 
 }  // namespace
