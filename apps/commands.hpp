@@ -21,6 +21,7 @@ Command addPlanVizCommand(CLI::App& app);
 Command addSynthCommand(CLI::App& app);
 Command addOpenLoopCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
+Command addSweepCommand(CLI::App& app);
 
 // Fills every registry (planners, rasterizers, cost terms, normalizations, refiners incl. the GRU).
 void registerAll();

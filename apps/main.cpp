@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       occloop::apps::addSynthCommand(app),
       occloop::apps::addOpenLoopCommand(app),
       occloop::apps::addCompareCommand(app),
+      occloop::apps::addSweepCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -16,6 +16,7 @@ occloop_library(occloop_sim
     synth/synth_logs.cpp
     openloop/sample_builder.cpp
     openloop/openloop_experiment.cpp
+    openloop/sweep.cpp
   PUBLIC
     occloop_core occloop_perception occloop_planning nlohmann_json::nlohmann_json
   PRIVATE

@@ -84,7 +84,7 @@ ImageRGB barChart(const std::string& title, const std::string& axis_label, const
 ImageRGB scatterPlot(const std::string& title, const std::string& x_label, const std::string& y_label,
                      const std::vector<ScatterPoint>& points, int width, int height) {
   Canvas c(width, height);
-  const double left = 70, right = width - 30.0, top = 50, bottom = height - 60.0;
+  const double left = 70, right = width - 30.0, top = 70, bottom = height - 60.0;
   double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
   bool first = true;
   for (const auto& p : points) {
@@ -120,6 +120,20 @@ ImageRGB scatterPlot(const std::string& title, const std::string& x_label, const
   c.line({left, top}, {left, bottom}, {80, 80, 80});
   c.text(0.5 * (left + right) - 0.5 * c.textWidth(x_label, 12), bottom + 40, x_label, {40, 40, 40}, 12);
   c.text(10, top - 12, y_label, {40, 40, 40}, 12);
+  // Legend: one entry per group, in order of appearance.
+  std::vector<std::pair<std::string, Rgb>> groups;
+  for (const auto& p : points) {
+    if (p.group.empty()) continue;
+    if (std::none_of(groups.begin(), groups.end(), [&](const auto& g) { return g.first == p.group; })) {
+      groups.emplace_back(p.group, p.color);
+    }
+  }
+  double lx = 200;  // one line above the plot, right of the axis label
+  for (const auto& [name, color] : groups) {
+    c.circle({lx, 40}, 5, color);
+    c.text(lx + 9, 44, name, {30, 30, 30}, 12);
+    lx += 30 + c.textWidth(name, 12);
+  }
   for (const auto& p : points) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
     const Eigen::Vector2d q = toPx(p.x, p.y);

@@ -23,6 +23,7 @@ struct ScatterPoint {
   std::string label;
   double x, y;
   Rgb color{40, 90, 200};
+  std::string group;  // listed in the legend with its colour
 };
 
 ImageRGB scatterPlot(const std::string& title, const std::string& x_label, const std::string& y_label,

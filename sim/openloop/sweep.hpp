@@ -1,0 +1,74 @@
+#pragma once
+// Cost-function ablations (`occloop sweep`): variants of the rows' planner configs, each run as an
+// open-loop experiment of its own, then one table with a row per (variant, row) and a plot of
+// collision against L2.
+//
+//   experiment: configs/experiments/compare.yaml   # rows and sample settings come from here
+//   rows: ["Bbox GT", "Occupancy GT (full)"]        # the experiment's rows (by label) each variant runs
+//   max_samples: 0
+//   grid:                                          # every combination of these values...
+//     normalization.strategy: [none, max, density, rank]
+//   list:                                          # ...and these variants
+//     - {name: "safety x2", set: {costs.safety.weight: 2.0}}
+//
+// A key is a dotted path into the planner's `params` (e.g. `refiner.name`, `sampler.stp3.seed`);
+// `costs.<term>.<field>` addresses the cost term of that name (`weight`, `clamp`, `params.<p>`).
+// Values are YAML scalars. Every variant's resolved planner and experiment files are written
+// beside its results, so each row of the table can be rerun on its own.
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sim/openloop/openloop_experiment.hpp"
+
+namespace occloop {
+
+struct SweepVariantConfig {
+  std::string name;
+  std::map<std::string, std::string> set;
+  template <class A>
+  void visit(A& a) {
+    a("name", name);
+    a.required("set", set);
+  }
+};
+
+struct SweepConfig {
+  std::string experiment = "configs/experiments/compare.yaml";
+  std::vector<std::string> rows;  // empty: all rows of the experiment that have a planner file
+  int max_samples = 0;
+  std::map<std::string, std::vector<std::string>> grid;
+  std::vector<SweepVariantConfig> list;
+  template <class A>
+  void visit(A& a) {
+    a("experiment", experiment);
+    a("rows", rows);
+    a("max_samples", max_samples);
+    a("grid", grid);
+    a("list", list);
+  }
+};
+
+struct SweepVariant {
+  std::string name, slug;
+  std::map<std::string, std::string> set;
+  std::filesystem::path dir, experiment_file;
+};
+
+// Expands the grid and the list, writes <out>/<slug>/{experiment.yaml, planner_<row>.yaml} and
+// returns the variants in order. Throws ConfigError for a key that names nothing.
+std::vector<SweepVariant> prepareSweep(const SweepConfig& config, const std::filesystem::path& config_dir,
+                                       const std::filesystem::path& out);
+
+// Reads every variant's summary.json and writes <out>/sweep.md, sweep.json and sweep.png
+// (occupancy-based collision at 3 s against L2 at 3 s, a point per variant and row).
+std::string summarizeSweep(const std::vector<SweepVariant>& variants, const std::filesystem::path& out);
+
+// A planner config's `params` with one dotted-path override applied (see above).
+void applyOverride(YAML::Node& params, const std::string& key, const std::string& value, const std::string& source);
+
+}  // namespace occloop
