@@ -179,7 +179,7 @@ std::vector<std::string> writeCharts(const std::vector<OpenLoopSummaryRow>& summ
 
 // Bumped whenever the evaluation itself changes (what an observation holds, how a metric is
 // computed), so that a resumed run does not mix lines computed by an older evaluation.
-constexpr int kEvaluationVersion = 2;  // 2: the map expansion in every observation
+constexpr int kEvaluationVersion = 4;  // 2: the map expansion in every observation; 3: box-invisible hits; 4: occupancy with the rotated box
 
 // What a row's results depend on: the row, the planner file's content, the sample parameters and
 // the evaluation version. Lines of results.jsonl with another fingerprint are recomputed.
@@ -307,6 +307,43 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       const BevLayers b = occ_metric_raster->rasterize(e, metric.grid);
       for (int k = 1; k <= static_cast<int>(s.gt_future.size()); ++k) occ_layers.push_back(layerOf(b, std::min(k, b.steps - 1)));
     }
+    // Obstacles that vehicle + pedestrian boxes leave out: the occupancy metric's obstacle cells more
+    // than a cell away from every GT box cell of the same step (protruding loads, cones, barriers,
+    // background). Whether the expert's path passes within 2 m of any is the sample's exposure.
+    OpenLoopMetricInput invisible;
+    bool exposed = false;
+    if (!occ_layers.empty()) {
+      invisible = metric;
+      invisible.obstacles_lidar.clear();
+      invisible.obstacles.clear();
+      const BevGridSpec& g = metric.grid;
+      for (std::size_t k = 0; k < occ_layers.size(); ++k) {
+        std::vector<float> layer = occ_layers[k];
+        const std::vector<float>& boxes = metric.obstacles[std::min(k, metric.obstacles.size() - 1)];
+        for (int j = 0; j < g.ny; ++j) {
+          for (int i = 0; i < g.nx; ++i) {
+            float& c = layer[g.flatIndex(i, j)];
+            if (c < 0.5f) continue;
+            for (int dj = -1; dj <= 1 && c > 0.f; ++dj) {
+              for (int di = -1; di <= 1; ++di) {
+                const int ii = i + di, jj = j + dj;
+                if (ii >= 0 && jj >= 0 && ii < g.nx && jj < g.ny && boxes[g.flatIndex(ii, jj)] > 0.5f) {
+                  c = 0.f;
+                  break;
+                }
+              }
+            }
+          }
+        }
+        invisible.obstacles.push_back(std::move(layer));
+      }
+      OpenLoopMetricInput gt_path = invisible;
+      gt_path.plan = s.gt_future;
+      EgoFootprint near;
+      near.length += 4.0;
+      near.width += 4.0;
+      for (bool c : stepMetrics(gt_path, "any", near).gt_collides) exposed = exposed || c;
+    }
     for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
       if (!sources[r] || done.count({labels[r], token.str()})) continue;
       SceneEstimate estimate;
@@ -338,6 +375,14 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
         std::vector<int> c2;
         for (bool c : stepMetrics(occ, "stp3").collision) c2.push_back(c);
         j["col_occ"] = c2;
+        invisible.plan = plan.trajectory;
+        std::vector<int> c3;
+        for (bool c : stepMetrics(invisible, "stp3").collision) c3.push_back(c);
+        j["col_invisible"] = c3;
+        std::vector<int> c4;  // the rotated ego box (any convention) against the exact occupancy
+        for (bool c : stepMetrics(occ, "any").collision) c4.push_back(c);
+        j["col_occ_any"] = c4;
+        j["exposed"] = exposed;
       }
       if (!cfg.export_dir.empty()) exportSample(cfg.export_dir, labels[r], s, metric);
       append << j.dump() << "\n";
@@ -355,7 +400,8 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
     OpenLoopSummaryRow row;
     row.name = labels[r];
-    std::array<std::map<std::string, std::vector<double>>, 3> l2, col, col_occ, l2_u, col_u, col_a;
+    std::array<std::map<std::string, std::vector<double>>, 3> l2, col, col_occ, l2_u, col_u, col_a, col_inv, col_oa;
+    int exposed = 0, with_exposure = 0;
     for (const auto& j : lines) {
       if (j["row"] != row.name || !wanted.count(j["sample"].get<std::string>())) continue;
       ++row.samples;
@@ -379,6 +425,18 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
           for (int k = 0; k < steps; ++k) any = any || ca[k];
           col_a[h][scene].push_back(any ? 1.0 : 0.0);
         }
+        if (j.contains("col_occ_any")) {
+          const auto ca = j["col_occ_any"].get<std::vector<int>>();
+          bool any = false;
+          for (int k = 0; k < steps; ++k) any = any || ca[k];
+          col_oa[h][scene].push_back(any ? 1.0 : 0.0);
+        }
+        if (j.contains("col_invisible")) {
+          const auto ci = j["col_invisible"].get<std::vector<int>>();
+          double is = 0;
+          for (int k = 0; k < steps; ++k) is += ci[k];
+          col_inv[h][scene].push_back(is / steps);
+        }
         if (j.contains("col_occ")) {
           const auto co = j["col_occ"].get<std::vector<int>>();
           double os = 0;
@@ -388,6 +446,12 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
         }
       }
     }
+    for (const auto& j : lines) {
+      if (j["row"] != row.name || !wanted.count(j["sample"].get<std::string>()) || !j.contains("exposed")) continue;
+      ++with_exposure;
+      exposed += j["exposed"].get<bool>() ? 1 : 0;
+    }
+    if (with_exposure > 0) row.exposed = double(exposed) / with_exposure;
     if (row.samples == 0) {
       row.missing = missing[r].empty() ? "no sample" : missing[r];
     }
@@ -398,6 +462,8 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       std::tie(row.l2_uniad[h], row.l2_uniad_ci[h]) = bootstrap(l2_u[h], cfg.bootstrap, cfg.seed + 30 + h);
       std::tie(row.col_uniad[h], row.col_uniad_ci[h]) = bootstrap(col_u[h], cfg.bootstrap, cfg.seed + 40 + h);
       std::tie(row.col_any[h], row.col_any_ci[h]) = bootstrap(col_a[h], cfg.bootstrap, cfg.seed + 50 + h);
+      std::tie(row.col_invisible[h], row.col_invisible_ci[h]) = bootstrap(col_inv[h], cfg.bootstrap, cfg.seed + 60 + h);
+      std::tie(row.col_occ_any[h], row.col_occ_any_ci[h]) = bootstrap(col_oa[h], cfg.bootstrap, cfg.seed + 70 + h);
     }
     summary.push_back(row);
   }
@@ -406,7 +472,10 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     js.push_back({{"row", row.name}, {"samples", row.samples}, {"l2_m", row.l2}, {"l2_ci", row.l2_ci},
                   {"collision_stp3", row.col}, {"collision_stp3_ci", row.col_ci}, {"collision_occupancy", row.col_occ},
                   {"collision_occupancy_ci", row.col_occ_ci}, {"l2_uniad_m", row.l2_uniad},
-                  {"collision_uniad", row.col_uniad}, {"collision_any", row.col_any}, {"missing", row.missing}});
+                  {"collision_uniad", row.col_uniad}, {"collision_any", row.col_any},
+                  {"collision_box_invisible", row.col_invisible}, {"collision_box_invisible_ci", row.col_invisible_ci},
+                  {"collision_occupancy_any", row.col_occ_any}, {"collision_occupancy_any_ci", row.col_occ_any_ci},
+                  {"exposed_fraction", row.exposed}, {"missing", row.missing}});
   }
   writeJsonFile(out / "summary.json", js, 1);
   writeFileAtomically(out / "summary.md", summaryMarkdown(summary));
@@ -516,10 +585,26 @@ std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows) {
     for (int h = 0; h < 3; ++h) md += cell(r.col_any[h], 100.0);
     md += "|\n";
   }
+  md += "\n| row | Col-invisible 1s % | Col-invisible 2s % | Col-invisible 3s % | Col-occ 3s % (any) | expert within 2 m of one % |\n"
+        "|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    if (r.samples == 0 || !r.has_occ_metric || std::isnan(r.col_invisible[0])) continue;
+    md += "| " + r.name + " ";
+    for (int h = 0; h < 3; ++h) {
+      md += fmt::format("| {:.2f} [{:.2f}, {:.2f}] ", 100 * r.col_invisible[h], 100 * r.col_invisible_ci[h][0],
+                        100 * r.col_invisible_ci[h][1]);
+    }
+    md += std::isnan(r.col_occ_any[2]) ? "| - " : fmt::format("| {:.2f} [{:.2f}, {:.2f}] ", 100 * r.col_occ_any[2],
+                                                               100 * r.col_occ_any_ci[2][0], 100 * r.col_occ_any_ci[2][1]);
+    md += std::isnan(r.exposed) ? "| - |\n" : fmt::format("| {:.1f} |\n", 100 * r.exposed);
+  }
   md += "\nL2 and Col: the stp3 convention (LiDAR-origin tracks, unrotated ego box, vehicle + pedestrian box GT); "
         "Col-occ: the same box against the exact occupancy (foreground, manmade, vegetation). "
         "[a, b]: 95% bootstrap interval over scenes. uniad: the value at step 2T; any: any collision up to T with "
-        "the ego box rotated with the pose (box GT).\n";
+        "the ego box rotated with the pose (box GT). Col-invisible: the stp3 box against the obstacles that "
+        "vehicle + pedestrian boxes leave out (occupancy cells more than a cell from every GT box: loads past "
+        "the body, cones, barriers, background); the last column: samples whose expert path passes within 2 m of "
+        "such an obstacle. Col-occ (any): any collision up to 3 s of the rotated ego box with the exact occupancy.\n";
   return md;
 }
 

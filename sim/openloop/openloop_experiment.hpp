@@ -4,6 +4,7 @@
 // results.jsonl as they finish (a rerun skips what is done); a summary table with 95% bootstrap
 // confidence intervals over scenes.
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -76,6 +77,13 @@ struct OpenLoopSummaryRow {
   // The other conventions: uniad (the value at step 2T) and any (any collision up to T, rotated box).
   std::array<double, 3> l2_uniad{}, col_uniad{}, col_any{};
   std::array<std::array<double, 2>, 3> l2_uniad_ci{}, col_uniad_ci{}, col_any_ci{};
+  // Collisions with obstacles that vehicle + pedestrian boxes leave out (occupancy minus boxes), and
+  // the fraction of samples whose expert path passes within 2 m of such an obstacle.
+  std::array<double, 3> col_invisible{};
+  std::array<std::array<double, 2>, 3> col_invisible_ci{};
+  double exposed = std::nan("");
+  std::array<double, 3> col_occ_any{};  // any collision up to T of the rotated box with the occupancy
+  std::array<std::array<double, 2>, 3> col_occ_any_ci{};
   bool has_occ_metric = false;
   std::string missing;  // why the row has no numbers
 };
