@@ -7,6 +7,7 @@ add_executable(occloop
   cmd_plan_viz.cpp
   cmd_synth.cpp
   cmd_openloop.cpp
+  cmd_train_gru.cpp
   registries.cpp
 )
 target_link_libraries(occloop PRIVATE occloop_core occloop_perception occloop_planning occloop_gru occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

@@ -46,6 +46,8 @@ struct CompareArgs {
   std::string out = "results/compare";
 };
 
+}  // namespace
+
 // The synthetic set of a config in the cache (generated now, or reused when complete).
 std::filesystem::path ensureSynthSet(const std::string& synth_config, const std::string& cache_arg) {
   const auto synth = loadYamlFile<SynthConfig>(synth_config);
@@ -60,6 +62,8 @@ std::filesystem::path ensureSynthSet(const std::string& synth_config, const std:
                            s.key_frames, s.scenes_written, s.scenes_reused);
   return dataroot;
 }
+
+namespace {
 
 // The embedded default: generate (or reuse) the synthetic set, then the comparison.
 int runCompare(const CompareArgs& args) {

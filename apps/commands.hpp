@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
+#include <string>
 
 namespace occloop::apps {
 
@@ -22,6 +24,11 @@ Command addSynthCommand(CLI::App& app);
 Command addOpenLoopCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addSweepCommand(CLI::App& app);
+Command addTrainGruCommand(CLI::App& app);
+
+// The synthetic set of a config in the cache (`cache`, else $OCCLOOP_CACHE, else .cache), keyed by
+// the resolved config: generated now, or reused when complete. Prints what it did.
+std::filesystem::path ensureSynthSet(const std::string& synth_config, const std::string& cache);
 
 // Fills every registry (planners, rasterizers, cost terms, normalizations, refiners incl. the GRU).
 void registerAll();

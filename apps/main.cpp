@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
       occloop::apps::addOpenLoopCommand(app),
       occloop::apps::addCompareCommand(app),
       occloop::apps::addSweepCommand(app),
+      occloop::apps::addTrainGruCommand(app),
   };
   try {
     app.parse(argc, argv);

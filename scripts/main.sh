@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The main job of README.md: installs what is missing, builds, generates (or reuses) the embedded
-# default synthetic set, and shows it: `occloop info`, a render of its first key frame (LiDAR BEV),
-# the exact occupancy of that frame, one plan on it, and the open-loop comparison table of box,
-# occupancy and segmentation inputs (results/main/compare/summary.md). Output goes to results/main/.
+# default synthetic set, trains the GRU refiner on its training split (results/train_gru), and shows
+# it: the open-loop comparison table of box, occupancy and segmentation inputs with its report
+# (results/main/compare/{summary.md, report/}), the normalization ablation
+# (results/main/ablation_normalization), `occloop info`, a render of its first key frame (LiDAR
+# BEV), the exact occupancy of that frame and one plan on it. Output goes to results/main/.
 #   scripts/main.sh                  the embedded default (configs/synth/default.yaml)
 #   scripts/main.sh DATAROOT [VER]   a nuScenes-layout dataroot of your own instead
 set -euo pipefail
@@ -21,7 +23,11 @@ else
   # Generates (or reuses) the default set in the cache, keyed by its resolved config, and runs the
   # open-loop comparison of box, occupancy and segmentation inputs.
   export OCCLOOP_CACHE="${OCCLOOP_CACHE:-$root/.cache}"
+  # The GRU row of the comparison uses the refiner trained here (results/train_gru/gru.pt).
+  "$occloop" train-gru --out "$root/results/train_gru" | tee "$out/train_gru.log"
   "$occloop" compare --out "$out/compare" | tee "$out/compare.log"
+  "$occloop" sweep --config configs/experiments/ablation_normalization.yaml --out "$out/ablation_normalization" \
+    | tee "$out/ablation_normalization.log"
   dataroot="$(sed -n 's/^default set \(.*\): .* key frames.*/\1/p' "$out/compare.log")"
   version="v1.0-synth"
 fi

@@ -21,6 +21,7 @@ rows:
   - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full, noise: {erode: 1}}
   - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full, noise: {dilate: 1}}
   - {name: "Segmentation GT", source: gt_segmentation, rasterizer: segmentation, noise: {erode: 1}}
+  - {name: "Bbox GT, GRU-refined", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_gru.yaml}
   - {name: "Bbox GT, ompl_curves", source: gt_boxes, rasterizer: boxes, planner: configs/planners/ompl_curves.yaml}
   - {name: "Constant velocity", source: gt_boxes, rasterizer: boxes, planner: configs/planners/constant_velocity.yaml}
   - {name: "Stop", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stop.yaml}

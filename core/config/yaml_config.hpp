@@ -159,9 +159,8 @@ void YamlReader::parse(const YAML::Node& node, const std::string& key, T& value)
     if (!node.IsSequence()) typeError(node, key, "a list");
     value.clear();
     for (std::size_t i = 0; i < node.size(); ++i) {
-      typename T::value_type item{};
-      parse(node[i], key + "[" + std::to_string(i) + "]", item);
-      value.push_back(std::move(item));
+      value.emplace_back();  // parsed in place: defaults first, then the keys given
+      parse(node[i], key + "[" + std::to_string(i) + "]", value.back());
     }
   } else if constexpr (IsStdArray<T>::value) {
     if (!node.IsSequence() || node.size() != value.size()) {

@@ -178,6 +178,27 @@ double GruTrainer::evaluate(const std::vector<GruSample>& samples) {
   return samples.empty() ? 0.0 : total / samples.size();
 }
 
+std::vector<std::vector<Eigen::Vector2d>> GruTrainer::predict(const std::vector<GruSample>& samples) {
+  torch::NoGradGuard no_grad;
+  net_->eval();
+  std::vector<std::vector<Eigen::Vector2d>> out;
+  for (std::size_t start = 0; start < samples.size(); start += training_.batch_size) {
+    std::vector<const GruSample*> batch;
+    for (std::size_t k = start; k < std::min(samples.size(), start + training_.batch_size); ++k) {
+      batch.push_back(&samples[k]);
+    }
+    const Batch b = collate(batch, net_->params().steps);
+    const torch::Tensor w = net_->forward(b.feature, b.selected, b.target).contiguous();
+    const auto acc = w.accessor<float, 3>();
+    for (int i = 0; i < acc.size(0); ++i) {
+      std::vector<Eigen::Vector2d> points;
+      for (int k = 0; k < acc.size(1); ++k) points.emplace_back(acc[i][k][0], acc[i][k][1]);
+      out.push_back(std::move(points));
+    }
+  }
+  return out;
+}
+
 void GruTrainer::save(const std::filesystem::path& checkpoint) const {
   GruRefinerNet net = net_;
   saveGruCheckpoint(net, checkpoint);

@@ -91,6 +91,8 @@ class GruTrainer {
   double epoch(const std::vector<GruSample>& samples);
   // Mean loss without updating (validation).
   double evaluate(const std::vector<GruSample>& samples);
+  // The refined waypoints (metres, the samples' frame) of every sample, without updating.
+  std::vector<std::vector<Eigen::Vector2d>> predict(const std::vector<GruSample>& samples);
   GruRefinerNet& net() { return net_; }
   void save(const std::filesystem::path& checkpoint) const;
 

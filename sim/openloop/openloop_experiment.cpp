@@ -43,9 +43,10 @@ std::vector<float> layerOf(const BevLayers& b, int k) {
   return std::vector<float>(b.obstacleLayer(k), b.obstacleLayer(k) + b.cells());
 }
 
-// Metric GT: vehicle + pedestrian boxes of every future step, in the ego and in the LiDAR frame.
-void boxObstacles(const OpenLoopSample& s, OpenLoopMetricInput& in) {
-  const auto raster = makeRasterizer("boxes", RasterizerParams{1, 0.5, "vehicle_pedestrian", 0.1, 2.0});
+// Metric GT: vehicle + pedestrian (or vehicle) boxes of every future step, in the ego and in the
+// LiDAR frame.
+void boxObstacles(const OpenLoopSample& s, const std::string& classes, OpenLoopMetricInput& in) {
+  const auto raster = makeRasterizer("boxes", RasterizerParams{1, 0.5, classes, 0.1, 2.0});
   const SE3 lidar_from_ego = s.observation.ego_from_lidar.inverse();
   for (const auto& boxes : s.future_boxes) {
     SceneEstimate e, l;
@@ -179,13 +180,13 @@ std::vector<std::string> writeCharts(const std::vector<OpenLoopSummaryRow>& summ
 
 // Bumped whenever the evaluation itself changes (what an observation holds, how a metric is
 // computed), so that a resumed run does not mix lines computed by an older evaluation.
-constexpr int kEvaluationVersion = 4;  // 2: the map expansion in every observation; 3: box-invisible hits; 4: occupancy with the rotated box
+constexpr int kEvaluationVersion = 5;  // 2: the map expansion in every observation; 3: box-invisible hits; 4: occupancy with the rotated box; 5: CAN-bus ego state
 
 // What a row's results depend on: the row, the planner file's content, the sample parameters and
 // the evaluation version. Lines of results.jsonl with another fingerprint are recomputed.
 std::string rowFingerprint(const OpenLoopConfig& cfg, const OpenLoopRowConfig& row, const std::string& dataset) {
   std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.samples)) + "\n" + cfg.version + "\n" +
-                     std::to_string(kEvaluationVersion) + "\n" + dataset + "\n";
+                     std::to_string(kEvaluationVersion) + "\n" + dataset + "\n" + cfg.metric_classes + "\n";
   if (fs::exists(row.planner)) text += readFileText(row.planner);
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
@@ -203,8 +204,10 @@ bool anyOcc(const nlohmann::json& j) {
 }  // namespace
 
 std::string rowLabel(const OpenLoopRowConfig& row) {
-  if (!row.noise.active() || row.name.find("noisy GT") != std::string::npos) return row.name;
-  return row.name + " - noisy GT (" + row.noise.label() + ")";
+  std::string label = row.name;
+  if (row.noise.active() && label.find("noisy GT") == std::string::npos) label += " - noisy GT (" + row.noise.label() + ")";
+  if (row.target == "gt_endpoint" && label.find("GT end point") == std::string::npos) label += " - target: GT end point";
+  return label;
 }
 
 std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs::path& dataroot, const fs::path& out) {
@@ -230,7 +233,14 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   }
   for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
     const auto& row = cfg.rows[r];
-    planners.push_back(makePlanner(loadPlannerConfig(row.planner)));
+    try {
+      planners.push_back(makePlanner(loadPlannerConfig(row.planner)));
+    } catch (const ConfigError&) {
+      throw;  // a malformed planner file is the user's error: stop and name it
+    } catch (const std::exception& e) {
+      planners.push_back(nullptr);  // e.g. a refiner whose checkpoint has not been trained yet
+      missing[r] = std::string("planner: ") + e.what();
+    }
     RasterizerParams rp;
     rp.classes = row.classes;
     rasterizers.push_back(makeRasterizer(row.rasterizer, rp));
@@ -241,7 +251,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       sources.push_back(std::move(source));
     } else {
       sources.push_back(nullptr);
-      missing[r] = "perception source '" + row.source + "' is not available (known: " +
+      if (missing[r].empty()) missing[r] = "perception source '" + row.source + "' is not available (known: " +
                    fmt::format("{}", fmt::join(perceptionSourceRegistry().names(), ", ")) + ")";
     }
   }
@@ -297,7 +307,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     OpenLoopMetricInput metric;
     metric.gt = s.gt_future;
     metric.ego_from_lidar = s.observation.ego_from_lidar;
-    boxObstacles(s, metric);
+    boxObstacles(s, cfg.metric_classes, metric);
     // The occupancy-based collision GT: the exact volume's obstacles (full classes) moved by flow.
     std::vector<std::vector<float>> occ_layers;
     if (s.observation.gt_occupancy) {
@@ -345,7 +355,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       for (bool c : stepMetrics(gt_path, "any", near).gt_collides) exposed = exposed || c;
     }
     for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
-      if (!sources[r] || done.count({labels[r], token.str()})) continue;
+      if (!sources[r] || !planners[r] || done.count({labels[r], token.str()})) continue;
       SceneEstimate estimate;
       try {
         estimate = sources[r]->estimate(s.observation);
@@ -356,6 +366,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       PlanningInput input;
       input.ego = s.ego;
       input.command = s.command;
+      if (cfg.rows[r].target == "gt_endpoint") input.target = Eigen::Vector2d(s.gt_future.points.back().x, s.gt_future.points.back().y);
       input.bev = rasterizers[r]->rasterize(estimate, BevGridSpec::stp3());
       input.boxes = estimate.boxes;
       const Plan plan = planners[r]->plan(input);
@@ -521,10 +532,11 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     std::vector<ImageRGB> panels;
     for (int k = 0; k < 2; ++k) {
       const int r = idx[k];
-      if (!sources[r]) break;
+      if (!sources[r] || !planners[r]) break;
       PlanningInput input;
       input.ego = s.ego;
       input.command = s.command;
+      if (cfg.rows[r].target == "gt_endpoint") input.target = Eigen::Vector2d(s.gt_future.points.back().x, s.gt_future.points.back().y);
       input.bev = rasterizers[r]->rasterize(sources[r]->estimate(s.observation), BevGridSpec::stp3());
       input.boxes = s.observation.gt_boxes;
       const Plan plan = planners[r]->plan(input);
@@ -598,7 +610,7 @@ std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows) {
                                                                100 * r.col_occ_any_ci[2][0], 100 * r.col_occ_any_ci[2][1]);
     md += std::isnan(r.exposed) ? "| - |\n" : fmt::format("| {:.1f} |\n", 100 * r.exposed);
   }
-  md += "\nL2 and Col: the stp3 convention (LiDAR-origin tracks, unrotated ego box, vehicle + pedestrian box GT); "
+  md += "\nL2 and Col: the stp3 convention (LiDAR-origin tracks, unrotated ego box, box GT of the metric's classes); "
         "Col-occ: the same box against the exact occupancy (foreground, manmade, vegetation). "
         "[a, b]: 95% bootstrap interval over scenes. uniad: the value at step 2T; any: any collision up to T with "
         "the ego box rotated with the pose (box GT). Col-invisible: the stp3 box against the obstacles that "

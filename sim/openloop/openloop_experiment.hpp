@@ -21,11 +21,15 @@ struct OpenLoopRowConfig {
   std::string classes = "vehicle_pedestrian";
   std::string planner = "configs/planners/stp3.yaml";
   NoiseModel noise;  // when set: the source's output perturbed; the row is labelled "noisy GT (...)"
+  // The planner's target: none (ST-P3's nuScenes setup) or the GT end point, which leaks the answer
+  // and so is named in the row's label.
+  std::string target = "none";
   template <class A>
   void visit(A& a) {
     a.required("name", name);
     a("source", source);
     a("noise", noise);
+    a.oneOf("target", target, {"none", "gt_endpoint"});
     a.oneOf("rasterizer", rasterizer, {"boxes", "occupancy", "segmentation"});
     a.oneOf("classes", classes, {"vehicle_pedestrian", "vehicle", "all", "full"});
     a("planner", planner);
@@ -54,8 +58,11 @@ struct OpenLoopConfig {
   int bootstrap = 1000;
   std::uint64_t seed = 0;
   OpenLoopReportConfig report;
+  // The box metric's GT obstacles: vehicle + pedestrian boxes (ST-P3) or vehicles only.
+  std::string metric_classes = "vehicle_pedestrian";
   template <class A>
   void visit(A& a) {
+    a.oneOf("metric_classes", metric_classes, {"vehicle_pedestrian", "vehicle"});
     a("report", report);
     a("version", version);
     a("split", split);

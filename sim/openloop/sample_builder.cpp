@@ -1,5 +1,6 @@
 #include "sim/openloop/sample_builder.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "perception/scene/map_raster.hpp"
@@ -18,6 +19,13 @@ SampleBuilder::SampleBuilder(const nuscenes::Dataset& ds, SampleBuilderParams pa
       location_of_scene_[sc.name] = location;
       const std::filesystem::path file = ds_.dataroot() / "maps" / "expansion" / (location + ".json");
       if (!maps_.count(location) && std::filesystem::exists(file)) maps_.emplace(location, nuscenes::readMapExpansion(file));
+    }
+    if (params_.can_bus) {
+      const auto dir = ds_.dataroot() / "can_bus";
+      if (const auto f = nuscenes::findCanBusFile(dir, sc.name, "pose")) can_pose_[sc.name] = nuscenes::readCanBusPose(*f);
+      if (const auto f = nuscenes::findCanBusFile(dir, sc.name, "steeranglefeedback")) {
+        can_steer_[sc.name] = nuscenes::readCanBusSteer(*f);
+      }
     }
     const auto samples = ds_.samplesOf(sc);
     for (int i = params_.past; i + params_.future < static_cast<int>(samples.size()); ++i) {
@@ -79,6 +87,28 @@ OpenLoopSample SampleBuilder::build(const Token& token) const {
                   : out.ego.speed;
       out.ego.acceleration = dt > 0 ? (out.ego.speed - v_prev) / dt : 0.0;
     }
+  }
+  // CAN bus messages nearest the key frame (within 0.1 s) replace the pose-derived state.
+  const auto nearest = [&](const auto& messages) -> decltype(&messages.front()) {
+    if (messages.empty()) return nullptr;
+    const auto it = std::lower_bound(messages.begin(), messages.end(), s.timestamp,
+                                     [](const auto& m, std::int64_t t) { return m.utime < t; });
+    const auto* best = it == messages.end() ? &messages.back() : &*it;
+    if (it != messages.begin() && std::abs(std::prev(it)->utime - s.timestamp) < std::abs(best->utime - s.timestamp)) {
+      best = &*std::prev(it);
+    }
+    return std::abs(best->utime - s.timestamp) <= 100000 ? best : nullptr;
+  };
+  if (const auto p = can_pose_.find(o.scene); p != can_pose_.end()) {
+    if (const nuscenes::CanBusPose* m = nearest(p->second)) {
+      out.ego.speed = m->vel[0];
+      out.ego.acceleration = m->accel[0];
+      out.ego.yaw_rate = m->rotation_rate[2];
+      out.ego_from_can_bus = true;
+    }
+  }
+  if (const auto st = can_steer_.find(o.scene); st != can_steer_.end()) {
+    if (const nuscenes::CanBusSteer* m = nearest(st->second)) out.ego.steering_angle = m->value;
   }
   // The future: poses in the current ego frame, boxes of each future key frame.
   cur = &s;

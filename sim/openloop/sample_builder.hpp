@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/formats/nuscenes/can_bus.hpp"
 #include "core/formats/nuscenes/dataset.hpp"
 #include "core/formats/nuscenes/map_expansion.hpp"
 #include "core/formats/occupancy_io.hpp"
@@ -28,9 +29,14 @@ struct SampleBuilderParams {
   // Rasterize the map expansion (maps/expansion/<location>.json, where present) into each
   // observation, so that every representation's planner sees the same drivable area and dividers.
   bool map = true;
+  // Take speed, acceleration and yaw rate from the CAN bus pose messages and the steering angle
+  // from steeranglefeedback (can_bus/<scene>_*.json), where a message lies within 0.1 s of the key
+  // frame; otherwise (and for scenes without CAN data) from the key-frame ego poses.
+  bool can_bus = true;
   template <class A>
   void visit(A& a) {
     a("map", map);
+    a("can_bus", can_bus);
     a("past", past);
     a("future", future);
     a("scenes", scenes);
@@ -41,6 +47,7 @@ struct SampleBuilderParams {
 struct OpenLoopSample {
   Observation observation;
   EgoState ego;
+  bool ego_from_can_bus = false;  // the ego state's speed / acceleration / yaw rate came from CAN
   Command command = Command::Forward;
   Trajectory gt_future;  // ego frame, t = 0.5 .. future * 0.5
   // GT boxes at each future key frame, in the ego frame of the current one.
@@ -64,6 +71,8 @@ class SampleBuilder {
   std::map<std::string, std::size_t> occ_by_token_;
   std::map<std::string, nuscenes::MapExpansion> maps_;  // by location
   std::map<std::string, std::string> location_of_scene_;
+  std::map<std::string, std::vector<nuscenes::CanBusPose>> can_pose_;  // by scene name
+  std::map<std::string, std::vector<nuscenes::CanBusSteer>> can_steer_;
 };
 
 }  // namespace occloop

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cstdio>
 
@@ -154,6 +157,28 @@ TEST(Cli, CompareGeneratesIntoTheCacheAndReportsEveryRow) {
   EXPECT_NE(r.out.find("default set " + (dir / "cache").string()), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| Bbox GT | missing: no sample"), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.md"));
+}
+
+// train-gru on the tiny set: the validation loss falls epoch by epoch, a checkpoint and the L2
+// table of argmin vs GRU-refined are written.
+TEST(Cli, TrainGruLowersTheValidationLossAndWritesACheckpoint) {
+  testing::TempDir dir;
+  const std::string root = testing::projectRoot().string();
+  {
+    std::ofstream cfg(dir / "train.yaml");
+    cfg << "train_split: synth_train\nval_split: synth_val\nsamples: {past: 0, future: 6}\n"
+        << "planner: " << root << "/configs/planners/stp3.yaml\nepochs: 4\n";
+  }
+  const CliRun r = occloop("train-gru --config " + (dir / "train.yaml").string() + " --synth-config " + root +
+                           "/configs/synth/tiny.yaml --cache " + (dir / "cache").string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::vector<double> val;
+  std::ifstream epochs(dir / "out" / "epochs.jsonl");
+  for (std::string line; std::getline(epochs, line);) val.push_back(nlohmann::json::parse(line)["val_loss"].get<double>());
+  ASSERT_EQ(val.size(), 5u);
+  EXPECT_LT(val.back(), val.front());
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "gru.pt"));
+  EXPECT_NE(testing::readText(dir / "out" / "summary.md").find("| GRU-refined |"), std::string::npos);
 }
 
 TEST(Cli, ConvertOccRoundTripsOcc3dThroughOpenOccV1) {

@@ -22,7 +22,10 @@ TEST(PlannerConfigs, EveryShippedConfigLoadsAndPlans) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".yaml") continue;
-    const auto planner = makePlanner(loadPlannerConfig(e.path()));
+    const PlannerConfig config = loadPlannerConfig(e.path());
+    // The GRU refiner lives in its own library and needs a trained checkpoint (tests/planning/gru_*).
+    if (config.params["refiner"] && config.params["refiner"]["name"].as<std::string>() == "gru") continue;
+    const auto planner = makePlanner(config);
     const Plan plan = planner->plan(in);
     EXPECT_EQ(plan.trajectory.size(), 6u) << e.path();
     EXPECT_TRUE(plan.trajectory.allFinite()) << e.path();

@@ -83,6 +83,30 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   runOpenLoop(cfg, dir / "copy", dir / "out");
   const std::string stale2 = testing::readText(dir / "out" / "results.jsonl.stale");
   EXPECT_EQ(std::count(stale2.begin(), stale2.end(), '\n'), 2 + 5);
+
+  // The ego state comes from the CAN bus where the set has it, close to the pose-derived one.
+  const auto ds = nuscenes::Dataset::load(dir / "data", "v1.0-synth");
+  SampleBuilderParams sp = cfg.samples;
+  const SampleBuilder can(ds, sp);
+  sp.can_bus = false;
+  const SampleBuilder poses(ds, sp);
+  ASSERT_FALSE(can.tokens().empty());
+  const OpenLoopSample a = can.build(can.tokens()[0]), b = poses.build(can.tokens()[0]);
+  EXPECT_TRUE(a.ego_from_can_bus);
+  EXPECT_FALSE(b.ego_from_can_bus);
+  EXPECT_NEAR(a.ego.speed, b.ego.speed, 1.5);
+  EXPECT_TRUE(a.observation.map.has_value());  // the map expansion, rasterized
+
+  // A GT end point as the target is named in the label; the metric's classes can be vehicles only.
+  OpenLoopRowConfig target = row("Bbox GT", "gt_boxes", "boxes");
+  target.target = "gt_endpoint";
+  EXPECT_EQ(rowLabel(target), "Bbox GT - target: GT end point");
+  cfg.rows = {row("Bbox GT", "gt_boxes", "boxes"), target};
+  cfg.metric_classes = "vehicle";
+  const auto vehicles = runOpenLoop(cfg, dir / "data", dir / "out_vehicles");
+  ASSERT_EQ(vehicles.size(), 2u);
+  EXPECT_EQ(vehicles[1].samples, 2);
+  EXPECT_LE(vehicles[1].l2[2], vehicles[0].l2[2] + 1e-9);  // knowing where to end helps
 }
 
 }  // namespace
