@@ -4,6 +4,8 @@
 
 #include "core/math/random.hpp"
 #include "planning/planners/planner.hpp"
+#include "planning/planners/planner_config.hpp"
+#include "core/config/yaml_config.hpp"
 #include "planning/raster/rasterizer.hpp"
 #include "tests/planning/planning_scenes.hpp"
 #include "tests/support/test_support.hpp"
@@ -95,6 +97,30 @@ TEST(GruRefiner, MissingCheckpointIsAClearError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/gru.pt"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// The shipped GRU planner config plans once its checkpoint exists.
+TEST(GruRefiner, TheShippedGruPlannerConfigPlansWithACheckpoint) {
+  testing::TempDir dir;
+  GruRefinerNet net(GruRefinerParams{});
+  saveGruCheckpoint(net, dir / "gru.pt");
+  registerGruRefiner();
+  const auto file = testing::projectRoot() / "configs" / "planners" / "stp3_gru.yaml";
+  YAML::Node node = YAML::Clone(parseYamlFile(file));
+  node["params"]["refiner"]["checkpoint"] = (dir / "gru.pt").string();
+  const auto planner = makePlanner(plannerConfigFromYaml(node, file.string()));
+  PlanningInput in;
+  in.ego.speed = 5;
+  in.bev = makeRasterizer("boxes")->rasterize(SceneEstimate{}, BevGridSpec::stp3());
+  const Plan plan = planner->plan(in);
+  EXPECT_EQ(plan.trajectory.size(), 6u);
+  EXPECT_TRUE(plan.trajectory.allFinite());
 }
 
 }  // namespace
