@@ -62,14 +62,6 @@ struct TrainGruArgs {
   std::string out = "results/train_gru";
 };
 
-std::vector<std::string> scenesOf(const fs::path& dataroot, const std::string& split) {
-  const fs::path file = dataroot / "splits.yaml";
-  const YAML::Node node = parseYamlFile(file);
-  if (!node[split]) throw ConfigError(file.string() + ": no split named '" + split + "'");
-  std::vector<std::string> scenes;
-  for (const auto& n : node[split]) scenes.push_back(n.as<std::string>());
-  return scenes;
-}
 
 // The GRU's samples of one split, and what the L2 needs: the argmin and the expert per sample.
 struct SplitData {
@@ -81,7 +73,7 @@ struct SplitData {
 SplitData buildSplit(const TrainGruConfig& cfg, const nuscenes::Dataset& ds, const std::string& split, int max_samples,
                      const fs::path& dataroot) {
   SampleBuilderParams sp = cfg.samples;
-  sp.scenes = scenesOf(dataroot, split);
+  sp.scenes = splitScenes(dataroot, split);
   const SampleBuilder builder(ds, sp);
   std::vector<nuscenes::Token> tokens = builder.tokens();
   if (max_samples > 0 && static_cast<int>(tokens.size()) > max_samples) tokens.resize(max_samples);

@@ -29,15 +29,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> splitScenes(const fs::path& dataroot, const std::string& split) {
-  if (split == "all") return {};
-  const fs::path file = dataroot / "splits.yaml";
-  const YAML::Node node = parseYamlFile(file);
-  if (!node[split]) throw ConfigError(file.string() + ": no split named '" + split + "'");
-  std::vector<std::string> scenes;
-  for (const auto& n : node[split]) scenes.push_back(n.as<std::string>());
-  return scenes;
-}
 
 std::vector<float> layerOf(const BevLayers& b, int k) {
   return std::vector<float>(b.obstacleLayer(k), b.obstacleLayer(k) + b.cells());

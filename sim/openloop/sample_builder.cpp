@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/config/yaml_config.hpp"
 #include "perception/scene/map_raster.hpp"
 
 namespace occloop {
@@ -39,6 +40,16 @@ SampleBuilder::SampleBuilder(const nuscenes::Dataset& ds, SampleBuilderParams pa
     occ_index_ = readOpenOccIndex(p);
     for (std::size_t i = 0; i < occ_index_->entries.size(); ++i) occ_by_token_[occ_index_->entries[i].sample_token] = i;
   }
+}
+
+std::vector<std::string> splitScenes(const std::filesystem::path& dataroot, const std::string& split) {
+  if (split == "all") return {};
+  const std::filesystem::path file = dataroot / "splits.yaml";
+  const YAML::Node node = parseYamlFile(file);
+  if (!node[split]) throw ConfigError(file.string() + ": no split named '" + split + "'");
+  std::vector<std::string> scenes;
+  for (const auto& n : node[split]) scenes.push_back(n.as<std::string>());
+  return scenes;
 }
 
 namespace {

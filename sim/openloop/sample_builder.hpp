@@ -54,6 +54,10 @@ struct OpenLoopSample {
   std::vector<std::vector<Box3D>> future_boxes;
 };
 
+// The scene names of a named split in <dataroot>/splits.yaml ("all": empty, i.e. every scene).
+// A missing split is a ConfigError naming the file.
+std::vector<std::string> splitScenes(const std::filesystem::path& dataroot, const std::string& split);
+
 class SampleBuilder {
  public:
   SampleBuilder(const nuscenes::Dataset& dataset, SampleBuilderParams params);
