@@ -4,6 +4,7 @@ occloop_library(occloop_perception
     sources/perception_source.cpp
     scene/map_raster.cpp
     sources/noisy_source.cpp
+    sources/prediction_sources.cpp
   PUBLIC
     occloop_core
 )

@@ -25,4 +25,9 @@ rows:
   - {name: "Bbox GT, ompl_curves", source: gt_boxes, rasterizer: boxes, planner: configs/planners/ompl_curves.yaml}
   - {name: "Constant velocity", source: gt_boxes, rasterizer: boxes, planner: configs/planners/constant_velocity.yaml}
   - {name: "Stop", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stop.yaml}
+  # Predictions: any model's outputs from files (see README, "Open-loop evaluation"), and OccNet.
+  - {name: "Bbox pred (file)", source: pred_boxes, rasterizer: boxes,
+     source_options: {path: predictions/detections.json, score_threshold: 0.3}}
+  - {name: "Occupancy pred (file)", source: pred_occupancy, rasterizer: occupancy, classes: vehicle_pedestrian,
+     source_options: {path: predictions/occupancy/occ_pred.json}}
   - {name: "Occupancy pred (OccNet)", source: occnet, rasterizer: occupancy}

@@ -1,5 +1,7 @@
 #include "perception/sources/perception_source.hpp"
 
+#include "perception/sources/prediction_sources.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -84,14 +86,16 @@ Registry<PerceptionSourceFactory>& perceptionSourceRegistry() {
 
 void registerBuiltinPerceptionSources() {
   auto& r = perceptionSourceRegistry();
-  r.add("gt_boxes", [] { return std::make_unique<GtBoxes>(); });
-  r.add("gt_occupancy", [] { return std::make_unique<GtOccupancy>(); });
-  r.add("gt_segmentation", [] { return std::make_unique<GtSegmentation>(); });
+  r.add("gt_boxes", [](const SourceOptions&) { return std::make_unique<GtBoxes>(); });
+  r.add("gt_occupancy", [](const SourceOptions&) { return std::make_unique<GtOccupancy>(); });
+  r.add("gt_segmentation", [](const SourceOptions&) { return std::make_unique<GtSegmentation>(); });
+  r.add("pred_boxes", [](const SourceOptions& o) { return makePredictedBoxesSource(o); });
+  r.add("pred_occupancy", [](const SourceOptions& o) { return makePredictedOccupancySource(o); });
 }
 
-std::unique_ptr<PerceptionSource> makePerceptionSource(const std::string& name) {
+std::unique_ptr<PerceptionSource> makePerceptionSource(const std::string& name, const SourceOptions& options) {
   registerBuiltinPerceptionSources();
-  return perceptionSourceRegistry().get(name)();
+  return perceptionSourceRegistry().get(name)(options);
 }
 
 }  // namespace occloop

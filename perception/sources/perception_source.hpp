@@ -4,7 +4,12 @@
 //   gt_boxes         the annotated boxes
 //   gt_occupancy     the ground-truth (exact or annotated) occupancy volume
 //   gt_segmentation  BEV segmentation rasterized from the boxes and the map
-// Predictions from files and the OccNet model are further sources with the same interface.
+//   pred_boxes       any model's 3-D detections from a nuScenes detection results JSON
+//                    ({"results": {sample_token: [{translation, size (w, l, h), rotation, velocity,
+//                    detection_name, detection_score}]}}, global frame), above a score threshold
+//   pred_occupancy   any model's occupancy from files: an OpenOcc v1 index JSON (our layout or the
+//                    published one), or a folder in the Occ3D layout <path>/<scene>/<token>/labels.npz
+// The OccNet model becomes a further source with the same interface.
 
 #include <functional>
 #include <memory>
@@ -37,9 +42,21 @@ class PerceptionSource {
   virtual SceneEstimate estimate(const Observation& observation) const = 0;
 };
 
-using PerceptionSourceFactory = std::function<std::unique_ptr<PerceptionSource>()>;
+// What a source may need beyond its name: where predictions are, and a detection score threshold.
+struct SourceOptions {
+  std::string path;              // pred_boxes: a nuScenes detection results JSON; pred_occupancy: see below
+  double score_threshold = 0.3;  // pred_boxes: detections below it are dropped
+  template <class A>
+  void visit(A& a) {
+    a("path", path);
+    a("score_threshold", score_threshold);
+  }
+};
+
+// Throws std::invalid_argument (naming the source and the option) when a source cannot be built.
+using PerceptionSourceFactory = std::function<std::unique_ptr<PerceptionSource>(const SourceOptions&)>;
 Registry<PerceptionSourceFactory>& perceptionSourceRegistry();
 void registerBuiltinPerceptionSources();
-std::unique_ptr<PerceptionSource> makePerceptionSource(const std::string& name);
+std::unique_ptr<PerceptionSource> makePerceptionSource(const std::string& name, const SourceOptions& options = {});
 
 }  // namespace occloop

@@ -179,6 +179,11 @@ std::string rowFingerprint(const OpenLoopConfig& cfg, const OpenLoopRowConfig& r
   std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.samples)) + "\n" + cfg.version + "\n" +
                      std::to_string(kEvaluationVersion) + "\n" + dataset + "\n" + cfg.metric_classes + "\n";
   if (fs::exists(row.planner)) text += readFileText(row.planner);
+  // A predictions file rewritten in place gives other results.
+  if (!row.source_options.path.empty() && fs::is_regular_file(row.source_options.path)) {
+    text += fmt::format("\n{} {}", fs::file_size(row.source_options.path),
+                        fs::last_write_time(row.source_options.path).time_since_epoch().count());
+  }
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
   return fmt::format("{:016x}", h);
@@ -237,9 +242,14 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     rasterizers.push_back(makeRasterizer(row.rasterizer, rp));
     registerBuiltinPerceptionSources();
     if (perceptionSourceRegistry().contains(row.source)) {
-      auto source = makePerceptionSource(row.source);
-      if (row.noise.active()) source = makeNoisySource(std::move(source), row.noise);
-      sources.push_back(std::move(source));
+      try {
+        auto source = makePerceptionSource(row.source, row.source_options);
+        if (row.noise.active()) source = makeNoisySource(std::move(source), row.noise);
+        sources.push_back(std::move(source));
+      } catch (const std::invalid_argument& e) {  // e.g. a predictions file that is not there (yet)
+        sources.push_back(nullptr);
+        if (missing[r].empty()) missing[r] = e.what();
+      }
     } else {
       sources.push_back(nullptr);
       if (missing[r].empty()) missing[r] = "perception source '" + row.source + "' is not available (known: " +

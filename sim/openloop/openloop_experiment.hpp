@@ -17,6 +17,7 @@ namespace occloop {
 struct OpenLoopRowConfig {
   std::string name;                 // e.g. "Bbox GT"
   std::string source = "gt_boxes";  // a perception source
+  SourceOptions source_options;      // e.g. the predictions file of pred_boxes / pred_occupancy
   std::string rasterizer = "boxes";
   std::string classes = "vehicle_pedestrian";
   std::string planner = "configs/planners/stp3.yaml";
@@ -28,6 +29,7 @@ struct OpenLoopRowConfig {
   void visit(A& a) {
     a.required("name", name);
     a("source", source);
+    a("source_options", source_options);
     a("noise", noise);
     a.oneOf("target", target, {"none", "gt_endpoint"});
     a.oneOf("rasterizer", rasterizer, {"boxes", "occupancy", "segmentation"});

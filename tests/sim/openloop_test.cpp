@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include "core/classes/class_tables.hpp"
 #include "core/config/yaml_config.hpp"
+#include <nlohmann/json.hpp>
 #include "core/formats/npy.hpp"
 #include "sim/synth/synth_logs.hpp"
 #include "tests/support/test_support.hpp"
@@ -107,6 +109,40 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   ASSERT_EQ(vehicles.size(), 2u);
   EXPECT_EQ(vehicles[1].samples, 2);
   EXPECT_LE(vehicles[1].l2[2], vehicles[0].l2[2] + 1e-9);  // knowing where to end helps
+
+  // Predictions from files: the GT written as a detection results JSON and the GT occupancy index
+  // read as predictions give the GT rows' numbers; a missing file makes its row missing.
+  nlohmann::json results = nlohmann::json::object();
+  for (const auto& sample : ds.tables().sample) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const Box3D& box : ds.boxes(sample, nuscenes::BoxFrame::Global)) {
+      const auto cls = detectionClassOfCategory(box.category);
+      if (!cls) continue;
+      const Eigen::Quaterniond q = box.rotation;
+      list.push_back({{"sample_token", sample.token.str()}, {"translation", {box.center.x(), box.center.y(), box.center.z()}},
+                      {"size", {box.width(), box.length(), box.height()}}, {"rotation", {q.w(), q.x(), q.y(), q.z()}},
+                      {"velocity", {box.hasVelocity() ? box.velocity.x() : 0.0, box.hasVelocity() ? box.velocity.y() : 0.0}},
+                      {"detection_name", std::string(toString(*cls))}, {"detection_score", 0.9}});
+    }
+    results[sample.token.str()] = list;
+  }
+  testing::writeText(dir / "detections.json", nlohmann::json({{"meta", {{"use_lidar", true}}}, {"results", results}}).dump());
+  OpenLoopRowConfig pred_boxes = row("Bbox pred (file)", "pred_boxes", "boxes");
+  pred_boxes.source_options.path = (dir / "detections.json").string();
+  OpenLoopRowConfig pred_occ = row("Occupancy pred (file)", "pred_occupancy", "occupancy");
+  pred_occ.source_options.path = (dir / "data" / "occupancy/openocc_v1/occ_gt_train.json").string();
+  OpenLoopRowConfig absent = row("Occupancy pred (absent)", "pred_occupancy", "occupancy");
+  absent.source_options.path = (dir / "nothing.json").string();
+  cfg.metric_classes = "vehicle_pedestrian";
+  cfg.rows = {row("Bbox GT", "gt_boxes", "boxes"), pred_boxes, row("Occupancy GT", "gt_occupancy", "occupancy"), pred_occ, absent};
+  const auto preds = runOpenLoop(cfg, dir / "data", dir / "out_preds");
+  ASSERT_EQ(preds.size(), 5u);
+  EXPECT_EQ(preds[1].samples, preds[0].samples);
+  EXPECT_NEAR(preds[1].l2[2], preds[0].l2[2], 1e-6);
+  EXPECT_EQ(preds[3].samples, 1);
+  EXPECT_NEAR(preds[3].l2[2], preds[2].l2[2], 1e-9);
+  EXPECT_EQ(preds[4].samples, 0);
+  EXPECT_NE(preds[4].missing.find("nothing.json"), std::string::npos) << preds[4].missing;
 }
 
 }  // namespace
