@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       occloop::apps::addCompareCommand(app),
       occloop::apps::addSweepCommand(app),
       occloop::apps::addTrainGruCommand(app),
+      occloop::apps::addLearnWeightsCommand(app),
   };
   try {
     app.parse(argc, argv);

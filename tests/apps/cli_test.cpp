@@ -181,6 +181,27 @@ TEST(Cli, TrainGruLowersTheValidationLossAndWritesACheckpoint) {
   EXPECT_NE(testing::readText(dir / "out" / "summary.md").find("| GRU-refined |"), std::string::npos);
 }
 
+// learn-weights on the tiny set: a loadable planner config with the learned weights, and the open
+// loop with hand-set and learned weights side by side.
+TEST(Cli, LearnWeightsWritesAPlannerAndComparesItWithTheHandSetOne) {
+  testing::TempDir dir;
+  const std::string root = testing::projectRoot().string();
+  {
+    std::ofstream cfg(dir / "learn.yaml");
+    cfg << "train_split: synth_train\nsamples: {past: 0, future: 6}\nplanner: " << root
+        << "/configs/planners/stp3.yaml\nlearning: {max_iterations: 20, fixed_terms: [progress]}\n"
+        << "evaluation: " << root << "/configs/experiments/compare.yaml\nevaluation_rows: [\"Bbox GT\"]\n";
+  }
+  const CliRun r = occloop("learn-weights --config " + (dir / "learn.yaml").string() + " --synth-config " + root +
+                           "/configs/synth/tiny.yaml --cache " + (dir / "cache").string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "planner_learned.yaml"));
+  const std::string summary = testing::readText(dir / "out" / "summary.md");
+  EXPECT_NE(summary.find("| Bbox GT, learned weights |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| Bbox GT, hand-set weights |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| progress | 0.5 | 0.5 |"), std::string::npos) << summary;  // fixed
+}
+
 TEST(Cli, ConvertOccRoundTripsOcc3dThroughOpenOccV1) {
   const auto root = testing::fixture("occ3d-1frame");
   if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("occ3d-1frame");

@@ -1,0 +1,156 @@
+// occloop learn-weights --config ...: fits the sampling planner's cost weights to the logged expert
+// trajectories of a training split (ST-P3's max-margin objective), writes the planner config with
+// the learned weights, and compares hand-set and learned weights in the open loop on the
+// validation split for the chosen rows of an experiment.
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.hpp"
+#include "core/config/yaml_config.hpp"
+#include "core/formats/file_io.hpp"
+#include "core/log/log.hpp"
+#include "planning/learn/cost_weight_learning.hpp"
+#include "planning/planners/planner_config.hpp"
+#include "planning/raster/rasterizer.hpp"
+#include "sim/openloop/openloop_experiment.hpp"
+#include "sim/openloop/sweep.hpp"
+
+namespace occloop::apps {
+namespace fs = std::filesystem;
+namespace {
+
+struct LearnWeightsConfig {
+  std::string version = "v1.0-synth";
+  std::string train_split = "synth_train";
+  SampleBuilderParams samples;
+  std::string source = "gt_boxes", rasterizer = "boxes", classes = "vehicle_pedestrian";
+  std::string planner = "configs/planners/stp3.yaml";
+  int max_train_samples = 300;
+  WeightLearningParams learning;
+  std::string evaluation = "compare.yaml";  // an experiment, relative to this file's folder or the working directory
+  std::vector<std::string> evaluation_rows;
+  template <class A>
+  void visit(A& a) {
+    a("version", version);
+    a("train_split", train_split);
+    a("samples", samples);
+    a("source", source);
+    a.oneOf("rasterizer", rasterizer, {"boxes", "occupancy", "segmentation"});
+    a.oneOf("classes", classes, {"vehicle_pedestrian", "vehicle", "all", "full"});
+    a("planner", planner);
+    a("max_train_samples", max_train_samples);
+    a("learning", learning);
+    a("evaluation", evaluation);
+    a("evaluation_rows", evaluation_rows);
+  }
+};
+
+struct LearnWeightsArgs {
+  std::string config = "configs/experiments/learn_weights.yaml";
+  std::string dataroot;
+  std::string synth_config = "configs/synth/default.yaml";
+  std::string cache;
+  std::string out = "results/learn_weights";
+};
+
+int runLearnWeights(const LearnWeightsArgs& args) {
+  const auto cfg = loadYamlFile<LearnWeightsConfig>(args.config);
+  const fs::path dataroot = !args.dataroot.empty() ? fs::path(args.dataroot) : ensureSynthSet(args.synth_config, args.cache);
+  const fs::path out = args.out;
+  fs::create_directories(out);
+  saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
+
+  // Examples: the planner's candidates and the expert on the training split.
+  const auto ds = nuscenes::Dataset::load(dataroot, cfg.version);
+  SampleBuilderParams sp = cfg.samples;
+  sp.scenes = splitScenes(dataroot, cfg.train_split);
+  const SampleBuilder builder(ds, sp);
+  std::vector<nuscenes::Token> tokens = builder.tokens();
+  if (cfg.max_train_samples > 0 && static_cast<int>(tokens.size()) > cfg.max_train_samples) {
+    // Spread over the split rather than its first scenes.
+    std::vector<nuscenes::Token> spread;
+    for (int i = 0; i < cfg.max_train_samples; ++i) spread.push_back(tokens[i * tokens.size() / cfg.max_train_samples]);
+    tokens = spread;
+  }
+  const auto planner_owner = makePlanner(loadPlannerConfig(cfg.planner));
+  const auto* planner = dynamic_cast<const SamplingPlanner*>(planner_owner.get());
+  if (!planner) throw ConfigError(cfg.planner + ": learn-weights needs a sampling planner");
+  const auto source = makePerceptionSource(cfg.source);
+  RasterizerParams rp;
+  rp.classes = cfg.classes;
+  const auto raster = makeRasterizer(cfg.rasterizer, rp);
+  std::vector<WeightLearningExample> examples;
+  Progress progress("examples", static_cast<std::int64_t>(tokens.size()));
+  for (const auto& token : tokens) {
+    progress.advance();
+    const OpenLoopSample s = builder.build(token);
+    PlanningInput input;
+    input.ego = s.ego;
+    input.command = s.command;
+    input.bev = raster->rasterize(source->estimate(s.observation), BevGridSpec::stp3());
+    examples.push_back(makeWeightLearningExample(*planner, input, s.gt_future));
+  }
+  progress.finish();
+  const std::vector<std::string> terms = planner->termNames();
+  std::vector<double> initial;
+  for (const auto& c : planner->params().costs) initial.push_back(c.weight);
+  const LearnedWeights learned = learnCostWeights(examples, terms, initial, cfg.learning);
+
+  // The planner config with the learned weights.
+  YAML::Node planner_yaml = YAML::Clone(parseYamlFile(cfg.planner));
+  YAML::Node params = planner_yaml["params"];
+  std::string table = "| term | hand-set | learned |\n|---|---|---|\n";
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    applyOverride(params, "costs." + terms[t] + ".weight", fmt::format("{:.6g}", learned.weights[t]), cfg.planner);
+    table += fmt::format("| {} | {:g} | {:.4g} |\n", terms[t], initial[t], learned.weights[t]);
+  }
+  const fs::path learned_file = out / "planner_learned.yaml";
+  saveYamlFile(planner_yaml, learned_file);
+  table += fmt::format("\n{} training examples; objective {:.4f} -> {:.4f}; the expert beats every candidate in {:.1f} % "
+                       "of the examples under the learned weights.\n",
+                       examples.size(), learned.initial_objective, learned.final_objective, 100 * learned.expert_is_argmin);
+  std::cout << table;
+
+  // Hand-set vs learned in the open loop: the experiment's rows twice.
+  fs::path experiment = cfg.evaluation;
+  if (!fs::exists(experiment)) experiment = fs::path(args.config).parent_path() / cfg.evaluation;
+  auto exp = loadYamlFile<OpenLoopConfig>(experiment);
+  std::vector<OpenLoopRowConfig> rows;
+  for (const auto& row : exp.rows) {
+    if (std::find(cfg.evaluation_rows.begin(), cfg.evaluation_rows.end(), rowLabel(row)) == cfg.evaluation_rows.end()) continue;
+    OpenLoopRowConfig hand = row, fit = row;
+    hand.name += ", hand-set weights";
+    hand.planner = cfg.planner;
+    fit.name += ", learned weights";
+    fit.planner = learned_file.string();
+    rows.push_back(hand);
+    rows.push_back(fit);
+  }
+  if (rows.empty()) throw ConfigError(args.config + ": evaluation_rows names no row of " + experiment.string());
+  exp.rows = rows;
+  exp.report.compare.clear();
+  const auto summary = runOpenLoop(exp, dataroot, out / "openloop");
+  const std::string md = "# Learned cost weights\n\n" + table + "\n" + summaryMarkdown(summary);
+  writeFileAtomically(out / "summary.md", md);
+  std::cout << "\n" << summaryMarkdown(summary);
+  std::cout << "\nwritten: " << out.string() << "/{summary.md, planner_learned.yaml, openloop/}\n";
+  return 0;
+}
+
+}  // namespace
+
+Command addLearnWeightsCommand(CLI::App& app) {
+  auto args = std::make_shared<LearnWeightsArgs>();
+  CLI::App* sub = app.add_subcommand("learn-weights", "Fit cost weights to the logs (max-margin); compare hand-set and learned");
+  sub->add_option("--config", args->config, "Config")->capture_default_str()->check(CLI::ExistingFile);
+  sub->add_option("--dataroot", args->dataroot, "Dataroot (default: the default synthetic set, generated or reused)");
+  sub->add_option("--synth-config", args->synth_config, "Synthetic set config when no dataroot is given")->capture_default_str();
+  sub->add_option("--cache", args->cache, "Where generated sets are kept (default: $OCCLOOP_CACHE or .cache)");
+  sub->add_option("--out", args->out, "Results folder")->capture_default_str();
+  return {sub, [args] { return runLearnWeights(*args); }};
+}
+
+}  // namespace occloop::apps
