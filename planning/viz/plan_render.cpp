@@ -93,7 +93,8 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
   const double bar = 395;
   canvas.text(bar, y0 + 4, "low", {0, 0, 0}, 11);
   for (int k = 0; k < 100; ++k) canvas.fillRect(bar + 24 + k * 1.2, y0 - 6, 1.3, 12, heightColor(k / 99.0));
-  canvas.text(bar + 148, y0 + 4, "high (faint: not allowed)", {0, 0, 0}, 11);
+  canvas.text(bar + 148, y0 + 4, "high", {0, 0, 0}, 11);
+  canvas.text(bar + 24, y0 + 19, "faint: not allowed by the command", {90, 90, 90}, 10);
   if (plan.chosen >= 0) {
     canvas.text(10, y0 + 24,
                 fmt::format("chosen #{} of {} candidates ({} allowed), total cost {:.2f}", plan.chosen, n,
