@@ -9,6 +9,7 @@ add_executable(occloop
   cmd_openloop.cpp
   cmd_train_gru.cpp
   cmd_learn_weights.cpp
+  log_inputs.cpp
   registries.cpp
 )
 target_link_libraries(occloop PRIVATE occloop_core occloop_perception occloop_planning occloop_gru occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

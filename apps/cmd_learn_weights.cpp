@@ -9,12 +9,11 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "apps/log_inputs.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
-#include "core/log/log.hpp"
 #include "planning/learn/cost_weight_learning.hpp"
 #include "planning/planners/planner_config.hpp"
-#include "planning/raster/rasterizer.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/openloop/sweep.hpp"
 
@@ -23,24 +22,16 @@ namespace fs = std::filesystem;
 namespace {
 
 struct LearnWeightsConfig {
-  std::string version = "v1.0-synth";
+  LogInputs inputs;
   std::string train_split = "synth_train";
-  SampleBuilderParams samples;
-  std::string source = "gt_boxes", rasterizer = "boxes", classes = "vehicle_pedestrian";
-  std::string planner = "configs/planners/stp3.yaml";
   int max_train_samples = 300;
   WeightLearningParams learning;
   std::string evaluation = "compare.yaml";  // an experiment, relative to this file's folder or the working directory
   std::vector<std::string> evaluation_rows;
   template <class A>
   void visit(A& a) {
-    a("version", version);
+    inputs.visit(a);
     a("train_split", train_split);
-    a("samples", samples);
-    a("source", source);
-    a.oneOf("rasterizer", rasterizer, {"boxes", "occupancy", "segmentation"});
-    a.oneOf("classes", classes, {"vehicle_pedestrian", "vehicle", "all", "full"});
-    a("planner", planner);
     a("max_train_samples", max_train_samples);
     a("learning", learning);
     a("evaluation", evaluation);
@@ -50,61 +41,38 @@ struct LearnWeightsConfig {
 
 struct LearnWeightsArgs {
   std::string config = "configs/experiments/learn_weights.yaml";
-  std::string dataroot;
-  std::string synth_config = "configs/synth/default.yaml";
-  std::string cache;
+  DatasetArgs dataset;
   std::string out = "results/learn_weights";
 };
 
 int runLearnWeights(const LearnWeightsArgs& args) {
   const auto cfg = loadYamlFile<LearnWeightsConfig>(args.config);
-  const fs::path dataroot = !args.dataroot.empty() ? fs::path(args.dataroot) : ensureSynthSet(args.synth_config, args.cache);
+  const fs::path dataroot = resolveDataroot(args.dataset);
   const fs::path out = args.out;
   fs::create_directories(out);
   saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
 
   // Examples: the planner's candidates and the expert on the training split.
-  const auto ds = nuscenes::Dataset::load(dataroot, cfg.version);
-  SampleBuilderParams sp = cfg.samples;
-  sp.scenes = splitScenes(dataroot, cfg.train_split);
-  const SampleBuilder builder(ds, sp);
-  std::vector<nuscenes::Token> tokens = builder.tokens();
-  if (cfg.max_train_samples > 0 && static_cast<int>(tokens.size()) > cfg.max_train_samples) {
-    // Spread over the split rather than its first scenes.
-    std::vector<nuscenes::Token> spread;
-    for (int i = 0; i < cfg.max_train_samples; ++i) spread.push_back(tokens[i * tokens.size() / cfg.max_train_samples]);
-    tokens = spread;
-  }
-  const auto planner_owner = makePlanner(loadPlannerConfig(cfg.planner));
+  const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
+  const auto planner_owner = makePlanner(loadPlannerConfig(cfg.inputs.planner));
   const auto* planner = dynamic_cast<const SamplingPlanner*>(planner_owner.get());
-  if (!planner) throw ConfigError(cfg.planner + ": learn-weights needs a sampling planner");
-  const auto source = makePerceptionSource(cfg.source);
-  RasterizerParams rp;
-  rp.classes = cfg.classes;
-  const auto raster = makeRasterizer(cfg.rasterizer, rp);
+  if (!planner) throw ConfigError(cfg.inputs.planner + ": learn-weights needs a sampling planner");
   std::vector<WeightLearningExample> examples;
-  Progress progress("examples", static_cast<std::int64_t>(tokens.size()));
-  for (const auto& token : tokens) {
-    progress.advance();
-    const OpenLoopSample s = builder.build(token);
-    PlanningInput input;
-    input.ego = s.ego;
-    input.command = s.command;
-    input.bev = raster->rasterize(source->estimate(s.observation), BevGridSpec::stp3());
-    examples.push_back(makeWeightLearningExample(*planner, input, s.gt_future));
-  }
-  progress.finish();
+  forEachSplitInput(ds, dataroot, cfg.inputs, cfg.train_split, cfg.max_train_samples, SampleCut::Spread,
+                    [&](const OpenLoopSample& s, const PlanningInput& input) {
+                      examples.push_back(makeWeightLearningExample(*planner, input, s.gt_future));
+                    });
   const std::vector<std::string> terms = planner->termNames();
   std::vector<double> initial;
   for (const auto& c : planner->params().costs) initial.push_back(c.weight);
   const LearnedWeights learned = learnCostWeights(examples, terms, initial, cfg.learning);
 
   // The planner config with the learned weights.
-  YAML::Node planner_yaml = YAML::Clone(parseYamlFile(cfg.planner));
+  YAML::Node planner_yaml = YAML::Clone(parseYamlFile(cfg.inputs.planner));
   YAML::Node params = planner_yaml["params"];
   std::string table = "| term | hand-set | learned |\n|---|---|---|\n";
   for (std::size_t t = 0; t < terms.size(); ++t) {
-    applyOverride(params, "costs." + terms[t] + ".weight", fmt::format("{:.6g}", learned.weights[t]), cfg.planner);
+    applyOverride(params, "costs." + terms[t] + ".weight", fmt::format("{:.6g}", learned.weights[t]), cfg.inputs.planner);
     table += fmt::format("| {} | {:g} | {:.4g} |\n", terms[t], initial[t], learned.weights[t]);
   }
   const fs::path learned_file = out / "planner_learned.yaml";
@@ -123,7 +91,7 @@ int runLearnWeights(const LearnWeightsArgs& args) {
     if (std::find(cfg.evaluation_rows.begin(), cfg.evaluation_rows.end(), rowLabel(row)) == cfg.evaluation_rows.end()) continue;
     OpenLoopRowConfig hand = row, fit = row;
     hand.name += ", hand-set weights";
-    hand.planner = cfg.planner;
+    hand.planner = cfg.inputs.planner;
     fit.name += ", learned weights";
     fit.planner = learned_file.string();
     rows.push_back(hand);
@@ -146,9 +114,7 @@ Command addLearnWeightsCommand(CLI::App& app) {
   auto args = std::make_shared<LearnWeightsArgs>();
   CLI::App* sub = app.add_subcommand("learn-weights", "Fit cost weights to the logs (max-margin); compare hand-set and learned");
   sub->add_option("--config", args->config, "Config")->capture_default_str()->check(CLI::ExistingFile);
-  sub->add_option("--dataroot", args->dataroot, "Dataroot (default: the default synthetic set, generated or reused)");
-  sub->add_option("--synth-config", args->synth_config, "Synthetic set config when no dataroot is given")->capture_default_str();
-  sub->add_option("--cache", args->cache, "Where generated sets are kept (default: $OCCLOOP_CACHE or .cache)");
+  addDatasetOptions(sub, args->dataset);
   sub->add_option("--out", args->out, "Results folder")->capture_default_str();
   return {sub, [args] { return runLearnWeights(*args); }};
 }

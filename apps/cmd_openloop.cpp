@@ -13,7 +13,9 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "apps/log_inputs.hpp"
 #include "core/config/yaml_config.hpp"
+#include "core/math/hash.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/openloop/sweep.hpp"
 #include "sim/synth/synth_logs.hpp"
@@ -52,8 +54,7 @@ struct CompareArgs {
 std::filesystem::path ensureSynthSet(const std::string& synth_config, const std::string& cache_arg) {
   const auto synth = loadYamlFile<SynthConfig>(synth_config);
   const std::string text = emitYaml(toYaml(synth));
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  const std::uint64_t h = fnv1a64(text);
   const char* env = std::getenv("OCCLOOP_CACHE");
   const std::filesystem::path cache = !cache_arg.empty() ? cache_arg : env ? env : ".cache";
   const std::filesystem::path dataroot = cache / fmt::format("synth-{:016x}", h);
@@ -77,9 +78,7 @@ int runCompare(const CompareArgs& args) {
 
 struct SweepArgs {
   std::string config;
-  std::string dataroot;
-  std::string synth_config = "configs/synth/default.yaml";
-  std::string cache;
+  DatasetArgs dataset;
   std::string out;
   int jobs = 2;
 };
@@ -110,8 +109,7 @@ int runSweep(const SweepArgs& args) {
       !args.out.empty() ? std::filesystem::path(args.out) : std::filesystem::path("results/sweep") / std::filesystem::path(args.config).stem();
   std::filesystem::create_directories(out);
   saveYamlFile(toYaml(cfg), out / "sweep.resolved.yaml");
-  const std::string dataroot =
-      std::filesystem::absolute(!args.dataroot.empty() ? std::filesystem::path(args.dataroot) : ensureSynthSet(args.synth_config, args.cache)).string();
+  const std::string dataroot = std::filesystem::absolute(resolveDataroot(args.dataset)).string();
   const auto variants = prepareSweep(cfg, std::filesystem::path(args.config).parent_path(), out);
   std::cout << fmt::format("sweep: {} variants, {} at a time; each writes <out>/<variant>/log.txt\n", variants.size(), args.jobs);
   std::map<pid_t, std::size_t> running;
@@ -148,9 +146,7 @@ Command addSweepCommand(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sub = app.add_subcommand("sweep", "Cost-function ablations: planner variants as open-loop runs in parallel processes");
   sub->add_option("--config", args->config, "Sweep config (configs/experiments/sweep_*.yaml)")->required()->check(CLI::ExistingFile);
-  sub->add_option("--dataroot", args->dataroot, "Dataroot (default: the default synthetic set, generated or reused)");
-  sub->add_option("--synth-config", args->synth_config, "Synthetic set config when no dataroot is given")->capture_default_str();
-  sub->add_option("--cache", args->cache, "Where generated sets are kept (default: $OCCLOOP_CACHE or .cache)");
+  addDatasetOptions(sub, args->dataset);
   sub->add_option("--out", args->out, "Results folder (default: results/sweep/<config name>; a rerun resumes)");
   sub->add_option("--jobs", args->jobs, "Variants run at once")->capture_default_str()->check(CLI::PositiveNumber);
   return {sub, [args] { return runSweep(*args); }};

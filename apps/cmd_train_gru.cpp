@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
+#include "apps/log_inputs.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/log/log.hpp"
@@ -27,25 +28,17 @@ namespace fs = std::filesystem;
 namespace {
 
 struct TrainGruConfig {
-  std::string version = "v1.0-synth";
+  LogInputs inputs;
   std::string train_split = "synth_train", val_split = "synth_val";
-  SampleBuilderParams samples;
-  std::string source = "gt_boxes", rasterizer = "boxes", classes = "vehicle_pedestrian";
-  std::string planner = "configs/planners/stp3.yaml";
   GruRefinerParams model;
   GruTrainerParams training;
   int epochs = 25;
   int max_train_samples = 0, max_val_samples = 0;
   template <class A>
   void visit(A& a) {
-    a("version", version);
+    inputs.visit(a);
     a("train_split", train_split);
     a("val_split", val_split);
-    a("samples", samples);
-    a("source", source);
-    a.oneOf("rasterizer", rasterizer, {"boxes", "occupancy", "segmentation"});
-    a.oneOf("classes", classes, {"vehicle_pedestrian", "vehicle", "all", "full"});
-    a("planner", planner);
     a("model", model);
     a("training", training);
     a("epochs", epochs);
@@ -56,9 +49,7 @@ struct TrainGruConfig {
 
 struct TrainGruArgs {
   std::string config = "configs/experiments/train_gru.yaml";
-  std::string dataroot;
-  std::string synth_config = "configs/synth/default.yaml";
-  std::string cache;
+  DatasetArgs dataset;
   std::string out = "results/train_gru";
 };
 
@@ -72,32 +63,16 @@ struct SplitData {
 
 SplitData buildSplit(const TrainGruConfig& cfg, const nuscenes::Dataset& ds, const std::string& split, int max_samples,
                      const fs::path& dataroot) {
-  SampleBuilderParams sp = cfg.samples;
-  sp.scenes = splitScenes(dataroot, split);
-  const SampleBuilder builder(ds, sp);
-  std::vector<nuscenes::Token> tokens = builder.tokens();
-  if (max_samples > 0 && static_cast<int>(tokens.size()) > max_samples) tokens.resize(max_samples);
-  const auto source = makePerceptionSource(cfg.source);
-  RasterizerParams rp;
-  rp.classes = cfg.classes;
-  const auto raster = makeRasterizer(cfg.rasterizer, rp);
-  const auto planner = makePlanner(loadPlannerConfig(cfg.planner));
+  const auto planner = makePlanner(loadPlannerConfig(cfg.inputs.planner));
   SplitData out;
-  Progress progress("samples " + split, static_cast<std::int64_t>(tokens.size()));
-  for (const auto& token : tokens) {
-    progress.advance();
-    const OpenLoopSample s = builder.build(token);
-    PlanningInput input;
-    input.ego = s.ego;
-    input.command = s.command;
-    input.bev = raster->rasterize(source->estimate(s.observation), BevGridSpec::stp3());
-    const Plan plan = planner->plan(input);
-    out.samples.push_back(makeGruSample(input, plan.selected, s.gt_future, cfg.model));
-    out.selected.push_back(plan.selected);
-    out.expert.push_back(s.gt_future);
-    out.ego_from_lidar.push_back(s.observation.ego_from_lidar);
-  }
-  progress.finish();
+  forEachSplitInput(ds, dataroot, cfg.inputs, split, max_samples, SampleCut::First,
+                    [&](const OpenLoopSample& s, const PlanningInput& input) {
+                      const Plan plan = planner->plan(input);
+                      out.samples.push_back(makeGruSample(input, plan.selected, s.gt_future, cfg.model));
+                      out.selected.push_back(plan.selected);
+                      out.expert.push_back(s.gt_future);
+                      out.ego_from_lidar.push_back(s.observation.ego_from_lidar);
+                    });
   return out;
 }
 
@@ -120,13 +95,12 @@ std::array<double, 3> meanL2(const SplitData& d, const std::vector<Trajectory>& 
 
 int runTrainGru(const TrainGruArgs& args) {
   const auto cfg = loadYamlFile<TrainGruConfig>(args.config);
-  const fs::path dataroot =
-      !args.dataroot.empty() ? fs::path(args.dataroot) : ensureSynthSet(args.synth_config, args.cache);
+  const fs::path dataroot = resolveDataroot(args.dataset);
   const fs::path out = args.out;
   fs::create_directories(out);
   saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
   const auto t0 = std::chrono::steady_clock::now();
-  const auto ds = nuscenes::Dataset::load(dataroot, cfg.version);
+  const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
   const SplitData train = buildSplit(cfg, ds, cfg.train_split, cfg.max_train_samples, dataroot);
   const SplitData val = buildSplit(cfg, ds, cfg.val_split, cfg.max_val_samples, dataroot);
   if (train.samples.empty() || val.samples.empty()) throw std::runtime_error("train-gru: a split has no samples");
@@ -181,9 +155,7 @@ Command addTrainGruCommand(CLI::App& app) {
   auto args = std::make_shared<TrainGruArgs>();
   CLI::App* sub = app.add_subcommand("train-gru", "Train the GRU refiner on logs; report val loss and L2 vs the argmin");
   sub->add_option("--config", args->config, "Training config")->capture_default_str()->check(CLI::ExistingFile);
-  sub->add_option("--dataroot", args->dataroot, "Dataroot (default: the default synthetic set, generated or reused)");
-  sub->add_option("--synth-config", args->synth_config, "Synthetic set config when no dataroot is given")->capture_default_str();
-  sub->add_option("--cache", args->cache, "Where generated sets are kept (default: $OCCLOOP_CACHE or .cache)");
+  addDatasetOptions(sub, args->dataset);
   sub->add_option("--out", args->out, "Results folder")->capture_default_str();
   return {sub, [args] { return runTrainGru(*args); }};
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/classes/class_tables.hpp"
+#include "core/math/hash.hpp"
 #include "core/math/random.hpp"
 
 namespace occloop {
@@ -25,9 +26,7 @@ std::string NoiseModel::label() const {
 namespace {
 
 std::uint64_t tokenHash(const std::string& token, std::uint64_t seed) {
-  std::uint64_t h = 1469598103934665603ULL ^ (seed * 0x9E3779B97F4A7C15ULL);
-  for (unsigned char c : token) h = (h ^ c) * 1099511628211ULL;
-  return h;
+  return fnv1a64(token, kFnv1aBasis ^ (seed * 0x9E3779B97F4A7C15ULL));
 }
 
 int poisson(Random& rng, double mean) {

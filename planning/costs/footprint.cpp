@@ -246,65 +246,22 @@ __attribute__((target("avx2"))) void prefixRowAvx2(const float* a, const float* 
 
 }  // namespace
 
-void LayerPrefixSum::buildProduct(const float* layer, const float* factor, const BevGridSpec& grid) {
-  grid_ = grid;
-  channels_ = 1;
-  const int nx = grid.nx, ny = grid.ny;
-  const std::size_t stride = nx + 1;
-  float* prefix = allocate(static_cast<std::size_t>(ny) * stride);
+namespace {
+
+// One row by the vectorised or the portable path (the same bits either way).
+void prefixRow(const float* a, const float* b, float* out, int nx, bool vectorised) {
 #ifdef OCCLOOP_HAVE_AVX2_PATH
-  if (cpuHasAvx2()) {
-    for (int j = 0; j < ny; ++j) {
-      const std::size_t row = static_cast<std::size_t>(j) * nx;
-      prefixRowAvx2(layer + row, factor ? factor + row : nullptr, prefix + j * stride, nx);
-    }
+  if (vectorised) {
+    prefixRowAvx2(a, b, out, nx);
     return;
   }
+#else
+  (void)vectorised;
 #endif
-  for (int j = 0; j < ny; ++j) {
-    const std::size_t row = static_cast<std::size_t>(j) * nx;
-    prefixRowPortable(layer + row, factor ? factor + row : nullptr, prefix + j * stride, nx);
-  }
+  prefixRowPortable(a, b, out, nx);
 }
 
-void LayerPrefixSum::build(const float* layer0, const float* layer1, const BevGridSpec& grid) {
-  // Each layer's rows as the single-layer build sums them (the same bits), then interleaved.
-  LayerPrefixSum a, b;
-  a.build(layer0, grid);
-  b.build(layer1, grid);
-  grid_ = grid;
-  channels_ = 2;
-  const std::size_t entries = static_cast<std::size_t>(grid.ny) * (grid.nx + 1);
-  float* prefix = allocate(2 * entries);
-  for (std::size_t e = 0; e < entries; ++e) {
-    prefix[2 * e] = a.prefix_[e];
-    prefix[2 * e + 1] = b.prefix_[e];
-  }
-}
-
-void LayerPrefixSum::buildPortable(const float* layer, const float* factor, const BevGridSpec& grid) {
-  grid_ = grid;
-  channels_ = 1;
-  const std::size_t stride = grid.nx + 1;
-  float* prefix = allocate(static_cast<std::size_t>(grid.ny) * stride);
-  for (int j = 0; j < grid.ny; ++j) {
-    const std::size_t row = static_cast<std::size_t>(j) * grid.nx;
-    prefixRowPortable(layer + row, factor ? factor + row : nullptr, prefix + j * stride, grid.nx);
-  }
-}
-
-void LayerPrefixSum::sumBatchScalar(const PoseBatch& p, const RectShape& shape, float* const* out) const {
-  const BatchConstants k(grid_, shape);
-  for (int q = 0; q < p.n; ++q) {
-    if (channels_ == 1) {
-      sumOnePose<1>(prefix_.get(), k, p, q, out);
-    } else {
-      sumOnePose<2>(prefix_.get(), k, p, q, out);
-    }
-  }
-}
-
-bool LayerPrefixSum::vectorised() {
+bool useAvx2() {
 #ifdef OCCLOOP_HAVE_AVX2_PATH
   return cpuHasAvx2();
 #else
@@ -312,27 +269,84 @@ bool LayerPrefixSum::vectorised() {
 #endif
 }
 
+}  // namespace
+
+void LayerPrefixSum::buildRows(const float* layer, const float* factor, const BevGridSpec& grid, bool vectorised) {
+  grid_ = grid;
+  channels_ = 1;
+  const std::size_t stride = grid.nx + 1;
+  float* prefix = allocate(static_cast<std::size_t>(grid.ny) * stride);
+  for (int j = 0; j < grid.ny; ++j) {
+    const std::size_t row = static_cast<std::size_t>(j) * grid.nx;
+    prefixRow(layer + row, factor ? factor + row : nullptr, prefix + j * stride, grid.nx, vectorised);
+  }
+}
+
+void LayerPrefixSum::buildProduct(const float* layer, const float* factor, const BevGridSpec& grid) {
+  buildRows(layer, factor, grid, useAvx2());
+}
+
+void LayerPrefixSum::buildPortable(const float* layer, const float* factor, const BevGridSpec& grid) {
+  buildRows(layer, factor, grid, false);
+}
+
+void LayerPrefixSum::build(const float* layer0, const float* layer1, const BevGridSpec& grid) {
+  // Each layer's rows as the single-layer build sums them (the same bits), then interleaved.
+  grid_ = grid;
+  channels_ = 2;
+  const int nx = grid.nx;
+  const std::size_t stride = nx + 1;
+  float* prefix = allocate(2 * static_cast<std::size_t>(grid.ny) * stride);
+  std::vector<float> row0(stride), row1(stride);
+  const bool vectorised = useAvx2();
+  for (int j = 0; j < grid.ny; ++j) {
+    const std::size_t row = static_cast<std::size_t>(j) * nx;
+    prefixRow(layer0 + row, nullptr, row0.data(), nx, vectorised);
+    prefixRow(layer1 + row, nullptr, row1.data(), nx, vectorised);
+    float* out = prefix + 2 * j * stride;
+    for (std::size_t i = 0; i < stride; ++i) {
+      out[2 * i] = row0[i];
+      out[2 * i + 1] = row1[i];
+    }
+  }
+}
+
+namespace {
+
+// The portable path over poses [first, n) of the batch.
+void sumPosesPortable(const float* prefix, int channels, const BatchConstants& k, const PoseBatch& p, int first,
+                      float* const* out) {
+  for (int q = first; q < p.n; ++q) {
+    if (channels == 1) {
+      sumOnePose<1>(prefix, k, p, q, out);
+    } else {
+      sumOnePose<2>(prefix, k, p, q, out);
+    }
+  }
+}
+
+}  // namespace
+
+void LayerPrefixSum::sumBatchScalar(const PoseBatch& p, const RectShape& shape, float* const* out) const {
+  sumPosesPortable(prefix_.get(), channels_, BatchConstants(grid_, shape), p, 0, out);
+}
+
+bool LayerPrefixSum::vectorised() { return useAvx2(); }
+
 void LayerPrefixSum::sumBatch(const PoseBatch& p, const RectShape& shape, float* const* out) const {
+  const BatchConstants k(grid_, shape);
+  int whole = 0;
 #ifdef OCCLOOP_HAVE_AVX2_PATH
   if (cpuHasAvx2()) {
-    const BatchConstants k(grid_, shape);
-    const int whole = p.n / 8 * 8;
+    whole = p.n / 8 * 8;
     if (channels_ == 1) {
       sumBatchAvx2<1>(prefix_.get(), k, p, out, whole);
     } else {
       sumBatchAvx2<2>(prefix_.get(), k, p, out, whole);
     }
-    for (int q = whole; q < p.n; ++q) {
-      if (channels_ == 1) {
-        sumOnePose<1>(prefix_.get(), k, p, q, out);
-      } else {
-        sumOnePose<2>(prefix_.get(), k, p, q, out);
-      }
-    }
-    return;
   }
 #endif
-  sumBatchScalar(p, shape, out);
+  sumPosesPortable(prefix_.get(), channels_, k, p, whole, out);  // the rest: fewer than eight poses
 }
 
 }  // namespace occloop

@@ -114,6 +114,7 @@ class LayerPrefixSum {
   int channels_ = 1;
   // ny rows of nx + 1 entries of `channels_` floats; every entry is written by build (no zero fill)
   std::unique_ptr<float[]> prefix_;
+  void buildRows(const float* layer, const float* factor, const BevGridSpec& grid, bool vectorised);
   std::size_t capacity_ = 0;
   float* allocate(std::size_t n) {
     if (n > capacity_) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 
 #include "core/config/yaml_config.hpp"
@@ -15,6 +16,7 @@
 #include "core/formats/json_io.hpp"
 #include "core/formats/npy.hpp"
 #include "core/log/log.hpp"
+#include "core/math/hash.hpp"
 #include "core/math/random.hpp"
 #include "planning/metrics/open_loop_metrics.hpp"
 #include "planning/planners/planner_config.hpp"
@@ -184,9 +186,21 @@ std::string rowFingerprint(const OpenLoopConfig& cfg, const OpenLoopRowConfig& r
     text += fmt::format("\n{} {}", fs::file_size(row.source_options.path),
                         fs::last_write_time(row.source_options.path).time_since_epoch().count());
   }
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
-  return fmt::format("{:016x}", h);
+  return fmt::format("{:016x}", fnv1a64(text));
+}
+
+// The mean of the first `steps` values (summed in order), and 1 if any of them is set, else 0.
+template <class T>
+double meanOfFirst(const std::vector<T>& v, int steps) {
+  double sum = 0;
+  for (int k = 0; k < steps; ++k) sum += v[k];
+  return sum / steps;
+}
+double anyOfFirst(const std::vector<int>& v, int steps) {
+  for (int k = 0; k < steps; ++k) {
+    if (v[k]) return 1.0;
+  }
+  return 0.0;
 }
 
 bool anyOcc(const nlohmann::json& j) {
@@ -364,12 +378,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
         missing[r] = e.what();
         continue;
       }
-      PlanningInput input;
-      input.ego = s.ego;
-      input.command = s.command;
-      if (cfg.rows[r].target == "gt_endpoint") input.target = Eigen::Vector2d(s.gt_future.points.back().x, s.gt_future.points.back().y);
-      input.bev = rasterizers[r]->rasterize(estimate, BevGridSpec::stp3());
-      input.boxes = estimate.boxes;
+      const PlanningInput input = planningInputOf(s, estimate, *rasterizers[r], cfg.rows[r].target == "gt_endpoint");
       const Plan plan = planners[r]->plan(input);
       metric.plan = plan.trajectory;
       const StepMetrics stp3 = stepMetrics(metric, "stp3");
@@ -418,50 +427,30 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
       if (j["row"] != row.name || !wanted.count(j["sample"].get<std::string>())) continue;
       ++row.samples;
       const std::string scene = j["scene"];
+      if (j.contains("exposed")) {
+        ++with_exposure;
+        exposed += j["exposed"].get<bool>() ? 1 : 0;
+      }
       const auto l = j["l2"].get<std::vector<double>>();
       const auto c = j["col_stp3"].get<std::vector<int>>();
+      // A per-step list of the line (when it has the key) as the mean, or as "any", of the steps up to h.
+      const auto optional = [&](const char* key) {
+        return j.contains(key) ? std::optional(j[key].get<std::vector<int>>()) : std::nullopt;
+      };
+      const auto c_any = optional("col_any"), c_occ_any = optional("col_occ_any"), c_inv = optional("col_invisible"),
+                 c_occ = optional("col_occ");
+      row.has_occ_metric = row.has_occ_metric || c_occ.has_value();
       for (int h = 0; h < 3; ++h) {
         const int steps = 2 * (h + 1);
-        double ls = 0, cs = 0;
-        for (int k = 0; k < steps; ++k) {
-          ls += l[k];
-          cs += c[k];
-        }
-        l2[h][scene].push_back(ls / steps);
-        col[h][scene].push_back(cs / steps);
+        l2[h][scene].push_back(meanOfFirst(l, steps));
+        col[h][scene].push_back(meanOfFirst(c, steps));
         l2_u[h][scene].push_back(l[steps - 1]);
         col_u[h][scene].push_back(c[steps - 1]);
-        if (j.contains("col_any")) {
-          const auto ca = j["col_any"].get<std::vector<int>>();
-          bool any = false;
-          for (int k = 0; k < steps; ++k) any = any || ca[k];
-          col_a[h][scene].push_back(any ? 1.0 : 0.0);
-        }
-        if (j.contains("col_occ_any")) {
-          const auto ca = j["col_occ_any"].get<std::vector<int>>();
-          bool any = false;
-          for (int k = 0; k < steps; ++k) any = any || ca[k];
-          col_oa[h][scene].push_back(any ? 1.0 : 0.0);
-        }
-        if (j.contains("col_invisible")) {
-          const auto ci = j["col_invisible"].get<std::vector<int>>();
-          double is = 0;
-          for (int k = 0; k < steps; ++k) is += ci[k];
-          col_inv[h][scene].push_back(is / steps);
-        }
-        if (j.contains("col_occ")) {
-          const auto co = j["col_occ"].get<std::vector<int>>();
-          double os = 0;
-          for (int k = 0; k < steps; ++k) os += co[k];
-          col_occ[h][scene].push_back(os / steps);
-          row.has_occ_metric = true;
-        }
+        if (c_any) col_a[h][scene].push_back(anyOfFirst(*c_any, steps));
+        if (c_occ_any) col_oa[h][scene].push_back(anyOfFirst(*c_occ_any, steps));
+        if (c_inv) col_inv[h][scene].push_back(meanOfFirst(*c_inv, steps));
+        if (c_occ) col_occ[h][scene].push_back(meanOfFirst(*c_occ, steps));
       }
-    }
-    for (const auto& j : lines) {
-      if (j["row"] != row.name || !wanted.count(j["sample"].get<std::string>()) || !j.contains("exposed")) continue;
-      ++with_exposure;
-      exposed += j["exposed"].get<bool>() ? 1 : 0;
     }
     if (with_exposure > 0) row.exposed = double(exposed) / with_exposure;
     if (row.samples == 0) {
@@ -534,13 +523,11 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     for (int k = 0; k < 2; ++k) {
       const int r = idx[k];
       if (!sources[r] || !planners[r]) break;
-      PlanningInput input;
-      input.ego = s.ego;
-      input.command = s.command;
-      if (cfg.rows[r].target == "gt_endpoint") input.target = Eigen::Vector2d(s.gt_future.points.back().x, s.gt_future.points.back().y);
-      input.bev = rasterizers[r]->rasterize(sources[r]->estimate(s.observation), BevGridSpec::stp3());
-      input.boxes = s.observation.gt_boxes;
+      // Planned on the row's own input, as it was scored; the picture then draws the GT boxes.
+      PlanningInput input =
+          planningInputOf(s, sources[r]->estimate(s.observation), *rasterizers[r], cfg.rows[r].target == "gt_endpoint");
       const Plan plan = planners[r]->plan(input);
+      input.boxes = s.observation.gt_boxes;
       panels.push_back(renderPlan(input, plan,
                                   fmt::format("{}: {} (occupancy-based collision: {})", labels[r], sample.substr(0, 8),
                                               v[k] ? "yes" : "no"),

@@ -52,6 +52,17 @@ std::vector<std::string> splitScenes(const std::filesystem::path& dataroot, cons
   return scenes;
 }
 
+PlanningInput planningInputOf(const OpenLoopSample& s, const SceneEstimate& estimate, const Rasterizer& rasterizer,
+                              bool gt_endpoint_target) {
+  PlanningInput input;
+  input.ego = s.ego;
+  input.command = s.command;
+  if (gt_endpoint_target) input.target = Eigen::Vector2d(s.gt_future.points.back().x, s.gt_future.points.back().y);
+  input.bev = rasterizer.rasterize(estimate, BevGridSpec::stp3());
+  input.boxes = estimate.boxes;
+  return input;
+}
+
 namespace {
 struct KeyPose {
   SE3 global_from_ego;

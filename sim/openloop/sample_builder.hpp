@@ -17,6 +17,7 @@
 #include "perception/sources/perception_source.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
+#include "planning/raster/rasterizer.hpp"
 
 namespace occloop {
 
@@ -53,6 +54,12 @@ struct OpenLoopSample {
   // GT boxes at each future key frame, in the ego frame of the current one.
   std::vector<std::vector<Box3D>> future_boxes;
 };
+
+// The planner's input for a sample and a scene estimate of it: ego state, command, the estimate
+// rasterized on the ST-P3 grid, its boxes (for exact box checks), and, with gt_endpoint_target, the
+// GT end point as the target (it leaks the answer).
+PlanningInput planningInputOf(const OpenLoopSample& sample, const SceneEstimate& estimate, const Rasterizer& rasterizer,
+                              bool gt_endpoint_target = false);
 
 // The scene names of a named split in <dataroot>/splits.yaml ("all": empty, i.e. every scene).
 // A missing split is a ConfigError naming the file.

@@ -10,6 +10,7 @@
 
 #include "core/formats/image_io.hpp"
 #include "core/formats/occupancy_io.hpp"
+#include "core/math/hash.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -112,13 +113,8 @@ std::string treeHash(const std::filesystem::path& root) {
     if (e.is_regular_file() && rel.string().rfind(".parts", 0) != 0) files.push_back(rel);
   }
   std::sort(files.begin(), files.end());
-  std::uint64_t h = 1469598103934665603ULL;
-  auto mix = [&](const std::string& bytes) {
-    for (unsigned char c : bytes) {
-      h ^= c;
-      h *= 1099511628211ULL;
-    }
-  };
+  std::uint64_t h = kFnv1aBasis;
+  auto mix = [&](const std::string& bytes) { h = fnv1a64(bytes, h); };
   for (const auto& f : files) {
     mix(f.string());
     mix(testing::readText(root / f));

@@ -1,5 +1,7 @@
 #include "core/formats/nuscenes/token.hpp"
 
+#include "core/math/hash.hpp"
+
 #include <cstring>
 #include <stdexcept>
 
@@ -62,11 +64,7 @@ Token Token::fromString(std::string_view text) {
 }
 
 Token Token::fromName(std::string_view name) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : name) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
+  const std::uint64_t h = fnv1a64(name);
   Token t;
   t.hi_ = mix(h);
   t.lo_ = mix(h ^ 0x5bd1e995u);
