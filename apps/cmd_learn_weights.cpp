@@ -9,12 +9,14 @@
 #include <memory>
 
 #include "apps/commands.hpp"
-#include "apps/log_inputs.hpp"
+#include "apps/dataset_args.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "planning/learn/cost_weight_learning.hpp"
 #include "planning/planners/planner_config.hpp"
+#include "sim/openloop/log_samples.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
+#include "sim/pipeline/run_info.hpp"
 #include "sim/openloop/sweep.hpp"
 
 namespace occloop::apps {
@@ -51,14 +53,17 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   const fs::path out = args.out;
   fs::create_directories(out);
   saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
+  writeRunInfo(out, "learn-weights");
 
   // Examples: the planner's candidates and the expert on the training split.
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
-  const auto planner_owner = makePlanner(loadPlannerConfig(cfg.inputs.planner));
-  const auto* planner = dynamic_cast<const SamplingPlanner*>(planner_owner.get());
-  if (!planner) throw ConfigError(cfg.inputs.planner + ": learn-weights needs a sampling planner");
+  const std::string& planner_file = cfg.inputs.pipeline.planner;
+  const PlanningStack stack(cfg.inputs.pipeline);
+  if (!stack.available()) throw std::invalid_argument("learn-weights: the pipeline cannot run here: " + stack.missing());
+  const auto* planner = dynamic_cast<const SamplingPlanner*>(&stack.planner());
+  if (!planner) throw ConfigError(planner_file + ": learn-weights needs a sampling planner");
   std::vector<WeightLearningExample> examples;
-  forEachSplitInput(ds, dataroot, cfg.inputs, cfg.train_split, cfg.max_train_samples, SampleCut::Spread,
+  forEachSplitInput(ds, dataroot, cfg.inputs, stack, cfg.train_split, cfg.max_train_samples, SampleCut::Spread,
                     [&](const OpenLoopSample& s, const PlanningInput& input) {
                       examples.push_back(makeWeightLearningExample(*planner, input, s.gt_future));
                     });
@@ -68,11 +73,11 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   const LearnedWeights learned = learnCostWeights(examples, terms, initial, cfg.learning);
 
   // The planner config with the learned weights.
-  YAML::Node planner_yaml = YAML::Clone(parseYamlFile(cfg.inputs.planner));
+  YAML::Node planner_yaml = YAML::Clone(parseYamlFile(planner_file));
   YAML::Node params = planner_yaml["params"];
   std::string table = "| term | hand-set | learned |\n|---|---|---|\n";
   for (std::size_t t = 0; t < terms.size(); ++t) {
-    applyOverride(params, "costs." + terms[t] + ".weight", fmt::format("{:.6g}", learned.weights[t]), cfg.inputs.planner);
+    applyOverride(params, "costs." + terms[t] + ".weight", fmt::format("{:.6g}", learned.weights[t]), planner_file);
     table += fmt::format("| {} | {:g} | {:.4g} |\n", terms[t], initial[t], learned.weights[t]);
   }
   const fs::path learned_file = out / "planner_learned.yaml";
@@ -86,14 +91,14 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   fs::path experiment = cfg.evaluation;
   if (!fs::exists(experiment)) experiment = fs::path(args.config).parent_path() / cfg.evaluation;
   auto exp = loadYamlFile<OpenLoopConfig>(experiment);
-  std::vector<OpenLoopRowConfig> rows;
+  std::vector<RowConfig> rows;
   for (const auto& row : exp.rows) {
     if (std::find(cfg.evaluation_rows.begin(), cfg.evaluation_rows.end(), rowLabel(row)) == cfg.evaluation_rows.end()) continue;
-    OpenLoopRowConfig hand = row, fit = row;
+    RowConfig hand = row, fit = row;
     hand.name += ", hand-set weights";
-    hand.planner = cfg.inputs.planner;
+    hand.pipeline.planner = planner_file;
     fit.name += ", learned weights";
-    fit.planner = learned_file.string();
+    fit.pipeline.planner = learned_file.string();
     rows.push_back(hand);
     rows.push_back(fit);
   }

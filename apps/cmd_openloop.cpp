@@ -2,22 +2,19 @@
 
 #include <fmt/format.h>
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdlib>
-#include <map>
 #include <iostream>
 #include <memory>
 
 #include "apps/commands.hpp"
-#include "apps/log_inputs.hpp"
+#include "apps/dataset_args.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/math/hash.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/openloop/sweep.hpp"
+#include "sim/pipeline/process_pool.hpp"
+#include "sim/pipeline/run_info.hpp"
 #include "sim/synth/synth_logs.hpp"
 
 namespace occloop::apps {
@@ -83,24 +80,11 @@ struct SweepArgs {
   int jobs = 2;
 };
 
-// Runs `occloop openloop` for one variant as a child process, its output in <dir>/log.txt.
-pid_t spawnVariant(const SweepVariant& v, const std::string& dataroot) {
-  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-  const std::string exp = v.experiment_file.string(), out = v.dir.string(), log = (v.dir / "log.txt").string();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("sweep: fork failed");
-  if (pid == 0) {
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-      close(fd);
-    }
-    const char* argv[] = {self.c_str(), "openloop", "--config", exp.c_str(), "--dataroot", dataroot.c_str(), "--out", out.c_str(), nullptr};
-    execv(self.c_str(), const_cast<char* const*>(argv));
-    _exit(127);
-  }
-  return pid;
+// Each variant is `occloop openloop` in a child process, its output in <dir>/log.txt.
+ChildJob variantJob(const SweepVariant& v, const std::string& dataroot) {
+  return {{currentExecutable().string(), "openloop", "--config", v.experiment_file.string(), "--dataroot", dataroot,
+           "--out", v.dir.string()},
+          v.dir / "log.txt"};
 }
 
 int runSweep(const SweepArgs& args) {
@@ -109,32 +93,21 @@ int runSweep(const SweepArgs& args) {
       !args.out.empty() ? std::filesystem::path(args.out) : std::filesystem::path("results/sweep") / std::filesystem::path(args.config).stem();
   std::filesystem::create_directories(out);
   saveYamlFile(toYaml(cfg), out / "sweep.resolved.yaml");
+  writeRunInfo(out, "sweep");
   const std::string dataroot = std::filesystem::absolute(resolveDataroot(args.dataset)).string();
   const auto variants = prepareSweep(cfg, std::filesystem::path(args.config).parent_path(), out);
   std::cout << fmt::format("sweep: {} variants, {} at a time; each writes <out>/<variant>/log.txt\n", variants.size(), args.jobs);
-  std::map<pid_t, std::size_t> running;
-  std::size_t next = 0, finished = 0, failed = 0;
+  std::vector<ChildJob> jobs;
+  for (const auto& v : variants) jobs.push_back(variantJob(v, dataroot));
+  std::size_t finished = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  while (finished < variants.size()) {
-    while (next < variants.size() && static_cast<int>(running.size()) < std::max(1, args.jobs)) {
-      running[spawnVariant(variants[next], dataroot)] = next;
-      ++next;
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw std::runtime_error("sweep: waitpid failed");
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const SweepVariant& v = variants[it->second];
-    running.erase(it);
-    ++finished;
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    failed += ok ? 0 : 1;
+  const std::size_t failed = runChildProcesses(jobs, args.jobs, [&](std::size_t i, bool ok) {
+    const SweepVariant& v = variants[i];
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << fmt::format("[{}/{}] {} {} ({:.0f} s since the start){}\n", finished, variants.size(), v.name,
+    std::cout << fmt::format("[{}/{}] {} {} ({:.0f} s since the start){}\n", ++finished, variants.size(), v.name,
                              ok ? "done" : "FAILED", s, ok ? "" : "; see " + (v.dir / "log.txt").string())
               << std::flush;
-  }
+  });
   std::cout << summarizeSweep(variants, out);
   std::cout << "\nwritten: " << out.string() << "/{sweep.md, sweep.json, sweep.png, <variant>/...}\n";
   return failed == 0 ? 0 : 1;

@@ -12,15 +12,14 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
-#include "apps/log_inputs.hpp"
+#include "apps/dataset_args.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/log/log.hpp"
 #include "planning/gru/gru_refiner.hpp"
 #include "planning/metrics/open_loop_metrics.hpp"
-#include "planning/planners/planner_config.hpp"
-#include "planning/raster/rasterizer.hpp"
-#include "sim/openloop/sample_builder.hpp"
+#include "sim/openloop/log_samples.hpp"
+#include "sim/pipeline/run_info.hpp"
 
 namespace occloop::apps {
 namespace fs = std::filesystem;
@@ -61,13 +60,12 @@ struct SplitData {
   std::vector<SE3> ego_from_lidar;
 };
 
-SplitData buildSplit(const TrainGruConfig& cfg, const nuscenes::Dataset& ds, const std::string& split, int max_samples,
-                     const fs::path& dataroot) {
-  const auto planner = makePlanner(loadPlannerConfig(cfg.inputs.planner));
+SplitData buildSplit(const TrainGruConfig& cfg, const nuscenes::Dataset& ds, const PlanningStack& stack,
+                     const std::string& split, int max_samples, const fs::path& dataroot) {
   SplitData out;
-  forEachSplitInput(ds, dataroot, cfg.inputs, split, max_samples, SampleCut::First,
+  forEachSplitInput(ds, dataroot, cfg.inputs, stack, split, max_samples, SampleCut::First,
                     [&](const OpenLoopSample& s, const PlanningInput& input) {
-                      const Plan plan = planner->plan(input);
+                      const Plan plan = stack.plan(input);
                       out.samples.push_back(makeGruSample(input, plan.selected, s.gt_future, cfg.model));
                       out.selected.push_back(plan.selected);
                       out.expert.push_back(s.gt_future);
@@ -99,10 +97,12 @@ int runTrainGru(const TrainGruArgs& args) {
   const fs::path out = args.out;
   fs::create_directories(out);
   saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
+  writeRunInfo(out, "train-gru");
   const auto t0 = std::chrono::steady_clock::now();
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
-  const SplitData train = buildSplit(cfg, ds, cfg.train_split, cfg.max_train_samples, dataroot);
-  const SplitData val = buildSplit(cfg, ds, cfg.val_split, cfg.max_val_samples, dataroot);
+  const PlanningStack stack(cfg.inputs.pipeline);
+  const SplitData train = buildSplit(cfg, ds, stack, cfg.train_split, cfg.max_train_samples, dataroot);
+  const SplitData val = buildSplit(cfg, ds, stack, cfg.val_split, cfg.max_val_samples, dataroot);
   if (train.samples.empty() || val.samples.empty()) throw std::runtime_error("train-gru: a split has no samples");
   std::cout << fmt::format("train-gru: {} training and {} validation samples ({:.0f} s to build)\n", train.samples.size(),
                            val.samples.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -1,6 +1,7 @@
 // Fills every registry once, for all subcommands (the only app file that includes torch headers).
 
 #include "apps/commands.hpp"
+#include "perception/occnet/occnet_source.hpp"
 #include "planning/gru/gru_refiner.hpp"
 #include "planning/planners/planner.hpp"
 #include "perception/sources/perception_source.hpp"
@@ -16,6 +17,7 @@ void registerAll() {
   registerBuiltinRefiners();
   registerGruRefiner();
   registerBuiltinPerceptionSources();
+  registerOccNetSource();
 }
 
 }  // namespace occloop::apps

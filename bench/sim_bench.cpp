@@ -119,12 +119,12 @@ void BM_OpenLoop(benchmark::State& state) {
   cfg.samples.occupancy_index = "occupancy/openocc_v1/occ_gt_val.json";
   cfg.max_samples = static_cast<int>(state.range(1));
   cfg.bootstrap = 0;
-  OpenLoopRowConfig row;
+  RowConfig row;
   row.name = state.range(0) == 0 ? "Bbox GT" : "Occupancy GT (full)";
-  row.source = state.range(0) == 0 ? "gt_boxes" : "gt_occupancy";
-  row.rasterizer = state.range(0) == 0 ? "boxes" : "occupancy";
-  row.classes = state.range(0) == 0 ? "vehicle_pedestrian" : "full";
-  row.planner = std::string(OCCLOOP_SOURCE_DIR) + "/configs/planners/stp3.yaml";
+  row.pipeline.source = state.range(0) == 0 ? "gt_boxes" : "gt_occupancy";
+  row.pipeline.rasterizer = state.range(0) == 0 ? "boxes" : "occupancy";
+  row.pipeline.classes = state.range(0) == 0 ? "vehicle_pedestrian" : "full";
+  row.pipeline.planner = std::string(OCCLOOP_SOURCE_DIR) + "/configs/planners/stp3.yaml";
   cfg.rows = {row};
   cfg.report.snapshots = 0;
   const auto out = std::filesystem::temp_directory_path() / "occloop-bench-openloop";

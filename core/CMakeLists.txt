@@ -24,8 +24,17 @@ occloop_library(occloop_core
     formats/nuscenes/map_expansion.cpp
     viz/bev_render.cpp
     viz/charts.cpp
+    vehicle/ego_state.cpp
+    vehicle/vehicle_params.cpp
   PUBLIC
     Eigen3::Eigen yaml-cpp spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE
     PkgConfig::LIBZIP PNG::PNG libjpeg-turbo::turbojpeg PkgConfig::CAIRO Threads::Threads
 )
+
+# The vehicle file is compiled in (core/vehicle/vehicle_params.cpp): one home for the ego's numbers.
+set(OCCLOOP_VEHICLE_YAML ${PROJECT_SOURCE_DIR}/configs/vehicle/nuscenes_ego.yaml)
+file(READ ${OCCLOOP_VEHICLE_YAML} OCCLOOP_VEHICLE_YAML_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${OCCLOOP_VEHICLE_YAML})
+configure_file(vehicle/vehicle_yaml.hpp.in ${PROJECT_BINARY_DIR}/generated/core/vehicle/vehicle_yaml.hpp @ONLY)
+target_include_directories(occloop_core PRIVATE ${PROJECT_BINARY_DIR}/generated)

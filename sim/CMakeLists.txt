@@ -1,4 +1,54 @@
-# Simulation: SUMO traffic, the synthetic world and the evaluation loops.
+# Simulation, in three libraries (nuPlan calls both loops "simulation"):
+#   occloop_pipeline  the row config, PlanningStack, results log, bootstrap, child processes, run info
+#   occloop_openloop  log replay: samples from nuScenes-layout logs, the open-loop experiment, sweeps
+#   occloop_sim       SUMO traffic, the synthetic world, sensors and the log writer (links SUMO)
+# The two loops share the pipeline; only occloop_sim (and later the closed loop) links SUMO.
+
+# Build facts for run_info.yaml: versions at configure time, the git commit at build time.
+execute_process(COMMAND sumo --version OUTPUT_VARIABLE sumo_version_text ERROR_QUIET)
+string(REGEX MATCH "Version ([0-9.]+)" _ "${sumo_version_text}")
+set(OCCLOOP_SUMO_VERSION "${CMAKE_MATCH_1}")
+if(OCCLOOP_SUMO_VERSION STREQUAL "")
+  set(OCCLOOP_SUMO_VERSION "unknown")
+endif()
+set(generated ${PROJECT_BINARY_DIR}/generated)
+configure_file(pipeline/build_info.hpp.in ${generated}/sim/pipeline/build_info.hpp @ONLY)
+add_custom_target(occloop_git_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${generated}/git_info.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitInfo.cmake
+  BYPRODUCTS ${generated}/git_info.cpp
+  COMMENT "git commit for run_info.yaml"
+  VERBATIM)
+
+occloop_library(occloop_pipeline
+  SOURCES
+    pipeline/pipeline_config.cpp
+    pipeline/planning_stack.cpp
+    pipeline/results_log.cpp
+    pipeline/bootstrap.cpp
+    pipeline/process_pool.cpp
+    pipeline/run_info.cpp
+    ${generated}/git_info.cpp
+  PUBLIC
+    occloop_core occloop_perception occloop_planning nlohmann_json::nlohmann_json
+)
+target_include_directories(occloop_pipeline PRIVATE ${generated})
+add_dependencies(occloop_pipeline occloop_git_info)
+
+occloop_library(occloop_openloop
+  SOURCES
+    openloop/sample_builder.cpp
+    openloop/metric_ground_truth.cpp
+    openloop/openloop_export.cpp
+    openloop/openloop_summary.cpp
+    openloop/openloop_report.cpp
+    openloop/openloop_experiment.cpp
+    openloop/log_samples.cpp
+    openloop/sweep.cpp
+  PUBLIC
+    occloop_pipeline
+)
+
 occloop_library(occloop_sim
   SOURCES
     traffic/sumo_environment.cpp
@@ -14,11 +64,8 @@ occloop_library(occloop_sim
     sensors/camera_visibility.cpp
     sensors/camera_render.cpp
     synth/synth_logs.cpp
-    openloop/sample_builder.cpp
-    openloop/openloop_experiment.cpp
-    openloop/sweep.cpp
   PUBLIC
-    occloop_core occloop_perception occloop_planning nlohmann_json::nlohmann_json
+    occloop_core occloop_perception nlohmann_json::nlohmann_json
   PRIVATE
     SUMO::libsumocpp TBB::tbb pugixml::pugixml
 )

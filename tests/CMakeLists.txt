@@ -22,6 +22,7 @@ occloop_test(occloop_core_tests
     core/progress_test.cpp
     core/bev_render_test.cpp
     core/fast_trig_test.cpp
+    core/vehicle_params_test.cpp
   LINK occloop_core nlohmann_json::nlohmann_json
 )
 
@@ -55,8 +56,19 @@ occloop_test(occloop_gru_tests
 )
 
 occloop_test(occloop_sim_tests
-  SOURCES sim/sumo_environment_test.cpp sim/traffic_sim_test.cpp sim/world_test.cpp sim/sensors_test.cpp sim/synth_test.cpp sim/openloop_test.cpp sim/sweep_test.cpp
+  SOURCES sim/sumo_environment_test.cpp sim/traffic_sim_test.cpp sim/world_test.cpp sim/sensors_test.cpp sim/synth_test.cpp
   LINK occloop_sim
+)
+
+# The pipeline shared by both loops, and log replay: neither links SUMO.
+occloop_test(occloop_pipeline_tests
+  SOURCES sim/pipeline_config_test.cpp sim/planning_stack_test.cpp sim/results_log_test.cpp sim/bootstrap_test.cpp
+          sim/process_pool_test.cpp sim/run_info_test.cpp
+  LINK occloop_pipeline
+)
+occloop_test(occloop_openloop_tests
+  SOURCES sim/openloop_test.cpp sim/openloop_units_test.cpp sim/sweep_test.cpp
+  LINK occloop_openloop occloop_sim occloop_occnet
 )
 
 # The command-line front end, run as a user would.

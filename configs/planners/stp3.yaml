@@ -14,7 +14,7 @@ params:
       speed: [0.0, 15.0]
       current_speed_fraction: 0.2
       seed: 0
-  footprint: {length: 4.084, width: 1.85, center_ahead_of_rear_axle: 1.44}
+  # footprint: the ego of configs/vehicle/nuscenes_ego.yaml unless given here
   costs:
     - {name: safety, weight: 1.0, params: {margin_m: 1.0}}
     - {name: headway, weight: 1.0, params: {distance_m: 10.0}}

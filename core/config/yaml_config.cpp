@@ -1,5 +1,7 @@
 #include "core/config/yaml_config.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include <fstream>
@@ -41,14 +43,26 @@ void YamlReader::typeError(const YAML::Node& node, const std::string& key, std::
 }
 
 void YamlReader::oneOf(const char* key, std::string& value, std::initializer_list<std::string_view> choices) {
+  oneOf(key, value, std::vector<std::string>(choices.begin(), choices.end()));
+}
+
+void YamlReader::oneOf(const char* key, std::string& value, const std::vector<std::string>& choices) {
   (*this)(key, value);
-  for (std::string_view c : choices) {
-    if (value == c) return;
-  }
-  const std::string known = fmt::format("{}", fmt::join(choices.begin(), choices.end(), ", "));
+  if (std::find(choices.begin(), choices.end(), value) != choices.end()) return;
+  const std::string known = fmt::format("{}", fmt::join(choices, ", "));
   const YAML::Node child = std::as_const(node_)[key];
   throw ConfigError(yaml_detail::where(source_, child.IsDefined() ? child : node_) + "key '" +
                     yaml_detail::joinKey(prefix_, key) + "': '" + value + "' is not one of: " + known);
+}
+
+void YamlReader::named(const char* key, std::string& value, std::string_view kind, const std::vector<std::string>& known) {
+  (*this)(key, value);
+  if (std::find(known.begin(), known.end(), value) != known.end()) return;
+  const std::string names = known.empty() ? std::string("none") : fmt::format("{}", fmt::join(known, ", "));
+  const YAML::Node child = std::as_const(node_)[key];
+  throw ConfigError(yaml_detail::where(source_, child.IsDefined() ? child : node_) + "key '" +
+                    yaml_detail::joinKey(prefix_, key) + "': unknown " + std::string(kind) + " '" + value +
+                    "' (known: " + names + ")");
 }
 
 void YamlReader::finish() const {

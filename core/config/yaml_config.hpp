@@ -15,7 +15,7 @@
 //
 // Every error is a ConfigError whose message starts "<file>:<line>: " and names the dotted key:
 // unknown keys (with the list of known ones), wrong types, missing required keys, values outside
-// a oneOf list. Supported field types: bool, integers, floating point, std::string, std::vector,
+// a oneOf list, names that a registry does not hold (`named`, with the registry's names). Supported field types: bool, integers, floating point, std::string, std::vector,
 // std::array, std::map<std::string, T>, std::optional, and nested structs with a visit function.
 
 #include <yaml-cpp/yaml.h>
@@ -73,6 +73,8 @@ class NullArchive {
   template <class T>
   void required(const char*, T&) {}
   void oneOf(const char*, std::string&, std::initializer_list<std::string_view>) {}
+  void oneOf(const char*, std::string&, const std::vector<std::string>&) {}
+  void named(const char*, std::string&, std::string_view, const std::vector<std::string>&) {}
 };
 
 std::string where(const std::string& source, const YAML::Node& node);
@@ -105,6 +107,10 @@ class YamlReader {
   }
 
   void oneOf(const char* key, std::string& value, std::initializer_list<std::string_view> choices);
+  void oneOf(const char* key, std::string& value, const std::vector<std::string>& choices);
+  // A name from a registry of `kind` (e.g. "perception source") whose names are `known`: an unknown
+  // name is an error listing them.
+  void named(const char* key, std::string& value, std::string_view kind, const std::vector<std::string>& known);
 
   // Throws for keys that no visit call named.
   void finish() const;
@@ -227,6 +233,8 @@ class YamlWriter {
     node_[key] = encode(value);
   }
   void oneOf(const char* key, std::string& value, std::initializer_list<std::string_view>) { node_[key] = value; }
+  void oneOf(const char* key, std::string& value, const std::vector<std::string>&) { node_[key] = value; }
+  void named(const char* key, std::string& value, std::string_view, const std::vector<std::string>&) { node_[key] = value; }
   const YAML::Node& node() const { return node_; }
 
   template <class T>

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/classes/class_tables.hpp"
+#include "core/vehicle/vehicle_params.hpp"
 
 namespace occloop {
 
@@ -41,10 +42,11 @@ void drawBevBoxes(Canvas& canvas, const BevView& view, const std::vector<Box3D>&
 }
 
 void drawBevDecorations(Canvas& canvas, const BevView& view, const std::string& title) {
-  // Ego: a 4.084 x 1.85 m box around the rear axle, +x forward.
+  // Ego: the vehicle's box ahead of the rear axle, +x forward.
+  const VehicleParams& vehicle = egoVehicle();
   Box3D ego;
-  ego.size = {4.084, 1.85, 1.56};
-  ego.center = {1.5, 0.0, 0.0};
+  ego.size = {vehicle.length, vehicle.width, vehicle.height};
+  ego.center = {vehicle.center_ahead_of_rear_axle, 0.0, 0.0};
   const auto c = ego.bevCorners();
   std::vector<Eigen::Vector2d> px;
   for (int i = 0; i < 4; ++i) px.push_back(view.toPixel(c.col(i)));

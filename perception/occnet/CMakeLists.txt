@@ -2,6 +2,7 @@
 occloop_library(occloop_occnet
   SOURCES
     volume_tensor.cpp
+    occnet_source.cpp
   PUBLIC
     occloop_perception ${TORCH_LIBRARIES}
 )

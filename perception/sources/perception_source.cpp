@@ -98,4 +98,9 @@ std::unique_ptr<PerceptionSource> makePerceptionSource(const std::string& name, 
   return perceptionSourceRegistry().get(name)(options);
 }
 
+std::vector<std::string> perceptionSourceNames() {
+  registerBuiltinPerceptionSources();
+  return perceptionSourceRegistry().names();
+}
+
 }  // namespace occloop

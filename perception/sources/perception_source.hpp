@@ -18,16 +18,20 @@
 #include <vector>
 
 #include "core/registry/registry.hpp"
+#include "core/vehicle/ego_state.hpp"
 #include "perception/scene/scene_estimate.hpp"
 
 namespace occloop {
 
-// What the ego may know at time t, in the ego frame of that key frame.
+// What the ego may know at time t, in the ego frame of that key frame: its own state and route
+// (what the loop observes of the ego), and the privileged ground truth an oracle source may read.
 struct Observation {
   std::string scene, sample_token;
   std::int64_t timestamp_us = 0;
   SE3 global_from_ego;
   SE3 ego_from_lidar;
+  EgoState ego;
+  Route route;  // the command (and the centreline, where the loop has a route)
   std::vector<Box3D> gt_boxes;                 // ego frame, velocities in the ego frame
   std::optional<OccupancyVolume> gt_occupancy;  // in its own frame...
   SE3 ego_from_occupancy;                      // ...mapped into the ego frame by this
@@ -58,5 +62,7 @@ using PerceptionSourceFactory = std::function<std::unique_ptr<PerceptionSource>(
 Registry<PerceptionSourceFactory>& perceptionSourceRegistry();
 void registerBuiltinPerceptionSources();
 std::unique_ptr<PerceptionSource> makePerceptionSource(const std::string& name, const SourceOptions& options = {});
+// The registered names, built-ins included (for validating configs).
+std::vector<std::string> perceptionSourceNames();
 
 }  // namespace occloop

@@ -13,22 +13,9 @@
 
 #include "core/geometry/box.hpp"
 #include "core/grid/voxel_grid.hpp"
+#include "core/vehicle/ego_state.hpp"
 
 namespace occloop {
-
-// LEFT means a final lateral offset y >= 2 m, RIGHT y <= -2 m (the ST-P3 rule in a y-left frame).
-enum class Command { Left, Forward, Right };
-std::string_view toString(Command c);
-Command commandFromString(std::string_view name);  // "left" | "forward" | "right"
-// The ST-P3 ground-truth command from a trajectory's final lateral offset.
-Command commandFromFinalOffset(double final_y, double threshold_m = 2.0);
-
-struct EgoState {
-  double speed = 0.0;         // m/s, along +x
-  double acceleration = 0.0;  // m/s^2
-  double yaw_rate = 0.0;      // rad/s
-  std::optional<double> steering_angle;  // rad (front-wheel angle), where CAN data has it
-};
 
 // A plain float tensor handed to learned refiners untouched (e.g. a front-camera or BEV feature).
 struct FeatureMap {
@@ -61,6 +48,7 @@ struct PlanningInput {
   BevLayers bev;
   std::optional<FeatureMap> feature;
   std::vector<Box3D> boxes;  // obstacle boxes (ego frame) where the representation has them
+  std::vector<Eigen::Vector2d> route_centreline;  // ego frame; empty where the loop has no route
 
   // Throws std::invalid_argument naming the first non-finite field ("ego.speed", ...).
   void validate() const;

@@ -309,6 +309,11 @@ std::vector<CostTermSpec> defaultCostTerms() {
           {"lane_divider", 1.0, 100.0, {}}, {"comfort", 0.1, 100.0, {}}, {"progress", 0.5, 100.0, {}}};
 }
 
+std::vector<std::string> costTermNames() {
+  registerBuiltinCostTerms();
+  return costTermRegistry().names();
+}
+
 std::unique_ptr<CostTerm> makeCostTerm(const CostTermSpec& spec) {
   registerBuiltinCostTerms();
   return costTermRegistry().get(spec.name)(spec.params, spec.clamp);

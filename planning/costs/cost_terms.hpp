@@ -48,6 +48,8 @@ Registry<CostTermFactory>& costTermRegistry();
 void registerBuiltinCostTerms();
 
 // How a term enters the planner: name, weight, per-pose clamp and parameters.
+std::vector<std::string> costTermNames();  // built-ins included
+
 struct CostTermSpec {
   std::string name;
   double weight = 1.0;
@@ -56,6 +58,7 @@ struct CostTermSpec {
   template <class A>
   void visit(A& a) {
     a.required("name", name);
+    a.named("name", name, "cost term", costTermNames());
     a("weight", weight);
     a("clamp", clamp);
     a("params", params);
@@ -65,6 +68,7 @@ struct CostTermSpec {
 // The ST-P3 defaults: safety 1, headway 1, drivable (rule) 5, lane_divider 1, comfort 0.1, progress 0.5.
 std::vector<CostTermSpec> defaultCostTerms();
 
+// Throws std::invalid_argument for an unknown term or parameter (naming the term and the known ones).
 std::unique_ptr<CostTerm> makeCostTerm(const CostTermSpec& spec);
 
 }  // namespace occloop

@@ -11,15 +11,17 @@
 #include <memory>
 #include <vector>
 
+#include "core/vehicle/vehicle_params.hpp"
 #include "core/grid/voxel_grid.hpp"
 
 namespace occloop {
 
 // The ego box relative to the rear axle, heading +x.
+// The ego's rectangle for costs and metrics; defaults from the vehicle file (configs/vehicle).
 struct EgoFootprint {
-  double length = 4.084;
-  double width = 1.85;
-  double center_ahead_of_rear_axle = 1.44;  // LIDAR_TOP 0.94 m ahead + the metric's 0.5 m
+  double length = egoVehicle().length;
+  double width = egoVehicle().width;
+  double center_ahead_of_rear_axle = egoVehicle().center_ahead_of_rear_axle;
 
   template <class A>
   void visit(A& a) {

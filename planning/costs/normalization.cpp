@@ -100,4 +100,9 @@ std::unique_ptr<Normalization> makeNormalization(const std::string& name) {
   return normalizationRegistry().get(name)();
 }
 
+std::vector<std::string> normalizationNames() {
+  registerBuiltinNormalizations();
+  return normalizationRegistry().names();
+}
+
 }  // namespace occloop

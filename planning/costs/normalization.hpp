@@ -30,6 +30,7 @@ using NormalizationFactory = std::function<std::unique_ptr<Normalization>()>;
 Registry<NormalizationFactory>& normalizationRegistry();
 void registerBuiltinNormalizations();
 std::unique_ptr<Normalization> makeNormalization(const std::string& name);
+std::vector<std::string> normalizationNames();  // built-ins included
 
 // The occupied fraction of the reachable area used by "density" (exposed for tests and reports).
 double reachableOccupiedFraction(CostContext& ctx, const CandidateSet& candidates);

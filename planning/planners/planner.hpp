@@ -61,7 +61,7 @@ struct NormalizationSpec {
   std::vector<std::string> terms = {"safety"};
   template <class A>
   void visit(A& a) {
-    a.oneOf("strategy", strategy, {"none", "max", "density", "rank"});
+    a.named("strategy", strategy, "normalization", normalizationNames());
     a("terms", terms);
   }
 };

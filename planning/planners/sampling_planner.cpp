@@ -180,6 +180,38 @@ Params readParams(const YAML::Node& node, const std::string& source) {
   return p;
 }
 
+// What the schema cannot see: each cost term's own parameters (a misspelled one names the file and
+// the line of its entry) and the normalization's terms. Both are the user's errors.
+void checkSamplingParams(const SamplingPlannerParams& p, const YAML::Node& node, const std::string& source) {
+  const YAML::Node& root = node;  // const: lookups must not insert keys
+  const YAML::Node costs = root && root.IsMap() ? root["costs"] : YAML::Node();
+  for (std::size_t i = 0; i < p.costs.size(); ++i) {
+    try {
+      makeCostTerm(p.costs[i]);
+    } catch (const std::invalid_argument& e) {
+      YAML::Node at = root;
+      if (costs && costs.IsSequence() && i < costs.size()) {
+        const YAML::Node entry = costs[i];
+        at = entry.IsMap() && entry["params"] ? entry["params"] : entry;
+      }
+      throw ConfigError(yaml_detail::where(source, at) + "costs[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  for (const auto& t : p.normalization.terms) {
+    if (std::none_of(p.costs.begin(), p.costs.end(), [&](const auto& s) { return s.name == t; })) {
+      const YAML::Node at = root && root.IsMap() && root["normalization"] ? root["normalization"] : root;
+      throw ConfigError(yaml_detail::where(source, at) + "normalization.terms names '" + t +
+                        "', not a configured cost term");
+    }
+  }
+}
+
+SamplingPlannerParams readSamplingParams(const YAML::Node& node, const std::string& source, SamplingPlannerParams p = {}) {
+  if (node && !node.IsNull()) readYaml(node, source, p);
+  checkSamplingParams(p, node, source);
+  return p;
+}
+
 }  // namespace
 
 Registry<PlannerFactory>& plannerRegistry() {
@@ -190,12 +222,12 @@ Registry<PlannerFactory>& plannerRegistry() {
 void registerBuiltinPlanners() {
   auto& r = plannerRegistry();
   r.add("sampling", [](const YAML::Node& n, const std::string& src) {
-    return std::make_unique<SamplingPlanner>(readParams<SamplingPlannerParams>(n, src));
+    return std::make_unique<SamplingPlanner>(readSamplingParams(n, src));
   });
   r.add("ompl_curves", [](const YAML::Node& n, const std::string& src) {
-    SamplingPlannerParams p;
-    p.sampler.name = "ompl_curves";
-    if (n && !n.IsNull()) readYaml(n, src, p);
+    SamplingPlannerParams defaults;
+    defaults.sampler.name = "ompl_curves";
+    const SamplingPlannerParams p = readSamplingParams(n, src, defaults);
     if (p.sampler.name != "ompl_curves") {
       throw ConfigError(src + ": planner 'ompl_curves' uses sampler 'ompl_curves', not '" + p.sampler.name + "'");
     }

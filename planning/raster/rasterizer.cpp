@@ -331,4 +331,11 @@ std::unique_ptr<Rasterizer> makeRasterizer(const std::string& name, const Raster
   return rasterizerRegistry().get(name)(params);
 }
 
+std::vector<std::string> rasterizerNames() {
+  registerBuiltinRasterizers();
+  return rasterizerRegistry().names();
+}
+
+std::vector<std::string> rasterizerClassSubsets() { return {"vehicle_pedestrian", "vehicle", "all", "full"}; }
+
 }  // namespace occloop

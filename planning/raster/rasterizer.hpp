@@ -19,6 +19,9 @@
 
 namespace occloop {
 
+// The class subsets a rasterizer may be asked for (see RasterizerParams::classes).
+std::vector<std::string> rasterizerClassSubsets();
+
 struct RasterizerParams {
   int steps = 7;
   double dt = 0.5;
@@ -31,7 +34,7 @@ struct RasterizerParams {
   void visit(A& a) {
     a("steps", steps);
     a("dt", dt);
-    a.oneOf("classes", classes, {"vehicle_pedestrian", "vehicle", "all", "full"});
+    a.oneOf("classes", classes, rasterizerClassSubsets());
     a("z_min", z_min);
     a("z_max", z_max);
   }
@@ -49,6 +52,7 @@ using RasterizerFactory = std::function<std::unique_ptr<Rasterizer>(const Raster
 Registry<RasterizerFactory>& rasterizerRegistry();
 void registerBuiltinRasterizers();
 std::unique_ptr<Rasterizer> makeRasterizer(const std::string& name, const RasterizerParams& params = {});
+std::vector<std::string> rasterizerNames();  // built-ins included
 
 // Whether a nuScenes category counts as an obstacle for a box class subset.
 bool boxClassSelected(const std::string& category, const std::string& subset);

@@ -169,4 +169,9 @@ std::unique_ptr<Refiner> makeRefiner(const RefinerSpec& spec) {
   return refinerRegistry().get(spec.name)(spec);
 }
 
+std::vector<std::string> refinerNames() {
+  registerBuiltinRefiners();
+  return refinerRegistry().names();
+}
+
 }  // namespace occloop

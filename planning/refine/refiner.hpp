@@ -32,13 +32,15 @@ struct CeresRefinerParams {
   }
 };
 
+std::vector<std::string> refinerNames();  // the registered ones, built-ins included
+
 struct RefinerSpec {
   std::string name = "none";
   CeresRefinerParams ceres;
   std::string checkpoint;  // gru: the trained model
   template <class A>
   void visit(A& a) {
-    a("name", name);
+    a.named("name", name, "refiner", refinerNames());
     a("ceres", ceres);
     a("checkpoint", checkpoint);
   }

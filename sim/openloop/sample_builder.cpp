@@ -52,15 +52,15 @@ std::vector<std::string> splitScenes(const std::filesystem::path& dataroot, cons
   return scenes;
 }
 
-PlanningInput planningInputOf(const OpenLoopSample& s, const SceneEstimate& estimate, const Rasterizer& rasterizer,
-                              bool gt_endpoint_target) {
-  PlanningInput input;
-  input.ego = s.ego;
-  input.command = s.command;
-  if (gt_endpoint_target) input.target = Eigen::Vector2d(s.gt_future.points.back().x, s.gt_future.points.back().y);
-  input.bev = rasterizer.rasterize(estimate, BevGridSpec::stp3());
-  input.boxes = estimate.boxes;
-  return input;
+std::vector<nuscenes::Token> cutTokens(std::vector<nuscenes::Token> tokens, int max_samples, SampleCut cut) {
+  if (max_samples <= 0 || static_cast<int>(tokens.size()) <= max_samples) return tokens;
+  if (cut == SampleCut::First) {
+    tokens.resize(max_samples);
+    return tokens;
+  }
+  std::vector<nuscenes::Token> spread;
+  for (int i = 0; i < max_samples; ++i) spread.push_back(tokens[i * tokens.size() / max_samples]);
+  return spread;
 }
 
 namespace {
@@ -100,14 +100,14 @@ OpenLoopSample SampleBuilder::build(const Token& token) const {
   if (!past.empty()) {
     const double dt = now.t - past[0].t;
     const Eigen::Vector3d d = now.global_from_ego.translation() - past[0].global_from_ego.translation();
-    out.ego.speed = dt > 0 ? d.head<2>().norm() / dt : 0.0;
-    out.ego.yaw_rate = dt > 0 ? wrapAngle(now.global_from_ego.yaw() - past[0].global_from_ego.yaw()) / dt : 0.0;
+    o.ego.speed = dt > 0 ? d.head<2>().norm() / dt : 0.0;
+    o.ego.yaw_rate = dt > 0 ? wrapAngle(now.global_from_ego.yaw() - past[0].global_from_ego.yaw()) / dt : 0.0;
     if (past.size() >= 2) {
       const double dt2 = past[0].t - past[1].t;
       const double v_prev =
           dt2 > 0 ? (past[0].global_from_ego.translation() - past[1].global_from_ego.translation()).head<2>().norm() / dt2
-                  : out.ego.speed;
-      out.ego.acceleration = dt > 0 ? (out.ego.speed - v_prev) / dt : 0.0;
+                  : o.ego.speed;
+      o.ego.acceleration = dt > 0 ? (o.ego.speed - v_prev) / dt : 0.0;
     }
   }
   // CAN bus messages nearest the key frame (within 0.1 s) replace the pose-derived state.
@@ -123,14 +123,14 @@ OpenLoopSample SampleBuilder::build(const Token& token) const {
   };
   if (const auto p = can_pose_.find(o.scene); p != can_pose_.end()) {
     if (const nuscenes::CanBusPose* m = nearest(p->second)) {
-      out.ego.speed = m->vel[0];
-      out.ego.acceleration = m->accel[0];
-      out.ego.yaw_rate = m->rotation_rate[2];
+      o.ego.speed = m->vel[0];
+      o.ego.acceleration = m->accel[0];
+      o.ego.yaw_rate = m->rotation_rate[2];
       out.ego_from_can_bus = true;
     }
   }
   if (const auto st = can_steer_.find(o.scene); st != can_steer_.end()) {
-    if (const nuscenes::CanBusSteer* m = nearest(st->second)) out.ego.steering_angle = m->value;
+    if (const nuscenes::CanBusSteer* m = nearest(st->second)) o.ego.steering_angle = m->value;
   }
   // The future: poses in the current ego frame, boxes of each future key frame.
   cur = &s;
@@ -150,7 +150,7 @@ OpenLoopSample SampleBuilder::build(const Token& token) const {
     for (const Box3D& b : ds_.boxes(*cur, nuscenes::BoxFrame::Global)) boxes.push_back(b.transformed(ego_from_global));
     out.future_boxes.push_back(std::move(boxes));
   }
-  out.command = commandFromFinalOffset(out.gt_future.points.back().y);
+  o.route.command = commandFromFinalOffset(out.gt_future.points.back().y);
   if (const auto loc = location_of_scene_.find(o.scene); loc != location_of_scene_.end()) {
     if (const auto m = maps_.find(loc->second); m != maps_.end()) {
       o.map = rasterizeMap(m->second, o.global_from_ego, BevGridSpec::stp3());

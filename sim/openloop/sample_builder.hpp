@@ -15,9 +15,7 @@
 #include "core/formats/nuscenes/map_expansion.hpp"
 #include "core/formats/occupancy_io.hpp"
 #include "perception/sources/perception_source.hpp"
-#include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
-#include "planning/raster/rasterizer.hpp"
 
 namespace occloop {
 
@@ -45,21 +43,19 @@ struct SampleBuilderParams {
   }
 };
 
+// A log sample: the observation (with the ego state and the GT command the loop observes), and
+// what only the log knows: the expert's future and the future boxes the metrics score against.
 struct OpenLoopSample {
   Observation observation;
-  EgoState ego;
   bool ego_from_can_bus = false;  // the ego state's speed / acceleration / yaw rate came from CAN
-  Command command = Command::Forward;
   Trajectory gt_future;  // ego frame, t = 0.5 .. future * 0.5
   // GT boxes at each future key frame, in the ego frame of the current one.
   std::vector<std::vector<Box3D>> future_boxes;
 };
 
-// The planner's input for a sample and a scene estimate of it: ego state, command, the estimate
-// rasterized on the ST-P3 grid, its boxes (for exact box checks), and, with gt_endpoint_target, the
-// GT end point as the target (it leaks the answer).
-PlanningInput planningInputOf(const OpenLoopSample& sample, const SceneEstimate& estimate, const Rasterizer& rasterizer,
-                              bool gt_endpoint_target = false);
+// How a list of samples is cut to max_samples (> 0): its first samples, or samples spread evenly.
+enum class SampleCut { First, Spread };
+std::vector<nuscenes::Token> cutTokens(std::vector<nuscenes::Token> tokens, int max_samples, SampleCut cut);
 
 // The scene names of a named split in <dataroot>/splits.yaml ("all": empty, i.e. every scene).
 // A missing split is a ConfigError naming the file.

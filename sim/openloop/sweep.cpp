@@ -84,7 +84,7 @@ std::vector<SweepVariant> prepareSweep(const SweepConfig& cfg, const fs::path& c
   fs::path experiment_path = cfg.experiment;
   if (!experiment_path.is_absolute() && !fs::exists(experiment_path)) experiment_path = config_dir / experiment_path;
   const auto base = loadYamlFile<OpenLoopConfig>(experiment_path);
-  std::vector<OpenLoopRowConfig> rows;
+  std::vector<RowConfig> rows;
   for (const auto& row : base.rows) {
     if (cfg.rows.empty() || std::find(cfg.rows.begin(), cfg.rows.end(), rowLabel(row)) != cfg.rows.end()) {
       rows.push_back(row);
@@ -141,7 +141,7 @@ std::vector<SweepVariant> prepareSweep(const SweepConfig& cfg, const fs::path& c
     exp.report.compare.clear();
     exp.report.snapshots = 0;
     for (const auto& row : rows) {
-      fs::path planner_path = row.planner;
+      fs::path planner_path = row.pipeline.planner;
       if (!planner_path.is_absolute() && !fs::exists(planner_path)) planner_path = config_dir / planner_path;
       YAML::Node planner = YAML::Clone(parseYamlFile(planner_path));
       if (!planner["params"]) planner["params"] = YAML::Node(YAML::NodeType::Map);
@@ -150,8 +150,8 @@ std::vector<SweepVariant> prepareSweep(const SweepConfig& cfg, const fs::path& c
       const fs::path file = v.dir / ("planner_" + slugOf(rowLabel(row)) + ".yaml");
       saveYamlFile(planner, file);
       makePlanner(loadPlannerConfig(file));  // fails here, naming the file, if an override broke the schema
-      OpenLoopRowConfig r = row;
-      r.planner = fs::absolute(file).string();
+      RowConfig r = row;
+      r.pipeline.planner = fs::absolute(file).string();
       exp.rows.push_back(r);
     }
     v.experiment_file = v.dir / "experiment.yaml";

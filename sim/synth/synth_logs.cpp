@@ -10,6 +10,7 @@
 
 #include "core/classes/class_tables.hpp"
 #include "core/config/yaml_config.hpp"
+#include "core/vehicle/vehicle_params.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/formats/image_io.hpp"
 #include "core/formats/json_io.hpp"
@@ -34,8 +35,6 @@ using nuscenes::Token;
 
 namespace {
 
-// The ego's rear axle lies this far behind its body centre (the planner's footprint convention).
-constexpr double kRearAxleToCenter = 1.44;
 constexpr std::int64_t kEpochUs = 1'700'000'000'000'000;
 
 const std::vector<std::string> kAttributes = {"vehicle.moving",      "vehicle.stopped",
@@ -249,7 +248,8 @@ class SceneGenerator {
   // The ego's rear-axle pose from its SUMO state.
   static SE3 egoPose(const ActorState& ego) {
     const Eigen::Vector2d dir(std::cos(ego.yaw), std::sin(ego.yaw));
-    const Eigen::Vector2d rear = ego.center.head<2>() - kRearAxleToCenter * dir;
+    // The ego's rear axle lies behind its body centre by the vehicle file's offset.
+    const Eigen::Vector2d rear = ego.center.head<2>() - egoVehicle().center_ahead_of_rear_axle * dir;
     return SE3(quaternionFromYaw(ego.yaw), Eigen::Vector3d(rear.x(), rear.y(), 0.0));
   }
 

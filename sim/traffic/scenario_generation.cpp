@@ -6,6 +6,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "core/vehicle/vehicle_params.hpp"
 #include "sim/traffic/sumo_environment.hpp"
 
 namespace occloop {
@@ -99,8 +100,11 @@ std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerat
   const fs::path types_file = stem.string() + ".types.add.xml";
   std::ofstream(types_file) << types.str();
   const fs::path ego_file = stem.string() + ".ego.add.xml";
-  std::ofstream(ego_file) << "<additional>\n  <vType id=\"ego\" vClass=\"passenger\" length=\"4.084\" width=\"1.85\" "
-                             "height=\"1.56\" minGap=\"2.0\"/>\n</additional>\n";
+  const VehicleParams& ego = egoVehicle();
+  std::ofstream(ego_file) << fmt::format(
+      "<additional>\n  <vType id=\"ego\" vClass=\"passenger\" length=\"{}\" width=\"{}\" height=\"{}\" minGap=\"2.0\"/>\n"
+      "</additional>\n",
+      ego.length, ego.width, ego.height);
   out.push_back(ego_file);
   const fs::path vehicles = stem.string() + ".rou.xml";
   runTool(fmt::format("{} -n {} -a {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate "

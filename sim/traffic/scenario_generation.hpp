@@ -71,7 +71,7 @@ struct TripGenerationParams {
 void generateNet(const NetGenerationParams& params, const std::filesystem::path& net_file);
 // Runs randomTrips.py (and duarouter through it) for vehicles of the configured mix, and again for
 // pedestrians when asked. Returns the files to load, in order: <stem>.ego.add.xml (the ego's vType
-// "ego", 4.084 x 1.85 m), <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.
+// "ego", sized by configs/vehicle), <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.
 std::vector<std::filesystem::path> generateRoutes(const std::filesystem::path& net_file, const TripGenerationParams& params,
                                                   const std::filesystem::path& stem);
 

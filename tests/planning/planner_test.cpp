@@ -4,6 +4,7 @@
 
 #include "core/config/yaml_config.hpp"
 #include "tests/planning/planning_scenes.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace occloop {
 namespace {
@@ -76,12 +77,14 @@ TEST(SamplingPlanner, ConfigErrorsNameTheKey) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("p.yaml:1: key 'normalization.strategy'"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(makePlanner("sampling", parseYamlText("costs: [{name: safety, params: {radius: 1}}]\n", "q.yaml"), "q.yaml"),
-               std::invalid_argument);
+  // A misspelled cost-term parameter is the user's error, named by file and line.
+  OCCLOOP_EXPECT_THROW_WITH(
+      makePlanner("sampling", parseYamlText("costs: [{name: safety, params: {radius: 1}}]\n", "q.yaml"), "q.yaml"),
+      ConfigError, "q.yaml:1", "unknown parameter 'radius'", "margin_m");
   EXPECT_THROW(makePlanner("astar"), std::invalid_argument);
   // A normalization naming a term that is not configured is an error.
-  EXPECT_THROW(makePlanner("sampling", parseYamlText("costs: [{name: progress}]\n", "r.yaml"), "r.yaml"),
-               std::invalid_argument);
+  OCCLOOP_EXPECT_THROW_WITH(makePlanner("sampling", parseYamlText("costs: [{name: progress}]\n", "r.yaml"), "r.yaml"),
+                            ConfigError, "r.yaml:1", "normalization.terms names 'safety'");
 }
 
 TEST(SamplingPlanner, LatticeAndNormalizationsRunFromYaml) {

@@ -25,15 +25,15 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   cfg.export_dir = (dir / "export").string();
   const std::string planner = (testing::projectRoot() / "configs/planners/stp3.yaml").string();
   const auto row = [&](std::string name, std::string source, std::string rasterizer) {
-    OpenLoopRowConfig r;
+    RowConfig r;
     r.name = std::move(name);
-    r.source = std::move(source);
-    r.rasterizer = std::move(rasterizer);
-    r.planner = planner;
+    r.pipeline.source = std::move(source);
+    r.pipeline.rasterizer = std::move(rasterizer);
+    r.pipeline.planner = planner;
     return r;
   };
-  OpenLoopRowConfig noisy = row("Bbox GT", "gt_boxes", "boxes");
-  noisy.noise.drop = 1.0;  // every box dropped: the planner sees an empty road
+  RowConfig noisy = row("Bbox GT", "gt_boxes", "boxes");
+  noisy.pipeline.noise.drop = 1.0;  // every box dropped: the planner sees an empty road
   cfg.rows = {row("Bbox GT", "gt_boxes", "boxes"), row("Occupancy GT", "gt_occupancy", "occupancy"),
               row("Model", "no_such_model", "occupancy"), noisy};
   // The occupancy index of the whole set: train and val entries.
@@ -43,8 +43,8 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   EXPECT_EQ(rows[3].name, "Bbox GT - noisy GT (drop 100%)");
   EXPECT_EQ(rows[3].samples, 2);
   EXPECT_EQ(rows[0].samples, 2);
-  EXPECT_TRUE(std::isfinite(rows[0].l2[2]));
-  EXPECT_GE(rows[0].l2[2], rows[0].l2[0]);  // errors grow with the horizon
+  EXPECT_TRUE(std::isfinite(rows[0].l2.at[2].mean));
+  EXPECT_GE(rows[0].l2.at[2].mean, rows[0].l2.at[0].mean);  // errors grow with the horizon
   // Occupancy GT has the train scene's occupancy only (val is in the other index file).
   EXPECT_EQ(rows[1].samples, 1);
   EXPECT_TRUE(rows[1].has_occ_metric);
@@ -54,6 +54,11 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   EXPECT_EQ(std::count(jsonl.begin(), jsonl.end(), '\n'), 5);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.md"));
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "config.resolved.yaml"));
+  EXPECT_NE(testing::readText(dir / "out" / "run_info.yaml").find("sumo_version"), std::string::npos);
+  // Read from YAML, the unregistered source is an error naming the file, the key and the known names.
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlFile<OpenLoopConfig>(dir / "out" / "config.resolved.yaml"), ConfigError,
+                            "config.resolved.yaml:", "rows[2].source", "unknown perception source 'no_such_model'",
+                            "gt_occupancy");
   // The export holds what the metrics consumed.
   int exported = 0;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir / "export")) exported += e.path().extension() == ".npz";
@@ -66,10 +71,10 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   const auto again = runOpenLoop(cfg, dir / "data", dir / "out");
   EXPECT_EQ(testing::readText(dir / "out" / "results.jsonl"), jsonl);
   EXPECT_EQ(again[0].samples, 2);
-  EXPECT_DOUBLE_EQ(again[0].l2[2], rows[0].l2[2]);
+  EXPECT_DOUBLE_EQ(again[0].l2.at[2].mean, rows[0].l2.at[2].mean);
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "results.jsonl.stale"));
   // An edited row keeps its label but not its results: they move to results.jsonl.stale.
-  cfg.rows[0].classes = "all";
+  cfg.rows[0].pipeline.classes = "all";
   const auto edited = runOpenLoop(cfg, dir / "data", dir / "out");
   EXPECT_EQ(edited[0].samples, 2);
   const std::string stale = testing::readText(dir / "out" / "results.jsonl.stale");
@@ -96,19 +101,24 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   const OpenLoopSample a = can.build(can.tokens()[0]), b = poses.build(can.tokens()[0]);
   EXPECT_TRUE(a.ego_from_can_bus);
   EXPECT_FALSE(b.ego_from_can_bus);
-  EXPECT_NEAR(a.ego.speed, b.ego.speed, 1.5);
+  EXPECT_NEAR(a.observation.ego.speed, b.observation.ego.speed, 1.5);
   EXPECT_TRUE(a.observation.map.has_value());  // the map expansion, rasterized
 
   // A GT end point as the target is named in the label; the metric's classes can be vehicles only.
-  OpenLoopRowConfig target = row("Bbox GT", "gt_boxes", "boxes");
-  target.target = "gt_endpoint";
+  RowConfig target = row("Bbox GT", "gt_boxes", "boxes");
+  target.pipeline.target = "gt_endpoint";
   EXPECT_EQ(rowLabel(target), "Bbox GT - target: GT end point");
   cfg.rows = {row("Bbox GT", "gt_boxes", "boxes"), target};
   cfg.metric_classes = "vehicle";
   const auto vehicles = runOpenLoop(cfg, dir / "data", dir / "out_vehicles");
   ASSERT_EQ(vehicles.size(), 2u);
   EXPECT_EQ(vehicles[1].samples, 2);
-  EXPECT_LE(vehicles[1].l2[2], vehicles[0].l2[2] + 1e-9);  // knowing where to end helps
+  EXPECT_LE(vehicles[1].l2.at[2].mean, vehicles[0].l2.at[2].mean + 1e-9);  // knowing where to end helps
+  // The resolved config loads again and describes the same rows.
+  const auto resolved = loadYamlFile<OpenLoopConfig>(dir / "out_vehicles" / "config.resolved.yaml");
+  ASSERT_EQ(resolved.rows.size(), 2u);
+  EXPECT_EQ(rowLabel(resolved.rows[1]), vehicles[1].name);
+  EXPECT_EQ(resolved.metric_classes, "vehicle");
 
   // Predictions from files: the GT written as a detection results JSON and the GT occupancy index
   // read as predictions give the GT rows' numbers; a missing file makes its row missing.
@@ -127,20 +137,20 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
     results[sample.token.str()] = list;
   }
   testing::writeText(dir / "detections.json", nlohmann::json({{"meta", {{"use_lidar", true}}}, {"results", results}}).dump());
-  OpenLoopRowConfig pred_boxes = row("Bbox pred (file)", "pred_boxes", "boxes");
-  pred_boxes.source_options.path = (dir / "detections.json").string();
-  OpenLoopRowConfig pred_occ = row("Occupancy pred (file)", "pred_occupancy", "occupancy");
-  pred_occ.source_options.path = (dir / "data" / "occupancy/openocc_v1/occ_gt_train.json").string();
-  OpenLoopRowConfig absent = row("Occupancy pred (absent)", "pred_occupancy", "occupancy");
-  absent.source_options.path = (dir / "nothing.json").string();
+  RowConfig pred_boxes = row("Bbox pred (file)", "pred_boxes", "boxes");
+  pred_boxes.pipeline.source_options.path = (dir / "detections.json").string();
+  RowConfig pred_occ = row("Occupancy pred (file)", "pred_occupancy", "occupancy");
+  pred_occ.pipeline.source_options.path = (dir / "data" / "occupancy/openocc_v1/occ_gt_train.json").string();
+  RowConfig absent = row("Occupancy pred (absent)", "pred_occupancy", "occupancy");
+  absent.pipeline.source_options.path = (dir / "nothing.json").string();
   cfg.metric_classes = "vehicle_pedestrian";
   cfg.rows = {row("Bbox GT", "gt_boxes", "boxes"), pred_boxes, row("Occupancy GT", "gt_occupancy", "occupancy"), pred_occ, absent};
   const auto preds = runOpenLoop(cfg, dir / "data", dir / "out_preds");
   ASSERT_EQ(preds.size(), 5u);
   EXPECT_EQ(preds[1].samples, preds[0].samples);
-  EXPECT_NEAR(preds[1].l2[2], preds[0].l2[2], 1e-6);
+  EXPECT_NEAR(preds[1].l2.at[2].mean, preds[0].l2.at[2].mean, 1e-6);
   EXPECT_EQ(preds[3].samples, 1);
-  EXPECT_NEAR(preds[3].l2[2], preds[2].l2[2], 1e-9);
+  EXPECT_NEAR(preds[3].l2.at[2].mean, preds[2].l2.at[2].mean, 1e-9);
   EXPECT_EQ(preds[4].samples, 0);
   EXPECT_NE(preds[4].missing.find("nothing.json"), std::string::npos) << preds[4].missing;
 }

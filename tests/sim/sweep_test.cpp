@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/config/yaml_config.hpp"
+#include "perception/occnet/occnet_source.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -37,6 +38,7 @@ params:
 }
 
 TEST(Sweep, ExpandsTheGridAndTheListIntoRunnableVariants) {
+  registerOccNetSource();  // compare.yaml lists the OccNet row
   testing::TempDir dir;
   SweepConfig cfg;
   cfg.experiment = (testing::projectRoot() / "configs/experiments/compare.yaml").string();
@@ -49,10 +51,10 @@ TEST(Sweep, ExpandsTheGridAndTheListIntoRunnableVariants) {
   for (const auto& v : variants) {
     const auto exp = loadYamlFile<OpenLoopConfig>(v.experiment_file);
     ASSERT_EQ(exp.rows.size(), 2u);
-    EXPECT_EQ(exp.rows[1].classes, "full");
-    EXPECT_TRUE(std::filesystem::exists(exp.rows[0].planner));
+    EXPECT_EQ(exp.rows[1].pipeline.classes, "full");
+    EXPECT_TRUE(std::filesystem::exists(exp.rows[0].pipeline.planner));
   }
-  const YAML::Node p = parseYamlFile(loadYamlFile<OpenLoopConfig>(variants[3].experiment_file).rows[0].planner);
+  const YAML::Node p = parseYamlFile(loadYamlFile<OpenLoopConfig>(variants[3].experiment_file).rows[0].pipeline.planner);
   EXPECT_EQ(p["params"]["normalization"]["strategy"].as<std::string>(), "max");
   EXPECT_DOUBLE_EQ(p["params"]["costs"][0]["weight"].as<double>(), 2.0);
   // A key that breaks the planner's schema fails before anything runs, naming the file.

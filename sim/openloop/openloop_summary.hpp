@@ -1,0 +1,54 @@
+#pragma once
+// The open-loop summary: per row, each metric's mean at 1, 2 and 3 s with its 95% bootstrap
+// interval over scenes, from the lines of results.jsonl; summary.json and the markdown tables.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "sim/pipeline/bootstrap.hpp"
+
+namespace occloop {
+
+// One metric at the horizons 1, 2 and 3 s.
+struct HorizonMetric {
+  std::array<IntervalEstimate, 3> at{};
+  std::array<double, 3> means() const { return {at[0].mean, at[1].mean, at[2].mean}; }
+  std::array<std::array<double, 2>, 3> intervals() const { return {at[0].ci, at[1].ci, at[2].ci}; }
+};
+
+struct OpenLoopSummaryRow {
+  std::string name;
+  int samples = 0;
+  HorizonMetric l2, col, col_occ;            // stp3 convention: box GT and exact occupancy
+  HorizonMetric l2_uniad, col_uniad, col_any;  // uniad (the value at step 2T) and any (rotated box, any up to T)
+  // Collisions with obstacles that vehicle + pedestrian boxes leave out (occupancy minus boxes).
+  HorizonMetric col_invisible;
+  HorizonMetric col_occ_any;  // any collision up to T of the rotated box with the occupancy
+  // The fraction of samples whose expert path passes within 2 m of a box-invisible obstacle.
+  double exposed = std::nan("");
+  bool has_occ_metric = false;
+  std::string missing;  // why the row has no numbers
+};
+
+struct SummaryOptions {
+  int bootstrap = 1000;
+  std::uint64_t seed = 0;
+};
+
+// The summary of one row over the lines of results.jsonl whose sample is in `wanted` (a resumed
+// file may hold more, e.g. from a run with a larger max_samples). `missing` is the row's reason
+// when it has no line.
+OpenLoopSummaryRow summarizeRow(const std::string& label, const std::vector<nlohmann::json>& lines,
+                                const std::set<std::string>& wanted, const std::string& missing,
+                                const SummaryOptions& options);
+
+// summary.json: a list of rows with every metric, interval and the reason of missing rows.
+nlohmann::ordered_json summaryJson(const std::vector<OpenLoopSummaryRow>& rows);
+std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows);
+
+}  // namespace occloop

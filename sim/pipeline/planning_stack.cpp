@@ -1,0 +1,78 @@
+#include "sim/pipeline/planning_stack.hpp"
+
+#include "core/config/yaml_config.hpp"
+#include "planning/planners/planner_config.hpp"
+
+namespace occloop {
+
+PlanningInput planningInput(const Observation& observation, const SceneEstimate& estimate, const Rasterizer& rasterizer,
+                            const std::optional<Eigen::Vector2d>& target) {
+  PlanningInput input;
+  input.ego = observation.ego;
+  input.command = observation.route.command;
+  input.route_centreline = observation.route.centreline;
+  input.target = target;
+  input.bev = rasterizer.rasterize(estimate, BevGridSpec::stp3());
+  input.boxes = estimate.boxes;
+  return input;
+}
+
+PlanningStack::PlanningStack(const PipelineConfig& config) : config_(config) {
+  try {
+    planner_ = makePlanner(loadPlannerConfig(config_.planner));
+  } catch (const ConfigError&) {
+    throw;  // a malformed planner file is the user's error: stop and name it
+  } catch (const std::exception& e) {
+    missing_ = std::string("planner: ") + e.what();  // e.g. a refiner whose checkpoint has not been trained yet
+  }
+  RasterizerParams rp;
+  rp.classes = config_.classes;
+  rasterizer_ = makeRasterizer(config_.rasterizer, rp);
+  try {
+    source_ = makePerceptionSource(config_.source, config_.source_options);
+    if (config_.noise.active()) source_ = makeNoisySource(std::move(source_), config_.noise);
+  } catch (const std::invalid_argument& e) {  // e.g. a predictions file that is not there (yet)
+    source_.reset();
+    if (missing_.empty()) missing_ = e.what();
+  }
+}
+
+void PlanningStack::require() const {
+  if (!available()) throw std::invalid_argument("planning stack is not available: " + missing_);
+}
+
+SceneEstimate PlanningStack::estimate(const Observation& observation) const {
+  require();
+  return source_->estimate(observation);
+}
+
+PlanningInput PlanningStack::input(const Observation& observation, const SceneEstimate& estimate,
+                                   const std::optional<Eigen::Vector2d>& expert_endpoint) const {
+  std::optional<Eigen::Vector2d> target;
+  if (config_.targetsExpertEndpoint()) {
+    if (!expert_endpoint) throw std::invalid_argument("pipeline with target gt_endpoint: the loop gives no expert end point");
+    target = expert_endpoint;
+  }
+  return planningInput(observation, estimate, *rasterizer_, target);
+}
+
+const Planner& PlanningStack::planner() const {
+  require();
+  return *planner_;
+}
+
+Plan PlanningStack::plan(const PlanningInput& input) const {
+  require();
+  return planner_->plan(input);
+}
+
+PlanningStack::Step PlanningStack::run(const Observation& observation,
+                                       const std::optional<Eigen::Vector2d>& expert_endpoint) const {
+  Step step;
+  step.estimate = estimate(observation);
+  step.input = input(observation, step.estimate, expert_endpoint);
+  step.plan = plan(step.input);
+  return step;
+}
+
+}  // namespace occloop

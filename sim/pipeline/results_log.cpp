@@ -1,0 +1,58 @@
+#include "sim/pipeline/results_log.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/formats/file_io.hpp"
+#include "core/log/log.hpp"
+
+namespace occloop {
+
+ResultsLog::ResultsLog(const std::filesystem::path& path, std::map<std::string, std::string> fingerprints, std::string key)
+    : path_(path), fingerprints_(std::move(fingerprints)), key_(std::move(key)) {
+  load();
+  out_.open(path_, std::ios::app);
+  if (!out_) throw std::runtime_error(path_.string() + ": cannot open for appending");
+}
+
+void ResultsLog::load() {
+  if (!std::filesystem::exists(path_)) return;
+  std::ifstream in(path_);
+  std::string line, stale;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    // A line cut by an interruption, an edited row's or an older evaluation's: set aside (the file is
+    // rewritten without them, so the next line appended starts on a line of its own).
+    const bool parsed = !j.is_discarded() && j.is_object();
+    const auto fp = parsed ? fingerprints_.find(j.value("row", "")) : fingerprints_.end();
+    if (!parsed || fp == fingerprints_.end() || j.value("fp", "") != fp->second || !j.contains(key_) ||
+        !j[key_].is_string()) {
+      stale += line + "\n";
+      continue;
+    }
+    done_.insert({j["row"].get<std::string>(), j[key_].get<std::string>()});
+    lines_.push_back(j);
+  }
+  in.close();
+  if (stale.empty()) return;
+  log().warn("{}: {} lines cut by an interruption or from another row definition or evaluation version moved to {}.stale; recomputing",
+             path_.string(), std::count(stale.begin(), stale.end(), '\n'), path_.filename().string());
+  std::ofstream(std::filesystem::path(path_.string() + ".stale"), std::ios::app) << stale;
+  std::string kept;
+  for (const auto& j : lines_) kept += j.dump() + "\n";
+  writeFileAtomically(path_, kept);
+}
+
+void ResultsLog::append(nlohmann::json line) {
+  const std::string row = line.at("row").get<std::string>();
+  const auto fp = fingerprints_.find(row);
+  if (fp == fingerprints_.end()) throw std::invalid_argument("results log: no fingerprint for row '" + row + "'");
+  line["fp"] = fp->second;
+  out_ << line.dump() << "\n";
+  out_.flush();
+  done_.insert({row, line.at(key_).get<std::string>()});
+  lines_.push_back(std::move(line));
+}
+
+}  // namespace occloop

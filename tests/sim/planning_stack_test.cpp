@@ -1,0 +1,101 @@
+// PlanningStack: one pipeline, built from its config, from an observation to a plan.
+
+#include "sim/pipeline/planning_stack.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/config/yaml_config.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+Box3D carAhead(double x) {
+  Box3D b;
+  b.center = {x, 0.0, 0.8};
+  b.size = {4.5, 1.9, 1.6};
+  b.category = "vehicle.car";
+  b.velocity = Eigen::Vector3d::Zero();
+  return b;
+}
+
+Observation observationWithCarAhead(double speed) {
+  Observation o;
+  o.sample_token = "test";
+  o.ego.speed = speed;
+  o.route.command = Command::Forward;
+  o.route.centreline = {{0, 0}, {10, 0}, {20, 0}};
+  o.gt_boxes = {carAhead(14.0)};
+  return o;
+}
+
+PipelineConfig boxesPipeline() {
+  PipelineConfig p;
+  p.planner = (testing::projectRoot() / "configs/planners/stp3.yaml").string();
+  return p;
+}
+
+TEST(PlanningInput, ComesFromWhatTheLoopObserves) {
+  const Observation o = observationWithCarAhead(7.0);
+  SceneEstimate e;
+  e.boxes = o.gt_boxes;
+  const auto raster = makeRasterizer("boxes");
+  const PlanningInput in = planningInput(o, e, *raster, Eigen::Vector2d(20, 1));
+  EXPECT_DOUBLE_EQ(in.ego.speed, 7.0);
+  EXPECT_EQ(in.command, Command::Forward);
+  EXPECT_EQ(in.route_centreline.size(), 3u);
+  ASSERT_TRUE(in.target.has_value());
+  EXPECT_DOUBLE_EQ(in.target->y(), 1.0);
+  EXPECT_EQ(in.boxes.size(), 1u);
+  float occupied = 0;
+  for (float v : in.bev.obstacle) occupied += v;
+  EXPECT_GT(occupied, 10.f);  // the car, rasterized
+  EXPECT_FALSE(planningInput(o, e, *raster).target.has_value());
+}
+
+TEST(PlanningStack, RunsEstimateRasterizePlan) {
+  const PlanningStack stack(boxesPipeline());
+  ASSERT_TRUE(stack.available()) << stack.missing();
+  const PlanningStack::Step with_car = stack.run(observationWithCarAhead(8.0));
+  ASSERT_EQ(with_car.plan.trajectory.size(), 6u);
+  EXPECT_EQ(with_car.estimate.boxes.size(), 1u);
+  Observation empty = observationWithCarAhead(8.0);
+  empty.gt_boxes.clear();
+  const PlanningStack::Step free = stack.run(empty);
+  // The car 14 m ahead holds the plan back; without it the same stack drives further.
+  EXPECT_LT(with_car.plan.trajectory.points.back().x, free.plan.trajectory.points.back().x - 2.0);
+}
+
+TEST(PlanningStack, ExpertEndpointTargetOnlyWhenAsked) {
+  PipelineConfig p = boxesPipeline();
+  const Observation o = observationWithCarAhead(5.0);
+  EXPECT_FALSE(PlanningStack(p).run(o, Eigen::Vector2d(15, 0)).input.target.has_value());
+  p.target = "gt_endpoint";
+  const PlanningStack stack(p);
+  EXPECT_TRUE(stack.run(o, Eigen::Vector2d(15, 0)).input.target.has_value());
+  OCCLOOP_EXPECT_THROW_WITH(stack.run(o), std::invalid_argument, "gt_endpoint");
+}
+
+TEST(PlanningStack, KnownButUnavailablePartsLeaveItMissing) {
+  testing::TempDir dir;
+  PipelineConfig p = boxesPipeline();
+  p.source = "pred_boxes";
+  p.source_options.path = (dir / "absent.json").string();
+  const PlanningStack stack(p);
+  EXPECT_FALSE(stack.available());
+  EXPECT_NE(stack.missing().find("absent.json"), std::string::npos) << stack.missing();
+  OCCLOOP_EXPECT_THROW_WITH(stack.run(observationWithCarAhead(5.0)), std::invalid_argument, "not available");
+}
+
+TEST(PlanningStack, MalformedPlannerFileStopsWithFileAndLine) {
+  testing::TempDir dir;
+  testing::writeText(dir / "bad.yaml", "planner: sampling\nparams:\n  sampler: {name: stp3, stp3: {samples: 10}}\n");
+  PipelineConfig p = boxesPipeline();
+  p.planner = (dir / "bad.yaml").string();
+  OCCLOOP_EXPECT_THROW_WITH(PlanningStack{p}, ConfigError, "bad.yaml:3", "samples");
+  p.planner = (dir / "no_such_file.yaml").string();
+  OCCLOOP_EXPECT_THROW_WITH(PlanningStack{p}, ConfigError, "no_such_file.yaml");
+}
+
+}  // namespace
+}  // namespace occloop
