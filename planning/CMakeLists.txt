@@ -16,6 +16,8 @@ occloop_library(occloop_planning
     collision/box_collision.cpp
     viz/plan_render.cpp
     metrics/open_loop_metrics.cpp
+    control/kinematic_bicycle.cpp
+    control/controller.cpp
   PUBLIC
     occloop_core occloop_perception
   PRIVATE

@@ -47,6 +47,7 @@ occloop_test(occloop_planning_tests
     planning/cost_weight_learning_test.cpp
     planning/planner_config_test.cpp
     planning/open_loop_metrics_test.cpp
+    planning/controller_test.cpp
   LINK occloop_planning
 )
 

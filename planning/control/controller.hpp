@@ -1,0 +1,78 @@
+#pragma once
+// Controllers (a registry) move the ego along a planned trajectory for one simulation step, the
+// tracker and the propagation together as nuPlan's EgoController does:
+//   lqr_pid           LQR on the lateral error model (lateral error, heading error, steering) with
+//                     steering-rate input, PID on speed, both feeding the kinematic bicycle (default)
+//   pure_pursuit      a look-ahead point on the reference steers, PID on speed, bicycle model
+//   perfect_tracking  the ego is put on the reference at t + dt (ablations: no tracking error)
+// A reference is a timed trajectory in a fixed frame whose first point is the ego at the time the
+// plan was made (TrajectoryPoint::t absolute, increasing).
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "core/registry/registry.hpp"
+#include "planning/control/kinematic_bicycle.hpp"
+#include "planning/core/trajectory.hpp"
+
+namespace occloop {
+
+// The reference at time t: linear in x, y and speed, heading along the shortest turn; clamped to
+// the first and last points. Throws std::invalid_argument for an empty reference.
+TrajectoryPoint interpolateReference(const Trajectory& reference, double t);
+// The reference's curvature near time t (heading change over arc length between neighbours).
+double referenceCurvature(const Trajectory& reference, double t);
+
+struct ControllerParams {
+  // lqr_pid: the weights of nuPlan's lateral LQR (lateral error 1, heading error 10, steering 0;
+  // steering rate 1) over a horizon of `lqr_horizon` steps of `lqr_dt`.
+  double q_lateral = 1.0, q_heading = 10.0, q_steering = 0.0, r_steering_rate = 1.0;
+  double lqr_dt = 0.1;
+  int lqr_horizon = 10;
+  // Longitudinal PID on the speed error at `speed_lookahead_s` ahead, plus the reference's acceleration.
+  double kp_speed = 1.0, ki_speed = 0.05, kd_speed = 0.0;
+  double speed_lookahead_s = 0.2;
+  double stopping_speed = 0.2;  // below it and a reference at rest: brake with `stopping_gain`
+  double stopping_gain = 0.5;
+  // pure_pursuit: look-ahead distance max(min, gain * speed).
+  double lookahead_min_m = 3.0, lookahead_gain_s = 0.8;
+  BicycleModelParams model;
+  template <class A>
+  void visit(A& a) {
+    a("q_lateral", q_lateral);
+    a("q_heading", q_heading);
+    a("q_steering", q_steering);
+    a("r_steering_rate", r_steering_rate);
+    a("lqr_dt", lqr_dt);
+    a("lqr_horizon", lqr_horizon);
+    a("kp_speed", kp_speed);
+    a("ki_speed", ki_speed);
+    a("kd_speed", kd_speed);
+    a("speed_lookahead_s", speed_lookahead_s);
+    a("stopping_speed", stopping_speed);
+    a("stopping_gain", stopping_gain);
+    a("lookahead_min_m", lookahead_min_m);
+    a("lookahead_gain_s", lookahead_gain_s);
+    a("model", model);
+  }
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  // Forgets integrator state (a new episode).
+  virtual void reset() {}
+  // The ego's state at time t + dt, tracking `reference` from `state` at time t.
+  virtual BicycleState step(const BicycleState& state, const Trajectory& reference, double t, double dt) = 0;
+};
+
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerParams&, const VehicleParams&)>;
+Registry<ControllerFactory>& controllerRegistry();
+void registerBuiltinControllers();
+std::vector<std::string> controllerNames();  // built-ins included
+std::unique_ptr<Controller> makeController(const std::string& name, const ControllerParams& params = {},
+                                           const VehicleParams& vehicle = egoVehicle());
+
+}  // namespace occloop
