@@ -3,6 +3,7 @@ occloop_library(occloop_core
     geometry/transform.cpp
     geometry/box.cpp
     geometry/camera.cpp
+    geometry/polyline.cpp
     grid/voxel_grid.cpp
     grid/occupancy_volume.cpp
     classes/class_tables.cpp

@@ -1,8 +1,9 @@
-# Simulation, in three libraries (nuPlan calls both loops "simulation"):
+# Simulation, in four libraries (nuPlan calls both loops "simulation"):
 #   occloop_pipeline  the row config, PlanningStack, results log, bootstrap, child processes, run info
 #   occloop_openloop  log replay: samples from nuScenes-layout logs, the open-loop experiment, sweeps
 #   occloop_sim       SUMO traffic, the synthetic world, sensors and the log writer (links SUMO)
-# The two loops share the pipeline; only occloop_sim (and later the closed loop) links SUMO.
+#   occloop_closedloop scenarios, the closed-loop runner, its metrics and score (through occloop_sim)
+# The two loops share the pipeline; only occloop_sim and occloop_closedloop link SUMO.
 
 # Build facts for run_info.yaml: versions at configure time, the git commit at build time.
 execute_process(COMMAND sumo --version OUTPUT_VARIABLE sumo_version_text ERROR_QUIET)
@@ -58,6 +59,8 @@ occloop_library(occloop_sim
     world/world.cpp
     world/actor_shapes.cpp
     world/voxelizer.cpp
+    world/world_map.cpp
+    world/observe.cpp
     sensors/sensor_rig.cpp
     sensors/ray_caster.cpp
     sensors/lidar_sim.cpp
@@ -68,4 +71,14 @@ occloop_library(occloop_sim
     occloop_core occloop_perception nlohmann_json::nlohmann_json
   PRIVATE
     SUMO::libsumocpp TBB::tbb pugixml::pugixml
+)
+
+# The closed loop: scenarios, the runner (observe -> plan -> control -> SUMO), metrics and score.
+occloop_library(occloop_closedloop
+  SOURCES
+    closedloop/scenario.cpp
+    closedloop/closed_loop_metrics.cpp
+    closedloop/closed_loop_runner.cpp
+  PUBLIC
+    occloop_pipeline occloop_sim
 )

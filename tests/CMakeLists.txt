@@ -79,3 +79,8 @@ occloop_test(occloop_apps_tests
 )
 target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")
 add_dependencies(occloop_apps_tests occloop)
+
+occloop_test(occloop_closedloop_tests
+  SOURCES sim/closedloop_test.cpp
+  LINK occloop_closedloop
+)

@@ -1,5 +1,7 @@
 #include "planning/control/controller.hpp"
 
+#include "core/geometry/polyline.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -11,50 +13,15 @@ namespace {
 
 double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 
-// Where a point lies along the reference polyline: arc length, the nearest point and the heading
-// of its segment.
-struct PathPoint {
-  double s = 0.0;
-  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
-  double yaw = 0.0;
-};
-
-std::vector<double> arcLengths(const Trajectory& ref) {
-  std::vector<double> s(ref.size(), 0.0);
-  for (std::size_t k = 1; k < ref.size(); ++k) s[k] = s[k - 1] + (ref.xy(k) - ref.xy(k - 1)).norm();
-  return s;
-}
-
-PathPoint project(const Trajectory& ref, const Eigen::Vector2d& p) {
-  const std::vector<double> s = arcLengths(ref);
-  PathPoint best{0.0, ref.xy(0), ref.points[0].yaw};
-  double best_d = (p - ref.xy(0)).squaredNorm();
-  for (std::size_t k = 1; k < ref.size(); ++k) {
-    const Eigen::Vector2d a = ref.xy(k - 1), d = ref.xy(k) - a;
-    const double len2 = d.squaredNorm();
-    if (len2 < 1e-12) continue;
-    const double u = std::clamp((p - a).dot(d) / len2, 0.0, 1.0);
-    const Eigen::Vector2d q = a + u * d;
-    const double dist = (p - q).squaredNorm();
-    if (dist < best_d) {
-      best_d = dist;
-      best = {s[k - 1] + u * std::sqrt(len2), q, std::atan2(d.y(), d.x())};
-    }
+std::vector<Eigen::Vector2d> pathOf(const Trajectory& ref) {
+  std::vector<Eigen::Vector2d> line;
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    if (line.empty() || (line.back() - ref.xy(k)).norm() > 1e-9) line.push_back(ref.xy(k));
   }
-  return best;
-}
-
-// The point at arc length `s` (beyond the end: straight on along the last segment).
-PathPoint atArcLength(const Trajectory& ref, double target) {
-  const std::vector<double> s = arcLengths(ref);
-  for (std::size_t k = 1; k < ref.size(); ++k) {
-    if (s[k] < target && k + 1 < ref.size()) continue;
-    const Eigen::Vector2d a = ref.xy(k - 1), d = ref.xy(k) - a;
-    const double len = std::max(1e-9, d.norm());
-    const double u = (target - s[k - 1]) / len;  // > 1 past the end
-    return {target, a + u * d, std::atan2(d.y(), d.x())};
+  if (line.size() == 1) {  // a reference at rest: a short stub along its heading
+    line.push_back(line[0] + 1e-3 * Eigen::Vector2d(std::cos(ref.points[0].yaw), std::sin(ref.points[0].yaw)));
   }
-  return {target, ref.xy(0), ref.points[0].yaw};
+  return line;
 }
 
 // Longitudinal PID on the speed error, with the reference's own acceleration as feed-forward.
@@ -102,12 +69,12 @@ class LqrPidController : public Controller {
 
  private:
   double steering(const BicycleState& s, const Trajectory& ref, double dt) const {
-    const PathPoint q = project(ref, {s.x, s.y});
-    const Eigen::Vector2d normal(-std::sin(q.yaw), std::cos(q.yaw));
-    const double e_lat = (Eigen::Vector2d(s.x, s.y) - q.xy).dot(normal);
-    const double e_head = wrap(s.yaw - q.yaw);
+    const std::vector<Eigen::Vector2d> path = pathOf(ref);
+    const PolylinePoint q = projectOntoPolyline(path, {s.x, s.y});
+    const double e_lat = q.lateral;
+    const double e_head = wrap(s.yaw - q.heading);
     const double wheelbase = model_.vehicle().wheelbase;
-    const double t_near = nearestTime(ref, q.s);
+    const double t_near = nearestTime(ref, path, q.s);
     const double feed_forward = std::atan(wheelbase * referenceCurvature(ref, t_near));
     const double v = std::max(s.speed, 0.5);  // the error model degenerates at rest
     const double h = p_.lqr_dt;
@@ -127,15 +94,20 @@ class LqrPidController : public Controller {
     return s.steering + rate * dt;
   }
 
-  static double nearestTime(const Trajectory& ref, double s_target) {
-    const std::vector<double> s = arcLengths(ref);
-    for (std::size_t k = 1; k < ref.size(); ++k) {
-      if (s[k] >= s_target) {
-        const double u = s[k] > s[k - 1] ? (s_target - s[k - 1]) / (s[k] - s[k - 1]) : 0.0;
-        return ref.points[k - 1].t + u * (ref.points[k].t - ref.points[k - 1].t);
+  // The reference's time where its path reaches arc length s (the path drops repeated points, so
+  // its vertices are matched back to the reference's by position).
+  static double nearestTime(const Trajectory& ref, const std::vector<Eigen::Vector2d>& path, double s_target) {
+    const PolylinePoint at = pointAtArcLength(path, s_target);
+    std::size_t best = 0;
+    double best_d = INFINITY;
+    for (std::size_t k = 0; k < ref.size(); ++k) {
+      const double d = (ref.xy(k) - at.xy).squaredNorm();
+      if (d < best_d) {
+        best_d = d;
+        best = k;
       }
     }
-    return ref.points.back().t;
+    return ref.points[best].t;
   }
 
   ControllerParams p_;
@@ -150,8 +122,9 @@ class PurePursuitController : public Controller {
   void reset() override { pid_.reset(); }
   BicycleState step(const BicycleState& s, const Trajectory& ref, double t, double dt) override {
     const double lookahead = std::max(p_.lookahead_min_m, p_.lookahead_gain_s * s.speed);
-    const PathPoint here = project(ref, {s.x, s.y});
-    const PathPoint target = atArcLength(ref, here.s + lookahead);
+    const std::vector<Eigen::Vector2d> path = pathOf(ref);
+    const PolylinePoint here = projectOntoPolyline(path, {s.x, s.y});
+    const PolylinePoint target = pointAtArcLength(path, here.s + lookahead);
     const Eigen::Vector2d d = target.xy - Eigen::Vector2d(s.x, s.y);
     const double alpha = wrap(std::atan2(d.y(), d.x()) - s.yaw);
     BicycleCommand u;

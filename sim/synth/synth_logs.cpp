@@ -27,7 +27,9 @@
 #include "sim/sensors/lidar_sim.hpp"
 #include "sim/sensors/sensor_rig.hpp"
 #include "sim/world/actor_shapes.hpp"
+#include "sim/world/observe.hpp"
 #include "sim/world/voxelizer.hpp"
+#include "sim/world/world_map.hpp"
 
 namespace occloop {
 namespace fs = std::filesystem;
@@ -75,55 +77,6 @@ std::string attributeOf(const ActorShape& s, double speed) {
   if (s.category.rfind("human.pedestrian", 0) == 0) return speed > 0.3 ? "pedestrian.moving" : "pedestrian.standing";
   if (s.category == "vehicle.bicycle" || s.category == "vehicle.motorcycle") return "cycle.with_rider";
   return speed > 0.5 ? "vehicle.moving" : "vehicle.stopped";
-}
-
-// The map expansion of a town: drivable areas (junctions and carriageways), lanes, walkways, dividers.
-nuscenes::MapExpansion mapExpansionOf(const SumoNet& net, const World& world) {
-  nuscenes::MapExpansion m;
-  m.version = "1.3";
-  int id = 0;
-  auto polygonOf = [&](const std::vector<Eigen::Vector2d>& exterior) {
-    const std::string token = "polygon-" + std::to_string(id++);
-    m.polygons[token] = {token, exterior, {}};
-    return token;
-  };
-  auto strip = [](const std::vector<Eigen::Vector2d>& line, double width) {
-    std::vector<Eigen::Vector2d> left, right;
-    for (std::size_t k = 0; k < line.size(); ++k) {
-      const Eigen::Vector2d d = (k + 1 < line.size() ? line[k + 1] - line[k] : line[k] - line[k - 1]).normalized();
-      const Eigen::Vector2d n(-d.y(), d.x());
-      left.push_back(line[k] + 0.5 * width * n);
-      right.push_back(line[k] - 0.5 * width * n);
-    }
-    std::reverse(right.begin(), right.end());
-    left.insert(left.end(), right.begin(), right.end());
-    return left;
-  };
-  nuscenes::MapRecord drivable{"drivable-area", {}, "", {}, {}};
-  for (const auto& j : net.junctions) {
-    if (j.shape.size() >= 3) drivable.polygon_tokens.push_back(polygonOf(j.shape));
-  }
-  for (const auto& e : net.edges) {
-    if (!e.isNormal()) continue;
-    for (const auto& l : e.lanes) {
-      const std::string poly = polygonOf(strip(l.shape, l.width));
-      if (l.pedestrian_only) {
-        m.layers["walkway"].push_back({"walkway-" + l.id, {poly}, "", {}, {}});
-      } else {
-        drivable.polygon_tokens.push_back(poly);
-        m.layers["lane"].push_back({"lane-" + l.id, {poly}, "", {{"lane_type", "CAR"}},
-                                    {{"from_edge_line_token", "null"}, {"to_edge_line_token", "null"},
-                                     {"left_lane_divider_segments", "[]"}, {"right_lane_divider_segments", "[]"}}});
-      }
-    }
-  }
-  m.layers["drivable_area"].push_back(drivable);
-  for (std::size_t k = 0; k < world.lane_dividers.size(); ++k) {
-    const std::string line = "line-" + std::to_string(k);
-    m.lines[line] = {line, world.lane_dividers[k]};
-    m.layers["lane_divider"].push_back({"lane-divider-" + std::to_string(k), {}, line, {}, {{"lane_divider_segments", "[]"}}});
-  }
-  return m;
 }
 
 // The semantic prior PNG of the map table: drivable area at 0.1 m per pixel (255 drivable).
@@ -337,32 +290,14 @@ class SceneGenerator {
   void frame(TrafficSim& sim, const SE3& world_from_ego, const SE3& ego_from_lidar, std::int64_t ts, bool key) {
     const SE3 world_from_lidar = world_from_ego * ego_from_lidar;
     // The scene the sensors see: the static world and every actor but the ego.
-    std::vector<ActorShape> shapes;
+    const std::vector<ActorShape> shapes = sceneShapes(world_, sim.actors(), sim.time(), "ego");
     std::vector<WorldPart> parts = static_parts_;
     std::vector<std::string> owner = static_owner_;
-    std::vector<ActorState> actors = sim.actors();
-    for (const Walker& w : world_.walkers) {
-      ActorState a;
-      a.id = w.id;
-      a.kind = ActorKind::Person;
-      a.vehicle_class = "pedestrian";
-      Eigen::Vector2d p, v;
-      w.poseAt(sim.time(), p, a.yaw, v);
-      a.center = Eigen::Vector3d(p.x(), p.y(), 0);
-      a.speed = v.norm();
-      a.length = 0.3;
-      a.width = 0.5;
-      a.height = 1.75;
-      actors.push_back(a);
-    }
-    for (const auto& a : actors) {
-      if (a.id == "ego") continue;
-      ActorShape s = actorShape(a);
+    for (const auto& s : shapes) {
       for (const auto& p : s.parts) {
         parts.push_back(p);
-        owner.push_back(a.id);
+        owner.push_back(s.id);
       }
-      shapes.push_back(std::move(s));
     }
     const RayScene scene(parts, &world_.ground);
     const LidarSweep sweep = simulateLidar(scene, rig_.lidar, world_from_lidar, seed_ * 7919ULL + static_cast<std::uint64_t>(ts));

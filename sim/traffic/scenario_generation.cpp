@@ -69,10 +69,7 @@ void generateNet(const NetGenerationParams& p, const fs::path& net_file) {
   runTool(cmd, net_file.string() + ".log", "netgenerate");
 }
 
-std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerationParams& p, const fs::path& stem) {
-  if (!fs::exists(net_file)) throw std::runtime_error("generateRoutes: net not found: " + net_file.string());
-  const std::string python = "python3 " + quote(sumoTool("randomTrips.py").string());
-  std::vector<fs::path> out;
+VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, const fs::path& stem) {
   // Vehicle types: dimensions per type (SUMO's length and width cover the full extent).
   struct TypeDims {
     const char* vclass;
@@ -84,28 +81,58 @@ std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerat
       {"trailer", {"trailer", 14.0, 2.55, 3.6}},    {"trailer_overhang", {"trailer", 12.5, 2.5, 2.2}},
       {"construction_crane", {"truck", 10.5, 2.5, 3.2}}, {"motorcycle", {"motorcycle", 2.2, 0.9, 1.4}},
       {"bicycle", {"bicycle", 1.8, 0.65, 1.7}}};
-  std::ostringstream types;
+  // Types with a probability form the distribution "mix"; those without stand alone (scripted
+  // actors' types that random traffic does not draw).
+  std::ostringstream types, standalone;
   types << "<additional>\n  <vTypeDistribution id=\"mix\">\n";
-  for (const auto& [name, prob] : p.vehicle_mix) {
+  standalone << "<additional>\n";
+  bool any_drawn = false, any_standalone = false;
+  for (const auto& [name, prob] : mix) {
     auto it = dims.find(name);
     if (it == dims.end()) {
       std::string known;
       for (const auto& [n, d] : dims) known += (known.empty() ? "" : ", ") + n;
       throw std::invalid_argument("vehicle_mix: unknown vehicle type '" + name + "' (known: " + known + ")");
     }
-    types << fmt::format("    <vType id=\"{}\" vClass=\"{}\" length=\"{}\" width=\"{}\" height=\"{}\" probability=\"{}\"/>\n",
-                         name, it->second.vclass, it->second.length, it->second.width, it->second.height, prob);
+    const TypeDims& d = it->second;
+    if (prob > 0) {
+      types << fmt::format("    <vType id=\"{}\" vClass=\"{}\" length=\"{}\" width=\"{}\" height=\"{}\" probability=\"{}\"/>\n",
+                           name, d.vclass, d.length, d.width, d.height, prob);
+      any_drawn = true;
+    } else {
+      standalone << fmt::format("  <vType id=\"{}\" vClass=\"{}\" length=\"{}\" width=\"{}\" height=\"{}\"/>\n", name,
+                                d.vclass, d.length, d.width, d.height);
+      any_standalone = true;
+    }
   }
   types << "  </vTypeDistribution>\n</additional>\n";
-  const fs::path types_file = stem.string() + ".types.add.xml";
-  std::ofstream(types_file) << types.str();
+  standalone << "</additional>\n";
+  VehicleTypeFiles files;
+  if (any_drawn) {
+    files.types = stem.string() + ".types.add.xml";
+    std::ofstream(files.types) << types.str();
+  }
+  if (any_standalone) {
+    files.standalone = stem.string() + ".standalone.add.xml";
+    std::ofstream(files.standalone) << standalone.str();
+  }
   const fs::path ego_file = stem.string() + ".ego.add.xml";
   const VehicleParams& ego = egoVehicle();
   std::ofstream(ego_file) << fmt::format(
       "<additional>\n  <vType id=\"ego\" vClass=\"passenger\" length=\"{}\" width=\"{}\" height=\"{}\" minGap=\"2.0\"/>\n"
       "</additional>\n",
       ego.length, ego.width, ego.height);
-  out.push_back(ego_file);
+  files.ego = ego_file;
+  return files;
+}
+
+std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerationParams& p, const fs::path& stem) {
+  if (!fs::exists(net_file)) throw std::runtime_error("generateRoutes: net not found: " + net_file.string());
+  const std::string python = "python3 " + quote(sumoTool("randomTrips.py").string());
+  const VehicleTypeFiles type_files = writeVehicleTypes(p.vehicle_mix, stem);
+  if (type_files.types.empty()) throw std::invalid_argument("generateRoutes: vehicle_mix gives no type a probability");
+  const fs::path& types_file = type_files.types;
+  std::vector<fs::path> out = {type_files.ego};
   const fs::path vehicles = stem.string() + ".rou.xml";
   runTool(fmt::format("{} -n {} -a {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate "
                       "--trip-attributes {}",

@@ -69,6 +69,16 @@ struct TripGenerationParams {
 
 // Runs netgenerate; throws std::runtime_error with the tool's output when it fails.
 void generateNet(const NetGenerationParams& params, const std::filesystem::path& net_file);
+// The vehicle types of a mix: <stem>.types.add.xml, a vTypeDistribution "mix" of the types with a
+// probability (each type addressable by its id too); <stem>.standalone.add.xml, the types given
+// probability 0 as plain vTypes (scripted actors' types random traffic does not draw); and the
+// ego's type as <stem>.ego.add.xml (sized by configs/vehicle). A file with no type is not written
+// (its path stays empty). Throws std::invalid_argument for an unknown type.
+struct VehicleTypeFiles {
+  std::filesystem::path types, standalone, ego;
+};
+VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, const std::filesystem::path& stem);
+
 // Runs randomTrips.py (and duarouter through it) for vehicles of the configured mix, and again for
 // pedestrians when asked. Returns the files to load, in order: <stem>.ego.add.xml (the ego's vType
 // "ego", sized by configs/vehicle), <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.

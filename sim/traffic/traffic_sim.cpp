@@ -1,5 +1,6 @@
 #include "sim/traffic/traffic_sim.hpp"
 
+#include <fmt/format.h>
 #include <libsumo/libsumo.h>
 
 #include <algorithm>
@@ -187,12 +188,42 @@ void TrafficSim::addEgo(const std::string& id, const std::vector<std::string>& r
   }
 }
 
-void TrafficSim::moveVehicle(const std::string& id, const Eigen::Vector2d& center, double yaw, double speed) {
+void TrafficSim::addVehicle(const VehicleSpawn& v) {
+  try {
+    const std::string route = v.id + "_route";
+    libsumo::Route::add(route, v.route_edges);
+    libsumo::Vehicle::add(v.id, route, v.type_id, fmt::format("{}", v.depart), std::to_string(v.lane),
+                          fmt::format("{}", v.position), fmt::format("{}", v.speed));
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: cannot add vehicle '" + v.id + "': " + e.what());
+  }
+}
+
+void TrafficSim::holdSpeed(const std::string& id, double speed) {
+  try {
+    libsumo::Vehicle::setSpeed(id, std::max(0.0, speed));
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: cannot hold '" + id + "': " + e.what());
+  }
+}
+
+void TrafficSim::setExternal(const std::string& id) {
+  try {
+    libsumo::Vehicle::setSpeedMode(id, 0);
+    libsumo::Vehicle::setLaneChangeMode(id, 0);
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: cannot take over '" + id + "': " + e.what());
+  }
+}
+
+void TrafficSim::moveVehicle(const std::string& id, const Eigen::Vector2d& center, double yaw, double speed,
+                             bool keep_route) {
   try {
     const double length = libsumo::Vehicle::getLength(id);
     const Eigen::Vector2d front = center + 0.5 * length * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
-    // keepRoute 2: exactly this position, also off the road.
-    libsumo::Vehicle::moveToXY(id, "", -1, front.x(), front.y(), sumoAngleFromYaw(yaw), 2);
+    // keepRoute bit1: exactly this position, also off the road; bit0: mapped onto the vehicle's
+    // own route (so that SUMO's route progress and next-TLS queries follow it).
+    libsumo::Vehicle::moveToXY(id, "", -1, front.x(), front.y(), sumoAngleFromYaw(yaw), keep_route ? 3 : 2);
     libsumo::Vehicle::setSpeed(id, std::max(0.0, speed));
   } catch (const libsumo::TraCIException& e) {
     throw std::runtime_error("TrafficSim: cannot move '" + id + "': " + e.what());

@@ -96,9 +96,28 @@ class TrafficSim {
   // set, SUMO neither drives it nor keeps its speed safe: moveEgo places it every step.
   void addEgo(const std::string& id, const std::vector<std::string>& route_edges, const std::string& type_id,
               bool external = true);
+  // A vehicle of a loaded type on a route of edges, departing at `depart` (s, >= now) on lane
+  // `lane` at `position` (m from the lane start) with `speed`. Throws std::runtime_error naming the
+  // vehicle and SUMO's reason.
+  struct VehicleSpawn {
+    std::string id, type_id;
+    std::vector<std::string> route_edges;
+    double depart = 0.0, position = 0.0, speed = 0.0;
+    int lane = 0;
+  };
+  void addVehicle(const VehicleSpawn& spawn);
+  // Holds a vehicle at `speed` from now on (0: it stops where it is and stays; SUMO's drivers
+  // behind it brake or change lanes).
+  void holdSpeed(const std::string& id, double speed);
+  // Hands a vehicle (in the simulation) to the caller: SUMO no longer drives it or keeps its speed
+  // safe; moveVehicle places it every step.
+  void setExternal(const std::string& id);
+
   // Places a vehicle with its body centre at `center` (world frame) heading `yaw`; effective at
-  // the next step (moveToXY semantics), anywhere, also off the road.
-  void moveVehicle(const std::string& id, const Eigen::Vector2d& center, double yaw, double speed);
+  // the next step (moveToXY semantics), anywhere, also off the road. With `keep_route` the
+  // position is matched onto the vehicle's route (the ego: route progress and traffic lights).
+  void moveVehicle(const std::string& id, const Eigen::Vector2d& center, double yaw, double speed,
+                   bool keep_route = false);
 
  private:
   TrafficSim(TrafficSimParams params) : params_(std::move(params)) {}

@@ -1,0 +1,15 @@
+# A flatbed truck parked at an angle beside a straight road, its rear towards the road: the pipes it
+# carries stick out 3 m past its rear (at 1.0-1.5 m) and reach half a metre into the ego's path,
+# while its annotated box (cab and bed) stays off the carriageway. A planner that knows only boxes
+# drives on in its lane into the pipes; one that sees the exact occupancy stops or swerves.
+name: protruding_load
+seed: 5
+duration: 20
+net: {generate: {kind: grid, grid_number: 2, grid_length: 300, lanes: 1, sidewalks: false, crossings: false}}
+world: {construction_zones_per_km: 0, walkers_per_km: 0, parking_lot_probability: 0, building_probability: 0,
+        tree_probability: 0}
+actors:
+  - {id: pipe_truck, type: truck_pipes, edge: A0B0, lane: 0, position: 150, lateral_offset: -4.6,
+     heading_offset_deg: -45}
+ego: {route: [A0B0], lane: 0, position: 30, speed: 8}
+tags: [irregular_object, parked_vehicle]

@@ -1,0 +1,117 @@
+#pragma once
+// Closed-loop metrics per step and per episode, and a score with nuPlan's closed-loop structure
+// (multipliers x weighted mean of sub-scores; reference.md section 6). The constants are in
+// configs/scoring/*.yaml.
+//
+// Collisions are the ego's box against every actor's exact shape (loads and cranes included) and
+// every static object's parts, once per object, with nuPlan's at-fault rule: the ego standing still
+// is not at fault, nor when it is hit from behind; hitting a stopped object or hitting with its
+// front is; a lateral contact is when the ego is off its lane (> 1 m from the route centreline).
+// Each is split by what was hit (vehicle / VRU / static) and by whether the contact lies inside the
+// object's annotated box or only on what sticks out of it (a load, a boom, a cone, background).
+
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "planning/control/kinematic_bicycle.hpp"
+#include "sim/world/actor_shapes.hpp"
+#include "sim/world/world.hpp"
+
+namespace occloop {
+
+struct ScoringConfig {
+  // Multipliers.
+  double static_collision_multiplier = 0.5;  // an at-fault collision with a static object only
+  double drivable_tolerance_m = 0.3;
+  double min_progress_ratio = 0.2;           // "ego making progress"
+  double red_light_multiplier = 0.7;         // CARLA's penalty, per violation (none are detected yet)
+  // Weighted sub-scores.
+  double weight_progress = 5, weight_ttc = 5, weight_speed_limit = 4, weight_comfort = 2;
+  double min_ttc_s = 0.95, ttc_horizon_s = 3.0;
+  double speed_limit_tolerance = 2.23;       // m/s over the limit for a zero sub-score
+  // Comfort bounds (nuPlan).
+  double min_lon_accel = -4.05, max_lon_accel = 2.40, max_abs_lat_accel = 4.89, max_abs_yaw_rate = 0.95,
+         max_abs_yaw_accel = 1.93, max_abs_lon_jerk = 4.13;
+  template <class A>
+  void visit(A& a) {
+    a("static_collision_multiplier", static_collision_multiplier);
+    a("drivable_tolerance_m", drivable_tolerance_m);
+    a("min_progress_ratio", min_progress_ratio);
+    a("red_light_multiplier", red_light_multiplier);
+    a("weight_progress", weight_progress);
+    a("weight_ttc", weight_ttc);
+    a("weight_speed_limit", weight_speed_limit);
+    a("weight_comfort", weight_comfort);
+    a("min_ttc_s", min_ttc_s);
+    a("ttc_horizon_s", ttc_horizon_s);
+    a("speed_limit_tolerance", speed_limit_tolerance);
+    a("min_lon_accel", min_lon_accel);
+    a("max_lon_accel", max_lon_accel);
+    a("max_abs_lat_accel", max_abs_lat_accel);
+    a("max_abs_yaw_rate", max_abs_yaw_rate);
+    a("max_abs_yaw_accel", max_abs_yaw_accel);
+    a("max_abs_lon_jerk", max_abs_lon_jerk);
+  }
+};
+
+enum class HitKind { Vehicle, Vru, Static };
+std::string toString(HitKind k);
+
+struct Collision {
+  double t = 0.0;
+  std::string object;
+  HitKind kind = HitKind::Vehicle;
+  bool at_fault = true;
+  bool inside_box = true;  // the ego's box overlaps the object's annotated box (else only a protrusion)
+  double ego_speed = 0.0;
+};
+
+// What the metrics need of one simulation step.
+struct StepState {
+  double t = 0.0;
+  BicycleState ego;
+  double progress_m = 0.0;        // along the route from the start
+  double lateral_offset_m = 0.0;  // from the route centreline
+  double speed_limit = 0.0;       // m/s
+};
+
+// The ego's box at a rear-axle state, and whether it overlaps a part (2-D overlap of the oriented
+// rectangles and of the height bands [0, ego height] and the part's).
+Box3D egoBox(const BicycleState& ego);
+bool overlaps(const Box3D& a, const Box3D& b);
+
+// New collisions of this step: objects not hit before (`hit` collects their ids).
+std::vector<Collision> detectCollisions(const StepState& step, const std::vector<ActorShape>& actors, const World& world,
+                                        std::map<std::string, bool>& hit);
+
+// Time until the ego's box, driven at constant speed and heading, meets an actor moving at constant
+// velocity (its full extent), within the horizon; infinity when none.
+double timeToCollision(const BicycleState& ego, const std::vector<ActorShape>& actors, double horizon_s, double dt = 0.1);
+
+struct EpisodeMetrics {
+  int collisions_at_fault = 0, collisions_not_at_fault = 0;
+  std::map<std::string, int> at_fault_by_kind;  // vehicle / vru / static
+  int at_fault_outside_box = 0;                 // contacts only with what sticks out of a box
+  bool drivable_compliant = true;
+  double progress_m = 0.0, expert_progress_m = 0.0, progress_ratio = 0.0, route_completion = 0.0;
+  double min_ttc_s = std::numeric_limits<double>::infinity();
+  double speed_limit_score = 1.0;
+  bool comfortable = true;
+  double max_lon_accel = 0, min_lon_accel = 0, max_abs_lat_accel = 0, max_abs_yaw_rate = 0, max_abs_jerk = 0;
+  int red_light_violations = 0;
+  std::map<std::string, double> multipliers, subscores;
+  double score = 0.0;
+};
+
+// Aggregates the steps, the collisions and the drivable-area flags of an episode and scores it.
+EpisodeMetrics episodeMetrics(const std::vector<StepState>& steps, const std::vector<Collision>& collisions,
+                              const std::vector<bool>& on_drivable, const std::vector<double>& ttc,
+                              double expert_progress_m, double route_length_m, const ScoringConfig& scoring,
+                              double wheelbase);
+
+// Whether the ego's box, shrunk by the tolerance, lies on drivable ground.
+bool onDrivable(const BicycleState& ego, const World& world, double tolerance_m);
+
+}  // namespace occloop

@@ -1,0 +1,281 @@
+#include "sim/closedloop/closed_loop_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "core/geometry/polyline.hpp"
+#include "core/vehicle/vehicle_params.hpp"
+
+namespace occloop {
+namespace {
+
+constexpr double kStep = 0.1;  // SUMO's step (s)
+constexpr const char* kEgo = "ego";
+
+std::unique_ptr<TrafficSim> openSim(const BuiltScenario& s) {
+  TrafficSimParams p;
+  p.step_length = kStep;
+  p.seed = s.config.seed;
+  p.collision_action = "none";  // collisions are the metrics' to judge, not SUMO's to resolve
+  return TrafficSim::open(s.files, p);
+}
+
+void spawnActors(TrafficSim& sim, const ScenarioConfig& c) {
+  for (const auto& a : c.actors) {
+    TrafficSim::VehicleSpawn v;
+    v.id = a.id;
+    v.type_id = a.type;
+    v.route_edges = a.route.empty() ? std::vector<std::string>{a.edge} : a.route;
+    v.depart = sim.time() + a.depart;
+    v.position = a.position;
+    v.speed = a.speed;
+    v.lane = a.lane;
+    sim.addVehicle(v);
+  }
+}
+
+// Actors whose stop time has come stand still from then on (each once).
+void holdStopped(TrafficSim& sim, const ScenarioConfig& c, double t, std::set<std::string>& held) {
+  for (const auto& a : c.actors) {
+    const std::optional<double> stop = a.parked() ? 0.0 : a.stop_at;
+    if (!stop || *stop > t + 1e-9 || held.count(a.id) || !sim.actor(a.id)) continue;
+    sim.holdSpeed(a.id, 0.0);
+    held.insert(a.id);
+  }
+}
+
+// Parked actors are held at their poses (placed again every step: SUMO would move them back).
+void pinParked(TrafficSim& sim, const BuiltScenario& s) {
+  for (const auto& p : s.parked) {
+    if (sim.actor(p.id)) sim.moveVehicle(p.id, p.center, p.yaw, 0.0);
+  }
+}
+
+// Inserts the ego at its start (SUMO's departPos is the front bumper's) and steps until it is in.
+ActorState insertEgo(TrafficSim& sim, const ScenarioConfig& c, bool external) {
+  TrafficSim::VehicleSpawn v;
+  v.id = kEgo;
+  v.type_id = kEgo;
+  v.route_edges = c.ego.route;
+  v.depart = sim.time();
+  v.position = c.ego.position + 0.5 * egoVehicle().length;
+  v.speed = c.ego.speed;
+  v.lane = c.ego.lane;
+  sim.addVehicle(v);
+  for (int k = 0; k < 100 && !sim.actor(kEgo); ++k) sim.step();
+  const auto ego = sim.actor(kEgo);
+  if (!ego) throw std::runtime_error("scenario '" + c.name + "': the ego could not be inserted at its start within 10 s");
+  if (external) sim.setExternal(kEgo);
+  return *ego;
+}
+
+BicycleState bicycleOf(const ActorState& a) {
+  BicycleState s;
+  const Eigen::Vector2d dir(std::cos(a.yaw), std::sin(a.yaw));
+  const Eigen::Vector2d rear = a.center.head<2>() - egoVehicle().center_ahead_of_rear_axle * dir;
+  s.x = rear.x();
+  s.y = rear.y();
+  s.yaw = a.yaw;
+  s.speed = a.speed;
+  return s;
+}
+
+Eigen::Vector2d bodyCentre(const BicycleState& s) {
+  return Eigen::Vector2d(s.x, s.y) + egoVehicle().center_ahead_of_rear_axle * Eigen::Vector2d(std::cos(s.yaw), std::sin(s.yaw));
+}
+
+SE3 worldFromEgo(const BicycleState& s) { return SE3(quaternionFromYaw(s.yaw), Eigen::Vector3d(s.x, s.y, 0.0)); }
+
+double routeSpeedLimit(const BuiltScenario& s) {
+  double limit = INFINITY;
+  for (const auto& id : s.config.ego.route) {
+    double edge = 0;
+    for (const auto& l : s.net.edge(id)->lanes) edge = std::max(edge, l.speed);
+    limit = std::min(limit, edge);
+  }
+  return limit;
+}
+
+// The route ahead as the planner sees it: the ST-P3 command of the point max(3 s x speed, 10 m)
+// ahead, and the centre line from 5 m behind to 60 m ahead, in the ego frame.
+Route routeAhead(const BuiltScenario& s, const BicycleState& ego, double progress_m) {
+  const SE3 ego_from_world = worldFromEgo(ego).inverse();
+  const auto inEgo = [&](const Eigen::Vector2d& p) { return (ego_from_world * Eigen::Vector3d(p.x(), p.y(), 0)).head<2>().eval(); };
+  const double start = s.config.ego.position;
+  Route r;
+  const double ahead = std::max(3.0 * ego.speed, 10.0);
+  r.command = commandFromFinalOffset(inEgo(pointAtArcLength(s.route_centreline, start + progress_m + ahead).xy).y());
+  for (double d = -5.0; d <= 60.0; d += 2.0) r.centreline.push_back(inEgo(pointAtArcLength(s.route_centreline, start + progress_m + d).xy));
+  return r;
+}
+
+// The plan (ego frame at planning time) as a timed reference in the world, from the ego's pose now.
+Trajectory worldReference(const Trajectory& plan, const BicycleState& ego, double t) {
+  const SE3 world_from_ego = worldFromEgo(ego);
+  Trajectory ref;
+  ref.points.push_back({t, ego.x, ego.y, ego.yaw, ego.speed});
+  for (const auto& p : plan.points) {
+    const Eigen::Vector3d w = world_from_ego * Eigen::Vector3d(p.x, p.y, 0.0);
+    ref.points.push_back({t + p.t, w.x(), w.y(), std::remainder(ego.yaw + p.yaw, 2 * M_PI), p.v});
+  }
+  return ref;
+}
+
+class StageClock {
+ public:
+  explicit StageClock(std::map<std::string, double>& into) : into_(into) {}
+  template <class F>
+  auto time(const char* stage, F&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if constexpr (std::is_void_v<decltype(f())>) {
+      f();
+      into_[stage] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+      auto r = f();
+      into_[stage] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      return r;
+    }
+  }
+
+ private:
+  std::map<std::string, double>& into_;
+};
+
+}  // namespace
+
+double expertProgress(const BuiltScenario& s) {
+  auto sim = openSim(s);
+  spawnActors(*sim, s.config);
+  insertEgo(*sim, s.config, /*external=*/false);
+  std::set<std::string> held;
+  const double start = s.config.ego.position;
+  double progress = 0.0;
+  const int steps = static_cast<int>(std::lround(s.config.duration / kStep));
+  for (int k = 0; k < steps; ++k) {
+    holdStopped(*sim, s.config, k * kStep, held);
+    pinParked(*sim, s);
+    sim->step();
+    const auto ego = sim->actor(kEgo);
+    if (!ego) return s.route_length;  // arrived at the route's end
+    progress = std::max(progress, projectOntoPolyline(s.route_centreline, ego->center.head<2>()).s - start);
+  }
+  return progress;
+}
+
+namespace {
+
+// The state of one episode while it runs; each step is replan (at the rate), advance, measure.
+class Episode {
+ public:
+  Episode(const BuiltScenario& s, const PlanningStack& stack, const ClosedLoopParams& params, const ScoringConfig& scoring)
+      : s_(s), stack_(stack), params_(params), scoring_(scoring), clock_(r_.stage_ms),
+        controller_(makeController(params.controller, params.controller_params)), sim_(openSim(s)) {
+    op_.annotation = annotationPolicyFromString(params.annotation);
+    op_.box_range_m = params.box_range_m;
+    spawnActors(*sim_, s.config);
+    ego_ = bicycleOf(insertEgo(*sim_, s.config, /*external=*/true));
+    shapes_ = sceneShapes(s.world, sim_->actors(), sim_->time(), kEgo);
+    speed_limit_ = routeSpeedLimit(s);
+    r_.end_reason = "time_out";
+  }
+
+  EpisodeResult run(double expert_progress_m) {
+    const int every = std::max(1, static_cast<int>(std::lround(1.0 / (params_.replan_rate_hz * kStep))));
+    const int steps = static_cast<int>(std::lround(s_.config.duration / kStep));
+    for (int k = 0; k < steps; ++k) {
+      const double t = k * kStep;
+      nlohmann::json line = {{"t", t + kStep}};
+      if (k % every == 0) replan(t, line);
+      advance(t);
+      const bool done = clock_.time("metrics", [&] { return measure(t + kStep, line); });
+      r_.series.push_back(std::move(line));
+      if (done) break;
+    }
+    r_.metrics = episodeMetrics(r_.steps, r_.collisions, drivable_, ttc_, expert_progress_m, s_.route_length, scoring_,
+                                egoVehicle().wheelbase);
+    return std::move(r_);
+  }
+
+ private:
+  void replan(double t, nlohmann::json& line) {
+    EgoObservation eo{s_.config.name, std::llround(t * 1e6), worldFromEgo(ego_), {}, routeAhead(s_, ego_, progress_)};
+    eo.state = {ego_.speed, ego_.acceleration, ego_.yawRate(egoVehicle().wheelbase), ego_.steering};
+    const Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, shapes_, eo, op_); });
+    const PlanningStack::Step step = clock_.time("plan", [&] { return stack_.run(obs); });
+    reference_ = worldReference(step.plan.trajectory, ego_, t);
+    line["plan"] = nlohmann::json::array();
+    for (std::size_t p = 1; p < reference_.size(); ++p) line["plan"].push_back({reference_.points[p].x, reference_.points[p].y});
+    if (step.plan.chosen >= 0) line["cost"] = step.plan.costs.total[step.plan.chosen];
+    line["command"] = std::string(toString(obs.route.command));
+  }
+
+  // The controller moves the ego for one step; SUMO places it and steps its traffic.
+  void advance(double t) {
+    clock_.time("sumo", [&] {
+      holdStopped(*sim_, s_.config, t, held_);
+      pinParked(*sim_, s_);
+    });
+    ego_ = clock_.time("control", [&] { return controller_->step(ego_, reference_, t, kStep); });
+    clock_.time("sumo", [&] {
+      sim_->moveVehicle(kEgo, bodyCentre(ego_), ego_.yaw, ego_.speed, /*keep_route=*/true);
+      sim_->step();
+      shapes_ = sceneShapes(s_.world, sim_->actors(), sim_->time(), kEgo);
+    });
+  }
+
+  // The step's metrics into the episode and its time-series line; true when the episode ends.
+  bool measure(double t, nlohmann::json& line) {
+    const PolylinePoint on_route = projectOntoPolyline(s_.route_centreline, bodyCentre(ego_));
+    progress_ = std::max(progress_, on_route.s - s_.config.ego.position);
+    const StepState st{t, ego_, progress_, on_route.lateral, speed_limit_};
+    r_.steps.push_back(st);
+    const auto fresh = detectCollisions(st, shapes_, s_.world, hit_);
+    r_.collisions.insert(r_.collisions.end(), fresh.begin(), fresh.end());
+    ttc_.push_back(timeToCollision(ego_, shapes_, scoring_.ttc_horizon_s));
+    drivable_.push_back(onDrivable(ego_, s_.world, scoring_.drivable_tolerance_m));
+    line.update({{"x", ego_.x}, {"y", ego_.y}, {"yaw", ego_.yaw}, {"speed", ego_.speed},
+                 {"acceleration", ego_.acceleration}, {"steering", ego_.steering}, {"progress_m", progress_},
+                 {"lateral_m", on_route.lateral}, {"on_drivable", drivable_.back()}});
+    if (std::isfinite(ttc_.back())) line["ttc_s"] = ttc_.back();
+    for (const auto& c : fresh) {
+      line["collisions"].push_back(
+          {{"object", c.object}, {"kind", toString(c.kind)}, {"at_fault", c.at_fault}, {"inside_box", c.inside_box}});
+    }
+    if (progress_ >= s_.route_length - 1.0) {
+      r_.end_reason = "route_completed";
+      return true;
+    }
+    const bool crash = std::any_of(fresh.begin(), fresh.end(), [](const Collision& c) { return c.at_fault; });
+    if (crash && params_.end_on_collision) r_.end_reason = "collision";
+    return crash && params_.end_on_collision;
+  }
+
+  const BuiltScenario& s_;
+  const PlanningStack& stack_;
+  const ClosedLoopParams& params_;
+  const ScoringConfig& scoring_;
+  EpisodeResult r_;
+  StageClock clock_;
+  std::unique_ptr<Controller> controller_;
+  std::unique_ptr<TrafficSim> sim_;
+  ObserveParams op_;
+  BicycleState ego_;
+  std::vector<ActorShape> shapes_;
+  double speed_limit_ = 0.0, progress_ = 0.0;
+  std::set<std::string> held_;
+  std::map<std::string, bool> hit_;
+  std::vector<bool> drivable_;
+  std::vector<double> ttc_;
+  Trajectory reference_;
+};
+
+}  // namespace
+
+EpisodeResult runEpisode(const BuiltScenario& s, const PlanningStack& stack, const ClosedLoopParams& params,
+                         const ScoringConfig& scoring, double expert_progress_m) {
+  if (!stack.available()) throw std::invalid_argument("closed loop: the row cannot run here: " + stack.missing());
+  return Episode(s, stack, params, scoring).run(expert_progress_m);
+}
+
+}  // namespace occloop

@@ -1,0 +1,57 @@
+#pragma once
+// One closed-loop episode: SUMO steps at 0.1 s; at the replanning rate the ego observes the world
+// (sim/world/observe: the same observation the synthetic logs are made of), the row's planning
+// stack plans, and between replans the controller tracks the plan on the kinematic bicycle; the
+// ego is placed in SUMO every step (moveToXY on its own route), so SUMO's drivers see it, follow it
+// and brake for it (reactive). Metrics are taken every step; the episode ends when the route is
+// completed, at the scenario's duration, or (optionally) at the first at-fault collision.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "planning/control/controller.hpp"
+#include "sim/closedloop/closed_loop_metrics.hpp"
+#include "sim/closedloop/scenario.hpp"
+#include "sim/pipeline/planning_stack.hpp"
+#include "sim/world/observe.hpp"
+
+namespace occloop {
+
+struct ClosedLoopParams {
+  double replan_rate_hz = 10.0;  // 10 (every step) or a divisor of it, e.g. 2
+  std::string controller = "lqr_pid";
+  ControllerParams controller_params;
+  bool end_on_collision = true;  // the first at-fault collision ends the episode
+  double box_range_m = 60.0;     // observation: boxes farther from the ego are left out
+  std::string annotation = "body";  // what a GT box covers: body (a detector's box) | full_extent
+  template <class A>
+  void visit(A& a) {
+    a("replan_rate_hz", replan_rate_hz);
+    a.named("controller", controller, "controller", controllerNames());
+    a("controller_params", controller_params);
+    a("end_on_collision", end_on_collision);
+    a("box_range_m", box_range_m);
+    a.oneOf("annotation", annotation, {"body", "full_extent"});
+  }
+};
+
+struct EpisodeResult {
+  std::string end_reason;  // route_completed | time_out | collision
+  std::vector<StepState> steps;
+  std::vector<Collision> collisions;
+  EpisodeMetrics metrics;
+  std::vector<nlohmann::json> series;       // per step: ego state, plan, cost, metrics
+  std::map<std::string, double> stage_ms;   // wall time per stage, summed (sumo, observe, plan, control, metrics)
+};
+
+// How far the expert gets: SUMO driving the ego's route itself from the same start, for the
+// scenario's duration (the reference for progress).
+double expertProgress(const BuiltScenario& scenario);
+
+// Runs one episode of `stack` in `scenario`. Throws std::runtime_error when SUMO cannot start the
+// scenario or the ego cannot be inserted.
+EpisodeResult runEpisode(const BuiltScenario& scenario, const PlanningStack& stack, const ClosedLoopParams& params,
+                         const ScoringConfig& scoring, double expert_progress_m);
+
+}  // namespace occloop

@@ -1,0 +1,155 @@
+#include "sim/closedloop/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <set>
+
+#include "core/config/yaml_config.hpp"
+#include "core/geometry/polyline.hpp"
+#include "sim/world/actor_shapes.hpp"
+#include "sim/world/world_map.hpp"
+
+namespace occloop {
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void fail(const fs::path& file, const std::string& key, const std::string& what) {
+  throw ConfigError(file.string() + ": " + key + ": " + what);
+}
+
+const SumoEdge& edgeOf(const SumoNet& net, const std::string& id, const fs::path& file, const std::string& key) {
+  const SumoEdge* e = net.edge(id);
+  if (!e || !e->isNormal()) fail(file, key, "no edge '" + id + "' in the net");
+  return *e;
+}
+
+const SumoLane& laneOf(const SumoEdge& e, int index, const fs::path& file, const std::string& key) {
+  for (const auto& l : e.lanes) {
+    if (l.index == index) return l;
+  }
+  fail(file, key, fmt::format("edge '{}' has no lane {} (it has {})", e.id, index, e.lanes.size()));
+}
+
+void checkPosition(const SumoLane& lane, double position, const fs::path& file, const std::string& key) {
+  if (!(position >= 0 && position <= lane.length())) {
+    fail(file, key, fmt::format("position {} is not on lane '{}' (0 .. {:.1f} m)", position, lane.id, lane.length()));
+  }
+}
+
+void checkNames(const ScenarioConfig& c, const SumoNet& net, const fs::path& file) {
+  if (c.ego.route.empty()) fail(file, "ego.route", "empty");
+  for (std::size_t i = 0; i < c.ego.route.size(); ++i) edgeOf(net, c.ego.route[i], file, fmt::format("ego.route[{}]", i));
+  const SumoLane& start = laneOf(edgeOf(net, c.ego.route[0], file, "ego.route[0]"), c.ego.lane, file, "ego.lane");
+  if (start.pedestrian_only) fail(file, "ego.lane", "lane '" + start.id + "' is a sidewalk");
+  checkPosition(start, c.ego.position, file, "ego.position");
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < c.actors.size(); ++i) {
+    const ScenarioActor& a = c.actors[i];
+    const std::string key = fmt::format("actors[{}]", i);
+    if (!ids.insert(a.id).second || a.id == "ego") fail(file, key + ".id", "'" + a.id + "' is taken");
+    const SumoLane& lane = laneOf(edgeOf(net, a.edge, file, key + ".edge"), a.lane, file, key + ".lane");
+    checkPosition(lane, a.position, file, key + ".position");
+    for (std::size_t k = 0; k < a.route.size(); ++k) edgeOf(net, a.route[k], file, fmt::format("{}.route[{}]", key, k));
+    const auto& types = shapedVehicleTypes();
+    if (std::find(types.begin(), types.end(), a.type) == types.end()) {
+      fail(file, key + ".type", fmt::format("unknown vehicle type '{}' (known: {})", a.type, fmt::join(types, ", ")));
+    }
+  }
+}
+
+// The ego's lane along its route: the scenario's lane index where an edge has it, else its first
+// vehicle lane; consecutive lanes joined (junction gaps bridged by a straight line).
+std::vector<Eigen::Vector2d> routeCentreline(const ScenarioConfig& c, const SumoNet& net) {
+  std::vector<Eigen::Vector2d> line;
+  for (const auto& id : c.ego.route) {
+    const SumoEdge& e = *net.edge(id);
+    const SumoLane* chosen = nullptr;
+    for (const auto& l : e.lanes) {
+      if (!l.pedestrian_only && (!chosen || l.index == c.ego.lane)) chosen = &l;
+    }
+    if (!chosen) continue;
+    for (const auto& p : chosen->shape) {
+      if (line.empty() || (line.back() - p).norm() > 1e-6) line.push_back(p);
+    }
+  }
+  return line;
+}
+
+std::vector<BuiltScenario::ParkedPose> parkedPoses(const ScenarioConfig& c, const SumoNet& net) {
+  std::vector<BuiltScenario::ParkedPose> out;
+  for (const auto& a : c.actors) {
+    if (!a.parked()) continue;
+    const SumoEdge& e = *net.edge(a.edge);
+    const SumoLane* lane = nullptr;
+    for (const auto& l : e.lanes) lane = l.index == a.lane ? &l : lane;
+    const PolylinePoint at = pointAtArcLength(lane->shape, a.position);
+    const Eigen::Vector2d left(-std::sin(at.heading), std::cos(at.heading));
+    out.push_back({a.id, at.xy + a.lateral_offset * left, at.heading + a.heading_offset_deg * M_PI / 180.0});
+  }
+  return out;
+}
+
+double polylineLength(const std::vector<Eigen::Vector2d>& line) {
+  double s = 0;
+  for (std::size_t k = 1; k < line.size(); ++k) s += (line[k] - line[k - 1]).norm();
+  return s;
+}
+
+SumoScenarioFiles sumoFiles(const ScenarioConfig& c, const fs::path& net_file, const fs::path& work) {
+  SumoScenarioFiles files;
+  files.net = net_file;
+  // Every actor's type joins the traffic's mix (with no weight of its own), so that SUMO knows it.
+  TripGenerationParams trips = c.random_trips.value_or(TripGenerationParams{});
+  if (!c.random_trips) trips.vehicle_mix.clear();
+  for (const auto& a : c.actors) trips.vehicle_mix.emplace(a.type, 0.0);
+  trips.seed = c.seed;
+  // The traffic's types reach SUMO within its routes; the rest (and all without traffic) as
+  // additional files.
+  const VehicleTypeFiles types = writeVehicleTypes(trips.vehicle_mix, work / "traffic");
+  if (c.random_trips) {
+    files.routes = generateRoutes(net_file, trips, work / "traffic");
+  } else {
+    files.additional.push_back(types.ego);
+  }
+  if (!types.standalone.empty()) files.additional.push_back(types.standalone);
+  return files;
+}
+
+}  // namespace
+
+ScenarioConfig loadScenario(const fs::path& file) { return loadYamlFile<ScenarioConfig>(file); }
+
+BuiltScenario buildScenario(const ScenarioConfig& c, const fs::path& scenario_file, const fs::path& work) {
+  if (!(c.duration > 0)) fail(scenario_file, "duration", "must be positive");
+  fs::create_directories(work);
+  BuiltScenario b;
+  b.config = c;
+  b.source = scenario_file;
+  const fs::path net_file = work / "net.net.xml";
+  if (c.net.generate) {
+    NetGenerationParams np = *c.net.generate;
+    np.seed = c.seed;
+    generateNet(np, net_file);
+  } else if (!c.net.file.empty()) {
+    const fs::path given = scenario_file.parent_path() / c.net.file;
+    if (!fs::is_regular_file(given)) fail(scenario_file, "net.file", "no such file: " + given.string());
+    fs::copy_file(given, net_file, fs::copy_options::overwrite_existing);
+  } else {
+    fail(scenario_file, "net", "give 'file' or 'generate'");
+  }
+  b.net = SumoNet::load(net_file);
+  checkNames(c, b.net, scenario_file);
+  b.files = sumoFiles(c, net_file, work);
+  WorldParams wp = c.world;
+  wp.seed = c.seed;
+  b.world = buildWorld(b.net, wp);
+  b.map = mapExpansionOf(b.net, b.world);
+  b.parked = parkedPoses(c, b.net);
+  b.route_centreline = routeCentreline(c, b.net);
+  b.route_length = polylineLength(b.route_centreline) - c.ego.position;
+  return b;
+}
+
+}  // namespace occloop

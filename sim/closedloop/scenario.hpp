@@ -1,0 +1,143 @@
+#pragma once
+// A closed-loop scenario as data (scenarios/*.yaml, strict like every config):
+//
+//   name: stopped_vehicle
+//   seed: 3                      # SUMO's seed, and the world's and the traffic's
+//   duration: 20                 # s
+//   mode: reactive               # SUMO's drivers see the ego and react to it
+//   net: {generate: {kind: grid, grid_number: 2, grid_length: 300, lanes: 1}}   # or {file: town.net.xml}
+//   random_trips: {end: 60, vehicle_period: 5, pedestrians: false}              # optional seeded traffic
+//   world: {building_probability: 0.5}                                          # the static world
+//   actors:                      # placed at (edge, lane, position, depart) with a speed
+//     - {id: blocker, type: truck_pipes, edge: A0B0, lane: 0, position: 120, speed: 0, stop_at: 0}
+//   ego: {route: [A0B0, B0B1], lane: 0, position: 10, speed: 8}
+//   tags: [irregular_object]
+//
+// Names that need the net (edges, lanes, positions) are checked when the scenario is built.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/traffic/scenario_generation.hpp"
+#include "sim/traffic/traffic_sim.hpp"
+#include "sim/world/sumo_net.hpp"
+#include "sim/world/world.hpp"
+#include "core/formats/nuscenes/map_expansion.hpp"
+
+namespace occloop {
+
+struct ScenarioNet {
+  std::string file;                             // a .net.xml, relative to the scenario file
+  std::optional<NetGenerationParams> generate;  // or a netgenerate recipe
+  template <class A>
+  void visit(A& a) {
+    a("file", file);
+    a("generate", generate);
+  }
+};
+
+struct ScenarioActor {
+  std::string id;
+  std::string type = "car";         // a vehicle type of sim/world/actor_shapes (irregular ones included)
+  std::string edge;                 // where it departs
+  std::vector<std::string> route;   // empty: the departure edge alone
+  int lane = 0;
+  double position = 0.0;            // m from the lane's start
+  double depart = 0.0;              // s after the start
+  double speed = 0.0;               // m/s at departure
+  std::optional<double> stop_at;    // s: from then on it stands still (0: a stopped vehicle)
+  // Parked off its lane's centre: the body centre `lateral_offset` m to the left of the lane at
+  // `position`, turned by `heading_offset_deg` (counter-clockwise). A parked actor stands still
+  // and is held at that pose for the whole episode (SUMO's drivers see it on the nearest lane).
+  double lateral_offset = 0.0;
+  double heading_offset_deg = 0.0;
+  bool parked() const { return lateral_offset != 0.0 || heading_offset_deg != 0.0; }
+  template <class A>
+  void visit(A& a) {
+    a.required("id", id);
+    a("type", type);
+    a.required("edge", edge);
+    a("route", route);
+    a("lane", lane);
+    a("position", position);
+    a("depart", depart);
+    a("speed", speed);
+    a("stop_at", stop_at);
+    a("lateral_offset", lateral_offset);
+    a("heading_offset_deg", heading_offset_deg);
+  }
+};
+
+struct ScenarioEgo {
+  std::vector<std::string> route;  // SUMO edges, in order
+  int lane = 0;
+  double position = 5.0;  // m along the first edge's lane (the body centre)
+  double speed = 0.0;     // m/s at the start
+  template <class A>
+  void visit(A& a) {
+    a.required("route", route);
+    a("lane", lane);
+    a("position", position);
+    a("speed", speed);
+  }
+};
+
+struct ScenarioConfig {
+  std::string name;
+  std::uint64_t seed = 1;
+  double duration = 20.0;  // s
+  std::string mode = "reactive";
+  ScenarioNet net;
+  std::optional<TripGenerationParams> random_trips;
+  WorldParams world;
+  std::vector<ScenarioActor> actors;
+  ScenarioEgo ego;
+  std::vector<std::string> tags;
+  template <class A>
+  void visit(A& a) {
+    a.required("name", name);
+    a("seed", seed);
+    a("duration", duration);
+    // non_reactive (the recorded traffic replayed by position) is not built yet: a clear error
+    // rather than a mode that would silently react.
+    a.oneOf("mode", mode, {"reactive"});
+    a.required("net", net);
+    a("random_trips", random_trips);
+    a("world", world);
+    a("actors", actors);
+    a.required("ego", ego);
+    a("tags", tags);
+  }
+};
+
+// Loads a scenario file; throws ConfigError naming the file, line and key.
+ScenarioConfig loadScenario(const std::filesystem::path& file);
+
+// A scenario made concrete in a work folder: SUMO's files, the net, the static world and its map.
+struct BuiltScenario {
+  ScenarioConfig config;
+  std::filesystem::path source;  // the scenario file
+  SumoScenarioFiles files;
+  SumoNet net;
+  World world;
+  nuscenes::MapExpansion map;
+  struct ParkedPose {
+    std::string id;
+    Eigen::Vector2d center;
+    double yaw = 0.0;
+  };
+  std::vector<ParkedPose> parked;                 // the parked actors' poses, world frame
+  std::vector<Eigen::Vector2d> route_centreline;  // the ego's lane along its route, world frame
+  double route_length = 0.0;                      // m along the centreline from the ego's start
+};
+
+// Generates or copies the net, writes the vehicle types (and random trips), builds the world, and
+// checks every name against the net: a missing edge, a lane that is not there or a position past
+// the lane's end is a ConfigError naming the file, the key and the value.
+BuiltScenario buildScenario(const ScenarioConfig& config, const std::filesystem::path& scenario_file,
+                            const std::filesystem::path& work_dir);
+
+}  // namespace occloop

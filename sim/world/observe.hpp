@@ -1,0 +1,43 @@
+#pragma once
+// What the ego may know at time t, built from the simulated world: one function for the synthetic
+// log writer and the closed loop, so that a row sees the same kind of observation in both loops.
+//
+//   sceneShapes   every actor's exact shape (SUMO's vehicles and persons and the world's walkers),
+//                 the ego left out
+//   observe       the Observation at the ego: GT boxes of the actors and static detection-class
+//                 objects (ego frame, velocities in the ego frame), the exact occupancy of the world
+//                 (every part: loads, cranes, cones, buildings, ground) with flow, the map layers
+//                 rasterized from the town's map expansion, and the ego's state and route
+
+#include <string>
+#include <vector>
+
+#include "core/formats/nuscenes/map_expansion.hpp"
+#include "perception/sources/perception_source.hpp"
+#include "sim/world/actor_shapes.hpp"
+#include "sim/world/world.hpp"
+
+namespace occloop {
+
+std::vector<ActorShape> sceneShapes(const World& world, const std::vector<ActorState>& actors, double time_s,
+                                    const std::string& ego_id);
+
+struct ObserveParams {
+  AnnotationPolicy annotation = AnnotationPolicy::Body;  // what a box covers (body: what a detector outputs)
+  double box_range_m = 60.0;                            // boxes farther from the ego are left out
+  bool occupancy = true;                                // voxelize the exact occupancy
+  std::string occupancy_grid = "openocc_v1";            // a VoxelGridSpec preset, in the ego frame
+};
+
+struct EgoObservation {
+  std::string scene;
+  std::int64_t timestamp_us = 0;
+  SE3 world_from_ego;  // rear-axle midpoint on the ground
+  EgoState state;
+  Route route;
+};
+
+Observation observe(const World& world, const nuscenes::MapExpansion& map, const std::vector<ActorShape>& shapes,
+                    const EgoObservation& ego, const ObserveParams& params = {});
+
+}  // namespace occloop
