@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
       occloop::apps::addSweepCommand(app),
       occloop::apps::addTrainGruCommand(app),
       occloop::apps::addLearnWeightsCommand(app),
+      occloop::apps::addClosedLoopCommand(app),
   };
   try {
     app.parse(argc, argv);

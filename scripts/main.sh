@@ -3,7 +3,8 @@
 # default synthetic set, trains the GRU refiner on its training split (results/train_gru), and shows
 # it: the open-loop comparison table of box, occupancy and segmentation inputs with its report
 # (results/main/compare/{summary.md, report/}), the normalization ablation
-# (results/main/ablation_normalization), `occloop info`, a render of its first key frame (LiDAR
+# (results/main/ablation_normalization), the closed-loop comparison in SUMO (results/main/closedloop),
+# `occloop info`, a render of its first key frame (LiDAR
 # BEV), the exact occupancy of that frame and one plan on it. Output goes to results/main/.
 #   scripts/main.sh                  the embedded default (configs/synth/default.yaml)
 #   scripts/main.sh DATAROOT [VER]   a nuScenes-layout dataroot of your own instead
@@ -28,6 +29,10 @@ else
   "$occloop" compare --out "$out/compare" | tee "$out/compare.log"
   "$occloop" sweep --config configs/experiments/ablation_normalization.yaml --out "$out/ablation_normalization" \
     | tee "$out/ablation_normalization.log"
+  # The closed loop: the same planner on boxes, occupancy and segmentation driving through SUMO
+  # traffic that reacts to it, and a constant-speed baseline (results/main/closedloop/).
+  "$occloop" closedloop --config configs/experiments/closedloop_default.yaml --out "$out/closedloop" \
+    | tee "$out/closedloop.log"
   dataroot="$(sed -n 's/^default set \(.*\): .* key frames.*/\1/p' "$out/compare.log")"
   version="v1.0-synth"
 fi

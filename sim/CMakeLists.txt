@@ -79,6 +79,7 @@ occloop_library(occloop_closedloop
     closedloop/scenario.cpp
     closedloop/closed_loop_metrics.cpp
     closedloop/closed_loop_runner.cpp
+    closedloop/closed_loop_experiment.cpp
   PUBLIC
     occloop_pipeline occloop_sim
 )

@@ -129,6 +129,37 @@ double timeToCollision(const BicycleState& ego, const std::vector<ActorShape>& a
   return std::numeric_limits<double>::infinity();
 }
 
+namespace {
+double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  const double u = d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (p - (a + u * d)).norm();
+}
+
+double rectangleDistance(const Box3D& a, const Box3D& b) {
+  const auto ca = a.bevCorners(), cb = b.bevCorners();
+  if (quadsOverlap(ca, cb)) return 0.0;
+  double best = INFINITY;
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 4; ++k) {
+      best = std::min(best, pointSegmentDistance(ca.col(i), cb.col(k), cb.col((k + 1) % 4)));
+      best = std::min(best, pointSegmentDistance(cb.col(i), ca.col(k), ca.col((k + 1) % 4)));
+    }
+  }
+  return best;
+}
+}  // namespace
+
+double nearestActorDistance(const BicycleState& ego, const std::vector<ActorShape>& actors) {
+  const Box3D e = egoBox(ego);
+  double best = INFINITY;
+  for (const auto& a : actors) {
+    if ((a.full_extent.center - e.center).head<2>().norm() - 0.5 * a.full_extent.size.head<2>().norm() > best) continue;
+    best = std::min(best, rectangleDistance(e, a.full_extent));
+  }
+  return best;
+}
+
 bool onDrivable(const BicycleState& ego, const World& world, double tolerance_m) {
   Box3D b = egoBox(ego);
   b.size.x() = std::max(0.0, b.size.x() - 2 * tolerance_m);

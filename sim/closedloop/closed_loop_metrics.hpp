@@ -90,6 +90,9 @@ std::vector<Collision> detectCollisions(const StepState& step, const std::vector
 // velocity (its full extent), within the horizon; infinity when none.
 double timeToCollision(const BicycleState& ego, const std::vector<ActorShape>& actors, double horizon_s, double dt = 0.1);
 
+// The distance from the ego's box to the nearest actor's full extent (0 when they overlap).
+double nearestActorDistance(const BicycleState& ego, const std::vector<ActorShape>& actors);
+
 struct EpisodeMetrics {
   int collisions_at_fault = 0, collisions_not_at_fault = 0;
   std::map<std::string, int> at_fault_by_kind;  // vehicle / vru / static

@@ -238,6 +238,8 @@ class Episode {
                  {"acceleration", ego_.acceleration}, {"steering", ego_.steering}, {"progress_m", progress_},
                  {"lateral_m", on_route.lateral}, {"on_drivable", drivable_.back()}});
     if (std::isfinite(ttc_.back())) line["ttc_s"] = ttc_.back();
+    const double nearest = nearestActorDistance(ego_, shapes_);
+    if (std::isfinite(nearest)) line["nearest_actor_m"] = nearest;
     for (const auto& c : fresh) {
       line["collisions"].push_back(
           {{"object", c.object}, {"kind", toString(c.kind)}, {"at_fault", c.at_fault}, {"inside_box", c.inside_box}});

@@ -297,11 +297,17 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
       }
       s += bl + rng.uniform(p.building_gap[0], p.building_gap[1]);
     }
+    // Roadside furniture stands on the sidewalk where the edge has one; without one, on the verge
+    // beyond the road's border (the outer lane is then a carriageway lane, not a place to stand).
+    const bool sidewalk = outer.pedestrian_only;
+    const double tree_offset = sidewalk ? outer_edge - 0.35 : outer_edge + 1.0;
+    const double pole_offset = sidewalk ? -(outer_edge - 0.3) : outer_edge + 0.5;
+    const double sign_offset = sidewalk ? -(outer_edge - 0.4) : outer_edge + 0.6;
     // Trees at the outer edge of the sidewalk, canopies over the kerb.
     for (double s = rng.uniform(2, 8); s < length - 2; s += rng.uniform(p.tree_spacing[0], p.tree_spacing[1])) {
       if (!rng.bernoulli(p.tree_probability)) continue;
       const Station st = stationAt(outer.shape, s);
-      const Eigen::Vector2d trunk_xy = st.point + right(st) * (outer_edge - 0.35);
+      const Eigen::Vector2d trunk_xy = st.point + right(st) * tree_offset;
       const double trunk_h = rng.uniform(2.2, 3.2), canopy = rng.uniform(p.canopy_diameter[0], p.canopy_diameter[1]);
       const Box3D trunk = makeBox(trunk_xy, 0.0, st.dir, 0.35, 0.35, trunk_h);
       const Box3D crown = makeBox(trunk_xy, trunk_h, st.dir, canopy, canopy, rng.uniform(2.0, 4.0));
@@ -313,7 +319,7 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
     // Street lights on the kerb side of the sidewalk, arms over the road.
     for (double s = rng.uniform(5, p.pole_spacing); s < length - 5; s += p.pole_spacing) {
       const Station st = stationAt(outer.shape, s);
-      const Eigen::Vector2d base = st.point - right(st) * (outer_edge - 0.3);
+      const Eigen::Vector2d base = st.point + right(st) * pole_offset;
       const Box3D pole = makeBox(base, 0.0, st.dir, 0.2, 0.2, 6.5);
       const Box3D arm = makeBox(base - right(st) * 1.4, 6.2, st.dir, 0.15, 2.8, 0.15);
       world.objects.push_back({newId("pole"), "static.manmade",
@@ -322,7 +328,7 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
     // A sign before the junction the edge leads to.
     if (length > 20 && rng.bernoulli(p.sign_probability)) {
       const Station st = stationAt(outer.shape, length - 6);
-      const Eigen::Vector2d base = st.point - right(st) * (outer_edge - 0.4);
+      const Eigen::Vector2d base = st.point + right(st) * sign_offset;
       const Box3D post = makeBox(base, 0.0, st.dir, 0.08, 0.08, 2.2);
       const Box3D plate = makeBox(base, 2.2, st.dir, 0.05, 0.75, 0.75);
       world.objects.push_back({newId("sign"), "static.manmade",

@@ -34,7 +34,9 @@ CliRun occloop(const std::string& args) {
 TEST(Cli, HelpListsTheSubcommands) {
   const CliRun r = occloop("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"info", "render", "convert-occ", "render-occ", "plan-viz"}) EXPECT_NE(r.out.find(cmd), std::string::npos) << r.out;
+  for (const char* cmd : {"info", "render", "convert-occ", "render-occ", "plan-viz", "openloop", "closedloop"}) {
+    EXPECT_NE(r.out.find(cmd), std::string::npos) << r.out;
+  }
   EXPECT_EQ(occloop("convert-occ --help").code, 0);
   const CliRun bad = occloop("no-such-command");
   EXPECT_NE(bad.code, 0);

@@ -2,12 +2,10 @@
 // protruding load that the exact occupancy avoids; the same scenario gives the same episode;
 // malformed scenarios name the file and key.
 
+#include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
 
 #include <gtest/gtest.h>
-
-#include <cstdlib>
-#include <iostream>
 
 #include "core/config/yaml_config.hpp"
 #include "tests/support/test_support.hpp"
@@ -42,10 +40,6 @@ TEST(ClosedLoop, TheEgoStopsForAVehicleStoppedInItsLane) {
   const Episode run = runScenario("stopped_vehicle.yaml", pipeline("gt_boxes", "boxes", "vehicle_pedestrian"), dir);
   const EpisodeResult& r = run.result;
   ASSERT_FALSE(r.steps.empty());
-  if (std::getenv("OCCLOOP_DEBUG")) {
-    for (std::size_t k = 0; k < r.series.size(); k += 10) std::cerr << r.series[k].dump() << "\n";
-    for (const auto& [stage, ms] : r.stage_ms) std::cerr << stage << " " << ms << " ms\n";
-  }
   EXPECT_EQ(r.metrics.collisions_at_fault, 0) << r.end_reason;
   EXPECT_LT(r.steps.back().ego.speed, 0.5);
   // It stopped behind the car (the car's rear at 140 - 2.3 m along the lane), not far before it.
@@ -73,6 +67,28 @@ TEST(ClosedLoop, BoxesHitAProtrudingLoadThatOccupancyAvoids) {
   EXPECT_EQ(occ.result.metrics.collisions_at_fault, 0) << occ.result.end_reason;
   EXPECT_GT(occ.result.metrics.progress_m, 150.0 - 30.0);  // it went around the pipes, past the truck
   EXPECT_GT(occ.result.metrics.score, 0.0);
+}
+
+// Reactive traffic: a SUMO car following the ego brakes behind it when the ego stops, and never
+// overlaps it (a rear-end contact would be recorded as a collision the ego is not at fault for).
+TEST(ClosedLoop, ASumoFollowerBrakesBehindTheStoppingEgo) {
+  testing::TempDir dir;
+  auto cfg = loadScenario(testing::projectRoot() / "scenarios/stopped_vehicle.yaml");
+  ScenarioActor follower;
+  follower.id = "follower";
+  follower.edge = "A0B0";
+  follower.position = 12.0;  // its front 12 m along the lane, 15 m behind the ego's
+  follower.speed = 9.0;
+  cfg.actors.push_back(follower);
+  const BuiltScenario built = buildScenario(cfg, testing::projectRoot() / "scenarios/stopped_vehicle.yaml", dir / "work");
+  const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
+  const EpisodeResult r = runEpisode(built, stack, ClosedLoopParams{}, ScoringConfig{}, built.route_length);
+  for (const auto& c : r.collisions) ADD_FAILURE() << c.object << " at " << c.t << " s, at fault " << c.at_fault << ", ego " << c.ego_speed;
+  EXPECT_LT(r.steps.back().ego.speed, 0.5);
+  // The nearest actor at the end is within a few metres: the follower closed up behind the ego.
+  ASSERT_TRUE(r.series.back().contains("nearest_actor_m"));
+  EXPECT_LT(r.series.back()["nearest_actor_m"].get<double>(), 8.0);
+  EXPECT_GT(r.series.back()["nearest_actor_m"].get<double>(), 0.0);
 }
 
 TEST(ClosedLoop, TheSameScenarioGivesTheSameEpisode) {
@@ -104,6 +120,43 @@ TEST(ClosedLoop, MalformedScenariosNameFileAndKey) {
   const auto e = write("e.yaml", "name: e\n" + net + "ego: {route: [A0B0]}\nactors: [{id: x, type: tank, edge: A0B0}]\n");
   OCCLOOP_EXPECT_THROW_WITH(buildScenario(loadScenario(e), e, dir / "we"), ConfigError, "e.yaml", "actors[0].type",
                             "tank", "truck_pipes");
+}
+
+// The experiment: a results folder like the open loop's; a rerun computes nothing again; --row and
+// --scenario narrow it.
+TEST(ClosedLoopExperiment, WritesResultsResumesAndNarrows) {
+  testing::TempDir dir;
+  const auto root = testing::projectRoot();
+  testing::writeText(dir / "short.yaml",
+                     "name: short\nseed: 2\nduration: 4\n"
+                     "net: {generate: {kind: grid, grid_number: 2, grid_length: 120, lanes: 1, sidewalks: false, crossings: false}}\n"
+                     "world: {construction_zones_per_km: 0, walkers_per_km: 0}\n"
+                     "ego: {route: [A0B0], position: 10, speed: 5}\n");
+  const std::string planner = (root / "configs/planners/stp3_closedloop.yaml").string();
+  testing::writeText(dir / "exp.yaml",
+                     "rows:\n  - {name: boxes, source: gt_boxes, rasterizer: boxes, planner: " + planner + "}\n"
+                     "  - {name: cv, source: gt_boxes, rasterizer: boxes, planner: " +
+                         (root / "configs/planners/constant_velocity.yaml").string() + "}\n"
+                     "scenarios: [short.yaml]\nscoring: " + (root / "configs/scoring/nuplan_closedloop.yaml").string() +
+                         "\nbootstrap: 10\n");
+  const auto rows = runClosedLoop(dir / "exp.yaml", dir / "out");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].episodes, 1);
+  EXPECT_GT(rows[0].score.mean, 0.0);
+  for (const char* f : {"results.jsonl", "summary.json", "summary.md", "config.resolved.yaml", "run_info.yaml",
+                        "scenarios/short.resolved.yaml", "episodes/short/boxes.jsonl"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
+  }
+  const std::string series = testing::readText(dir / "out/episodes/short/boxes.jsonl");
+  EXPECT_GE(std::count(series.begin(), series.end(), '\n'), 39);  // a line per 0.1 s step
+  const std::string results = testing::readText(dir / "out/results.jsonl");
+  EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 2);
+  runClosedLoop(dir / "exp.yaml", dir / "out");
+  EXPECT_EQ(testing::readText(dir / "out/results.jsonl"), results);  // nothing computed again
+  const auto one = runClosedLoop(dir / "exp.yaml", dir / "out_cv", {"", "cv"});
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].name, "cv");
+  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "exp.yaml", dir / "out_x", {"", "nope"}), ConfigError, "no row labelled 'nope'");
 }
 
 }  // namespace

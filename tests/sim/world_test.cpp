@@ -225,6 +225,15 @@ TEST(WalkersAndLots, NetsWithoutSidewalksGetScenarioWalkersAndLotsArePaved) {
   int parked = 0;
   for (const auto& o : w.objects) parked += o.attribute == "vehicle.parked";
   EXPECT_GT(parked, 5);
+  // Trees, street-light poles and sign posts stand off the carriageway (no lane to stand on).
+  int furniture = 0;
+  for (const auto& o : w.objects) {
+    if (o.id.rfind("tree", 0) != 0 && o.id.rfind("pole", 0) != 0 && o.id.rfind("sign", 0) != 0) continue;
+    ++furniture;
+    const Box3D& base = o.parts.front().box;  // trunk, pole or post
+    EXPECT_FALSE(w.ground.isDrivable(base.center.x(), base.center.y())) << o.id;
+  }
+  EXPECT_GT(furniture, 10);
 }
 
 }  // namespace

@@ -1,0 +1,38 @@
+// occloop closedloop --config ... --out ... [--scenario FILE] [--row NAME]: rows x scenarios in SUMO.
+
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.hpp"
+#include "sim/closedloop/closed_loop_experiment.hpp"
+
+namespace occloop::apps {
+namespace {
+
+struct ClosedLoopArgs {
+  std::string config = "configs/experiments/closedloop_default.yaml";
+  std::string out = "results/closedloop";
+  ClosedLoopSelection selection;
+};
+
+int runClosedLoopCommand(const ClosedLoopArgs& args) {
+  const auto rows = runClosedLoop(args.config, args.out, args.selection);
+  std::cout << closedLoopSummaryMarkdown(rows);
+  std::cout << "\nwritten: " << args.out
+            << "/{results.jsonl, summary.json, summary.md, config.resolved.yaml, run_info.yaml, episodes/}\n";
+  return 0;
+}
+
+}  // namespace
+
+Command addClosedLoopCommand(CLI::App& app) {
+  auto args = std::make_shared<ClosedLoopArgs>();
+  CLI::App* sub = app.add_subcommand("closedloop", "Planners drive the ego through SUMO traffic that reacts to it, scored like nuPlan");
+  sub->add_option("--config", args->config, "Experiment: rows x scenarios")->capture_default_str()->check(CLI::ExistingFile);
+  sub->add_option("--out", args->out, "Results folder (a rerun resumes)")->capture_default_str();
+  sub->add_option("--scenario", args->selection.scenario, "Run this scenario file only")->check(CLI::ExistingFile);
+  sub->add_option("--row", args->selection.row, "Run the row with this label only");
+  return {sub, [args] { return runClosedLoopCommand(*args); }};
+}
+
+}  // namespace occloop::apps

@@ -1,0 +1,220 @@
+#include "sim/closedloop/closed_loop_experiment.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <set>
+
+#include "core/config/yaml_config.hpp"
+#include "core/formats/file_io.hpp"
+#include "core/formats/json_io.hpp"
+#include "core/log/log.hpp"
+#include "core/math/hash.hpp"
+#include "sim/pipeline/results_log.hpp"
+#include "sim/pipeline/run_info.hpp"
+
+namespace occloop {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Bumped whenever the loop or a metric changes, so that a resumed run does not mix old lines in.
+constexpr int kEvaluationVersion = 1;
+
+fs::path besideOrGiven(const fs::path& dir, const std::string& p) {
+  const fs::path q = p;
+  if (q.is_absolute()) return q;
+  return fs::exists(dir / q) ? dir / q : q;
+}
+
+struct LoadedScenario {
+  fs::path file;
+  ScenarioConfig config;
+  std::string episode;  // <name>#<hash of the file>: an edited scenario is a new episode
+};
+
+std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg, const fs::path& dir,
+                                          const ClosedLoopSelection& sel) {
+  std::vector<LoadedScenario> out;
+  std::set<std::string> names;
+  for (const auto& s : cfg.scenarios) {
+    const fs::path file = besideOrGiven(dir, s);
+    if (!sel.scenario.empty() && fs::weakly_canonical(file) != fs::weakly_canonical(sel.scenario)) continue;
+    LoadedScenario l{file, loadScenario(file), ""};
+    if (!names.insert(l.config.name).second) throw ConfigError(file.string() + ": a second scenario named '" + l.config.name + "'");
+    l.episode = fmt::format("{}#{:08x}", l.config.name, fnv1a64(readFileText(file)) & 0xffffffffULL);
+    out.push_back(std::move(l));
+  }
+  if (!sel.scenario.empty() && out.empty()) {
+    // A scenario file outside the experiment's list runs on its own.
+    LoadedScenario l{sel.scenario, loadScenario(sel.scenario), ""};
+    l.episode = fmt::format("{}#{:08x}", l.config.name, fnv1a64(readFileText(sel.scenario)) & 0xffffffffULL);
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+std::string slug(const std::string& s) {
+  std::string out;
+  for (char c : s) out.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
+  return out;
+}
+
+nlohmann::json collisionJson(const Collision& c) {
+  return {{"t", c.t}, {"object", c.object}, {"kind", toString(c.kind)}, {"at_fault", c.at_fault},
+          {"inside_box", c.inside_box}, {"ego_speed", c.ego_speed}};
+}
+
+nlohmann::json episodeLine(const std::string& row, const LoadedScenario& sc, const EpisodeResult& r) {
+  const EpisodeMetrics& m = r.metrics;
+  nlohmann::json j = {{"row", row}, {"scenario", sc.config.name}, {"episode", sc.episode}, {"end_reason", r.end_reason},
+                      {"steps", r.steps.size()}, {"score", m.score}, {"multipliers", m.multipliers},
+                      {"subscores", m.subscores}, {"collisions_at_fault", m.collisions_at_fault},
+                      {"collisions_not_at_fault", m.collisions_not_at_fault}, {"at_fault_by_kind", m.at_fault_by_kind},
+                      {"at_fault_outside_box", m.at_fault_outside_box}, {"progress_m", m.progress_m},
+                      {"expert_progress_m", m.expert_progress_m}, {"progress_ratio", m.progress_ratio},
+                      {"route_completion", m.route_completion}, {"drivable_compliant", m.drivable_compliant},
+                      {"speed_limit_score", m.speed_limit_score}, {"comfortable", m.comfortable},
+                      {"max_abs_jerk", m.max_abs_jerk}, {"min_lon_accel", m.min_lon_accel}};
+  if (std::isfinite(m.min_ttc_s)) j["min_ttc_s"] = m.min_ttc_s;
+  j["collisions"] = nlohmann::json::array();
+  for (const auto& c : r.collisions) j["collisions"].push_back(collisionJson(c));
+  return j;
+}
+
+std::string rowFingerprint(const RowConfig& row, const ClosedLoopExperimentConfig& cfg, const std::string& scoring_text) {
+  std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.params)) + "\n" + scoring_text + "\n" +
+                     std::to_string(kEvaluationVersion) + "\n";
+  if (fs::exists(row.pipeline.planner)) text += readFileText(row.pipeline.planner);
+  return fmt::format("{:016x}", fnv1a64(text));
+}
+
+ClosedLoopSummaryRow summarizeRow(const std::string& label, const std::vector<nlohmann::json>& lines,
+                                  const std::set<std::string>& wanted, const std::string& missing,
+                                  const ClosedLoopExperimentConfig& cfg) {
+  ClosedLoopSummaryRow row;
+  row.name = label;
+  std::map<std::string, std::vector<double>> score, progress, completion;  // by scenario
+  for (const char* k : {"vehicle", "vru", "static"}) row.at_fault_by_kind[k] = 0;
+  for (const auto& j : lines) {
+    if (j["row"] != label || !wanted.count(j["episode"].get<std::string>())) continue;
+    ++row.episodes;
+    const std::string sc = j["scenario"];
+    score[sc].push_back(j["score"]);
+    progress[sc].push_back(j["progress_ratio"]);
+    completion[sc].push_back(j["route_completion"]);
+    if (j["collisions_at_fault"].get<int>() > 0) {
+      ++row.at_fault_episodes;
+      row.failed.push_back(sc);
+    }
+    row.at_fault_outside_box += j["at_fault_outside_box"].get<int>();
+    for (const auto& [kind, n] : j["at_fault_by_kind"].items()) row.at_fault_by_kind[kind] += n.get<int>();
+  }
+  if (row.episodes == 0) row.missing = missing.empty() ? "no episode" : missing;
+  row.score = bootstrapMean(score, cfg.bootstrap, cfg.seed);
+  row.progress_ratio = bootstrapMean(progress, cfg.bootstrap, cfg.seed + 1);
+  row.route_completion = bootstrapMean(completion, cfg.bootstrap, cfg.seed + 2);
+  return row;
+}
+
+nlohmann::ordered_json summaryJson(const std::vector<ClosedLoopSummaryRow>& rows) {
+  nlohmann::ordered_json js = nlohmann::ordered_json::array();
+  for (const auto& r : rows) {
+    js.push_back({{"row", r.name}, {"episodes", r.episodes}, {"score", r.score.mean}, {"score_ci", r.score.ci},
+                  {"progress_ratio", r.progress_ratio.mean}, {"progress_ratio_ci", r.progress_ratio.ci},
+                  {"route_completion", r.route_completion.mean}, {"at_fault_episodes", r.at_fault_episodes},
+                  {"at_fault_outside_box", r.at_fault_outside_box}, {"at_fault_by_kind", r.at_fault_by_kind},
+                  {"failed", r.failed}, {"missing", r.missing}});
+  }
+  return js;
+}
+
+}  // namespace
+
+std::string closedLoopSummaryMarkdown(const std::vector<ClosedLoopSummaryRow>& rows) {
+  std::string md =
+      "| row | episodes | score | progress vs expert | route completion | at-fault collisions (episodes) | "
+      "vehicle / VRU / static | outside the box | failed scenarios |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    if (r.episodes == 0) {
+      md += fmt::format("| {} | missing: {} ||||||||\n", r.name, r.missing);
+      continue;
+    }
+    md += fmt::format("| {} | {} | {:.3f} [{:.3f}, {:.3f}] | {:.2f} [{:.2f}, {:.2f}] | {:.2f} | {} | {} / {} / {} | {} | {} |\n",
+                      r.name, r.episodes, r.score.mean, r.score.ci[0], r.score.ci[1], r.progress_ratio.mean,
+                      r.progress_ratio.ci[0], r.progress_ratio.ci[1], r.route_completion.mean, r.at_fault_episodes,
+                      r.at_fault_by_kind.at("vehicle"), r.at_fault_by_kind.at("vru"), r.at_fault_by_kind.at("static"),
+                      r.at_fault_outside_box, r.failed.empty() ? "-" : fmt::format("{}", fmt::join(r.failed, ", ")));
+  }
+  md += "\nScore: nuPlan's closed-loop structure (no at-fault collision x drivable area x making progress x red "
+        "light, times the weighted mean of progress, time to collision, speed limit and comfort), the constants of "
+        "configs/scoring. [a, b]: 95% bootstrap interval over scenarios. Outside the box: at-fault contacts only "
+        "with what sticks out of an object's annotated box (loads, booms, cones, background).\n";
+  return md;
+}
+
+std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, const fs::path& out,
+                                                const ClosedLoopSelection& sel) {
+  const auto cfg = loadYamlFile<ClosedLoopExperimentConfig>(config_file);
+  const fs::path dir = config_file.parent_path();
+  const fs::path scoring_file = besideOrGiven(dir, cfg.scoring);
+  const auto scoring = loadYamlFile<ScoringConfig>(scoring_file);
+  const std::vector<LoadedScenario> scenarios = loadScenarios(cfg, dir, sel);
+  std::vector<RowConfig> rows;
+  for (const auto& r : cfg.rows) {
+    if (sel.row.empty() || rowLabel(r) == sel.row) rows.push_back(r);
+  }
+  if (rows.empty()) throw ConfigError(config_file.string() + ": no row labelled '" + sel.row + "'");
+  const std::vector<std::string> labels = rowLabels(rows, config_file.string());
+  fs::create_directories(out / "scenarios");
+  saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
+  writeRunInfo(out, "closedloop");
+  for (const auto& s : scenarios) saveYamlFile(toYaml(s.config), out / "scenarios" / (s.config.name + ".resolved.yaml"));
+
+  std::vector<PlanningStack> stacks;
+  std::map<std::string, std::string> fingerprints;
+  const std::string scoring_text = readFileText(scoring_file);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    stacks.emplace_back(rows[r].pipeline);
+    fingerprints[labels[r]] = rowFingerprint(rows[r], cfg, scoring_text);
+  }
+  ResultsLog results(out / "results.jsonl", fingerprints, "episode");
+  Progress progress("closedloop", static_cast<std::int64_t>(scenarios.size() * rows.size()));
+  for (const auto& sc : scenarios) {
+    std::vector<std::size_t> todo;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      if (stacks[r].available() && !results.done(labels[r], sc.episode)) todo.push_back(r);
+    }
+    if (todo.empty()) {
+      progress.advance(static_cast<std::int64_t>(rows.size()));
+      continue;
+    }
+    const BuiltScenario built = buildScenario(sc.config, sc.file, out / "work" / sc.config.name);
+    const double expert = expertProgress(built);
+    for (std::size_t r : todo) {
+      const EpisodeResult ep = runEpisode(built, stacks[r], cfg.params, scoring, expert);
+      const fs::path series = out / "episodes" / sc.config.name / (slug(labels[r]) + ".jsonl");
+      fs::create_directories(series.parent_path());
+      std::string text;
+      for (const auto& line : ep.series) text += line.dump() + "\n";
+      writeFileAtomically(series, text);
+      results.append(episodeLine(labels[r], sc, ep));
+      log().info("closedloop: {} / {}: score {:.3f}, {} ({} steps)", sc.config.name, labels[r], ep.metrics.score,
+                 ep.end_reason, ep.steps.size());
+    }
+    progress.advance(static_cast<std::int64_t>(rows.size()));
+  }
+  progress.finish();
+
+  std::set<std::string> wanted;
+  for (const auto& s : scenarios) wanted.insert(s.episode);
+  std::vector<ClosedLoopSummaryRow> summary;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    summary.push_back(summarizeRow(labels[r], results.lines(), wanted, stacks[r].missing(), cfg));
+  }
+  writeJsonFile(out / "summary.json", summaryJson(summary), 1);
+  writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary));
+  return summary;
+}
+
+}  // namespace occloop

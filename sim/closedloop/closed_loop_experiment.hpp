@@ -1,0 +1,66 @@
+#pragma once
+// `occloop closedloop`: rows (the open loop's row config, one meaning in both loops) x scenarios,
+// one episode each, into a results folder like the open loop's: config.resolved.yaml,
+// run_info.yaml, the resolved scenarios, results.jsonl (a line per scenario x row, appended as each
+// finishes; a rerun resumes), episodes/<scenario>/<row>.jsonl (the time series of every step),
+// summary.json and summary.md (per row: the score and its sub-scores with 95% bootstrap intervals
+// over scenarios, at-fault collisions by kind and inside / outside the annotated box).
+//
+//   rows:      [{name: "Bbox GT", source: gt_boxes, rasterizer: boxes, planner: ...}, ...]
+//   scenarios: [../../scenarios/stopped_vehicle.yaml, ...]   # relative to this file
+//   params:    {replan_rate_hz: 10, controller: lqr_pid}
+//   scoring:   ../scoring/nuplan_closedloop.yaml
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/closedloop/closed_loop_runner.hpp"
+#include "sim/pipeline/bootstrap.hpp"
+#include "sim/pipeline/pipeline_config.hpp"
+
+namespace occloop {
+
+struct ClosedLoopExperimentConfig {
+  std::vector<RowConfig> rows;
+  std::vector<std::string> scenarios;
+  ClosedLoopParams params;
+  std::string scoring = "../scoring/nuplan_closedloop.yaml";
+  int bootstrap = 1000;
+  std::uint64_t seed = 0;
+  template <class A>
+  void visit(A& a) {
+    a.required("rows", rows);
+    a.required("scenarios", scenarios);
+    a("params", params);
+    a("scoring", scoring);
+    a("bootstrap", bootstrap);
+    a("seed", seed);
+  }
+};
+
+// Narrows a run to one scenario file and / or one row label (empty: all).
+struct ClosedLoopSelection {
+  std::string scenario;
+  std::string row;
+};
+
+struct ClosedLoopSummaryRow {
+  std::string name;
+  int episodes = 0;
+  IntervalEstimate score, progress_ratio, route_completion;
+  int at_fault_episodes = 0;        // episodes with an at-fault collision
+  int at_fault_outside_box = 0;     // of those collisions: contact only with what sticks out of a box
+  std::map<std::string, int> at_fault_by_kind;
+  std::vector<std::string> failed;  // scenarios with an at-fault collision
+  std::string missing;              // why the row has no episodes
+};
+
+// Loads the experiment and every scenario (errors before anything runs), runs what results.jsonl
+// lacks, writes the summary and returns it. `config_file` anchors the relative paths.
+std::vector<ClosedLoopSummaryRow> runClosedLoop(const std::filesystem::path& config_file, const std::filesystem::path& out,
+                                                const ClosedLoopSelection& selection = {});
+
+std::string closedLoopSummaryMarkdown(const std::vector<ClosedLoopSummaryRow>& rows);
+
+}  // namespace occloop
