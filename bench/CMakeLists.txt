@@ -9,7 +9,7 @@ occloop_target_defaults(occloop_bench_planning)
 set_target_properties(occloop_bench_planning PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(occloop_bench_sim sim_bench.cpp)
-target_link_libraries(occloop_bench_sim PRIVATE occloop_openloop occloop_sim TBB::tbb benchmark::benchmark)
+target_link_libraries(occloop_bench_sim PRIVATE occloop_openloop occloop_closedloop occloop_sim TBB::tbb benchmark::benchmark)
 occloop_target_defaults(occloop_bench_sim)
 target_compile_definitions(occloop_bench_sim PRIVATE OCCLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(occloop_bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

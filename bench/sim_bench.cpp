@@ -10,13 +10,21 @@
 //                              written; counter samples_per_s. N = 1 measures the fixed cost (loading
 //                              the tables, the occupancy index, the map), so that
 //                              per-sample cost = (t(N) - t(1)) / (N - 1).
+//   BM_ClosedLoop/row/rate_hz  one 20 s closed-loop episode in dense reactive traffic (4 x 4 grid of
+//                              two-lane 200 m roads, a departure every 0.25 s), the ST-P3 planner on
+//                              row 0 Bbox GT or 1 Occupancy GT (full), replanning at rate_hz;
+//                              counters: real_time_factor (simulated / wall seconds), vehicles (mean
+//                              in the simulation) and the wall time per simulated second of each
+//                              stage (sumo, observe, plan, control, metrics) in ms.
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <chrono>
 #include <cstdlib>
 
 #include "core/log/log.hpp"
+#include "sim/closedloop/closed_loop_runner.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/sensors/camera_visibility.hpp"
 #include "sim/sensors/lidar_sim.hpp"
@@ -138,5 +146,60 @@ void BM_OpenLoop(benchmark::State& state) {
   state.SetLabel(row.name);
 }
 BENCHMARK(BM_OpenLoop)->Args({0, 1})->Args({0, 100})->Args({1, 1})->Args({1, 100})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+const BuiltScenario& denseTraffic() {
+  static const BuiltScenario scenario = [] {
+    ScenarioConfig c;
+    c.name = "bench_dense_traffic";
+    c.seed = 7;
+    c.duration = 20.0;
+    NetGenerationParams net;
+    net.kind = "grid";
+    net.grid_number = 4;
+    net.grid_length = 200;
+    net.lanes = 2;
+    net.sidewalks = false;
+    net.crossings = false;
+    c.net.generate = net;
+    TripGenerationParams trips;
+    trips.end = 200;
+    trips.vehicle_period = 0.25;
+    trips.pedestrians = false;
+    c.random_trips = trips;
+    c.ego.route = {"A0B0", "B0C0", "C0D0"};
+    c.ego.position = 20;
+    c.ego.speed = 5;
+    const auto dir = std::filesystem::temp_directory_path() / "occloop-bench-closedloop";
+    return buildScenario(c, dir / "scenario.yaml", dir);
+  }();
+  return scenario;
+}
+
+void BM_ClosedLoop(benchmark::State& state) {
+  setLogLevel("warn");
+  const BuiltScenario& s = denseTraffic();
+  PipelineConfig p;
+  p.source = state.range(0) == 0 ? "gt_boxes" : "gt_occupancy";
+  p.rasterizer = state.range(0) == 0 ? "boxes" : "occupancy";
+  p.classes = state.range(0) == 0 ? "vehicle_pedestrian" : "full";
+  p.planner = std::string(OCCLOOP_SOURCE_DIR) + "/configs/planners/stp3_closedloop.yaml";
+  const PlanningStack stack(p);
+  ClosedLoopParams params;
+  params.replan_rate_hz = static_cast<double>(state.range(1));
+  params.end_on_collision = false;
+  EpisodeResult r;
+  double wall = 0, simulated = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r = runEpisode(s, stack, params, ScoringConfig{}, s.route_length);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulated += r.steps.size() * 0.1;
+  }
+  state.counters["real_time_factor"] = simulated / wall;
+  const double sim_s = r.steps.size() * 0.1;
+  for (const auto& [stage, ms] : r.stage_ms) state.counters[stage + "_ms_per_s"] = ms / sim_s;
+  state.SetLabel(p.source + (state.range(1) == 10 ? " @ 10 Hz" : " @ 2 Hz"));
+}
+BENCHMARK(BM_ClosedLoop)->Args({0, 10})->Args({0, 2})->Args({1, 10})->Args({1, 2})->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -117,6 +117,7 @@ class NoisySource : public PerceptionSource {
     if (m_.dilate > 0 && m_.erode > 0) throw std::invalid_argument("noise model: dilate or erode, not both");
   }
   std::string name() const override { return base_->name() + " + noise (" + m_.label() + ")"; }
+  bool readsOccupancy() const override { return base_->readsOccupancy(); }
 
   SceneEstimate estimate(const Observation& o) const override {
     SceneEstimate e = base_->estimate(o);

@@ -22,6 +22,7 @@ class GtBoxes : public PerceptionSource {
 class GtOccupancy : public PerceptionSource {
  public:
   std::string name() const override { return "gt_occupancy"; }
+  bool readsOccupancy() const override { return true; }
   SceneEstimate estimate(const Observation& o) const override {
     if (!o.gt_occupancy) {
       throw std::invalid_argument("gt_occupancy: sample " + o.sample_token + " has no ground-truth occupancy");

@@ -44,6 +44,9 @@ class PerceptionSource {
   virtual std::string name() const = 0;
   // Throws std::invalid_argument when the observation lacks what the source reads.
   virtual SceneEstimate estimate(const Observation& observation) const = 0;
+  // Whether estimate() reads the observation's ground-truth occupancy (a loop that builds
+  // observations may skip voxelizing the world for sources that do not).
+  virtual bool readsOccupancy() const { return false; }
 };
 
 // What a source may need beyond its name: where predictions are, and a detection score threshold.

@@ -173,6 +173,7 @@ class Episode {
         controller_(makeController(params.controller, params.controller_params)), sim_(openSim(s)) {
     op_.annotation = annotationPolicyFromString(params.annotation);
     op_.box_range_m = params.box_range_m;
+    op_.occupancy = stack.readsOccupancy();  // voxelizing the world is the observation's largest cost
     spawnActors(*sim_, s.config);
     ego_ = bicycleOf(insertEgo(*sim_, s.config, /*external=*/true));
     shapes_ = sceneShapes(s.world, sim_->actors(), sim_->time(), kEgo);

@@ -35,6 +35,8 @@ class PlanningStack {
   const PipelineConfig& config() const { return config_; }
   bool available() const { return missing_.empty(); }
   const std::string& missing() const { return missing_; }  // why not available; empty when it is
+  // Whether the source reads the observation's ground-truth occupancy (false when unavailable).
+  bool readsOccupancy() const { return source_ && source_->readsOccupancy(); }
 
   struct Step {
     SceneEstimate estimate;

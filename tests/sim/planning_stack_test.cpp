@@ -56,6 +56,13 @@ TEST(PlanningInput, ComesFromWhatTheLoopObserves) {
 TEST(PlanningStack, RunsEstimateRasterizePlan) {
   const PlanningStack stack(boxesPipeline());
   ASSERT_TRUE(stack.available()) << stack.missing();
+  EXPECT_FALSE(stack.readsOccupancy());  // boxes: the loop need not voxelize the world
+  PipelineConfig occ = boxesPipeline();
+  occ.source = "gt_occupancy";
+  occ.rasterizer = "occupancy";
+  EXPECT_TRUE(PlanningStack(occ).readsOccupancy());
+  occ.noise.erode = 1;
+  EXPECT_TRUE(PlanningStack(occ).readsOccupancy());  // through the noise model
   const PlanningStack::Step with_car = stack.run(observationWithCarAhead(8.0));
   ASSERT_EQ(with_car.plan.trajectory.size(), 6u);
   EXPECT_EQ(with_car.estimate.boxes.size(), 1u);
