@@ -5,6 +5,7 @@
 
 #include "apps/commands.hpp"
 #include "sim/closedloop/closed_loop_experiment.hpp"
+#include "sim/closedloop/episode_plots.hpp"
 
 namespace occloop::apps {
 namespace {
@@ -23,7 +24,25 @@ int runClosedLoopCommand(const ClosedLoopArgs& args) {
   return 0;
 }
 
+struct RenderEpisodeArgs {
+  std::string dir;
+};
+
+int runRenderEpisode(const RenderEpisodeArgs& args) {
+  const int n = renderEpisodes(args.dir);
+  if (n == 0) throw std::runtime_error(args.dir + ": no episodes/<scenario>/<row>.jsonl below it");
+  std::cout << "render-episode: " << n << " episode pictures (episodes/<scenario>/<row>.png)\n";
+  return 0;
+}
+
 }  // namespace
+
+Command addRenderEpisodeCommand(CLI::App& app) {
+  auto args = std::make_shared<RenderEpisodeArgs>();
+  CLI::App* sub = app.add_subcommand("render-episode", "Redraw the pictures of closed-loop episodes from their stored time series");
+  sub->add_option("dir", args->dir, "A closed-loop results folder (or one below it)")->required()->check(CLI::ExistingDirectory);
+  return {sub, [args] { return runRenderEpisode(*args); }};
+}
 
 Command addClosedLoopCommand(CLI::App& app) {
   auto args = std::make_shared<ClosedLoopArgs>();

@@ -27,6 +27,7 @@ Command addSweepCommand(CLI::App& app);
 Command addTrainGruCommand(CLI::App& app);
 Command addLearnWeightsCommand(CLI::App& app);
 Command addClosedLoopCommand(CLI::App& app);
+Command addRenderEpisodeCommand(CLI::App& app);
 
 // The synthetic set of a config in the cache (`cache`, else $OCCLOOP_CACHE, else .cache), keyed by
 // the resolved config: generated now, or reused when complete. Prints what it did.

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
       occloop::apps::addTrainGruCommand(app),
       occloop::apps::addLearnWeightsCommand(app),
       occloop::apps::addClosedLoopCommand(app),
+      occloop::apps::addRenderEpisodeCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -80,6 +80,7 @@ occloop_library(occloop_closedloop
     closedloop/closed_loop_metrics.cpp
     closedloop/closed_loop_runner.cpp
     closedloop/closed_loop_experiment.cpp
+    closedloop/episode_plots.cpp
   PUBLIC
     occloop_pipeline occloop_sim
 )

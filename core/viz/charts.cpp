@@ -81,45 +81,72 @@ ImageRGB barChart(const std::string& title, const std::string& axis_label, const
   return c.toImage();
 }
 
+namespace {
+
+// The axes of an x-y chart: value ranges padded by 8%, grid lines, tick labels, axis labels.
+class PlotFrame {
+ public:
+  PlotFrame(const std::vector<Eigen::Vector2d>& values, double left, double right, double top, double bottom)
+      : left_(left), right_(right), top_(top), bottom_(bottom) {
+    bool first = true;
+    for (const auto& v : values) {
+      if (!std::isfinite(v.x()) || !std::isfinite(v.y())) continue;
+      if (first) {
+        x_lo_ = x_hi_ = v.x();
+        y_lo_ = y_hi_ = v.y();
+        first = false;
+      }
+      x_lo_ = std::min(x_lo_, v.x()), x_hi_ = std::max(x_hi_, v.x());
+      y_lo_ = std::min(y_lo_, v.y()), y_hi_ = std::max(y_hi_, v.y());
+    }
+    const double px = std::max(1e-9, 0.08 * (x_hi_ - x_lo_)), py = std::max(1e-9, 0.08 * (y_hi_ - y_lo_));
+    x_lo_ -= px, x_hi_ += px, y_lo_ -= py, y_hi_ += py;
+    if (x_hi_ - x_lo_ < 1e-6) x_lo_ -= 1, x_hi_ += 1;
+    if (y_hi_ - y_lo_ < 1e-6) y_lo_ -= 1, y_hi_ += 1;
+  }
+  Eigen::Vector2d toPx(double x, double y) const {
+    return {left_ + (x - x_lo_) / (x_hi_ - x_lo_) * (right_ - left_), bottom_ - (y - y_lo_) / (y_hi_ - y_lo_) * (bottom_ - top_)};
+  }
+  void draw(Canvas& c, const std::string& x_label, const std::string& y_label) const {
+    for (int t = 0; t <= 5; ++t) {
+      const double x = x_lo_ + (x_hi_ - x_lo_) * t / 5, y = y_lo_ + (y_hi_ - y_lo_) * t / 5;
+      const Eigen::Vector2d a = toPx(x, y_lo_), b = toPx(x_lo_, y);
+      c.line({a.x(), top_}, {a.x(), bottom_}, {225, 225, 225});
+      c.line({left_, b.y()}, {right_, b.y()}, {225, 225, 225});
+      const std::string sx = fmt::format("{:.3g}", x), sy = fmt::format("{:.3g}", y);
+      c.text(a.x() - 0.5 * c.textWidth(sx, 11), bottom_ + 16, sx, {60, 60, 60}, 11);
+      c.text(left_ - 8 - c.textWidth(sy, 11), b.y() + 4, sy, {60, 60, 60}, 11);
+    }
+    c.line({left_, bottom_}, {right_, bottom_}, {80, 80, 80});
+    c.line({left_, top_}, {left_, bottom_}, {80, 80, 80});
+    c.text(0.5 * (left_ + right_) - 0.5 * c.textWidth(x_label, 12), bottom_ + 40, x_label, {40, 40, 40}, 12);
+    c.text(10, top_ - 12, y_label, {40, 40, 40}, 12);
+  }
+
+ private:
+  double left_, right_, top_, bottom_;
+  double x_lo_ = 0, x_hi_ = 0, y_lo_ = 0, y_hi_ = 0;
+};
+
+void legend(Canvas& c, const std::vector<std::pair<std::string, Rgb>>& entries) {
+  double lx = 200;  // one line above the plot, right of the axis label
+  for (const auto& [name, color] : entries) {
+    c.circle({lx, 40}, 5, color);
+    c.text(lx + 9, 44, name, {30, 30, 30}, 12);
+    lx += 30 + c.textWidth(name, 12);
+  }
+}
+
+}  // namespace
+
 ImageRGB scatterPlot(const std::string& title, const std::string& x_label, const std::string& y_label,
                      const std::vector<ScatterPoint>& points, int width, int height) {
   Canvas c(width, height);
-  const double left = 70, right = width - 30.0, top = 70, bottom = height - 60.0;
-  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
-  bool first = true;
-  for (const auto& p : points) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-    if (first) {
-      x_lo = x_hi = p.x;
-      y_lo = y_hi = p.y;
-      first = false;
-    }
-    x_lo = std::min(x_lo, p.x);
-    x_hi = std::max(x_hi, p.x);
-    y_lo = std::min(y_lo, p.y);
-    y_hi = std::max(y_hi, p.y);
-  }
-  const double px = std::max(1e-9, 0.08 * (x_hi - x_lo)), py = std::max(1e-9, 0.08 * (y_hi - y_lo));
-  x_lo -= px, x_hi += px, y_lo -= py, y_hi += py;
-  if (x_hi - x_lo < 1e-6) x_lo -= 1, x_hi += 1;
-  if (y_hi - y_lo < 1e-6) y_lo -= 1, y_hi += 1;
-  const auto toPx = [&](double x, double y) {
-    return Eigen::Vector2d(left + (x - x_lo) / (x_hi - x_lo) * (right - left), bottom - (y - y_lo) / (y_hi - y_lo) * (bottom - top));
-  };
+  std::vector<Eigen::Vector2d> values;
+  for (const auto& p : points) values.emplace_back(p.x, p.y);
+  const PlotFrame frame(values, 70, width - 30.0, 70, height - 60.0);
   c.text(10, 24, title, {20, 20, 20}, 16, true);
-  for (int t = 0; t <= 5; ++t) {
-    const double x = x_lo + (x_hi - x_lo) * t / 5, y = y_lo + (y_hi - y_lo) * t / 5;
-    const Eigen::Vector2d a = toPx(x, y_lo), b = toPx(x_lo, y);
-    c.line({a.x(), top}, {a.x(), bottom}, {225, 225, 225});
-    c.line({left, b.y()}, {right, b.y()}, {225, 225, 225});
-    const std::string sx = fmt::format("{:.3g}", x), sy = fmt::format("{:.3g}", y);
-    c.text(a.x() - 0.5 * c.textWidth(sx, 11), bottom + 16, sx, {60, 60, 60}, 11);
-    c.text(left - 8 - c.textWidth(sy, 11), b.y() + 4, sy, {60, 60, 60}, 11);
-  }
-  c.line({left, bottom}, {right, bottom}, {80, 80, 80});
-  c.line({left, top}, {left, bottom}, {80, 80, 80});
-  c.text(0.5 * (left + right) - 0.5 * c.textWidth(x_label, 12), bottom + 40, x_label, {40, 40, 40}, 12);
-  c.text(10, top - 12, y_label, {40, 40, 40}, 12);
+  frame.draw(c, x_label, y_label);
   // Legend: one entry per group, in order of appearance.
   std::vector<std::pair<std::string, Rgb>> groups;
   for (const auto& p : points) {
@@ -128,18 +155,49 @@ ImageRGB scatterPlot(const std::string& title, const std::string& x_label, const
       groups.emplace_back(p.group, p.color);
     }
   }
-  double lx = 200;  // one line above the plot, right of the axis label
-  for (const auto& [name, color] : groups) {
-    c.circle({lx, 40}, 5, color);
-    c.text(lx + 9, 44, name, {30, 30, 30}, 12);
-    lx += 30 + c.textWidth(name, 12);
-  }
+  legend(c, groups);
   for (const auto& p : points) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-    const Eigen::Vector2d q = toPx(p.x, p.y);
+    const Eigen::Vector2d q = frame.toPx(p.x, p.y);
     c.circle(q, 5, p.color);
     c.text(q.x() + 8, q.y() - 6, p.label, {30, 30, 30}, 11);
   }
+  return c.toImage();
+}
+
+ImageRGB lineChart(const std::string& title, const std::string& x_label, const std::string& y_label,
+                   const std::vector<LineSeries>& series, int width, int height) {
+  Canvas c(width, height);
+  std::vector<Eigen::Vector2d> values;
+  for (const auto& s : series) {
+    for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) values.emplace_back(s.x[k], s.y[k]);
+  }
+  const PlotFrame frame(values, 70, width - 30.0, 70, height - 60.0);
+  c.text(10, 24, title, {20, 20, 20}, 16, true);
+  frame.draw(c, x_label, y_label);
+  std::vector<std::pair<std::string, Rgb>> entries;
+  for (const auto& s : series) {
+    entries.emplace_back(s.name, s.color);
+    std::vector<Eigen::Vector2d> run;  // a NaN breaks the line
+    const auto flush = [&] {
+      if (run.size() >= 2) c.polyline(run, s.color, 2.0);
+      if (run.size() == 1) c.circle(run[0], 2, s.color);
+      run.clear();
+    };
+    for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) {
+        flush();
+        continue;
+      }
+      run.push_back(frame.toPx(s.x[k], s.y[k]));
+    }
+    flush();
+    for (double m : s.markers) {
+      const Eigen::Vector2d a = frame.toPx(m, 0);
+      c.line({a.x(), 70}, {a.x(), height - 60.0}, {200, 30, 30}, 2.0);
+    }
+  }
+  legend(c, entries);
   return c.toImage();
 }
 

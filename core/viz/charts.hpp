@@ -1,5 +1,6 @@
 #pragma once
-// Charts for reports: horizontal grouped bars with interval whiskers, and a labelled scatter plot.
+// Charts for reports: horizontal grouped bars with interval whiskers, a labelled scatter plot, and
+// line charts of series over time.
 // Missing values (NaN) are drawn as "n/a".
 
 #include <string>
@@ -28,5 +29,15 @@ struct ScatterPoint {
 
 ImageRGB scatterPlot(const std::string& title, const std::string& x_label, const std::string& y_label,
                      const std::vector<ScatterPoint>& points, int width = 900, int height = 700);
+
+struct LineSeries {
+  std::string name;
+  Rgb color{40, 90, 200};
+  std::vector<double> x, y;     // a NaN breaks the line
+  std::vector<double> markers;  // x values marked by a vertical red line (e.g. collisions)
+};
+
+ImageRGB lineChart(const std::string& title, const std::string& x_label, const std::string& y_label,
+                   const std::vector<LineSeries>& series, int width = 900, int height = 320);
 
 }  // namespace occloop

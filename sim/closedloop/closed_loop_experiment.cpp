@@ -10,6 +10,7 @@
 #include "core/formats/json_io.hpp"
 #include "core/log/log.hpp"
 #include "core/math/hash.hpp"
+#include "sim/closedloop/episode_plots.hpp"
 #include "sim/pipeline/results_log.hpp"
 #include "sim/pipeline/run_info.hpp"
 
@@ -198,6 +199,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
       std::string text;
       for (const auto& line : ep.series) text += line.dump() + "\n";
       writeFileAtomically(series, text);
+      writeEpisodePlots(ep.series, sc.config.name + " / " + labels[r], fs::path(series).replace_extension(".png"));
       results.append(episodeLine(labels[r], sc, ep));
       log().info("closedloop: {} / {}: score {:.3f}, {} ({} steps)", sc.config.name, labels[r], ep.metrics.score,
                  ep.end_reason, ep.steps.size());

@@ -4,6 +4,7 @@
 
 #include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
+#include "sim/closedloop/episode_plots.hpp"
 
 #include <gtest/gtest.h>
 
@@ -149,6 +150,11 @@ TEST(ClosedLoopExperiment, WritesResultsResumesAndNarrows) {
   }
   const std::string series = testing::readText(dir / "out/episodes/short/boxes.jsonl");
   EXPECT_GE(std::count(series.begin(), series.end(), '\n'), 39);  // a line per 0.1 s step
+  const auto png = dir / "out/episodes/short/boxes.png";
+  ASSERT_TRUE(std::filesystem::exists(png));
+  std::filesystem::remove(png);
+  EXPECT_EQ(renderEpisodes(dir / "out"), 2);  // redrawn from the stored series, both rows
+  EXPECT_TRUE(std::filesystem::exists(png));
   const std::string results = testing::readText(dir / "out/results.jsonl");
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 2);
   runClosedLoop(dir / "exp.yaml", dir / "out");
