@@ -235,3 +235,39 @@ TEST(Cli, ConvertOccRoundTripsOcc3dThroughOpenOccV1) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// The same scenario and seed give byte-identical results in two processes (no timing is stored in
+// results.jsonl or the episode series); a malformed scenario stops with its file and key, and
+// nothing is written as a result.
+TEST(Cli, ClosedLoopIsDeterministicAcrossProcessesAndRejectsMalformedScenarios) {
+  testing::TempDir dir;
+  const auto root = testing::projectRoot();
+  const std::string exp = (root / "configs/experiments/closedloop_default.yaml").string();
+  const std::string scenario = (root / "scenarios/stopped_vehicle.yaml").string();
+  for (const char* out : {"a", "b"}) {
+    const CliRun r = occloop("closedloop --config " + exp + " --scenario " + scenario + " --row 'Bbox GT' --out " +
+                             (dir / out).string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("| Bbox GT | 1 |"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(testing::readText(dir / "a/results.jsonl"), testing::readText(dir / "b/results.jsonl"));
+  EXPECT_EQ(testing::readText(dir / "a/episodes/stopped_vehicle/Bbox_GT.jsonl"),
+            testing::readText(dir / "b/episodes/stopped_vehicle/Bbox_GT.jsonl"));
+  const CliRun redraw = occloop("render-episode " + (dir / "a").string());
+  EXPECT_EQ(redraw.code, 0) << redraw.out;
+  EXPECT_NE(redraw.out.find("1 episode pictures"), std::string::npos) << redraw.out;
+
+  testing::writeText(dir / "bad.yaml", testing::readText(scenario) + "ego_speed: 3\n");
+  const CliRun bad = occloop("closedloop --config " + exp + " --scenario " + (dir / "bad.yaml").string() +
+                             " --out " + (dir / "c").string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("bad.yaml:"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("unknown key 'ego_speed'"), std::string::npos) << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "c/results.jsonl"));
+}
+
+}  // namespace
+}  // namespace occloop

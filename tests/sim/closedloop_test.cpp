@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
+
 #include "core/config/yaml_config.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -121,6 +124,64 @@ TEST(ClosedLoop, MalformedScenariosNameFileAndKey) {
   const auto e = write("e.yaml", "name: e\n" + net + "ego: {route: [A0B0]}\nactors: [{id: x, type: tank, edge: A0B0}]\n");
   OCCLOOP_EXPECT_THROW_WITH(buildScenario(loadScenario(e), e, dir / "we"), ConfigError, "e.yaml", "actors[0].type",
                             "tank", "truck_pipes");
+}
+
+// A short straight road with one car ahead, for running every registered part through the loop.
+BuiltScenario shortScenario(const testing::TempDir& dir) {
+  testing::writeText(dir / "short.yaml",
+                     "name: short\nseed: 4\nduration: 3\n"
+                     "net: {generate: {kind: grid, grid_number: 2, grid_length: 150, lanes: 1, sidewalks: false, crossings: false}}\n"
+                     "world: {construction_zones_per_km: 0, walkers_per_km: 0}\n"
+                     "actors: [{id: lead, type: car, edge: A0B0, lane: 0, position: 60, speed: 6}]\n"
+                     "ego: {route: [A0B0], position: 20, speed: 6}\n");
+  return buildScenario(loadScenario(dir / "short.yaml"), dir / "short.yaml", dir / "work");
+}
+
+void expectEpisodeRuns(const EpisodeResult& r, const std::string& what) {
+  ASSERT_EQ(r.steps.size(), 30u) << what;
+  for (const auto& st : r.steps) {
+    ASSERT_TRUE(std::isfinite(st.ego.x) && std::isfinite(st.ego.y) && std::isfinite(st.ego.speed)) << what;
+  }
+  EXPECT_GT(r.metrics.progress_m, 1.0) << what;
+}
+
+// Contract: every registered planner drives through the loop.
+TEST(ClosedLoopContract, EveryPlannerDrives) {
+  testing::TempDir dir;
+  const BuiltScenario s = shortScenario(dir);
+  registerBuiltinPlanners();
+  for (const auto& name : plannerRegistry().names()) {
+    testing::writeText(dir / (name + ".yaml"), "planner: " + name + "\n");
+    PipelineConfig p = pipeline("gt_boxes", "boxes", "vehicle_pedestrian");
+    p.planner = (dir / (name + ".yaml")).string();
+    const PlanningStack stack(p);
+    ASSERT_TRUE(stack.available()) << name << ": " << stack.missing();
+    expectEpisodeRuns(runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, s.route_length), name);
+  }
+}
+
+// Contract: every registered perception source runs in the loop, except those that read files keyed
+// by log sample tokens (predictions), which exist for logs only.
+TEST(ClosedLoopContract, EverySourceRunsOrIsForLogsOnly) {
+  testing::TempDir dir;
+  const BuiltScenario s = shortScenario(dir);
+  const std::map<std::string, std::pair<std::string, std::string>> representation = {
+      {"gt_boxes", {"boxes", "vehicle_pedestrian"}},
+      {"gt_occupancy", {"occupancy", "full"}},
+      {"gt_segmentation", {"segmentation", "vehicle_pedestrian"}}};
+  const std::set<std::string> logs_only = {"pred_boxes", "pred_occupancy"};
+  for (const auto& name : perceptionSourceNames()) {
+    if (logs_only.count(name)) continue;
+    const auto r = representation.find(name);
+    ASSERT_NE(r, representation.end()) << "source '" << name << "': give it a representation here or list it as logs-only";
+    const PlanningStack stack(pipeline(name, r->second.first, r->second.second));
+    ASSERT_TRUE(stack.available()) << name << ": " << stack.missing();
+    expectEpisodeRuns(runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, s.route_length), name);
+  }
+  // A source that reads predictions by sample token has nothing to read in the closed loop.
+  PipelineConfig pred = pipeline("pred_boxes", "boxes", "vehicle_pedestrian");
+  pred.source_options.path = (dir / "absent.json").string();
+  EXPECT_FALSE(PlanningStack(pred).available());
 }
 
 // The experiment: a results folder like the open loop's; a rerun computes nothing again; --row and
