@@ -1,5 +1,6 @@
 #include "core/formats/file_io.hpp"
 
+#include <cctype>
 #include <fstream>
 
 #include "core/formats/npy.hpp"  // FormatError
@@ -32,6 +33,12 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view byt
     if (!out) throw FormatError(path.string() + ": write failed");
   }
   std::filesystem::rename(tmp, path);
+}
+
+std::string fileSafeName(std::string_view label) {
+  std::string out;
+  for (char c : label) out.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
+  return out;
 }
 
 }  // namespace occloop

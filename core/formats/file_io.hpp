@@ -13,5 +13,7 @@ namespace occloop {
 std::vector<char> readFileBytes(const std::filesystem::path& path);
 std::string readFileText(const std::filesystem::path& path);
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
+// A label as a file or folder name: every character but letters and digits becomes '_'.
+std::string fileSafeName(std::string_view label);
 
 }  // namespace occloop

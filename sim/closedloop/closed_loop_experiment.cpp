@@ -55,12 +55,6 @@ std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg,
   return out;
 }
 
-std::string slug(const std::string& s) {
-  std::string out;
-  for (char c : s) out.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
-  return out;
-}
-
 nlohmann::json collisionJson(const Collision& c) {
   return {{"t", c.t}, {"object", c.object}, {"kind", toString(c.kind)}, {"at_fault", c.at_fault},
           {"inside_box", c.inside_box}, {"ego_speed", c.ego_speed}};
@@ -194,7 +188,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
     const double expert = expertProgress(built);
     for (std::size_t r : todo) {
       const EpisodeResult ep = runEpisode(built, stacks[r], cfg.params, scoring, expert);
-      const fs::path series = out / "episodes" / sc.config.name / (slug(labels[r]) + ".jsonl");
+      const fs::path series = out / "episodes" / sc.config.name / (fileSafeName(labels[r]) + ".jsonl");
       fs::create_directories(series.parent_path());
       std::string text;
       for (const auto& line : ep.series) text += line.dump() + "\n";

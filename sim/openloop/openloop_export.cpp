@@ -1,16 +1,13 @@
 #include "sim/openloop/openloop_export.hpp"
 
-#include <cctype>
-
+#include "core/formats/file_io.hpp"
 #include "core/formats/npy.hpp"
 
 namespace occloop {
 
 void exportSample(const std::filesystem::path& dir, const std::string& row, const OpenLoopSample& s,
                   const OpenLoopMetricInput& m) {
-  std::string safe;
-  for (char c : row) safe.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
-  const std::filesystem::path folder = dir / safe;
+  const std::filesystem::path folder = dir / fileSafeName(row);
   std::filesystem::create_directories(folder);
   auto poses = [](const Trajectory& t) {
     std::vector<double> v;

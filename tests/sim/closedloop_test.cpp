@@ -73,6 +73,22 @@ TEST(ClosedLoop, BoxesHitAProtrudingLoadThatOccupancyAvoids) {
   EXPECT_GT(occ.result.metrics.score, 0.0);
 }
 
+// Replanning at 2 Hz: the controller tracks each plan for 0.5 s; the ego still stops in time.
+TEST(ClosedLoop, ReplanningAt2HzStillStopsForTheStoppedVehicle) {
+  testing::TempDir dir;
+  const auto path = testing::projectRoot() / "scenarios/stopped_vehicle.yaml";
+  const BuiltScenario s = buildScenario(loadScenario(path), path, dir / "work");
+  ClosedLoopParams params;
+  params.replan_rate_hz = 2.0;
+  const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
+  const EpisodeResult r = runEpisode(s, stack, params, ScoringConfig{}, s.route_length);
+  int replans = 0;
+  for (const auto& line : r.series) replans += line.contains("plan") ? 1 : 0;
+  EXPECT_EQ(replans, static_cast<int>((r.series.size() + 4) / 5));  // every fifth 0.1 s step
+  EXPECT_EQ(r.metrics.collisions_at_fault, 0) << r.end_reason;
+  EXPECT_LT(r.steps.back().ego.speed, 0.5);
+}
+
 // Reactive traffic: a SUMO car following the ego brakes behind it when the ego stops, and never
 // overlaps it (a rear-end contact would be recorded as a collision the ego is not at fault for).
 TEST(ClosedLoop, ASumoFollowerBrakesBehindTheStoppingEgo) {
