@@ -64,11 +64,105 @@ std::vector<nuscenes::Token> cutTokens(std::vector<nuscenes::Token> tokens, int 
 }
 
 namespace {
+
 struct KeyPose {
   SE3 global_from_ego;
   double t = 0;
 };
+
+KeyPose keyPose(const nuscenes::Dataset& ds, const nuscenes::Sample& x) {
+  const nuscenes::SampleData* l = ds.sampleDataOf(x, "LIDAR_TOP");
+  if (!l) throw std::runtime_error("sample " + x.token.str() + ": no LIDAR_TOP key frame");
+  return KeyPose{ds.globalFromEgo(*l), 1e-6 * double(x.timestamp)};
+}
+
+// Speed and yaw rate from the last key-frame step, acceleration from the last two.
+void egoFromPoses(const nuscenes::Dataset& ds, const nuscenes::Sample& s, int past_frames, EgoState& ego) {
+  std::vector<KeyPose> past;  // newest first
+  const nuscenes::Sample* cur = &s;
+  for (int k = 0; k < std::max(2, past_frames) && !cur->prev.empty(); ++k) {
+    cur = &ds.sample(cur->prev);
+    past.push_back(keyPose(ds, *cur));
+  }
+  if (past.empty()) return;
+  const KeyPose now = keyPose(ds, s);
+  const double dt = now.t - past[0].t;
+  const Eigen::Vector3d d = now.global_from_ego.translation() - past[0].global_from_ego.translation();
+  ego.speed = dt > 0 ? d.head<2>().norm() / dt : 0.0;
+  ego.yaw_rate = dt > 0 ? wrapAngle(now.global_from_ego.yaw() - past[0].global_from_ego.yaw()) / dt : 0.0;
+  if (past.size() < 2) return;
+  const double dt2 = past[0].t - past[1].t;
+  const double v_prev =
+      dt2 > 0 ? (past[0].global_from_ego.translation() - past[1].global_from_ego.translation()).head<2>().norm() / dt2
+              : ego.speed;
+  ego.acceleration = dt > 0 ? (ego.speed - v_prev) / dt : 0.0;
+}
+
+// The message nearest `t_us`, if within 0.1 s.
+template <class Message>
+const Message* nearestMessage(const std::vector<Message>& messages, std::int64_t t_us) {
+  if (messages.empty()) return nullptr;
+  const auto it = std::lower_bound(messages.begin(), messages.end(), t_us,
+                                   [](const auto& m, std::int64_t t) { return m.utime < t; });
+  const Message* best = it == messages.end() ? &messages.back() : &*it;
+  if (it != messages.begin() && std::abs(std::prev(it)->utime - t_us) < std::abs(best->utime - t_us)) best = &*std::prev(it);
+  return std::abs(best->utime - t_us) <= 100000 ? best : nullptr;
+}
+
+// The GT future: poses in the current ego frame and the boxes of each future key frame.
+void addFuture(const nuscenes::Dataset& ds, const nuscenes::Sample& s, int future_frames, OpenLoopSample& out) {
+  const SE3 ego_from_global = out.observation.global_from_ego.inverse();
+  const nuscenes::Sample* cur = &s;
+  Eigen::Vector2d prev_xy = Eigen::Vector2d::Zero();
+  double prev_t = keyPose(ds, s).t;
+  for (int k = 0; k < future_frames; ++k) {
+    if (cur->next.empty()) throw std::runtime_error("sample " + s.token.str() + ": fewer than the required future key frames");
+    cur = &ds.sample(cur->next);
+    const KeyPose f = keyPose(ds, *cur);
+    const SE3 rel = ego_from_global * f.global_from_ego;
+    const Eigen::Vector2d xy = rel.translation().head<2>();
+    const double dt = f.t - prev_t;
+    out.gt_future.points.push_back({0.5 * (k + 1), xy.x(), xy.y(), rel.yaw(), dt > 0 ? (xy - prev_xy).norm() / dt : 0.0});
+    prev_xy = xy;
+    prev_t = f.t;
+    std::vector<Box3D> boxes;
+    for (const Box3D& b : ds.boxes(*cur, nuscenes::BoxFrame::Global)) boxes.push_back(b.transformed(ego_from_global));
+    out.future_boxes.push_back(std::move(boxes));
+  }
+}
+
 }  // namespace
+
+// CAN bus messages nearest the key frame (within 0.1 s) replace the pose-derived state.
+bool SampleBuilder::egoFromCanBus(const std::string& scene, std::int64_t t_us, EgoState& ego) const {
+  bool from_can = false;
+  if (const auto p = can_pose_.find(scene); p != can_pose_.end()) {
+    if (const nuscenes::CanBusPose* m = nearestMessage(p->second, t_us)) {
+      ego.speed = m->vel[0];
+      ego.acceleration = m->accel[0];
+      ego.yaw_rate = m->rotation_rate[2];
+      from_can = true;
+    }
+  }
+  if (const auto st = can_steer_.find(scene); st != can_steer_.end()) {
+    if (const nuscenes::CanBusSteer* m = nearestMessage(st->second, t_us)) ego.steering_angle = m->value;
+  }
+  return from_can;
+}
+
+// The map expansion rasterized around the ego, and the GT occupancy where the index has the sample.
+void SampleBuilder::addMapAndOccupancy(Observation& o) const {
+  if (const auto loc = location_of_scene_.find(o.scene); loc != location_of_scene_.end()) {
+    if (const auto m = maps_.find(loc->second); m != maps_.end()) {
+      o.map = rasterizeMap(m->second, o.global_from_ego, BevGridSpec::stp3());
+    }
+  }
+  if (!occ_index_) return;
+  const auto it = occ_by_token_.find(o.sample_token);
+  if (it == occ_by_token_.end()) return;
+  o.gt_occupancy = readOpenOccV1Entry(occ_index_file_, *occ_index_, occ_index_->entries[it->second]);
+  o.ego_from_occupancy = o.gt_occupancy->frame() == VolumeFrame::Lidar ? o.ego_from_lidar : SE3();
+}
 
 OpenLoopSample SampleBuilder::build(const Token& token) const {
   const nuscenes::Sample& s = ds_.sample(token);
@@ -82,87 +176,11 @@ OpenLoopSample SampleBuilder::build(const Token& token) const {
   o.global_from_ego = ds_.globalFromEgo(*lidar);
   o.ego_from_lidar = ds_.egoFromSensor(*lidar);
   o.gt_boxes = ds_.boxes(s, nuscenes::BoxFrame::Ego, lidar);
-  const SE3 ego_from_global = o.global_from_ego.inverse();
-
-  // Key-frame ego poses around the sample.
-  auto poseOf = [&](const nuscenes::Sample& x) {
-    const nuscenes::SampleData* l = ds_.sampleDataOf(x, "LIDAR_TOP");
-    if (!l) throw std::runtime_error("sample " + x.token.str() + ": no LIDAR_TOP key frame");
-    return KeyPose{ds_.globalFromEgo(*l), 1e-6 * double(x.timestamp)};
-  };
-  std::vector<KeyPose> past;  // newest first
-  const nuscenes::Sample* cur = &s;
-  for (int k = 0; k < std::max(2, params_.past) && !cur->prev.empty(); ++k) {
-    cur = &ds_.sample(cur->prev);
-    past.push_back(poseOf(*cur));
-  }
-  const KeyPose now = poseOf(s);
-  if (!past.empty()) {
-    const double dt = now.t - past[0].t;
-    const Eigen::Vector3d d = now.global_from_ego.translation() - past[0].global_from_ego.translation();
-    o.ego.speed = dt > 0 ? d.head<2>().norm() / dt : 0.0;
-    o.ego.yaw_rate = dt > 0 ? wrapAngle(now.global_from_ego.yaw() - past[0].global_from_ego.yaw()) / dt : 0.0;
-    if (past.size() >= 2) {
-      const double dt2 = past[0].t - past[1].t;
-      const double v_prev =
-          dt2 > 0 ? (past[0].global_from_ego.translation() - past[1].global_from_ego.translation()).head<2>().norm() / dt2
-                  : o.ego.speed;
-      o.ego.acceleration = dt > 0 ? (o.ego.speed - v_prev) / dt : 0.0;
-    }
-  }
-  // CAN bus messages nearest the key frame (within 0.1 s) replace the pose-derived state.
-  const auto nearest = [&](const auto& messages) -> decltype(&messages.front()) {
-    if (messages.empty()) return nullptr;
-    const auto it = std::lower_bound(messages.begin(), messages.end(), s.timestamp,
-                                     [](const auto& m, std::int64_t t) { return m.utime < t; });
-    const auto* best = it == messages.end() ? &messages.back() : &*it;
-    if (it != messages.begin() && std::abs(std::prev(it)->utime - s.timestamp) < std::abs(best->utime - s.timestamp)) {
-      best = &*std::prev(it);
-    }
-    return std::abs(best->utime - s.timestamp) <= 100000 ? best : nullptr;
-  };
-  if (const auto p = can_pose_.find(o.scene); p != can_pose_.end()) {
-    if (const nuscenes::CanBusPose* m = nearest(p->second)) {
-      o.ego.speed = m->vel[0];
-      o.ego.acceleration = m->accel[0];
-      o.ego.yaw_rate = m->rotation_rate[2];
-      out.ego_from_can_bus = true;
-    }
-  }
-  if (const auto st = can_steer_.find(o.scene); st != can_steer_.end()) {
-    if (const nuscenes::CanBusSteer* m = nearest(st->second)) o.ego.steering_angle = m->value;
-  }
-  // The future: poses in the current ego frame, boxes of each future key frame.
-  cur = &s;
-  Eigen::Vector2d prev_xy = Eigen::Vector2d::Zero();
-  double prev_t = now.t;
-  for (int k = 0; k < params_.future; ++k) {
-    if (cur->next.empty()) throw std::runtime_error("sample " + token.str() + ": fewer than the required future key frames");
-    cur = &ds_.sample(cur->next);
-    const KeyPose f = poseOf(*cur);
-    const SE3 rel = ego_from_global * f.global_from_ego;
-    const Eigen::Vector2d xy = rel.translation().head<2>();
-    const double dt = f.t - prev_t;
-    out.gt_future.points.push_back({0.5 * (k + 1), xy.x(), xy.y(), rel.yaw(), dt > 0 ? (xy - prev_xy).norm() / dt : 0.0});
-    prev_xy = xy;
-    prev_t = f.t;
-    std::vector<Box3D> boxes;
-    for (const Box3D& b : ds_.boxes(*cur, nuscenes::BoxFrame::Global)) boxes.push_back(b.transformed(ego_from_global));
-    out.future_boxes.push_back(std::move(boxes));
-  }
+  egoFromPoses(ds_, s, params_.past, o.ego);
+  out.ego_from_can_bus = egoFromCanBus(o.scene, s.timestamp, o.ego);
+  addFuture(ds_, s, params_.future, out);
   o.route.command = commandFromFinalOffset(out.gt_future.points.back().y);
-  if (const auto loc = location_of_scene_.find(o.scene); loc != location_of_scene_.end()) {
-    if (const auto m = maps_.find(loc->second); m != maps_.end()) {
-      o.map = rasterizeMap(m->second, o.global_from_ego, BevGridSpec::stp3());
-    }
-  }
-  if (occ_index_) {
-    auto it = occ_by_token_.find(token.str());
-    if (it != occ_by_token_.end()) {
-      o.gt_occupancy = readOpenOccV1Entry(occ_index_file_, *occ_index_, occ_index_->entries[it->second]);
-      o.ego_from_occupancy = o.gt_occupancy->frame() == VolumeFrame::Lidar ? o.ego_from_lidar : SE3();
-    }
-  }
+  addMapAndOccupancy(o);
   return out;
 }
 

@@ -70,6 +70,9 @@ class SampleBuilder {
   OpenLoopSample build(const nuscenes::Token& sample_token) const;
 
  private:
+  bool egoFromCanBus(const std::string& scene, std::int64_t t_us, EgoState& ego) const;
+  void addMapAndOccupancy(Observation& o) const;
+
   const nuscenes::Dataset& ds_;
   SampleBuilderParams params_;
   std::vector<nuscenes::Token> tokens_;
