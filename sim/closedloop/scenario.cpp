@@ -105,14 +105,13 @@ SumoScenarioFiles sumoFiles(const ScenarioConfig& c, const fs::path& net_file, c
   if (!c.random_trips) trips.vehicle_mix.clear();
   for (const auto& a : c.actors) trips.vehicle_mix.emplace(a.type, 0.0);
   trips.seed = c.seed;
-  // The traffic's types reach SUMO within its routes; the rest (and all without traffic) as
-  // additional files.
-  const VehicleTypeFiles types = writeVehicleTypes(trips.vehicle_mix, work / "traffic");
+  // With traffic, the types reach SUMO with its routes; without, as additional files.
   if (c.random_trips) {
     files.routes = generateRoutes(net_file, trips, work / "traffic");
-  } else {
-    files.additional.push_back(types.ego);
+    return files;
   }
+  const VehicleTypeFiles types = writeVehicleTypes(trips.vehicle_mix, work / "traffic");
+  files.additional.push_back(types.ego);
   if (!types.standalone.empty()) files.additional.push_back(types.standalone);
   return files;
 }

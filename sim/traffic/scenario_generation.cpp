@@ -133,6 +133,7 @@ std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerat
   if (type_files.types.empty()) throw std::invalid_argument("generateRoutes: vehicle_mix gives no type a probability");
   const fs::path& types_file = type_files.types;
   std::vector<fs::path> out = {type_files.ego};
+  if (!type_files.standalone.empty()) out.push_back(type_files.standalone);  // types no trip draws
   const fs::path vehicles = stem.string() + ".rou.xml";
   runTool(fmt::format("{} -n {} -a {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate "
                       "--trip-attributes {}",

@@ -81,7 +81,8 @@ VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, con
 
 // Runs randomTrips.py (and duarouter through it) for vehicles of the configured mix, and again for
 // pedestrians when asked. Returns the files to load, in order: <stem>.ego.add.xml (the ego's vType
-// "ego", sized by configs/vehicle), <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.
+// "ego", sized by configs/vehicle), <stem>.standalone.add.xml where the mix has types of
+// probability 0, <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.
 std::vector<std::filesystem::path> generateRoutes(const std::filesystem::path& net_file, const TripGenerationParams& params,
                                                   const std::filesystem::path& stem);
 

@@ -200,6 +200,27 @@ TEST(ClosedLoopContract, EverySourceRunsOrIsForLogsOnly) {
   EXPECT_FALSE(PlanningStack(pred).available());
 }
 
+// A scripted actor's type that the random traffic does not draw is still known to SUMO.
+TEST(ClosedLoop, ScriptedActorsMayUseTypesOutsideTheTrafficMix) {
+  testing::TempDir dir;
+  testing::writeText(dir / "mixed.yaml",
+                     "name: mixed\nseed: 2\nduration: 3\n"
+                     "net: {generate: {kind: grid, grid_number: 2, grid_length: 150, lanes: 1, sidewalks: false, crossings: false}}\n"
+                     "random_trips: {end: 30, vehicle_period: 3, pedestrians: false, vehicle_mix: {car: 1.0}}\n"
+                     "world: {construction_zones_per_km: 0, walkers_per_km: 0}\n"
+                     "actors: [{id: crane, type: construction_crane, edge: B0A0, lane: 0, position: 60, speed: 0, stop_at: 0}]\n"
+                     "ego: {route: [A0B0], position: 20, speed: 5}\n");
+  const BuiltScenario s = buildScenario(loadScenario(dir / "mixed.yaml"), dir / "mixed.yaml", dir / "work");
+  const bool standalone = std::any_of(s.files.routes.begin(), s.files.routes.end(), [](const auto& f) {
+    return f.filename() == "traffic.standalone.add.xml";
+  });
+  EXPECT_TRUE(standalone);
+  const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
+  // SUMO refuses a vehicle of an unknown type when it is added: the episode would throw.
+  const EpisodeResult r = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, s.route_length);
+  ASSERT_EQ(r.steps.size(), 30u);
+}
+
 // The experiment: a results folder like the open loop's; a rerun computes nothing again; --row and
 // --scenario narrow it.
 TEST(ClosedLoopExperiment, WritesResultsResumesAndNarrows) {
