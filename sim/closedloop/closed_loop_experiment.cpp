@@ -34,6 +34,12 @@ struct LoadedScenario {
   std::string episode;  // <name>#<hash of the file>: an edited scenario is a new episode
 };
 
+LoadedScenario loadedScenario(const fs::path& file) {
+  LoadedScenario l{file, loadScenario(file), ""};
+  l.episode = fmt::format("{}#{:08x}", l.config.name, fnv1a64(readFileText(file)) & 0xffffffffULL);
+  return l;
+}
+
 std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg, const fs::path& dir,
                                           const ClosedLoopSelection& sel) {
   std::vector<LoadedScenario> out;
@@ -41,16 +47,12 @@ std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg,
   for (const auto& s : cfg.scenarios) {
     const fs::path file = besideOrGiven(dir, s);
     if (!sel.scenario.empty() && fs::weakly_canonical(file) != fs::weakly_canonical(sel.scenario)) continue;
-    LoadedScenario l{file, loadScenario(file), ""};
+    LoadedScenario l = loadedScenario(file);
     if (!names.insert(l.config.name).second) throw ConfigError(file.string() + ": a second scenario named '" + l.config.name + "'");
-    l.episode = fmt::format("{}#{:08x}", l.config.name, fnv1a64(readFileText(file)) & 0xffffffffULL);
     out.push_back(std::move(l));
   }
   if (!sel.scenario.empty() && out.empty()) {
-    // A scenario file outside the experiment's list runs on its own.
-    LoadedScenario l{sel.scenario, loadScenario(sel.scenario), ""};
-    l.episode = fmt::format("{}#{:08x}", l.config.name, fnv1a64(readFileText(sel.scenario)) & 0xffffffffULL);
-    out.push_back(std::move(l));
+    out.push_back(loadedScenario(sel.scenario));  // a scenario file outside the experiment's list runs on its own
   }
   return out;
 }

@@ -81,9 +81,7 @@ BicycleState bicycleOf(const ActorState& a) {
   return s;
 }
 
-Eigen::Vector2d bodyCentre(const BicycleState& s) {
-  return Eigen::Vector2d(s.x, s.y) + egoVehicle().center_ahead_of_rear_axle * Eigen::Vector2d(std::cos(s.yaw), std::sin(s.yaw));
-}
+Eigen::Vector2d bodyCentre(const BicycleState& s) { return egoBox(s).center.head<2>(); }
 
 SE3 worldFromEgo(const BicycleState& s) { return SE3(quaternionFromYaw(s.yaw), Eigen::Vector3d(s.x, s.y, 0.0)); }
 

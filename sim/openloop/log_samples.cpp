@@ -16,8 +16,7 @@ void forEachSplitInput(const nuscenes::Dataset& ds, const std::filesystem::path&
   for (const auto& token : tokens) {
     progress.advance();
     const OpenLoopSample s = builder.build(token);
-    const Eigen::Vector2d endpoint(s.gt_future.points.back().x, s.gt_future.points.back().y);
-    f(s, stack.input(s.observation, stack.estimate(s.observation), endpoint));
+    f(s, stack.input(s.observation, stack.estimate(s.observation), expertEndpoint(s)));
   }
   progress.finish();
 }

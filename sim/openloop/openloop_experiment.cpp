@@ -25,10 +25,6 @@ namespace {
 // computed), so that a resumed run does not mix lines computed by an older evaluation.
 constexpr int kEvaluationVersion = 5;  // 2: the map expansion in every observation; 3: box-invisible hits; 4: occupancy with the rotated box; 5: CAN-bus ego state
 
-Eigen::Vector2d expertEndpoint(const OpenLoopSample& s) {
-  return {s.gt_future.points.back().x, s.gt_future.points.back().y};
-}
-
 // The rows built: one planning stack each, in row order.
 struct Rows {
   std::vector<std::string> labels;

@@ -52,6 +52,10 @@ std::vector<std::string> splitScenes(const std::filesystem::path& dataroot, cons
   return scenes;
 }
 
+Eigen::Vector2d expertEndpoint(const OpenLoopSample& s) {
+  return {s.gt_future.points.back().x, s.gt_future.points.back().y};
+}
+
 std::vector<nuscenes::Token> cutTokens(std::vector<nuscenes::Token> tokens, int max_samples, SampleCut cut) {
   if (max_samples <= 0 || static_cast<int>(tokens.size()) <= max_samples) return tokens;
   if (cut == SampleCut::First) {

@@ -53,6 +53,9 @@ struct OpenLoopSample {
   std::vector<std::vector<Box3D>> future_boxes;
 };
 
+// The expert's end point (the last GT future pose, ego frame): the target of a gt_endpoint pipeline.
+Eigen::Vector2d expertEndpoint(const OpenLoopSample& sample);
+
 // How a list of samples is cut to max_samples (> 0): its first samples, or samples spread evenly.
 enum class SampleCut { First, Spread };
 std::vector<nuscenes::Token> cutTokens(std::vector<nuscenes::Token> tokens, int max_samples, SampleCut cut);
