@@ -58,7 +58,7 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   // Examples: the planner's candidates and the expert on the training split.
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
   const std::string& planner_file = cfg.inputs.pipeline.planner;
-  const PlanningStack stack(cfg.inputs.pipeline);
+  const PlanningStack stack(cfg.inputs.pipeline, LoopProvides{/*route_centreline=*/false});
   if (!stack.available()) throw std::invalid_argument("learn-weights: the pipeline cannot run here: " + stack.missing());
   const auto* planner = dynamic_cast<const SamplingPlanner*>(&stack.planner());
   if (!planner) throw ConfigError(planner_file + ": learn-weights needs a sampling planner");

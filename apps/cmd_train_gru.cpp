@@ -100,7 +100,7 @@ int runTrainGru(const TrainGruArgs& args) {
   writeRunInfo(out, "train-gru");
   const auto t0 = std::chrono::steady_clock::now();
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
-  const PlanningStack stack(cfg.inputs.pipeline);
+  const PlanningStack stack(cfg.inputs.pipeline, LoopProvides{/*route_centreline=*/false});
   const SplitData train = buildSplit(cfg, ds, stack, cfg.train_split, cfg.max_train_samples, dataroot);
   const SplitData val = buildSplit(cfg, ds, stack, cfg.val_split, cfg.max_val_samples, dataroot);
   if (train.samples.empty() || val.samples.empty()) throw std::runtime_error("train-gru: a split has no samples");

@@ -191,7 +191,7 @@ void BM_ClosedLoop(benchmark::State& state) {
   double wall = 0, simulated = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    r = runEpisode(s, stack, params, ScoringConfig{}, s.route_length);
+    r = runEpisode(s, stack, params, ScoringConfig{}, ExpertRun{s.route_length, {}});
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     simulated += r.steps.size() * 0.1;
   }

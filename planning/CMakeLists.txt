@@ -11,6 +11,7 @@ occloop_library(occloop_planning
     costs/normalization.cpp
     refine/refiner.cpp
     planners/sampling_planner.cpp
+    planners/pdm_planner.cpp
     planners/planner_config.cpp
     learn/cost_weight_learning.cpp
     collision/box_collision.cpp

@@ -41,6 +41,7 @@ occloop_test(occloop_planning_tests
     planning/footprint_test.cpp
     planning/cost_terms_test.cpp
     planning/sampler_test.cpp
+    planning/pdm_planner_test.cpp
     planning/rasterizer_test.cpp
     planning/planner_test.cpp
     planning/planner_contract_test.cpp
@@ -81,6 +82,6 @@ target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_F
 add_dependencies(occloop_apps_tests occloop)
 
 occloop_test(occloop_closedloop_tests
-  SOURCES sim/closedloop_test.cpp
+  SOURCES sim/closedloop_test.cpp sim/closedloop_signals_test.cpp
   LINK occloop_closedloop
 )

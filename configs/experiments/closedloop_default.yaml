@@ -1,17 +1,21 @@
 # The main job's closed-loop comparison: the same ST-P3 planner (closed-loop variant: candidates
-# start at the current speed) on box, occupancy and segmentation inputs, and a constant-speed
-# baseline, driving through SUMO traffic that reacts to the ego.
+# start at the current speed) on box, occupancy and segmentation inputs, the PDM-Closed-like
+# rule-based anchor (on the exact occupancy), and a constant-speed baseline, driving through SUMO
+# traffic that reacts to the ego.
 rows:
   - {name: "Bbox GT", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_closedloop.yaml}
   - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full,
      planner: configs/planners/stp3_closedloop.yaml}
   - {name: "Segmentation GT", source: gt_segmentation, rasterizer: segmentation,
      planner: configs/planners/stp3_closedloop.yaml}
+  - {name: "PDM-Closed-like (occupancy)", source: gt_occupancy, rasterizer: occupancy, classes: full,
+     planner: configs/planners/pdm_closed.yaml}
   - {name: "Constant velocity", source: gt_boxes, rasterizer: boxes, planner: configs/planners/constant_velocity.yaml}
 scenarios:
   - ../../scenarios/stopped_vehicle.yaml
   - ../../scenarios/protruding_load.yaml
   - ../../scenarios/grid_traffic.yaml
+  - ../../scenarios/red_light.yaml
 params: {replan_rate_hz: 10, controller: lqr_pid, end_on_collision: true}
 scoring: ../scoring/nuplan_closedloop.yaml
 bootstrap: 1000

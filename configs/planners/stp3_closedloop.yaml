@@ -2,7 +2,9 @@
 # the ego's current speed (ST-P3 samples the initial speed of 80% of them, which no controller can
 # follow), accelerations of -6 .. 4 m/s^2 (ST-P3's -3 .. 7 cannot stop from 14 m/s within its 3 s
 # horizon, and no car accelerates at 7) and a speed-limit term (the plain ST-P3 costs have none, so on an empty road its plans
-# accelerate to the sampler's top speed). ST-P3's curvature constant 2 / 2.588 stays ST-P3's.
+# accelerate to the sampler's top speed). A command allows the candidates whose own final offset
+# gives it (ST-P3's thirds by final offset break down at rest, where every braking candidate ends at
+# the same spot and the thirds split them by index). ST-P3's curvature constant 2 / 2.588 stays ST-P3's.
 planner: sampling
 params:
   sampler:
@@ -27,3 +29,4 @@ params:
     - {name: speed_limit, weight: 1.0, params: {limit_mps: 13.9}}
   normalization: {strategy: none, terms: [safety]}
   refiner: {name: none}
+  command_selection: final_offset

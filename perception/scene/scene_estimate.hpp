@@ -31,6 +31,9 @@ struct MapRaster {
   BevGridSpec grid;
   std::vector<float> drivable;      // 1 = drivable
   std::vector<float> lane_divider;  // 1 = a divider line passes the cell
+  // 1 = a virtual wall (the stop line of a red light ahead): an obstacle for every planner, not
+  // for the collision metrics. Empty where there is none (always in the logs).
+  std::vector<float> stop_wall;
 };
 
 struct SceneEstimate {

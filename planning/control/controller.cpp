@@ -69,6 +69,9 @@ class LqrPidController : public Controller {
 
  private:
   double steering(const BicycleState& s, const Trajectory& ref, double dt) const {
+    // At rest the errors cannot shrink, and integrating the steering rate would wind the wheels to
+    // the lock (the ego would then set off turning sharply): hold them until it moves.
+    if (s.speed < p_.stopping_speed) return s.steering;
     const std::vector<Eigen::Vector2d> path = pathOf(ref);
     const PolylinePoint q = projectOntoPolyline(path, {s.x, s.y});
     const double e_lat = q.lateral;

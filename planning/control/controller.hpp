@@ -33,7 +33,8 @@ struct ControllerParams {
   // Longitudinal PID on the speed error at `speed_lookahead_s` ahead, plus the reference's acceleration.
   double kp_speed = 1.0, ki_speed = 0.05, kd_speed = 0.0;
   double speed_lookahead_s = 0.2;
-  double stopping_speed = 0.2;  // below it and a reference at rest: brake with `stopping_gain`
+  double stopping_speed = 0.2;  // below it and a reference at rest: brake with `stopping_gain`; below it
+                                // the LQR holds the steering (no wind-up at rest)
   double stopping_gain = 0.5;
   // pure_pursuit: look-ahead distance max(min, gain * speed).
   double lookahead_min_m = 3.0, lookahead_gain_s = 0.8;

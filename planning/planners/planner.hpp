@@ -7,6 +7,8 @@
 //                      planner family)
 //   constant_velocity  keeps the current speed and yaw rate (baseline)
 //   stop               brakes to a stop at a fixed deceleration (baseline)
+//   pdm_closed         route centreline offsets x IDM speeds, rolled out and scored (PDM-Closed-like
+//                      rule-based anchor; planning/planners/pdm_planner.hpp)
 //
 // plan() throws std::invalid_argument naming the field for a malformed input (NaN ego state,
 // BEV sizes that do not match the grid).
@@ -33,6 +35,8 @@ class Planner {
   virtual ~Planner() = default;
   virtual std::string name() const = 0;
   virtual Plan plan(const PlanningInput& input) const = 0;
+  // Whether plan() needs PlanningInput::route_centreline (which only the closed loop provides).
+  virtual bool needsRouteCentreline() const { return false; }
 };
 
 // `params` is the planner's YAML mapping (may be null for defaults); `source` names it in errors.
@@ -72,6 +76,9 @@ struct SamplingPlannerParams {
   std::vector<CostTermSpec> costs = defaultCostTerms();
   NormalizationSpec normalization;
   RefinerSpec refiner;
+  // Which candidates a command allows: "thirds" (ST-P3: the thirds by final lateral offset) or
+  // "final_offset" (each candidate's own final offset classified like a route's; closed loop)
+  std::string command_selection = "thirds";
   template <class A>
   void visit(A& a) {
     a("sampler", sampler);
@@ -79,6 +86,7 @@ struct SamplingPlannerParams {
     a("costs", costs);
     a("normalization", normalization);
     a("refiner", refiner);
+    a.oneOf("command_selection", command_selection, {"thirds", "final_offset"});
   }
 };
 

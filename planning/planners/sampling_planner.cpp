@@ -5,6 +5,7 @@
 
 #include "core/config/yaml_config.hpp"
 #include "planning/planners/planner.hpp"
+#include "planning/planners/pdm_planner.hpp"
 
 namespace occloop {
 namespace {
@@ -93,7 +94,8 @@ Plan SamplingPlanner::plan(const PlanningInput& input) const {
   for (std::size_t t = 0; t < plan.costs.terms.size(); ++t) {
     plan.timings_ms["term:" + plan.costs.terms[t]] = plan.costs.term_ms[t];
   }
-  plan.allowed = candidatesForCommand(plan.candidates, input.command);
+  plan.allowed = params_.command_selection == "final_offset" ? candidatesByFinalOffset(plan.candidates, input.command)
+                                                              : candidatesForCommand(plan.candidates, input.command);
   float best = std::numeric_limits<float>::infinity();
   for (int i : plan.allowed) {
     if (plan.costs.total[i] < best) {
@@ -238,6 +240,9 @@ void registerBuiltinPlanners() {
   });
   r.add("stop", [](const YAML::Node& n, const std::string& src) {
     return std::make_unique<StopPlanner>(readParams<BaselineParams>(n, src));
+  });
+  r.add("pdm_closed", [](const YAML::Node& n, const std::string& src) {
+    return std::make_unique<PdmPlanner>(readParams<PdmParams>(n, src));
   });
 }
 

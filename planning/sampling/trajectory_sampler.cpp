@@ -362,6 +362,18 @@ std::unique_ptr<TrajectorySampler> makeLatticeSampler(const LatticeSamplerParams
   return std::make_unique<LatticeSampler>(params);
 }
 
+std::vector<int> candidatesByFinalOffset(const CandidateSet& c, Command command) {
+  std::vector<int> out;
+  for (int i = 0; i < c.size(); ++i) {
+    if (commandFromFinalOffset(c.y[c.index(i, c.steps - 1)]) == command) out.push_back(i);
+  }
+  if (out.empty()) {
+    out.resize(c.size());
+    std::iota(out.begin(), out.end(), 0);
+  }
+  return out;
+}
+
 std::vector<int> candidatesForCommand(const CandidateSet& c, Command command) {
   const int n = c.size();
   std::vector<int> order(n);

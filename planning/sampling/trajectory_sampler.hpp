@@ -133,5 +133,10 @@ std::unique_ptr<TrajectorySampler> makeOmplCurvesSampler(const OmplCurvesSampler
 // and returns, in index order, those the command allows: RIGHT the lowest third, FORWARD the
 // middle, LEFT the highest (ST-P3).
 std::vector<int> candidatesForCommand(const CandidateSet& candidates, Command command);
+// The closed loop's variant: the candidates whose own final lateral offset gives the command (the
+// rule that derives commands from routes, commandFromFinalOffset); all of them when none does.
+// Unlike the thirds, it stays sound when many candidates end at the same offset (an ego at rest,
+// whose braking candidates all end where it stands).
+std::vector<int> candidatesByFinalOffset(const CandidateSet& candidates, Command command);
 
 }  // namespace occloop

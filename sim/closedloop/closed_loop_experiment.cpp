@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bumped whenever the loop or a metric changes, so that a resumed run does not mix old lines in.
-constexpr int kEvaluationVersion = 1;
+constexpr int kEvaluationVersion = 2;  // 2: traffic lights, driving direction, non_reactive mode
 
 fs::path besideOrGiven(const fs::path& dir, const std::string& p) {
   const fs::path q = p;
@@ -72,7 +72,8 @@ nlohmann::json episodeLine(const std::string& row, const LoadedScenario& sc, con
                       {"expert_progress_m", m.expert_progress_m}, {"progress_ratio", m.progress_ratio},
                       {"route_completion", m.route_completion}, {"drivable_compliant", m.drivable_compliant},
                       {"speed_limit_score", m.speed_limit_score}, {"comfortable", m.comfortable},
-                      {"max_abs_jerk", m.max_abs_jerk}, {"min_lon_accel", m.min_lon_accel}};
+                      {"max_abs_jerk", m.max_abs_jerk}, {"min_lon_accel", m.min_lon_accel},
+                      {"red_light_violations", m.red_light_violations}, {"max_wrong_way_m", m.max_wrong_way_m}};
   if (std::isfinite(m.min_ttc_s)) j["min_ttc_s"] = m.min_ttc_s;
   j["collisions"] = nlohmann::json::array();
   for (const auto& c : r.collisions) j["collisions"].push_back(collisionJson(c));
@@ -187,7 +188,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
       continue;
     }
     const BuiltScenario built = buildScenario(sc.config, sc.file, out / "work" / sc.config.name);
-    const double expert = expertProgress(built);
+    const ExpertRun expert = recordExpert(built);
     for (std::size_t r : todo) {
       const EpisodeResult ep = runEpisode(built, stacks[r], cfg.params, scoring, expert);
       const fs::path series = out / "episodes" / sc.config.name / (fileSafeName(labels[r]) + ".jsonl");

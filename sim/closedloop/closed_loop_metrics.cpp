@@ -211,6 +211,8 @@ void score(const ScoringConfig& sc, EpisodeMetrics& m) {
   m.multipliers["drivable_area_compliance"] = m.drivable_compliant ? 1.0 : 0.0;
   m.multipliers["ego_making_progress"] = m.progress_ratio >= sc.min_progress_ratio ? 1.0 : 0.0;
   m.multipliers["red_light"] = std::pow(sc.red_light_multiplier, m.red_light_violations);
+  m.multipliers["driving_direction_compliance"] =
+      m.max_wrong_way_m <= sc.wrong_way_ok_m ? 1.0 : m.max_wrong_way_m <= sc.wrong_way_max_m ? 0.5 : 0.0;
   m.subscores["progress"] = std::clamp(m.progress_ratio, 0.0, 1.0);
   m.subscores["time_to_collision"] = m.min_ttc_s >= sc.min_ttc_s ? 1.0 : 0.0;
   m.subscores["speed_limit_compliance"] = m.speed_limit_score;
@@ -226,13 +228,44 @@ void score(const ScoringConfig& sc, EpisodeMetrics& m) {
 
 }  // namespace
 
-EpisodeMetrics episodeMetrics(const std::vector<StepState>& steps, const std::vector<Collision>& collisions,
-                              const std::vector<bool>& on_drivable, const std::vector<double>& ttc,
-                              double expert_progress_m, double route_length_m, const ScoringConfig& sc,
-                              double wheelbase) {
+double wrongWayDistance(const SumoNet& net, const Eigen::Vector2d& p, const Eigen::Vector2d& d) {
+  const double length = d.norm();
+  if (length < 1e-6) return 0.0;
+  bool on_lane = false;
+  for (const auto& e : net.edges) {
+    for (const auto& l : e.lanes) {
+      if (l.pedestrian_only) continue;
+      for (std::size_t i = 1; i < l.shape.size(); ++i) {
+        const Eigen::Vector2d a = l.shape[i - 1], seg = l.shape[i] - a;
+        const double len2 = seg.squaredNorm();
+        if (len2 < 1e-9) continue;
+        const double u = std::clamp((p - a).dot(seg) / len2, 0.0, 1.0);
+        if ((a + u * seg - p).norm() > 0.5 * l.width) continue;
+        if (seg.dot(d) >= 0.0) return 0.0;  // a lane there points along the motion
+        on_lane = true;
+      }
+    }
+  }
+  return on_lane ? length : 0.0;
+}
+
+double maxWrongWayInWindow(const std::vector<double>& wrong_way_m, int window_steps) {
+  double best = 0.0, sum = 0.0;
+  for (std::size_t k = 0; k < wrong_way_m.size(); ++k) {
+    sum += wrong_way_m[k];
+    if (k >= static_cast<std::size_t>(std::max(1, window_steps))) sum -= wrong_way_m[k - std::max(1, window_steps)];
+    best = std::max(best, sum);
+  }
+  return best;
+}
+
+EpisodeMetrics episodeMetrics(const EpisodeTrace& trace, double expert_progress_m, double route_length_m,
+                              const ScoringConfig& sc, double wheelbase) {
+  const auto& steps = trace.steps;
+  const auto& ttc = trace.ttc;
   EpisodeMetrics m;
   for (const char* k : {"vehicle", "vru", "static"}) m.at_fault_by_kind[k] = 0;
-  for (const auto& c : collisions) {
+  for (const auto& c : trace.collisions) {
     if (!c.at_fault) {
       ++m.collisions_not_at_fault;
       continue;
@@ -241,7 +274,7 @@ EpisodeMetrics episodeMetrics(const std::vector<StepState>& steps, const std::ve
     ++m.at_fault_by_kind[toString(c.kind)];
     m.at_fault_outside_box += c.inside_box ? 0 : 1;
   }
-  m.drivable_compliant = std::all_of(on_drivable.begin(), on_drivable.end(), [](bool b) { return b; });
+  m.drivable_compliant = std::all_of(trace.on_drivable.begin(), trace.on_drivable.end(), [](bool b) { return b; });
   m.progress_m = steps.empty() ? 0.0 : steps.back().progress_m;
   m.expert_progress_m = expert_progress_m;
   // nuPlan: the ratio to the expert; an expert that barely moved makes any progress complete.
@@ -252,6 +285,9 @@ EpisodeMetrics episodeMetrics(const std::vector<StepState>& steps, const std::ve
   }
   m.speed_limit_score = speedLimitScore(steps, sc.speed_limit_tolerance);
   m.comfortable = comfort(steps, sc, wheelbase, m);
+  m.red_light_violations = trace.red_light_violations;
+  const double dt = steps.size() > 1 ? steps[1].t - steps[0].t : 0.1;
+  m.max_wrong_way_m = maxWrongWayInWindow(trace.wrong_way_m, static_cast<int>(std::lround(sc.wrong_way_window_s / dt)));
   score(sc, m);
   return m;
 }

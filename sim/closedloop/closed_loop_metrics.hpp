@@ -17,6 +17,7 @@
 
 #include "planning/control/kinematic_bicycle.hpp"
 #include "sim/world/actor_shapes.hpp"
+#include "sim/world/sumo_net.hpp"
 #include "sim/world/world.hpp"
 
 namespace occloop {
@@ -26,7 +27,10 @@ struct ScoringConfig {
   double static_collision_multiplier = 0.5;  // an at-fault collision with a static object only
   double drivable_tolerance_m = 0.3;
   double min_progress_ratio = 0.2;           // "ego making progress"
-  double red_light_multiplier = 0.7;         // CARLA's penalty, per violation (none are detected yet)
+  double red_light_multiplier = 0.7;         // CARLA's penalty, per violation
+  // nuPlan's driving-direction compliance: metres driven against the lane's direction within any
+  // window of this length; up to `ok` m scores 1, up to `max` m 0.5, more 0.
+  double wrong_way_window_s = 1.0, wrong_way_ok_m = 2.0, wrong_way_max_m = 6.0;
   // Weighted sub-scores.
   double weight_progress = 5, weight_ttc = 5, weight_speed_limit = 4, weight_comfort = 2;
   double min_ttc_s = 0.95, ttc_horizon_s = 3.0;
@@ -40,6 +44,9 @@ struct ScoringConfig {
     a("drivable_tolerance_m", drivable_tolerance_m);
     a("min_progress_ratio", min_progress_ratio);
     a("red_light_multiplier", red_light_multiplier);
+    a("wrong_way_window_s", wrong_way_window_s);
+    a("wrong_way_ok_m", wrong_way_ok_m);
+    a("wrong_way_max_m", wrong_way_max_m);
     a("weight_progress", weight_progress);
     a("weight_ttc", weight_ttc);
     a("weight_speed_limit", weight_speed_limit);
@@ -104,15 +111,32 @@ struct EpisodeMetrics {
   bool comfortable = true;
   double max_lon_accel = 0, min_lon_accel = 0, max_abs_lat_accel = 0, max_abs_yaw_rate = 0, max_abs_jerk = 0;
   int red_light_violations = 0;
+  double max_wrong_way_m = 0.0;  // the most driven against the lane's direction in one window
   std::map<std::string, double> multipliers, subscores;
   double score = 0.0;
 };
 
-// Aggregates the steps, the collisions and the drivable-area flags of an episode and scores it.
-EpisodeMetrics episodeMetrics(const std::vector<StepState>& steps, const std::vector<Collision>& collisions,
-                              const std::vector<bool>& on_drivable, const std::vector<double>& ttc,
-                              double expert_progress_m, double route_length_m, const ScoringConfig& scoring,
-                              double wheelbase);
+// What an episode records per step for its metrics (all vectors one entry per step).
+struct EpisodeTrace {
+  std::vector<StepState> steps;
+  std::vector<Collision> collisions;
+  std::vector<bool> on_drivable;
+  std::vector<double> ttc;          // s, infinity when none within the horizon
+  std::vector<double> wrong_way_m;  // m driven against the direction of the lane the ego is on
+  int red_light_violations = 0;     // stop lines passed at red
+};
+
+// Aggregates an episode's trace and scores it.
+EpisodeMetrics episodeMetrics(const EpisodeTrace& trace, double expert_progress_m, double route_length_m,
+                              const ScoringConfig& scoring, double wheelbase);
+
+// The most metres driven against traffic within any window of `window_steps` steps.
+double maxWrongWayInWindow(const std::vector<double>& wrong_way_m, int window_steps);
+
+// The metres of a displacement at `position` driven against traffic: the displacement's length
+// along the lanes holding the point when every vehicle lane there points the other way (0 on a
+// lane that points along it, and off every lane).
+double wrongWayDistance(const SumoNet& net, const Eigen::Vector2d& position, const Eigen::Vector2d& displacement);
 
 // Whether the ego's box, shrunk by the tolerance, lies on drivable ground.
 bool onDrivable(const BicycleState& ego, const World& world, double tolerance_m);

@@ -1,11 +1,13 @@
 #include "sim/closedloop/closed_loop_runner.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <set>
 
 #include "core/geometry/polyline.hpp"
 #include "core/vehicle/vehicle_params.hpp"
+#include "sim/closedloop/traffic_signals.hpp"
 
 namespace occloop {
 namespace {
@@ -142,84 +144,143 @@ class StageClock {
 
 }  // namespace
 
-double expertProgress(const BuiltScenario& s) {
+ExpertRun recordExpert(const BuiltScenario& s) {
   auto sim = openSim(s);
   spawnActors(*sim, s.config);
+  applySignalProgrammes(*sim, s, 0.0);
   insertEgo(*sim, s.config, /*external=*/false);
   std::set<std::string> held;
   const double start = s.config.ego.position;
-  double progress = 0.0;
+  ExpertRun run;
+  const auto traffic = [&] {
+    auto actors = sim->actors();
+    actors.erase(std::remove_if(actors.begin(), actors.end(), [](const ActorState& a) { return a.id == kEgo; }),
+                 actors.end());
+    return actors;
+  };
+  run.traffic.push_back(traffic());
+  bool arrived = false;
   const int steps = static_cast<int>(std::lround(s.config.duration / kStep));
   for (int k = 0; k < steps; ++k) {
     holdStopped(*sim, s.config, k * kStep, held);
     pinParked(*sim, s);
+    applySignalProgrammes(*sim, s, k * kStep);
     sim->step();
+    run.traffic.push_back(traffic());
     const auto ego = sim->actor(kEgo);
-    if (!ego) return s.route_length;  // arrived at the route's end
-    progress = std::max(progress, projectOntoPolyline(s.route_centreline, ego->center.head<2>()).s - start);
+    arrived = arrived || !ego;  // it left the net at the route's end
+    if (arrived) run.progress_m = s.route_length;
+    if (!arrived) run.progress_m = std::max(run.progress_m, projectOntoPolyline(s.route_centreline, ego->center.head<2>()).s - start);
   }
-  return progress;
+  return run;
 }
 
 namespace {
 
+nlohmann::json actorsJson(const std::vector<ActorShape>& shapes, const BicycleState& ego, double range_m) {
+  nlohmann::json out = nlohmann::json::array();
+  const Eigen::Vector2d at(ego.x, ego.y);
+  for (const auto& sh : shapes) {
+    const Box3D& b = sh.annotation(AnnotationPolicy::FullExtent);
+    if ((b.center.head<2>() - at).norm() > range_m) continue;
+    const auto rect = [](const Box3D& r) { return nlohmann::json::array({r.center.x(), r.center.y(), r.yaw(), r.size.x(), r.size.y()}); };
+    nlohmann::json a = {{"id", sh.id}, {"category", sh.category}, {"body", rect(sh.body)}};
+    if (sh.irregular) {  // the parts outside the body too (loads, booms): what a picture must show
+      for (const auto& part : sh.parts) a["parts"].push_back(rect(part.box));
+    }
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
 // The state of one episode while it runs; each step is replan (at the rate), advance, measure.
 class Episode {
  public:
-  Episode(const BuiltScenario& s, const PlanningStack& stack, const ClosedLoopParams& params, const ScoringConfig& scoring)
-      : s_(s), stack_(stack), params_(params), scoring_(scoring), clock_(r_.stage_ms),
+  Episode(const BuiltScenario& s, const PlanningStack& stack, const ClosedLoopParams& params, const ScoringConfig& scoring,
+          const ExpertRun& expert)
+      : s_(s), stack_(stack), params_(params), scoring_(scoring), expert_(expert), clock_(r_.stage_ms),
         controller_(makeController(params.controller, params.controller_params)), sim_(openSim(s)) {
+    replay_ = s.config.mode == "non_reactive";
+    if (replay_ && expert.traffic.empty()) {
+      throw std::invalid_argument("scenario '" + s.config.name + "': non_reactive needs the expert's recorded traffic");
+    }
     op_.annotation = annotationPolicyFromString(params.annotation);
     op_.box_range_m = params.box_range_m;
     op_.occupancy = stack.readsOccupancy();  // voxelizing the world is the observation's largest cost
     spawnActors(*sim_, s.config);
+    applySignalProgrammes(*sim_, s, 0.0);
     ego_ = bicycleOf(insertEgo(*sim_, s.config, /*external=*/true));
-    shapes_ = sceneShapes(s.world, sim_->actors(), sim_->time(), kEgo);
+    updateTraffic(0);
+    signals_ = sim_->signalsAhead(kEgo);
     speed_limit_ = routeSpeedLimit(s);
     r_.end_reason = "time_out";
   }
 
-  EpisodeResult run(double expert_progress_m) {
+  EpisodeResult run() {
     const int every = std::max(1, static_cast<int>(std::lround(1.0 / (params_.replan_rate_hz * kStep))));
     const int steps = static_cast<int>(std::lround(s_.config.duration / kStep));
     for (int k = 0; k < steps; ++k) {
       const double t = k * kStep;
       nlohmann::json line = {{"t", t + kStep}};
       if (k % every == 0) replan(t, line);
-      advance(t);
+      advance(k);
       const bool done = clock_.time("metrics", [&] { return measure(t + kStep, line); });
       r_.series.push_back(std::move(line));
       if (done) break;
     }
-    r_.metrics = episodeMetrics(r_.steps, r_.collisions, drivable_, ttc_, expert_progress_m, s_.route_length, scoring_,
-                                egoVehicle().wheelbase);
+    r_.metrics = episodeMetrics(r_, expert_.progress_m, s_.route_length, scoring_, egoVehicle().wheelbase);
     return std::move(r_);
   }
 
  private:
+  // The actors the ego meets after k steps: SUMO's (reactive) or the expert run's (non_reactive).
+  void updateTraffic(int k) {
+    if (!replay_) {
+      shapes_ = sceneShapes(s_.world, sim_->actors(), sim_->time(), kEgo);
+      return;
+    }
+    const auto& rec = expert_.traffic[std::min<std::size_t>(static_cast<std::size_t>(k), expert_.traffic.size() - 1)];
+    shapes_ = sceneShapes(s_.world, rec, k * kStep, kEgo);
+  }
+
+  double frontArc() const {
+    const Eigen::Vector2d front = bodyCentre(ego_) + 0.5 * egoVehicle().length * Eigen::Vector2d(std::cos(ego_.yaw), std::sin(ego_.yaw));
+    return projectOntoPolyline(s_.route_centreline, front).s;
+  }
+
   void replan(double t, nlohmann::json& line) {
-    EgoObservation eo{s_.config.name, std::llround(t * 1e6), worldFromEgo(ego_), {}, routeAhead(s_, ego_, progress_)};
+    EgoObservation eo{s_.config.name, std::llround(t * 1e6), worldFromEgo(ego_), {}, routeAhead(s_, ego_, progress_), {}};
     eo.state = {ego_.speed, ego_.acceleration, ego_.yawRate(egoVehicle().wheelbase), ego_.steering};
+    eo.stop_walls = stopWalls(signals_, s_.route_centreline, frontArc(), ego_.speed, params_.stop_for_yellow_decel);
     const Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, shapes_, eo, op_); });
     const PlanningStack::Step step = clock_.time("plan", [&] { return stack_.run(obs); });
     reference_ = worldReference(step.plan.trajectory, ego_, t);
     line["plan"] = nlohmann::json::array();
     for (std::size_t p = 1; p < reference_.size(); ++p) line["plan"].push_back({reference_.points[p].x, reference_.points[p].y});
-    if (step.plan.chosen >= 0) line["cost"] = step.plan.costs.total[step.plan.chosen];
+    if (step.plan.chosen >= 0) {
+      const auto& c = step.plan.costs;
+      line["cost"] = c.total[step.plan.chosen];
+      for (std::size_t term = 0; term < c.terms.size(); ++term) line["cost_terms"][c.terms[term]] = c.values[term][step.plan.chosen];
+    }
     line["command"] = std::string(toString(obs.route.command));
+    if (!eo.stop_walls.empty()) line["stop_wall"] = true;
   }
 
-  // The controller moves the ego for one step; SUMO places it and steps its traffic.
-  void advance(double t) {
+  // The controller moves the ego for step k; SUMO places it and steps its traffic.
+  void advance(int k) {
+    const double t = k * kStep;
     clock_.time("sumo", [&] {
       holdStopped(*sim_, s_.config, t, held_);
       pinParked(*sim_, s_);
+      applySignalProgrammes(*sim_, s_, t);
     });
+    previous_ = ego_;
     ego_ = clock_.time("control", [&] { return controller_->step(ego_, reference_, t, kStep); });
     clock_.time("sumo", [&] {
       sim_->moveVehicle(kEgo, bodyCentre(ego_), ego_.yaw, ego_.speed, /*keep_route=*/true);
       sim_->step();
-      shapes_ = sceneShapes(s_.world, sim_->actors(), sim_->time(), kEgo);
+      updateTraffic(k + 1);
+      signals_ = sim_->signalsAhead(kEgo);
     });
   }
 
@@ -231,18 +292,33 @@ class Episode {
     r_.steps.push_back(st);
     const auto fresh = detectCollisions(st, shapes_, s_.world, hit_);
     r_.collisions.insert(r_.collisions.end(), fresh.begin(), fresh.end());
-    ttc_.push_back(timeToCollision(ego_, shapes_, scoring_.ttc_horizon_s));
-    drivable_.push_back(onDrivable(ego_, s_.world, scoring_.drivable_tolerance_m));
+    r_.ttc.push_back(timeToCollision(ego_, shapes_, scoring_.ttc_horizon_s));
+    r_.on_drivable.push_back(onDrivable(ego_, s_.world, scoring_.drivable_tolerance_m));
+    const Eigen::Vector2d moved = bodyCentre(ego_) - bodyCentre(previous_);
+    r_.wrong_way_m.push_back(wrongWayDistance(s_.net, bodyCentre(ego_), moved));
+    const bool red = red_lights_.update(signals_, frontArc(), [&](const std::string& tls, int link) {
+      const std::string state = sim_->trafficLightState(tls);
+      return link >= 0 && link < static_cast<int>(state.size()) ? state[static_cast<std::size_t>(link)] : 'G';
+    });
+    r_.red_light_violations = red_lights_.violations();
     line.update({{"x", ego_.x}, {"y", ego_.y}, {"yaw", ego_.yaw}, {"speed", ego_.speed},
                  {"acceleration", ego_.acceleration}, {"steering", ego_.steering}, {"progress_m", progress_},
-                 {"lateral_m", on_route.lateral}, {"on_drivable", drivable_.back()}});
-    if (std::isfinite(ttc_.back())) line["ttc_s"] = ttc_.back();
+                 {"lateral_m", on_route.lateral}, {"on_drivable", r_.on_drivable.back()}});
+    if (std::isfinite(r_.ttc.back())) line["ttc_s"] = r_.ttc.back();
     const double nearest = nearestActorDistance(ego_, shapes_);
     if (std::isfinite(nearest)) line["nearest_actor_m"] = nearest;
+    if (!signals_.empty()) line["signal"] = {{"tls", signals_[0].tls}, {"distance", signals_[0].distance}, {"state", std::string(1, signals_[0].state)}};
+    if (red) line["red_light_violation"] = true;
+    if (r_.wrong_way_m.back() > 0) line["wrong_way_m"] = r_.wrong_way_m.back();
+    line["actors"] = actorsJson(shapes_, ego_, params_.series_actor_range_m);
     for (const auto& c : fresh) {
       line["collisions"].push_back(
           {{"object", c.object}, {"kind", toString(c.kind)}, {"at_fault", c.at_fault}, {"inside_box", c.inside_box}});
     }
+    return ended(fresh);
+  }
+
+  bool ended(const std::vector<Collision>& fresh) {
     if (progress_ >= s_.route_length - 1.0) {
       r_.end_reason = "route_completed";
       return true;
@@ -256,27 +332,29 @@ class Episode {
   const PlanningStack& stack_;
   const ClosedLoopParams& params_;
   const ScoringConfig& scoring_;
+  const ExpertRun& expert_;
   EpisodeResult r_;
   StageClock clock_;
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<TrafficSim> sim_;
+  bool replay_ = false;
   ObserveParams op_;
-  BicycleState ego_;
+  BicycleState ego_, previous_;
   std::vector<ActorShape> shapes_;
+  std::vector<TrafficSim::SignalAhead> signals_;
+  RedLightMonitor red_lights_;
   double speed_limit_ = 0.0, progress_ = 0.0;
   std::set<std::string> held_;
   std::map<std::string, bool> hit_;
-  std::vector<bool> drivable_;
-  std::vector<double> ttc_;
   Trajectory reference_;
 };
 
 }  // namespace
 
 EpisodeResult runEpisode(const BuiltScenario& s, const PlanningStack& stack, const ClosedLoopParams& params,
-                         const ScoringConfig& scoring, double expert_progress_m) {
+                         const ScoringConfig& scoring, const ExpertRun& expert) {
   if (!stack.available()) throw std::invalid_argument("closed loop: the row cannot run here: " + stack.missing());
-  return Episode(s, stack, params, scoring).run(expert_progress_m);
+  return Episode(s, stack, params, scoring, expert).run();
 }
 
 }  // namespace occloop

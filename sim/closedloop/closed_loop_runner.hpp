@@ -3,8 +3,10 @@
 // (sim/world/observe: the same observation the synthetic logs are made of), the row's planning
 // stack plans, and between replans the controller tracks the plan on the kinematic bicycle; the
 // ego is placed in SUMO every step (moveToXY on its own route), so SUMO's drivers see it, follow it
-// and brake for it (reactive). Metrics are taken every step; the episode ends when the route is
-// completed, at the scenario's duration, or (optionally) at the first at-fault collision.
+// and brake for it (reactive); in non_reactive mode the ego meets the traffic of the expert's run
+// instead, replayed by position. Red lights ahead reach the planner as virtual walls. Metrics are
+// taken every step; the episode ends when the route is completed, at the scenario's duration, or
+// (optionally) at the first at-fault collision.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -25,6 +27,8 @@ struct ClosedLoopParams {
   bool end_on_collision = true;  // the first at-fault collision ends the episode
   double box_range_m = 60.0;     // observation: boxes farther from the ego are left out
   std::string annotation = "body";  // what a GT box covers: body (a detector's box) | full_extent
+  double stop_for_yellow_decel = 3.0;  // m/s^2: a yellow light the ego can stop for at this is a wall
+  double series_actor_range_m = 60.0;  // actors within this of the ego go into the time series
   template <class A>
   void visit(A& a) {
     a("replan_rate_hz", replan_rate_hz);
@@ -33,25 +37,32 @@ struct ClosedLoopParams {
     a("end_on_collision", end_on_collision);
     a("box_range_m", box_range_m);
     a.oneOf("annotation", annotation, {"body", "full_extent"});
+    a("stop_for_yellow_decel", stop_for_yellow_decel);
+    a("series_actor_range_m", series_actor_range_m);
   }
 };
 
-struct EpisodeResult {
+struct EpisodeResult : EpisodeTrace {
   std::string end_reason;  // route_completed | time_out | collision
-  std::vector<StepState> steps;
-  std::vector<Collision> collisions;
   EpisodeMetrics metrics;
   std::vector<nlohmann::json> series;       // per step: ego state, plan, cost, metrics
   std::map<std::string, double> stage_ms;   // wall time per stage, summed (sumo, observe, plan, control, metrics)
 };
 
-// How far the expert gets: SUMO driving the ego's route itself from the same start, for the
-// scenario's duration (the reference for progress).
-double expertProgress(const BuiltScenario& scenario);
+// The expert: SUMO driving the ego's route itself from the same start for the scenario's
+// duration. How far it gets is the reference for progress; its traffic is what a non_reactive
+// episode replays.
+struct ExpertRun {
+  double progress_m = 0.0;
+  // traffic[k]: every actor but the ego after k steps of 0.1 s from the ego's start (k = 0: at it)
+  std::vector<std::vector<ActorState>> traffic;
+};
+ExpertRun recordExpert(const BuiltScenario& scenario);
 
 // Runs one episode of `stack` in `scenario`. Throws std::runtime_error when SUMO cannot start the
-// scenario or the ego cannot be inserted.
+// scenario or the ego cannot be inserted, std::invalid_argument when a non_reactive scenario comes
+// without the expert's traffic.
 EpisodeResult runEpisode(const BuiltScenario& scenario, const PlanningStack& stack, const ClosedLoopParams& params,
-                         const ScoringConfig& scoring, double expert_progress_m);
+                         const ScoringConfig& scoring, const ExpertRun& expert);
 
 }  // namespace occloop

@@ -1,8 +1,10 @@
 #include "sim/closedloop/scenario.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "core/config/yaml_config.hpp"
@@ -116,7 +118,47 @@ SumoScenarioFiles sumoFiles(const ScenarioConfig& c, const fs::path& net_file, c
   return files;
 }
 
+// Each programme names a light of the net, and each phase has a positive duration and a state of
+// SUMO's letters, one per link of the light (or one for all).
+void checkTrafficLights(const ScenarioConfig& c, const SumoNet& net, const fs::path& file) {
+  for (std::size_t i = 0; i < c.traffic_lights.size(); ++i) {
+    const auto& tl = c.traffic_lights[i];
+    const std::string key = fmt::format("traffic_lights[{}]", i);
+    const SumoTrafficLight* light = net.trafficLight(tl.id);
+    if (!light) {
+      std::vector<std::string> ids;
+      for (const auto& t : net.traffic_lights) ids.push_back(t.id);
+      fail(file, key + ".id", fmt::format("no traffic light '{}' in the net (it has: {})", tl.id,
+                                          ids.empty() ? "none" : fmt::format("{}", fmt::join(ids, ", "))));
+    }
+    if (tl.phases.empty()) fail(file, key + ".phases", "give at least one phase");
+    for (std::size_t k = 0; k < tl.phases.size(); ++k) {
+      const auto& p = tl.phases[k];
+      const std::string pk = fmt::format("{}.phases[{}]", key, k);
+      if (!(p.duration > 0)) fail(file, pk + ".duration", fmt::format("{} is not positive", p.duration));
+      if (p.state.size() != 1 && static_cast<int>(p.state.size()) != light->links) {
+        fail(file, pk + ".state", fmt::format("'{}' has {} letters; light '{}' has {} links (or give one letter for all)",
+                                              p.state, p.state.size(), tl.id, light->links));
+      }
+      if (p.state.find_first_not_of("rRyYgGsuoO") != std::string::npos) {
+        fail(file, pk + ".state", "'" + p.state + "': SUMO's signal letters are r, y, g, G, s, u, o, O");
+      }
+    }
+  }
+}
+
 }  // namespace
+
+std::string TrafficLightProgramme::stateAt(double t, int links) const {
+  double cycle = 0.0;
+  for (const auto& p : phases) cycle += p.duration;
+  double into = std::fmod(t + offset, cycle);
+  if (into < 0) into += cycle;
+  std::size_t k = 0;
+  while (k + 1 < phases.size() && into >= phases[k].duration) into -= phases[k++].duration;
+  const std::string& st = phases[k].state;
+  return st.size() == 1 ? std::string(static_cast<std::size_t>(links), st[0]) : st;
+}
 
 ScenarioConfig loadScenario(const fs::path& file) { return loadYamlFile<ScenarioConfig>(file); }
 
@@ -130,7 +172,7 @@ BuiltScenario buildScenario(const ScenarioConfig& c, const fs::path& scenario_fi
   if (c.net.generate) {
     NetGenerationParams np = *c.net.generate;
     np.seed = c.seed;
-    generateNet(np, net_file);
+    generateNet(np, net_file, c.net.junction_type == "default" ? "" : c.net.junction_type);
   } else if (!c.net.file.empty()) {
     const fs::path given = scenario_file.parent_path() / c.net.file;
     if (!fs::is_regular_file(given)) fail(scenario_file, "net.file", "no such file: " + given.string());
@@ -140,6 +182,7 @@ BuiltScenario buildScenario(const ScenarioConfig& c, const fs::path& scenario_fi
   }
   b.net = SumoNet::load(net_file);
   checkNames(c, b.net, scenario_file);
+  checkTrafficLights(c, b.net, scenario_file);
   b.files = sumoFiles(c, net_file, work);
   WorldParams wp = c.world;
   wp.seed = c.seed;

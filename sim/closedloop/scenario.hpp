@@ -4,9 +4,10 @@
 //   name: stopped_vehicle
 //   seed: 3                      # SUMO's seed, and the world's and the traffic's
 //   duration: 20                 # s
-//   mode: reactive               # SUMO's drivers see the ego and react to it
+//   mode: reactive               # SUMO's drivers see the ego and react to it (or non_reactive)
 //   net: {generate: {kind: grid, grid_number: 2, grid_length: 300, lanes: 1}}   # or {file: town.net.xml}
 //   random_trips: {end: 60, vehicle_period: 5, pedestrians: false}              # optional seeded traffic
+//   traffic_lights: [{id: B0, phases: [{state: r, duration: 15}, {state: G, duration: 30}]}]  # optional
 //   world: {building_probability: 0.5}                                          # the static world
 //   actors:                      # placed at (edge, lane, position, depart) with a speed
 //     - {id: blocker, type: truck_pipes, edge: A0B0, lane: 0, position: 120, speed: 0, stop_at: 0}
@@ -32,10 +33,39 @@ namespace occloop {
 struct ScenarioNet {
   std::string file;                             // a .net.xml, relative to the scenario file
   std::optional<NetGenerationParams> generate;  // or a netgenerate recipe
+  std::string junction_type = "default";        // of a generated net: traffic_light signals every junction
   template <class A>
   void visit(A& a) {
     a("file", file);
     a("generate", generate);
+    a.oneOf("junction_type", junction_type, {"default", "priority", "traffic_light", "right_before_left", "allway_stop"});
+  }
+};
+
+// A traffic light's programme for the episode, replacing the net's: the phases in a cycle from
+// `offset` s into it. A state is SUMO's letters, one per controlled link (r red, y yellow, G
+// green with priority, g green without), or a single letter for every link.
+struct SignalPhase {
+  std::string state;
+  double duration = 0.0;  // s
+  template <class A>
+  void visit(A& a) {
+    a.required("state", state);
+    a.required("duration", duration);
+  }
+};
+
+struct TrafficLightProgramme {
+  std::string id;  // the tlLogic id (a junction's id in netgenerate's nets)
+  std::vector<SignalPhase> phases;
+  double offset = 0.0;
+  // The state (expanded to `links` letters) at time t of the episode.
+  std::string stateAt(double t, int links) const;
+  template <class A>
+  void visit(A& a) {
+    a.required("id", id);
+    a.required("phases", phases);
+    a("offset", offset);
   }
 };
 
@@ -89,8 +119,11 @@ struct ScenarioConfig {
   std::string name;
   std::uint64_t seed = 1;
   double duration = 20.0;  // s
+  // reactive: SUMO's drivers see the ego and react to it; non_reactive: the traffic of the
+  // expert's run (SUMO driving the ego's route) replayed by position, whatever the ego does
   std::string mode = "reactive";
   ScenarioNet net;
+  std::vector<TrafficLightProgramme> traffic_lights;
   std::optional<TripGenerationParams> random_trips;
   WorldParams world;
   std::vector<ScenarioActor> actors;
@@ -101,10 +134,9 @@ struct ScenarioConfig {
     a.required("name", name);
     a("seed", seed);
     a("duration", duration);
-    // non_reactive (the recorded traffic replayed by position) is not built yet: a clear error
-    // rather than a mode that would silently react.
-    a.oneOf("mode", mode, {"reactive"});
+    a.oneOf("mode", mode, {"reactive", "non_reactive"});
     a.required("net", net);
+    a("traffic_lights", traffic_lights);
     a("random_trips", random_trips);
     a("world", world);
     a("actors", actors);

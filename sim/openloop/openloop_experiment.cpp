@@ -36,7 +36,7 @@ Rows buildRows(const OpenLoopConfig& cfg) {
   Rows rows;
   rows.labels = rowLabels(cfg.rows, "open-loop config");
   for (const auto& row : cfg.rows) {
-    rows.stacks.emplace_back(row.pipeline);
+    rows.stacks.emplace_back(row.pipeline, LoopProvides{/*route_centreline=*/false});
     rows.missing.push_back(rows.stacks.back().missing());
   }
   return rows;

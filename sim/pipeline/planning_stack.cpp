@@ -1,9 +1,30 @@
 #include "sim/pipeline/planning_stack.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+
 #include "core/config/yaml_config.hpp"
 #include "planning/planners/planner_config.hpp"
 
 namespace occloop {
+
+namespace {
+
+// A virtual wall of the observed map (a red light's stop line) is an obstacle at every time step,
+// whatever the representation: planners that know nothing of lights stop at it.
+void addStopWall(const Observation& o, BevLayers& bev) {
+  if (!o.map || o.map->stop_wall.empty()) return;
+  const auto& wall = o.map->stop_wall;
+  if (static_cast<std::int64_t>(wall.size()) != bev.cells()) {
+    throw std::invalid_argument("observation: the stop-wall layer is on another BEV grid than the planner's");
+  }
+  for (int k = 0; k < bev.steps; ++k) {
+    float* layer = bev.obstacleLayer(k);
+    for (std::int64_t c = 0; c < bev.cells(); ++c) layer[c] = std::max(layer[c], wall[c]);
+  }
+}
+
+}  // namespace
 
 PlanningInput planningInput(const Observation& observation, const SceneEstimate& estimate, const Rasterizer& rasterizer,
                             const std::optional<Eigen::Vector2d>& target) {
@@ -14,12 +35,16 @@ PlanningInput planningInput(const Observation& observation, const SceneEstimate&
   input.target = target;
   input.bev = rasterizer.rasterize(estimate, BevGridSpec::stp3());
   input.boxes = estimate.boxes;
+  addStopWall(observation, input.bev);
   return input;
 }
 
-PlanningStack::PlanningStack(const PipelineConfig& config) : config_(config) {
+PlanningStack::PlanningStack(const PipelineConfig& config, const LoopProvides& loop) : config_(config) {
   try {
     planner_ = makePlanner(loadPlannerConfig(config_.planner));
+    if (planner_->needsRouteCentreline() && !loop.route_centreline) {
+      missing_ = "planner '" + planner_->name() + "' follows the route centreline, which log replay does not provide";
+    }
   } catch (const ConfigError&) {
     throw;  // a malformed planner file is the user's error: stop and name it
   } catch (const std::exception& e) {

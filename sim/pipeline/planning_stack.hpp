@@ -25,12 +25,18 @@ namespace occloop {
 PlanningInput planningInput(const Observation& observation, const SceneEstimate& estimate, const Rasterizer& rasterizer,
                             const std::optional<Eigen::Vector2d>& target = std::nullopt);
 
+// What the loop running a stack gives its planner beyond the scene.
+struct LoopProvides {
+  bool route_centreline = true;  // the closed loop has the route; log replay does not
+};
+
 class PlanningStack {
  public:
   // Throws ConfigError for a malformed planner file (the user's error, named by file and line).
   // A part that is known but cannot be built here (a predictions file that is absent, a refiner
-  // whose checkpoint has not been trained) leaves the stack unavailable, with the reason.
-  explicit PlanningStack(const PipelineConfig& config);
+  // whose checkpoint has not been trained, a planner that needs what the loop does not provide)
+  // leaves the stack unavailable, with the reason.
+  explicit PlanningStack(const PipelineConfig& config, const LoopProvides& loop = {});
 
   const PipelineConfig& config() const { return config_; }
   bool available() const { return missing_.empty(); }

@@ -48,7 +48,7 @@ void runTool(const std::string& command, const fs::path& log, const std::string&
   }
 }
 
-void generateNet(const NetGenerationParams& p, const fs::path& net_file) {
+void generateNet(const NetGenerationParams& p, const fs::path& net_file, const std::string& junction_type) {
   if (net_file.has_parent_path()) fs::create_directories(net_file.parent_path());
   std::string cmd = quote(sumoBinary("netgenerate").string());
   if (p.kind == "grid") {
@@ -65,6 +65,7 @@ void generateNet(const NetGenerationParams& p, const fs::path& net_file) {
                      p.speed_limit, p.seed);
   if (p.sidewalks) cmd += " --sidewalks.guess true";
   if (p.crossings) cmd += " --crossings.guess true";
+  if (!junction_type.empty()) cmd += " --default-junction-type " + junction_type;
   cmd += " -o " + quote(net_file.string());
   runTool(cmd, net_file.string() + ".log", "netgenerate");
 }

@@ -68,7 +68,10 @@ struct TripGenerationParams {
 };
 
 // Runs netgenerate; throws std::runtime_error with the tool's output when it fails.
-void generateNet(const NetGenerationParams& params, const std::filesystem::path& net_file);
+// `junction_type` is netgenerate's --default-junction-type ("" leaves its default; "traffic_light"
+// puts a signal with SUMO's default programme at every junction).
+void generateNet(const NetGenerationParams& params, const std::filesystem::path& net_file,
+                 const std::string& junction_type = "");
 // The vehicle types of a mix: <stem>.types.add.xml, a vTypeDistribution "mix" of the types with a
 // probability (each type addressable by its id too); <stem>.standalone.add.xml, the types given
 // probability 0 as plain vTypes (scripted actors' types random traffic does not draw); and the

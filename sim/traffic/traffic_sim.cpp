@@ -207,6 +207,46 @@ void TrafficSim::holdSpeed(const std::string& id, double speed) {
   }
 }
 
+std::vector<TrafficSim::SignalAhead> TrafficSim::signalsAhead(const std::string& id) const {
+  std::vector<SignalAhead> out;
+  try {
+    for (const auto& n : libsumo::Vehicle::getNextTLS(id)) out.push_back({n.id, n.tlIndex, n.dist, n.state});
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: no signals for '" + id + "': " + e.what());
+  }
+  return out;
+}
+
+std::vector<std::string> TrafficSim::trafficLightIds() const {
+  auto ids = libsumo::TrafficLight::getIDList();
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+int TrafficSim::trafficLightLinks(const std::string& tls) const {
+  try {
+    return static_cast<int>(libsumo::TrafficLight::getRedYellowGreenState(tls).size());
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: no traffic light '" + tls + "': " + e.what());
+  }
+}
+
+std::string TrafficSim::trafficLightState(const std::string& tls) const {
+  try {
+    return libsumo::TrafficLight::getRedYellowGreenState(tls);
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: no traffic light '" + tls + "': " + e.what());
+  }
+}
+
+void TrafficSim::setTrafficLightState(const std::string& tls, const std::string& state) {
+  try {
+    libsumo::TrafficLight::setRedYellowGreenState(tls, state);
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: cannot set traffic light '" + tls + "' to '" + state + "': " + e.what());
+  }
+}
+
 void TrafficSim::setExternal(const std::string& id) {
   try {
     libsumo::Vehicle::setSpeedMode(id, 0);

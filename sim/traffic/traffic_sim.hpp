@@ -119,6 +119,22 @@ class TrafficSim {
   void moveVehicle(const std::string& id, const Eigen::Vector2d& center, double yaw, double speed,
                    bool keep_route = false);
 
+  // Traffic lights. The signals ahead of a vehicle on its route (nearest first): the light's id,
+  // the controlled link, the distance from the vehicle's front to the stop line, and the signal
+  // state (SUMO's letters: r red, y yellow, G/g green, ...).
+  struct SignalAhead {
+    std::string tls;
+    int link = 0;
+    double distance = 0.0;
+    char state = 'r';
+  };
+  std::vector<SignalAhead> signalsAhead(const std::string& vehicle_id) const;
+  std::vector<std::string> trafficLightIds() const;
+  int trafficLightLinks(const std::string& tls) const;  // links a state string has letters for
+  std::string trafficLightState(const std::string& tls) const;  // one letter per link, now
+  // Sets every link's signal (one letter per link) until the next call or the end of the run.
+  void setTrafficLightState(const std::string& tls, const std::string& state);
+
  private:
   TrafficSim(TrafficSimParams params) : params_(std::move(params)) {}
   TrafficSimParams params_;

@@ -74,6 +74,14 @@ Observation observe(const World& world, const nuscenes::MapExpansion& map, const
     o.ego_from_occupancy = SE3();
   }
   o.map = rasterizeMap(map, ego.world_from_ego, BevGridSpec::stp3());
+  if (!ego.stop_walls.empty()) {
+    o.map->stop_wall.assign(static_cast<std::size_t>(o.map->grid.numCells()), 0.f);
+    for (const auto& ring : ego.stop_walls) {
+      std::vector<Eigen::Vector2d> local;
+      for (const auto& p : ring) local.push_back((ego_from_world * Eigen::Vector3d(p.x(), p.y(), 0.0)).head<2>());
+      fillPolygon(o.map->stop_wall, o.map->grid, local, 1.f);
+    }
+  }
   return o;
 }
 

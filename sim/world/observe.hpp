@@ -7,7 +7,8 @@
 //   observe       the Observation at the ego: GT boxes of the actors and static detection-class
 //                 objects (ego frame, velocities in the ego frame), the exact occupancy of the world
 //                 (every part: loads, cranes, cones, buildings, ground) with flow, the map layers
-//                 rasterized from the town's map expansion, and the ego's state and route
+//                 rasterized from the town's map expansion (with the closed loop's virtual walls
+//                 of red lights), and the ego's state and route
 
 #include <string>
 #include <vector>
@@ -35,6 +36,7 @@ struct EgoObservation {
   SE3 world_from_ego;  // rear-axle midpoint on the ground
   EgoState state;
   Route route;
+  std::vector<std::vector<Eigen::Vector2d>> stop_walls;  // world-frame rings drawn into map.stop_wall
 };
 
 Observation observe(const World& world, const nuscenes::MapExpansion& map, const std::vector<ActorShape>& shapes,

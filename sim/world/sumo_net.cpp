@@ -78,6 +78,11 @@ SumoNet SumoNet::load(const std::filesystem::path& file) {
     grow(junction.shape);
     net.junctions.push_back(std::move(junction));
   }
+  for (const pugi::xml_node t : root.children("tlLogic")) {
+    const std::string id = t.attribute("id").as_string();
+    if (net.trafficLight(id)) continue;  // a second programme of the same light
+    net.traffic_lights.push_back({id, static_cast<int>(std::string(t.child("phase").attribute("state").as_string()).size())});
+  }
   if (net.edges.empty()) throw std::runtime_error(file.string() + ": the net has no edges");
   return net;
 }
@@ -92,6 +97,13 @@ const SumoEdge* SumoNet::edge(const std::string& id) const {
 const SumoJunction* SumoNet::junction(const std::string& id) const {
   for (const auto& j : junctions) {
     if (j.id == id) return &j;
+  }
+  return nullptr;
+}
+
+const SumoTrafficLight* SumoNet::trafficLight(const std::string& id) const {
+  for (const auto& t : traffic_lights) {
+    if (t.id == id) return &t;
   }
   return nullptr;
 }

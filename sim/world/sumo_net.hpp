@@ -33,15 +33,22 @@ struct SumoJunction {
   std::vector<Eigen::Vector2d> shape;
 };
 
+struct SumoTrafficLight {
+  std::string id;
+  int links = 0;  // letters in a state string (the first phase's)
+};
+
 struct SumoNet {
   std::vector<SumoEdge> edges;
   std::vector<SumoJunction> junctions;
+  std::vector<SumoTrafficLight> traffic_lights;  // the net's tlLogic programmes, one per id
   Eigen::Vector2d min = Eigen::Vector2d::Zero(), max = Eigen::Vector2d::Zero();  // of all shapes
 
   // Throws std::runtime_error naming the file (and the element) when it cannot be read.
   static SumoNet load(const std::filesystem::path& file);
   const SumoEdge* edge(const std::string& id) const;
   const SumoJunction* junction(const std::string& id) const;
+  const SumoTrafficLight* trafficLight(const std::string& id) const;
 };
 
 }  // namespace occloop

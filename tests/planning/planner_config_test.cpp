@@ -19,6 +19,7 @@ TEST(PlannerConfigs, EveryShippedConfigLoadsAndPlans) {
   PlanningInput in;
   in.ego.speed = 6;
   in.bev = makeRasterizer("boxes")->rasterize(scene, BevGridSpec::stp3());
+  for (double x = -5.0; x <= 60.0; x += 2.0) in.route_centreline.push_back({x, 0.0});  // for planners that follow it
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".yaml") continue;

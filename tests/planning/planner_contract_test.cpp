@@ -4,6 +4,7 @@
 
 #include "planning/planners/planner.hpp"
 #include "tests/planning/planning_scenes.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace occloop {
 namespace {
@@ -18,6 +19,7 @@ PlanningInput withBoxes(const std::vector<Box3D>& boxes, double speed, Command c
   in.command = command;
   in.bev = makeRasterizer("boxes")->rasterize(s, BevGridSpec::stp3());
   in.boxes = boxes;
+  for (double x = -5.0; x <= 60.0; x += 2.0) in.route_centreline.push_back({x, 0.0});  // straight on
   return in;
 }
 
@@ -31,6 +33,7 @@ void expectWellFormed(const Plan& plan, const std::string& what) {
 }
 
 bool costBased(const std::string& name) { return name == "sampling" || name == "ompl_curves"; }
+bool keepsClearAhead(const std::string& name) { return costBased(name) || name == "pdm_closed"; }
 
 TEST_P(PlannerContract, EmptySceneObstacleAheadObstacleLeftAndNaN) {
   const auto planner = makePlanner(GetParam());
@@ -49,7 +52,7 @@ TEST_P(PlannerContract, EmptySceneObstacleAheadObstacleLeftAndNaN) {
   const std::vector<Box3D> ahead = {testing::carBox(15, 0)};
   const Plan blocked = planner->plan(withBoxes(ahead, 6.0, Command::Forward));
   expectWellFormed(blocked, "obstacle ahead");
-  if (costBased(GetParam())) {
+  if (keepsClearAhead(GetParam())) {
     EXPECT_EQ(testing::footprintOverlap(testing::boxLayer(ahead), BevGridSpec::stp3(), blocked.trajectory), 0.f);
   }
 
@@ -78,6 +81,14 @@ TEST_P(PlannerContract, EmptySceneObstacleAheadObstacleLeftAndNaN) {
   bad = empty;
   bad.bev.obstacle.pop_back();
   EXPECT_THROW(planner->plan(bad), std::invalid_argument);
+  // A planner that follows the route says so when there is none.
+  bad = empty;
+  bad.route_centreline.clear();
+  if (planner->needsRouteCentreline()) {
+    OCCLOOP_EXPECT_THROW_WITH(planner->plan(bad), std::invalid_argument, "route centreline");
+  } else {
+    expectWellFormed(planner->plan(bad), "no route");
+  }
 }
 
 std::vector<std::string> plannerNames() {
@@ -90,7 +101,7 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract, ::testing::ValuesIn(plann
 
 TEST(PlannerRegistry, ListsTheBuiltins) {
   const auto names = plannerNames();
-  for (const char* n : {"sampling", "ompl_curves", "constant_velocity", "stop"}) {
+  for (const char* n : {"sampling", "ompl_curves", "constant_velocity", "stop", "pdm_closed"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
 }

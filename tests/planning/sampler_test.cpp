@@ -164,6 +164,26 @@ TEST(Sampler, CommandsTakeThirdsByFinalLateralOffset) {
   EXPECT_EQ(commandFromFinalOffset(1.9), Command::Forward);
 }
 
+// At rest every braking candidate ends where the ego stands: the thirds then split equal offsets
+// by index and FORWARD loses the straight candidates that move; the final-offset rule keeps them.
+TEST(Sampler, AtRestTheFinalOffsetRuleKeepsMovingStraightCandidates) {
+  Stp3SamplerParams p;
+  p.current_speed_fraction = 1.0;
+  p.acceleration = {-6.0, 4.0};
+  const CandidateSet c = makeStp3Sampler(p)->sample(inputAt(0));
+  const auto moves = [&](const std::vector<int>& ids) {
+    return std::count_if(ids.begin(), ids.end(), [&](int i) { return c.x[c.index(i, 5)] > 1.0f && std::abs(c.y[c.index(i, 5)]) < 0.01f; });
+  };
+  const auto fwd = candidatesByFinalOffset(c, Command::Forward);
+  std::vector<int> all(c.size());
+  std::iota(all.begin(), all.end(), 0);
+  EXPECT_GT(moves(all), 100);
+  EXPECT_EQ(moves(fwd), moves(all));
+  EXPECT_LT(moves(candidatesForCommand(c, Command::Forward)), moves(all) / 4);  // ST-P3's rule loses most
+  for (int i : fwd) EXPECT_LT(std::abs(c.y[c.index(i, 5)]), 2.0f);
+  for (int i : candidatesByFinalOffset(c, Command::Left)) EXPECT_GE(c.y[c.index(i, 5)], 2.0f);
+}
+
 TEST(LatticeSampler, IsTheFullGrid) {
   LatticeSamplerParams p;
   p.include_current_speed = false;

@@ -35,7 +35,7 @@ Episode runScenario(const std::string& file, const PipelineConfig& p, const test
   const auto path = testing::projectRoot() / "scenarios" / file;
   Episode run{buildScenario(loadScenario(path), path, dir / "work"), {}};
   const PlanningStack stack(p);
-  run.result = runEpisode(run.scenario, stack, ClosedLoopParams{}, ScoringConfig{}, run.scenario.route_length);
+  run.result = runEpisode(run.scenario, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{run.scenario.route_length, {}});
   return run;
 }
 
@@ -81,7 +81,7 @@ TEST(ClosedLoop, ReplanningAt2HzStillStopsForTheStoppedVehicle) {
   ClosedLoopParams params;
   params.replan_rate_hz = 2.0;
   const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
-  const EpisodeResult r = runEpisode(s, stack, params, ScoringConfig{}, s.route_length);
+  const EpisodeResult r = runEpisode(s, stack, params, ScoringConfig{}, ExpertRun{s.route_length, {}});
   int replans = 0;
   for (const auto& line : r.series) replans += line.contains("plan") ? 1 : 0;
   EXPECT_EQ(replans, static_cast<int>((r.series.size() + 4) / 5));  // every fifth 0.1 s step
@@ -102,7 +102,7 @@ TEST(ClosedLoop, ASumoFollowerBrakesBehindTheStoppingEgo) {
   cfg.actors.push_back(follower);
   const BuiltScenario built = buildScenario(cfg, testing::projectRoot() / "scenarios/stopped_vehicle.yaml", dir / "work");
   const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
-  const EpisodeResult r = runEpisode(built, stack, ClosedLoopParams{}, ScoringConfig{}, built.route_length);
+  const EpisodeResult r = runEpisode(built, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{built.route_length, {}});
   for (const auto& c : r.collisions) ADD_FAILURE() << c.object << " at " << c.t << " s, at fault " << c.at_fault << ", ego " << c.ego_speed;
   EXPECT_LT(r.steps.back().ego.speed, 0.5);
   // The nearest actor at the end is within a few metres: the follower closed up behind the ego.
@@ -172,7 +172,7 @@ TEST(ClosedLoopContract, EveryPlannerDrives) {
     p.planner = (dir / (name + ".yaml")).string();
     const PlanningStack stack(p);
     ASSERT_TRUE(stack.available()) << name << ": " << stack.missing();
-    expectEpisodeRuns(runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, s.route_length), name);
+    expectEpisodeRuns(runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}}), name);
   }
 }
 
@@ -192,7 +192,7 @@ TEST(ClosedLoopContract, EverySourceRunsOrIsForLogsOnly) {
     ASSERT_NE(r, representation.end()) << "source '" << name << "': give it a representation here or list it as logs-only";
     const PlanningStack stack(pipeline(name, r->second.first, r->second.second));
     ASSERT_TRUE(stack.available()) << name << ": " << stack.missing();
-    expectEpisodeRuns(runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, s.route_length), name);
+    expectEpisodeRuns(runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}}), name);
   }
   // A source that reads predictions by sample token has nothing to read in the closed loop.
   PipelineConfig pred = pipeline("pred_boxes", "boxes", "vehicle_pedestrian");
@@ -217,7 +217,7 @@ TEST(ClosedLoop, ScriptedActorsMayUseTypesOutsideTheTrafficMix) {
   EXPECT_TRUE(standalone);
   const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
   // SUMO refuses a vehicle of an unknown type when it is added: the episode would throw.
-  const EpisodeResult r = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, s.route_length);
+  const EpisodeResult r = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}});
   ASSERT_EQ(r.steps.size(), 30u);
 }
 

@@ -1,0 +1,213 @@
+// Traffic lights, the non-reactive mode and driving-direction compliance in the closed loop: a red
+// light stops the ego at the line (a planner that knows no lights sees a virtual wall) and
+// running it is counted; non_reactive replays the expert's traffic exactly; driving against a
+// lane's direction is measured.
+
+#include "sim/closedloop/closed_loop_runner.hpp"
+#include "sim/closedloop/traffic_signals.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "core/config/yaml_config.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+PipelineConfig pipeline(const std::string& planner, const std::string& source = "gt_boxes",
+                        const std::string& rasterizer = "boxes") {
+  PipelineConfig p;
+  p.source = source;
+  p.rasterizer = rasterizer;
+  p.classes = "vehicle_pedestrian";
+  p.planner = (testing::projectRoot() / "configs/planners" / planner).string();
+  return p;
+}
+
+BuiltScenario built(const std::string& file, const testing::TempDir& dir) {
+  const auto path = testing::projectRoot() / "scenarios" / file;
+  return buildScenario(loadScenario(path), path, dir / "work");
+}
+
+TEST(TrafficSignals, ProgrammeStateCyclesFromItsOffset) {
+  TrafficLightProgramme p;
+  p.phases = {{"r", 10}, {"GGr", 5}};
+  EXPECT_EQ(p.stateAt(0, 3), "rrr");
+  EXPECT_EQ(p.stateAt(9.9, 3), "rrr");
+  EXPECT_EQ(p.stateAt(10, 3), "GGr");
+  EXPECT_EQ(p.stateAt(15, 3), "rrr");  // the next cycle
+  p.offset = 12;
+  EXPECT_EQ(p.stateAt(0, 3), "GGr");
+}
+
+TEST(TrafficSignals, YellowIsAWallOnlyWhenTheEgoCanStop) {
+  const TrafficSim::SignalAhead far{"B0", 4, 30.0, 'y'}, near{"B0", 4, 5.0, 'y'}, red{"B0", 4, 1.0, 'r'};
+  EXPECT_TRUE(mustStopFor(far, 10.0, 3.0));    // 10^2 / 6 = 16.7 m < 30 m
+  EXPECT_FALSE(mustStopFor(near, 10.0, 3.0));  // too late to stop: go on
+  EXPECT_TRUE(mustStopFor(red, 10.0, 3.0));
+  EXPECT_FALSE(mustStopFor({"B0", 4, 30.0, 'G'}, 10.0, 3.0));
+}
+
+TEST(TrafficSignals, TheWallStandsAtTheStopLineAcrossTheRoute) {
+  const std::vector<Eigen::Vector2d> route = {{0, 0}, {200, 0}};
+  const auto walls = stopWalls({{"B0", 0, 25.0, 'r'}}, route, /*front_arc_m=*/50.0, 8.0, 3.0);
+  ASSERT_EQ(walls.size(), 1u);
+  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
+  for (const auto& p : walls[0]) {
+    min_x = std::min(min_x, p.x()), max_x = std::max(max_x, p.x());
+    min_y = std::min(min_y, p.y()), max_y = std::max(max_y, p.y());
+  }
+  EXPECT_NEAR(min_x, 74.0, 1e-9);  // 1 m before the stop line (the front's arc + the distance)
+  EXPECT_GT(max_x, 77.0);
+  EXPECT_LT(min_y, -1.5);
+  EXPECT_GT(max_y, 1.5);
+  EXPECT_TRUE(stopWalls({{"B0", 0, 25.0, 'G'}}, route, 50.0, 8.0, 3.0).empty());
+}
+
+TEST(TrafficSignals, PassingAStopLineAtRedIsAViolation) {
+  std::map<std::string, char> state = {{"B0", 'r'}, {"C0", 'G'}};
+  const auto now = [&](const std::string& tls, int) { return state.at(tls); };
+  RedLightMonitor m;
+  EXPECT_FALSE(m.update({{"B0", 4, 20.0, 'r'}, {"C0", 1, 220.0, 'G'}}, 100.0, now));  // lines at 120 and 320
+  EXPECT_FALSE(m.update({{"B0", 4, 0.5, 'r'}, {"C0", 1, 200.5, 'G'}}, 119.5, now));
+  // SUMO no longer lists B0 (the ego swerved off its route), but the front passed its line at red.
+  EXPECT_TRUE(m.update({}, 121.0, now));
+  EXPECT_FALSE(m.update({}, 125.0, now));  // counted once
+  EXPECT_FALSE(m.update({}, 330.0, now));  // C0 passed at green
+  EXPECT_EQ(m.violations(), 1);
+  RedLightMonitor green;
+  state["B0"] = 'G';
+  EXPECT_FALSE(green.update({{"B0", 4, 1.0, 'r'}}, 100.0, now));
+  EXPECT_FALSE(green.update({}, 102.0, now));  // it turned green before the ego reached the line
+  EXPECT_EQ(green.violations(), 0);
+}
+
+TEST(TrafficSignals, MalformedProgrammesNameFileKeyAndValue) {
+  testing::TempDir dir;
+  const std::string head =
+      "name: t\nnet: {generate: {kind: grid, grid_number: 3, grid_length: 100, lanes: 1, sidewalks: false, "
+      "crossings: false}, junction_type: traffic_light}\nego: {route: [A0B0]}\n";
+  const auto build = [&](const std::string& name, const std::string& lights) {
+    testing::writeText(dir / name, head + lights);
+    return buildScenario(loadScenario(dir / name), dir / name, dir / ("w" + name));
+  };
+  OCCLOOP_EXPECT_THROW_WITH(build("a.yaml", "traffic_lights: [{id: Q7, phases: [{state: r, duration: 5}]}]\n"),
+                            ConfigError, "a.yaml", "traffic_lights[0].id", "Q7", "B0");
+  OCCLOOP_EXPECT_THROW_WITH(build("b.yaml", "traffic_lights: [{id: B0, phases: [{state: rG, duration: 5}]}]\n"),
+                            ConfigError, "b.yaml", "traffic_lights[0].phases[0].state", "rG", "6 links");
+  OCCLOOP_EXPECT_THROW_WITH(build("c.yaml", "traffic_lights: [{id: B0, phases: [{state: r, duration: 0}]}]\n"),
+                            ConfigError, "c.yaml", "traffic_lights[0].phases[0].duration");
+  OCCLOOP_EXPECT_THROW_WITH(build("d.yaml", "traffic_lights: [{id: B0, phases: [{state: x, duration: 3}]}]\n"),
+                            ConfigError, "d.yaml", "phases[0].state", "'x'");
+}
+
+// The ST-P3 planner knows nothing of lights: the wall stops it at the line (it spans the road, so
+// the planner does not swerve round it into the oncoming lane), and it goes on at green. (Past the
+// junction ST-P3 may drift into the oncoming lane: driving-direction compliance reports that.)
+void expectStopsAtTheRedLight(const BuiltScenario& s, const PipelineConfig& p) {
+  const PlanningStack stack(p);
+  const EpisodeResult r = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}});
+  EXPECT_EQ(r.metrics.red_light_violations, 0) << p.source;
+  EXPECT_EQ(r.metrics.collisions_at_fault, 0) << p.source;
+  bool stopped_at_line = false, walls = false;
+  for (const auto& line : r.series) {
+    walls = walls || line.contains("stop_wall");
+    if (!line.contains("signal") || line["signal"]["tls"] != "B0") continue;
+    const double distance = line["signal"]["distance"];
+    if (line["signal"]["state"] == "r" && line["speed"].get<double>() < 0.3) {
+      EXPECT_GT(distance, -0.01) << p.source;
+      stopped_at_line = stopped_at_line || distance < 6.0;
+    }
+  }
+  EXPECT_TRUE(walls) << p.source;
+  EXPECT_TRUE(stopped_at_line) << p.source << ": the ego never stood within 6 m of the stop line at red";
+  EXPECT_GT(r.metrics.progress_m, 200.0) << p.source << ": it did not go on at green";  // the line is ~175 m on
+}
+
+TEST(ClosedLoop, ARedLightStopsTheEgoAtTheLine) {
+  testing::TempDir dir;
+  const BuiltScenario s = built("red_light.yaml", dir);
+  expectStopsAtTheRedLight(s, pipeline("stp3_closedloop.yaml"));
+  PipelineConfig occ = pipeline("stp3_closedloop.yaml", "gt_occupancy", "occupancy");
+  occ.classes = "full";
+  expectStopsAtTheRedLight(s, occ);
+}
+
+TEST(ClosedLoop, ConstantVelocityRunsTheRedLightAndIsPenalized) {
+  testing::TempDir dir;
+  const BuiltScenario s = built("red_light.yaml", dir);
+  const PlanningStack stack(pipeline("constant_velocity.yaml"));
+  const EpisodeResult r = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}});
+  EXPECT_EQ(r.metrics.red_light_violations, 1);
+  EXPECT_DOUBLE_EQ(r.metrics.multipliers.at("red_light"), 0.7);
+}
+
+// The expert (SUMO driving the ego's route) obeys the light too, and its traffic, replayed in a
+// non_reactive episode, is exactly what the ego meets, step by step, whatever the ego does.
+TEST(ClosedLoop, NonReactiveReplaysTheExpertsTrafficExactly) {
+  testing::TempDir dir;
+  const auto path = testing::projectRoot() / "scenarios/stopped_vehicle.yaml";
+  ScenarioConfig cfg = loadScenario(path);
+  cfg.mode = "non_reactive";
+  ScenarioActor follower;
+  follower.id = "follower";
+  follower.edge = "A0B0";
+  follower.position = 12.0;
+  follower.speed = 9.0;
+  cfg.actors.push_back(follower);
+  const BuiltScenario s = buildScenario(cfg, path, dir / "work");
+  const ExpertRun expert = recordExpert(s);
+  ASSERT_EQ(expert.traffic.size(), static_cast<std::size_t>(std::lround(cfg.duration / 0.1)) + 1);
+  const PlanningStack stack(pipeline("constant_velocity.yaml"));
+  ClosedLoopParams params;
+  params.end_on_collision = false;
+  const EpisodeResult r = runEpisode(s, stack, params, ScoringConfig{}, expert);
+  ASSERT_FALSE(r.series.empty());
+  int compared = 0;
+  for (std::size_t k = 0; k < r.series.size(); ++k) {
+    std::map<std::string, Eigen::Vector2d> recorded;
+    for (const auto& a : expert.traffic[k + 1]) recorded[a.id] = a.center.head<2>();
+    for (const auto& a : r.series[k]["actors"]) {
+      ASSERT_TRUE(recorded.count(a["id"])) << a["id"] << " at step " << k;
+      const Eigen::Vector2d at = recorded[a["id"]];
+      // The body box of the series is the recorded actor's body (its centre, for a car).
+      EXPECT_NEAR(a["body"][0].get<double>(), at.x(), 1e-9) << a["id"] << " at step " << k;
+      EXPECT_NEAR(a["body"][1].get<double>(), at.y(), 1e-9) << a["id"] << " at step " << k;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  // The constant-velocity ego runs into the stopped car; the replayed follower does not react to it.
+  EXPECT_GT(r.metrics.collisions_at_fault, 0);
+}
+
+TEST(DrivingDirection, AgainstTheLaneCountsOnTheLaneOnly) {
+  SumoNet net;
+  SumoEdge e;
+  e.id = "east";
+  SumoLane l;
+  l.id = "east_0";
+  l.shape = {{0, 0}, {100, 0}};
+  e.lanes.push_back(l);
+  net.edges.push_back(e);
+  EXPECT_DOUBLE_EQ(wrongWayDistance(net, {50, 0.5}, {1.0, 0.0}), 0.0);
+  EXPECT_DOUBLE_EQ(wrongWayDistance(net, {50, 0.5}, {-1.0, 0.0}), 1.0);
+  EXPECT_DOUBLE_EQ(wrongWayDistance(net, {50, 5.0}, {-1.0, 0.0}), 0.0);  // off the lane
+  EXPECT_DOUBLE_EQ(maxWrongWayInWindow({0, 1, 1, 1, 0, 0, 0.5}, 2), 2.0);
+  EpisodeTrace t;
+  for (int k = 0; k < 20; ++k) {
+    t.steps.push_back({0.1 * k, {}, 0, 0, 14});
+    t.wrong_way_m.push_back(k < 10 ? 0.8 : 0.0);  // 8 m against traffic within 1 s
+    t.on_drivable.push_back(true);
+    t.ttc.push_back(INFINITY);
+  }
+  EXPECT_DOUBLE_EQ(episodeMetrics(t, 0, 100, ScoringConfig{}, 2.588).multipliers.at("driving_direction_compliance"), 0.0);
+  for (auto& w : t.wrong_way_m) w *= 0.5;  // 4 m
+  EXPECT_DOUBLE_EQ(episodeMetrics(t, 0, 100, ScoringConfig{}, 2.588).multipliers.at("driving_direction_compliance"), 0.5);
+}
+
+}  // namespace
+}  // namespace occloop
