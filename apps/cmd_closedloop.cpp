@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "core/formats/file_io.hpp"
 #include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/episode_plots.hpp"
 
@@ -17,10 +18,10 @@ struct ClosedLoopArgs {
 };
 
 int runClosedLoopCommand(const ClosedLoopArgs& args) {
-  const auto rows = runClosedLoop(args.config, args.out, args.selection);
-  std::cout << closedLoopSummaryMarkdown(rows);
+  runClosedLoop(args.config, args.out, args.selection);
+  std::cout << readFileText(std::filesystem::path(args.out) / "summary.md");  // the table, paired differences, ranks
   std::cout << "\nwritten: " << args.out
-            << "/{results.jsonl, summary.json, summary.md, config.resolved.yaml, run_info.yaml, episodes/}\n";
+            << "/{results.jsonl, summary.json, summary.md, comparison.json, config.resolved.yaml, run_info.yaml, episodes/}\n";
   return 0;
 }
 
@@ -51,6 +52,9 @@ Command addClosedLoopCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "Results folder (a rerun resumes)")->capture_default_str();
   sub->add_option("--scenario", args->selection.scenario, "Run this scenario file only")->check(CLI::ExistingFile);
   sub->add_option("--row", args->selection.row, "Run the row with this label only");
+  sub->add_option("--open-loop-summary", args->selection.open_loop_summary,
+                  "An open-loop summary.json whose rows are ranked against the closed loop (overrides the experiment)")
+      ->check(CLI::ExistingFile);
   return {sub, [args] { return runClosedLoopCommand(*args); }};
 }
 

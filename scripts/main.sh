@@ -30,9 +30,10 @@ else
   "$occloop" sweep --config configs/experiments/ablation_normalization.yaml --out "$out/ablation_normalization" \
     | tee "$out/ablation_normalization.log"
   # The closed loop: the same planner on boxes, occupancy and segmentation driving through SUMO
-  # traffic that reacts to it, and a constant-speed baseline (results/main/closedloop/).
+  # traffic that reacts to it, the PDM-Closed-like anchor and a constant-speed baseline, with the
+  # open-loop comparison's rows ranked against the closed loop's (results/main/closedloop/).
   "$occloop" closedloop --config configs/experiments/closedloop_default.yaml --out "$out/closedloop" \
-    | tee "$out/closedloop.log"
+    --open-loop-summary "$out/compare/summary.json" | tee "$out/closedloop.log"
   dataroot="$(sed -n 's/^default set \(.*\): .* key frames.*/\1/p' "$out/compare.log")"
   version="v1.0-synth"
 fi

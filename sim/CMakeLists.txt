@@ -79,6 +79,7 @@ occloop_library(occloop_closedloop
     closedloop/scenario.cpp
     closedloop/closed_loop_metrics.cpp
     closedloop/traffic_signals.cpp
+    closedloop/closed_loop_comparison.cpp
     closedloop/closed_loop_runner.cpp
     closedloop/closed_loop_experiment.cpp
     closedloop/episode_plots.cpp

@@ -82,6 +82,6 @@ target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_F
 add_dependencies(occloop_apps_tests occloop)
 
 occloop_test(occloop_closedloop_tests
-  SOURCES sim/closedloop_test.cpp sim/closedloop_signals_test.cpp
+  SOURCES sim/closedloop_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp
   LINK occloop_closedloop
 )

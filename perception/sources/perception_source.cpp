@@ -24,14 +24,28 @@ class GtOccupancy : public PerceptionSource {
   std::string name() const override { return "gt_occupancy"; }
   bool readsOccupancy() const override { return true; }
   SceneEstimate estimate(const Observation& o) const override {
-    if (!o.gt_occupancy) {
-      throw std::invalid_argument("gt_occupancy: sample " + o.sample_token + " has no ground-truth occupancy");
-    }
+    require(o);
     SceneEstimate s;
     s.occupancy = o.gt_occupancy;
     s.ego_from_occupancy = o.ego_from_occupancy;
     s.map = o.map;
     return s;
+  }
+  SceneEstimate estimateTaking(Observation& o) const override {
+    require(o);
+    SceneEstimate s;
+    s.occupancy = std::move(o.gt_occupancy);
+    o.gt_occupancy.reset();
+    s.ego_from_occupancy = o.ego_from_occupancy;
+    s.map = o.map;
+    return s;
+  }
+
+ private:
+  static void require(const Observation& o) {
+    if (!o.gt_occupancy) {
+      throw std::invalid_argument("gt_occupancy: sample " + o.sample_token + " has no ground-truth occupancy");
+    }
   }
 };
 

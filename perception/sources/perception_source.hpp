@@ -44,6 +44,10 @@ class PerceptionSource {
   virtual std::string name() const = 0;
   // Throws std::invalid_argument when the observation lacks what the source reads.
   virtual SceneEstimate estimate(const Observation& observation) const = 0;
+  // The same from an observation its caller is done with: a source may move the ground-truth
+  // occupancy out of it instead of copying it (a few MB a step in the closed loop); the rest of
+  // the observation stays as it was.
+  virtual SceneEstimate estimateTaking(Observation& observation) const { return estimate(observation); }
   // Whether estimate() reads the observation's ground-truth occupancy (a loop that builds
   // observations may skip voxelizing the world for sources that do not).
   virtual bool readsOccupancy() const { return false; }

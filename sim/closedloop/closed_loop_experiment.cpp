@@ -1,4 +1,5 @@
 #include "sim/closedloop/closed_loop_experiment.hpp"
+#include "sim/closedloop/closed_loop_comparison.hpp"
 
 #include <fmt/format.h>
 
@@ -127,6 +128,36 @@ nlohmann::ordered_json summaryJson(const std::vector<ClosedLoopSummaryRow>& rows
   return js;
 }
 
+// Paired differences against the first row and, where an open-loop summary is given, the rank
+// agreement of the two loops: comparison.json, and the markdown for summary.md.
+std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::path& dir, const ClosedLoopSelection& sel,
+                            const std::vector<std::string>& labels, const std::vector<nlohmann::json>& lines,
+                            const std::set<std::string>& wanted, const std::vector<ClosedLoopSummaryRow>& summary,
+                            const fs::path& out) {
+  const auto paired = labels.size() > 1 ? pairedDifferences(lines, labels, labels.front(), wanted, cfg.bootstrap, cfg.seed + 3)
+                                        : std::vector<PairedDifference>{};
+  std::vector<RankAgreement> ranks;
+  const fs::path open = !sel.open_loop_summary.empty() ? fs::path(sel.open_loop_summary)
+                        : cfg.open_loop_summary.empty() ? fs::path() : besideOrGiven(dir, cfg.open_loop_summary);
+  if (!open.empty()) {
+    if (!fs::is_regular_file(open)) throw std::runtime_error("closedloop: no open-loop summary at " + open.string());
+    std::vector<std::pair<std::string, double>> scores;
+    for (const auto& r : summary) scores.emplace_back(r.name, r.episodes > 0 ? r.score.mean : NAN);
+    ranks = openClosedAgreement(nlohmann::json::parse(readFileText(open)), scores);
+  }
+  nlohmann::ordered_json js = {{"paired", nlohmann::ordered_json::array()}, {"open_vs_closed", nlohmann::ordered_json::array()}};
+  for (const auto& p : paired) {
+    js["paired"].push_back({{"row", p.row}, {"versus", p.versus}, {"scenarios", p.scenarios},
+                            {"score_difference", p.score.mean}, {"score_difference_ci", p.score.ci}});
+  }
+  for (const auto& r : ranks) {
+    js["open_vs_closed"].push_back({{"open_metric", r.open_metric}, {"rows", r.rows}, {"spearman", r.spearman}, {"kendall_tau_b", r.kendall}});
+  }
+  if (!open.empty()) js["open_loop_summary"] = open.string();
+  writeJsonFile(out / "comparison.json", js, 1);
+  return comparisonMarkdown(paired, ranks);
+}
+
 }  // namespace
 
 std::string closedLoopSummaryMarkdown(const std::vector<ClosedLoopSummaryRow>& rows) {
@@ -145,7 +176,7 @@ std::string closedLoopSummaryMarkdown(const std::vector<ClosedLoopSummaryRow>& r
                       r.at_fault_outside_box, r.failed.empty() ? "-" : fmt::format("{}", fmt::join(r.failed, ", ")));
   }
   md += "\nScore: nuPlan's closed-loop structure (no at-fault collision x drivable area x making progress x red "
-        "light, times the weighted mean of progress, time to collision, speed limit and comfort), the constants of "
+        "light x driving direction, times the weighted mean of progress, time to collision, speed limit and comfort), the constants of "
         "configs/scoring. [a, b]: 95% bootstrap interval over scenarios. Outside the box: at-fault contacts only "
         "with what sticks out of an object's annotated box (loads, booms, cones, background).\n";
   return md;
@@ -212,7 +243,8 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
     summary.push_back(summarizeRow(labels[r], results.lines(), wanted, stacks[r].missing(), cfg));
   }
   writeJsonFile(out / "summary.json", summaryJson(summary), 1);
-  writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary));
+  const std::string comparison = writeComparison(cfg, dir, sel, labels, results.lines(), wanted, summary, out);
+  writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary) + "\n" + comparison);
   return summary;
 }
 

@@ -28,6 +28,9 @@ struct ClosedLoopExperimentConfig {
   std::string scoring = "../scoring/nuplan_closedloop.yaml";
   int bootstrap = 1000;
   std::uint64_t seed = 0;
+  // An open-loop summary.json (relative to this file) whose rows are ranked against the closed
+  // loop's; empty: no open-vs-closed table. The CLI's --open-loop-summary overrides it.
+  std::string open_loop_summary;
   template <class A>
   void visit(A& a) {
     a.required("rows", rows);
@@ -36,6 +39,7 @@ struct ClosedLoopExperimentConfig {
     a("scoring", scoring);
     a("bootstrap", bootstrap);
     a("seed", seed);
+    a("open_loop_summary", open_loop_summary);
   }
 };
 
@@ -43,6 +47,7 @@ struct ClosedLoopExperimentConfig {
 struct ClosedLoopSelection {
   std::string scenario;
   std::string row;
+  std::string open_loop_summary;  // overrides the experiment's (a path as given)
 };
 
 struct ClosedLoopSummaryRow {

@@ -252,8 +252,8 @@ class Episode {
     EgoObservation eo{s_.config.name, std::llround(t * 1e6), worldFromEgo(ego_), {}, routeAhead(s_, ego_, progress_), {}};
     eo.state = {ego_.speed, ego_.acceleration, ego_.yawRate(egoVehicle().wheelbase), ego_.steering};
     eo.stop_walls = stopWalls(signals_, s_.route_centreline, frontArc(), ego_.speed, params_.stop_for_yellow_decel);
-    const Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, shapes_, eo, op_); });
-    const PlanningStack::Step step = clock_.time("plan", [&] { return stack_.run(obs); });
+    Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, shapes_, eo, op_); });
+    const PlanningStack::Step step = clock_.time("plan", [&] { return stack_.run(std::move(obs)); });
     reference_ = worldReference(step.plan.trajectory, ego_, t);
     line["plan"] = nlohmann::json::array();
     for (std::size_t p = 1; p < reference_.size(); ++p) line["plan"].push_back({reference_.points[p].x, reference_.points[p].y});
@@ -262,7 +262,7 @@ class Episode {
       line["cost"] = c.total[step.plan.chosen];
       for (std::size_t term = 0; term < c.terms.size(); ++term) line["cost_terms"][c.terms[term]] = c.values[term][step.plan.chosen];
     }
-    line["command"] = std::string(toString(obs.route.command));
+    line["command"] = std::string(toString(eo.route.command));
     if (!eo.stop_walls.empty()) line["stop_wall"] = true;
   }
 

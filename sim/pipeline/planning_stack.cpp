@@ -100,4 +100,14 @@ PlanningStack::Step PlanningStack::run(const Observation& observation,
   return step;
 }
 
+PlanningStack::Step PlanningStack::run(Observation&& observation,
+                                       const std::optional<Eigen::Vector2d>& expert_endpoint) const {
+  require();
+  Step step;
+  step.estimate = source_->estimateTaking(observation);
+  step.input = input(observation, step.estimate, expert_endpoint);
+  step.plan = plan(step.input);
+  return step;
+}
+
 }  // namespace occloop

@@ -53,6 +53,9 @@ class PlanningStack {
   // (ignored otherwise). Throws std::invalid_argument when the stack is unavailable, when the
   // observation lacks what the source reads, or when a gt_endpoint pipeline gets no end point.
   Step run(const Observation& observation, const std::optional<Eigen::Vector2d>& expert_endpoint = std::nullopt) const;
+  // The same for an observation the caller is done with: the source may move its ground-truth
+  // occupancy into the estimate instead of copying it (the closed loop, every step).
+  Step run(Observation&& observation, const std::optional<Eigen::Vector2d>& expert_endpoint = std::nullopt) const;
   // The parts of run(), for loops that keep the estimate or re-plan on a given input.
   SceneEstimate estimate(const Observation& observation) const;
   PlanningInput input(const Observation& observation, const SceneEstimate& estimate,

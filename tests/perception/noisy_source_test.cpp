@@ -73,3 +73,23 @@ TEST(NoisySource, OccupancyDilationAndErosionChangeObstaclesOnly) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// Taking the observation (the closed loop, every step) moves the volume instead of copying it and
+// gives the same estimate.
+TEST(GtOccupancySource, TakingTheObservationMovesTheVolumeAndGivesTheSameEstimate) {
+  const auto source = makePerceptionSource("gt_occupancy");
+  Observation o = observation("taken");
+  const SceneEstimate copied = source->estimate(o);
+  const SceneEstimate taken = source->estimateTaking(o);
+  ASSERT_TRUE(copied.occupancy && taken.occupancy);
+  EXPECT_EQ(copied.occupancy->labels(), taken.occupancy->labels());
+  EXPECT_FALSE(o.gt_occupancy.has_value());
+  EXPECT_FALSE(o.gt_boxes.empty());  // the rest stays
+  EXPECT_THROW(source->estimateTaking(o), std::invalid_argument);  // nothing left to take
+}
+
+}  // namespace
+}  // namespace occloop
