@@ -1,6 +1,7 @@
 #include "sim/closedloop/closed_loop_runner.hpp"
 
 #include <chrono>
+#include <deque>
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -212,6 +213,7 @@ class Episode {
     ego_ = bicycleOf(insertEgo(*sim_, s.config, /*external=*/true));
     updateTraffic(0);
     signals_ = sim_->signalsAhead(kEgo);
+    remember(0);
     speed_limit_ = routeSpeedLimit(s);
     r_.end_reason = "time_out";
   }
@@ -225,6 +227,7 @@ class Episode {
       if (k % every == 0) replan(t, line);
       advance(k);
       const bool done = clock_.time("metrics", [&] { return measure(t + kStep, line); });
+      remember(k + 1);
       r_.series.push_back(std::move(line));
       if (done) break;
     }
@@ -248,13 +251,31 @@ class Episode {
     return projectOntoPolyline(s_.route_centreline, front).s;
   }
 
+  // What the ego senses at a step, kept for `latency_steps` steps: a replan sees the oldest.
+  struct Sensed {
+    double t = 0.0;
+    BicycleState ego;
+    std::vector<ActorShape> shapes;
+    std::vector<TrafficSim::SignalAhead> signals;
+    double progress = 0.0, front_arc = 0.0;
+  };
+
+  void remember(int k) {  // after k steps
+    sensed_.push_back({k * kStep, ego_, shapes_, signals_, progress_, frontArc()});
+    while (static_cast<int>(sensed_.size()) > params_.latency_steps + 1) sensed_.pop_front();
+  }
+
   void replan(double t, nlohmann::json& line) {
-    EgoObservation eo{s_.config.name, std::llround(t * 1e6), worldFromEgo(ego_), {}, routeAhead(s_, ego_, progress_), {}};
-    eo.state = {ego_.speed, ego_.acceleration, ego_.yawRate(egoVehicle().wheelbase), ego_.steering};
-    eo.stop_walls = stopWalls(signals_, s_.route_centreline, frontArc(), ego_.speed, params_.stop_for_yellow_decel);
-    Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, shapes_, eo, op_); });
+    const Sensed& seen = sensed_.front();  // t - latency (or the start, early on)
+    EgoObservation eo{s_.config.name, std::llround(seen.t * 1e6), worldFromEgo(seen.ego), {},
+                      routeAhead(s_, seen.ego, seen.progress), {}};
+    eo.state = {seen.ego.speed, seen.ego.acceleration, seen.ego.yawRate(egoVehicle().wheelbase), seen.ego.steering};
+    eo.stop_walls = stopWalls(seen.signals, s_.route_centreline, seen.front_arc, seen.ego.speed, params_.stop_for_yellow_decel);
+    Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, seen.shapes, eo, op_); });
     const PlanningStack::Step step = clock_.time("plan", [&] { return stack_.run(std::move(obs)); });
-    reference_ = worldReference(step.plan.trajectory, ego_, t);
+    // The plan starts from the pose it was made for; the controller tracks it from where it is now.
+    reference_ = worldReference(step.plan.trajectory, seen.ego, seen.t);
+    if (seen.t < t) line["observed_t"] = seen.t;
     line["plan"] = nlohmann::json::array();
     for (std::size_t p = 1; p < reference_.size(); ++p) line["plan"].push_back({reference_.points[p].x, reference_.points[p].y});
     if (step.plan.chosen >= 0) {
@@ -342,6 +363,7 @@ class Episode {
   BicycleState ego_, previous_;
   std::vector<ActorShape> shapes_;
   std::vector<TrafficSim::SignalAhead> signals_;
+  std::deque<Sensed> sensed_;
   RedLightMonitor red_lights_;
   double speed_limit_ = 0.0, progress_ = 0.0;
   std::set<std::string> held_;

@@ -29,6 +29,7 @@ struct ClosedLoopParams {
   std::string annotation = "body";  // what a GT box covers: body (a detector's box) | full_extent
   double stop_for_yellow_decel = 3.0;  // m/s^2: a yellow light the ego can stop for at this is a wall
   double series_actor_range_m = 60.0;  // actors within this of the ego go into the time series
+  int latency_steps = 0;  // a replan sees the world (and the ego) as it was this many 0.1 s steps ago
   template <class A>
   void visit(A& a) {
     a("replan_rate_hz", replan_rate_hz);
@@ -39,6 +40,7 @@ struct ClosedLoopParams {
     a.oneOf("annotation", annotation, {"body", "full_extent"});
     a("stop_for_yellow_decel", stop_for_yellow_decel);
     a("series_actor_range_m", series_actor_range_m);
+    a("latency_steps", latency_steps);
   }
 };
 

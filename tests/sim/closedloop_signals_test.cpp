@@ -211,3 +211,31 @@ TEST(DrivingDirection, AgainstTheLaneCountsOnTheLaneOnly) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// Latency: each replan sees the world and the ego as they were k steps ago; the plan starts from the
+// pose it was made for, and the episode changes. (Half a second late, this ST-P3 ego touches the
+// stopped car at about 1.3 m/s at the end: latency is a failure mode worth a scenario of its own.)
+TEST(ClosedLoop, ALateObservationIsTheWorldOfKStepsAgo) {
+  testing::TempDir dir;
+  const BuiltScenario s = built("stopped_vehicle.yaml", dir);
+  const PlanningStack stack(pipeline("stp3_closedloop.yaml"));
+  ClosedLoopParams late;
+  late.latency_steps = 5;
+  const EpisodeResult now = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}});
+  const EpisodeResult r = runEpisode(s, stack, late, ScoringConfig{}, ExpertRun{s.route_length, {}});
+  int late_lines = 0;
+  for (const auto& line : r.series) {
+    if (!line.contains("observed_t") || line["t"].get<double>() < 0.65) continue;  // 0.5 s of history first
+    EXPECT_NEAR(line["t"].get<double>() - 0.1 - line["observed_t"].get<double>(), 0.5, 1e-9);
+    ++late_lines;
+  }
+  EXPECT_GT(late_lines, 100);
+  for (const auto& line : now.series) EXPECT_FALSE(line.contains("observed_t"));
+  EXPECT_NE(r.steps.back().progress_m, now.steps.back().progress_m);
+}
+
+}  // namespace
+}  // namespace occloop
