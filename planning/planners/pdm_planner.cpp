@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/geometry/box.hpp"
 #include "core/geometry/polyline.hpp"
 
 namespace occloop {
@@ -107,9 +108,8 @@ PdmPlanner::PdmPlanner(PdmParams params) : p_(std::move(params)) {
 namespace {
 
 Rollout rollOutProposal(const PlanningInput& in, const std::vector<Eigen::Vector2d>& centre,
-                        const std::vector<Eigen::Vector2d>& path, double target, const PdmParams& p,
+                        const std::vector<Eigen::Vector2d>& path, const Leader& lead, double target, const PdmParams& p,
                         const KinematicBicycle& bicycle, double horizon_s) {
-  const Leader lead = leaderOn(in.bev, path, p);
   BicycleState s;
   s.speed = in.ego.speed;
   s.acceleration = in.ego.acceleration;
@@ -131,6 +131,16 @@ Rollout rollOutProposal(const PlanningInput& in, const std::vector<Eigen::Vector
   return r;
 }
 
+// The ego's box at a rear-axle state (for its corners).
+Box3D footprintBox(const EgoFootprint& fp, const BicycleState& s) {
+  Box3D b;
+  b.center = Eigen::Vector3d(s.x + fp.center_ahead_of_rear_axle * std::cos(s.yaw),
+                             s.y + fp.center_ahead_of_rear_axle * std::sin(s.yaw), 0.0);
+  b.size = Eigen::Vector3d(fp.length, fp.width, 1.0);
+  b.rotation = quaternionFromYaw(s.yaw);
+  return b;
+}
+
 struct ProposalScore {
   bool collision_free = true, drivable = true, ttc_ok = true, comfortable = true;
   double progress = 0.0;
@@ -149,14 +159,10 @@ ProposalScore scoreRollout(const Rollout& r, const PlanningInput& in, const PdmP
     const OrientedRect ahead = footprintRect(p.footprint, s.x, s.y, s.yaw, 0.0, s.speed * p.ttc_s);
     sc.ttc_ok = sc.ttc_ok && !(s.speed > 0.05 && rectTouches(bev.obstacleLayer(later), bev.grid, ahead));
     if (!bev.drivable.empty()) {
-      const OrientedRect body = footprintRect(p.footprint, s.x, s.y, s.yaw);
-      for (double a : {-1.0, 1.0}) {
-        for (double b : {-1.0, 1.0}) {
-          const Eigen::Vector2d corner(body.cx + a * body.half_length * body.cos_yaw - b * body.half_width * body.sin_yaw,
-                                       body.cy + a * body.half_length * body.sin_yaw + b * body.half_width * body.cos_yaw);
-          const auto c = bev.grid.cellOf(corner);
-          sc.drivable = sc.drivable && (!c || bev.drivable[bev.grid.flatIndex(c->x(), c->y())] >= kOccupied);
-        }
+      const auto corners = footprintBox(p.footprint, s).bevCorners();
+      for (int c = 0; c < 4; ++c) {
+        const auto cell = bev.grid.cellOf(corners.col(c));
+        sc.drivable = sc.drivable && (!cell || bev.drivable[bev.grid.flatIndex(cell->x(), cell->y())] >= kOccupied);
       }
     }
     const double jerk = (s.acceleration - prev_accel) / p.rollout_dt;
@@ -167,9 +173,11 @@ ProposalScore scoreRollout(const Rollout& r, const PlanningInput& in, const PdmP
   return sc;
 }
 
+int outputEvery(const PdmParams& p) { return std::max(1, static_cast<int>(std::lround(p.output_dt / p.rollout_dt))); }
+
 Trajectory sampled(const Rollout& r, const PdmParams& p) {
   Trajectory t;
-  const int every = std::max(1, static_cast<int>(std::lround(p.output_dt / p.rollout_dt)));
+  const int every = outputEvery(p);
   for (std::size_t k = every - 1; k < r.states.size(); k += every) {
     const BicycleState& s = r.states[k];
     t.points.push_back({(k + 1) * p.rollout_dt, s.x, s.y, s.yaw, s.speed});
@@ -192,14 +200,15 @@ Plan PdmPlanner::plan(const PlanningInput& in) const {
   std::vector<ProposalScore> scores;
   for (double offset : p_.lateral_offsets_m) {
     const auto path = offsetPath(in.route_centreline, offset);
+    const Leader lead = leaderOn(in.bev, path, p_);  // one per path, whatever the target speed
     for (double f : p_.speed_fractions) {
-      rollouts.push_back(rollOutProposal(in, in.route_centreline, path, f * p_.speed_limit_mps, p_, bicycle_, horizon));
+      rollouts.push_back(rollOutProposal(in, in.route_centreline, path, lead, f * p_.speed_limit_mps, p_, bicycle_, horizon));
       scores.push_back(scoreRollout(rollouts.back(), in, p_));
     }
   }
   double best_progress = 1e-6;
   for (const auto& s : scores) best_progress = std::max(best_progress, s.progress);
-  plan.candidates.steps = static_cast<int>(sampled(rollouts[0], p_).size());
+  plan.candidates.steps = static_cast<int>(rollouts[0].states.size()) / outputEvery(p_);
   plan.candidates.dt = p_.output_dt;
   float best = INFINITY;
   for (std::size_t i = 0; i < scores.size(); ++i) {

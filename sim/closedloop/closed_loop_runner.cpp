@@ -153,13 +153,15 @@ ExpertRun recordExpert(const BuiltScenario& s) {
   std::set<std::string> held;
   const double start = s.config.ego.position;
   ExpertRun run;
-  const auto traffic = [&] {
+  const bool record = s.config.mode == "non_reactive";
+  const auto recordTraffic = [&] {
+    if (!record) return;
     auto actors = sim->actors();
     actors.erase(std::remove_if(actors.begin(), actors.end(), [](const ActorState& a) { return a.id == kEgo; }),
                  actors.end());
-    return actors;
+    run.traffic.push_back(std::move(actors));
   };
-  run.traffic.push_back(traffic());
+  recordTraffic();
   bool arrived = false;
   const int steps = static_cast<int>(std::lround(s.config.duration / kStep));
   for (int k = 0; k < steps; ++k) {
@@ -167,7 +169,7 @@ ExpertRun recordExpert(const BuiltScenario& s) {
     pinParked(*sim, s);
     applySignalProgrammes(*sim, s, k * kStep);
     sim->step();
-    run.traffic.push_back(traffic());
+    recordTraffic();
     const auto ego = sim->actor(kEgo);
     arrived = arrived || !ego;  // it left the net at the route's end
     if (arrived) run.progress_m = s.route_length;
@@ -213,6 +215,7 @@ class Episode {
     ego_ = bicycleOf(insertEgo(*sim_, s.config, /*external=*/true));
     updateTraffic(0);
     signals_ = sim_->signalsAhead(kEgo);
+    updateFrontArc();
     remember(0);
     speed_limit_ = routeSpeedLimit(s);
     r_.end_reason = "time_out";
@@ -246,9 +249,10 @@ class Episode {
     shapes_ = sceneShapes(s_.world, rec, k * kStep, kEgo);
   }
 
-  double frontArc() const {
+  // The arc length of the ego's front along the route (red lights, walls), once per step.
+  void updateFrontArc() {
     const Eigen::Vector2d front = bodyCentre(ego_) + 0.5 * egoVehicle().length * Eigen::Vector2d(std::cos(ego_.yaw), std::sin(ego_.yaw));
-    return projectOntoPolyline(s_.route_centreline, front).s;
+    front_arc_ = projectOntoPolyline(s_.route_centreline, front).s;
   }
 
   // What the ego senses at a step, kept for `latency_steps` steps: a replan sees the oldest.
@@ -261,7 +265,7 @@ class Episode {
   };
 
   void remember(int k) {  // after k steps
-    sensed_.push_back({k * kStep, ego_, shapes_, signals_, progress_, frontArc()});
+    sensed_.push_back({k * kStep, ego_, shapes_, signals_, progress_, front_arc_});
     while (static_cast<int>(sensed_.size()) > params_.latency_steps + 1) sensed_.pop_front();
   }
 
@@ -317,7 +321,8 @@ class Episode {
     r_.on_drivable.push_back(onDrivable(ego_, s_.world, scoring_.drivable_tolerance_m));
     const Eigen::Vector2d moved = bodyCentre(ego_) - bodyCentre(previous_);
     r_.wrong_way_m.push_back(wrongWayDistance(s_.net, bodyCentre(ego_), moved));
-    const bool red = red_lights_.update(signals_, frontArc(), [&](const std::string& tls, int link) {
+    updateFrontArc();
+    const bool red = red_lights_.update(signals_, front_arc_, [&](const std::string& tls, int link) {
       const std::string state = sim_->trafficLightState(tls);
       return link >= 0 && link < static_cast<int>(state.size()) ? state[static_cast<std::size_t>(link)] : 'G';
     });
@@ -365,7 +370,7 @@ class Episode {
   std::vector<TrafficSim::SignalAhead> signals_;
   std::deque<Sensed> sensed_;
   RedLightMonitor red_lights_;
-  double speed_limit_ = 0.0, progress_ = 0.0;
+  double speed_limit_ = 0.0, progress_ = 0.0, front_arc_ = 0.0;
   std::set<std::string> held_;
   std::map<std::string, bool> hit_;
   Trajectory reference_;

@@ -56,7 +56,8 @@ struct EpisodeResult : EpisodeTrace {
 // episode replays.
 struct ExpertRun {
   double progress_m = 0.0;
-  // traffic[k]: every actor but the ego after k steps of 0.1 s from the ego's start (k = 0: at it)
+  // traffic[k]: every actor but the ego after k steps of 0.1 s from the ego's start (k = 0: at it);
+  // recorded for non_reactive scenarios only (reactive ones never replay it)
   std::vector<std::vector<ActorState>> traffic;
 };
 ExpertRun recordExpert(const BuiltScenario& scenario);

@@ -217,20 +217,6 @@ std::vector<TrafficSim::SignalAhead> TrafficSim::signalsAhead(const std::string&
   return out;
 }
 
-std::vector<std::string> TrafficSim::trafficLightIds() const {
-  auto ids = libsumo::TrafficLight::getIDList();
-  std::sort(ids.begin(), ids.end());
-  return ids;
-}
-
-int TrafficSim::trafficLightLinks(const std::string& tls) const {
-  try {
-    return static_cast<int>(libsumo::TrafficLight::getRedYellowGreenState(tls).size());
-  } catch (const libsumo::TraCIException& e) {
-    throw std::runtime_error("TrafficSim: no traffic light '" + tls + "': " + e.what());
-  }
-}
-
 std::string TrafficSim::trafficLightState(const std::string& tls) const {
   try {
     return libsumo::TrafficLight::getRedYellowGreenState(tls);

@@ -129,8 +129,6 @@ class TrafficSim {
     char state = 'r';
   };
   std::vector<SignalAhead> signalsAhead(const std::string& vehicle_id) const;
-  std::vector<std::string> trafficLightIds() const;
-  int trafficLightLinks(const std::string& tls) const;  // links a state string has letters for
   std::string trafficLightState(const std::string& tls) const;  // one letter per link, now
   // Sets every link's signal (one letter per link) until the next call or the end of the run.
   void setTrafficLightState(const std::string& tls, const std::string& state);
