@@ -32,7 +32,7 @@ struct RenderEpisodeArgs {
 int runRenderEpisode(const RenderEpisodeArgs& args) {
   const int n = renderEpisodes(args.dir);
   if (n == 0) throw std::runtime_error(args.dir + ": no episodes/<scenario>/<row>.jsonl below it");
-  std::cout << "render-episode: " << n << " episode pictures (episodes/<scenario>/<row>.png)\n";
+  std::cout << "render-episode: " << n << " episode pictures (episodes/<scenario>/<row>.png, .bev.png, .mp4)\n";
   return 0;
 }
 

@@ -13,6 +13,7 @@ occloop_library(occloop_core
     image/image.cpp
     image/canvas.cpp
     formats/file_io.cpp
+    process/external_tool.cpp
     formats/json_io.cpp
     formats/npy.cpp
     formats/image_io.cpp

@@ -83,6 +83,7 @@ occloop_library(occloop_closedloop
     closedloop/closed_loop_runner.cpp
     closedloop/closed_loop_experiment.cpp
     closedloop/episode_plots.cpp
+    closedloop/episode_bev.cpp
   PUBLIC
     occloop_pipeline occloop_sim
 )

@@ -14,6 +14,7 @@ occloop_test(occloop_core_tests
     core/yaml_config_test.cpp
     core/npy_test.cpp
     core/image_io_test.cpp
+    core/external_tool_test.cpp
     core/occupancy_io_test.cpp
     core/nuscenes_fixture_test.cpp
     core/nuscenes_roundtrip_test.cpp
@@ -82,6 +83,6 @@ target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_F
 add_dependencies(occloop_apps_tests occloop)
 
 occloop_test(occloop_closedloop_tests
-  SOURCES sim/closedloop_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp
+  SOURCES sim/closedloop_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp
   LINK occloop_closedloop
 )

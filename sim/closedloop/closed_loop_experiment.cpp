@@ -1,5 +1,6 @@
 #include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/closed_loop_comparison.hpp"
+#include "sim/closedloop/episode_bev.hpp"
 
 #include <fmt/format.h>
 
@@ -220,6 +221,8 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
     }
     const BuiltScenario built = buildScenario(sc.config, sc.file, out / "work" / sc.config.name);
     const ExpertRun expert = recordExpert(built);
+    fs::create_directories(out / "episodes" / sc.config.name);
+    writeJsonFile(out / "episodes" / sc.config.name / "roads.json", roadsJson(roadsOf(built.net)), -1);
     for (std::size_t r : todo) {
       const EpisodeResult ep = runEpisode(built, stacks[r], cfg.params, scoring, expert);
       const fs::path series = out / "episodes" / sc.config.name / (fileSafeName(labels[r]) + ".jsonl");
@@ -227,7 +230,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
       std::string text;
       for (const auto& line : ep.series) text += line.dump() + "\n";
       writeFileAtomically(series, text);
-      writeEpisodePlots(ep.series, sc.config.name + " / " + labels[r], fs::path(series).replace_extension(".png"));
+      writeEpisodePictures(ep.series, sc.config.name + " / " + labels[r], series);
       results.append(episodeLine(labels[r], sc, ep));
       log().info("closedloop: {} / {}: score {:.3f}, {} ({} steps)", sc.config.name, labels[r], ep.metrics.score,
                  ep.end_reason, ep.steps.size());

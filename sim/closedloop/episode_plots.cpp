@@ -3,10 +3,13 @@
 #include <cmath>
 #include <fstream>
 
+#include "core/formats/file_io.hpp"
 #include "core/formats/image_io.hpp"
 #include "core/formats/npy.hpp"
 #include "core/image/canvas.hpp"
+#include "core/log/log.hpp"
 #include "core/viz/charts.hpp"
+#include "sim/closedloop/episode_bev.hpp"
 
 namespace occloop {
 namespace fs = std::filesystem;
@@ -23,6 +26,16 @@ LineSeries seriesOf(const std::vector<nlohmann::json>& lines, const char* key, c
   return s;
 }
 
+EpisodeRoads loadRoads(const fs::path& file) {
+  const auto j = nlohmann::json::parse(readFileText(file), nullptr, false);
+  if (j.is_discarded()) throw FormatError(file.string() + ": not JSON");
+  try {
+    return roadsFromJson(j);
+  } catch (const std::invalid_argument& e) {
+    throw FormatError(file.string() + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 void writeEpisodePlots(const std::vector<nlohmann::json>& series, const std::string& title, const fs::path& png) {
@@ -36,6 +49,19 @@ void writeEpisodePlots(const std::vector<nlohmann::json>& series, const std::str
   Canvas all(width, height * static_cast<int>(panels.size()));
   for (std::size_t k = 0; k < panels.size(); ++k) all.blit(panels[k], 0, static_cast<double>(k * height));
   writePng(png, all.toImage());
+}
+
+void writeEpisodePictures(const std::vector<nlohmann::json>& series, const std::string& title, const fs::path& series_file) {
+  const fs::path stem = series_file.parent_path() / series_file.stem();
+  const fs::path roads_file = series_file.parent_path() / "roads.json";
+  const EpisodeRoads roads = fs::is_regular_file(roads_file) ? loadRoads(roads_file) : EpisodeRoads{};
+  writeEpisodePlots(series, title, fs::path(stem).concat(".png"));
+  writeEpisodeStrip(series, title, fs::path(stem).concat(".bev.png"), roads);
+  if (!writeEpisodeVideo(series, title, fs::path(stem).concat(".mp4"), roads)) {
+    static bool warned = false;
+    if (!warned) log().warn("episode pictures: ffmpeg is not on PATH, so no episode videos (install the ffmpeg package)");
+    warned = true;
+  }
 }
 
 int renderEpisodes(const fs::path& dir) {
@@ -54,8 +80,7 @@ int renderEpisodes(const fs::path& dir) {
       lines.push_back(std::move(j));
     }
     const std::string title = e.path().parent_path().filename().string() + " / " + e.path().stem().string();
-    fs::path png = e.path();
-    writeEpisodePlots(lines, title, png.replace_extension(".png"));
+    writeEpisodePictures(lines, title, e.path());
     ++drawn;
   }
   return drawn;

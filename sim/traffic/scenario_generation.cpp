@@ -1,56 +1,25 @@
 #include "sim/traffic/scenario_generation.hpp"
 
-#include <cstdlib>
 #include <fmt/format.h>
+
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
+#include "core/process/external_tool.hpp"
 #include "core/vehicle/vehicle_params.hpp"
 #include "sim/traffic/sumo_environment.hpp"
 
 namespace occloop {
 namespace fs = std::filesystem;
 
-namespace {
-// Single-quotes a word for the shell.
-std::string quote(const std::string& s) {
-  std::string out;
-  out.reserve(s.size() + 2);
-  out.push_back('\'');
-  for (char c : s) {
-    if (c == '\'') {
-      out.append("'\\''");
-    } else {
-      out.push_back(c);
-    }
-  }
-  out.push_back('\'');
-  return out;
-}
-
-std::string tail(const fs::path& log, std::size_t max_chars = 2000) {
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  std::string text = s.str();
-  return text.size() > max_chars ? "..." + text.substr(text.size() - max_chars) : text;
-}
-}  // namespace
-
 void runTool(const std::string& command, const fs::path& log, const std::string& what) {
   ensureSumoHome();
-  const std::string full = command + " > " + quote(log.string()) + " 2>&1";
-  const int status = std::system(full.c_str());
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (code != 0) {
-    throw std::runtime_error(what + " failed (exit " + std::to_string(code) + "): " + command + "\n" + tail(log));
-  }
+  runExternalTool(command, log, what);
 }
 
 void generateNet(const NetGenerationParams& p, const fs::path& net_file, const std::string& junction_type) {
   if (net_file.has_parent_path()) fs::create_directories(net_file.parent_path());
-  std::string cmd = quote(sumoBinary("netgenerate").string());
+  std::string cmd = shellQuote(sumoBinary("netgenerate").string());
   if (p.kind == "grid") {
     cmd += fmt::format(" --grid --grid.number {} --grid.length {}", p.grid_number, p.grid_length);
   } else if (p.kind == "spider") {
@@ -66,7 +35,7 @@ void generateNet(const NetGenerationParams& p, const fs::path& net_file, const s
   if (p.sidewalks) cmd += " --sidewalks.guess true";
   if (p.crossings) cmd += " --crossings.guess true";
   if (!junction_type.empty()) cmd += " --default-junction-type " + junction_type;
-  cmd += " -o " + quote(net_file.string());
+  cmd += " -o " + shellQuote(net_file.string());
   runTool(cmd, net_file.string() + ".log", "netgenerate");
 }
 
@@ -129,7 +98,7 @@ VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, con
 
 std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerationParams& p, const fs::path& stem) {
   if (!fs::exists(net_file)) throw std::runtime_error("generateRoutes: net not found: " + net_file.string());
-  const std::string python = "python3 " + quote(sumoTool("randomTrips.py").string());
+  const std::string python = "python3 " + shellQuote(sumoTool("randomTrips.py").string());
   const VehicleTypeFiles type_files = writeVehicleTypes(p.vehicle_mix, stem);
   if (type_files.types.empty()) throw std::invalid_argument("generateRoutes: vehicle_mix gives no type a probability");
   const fs::path& types_file = type_files.types;
@@ -138,16 +107,16 @@ std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerat
   const fs::path vehicles = stem.string() + ".rou.xml";
   runTool(fmt::format("{} -n {} -a {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate "
                       "--trip-attributes {}",
-                      python, quote(net_file.string()), quote(types_file.string()), quote(stem.string() + ".trips.xml"),
-                      quote(vehicles.string()), p.begin, p.end, p.vehicle_period, p.fringe_factor, p.seed,
-                      quote("type=\"mix\"")),
+                      python, shellQuote(net_file.string()), shellQuote(types_file.string()), shellQuote(stem.string() + ".trips.xml"),
+                      shellQuote(vehicles.string()), p.begin, p.end, p.vehicle_period, p.fringe_factor, p.seed,
+                      shellQuote("type=\"mix\"")),
           stem.string() + ".trips.log", "randomTrips.py (vehicles)");
   out.push_back(vehicles);
   if (p.pedestrians) {
     const fs::path persons = stem.string() + ".ped.rou.xml";
     runTool(fmt::format("{} -n {} -o {} -r {} -b {} -e {} -p {} --seed {} --pedestrians --prefix ped --max-distance 2000",
-                        python, quote(net_file.string()), quote(stem.string() + ".ped.trips.xml"),
-                        quote(persons.string()), p.begin, p.end, p.pedestrian_period, p.seed + 1),
+                        python, shellQuote(net_file.string()), shellQuote(stem.string() + ".ped.trips.xml"),
+                        shellQuote(persons.string()), p.begin, p.end, p.pedestrian_period, p.seed + 1),
             stem.string() + ".ped.log", "randomTrips.py (pedestrians)");
     out.push_back(persons);
   }

@@ -259,6 +259,8 @@ TEST(Cli, ClosedLoopIsDeterministicAcrossProcessesAndRejectsMalformedScenarios) 
   const CliRun redraw = occloop("render-episode " + (dir / "a").string());
   EXPECT_EQ(redraw.code, 0) << redraw.out;
   EXPECT_NE(redraw.out.find("1 episode pictures"), std::string::npos) << redraw.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "a/episodes/stopped_vehicle/Bbox_GT.bev.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "a/episodes/stopped_vehicle/roads.json"));
 
   testing::writeText(dir / "bad.yaml", testing::readText(scenario) + "ego_speed: 3\n");
   const CliRun bad = occloop("closedloop --config " + exp + " --scenario " + (dir / "bad.yaml").string() +
