@@ -19,7 +19,9 @@ struct ClosedLoopArgs {
 
 int runClosedLoopCommand(const ClosedLoopArgs& args) {
   runClosedLoop(args.config, args.out, args.selection);
-  std::cout << readFileText(std::filesystem::path(args.out) / "summary.md");  // the table, paired differences, ranks
+  // The table, the paired differences and the ranks (the episodes' picture links stay in the file).
+  const std::string md = readFileText(std::filesystem::path(args.out) / "summary.md");
+  std::cout << md.substr(0, md.find("\n## Episodes"));
   std::cout << "\nwritten: " << args.out
             << "/{results.jsonl, summary.json, summary.md, comparison.json, config.resolved.yaml, run_info.yaml, episodes/}\n";
   return 0;

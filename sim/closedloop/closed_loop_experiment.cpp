@@ -159,6 +159,23 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
   return comparisonMarkdown(paired, ranks);
 }
 
+// The episodes' pictures, by scenario (links relative to the results folder).
+std::string episodesMarkdown(const std::vector<LoadedScenario>& scenarios, const std::vector<std::string>& labels,
+                             const fs::path& out) {
+  std::string md = "\n## Episodes\n";
+  for (const auto& sc : scenarios) {
+    md += "\n### " + sc.config.name + "\n\n";
+    for (const auto& label : labels) {
+      const std::string stem = "episodes/" + sc.config.name + "/" + fileSafeName(label);
+      if (!fs::exists(out / (stem + ".bev.png"))) continue;
+      md += fmt::format("{}: [plots]({}.png){}\n\n![{} / {}]({}.bev.png)\n\n", label, stem,
+                        fs::exists(out / (stem + ".mp4")) ? fmt::format(", [video]({}.mp4)", stem) : "", sc.config.name,
+                        label, stem);
+    }
+  }
+  return md;
+}
+
 }  // namespace
 
 std::string closedLoopSummaryMarkdown(const std::vector<ClosedLoopSummaryRow>& rows) {
@@ -247,7 +264,8 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
   }
   writeJsonFile(out / "summary.json", summaryJson(summary), 1);
   const std::string comparison = writeComparison(cfg, dir, sel, labels, results.lines(), wanted, summary, out);
-  writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary) + "\n" + comparison);
+  writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary) + "\n" + comparison +
+                                              episodesMarkdown(scenarios, labels, out));
   return summary;
 }
 
