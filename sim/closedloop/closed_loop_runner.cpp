@@ -1,5 +1,7 @@
 #include "sim/closedloop/closed_loop_runner.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <deque>
 #include <algorithm>
@@ -209,6 +211,7 @@ class Episode {
     }
     op_.annotation = annotationPolicyFromString(params.annotation);
     op_.box_range_m = params.box_range_m;
+    op_.occupancy_range_m = params.occupancy_range_m;
     op_.occupancy = stack.readsOccupancy();  // voxelizing the world is the observation's largest cost
     spawnActors(*sim_, s.config);
     applySignalProgrammes(*sim_, s, 0.0);
@@ -271,7 +274,9 @@ class Episode {
 
   void replan(double t, nlohmann::json& line) {
     const Sensed& seen = sensed_.front();  // t - latency (or the start, early on)
-    EgoObservation eo{s_.config.name, std::llround(seen.t * 1e6), worldFromEgo(seen.ego), {},
+    // The scene of a sample token is the scenario and its seed: a noisy row's draws are seeded by
+    // scenario, seed and step (the token's timestamp).
+    EgoObservation eo{fmt::format("{}#{}", s_.config.name, s_.config.seed), std::llround(seen.t * 1e6), worldFromEgo(seen.ego), {},
                       routeAhead(s_, seen.ego, seen.progress), {}};
     eo.state = {seen.ego.speed, seen.ego.acceleration, seen.ego.yawRate(egoVehicle().wheelbase), seen.ego.steering};
     eo.stop_walls = stopWalls(seen.signals, s_.route_centreline, seen.front_arc, seen.ego.speed, params_.stop_for_yellow_decel);

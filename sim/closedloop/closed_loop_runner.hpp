@@ -26,6 +26,7 @@ struct ClosedLoopParams {
   ControllerParams controller_params;
   bool end_on_collision = true;  // the first at-fault collision ends the episode
   double box_range_m = 60.0;     // observation: boxes farther from the ego are left out
+  double occupancy_range_m = 0.0;  // observation: > 0: occupancy columns farther from the ego are free
   std::string annotation = "body";  // what a GT box covers: body (a detector's box) | full_extent
   double stop_for_yellow_decel = 3.0;  // m/s^2: a yellow light the ego can stop for at this is a wall
   double series_actor_range_m = 60.0;  // actors within this of the ego go into the time series
@@ -37,6 +38,7 @@ struct ClosedLoopParams {
     a("controller_params", controller_params);
     a("end_on_collision", end_on_collision);
     a("box_range_m", box_range_m);
+    a("occupancy_range_m", occupancy_range_m);
     a.oneOf("annotation", annotation, {"body", "full_extent"});
     a("stop_for_yellow_decel", stop_for_yellow_decel);
     a("series_actor_range_m", series_actor_range_m);

@@ -28,6 +28,18 @@ Box3D toEgo(const Box3D& world_box, const SE3& ego_from_world, const Eigen::Vect
   return b;
 }
 
+// A sensing range: every column of an ego-frame volume whose centre lies farther than `range` from
+// the ego becomes free.
+void clearBeyond(OccupancyVolume& v, double range) {
+  const VoxelGridSpec& spec = v.spec();
+  for (int y = 0; y < spec.dims.y(); ++y) {
+    for (int x = 0; x < spec.dims.x(); ++x) {
+      if (spec.centerOf({x, y, 0}).head<2>().norm() <= range) continue;
+      for (int z = 0; z < spec.dims.z(); ++z) v.labels()[spec.flatIndex(x, y, z)] = v.freeLabel();
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<ActorShape> sceneShapes(const World& world, const std::vector<ActorState>& actors, double time_s,
@@ -72,6 +84,7 @@ Observation observe(const World& world, const nuscenes::MapExpansion& map, const
     req.world_from_volume = ego.world_from_ego;
     o.gt_occupancy = voxelize(world, shapes, req);
     o.ego_from_occupancy = SE3();
+    if (params.occupancy_range_m > 0) clearBeyond(*o.gt_occupancy, params.occupancy_range_m);
   }
   o.map = rasterizeMap(map, ego.world_from_ego, BevGridSpec::stp3());
   if (!ego.stop_walls.empty()) {

@@ -27,6 +27,7 @@ struct ObserveParams {
   AnnotationPolicy annotation = AnnotationPolicy::Body;  // what a box covers (body: what a detector outputs)
   double box_range_m = 60.0;                            // boxes farther from the ego are left out
   bool occupancy = true;                                // voxelize the exact occupancy
+  double occupancy_range_m = 0.0;                       // > 0: columns farther from the ego are free
   std::string occupancy_grid = "openocc_v1";            // a VoxelGridSpec preset, in the ego frame
 };
 

@@ -239,3 +239,58 @@ TEST(ClosedLoop, ALateObservationIsTheWorldOfKStepsAgo) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// Sensing range: beyond it the observed occupancy is free; within it, the full voxelization.
+TEST(Observe, OccupancyBeyondTheSensingRangeIsFree) {
+  testing::TempDir dir;
+  const BuiltScenario s = built("protruding_load.yaml", dir);
+  EgoObservation eo;
+  eo.scene = "t";
+  eo.world_from_ego = SE3(quaternionFromYaw(0.3), Eigen::Vector3d(s.route_centreline[0].x(), s.route_centreline[0].y(), 0));
+  ObserveParams full, near;
+  near.occupancy_range_m = 20.0;
+  const Observation a = observe(s.world, s.map, {}, eo, full), b = observe(s.world, s.map, {}, eo, near);
+  const OccupancyVolume &va = *a.gt_occupancy, &vb = *b.gt_occupancy;
+  const VoxelGridSpec& spec = va.spec();
+  int inside = 0, cleared = 0;
+  for (std::int64_t i = 0; i < spec.numVoxels(); ++i) {
+    const bool within = spec.centerOf(spec.unflatten(i)).head<2>().norm() <= 20.0;
+    if (within) {
+      ASSERT_EQ(va.labels()[i], vb.labels()[i]) << i;
+      inside += va.isOccupied(i) ? 1 : 0;
+    } else {
+      ASSERT_FALSE(vb.isOccupied(i)) << i;
+      cleared += va.isOccupied(i) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(cleared, 100);
+}
+
+// A noisy row in the closed loop: its draws are seeded (scenario, seed, step), so the same
+// scenario gives the same episode, and the noise changes what the ego does.
+TEST(ClosedLoop, NoisyRowsAreSeededAndChangeTheEpisode) {
+  testing::TempDir dir;
+  const BuiltScenario s = built("grid_traffic.yaml", dir);
+  PipelineConfig noisy = pipeline("stp3_closedloop.yaml");
+  noisy.noise.drop = 0.5;
+  noisy.noise.position_sigma_m = 1.0;
+  ClosedLoopParams p;
+  p.end_on_collision = false;
+  const auto run = [&](const PipelineConfig& c) {
+    const PlanningStack stack(c);
+    return runEpisode(s, stack, p, ScoringConfig{}, ExpertRun{s.route_length, {}});
+  };
+  const EpisodeResult a = run(noisy), b = run(noisy), clean = run(pipeline("stp3_closedloop.yaml"));
+  ASSERT_EQ(a.series.size(), b.series.size());
+  for (std::size_t k = 0; k < a.series.size(); ++k) ASSERT_EQ(a.series[k].dump(), b.series[k].dump()) << k;
+  bool differs = a.series.size() != clean.series.size();
+  for (std::size_t k = 0; !differs && k < a.series.size(); ++k) differs = a.series[k]["plan"] != clean.series[k]["plan"];
+  EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace occloop
