@@ -280,8 +280,9 @@ class Episode {
                       routeAhead(s_, seen.ego, seen.progress), {}};
     eo.state = {seen.ego.speed, seen.ego.acceleration, seen.ego.yawRate(egoVehicle().wheelbase), seen.ego.steering};
     eo.stop_walls = stopWalls(seen.signals, s_.route_centreline, seen.front_arc, seen.ego.speed, params_.stop_for_yellow_decel);
-    Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, seen.shapes, eo, op_); });
-    const PlanningStack::Step step = clock_.time("plan", [&] { return stack_.run(std::move(obs)); });
+    Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, seen.shapes, eo, op_, std::move(spare_volume_)); });
+    PlanningStack::Step step = clock_.time("plan", [&] { return stack_.run(std::move(obs)); });
+    if (step.estimate.occupancy) spare_volume_ = std::move(*step.estimate.occupancy);  // the next observation's buffers
     // The plan starts from the pose it was made for; the controller tracks it from where it is now.
     reference_ = worldReference(step.plan.trajectory, seen.ego, seen.t);
     if (seen.t < t) line["observed_t"] = seen.t;
@@ -374,6 +375,7 @@ class Episode {
   std::vector<ActorShape> shapes_;
   std::vector<TrafficSim::SignalAhead> signals_;
   std::deque<Sensed> sensed_;
+  OccupancyVolume spare_volume_;
   RedLightMonitor red_lights_;
   double speed_limit_ = 0.0, progress_ = 0.0, front_arc_ = 0.0;
   std::set<std::string> held_;

@@ -54,6 +54,11 @@ std::vector<ActorShape> sceneShapes(const World& world, const std::vector<ActorS
 
 Observation observe(const World& world, const nuscenes::MapExpansion& map, const std::vector<ActorShape>& shapes,
                     const EgoObservation& ego, const ObserveParams& params) {
+  return observe(world, map, shapes, ego, params, OccupancyVolume{});
+}
+
+Observation observe(const World& world, const nuscenes::MapExpansion& map, const std::vector<ActorShape>& shapes,
+                    const EgoObservation& ego, const ObserveParams& params, OccupancyVolume&& recycled) {
   Observation o;
   o.scene = ego.scene;
   o.sample_token = ego.scene + "/" + std::to_string(ego.timestamp_us);
@@ -82,7 +87,9 @@ Observation observe(const World& world, const nuscenes::MapExpansion& map, const
     req.spec = VoxelGridSpec::preset(params.occupancy_grid);
     req.frame = VolumeFrame::Ego;
     req.world_from_volume = ego.world_from_ego;
-    o.gt_occupancy = voxelize(world, shapes, req);
+    OccupancyVolume volume = std::move(recycled);
+    voxelizeInto(world, shapes, req, volume);
+    o.gt_occupancy = std::move(volume);
     o.ego_from_occupancy = SE3();
     if (params.occupancy_range_m > 0) clearBeyond(*o.gt_occupancy, params.occupancy_range_m);
   }

@@ -42,5 +42,9 @@ struct EgoObservation {
 
 Observation observe(const World& world, const nuscenes::MapExpansion& map, const std::vector<ActorShape>& shapes,
                     const EgoObservation& ego, const ObserveParams& params = {});
+// The same, voxelizing into `recycled` (the volume of an earlier observation that its user is
+// done with): the closed loop saves allocating and zeroing a volume at every replan.
+Observation observe(const World& world, const nuscenes::MapExpansion& map, const std::vector<ActorShape>& shapes,
+                    const EgoObservation& ego, const ObserveParams& params, OccupancyVolume&& recycled);
 
 }  // namespace occloop

@@ -36,9 +36,38 @@ void voxelizeParts(const std::vector<WorldPart>& parts, const SE3& volume_from_w
   }
 }
 
+namespace {
+
+bool sameGrid(const VoxelGridSpec& a, const VoxelGridSpec& b) {
+  return a.min == b.min && a.voxel_size == b.voxel_size && a.dims == b.dims;
+}
+
+// An empty volume of the request: `volume` itself, cleared, where it fits; a new one otherwise.
+void resetFor(const VoxelizeRequest& r, OccupancyVolume& volume) {
+  const bool fits = sameGrid(volume.spec(), r.spec) && volume.frame() == r.frame && volume.scheme() == ClassScheme::OpenOcc &&
+                    volume.hasFlow() == r.with_flow && volume.spec().name == r.spec.name;
+  if (!fits) {
+    volume = OccupancyVolume(r.spec, r.frame, ClassScheme::OpenOcc);
+    if (r.with_flow) volume.enableFlow();
+    return;
+  }
+  std::fill(volume.labels().begin(), volume.labels().end(), volume.freeLabel());
+  if (r.with_flow) std::fill(volume.enableFlow().begin(), volume.enableFlow().end(), Eigen::Vector2f::Zero());
+  volume.dropCameraMask();
+  volume.dropLidarMask();
+}
+
+}  // namespace
+
 OccupancyVolume voxelize(const World& world, const std::vector<ActorShape>& actors, const VoxelizeRequest& r) {
-  OccupancyVolume volume(r.spec, r.frame, ClassScheme::OpenOcc);
-  if (r.with_flow) volume.enableFlow();
+  OccupancyVolume volume;
+  voxelizeInto(world, actors, r, volume);
+  return volume;
+}
+
+void voxelizeInto(const World& world, const std::vector<ActorShape>& actors, const VoxelizeRequest& r,
+                  OccupancyVolume& volume) {
+  resetFor(r, volume);
   const VoxelGridSpec& spec = r.spec;
   const SE3 volume_from_world = r.world_from_volume.inverse();
   // Ground: in every column, the voxel whose height range holds the ground plane (z = 0 in the world).
@@ -78,7 +107,6 @@ OccupancyVolume voxelize(const World& world, const std::vector<ActorShape>& acto
     voxelizeParts(parts, volume_from_world, Eigen::Vector2f(static_cast<float>(v.x()), static_cast<float>(v.y())),
                   volume);
   }
-  return volume;
 }
 
 }  // namespace occloop

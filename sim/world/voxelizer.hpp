@@ -18,6 +18,11 @@ struct VoxelizeRequest {
 };
 
 OccupancyVolume voxelize(const World& world, const std::vector<ActorShape>& actors, const VoxelizeRequest& request);
+// The same into `volume`, reusing its buffers where its grid, frame and scheme are the request's
+// (a loop that voxelizes every step saves allocating and zeroing megabytes each time); whatever it
+// held before is overwritten (masks dropped).
+void voxelizeInto(const World& world, const std::vector<ActorShape>& actors, const VoxelizeRequest& request,
+                  OccupancyVolume& volume);
 
 // Adds the parts' voxels to a volume (used by voxelize; exposed for tests).
 void voxelizeParts(const std::vector<WorldPart>& parts, const SE3& volume_from_world, const Eigen::Vector2f& flow,

@@ -172,6 +172,33 @@ namespace occloop {
 namespace {
 
 // A real city net shipped with sumo-tools (Braunschweig, from OpenStreetMap).
+// The closed loop voxelizes into the previous step's volume: that must give exactly a fresh
+// voxelization, whatever the volume held before.
+TEST_F(WorldTest, VoxelizingIntoAUsedVolumeEqualsAFreshOne) {
+  const World w = buildWorld(*net_, WorldParams{});
+  const ActorShape truck = actorShape(truckWithPipes());
+  VoxelizeRequest here, there;
+  here.spec = there.spec = VoxelGridSpec::preset("openocc_v1");
+  here.world_from_volume = SE3(quaternionFromYaw(0.4), Eigen::Vector3d(50, 0, 0));
+  there.world_from_volume = SE3(quaternionFromYaw(-1.2), Eigen::Vector3d(120, 30, 0));
+  OccupancyVolume used = voxelize(w, {truck}, there);
+  used.enableCameraMask(1);
+  const std::uint8_t* before = used.labels().data();
+  voxelizeInto(w, {truck}, here, used);
+  const OccupancyVolume fresh = voxelize(w, {truck}, here);
+  EXPECT_EQ(used.labels().data(), before);  // the same buffer
+  EXPECT_EQ(used.labels(), fresh.labels());
+  ASSERT_TRUE(used.hasFlow());
+  EXPECT_EQ(used.flow(), fresh.flow());
+  EXPECT_FALSE(used.hasCameraMask());
+  EXPECT_GT(fresh.numOccupied(), 1000);
+  // Another grid: a new volume of that grid.
+  VoxelizeRequest other = here;
+  other.spec = VoxelGridSpec::preset("occ3d");
+  voxelizeInto(w, {truck}, other, used);
+  EXPECT_EQ(used.labels(), voxelize(w, {truck}, other).labels());
+}
+
 TEST(RealCityNet, BuildsAWorldAndRunsTraffic) {
   const std::filesystem::path net_file = "/usr/share/sumo/tools/game/bs3d/bs.net.xml";
   if (!std::filesystem::exists(net_file)) GTEST_SKIP() << net_file << " is absent (install sumo-tools)";
