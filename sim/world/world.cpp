@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "core/classes/class_tables.hpp"
 #include "core/math/random.hpp"
@@ -170,14 +171,14 @@ class Placement {
 
 }  // namespace
 
-World buildWorld(const SumoNet& net, const WorldParams& p) {
-  using namespace openocc;
-  World world;
-  world.ground = GroundMap(net.min - Eigen::Vector2d::Constant(p.margin), net.max + Eigen::Vector2d::Constant(p.margin),
-                           p.ground_resolution, kTerrain);
-  GroundMap& g = world.ground;
-  // Ground: junctions and vehicle lanes are driveable, pedestrian lanes and walking areas sidewalk,
-  // crossings driveable (painted on the road); later fills win.
+namespace {
+
+using namespace openocc;
+constexpr std::uint8_t kSegManmade = 28, kSegVegetation = 30, kSegBarrier = 9, kSegCone = 12;
+
+// Ground: junctions and vehicle lanes are driveable, pedestrian lanes and walking areas sidewalk,
+// crossings driveable (painted on the road); later fills win.
+void paintGround(const SumoNet& net, GroundMap& g) {
   for (const auto& j : net.junctions) g.fillPolygon(j.shape, kDriveableSurface);
   for (const auto& e : net.edges) {
     for (const auto& l : e.lanes) {
@@ -194,169 +195,230 @@ World buildWorld(const SumoNet& net, const WorldParams& p) {
     if (e.function != "crossing") continue;
     for (const auto& l : e.lanes) g.fillStrip(l.shape, l.width, kDriveableSurface);
   }
+}
 
-  Random rng(p.seed);
-  Placement placement(g);
-  int next_id = 0;
-  auto newId = [&](const char* kind) { return std::string(kind) + "-" + std::to_string(next_id++); };
-  const std::uint8_t seg_manmade = 28, seg_vegetation = 30, seg_barrier = 9, seg_cone = 12;
+Eigen::Vector2d rightOf(const Station& st) { return Eigen::Vector2d(st.dir.y(), -st.dir.x()); }
 
-  for (const auto& e : net.edges) {
-    if (!e.isNormal() || e.lanes.empty()) continue;
-    // Lane 0 is the rightmost: a sidewalk where the net has them.
-    const SumoLane& outer = e.lanes.front();
-    const SumoLane* rightmost_road = nullptr;
-    for (const auto& l : e.lanes) {
-      if (!l.pedestrian_only) {
-        rightmost_road = &l;
-        break;
-      }
-    }
-    if (!rightmost_road) continue;
-    const double length = polylineLength(outer.shape);
-    // Dividers between this edge's vehicle lanes; the carriageway's right border.
-    for (std::size_t k = 1; k < e.lanes.size(); ++k) {
-      if (e.lanes[k - 1].pedestrian_only || e.lanes[k].pedestrian_only) continue;
+// One normal edge of the net as the static world sees it: its outer lane (lane 0, the rightmost: a
+// sidewalk where the net has them) and its rightmost vehicle lane.
+struct EdgeSide {
+  const SumoEdge& edge;
+  const SumoLane& outer;
+  const SumoLane& road;
+  double length = 0.0;      // of the outer lane
+  double outer_edge = 0.0;  // from the outer lane's centre to its right border
+};
+
+// Places the static world along the edges, drawing from one seeded generator in a fixed order
+// (edge by edge: dividers and border, verge walkers, parking lots, buildings, trees, street
+// lights, a sign, construction zones), so that the same net and parameters give the same world.
+class WorldBuilder {
+ public:
+  WorldBuilder(const WorldParams& p, World& world) : p_(p), world_(world), rng_(p.seed), placement_(world.ground) {}
+
+  void edge(const EdgeSide& e) {
+    dividersAndBorder(e);
+    vergeWalkers(e);
+    parkingLots(e);
+    buildings(e);
+    roadsideFurniture(e);
+    constructionZones(e);
+  }
+
+ private:
+  std::string newId(const char* kind) { return std::string(kind) + "-" + std::to_string(next_id_++); }
+
+  // Dividers between the edge's vehicle lanes; the carriageway's right border.
+  void dividersAndBorder(const EdgeSide& e) {
+    const auto& lanes = e.edge.lanes;
+    for (std::size_t k = 1; k < lanes.size(); ++k) {
+      if (lanes[k - 1].pedestrian_only || lanes[k].pedestrian_only) continue;
       std::vector<Eigen::Vector2d> div;
-      for (std::size_t m = 0; m < e.lanes[k].shape.size() && m < e.lanes[k - 1].shape.size(); ++m) {
-        div.push_back(0.5 * (e.lanes[k].shape[m] + e.lanes[k - 1].shape[m]));
+      for (std::size_t m = 0; m < lanes[k].shape.size() && m < lanes[k - 1].shape.size(); ++m) {
+        div.push_back(0.5 * (lanes[k].shape[m] + lanes[k - 1].shape[m]));
       }
-      world.lane_dividers.push_back(div);
+      world_.lane_dividers.push_back(div);
     }
-    {
-      std::vector<Eigen::Vector2d> border;
-      for (double s = 0; s <= polylineLength(rightmost_road->shape); s += 5) {
-        const Station st = stationAt(rightmost_road->shape, s);
-        border.push_back(st.point + Eigen::Vector2d(st.dir.y(), -st.dir.x()) * (0.5 * rightmost_road->width));
-      }
-      world.road_edges.push_back(border);
+    std::vector<Eigen::Vector2d> border;
+    for (double s = 0; s <= polylineLength(e.road.shape); s += 5) {
+      const Station st = stationAt(e.road.shape, s);
+      border.push_back(st.point + rightOf(st) * (0.5 * e.road.width));
     }
-    const double outer_edge = 0.5 * outer.width;  // from the outer lane's centre to its right border
-    if (!outer.pedestrian_only) {
-      // No sidewalk: walkers on the verge, 1 m beyond the road's border.
-      const double n_walkers = length / 1000.0 * p.walkers_per_km;
-      for (double w = rng.uniform(0, 1); w < n_walkers; w += 1.0) {
-        const double s0 = rng.uniform(0, std::max(1.0, length - 20)), span = rng.uniform(8, 20);
-        const Station a = stationAt(outer.shape, s0), b = stationAt(outer.shape, std::min(length, s0 + span));
-        const Eigen::Vector2d off(a.dir.y(), -a.dir.x());
-        world.walkers.push_back({newId("walker"), a.point + off * (outer_edge + 1.0), b.point + off * (outer_edge + 1.0),
-                                 rng.uniform(0.9, 1.6), rng.uniform(0, 30)});
-      }
-    }
-    auto right = [](const Station& st) { return Eigen::Vector2d(st.dir.y(), -st.dir.x()); };
+    world_.road_edges.push_back(border);
+  }
 
-    // Parking lots between the sidewalk and the buildings: parked cars nose-in to the road.
-    for (double s = rng.uniform(5, 30); s < length - 20; s += rng.uniform(40, 90)) {
-      if (!rng.bernoulli(p.parking_lot_probability)) continue;
-      const int bays = static_cast<int>(rng.uniform(p.parked_cars[0], p.parked_cars[1] + 1));
+  // No sidewalk: walkers on the verge, 1 m beyond the road's border.
+  void vergeWalkers(const EdgeSide& e) {
+    if (e.outer.pedestrian_only) return;
+    const double n_walkers = e.length / 1000.0 * p_.walkers_per_km;
+    for (double w = rng_.uniform(0, 1); w < n_walkers; w += 1.0) {
+      const double s0 = rng_.uniform(0, std::max(1.0, e.length - 20)), span = rng_.uniform(8, 20);
+      const Station a = stationAt(e.outer.shape, s0), b = stationAt(e.outer.shape, std::min(e.length, s0 + span));
+      const Eigen::Vector2d off = rightOf(a);
+      world_.walkers.push_back({newId("walker"), a.point + off * (e.outer_edge + 1.0), b.point + off * (e.outer_edge + 1.0),
+                                rng_.uniform(0.9, 1.6), rng_.uniform(0, 30)});
+    }
+  }
+
+  // Parking lots between the sidewalk and the buildings: parked cars nose-in to the road.
+  void parkingLots(const EdgeSide& e) {
+    for (double s = rng_.uniform(5, 30); s < e.length - 20; s += rng_.uniform(40, 90)) {
+      if (!rng_.bernoulli(p_.parking_lot_probability)) continue;
+      const int bays = static_cast<int>(rng_.uniform(p_.parked_cars[0], p_.parked_cars[1] + 1));
       const double bay = 2.7, lot_length = bays * bay;
-      const Station mid = stationAt(outer.shape, s + 0.5 * lot_length);
-      const Eigen::Vector2d lot_centre = mid.point + right(mid) * (outer_edge + 1.0 + 2.6);
+      const Station mid = stationAt(e.outer.shape, s + 0.5 * lot_length);
+      const Eigen::Vector2d lot_centre = mid.point + rightOf(mid) * (e.outer_edge + 1.0 + 2.6);
       const Box3D lot = makeBox(lot_centre, 0.0, mid.dir, lot_length + 1.0, 5.6, 2.0);
-      if (!placement.free(lot, 0.2)) continue;
-      placement.add(lot);
-      {
-        const auto c = lot.bevCorners();
-        g.fillPolygon({c.col(0), c.col(1), c.col(2), c.col(3)}, kOtherFlat);  // the lot is paved
-      }
+      if (!placement_.free(lot, 0.2)) continue;
+      placement_.add(lot);
+      const auto c = lot.bevCorners();
+      world_.ground.fillPolygon({c.col(0), c.col(1), c.col(2), c.col(3)}, kOtherFlat);  // the lot is paved
       for (int k = 0; k < bays; ++k) {
-        if (!rng.bernoulli(p.parked_occupancy)) continue;
-        const Station st = stationAt(outer.shape, s + (k + 0.5) * bay);
-        ActorState car;
-        car.id = newId("parked");
-        car.type_id = "car";
-        car.vehicle_class = "passenger";
-        car.length = rng.uniform(4.2, 4.9);
-        car.width = rng.uniform(1.75, 1.95);
-        car.height = 1.5;
-        const Eigen::Vector2d c = st.point + right(st) * (outer_edge + 1.0 + 0.5 * car.length + rng.uniform(0.0, 0.4));
-        car.center = Eigen::Vector3d(c.x(), c.y(), 0.0);
-        // Nose towards the road, a little askew.
-        const Eigen::Vector2d to_road = -right(st);
-        car.yaw = std::atan2(to_road.y(), to_road.x()) + rng.uniform(-0.08, 0.08) + (rng.bernoulli(0.3) ? M_PI : 0.0);
-        const ActorShape shape = actorShape(car);
-        WorldObject o{car.id, shape.category, shape.parts, shape.body, "vehicle.parked"};
-        o.annotation->velocity = Eigen::Vector3d::Zero();
-        world.objects.push_back(std::move(o));
+        if (rng_.bernoulli(p_.parked_occupancy)) parkedCar(e, stationAt(e.outer.shape, s + (k + 0.5) * bay));
       }
     }
-    // Buildings beyond the sidewalk.
-    for (double s = rng.uniform(0, 8); s < length;) {
-      const double bl = rng.uniform(p.building_length[0], p.building_length[1]);
-      const double depth = rng.uniform(p.building_depth[0], p.building_depth[1]);
-      const double height = rng.uniform(p.building_height[0], p.building_height[1]);
-      const double setback = rng.uniform(p.building_setback[0], p.building_setback[1]);
-      const Station st = stationAt(outer.shape, s + 0.5 * bl);
-      const Eigen::Vector2d c = st.point + right(st) * (outer_edge + setback + 0.5 * depth);
+  }
+
+  void parkedCar(const EdgeSide& e, const Station& st) {
+    ActorState car;
+    car.id = newId("parked");
+    car.type_id = "car";
+    car.vehicle_class = "passenger";
+    car.length = rng_.uniform(4.2, 4.9);
+    car.width = rng_.uniform(1.75, 1.95);
+    car.height = 1.5;
+    const Eigen::Vector2d c = st.point + rightOf(st) * (e.outer_edge + 1.0 + 0.5 * car.length + rng_.uniform(0.0, 0.4));
+    car.center = Eigen::Vector3d(c.x(), c.y(), 0.0);
+    // Nose towards the road, a little askew.
+    const Eigen::Vector2d to_road = -rightOf(st);
+    car.yaw = std::atan2(to_road.y(), to_road.x()) + rng_.uniform(-0.08, 0.08) + (rng_.bernoulli(0.3) ? M_PI : 0.0);
+    const ActorShape shape = actorShape(car);
+    WorldObject o{car.id, shape.category, shape.parts, shape.body, "vehicle.parked"};
+    o.annotation->velocity = Eigen::Vector3d::Zero();
+    world_.objects.push_back(std::move(o));
+  }
+
+  // Buildings beyond the sidewalk.
+  void buildings(const EdgeSide& e) {
+    for (double s = rng_.uniform(0, 8); s < e.length;) {
+      const double bl = rng_.uniform(p_.building_length[0], p_.building_length[1]);
+      const double depth = rng_.uniform(p_.building_depth[0], p_.building_depth[1]);
+      const double height = rng_.uniform(p_.building_height[0], p_.building_height[1]);
+      const double setback = rng_.uniform(p_.building_setback[0], p_.building_setback[1]);
+      const Station st = stationAt(e.outer.shape, s + 0.5 * bl);
+      const Eigen::Vector2d c = st.point + rightOf(st) * (e.outer_edge + setback + 0.5 * depth);
       const Box3D b = makeBox(c, 0.0, st.dir, bl, depth, height);
-      if (rng.bernoulli(p.building_probability) && placement.free(b, 0.5)) {
-        placement.add(b);
-        WorldPart walls = part(b, kManmade, seg_manmade, 40.f);
+      if (rng_.bernoulli(p_.building_probability) && placement_.free(b, 0.5)) {
+        placement_.add(b);
+        WorldPart walls = part(b, kManmade, kSegManmade, 40.f);
         walls.shell = 1.0f;  // the occupancy of a building is its walls and roof, not its inside
-        world.objects.push_back({newId("building"), "static.manmade", {walls}, {}, ""});
+        world_.objects.push_back({newId("building"), "static.manmade", {walls}, {}, ""});
       }
-      s += bl + rng.uniform(p.building_gap[0], p.building_gap[1]);
+      s += bl + rng_.uniform(p_.building_gap[0], p_.building_gap[1]);
     }
-    // Roadside furniture stands on the sidewalk where the edge has one; without one, on the verge
-    // beyond the road's border (the outer lane is then a carriageway lane, not a place to stand).
-    const bool sidewalk = outer.pedestrian_only;
-    const double tree_offset = sidewalk ? outer_edge - 0.35 : outer_edge + 1.0;
-    const double pole_offset = sidewalk ? -(outer_edge - 0.3) : outer_edge + 0.5;
-    const double sign_offset = sidewalk ? -(outer_edge - 0.4) : outer_edge + 0.6;
-    // Trees at the outer edge of the sidewalk, canopies over the kerb.
-    for (double s = rng.uniform(2, 8); s < length - 2; s += rng.uniform(p.tree_spacing[0], p.tree_spacing[1])) {
-      if (!rng.bernoulli(p.tree_probability)) continue;
-      const Station st = stationAt(outer.shape, s);
-      const Eigen::Vector2d trunk_xy = st.point + right(st) * tree_offset;
-      const double trunk_h = rng.uniform(2.2, 3.2), canopy = rng.uniform(p.canopy_diameter[0], p.canopy_diameter[1]);
+  }
+
+  // Roadside furniture stands on the sidewalk where the edge has one; without one, on the verge
+  // beyond the road's border (the outer lane is then a carriageway lane, not a place to stand).
+  void roadsideFurniture(const EdgeSide& e) {
+    const bool sidewalk = e.outer.pedestrian_only;
+    const double oe = e.outer_edge;
+    trees(e, sidewalk ? oe - 0.35 : oe + 1.0);
+    streetLights(e, sidewalk ? -(oe - 0.3) : oe + 0.5);
+    sign(e, sidewalk ? -(oe - 0.4) : oe + 0.6);
+  }
+
+  // Trees at the outer edge of the sidewalk, canopies over the kerb.
+  void trees(const EdgeSide& e, double offset) {
+    for (double s = rng_.uniform(2, 8); s < e.length - 2; s += rng_.uniform(p_.tree_spacing[0], p_.tree_spacing[1])) {
+      if (!rng_.bernoulli(p_.tree_probability)) continue;
+      const Station st = stationAt(e.outer.shape, s);
+      const Eigen::Vector2d trunk_xy = st.point + rightOf(st) * offset;
+      const double trunk_h = rng_.uniform(2.2, 3.2), canopy = rng_.uniform(p_.canopy_diameter[0], p_.canopy_diameter[1]);
       const Box3D trunk = makeBox(trunk_xy, 0.0, st.dir, 0.35, 0.35, trunk_h);
-      const Box3D crown = makeBox(trunk_xy, trunk_h, st.dir, canopy, canopy, rng.uniform(2.0, 4.0));
-      world.objects.push_back({newId("tree"), "static.vegetation",
-                               {part(trunk, kVegetation, seg_vegetation, 25.f), part(crown, kVegetation, seg_vegetation, 15.f)},
-                               {},
-                               ""});
+      const Box3D crown = makeBox(trunk_xy, trunk_h, st.dir, canopy, canopy, rng_.uniform(2.0, 4.0));
+      world_.objects.push_back({newId("tree"), "static.vegetation",
+                                {part(trunk, kVegetation, kSegVegetation, 25.f), part(crown, kVegetation, kSegVegetation, 15.f)},
+                                {},
+                                ""});
     }
-    // Street lights on the kerb side of the sidewalk, arms over the road.
-    for (double s = rng.uniform(5, p.pole_spacing); s < length - 5; s += p.pole_spacing) {
-      const Station st = stationAt(outer.shape, s);
-      const Eigen::Vector2d base = st.point + right(st) * pole_offset;
+  }
+
+  // Street lights on the kerb side of the sidewalk, arms over the road.
+  void streetLights(const EdgeSide& e, double offset) {
+    for (double s = rng_.uniform(5, p_.pole_spacing); s < e.length - 5; s += p_.pole_spacing) {
+      const Station st = stationAt(e.outer.shape, s);
+      const Eigen::Vector2d base = st.point + rightOf(st) * offset;
       const Box3D pole = makeBox(base, 0.0, st.dir, 0.2, 0.2, 6.5);
-      const Box3D arm = makeBox(base - right(st) * 1.4, 6.2, st.dir, 0.15, 2.8, 0.15);
-      world.objects.push_back({newId("pole"), "static.manmade",
-                               {part(pole, kManmade, seg_manmade, 60.f), part(arm, kManmade, seg_manmade, 60.f)}, {}, ""});
+      const Box3D arm = makeBox(base - rightOf(st) * 1.4, 6.2, st.dir, 0.15, 2.8, 0.15);
+      world_.objects.push_back({newId("pole"), "static.manmade",
+                                {part(pole, kManmade, kSegManmade, 60.f), part(arm, kManmade, kSegManmade, 60.f)}, {}, ""});
     }
-    // A sign before the junction the edge leads to.
-    if (length > 20 && rng.bernoulli(p.sign_probability)) {
-      const Station st = stationAt(outer.shape, length - 6);
-      const Eigen::Vector2d base = st.point + right(st) * sign_offset;
-      const Box3D post = makeBox(base, 0.0, st.dir, 0.08, 0.08, 2.2);
-      const Box3D plate = makeBox(base, 2.2, st.dir, 0.05, 0.75, 0.75);
-      world.objects.push_back({newId("sign"), "static.manmade",
-                               {part(post, kManmade, seg_manmade, 80.f), part(plate, kManmade, seg_manmade, 200.f)}, {}, ""});
-    }
-    // Construction zones: cones and barriers along the right border of the road, reaching up to
-    // 0.6 m into the outer lane (SUMO's traffic keeps to the lane centre and passes them).
-    const double road_length = polylineLength(rightmost_road->shape);
-    const double expected = road_length / 1000.0 * p.construction_zones_per_km;
+  }
+
+  // A sign before the junction the edge leads to.
+  void sign(const EdgeSide& e, double offset) {
+    if (!(e.length > 20 && rng_.bernoulli(p_.sign_probability))) return;
+    const Station st = stationAt(e.outer.shape, e.length - 6);
+    const Eigen::Vector2d base = st.point + rightOf(st) * offset;
+    const Box3D post = makeBox(base, 0.0, st.dir, 0.08, 0.08, 2.2);
+    const Box3D plate = makeBox(base, 2.2, st.dir, 0.05, 0.75, 0.75);
+    world_.objects.push_back({newId("sign"), "static.manmade",
+                              {part(post, kManmade, kSegManmade, 80.f), part(plate, kManmade, kSegManmade, 200.f)}, {}, ""});
+  }
+
+  // Construction zones: cones and barriers along the right border of the road, reaching up to
+  // 0.6 m into the outer lane (SUMO's traffic keeps to the lane centre and passes them).
+  void constructionZones(const EdgeSide& e) {
+    const double road_length = polylineLength(e.road.shape);
+    const double expected = road_length / 1000.0 * p_.construction_zones_per_km;
     // floor(expected) zones, plus one more with the fractional part's probability.
-    const int zones = road_length > 40 ? static_cast<int>(expected) + (rng.bernoulli(expected - std::floor(expected)) ? 1 : 0) : 0;
+    const int zones = road_length > 40 ? static_cast<int>(expected) + (rng_.bernoulli(expected - std::floor(expected)) ? 1 : 0) : 0;
     for (int z = 0; z < zones; ++z) {
-      const double zone = rng.uniform(8, 16), s0 = rng.uniform(10, std::max(10.0, road_length - zone - 10));
-      const double intrude = rng.uniform(0.2, 0.6);
-      const double offset = 0.5 * rightmost_road->width - intrude;  // from the lane centre to the right
+      const double zone = rng_.uniform(8, 16), s0 = rng_.uniform(10, std::max(10.0, road_length - zone - 10));
+      const double intrude = rng_.uniform(0.2, 0.6);
+      const double offset = 0.5 * e.road.width - intrude;  // from the lane centre to the right
       for (double s = s0; s < s0 + zone; s += 3.0) {
-        const Station st = stationAt(rightmost_road->shape, s);
+        const Station st = stationAt(e.road.shape, s);
         const bool cone = static_cast<int>((s - s0) / 3.0) % 2 == 0;
-        const Eigen::Vector2d c = st.point + right(st) * (offset + (cone ? 0.2 : 0.25));
+        const Eigen::Vector2d c = st.point + rightOf(st) * (offset + (cone ? 0.2 : 0.25));
         if (cone) {
           const Box3D b = makeBox(c, 0.0, st.dir, 0.4, 0.4, 0.7);
-          world.objects.push_back({newId("cone"), "movable_object.trafficcone", {part(b, kTrafficCone, seg_cone, 120.f)}, b, ""});
+          world_.objects.push_back({newId("cone"), "movable_object.trafficcone", {part(b, kTrafficCone, kSegCone, 120.f)}, b, ""});
         } else {
           const Box3D b = makeBox(c, 0.0, st.dir, 2.0, 0.5, 1.0);
-          world.objects.push_back({newId("barrier"), "movable_object.barrier", {part(b, kBarrier, seg_barrier, 90.f)}, b, ""});
+          world_.objects.push_back({newId("barrier"), "movable_object.barrier", {part(b, kBarrier, kSegBarrier, 90.f)}, b, ""});
         }
       }
     }
+  }
+
+  const WorldParams& p_;
+  World& world_;
+  Random rng_;
+  Placement placement_;
+  int next_id_ = 0;
+};
+
+// The edge as EdgeSide, or none for internal edges and edges without a vehicle lane.
+std::optional<EdgeSide> edgeSide(const SumoEdge& e) {
+  if (!e.isNormal() || e.lanes.empty()) return std::nullopt;
+  const auto road = std::find_if(e.lanes.begin(), e.lanes.end(), [](const SumoLane& l) { return !l.pedestrian_only; });
+  if (road == e.lanes.end()) return std::nullopt;
+  const SumoLane& outer = e.lanes.front();
+  return EdgeSide{e, outer, *road, polylineLength(outer.shape), 0.5 * outer.width};
+}
+
+}  // namespace
+
+World buildWorld(const SumoNet& net, const WorldParams& p) {
+  World world;
+  world.ground = GroundMap(net.min - Eigen::Vector2d::Constant(p.margin), net.max + Eigen::Vector2d::Constant(p.margin),
+                           p.ground_resolution, openocc::kTerrain);
+  paintGround(net, world.ground);
+  WorldBuilder builder(p, world);
+  for (const auto& e : net.edges) {
+    if (const auto side = edgeSide(e)) builder.edge(*side);
   }
   for (auto& o : world.objects) {
     for (auto& pt : o.parts) pt.box.category = o.category;
