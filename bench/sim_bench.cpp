@@ -10,12 +10,14 @@
 //                              written; counter samples_per_s. N = 1 measures the fixed cost (loading
 //                              the tables, the occupancy index, the map), so that
 //                              per-sample cost = (t(N) - t(1)) / (N - 1).
-//   BM_ClosedLoop/row/rate_hz  one 20 s closed-loop episode in dense reactive traffic (4 x 4 grid of
+//   BM_ClosedLoop/row/rate_hz/visibility
+//                              one 20 s closed-loop episode in dense reactive traffic (4 x 4 grid of
 //                              two-lane 200 m roads, a departure every 0.25 s), the ST-P3 planner on
-//                              row 0 Bbox GT or 1 Occupancy GT (full), replanning at rate_hz;
+//                              row 0 Bbox GT or 1 Occupancy GT (full), replanning at rate_hz, with
+//                              (1) or without (0) the visibility filter of boxes and occupancy;
 //                              counters: real_time_factor (simulated / wall seconds), vehicles (mean
 //                              in the simulation) and the wall time per simulated second of each
-//                              stage (sumo, observe, plan, control, metrics) in ms.
+//                              stage (sumo, observe, visibility, plan, control, metrics) in ms.
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -187,6 +189,8 @@ void BM_ClosedLoop(benchmark::State& state) {
   ClosedLoopParams params;
   params.replan_rate_hz = static_cast<double>(state.range(1));
   params.end_on_collision = false;
+  params.visibility.boxes = params.visibility.occupancy = state.range(2) == 1;
+  params.visibility.sensor_rig = std::string(OCCLOOP_SOURCE_DIR) + "/configs/sensors/nuscenes_rig.yaml";
   EpisodeResult r;
   double wall = 0, simulated = 0;
   for (auto _ : state) {
@@ -198,8 +202,15 @@ void BM_ClosedLoop(benchmark::State& state) {
   state.counters["real_time_factor"] = simulated / wall;
   const double sim_s = r.steps.size() * 0.1;
   for (const auto& [stage, ms] : r.stage_ms) state.counters[stage + "_ms_per_s"] = ms / sim_s;
-  state.SetLabel(p.source + (state.range(1) == 10 ? " @ 10 Hz" : " @ 2 Hz"));
+  state.SetLabel(p.source + (state.range(1) == 10 ? " @ 10 Hz" : " @ 2 Hz") + (state.range(2) == 1 ? ", visibility" : ""));
 }
-BENCHMARK(BM_ClosedLoop)->Args({0, 10})->Args({0, 2})->Args({1, 10})->Args({1, 2})->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_ClosedLoop)
+    ->Args({0, 10, 0})
+    ->Args({0, 2, 0})
+    ->Args({1, 10, 0})
+    ->Args({1, 2, 0})
+    ->Args({1, 10, 1})
+    ->Args({1, 2, 1})
+    ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -8,6 +8,7 @@ occloop_library(occloop_core
     grid/occupancy_volume.cpp
     classes/class_tables.cpp
     config/yaml_config.cpp
+    config/config_paths.cpp
     log/log.cpp
     math/fast_trig.cpp
     image/image.cpp

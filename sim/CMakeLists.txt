@@ -65,6 +65,7 @@ occloop_library(occloop_sim
     sensors/ray_caster.cpp
     sensors/lidar_sim.cpp
     sensors/camera_visibility.cpp
+    sensors/visibility_filter.cpp
     sensors/camera_render.cpp
     synth/synth_logs.cpp
   PUBLIC

@@ -59,7 +59,7 @@ occloop_test(occloop_gru_tests
 )
 
 occloop_test(occloop_sim_tests
-  SOURCES sim/sumo_environment_test.cpp sim/traffic_sim_test.cpp sim/world_test.cpp sim/sensors_test.cpp sim/synth_test.cpp
+  SOURCES sim/sumo_environment_test.cpp sim/traffic_sim_test.cpp sim/world_test.cpp sim/sensors_test.cpp sim/visibility_filter_test.cpp sim/synth_test.cpp
   LINK occloop_sim
 )
 

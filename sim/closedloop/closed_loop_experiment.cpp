@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 
+#include "core/config/config_paths.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/formats/json_io.hpp"
@@ -218,6 +219,9 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
   writeRunInfo(out, "closedloop");
   for (const auto& s : scenarios) saveYamlFile(toYaml(s.config), out / "scenarios" / (s.config.name + ".resolved.yaml"));
 
+  ClosedLoopParams params = cfg.params;
+  if (params.visibility.any()) params.visibility.sensor_rig = resolveConfigPath(params.visibility.sensor_rig, dir).string();
+
   std::vector<PlanningStack> stacks;
   std::map<std::string, std::string> fingerprints;
   const std::string scoring_text = readFileText(scoring_file);
@@ -241,7 +245,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
     fs::create_directories(out / "episodes" / sc.config.name);
     writeJsonFile(out / "episodes" / sc.config.name / "roads.json", roadsJson(roadsOf(built.net)), -1);
     for (std::size_t r : todo) {
-      const EpisodeResult ep = runEpisode(built, stacks[r], cfg.params, scoring, expert);
+      const EpisodeResult ep = runEpisode(built, stacks[r], params, scoring, expert);
       const fs::path series = out / "episodes" / sc.config.name / (fileSafeName(labels[r]) + ".jsonl");
       fs::create_directories(series.parent_path());
       std::string text;

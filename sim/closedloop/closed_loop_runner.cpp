@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <deque>
+#include <optional>
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -213,6 +214,9 @@ class Episode {
     op_.box_range_m = params.box_range_m;
     op_.occupancy_range_m = params.occupancy_range_m;
     op_.occupancy = stack.readsOccupancy();  // voxelizing the world is the observation's largest cost
+    if (params.visibility.any()) {
+      visibility_.emplace(s.world, SensorRig::load(params.visibility.sensor_rig), params.visibility);
+    }
     spawnActors(*sim_, s.config);
     applySignalProgrammes(*sim_, s, 0.0);
     ego_ = bicycleOf(insertEgo(*sim_, s.config, /*external=*/true));
@@ -281,6 +285,10 @@ class Episode {
     eo.state = {seen.ego.speed, seen.ego.acceleration, seen.ego.yawRate(egoVehicle().wheelbase), seen.ego.steering};
     eo.stop_walls = stopWalls(seen.signals, s_.route_centreline, seen.front_arc, seen.ego.speed, params_.stop_for_yellow_decel);
     Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, seen.shapes, eo, op_, std::move(spare_volume_)); });
+    if (visibility_) {
+      const VisibilityStats v = clock_.time("visibility", [&] { return visibility_->apply(obs, seen.shapes); });
+      line["unseen"] = {{"boxes", v.boxes_dropped}, {"voxels", v.voxels_freed}};
+    }
     PlanningStack::Step step = clock_.time("plan", [&] { return stack_.run(std::move(obs)); });
     if (step.estimate.occupancy) spare_volume_ = std::move(*step.estimate.occupancy);  // the next observation's buffers
     // The plan starts from the pose it was made for; the controller tracks it from where it is now.
@@ -371,6 +379,7 @@ class Episode {
   std::unique_ptr<TrafficSim> sim_;
   bool replay_ = false;
   ObserveParams op_;
+  std::optional<VisibilityFilter> visibility_;
   BicycleState ego_, previous_;
   std::vector<ActorShape> shapes_;
   std::vector<TrafficSim::SignalAhead> signals_;

@@ -16,6 +16,7 @@
 #include "sim/closedloop/closed_loop_metrics.hpp"
 #include "sim/closedloop/scenario.hpp"
 #include "sim/pipeline/planning_stack.hpp"
+#include "sim/sensors/visibility_filter.hpp"
 #include "sim/world/observe.hpp"
 
 namespace occloop {
@@ -31,6 +32,7 @@ struct ClosedLoopParams {
   double stop_for_yellow_decel = 3.0;  // m/s^2: a yellow light the ego can stop for at this is a wall
   double series_actor_range_m = 60.0;  // actors within this of the ego go into the time series
   int latency_steps = 0;  // a replan sees the world (and the ego) as it was this many 0.1 s steps ago
+  VisibilityParams visibility;  // observation: what the rig could not see removed (off by default)
   template <class A>
   void visit(A& a) {
     a("replan_rate_hz", replan_rate_hz);
@@ -43,6 +45,7 @@ struct ClosedLoopParams {
     a("stop_for_yellow_decel", stop_for_yellow_decel);
     a("series_actor_range_m", series_actor_range_m);
     a("latency_steps", latency_steps);
+    a("visibility", visibility);
   }
 };
 

@@ -14,6 +14,7 @@
 #include "core/formats/file_io.hpp"
 #include "core/formats/image_io.hpp"
 #include "core/formats/json_io.hpp"
+#include "core/config/config_paths.hpp"
 #include "core/formats/lidar_io.hpp"
 #include "core/formats/nuscenes/can_bus.hpp"
 #include "core/formats/nuscenes/map_expansion.hpp"
@@ -47,16 +48,6 @@ const std::vector<std::string> kAttributes = {"vehicle.moving",      "vehicle.st
 Token tok(const std::string& name) { return Token::fromName(name); }
 
 std::array<double, 3> arr3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-fs::path resolvePath(const std::string& p, const fs::path& config_dir) {
-  if (fs::path(p).is_absolute() || fs::exists(p)) return p;
-  for (fs::path d = fs::absolute(config_dir); !d.empty(); d = d.parent_path()) {
-    if (fs::exists(d / p)) return d / p;
-    if (d == d.parent_path()) break;
-  }
-  throw std::runtime_error("file not found: " + p + " (relative to the working directory or " + config_dir.string() +
-                           ")");
-}
 
 // Tables shared by every scene (identical rows; deduplicated at assembly).
 void addSharedTables(nuscenes::Tables& t, const SensorRig& rig) {
@@ -460,7 +451,7 @@ void appendUnique(std::vector<Row>& into, const std::vector<Row>& rows, std::set
 SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, const fs::path& config_dir) {
   Stopwatch watch;
   if (cfg.scenes < 1) throw std::invalid_argument("synth: scenes must be at least 1");
-  const SensorRig rig = SensorRig::load(resolvePath(cfg.sensor_rig, config_dir));
+  const SensorRig rig = SensorRig::load(resolveConfigPath(cfg.sensor_rig, config_dir));
   fs::create_directories(out / ".parts");
   // A folder holds one set: resuming with another config would mix scenes of both.
   const std::string resolved = emitYaml(toYaml(cfg));

@@ -89,6 +89,30 @@ TEST(ClosedLoop, ReplanningAt2HzStillStopsForTheStoppedVehicle) {
   EXPECT_LT(r.steps.back().ego.speed, 0.5);
 }
 
+// The visibility option: every replan reports what the rig could not see, and in a town of
+// buildings some boxes are hidden (the filter itself is tested on hand-built scenes).
+TEST(ClosedLoop, AVisibilityFilteredObservationDropsHiddenBoxes) {
+  testing::TempDir dir;
+  const auto path = testing::projectRoot() / "scenarios/grid_traffic.yaml";
+  const BuiltScenario s = buildScenario(loadScenario(path), path, dir / "work");
+  ClosedLoopParams params;
+  params.replan_rate_hz = 2.0;
+  params.visibility.boxes = true;
+  params.visibility.sensor_rig = (testing::projectRoot() / "configs/sensors/nuscenes_rig.yaml").string();
+  const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
+  const EpisodeResult r = runEpisode(s, stack, params, ScoringConfig{}, ExpertRun{s.route_length, {}});
+  int replans = 0, hidden = 0;
+  for (const auto& line : r.series) {
+    if (!line.contains("plan")) continue;
+    ++replans;
+    ASSERT_TRUE(line.contains("unseen")) << line.dump();
+    hidden += line["unseen"]["boxes"].get<int>();
+  }
+  EXPECT_GT(replans, 10);
+  EXPECT_GT(hidden, 0);
+  EXPECT_GT(r.stage_ms.at("visibility"), 0.0);
+}
+
 // Reactive traffic: a SUMO car following the ego brakes behind it when the ego stops, and never
 // overlaps it (a rear-end contact would be recorded as a collision the ego is not at fault for).
 TEST(ClosedLoop, ASumoFollowerBrakesBehindTheStoppingEgo) {
@@ -257,10 +281,10 @@ TEST(ClosedLoopExperiment, WritesResultsResumesAndNarrows) {
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 2);
   runClosedLoop(dir / "exp.yaml", dir / "out");
   EXPECT_EQ(testing::readText(dir / "out/results.jsonl"), results);  // nothing computed again
-  const auto one = runClosedLoop(dir / "exp.yaml", dir / "out_cv", {"", "cv"});
+  const auto one = runClosedLoop(dir / "exp.yaml", dir / "out_cv", {"", "cv", ""});
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0].name, "cv");
-  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "exp.yaml", dir / "out_x", {"", "nope"}), ConfigError, "no row labelled 'nope'");
+  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "exp.yaml", dir / "out_x", {"", "nope", ""}), ConfigError, "no row labelled 'nope'");
 }
 
 }  // namespace

@@ -1,0 +1,19 @@
+#include "core/config/config_paths.hpp"
+
+#include <stdexcept>
+
+namespace occloop {
+
+namespace fs = std::filesystem;
+
+fs::path resolveConfigPath(const std::string& p, const fs::path& config_dir) {
+  if (fs::path(p).is_absolute() || fs::exists(p)) return p;
+  for (fs::path d = fs::absolute(config_dir); !d.empty(); d = d.parent_path()) {
+    if (fs::exists(d / p)) return d / p;
+    if (d == d.parent_path()) break;
+  }
+  throw std::runtime_error("file not found: " + p + " (relative to the working directory or " + config_dir.string() +
+                           ")");
+}
+
+}  // namespace occloop

@@ -1,0 +1,16 @@
+#pragma once
+// Where a file that a config names lives: configs name project files (configs/sensors/...,
+// ../scoring/...) that may be relative to the working directory, to the config's own folder, or
+// to one of that folder's parents (the project root, from anywhere below it).
+
+#include <filesystem>
+#include <string>
+
+namespace occloop {
+
+// `p` as given when absolute or present relative to the working directory, else the first of
+// config_dir, its parent, ... that holds it. Throws std::runtime_error naming `p` and
+// `config_dir` when none does.
+std::filesystem::path resolveConfigPath(const std::string& p, const std::filesystem::path& config_dir);
+
+}  // namespace occloop
