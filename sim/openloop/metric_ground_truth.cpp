@@ -110,7 +110,12 @@ MetricGroundTruth metricGroundTruth(const OpenLoopSample& s, const std::string& 
 nlohmann::json scorePlan(MetricGroundTruth& gt, const Trajectory& plan) {
   gt.boxes.plan = gt.occupancy.plan = gt.invisible.plan = plan;
   const StepMetrics stp3 = stepMetrics(gt.boxes, "stp3");
-  nlohmann::json j = {{"l2", stp3.l2}, {"col_stp3", flags(stp3.collision)}, {"col_any", collisions(gt.boxes, "any")}};
+  nlohmann::json j = {{"l2", stp3.l2},
+                      {"col_stp3", flags(stp3.collision)},
+                      {"col_stp3_point", flags(stp3.point_collision)},
+                      {"col_stp3_exact", collisions(gt.boxes, "stp3_exact")},
+                      {"col_uniad", collisions(gt.boxes, "uniad")},
+                      {"col_any", collisions(gt.boxes, "any")}};
   if (gt.has_occupancy) {
     j["col_occ"] = collisions(gt.occupancy, "stp3");
     j["col_invisible"] = collisions(gt.invisible, "stp3");

@@ -25,7 +25,8 @@ struct MetricGroundTruth {
 // `metric_classes`: vehicle_pedestrian (ST-P3) or vehicle (UniAD). The inputs' `plan` is left empty.
 MetricGroundTruth metricGroundTruth(const OpenLoopSample& sample, const std::string& metric_classes);
 
-// One plan's per-step metrics as the fields of its results line: l2, col_stp3 and col_any (box GT),
+// One plan's per-step metrics as the fields of its results line: l2, col_stp3 (ST-P3's obj_box_col),
+// col_stp3_point (its obj_col), col_stp3_exact, col_uniad and col_any (box GT),
 // and where the sample has an exact volume col_occ, col_invisible, col_occ_any and exposed. Sets
 // every input's `plan` to `plan` (no copy of the layers per row).
 nlohmann::json scorePlan(MetricGroundTruth& gt, const Trajectory& plan);

@@ -23,7 +23,7 @@ namespace {
 
 // Bumped whenever the evaluation itself changes (what an observation holds, how a metric is
 // computed), so that a resumed run does not mix lines computed by an older evaluation.
-constexpr int kEvaluationVersion = 5;  // 2: the map expansion in every observation; 3: box-invisible hits; 4: occupancy with the rotated box; 5: CAN-bus ego state
+constexpr int kEvaluationVersion = 6;  // 2: the map expansion in every observation; 3: box-invisible hits; 4: occupancy with the rotated box; 5: CAN-bus ego state; 6: stp3 = ST-P3's grid rule, stp3_exact, uniad, point
 
 // The rows built: one planning stack each, in row order.
 struct Rows {

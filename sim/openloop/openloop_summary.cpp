@@ -28,10 +28,12 @@ constexpr MetricSpec kMetrics[] = {
     {&Row::col, "col_stp3", Reduce::MeanOfFirst, 10},
     {&Row::col_occ, "col_occ", Reduce::MeanOfFirst, 20},
     {&Row::l2_uniad, "l2", Reduce::AtLast, 30},
-    {&Row::col_uniad, "col_stp3", Reduce::AtLast, 40},
+    {&Row::col_uniad, "col_uniad", Reduce::AtLast, 40},
     {&Row::col_any, "col_any", Reduce::AnyOfFirst, 50},
     {&Row::col_invisible, "col_invisible", Reduce::MeanOfFirst, 60},
     {&Row::col_occ_any, "col_occ_any", Reduce::AnyOfFirst, 70},
+    {&Row::col_exact, "col_stp3_exact", Reduce::MeanOfFirst, 80},
+    {&Row::col_point, "col_stp3_point", Reduce::MeanOfFirst, 90},
 };
 
 double reduce(const std::vector<double>& v, int steps, Reduce how) {
@@ -76,8 +78,9 @@ std::string mainTable(const std::vector<Row>& rows) {
 
 std::string conventionsTable(const std::vector<Row>& rows) {
   std::string md =
-      "\n| row | L2 1s (uniad) | L2 2s | L2 3s | Col 1s % (uniad) | Col 2s % | Col 3s % | Col 1s % (any) | Col 2s % | Col 3s % |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n";
+      "\n| row | L2 1s (uniad) | L2 2s | L2 3s | Col 1s % (uniad) | Col 2s % | Col 3s % | Col 1s % (any) | Col 2s % | Col 3s % "
+      "| Col 1s % (stp3_exact) | Col 2s % | Col 3s % | point 1s % (stp3) | point 2s % | point 3s % |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const auto cell = [](double v, double scale) { return std::isnan(v) ? std::string("| - ") : fmt::format("| {:.2f} ", scale * v); };
   for (const auto& r : rows) {
     if (r.samples == 0) continue;
@@ -85,6 +88,8 @@ std::string conventionsTable(const std::vector<Row>& rows) {
     for (int h = 0; h < 3; ++h) md += cell(r.l2_uniad.at[h].mean, 1.0);
     for (int h = 0; h < 3; ++h) md += cell(r.col_uniad.at[h].mean, 100.0);
     for (int h = 0; h < 3; ++h) md += cell(r.col_any.at[h].mean, 100.0);
+    for (int h = 0; h < 3; ++h) md += cell(r.col_exact.at[h].mean, 100.0);
+    for (int h = 0; h < 3; ++h) md += cell(r.col_point.at[h].mean, 100.0);
     md += "|\n";
   }
   return md;
@@ -105,10 +110,13 @@ std::string invisibleTable(const std::vector<Row>& rows) {
 }
 
 constexpr const char* kLegend =
-    "\nL2 and Col: the stp3 convention (LiDAR-origin tracks, unrotated ego box, box GT of the metric's classes); "
-    "Col-occ: the same box against the exact occupancy (foreground, manmade, vegetation). "
-    "[a, b]: 95% bootstrap interval over scenes. uniad: the value at step 2T; any: any collision up to T with "
-    "the ego box rotated with the pose (box GT). Col-invisible: the stp3 box against the obstacles that "
+    "\nL2 and Col: the stp3 convention, ST-P3's PlanningMetric sample by sample (LiDAR-origin tracks, the unrotated "
+    "ego box as ST-P3's fixed 32-cell pattern shifted by each pose and truncated to the grid, indices clipped to "
+    "it; box GT of the metric's classes); Col-occ: the same box against the exact occupancy (foreground, manmade, "
+    "vegetation). [a, b]: 95% bootstrap interval over scenes. uniad: UniAD's metric, the value at step 2T; any: "
+    "any collision up to T with the ego box rotated with the pose (box GT); stp3_exact: the stp3 averages with "
+    "the exact box (every cell centre inside it, no truncation); point: ST-P3's obj_col, the pose's own cell. "
+    "Col-invisible: the stp3 box against the obstacles that "
     "vehicle + pedestrian boxes leave out (occupancy cells more than a cell from every GT box: loads past "
     "the body, cones, barriers, background); the last column: samples whose expert path passes within 2 m of "
     "such an obstacle. Col-occ (any): any collision up to 3 s of the rotated ego box with the exact occupancy.\n";
@@ -163,6 +171,8 @@ nlohmann::ordered_json summaryJson(const std::vector<OpenLoopSummaryRow>& rows) 
                   {"l2_uniad_m", r.l2_uniad.means()},
                   {"collision_uniad", r.col_uniad.means()},
                   {"collision_any", r.col_any.means()},
+                  {"collision_stp3_exact", r.col_exact.means()},
+                  {"collision_stp3_point", r.col_point.means()},
                   {"collision_box_invisible", r.col_invisible.means()},
                   {"collision_box_invisible_ci", r.col_invisible.intervals()},
                   {"collision_occupancy_any", r.col_occ_any.means()},

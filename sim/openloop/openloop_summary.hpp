@@ -26,6 +26,7 @@ struct OpenLoopSummaryRow {
   int samples = 0;
   HorizonMetric l2, col, col_occ;            // stp3 convention: box GT and exact occupancy
   HorizonMetric l2_uniad, col_uniad, col_any;  // uniad (the value at step 2T) and any (rotated box, any up to T)
+  HorizonMetric col_exact, col_point;          // stp3_exact (the exact box) and ST-P3's point metric (obj_col)
   // Collisions with obstacles that vehicle + pedestrian boxes leave out (occupancy minus boxes).
   HorizonMetric col_invisible;
   HorizonMetric col_occ_any;  // any collision up to T of the rotated box with the occupancy

@@ -28,6 +28,8 @@ TEST(OpenLoopSummary, ConventionsFromPerStepValues) {
       line("B", "s1", "x", {9, 9, 9, 9, 9, 9}, {1, 1, 1, 1, 1, 1}),
   };
   lines[0]["col_any"] = std::vector<int>{0, 0, 0, 1, 0, 0};
+  lines[0]["col_uniad"] = std::vector<int>{0, 0, 0, 0, 0, 0};  // UniAD's own per-step flags
+  lines[1]["col_uniad"] = std::vector<int>{0, 0, 0, 0, 0, 1};
   const SummaryOptions options{50, 3};
   const OpenLoopSummaryRow a = summarizeRow("A", lines, {"s1", "s2"}, "", options);
   EXPECT_EQ(a.samples, 2);
@@ -36,6 +38,7 @@ TEST(OpenLoopSummary, ConventionsFromPerStepValues) {
   EXPECT_DOUBLE_EQ(a.l2_uniad.at[2].mean, (3.0 + 6.0) / 2);  // uniad: the value at step 2T
   EXPECT_DOUBLE_EQ(a.col.at[1].mean, (0.25 + 0.0) / 2);
   EXPECT_DOUBLE_EQ(a.col_uniad.at[2].mean, 0.5);
+  EXPECT_DOUBLE_EQ(a.col_uniad.at[1].mean, 0.0);  // from col_uniad, not col_stp3 (set at step 4)
   EXPECT_DOUBLE_EQ(a.col_any.at[1].mean, 1.0);  // only the first line has it: any collision up to 2 s
   EXPECT_DOUBLE_EQ(a.col_any.at[0].mean, 0.0);
   EXPECT_TRUE(std::isnan(a.col_occ.at[0].mean));
@@ -56,7 +59,7 @@ TEST(OpenLoopSummary, JsonKeepsItsKeysAndWritesNanAsNull) {
   for (const auto& [k, v] : js[0].items()) keys.push_back(k);
   const std::vector<std::string> expected = {
       "row", "samples", "l2_m", "l2_ci", "collision_stp3", "collision_stp3_ci", "collision_occupancy",
-      "collision_occupancy_ci", "l2_uniad_m", "collision_uniad", "collision_any", "collision_box_invisible",
+      "collision_occupancy_ci", "l2_uniad_m", "collision_uniad", "collision_any", "collision_stp3_exact", "collision_stp3_point", "collision_box_invisible",
       "collision_box_invisible_ci", "collision_occupancy_any", "collision_occupancy_any_ci", "exposed_fraction",
       "missing"};
   EXPECT_EQ(keys, expected);
