@@ -1,11 +1,15 @@
 // occloop train-gru --config ...: trains the planning core's GRU refiner on the training split of a
-// dataroot (the planner's argmin as input, the logged future as target), reports the validation
-// loss per epoch, and the open-loop L2 of GRU-refined against argmin trajectories on the
-// validation split.
+// dataroot (the planner's argmin as input, the logged future as target). The epoch kept (gru.pt)
+// is chosen by the loss on scenes held out of the training split (selectionScenes), never on the
+// validation split, whose loss per epoch is reported and whose open-loop L2 of GRU-refined against
+// argmin trajectories, with the kept epoch's weights, is the summary.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
+#include <set>
+#include <utility>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -31,6 +35,7 @@ struct TrainGruConfig {
   std::string train_split = "synth_train", val_split = "synth_val";
   GruRefinerParams model;
   GruTrainerParams training;
+  double selection_fraction = 0.1;  // of the training split's scenes, held out to choose the epoch
   int epochs = 25;
   int max_train_samples = 0, max_val_samples = 0;
   template <class A>
@@ -38,6 +43,7 @@ struct TrainGruConfig {
     inputs.visit(a);
     a("train_split", train_split);
     a("val_split", val_split);
+    a("selection_fraction", selection_fraction);
     a("model", model);
     a("training", training);
     a("epochs", epochs);
@@ -58,7 +64,22 @@ struct SplitData {
   std::vector<GruSample> samples;
   std::vector<Trajectory> selected, expert;
   std::vector<SE3> ego_from_lidar;
+  std::vector<std::string> scene;
+  void add(const SplitData& from, std::size_t i) {
+    samples.push_back(from.samples[i]);
+    selected.push_back(from.selected[i]);
+    expert.push_back(from.expert[i]);
+    ego_from_lidar.push_back(from.ego_from_lidar[i]);
+    scene.push_back(from.scene[i]);
+  }
 };
+
+// The samples of `d` from the scenes in `held_out` (second) and from the others (first).
+std::pair<SplitData, SplitData> partition(const SplitData& d, const std::set<std::string>& held_out) {
+  std::pair<SplitData, SplitData> out;
+  for (std::size_t i = 0; i < d.samples.size(); ++i) (held_out.count(d.scene[i]) ? out.second : out.first).add(d, i);
+  return out;
+}
 
 SplitData buildSplit(const TrainGruConfig& cfg, const nuscenes::Dataset& ds, const PlanningStack& stack,
                      const std::string& split, int max_samples, const fs::path& dataroot) {
@@ -70,6 +91,7 @@ SplitData buildSplit(const TrainGruConfig& cfg, const nuscenes::Dataset& ds, con
                       out.selected.push_back(plan.selected);
                       out.expert.push_back(s.gt_future);
                       out.ego_from_lidar.push_back(s.observation.ego_from_lidar);
+                      out.scene.push_back(s.observation.scene);
                     });
   return out;
 }
@@ -91,6 +113,48 @@ std::array<double, 3> meanL2(const SplitData& d, const std::vector<Trajectory>& 
   return sum;
 }
 
+// The epochs, appended to epochs.jsonl as they finish; the weights of the lowest selection loss
+// go to gru.pt. Returns that epoch (0: the untrained weights) and its selection loss.
+std::pair<int, double> trainEpochs(GruTrainer& trainer, const TrainGruConfig& cfg, const SplitData& train,
+                                   const SplitData& select, const SplitData& val, const fs::path& out) {
+  std::ofstream epochs(out / "epochs.jsonl");
+  const auto report = [&](int e, double train_loss) {
+    const double select_loss = trainer.evaluate(select.samples), val_loss = trainer.evaluate(val.samples);
+    nlohmann::json line = {{"epoch", e}, {"selection_loss", select_loss}, {"val_loss", val_loss}};
+    if (e > 0) line["train_loss"] = train_loss;
+    epochs << line.dump() << "\n" << std::flush;
+    std::cout << fmt::format("epoch {:2d}: train loss {}, selection loss {:.4f}, val loss {:.4f} (reported, not used)\n", e,
+                             e > 0 ? fmt::format("{:.4f}", train_loss) : std::string("-"), select_loss, val_loss)
+              << std::flush;
+    return select_loss;
+  };
+  std::pair<int, double> best{0, report(0, 0.0)};
+  trainer.save(out / "gru.pt");
+  for (int e = 1; e <= cfg.epochs; ++e) {
+    const double select_loss = report(e, trainer.epoch(train.samples));
+    if (select_loss < best.second) {
+      best = {e, select_loss};
+      trainer.save(out / "gru.pt");
+    }
+  }
+  return best;
+}
+
+// The refined trajectories of a split's samples with the trainer's current weights.
+std::vector<Trajectory> refinedTrajectories(GruTrainer& trainer, const SplitData& d) {
+  const auto points = trainer.predict(d.samples);
+  std::vector<Trajectory> refined;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    Trajectory t = d.selected[i];
+    for (std::size_t k = 0; k < t.points.size() && k < points[i].size(); ++k) {
+      t.points[k].x = points[i][k].x();
+      t.points[k].y = points[i][k].y();
+    }
+    refined.push_back(t);
+  }
+  return refined;
+}
+
 int runTrainGru(const TrainGruArgs& args) {
   const auto cfg = loadYamlFile<TrainGruConfig>(args.config);
   const fs::path dataroot = resolveDataroot(args.dataset);
@@ -101,47 +165,32 @@ int runTrainGru(const TrainGruArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
   const PlanningStack stack(cfg.inputs.pipeline, LoopProvides{/*route_centreline=*/false});
-  const SplitData train = buildSplit(cfg, ds, stack, cfg.train_split, cfg.max_train_samples, dataroot);
+  const std::set<std::string> held_out =
+      selectionScenes(splitSceneNames(ds, dataroot, cfg.train_split), cfg.selection_fraction);
+  const auto [train, select] =
+      partition(buildSplit(cfg, ds, stack, cfg.train_split, cfg.max_train_samples, dataroot), held_out);
   const SplitData val = buildSplit(cfg, ds, stack, cfg.val_split, cfg.max_val_samples, dataroot);
-  if (train.samples.empty() || val.samples.empty()) throw std::runtime_error("train-gru: a split has no samples");
-  std::cout << fmt::format("train-gru: {} training and {} validation samples ({:.0f} s to build)\n", train.samples.size(),
-                           val.samples.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  if (train.samples.empty() || select.samples.empty() || val.samples.empty()) {
+    throw std::runtime_error(fmt::format("train-gru: no samples to {} (selection scenes: {})",
+                                         train.samples.empty() ? "train on" : select.samples.empty() ? "select with" : "validate on",
+                                         fmt::join(held_out, ", ")));
+  }
+  std::cout << fmt::format("train-gru: {} training, {} selection ({} scenes held out of {}: {}) and {} validation samples ({:.0f} s to build)\n",
+                           train.samples.size(), select.samples.size(), held_out.size(), cfg.train_split,
+                           fmt::join(held_out, ", "), val.samples.size(),
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   GruTrainer trainer(cfg.model, cfg.training);
-  // Epochs are appended as they finish; the best validation loss's weights are kept.
-  std::ofstream epochs(out / "epochs.jsonl");
-  const double initial = trainer.evaluate(val.samples);
-  std::cout << fmt::format("epoch  0: val loss {:.4f}\n", initial);
-  epochs << nlohmann::json({{"epoch", 0}, {"val_loss", initial}}).dump() << "\n" << std::flush;
-  double best = initial;
-  for (int e = 1; e <= cfg.epochs; ++e) {
-    const double train_loss = trainer.epoch(train.samples);
-    const double val_loss = trainer.evaluate(val.samples);
-    std::cout << fmt::format("epoch {:2d}: train loss {:.4f}, val loss {:.4f}\n", e, train_loss, val_loss) << std::flush;
-    epochs << nlohmann::json({{"epoch", e}, {"train_loss", train_loss}, {"val_loss", val_loss}}).dump() << "\n" << std::flush;
-    if (val_loss < best) {
-      best = val_loss;
-      trainer.save(out / "gru.pt");
-    }
-  }
-  // The open-loop L2 of the refined trajectories vs the argmin, on the validation split, with the
-  // last epoch's weights.
-  const auto refined_points = trainer.predict(val.samples);
-  std::vector<Trajectory> refined;
-  for (std::size_t i = 0; i < refined_points.size(); ++i) {
-    Trajectory t = val.selected[i];
-    for (std::size_t k = 0; k < t.points.size() && k < refined_points[i].size(); ++k) {
-      t.points[k].x = refined_points[i][k].x();
-      t.points[k].y = refined_points[i][k].y();
-    }
-    refined.push_back(t);
-  }
-  const auto l2_argmin = meanL2(val, val.selected), l2_gru = meanL2(val, refined);
+  const auto [best_epoch, best_loss] = trainEpochs(trainer, cfg, train, select, val, out);
+  trainer.restore(out / "gru.pt");  // the kept epoch's weights: the L2 below is gru.pt's
+  const auto l2_argmin = meanL2(val, val.selected), l2_gru = meanL2(val, refinedTrajectories(trainer, val));
   std::string md = fmt::format(
       "| trajectories (validation, {} samples) | L2 1s | L2 2s | L2 3s |\n|---|---|---|---|\n"
       "| argmin (the planner) | {:.2f} | {:.2f} | {:.2f} |\n| GRU-refined | {:.2f} | {:.2f} | {:.2f} |\n\n"
-      "L2 with the last epoch's weights. Validation loss (SmoothL1 to the expert, scaled metres): {:.4f} "
-      "before training, best {:.4f} (epochs.jsonl); the best epoch's weights in gru.pt (+ gru.pt.yaml).\n",
-      val.samples.size(), l2_argmin[0], l2_argmin[1], l2_argmin[2], l2_gru[0], l2_gru[1], l2_gru[2], initial, best);
+      "GRU-refined with gru.pt's weights: epoch {} of {}, the lowest loss (SmoothL1 to the expert, scaled metres: {:.4f}) "
+      "on {} selection samples from the {} scenes of {} held out of training; the validation split chose nothing "
+      "(its loss per epoch in epochs.jsonl).\n",
+      val.samples.size(), l2_argmin[0], l2_argmin[1], l2_argmin[2], l2_gru[0], l2_gru[1], l2_gru[2], best_epoch, cfg.epochs,
+      best_loss, select.samples.size(), held_out.size(), cfg.train_split);
   writeFileAtomically(out / "summary.md", md);
   std::cout << "\n" << md;
   std::cout << fmt::format("\ntrain-gru: {:.0f} s in all; written: {}/{{epochs.jsonl, gru.pt, summary.md, config.resolved.yaml}}\n",

@@ -3,7 +3,8 @@
 # stack is the feature map (no learned perception feature exists yet).
 version: v1.0-synth
 train_split: synth_train
-val_split: synth_val
+val_split: synth_val      # reported (loss per epoch, the summary's L2); chooses nothing
+selection_fraction: 0.1   # of synth_train's scenes, held out by name hash to choose the epoch kept
 samples: {past: 3, future: 6}
 source: gt_boxes
 rasterizer: boxes

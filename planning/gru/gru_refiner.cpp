@@ -204,6 +204,14 @@ void GruTrainer::save(const std::filesystem::path& checkpoint) const {
   saveGruCheckpoint(net, checkpoint);
 }
 
+void GruTrainer::restore(const std::filesystem::path& checkpoint) {
+  try {
+    torch::load(net_, checkpoint.string());
+  } catch (const c10::Error& e) {
+    throw std::runtime_error("GRU refiner: cannot load " + checkpoint.string() + ": " + e.what_without_backtrace());
+  }
+}
+
 void saveGruCheckpoint(GruRefinerNet& net, const std::filesystem::path& checkpoint) {
   if (checkpoint.has_parent_path()) std::filesystem::create_directories(checkpoint.parent_path());
   torch::save(net, checkpoint.string());

@@ -95,6 +95,9 @@ class GruTrainer {
   std::vector<std::vector<Eigen::Vector2d>> predict(const std::vector<GruSample>& samples);
   GruRefinerNet& net() { return net_; }
   void save(const std::filesystem::path& checkpoint) const;
+  // Loads saved weights into the net (in place: the optimiser keeps training them). Throws
+  // std::runtime_error naming the file when it cannot be read.
+  void restore(const std::filesystem::path& checkpoint);
 
  private:
   GruRefinerNet net_;

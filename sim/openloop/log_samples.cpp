@@ -1,6 +1,10 @@
 #include "sim/openloop/log_samples.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/log/log.hpp"
+#include "core/math/hash.hpp"
 
 namespace occloop {
 
@@ -19,6 +23,29 @@ void forEachSplitInput(const nuscenes::Dataset& ds, const std::filesystem::path&
     f(s, stack.input(s.observation, stack.estimate(s.observation), expertEndpoint(s)));
   }
   progress.finish();
+}
+
+std::set<std::string> selectionScenes(const std::vector<std::string>& scene_names, double fraction) {
+  if (!(fraction > 0.0 && fraction < 1.0)) throw std::invalid_argument("selection fraction must be in (0, 1)");
+  std::vector<std::pair<std::uint64_t, std::string>> ranked;
+  for (const auto& name : std::set<std::string>(scene_names.begin(), scene_names.end())) {
+    ranked.emplace_back(fnv1a64("selection/" + name), name);
+  }
+  if (ranked.size() < 2) throw std::invalid_argument("a selection hold-out needs a split of at least two scenes");
+  std::sort(ranked.begin(), ranked.end());
+  const auto k = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(fraction * ranked.size())), 1, ranked.size() - 1);
+  std::set<std::string> out;
+  for (std::size_t i = 0; i < k; ++i) out.insert(ranked[i].second);
+  return out;
+}
+
+std::vector<std::string> splitSceneNames(const nuscenes::Dataset& ds, const std::filesystem::path& dataroot,
+                                         const std::string& split) {
+  std::vector<std::string> names = splitScenes(dataroot, split);
+  if (names.empty()) {
+    for (const auto& sc : ds.tables().scene) names.push_back(sc.name);
+  }
+  return names;
 }
 
 }  // namespace occloop

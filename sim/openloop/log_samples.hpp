@@ -5,7 +5,9 @@
 
 #include <filesystem>
 #include <functional>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "core/formats/nuscenes/dataset.hpp"
 #include "sim/openloop/sample_builder.hpp"
@@ -32,5 +34,16 @@ struct LogInputs {
 void forEachSplitInput(const nuscenes::Dataset& ds, const std::filesystem::path& dataroot, const LogInputs& inputs,
                        const PlanningStack& stack, const std::string& split, int max_samples, SampleCut cut,
                        const std::function<void(const OpenLoopSample&, const PlanningInput&)>& f);
+
+// The scenes of a training split held out for model selection (choosing an epoch), so that no
+// selection looks at the split whose numbers are reported: the round(fraction x n) scenes (at
+// least one) whose names hash lowest (FNV-1a of "selection/<name>"). By name alone, so it works on
+// any dataroot, real nuScenes included, and leaves the synthetic set (and its cache key) as it is.
+// Throws std::invalid_argument unless 0 < fraction < 1 and the split has at least two scenes.
+std::set<std::string> selectionScenes(const std::vector<std::string>& scene_names, double fraction);
+
+// The scene names of a split (splitScenes; "all": every scene of the dataset).
+std::vector<std::string> splitSceneNames(const nuscenes::Dataset& ds, const std::filesystem::path& dataroot,
+                                         const std::string& split);
 
 }  // namespace occloop

@@ -117,8 +117,11 @@ nlohmann::json scorePlan(MetricGroundTruth& gt, const Trajectory& plan) {
                       {"col_uniad", collisions(gt.boxes, "uniad")},
                       {"col_any", collisions(gt.boxes, "any")}};
   if (gt.has_occupancy) {
-    j["col_occ"] = collisions(gt.occupancy, "stp3");
-    j["col_invisible"] = collisions(gt.invisible, "stp3");
+    // The occupancy metrics take the exact box: ST-P3's truncated pattern, up to a cell off the
+    // box, against roadside occupancy (poles, trees, walls) counts contacts the box does not have
+    // (Bbox GT on the default set: 2.70% against 0.48% at 3 s).
+    j["col_occ"] = collisions(gt.occupancy, "stp3_exact");
+    j["col_invisible"] = collisions(gt.invisible, "stp3_exact");
     j["col_occ_any"] = collisions(gt.occupancy, "any");  // the rotated ego box against the exact occupancy
     j["exposed"] = gt.expert_exposed;
   }

@@ -112,11 +112,11 @@ std::string invisibleTable(const std::vector<Row>& rows) {
 constexpr const char* kLegend =
     "\nL2 and Col: the stp3 convention, ST-P3's PlanningMetric sample by sample (LiDAR-origin tracks, the unrotated "
     "ego box as ST-P3's fixed 32-cell pattern shifted by each pose and truncated to the grid, indices clipped to "
-    "it; box GT of the metric's classes); Col-occ: the same box against the exact occupancy (foreground, manmade, "
-    "vegetation). [a, b]: 95% bootstrap interval over scenes. uniad: UniAD's metric, the value at step 2T; any: "
+    "it; box GT of the metric's classes); Col-occ: the exact box (stp3_exact) against the exact occupancy "
+    "(foreground, manmade, vegetation). [a, b]: 95% bootstrap interval over scenes. uniad: UniAD's metric, the value at step 2T; any: "
     "any collision up to T with the ego box rotated with the pose (box GT); stp3_exact: the stp3 averages with "
     "the exact box (every cell centre inside it, no truncation); point: ST-P3's obj_col, the pose's own cell. "
-    "Col-invisible: the stp3 box against the obstacles that "
+    "Col-invisible: the exact box against the obstacles that "
     "vehicle + pedestrian boxes leave out (occupancy cells more than a cell from every GT box: loads past "
     "the body, cones, barriers, background); the last column: samples whose expert path passes within 2 m of "
     "such an obstacle. Col-occ (any): any collision up to 3 s of the rotated ego box with the exact occupancy.\n";

@@ -1,7 +1,9 @@
 // The occloop command run as a user runs it: exit codes, output, files.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -159,24 +161,39 @@ TEST(Cli, CompareGeneratesIntoTheCacheAndReportsEveryRow) {
 
 // train-gru on the tiny set: the validation loss falls epoch by epoch, a checkpoint and the L2
 // table of argmin vs GRU-refined are written.
-TEST(Cli, TrainGruLowersTheValidationLossAndWritesACheckpoint) {
+// train-gru on a tiny set of three scenes: two train, one of them held out to choose the epoch,
+// one validates; the kept epoch is the one of the lowest selection loss, not validation loss.
+TEST(Cli, TrainGruLowersTheLossAndSelectsOnHeldOutTrainingScenes) {
   testing::TempDir dir;
   const std::string root = testing::projectRoot().string();
   {
     std::ofstream cfg(dir / "train.yaml");
     cfg << "train_split: synth_train\nval_split: synth_val\nsamples: {past: 0, future: 6}\n"
-        << "planner: " << root << "/configs/planners/stp3.yaml\nepochs: 4\n";
+        << "planner: " << root << "/configs/planners/stp3.yaml\nepochs: 4\nselection_fraction: 0.5\n";
+    std::string tiny = testing::readText(testing::projectRoot() / "configs/synth/tiny.yaml");
+    tiny.replace(tiny.find("scenes: 2"), 9, "scenes: 3");
+    tiny.replace(tiny.find("val_fraction: 0.5"), 17, "val_fraction: 0.3");
+    tiny += "sensor_rig: " + root + "/configs/sensors/nuscenes_rig.yaml\n";
+    std::ofstream(dir / "tiny3.yaml") << tiny;
   }
-  const CliRun r = occloop("train-gru --config " + (dir / "train.yaml").string() + " --synth-config " + root +
-                           "/configs/synth/tiny.yaml --cache " + (dir / "cache").string() + " --out " + (dir / "out").string());
+  const CliRun r = occloop("train-gru --config " + (dir / "train.yaml").string() + " --synth-config " +
+                           (dir / "tiny3.yaml").string() + " --cache " + (dir / "cache").string() + " --out " + (dir / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  std::vector<double> val;
+  EXPECT_NE(r.out.find("1 scenes held out of synth_train"), std::string::npos) << r.out;
+  std::vector<double> val, selection;
   std::ifstream epochs(dir / "out" / "epochs.jsonl");
-  for (std::string line; std::getline(epochs, line);) val.push_back(nlohmann::json::parse(line)["val_loss"].get<double>());
+  for (std::string line; std::getline(epochs, line);) {
+    const auto j = nlohmann::json::parse(line);
+    val.push_back(j["val_loss"].get<double>());
+    selection.push_back(j["selection_loss"].get<double>());
+  }
   ASSERT_EQ(val.size(), 5u);
   EXPECT_LT(val.back(), val.front());
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "gru.pt"));
-  EXPECT_NE(testing::readText(dir / "out" / "summary.md").find("| GRU-refined |"), std::string::npos);
+  const std::string summary = testing::readText(dir / "out" / "summary.md");
+  EXPECT_NE(summary.find("| GRU-refined |"), std::string::npos);
+  const auto best = std::min_element(selection.begin(), selection.end()) - selection.begin();
+  EXPECT_NE(summary.find(fmt::format("epoch {} of 4", best)), std::string::npos) << summary;
 }
 
 // learn-weights on the tiny set: a loadable planner config with the learned weights, and the open

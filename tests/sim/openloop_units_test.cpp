@@ -1,12 +1,15 @@
 // The open loop's units on hand-built inputs: summary aggregation and its JSON, the report's row
 // choice and disagreements, box-invisible cells, sample cuts, and earlier resolved configs.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "core/config/yaml_config.hpp"
 #include "perception/occnet/occnet_source.hpp"
+#include "sim/openloop/log_samples.hpp"
 #include "sim/openloop/metric_ground_truth.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/openloop/openloop_report.hpp"
@@ -136,6 +139,29 @@ TEST(OpenLoopConfig, EarlierResolvedConfigsStillLoad) {
   EXPECT_EQ(cfg.rows[0].name, "Bbox GT");
   EXPECT_EQ(cfg.rows[2].pipeline.classes, "full");
   EXPECT_EQ(rowLabel(cfg.rows[4]), "Bbox GT - noisy GT (detector: drop 20%, 0.5 m, 1 FP)");
+}
+
+}  // namespace
+}  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// The selection hold-out: by name alone, the same in any order, about the fraction asked for, at
+// least one scene and never all.
+TEST(SelectionScenes, HoldsOutAFractionOfScenesByNameHash) {
+  std::vector<std::string> names;
+  for (int i = 0; i < 40; ++i) names.push_back(fmt::format("scene-{:04d}", i));
+  const std::set<std::string> a = selectionScenes(names, 0.1);
+  EXPECT_EQ(a.size(), 4u);
+  std::vector<std::string> reversed(names.rbegin(), names.rend());
+  EXPECT_EQ(selectionScenes(reversed, 0.1), a);
+  for (const auto& s : selectionScenes(names, 0.2)) EXPECT_TRUE(s.find("scene-") == 0);
+  EXPECT_EQ(selectionScenes({"a", "b"}, 0.01).size(), 1u);
+  EXPECT_EQ(selectionScenes({"a", "b"}, 0.99).size(), 1u);
+  EXPECT_THROW(selectionScenes({"a"}, 0.1), std::invalid_argument);
+  EXPECT_THROW(selectionScenes(names, 0.0), std::invalid_argument);
+  EXPECT_THROW(selectionScenes(names, 1.0), std::invalid_argument);
 }
 
 }  // namespace
