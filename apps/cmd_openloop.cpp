@@ -10,6 +10,7 @@
 #include "apps/commands.hpp"
 #include "apps/dataset_args.hpp"
 #include "core/config/yaml_config.hpp"
+#include "core/formats/file_io.hpp"
 #include "core/math/hash.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/openloop/sweep.hpp"
@@ -32,9 +33,10 @@ int runOpenLoopCommand(const OpenLoopArgs& args) {
   auto config = loadYamlFile<OpenLoopConfig>(args.config);
   if (args.max_samples >= 0) config.max_samples = args.max_samples;
   if (!args.export_dir.empty()) config.export_dir = args.export_dir;
-  const auto rows = runOpenLoop(config, args.dataroot, args.out);
-  std::cout << summaryMarkdown(rows);
-  std::cout << "\nwritten: " << args.out << "/{results.jsonl, summary.json, summary.md, config.resolved.yaml}\n";
+  runOpenLoop(config, args.dataroot, args.out);
+  std::cout << readFileText(std::filesystem::path(args.out) / "summary.md");  // the tables and the paired differences
+  std::cout << "\nwritten: " << args.out
+            << "/{results.jsonl, summary.json, summary.md, paired_differences.json, config.resolved.yaml}\n";
   return 0;
 }
 

@@ -146,7 +146,15 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     summary.push_back(summarizeRow(rows.labels[r], results.lines(), wanted, rows.missing[r], options));
   }
   writeJsonFile(out / "summary.json", summaryJson(summary), 1);
-  writeFileAtomically(out / "summary.md", summaryMarkdown(summary));
+  // Every row against the first row with samples (the experiment's reference, Bbox GT by default).
+  const auto reference = std::find_if(summary.begin(), summary.end(), [](const auto& r) { return r.samples > 0; });
+  std::string paired;
+  if (reference != summary.end()) {
+    const auto diffs = pairedDifferences(reference->name, rows.labels, results.lines(), wanted, options);
+    writeJsonFile(out / "paired_differences.json", pairedDifferencesJson(reference->name, diffs), 1);
+    paired = pairedDifferencesMarkdown(reference->name, diffs);
+  }
+  writeFileAtomically(out / "summary.md", summaryMarkdown(summary) + paired);
   writeOpenLoopReport(out / "report", cfg.report, summary, rows.labels, results.lines(), wanted,
                       [&](const std::string& sample, std::size_t r, bool collides) {
                         return snapshotPanel(builder, rows, sample, r, collides);

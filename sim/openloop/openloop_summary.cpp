@@ -183,6 +183,97 @@ nlohmann::ordered_json summaryJson(const std::vector<OpenLoopSummaryRow>& rows) 
   return js;
 }
 
+namespace {
+
+// Per metric (l2, col, col_occ): horizon -> scene -> the row's minus the reference's value per sample.
+using PairedValues = std::array<std::array<std::map<std::string, std::vector<double>>, 3>, 3>;
+
+PairedValues pairedValues(const std::map<std::string, const nlohmann::json*>& reference,
+                          const std::map<std::string, const nlohmann::json*>& row, int& samples) {
+  constexpr const char* kKeys[] = {"l2", "col_stp3", "col_occ"};
+  PairedValues v;
+  for (const auto& [sample, line] : row) {
+    const auto ref = reference.find(sample);
+    if (ref == reference.end()) continue;
+    ++samples;
+    for (int m = 0; m < 3; ++m) {
+      if (!line->contains(kKeys[m]) || !ref->second->contains(kKeys[m])) continue;
+      const auto a = (*line)[kKeys[m]].get<std::vector<double>>(), b = (*ref->second)[kKeys[m]].get<std::vector<double>>();
+      const std::string scene = (*line)["scene"];
+      for (int h = 0; h < 3; ++h) {
+        const int steps = 2 * (h + 1);
+        v[m][h][scene].push_back(reduce(a, steps, Reduce::MeanOfFirst) - reduce(b, steps, Reduce::MeanOfFirst));
+      }
+    }
+  }
+  return v;
+}
+
+std::string signedInterval(const IntervalEstimate& e, double scale) {
+  return fmt::format("| {:+.2f} [{:+.2f}, {:+.2f}] ", scale * e.mean, scale * e.ci[0], scale * e.ci[1]);
+}
+
+}  // namespace
+
+std::vector<PairedDifference> pairedDifferences(const std::string& reference, const std::vector<std::string>& labels,
+                                                const std::vector<nlohmann::json>& lines,
+                                                const std::set<std::string>& wanted, const SummaryOptions& options) {
+  std::map<std::string, std::map<std::string, const nlohmann::json*>> by_row;  // row -> sample -> line
+  for (const auto& j : lines) {
+    const std::string sample = j["sample"];
+    if (wanted.count(sample)) by_row[j["row"].get<std::string>()][sample] = &j;
+  }
+  std::vector<PairedDifference> out;
+  for (const auto& label : labels) {
+    if (label == reference || !by_row.count(label)) continue;
+    PairedDifference d;
+    d.row = label;
+    const PairedValues v = pairedValues(by_row[reference], by_row[label], d.samples);
+    if (d.samples == 0) continue;
+    HorizonMetric PairedDifference::*fields[] = {&PairedDifference::l2, &PairedDifference::col, &PairedDifference::col_occ};
+    for (int m = 0; m < 3; ++m) {
+      // The same seed for every row and metric: scene resamples are shared across the table.
+      for (int h = 0; h < 3; ++h) (d.*fields[m]).at[h] = bootstrapMean(v[m][h], options.bootstrap, options.seed + 100 + h);
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::string pairedDifferencesMarkdown(const std::string& reference, const std::vector<PairedDifference>& diffs) {
+  std::string md = fmt::format(
+      "\n## Paired differences (row - {}, same samples)\n\n"
+      "| row | samples | L2 1s | L2 2s | L2 3s | Col 1s % | Col 2s % | Col 3s % | Col-occ 1s % | Col-occ 2s % | Col-occ 3s % |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n",
+      reference);
+  for (const auto& d : diffs) {
+    md += fmt::format("| {} | {} ", d.row, d.samples);
+    for (int h = 0; h < 3; ++h) md += signedInterval(d.l2.at[h], 1.0);
+    for (int h = 0; h < 3; ++h) md += signedInterval(d.col.at[h], 100.0);
+    for (int h = 0; h < 3; ++h) md += std::isnan(d.col_occ.at[h].mean) ? "| - " : signedInterval(d.col_occ.at[h], 100.0);
+    md += "|\n";
+  }
+  md += "\nNegative: fewer metres or collisions than the reference. [a, b]: 95% bootstrap interval of the "
+        "difference over scenes, the per-sample differences resampled together (an interval that excludes 0 is a "
+        "difference the scenes support).\n";
+  return md;
+}
+
+nlohmann::ordered_json pairedDifferencesJson(const std::string& reference, const std::vector<PairedDifference>& diffs) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const auto& d : diffs) {
+    rows.push_back({{"row", d.row},
+                    {"samples", d.samples},
+                    {"l2_m", d.l2.means()},
+                    {"l2_ci", d.l2.intervals()},
+                    {"collision_stp3", d.col.means()},
+                    {"collision_stp3_ci", d.col.intervals()},
+                    {"collision_occupancy", d.col_occ.means()},
+                    {"collision_occupancy_ci", d.col_occ.intervals()}});
+  }
+  return {{"reference", reference}, {"rows", rows}};
+}
+
 std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows) {
   return mainTable(rows) + conventionsTable(rows) + invisibleTable(rows) + kLegend;
 }

@@ -166,3 +166,34 @@ TEST(SelectionScenes, HoldsOutAFractionOfScenesByNameHash) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// Paired differences: B - A on the samples both rows have, resampled by scene together.
+TEST(OpenLoopSummary, PairedDifferencesOnSharedSamples) {
+  const auto ln = [](const std::string& row, const std::string& sample, const std::string& scene, double l2, int col) {
+    nlohmann::json j = {{"row", row}, {"sample", sample}, {"scene", scene}};
+    j["l2"] = std::vector<double>(6, l2);
+    j["col_stp3"] = std::vector<int>(6, col);
+    return j;
+  };
+  const std::vector<nlohmann::json> lines = {ln("A", "s1", "x", 1.0, 0), ln("A", "s2", "y", 2.0, 1), ln("B", "s1", "x", 3.0, 1),
+                                             ln("B", "s2", "y", 2.5, 1), ln("B", "s3", "y", 9.0, 1),  // s3: not in A
+                                             ln("C", "s3", "y", 1.0, 0)};
+  const auto diffs = pairedDifferences("A", {"A", "B", "C"}, lines, {"s1", "s2", "s3"}, {200, 1});
+  ASSERT_EQ(diffs.size(), 1u);  // C shares no sample with A
+  EXPECT_EQ(diffs[0].row, "B");
+  EXPECT_EQ(diffs[0].samples, 2);
+  EXPECT_DOUBLE_EQ(diffs[0].l2.at[2].mean, ((3.0 - 1.0) + (2.5 - 2.0)) / 2);
+  EXPECT_DOUBLE_EQ(diffs[0].col.at[0].mean, 0.5);
+  EXPECT_LE(diffs[0].l2.at[2].ci[0], 0.5 + 1e-12);  // the scene-level differences are 2.0 and 0.5
+  EXPECT_GE(diffs[0].l2.at[2].ci[1], 2.0 - 1e-12);
+  EXPECT_TRUE(std::isnan(diffs[0].col_occ.at[0].mean));  // no occupancy metric on these lines
+  const std::string md = pairedDifferencesMarkdown("A", diffs);
+  EXPECT_NE(md.find("| B | 2 | +1.25 ["), std::string::npos) << md;
+  EXPECT_EQ(pairedDifferencesJson("A", diffs)["rows"][0]["row"], "B");
+}
+
+}  // namespace
+}  // namespace occloop
