@@ -17,7 +17,6 @@
 #include "sim/openloop/log_samples.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/pipeline/run_info.hpp"
-#include "sim/openloop/sweep.hpp"
 
 namespace occloop::apps {
 namespace fs = std::filesystem;
@@ -73,11 +72,11 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   const LearnedWeights learned = learnCostWeights(examples, terms, initial, cfg.learning);
 
   // The planner config with the learned weights.
-  YAML::Node planner_yaml = YAML::Clone(parseYamlFile(planner_file));
+  YAML::Node planner_yaml = YAML::Clone(loadPlannerYaml(planner_file));
   YAML::Node params = planner_yaml["params"];
   std::string table = "| term | hand-set | learned |\n|---|---|---|\n";
   for (std::size_t t = 0; t < terms.size(); ++t) {
-    applyOverride(params, "costs." + terms[t] + ".weight", fmt::format("{:.6g}", learned.weights[t]), planner_file);
+    applyPlannerOverride(params, "costs." + terms[t] + ".weight", fmt::format("{:.6g}", learned.weights[t]), planner_file);
     table += fmt::format("| {} | {:g} | {:.4g} |\n", terms[t], initial[t], learned.weights[t]);
   }
   const fs::path learned_file = out / "planner_learned.yaml";
@@ -105,6 +104,7 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   if (rows.empty()) throw ConfigError(args.config + ": evaluation_rows names no row of " + experiment.string());
   exp.rows = rows;
   exp.report.compare.clear();
+  exp.sections.clear();  // captions of the full experiment's rows
   const auto summary = runOpenLoop(exp, dataroot, out / "openloop");
   const std::string md = "# Learned cost weights\n\n" + table + "\n" + summaryMarkdown(summary);
   writeFileAtomically(out / "summary.md", md);

@@ -8,12 +8,12 @@
 #include <fmt/ranges.h>
 
 #include <chrono>
-#include <set>
-#include <utility>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <utility>
 
 #include "apps/commands.hpp"
 #include "apps/dataset_args.hpp"
@@ -22,6 +22,7 @@
 #include "core/log/log.hpp"
 #include "planning/gru/gru_refiner.hpp"
 #include "planning/metrics/open_loop_metrics.hpp"
+#include "planning/planners/planner_config.hpp"
 #include "sim/openloop/log_samples.hpp"
 #include "sim/pipeline/run_info.hpp"
 
@@ -31,8 +32,12 @@ namespace fs = std::filesystem;
 namespace {
 
 struct TrainGruConfig {
-  LogInputs inputs;
+  LogInputs inputs;  // without `rows`: the pipeline of the one model, its keys flat beside the others
+  // One GRU per row, each on its own BEV stack, into <out>/<row>/ (the pipeline keys then stay unset).
+  std::vector<RowConfig> rows;
   std::string train_split = "synth_train", val_split = "synth_val";
+  // Occupancy indices per split (occupancy sources; empty: samples.occupancy_index for both).
+  std::string train_occupancy_index, val_occupancy_index;
   GruRefinerParams model;
   GruTrainerParams training;
   double selection_fraction = 0.1;  // of the training split's scenes, held out to choose the epoch
@@ -41,8 +46,11 @@ struct TrainGruConfig {
   template <class A>
   void visit(A& a) {
     inputs.visit(a);
+    a("rows", rows);
     a("train_split", train_split);
     a("val_split", val_split);
+    a("train_occupancy_index", train_occupancy_index);
+    a("val_occupancy_index", val_occupancy_index);
     a("selection_fraction", selection_fraction);
     a("model", model);
     a("training", training);
@@ -81,10 +89,10 @@ std::pair<SplitData, SplitData> partition(const SplitData& d, const std::set<std
   return out;
 }
 
-SplitData buildSplit(const TrainGruConfig& cfg, const nuscenes::Dataset& ds, const PlanningStack& stack,
-                     const std::string& split, int max_samples, const fs::path& dataroot) {
+SplitData buildSplit(const TrainGruConfig& cfg, const LogInputs& inputs, const nuscenes::Dataset& ds,
+                     const PlanningStack& stack, const std::string& split, int max_samples, const fs::path& dataroot) {
   SplitData out;
-  forEachSplitInput(ds, dataroot, cfg.inputs, stack, split, max_samples, SampleCut::First,
+  forEachSplitInput(ds, dataroot, inputs, stack, split, max_samples, SampleCut::First,
                     [&](const OpenLoopSample& s, const PlanningInput& input) {
                       const Plan plan = stack.plan(input);
                       out.samples.push_back(makeGruSample(input, plan.selected, s.gt_future, cfg.model));
@@ -155,8 +163,84 @@ std::vector<Trajectory> refinedTrajectories(GruTrainer& trainer, const SplitData
   return refined;
 }
 
+// What one trained model reports.
+struct TrainedModel {
+  std::string name;
+  int epoch = 0, samples = 0;
+  std::array<double, 3> l2_argmin{}, l2_gru{};
+};
+
+// The planner of `pipeline` with the GRU of `checkpoint` as its refiner: what a row names to use
+// the trained model (planner: <out>/planner.yaml).
+void writeRefinedPlanner(const PipelineConfig& pipeline, const fs::path& checkpoint, const fs::path& file) {
+  YAML::Node planner = YAML::Clone(loadPlannerYaml(pipeline.planner));
+  YAML::Node params = planner["params"];
+  applyPlannerOverride(params, "refiner.name", "gru", pipeline.planner);
+  applyPlannerOverride(params, "refiner.checkpoint", checkpoint.string(), pipeline.planner);
+  saveYamlFile(planner, file);
+}
+
+// Trains one GRU on `pipeline`'s BEV stack into `out`: epochs.jsonl, gru.pt (+ .yaml), planner.yaml
+// and summary.md.
+TrainedModel trainModel(const TrainGruConfig& cfg, const std::string& name, const PipelineConfig& pipeline,
+                        const nuscenes::Dataset& ds, const fs::path& dataroot, const std::set<std::string>& held_out,
+                        const fs::path& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  fs::create_directories(out);
+  LogInputs inputs = cfg.inputs;
+  inputs.pipeline = pipeline;
+  const PlanningStack stack(pipeline, LoopProvides{/*route_centreline=*/false});
+  LogInputs val_inputs = inputs;
+  if (!cfg.train_occupancy_index.empty()) inputs.samples.occupancy_index = cfg.train_occupancy_index;
+  if (!cfg.val_occupancy_index.empty()) val_inputs.samples.occupancy_index = cfg.val_occupancy_index;
+  if (!stack.readsOccupancy()) {  // loading volumes a box row never reads doubles its build time
+    inputs.samples.occupancy_index.clear();
+    val_inputs.samples.occupancy_index.clear();
+  }
+  const auto [train, select] =
+      partition(buildSplit(cfg, inputs, ds, stack, cfg.train_split, cfg.max_train_samples, dataroot), held_out);
+  const SplitData val = buildSplit(cfg, val_inputs, ds, stack, cfg.val_split, cfg.max_val_samples, dataroot);
+  if (train.samples.empty() || select.samples.empty() || val.samples.empty()) {
+    throw std::runtime_error(fmt::format("train-gru: {}: no samples to {} (selection scenes: {})", name,
+                                         train.samples.empty() ? "train on" : select.samples.empty() ? "select with" : "validate on",
+                                         fmt::join(held_out, ", ")));
+  }
+  std::cout << fmt::format("train-gru: {}: {} training, {} selection and {} validation samples ({:.0f} s to build)\n", name,
+                           train.samples.size(), select.samples.size(), val.samples.size(),
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  GruTrainer trainer(cfg.model, cfg.training);
+  const auto [best_epoch, best_loss] = trainEpochs(trainer, cfg, train, select, val, out);
+  trainer.restore(out / "gru.pt");  // the kept epoch's weights: the L2 below is gru.pt's
+  writeRefinedPlanner(pipeline, out / "gru.pt", out / "planner.yaml");
+  TrainedModel m{name, best_epoch, static_cast<int>(val.samples.size()), meanL2(val, val.selected),
+                 meanL2(val, refinedTrajectories(trainer, val))};
+  const std::string md = fmt::format(
+      "| trajectories (validation, {} samples) | L2 1s | L2 2s | L2 3s |\n|---|---|---|---|\n"
+      "| argmin (the planner) | {:.2f} | {:.2f} | {:.2f} |\n| GRU-refined | {:.2f} | {:.2f} | {:.2f} |\n\n"
+      "GRU-refined with gru.pt's weights: epoch {} of {}, the lowest loss (SmoothL1 to the expert, scaled metres: {:.4f}) "
+      "on {} selection samples from the {} scenes of {} held out of training; the validation split chose nothing "
+      "(its loss per epoch in epochs.jsonl). planner.yaml: the planner with this GRU as its refiner.\n",
+      m.samples, m.l2_argmin[0], m.l2_argmin[1], m.l2_argmin[2], m.l2_gru[0], m.l2_gru[1], m.l2_gru[2], best_epoch,
+      cfg.epochs, best_loss, select.samples.size(), held_out.size(), cfg.train_split);
+  writeFileAtomically(out / "summary.md", md);
+  std::cout << "\n" << md << "\n";
+  return m;
+}
+
+// The rows to train: the config's rows, or its flat pipeline as one unnamed model trained into
+// <out> itself. Throws ConfigError when a config gives both.
+std::vector<RowConfig> modelsOf(const TrainGruConfig& cfg, const std::string& config_file) {
+  if (cfg.rows.empty()) return {RowConfig{"", cfg.inputs.pipeline}};
+  if (emitYaml(toYaml(cfg.inputs.pipeline)) != emitYaml(toYaml(PipelineConfig{}))) {
+    throw ConfigError(config_file + ": give the pipeline (source, rasterizer, planner, ...) in `rows` or beside them, not both");
+  }
+  rowLabels(cfg.rows, config_file);  // distinct labels
+  return cfg.rows;
+}
+
 int runTrainGru(const TrainGruArgs& args) {
   const auto cfg = loadYamlFile<TrainGruConfig>(args.config);
+  const std::vector<RowConfig> models = modelsOf(cfg, args.config);
   const fs::path dataroot = resolveDataroot(args.dataset);
   const fs::path out = args.out;
   fs::create_directories(out);
@@ -164,36 +248,27 @@ int runTrainGru(const TrainGruArgs& args) {
   writeRunInfo(out, "train-gru");
   const auto t0 = std::chrono::steady_clock::now();
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
-  const PlanningStack stack(cfg.inputs.pipeline, LoopProvides{/*route_centreline=*/false});
   const std::set<std::string> held_out =
       selectionScenes(splitSceneNames(ds, dataroot, cfg.train_split), cfg.selection_fraction);
-  const auto [train, select] =
-      partition(buildSplit(cfg, ds, stack, cfg.train_split, cfg.max_train_samples, dataroot), held_out);
-  const SplitData val = buildSplit(cfg, ds, stack, cfg.val_split, cfg.max_val_samples, dataroot);
-  if (train.samples.empty() || select.samples.empty() || val.samples.empty()) {
-    throw std::runtime_error(fmt::format("train-gru: no samples to {} (selection scenes: {})",
-                                         train.samples.empty() ? "train on" : select.samples.empty() ? "select with" : "validate on",
-                                         fmt::join(held_out, ", ")));
+  std::cout << fmt::format("train-gru: {} scenes of {} held out to choose the epoch: {}\n", held_out.size(), cfg.train_split,
+                           fmt::join(held_out, ", "));
+  std::string table =
+      "| model | epoch kept | L2 1s argmin | L2 2s | L2 3s | L2 1s GRU-refined | L2 2s | L2 3s |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& row : models) {
+    const std::string label = row.name.empty() ? "model" : rowLabel(row);
+    const fs::path dir = row.name.empty() ? out : out / fileSafeName(label);
+    const TrainedModel m = trainModel(cfg, label, row.pipeline, ds, dataroot, held_out, dir);
+    table += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", label, m.epoch, m.l2_argmin[0],
+                         m.l2_argmin[1], m.l2_argmin[2], m.l2_gru[0], m.l2_gru[1], m.l2_gru[2]);
   }
-  std::cout << fmt::format("train-gru: {} training, {} selection ({} scenes held out of {}: {}) and {} validation samples ({:.0f} s to build)\n",
-                           train.samples.size(), select.samples.size(), held_out.size(), cfg.train_split,
-                           fmt::join(held_out, ", "), val.samples.size(),
-                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  GruTrainer trainer(cfg.model, cfg.training);
-  const auto [best_epoch, best_loss] = trainEpochs(trainer, cfg, train, select, val, out);
-  trainer.restore(out / "gru.pt");  // the kept epoch's weights: the L2 below is gru.pt's
-  const auto l2_argmin = meanL2(val, val.selected), l2_gru = meanL2(val, refinedTrajectories(trainer, val));
-  std::string md = fmt::format(
-      "| trajectories (validation, {} samples) | L2 1s | L2 2s | L2 3s |\n|---|---|---|---|\n"
-      "| argmin (the planner) | {:.2f} | {:.2f} | {:.2f} |\n| GRU-refined | {:.2f} | {:.2f} | {:.2f} |\n\n"
-      "GRU-refined with gru.pt's weights: epoch {} of {}, the lowest loss (SmoothL1 to the expert, scaled metres: {:.4f}) "
-      "on {} selection samples from the {} scenes of {} held out of training; the validation split chose nothing "
-      "(its loss per epoch in epochs.jsonl).\n",
-      val.samples.size(), l2_argmin[0], l2_argmin[1], l2_argmin[2], l2_gru[0], l2_gru[1], l2_gru[2], best_epoch, cfg.epochs,
-      best_loss, select.samples.size(), held_out.size(), cfg.train_split);
-  writeFileAtomically(out / "summary.md", md);
-  std::cout << "\n" << md;
-  std::cout << fmt::format("\ntrain-gru: {:.0f} s in all; written: {}/{{epochs.jsonl, gru.pt, summary.md, config.resolved.yaml}}\n",
+  if (!models.front().name.empty()) {
+    const std::string md = "# GRU refiners, one per representation\n\n" + table +
+                           "\nL2 (stp3 convention) on the validation split; each model's epoch chosen on the held-out "
+                           "training scenes; <row>/planner.yaml is the planner with that GRU.\n";
+    writeFileAtomically(out / "summary.md", md);
+    std::cout << md;
+  }
+  std::cout << fmt::format("\ntrain-gru: {:.0f} s in all; written: {}/\n",
                            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), out.string());
   return 0;
 }

@@ -33,6 +33,7 @@ occloop_test(occloop_perception_tests
     perception/map_raster_test.cpp
     perception/noisy_source_test.cpp
     perception/volume_tensor_test.cpp
+    perception/segmentation_source_test.cpp
   LINK occloop_perception occloop_occnet
 )
 

@@ -6,7 +6,7 @@ rows:
   - {name: "Bbox GT", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_closedloop.yaml}
   - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full,
      planner: configs/planners/stp3_closedloop.yaml}
-  - {name: "Segmentation GT", source: gt_segmentation, rasterizer: segmentation,
+  - {name: "Segmentation GT", source: gt_segmentation_occupancy, rasterizer: segmentation,
      planner: configs/planners/stp3_closedloop.yaml}
   - {name: "PDM-Closed-like (occupancy)", source: gt_occupancy, rasterizer: occupancy, classes: full,
      planner: configs/planners/pdm_closed.yaml}

@@ -8,11 +8,32 @@ samples:
   occupancy_index: occupancy/openocc_v1/occ_gt_val.json
 bootstrap: 1000
 seed: 0
+sections:
+  - {first_row: "Bbox GT, GRU-refined", caption: "**The whole ST-P3 planner** (sampling, costs, GRU refinement; one GRU trained per representation on its own BEV stack):"}
+  - {first_row: "Bbox GT", caption: "**The same planner's argmin** (no refinement):"}
+  - {first_row: "Bbox GT, ompl_curves", caption: "**Baselines** (other planners on boxes; ST-P3's own segmentation labels, drawn from the boxes):"}
+  - {first_row: "Bbox GT - noisy GT (detector: drop 20%, 0.5 m, 1 FP)", caption: "**Noisy GT** (each representation's sensitivity to perception errors, argmin):"}
+  - {first_row: "Bbox pred (file)", caption: "**Predictions** (any model's outputs from files; OccNet):"}
 rows:
+  # The whole ST-P3 planner (sampling, costs, GRU refinement), its GRU trained per representation.
+  - {name: "Bbox GT, GRU-refined", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_gru.yaml}
+  - {name: "Occupancy GT, GRU-refined", source: gt_occupancy, rasterizer: occupancy, classes: vehicle_pedestrian,
+     planner: configs/planners/stp3_gru_occupancy.yaml}
+  - {name: "Occupancy GT (full), GRU-refined", source: gt_occupancy, rasterizer: occupancy, classes: full,
+     planner: configs/planners/stp3_gru_occupancy_full.yaml}
+  - {name: "Segmentation GT, GRU-refined", source: gt_segmentation_occupancy, rasterizer: segmentation,
+     planner: configs/planners/stp3_gru_segmentation.yaml}
+  # The same planner's argmin (no refinement).
   - {name: "Bbox GT", source: gt_boxes, rasterizer: boxes}
   - {name: "Occupancy GT", source: gt_occupancy, rasterizer: occupancy, classes: vehicle_pedestrian}
   - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full}
-  - {name: "Segmentation GT", source: gt_segmentation, rasterizer: segmentation}
+  - {name: "Segmentation GT", source: gt_segmentation_occupancy, rasterizer: segmentation}
+  # Baselines: other planners on boxes, and ST-P3's own segmentation labels (drawn from the boxes,
+  # so equal to Bbox GT: out of the main comparison).
+  - {name: "Bbox GT, ompl_curves", source: gt_boxes, rasterizer: boxes, planner: configs/planners/ompl_curves.yaml}
+  - {name: "Constant velocity", source: gt_boxes, rasterizer: boxes, planner: configs/planners/constant_velocity.yaml}
+  - {name: "Stop", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stop.yaml}
+  - {name: "Segmentation GT (from boxes, ST-P3's labels)", source: gt_segmentation, rasterizer: segmentation}
   # Noisy GT: each representation's sensitivity to perception errors without a trained model.
   - {name: "Bbox GT", source: gt_boxes, rasterizer: boxes,
      noise: {name: "detector: drop 20%, 0.5 m, 1 FP", drop: 0.2, position_sigma_m: 0.5, yaw_sigma_rad: 0.05, false_positives: 1}}
@@ -20,11 +41,7 @@ rows:
      noise: {erode: 1}}
   - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full, noise: {erode: 1}}
   - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full, noise: {dilate: 1}}
-  - {name: "Segmentation GT", source: gt_segmentation, rasterizer: segmentation, noise: {erode: 1}}
-  - {name: "Bbox GT, GRU-refined", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_gru.yaml}
-  - {name: "Bbox GT, ompl_curves", source: gt_boxes, rasterizer: boxes, planner: configs/planners/ompl_curves.yaml}
-  - {name: "Constant velocity", source: gt_boxes, rasterizer: boxes, planner: configs/planners/constant_velocity.yaml}
-  - {name: "Stop", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stop.yaml}
+  - {name: "Segmentation GT", source: gt_segmentation_occupancy, rasterizer: segmentation, noise: {erode: 1}}
   # Predictions: any model's outputs from files (see README, "Open-loop evaluation"), and OccNet.
   - {name: "Bbox pred (file)", source: pred_boxes, rasterizer: boxes,
      source_options: {path: predictions/detections.json, score_threshold: 0.3}}

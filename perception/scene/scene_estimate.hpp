@@ -14,6 +14,10 @@
 
 namespace occloop {
 
+// The height band above the road (ego frame, m) in which occupancy counts as an obstacle for the
+// ego when squeezed to BEV: the occupancy rasterizer's default and gt_segmentation_occupancy's.
+inline constexpr double kBevObstacleZMin = 0.1, kBevObstacleZMax = 2.0;
+
 // BEV rasters on one grid. `obstacle` holds one layer per future step t = k * dt (k = 0..steps-1),
 // values in [0, 1] (probabilities or 0/1); `drivable` and `lane_divider` are single layers.
 // Cell (i, j) of a layer is at index j * nx + i (BevGridSpec::flatIndex).

@@ -3,6 +3,7 @@
 #include "perception/sources/prediction_sources.hpp"
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 
 namespace occloop {
@@ -92,6 +93,58 @@ class GtSegmentation : public PerceptionSource {
   }
 };
 
+// BEV segmentation from the exact occupancy: every vehicle and pedestrian voxel (loads and booms
+// included, so what sticks out of a box is segmented too) whose centre lies in the ego's height
+// band, projected to the BEV grid and moved by its flow at each future step, plus the map.
+class GtSegmentationFromOccupancy : public PerceptionSource {
+ public:
+  std::string name() const override { return "gt_segmentation_occupancy"; }
+  bool readsOccupancy() const override { return true; }
+  SceneEstimate estimate(const Observation& o) const override {
+    if (!o.gt_occupancy) {
+      throw std::invalid_argument("gt_segmentation_occupancy: sample " + o.sample_token + " has no ground-truth occupancy");
+    }
+    const OccupancyVolume& v = *o.gt_occupancy;
+    BevSegmentation seg;
+    const BevGridSpec& g = seg.grid;
+    const auto cells = static_cast<std::size_t>(g.numCells());
+    seg.obstacle.assign(cells * seg.steps, 0.f);
+    const VoxelGridSpec& spec = v.spec();
+    const Eigen::Matrix3d R = o.ego_from_occupancy.rotationMatrix();
+    std::array<bool, 256> wanted{};
+    for (int l = 0; l < numLabels(v.scheme()); ++l) wanted[l] = isVehicleOrPedestrian(static_cast<std::uint8_t>(l), v.scheme());
+    const auto& labels = v.labels();
+    for (int z = 0; z < spec.dims.z(); ++z) {
+      for (int y = 0; y < spec.dims.y(); ++y) {
+        for (int x = 0; x < spec.dims.x(); ++x) {
+          const std::int64_t flat = spec.flatIndex(x, y, z);
+          if (!wanted[labels[flat]]) continue;
+          const Eigen::Vector3d p = o.ego_from_occupancy * spec.centerOf({x, y, z});
+          if (p.z() < kBevObstacleZMin || p.z() > kBevObstacleZMax) continue;
+          const Eigen::Vector2d f = v.hasFlow() ? (R.topLeftCorner<2, 2>() * v.flow()[flat].cast<double>()).eval()
+                                                : Eigen::Vector2d::Zero();
+          for (int k = 0; k < seg.steps; ++k) {
+            if (const auto c = g.cellOf(p.head<2>() + f * (k * seg.dt))) seg.obstacle[k * cells + g.flatIndex(c->x(), c->y())] = 1.f;
+          }
+        }
+      }
+    }
+    if (o.map) {
+      seg.drivable = o.map->drivable;
+      seg.lane_divider = o.map->lane_divider;
+    }
+    SceneEstimate s;
+    s.segmentation = std::move(seg);
+    return s;
+  }
+
+ private:
+  static bool isVehicleOrPedestrian(std::uint8_t label, ClassScheme scheme) {
+    const std::optional<std::uint8_t> l = scheme == ClassScheme::OpenOcc ? std::optional<std::uint8_t>(label) : occ3dToOpenOcc(label);
+    return l && *l <= openocc::kPedestrian;
+  }
+};
+
 }  // namespace
 
 Registry<PerceptionSourceFactory>& perceptionSourceRegistry() {
@@ -104,6 +157,7 @@ void registerBuiltinPerceptionSources() {
   r.add("gt_boxes", [](const SourceOptions&) { return std::make_unique<GtBoxes>(); });
   r.add("gt_occupancy", [](const SourceOptions&) { return std::make_unique<GtOccupancy>(); });
   r.add("gt_segmentation", [](const SourceOptions&) { return std::make_unique<GtSegmentation>(); });
+  r.add("gt_segmentation_occupancy", [](const SourceOptions&) { return std::make_unique<GtSegmentationFromOccupancy>(); });
   r.add("pred_boxes", [](const SourceOptions& o) { return makePredictedBoxesSource(o); });
   r.add("pred_occupancy", [](const SourceOptions& o) { return makePredictedOccupancySource(o); });
 }

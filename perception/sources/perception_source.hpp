@@ -3,7 +3,9 @@
 // source reads the same Observation in the open loop (logs) and the closed loop (simulation):
 //   gt_boxes         the annotated boxes
 //   gt_occupancy     the ground-truth (exact or annotated) occupancy volume
-//   gt_segmentation  BEV segmentation rasterized from the boxes and the map
+//   gt_segmentation  BEV segmentation rasterized from the boxes and the map (ST-P3's labels)
+//   gt_segmentation_occupancy  BEV segmentation of the exact occupancy's vehicle and pedestrian
+//                    voxels in the ego's height band, moved by flow (loads included), and the map
 //   pred_boxes       any model's 3-D detections from a nuScenes detection results JSON
 //                    ({"results": {sample_token: [{translation, size (w, l, h), rotation, velocity,
 //                    detection_name, detection_score}]}}, global frame), above a score threshold

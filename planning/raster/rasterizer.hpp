@@ -28,8 +28,8 @@ struct RasterizerParams {
   // boxes: "vehicle_pedestrian" (ST-P3), "vehicle" (UniAD) or "all"; occupancy:
   // "vehicle_pedestrian" (the paper's main row) or "full" (foreground + manmade + vegetation).
   std::string classes = "vehicle_pedestrian";
-  double z_min = 0.1;  // occupancy height band above the road, ego frame (m)
-  double z_max = 2.0;
+  double z_min = kBevObstacleZMin;  // occupancy height band above the road, ego frame (m)
+  double z_max = kBevObstacleZMax;
   template <class A>
   void visit(A& a) {
     a("steps", steps);

@@ -13,6 +13,7 @@
 #include "core/formats/json_io.hpp"
 #include "core/log/log.hpp"
 #include "core/math/hash.hpp"
+#include "planning/planners/planner_config.hpp"
 #include "sim/closedloop/episode_plots.hpp"
 #include "sim/pipeline/results_log.hpp"
 #include "sim/pipeline/run_info.hpp"
@@ -86,7 +87,7 @@ nlohmann::json episodeLine(const std::string& row, const LoadedScenario& sc, con
 std::string rowFingerprint(const RowConfig& row, const ClosedLoopExperimentConfig& cfg, const std::string& scoring_text) {
   std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.params)) + "\n" + scoring_text + "\n" +
                      std::to_string(kEvaluationVersion) + "\n";
-  if (fs::exists(row.pipeline.planner)) text += readFileText(row.pipeline.planner);
+  text += plannerFingerprintText(row.pipeline.planner);
   return fmt::format("{:016x}", fnv1a64(text));
 }
 

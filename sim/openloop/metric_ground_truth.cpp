@@ -14,8 +14,8 @@ RasterizerParams metricRaster(int steps, const std::string& classes) {
   p.steps = steps;
   p.dt = 0.5;
   p.classes = classes;
-  p.z_min = 0.1;
-  p.z_max = 2.0;
+  p.z_min = kBevObstacleZMin;
+  p.z_max = kBevObstacleZMax;
   return p;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 
 #include "core/config/yaml_config.hpp"
@@ -9,6 +10,7 @@
 #include "core/formats/json_io.hpp"
 #include "core/log/log.hpp"
 #include "core/math/hash.hpp"
+#include "planning/planners/planner_config.hpp"
 #include "planning/viz/plan_render.hpp"
 #include "sim/openloop/metric_ground_truth.hpp"
 #include "sim/openloop/openloop_export.hpp"
@@ -107,7 +109,7 @@ std::string rowFingerprint(const OpenLoopConfig& cfg, const RowConfig& row, cons
   std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.samples)) + "\n" + cfg.version + "\n" +
                      std::to_string(kEvaluationVersion) + "\n" + dataset + "\n" + cfg.metric_classes + "\n";
   const PipelineConfig& p = row.pipeline;
-  if (fs::exists(p.planner)) text += readFileText(p.planner);
+  text += plannerFingerprintText(p.planner);
   // A predictions file rewritten in place gives other results.
   if (!p.source_options.path.empty() && fs::is_regular_file(p.source_options.path)) {
     text += fmt::format("\n{} {}", fs::file_size(p.source_options.path),
@@ -115,6 +117,23 @@ std::string rowFingerprint(const OpenLoopConfig& cfg, const RowConfig& row, cons
   }
   return fmt::format("{:016x}", fnv1a64(text));
 }
+
+namespace {
+
+// The captions of the config's sections by the label of their first row; a section naming no
+// row is a ConfigError.
+std::map<std::string, std::string> sectionCaptions(const OpenLoopConfig& cfg, const std::vector<std::string>& labels) {
+  std::map<std::string, std::string> captions;
+  for (const auto& s : cfg.sections) {
+    if (std::find(labels.begin(), labels.end(), s.first_row) == labels.end()) {
+      throw ConfigError(fmt::format("open-loop config: section '{}' starts at '{}', which is no row's label", s.caption, s.first_row));
+    }
+    captions[s.first_row] = s.caption;
+  }
+  return captions;
+}
+
+}  // namespace
 
 std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs::path& dataroot, const fs::path& out) {
   if (cfg.rows.empty()) throw ConfigError("open-loop config: no rows");
@@ -127,6 +146,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   const SampleBuilder builder(ds, sp);
   const std::vector<nuscenes::Token> tokens = cutTokens(builder.tokens(), cfg.max_samples, SampleCut::First);
   Rows rows = buildRows(cfg);
+  const std::map<std::string, std::string> captions = sectionCaptions(cfg, rows.labels);  // before the long part
   ResultsLog results = openResults(cfg, rows, dataroot, out);
 
   Progress progress("openloop", static_cast<std::int64_t>(tokens.size()));
@@ -154,7 +174,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     writeJsonFile(out / "paired_differences.json", pairedDifferencesJson(reference->name, diffs), 1);
     paired = pairedDifferencesMarkdown(reference->name, diffs);
   }
-  writeFileAtomically(out / "summary.md", summaryMarkdown(summary) + paired);
+  writeFileAtomically(out / "summary.md", summaryMarkdown(summary, captions) + paired);
   writeOpenLoopReport(out / "report", cfg.report, summary, rows.labels, results.lines(), wanted,
                       [&](const std::string& sample, std::size_t r, bool collides) {
                         return snapshotPanel(builder, rows, sample, r, collides);

@@ -15,6 +15,17 @@
 
 namespace occloop {
 
+// A caption for the rows of the summary's main table from `first_row` (a row label) on.
+struct TableSection {
+  std::string first_row;
+  std::string caption;
+  template <class A>
+  void visit(A& a) {
+    a.required("first_row", first_row);
+    a.required("caption", caption);
+  }
+};
+
 struct OpenLoopConfig {
   std::string version = "v1.0-synth";
   std::string split = "synth_val";  // a list of <dataroot>/splits.yaml, or "all"
@@ -27,6 +38,7 @@ struct OpenLoopConfig {
   OpenLoopReportConfig report;
   // The box metric's GT obstacles: vehicle + pedestrian boxes (ST-P3) or vehicles only.
   std::string metric_classes = "vehicle_pedestrian";
+  std::vector<TableSection> sections;  // the main table split into captioned parts (none: one table)
   template <class A>
   void visit(A& a) {
     a.oneOf("metric_classes", metric_classes, {"vehicle_pedestrian", "vehicle"});
@@ -39,6 +51,7 @@ struct OpenLoopConfig {
     a("export_dir", export_dir);
     a("bootstrap", bootstrap);
     a("seed", seed);
+    a("sections", sections);
   }
 };
 
@@ -51,9 +64,10 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& config, const 
 // with other content has other results.
 std::string datasetIdentity(const std::filesystem::path& dataroot, const std::string& version);
 
-// What a row's results depend on: the row, the planner file's content, the sample parameters, the
-// metric's classes, the dataset and the evaluation version (and a predictions file's size and
-// time). Lines of results.jsonl with another fingerprint are recomputed.
+// What a row's results depend on: the row, the planner file (resolved, and its refiner checkpoint's
+// size and time), the sample parameters, the metric's classes, the dataset and the evaluation
+// version (and a predictions file's size and time). Lines of results.jsonl with another
+// fingerprint are recomputed.
 std::string rowFingerprint(const OpenLoopConfig& config, const RowConfig& row, const std::string& dataset);
 
 }  // namespace occloop

@@ -58,11 +58,17 @@ std::string interval(const IntervalEstimate& e, double scale) {
   return fmt::format("| {:.2f} [{:.2f}, {:.2f}] ", scale * e.mean, scale * e.ci[0], scale * e.ci[1]);
 }
 
-std::string mainTable(const std::vector<Row>& rows) {
-  std::string md =
+std::string mainTable(const std::vector<Row>& rows, const std::map<std::string, std::string>& captions = {}) {
+  const std::string header =
       "| row | samples | L2 1s | L2 2s | L2 3s | Col 1s % | Col 2s % | Col 3s % | Col-occ 1s % | Col-occ 2s % | Col-occ 3s % |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string md;
   for (const auto& r : rows) {
+    if (const auto c = captions.find(r.name); c != captions.end()) {
+      md += (md.empty() ? "" : "\n") + c->second + "\n\n" + header;
+    } else if (md.empty()) {
+      md = header;
+    }
     if (r.samples == 0) {
       md += fmt::format("| {} | missing: {} |||||||||\n", r.name, r.missing);
       continue;
@@ -276,6 +282,10 @@ nlohmann::ordered_json pairedDifferencesJson(const std::string& reference, const
 
 std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows) {
   return mainTable(rows) + conventionsTable(rows) + invisibleTable(rows) + kLegend;
+}
+
+std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows, const std::map<std::string, std::string>& captions) {
+  return mainTable(rows, captions) + conventionsTable(rows) + invisibleTable(rows) + kLegend;
 }
 
 }  // namespace occloop

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -67,5 +68,8 @@ nlohmann::ordered_json pairedDifferencesJson(const std::string& reference, const
 // summary.json: a list of rows with every metric, interval and the reason of missing rows.
 nlohmann::ordered_json summaryJson(const std::vector<OpenLoopSummaryRow>& rows);
 std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows);
+// The same with the main table split into parts: a row whose label is a key of `captions` starts
+// a new part under that caption.
+std::string summaryMarkdown(const std::vector<OpenLoopSummaryRow>& rows, const std::map<std::string, std::string>& captions);
 
 }  // namespace occloop

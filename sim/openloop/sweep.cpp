@@ -28,57 +28,9 @@ std::string slugOf(const std::string& s) {
   return out.empty() ? "variant" : out;
 }
 
-std::vector<std::string> splitDots(const std::string& key) {
-  std::vector<std::string> parts;
-  std::string cur;
-  for (char c : key) {
-    if (c == '.') {
-      parts.push_back(cur);
-      cur.clear();
-    } else {
-      cur.push_back(c);
-    }
-  }
-  parts.push_back(cur);
-  return parts;
-}
 
 }  // namespace
 
-void applyOverride(YAML::Node& params, const std::string& key, const std::string& value, const std::string& source) {
-  // yaml-cpp's Node assignment writes through to the node assigned to; reset() rebinds instead.
-  const std::vector<std::string> parts = splitDots(key);
-  YAML::Node node;
-  node.reset(params);
-  std::size_t i = 0;
-  if (parts.size() >= 3 && parts[0] == "costs") {
-    // costs.<term>.<field...>: the list entry whose name is <term>.
-    YAML::Node costs = params["costs"];
-    YAML::Node found;
-    bool have = false;
-    if (costs && costs.IsSequence()) {
-      for (std::size_t k = 0; k < costs.size(); ++k) {
-        YAML::Node entry = costs[k];
-        if (entry["name"] && entry["name"].as<std::string>() == parts[1]) {
-          found.reset(entry);
-          have = true;
-        }
-      }
-    }
-    if (!have) throw ConfigError(source + ": sweep key '" + key + "': the planner has no cost term '" + parts[1] + "'");
-    node.reset(found);
-    i = 2;
-  }
-  for (; i + 1 < parts.size(); ++i) {
-    if (!node.IsMap() && node.IsDefined() && !node.IsNull()) {
-      throw ConfigError(source + ": sweep key '" + key + "': '" + parts[i - 1] + "' is not a mapping");
-    }
-    if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
-    YAML::Node next = node[parts[i]];
-    node.reset(next);
-  }
-  node[parts.back()] = YAML::Load(value);
-}
 
 std::vector<SweepVariant> prepareSweep(const SweepConfig& cfg, const fs::path& config_dir, const fs::path& out) {
   fs::path experiment_path = cfg.experiment;
@@ -143,10 +95,10 @@ std::vector<SweepVariant> prepareSweep(const SweepConfig& cfg, const fs::path& c
     for (const auto& row : rows) {
       fs::path planner_path = row.pipeline.planner;
       if (!planner_path.is_absolute() && !fs::exists(planner_path)) planner_path = config_dir / planner_path;
-      YAML::Node planner = YAML::Clone(parseYamlFile(planner_path));
+      YAML::Node planner = YAML::Clone(loadPlannerYaml(planner_path));
       if (!planner["params"]) planner["params"] = YAML::Node(YAML::NodeType::Map);
       YAML::Node params = planner["params"];
-      for (const auto& [key, value] : v.set) applyOverride(params, key, value, planner_path.string());
+      for (const auto& [key, value] : v.set) applyPlannerOverride(params, key, value, planner_path.string());
       const fs::path file = v.dir / ("planner_" + slugOf(rowLabel(row)) + ".yaml");
       saveYamlFile(planner, file);
       makePlanner(loadPlannerConfig(file));  // fails here, naming the file, if an override broke the schema
@@ -154,6 +106,7 @@ std::vector<SweepVariant> prepareSweep(const SweepConfig& cfg, const fs::path& c
       r.pipeline.planner = fs::absolute(file).string();
       exp.rows.push_back(r);
     }
+    exp.sections.clear();  // captions of the full experiment's rows; a variant holds a few of them
     v.experiment_file = v.dir / "experiment.yaml";
     saveYamlFile(toYaml(exp), v.experiment_file);
   }

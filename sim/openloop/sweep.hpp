@@ -11,9 +11,8 @@
 //   list:                                          # ...and these variants
 //     - {name: "safety x2", set: {costs.safety.weight: 2.0}}
 //
-// A key is a dotted path into the planner's `params` (e.g. `refiner.name`, `sampler.stp3.seed`);
-// `costs.<term>.<field>` addresses the cost term of that name (`weight`, `clamp`, `params.<p>`).
-// Values are YAML scalars. Every variant's resolved planner and experiment files are written
+// A key is a dotted path into the planner's `params` (applyPlannerOverride: e.g. `refiner.name`,
+// `sampler.stp3.seed`, `costs.<term>.<field>`). Values are YAML scalars. Every variant's resolved planner and experiment files are written
 // beside its results, so each row of the table can be rerun on its own.
 
 #include <yaml-cpp/yaml.h>
@@ -67,8 +66,5 @@ std::vector<SweepVariant> prepareSweep(const SweepConfig& config, const std::fil
 // Reads every variant's summary.json and writes <out>/sweep.md, sweep.json and sweep.png
 // (occupancy-based collision at 3 s against L2 at 3 s, a point per variant and row).
 std::string summarizeSweep(const std::vector<SweepVariant>& variants, const std::filesystem::path& out);
-
-// A planner config's `params` with one dotted-path override applied (see above).
-void applyOverride(YAML::Node& params, const std::string& key, const std::string& value, const std::string& source);
 
 }  // namespace occloop

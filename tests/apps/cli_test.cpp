@@ -194,6 +194,31 @@ TEST(Cli, TrainGruLowersTheLossAndSelectsOnHeldOutTrainingScenes) {
   EXPECT_NE(summary.find("| GRU-refined |"), std::string::npos);
   const auto best = std::min_element(selection.begin(), selection.end()) - selection.begin();
   EXPECT_NE(summary.find(fmt::format("epoch {} of 4", best)), std::string::npos) << summary;
+
+  // One GRU per row, each with a planner file that names it.
+  {
+    std::ofstream cfg(dir / "rows.yaml");
+    cfg << "train_split: synth_train\nval_split: synth_val\nsamples: {past: 0, future: 6}\nepochs: 1\nselection_fraction: 0.5\n"
+        << "rows:\n  - {name: \"Bbox GT\", source: gt_boxes, rasterizer: boxes, planner: " << root << "/configs/planners/stp3.yaml}\n"
+        << "  - {name: \"Seg\", source: gt_segmentation, rasterizer: segmentation, planner: " << root << "/configs/planners/stp3.yaml}\n";
+  }
+  const std::string common = " --synth-config " + (dir / "tiny3.yaml").string() + " --cache " + (dir / "cache").string();
+  const CliRun rows = occloop("train-gru --config " + (dir / "rows.yaml").string() + common + " --out " + (dir / "rows").string());
+  ASSERT_EQ(rows.code, 0) << rows.out;
+  for (const char* model : {"Bbox_GT", "Seg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "rows" / model / "gru.pt")) << model;
+    const std::string planner = testing::readText(dir / "rows" / model / "planner.yaml");
+    EXPECT_NE(planner.find((dir / "rows" / model / "gru.pt").string()), std::string::npos) << planner;
+    EXPECT_NE(planner.find("name: gru"), std::string::npos) << planner;
+  }
+  const std::string table = testing::readText(dir / "rows" / "summary.md");
+  EXPECT_NE(table.find("| Bbox GT | "), std::string::npos) << table;
+  EXPECT_NE(table.find("| Seg | "), std::string::npos) << table;
+  // The pipeline in rows or flat, not both.
+  std::ofstream(dir / "both.yaml") << "source: gt_occupancy\nrows:\n  - {name: A, source: gt_boxes}\n";
+  const CliRun both = occloop("train-gru --config " + (dir / "both.yaml").string() + common + " --out " + (dir / "both").string());
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.out.find("not both"), std::string::npos) << both.out;
 }
 
 // learn-weights on the tiny set: a loadable planner config with the learned weights, and the open

@@ -47,5 +47,28 @@ TEST(PlannerConfigs, ErrorsNameFileLineAndKey) {
                             "unknown key 'sampler.stp3.num_sample'");
 }
 
+// A variant file: the base's params with the `set` keys changed, and errors naming the variant.
+TEST(PlannerConfigs, BaseFileWithOverrides) {
+  testing::TempDir dir;
+  testing::writeText(dir / "base.yaml", "planner: sampling\nparams:\n  costs:\n    - {name: safety, weight: 1.0}\n"
+                                        "  refiner: {name: none}\n");
+  testing::writeText(dir / "variant.yaml", "base: base.yaml\nset: {costs.safety.weight: 2.5, refiner.name: ceres}\n");
+  const PlannerConfig c = loadPlannerConfig(dir / "variant.yaml");
+  EXPECT_EQ(c.planner, "sampling");
+  EXPECT_DOUBLE_EQ(c.params["costs"][0]["weight"].as<double>(), 2.5);
+  EXPECT_EQ(c.params["refiner"]["name"].as<std::string>(), "ceres");
+  EXPECT_DOUBLE_EQ(loadPlannerConfig(dir / "base.yaml").params["costs"][0]["weight"].as<double>(), 1.0);  // untouched
+  testing::writeText(dir / "chain.yaml", "base: variant.yaml\nset: {costs.safety.weight: 3}\n");
+  EXPECT_DOUBLE_EQ(loadPlannerConfig(dir / "chain.yaml").params["costs"][0]["weight"].as<double>(), 3.0);
+  testing::writeText(dir / "extra.yaml", "base: base.yaml\nparams: {}\n");
+  OCCLOOP_EXPECT_THROW_WITH(loadPlannerConfig(dir / "extra.yaml"), ConfigError, "extra.yaml:2:", "unknown key 'params'");
+  testing::writeText(dir / "term.yaml", "base: base.yaml\nset: {costs.comfort.weight: 1}\n");
+  OCCLOOP_EXPECT_THROW_WITH(loadPlannerConfig(dir / "term.yaml"), ConfigError, "term.yaml", "no cost term 'comfort'");
+  testing::writeText(dir / "loop.yaml", "base: loop.yaml\n");
+  OCCLOOP_EXPECT_THROW_WITH(loadPlannerConfig(dir / "loop.yaml"), ConfigError, "nest too deep");
+  testing::writeText(dir / "gone.yaml", "base: nothing.yaml\n");
+  OCCLOOP_EXPECT_THROW_WITH(loadPlannerConfig(dir / "gone.yaml"), ConfigError, "nothing.yaml");
+}
+
 }  // namespace
 }  // namespace occloop

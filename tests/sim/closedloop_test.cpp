@@ -208,7 +208,8 @@ TEST(ClosedLoopContract, EverySourceRunsOrIsForLogsOnly) {
   const std::map<std::string, std::pair<std::string, std::string>> representation = {
       {"gt_boxes", {"boxes", "vehicle_pedestrian"}},
       {"gt_occupancy", {"occupancy", "full"}},
-      {"gt_segmentation", {"segmentation", "vehicle_pedestrian"}}};
+      {"gt_segmentation", {"segmentation", "vehicle_pedestrian"}},
+      {"gt_segmentation_occupancy", {"segmentation", "vehicle_pedestrian"}}};
   const std::set<std::string> logs_only = {"pred_boxes", "pred_occupancy"};
   for (const auto& name : perceptionSourceNames()) {
     if (logs_only.count(name)) continue;

@@ -4,6 +4,7 @@
 
 #include "core/config/yaml_config.hpp"
 #include "perception/occnet/occnet_source.hpp"
+#include "planning/planners/planner_config.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -18,10 +19,10 @@ params:
   normalization: {strategy: none}
 )");
   YAML::Node params = planner["params"];
-  applyOverride(params, "costs.progress.weight", "0.25", "p.yaml");
-  applyOverride(params, "costs.safety.params.margin_m", "2.0", "p.yaml");
-  applyOverride(params, "normalization.strategy", "max", "p.yaml");
-  applyOverride(params, "refiner.name", "ceres", "p.yaml");  // a new key
+  applyPlannerOverride(params, "costs.progress.weight", "0.25", "p.yaml");
+  applyPlannerOverride(params, "costs.safety.params.margin_m", "2.0", "p.yaml");
+  applyPlannerOverride(params, "normalization.strategy", "max", "p.yaml");
+  applyPlannerOverride(params, "refiner.name", "ceres", "p.yaml");  // a new key
   EXPECT_DOUBLE_EQ(planner["params"]["costs"][1]["weight"].as<double>(), 0.25);
   EXPECT_DOUBLE_EQ(planner["params"]["costs"][0]["weight"].as<double>(), 1.0);  // the others untouched
   EXPECT_DOUBLE_EQ(planner["params"]["costs"][0]["params"]["margin_m"].as<double>(), 2.0);
@@ -29,7 +30,7 @@ params:
   EXPECT_EQ(planner["params"]["refiner"]["name"].as<std::string>(), "ceres");
   EXPECT_EQ(planner["params"]["costs"].size(), 2u);
   try {
-    applyOverride(params, "costs.headway.weight", "1", "p.yaml");
+    applyPlannerOverride(params, "costs.headway.weight", "1", "p.yaml");
     FAIL() << "no such cost term";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("headway"), std::string::npos);
