@@ -179,7 +179,7 @@ TEST(Cli, TrainGruLowersTheLossAndSelectsOnHeldOutTrainingScenes) {
   const CliRun r = occloop("train-gru --config " + (dir / "train.yaml").string() + " --synth-config " +
                            (dir / "tiny3.yaml").string() + " --cache " + (dir / "cache").string() + " --out " + (dir / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("1 scenes held out of synth_train"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 scenes of synth_train held out"), std::string::npos) << r.out;
   std::vector<double> val, selection;
   std::ifstream epochs(dir / "out" / "epochs.jsonl");
   for (std::string line; std::getline(epochs, line);) {

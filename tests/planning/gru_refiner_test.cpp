@@ -106,21 +106,25 @@ namespace occloop {
 namespace {
 
 // The shipped GRU planner config plans once its checkpoint exists.
-TEST(GruRefiner, TheShippedGruPlannerConfigPlansWithACheckpoint) {
+// Every shipped GRU planner (one per representation) plans once a checkpoint is there.
+TEST(GruRefiner, TheShippedGruPlannerConfigsPlanWithACheckpoint) {
   testing::TempDir dir;
   GruRefinerNet net(GruRefinerParams{});
   saveGruCheckpoint(net, dir / "gru.pt");
   registerGruRefiner();
-  const auto file = testing::projectRoot() / "configs" / "planners" / "stp3_gru.yaml";
-  YAML::Node node = YAML::Clone(parseYamlFile(file));
-  node["params"]["refiner"]["checkpoint"] = (dir / "gru.pt").string();
-  const auto planner = makePlanner(plannerConfigFromYaml(node, file.string()));
-  PlanningInput in;
-  in.ego.speed = 5;
-  in.bev = makeRasterizer("boxes")->rasterize(SceneEstimate{}, BevGridSpec::stp3());
-  const Plan plan = planner->plan(in);
-  EXPECT_EQ(plan.trajectory.size(), 6u);
-  EXPECT_TRUE(plan.trajectory.allFinite());
+  for (const char* name : {"stp3_gru.yaml", "stp3_gru_occupancy.yaml", "stp3_gru_occupancy_full.yaml", "stp3_gru_segmentation.yaml"}) {
+    const auto file = testing::projectRoot() / "configs" / "planners" / name;
+    YAML::Node node = YAML::Clone(loadPlannerYaml(file));
+    EXPECT_EQ(node["params"]["refiner"]["name"].as<std::string>(), "gru") << name;
+    node["params"]["refiner"]["checkpoint"] = (dir / "gru.pt").string();
+    const auto planner = makePlanner(plannerConfigFromYaml(node, file.string()));
+    PlanningInput in;
+    in.ego.speed = 5;
+    in.bev = makeRasterizer("boxes")->rasterize(SceneEstimate{}, BevGridSpec::stp3());
+    const Plan plan = planner->plan(in);
+    EXPECT_EQ(plan.trajectory.size(), 6u) << name;
+    EXPECT_TRUE(plan.trajectory.allFinite()) << name;
+  }
 }
 
 }  // namespace
