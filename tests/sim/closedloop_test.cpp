@@ -31,11 +31,12 @@ struct Episode {
   EpisodeResult result;
 };
 
-Episode runScenario(const std::string& file, const PipelineConfig& p, const testing::TempDir& dir) {
+Episode runScenario(const std::string& file, const PipelineConfig& p, const testing::TempDir& dir,
+                    const ClosedLoopParams& params = {}) {
   const auto path = testing::projectRoot() / "scenarios" / file;
   Episode run{buildScenario(loadScenario(path), path, dir / "work"), {}};
   const PlanningStack stack(p);
-  run.result = runEpisode(run.scenario, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{run.scenario.route_length, {}});
+  run.result = runEpisode(run.scenario, stack, params, ScoringConfig{}, ExpertRun{run.scenario.route_length, {}});
   return run;
 }
 
@@ -76,12 +77,10 @@ TEST(ClosedLoop, BoxesHitAProtrudingLoadThatOccupancyAvoids) {
 // Replanning at 2 Hz: the controller tracks each plan for 0.5 s; the ego still stops in time.
 TEST(ClosedLoop, ReplanningAt2HzStillStopsForTheStoppedVehicle) {
   testing::TempDir dir;
-  const auto path = testing::projectRoot() / "scenarios/stopped_vehicle.yaml";
-  const BuiltScenario s = buildScenario(loadScenario(path), path, dir / "work");
   ClosedLoopParams params;
   params.replan_rate_hz = 2.0;
-  const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
-  const EpisodeResult r = runEpisode(s, stack, params, ScoringConfig{}, ExpertRun{s.route_length, {}});
+  const EpisodeResult r =
+      runScenario("stopped_vehicle.yaml", pipeline("gt_boxes", "boxes", "vehicle_pedestrian"), dir, params).result;
   int replans = 0;
   for (const auto& line : r.series) replans += line.contains("plan") ? 1 : 0;
   EXPECT_EQ(replans, static_cast<int>((r.series.size() + 4) / 5));  // every fifth 0.1 s step
@@ -93,14 +92,12 @@ TEST(ClosedLoop, ReplanningAt2HzStillStopsForTheStoppedVehicle) {
 // buildings some boxes are hidden (the filter itself is tested on hand-built scenes).
 TEST(ClosedLoop, AVisibilityFilteredObservationDropsHiddenBoxes) {
   testing::TempDir dir;
-  const auto path = testing::projectRoot() / "scenarios/grid_traffic.yaml";
-  const BuiltScenario s = buildScenario(loadScenario(path), path, dir / "work");
   ClosedLoopParams params;
   params.replan_rate_hz = 2.0;
   params.visibility.boxes = true;
   params.visibility.sensor_rig = (testing::projectRoot() / "configs/sensors/nuscenes_rig.yaml").string();
-  const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
-  const EpisodeResult r = runEpisode(s, stack, params, ScoringConfig{}, ExpertRun{s.route_length, {}});
+  const EpisodeResult r =
+      runScenario("grid_traffic.yaml", pipeline("gt_boxes", "boxes", "vehicle_pedestrian"), dir, params).result;
   int replans = 0, hidden = 0;
   for (const auto& line : r.series) {
     if (!line.contains("plan")) continue;
