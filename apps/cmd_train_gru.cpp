@@ -21,6 +21,7 @@
 #include "core/formats/file_io.hpp"
 #include "core/log/log.hpp"
 #include "planning/gru/gru_refiner.hpp"
+#include "planning/gru/learned_cost_volume.hpp"
 #include "planning/metrics/open_loop_metrics.hpp"
 #include "planning/planners/planner_config.hpp"
 #include "sim/openloop/log_samples.hpp"
@@ -31,6 +32,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// ST-P3's learned cost volume, trained (max-margin) on each row's BEV stack before its GRU; the GRU
+// then refines the argmin that includes the volume, and the row's planner.yaml has both.
+struct CostVolumeTraining {
+  bool train = false;
+  int epochs = 3;
+  LearnedCostVolumeParams model;
+  CostVolumeTrainerParams training;
+  template <class A>
+  void visit(A& a) {
+    a("train", train);
+    a("epochs", epochs);
+    a("model", model);
+    a("training", training);
+  }
+};
+
 struct TrainGruConfig {
   LogInputs inputs;  // without `rows`: the pipeline of the one model, its keys flat beside the others
   // One GRU per row, each on its own BEV stack, into <out>/<row>/ (the pipeline keys then stay unset).
@@ -40,6 +57,7 @@ struct TrainGruConfig {
   std::string train_occupancy_index, val_occupancy_index;
   GruRefinerParams model;
   GruTrainerParams training;
+  CostVolumeTraining cost_volume;
   double selection_fraction = 0.1;  // of the training split's scenes, held out to choose the epoch
   int epochs = 25;
   int max_train_samples = 0, max_val_samples = 0;
@@ -54,6 +72,7 @@ struct TrainGruConfig {
     a("selection_fraction", selection_fraction);
     a("model", model);
     a("training", training);
+    a("cost_volume", cost_volume);
     a("epochs", epochs);
     a("max_train_samples", max_train_samples);
     a("max_val_samples", max_val_samples);
@@ -70,11 +89,13 @@ struct TrainGruArgs {
 // The GRU's samples of one split, and what the L2 needs: the argmin and the expert per sample.
 struct SplitData {
   std::vector<GruSample> samples;
+  std::vector<CostVolumeExample> volume;  // with cost_volume.train
   std::vector<Trajectory> selected, expert;
   std::vector<SE3> ego_from_lidar;
   std::vector<std::string> scene;
   void add(const SplitData& from, std::size_t i) {
     samples.push_back(from.samples[i]);
+    if (!from.volume.empty()) volume.push_back(from.volume[i]);
     selected.push_back(from.selected[i]);
     expert.push_back(from.expert[i]);
     ego_from_lidar.push_back(from.ego_from_lidar[i]);
@@ -92,9 +113,16 @@ std::pair<SplitData, SplitData> partition(const SplitData& d, const std::set<std
 SplitData buildSplit(const TrainGruConfig& cfg, const LogInputs& inputs, const nuscenes::Dataset& ds,
                      const PlanningStack& stack, const std::string& split, int max_samples, const fs::path& dataroot) {
   SplitData out;
+  const auto* sampling = dynamic_cast<const SamplingPlanner*>(&stack.planner());
+  if (cfg.cost_volume.train && !sampling) {
+    throw ConfigError("train-gru: cost_volume.train needs a sampling planner, not '" + stack.planner().name() + "'");
+  }
   forEachSplitInput(ds, dataroot, inputs, stack, split, max_samples, SampleCut::First,
                     [&](const OpenLoopSample& s, const PlanningInput& input) {
                       const Plan plan = stack.plan(input);
+                      if (cfg.cost_volume.train) {
+                        out.volume.push_back(makeCostVolumeExample(*sampling, input, plan, s.gt_future, cfg.cost_volume.model));
+                      }
                       out.samples.push_back(makeGruSample(input, plan.selected, s.gt_future, cfg.model));
                       out.selected.push_back(plan.selected);
                       out.expert.push_back(s.gt_future);
@@ -121,32 +149,39 @@ std::array<double, 3> meanL2(const SplitData& d, const std::vector<Trajectory>& 
   return sum;
 }
 
-// The epochs, appended to epochs.jsonl as they finish; the weights of the lowest selection loss
-// go to gru.pt. Returns that epoch (0: the untrained weights) and its selection loss.
-std::pair<int, double> trainEpochs(GruTrainer& trainer, const TrainGruConfig& cfg, const SplitData& train,
-                                   const SplitData& select, const SplitData& val, const fs::path& out) {
-  std::ofstream epochs(out / "epochs.jsonl");
+// The epochs of a GruTrainer or a CostVolumeTrainer on `samples_of` each split, appended to `log`
+// as they finish; the weights of the lowest selection loss go to `checkpoint`. Returns that epoch
+// (0: the untrained weights) and its selection loss.
+template <class Trainer, class Samples>
+std::pair<int, double> trainEpochs(Trainer& trainer, int epochs, Samples samples_of, const SplitData& train,
+                                   const SplitData& select, const SplitData& val, const fs::path& log,
+                                   const fs::path& checkpoint) {
+  std::ofstream lines(log);
   const auto report = [&](int e, double train_loss) {
-    const double select_loss = trainer.evaluate(select.samples), val_loss = trainer.evaluate(val.samples);
+    const double select_loss = trainer.evaluate(samples_of(select)), val_loss = trainer.evaluate(samples_of(val));
     nlohmann::json line = {{"epoch", e}, {"selection_loss", select_loss}, {"val_loss", val_loss}};
     if (e > 0) line["train_loss"] = train_loss;
-    epochs << line.dump() << "\n" << std::flush;
-    std::cout << fmt::format("epoch {:2d}: train loss {}, selection loss {:.4f}, val loss {:.4f} (reported, not used)\n", e,
-                             e > 0 ? fmt::format("{:.4f}", train_loss) : std::string("-"), select_loss, val_loss)
+    lines << line.dump() << "\n" << std::flush;
+    std::cout << fmt::format("{} epoch {:2d}: train loss {}, selection loss {:.4f}, val loss {:.4f} (reported, not used)\n",
+                             checkpoint.stem().string(), e, e > 0 ? fmt::format("{:.4f}", train_loss) : std::string("-"),
+                             select_loss, val_loss)
               << std::flush;
     return select_loss;
   };
   std::pair<int, double> best{0, report(0, 0.0)};
-  trainer.save(out / "gru.pt");
-  for (int e = 1; e <= cfg.epochs; ++e) {
-    const double select_loss = report(e, trainer.epoch(train.samples));
+  trainer.save(checkpoint);
+  for (int e = 1; e <= epochs; ++e) {
+    const double select_loss = report(e, trainer.epoch(samples_of(train)));
     if (select_loss < best.second) {
       best = {e, select_loss};
-      trainer.save(out / "gru.pt");
+      trainer.save(checkpoint);
     }
   }
   return best;
 }
+
+const std::vector<GruSample>& gruSamples(const SplitData& d) { return d.samples; }
+const std::vector<CostVolumeExample>& volumeExamples(const SplitData& d) { return d.volume; }
 
 // The refined trajectories of a split's samples with the trainer's current weights.
 std::vector<Trajectory> refinedTrajectories(GruTrainer& trainer, const SplitData& d) {
@@ -167,21 +202,82 @@ std::vector<Trajectory> refinedTrajectories(GruTrainer& trainer, const SplitData
 struct TrainedModel {
   std::string name;
   int epoch = 0, samples = 0;
-  std::array<double, 3> l2_argmin{}, l2_gru{};
+  int volume_epoch = -1;  // -1: no cost volume trained
+  std::array<double, 3> l2_argmin{}, l2_volume{}, l2_gru{};
 };
 
-// The planner of `pipeline` with the GRU of `checkpoint` as its refiner: what a row names to use
-// the trained model (planner: <out>/planner.yaml).
-void writeRefinedPlanner(const PipelineConfig& pipeline, const fs::path& checkpoint, const fs::path& file) {
+// The planner of `pipeline` with the trained parts: the GRU of `gru` as its refiner (unless empty),
+// the learned cost volume of `volume` as its `learned_volume` term (unless empty). What a row names
+// to use the trained model (planner: <out>/planner.yaml).
+void writeTrainedPlanner(const PipelineConfig& pipeline, const fs::path& gru, const fs::path& volume,
+                         const fs::path& file) {
   YAML::Node planner = YAML::Clone(loadPlannerYaml(pipeline.planner));
+  if (!planner["params"] || planner["params"].IsNull()) planner["params"] = YAML::Node(YAML::NodeType::Map);
   YAML::Node params = planner["params"];
-  applyPlannerOverride(params, "refiner.name", "gru", pipeline.planner);
-  applyPlannerOverride(params, "refiner.checkpoint", checkpoint.string(), pipeline.planner);
+  if (!gru.empty()) {
+    applyPlannerOverride(params, "refiner.name", "gru", pipeline.planner);
+    applyPlannerOverride(params, "refiner.checkpoint", gru.string(), pipeline.planner);
+  }
+  if (!volume.empty()) {
+    if (!params["costs"]) params["costs"] = toYaml(defaultCostTerms());
+    const VolumeTermParams term;
+    YAML::Node spec;
+    spec["name"] = "learned_volume";
+    spec["weight"] = 1.0;
+    spec["clamp"] = term.clamp;
+    spec["params"]["factor"] = term.factor;
+    spec["params"]["volume_clamp"] = term.volume_clamp;
+    params["costs"].push_back(spec);
+    applyPlannerOverride(params, "cost_volume.name", "learned", pipeline.planner);
+    applyPlannerOverride(params, "cost_volume.checkpoint", volume.string(), pipeline.planner);
+  }
   saveYamlFile(planner, file);
 }
 
-// Trains one GRU on `pipeline`'s BEV stack into `out`: epochs.jsonl, gru.pt (+ .yaml), planner.yaml
-// and summary.md.
+// Trains the learned cost volume into out/cost_volume.pt (volume_epochs.jsonl) and replaces every
+// split's selected trajectories by the argmin that includes it (what the GRU then refines).
+// Returns the kept epoch.
+int trainCostVolume(const TrainGruConfig& cfg, SplitData& train, SplitData& select, SplitData& val, const fs::path& out) {
+  CostVolumeTrainer trainer(cfg.cost_volume.model, cfg.cost_volume.training);
+  const auto [epoch, loss] = trainEpochs(trainer, cfg.cost_volume.epochs, volumeExamples, train, select, val,
+                                         out / "volume_epochs.jsonl", out / "cost_volume.pt");
+  trainer.restore(out / "cost_volume.pt");
+  std::cout << fmt::format("cost volume: epoch {} of {} kept (selection loss {:.4f})\n", epoch, cfg.cost_volume.epochs, loss);
+  for (SplitData* d : {&train, &select, &val}) {
+    d->selected = trainer.select(d->volume);
+    for (std::size_t i = 0; i < d->samples.size(); ++i) d->samples[i].selected = d->selected[i];
+  }
+  return epoch;
+}
+
+std::string modelSummary(const TrainedModel& m, const TrainGruConfig& cfg, double best_loss, std::size_t selection,
+                         std::size_t held_out) {
+  std::string md = fmt::format(
+      "| trajectories (validation, {} samples) | L2 1s | L2 2s | L2 3s |\n|---|---|---|---|\n"
+      "| argmin (the planner) | {:.2f} | {:.2f} | {:.2f} |\n",
+      m.samples, m.l2_argmin[0], m.l2_argmin[1], m.l2_argmin[2]);
+  if (m.volume_epoch >= 0) {
+    md += fmt::format("| argmin with the learned cost volume | {:.2f} | {:.2f} | {:.2f} |\n", m.l2_volume[0], m.l2_volume[1],
+                      m.l2_volume[2]);
+  }
+  md += fmt::format(
+      "| GRU-refined | {:.2f} | {:.2f} | {:.2f} |\n\n"
+      "GRU-refined with gru.pt's weights: epoch {} of {}, the lowest loss (SmoothL1 to the expert, scaled metres: {:.4f}) "
+      "on {} selection samples from the {} scenes of {} held out of training; the validation split chose nothing "
+      "(its loss per epoch in epochs.jsonl). planner.yaml: the planner with this GRU as its refiner.\n",
+      m.l2_gru[0], m.l2_gru[1], m.l2_gru[2], m.epoch, cfg.epochs, best_loss, selection, held_out, cfg.train_split);
+  if (m.volume_epoch >= 0) {
+    md += fmt::format(
+        "\nLearned cost volume (cost_volume.pt, loss {}): epoch {} of {}, chosen on the same held-out scenes "
+        "(volume_epochs.jsonl); the GRU refines the argmin that includes it. planner.yaml has both, "
+        "planner_argmin.yaml the volume without the GRU.\n",
+        cfg.cost_volume.training.loss, m.volume_epoch, cfg.cost_volume.epochs);
+  }
+  return md;
+}
+
+// Trains one GRU (and, with cost_volume.train, first its learned cost volume) on `pipeline`'s BEV
+// stack into `out`: epochs.jsonl, gru.pt (+ .yaml), planner.yaml and summary.md.
 TrainedModel trainModel(const TrainGruConfig& cfg, const std::string& name, const PipelineConfig& pipeline,
                         const nuscenes::Dataset& ds, const fs::path& dataroot, const std::set<std::string>& held_out,
                         const fs::path& out) {
@@ -197,9 +293,9 @@ TrainedModel trainModel(const TrainGruConfig& cfg, const std::string& name, cons
     inputs.samples.occupancy_index.clear();
     val_inputs.samples.occupancy_index.clear();
   }
-  const auto [train, select] =
+  auto [train, select] =
       partition(buildSplit(cfg, inputs, ds, stack, cfg.train_split, cfg.max_train_samples, dataroot), held_out);
-  const SplitData val = buildSplit(cfg, val_inputs, ds, stack, cfg.val_split, cfg.max_val_samples, dataroot);
+  SplitData val = buildSplit(cfg, val_inputs, ds, stack, cfg.val_split, cfg.max_val_samples, dataroot);
   if (train.samples.empty() || select.samples.empty() || val.samples.empty()) {
     throw std::runtime_error(fmt::format("train-gru: {}: no samples to {} (selection scenes: {})", name,
                                          train.samples.empty() ? "train on" : select.samples.empty() ? "select with" : "validate on",
@@ -208,20 +304,21 @@ TrainedModel trainModel(const TrainGruConfig& cfg, const std::string& name, cons
   std::cout << fmt::format("train-gru: {}: {} training, {} selection and {} validation samples ({:.0f} s to build)\n", name,
                            train.samples.size(), select.samples.size(), val.samples.size(),
                            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  TrainedModel m{name, 0, static_cast<int>(val.samples.size()), -1, meanL2(val, val.selected), {}, {}};
+  if (cfg.cost_volume.train) {
+    m.volume_epoch = trainCostVolume(cfg, train, select, val, out);
+    m.l2_volume = meanL2(val, val.selected);
+    writeTrainedPlanner(pipeline, "", out / "cost_volume.pt", out / "planner_argmin.yaml");
+  }
   GruTrainer trainer(cfg.model, cfg.training);
-  const auto [best_epoch, best_loss] = trainEpochs(trainer, cfg, train, select, val, out);
+  const auto [best_epoch, best_loss] =
+      trainEpochs(trainer, cfg.epochs, gruSamples, train, select, val, out / "epochs.jsonl", out / "gru.pt");
   trainer.restore(out / "gru.pt");  // the kept epoch's weights: the L2 below is gru.pt's
-  writeRefinedPlanner(pipeline, out / "gru.pt", out / "planner.yaml");
-  TrainedModel m{name, best_epoch, static_cast<int>(val.samples.size()), meanL2(val, val.selected),
-                 meanL2(val, refinedTrajectories(trainer, val))};
-  const std::string md = fmt::format(
-      "| trajectories (validation, {} samples) | L2 1s | L2 2s | L2 3s |\n|---|---|---|---|\n"
-      "| argmin (the planner) | {:.2f} | {:.2f} | {:.2f} |\n| GRU-refined | {:.2f} | {:.2f} | {:.2f} |\n\n"
-      "GRU-refined with gru.pt's weights: epoch {} of {}, the lowest loss (SmoothL1 to the expert, scaled metres: {:.4f}) "
-      "on {} selection samples from the {} scenes of {} held out of training; the validation split chose nothing "
-      "(its loss per epoch in epochs.jsonl). planner.yaml: the planner with this GRU as its refiner.\n",
-      m.samples, m.l2_argmin[0], m.l2_argmin[1], m.l2_argmin[2], m.l2_gru[0], m.l2_gru[1], m.l2_gru[2], best_epoch,
-      cfg.epochs, best_loss, select.samples.size(), held_out.size(), cfg.train_split);
+  writeTrainedPlanner(pipeline, out / "gru.pt", cfg.cost_volume.train ? out / "cost_volume.pt" : fs::path(),
+                      out / "planner.yaml");
+  m.epoch = best_epoch;
+  m.l2_gru = meanL2(val, refinedTrajectories(trainer, val));
+  const std::string md = modelSummary(m, cfg, best_loss, select.samples.size(), held_out.size());
   writeFileAtomically(out / "summary.md", md);
   std::cout << "\n" << md << "\n";
   return m;
@@ -252,14 +349,18 @@ int runTrainGru(const TrainGruArgs& args) {
       selectionScenes(splitSceneNames(ds, dataroot, cfg.train_split), cfg.selection_fraction);
   std::cout << fmt::format("train-gru: {} scenes of {} held out to choose the epoch: {}\n", held_out.size(), cfg.train_split,
                            fmt::join(held_out, ", "));
-  std::string table =
-      "| model | epoch kept | L2 1s argmin | L2 2s | L2 3s | L2 1s GRU-refined | L2 2s | L2 3s |\n|---|---|---|---|---|---|---|---|\n";
+  const bool volume = cfg.cost_volume.train;
+  std::string table = std::string("| model | epoch kept | L2 1s argmin | L2 2s | L2 3s |") +
+                      (volume ? " L2 1s argmin + learned volume | L2 2s | L2 3s |" : "") +
+                      " L2 1s GRU-refined | L2 2s | L2 3s |\n|---|---|---|---|---|" + (volume ? "---|---|---|" : "") +
+                      "---|---|---|\n";
   for (const auto& row : models) {
     const std::string label = row.name.empty() ? "model" : rowLabel(row);
     const fs::path dir = row.name.empty() ? out : out / fileSafeName(label);
     const TrainedModel m = trainModel(cfg, label, row.pipeline, ds, dataroot, held_out, dir);
-    table += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", label, m.epoch, m.l2_argmin[0],
-                         m.l2_argmin[1], m.l2_argmin[2], m.l2_gru[0], m.l2_gru[1], m.l2_gru[2]);
+    table += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} |", label, m.epoch, m.l2_argmin[0], m.l2_argmin[1], m.l2_argmin[2]);
+    if (volume) table += fmt::format(" {:.2f} | {:.2f} | {:.2f} |", m.l2_volume[0], m.l2_volume[1], m.l2_volume[2]);
+    table += fmt::format(" {:.2f} | {:.2f} | {:.2f} |\n", m.l2_gru[0], m.l2_gru[1], m.l2_gru[2]);
   }
   if (!models.front().name.empty()) {
     const std::string md = "# GRU refiners, one per representation\n\n" + table +

@@ -3,6 +3,7 @@
 #include "apps/commands.hpp"
 #include "perception/occnet/occnet_source.hpp"
 #include "planning/gru/gru_refiner.hpp"
+#include "planning/gru/learned_cost_volume.hpp"
 #include "planning/planners/planner.hpp"
 #include "perception/sources/perception_source.hpp"
 #include "planning/raster/rasterizer.hpp"
@@ -16,6 +17,7 @@ void registerAll() {
   registerBuiltinNormalizations();
   registerBuiltinRefiners();
   registerGruRefiner();
+  registerLearnedCostVolume();
   registerBuiltinPerceptionSources();
   registerOccNetSource();
 }

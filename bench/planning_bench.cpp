@@ -3,6 +3,9 @@
 //   BM_PlanSampling        1800 ST-P3 candidates x 6 poses, all six cost terms, everything per call
 //                          (sampling, prefix sums of the BEV stack, scoring, argmin); no refinement.
 //   BM_PlanSampling/ceres  the same with the Ceres smoother.
+//   BM_PlanSampling/2..4   the learned cost volume (its network on the BEV stack + the
+//                          learned_volume term), the GRU refiner, and both (the whole ST-P3
+//                          planner), with untrained weights (the same cost as trained ones).
 //   BM_SampleStp3          the ST-P3 sampler alone (1800 candidates x 6 poses).
 //   BM_RasterizeOccupancy  a 200 x 200 x 16 semantic volume with flow -> the 7-layer BEV stack.
 //   BM_RasterizeBoxes      60 boxes -> the BEV stack.
@@ -12,6 +15,12 @@
 
 #include <random>
 
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "planning/gru/gru_refiner.hpp"
+#include "planning/gru/learned_cost_volume.hpp"
 #include "planning/planners/planner.hpp"
 #include "planning/sampling/trajectory_sampler.hpp"
 #include "planning/raster/rasterizer.hpp"
@@ -80,10 +89,42 @@ PlanningInput streetInput() {
   return in;
 }
 
+// Untrained checkpoints of the GRU and the learned cost volume in a temporary folder (removed at exit).
+struct BenchCheckpoints {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("occloop_bench_" + std::to_string(::getpid()));
+  BenchCheckpoints() {
+    GruRefinerNet gru(GruRefinerParams{});
+    saveGruCheckpoint(gru, dir / "gru.pt");
+    LearnedCostVolumeNet volume(LearnedCostVolumeParams{});
+    saveCostVolumeCheckpoint(volume, dir / "cost_volume.pt");
+  }
+  ~BenchCheckpoints() { std::filesystem::remove_all(dir); }
+};
+const std::filesystem::path& benchCheckpoints() {
+  static const BenchCheckpoints checkpoints;
+  return checkpoints.dir;
+}
+
+std::string plannerYaml(int variant) {
+  const std::string dir = benchCheckpoints().string();
+  const std::string gru = "refiner: {name: gru, checkpoint: " + dir + "/gru.pt}\n";
+  const std::string volume = "cost_volume: {name: learned, checkpoint: " + dir + "/cost_volume.pt}\n"
+                             "costs: [{name: safety}, {name: headway}, {name: drivable, weight: 5}, {name: lane_divider}, "
+                             "{name: comfort, weight: 0.1}, {name: progress, weight: 0.5}, {name: learned_volume}]\n";
+  switch (variant) {
+    case 0: return "refiner: {name: none}\n";
+    case 1: return "refiner: {name: ceres}\n";
+    case 2: return volume;
+    case 3: return gru;
+    default: return volume + gru;
+  }
+}
+
 void BM_PlanSampling(benchmark::State& state) {
+  registerGruRefiner();
+  registerLearnedCostVolume();
   const PlanningInput in = streetInput();
-  const char* yaml = state.range(0) == 0 ? "refiner: {name: none}\n" : "refiner: {name: ceres}\n";
-  const auto planner = makePlanner("sampling", YAML::Load(yaml), "bench");
+  const auto planner = makePlanner("sampling", YAML::Load(plannerYaml(static_cast<int>(state.range(0)))), "bench");
   std::map<std::string, double> ms;
   for (auto _ : state) {
     const Plan plan = planner->plan(in);
@@ -92,9 +133,10 @@ void BM_PlanSampling(benchmark::State& state) {
   }
   state.counters["candidates"] = 1800;
   for (const auto& [k, v] : ms) state.counters[k + "_ms"] = v / state.iterations();
-  state.SetLabel(state.range(0) == 0 ? "no refinement" : "ceres");
+  static const char* labels[] = {"no refinement", "ceres", "learned cost volume", "gru", "learned cost volume + gru"};
+  state.SetLabel(labels[state.range(0)]);
 }
-BENCHMARK(BM_PlanSampling)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlanSampling)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 void BM_SampleStp3(benchmark::State& state) {
   PlanningInput in;

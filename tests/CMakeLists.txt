@@ -55,7 +55,7 @@ occloop_test(occloop_planning_tests
 )
 
 occloop_test(occloop_gru_tests
-  SOURCES planning/gru_refiner_test.cpp
+  SOURCES planning/gru_refiner_test.cpp planning/learned_cost_volume_test.cpp
   LINK occloop_gru
 )
 

@@ -7,6 +7,7 @@
 
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
+#include "planning/costs/cost_volume.hpp"
 #include "planning/costs/footprint.hpp"
 
 namespace occloop {
@@ -56,6 +57,11 @@ class CostContext {
     const std::int32_t* candidateOf(int k) const { return order.data() + static_cast<std::size_t>(k) * candidates; }
   };
   const PoseGeometry& geometry(const CandidateSet& candidates);
+  // The cost volume a model predicted for this input (the planner sets it before scoring; null
+  // when it has no model). Not owned: it must outlive the scoring.
+  void setCostVolume(const CostVolume* volume) { cost_volume_ = volume; }
+  const CostVolume* costVolume() const { return cost_volume_; }
+
   // Drops the per-candidate-set caches (for callers that score several short-lived sets).
   void forgetCandidates();
 
@@ -70,6 +76,7 @@ class CostContext {
   const CandidateSet* geometry_for_ = nullptr;
   std::size_t geometry_size_ = 0;
   PoseGeometry geometry_;
+  const CostVolume* cost_volume_ = nullptr;
 };
 
 }  // namespace occloop

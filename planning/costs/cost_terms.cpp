@@ -249,6 +249,39 @@ class SpeedLimitCost : public CostTerm {
   double clamp_, limit_;
 };
 
+class LearnedVolumeCost : public CostTerm {
+ public:
+  LearnedVolumeCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
+    ParamReader p(params, "cost term 'learned_volume'");
+    factor_ = p.get("factor", 100.0);
+    volume_clamp_ = p.get("volume_clamp", 1000.0);
+    p.finish();
+  }
+  std::string name() const override { return "learned_volume"; }
+  void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
+    const CostVolume* volume = ctx.costVolume();
+    if (!volume) {
+      throw std::invalid_argument("cost term 'learned_volume' needs the planner's cost_volume model (cost_volume.name)");
+    }
+    if (volume->steps < c.steps) {
+      throw std::invalid_argument("cost term 'learned_volume': the cost volume has " + std::to_string(volume->steps) +
+                                  " maps, the candidates " + std::to_string(c.steps) + " poses");
+    }
+    const int n = c.size();
+    out.assign(n, 0.f);
+    const auto hi = static_cast<float>(volume_clamp_), f = static_cast<float>(factor_);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < c.steps; ++k) {
+        const int q = c.index(i, k);
+        out[i] += clamp0(f * std::clamp(volume->at(k, volume->cellOf(c.x[q], c.y[q])), 0.f, hi), clamp_);
+      }
+    }
+  }
+
+ private:
+  double clamp_, factor_, volume_clamp_;
+};
+
 class ProgressCost : public CostTerm {
  public:
   ProgressCost(const std::map<std::string, double>& params, double) {
@@ -301,6 +334,7 @@ void registerBuiltinCostTerms() {
   r.add("comfort", [](const auto& p, double clamp) { return std::make_unique<ComfortCost>(p, clamp); });
   r.add("progress", [](const auto& p, double clamp) { return std::make_unique<ProgressCost>(p, clamp); });
   r.add("box_collision", [](const auto& p, double clamp) { return std::make_unique<BoxCollisionCost>(p, clamp); });
+  r.add("learned_volume", [](const auto& p, double clamp) { return std::make_unique<LearnedVolumeCost>(p, clamp); });
   r.add("speed_limit", [](const auto& p, double clamp) { return std::make_unique<SpeedLimitCost>(p, clamp); });
 }
 

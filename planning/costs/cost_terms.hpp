@@ -16,6 +16,9 @@
 //   progress      -max forward distance + target_weight * distance of the end to the target
 //   box_collision per pose, the obstacle boxes (moved with their velocities) that the rotated ego box
 //                 intersects, checked exactly with FCL (needs PlanningInput::boxes; not a default)
+//   learned_volume per pose, clamp(factor * clamp(C_k(cell of the pose), 0, volume_clamp), 0, clamp):
+//                 ST-P3's learned cost volume (factor 100, volume_clamp 1000) predicted by the
+//                 planner's cost_volume model (planning/costs/cost_volume.hpp)
 //   speed_limit   sum over poses of max(0, v - limit_mps)^2 (not in the ST-P3 defaults; limit 13.9 m/s)
 
 #include <functional>

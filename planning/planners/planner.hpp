@@ -23,6 +23,7 @@
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/costs/cost_terms.hpp"
+#include "planning/costs/cost_volume.hpp"
 #include "planning/costs/footprint.hpp"
 #include "planning/costs/normalization.hpp"
 #include "planning/refine/refiner.hpp"
@@ -76,6 +77,9 @@ struct SamplingPlannerParams {
   std::vector<CostTermSpec> costs = defaultCostTerms();
   NormalizationSpec normalization;
   RefinerSpec refiner;
+  // The model of the `learned_volume` term's cost volume (ST-P3's learned cost volume); the term
+  // and the model come together.
+  CostVolumeSpec cost_volume;
   // Which candidates a command allows: "thirds" (ST-P3: the thirds by final lateral offset) or
   // "final_offset" (each candidate's own final offset classified like a route's; closed loop)
   std::string command_selection = "thirds";
@@ -86,6 +90,7 @@ struct SamplingPlannerParams {
     a("costs", costs);
     a("normalization", normalization);
     a("refiner", refiner);
+    a("cost_volume", cost_volume);
     a.oneOf("command_selection", command_selection, {"thirds", "final_offset"});
   }
 };
@@ -105,6 +110,9 @@ class SamplingPlanner : public Planner {
   // The planner's total is sum_t weight_t * features[t][c] (what cost-weight learning fits).
   std::vector<std::vector<float>> termFeatures(CostContext& ctx, const CandidateSet& candidates) const;
   std::vector<std::string> termNames() const;
+  // The cost volume of the planner's model for `input` (null without a model); plan() sets it on
+  // its CostContext, a caller of score() sets it on its own.
+  std::unique_ptr<CostVolume> predictCostVolume(const PlanningInput& input) const;
 
  private:
   SamplingPlannerParams params_;
@@ -113,6 +121,7 @@ class SamplingPlanner : public Planner {
   std::vector<bool> normalized_;
   std::unique_ptr<Normalization> normalization_;
   std::unique_ptr<Refiner> refiner_;
+  std::unique_ptr<CostVolumeModel> cost_volume_model_;
 };
 
 // Kinematic roll-out of constant acceleration and yaw rate from the origin (baselines, tests).

@@ -119,11 +119,15 @@ std::string plannerFingerprintText(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) return "";
   const YAML::Node node = loadPlannerYaml(path);
   std::string text = emitYaml(node);
-  const YAML::Node checkpoint = node["params"] && node["params"]["refiner"] ? node["params"]["refiner"]["checkpoint"] : YAML::Node();
-  if (checkpoint && checkpoint.IsScalar() && std::filesystem::is_regular_file(checkpoint.Scalar())) {
-    const std::filesystem::path c = checkpoint.Scalar();
-    text += "\ncheckpoint " + std::to_string(std::filesystem::file_size(c)) + " " +
-            std::to_string(std::filesystem::last_write_time(c).time_since_epoch().count());
+  for (const char* part : {"refiner", "cost_volume"}) {  // the parts that read a trained model
+    const YAML::Node params = node["params"];
+    const YAML::Node checkpoint = params && params[part] ? params[part]["checkpoint"] : YAML::Node();
+    if (checkpoint && checkpoint.IsScalar() && std::filesystem::is_regular_file(checkpoint.Scalar())) {
+      const std::filesystem::path c = checkpoint.Scalar();
+      const std::string label = std::string(part) == "refiner" ? "checkpoint " : std::string(part) + " checkpoint ";
+      text += "\n" + label + std::to_string(std::filesystem::file_size(c)) + " " +
+              std::to_string(std::filesystem::last_write_time(c).time_since_epoch().count());
+    }
   }
   return text;
 }

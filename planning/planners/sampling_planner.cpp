@@ -35,6 +35,21 @@ SamplingPlanner::SamplingPlanner(SamplingPlannerParams params) : params_(std::mo
   }
   normalization_ = makeNormalization(params_.normalization.strategy);
   refiner_ = makeRefiner(params_.refiner);
+  const bool volume_term =
+      std::any_of(params_.costs.begin(), params_.costs.end(), [](const auto& s) { return s.name == "learned_volume"; });
+  cost_volume_model_ = makeCostVolumeModel(params_.cost_volume);
+  if (volume_term != (cost_volume_model_ != nullptr)) {
+    throw std::invalid_argument(volume_term ? "sampling planner: cost term 'learned_volume' needs a cost_volume model"
+                                            : "sampling planner: cost_volume '" + params_.cost_volume.name +
+                                                  "' is given but no cost term 'learned_volume' reads it");
+  }
+}
+
+std::unique_ptr<CostVolume> SamplingPlanner::predictCostVolume(const PlanningInput& input) const {
+  if (!cost_volume_model_) return nullptr;
+  auto volume = std::make_unique<CostVolume>(cost_volume_model_->predict(input));
+  volume->validate();
+  return volume;
 }
 
 void SamplingPlanner::score(CostContext& ctx, const CandidateSet& c, CostBreakdown& out) const {
@@ -89,6 +104,12 @@ Plan SamplingPlanner::plan(const PlanningInput& input) const {
   plan.timings_ms["sample"] = msSince(t0);
   t0 = std::chrono::steady_clock::now();
   CostContext ctx(input, params_.footprint);
+  const std::unique_ptr<CostVolume> volume = predictCostVolume(input);
+  ctx.setCostVolume(volume.get());
+  if (volume) {
+    plan.timings_ms["cost_volume"] = msSince(t0);
+    t0 = std::chrono::steady_clock::now();
+  }
   score(ctx, plan.candidates, plan.costs);
   plan.timings_ms["score"] = msSince(t0);
   for (std::size_t t = 0; t < plan.costs.terms.size(); ++t) {

@@ -214,6 +214,37 @@ TEST(Cli, TrainGruLowersTheLossAndSelectsOnHeldOutTrainingScenes) {
   const std::string table = testing::readText(dir / "rows" / "summary.md");
   EXPECT_NE(table.find("| Bbox GT | "), std::string::npos) << table;
   EXPECT_NE(table.find("| Seg | "), std::string::npos) << table;
+  // With the learned cost volume: trained first, the GRU on the argmin that includes it, both in
+  // planner.yaml, the volume alone in planner_argmin.yaml; plan-viz plans with either.
+  {
+    std::ofstream cfg(dir / "volume.yaml");
+    cfg << "train_split: synth_train\nval_split: synth_val\nsamples: {past: 0, future: 6}\nepochs: 1\nselection_fraction: 0.5\n"
+        << "cost_volume: {train: true, epochs: 2, training: {loss: hinge}}\n"
+        << "rows:\n  - {name: \"Bbox GT\", source: gt_boxes, rasterizer: boxes, planner: " << root << "/configs/planners/stp3.yaml}\n";
+  }
+  const CliRun volume = occloop("train-gru --config " + (dir / "volume.yaml").string() + common + " --out " + (dir / "volume").string());
+  ASSERT_EQ(volume.code, 0) << volume.out;
+  const auto model = dir / "volume" / "Bbox_GT";
+  EXPECT_TRUE(std::filesystem::exists(model / "cost_volume.pt"));
+  const std::string epochs_text = testing::readText(model / "volume_epochs.jsonl");
+  EXPECT_EQ(std::count(epochs_text.begin(), epochs_text.end(), '\n'), 3) << epochs_text;
+  const std::string with_both = testing::readText(model / "planner.yaml");
+  EXPECT_NE(with_both.find("learned_volume"), std::string::npos) << with_both;
+  EXPECT_NE(with_both.find((model / "cost_volume.pt").string()), std::string::npos) << with_both;
+  EXPECT_NE(with_both.find((model / "gru.pt").string()), std::string::npos) << with_both;
+  EXPECT_EQ(testing::readText(model / "planner_argmin.yaml").find("gru.pt"), std::string::npos);
+  EXPECT_NE(testing::readText(model / "summary.md").find("| argmin with the learned cost volume |"), std::string::npos);
+  EXPECT_NE(testing::readText(dir / "volume" / "summary.md").find("argmin + learned volume"), std::string::npos);
+  std::filesystem::path set;  // the tiny set in the cache
+  for (const auto& e : std::filesystem::directory_iterator(dir / "cache")) {
+    if (e.path().filename().string().rfind("synth-", 0) == 0) set = e.path();
+  }
+  for (const char* planner : {"planner.yaml", "planner_argmin.yaml"}) {
+    const CliRun viz = occloop("plan-viz --dataroot " + set.string() + " --version v1.0-synth --planner " +
+                               (model / planner).string() + " --out " + (dir / "volume.png").string());
+    EXPECT_EQ(viz.code, 0) << planner << ": " << viz.out;
+  }
+
   // The pipeline in rows or flat, not both.
   std::ofstream(dir / "both.yaml") << "source: gt_occupancy\nrows:\n  - {name: A, source: gt_boxes}\n";
   const CliRun both = occloop("train-gru --config " + (dir / "both.yaml").string() + common + " --out " + (dir / "both").string());

@@ -160,7 +160,7 @@ TEST(CostTerms, UnknownNamesAndParametersAreErrors) {
         << e.what();
   }
   registerBuiltinCostTerms();
-  EXPECT_EQ(costTermRegistry().names().size(), 8u);
+  EXPECT_EQ(costTermRegistry().names().size(), 9u);  // the eight hand-made terms and learned_volume
 }
 
 CandidateSet threeCandidates() {
