@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "core/config/yaml_config.hpp"
+#include "planning/gru/torch_checkpoint.hpp"
 #include "core/math/random.hpp"
 
 namespace occloop {
@@ -205,32 +206,15 @@ void GruTrainer::save(const std::filesystem::path& checkpoint) const {
 }
 
 void GruTrainer::restore(const std::filesystem::path& checkpoint) {
-  try {
-    torch::load(net_, checkpoint.string());
-  } catch (const c10::Error& e) {
-    throw std::runtime_error("GRU refiner: cannot load " + checkpoint.string() + ": " + e.what_without_backtrace());
-  }
+  loadTorchWeights(net_, checkpoint, "GRU refiner");
 }
 
 void saveGruCheckpoint(GruRefinerNet& net, const std::filesystem::path& checkpoint) {
-  if (checkpoint.has_parent_path()) std::filesystem::create_directories(checkpoint.parent_path());
-  torch::save(net, checkpoint.string());
-  saveYamlFile(toYaml(net->params()), checkpoint.string() + ".yaml");
+  saveTorchCheckpoint(net, checkpoint);
 }
 
 GruRefinerNet loadGruCheckpoint(const std::filesystem::path& checkpoint) {
-  if (!std::filesystem::exists(checkpoint)) {
-    throw std::runtime_error("GRU refiner: checkpoint not found: " + checkpoint.string());
-  }
-  const auto params = loadYamlFile<GruRefinerParams>(checkpoint.string() + ".yaml");
-  GruRefinerNet net(params);
-  try {
-    torch::load(net, checkpoint.string());
-  } catch (const c10::Error& e) {
-    throw std::runtime_error("GRU refiner: cannot load " + checkpoint.string() + ": " + e.what_without_backtrace());
-  }
-  net->eval();
-  return net;
+  return loadTorchCheckpoint<GruRefinerNet, GruRefinerParams>(checkpoint, "GRU refiner");
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "core/config/yaml_config.hpp"
+#include "planning/gru/torch_checkpoint.hpp"
 #include "core/math/random.hpp"
 
 namespace occloop {
@@ -202,31 +203,15 @@ void CostVolumeTrainer::save(const std::filesystem::path& checkpoint) const {
 }
 
 void CostVolumeTrainer::restore(const std::filesystem::path& checkpoint) {
-  try {
-    torch::load(net_, checkpoint.string());
-  } catch (const c10::Error& e) {
-    throw std::runtime_error("learned cost volume: cannot load " + checkpoint.string() + ": " + e.what_without_backtrace());
-  }
+  loadTorchWeights(net_, checkpoint, "learned cost volume");
 }
 
 void saveCostVolumeCheckpoint(LearnedCostVolumeNet& net, const std::filesystem::path& checkpoint) {
-  if (checkpoint.has_parent_path()) std::filesystem::create_directories(checkpoint.parent_path());
-  torch::save(net, checkpoint.string());
-  saveYamlFile(toYaml(net->params()), checkpoint.string() + ".yaml");
+  saveTorchCheckpoint(net, checkpoint);
 }
 
 LearnedCostVolumeNet loadCostVolumeCheckpoint(const std::filesystem::path& checkpoint) {
-  if (!std::filesystem::exists(checkpoint)) {
-    throw std::runtime_error("learned cost volume: checkpoint not found: " + checkpoint.string());
-  }
-  LearnedCostVolumeNet net(loadYamlFile<LearnedCostVolumeParams>(checkpoint.string() + ".yaml"));
-  try {
-    torch::load(net, checkpoint.string());
-  } catch (const c10::Error& e) {
-    throw std::runtime_error("learned cost volume: cannot load " + checkpoint.string() + ": " + e.what_without_backtrace());
-  }
-  net->eval();
-  return net;
+  return loadTorchCheckpoint<LearnedCostVolumeNet, LearnedCostVolumeParams>(checkpoint, "learned cost volume");
 }
 
 namespace {
