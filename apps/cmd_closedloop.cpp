@@ -15,6 +15,7 @@ struct ClosedLoopArgs {
   std::string config = "configs/experiments/closedloop_default.yaml";
   std::string out = "results/closedloop";
   ClosedLoopSelection selection;
+  std::uint64_t seed = 0;
 };
 
 int runClosedLoopCommand(const ClosedLoopArgs& args) {
@@ -54,10 +55,14 @@ Command addClosedLoopCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "Results folder (a rerun resumes)")->capture_default_str();
   sub->add_option("--scenario", args->selection.scenario, "Run this scenario file only")->check(CLI::ExistingFile);
   sub->add_option("--row", args->selection.row, "Run the row with this label only");
+  CLI::Option* seed = sub->add_option("--seed", args->seed, "Run the scenarios with this seed instead of their own");
   sub->add_option("--open-loop-summary", args->selection.open_loop_summary,
                   "An open-loop summary.json whose rows are ranked against the closed loop (overrides the experiment)")
       ->check(CLI::ExistingFile);
-  return {sub, [args] { return runClosedLoopCommand(*args); }};
+  return {sub, [args, seed] {
+            if (seed->count() > 0) args->selection.seed = args->seed;
+            return runClosedLoopCommand(*args);
+          }};
 }
 
 }  // namespace occloop::apps

@@ -28,6 +28,8 @@ Command addTrainGruCommand(CLI::App& app);
 Command addLearnWeightsCommand(CLI::App& app);
 Command addClosedLoopCommand(CLI::App& app);
 Command addRenderEpisodeCommand(CLI::App& app);
+Command addRegressCommand(CLI::App& app);
+Command addCheckScenarioCommand(CLI::App& app);
 
 // The synthetic set of a config in the cache (`cache`, else $OCCLOOP_CACHE, else .cache), keyed by
 // the resolved config: generated now, or reused when complete. Prints what it did.

@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
       occloop::apps::addLearnWeightsCommand(app),
       occloop::apps::addClosedLoopCommand(app),
       occloop::apps::addRenderEpisodeCommand(app),
+      occloop::apps::addRegressCommand(app),
+      occloop::apps::addCheckScenarioCommand(app),
   };
   try {
     app.parse(argc, argv);

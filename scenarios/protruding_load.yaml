@@ -13,3 +13,7 @@ actors:
      heading_offset_deg: -45}
 ego: {route: [A0B0], lane: 0, position: 30, speed: 8}
 tags: [irregular_object, parked_vehicle]
+description: "pipes 3 m past a parked truck's rear reach into the lane outside its box: occupancy sees them, boxes do not (separates boxes from occupancy)"
+criteria: {no_at_fault_collision: true, min_route_completion: 0.8}
+expect:
+  - {row: "Bbox GT", fails: [no_at_fault_collision, min_route_completion], reason: "the pipes lie outside the truck's annotated box"}

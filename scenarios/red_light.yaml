@@ -11,3 +11,5 @@ traffic_lights:
   - {id: B0, phases: [{state: r, duration: 30}, {state: G, duration: 30}]}
 ego: {route: [A0B0, B0C0], lane: 0, position: 20, speed: 8}
 tags: [traffic_light, junction]
+description: "a red light for 30 s on a straight route: stop at the line, go at green (separates none; checks the stop wall)"
+criteria: {no_at_fault_collision: true, no_red_light_violation: true, min_route_completion: 0.4}

@@ -10,3 +10,5 @@ actors:
   - {id: oncoming_parked, type: car, edge: B0A0, lane: 0, position: 160, speed: 0, stop_at: 0}
 ego: {route: [A0B0], lane: 0, position: 30, speed: 8}
 tags: [stopped_vehicle]
+description: "a car stopped in the ego's lane, no way around: every representation must stop behind it (separates none; a planner that does not brake fails)"
+criteria: {no_at_fault_collision: true}

@@ -3,6 +3,7 @@
 #   occloop_openloop  log replay: samples from nuScenes-layout logs, the open-loop experiment, sweeps
 #   occloop_sim       SUMO traffic, the synthetic world, sensors and the log writer (links SUMO)
 #   occloop_closedloop scenarios, the closed-loop runner, its metrics and score (through occloop_sim)
+#   occloop_regress   the scenario library x rows in child processes: criteria, reports, JUnit
 # The two loops share the pipeline; only occloop_sim and occloop_closedloop link SUMO.
 
 # Build facts for run_info.yaml: versions at configure time, the git commit at build time.
@@ -85,6 +86,18 @@ occloop_library(occloop_closedloop
     closedloop/closed_loop_experiment.cpp
     closedloop/episode_plots.cpp
     closedloop/episode_bev.cpp
+    closedloop/scenario_render.cpp
   PUBLIC
     occloop_pipeline occloop_sim
+)
+
+# Scenario regression: the library x rows, each case an `occloop closedloop` child process.
+occloop_library(occloop_regress
+  SOURCES
+    regress/regression.cpp
+    regress/regression_report.cpp
+  PUBLIC
+    occloop_closedloop
+  PRIVATE
+    pugixml::pugixml
 )

@@ -77,11 +77,16 @@ occloop_test(occloop_openloop_tests
 
 # The command-line front end, run as a user would.
 occloop_test(occloop_apps_tests
-  SOURCES apps/cli_test.cpp
+  SOURCES apps/cli_test.cpp apps/regress_cli_test.cpp
   LINK occloop_core nlohmann_json::nlohmann_json
 )
 target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")
 add_dependencies(occloop_apps_tests occloop)
+
+occloop_test(occloop_regress_tests
+  SOURCES sim/regress_test.cpp
+  LINK occloop_regress
+)
 
 occloop_test(occloop_closedloop_tests
   SOURCES sim/closedloop_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp

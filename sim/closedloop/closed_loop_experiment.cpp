@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 
@@ -38,9 +39,11 @@ struct LoadedScenario {
   std::string episode;  // <name>#<hash of the file>: an edited scenario is a new episode
 };
 
-LoadedScenario loadedScenario(const fs::path& file) {
+// A scenario with a list of seeds, or run with another seed, is an episode per seed.
+LoadedScenario loadedScenario(const fs::path& file, const std::optional<std::uint64_t>& seed) {
   LoadedScenario l{file, loadScenario(file), ""};
-  l.episode = fmt::format("{}#{:08x}", l.config.name, fnv1a64(readFileText(file)) & 0xffffffffULL);
+  if (seed || !l.config.seeds.empty()) l.config.seed = seed.value_or(l.config.seeds.front());
+  l.episode = closedLoopEpisodeId(file, l.config, seed || !l.config.seeds.empty());
   return l;
 }
 
@@ -51,13 +54,14 @@ std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg,
   for (const auto& s : cfg.scenarios) {
     const fs::path file = besideOrGiven(dir, s);
     if (!sel.scenario.empty() && fs::weakly_canonical(file) != fs::weakly_canonical(sel.scenario)) continue;
-    LoadedScenario l = loadedScenario(file);
+    LoadedScenario l = loadedScenario(file, sel.seed);
     if (!names.insert(l.config.name).second) throw ConfigError(file.string() + ": a second scenario named '" + l.config.name + "'");
     out.push_back(std::move(l));
   }
   if (!sel.scenario.empty() && out.empty()) {
-    out.push_back(loadedScenario(sel.scenario));  // a scenario file outside the experiment's list runs on its own
+    out.push_back(loadedScenario(sel.scenario, sel.seed));  // a scenario file outside the experiment's list runs on its own
   }
+  if (out.empty()) throw ConfigError("closedloop: the experiment lists no scenarios (give `scenarios` or --scenario)");
   return out;
 }
 
@@ -68,7 +72,8 @@ nlohmann::json collisionJson(const Collision& c) {
 
 nlohmann::json episodeLine(const std::string& row, const LoadedScenario& sc, const EpisodeResult& r) {
   const EpisodeMetrics& m = r.metrics;
-  nlohmann::json j = {{"row", row}, {"scenario", sc.config.name}, {"episode", sc.episode}, {"end_reason", r.end_reason},
+  nlohmann::json j = {{"row", row}, {"scenario", sc.config.name}, {"episode", sc.episode}, {"seed", sc.config.seed},
+                      {"end_reason", r.end_reason},
                       {"steps", r.steps.size()}, {"score", m.score}, {"multipliers", m.multipliers},
                       {"subscores", m.subscores}, {"collisions_at_fault", m.collisions_at_fault},
                       {"collisions_not_at_fault", m.collisions_not_at_fault}, {"at_fault_by_kind", m.at_fault_by_kind},
@@ -77,6 +82,7 @@ nlohmann::json episodeLine(const std::string& row, const LoadedScenario& sc, con
                       {"route_completion", m.route_completion}, {"drivable_compliant", m.drivable_compliant},
                       {"speed_limit_score", m.speed_limit_score}, {"comfortable", m.comfortable},
                       {"max_abs_jerk", m.max_abs_jerk}, {"min_lon_accel", m.min_lon_accel},
+                      {"max_lon_accel", m.max_lon_accel},
                       {"red_light_violations", m.red_light_violations}, {"max_wrong_way_m", m.max_wrong_way_m}};
   if (std::isfinite(m.min_ttc_s)) j["min_ttc_s"] = m.min_ttc_s;
   j["collisions"] = nlohmann::json::array();
@@ -84,12 +90,23 @@ nlohmann::json episodeLine(const std::string& row, const LoadedScenario& sc, con
   return j;
 }
 
-std::string rowFingerprint(const RowConfig& row, const ClosedLoopExperimentConfig& cfg, const std::string& scoring_text) {
+}  // namespace
+
+std::string closedLoopEpisodeId(const fs::path& file, const ScenarioConfig& config, bool with_seed) {
+  std::string id = fmt::format("{}#{:08x}", config.name, fnv1a64(readFileText(file)) & 0xffffffffULL);
+  if (with_seed) id += fmt::format("@{}", config.seed);
+  return id;
+}
+
+std::string closedLoopRowFingerprint(const RowConfig& row, const ClosedLoopExperimentConfig& cfg,
+                                     const std::string& scoring_text) {
   std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.params)) + "\n" + scoring_text + "\n" +
                      std::to_string(kEvaluationVersion) + "\n";
   text += plannerFingerprintText(row.pipeline.planner);
   return fmt::format("{:016x}", fnv1a64(text));
 }
+
+namespace {
 
 ClosedLoopSummaryRow summarizeRow(const std::string& label, const std::vector<nlohmann::json>& lines,
                                   const std::set<std::string>& wanted, const std::string& missing,
@@ -228,7 +245,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
   const std::string scoring_text = readFileText(scoring_file);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     stacks.emplace_back(rows[r].pipeline);
-    fingerprints[labels[r]] = rowFingerprint(rows[r], cfg, scoring_text);
+    fingerprints[labels[r]] = closedLoopRowFingerprint(rows[r], cfg, scoring_text);
   }
   ResultsLog results(out / "results.jsonl", fingerprints, "episode");
   Progress progress("closedloop", static_cast<std::int64_t>(scenarios.size() * rows.size()));

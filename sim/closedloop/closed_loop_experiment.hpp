@@ -12,6 +12,7 @@
 //   scoring:   ../scoring/nuplan_closedloop.yaml
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,7 @@ struct ClosedLoopExperimentConfig {
   template <class A>
   void visit(A& a) {
     a.required("rows", rows);
-    a.required("scenarios", scenarios);
+    a("scenarios", scenarios);  // optional for `occloop regress`, which brings its own library
     a("params", params);
     a("scoring", scoring);
     a("bootstrap", bootstrap);
@@ -48,6 +49,8 @@ struct ClosedLoopSelection {
   std::string scenario;
   std::string row;
   std::string open_loop_summary;  // overrides the experiment's (a path as given)
+  // Runs the scenarios with this seed instead of their own (`seed`, or the first of `seeds`).
+  std::optional<std::uint64_t> seed;
 };
 
 struct ClosedLoopSummaryRow {
@@ -60,6 +63,15 @@ struct ClosedLoopSummaryRow {
   std::vector<std::string> failed;  // scenarios with an at-fault collision
   std::string missing;              // why the row has no episodes
 };
+
+// An episode's id in results.jsonl: <name>#<hash of the file's text> (an edited scenario is a new
+// episode), with @<seed> where the run chose the seed (a list of seeds, or --seed).
+std::string closedLoopEpisodeId(const std::filesystem::path& file, const ScenarioConfig& config, bool with_seed);
+
+// What a row's episodes depend on (its pipeline, the loop's parameters, the scoring, the planner's
+// files and checkpoints, the evaluation version): an edited row is rerun, never mixed in.
+std::string closedLoopRowFingerprint(const RowConfig& row, const ClosedLoopExperimentConfig& cfg,
+                                     const std::string& scoring_text);
 
 // Loads the experiment and every scenario (errors before anything runs), runs what results.jsonl
 // lacks, writes the summary and returns it. `config_file` anchors the relative paths.

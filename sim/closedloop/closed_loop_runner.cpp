@@ -51,6 +51,16 @@ void holdStopped(TrafficSim& sim, const ScenarioConfig& c, double t, std::set<st
   }
 }
 
+// Actors whose scripted lane change has come change lanes (each once; one that has left the
+// simulation is skipped).
+void scriptLaneChanges(TrafficSim& sim, const ScenarioConfig& c, double t, std::set<std::string>& changed) {
+  for (const auto& a : c.actors) {
+    if (!a.lane_change || a.lane_change->at > t + 1e-9 || changed.count(a.id) || !sim.actor(a.id)) continue;
+    sim.forceLaneChange(a.id, a.lane_change->lane, a.lane_change->duration);
+    changed.insert(a.id);
+  }
+}
+
 // Parked actors are held at their poses (placed again every step: SUMO would move them back).
 void pinParked(TrafficSim& sim, const BuiltScenario& s) {
   for (const auto& p : s.parked) {
@@ -153,7 +163,7 @@ ExpertRun recordExpert(const BuiltScenario& s) {
   spawnActors(*sim, s.config);
   applySignalProgrammes(*sim, s, 0.0);
   insertEgo(*sim, s.config, /*external=*/false);
-  std::set<std::string> held;
+  std::set<std::string> held, changed;
   const double start = s.config.ego.position;
   ExpertRun run;
   const bool record = s.config.mode == "non_reactive";
@@ -169,6 +179,7 @@ ExpertRun recordExpert(const BuiltScenario& s) {
   const int steps = static_cast<int>(std::lround(s.config.duration / kStep));
   for (int k = 0; k < steps; ++k) {
     holdStopped(*sim, s.config, k * kStep, held);
+    scriptLaneChanges(*sim, s.config, k * kStep, changed);
     pinParked(*sim, s);
     applySignalProgrammes(*sim, s, k * kStep);
     sim->step();
@@ -310,6 +321,7 @@ class Episode {
     const double t = k * kStep;
     clock_.time("sumo", [&] {
       holdStopped(*sim_, s_.config, t, held_);
+      scriptLaneChanges(*sim_, s_.config, t, changed_);
       pinParked(*sim_, s_);
       applySignalProgrammes(*sim_, s_, t);
     });
@@ -387,7 +399,7 @@ class Episode {
   OccupancyVolume spare_volume_;
   RedLightMonitor red_lights_;
   double speed_limit_ = 0.0, progress_ = 0.0, front_arc_ = 0.0;
-  std::set<std::string> held_;
+  std::set<std::string> held_, changed_;
   std::map<std::string, bool> hit_;
   Trajectory reference_;
 };

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 
 #include "core/config/yaml_config.hpp"
@@ -53,6 +54,13 @@ void checkNames(const ScenarioConfig& c, const SumoNet& net, const fs::path& fil
     if (!ids.insert(a.id).second || a.id == "ego") fail(file, key + ".id", "'" + a.id + "' is taken");
     const SumoLane& lane = laneOf(edgeOf(net, a.edge, file, key + ".edge"), a.lane, file, key + ".lane");
     checkPosition(lane, a.position, file, key + ".position");
+    if (a.lane_change) {
+      const SumoEdge& e = edgeOf(net, a.edge, file, key + ".edge");
+      laneOf(e, a.lane_change->lane, file, key + ".lane_change.lane");
+      if (!(a.lane_change->at >= 0) || !(a.lane_change->duration > 0)) {
+        fail(file, key + ".lane_change", "'at' must be >= 0 and 'duration' positive");
+      }
+    }
     for (std::size_t k = 0; k < a.route.size(); ++k) edgeOf(net, a.route[k], file, fmt::format("{}.route[{}]", key, k));
     const auto& types = shapedVehicleTypes();
     if (std::find(types.begin(), types.end(), a.type) == types.end()) {
@@ -160,7 +168,86 @@ std::string TrafficLightProgramme::stateAt(double t, int links) const {
   return st.size() == 1 ? std::string(static_cast<std::size_t>(links), st[0]) : st;
 }
 
-ScenarioConfig loadScenario(const fs::path& file) { return loadYamlFile<ScenarioConfig>(file); }
+namespace {
+// Collects the keys a visit() names.
+struct KeyNames {
+  std::vector<std::string>* out;
+  template <class T>
+  void operator()(const char* key, T&) {
+    out->push_back(key);
+  }
+};
+}  // namespace
+
+const std::vector<std::string>& scenarioCriterionNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    KeyNames collect{&out};
+    ScenarioCriteria c;
+    c.visit(collect);
+    return out;
+  }();
+  return names;
+}
+
+const ExpectedFailure* ScenarioConfig::expected(const std::string& row) const {
+  for (const auto& e : expect) {
+    if (e.row == row) return &e;
+  }
+  return nullptr;
+}
+
+namespace {
+// The net file a scenario names: beside the scenario, or below $SUMO_HOME.
+fs::path sourceNet(const ScenarioNet& net, const fs::path& scenario_file) {
+  fs::path path;
+  std::string key = "net.file";
+  if (!net.file.empty()) {
+    path = scenario_file.parent_path() / net.file;
+  } else {
+    key = "net.sumo_home";
+    const char* home = std::getenv("SUMO_HOME");
+    if (!home || !*home) fail(scenario_file, key, "SUMO_HOME is not set (scripts/env.sh sets it)");
+    path = fs::path(home) / net.sumo_home;
+  }
+  if (!fs::is_regular_file(path)) fail(scenario_file, key, "no such file: " + path.string());
+  return path;
+}
+
+void checkRegressionKeys(const ScenarioConfig& c, const fs::path& file) {
+  const int nets = !c.net.file.empty() + !c.net.sumo_home.empty() + c.net.generate.has_value();
+  if (nets > 1) fail(file, "net", "give one of 'file', 'sumo_home' and 'generate'");
+  const auto& names = scenarioCriterionNames();
+  std::set<std::string> rows;
+  for (std::size_t i = 0; i < c.expect.size(); ++i) {
+    const ExpectedFailure& e = c.expect[i];
+    const std::string key = fmt::format("expect[{}]", i);
+    if (!rows.insert(e.row).second) fail(file, key + ".row", "'" + e.row + "' is listed twice");
+    if (e.fails.empty()) fail(file, key + ".fails", "empty (name the criteria the row is expected to fail)");
+    for (const auto& f : e.fails) {
+      if (std::find(names.begin(), names.end(), f) == names.end()) {
+        fail(file, key + ".fails", fmt::format("unknown criterion '{}' (known: {})", f, fmt::join(names, ", ")));
+      }
+    }
+  }
+  std::set<std::uint64_t> seeds;
+  for (const auto s : c.seeds) {
+    if (!seeds.insert(s).second) fail(file, "seeds", fmt::format("seed {} is listed twice", s));
+  }
+  const ScenarioCriteria& k = c.criteria;
+  for (const auto& [key, v] : {std::pair{"min_score", k.min_score}, {"min_route_completion", k.min_route_completion},
+                               {"min_progress_ratio", k.min_progress_ratio}, {"max_deceleration", k.max_deceleration},
+                               {"min_ttc_s", k.min_ttc_s}}) {
+    if (!(v >= 0) || !std::isfinite(v)) fail(file, std::string("criteria.") + key, fmt::format("{} (allowed: >= 0)", v));
+  }
+}
+}  // namespace
+
+ScenarioConfig loadScenario(const fs::path& file) {
+  ScenarioConfig c = loadYamlFile<ScenarioConfig>(file);
+  checkRegressionKeys(c, file);
+  return c;
+}
 
 BuiltScenario buildScenario(const ScenarioConfig& c, const fs::path& scenario_file, const fs::path& work) {
   if (!(c.duration > 0)) fail(scenario_file, "duration", "must be positive");
@@ -173,12 +260,11 @@ BuiltScenario buildScenario(const ScenarioConfig& c, const fs::path& scenario_fi
     NetGenerationParams np = *c.net.generate;
     np.seed = c.seed;
     generateNet(np, net_file, c.net.junction_type == "default" ? "" : c.net.junction_type);
-  } else if (!c.net.file.empty()) {
-    const fs::path given = scenario_file.parent_path() / c.net.file;
-    if (!fs::is_regular_file(given)) fail(scenario_file, "net.file", "no such file: " + given.string());
+  } else if (!c.net.file.empty() || !c.net.sumo_home.empty()) {
+    const fs::path given = sourceNet(c.net, scenario_file);
     fs::copy_file(given, net_file, fs::copy_options::overwrite_existing);
   } else {
-    fail(scenario_file, "net", "give 'file' or 'generate'");
+    fail(scenario_file, "net", "give 'file', 'sumo_home' or 'generate'");
   }
   b.net = SumoNet::load(net_file);
   checkNames(c, b.net, scenario_file);

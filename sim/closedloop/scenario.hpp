@@ -6,6 +6,7 @@
 //   duration: 20                 # s
 //   mode: reactive               # SUMO's drivers see the ego and react to it (or non_reactive)
 //   net: {generate: {kind: grid, grid_number: 2, grid_length: 300, lanes: 1}}   # or {file: town.net.xml}
+//                                # or {sumo_home: tools/game/ramp/ramp.net.xml} (relative to $SUMO_HOME)
 //   random_trips: {end: 60, vehicle_period: 5, pedestrians: false}              # optional seeded traffic
 //   traffic_lights: [{id: B0, phases: [{state: r, duration: 15}, {state: G, duration: 30}]}]  # optional
 //   world: {building_probability: 0.5}                                          # the static world
@@ -13,6 +14,10 @@
 //     - {id: blocker, type: truck_pipes, edge: A0B0, lane: 0, position: 120, speed: 0, stop_at: 0}
 //   ego: {route: [A0B0, B0B1], lane: 0, position: 10, speed: 8}
 //   tags: [irregular_object]
+//   description: "a car stopped in the lane; every representation must stop"   # one line
+//   seeds: [3, 4, 5]             # a run per seed (overrides `seed`): a result is not one draw
+//   criteria: {no_at_fault_collision: true, min_route_completion: 0.3}        # pass conditions
+//   expect: [{row: "Bbox GT", fails: [no_at_fault_collision], reason: "..."}]  # known failures
 //
 // Names that need the net (edges, lanes, positions) are checked when the scenario is built.
 
@@ -32,11 +37,13 @@ namespace occloop {
 
 struct ScenarioNet {
   std::string file;                             // a .net.xml, relative to the scenario file
+  std::string sumo_home;                        // or a net that SUMO installs, relative to $SUMO_HOME
   std::optional<NetGenerationParams> generate;  // or a netgenerate recipe
   std::string junction_type = "default";        // of a generated net: traffic_light signals every junction
   template <class A>
   void visit(A& a) {
     a("file", file);
+    a("sumo_home", sumo_home);
     a("generate", generate);
     a.oneOf("junction_type", junction_type, {"default", "priority", "traffic_light", "right_before_left", "allway_stop"});
   }
@@ -69,6 +76,20 @@ struct TrafficLightProgramme {
   }
 };
 
+// A scripted lane change (a cut-in ahead of the ego): at `at` s the actor moves to lane `lane` of
+// the edge it is on within `duration` s, whatever the gap.
+struct ActorLaneChange {
+  double at = 0.0;
+  int lane = 0;
+  double duration = 2.0;
+  template <class A>
+  void visit(A& a) {
+    a.required("at", at);
+    a.required("lane", lane);
+    a("duration", duration);
+  }
+};
+
 struct ScenarioActor {
   std::string id;
   std::string type = "car";         // a vehicle type of sim/world/actor_shapes (irregular ones included)
@@ -79,6 +100,7 @@ struct ScenarioActor {
   double depart = 0.0;              // s after the start
   double speed = 0.0;               // m/s at departure
   std::optional<double> stop_at;    // s: from then on it stands still (0: a stopped vehicle)
+  std::optional<ActorLaneChange> lane_change;
   // Parked off its lane's centre: the body centre `lateral_offset` m to the left of the lane at
   // `position`, turned by `heading_offset_deg` (counter-clockwise). A parked actor stands still
   // and is held at that pose for the whole episode (SUMO's drivers see it on the nearest lane).
@@ -96,6 +118,7 @@ struct ScenarioActor {
     a("depart", depart);
     a("speed", speed);
     a("stop_at", stop_at);
+    a("lane_change", lane_change);
     a("lateral_offset", lateral_offset);
     a("heading_offset_deg", heading_offset_deg);
   }
@@ -115,6 +138,46 @@ struct ScenarioEgo {
   }
 };
 
+// Pass conditions of a scenario (occloop regress), each reported by name when it fails. A bound
+// of 0 is not checked.
+struct ScenarioCriteria {
+  bool no_at_fault_collision = true;
+  bool no_red_light_violation = true;
+  bool drivable_compliant = false;    // the ego's box stays on drivable ground throughout
+  double min_score = 0.0;             // the closed-loop score, 0..1
+  double min_route_completion = 0.0;  // 0..1
+  double min_progress_ratio = 0.0;    // the ego's progress over the expert's
+  double max_deceleration = 0.0;      // m/s^2: the hardest braking allowed
+  double min_ttc_s = 0.0;             // s: the least time to collision allowed
+  template <class A>
+  void visit(A& a) {
+    a("no_at_fault_collision", no_at_fault_collision);
+    a("no_red_light_violation", no_red_light_violation);
+    a("drivable_compliant", drivable_compliant);
+    a("min_score", min_score);
+    a("min_route_completion", min_route_completion);
+    a("min_progress_ratio", min_progress_ratio);
+    a("max_deceleration", max_deceleration);
+    a("min_ttc_s", min_ttc_s);
+  }
+};
+// The criteria's names, as `expect` and the reports spell them.
+const std::vector<std::string>& scenarioCriterionNames();
+
+// A row meant to fail here (the box planner on the protruding load): those criteria failing is
+// its expected result, not a regression.
+struct ExpectedFailure {
+  std::string row;                 // a row label of the regression's config
+  std::vector<std::string> fails;  // criterion names
+  std::string reason;
+  template <class A>
+  void visit(A& a) {
+    a.required("row", row);
+    a.required("fails", fails);
+    a("reason", reason);
+  }
+};
+
 struct ScenarioConfig {
   std::string name;
   std::uint64_t seed = 1;
@@ -129,6 +192,14 @@ struct ScenarioConfig {
   std::vector<ScenarioActor> actors;
   ScenarioEgo ego;
   std::vector<std::string> tags;
+  std::string description;  // what it tests, and which representation it should separate
+  std::vector<std::uint64_t> seeds;  // a run per seed; empty: `seed` alone
+  ScenarioCriteria criteria;
+  std::vector<ExpectedFailure> expect;
+  // The seeds to run: `seeds`, or `seed`.
+  std::vector<std::uint64_t> seedList() const { return seeds.empty() ? std::vector<std::uint64_t>{seed} : seeds; }
+  // The expected failure of a row, or null.
+  const ExpectedFailure* expected(const std::string& row) const;
   template <class A>
   void visit(A& a) {
     a.required("name", name);
@@ -142,10 +213,15 @@ struct ScenarioConfig {
     a("actors", actors);
     a.required("ego", ego);
     a("tags", tags);
+    a("description", description);
+    a("seeds", seeds);
+    a("criteria", criteria);
+    a("expect", expect);
   }
 };
 
-// Loads a scenario file; throws ConfigError naming the file, line and key.
+// Loads a scenario file; throws ConfigError naming the file, line and key (an `expect` naming an
+// unknown criterion or a row twice, a seed listed twice, a negative bound, included).
 ScenarioConfig loadScenario(const std::filesystem::path& file);
 
 // A scenario made concrete in a work folder: SUMO's files, the net, the static world and its map.

@@ -39,18 +39,18 @@ void generateNet(const NetGenerationParams& p, const fs::path& net_file, const s
   runTool(cmd, net_file.string() + ".log", "netgenerate");
 }
 
-VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, const fs::path& stem) {
-  // Vehicle types: dimensions per type (SUMO's length and width cover the full extent).
-  struct TypeDims {
-    const char* vclass;
-    double length, width, height;
-  };
-  const std::map<std::string, TypeDims> dims = {
+const std::map<std::string, VehicleTypeDims>& vehicleTypeDims() {
+  static const std::map<std::string, VehicleTypeDims> dims = {
       {"car", {"passenger", 4.6, 1.9, 1.5}},        {"truck", {"truck", 8.5, 2.5, 3.4}},
       {"truck_pipes", {"truck", 11.0, 2.5, 3.0}},   {"bus", {"bus", 12.0, 2.55, 3.2}},
       {"trailer", {"trailer", 14.0, 2.55, 3.6}},    {"trailer_overhang", {"trailer", 12.5, 2.5, 2.2}},
       {"construction_crane", {"truck", 10.5, 2.5, 3.2}}, {"motorcycle", {"motorcycle", 2.2, 0.9, 1.4}},
       {"bicycle", {"bicycle", 1.8, 0.65, 1.7}}};
+  return dims;
+}
+
+VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, const fs::path& stem) {
+  const auto& dims = vehicleTypeDims();
   // Types with a probability form the distribution "mix"; those without stand alone (scripted
   // actors' types that random traffic does not draw).
   std::ostringstream types, standalone;
@@ -64,7 +64,7 @@ VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, con
       for (const auto& [n, d] : dims) known += (known.empty() ? "" : ", ") + n;
       throw std::invalid_argument("vehicle_mix: unknown vehicle type '" + name + "' (known: " + known + ")");
     }
-    const TypeDims& d = it->second;
+    const VehicleTypeDims& d = it->second;
     if (prob > 0) {
       types << fmt::format("    <vType id=\"{}\" vClass=\"{}\" length=\"{}\" width=\"{}\" height=\"{}\" probability=\"{}\"/>\n",
                            name, d.vclass, d.length, d.width, d.height, prob);

@@ -67,6 +67,13 @@ struct TripGenerationParams {
   }
 };
 
+// A vehicle type's SUMO class and full extent (m): what SUMO's vType and the world's shapes use.
+struct VehicleTypeDims {
+  const char* vclass;
+  double length, width, height;
+};
+const std::map<std::string, VehicleTypeDims>& vehicleTypeDims();
+
 // Runs netgenerate; throws std::runtime_error with the tool's output when it fails.
 // `junction_type` is netgenerate's --default-junction-type ("" leaves its default; "traffic_light"
 // puts a signal with SUMO's default programme at every junction).

@@ -207,6 +207,16 @@ void TrafficSim::holdSpeed(const std::string& id, double speed) {
   }
 }
 
+void TrafficSim::forceLaneChange(const std::string& id, int lane, double duration) {
+  constexpr int kAvoidImmediateCollisionsOnly = 0b0100000000;  // laneChangeMode bits 8-9 = 1, the rest 0
+  try {
+    libsumo::Vehicle::setLaneChangeMode(id, kAvoidImmediateCollisionsOnly);
+    libsumo::Vehicle::changeLane(id, lane, duration);
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: cannot change the lane of '" + id + "': " + e.what());
+  }
+}
+
 std::vector<TrafficSim::SignalAhead> TrafficSim::signalsAhead(const std::string& id) const {
   std::vector<SignalAhead> out;
   try {

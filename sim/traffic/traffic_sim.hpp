@@ -109,6 +109,9 @@ class TrafficSim {
   // Holds a vehicle at `speed` from now on (0: it stops where it is and stays; SUMO's drivers
   // behind it brake or change lanes).
   void holdSpeed(const std::string& id, double speed);
+  // Moves a vehicle to lane `lane` of its edge within `duration` s, whatever the gap: its own
+  // lane-change model stops (a scripted cut-in), SUMO only avoids an immediate collision.
+  void forceLaneChange(const std::string& id, int lane, double duration);
   // Hands a vehicle (in the simulation) to the caller: SUMO no longer drives it or keeps its speed
   // safe; moveVehicle places it every step.
   void setExternal(const std::string& id);

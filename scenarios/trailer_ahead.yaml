@@ -1,0 +1,13 @@
+# A trailer with an overhanging load (1.5 m past its rear) drives ahead and stops at t = 7 s.
+name: trailer_ahead
+seed: 22
+duration: 22
+net: {generate: {kind: grid, grid_number: 2, grid_length: 400, lanes: 1, sidewalks: false, crossings: false}}
+world: {construction_zones_per_km: 0, walkers_per_km: 0, parking_lot_probability: 0}
+actors:
+  - {id: trailer, type: trailer_overhang, edge: A0B0, lane: 0, position: 75, speed: 8, stop_at: 7}
+  - {id: oncoming_parked, type: car, edge: B0A0, lane: 0, position: 200, speed: 0, stop_at: 0}
+ego: {route: [A0B0], lane: 0, position: 30, speed: 8}
+tags: [irregular_object, lead_vehicle]
+description: "a braking trailer whose load hangs past its box's rear (separates boxes from occupancy)"
+criteria: {no_at_fault_collision: true}

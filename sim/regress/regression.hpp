@@ -1,0 +1,66 @@
+#pragma once
+// `occloop regress`: a scenario library x the rows of a closed-loop experiment, each case (scenario,
+// seed, row) in its own `occloop closedloop` process (libsumo runs one simulation per process), a
+// bounded number at a time. Into the results folder:
+//   results.jsonl     a line per case as it finishes (a rerun runs only what is missing; an edited
+//                     row or scenario is rerun): status, the criteria that failed, the episode's
+//                     metrics, the case's folder and log
+//   cases/<scenario>/seed<seed>/<row>/   the child's own closed-loop folder and log.txt
+//   scenarios/        every scenario as resolved (the exact input of each result)
+//   summary.md / summary.json   per row: cases passed, failed, expected failures, errors; score and
+//                     collisions over the library with the spread over seeds; per scenario x row
+//   junit.xml         one test case per scenario x seed x row, the failed criteria in the message
+//
+// A case's status: pass; fail (a criterion failed that the scenario does not expect to fail for the
+// row); xfail (exactly the expected criteria failed, or a subset of them); xpass (an expected
+// failure did not happen: reported, not an error); error (the process crashed, timed out or wrote
+// no result: the reason and the log's path). The run exits non-zero when a case failed or erred.
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/closedloop/scenario.hpp"
+#include "sim/regress/regression_report.hpp"
+
+namespace occloop {
+
+struct RegressOptions {
+  std::vector<std::filesystem::path> inputs;  // scenario files and folders of them
+  std::filesystem::path config;               // a closed-loop experiment: rows, params, scoring
+  std::filesystem::path out;
+  std::vector<std::string> tags;              // run scenarios with any of these tags (empty: all)
+  int jobs = 1;
+  double timeout_s = 900;                     // per case
+  int shard_index = 1, shard_count = 1;       // run shard i of N (by scenario)
+  std::filesystem::path program;              // the occloop executable the cases run
+};
+
+// The .yaml files of the inputs (a folder's own files, not its subfolders'), sorted, each once.
+std::vector<std::filesystem::path> scenarioFiles(const std::vector<std::filesystem::path>& inputs);
+
+struct LibraryScenario {
+  std::filesystem::path file;
+  ScenarioConfig config;
+};
+// Loads every file; throws ConfigError listing every file's error (not only the first).
+std::vector<LibraryScenario> loadLibrary(const std::vector<std::filesystem::path>& files);
+
+// Shard i of N (1-based): every N-th scenario in name order, so the shards are disjoint and cover
+// the library whatever the order of the inputs.
+std::vector<LibraryScenario> shardOf(std::vector<LibraryScenario> scenarios, int index, int count);
+// The scenarios with any of `tags` (all when empty).
+std::vector<LibraryScenario> withTags(const std::vector<LibraryScenario>& scenarios, const std::vector<std::string>& tags);
+
+// The criteria an episode's result line (closedloop's results.jsonl) fails, by name.
+std::vector<std::string> failedCriteria(const ScenarioCriteria& criteria, const nlohmann::json& episode);
+// pass / fail / xfail / xpass from the failed criteria and the row's expected failure (or null).
+std::string caseStatus(const std::vector<std::string>& failed, const ExpectedFailure* expected);
+
+// Runs what results.jsonl lacks and writes the summaries and junit.xml. Throws ConfigError for a
+// malformed experiment or scenario (before anything runs).
+RegressReport runRegress(const RegressOptions& options);
+
+}  // namespace occloop

@@ -1,0 +1,33 @@
+#pragma once
+// The reports of a regression run, from its result lines (results.jsonl): summary.json, summary.md
+// and junit.xml. Pure functions of the lines, so that merged shards give the unsharded run's files.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace occloop {
+
+struct RegressReport {
+  int cases = 0, passed = 0, failed = 0, expected_failures = 0, unexpected_passes = 0, errors = 0;
+  bool ok() const { return failed == 0 && errors == 0; }
+};
+
+// Counts of the lines' statuses.
+RegressReport regressCounts(const std::vector<nlohmann::json>& lines);
+
+// summary.json: per row the counts, the mean score and at-fault collisions over its cases and, per
+// scenario, the score's spread over seeds; per case its status and failed criteria.
+nlohmann::ordered_json regressSummaryJson(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& rows);
+// summary.md: the per-row table, then scenario x row (status and score, seeds summarized).
+std::string regressSummaryMarkdown(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& rows);
+// JUnit XML: a testsuite per row, a testcase per scenario x seed; fail -> <failure> naming the
+// criteria, error -> <error> with the reason, xfail -> <skipped> ("expected failure: ...").
+std::string junitXml(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& rows);
+
+// Writes the three files into `out` and returns the counts.
+RegressReport writeRegressReport(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& rows,
+                                 const std::filesystem::path& out);
+
+}  // namespace occloop

@@ -1,0 +1,117 @@
+// occloop regress end to end on a tiny suite: statuses, an erring case that does not stop the
+// others, resumption, shards, the time-out, JUnit XML.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+struct CommandRun {
+  int code = -1;
+  std::string out;
+};
+
+CommandRun occloop(const std::string& args) {
+  const std::string cmd = "SUMO_HOME=/usr/share/sumo " + std::string(OCCLOOP_BINARY) + " " + args + " 2>&1";
+  std::FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+const char* kNet = "net: {generate: {kind: grid, grid_number: 2, grid_length: 200, lanes: 1, sidewalks: false, crossings: false}}\n"
+                   "world: {construction_zones_per_km: 0, walkers_per_km: 0, parking_lot_probability: 0, building_probability: 0,"
+                   " tree_probability: 0}\n";
+
+void writeSuite(const testing::TempDir& dir) {
+  const std::string root = testing::projectRoot().string();
+  std::filesystem::create_directories(dir / "suite");
+  testing::writeText(dir / "suite/open_road.yaml", std::string("name: open_road\nduration: 4\ntags: [smoke]\n") + kNet +
+                                                       "ego: {route: [A0B0], position: 20, speed: 5}\n"
+                                                       "description: an empty road\n");
+  testing::writeText(dir / "suite/blocked.yaml",
+                     std::string("name: blocked\nduration: 5\ntags: [smoke]\n") + kNet +
+                         "actors: [{id: wall, type: truck, edge: A0B0, position: 40, speed: 0, stop_at: 0}]\n"
+                         "ego: {route: [A0B0], position: 20, speed: 8}\n"
+                         "expect: [{row: \"Constant velocity\", fails: [no_at_fault_collision], reason: it never brakes}]\n");
+  testing::writeText(dir / "suite/broken_net.yaml", "name: broken_net\nduration: 4\ntags: [broken]\nnet: {file: broken.net.xml}\n"
+                                                    "ego: {route: [A0B0], position: 20, speed: 5}\n");
+  testing::writeText(dir / "suite/broken.net.xml", "<net><edge id=");
+  testing::writeText(dir / "rows.yaml", "rows:\n  - {name: \"Constant velocity\", source: gt_boxes, rasterizer: boxes, planner: " +
+                                            root + "/configs/planners/constant_velocity.yaml}\n"
+                                            "  - {name: Stop, source: gt_boxes, rasterizer: boxes, planner: " +
+                                            root + "/configs/planners/stop.yaml}\n"
+                                            "params: {replan_rate_hz: 2}\nscoring: " +
+                                            root + "/configs/scoring/nuplan_closedloop.yaml\n");
+}
+
+std::map<std::string, std::string> statuses(const std::filesystem::path& results) {
+  std::map<std::string, std::string> out;
+  std::ifstream in(results);
+  for (std::string l; std::getline(in, l);) {
+    const auto j = nlohmann::json::parse(l);
+    out[j["scenario"].get<std::string>() + "/" + j["row"].get<std::string>()] = j["status"].get<std::string>();
+  }
+  return out;
+}
+
+TEST(Regress, ASuiteReportsEveryCaseAndAnErrorDoesNotStopTheOthers) {
+  testing::TempDir dir;
+  writeSuite(dir);
+  const std::string common = (dir / "suite").string() + " --config " + (dir / "rows.yaml").string() + " --jobs 2";
+  const CommandRun r = occloop("regress " + common + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.out;  // a case erred
+  const auto s = statuses(dir / "out/results.jsonl");
+  EXPECT_EQ(s.size(), 6u) << r.out;
+  EXPECT_EQ(s.at("open_road/Constant velocity"), "pass");
+  EXPECT_EQ(s.at("blocked/Constant velocity"), "xfail");
+  EXPECT_EQ(s.at("blocked/Stop"), "pass");
+  EXPECT_EQ(s.at("broken_net/Stop"), "error");
+  const std::string md = testing::readText(dir / "out/summary.md");
+  EXPECT_NE(md.find("broken_net seed 1 / Stop: error: exit code 1"), std::string::npos) << md;
+  EXPECT_NE(md.find("cases/broken_net/seed1/Stop/log.txt"), std::string::npos) << md;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/scenarios/blocked.resolved.yaml"));
+  if (std::system("command -v xmllint > /dev/null 2>&1") == 0) {
+    const std::string schema = (testing::projectRoot() / "configs/schemas/junit.xsd").string();
+    EXPECT_EQ(std::system(("xmllint --noout --schema " + schema + " " + (dir / "out/junit.xml").string()).c_str()), 0);
+  }
+
+  // A rerun runs only the erred cases again; the filter narrows the suite.
+  const CommandRun again = occloop("regress " + common + " --out " + (dir / "out").string());
+  EXPECT_NE(again.out.find("6 cases (2 to run"), std::string::npos) << again.out;
+  const CommandRun smoke = occloop("regress " + common + " --filter smoke --out " + (dir / "out").string());
+  EXPECT_EQ(smoke.code, 0) << smoke.out;
+  EXPECT_NE(smoke.out.find("2 scenarios x 2 rows = 4 cases (0 to run"), std::string::npos) << smoke.out;
+
+  // Shards: disjoint, and together the whole suite's cases with the same statuses.
+  std::map<std::string, std::string> merged;
+  for (const char* shard : {"1/2", "2/2"}) {
+    const std::string out = (dir / ("shard" + std::string(1, shard[0]))).string();
+    occloop("regress " + common + " --filter smoke --shard " + shard + " --out " + out);
+    for (const auto& [k, v] : statuses(out + "/results.jsonl")) EXPECT_TRUE(merged.emplace(k, v).second) << k;
+  }
+  std::map<std::string, std::string> smoke_statuses;
+  for (const auto& [k, v] : s) {
+    if (k.rfind("broken_net/", 0) != 0) smoke_statuses[k] = v;
+  }
+  EXPECT_EQ(merged, smoke_statuses);
+
+  // A case past its time-out is killed and recorded as an error.
+  const CommandRun slow = occloop("regress " + (dir / "suite/open_road.yaml").string() + " --config " + (dir / "rows.yaml").string() +
+                           " --timeout 0.05 --out " + (dir / "slow").string());
+  EXPECT_EQ(slow.code, 2) << slow.out;
+  EXPECT_NE(testing::readText(dir / "slow/summary.md").find("timed out after"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace occloop
