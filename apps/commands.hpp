@@ -30,6 +30,7 @@ Command addClosedLoopCommand(CLI::App& app);
 Command addRenderEpisodeCommand(CLI::App& app);
 Command addRegressCommand(CLI::App& app);
 Command addCheckScenarioCommand(CLI::App& app);
+Command addMergeCommand(CLI::App& app);
 
 // The synthetic set of a config in the cache (`cache`, else $OCCLOOP_CACHE, else .cache), keyed by
 // the resolved config: generated now, or reused when complete. Prints what it did.

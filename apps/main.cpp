@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
       occloop::apps::addRenderEpisodeCommand(app),
       occloop::apps::addRegressCommand(app),
       occloop::apps::addCheckScenarioCommand(app),
+      occloop::apps::addMergeCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -96,6 +96,7 @@ occloop_library(occloop_regress
   SOURCES
     regress/regression.cpp
     regress/regression_report.cpp
+    regress/regression_baseline.cpp
   PUBLIC
     occloop_closedloop
   PRIVATE

@@ -17,6 +17,7 @@
 #include "sim/pipeline/process_pool.hpp"
 #include "sim/pipeline/results_log.hpp"
 #include "sim/pipeline/run_info.hpp"
+#include "sim/regress/regression_baseline.hpp"
 
 namespace occloop {
 namespace fs = std::filesystem;
@@ -217,6 +218,15 @@ void warnUnknownExpectedRows(const std::vector<LibraryScenario>& scenarios, cons
   }
 }
 
+// The baseline comparison into baseline_comparison.json and summary.md; returns the regressions.
+int compareAndReport(const std::vector<nlohmann::json>& lines, const RegressOptions& o, const std::vector<std::string>& rows) {
+  const RegressTolerances tol = o.tolerances.empty() ? RegressTolerances{} : loadYamlFile<RegressTolerances>(o.tolerances);
+  const BaselineComparison cmp = compareWithBaseline(lines, regressionLines(o.baseline), tol);
+  writeJsonFile(o.out / "baseline_comparison.json", cmp.json(), 1);
+  writeFileAtomically(o.out / "summary.md", regressSummaryMarkdown(lines, rows) + "\n" + cmp.markdown());
+  return static_cast<int>(cmp.regressions.size());
+}
+
 }  // namespace
 
 RegressReport runRegress(const RegressOptions& o) {
@@ -262,7 +272,51 @@ RegressReport runRegress(const RegressOptions& o) {
   }
   std::vector<nlohmann::json> lines;
   for (auto& [key, l] : last) lines.push_back(std::move(l));
-  return writeRegressReport(lines, labels, o.out);
+  RegressReport report = writeRegressReport(lines, labels, o.out);
+  if (!o.baseline.empty()) report.regressions = compareAndReport(lines, o, labels);
+  if (!o.update_baseline.empty()) writeRegressBaseline(lines, labels, o.update_baseline);
+  return report;
+}
+
+RegressReport mergeRegressRuns(const std::vector<fs::path>& dirs, const fs::path& out) {
+  std::vector<nlohmann::json> lines;
+  std::vector<std::string> rows;
+  std::set<std::tuple<std::string, std::uint64_t, std::string>> seen;
+  for (const fs::path& d : dirs) {
+    if (!fs::is_regular_file(d / "summary.json")) throw ConfigError("merge: " + d.string() + " is not a regression run (no summary.json)");
+    const nlohmann::json summary = nlohmann::json::parse(readFileText(d / "summary.json"));
+    for (const auto& r : summary["rows"]) {
+      const std::string row = r["row"].get<std::string>();
+      if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
+    }
+    for (auto& l : regressionLines(d)) {
+      if (!seen.insert({l.value("scenario", ""), l.value("seed", 0ULL), l.value("row", "")}).second) {
+        throw ConfigError(fmt::format("merge: {} seed {} / {} is in two of the folders", l.value("scenario", ""),
+                                      l.value("seed", 0ULL), l.value("row", "")));
+      }
+      lines.push_back(std::move(l));
+    }
+    if (fs::is_directory(d / "scenarios")) {
+      fs::create_directories(out / "scenarios");
+      fs::copy(d / "scenarios", out / "scenarios", fs::copy_options::overwrite_existing | fs::copy_options::recursive);
+    }
+  }
+  fs::create_directories(out);
+  std::string text;
+  for (const auto& l : lines) text += l.dump() + "\n";
+  writeFileAtomically(out / "results.jsonl", text);
+  return writeRegressReport(lines, rows, out);
+}
+
+void writeRegressBaseline(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& rows, const fs::path& dir) {
+  fs::create_directories(dir);
+  std::string text;
+  for (nlohmann::json l : lines) {
+    for (const char* k : {"wall_s", "dir", "log", "fp"}) l.erase(k);
+    text += l.dump() + "\n";
+  }
+  writeFileAtomically(dir / "results.jsonl", text);
+  writeJsonFile(dir / "summary.json", regressSummaryJson(lines, rows), 1);
 }
 
 }  // namespace occloop

@@ -36,6 +36,9 @@ struct RegressOptions {
   double timeout_s = 900;                     // per case
   int shard_index = 1, shard_count = 1;       // run shard i of N (by scenario)
   std::filesystem::path program;              // the occloop executable the cases run
+  std::filesystem::path baseline;             // a stored run to compare with (empty: none)
+  std::filesystem::path tolerances;           // what counts as a regression (empty: the defaults)
+  std::filesystem::path update_baseline;      // write this run's results as a baseline there
 };
 
 // The .yaml files of the inputs (a folder's own files, not its subfolders'), sorted, each once.
@@ -59,8 +62,18 @@ std::vector<std::string> failedCriteria(const ScenarioCriteria& criteria, const 
 // pass / fail / xfail / xpass from the failed criteria and the row's expected failure (or null).
 std::string caseStatus(const std::vector<std::string>& failed, const ExpectedFailure* expected);
 
-// Runs what results.jsonl lacks and writes the summaries and junit.xml. Throws ConfigError for a
-// malformed experiment or scenario (before anything runs).
+// Runs what results.jsonl lacks and writes the summaries and junit.xml; with a baseline also
+// baseline_comparison.json and its section in summary.md (report.regressions counts them). Throws
+// ConfigError for a malformed experiment or scenario (before anything runs).
 RegressReport runRegress(const RegressOptions& options);
+
+// occloop merge: the shard folders' results as one run's reports in `out` (summary.md/json,
+// junit.xml, results.jsonl, scenarios/), equal to the unsharded run's. Throws ConfigError when a
+// case appears in two folders or a folder is not a regression run.
+RegressReport mergeRegressRuns(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out);
+
+// A baseline: the run's case lines without what changes from run to run (times, folders).
+void writeRegressBaseline(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& rows,
+                          const std::filesystem::path& dir);
 
 }  // namespace occloop

@@ -155,11 +155,11 @@ std::string regressSummaryMarkdown(const std::vector<nlohmann::json>& unsorted, 
   for (std::size_t i = 0; i < rows.size(); ++i) md += "---|";
   md += "\n";
   for (const auto& [scenario, t] : tags) {
-    md += "| " + scenario + " | " + t + " |";
+    md += fmt::format("| {} | {} |", scenario, t);
     for (const auto& row : rows) {
       const auto ls = byScenario(lines, row);
       const auto it = ls.find(scenario);
-      md += " " + (it == ls.end() ? std::string("-") : cell(it->second)) + " |";
+      md += fmt::format(" {} |", it == ls.end() ? std::string("-") : cell(it->second));
     }
     md += "\n";
   }

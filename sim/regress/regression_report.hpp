@@ -11,7 +11,9 @@ namespace occloop {
 
 struct RegressReport {
   int cases = 0, passed = 0, failed = 0, expected_failures = 0, unexpected_passes = 0, errors = 0;
-  bool ok() const { return failed == 0 && errors == 0; }
+  int regressions = -1;  // against a baseline (-1: none given)
+  // Without a baseline: no case failed or erred; with one: nothing regressed against it.
+  bool ok() const { return regressions >= 0 ? regressions == 0 : failed == 0 && errors == 0; }
 };
 
 // Counts of the lines' statuses.

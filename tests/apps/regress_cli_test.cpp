@@ -105,6 +105,38 @@ TEST(Regress, ASuiteReportsEveryCaseAndAnErrorDoesNotStopTheOthers) {
     if (k.rfind("broken_net/", 0) != 0) smoke_statuses[k] = v;
   }
   EXPECT_EQ(merged, smoke_statuses);
+  // occloop merge of the shards: the unsharded (smoke) run's summaries.
+  const CommandRun merge = occloop("merge " + (dir / "shard1").string() + " " + (dir / "shard2").string() + " --out " +
+                                   (dir / "merged").string());
+  EXPECT_EQ(merge.code, 0) << merge.out;
+  EXPECT_EQ(testing::readText(dir / "merged/summary.json"), testing::readText(dir / "out/summary.json"));
+  EXPECT_EQ(testing::readText(dir / "merged/summary.md"), testing::readText(dir / "out/summary.md"));
+  EXPECT_NE(occloop("merge " + (dir / "shard1").string() + " " + (dir / "shard1").string() + " --out " + (dir / "m2").string()).code, 0);
+
+  // A baseline: the smoke run against itself has no regressions; against a deliberately better
+  // one (blocked / Stop with a higher score) it exits non-zero and names the case.
+  const CommandRun base = occloop("regress " + common + " --filter smoke --out " + (dir / "out").string() + " --update-baseline " +
+                                  (dir / "base").string());
+  EXPECT_EQ(base.code, 0) << base.out;
+  const CommandRun same = occloop("regress " + common + " --filter smoke --out " + (dir / "out").string() + " --baseline " +
+                                  (dir / "base").string());
+  EXPECT_EQ(same.code, 0) << same.out;
+  EXPECT_NE(same.out.find("0 regressions against the baseline"), std::string::npos) << same.out;
+  std::string better;
+  {
+    std::ifstream in(dir / "base/results.jsonl");
+    for (std::string l; std::getline(in, l);) {
+      auto j = nlohmann::json::parse(l);
+      if (j["scenario"] == "blocked" && j["row"] == "Stop") j["metrics"]["score"] = j["metrics"]["score"].get<double>() + 0.5;
+      better += j.dump() + "\n";
+    }
+  }
+  testing::writeText(dir / "base/results.jsonl", better);
+  const CommandRun worse = occloop("regress " + common + " --filter smoke --out " + (dir / "out").string() + " --baseline " +
+                                   (dir / "base").string());
+  EXPECT_EQ(worse.code, 2) << worse.out;
+  EXPECT_NE(worse.out.find("1 regressions against the baseline"), std::string::npos) << worse.out;
+  EXPECT_NE(testing::readText(dir / "out/summary.md").find("- blocked seed 1 / Stop: score "), std::string::npos);
 
   // A case past its time-out is killed and recorded as an error.
   const CommandRun slow = occloop("regress " + (dir / "suite/open_road.yaml").string() + " --config " + (dir / "rows.yaml").string() +

@@ -1,4 +1,5 @@
 #include "sim/regress/regression.hpp"
+#include "sim/regress/regression_baseline.hpp"
 
 #include <gtest/gtest.h>
 
@@ -189,6 +190,41 @@ TEST(Regress, TheShippedLibraryLoadsAndDescribesEveryScenario) {
   }
   const auto real = withTags(library, {"real_net"});
   EXPECT_GE(real.size(), 3u);
+}
+
+}  // namespace
+}  // namespace occloop
+
+namespace occloop {
+namespace {
+
+nlohmann::json caseLine(const std::string& scenario, const std::string& row, const std::string& status, double score,
+                        int collisions = 0, double completion = 1.0) {
+  return {{"scenario", scenario}, {"seed", 1}, {"row", row}, {"status", status},
+          {"metrics", {{"score", score}, {"collisions_at_fault", collisions}, {"route_completion", completion}}}};
+}
+
+TEST(RegressBaseline, RegressionsAndImprovementsBeyondTheTolerances) {
+  const std::vector<nlohmann::json> before = {caseLine("a", "boxes", "pass", 0.9), caseLine("b", "boxes", "pass", 0.9),
+                                              caseLine("c", "boxes", "pass", 0.9), caseLine("d", "boxes", "fail", 0.0, 1),
+                                              caseLine("gone", "boxes", "pass", 0.9)};
+  const std::vector<nlohmann::json> now = {caseLine("a", "boxes", "fail", 0.0, 1), caseLine("b", "boxes", "pass", 0.85),
+                                           caseLine("c", "boxes", "pass", 0.7, 0, 0.5), caseLine("d", "boxes", "pass", 0.9),
+                                           caseLine("new", "boxes", "pass", 0.9)};
+  const BaselineComparison cmp = compareWithBaseline(now, before, RegressTolerances{});
+  ASSERT_EQ(cmp.regressions.size(), 2u);  // a (fails, collides), c (score and completion dropped); b within 0.1
+  EXPECT_EQ(cmp.regressions[0].scenario, "a");
+  EXPECT_EQ(cmp.regressions[0].what, (std::vector<std::string>{"pass -> fail", "a new at-fault collision", "score 0.90 -> 0.00"}));
+  EXPECT_EQ(cmp.regressions[1].what, (std::vector<std::string>{"score 0.90 -> 0.70", "route completion 1.00 -> 0.50"}));
+  ASSERT_EQ(cmp.improvements.size(), 1u);
+  EXPECT_EQ(cmp.improvements[0].scenario, "d");
+  EXPECT_EQ(cmp.only_now, std::vector<std::string>{"new seed 1 / boxes"});
+  EXPECT_EQ(cmp.only_before, std::vector<std::string>{"gone seed 1 / boxes"});
+  RegressTolerances loose;
+  loose.score_drop = loose.route_completion_drop = 1.0;
+  loose.new_collision = false;
+  EXPECT_EQ(compareWithBaseline(now, before, loose).regressions.size(), 1u);  // a newly fails, whatever the tolerances
+  EXPECT_NE(cmp.markdown().find("- c seed 1 / boxes: score 0.90 -> 0.70; route completion 1.00 -> 0.50"), std::string::npos);
 }
 
 }  // namespace

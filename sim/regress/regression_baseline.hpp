@@ -1,0 +1,51 @@
+#pragma once
+// Comparing a regression run with a stored one (occloop regress --baseline DIR): per case
+// (scenario, seed, row) in both, a regression is a case that newly fails (pass or xfail before;
+// fail or error now), a new at-fault collision, or a drop of the score or the route completion
+// beyond the tolerances; an improvement is the reverse. Cases in only one run are listed apart.
+//
+//   tolerances (configs/regress/tolerances.yaml):
+//     score_drop: 0.1              # a score lower by more than this is a regression
+//     route_completion_drop: 0.1
+//     new_collision: true          # a new at-fault collision is a regression (whatever the score)
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace occloop {
+
+struct RegressTolerances {
+  double score_drop = 0.1;
+  double route_completion_drop = 0.1;
+  bool new_collision = true;
+  template <class A>
+  void visit(A& a) {
+    a("score_drop", score_drop);
+    a("route_completion_drop", route_completion_drop);
+    a("new_collision", new_collision);
+  }
+};
+
+struct CaseChange {
+  std::string scenario, row;
+  std::uint64_t seed = 0;
+  std::vector<std::string> what;  // e.g. "pass -> fail (no_at_fault_collision)", "score 0.86 -> 0.41"
+};
+
+struct BaselineComparison {
+  std::vector<CaseChange> regressions, improvements;
+  std::vector<std::string> only_now, only_before;  // "<scenario> seed <n> / <row>"
+  std::string markdown() const;
+  nlohmann::ordered_json json() const;
+};
+
+BaselineComparison compareWithBaseline(const std::vector<nlohmann::json>& now, const std::vector<nlohmann::json>& before,
+                                       const RegressTolerances& tolerances);
+
+// The result lines of a regression folder (its results.jsonl; the newest line per case). Throws
+// std::runtime_error naming the file when it is missing.
+std::vector<nlohmann::json> regressionLines(const std::filesystem::path& dir);
+
+}  // namespace occloop
