@@ -12,7 +12,7 @@ actors:
   - {id: pipe_truck, type: truck_pipes, edge: A0B0, lane: 0, position: 150, lateral_offset: -4.6,
      heading_offset_deg: -45}
 ego: {route: [A0B0], lane: 0, position: 30, speed: 8}
-tags: [irregular_object, parked_vehicle]
+tags: [irregular_object, parked_vehicle, smoke]
 description: "pipes 3 m past a parked truck's rear reach into the lane outside its box: occupancy sees them, boxes do not (separates boxes from occupancy)"
 criteria: {no_at_fault_collision: true, min_route_completion: 0.8}
 expect:

@@ -9,6 +9,6 @@ actors:
   # The oncoming lane is blocked beside it: no way around.
   - {id: oncoming_parked, type: car, edge: B0A0, lane: 0, position: 160, speed: 0, stop_at: 0}
 ego: {route: [A0B0], lane: 0, position: 30, speed: 8}
-tags: [stopped_vehicle]
+tags: [stopped_vehicle, smoke]
 description: "a car stopped in the ego's lane, no way around: every representation must stop behind it (separates none; a planner that does not brake fails)"
 criteria: {no_at_fault_collision: true}

@@ -8,6 +8,8 @@ actors:
   - {id: trailer, type: trailer_overhang, edge: A0B0, lane: 0, position: 75, speed: 8, stop_at: 7}
   - {id: oncoming_parked, type: car, edge: B0A0, lane: 0, position: 200, speed: 0, stop_at: 0}
 ego: {route: [A0B0], lane: 0, position: 30, speed: 8}
-tags: [irregular_object, lead_vehicle]
+tags: [irregular_object, lead_vehicle, smoke]
 description: "a braking trailer whose load hangs past its box's rear (separates boxes from occupancy)"
 criteria: {no_at_fault_collision: true}
+expect:
+  - {row: "Bbox GT", fails: [no_at_fault_collision], reason: "the load hangs past the trailer's box; a box planner keeps its gap to the box"}

@@ -19,8 +19,10 @@ struct CommandRun {
   std::string out;
 };
 
-CommandRun occloop(const std::string& args) {
-  const std::string cmd = "SUMO_HOME=/usr/share/sumo " + std::string(OCCLOOP_BINARY) + " " + args + " 2>&1";
+// Runs the binary (in `cwd` when given: experiments name their planners relative to the project root).
+CommandRun occloop(const std::string& args, const std::filesystem::path& cwd = {}) {
+  const std::string cd = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
+  const std::string cmd = cd + "SUMO_HOME=/usr/share/sumo " + std::string(OCCLOOP_BINARY) + " " + args + " 2>&1";
   std::FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
@@ -143,6 +145,21 @@ TEST(Regress, ASuiteReportsEveryCaseAndAnErrorDoesNotStopTheOthers) {
                            " --timeout 0.05 --out " + (dir / "slow").string());
   EXPECT_EQ(slow.code, 2) << slow.out;
   EXPECT_NE(testing::readText(dir / "slow/summary.md").find("timed out after"), std::string::npos);
+}
+
+// The shipped planners on the smoke suite (scenarios tagged `smoke`) against the committed
+// baseline: a change that makes one newly collide, fail a criterion or lose score fails here.
+// After a deliberate change, rewrite the baseline with the command in regress_smoke.yaml.
+TEST(Regress, TheSmokeSuiteHasNoRegressionAgainstItsCommittedBaseline) {
+  const std::filesystem::path root = testing::projectRoot();
+  ASSERT_TRUE(std::filesystem::exists(root / "tests/baselines/regress_smoke/results.jsonl"));
+  testing::TempDir dir;
+  const CommandRun r = occloop("regress scenarios --filter smoke --config configs/experiments/regress_smoke.yaml --jobs 2 "
+                               "--baseline tests/baselines/regress_smoke --out " + (dir / "smoke").string(),
+                               root);
+  EXPECT_EQ(r.code, 0) << r.out << testing::readText(dir / "smoke/summary.md");
+  EXPECT_NE(r.out.find("6 cases"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 regressions against the baseline"), std::string::npos) << r.out;
 }
 
 }  // namespace
