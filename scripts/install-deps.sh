@@ -17,4 +17,12 @@ echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
 sudo=""
 [[ "$(id -u)" == 0 ]] || sudo="sudo"
 $sudo apt-get update
+# Packages with daemons (munge, slurm-wlm) must not start them: containers have no init system,
+# and the tests start their own from a temporary configuration (scripts/slurm/local-cluster.sh).
+policy=/usr/sbin/policy-rc.d
+if [[ ! -e "$policy" ]]; then
+  printf '#!/bin/sh\nexit 101\n' | $sudo tee "$policy" > /dev/null
+  $sudo chmod +x "$policy"
+  trap '$sudo rm -f "$policy"' EXIT
+fi
 DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"

@@ -92,3 +92,10 @@ occloop_test(occloop_closedloop_tests
   SOURCES sim/closedloop_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp
   LINK occloop_closedloop
 )
+
+# The Slurm scripts on a one-node cluster started by the test itself (skipped, exit 77, where Slurm
+# is not installed or cannot start, unless CI=true).
+add_test(NAME Slurm.RegressShardsOnSlurmMergeToTheLocalRun
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_regress_test.sh $<TARGET_FILE:occloop>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.RegressShardsOnSlurmMergeToTheLocalRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+#SBATCH --job-name=occloop-regress-merge
+#SBATCH --cpus-per-task=1
+# Merges the shards of a regression array (scripts/slurm/regress.sbatch) into
+# $OCCLOOP_REGRESS_OUT/merged: one summary.md / summary.json / junit.xml, as the unsharded run's.
+set -euo pipefail
+: "${OCCLOOP_ROOT:?}" "${OCCLOOP_BIN:?}" "${OCCLOOP_REGRESS_OUT:?}"
+source "$OCCLOOP_ROOT/scripts/env.sh"
+rc=0
+"$OCCLOOP_BIN" merge "$OCCLOOP_REGRESS_OUT"/shard-* --out "$OCCLOOP_REGRESS_OUT/merged" || rc=$?
+[[ $rc == 0 || $rc == 2 ]] || exit "$rc"
+echo "merged: $OCCLOOP_REGRESS_OUT/merged/summary.md"
