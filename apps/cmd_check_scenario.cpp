@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <iostream>
 #include <memory>
 
@@ -23,10 +25,10 @@ struct CheckScenarioArgs {
 };
 
 // Checks and draws one scenario; returns the error text (empty when it is fine).
-std::string checkOne(const fs::path& file, const fs::path& out) {
+std::string checkOne(const fs::path& file, const fs::path& out, const fs::path& work) {
   try {
     const ScenarioConfig config = loadScenario(file);
-    const BuiltScenario built = buildScenario(config, file, out / "work" / config.name);
+    const BuiltScenario built = buildScenario(config, file, work / config.name);
     const fs::path png = out / (config.name + ".png");
     writePng(png, renderScenario(built));
     std::cout << fmt::format("ok: {}: {} actors, route {:.0f} m, {} seed(s) -> {}\n", file.string(), config.actors.size(),
@@ -39,15 +41,17 @@ std::string checkOne(const fs::path& file, const fs::path& out) {
 
 int runCheckScenario(const CheckScenarioArgs& args) {
   fs::create_directories(args.out);
+  // The nets and worlds are built in a temporary folder of this run, removed at the end.
+  const fs::path work = fs::temp_directory_path() / fmt::format("occloop-check-scenario-{}", ::getpid());
   std::vector<std::string> errors;
   for (const auto& f : args.files) {
-    const std::string error = checkOne(f, args.out);
+    const std::string error = checkOne(f, args.out, work);
     if (!error.empty()) {
       std::cout << "error: " << error << "\n";
       errors.push_back(error);
     }
   }
-  fs::remove_all(fs::path(args.out) / "work");
+  fs::remove_all(work);
   std::cout << fmt::format("check-scenario: {} of {} scenarios are fine\n", args.files.size() - errors.size(), args.files.size());
   return errors.empty() ? 0 : 1;
 }

@@ -92,7 +92,10 @@ Command addRegressCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::ExistingFile);
   sub->add_option("--out", args->out, "Results folder (a rerun resumes)")->capture_default_str();
-  sub->add_option("--filter", args->tags, "Only scenarios with this tag (repeatable: any of them)");
+  sub->add_option("--filter", args->tags, "Only scenarios with this tag (repeatable: any of them)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->add_option("--jobs", args->jobs, "Cases run at once")->capture_default_str()->check(CLI::Range(1, 256));
   sub->add_option("--timeout", args->timeout_s, "Seconds a case may run before it is killed and recorded as an error")
       ->capture_default_str()

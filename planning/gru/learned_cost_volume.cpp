@@ -93,13 +93,14 @@ CostVolumeExample makeCostVolumeExample(const SamplingPlanner& planner, const Pl
   planner.score(ctx, with_expert, scored);
   ex.expert_fixed = scored.total.at(all.size());
   const auto n = static_cast<std::int64_t>(plan.allowed.size());
-  std::vector<float> fixed, margin;
+  std::vector<float> fixed, fixed_plan, margin;
   std::vector<std::int64_t> cells, expert_cells;
   for (int k = 0; k < params.steps; ++k) expert_cells.push_back(shape.cellOf(expert.points[k].x, expert.points[k].y));
   ex.candidates.steps = all.steps;
   ex.candidates.dt = all.dt;
   for (const int c : plan.allowed) {
-    fixed.push_back(plan.costs.total.at(c));
+    fixed.push_back(scored.total.at(c));
+    fixed_plan.push_back(plan.costs.total.at(c));
     double sq = 0;
     for (int k = 0; k < all.steps; ++k) {
       const int q = all.index(c, k);
@@ -111,6 +112,7 @@ CostVolumeExample makeCostVolumeExample(const SamplingPlanner& planner, const Pl
     ex.candidates.append(all.trajectory(c), all.initial_speed[c]);
   }
   ex.fixed = torch::tensor(fixed);
+  ex.fixed_plan = torch::tensor(fixed_plan);
   ex.margin = torch::tensor(margin);
   ex.cells = torch::tensor(cells).view({n, params.steps});
   ex.expert_cells = torch::tensor(expert_cells);
@@ -120,6 +122,7 @@ CostVolumeExample makeCostVolumeExample(const SamplingPlanner& planner, const Pl
 CostVolumeTrainer::CostVolumeTrainer(const LearnedCostVolumeParams& model, const CostVolumeTrainerParams& training,
                                      const VolumeTermParams& term)
     : net_(nullptr), training_(training), term_(term) {
+  if (training.batch_size < 1) throw std::invalid_argument("learned cost volume: batch_size must be at least 1");
   torch::manual_seed(training.seed);  // weight initialisation draws from torch's generator
   net_ = LearnedCostVolumeNet(model);
   optimizer_ = std::make_unique<torch::optim::AdamW>(
@@ -191,7 +194,7 @@ std::vector<Trajectory> CostVolumeTrainer::select(const std::vector<CostVolumeEx
   std::vector<Trajectory> out;
   for (const CostVolumeExample& e : examples) {
     const torch::Tensor maps = net_->forward(e.input.unsqueeze(0))[0];
-    const torch::Tensor total = e.fixed + volumeTerm(maps, e.cells).sum(1);
+    const torch::Tensor total = e.fixed_plan + volumeTerm(maps, e.cells).sum(1);
     out.push_back(e.candidates.trajectory(static_cast<int>(total.argmin().item<std::int64_t>())));
   }
   return out;

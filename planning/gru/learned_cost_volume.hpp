@@ -79,16 +79,17 @@ struct VolumeTermParams {
 // planner's fixed total, their map cells per pose and their margin to the expert) and the expert.
 struct CostVolumeExample {
   torch::Tensor input;         // (C + 3, h, w)
-  torch::Tensor fixed;         // (N) float: the planner's total of its terms, per allowed candidate
+  torch::Tensor fixed;         // (N) float: the planner's total of its terms, scored with the expert (the loss)
+  torch::Tensor fixed_plan;    // (N) float: the same as plan() scores it, without the expert (the argmin)
   torch::Tensor cells;         // (N, T) int64: flat map cell of each pose
   torch::Tensor margin;        // (N) float: mean over poses of the squared distance to the expert (m^2)
   torch::Tensor expert_cells;  // (T) int64
   float expert_fixed = 0;
   CandidateSet candidates;     // the allowed candidates, in the order above
 };
-// `plan` is `planner`'s plan of `input` (without a cost volume); the expert is scored with the
-// candidates (normalized together, as cost-weight learning does), the candidates' totals are the
-// plan's own.
+// `plan` is `planner`'s plan of `input` (without a cost volume). The loss compares totals of one
+// scoring of the candidates and the expert together (normalized together, as cost-weight learning
+// does); the argmin uses the plan's own totals, as plan() will.
 CostVolumeExample makeCostVolumeExample(const SamplingPlanner& planner, const PlanningInput& input, const Plan& plan,
                                         const Trajectory& expert, const LearnedCostVolumeParams& params);
 

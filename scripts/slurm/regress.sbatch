@@ -9,7 +9,7 @@ set -euo pipefail
 source "$OCCLOOP_ROOT/scripts/env.sh"
 i=$((SLURM_ARRAY_TASK_ID + 1))
 n="$SLURM_ARRAY_TASK_COUNT"
-read -r -a scenarios <<< "${OCCLOOP_REGRESS_SCENARIOS:-scenarios}"
+mapfile -t scenarios < "$OCCLOOP_REGRESS_OUT/scenarios.list"
 filter=()
 [[ -z "${OCCLOOP_REGRESS_FILTER:-}" ]] || filter=(--filter "$OCCLOOP_REGRESS_FILTER")
 rc=0

@@ -7,7 +7,7 @@
 # --wait blocks until the merge has finished (and fails when it failed).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-shards=""; out=""; config="configs/experiments/regress_default.yaml"; filter=""; cpus=2; partition=""; wait=0
+shards=""; out=""; config="$root/configs/experiments/regress_default.yaml"; filter=""; cpus=2; partition=""; wait=0
 scenarios=()
 while (($#)); do
   case "$1" in
@@ -24,18 +24,21 @@ while (($#)); do
 done
 [[ "$shards" =~ ^[1-9][0-9]*$ ]] || { echo "submit.sh: --shards N (a positive number) is required" >&2; exit 64; }
 [[ -n "$out" ]] || { echo "submit.sh: --out DIR is required" >&2; exit 64; }
-((${#scenarios[@]})) || scenarios=(scenarios)
-absolute() { (cd "$root" && realpath -m "$1"); }
-out="$(absolute "$out")"
-config="$(absolute "$config")"
-for i in "${!scenarios[@]}"; do scenarios[$i]="$(absolute "${scenarios[$i]}")"; done
+((${#scenarios[@]})) || scenarios=("$root/scenarios")
+# Paths as the user gave them, relative to where submit.sh runs; the jobs run in the project root.
+out="$(realpath -m "$out")"
+config="$(realpath -m "$config")"
 mkdir -p "$out/slurm-logs"
+# The scenario paths one per line (paths with spaces survive), read by regress.sbatch.
+printf '%s\n' "${scenarios[@]}" | while IFS= read -r p; do realpath -m "$p"; done > "$out/scenarios.list"
+rm -rf "$out"/shard-* "$out/merged"  # a resubmission into OUT starts clean (the merge takes every shard-*)
 common=(--parsable --chdir="$root" --output="$out/slurm-logs/%x-%A_%a.out")
 [[ -z "$partition" ]] || common+=(--partition="$partition")
 export OCCLOOP_ROOT="$root" OCCLOOP_BIN="${OCCLOOP_BIN:-$root/build/bin/occloop}" OCCLOOP_REGRESS_OUT="$out" \
-  OCCLOOP_REGRESS_CONFIG="$config" OCCLOOP_REGRESS_FILTER="$filter" OCCLOOP_REGRESS_SCENARIOS="${scenarios[*]}"
+  OCCLOOP_REGRESS_CONFIG="$config" OCCLOOP_REGRESS_FILTER="$filter" OCCLOOP_REGRESS_SHARDS="$shards"
 array="$(sbatch "${common[@]}" --array=0-$((shards - 1)) --cpus-per-task="$cpus" "$root/scripts/slurm/regress.sbatch")"
-merge_args=("${common[@]}" --dependency=afterok:"$array")
+# A failed shard cancels the merge (it can never run) instead of leaving it pending.
+merge_args=("${common[@]}" --dependency=afterok:"$array" --kill-on-invalid-dep=yes)
 ((wait)) && merge_args+=(--wait)
 echo "submit.sh: array job $array ($shards shards) -> $out/shard-<i>/"
 merge="$(sbatch "${merge_args[@]}" "$root/scripts/slurm/merge.sbatch")"

@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -215,6 +216,12 @@ fs::path sourceNet(const ScenarioNet& net, const fs::path& scenario_file) {
 }
 
 void checkRegressionKeys(const ScenarioConfig& c, const fs::path& file) {
+  // The name is a folder name of every result: letters, digits, '_', '-', '.', not "." or "..".
+  const bool safe = !c.name.empty() && c.name != "." && c.name != ".." &&
+                    std::all_of(c.name.begin(), c.name.end(), [](char ch) {
+                      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+                    });
+  if (!safe) fail(file, "name", "'" + c.name + "' (allowed: letters, digits, '_', '-', '.'; it names result folders)");
   const int nets = !c.net.file.empty() + !c.net.sumo_home.empty() + c.net.generate.has_value();
   if (nets > 1) fail(file, "net", "give one of 'file', 'sumo_home' and 'generate'");
   const auto& names = scenarioCriterionNames();

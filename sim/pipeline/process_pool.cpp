@@ -22,6 +22,7 @@ pid_t spawn(const ChildJob& job) {
   for (const auto& a : job.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   const std::string log = job.log.string();
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("child process: fork failed");
   if (pid == 0) {
@@ -35,9 +36,11 @@ pid_t spawn(const ChildJob& job) {
       dup2(fd, 2);
       close(fd);
     }
+    if (job.timeout_s > 0 && getppid() != parent) _exit(126);  // the parent died before the prctl
     execv(argv[0], argv.data());
     _exit(127);
   }
+  if (job.timeout_s > 0) setpgid(pid, pid);  // also here: the child may not have run yet at a kill
   return pid;
 }
 
@@ -80,11 +83,27 @@ void killOverdue(std::map<pid_t, Running>& running, const std::vector<ChildJob>&
     }
   }
 }
+
+// Kills and reaps what is still running when runChildProcesses leaves by an exception (a job that
+// cannot start, a callback that throws), so that no child outlives it unsupervised.
+struct KillOnUnwind {
+  std::map<pid_t, Running>& running;
+  const std::vector<ChildJob>& jobs;
+  ~KillOnUnwind() {
+    for (const auto& [pid, r] : running) {
+      if (jobs[r.index].timeout_s > 0) kill(-pid, SIGKILL);
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+};
+
 }  // namespace
 
 std::size_t runChildProcesses(const std::vector<ChildJob>& jobs, int parallel,
                               const std::function<void(std::size_t, const ChildOutcome&)>& on_finish) {
   std::map<pid_t, Running> running;
+  KillOnUnwind guard{running, jobs};
   std::size_t next = 0, finished = 0, failed = 0;
   const bool timed = std::any_of(jobs.begin(), jobs.end(), [](const ChildJob& j) { return j.timeout_s > 0; });
   while (finished < jobs.size()) {

@@ -7,6 +7,11 @@
 #include "core/log/log.hpp"
 
 namespace occloop {
+namespace {
+// A line as JSON; invalid UTF-8 in a text (a child's log cut mid-character) becomes U+FFFD instead
+// of throwing.
+std::string dumpLine(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+}  // namespace
 
 ResultsLog::ResultsLog(const std::filesystem::path& path, std::map<std::string, std::string> fingerprints, std::string key)
     : path_(path), fingerprints_(std::move(fingerprints)), key_(std::move(key)) {
@@ -40,7 +45,7 @@ void ResultsLog::load() {
              path_.string(), std::count(stale.begin(), stale.end(), '\n'), path_.filename().string());
   std::ofstream(std::filesystem::path(path_.string() + ".stale"), std::ios::app) << stale;
   std::string kept;
-  for (const auto& j : lines_) kept += j.dump() + "\n";
+  for (const auto& j : lines_) kept += dumpLine(j) + "\n";
   writeFileAtomically(path_, kept);
 }
 
@@ -49,7 +54,7 @@ void ResultsLog::append(nlohmann::json line) {
   const auto fp = fingerprints_.find(row);
   if (fp == fingerprints_.end()) throw std::invalid_argument("results log: no fingerprint for row '" + row + "'");
   line["fp"] = fp->second;
-  out_ << line.dump() << "\n";
+  out_ << dumpLine(line) << "\n";
   out_.flush();
   done_.insert({row, line.at(key_).get<std::string>()});
   lines_.push_back(std::move(line));

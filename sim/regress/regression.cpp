@@ -201,6 +201,14 @@ std::vector<ChildJob> jobsOf(const std::vector<RegressCase>& todo, const Regress
 std::map<std::string, std::string> rowFingerprints(const ClosedLoopExperimentConfig& cfg, const fs::path& config,
                                                    std::vector<std::string>& labels) {
   labels = rowLabels(cfg.rows, config.string());
+  std::map<std::string, std::string> folders;  // a case's folder is the row's safe name
+  for (const auto& l : labels) {
+    const auto [it, fresh] = folders.emplace(fileSafeName(l), l);
+    if (!fresh) {
+      throw ConfigError(fmt::format("{}: rows '{}' and '{}' would share the case folder '{}'; rename one", config.string(),
+                                    it->second, l, it->first));
+    }
+  }
   const std::string scoring = readFileText(resolveConfigPath(cfg.scoring, config.parent_path()));
   std::map<std::string, std::string> fingerprints;
   for (std::size_t r = 0; r < cfg.rows.size(); ++r) fingerprints[labels[r]] = closedLoopRowFingerprint(cfg.rows[r], cfg, scoring);
@@ -233,7 +241,9 @@ RegressReport runRegress(const RegressOptions& o) {
   const auto cfg = loadYamlFile<ClosedLoopExperimentConfig>(o.config);
   std::vector<std::string> labels;
   const auto fingerprints = rowFingerprints(cfg, o.config, labels);
-  const auto scenarios = shardOf(withTags(loadLibrary(scenarioFiles(o.inputs)), o.tags), o.shard_index, o.shard_count);
+  const auto tagged = withTags(loadLibrary(scenarioFiles(o.inputs)), o.tags);
+  if (tagged.empty()) throw ConfigError(fmt::format("regress: no scenario has any of the tags {}", fmt::join(o.tags, ", ")));
+  const auto scenarios = shardOf(tagged, o.shard_index, o.shard_count);
   warnUnknownExpectedRows(scenarios, labels);
   fs::create_directories(o.out / "scenarios");
   writeRunInfo(o.out, "regress");

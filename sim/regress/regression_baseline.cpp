@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <map>
+#include <set>
 #include <tuple>
 
 namespace occloop {
@@ -15,9 +16,16 @@ using CaseKey = std::tuple<std::string, std::uint64_t, std::string>;  // scenari
 CaseKey keyOf(const nlohmann::json& l) { return {l.value("scenario", ""), l.value("seed", 0ULL), l.value("row", "")}; }
 std::string nameOf(const CaseKey& k) { return fmt::format("{} seed {} / {}", std::get<0>(k), std::get<1>(k), std::get<2>(k)); }
 
-double metric(const nlohmann::json& l, const char* key) {
+}  // namespace
+
+double regressMetric(const nlohmann::json& l, const char* key) {
   return l.contains("metrics") && l["metrics"].contains(key) && l["metrics"][key].is_number() ? l["metrics"][key].get<double>() : 0.0;
 }
+
+namespace {
+
+double metric(const nlohmann::json& l, const char* key) { return regressMetric(l, key); }
+
 bool passing(const std::string& status) { return status == "pass" || status == "xfail" || status == "xpass"; }
 std::string statusText(const nlohmann::json& l) {
   const auto failed = l.value("failed", std::vector<std::string>{});
@@ -104,10 +112,22 @@ std::vector<nlohmann::json> regressionLines(const std::filesystem::path& dir) {
   const auto file = dir / "results.jsonl";
   std::ifstream in(file);
   if (!in) throw std::runtime_error("regress: no results.jsonl in " + dir.string());
+  // Only the cases of the folder's last run (its summary.json): a reused folder keeps the lines
+  // of other filters, shards and edits in results.jsonl.
+  std::set<CaseKey> current;
+  const bool has_summary = std::filesystem::is_regular_file(dir / "summary.json");
+  if (has_summary) {
+    std::ifstream s(dir / "summary.json");
+    const auto summary = nlohmann::json::parse(s, nullptr, false);
+    if (!summary.is_discarded() && summary.contains("case_results")) {
+      for (const auto& c : summary["case_results"]) current.insert(keyOf(c));
+    }
+  }
   std::map<CaseKey, nlohmann::json> last;
   for (std::string l; std::getline(in, l);) {
     const auto j = nlohmann::json::parse(l, nullptr, false);
-    if (!j.is_discarded() && j.contains("status")) last[keyOf(j)] = j;
+    if (j.is_discarded() || !j.contains("status")) continue;
+    if (!has_summary || current.count(keyOf(j))) last[keyOf(j)] = j;
   }
   std::vector<nlohmann::json> out;
   for (auto& [k, j] : last) out.push_back(std::move(j));

@@ -44,7 +44,11 @@ struct BaselineComparison {
 BaselineComparison compareWithBaseline(const std::vector<nlohmann::json>& now, const std::vector<nlohmann::json>& before,
                                        const RegressTolerances& tolerances);
 
-// The result lines of a regression folder (its results.jsonl; the newest line per case). Throws
+// A number of a case line's metrics (0 where it is absent or not a number: NaN is written as null).
+double regressMetric(const nlohmann::json& line, const char* key);
+
+// The result lines of a regression folder: its results.jsonl's newest line per case, of the cases
+// its summary.json lists (the folder's last run). Throws
 // std::runtime_error naming the file when it is missing.
 std::vector<nlohmann::json> regressionLines(const std::filesystem::path& dir);
 

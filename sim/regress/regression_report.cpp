@@ -10,17 +10,14 @@
 
 #include "core/formats/file_io.hpp"
 #include "core/formats/json_io.hpp"
+#include "sim/regress/regression_baseline.hpp"
 
 namespace occloop {
 namespace {
 
 std::string statusOf(const nlohmann::json& l) { return l.value("status", "error"); }
-double scoreOf(const nlohmann::json& l) {
-  return l.contains("metrics") && l["metrics"].contains("score") ? l["metrics"]["score"].get<double>() : 0.0;
-}
-bool atFault(const nlohmann::json& l) {
-  return l.contains("metrics") && l["metrics"].value("collisions_at_fault", 0) > 0;
-}
+double scoreOf(const nlohmann::json& l) { return regressMetric(l, "score"); }
+bool atFault(const nlohmann::json& l) { return regressMetric(l, "collisions_at_fault") > 0; }
 
 void count(RegressReport& r, const std::string& status) {
   ++r.cases;

@@ -13,25 +13,14 @@
 #include "core/formats/image_io.hpp"
 #include "core/formats/occupancy_io.hpp"
 #include "core/math/hash.hpp"
+#include "tests/apps/cli_run.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout and stderr
-};
-
-CliRun occloop(const std::string& args) {
-  const std::string cmd = std::string(OCCLOOP_BINARY) + " " + args + " 2>&1";
-  std::FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using testing::CliRun;
+using testing::occloop;
 
 TEST(Cli, HelpListsTheSubcommands) {
   const CliRun r = occloop("--help");

@@ -9,27 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "tests/apps/cli_run.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
 namespace {
 
-struct CommandRun {
-  int code = -1;
-  std::string out;
-};
-
-// Runs the binary (in `cwd` when given: experiments name their planners relative to the project root).
-CommandRun occloop(const std::string& args, const std::filesystem::path& cwd = {}) {
-  const std::string cd = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
-  const std::string cmd = cd + "SUMO_HOME=/usr/share/sumo " + std::string(OCCLOOP_BINARY) + " " + args + " 2>&1";
-  std::FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using CommandRun = testing::CliRun;
+using testing::occloop;
 
 const char* kNet = "net: {generate: {kind: grid, grid_number: 2, grid_length: 200, lanes: 1, sidewalks: false, crossings: false}}\n"
                    "world: {construction_zones_per_km: 0, walkers_per_km: 0, parking_lot_probability: 0, building_probability: 0,"
