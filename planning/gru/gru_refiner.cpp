@@ -6,7 +6,7 @@
 
 #include "core/config/yaml_config.hpp"
 #include "planning/gru/torch_checkpoint.hpp"
-#include "core/math/random.hpp"
+#include "planning/gru/batches.hpp"
 
 namespace occloop {
 namespace {
@@ -146,17 +146,9 @@ double GruTrainer::step(const std::vector<const GruSample*>& batch) {
 }
 
 double GruTrainer::epoch(const std::vector<GruSample>& samples) {
-  std::vector<std::size_t> order(samples.size());
-  std::iota(order.begin(), order.end(), 0);
-  Random rng(training_.seed + 1000003 * (++epochs_done_));
-  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.next() % i]);
   double total = 0;
   std::size_t n = 0;
-  for (std::size_t start = 0; start < order.size(); start += training_.batch_size) {
-    std::vector<const GruSample*> batch;
-    for (std::size_t k = start; k < std::min(order.size(), start + training_.batch_size); ++k) {
-      batch.push_back(&samples[order[k]]);
-    }
+  for (const auto& batch : shuffledBatchesOf(samples, training_.batch_size, training_.seed, ++epochs_done_)) {
     total += step(batch) * batch.size();
     n += batch.size();
   }
@@ -167,11 +159,7 @@ double GruTrainer::evaluate(const std::vector<GruSample>& samples) {
   torch::NoGradGuard no_grad;
   net_->eval();
   double total = 0;
-  for (std::size_t start = 0; start < samples.size(); start += training_.batch_size) {
-    std::vector<const GruSample*> batch;
-    for (std::size_t k = start; k < std::min(samples.size(), start + training_.batch_size); ++k) {
-      batch.push_back(&samples[k]);
-    }
+  for (const auto& batch : batchesOf(samples, training_.batch_size)) {
     const Batch b = collate(batch, net_->params().steps);
     total += torch::smooth_l1_loss(net_->forward(b.feature, b.selected, b.target), b.expert).item<double>() *
              batch.size();
@@ -183,11 +171,7 @@ std::vector<std::vector<Eigen::Vector2d>> GruTrainer::predict(const std::vector<
   torch::NoGradGuard no_grad;
   net_->eval();
   std::vector<std::vector<Eigen::Vector2d>> out;
-  for (std::size_t start = 0; start < samples.size(); start += training_.batch_size) {
-    std::vector<const GruSample*> batch;
-    for (std::size_t k = start; k < std::min(samples.size(), start + training_.batch_size); ++k) {
-      batch.push_back(&samples[k]);
-    }
+  for (const auto& batch : batchesOf(samples, training_.batch_size)) {
     const Batch b = collate(batch, net_->params().steps);
     const torch::Tensor w = net_->forward(b.feature, b.selected, b.target).contiguous();
     const auto acc = w.accessor<float, 3>();

@@ -5,7 +5,7 @@
 
 #include "core/config/yaml_config.hpp"
 #include "planning/gru/torch_checkpoint.hpp"
-#include "core/math/random.hpp"
+#include "planning/gru/batches.hpp"
 
 namespace occloop {
 namespace {
@@ -154,16 +154,8 @@ torch::Tensor CostVolumeTrainer::batchLoss(const std::vector<const CostVolumeExa
 
 double CostVolumeTrainer::epoch(const std::vector<CostVolumeExample>& examples) {
   net_->train();
-  std::vector<std::size_t> order(examples.size());
-  std::iota(order.begin(), order.end(), 0);
-  Random rng(training_.seed + 1000003 * (++epochs_done_));
-  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.next() % i]);
   double total = 0;
-  for (std::size_t start = 0; start < order.size(); start += training_.batch_size) {
-    std::vector<const CostVolumeExample*> batch;
-    for (std::size_t k = start; k < std::min(order.size(), start + training_.batch_size); ++k) {
-      batch.push_back(&examples[order[k]]);
-    }
+  for (const auto& batch : shuffledBatchesOf(examples, training_.batch_size, training_.seed, ++epochs_done_)) {
     optimizer_->zero_grad();
     const torch::Tensor loss = batchLoss(batch);
     loss.backward();
@@ -178,11 +170,7 @@ double CostVolumeTrainer::evaluate(const std::vector<CostVolumeExample>& example
   torch::NoGradGuard no_grad;
   net_->eval();
   double total = 0;
-  for (std::size_t start = 0; start < examples.size(); start += training_.batch_size) {
-    std::vector<const CostVolumeExample*> batch;
-    for (std::size_t k = start; k < std::min(examples.size(), start + training_.batch_size); ++k) {
-      batch.push_back(&examples[k]);
-    }
+  for (const auto& batch : batchesOf(examples, training_.batch_size)) {
     total += batchLoss(batch).item<double>() * batch.size();
   }
   return examples.empty() ? 0.0 : total / examples.size();
