@@ -55,6 +55,8 @@ Command addClosedLoopCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "Results folder (a rerun resumes)")->capture_default_str();
   sub->add_option("--scenario", args->selection.scenario, "Run this scenario file only")->check(CLI::ExistingFile);
   sub->add_option("--row", args->selection.row, "Run the row with this label only");
+  sub->add_option("--expert-cache", args->selection.expert_cache,
+                  "Keep the scenarios' expert runs in this folder and reuse them (shared by concurrent runs)");
   CLI::Option* seed = sub->add_option("--seed", args->seed, "Run the scenarios with this seed instead of their own");
   sub->add_option("--open-loop-summary", args->selection.open_loop_summary,
                   "An open-loop summary.json whose rows are ranked against the closed loop (overrides the experiment)")

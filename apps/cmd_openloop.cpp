@@ -13,7 +13,7 @@
 #include "core/formats/file_io.hpp"
 #include "core/math/hash.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
-#include "sim/openloop/sweep.hpp"
+#include "sim/sweep/sweep.hpp"
 #include "sim/pipeline/process_pool.hpp"
 #include "sim/pipeline/run_info.hpp"
 #include "sim/synth/synth_logs.hpp"
@@ -82,8 +82,13 @@ struct SweepArgs {
   int jobs = 2;
 };
 
-// Each variant is `occloop openloop` in a child process, its output in <dir>/log.txt.
+// Each variant is `occloop openloop` (or `occloop closedloop`) in a child process, its output in
+// <dir>/log.txt.
 ChildJob variantJob(const SweepVariant& v, const std::string& dataroot) {
+  if (v.closed_loop) {
+    return {{currentExecutable().string(), "closedloop", "--config", v.experiment_file.string(), "--out", v.dir.string()},
+            v.dir / "log.txt"};
+  }
   return {{currentExecutable().string(), "openloop", "--config", v.experiment_file.string(), "--dataroot", dataroot,
            "--out", v.dir.string()},
           v.dir / "log.txt"};
@@ -96,8 +101,10 @@ int runSweep(const SweepArgs& args) {
   std::filesystem::create_directories(out);
   saveYamlFile(toYaml(cfg), out / "sweep.resolved.yaml");
   writeRunInfo(out, "sweep");
-  const std::string dataroot = std::filesystem::absolute(resolveDataroot(args.dataset)).string();
   const auto variants = prepareSweep(cfg, std::filesystem::path(args.config).parent_path(), out);
+  // A closed-loop sweep drives in its scenarios; only open-loop variants replay a dataset.
+  const bool closed = !variants.empty() && variants.front().closed_loop;
+  const std::string dataroot = closed ? std::string() : std::filesystem::absolute(resolveDataroot(args.dataset)).string();
   std::cout << fmt::format("sweep: {} variants, {} at a time; each writes <out>/<variant>/log.txt\n", variants.size(), args.jobs);
   std::vector<ChildJob> jobs;
   for (const auto& v : variants) jobs.push_back(variantJob(v, dataroot));
@@ -119,7 +126,7 @@ int runSweep(const SweepArgs& args) {
 
 Command addSweepCommand(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
-  CLI::App* sub = app.add_subcommand("sweep", "Cost-function ablations: planner variants as open-loop runs in parallel processes");
+  CLI::App* sub = app.add_subcommand("sweep", "Cost-function ablations: planner variants as open- or closed-loop runs in parallel processes");
   sub->add_option("--config", args->config, "Sweep config (configs/experiments/sweep_*.yaml)")->required()->check(CLI::ExistingFile);
   addDatasetOptions(sub, args->dataset);
   sub->add_option("--out", args->out, "Results folder (default: results/sweep/<config name>; a rerun resumes)");

@@ -14,6 +14,7 @@ occloop_library(occloop_core
     image/image.cpp
     image/canvas.cpp
     formats/file_io.cpp
+    formats/file_lock.cpp
     process/external_tool.cpp
     formats/json_io.cpp
     formats/npy.cpp

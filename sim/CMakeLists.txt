@@ -1,8 +1,9 @@
-# Simulation, in four libraries (nuPlan calls both loops "simulation"):
+# Simulation, in six libraries (nuPlan calls both loops "simulation"):
 #   occloop_pipeline  the row config, PlanningStack, results log, bootstrap, child processes, run info
-#   occloop_openloop  log replay: samples from nuScenes-layout logs, the open-loop experiment, sweeps
+#   occloop_openloop  log replay: samples from nuScenes-layout logs, the open-loop experiment
 #   occloop_sim       SUMO traffic, the synthetic world, sensors and the log writer (links SUMO)
 #   occloop_closedloop scenarios, the closed-loop runner, its metrics and score (through occloop_sim)
+#   occloop_sweep     cost ablations: planner variants run as open- or closed-loop experiments
 #   occloop_regress   the scenario library x rows in child processes: criteria, reports, JUnit
 # The two loops share the pipeline; only occloop_sim and occloop_closedloop link SUMO.
 
@@ -46,7 +47,6 @@ occloop_library(occloop_openloop
     openloop/openloop_report.cpp
     openloop/openloop_experiment.cpp
     openloop/log_samples.cpp
-    openloop/sweep.cpp
   PUBLIC
     occloop_pipeline
 )
@@ -89,6 +89,14 @@ occloop_library(occloop_closedloop
     closedloop/scenario_render.cpp
   PUBLIC
     occloop_pipeline occloop_sim
+)
+
+# Cost-function ablations over either loop: planner variants, each an experiment of its own.
+occloop_library(occloop_sweep
+  SOURCES
+    sweep/sweep.cpp
+  PUBLIC
+    occloop_openloop occloop_closedloop
 )
 
 # Scenario regression: the library x rows, each case an `occloop closedloop` child process.

@@ -72,7 +72,7 @@ occloop_test(occloop_pipeline_tests
 )
 occloop_test(occloop_openloop_tests
   SOURCES sim/openloop_test.cpp sim/openloop_units_test.cpp sim/sweep_test.cpp
-  LINK occloop_openloop occloop_sim occloop_occnet
+  LINK occloop_openloop occloop_sweep occloop_sim occloop_occnet
 )
 
 # The command-line front end, run as a user would.
@@ -89,7 +89,7 @@ occloop_test(occloop_regress_tests
 )
 
 occloop_test(occloop_closedloop_tests
-  SOURCES sim/closedloop_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp
+  SOURCES sim/closedloop_test.cpp sim/scenario_static_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp
   LINK occloop_closedloop
 )
 

@@ -16,4 +16,10 @@ fs::path resolveConfigPath(const std::string& p, const fs::path& config_dir) {
                            ")");
 }
 
+fs::path besideConfigOrGiven(const fs::path& config_dir, const std::string& p) {
+  const fs::path q = p;
+  if (q.is_absolute()) return q;
+  return fs::exists(config_dir / q) ? config_dir / q : q;
+}
+
 }  // namespace occloop

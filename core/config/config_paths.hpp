@@ -13,4 +13,8 @@ namespace occloop {
 // `config_dir` when none does.
 std::filesystem::path resolveConfigPath(const std::string& p, const std::filesystem::path& config_dir);
 
+// `p` beside the config (config_dir / p) where that exists, else as given: how an experiment
+// names its scenarios and scoring file.
+std::filesystem::path besideConfigOrGiven(const std::filesystem::path& config_dir, const std::string& p);
+
 }  // namespace occloop

@@ -27,12 +27,6 @@ namespace {
 // Bumped whenever the loop or a metric changes, so that a resumed run does not mix old lines in.
 constexpr int kEvaluationVersion = 2;  // 2: traffic lights, driving direction, non_reactive mode
 
-fs::path besideOrGiven(const fs::path& dir, const std::string& p) {
-  const fs::path q = p;
-  if (q.is_absolute()) return q;
-  return fs::exists(dir / q) ? dir / q : q;
-}
-
 struct LoadedScenario {
   fs::path file;
   ScenarioConfig config;
@@ -52,7 +46,7 @@ std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg,
   std::vector<LoadedScenario> out;
   std::set<std::string> names;
   for (const auto& s : cfg.scenarios) {
-    const fs::path file = besideOrGiven(dir, s);
+    const fs::path file = besideConfigOrGiven(dir, s);
     if (!sel.scenario.empty() && fs::weakly_canonical(file) != fs::weakly_canonical(sel.scenario)) continue;
     LoadedScenario l = loadedScenario(file, sel.seed);
     if (!names.insert(l.config.name).second) throw ConfigError(file.string() + ": a second scenario named '" + l.config.name + "'");
@@ -88,6 +82,17 @@ nlohmann::json episodeLine(const std::string& row, const LoadedScenario& sc, con
   j["collisions"] = nlohmann::json::array();
   for (const auto& c : r.collisions) j["collisions"].push_back(collisionJson(c));
   return j;
+}
+
+// The loop's parameters for a scenario: its own `visibility` (an occlusion scenario) replaces the
+// experiment's, its sensor rig relative to the scenario file (or the project).
+ClosedLoopParams scenarioParams(const ClosedLoopParams& params, const LoadedScenario& sc) {
+  ClosedLoopParams p = params;
+  if (sc.config.visibility) {
+    p.visibility = *sc.config.visibility;
+    p.visibility.sensor_rig = resolveConfigPath(p.visibility.sensor_rig, sc.file.parent_path()).string();
+  }
+  return p;
 }
 
 }  // namespace
@@ -158,7 +163,7 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
                                         : std::vector<PairedDifference>{};
   std::vector<RankAgreement> ranks;
   const fs::path open = !sel.open_loop_summary.empty() ? fs::path(sel.open_loop_summary)
-                        : cfg.open_loop_summary.empty() ? fs::path() : besideOrGiven(dir, cfg.open_loop_summary);
+                        : cfg.open_loop_summary.empty() ? fs::path() : besideConfigOrGiven(dir, cfg.open_loop_summary);
   if (!open.empty()) {
     if (!fs::is_regular_file(open)) throw std::runtime_error("closedloop: no open-loop summary at " + open.string());
     std::vector<std::pair<std::string, double>> scores;
@@ -223,7 +228,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
                                                 const ClosedLoopSelection& sel) {
   const auto cfg = loadYamlFile<ClosedLoopExperimentConfig>(config_file);
   const fs::path dir = config_file.parent_path();
-  const fs::path scoring_file = besideOrGiven(dir, cfg.scoring);
+  const fs::path scoring_file = besideConfigOrGiven(dir, cfg.scoring);
   const auto scoring = loadYamlFile<ScoringConfig>(scoring_file);
   const std::vector<LoadedScenario> scenarios = loadScenarios(cfg, dir, sel);
   std::vector<RowConfig> rows;
@@ -259,11 +264,14 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
       continue;
     }
     const BuiltScenario built = buildScenario(sc.config, sc.file, out / "work" / sc.config.name);
-    const ExpertRun expert = recordExpert(built);
+    const ExpertRun expert = cachedExpert(built, fmt::format("{}/{}", sc.episode, kEvaluationVersion),
+                                          sel.expert_cache.empty() ? fs::path()
+                                              : sel.expert_cache / fmt::format("{}@{}.expert.json", sc.config.name, sc.config.seed));
+    const ClosedLoopParams episode_params = scenarioParams(params, sc);
     fs::create_directories(out / "episodes" / sc.config.name);
     writeJsonFile(out / "episodes" / sc.config.name / "roads.json", roadsJson(roadsOf(built.net)), -1);
     for (std::size_t r : todo) {
-      const EpisodeResult ep = runEpisode(built, stacks[r], params, scoring, expert);
+      const EpisodeResult ep = runEpisode(built, stacks[r], episode_params, scoring, expert);
       const fs::path series = out / "episodes" / sc.config.name / (fileSafeName(labels[r]) + ".jsonl");
       fs::create_directories(series.parent_path());
       std::string text;

@@ -51,6 +51,9 @@ struct ClosedLoopSelection {
   std::string open_loop_summary;  // overrides the experiment's (a path as given)
   // Runs the scenarios with this seed instead of their own (`seed`, or the first of `seeds`).
   std::optional<std::uint64_t> seed;
+  // A folder for the scenarios' expert runs (<name>@<seed>.expert.json), shared by runs that
+  // meet the same scenarios (the rows of a regression); empty: recorded each run.
+  std::filesystem::path expert_cache;
 };
 
 struct ClosedLoopSummaryRow {

@@ -9,7 +9,11 @@
 #include <cmath>
 #include <set>
 
+#include "core/formats/file_io.hpp"
+#include "core/formats/file_lock.hpp"
+#include "core/formats/json_io.hpp"
 #include "core/geometry/polyline.hpp"
+#include "core/log/log.hpp"
 #include "core/vehicle/vehicle_params.hpp"
 #include "sim/closedloop/traffic_signals.hpp"
 
@@ -27,8 +31,8 @@ std::unique_ptr<TrafficSim> openSim(const BuiltScenario& s) {
   return TrafficSim::open(s.files, p);
 }
 
-void spawnActors(TrafficSim& sim, const ScenarioConfig& c) {
-  for (const auto& a : c.actors) {
+void spawnActors(TrafficSim& sim, const BuiltScenario& s) {
+  for (const auto& a : s.config.actors) {
     TrafficSim::VehicleSpawn v;
     v.id = a.id;
     v.type_id = a.type;
@@ -39,16 +43,30 @@ void spawnActors(TrafficSim& sim, const ScenarioConfig& c) {
     v.lane = a.lane;
     sim.addVehicle(v);
   }
+  for (const auto& st : s.stand_ins) {  // a construction zone's closed lane, for SUMO's drivers
+    TrafficSim::VehicleSpawn v;
+    v.id = st.type_id;
+    v.type_id = st.type_id;
+    v.route_edges = {st.edge};
+    v.depart = sim.time();
+    v.position = st.front;
+    v.lane = st.lane;
+    sim.addVehicle(v);
+  }
 }
 
-// Actors whose stop time has come stand still from then on (each once).
-void holdStopped(TrafficSim& sim, const ScenarioConfig& c, double t, std::set<std::string>& held) {
-  for (const auto& a : c.actors) {
+// Actors whose stop time has come stand still from then on (each once), and so do the stand-ins.
+void holdStopped(TrafficSim& sim, const BuiltScenario& s, double t, std::set<std::string>& held) {
+  const auto hold = [&](const std::string& id) {
+    if (held.count(id) || !sim.actor(id)) return;
+    sim.holdSpeed(id, 0.0);
+    held.insert(id);
+  };
+  for (const auto& a : s.config.actors) {
     const std::optional<double> stop = a.parked() ? 0.0 : a.stop_at;
-    if (!stop || *stop > t + 1e-9 || held.count(a.id) || !sim.actor(a.id)) continue;
-    sim.holdSpeed(a.id, 0.0);
-    held.insert(a.id);
+    if (stop && *stop <= t + 1e-9) hold(a.id);
   }
+  for (const auto& st : s.stand_ins) hold(st.type_id);
 }
 
 // Actors whose scripted lane change has come change lanes (each once; one that has left the
@@ -160,7 +178,7 @@ class StageClock {
 
 ExpertRun recordExpert(const BuiltScenario& s) {
   auto sim = openSim(s);
-  spawnActors(*sim, s.config);
+  spawnActors(*sim, s);
   applySignalProgrammes(*sim, s, 0.0);
   insertEgo(*sim, s.config, /*external=*/false);
   std::set<std::string> held, changed;
@@ -178,7 +196,7 @@ ExpertRun recordExpert(const BuiltScenario& s) {
   bool arrived = false;
   const int steps = static_cast<int>(std::lround(s.config.duration / kStep));
   for (int k = 0; k < steps; ++k) {
-    holdStopped(*sim, s.config, k * kStep, held);
+    holdStopped(*sim, s, k * kStep, held);
     scriptLaneChanges(*sim, s.config, k * kStep, changed);
     pinParked(*sim, s);
     applySignalProgrammes(*sim, s, k * kStep);
@@ -189,6 +207,74 @@ ExpertRun recordExpert(const BuiltScenario& s) {
     if (arrived) run.progress_m = s.route_length;
     if (!arrived) run.progress_m = std::max(run.progress_m, projectOntoPolyline(s.route_centreline, ego->center.head<2>()).s - start);
   }
+  return run;
+}
+
+namespace {
+
+nlohmann::json actorStateJson(const ActorState& a) {
+  return {a.id, static_cast<int>(a.kind), a.type_id, a.vehicle_class, a.center.x(), a.center.y(), a.center.z(),
+          a.yaw, a.speed, a.acceleration, a.length, a.width, a.height};
+}
+
+ActorState actorStateFromJson(const nlohmann::json& j) {
+  ActorState a;
+  a.id = j.at(0).get<std::string>();
+  a.kind = static_cast<ActorKind>(j.at(1).get<int>());
+  a.type_id = j.at(2).get<std::string>();
+  a.vehicle_class = j.at(3).get<std::string>();
+  a.center = Eigen::Vector3d(j.at(4).get<double>(), j.at(5).get<double>(), j.at(6).get<double>());
+  a.yaw = j.at(7).get<double>();
+  a.speed = j.at(8).get<double>();
+  a.acceleration = j.at(9).get<double>();
+  a.length = j.at(10).get<double>();
+  a.width = j.at(11).get<double>();
+  a.height = j.at(12).get<double>();
+  return a;
+}
+
+}  // namespace
+
+nlohmann::json expertJson(const ExpertRun& run) {
+  nlohmann::json traffic = nlohmann::json::array();
+  for (const auto& step : run.traffic) {
+    nlohmann::json actors = nlohmann::json::array();
+    for (const auto& a : step) actors.push_back(actorStateJson(a));
+    traffic.push_back(std::move(actors));
+  }
+  return {{"progress_m", run.progress_m}, {"traffic", std::move(traffic)}};
+}
+
+ExpertRun expertFromJson(const nlohmann::json& j) {
+  ExpertRun run;
+  run.progress_m = j.at("progress_m").get<double>();
+  for (const auto& step : j.at("traffic")) {
+    std::vector<ActorState> actors;
+    for (const auto& a : step) actors.push_back(actorStateFromJson(a));
+    run.traffic.push_back(std::move(actors));
+  }
+  return run;
+}
+
+ExpertRun cachedExpert(const BuiltScenario& scenario, const std::string& key, const std::filesystem::path& cache_file) {
+  if (cache_file.empty()) return recordExpert(scenario);
+  std::filesystem::create_directories(cache_file.parent_path());
+  const ExclusiveFileLock lock(cache_file.string() + ".lock");
+  if (std::filesystem::is_regular_file(cache_file)) {
+    try {
+      const nlohmann::json j = readJsonFile(cache_file);
+      if (j.value("key", std::string()) == key) {
+        ExpertRun run = expertFromJson(j.at("run"));
+        log().info("closedloop: {}: the expert's run read from {}", key, cache_file.string());
+        return run;
+      }
+    } catch (const std::exception& e) {  // a damaged entry is recorded again, never trusted
+      log().warn("closedloop: the expert cache {} is unreadable ({}); recording it again", cache_file.string(), e.what());
+    }
+  }
+  ExpertRun run = recordExpert(scenario);
+  writeFileAtomically(cache_file, nlohmann::json{{"key", key}, {"run", expertJson(run)}}.dump() + "\n");
+  log().info("closedloop: {}: the expert's run recorded into {}", key, cache_file.string());
   return run;
 }
 
@@ -216,7 +302,8 @@ class Episode {
   Episode(const BuiltScenario& s, const PlanningStack& stack, const ClosedLoopParams& params, const ScoringConfig& scoring,
           const ExpertRun& expert)
       : s_(s), stack_(stack), params_(params), scoring_(scoring), expert_(expert), clock_(r_.stage_ms),
-        controller_(makeController(params.controller, params.controller_params)), sim_(openSim(s)) {
+        controller_(makeController(params.controller, params.controller_params)), sim_(openSim(s)),
+        walkers_(s.world.walkers) {
     replay_ = s.config.mode == "non_reactive";
     if (replay_ && expert.traffic.empty()) {
       throw std::invalid_argument("scenario '" + s.config.name + "': non_reactive needs the expert's recorded traffic");
@@ -228,7 +315,7 @@ class Episode {
     if (params.visibility.any()) {
       visibility_.emplace(s.world, SensorRig::load(params.visibility.sensor_rig), params.visibility);
     }
-    spawnActors(*sim_, s.config);
+    spawnActors(*sim_, s);
     applySignalProgrammes(*sim_, s, 0.0);
     ego_ = bicycleOf(insertEgo(*sim_, s.config, /*external=*/true));
     updateTraffic(0);
@@ -260,11 +347,21 @@ class Episode {
   // The actors the ego meets after k steps: SUMO's (reactive) or the expert run's (non_reactive).
   void updateTraffic(int k) {
     if (!replay_) {
-      shapes_ = sceneShapes(s_.world, sim_->actors(), sim_->time(), kEgo);
+      shapes_ = sceneShapes(walkers_, sim_->actors(), sim_->time(), kEgo);
       return;
     }
     const auto& rec = expert_.traffic[std::min<std::size_t>(static_cast<std::size_t>(k), expert_.traffic.size() - 1)];
-    shapes_ = sceneShapes(s_.world, rec, k * kStep, kEgo);
+    shapes_ = sceneShapes(walkers_, rec, k * kStep, kEgo);
+  }
+
+  // Crossings that wait for the ego step out once its front is near enough (each once).
+  void triggerCrossings(double t, nlohmann::json& line) {
+    for (const auto& c : s_.crossing_triggers) {
+      Walker& w = walkers_[c.walker];
+      if (std::isfinite(w.start_time) || c.route_arc - front_arc_ > c.distance) continue;
+      w.start_time = replay_ ? t : sim_->time();  // the clock updateTraffic moves the walkers by
+      line["steps_out"].push_back(w.id);
+    }
   }
 
   // The arc length of the ego's front along the route (red lights, walls), once per step.
@@ -320,7 +417,7 @@ class Episode {
   void advance(int k) {
     const double t = k * kStep;
     clock_.time("sumo", [&] {
-      holdStopped(*sim_, s_.config, t, held_);
+      holdStopped(*sim_, s_, t, held_);
       scriptLaneChanges(*sim_, s_.config, t, changed_);
       pinParked(*sim_, s_);
       applySignalProgrammes(*sim_, s_, t);
@@ -348,6 +445,7 @@ class Episode {
     const Eigen::Vector2d moved = bodyCentre(ego_) - bodyCentre(previous_);
     r_.wrong_way_m.push_back(wrongWayDistance(s_.net, bodyCentre(ego_), moved));
     updateFrontArc();
+    triggerCrossings(t, line);
     const bool red = red_lights_.update(signals_, front_arc_, [&](const std::string& tls, int link) {
       const std::string state = sim_->trafficLightState(tls);
       return link >= 0 && link < static_cast<int>(state.size()) ? state[static_cast<std::size_t>(link)] : 'G';
@@ -393,6 +491,7 @@ class Episode {
   ObserveParams op_;
   std::optional<VisibilityFilter> visibility_;
   BicycleState ego_, previous_;
+  std::vector<Walker> walkers_;  // the world's, with the start times of triggered crossings
   std::vector<ActorShape> shapes_;
   std::vector<TrafficSim::SignalAhead> signals_;
   std::deque<Sensed> sensed_;

@@ -8,6 +8,7 @@
 // taken every step; the episode ends when the route is completed, at the scenario's duration, or
 // (optionally) at the first at-fault collision.
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -66,6 +67,17 @@ struct ExpertRun {
   std::vector<std::vector<ActorState>> traffic;
 };
 ExpertRun recordExpert(const BuiltScenario& scenario);
+
+// The expert's run as JSON and back, exactly (every double round-trips): a cache of it is read
+// as if it had just been recorded.
+nlohmann::json expertJson(const ExpertRun& run);
+ExpertRun expertFromJson(const nlohmann::json& j);
+
+// The expert of `scenario` for the episode `key` from `cache_file`, or recorded and written there
+// (atomically) when the file is missing or holds another key. Concurrent callers of one file
+// (the rows of a scenario in separate processes) take turns on a lock beside it, so the expert
+// runs once. An empty path records without a cache.
+ExpertRun cachedExpert(const BuiltScenario& scenario, const std::string& key, const std::filesystem::path& cache_file);
 
 // Runs one episode of `stack` in `scenario`. Throws std::runtime_error when SUMO cannot start the
 // scenario or the ego cannot be inserted, std::invalid_argument when a non_reactive scenario comes

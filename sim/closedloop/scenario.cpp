@@ -7,9 +7,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <set>
 
 #include "core/config/yaml_config.hpp"
+#include "core/formats/file_io.hpp"
 #include "core/geometry/polyline.hpp"
 #include "sim/world/actor_shapes.hpp"
 #include "sim/world/world_map.hpp"
@@ -42,30 +44,83 @@ void checkPosition(const SumoLane& lane, double position, const fs::path& file, 
   }
 }
 
+void checkActor(const ScenarioActor& a, const std::string& key, const SumoNet& net, const fs::path& file,
+                std::set<std::string>& ids) {
+  if (!ids.insert(a.id).second || a.id == "ego" || a.id.rfind(kStandInTypePrefix, 0) == 0) {
+    fail(file, key + ".id", "'" + a.id + "' is taken (\"ego\" and names starting with " + std::string(kStandInTypePrefix) +
+                                " are the loop's own)");
+  }
+  const SumoEdge& e = edgeOf(net, a.edge, file, key + ".edge");
+  checkPosition(laneOf(e, a.lane, file, key + ".lane"), a.position, file, key + ".position");
+  if (a.lane_change) {
+    laneOf(e, a.lane_change->lane, file, key + ".lane_change.lane");
+    if (!(a.lane_change->at >= 0) || !(a.lane_change->duration > 0)) {
+      fail(file, key + ".lane_change", "'at' must be >= 0 and 'duration' positive");
+    }
+  }
+  for (std::size_t k = 0; k < a.route.size(); ++k) edgeOf(net, a.route[k], file, fmt::format("{}.route[{}]", key, k));
+  const auto& types = shapedVehicleTypes();
+  if (std::find(types.begin(), types.end(), a.type) == types.end()) {
+    fail(file, key + ".type", fmt::format("unknown vehicle type '{}' (known: {})", a.type, fmt::join(types, ", ")));
+  }
+}
+
+void checkZone(const ConstructionZone& z, const std::string& key, const SumoNet& net, const fs::path& file,
+               std::set<std::string>& ids) {
+  if (!ids.insert(z.id).second) fail(file, key + ".id", "'" + z.id + "' is taken");
+  const SumoLane& lane = laneOf(edgeOf(net, z.edge, file, key + ".edge"), z.lane, file, key + ".lane");
+  if (lane.pedestrian_only) fail(file, key + ".lane", "lane '" + lane.id + "' is a sidewalk");
+  checkPosition(lane, z.from, file, key + ".from");
+  checkPosition(lane, z.to, file, key + ".to");
+  if (!(z.to > z.from)) fail(file, key + ".to", fmt::format("{} (allowed: > from = {})", z.to, z.from));
+  if (!(z.width >= 0 && z.width <= lane.width)) {
+    fail(file, key + ".width", fmt::format("{} (allowed: 0 .. the lane's width {:.2f} m; 0: all of it)", z.width, lane.width));
+  }
+  if (!(z.taper >= 0 && std::isfinite(z.taper))) fail(file, key + ".taper", fmt::format("{} (allowed: >= 0)", z.taper));
+}
+
+void checkPedestrian(const CrossingPedestrian& p, const std::string& key, const SumoNet& net, const fs::path& file,
+                     std::set<std::string>& ids) {
+  if (!ids.insert(p.id).second || p.id == "ego") fail(file, key + ".id", "'" + p.id + "' is taken");
+  const SumoEdge& e = edgeOf(net, p.edge, file, key + ".edge");
+  const auto lane = std::find_if(e.lanes.begin(), e.lanes.end(), [](const SumoLane& l) { return !l.pedestrian_only; });
+  if (lane == e.lanes.end()) fail(file, key + ".edge", "edge '" + e.id + "' has no vehicle lane to cross");
+  checkPosition(*lane, p.position, file, key + ".position");
+  if (!(p.speed > 0 && p.speed <= 10)) fail(file, key + ".speed", fmt::format("{} (allowed: (0, 10] m/s)", p.speed));
+  if (p.start_time.has_value() == p.start_distance.has_value()) {
+    fail(file, key, "give one of 'start_time' (s) and 'start_distance' (m from the ego's front)");
+  }
+  if (p.start_time && !(*p.start_time >= 0 && std::isfinite(*p.start_time))) {
+    fail(file, key + ".start_time", fmt::format("{} (allowed: >= 0)", *p.start_time));
+  }
+  if (p.start_distance && !(*p.start_distance >= 0 && std::isfinite(*p.start_distance))) {
+    fail(file, key + ".start_distance", fmt::format("{} (allowed: >= 0)", *p.start_distance));
+  }
+  if (!(p.kerb_offset >= 0 && p.kerb_offset <= 10)) {
+    fail(file, key + ".kerb_offset", fmt::format("{} (allowed: 0 .. 10 m)", p.kerb_offset));
+  }
+}
+
 void checkNames(const ScenarioConfig& c, const SumoNet& net, const fs::path& file) {
   if (c.ego.route.empty()) fail(file, "ego.route", "empty");
   for (std::size_t i = 0; i < c.ego.route.size(); ++i) edgeOf(net, c.ego.route[i], file, fmt::format("ego.route[{}]", i));
   const SumoLane& start = laneOf(edgeOf(net, c.ego.route[0], file, "ego.route[0]"), c.ego.lane, file, "ego.lane");
   if (start.pedestrian_only) fail(file, "ego.lane", "lane '" + start.id + "' is a sidewalk");
   checkPosition(start, c.ego.position, file, "ego.position");
-  std::set<std::string> ids;
-  for (std::size_t i = 0; i < c.actors.size(); ++i) {
-    const ScenarioActor& a = c.actors[i];
-    const std::string key = fmt::format("actors[{}]", i);
-    if (!ids.insert(a.id).second || a.id == "ego") fail(file, key + ".id", "'" + a.id + "' is taken");
-    const SumoLane& lane = laneOf(edgeOf(net, a.edge, file, key + ".edge"), a.lane, file, key + ".lane");
-    checkPosition(lane, a.position, file, key + ".position");
-    if (a.lane_change) {
-      const SumoEdge& e = edgeOf(net, a.edge, file, key + ".edge");
-      laneOf(e, a.lane_change->lane, file, key + ".lane_change.lane");
-      if (!(a.lane_change->at >= 0) || !(a.lane_change->duration > 0)) {
-        fail(file, key + ".lane_change", "'at' must be >= 0 and 'duration' positive");
-      }
-    }
-    for (std::size_t k = 0; k < a.route.size(); ++k) edgeOf(net, a.route[k], file, fmt::format("{}.route[{}]", key, k));
-    const auto& types = shapedVehicleTypes();
-    if (std::find(types.begin(), types.end(), a.type) == types.end()) {
-      fail(file, key + ".type", fmt::format("unknown vehicle type '{}' (known: {})", a.type, fmt::join(types, ", ")));
+  std::set<std::string> ids, zones;
+  for (std::size_t i = 0; i < c.actors.size(); ++i) checkActor(c.actors[i], fmt::format("actors[{}]", i), net, file, ids);
+  for (std::size_t i = 0; i < c.static_objects.parked.size(); ++i) {
+    checkActor(c.static_objects.parked[i].actor(), fmt::format("static.parked[{}]", i), net, file, ids);
+  }
+  for (std::size_t i = 0; i < c.static_objects.construction_zones.size(); ++i) {
+    checkZone(c.static_objects.construction_zones[i], fmt::format("static.construction_zones[{}]", i), net, file, zones);
+  }
+  for (std::size_t i = 0; i < c.pedestrians.size(); ++i) {
+    const CrossingPedestrian& p = c.pedestrians[i];
+    const std::string key = fmt::format("pedestrians[{}]", i);
+    checkPedestrian(p, key, net, file, ids);
+    if (p.start_distance && std::find(c.ego.route.begin(), c.ego.route.end(), p.edge) == c.ego.route.end()) {
+      fail(file, key + ".edge", "'" + p.edge + "': a crossing that waits for the ego (start_distance) must be on the ego's route");
     }
   }
 }
@@ -102,6 +157,119 @@ std::vector<BuiltScenario::ParkedPose> parkedPoses(const ScenarioConfig& c, cons
   return out;
 }
 
+const SumoLane& laneAt(const SumoNet& net, const std::string& edge, int index) {
+  const SumoEdge& e = *net.edge(edge);
+  return *std::find_if(e.lanes.begin(), e.lanes.end(), [&](const SumoLane& l) { return l.index == index; });
+}
+
+Eigen::Vector2d leftOf(double heading) { return {-std::sin(heading), std::cos(heading)}; }
+
+// A zone's reach into its lane from the right border (m).
+double zoneReach(const ConstructionZone& z, const SumoLane& lane) { return z.width > 0 ? z.width : lane.width; }
+
+// The cones of the taper (from the lane's right border in to the zone's inner line) and the
+// barriers along the inner line, into the world.
+void addConstructionZone(const ConstructionZone& z, const SumoLane& lane, World& world) {
+  const double inner = -0.5 * lane.width + zoneReach(z, lane);  // left of the lane's centre
+  const double taper_start = std::max(0.0, z.from - z.taper);
+  int n = 0;
+  const auto name = [&](const char* what) { return fmt::format("{}_{}{}", z.id, what, n++); };
+  for (double s = taper_start; s < z.from; s += 1.5) {
+    const double f = (s - (z.from - z.taper)) / z.taper;  // 0 at the taper's start, 1 at the zone
+    const double outer = -0.5 * lane.width + 0.2, target = inner - 0.2;
+    const double lateral = outer + f * (target - outer);
+    const PolylinePoint at = pointAtArcLength(lane.shape, s);
+    const Eigen::Vector2d dir(std::cos(at.heading), std::sin(at.heading));
+    world.objects.push_back(trafficCone(name("cone"), at.xy + lateral * leftOf(at.heading), dir));
+  }
+  for (double s = z.from; s < z.to - 0.5; s += 2.0) {
+    const double length = std::min(1.8, z.to - s);
+    const PolylinePoint at = pointAtArcLength(lane.shape, s + 0.5 * length);
+    const Eigen::Vector2d dir(std::cos(at.heading), std::sin(at.heading));
+    world.objects.push_back(constructionBarrier(name("barrier"), at.xy + (inner - 0.25) * leftOf(at.heading), dir, length));
+  }
+}
+
+// A zone that leaves a car at its lane's centre less than kConstructionClearance closes the lane
+// for SUMO's drivers: a stand-in covering the taper and the zone.
+std::optional<BuiltScenario::StandIn> standInOf(const ConstructionZone& z, const SumoLane& lane) {
+  const double free_right = -0.5 * kStandInCarWidth - (-0.5 * lane.width + zoneReach(z, lane));
+  if (free_right >= kConstructionClearance) return std::nullopt;
+  const double start = std::max(0.0, z.from - z.taper);
+  return BuiltScenario::StandIn{z.id, fmt::format("{}_{}", kStandInTypePrefix, z.id), z.edge, z.lane, z.to, z.to - start,
+                                lane.width};
+}
+
+// The stand-ins' vehicle types for SUMO (they may drive anywhere: vClass "ignoring").
+fs::path writeStandInTypes(const std::vector<BuiltScenario::StandIn>& stand_ins, const fs::path& work) {
+  std::string xml = "<additional>\n";
+  for (const auto& s : stand_ins) {
+    xml += fmt::format("  <vType id=\"{}\" vClass=\"ignoring\" length=\"{:.3f}\" width=\"{:.3f}\" minGap=\"0.5\" "
+                       "color=\"1,0.5,0\"/>\n", s.type_id, s.length, s.width);
+  }
+  const fs::path file = work / "standins.add.xml";
+  writeFileAtomically(file, xml + "</additional>\n");
+  return file;
+}
+
+// A crossing pedestrian as a walker that crosses once: from `kerb_offset` beyond the edge's right
+// border (or left) to as far beyond the far border, across the opposite direction's edge too.
+Walker crossingWalker(const CrossingPedestrian& p, const SumoNet& net) {
+  const SumoEdge& e = *net.edge(p.edge);
+  const SumoLane *right = nullptr, *left = nullptr;
+  for (const auto& l : e.lanes) {
+    if (l.pedestrian_only) continue;
+    if (!right || l.index < right->index) right = &l;
+    if (!left || l.index > left->index) left = &l;
+  }
+  const PolylinePoint at = pointAtArcLength(right->shape, p.position);
+  const Eigen::Vector2d n = leftOf(at.heading);
+  const Eigen::Vector2d near_border = at.xy - 0.5 * right->width * n;
+  Eigen::Vector2d far_border = projectOntoPolyline(left->shape, at.xy).xy + 0.5 * left->width * n;
+  for (const auto& o : net.edges) {  // the opposite direction's carriageway, where the road has one
+    if (!o.isNormal() || o.from != e.to || o.to != e.from) continue;
+    for (const auto& l : o.lanes) {
+      if (l.pedestrian_only) continue;
+      const PolylinePoint q = projectOntoPolyline(l.shape, far_border);
+      const Eigen::Vector2d border = q.xy + 0.5 * l.width * n;
+      if ((border - near_border).dot(n) > (far_border - near_border).dot(n)) far_border = border;
+    }
+  }
+  // One that waits for the ego starts never, until the episode sees the ego come near.
+  const double start = p.start_time.value_or(std::numeric_limits<double>::infinity());
+  Walker w{p.id, near_border - p.kerb_offset * n, far_border + p.kerb_offset * n, p.speed, 0.0, true, start};
+  if (p.from == "left") std::swap(w.start, w.end);
+  return w;
+}
+
+// The `static` section and the crossings made concrete: parked vehicles join the actors, zones
+// put their objects into the world (and their stand-ins into SUMO), crossings their walkers.
+void addStaticObjects(BuiltScenario& b, const fs::path& work) {
+  const ScenarioConfig& c = b.config;
+  for (const auto& p : c.static_objects.parked) b.config.actors.push_back(p.actor());
+  for (const auto& z : c.static_objects.construction_zones) {
+    const SumoLane& lane = laneAt(b.net, z.edge, z.lane);
+    addConstructionZone(z, lane, b.world);
+    if (auto s = standInOf(z, lane)) b.stand_ins.push_back(*s);
+  }
+  if (!b.stand_ins.empty()) b.files.additional.push_back(writeStandInTypes(b.stand_ins, work));
+  for (const auto& p : c.pedestrians) b.world.walkers.push_back(crossingWalker(p, b.net));
+}
+
+// Where each crossing that waits for the ego crosses its route (the walker's path meets the route
+// centreline there).
+std::vector<BuiltScenario::CrossingTrigger> crossingTriggers(const BuiltScenario& b) {
+  std::vector<BuiltScenario::CrossingTrigger> out;
+  for (const auto& p : b.config.pedestrians) {
+    if (!p.start_distance) continue;
+    for (std::size_t i = 0; i < b.world.walkers.size(); ++i) {
+      const Walker& w = b.world.walkers[i];
+      if (w.id == p.id) out.push_back({i, projectOntoPolyline(b.route_centreline, w.start).s, *p.start_distance});
+    }
+  }
+  return out;
+}
+
 double polylineLength(const std::vector<Eigen::Vector2d>& line) {
   double s = 0;
   for (std::size_t k = 1; k < line.size(); ++k) s += (line[k] - line[k - 1]).norm();
@@ -115,6 +283,7 @@ SumoScenarioFiles sumoFiles(const ScenarioConfig& c, const fs::path& net_file, c
   TripGenerationParams trips = c.random_trips.value_or(TripGenerationParams{});
   if (!c.random_trips) trips.vehicle_mix.clear();
   for (const auto& a : c.actors) trips.vehicle_mix.emplace(a.type, 0.0);
+  for (const auto& p : c.static_objects.parked) trips.vehicle_mix.emplace(p.type, 0.0);
   trips.seed = c.seed;
   // With traffic, the types reach SUMO with its routes; without, as additional files.
   if (c.random_trips) {
@@ -250,6 +419,19 @@ void checkRegressionKeys(const ScenarioConfig& c, const fs::path& file) {
 }
 }  // namespace
 
+ScenarioActor ParkedVehicle::actor() const {
+  ScenarioActor a;
+  a.id = id;
+  a.type = type;
+  a.edge = edge;
+  a.lane = lane;
+  a.position = position;
+  a.stop_at = 0.0;
+  a.lateral_offset = lateral_offset;
+  a.heading_offset_deg = heading_offset_deg;
+  return a;
+}
+
 ScenarioConfig loadScenario(const fs::path& file) {
   ScenarioConfig c = loadYamlFile<ScenarioConfig>(file);
   checkRegressionKeys(c, file);
@@ -276,14 +458,16 @@ BuiltScenario buildScenario(const ScenarioConfig& c, const fs::path& scenario_fi
   b.net = SumoNet::load(net_file);
   checkNames(c, b.net, scenario_file);
   checkTrafficLights(c, b.net, scenario_file);
-  b.files = sumoFiles(c, net_file, work);
+  b.files = sumoFiles(c, net_file, work);  // (the parked vehicles' types are among the actors')
   WorldParams wp = c.world;
   wp.seed = c.seed;
   b.world = buildWorld(b.net, wp);
+  addStaticObjects(b, work);
   b.map = mapExpansionOf(b.net, b.world);
-  b.parked = parkedPoses(c, b.net);
+  b.parked = parkedPoses(b.config, b.net);
   b.route_centreline = routeCentreline(c, b.net);
   b.route_length = polylineLength(b.route_centreline) - c.ego.position;
+  b.crossing_triggers = crossingTriggers(b);
   return b;
 }
 

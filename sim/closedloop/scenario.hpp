@@ -12,6 +12,11 @@
 //   world: {building_probability: 0.5}                                          # the static world
 //   actors:                      # placed at (edge, lane, position, depart) with a speed
 //     - {id: blocker, type: truck_pipes, edge: A0B0, lane: 0, position: 120, speed: 0, stop_at: 0}
+//   static:                      # what stands still for the whole episode
+//     construction_zones: [{id: works, edge: A0B0, lane: 0, from: 80, to: 110, width: 0}]
+//     parked: [{id: bus, type: bus, edge: A0B0, lane: 0, position: 95, lateral_offset: -1.2}]
+//   pedestrians: [{id: child, edge: A0B0, position: 100, from: right, start_distance: 20}]  # mid-block
+//   visibility: {boxes: true, occupancy: true}   # every row sees what the rig sees (occlusion)
 //   ego: {route: [A0B0, B0B1], lane: 0, position: 10, speed: 8}
 //   tags: [irregular_object]
 //   description: "a car stopped in the lane; every representation must stop"   # one line
@@ -27,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/sensors/visibility_filter.hpp"
 #include "sim/traffic/scenario_generation.hpp"
 #include "sim/traffic/traffic_sim.hpp"
 #include "sim/world/sumo_net.hpp"
@@ -124,6 +130,95 @@ struct ScenarioActor {
   }
 };
 
+// A vehicle parked for the whole episode (the `static` section): an actor that never moves, at
+// (edge, lane, position), `lateral_offset` m to the left of the lane's centre (negative: to the
+// right, towards the kerb) and turned by `heading_offset_deg`. SUMO's drivers see a stopped
+// vehicle on the nearest lane.
+struct ParkedVehicle {
+  std::string id;
+  std::string type = "car";
+  std::string edge;
+  int lane = 0;
+  double position = 0.0;
+  double lateral_offset = 0.0;
+  double heading_offset_deg = 0.0;
+  ScenarioActor actor() const;  // the actor it is
+  template <class A>
+  void visit(A& a) {
+    a.required("id", id);
+    a("type", type);
+    a.required("edge", edge);
+    a("lane", lane);
+    a.required("position", position);
+    a("lateral_offset", lateral_offset);
+    a("heading_offset_deg", heading_offset_deg);
+  }
+};
+
+// A construction zone on a lane (the `static` section): a taper of cones angled in over `taper` m
+// before `from`, then barriers from `from` to `to` m along the lane, reaching `width` m into the
+// lane from its right border (0: the whole lane). For SUMO's drivers a zone that leaves a car at
+// the lane's centre no room (see kConstructionClearance) closes the lane there: a stopped stand-in
+// vehicle covers the zone, so reactive traffic changes lanes or queues instead of driving through
+// the cones.
+struct ConstructionZone {
+  std::string id;
+  std::string edge;
+  int lane = 0;
+  double from = 0.0, to = 0.0;  // m along the lane
+  double width = 0.0;           // m into the lane from its right border; 0: all of it
+  double taper = 6.0;           // m
+  template <class A>
+  void visit(A& a) {
+    a.required("id", id);
+    a.required("edge", edge);
+    a("lane", lane);
+    a.required("from", from);
+    a.required("to", to);
+    a("width", width);
+    a("taper", taper);
+  }
+};
+
+struct ScenarioStatic {
+  std::vector<ConstructionZone> construction_zones;
+  std::vector<ParkedVehicle> parked;
+  template <class A>
+  void visit(A& a) {
+    a("construction_zones", construction_zones);
+    a("parked", parked);
+  }
+};
+
+// A pedestrian crossing the road mid-block. SUMO 1.15's walkers cross only at crossings, so the
+// project moves this one by position (SUMO's drivers do not see it): it waits `kerb_offset` m
+// beyond the road's border on the `from` side of `edge` at `position` m along it, steps out at
+// `start_time` s or when the ego's front comes within `start_distance` m of it along the ego's
+// route (one of the two: a distance gives every planner the same situation, whatever its
+// speed), walks straight across the edge and the opposite direction's edge (where the road has
+// one) at `speed`, and stands `kerb_offset` m beyond the far border.
+struct CrossingPedestrian {
+  std::string id;
+  std::string edge;
+  double position = 0.0;      // m along the edge's first lane
+  std::string from = "right";  // the side of the edge (in its direction) it starts on
+  std::optional<double> start_time;      // s
+  std::optional<double> start_distance;  // m
+  double speed = 1.4;         // m/s
+  double kerb_offset = 0.5;   // m
+  template <class A>
+  void visit(A& a) {
+    a.required("id", id);
+    a.required("edge", edge);
+    a.required("position", position);
+    a.oneOf("from", from, {"right", "left"});
+    a("start_time", start_time);
+    a("start_distance", start_distance);
+    a("speed", speed);
+    a("kerb_offset", kerb_offset);
+  }
+};
+
 struct ScenarioEgo {
   std::vector<std::string> route;  // SUMO edges, in order
   int lane = 0;
@@ -190,6 +285,11 @@ struct ScenarioConfig {
   std::optional<TripGenerationParams> random_trips;
   WorldParams world;
   std::vector<ScenarioActor> actors;
+  ScenarioStatic static_objects;              // `static`: construction zones, parked vehicles
+  std::vector<CrossingPedestrian> pedestrians;  // scripted mid-block crossings
+  // The rig's view for every row here (an occlusion scenario): what the cameras and LiDAR could
+  // not see is removed from the observation, replacing the experiment's `params.visibility`.
+  std::optional<VisibilityParams> visibility;
   ScenarioEgo ego;
   std::vector<std::string> tags;
   std::string description;  // what it tests, and which representation it should separate
@@ -211,6 +311,9 @@ struct ScenarioConfig {
     a("random_trips", random_trips);
     a("world", world);
     a("actors", actors);
+    a("static", static_objects);
+    a("pedestrians", pedestrians);
+    a("visibility", visibility);
     a.required("ego", ego);
     a("tags", tags);
     a("description", description);
@@ -224,7 +327,14 @@ struct ScenarioConfig {
 // unknown criterion or a row twice, a seed listed twice, a negative bound, included).
 ScenarioConfig loadScenario(const std::filesystem::path& file);
 
+// How far (m) a construction zone may reach into a lane before it closes the lane for SUMO's
+// drivers: a car 1.8 m wide at the lane's centre keeps 0.3 m from it.
+inline constexpr double kConstructionClearance = 0.3;
+inline constexpr double kStandInCarWidth = 1.8;
+
 // A scenario made concrete in a work folder: SUMO's files, the net, the static world and its map.
+// Its config's actors include the parked vehicles of `static`; its world holds the construction
+// zones' cones and barriers and the crossing pedestrians (walkers that cross once).
 struct BuiltScenario {
   ScenarioConfig config;
   std::filesystem::path source;  // the scenario file
@@ -238,6 +348,21 @@ struct BuiltScenario {
     double yaw = 0.0;
   };
   std::vector<ParkedPose> parked;                 // the parked actors' poses, world frame
+  // The construction zones' stand-ins for SUMO: a stopped vehicle of type `type_id` (its length
+  // the zone's) with its front at `front` m along (edge, lane).
+  struct StandIn {
+    std::string id, type_id, edge;
+    int lane = 0;
+    double front = 0.0, length = 0.0, width = 0.0;
+  };
+  std::vector<StandIn> stand_ins;
+  // Crossings that wait for the ego: walker `walker` of the world steps out when the ego's front
+  // reaches `route_arc` - `distance` m along the route centreline (until then it waits).
+  struct CrossingTrigger {
+    std::size_t walker = 0;
+    double route_arc = 0.0, distance = 0.0;
+  };
+  std::vector<CrossingTrigger> crossing_triggers;
   std::vector<Eigen::Vector2d> route_centreline;  // the ego's lane along its route, world frame
   double route_length = 0.0;                      // m along the centreline from the ego's start
 };

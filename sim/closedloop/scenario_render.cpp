@@ -103,6 +103,34 @@ void drawHeader(Canvas& canvas, const ScenarioConfig& c, const MapView& view) {
   canvas.text(x0, y0 - 6, fmt::format("{:g} m", bar_m), {20, 20, 20}, 11);
 }
 
+// Cones and barriers (orange), the lanes closed for SUMO's drivers (a red outline), and the
+// mid-block crossings (a line from where the pedestrian waits, with its start time).
+void drawStatic(Canvas& canvas, const BuiltScenario& s, const MapView& view) {
+  for (const auto& o : s.world.objects) {
+    if (!o.annotation || (o.category != "movable_object.trafficcone" && o.category != "movable_object.barrier")) continue;
+    const Box3D& b = *o.annotation;
+    canvas.fillPolygon(rectangle({b.center.head<2>(), b.yaw()}, b.size.x(), b.size.y(), view), {240, 130, 20});
+  }
+  for (const auto& st : s.stand_ins) {
+    const Pose front = lanePose(s.net, st.edge, st.lane, st.front);
+    const Pose mid = lanePose(s.net, st.edge, st.lane, st.front - 0.5 * st.length);
+    canvas.polyline(rectangle(mid, st.length, st.width, view), {200, 30, 30}, 1.5, true);
+    const Eigen::Vector2d at = view(front.xy);
+    canvas.text(at.x() + 6, at.y() + 14, st.id + ": lane closed for SUMO", {200, 30, 30}, 11);
+  }
+  for (const auto& p : s.config.pedestrians) {
+    for (const auto& w : s.world.walkers) {
+      if (w.id != p.id) continue;
+      canvas.line(view(w.start), view(w.end), {170, 40, 170}, 2);
+      canvas.circle(view(w.start), 4, {170, 40, 170});
+      const Eigen::Vector2d at = view(w.start);
+      const std::string when = p.start_time ? fmt::format("at {:g} s", *p.start_time)
+                                            : fmt::format("when the ego is {:g} m away", *p.start_distance);
+      canvas.text(at.x() + 6, at.y() + 4, fmt::format("{} (crosses {})", p.id, when), {170, 40, 170}, 11);
+    }
+  }
+}
+
 }  // namespace
 
 ImageRGB renderScenario(const BuiltScenario& s) {
@@ -118,6 +146,7 @@ ImageRGB renderScenario(const BuiltScenario& s) {
       if (j.id == tl.id) canvas.circle(view(j.position), 7, {220, 40, 40});
     }
   }
+  drawStatic(canvas, s, view);
   std::vector<Eigen::Vector2d> route;
   for (const auto& p : s.route_centreline) route.push_back(view(p));
   canvas.polyline(route, {40, 90, 220}, 3, false, 0.8);

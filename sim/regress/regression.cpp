@@ -189,7 +189,9 @@ std::vector<ChildJob> jobsOf(const std::vector<RegressCase>& todo, const Regress
     fs::create_directories(c.dir);
     ChildJob j;
     j.argv = {o.program.string(), "closedloop", "--config", fs::absolute(o.config).string(), "--scenario",
-              c.scenario->file.string(), "--row", c.row, "--seed", std::to_string(c.seed), "--out", c.dir.string()};
+              c.scenario->file.string(), "--row", c.row, "--seed", std::to_string(c.seed), "--out", c.dir.string(),
+              // the rows of a scenario and seed share one expert run (cases/<scenario>/seed<N>/)
+              "--expert-cache", c.dir.parent_path().string()};
     j.log = c.dir / "log.txt";
     j.timeout_s = o.timeout_s;
     jobs.push_back(std::move(j));

@@ -6,6 +6,7 @@
 //                     row or scenario is rerun): status, the criteria that failed, the episode's
 //                     metrics, the case's folder and log
 //   cases/<scenario>/seed<seed>/<row>/   the child's own closed-loop folder and log.txt
+//   cases/<scenario>/seed<seed>/<name>@<seed>.expert.json   the expert run its rows share
 //   scenarios/        every scenario as resolved (the exact input of each result)
 //   summary.md / summary.json   per row: cases passed, failed, expected failures, errors; score and
 //                     collisions over the library with the spread over seeds; per scenario x row

@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace occloop {
@@ -55,6 +56,12 @@ struct ActorState {
   double length = 0.0, width = 0.0, height = 0.0;
   Eigen::Vector2d frontBumper() const;
 };
+
+// SUMO vehicles that stand in for what only the project's world holds (a construction zone's
+// closed lane): SUMO's drivers see them and keep out; the project's sensing leaves them out (the
+// world has the cones and barriers themselves). Their vType ids start with this prefix.
+inline constexpr std::string_view kStandInTypePrefix = "occloop_standin";
+inline bool isStandIn(const ActorState& a) { return a.type_id.rfind(kStandInTypePrefix, 0) == 0; }
 
 struct TrafficCollision {
   std::string collider, victim, type, lane;

@@ -44,11 +44,16 @@ void clearBeyond(OccupancyVolume& v, double range) {
 
 std::vector<ActorShape> sceneShapes(const World& world, const std::vector<ActorState>& actors, double time_s,
                                     const std::string& ego_id) {
+  return sceneShapes(world.walkers, actors, time_s, ego_id);
+}
+
+std::vector<ActorShape> sceneShapes(const std::vector<Walker>& walkers, const std::vector<ActorState>& actors,
+                                    double time_s, const std::string& ego_id) {
   std::vector<ActorShape> shapes;
   for (const auto& a : actors) {
-    if (a.id != ego_id) shapes.push_back(actorShape(a));
+    if (a.id != ego_id && !isStandIn(a)) shapes.push_back(actorShape(a));
   }
-  for (const Walker& w : world.walkers) shapes.push_back(actorShape(walkerState(w, time_s)));
+  for (const Walker& w : walkers) shapes.push_back(actorShape(walkerState(w, time_s)));
   return shapes;
 }
 

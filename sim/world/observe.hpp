@@ -3,7 +3,7 @@
 // log writer and the closed loop, so that a row sees the same kind of observation in both loops.
 //
 //   sceneShapes   every actor's exact shape (SUMO's vehicles and persons and the world's walkers),
-//                 the ego left out
+//                 the ego and SUMO-only stand-ins (isStandIn) left out
 //   observe       the Observation at the ego: GT boxes of the actors and static detection-class
 //                 objects (ego frame, velocities in the ego frame), the exact occupancy of the world
 //                 (every part: loads, cranes, cones, buildings, ground) with flow, the map layers
@@ -22,6 +22,10 @@ namespace occloop {
 
 std::vector<ActorShape> sceneShapes(const World& world, const std::vector<ActorState>& actors, double time_s,
                                     const std::string& ego_id);
+// The same with these walkers instead of the world's (a closed-loop episode's, whose crossings
+// start when the ego comes near).
+std::vector<ActorShape> sceneShapes(const std::vector<Walker>& walkers, const std::vector<ActorState>& actors,
+                                    double time_s, const std::string& ego_id);
 
 struct ObserveParams {
   AnnotationPolicy annotation = AnnotationPolicy::Body;  // what a box covers (body: what a detector outputs)

@@ -68,6 +68,14 @@ void GroundMap::fillStrip(const std::vector<Eigen::Vector2d>& line, double width
 void Walker::poseAt(double t, Eigen::Vector2d& position, double& yaw, Eigen::Vector2d& velocity) const {
   const Eigen::Vector2d d = end - start;
   const double len = std::max(d.norm(), 1e-6);
+  if (once) {
+    const double along = std::clamp((t - start_time) * speed, 0.0, len);
+    const Eigen::Vector2d u = d / len;
+    position = start + u * along;
+    velocity = t >= start_time && along < len ? Eigen::Vector2d(u * speed) : Eigen::Vector2d::Zero();
+    yaw = std::atan2(u.y(), u.x());
+    return;
+  }
   const double period = 2.0 * len / speed;
   double s = std::fmod(t + phase, period);
   if (s < 0) s += period;
@@ -382,13 +390,7 @@ class WorldBuilder {
         const Station st = stationAt(e.road.shape, s);
         const bool cone = static_cast<int>((s - s0) / 3.0) % 2 == 0;
         const Eigen::Vector2d c = st.point + rightOf(st) * (offset + (cone ? 0.2 : 0.25));
-        if (cone) {
-          const Box3D b = makeBox(c, 0.0, st.dir, 0.4, 0.4, 0.7);
-          world_.objects.push_back({newId("cone"), "movable_object.trafficcone", {part(b, kTrafficCone, kSegCone, 120.f)}, b, ""});
-        } else {
-          const Box3D b = makeBox(c, 0.0, st.dir, 2.0, 0.5, 1.0);
-          world_.objects.push_back({newId("barrier"), "movable_object.barrier", {part(b, kBarrier, kSegBarrier, 90.f)}, b, ""});
-        }
+        world_.objects.push_back(cone ? trafficCone(newId("cone"), c, st.dir) : constructionBarrier(newId("barrier"), c, st.dir));
       }
     }
   }
@@ -410,6 +412,16 @@ std::optional<EdgeSide> edgeSide(const SumoEdge& e) {
 }
 
 }  // namespace
+
+WorldObject trafficCone(const std::string& id, const Eigen::Vector2d& base, const Eigen::Vector2d& dir) {
+  const Box3D b = makeBox(base, 0.0, dir, 0.4, 0.4, 0.7);
+  return {id, "movable_object.trafficcone", {part(b, kTrafficCone, kSegCone, 120.f)}, b, ""};
+}
+
+WorldObject constructionBarrier(const std::string& id, const Eigen::Vector2d& base, const Eigen::Vector2d& dir, double length) {
+  const Box3D b = makeBox(base, 0.0, dir, length, 0.5, 1.0);
+  return {id, "movable_object.barrier", {part(b, kBarrier, kSegBarrier, 90.f)}, b, ""};
+}
 
 World buildWorld(const SumoNet& net, const WorldParams& p) {
   World world;

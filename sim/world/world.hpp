@@ -111,6 +111,10 @@ struct Walker {
   Eigen::Vector2d start = Eigen::Vector2d::Zero(), end = Eigen::Vector2d::Zero();
   double speed = 1.3;   // m/s
   double phase = 0.0;   // s
+  // A scripted crossing instead: it waits at `start` until `start_time` s, walks to `end` once
+  // and stands there.
+  bool once = false;
+  double start_time = 0.0;  // s
   // Position and heading at time t (s).
   void poseAt(double t, Eigen::Vector2d& position, double& yaw, Eigen::Vector2d& velocity) const;
 };
@@ -122,6 +126,13 @@ struct World {
   std::vector<std::vector<Eigen::Vector2d>> lane_dividers;  // between lanes of one edge
   std::vector<std::vector<Eigen::Vector2d>> road_edges;     // outer borders of the carriageway
 };
+
+// The objects of construction zones, standing on the ground at `base` and facing along `dir`: a
+// traffic cone (0.4 x 0.4 x 0.7 m) and a barrier (`length` x 0.5 x 1.0 m), each with its
+// detection box.
+WorldObject trafficCone(const std::string& id, const Eigen::Vector2d& base, const Eigen::Vector2d& dir);
+WorldObject constructionBarrier(const std::string& id, const Eigen::Vector2d& base, const Eigen::Vector2d& dir,
+                                double length = 2.0);
 
 // Deterministic for a net and params (the placement draws from a generator seeded by params.seed).
 World buildWorld(const SumoNet& net, const WorldParams& params);

@@ -70,6 +70,16 @@ TEST(Regress, ASuiteReportsEveryCaseAndAnErrorDoesNotStopTheOthers) {
   EXPECT_NE(md.find("broken_net seed 1 / Stop: error: exit code 1"), std::string::npos) << md;
   EXPECT_NE(md.find("cases/broken_net/seed1/Stop/log.txt"), std::string::npos) << md;
   EXPECT_TRUE(std::filesystem::exists(dir / "out/scenarios/blocked.resolved.yaml"));
+  // The rows of a scenario share one expert run: one case recorded it, the other read it.
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/cases/blocked/seed1/blocked@1.expert.json"));
+  int recorded = 0, read = 0;
+  for (const char* row : {"Constant_velocity", "Stop"}) {
+    const std::string log = testing::readText(dir / "out/cases/blocked/seed1" / row / "log.txt");
+    recorded += log.find("the expert's run recorded into") != std::string::npos;
+    read += log.find("the expert's run read from") != std::string::npos;
+  }
+  EXPECT_EQ(recorded, 1);
+  EXPECT_EQ(read, 1);
   if (std::system("command -v xmllint > /dev/null 2>&1") == 0) {
     const std::string schema = (testing::projectRoot() / "configs/schemas/junit.xsd").string();
     EXPECT_EQ(std::system(("xmllint --noout --schema " + schema + " " + (dir / "out/junit.xml").string()).c_str()), 0);
@@ -147,6 +157,33 @@ TEST(Regress, TheSmokeSuiteHasNoRegressionAgainstItsCommittedBaseline) {
   EXPECT_EQ(r.code, 0) << r.out << testing::readText(dir / "smoke/summary.md");
   EXPECT_NE(r.out.find("6 cases"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("0 regressions against the baseline"), std::string::npos) << r.out;
+}
+
+// occloop sweep on a closed-loop experiment: a variant per planner override, each driving the
+// scenarios in its own `occloop closedloop` process; the planner without its obstacle costs drives
+// into the truck, the shipped one stops.
+TEST(Sweep, AClosedLoopSweepDrivesEachVariantThroughTheScenarios) {
+  testing::TempDir dir;
+  writeSuite(dir);
+  const std::string root = testing::projectRoot().string();
+  testing::writeText(dir / "experiment.yaml",
+                     "rows:\n  - {name: \"Bbox GT\", source: gt_boxes, rasterizer: boxes, planner: " + root +
+                         "/configs/planners/stp3_closedloop.yaml}\n"
+                         "scenarios: [suite/blocked.yaml]\nparams: {replan_rate_hz: 2}\nscoring: " + root +
+                         "/configs/scoring/nuplan_closedloop.yaml\n");
+  testing::writeText(dir / "sweep.yaml", "experiment: experiment.yaml\nlist:\n"
+                                         "  - {name: \"no obstacle costs\", set: {costs.safety.weight: 0, costs.headway.weight: 0}}\n"
+                                         "  - {name: \"as shipped\", set: {costs.safety.weight: 1}}\n");
+  const CommandRun r = occloop("sweep --config " + (dir / "sweep.yaml").string() + " --jobs 2 --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("| variant | row | episodes | score |"), std::string::npos) << r.out;
+  const auto js = nlohmann::json::parse(testing::readText(dir / "out/sweep.json"));
+  ASSERT_EQ(js.size(), 2u) << js.dump();
+  EXPECT_EQ(js[0]["variant"], "no obstacle costs");
+  EXPECT_EQ(js[0]["at_fault_episodes"], 1) << js.dump();
+  EXPECT_EQ(js[1]["at_fault_episodes"], 0) << js.dump();
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/sweep.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/01_as_shipped/episodes/blocked/Bbox_GT.jsonl"));
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
-#include "sim/openloop/sweep.hpp"
+#include "sim/sweep/sweep.hpp"
 
 #include <gtest/gtest.h>
 
 #include "core/config/yaml_config.hpp"
+#include "core/formats/json_io.hpp"
+#include "sim/closedloop/closed_loop_experiment.hpp"
 #include "perception/occnet/occnet_source.hpp"
 #include "planning/planners/planner_config.hpp"
 #include "tests/support/test_support.hpp"
@@ -64,6 +66,59 @@ TEST(Sweep, ExpandsTheGridAndTheListIntoRunnableVariants) {
   EXPECT_THROW(prepareSweep(cfg, testing::projectRoot(), dir / "bad"), ConfigError);
   cfg.rows = {"No such row"};
   EXPECT_THROW(prepareSweep(cfg, testing::projectRoot(), dir / "bad2"), ConfigError);
+}
+
+// A closed-loop experiment (told by its `scenarios`) gives closed-loop variants: the experiment
+// copied with absolute scenario and scoring paths (so it runs from the variant's folder) and the
+// variant's planners; `max_samples` is for open-loop experiments only.
+TEST(Sweep, AClosedLoopExperimentGivesClosedLoopVariants) {
+  testing::TempDir dir;
+  const auto experiment = testing::projectRoot() / "configs/experiments/closedloop_default.yaml";
+  EXPECT_TRUE(isClosedLoopExperiment(experiment));
+  EXPECT_FALSE(isClosedLoopExperiment(testing::projectRoot() / "configs/experiments/compare.yaml"));
+  SweepConfig cfg;
+  cfg.experiment = experiment.string();
+  cfg.rows = {"Occupancy GT (full)"};
+  cfg.grid = {{"costs.safety.params.margin_m", {"0.5", "2.0"}}};
+  const auto variants = prepareSweep(cfg, testing::projectRoot(), dir.path());
+  ASSERT_EQ(variants.size(), 2u);
+  for (const auto& v : variants) {
+    EXPECT_TRUE(v.closed_loop);
+    const auto exp = loadYamlFile<ClosedLoopExperimentConfig>(v.experiment_file);
+    ASSERT_EQ(exp.rows.size(), 1u);
+    ASSERT_EQ(exp.scenarios.size(), 4u);
+    for (const auto& s : exp.scenarios) EXPECT_TRUE(std::filesystem::path(s).is_absolute() && std::filesystem::exists(s)) << s;
+    EXPECT_TRUE(std::filesystem::exists(exp.scoring)) << exp.scoring;
+  }
+  const auto exp = loadYamlFile<ClosedLoopExperimentConfig>(variants[1].experiment_file);
+  const YAML::Node p = parseYamlFile(exp.rows[0].pipeline.planner);
+  EXPECT_DOUBLE_EQ(p["params"]["costs"][0]["params"]["margin_m"].as<double>(), 2.0);
+  cfg.max_samples = 10;
+  OCCLOOP_EXPECT_THROW_WITH(prepareSweep(cfg, testing::projectRoot(), dir / "bad"), ConfigError, "max_samples");
+}
+
+// The closed-loop table and its JSON from the variants' summaries, a variant that did not finish
+// named as missing.
+TEST(Sweep, SummarizesClosedLoopVariantsByScoreAndAtFaultEpisodes) {
+  testing::TempDir dir;
+  std::vector<SweepVariant> variants(2);
+  for (int i = 0; i < 2; ++i) {
+    variants[i].name = i == 0 ? "margin 0.5" : "margin 2";
+    variants[i].dir = dir / ("v" + std::to_string(i));
+    variants[i].closed_loop = true;
+    std::filesystem::create_directories(variants[i].dir);
+  }
+  testing::writeText(variants[0].dir / "summary.json",
+                     R"([{"row": "Bbox GT", "episodes": 4, "score": 0.61, "score_ci": [0.4, 0.8], "progress_ratio": 0.9,
+                          "progress_ratio_ci": [0.8, 1.0], "route_completion": 0.7, "at_fault_episodes": 1,
+                          "failed": ["protruding_load"]}])");
+  const std::string md = summarizeSweep(variants, dir.path());
+  EXPECT_NE(md.find("| margin 0.5 | Bbox GT | 4 | 0.610 [0.400, 0.800] | 0.900 [0.800, 1.000] | 0.700 | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("margin 2 | missing"), std::string::npos) << md;
+  const auto js = readJsonFile(dir / "sweep.json");
+  ASSERT_EQ(js.size(), 1u);
+  EXPECT_EQ(js[0]["failed"][0], "protruding_load");
+  EXPECT_TRUE(std::filesystem::exists(dir / "sweep.png"));
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 #pragma once
 // Cost-function ablations (`occloop sweep`): variants of the rows' planner configs, each run as an
-// open-loop experiment of its own, then one table with a row per (variant, row) and a plot of
-// collision against L2.
+// experiment of its own, then one table with a row per (variant, row) and a plot. The experiment is
+// an open-loop one (variants x rows x samples: L2 and collision, plotted collision against L2) or a
+// closed-loop one, told by its `scenarios` (variants x rows x scenarios: score, progress, at-fault
+// collisions, plotted at-fault rate against score).
 //
-//   experiment: configs/experiments/compare.yaml   # rows and sample settings come from here
+//   experiment: configs/experiments/compare.yaml   # rows and sample (or scenario) settings come from here
 //   rows: ["Bbox GT", "Occupancy GT (full)"]        # the experiment's rows (by label) each variant runs
 //   max_samples: 0
 //   grid:                                          # every combination of these values...
@@ -39,7 +41,7 @@ struct SweepVariantConfig {
 struct SweepConfig {
   std::string experiment = "configs/experiments/compare.yaml";
   std::vector<std::string> rows;  // empty: all rows of the experiment that have a planner file
-  int max_samples = 0;
+  int max_samples = 0;  // open loop only
   std::map<std::string, std::vector<std::string>> grid;
   std::vector<SweepVariantConfig> list;
   template <class A>
@@ -56,15 +58,21 @@ struct SweepVariant {
   std::string name, slug;
   std::map<std::string, std::string> set;
   std::filesystem::path dir, experiment_file;
+  bool closed_loop = false;  // run with `occloop closedloop`, else `occloop openloop`
 };
 
+// True for a closed-loop experiment file (it lists `scenarios`).
+bool isClosedLoopExperiment(const std::filesystem::path& experiment);
+
 // Expands the grid and the list, writes <out>/<slug>/{experiment.yaml, planner_<row>.yaml} and
-// returns the variants in order. Throws ConfigError for a key that names nothing.
+// returns the variants in order. Throws ConfigError for a key that names nothing, and for
+// `max_samples` with a closed-loop experiment.
 std::vector<SweepVariant> prepareSweep(const SweepConfig& config, const std::filesystem::path& config_dir,
                                        const std::filesystem::path& out);
 
-// Reads every variant's summary.json and writes <out>/sweep.md, sweep.json and sweep.png
-// (occupancy-based collision at 3 s against L2 at 3 s, a point per variant and row).
+// Reads every variant's summary.json and writes <out>/sweep.md, sweep.json and sweep.png (open
+// loop: occupancy-based collision at 3 s against L2 at 3 s; closed loop: the share of episodes
+// with an at-fault collision against the score; a point per variant and row).
 std::string summarizeSweep(const std::vector<SweepVariant>& variants, const std::filesystem::path& out);
 
 }  // namespace occloop
