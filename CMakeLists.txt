@@ -12,10 +12,31 @@ endif()
 option(OCCLOOP_BUILD_TESTS "Build the gtest targets" ON)
 option(OCCLOOP_BUILD_BENCH "Build the Google Benchmark executables" ON)
 option(OCCLOOP_WERROR "Treat warnings in project code as errors" OFF)
+# The sanitizer and fuzzing tree (scripts/sanitize.sh, run by the test command): with clang, the
+# core library (every reader of files and configs), its unit tests under AddressSanitizer +
+# UndefinedBehaviorSanitizer and the libFuzzer targets of fuzz/; nothing else.
+option(OCCLOOP_SANITIZE_CORE "Build core, its tests and the fuzz targets with ASan + UBSan (clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(OccLoopDependencies)
 include(OccLoopTargets)
+
+if(OCCLOOP_SANITIZE_CORE)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OCCLOOP_SANITIZE_CORE needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation for libFuzzer everywhere; the fuzzer's main only in fuzz/ targets.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      -fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(core)
+  if(OCCLOOP_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 # Every include in the project is rooted at the source tree: "core/geometry/transform.hpp".
 add_subdirectory(core)

@@ -31,11 +31,12 @@ std::string checkOne(const fs::path& file, const fs::path& out, const fs::path& 
     const BuiltScenario built = buildScenario(config, file, work / config.name);
     const fs::path png = out / (config.name + ".png");
     writePng(png, renderScenario(built));
-    std::cout << fmt::format("ok: {}: {} actors ({} parked), {} construction zones ({} closing a lane for SUMO), {} crossing "
-                             "pedestrians, route {:.0f} m, {} seed(s) -> {}\n",
+    std::cout << fmt::format("ok: {}: {} actors ({} parked), {} construction zones, {} lane closures ({} stand-ins for SUMO), "
+                             "{} crossing pedestrians, route {:.0f} m, {} seed(s) -> {}\n",
                              file.string(), built.config.actors.size(), built.parked.size(),
-                             config.static_objects.construction_zones.size(), built.stand_ins.size(), config.pedestrians.size(),
-                             built.route_length, config.seedList().size(), png.string());
+                             config.static_objects.construction_zones.size(), config.static_objects.lane_closures.size(),
+                             built.stand_ins.size(), config.pedestrians.size(), built.route_length, config.seedList().size(),
+                             png.string());
     return "";
   } catch (const std::exception& e) {
     return e.what();

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "core/formats/file_lock.hpp"
 #include "core/formats/file_io.hpp"
 #include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/episode_plots.hpp"
@@ -19,6 +20,7 @@ struct ClosedLoopArgs {
 };
 
 int runClosedLoopCommand(const ClosedLoopArgs& args) {
+  const OutputFolderLock lock(args.out, "closedloop");
   runClosedLoop(args.config, args.out, args.selection);
   // The table, the paired differences and the ranks (the episodes' picture links stay in the file).
   const std::string md = readFileText(std::filesystem::path(args.out) / "summary.md");

@@ -10,6 +10,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/dataset_args.hpp"
+#include "core/formats/file_lock.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "planning/learn/cost_weight_learning.hpp"
@@ -33,7 +34,7 @@ struct LearnWeightsConfig {
   void visit(A& a) {
     inputs.visit(a);
     a("train_split", train_split);
-    a("max_train_samples", max_train_samples);
+    a("max_train_samples", max_train_samples, Domain::closed(0, 100000000));
     a("learning", learning);
     a("evaluation", evaluation);
     a("evaluation_rows", evaluation_rows);
@@ -50,7 +51,7 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   const auto cfg = loadYamlFile<LearnWeightsConfig>(args.config);
   const fs::path dataroot = resolveDataroot(args.dataset);
   const fs::path out = args.out;
-  fs::create_directories(out);
+  const OutputFolderLock lock(out, "learn-weights");
   saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
   writeRunInfo(out, "learn-weights");
 

@@ -9,6 +9,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/dataset_args.hpp"
+#include "core/formats/file_lock.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/math/hash.hpp"
@@ -33,6 +34,7 @@ int runOpenLoopCommand(const OpenLoopArgs& args) {
   auto config = loadYamlFile<OpenLoopConfig>(args.config);
   if (args.max_samples >= 0) config.max_samples = args.max_samples;
   if (!args.export_dir.empty()) config.export_dir = args.export_dir;
+  const OutputFolderLock lock(args.out, "openloop");
   runOpenLoop(config, args.dataroot, args.out);
   std::cout << readFileText(std::filesystem::path(args.out) / "summary.md");  // the tables and the paired differences
   std::cout << "\nwritten: " << args.out
@@ -98,7 +100,7 @@ int runSweep(const SweepArgs& args) {
   const auto cfg = loadYamlFile<SweepConfig>(args.config);
   const std::filesystem::path out =
       !args.out.empty() ? std::filesystem::path(args.out) : std::filesystem::path("results/sweep") / std::filesystem::path(args.config).stem();
-  std::filesystem::create_directories(out);
+  const OutputFolderLock lock(out, "sweep");
   saveYamlFile(toYaml(cfg), out / "sweep.resolved.yaml");
   writeRunInfo(out, "sweep");
   const auto variants = prepareSweep(cfg, std::filesystem::path(args.config).parent_path(), out);
@@ -130,7 +132,7 @@ Command addSweepCommand(CLI::App& app) {
   sub->add_option("--config", args->config, "Sweep config (configs/experiments/sweep_*.yaml)")->required()->check(CLI::ExistingFile);
   addDatasetOptions(sub, args->dataset);
   sub->add_option("--out", args->out, "Results folder (default: results/sweep/<config name>; a rerun resumes)");
-  sub->add_option("--jobs", args->jobs, "Variants run at once")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--jobs", args->jobs, "Variants run at once")->capture_default_str()->check(CLI::Range(1, 256));
   return {sub, [args] { return runSweep(*args); }};
 }
 
@@ -150,7 +152,7 @@ Command addOpenLoopCommand(CLI::App& app) {
   sub->add_option("--config", args->config, "Experiment config")->capture_default_str()->check(CLI::ExistingFile);
   sub->add_option("--dataroot", args->dataroot, "Dataroot (e.g. a synthetic set)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--out", args->out, "Results folder (a rerun resumes)")->capture_default_str();
-  sub->add_option("--max-samples", args->max_samples, "Limit the number of samples (0: all)");
+  sub->add_option("--max-samples", args->max_samples, "Limit the number of samples (0: all)")->check(CLI::Range(0, 100000000));
   sub->add_option("--export", args->export_dir, "Write what the metrics consumed per sample as .npz into this folder");
   return {sub, [args] { return runOpenLoopCommand(*args); }};
 }

@@ -114,10 +114,10 @@ Command addPlanVizCommand(CLI::App& app) {
   sub->add_option("--rasterizer", args->rasterizer, "boxes | occupancy | segmentation (default: from the input)");
   sub->add_option("--classes", args->classes, "Obstacle classes: vehicle_pedestrian, vehicle, all, full")
       ->capture_default_str();
-  sub->add_option("--speed", args->speed, "Ego speed (m/s); default from the log, else 5");
+  sub->add_option("--speed", args->speed, "Ego speed (m/s); default from the log, else 5")->check(CLI::Range(0.0, 100.0));
   sub->add_option("--command", args->command, "left | forward | right")->capture_default_str();
   sub->add_option("--out", args->out, "Output PNG")->capture_default_str();
-  sub->add_option("--range", args->range, "Half width of the picture (m)")->capture_default_str();
+  sub->add_option("--range", args->range, "Half width of the picture (m)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   return {sub, [args] { return runPlanViz(*args); }};
 }
 

@@ -11,6 +11,7 @@
 #include <regex>
 
 #include "apps/commands.hpp"
+#include "core/formats/file_lock.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "sim/pipeline/process_pool.hpp"
@@ -59,6 +60,7 @@ int runRegressCommand(const RegressArgs& args) {
   o.baseline = args.baseline;
   o.update_baseline = args.update_baseline;
   if (!args.baseline.empty()) o.tolerances = args.tolerances;
+  const OutputFolderLock lock(args.out, "regress");
   const RegressReport r = runRegress(o);
   const std::string md = readFileText(std::filesystem::path(args.out) / "summary.md");
   std::cout << "\n" << md.substr(0, md.find("\n## Scenario x row")) << "\n";
@@ -75,6 +77,7 @@ int runRegressCommand(const RegressArgs& args) {
 
 int runMergeCommand(const MergeArgs& args) {
   std::vector<std::filesystem::path> dirs(args.dirs.begin(), args.dirs.end());
+  const OutputFolderLock lock(args.out, "merge");
   const RegressReport r = mergeRegressRuns(dirs, args.out);
   std::cout << fmt::format("merge: {} folders, {} cases: {} passed, {} failed, {} expected failures, {} errors -> {}/\n",
                            dirs.size(), r.cases, r.passed, r.failed, r.expected_failures, r.errors, args.out);

@@ -78,8 +78,8 @@ Command addRenderCommand(CLI::App& app) {
   sub->add_option("--version", args->version, "Table version folder")->capture_default_str();
   sub->add_option("--sample", args->sample, "Sample token (default: the first sample)");
   sub->add_option("--out", args->out, "Output folder")->capture_default_str();
-  sub->add_option("--range", args->range_m, "Half width of the BEV picture (m)")->capture_default_str();
-  sub->add_option("--pixels-per-m", args->pixels_per_m, "BEV resolution")->capture_default_str();
+  sub->add_option("--range", args->range_m, "Half width of the BEV picture (m)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  sub->add_option("--pixels-per-m", args->pixels_per_m, "BEV resolution")->capture_default_str()->check(CLI::Range(0.1, 100.0));
   return {sub, [args] { return runRender(*args); }};
 }
 

@@ -17,6 +17,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/dataset_args.hpp"
+#include "core/formats/file_lock.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/log/log.hpp"
@@ -42,7 +43,7 @@ struct CostVolumeTraining {
   template <class A>
   void visit(A& a) {
     a("train", train);
-    a("epochs", epochs);
+    a("epochs", epochs, Domain::closed(1, 100000));
     a("model", model);
     a("training", training);
   }
@@ -69,13 +70,13 @@ struct TrainGruConfig {
     a("val_split", val_split);
     a("train_occupancy_index", train_occupancy_index);
     a("val_occupancy_index", val_occupancy_index);
-    a("selection_fraction", selection_fraction);
+    a("selection_fraction", selection_fraction, Domain::halfOpen(0, 1));
     a("model", model);
     a("training", training);
     a("cost_volume", cost_volume);
-    a("epochs", epochs);
-    a("max_train_samples", max_train_samples);
-    a("max_val_samples", max_val_samples);
+    a("epochs", epochs, Domain::closed(1, 100000));
+    a("max_train_samples", max_train_samples, Domain::closed(0, 100000000));
+    a("max_val_samples", max_val_samples, Domain::closed(0, 100000000));
   }
 };
 
@@ -340,7 +341,7 @@ int runTrainGru(const TrainGruArgs& args) {
   const std::vector<RowConfig> models = modelsOf(cfg, args.config);
   const fs::path dataroot = resolveDataroot(args.dataset);
   const fs::path out = args.out;
-  fs::create_directories(out);
+  const OutputFolderLock lock(out, "train-gru");
   saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
   writeRunInfo(out, "train-gru");
   const auto t0 = std::chrono::steady_clock::now();

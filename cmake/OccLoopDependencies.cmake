@@ -20,6 +20,13 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(TBB REQUIRED)
 find_package(pugixml REQUIRED)
 
+if(OCCLOOP_SANITIZE_CORE)  # the sanitizer and fuzzing tree builds the core library alone
+  if(OCCLOOP_BUILD_TESTS)
+    find_package(GTest REQUIRED)
+  endif()
+  return()
+endif()
+
 # Planning.
 find_package(ompl REQUIRED)  # lower case: Debian's config is ompl-config.cmake
 if(NOT TARGET occloop::ompl)

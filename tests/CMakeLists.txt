@@ -12,6 +12,7 @@ occloop_test(occloop_core_tests
     core/voxel_grid_test.cpp
     core/class_tables_test.cpp
     core/yaml_config_test.cpp
+    core/file_io_test.cpp
     core/npy_test.cpp
     core/image_io_test.cpp
     core/external_tool_test.cpp
@@ -26,6 +27,11 @@ occloop_test(occloop_core_tests
     core/vehicle_params_test.cpp
   LINK occloop_core nlohmann_json::nlohmann_json
 )
+
+# The sanitizer tree (OCCLOOP_SANITIZE_CORE) builds the core library alone: its tests end here.
+if(OCCLOOP_SANITIZE_CORE)
+  return()
+endif()
 
 occloop_test(occloop_perception_tests
   SOURCES

@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace occloop {
@@ -36,6 +38,29 @@ std::string joinKey(const std::string& prefix, const std::string& key) {
 }
 
 }  // namespace yaml_detail
+
+std::string Domain::describe() const {
+  const auto num = [](double v) { return fmt::format("{:g}", v); };
+  const bool lo_inf = std::isinf(lo), hi_inf = std::isinf(hi);
+  std::string out;
+  if (lo_inf && hi_inf) {
+    out = "any finite number";
+  } else if (hi_inf) {
+    out = (lo_open ? "> " : ">= ") + num(lo);
+  } else if (lo_inf) {
+    out = (hi_open ? "< " : "<= ") + num(hi);
+  } else if (!lo_open && !hi_open) {
+    out = num(lo) + " .. " + num(hi);
+  } else {
+    out = (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+  }
+  return ordered_pair ? "[min, max] with each " + out + " and min <= max" : out;
+}
+
+void YamlReader::domainError(const YAML::Node& node, const std::string& key, const std::string& value,
+                             const std::string& allowed) const {
+  throw ConfigError(yaml_detail::where(source_, node) + "key '" + key + "': " + value + ", allowed " + allowed);
+}
 
 void YamlReader::typeError(const YAML::Node& node, const std::string& key, std::string_view expected) const {
   throw ConfigError(yaml_detail::where(source_, node) + "key '" + key + "': expected " + std::string(expected) +
@@ -75,15 +100,52 @@ void YamlReader::finish() const {
   }
 }
 
-YAML::Node parseYamlText(const std::string& text, const std::string& source) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+namespace {
+
+// A key given twice in one mapping is an error (YAML forbids it; yaml-cpp would keep the first).
+void rejectDuplicateKeys(const YAML::Node& node, const std::string& source) {
+  if (node.IsSequence()) {
+    for (const auto& item : node) rejectDuplicateKeys(item, source);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> lines;
+  for (const auto& kv : node) {
+    const int line = kv.first.Mark().line + 1;
+    const auto [it, fresh] = lines.emplace(kv.first.IsScalar() ? kv.first.Scalar() : std::string("<complex key>"), line);
+    if (!fresh) {
+      throw ConfigError(source + ":" + std::to_string(line) + ": key '" + it->first + "' is given twice (first at line " +
+                        std::to_string(it->second) + ")");
+    }
+    rejectDuplicateKeys(kv.second, source);
   }
 }
 
+}  // namespace
+
+YAML::Node parseYamlText(const std::string& text, const std::string& source) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (documents.size() > 1) {
+    const int line = documents[1].Mark().line + 1;
+    throw ConfigError(source + ":" + (line > 0 ? std::to_string(line) + ": " : std::string(" ")) +
+                      "a second YAML document (a config is one document; remove the '---' or split the file)");
+  }
+  if (documents.empty()) return YAML::Node();
+  rejectDuplicateKeys(documents[0], source);
+  return documents[0];
+}
+
 YAML::Node parseYamlFile(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw ConfigError(path.string() + ": not a regular file (a config must be a file, not a folder, FIFO or device)");
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError(path.string() + ": cannot open the config file (does it exist?)");
   std::stringstream buffer;

@@ -15,12 +15,16 @@
 //
 // Every error is a ConfigError whose message starts "<file>:<line>: " and names the dotted key:
 // unknown keys (with the list of known ones), wrong types, missing required keys, values outside
-// a oneOf list, names that a registry does not hold (`named`, with the registry's names). Supported field types: bool, integers, floating point, std::string, std::vector,
-// std::array, std::map<std::string, T>, std::optional, and nested structs with a visit function.
+// a oneOf list, names that a registry does not hold (`named`, with the registry's names), numbers
+// outside the domain a field declares (`a("dt", dt, Domain::positive())`, core/config/domain.hpp),
+// non-finite floating-point values, a key given twice in a mapping, a second YAML document.
+// Supported field types: bool, integers, floating point, std::string, std::vector, std::array,
+// std::map<std::string, T>, std::optional, and nested structs with a visit function.
 
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <initializer_list>
 #include <map>
@@ -32,6 +36,8 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include "core/config/domain.hpp"
 
 namespace occloop {
 
@@ -71,7 +77,11 @@ class NullArchive {
   template <class T>
   void operator()(const char*, T&) {}
   template <class T>
+  void operator()(const char*, T&, const Domain&) {}
+  template <class T>
   void required(const char*, T&) {}
+  template <class T>
+  void required(const char*, T&, const Domain&) {}
   void oneOf(const char*, std::string&, std::initializer_list<std::string_view>) {}
   void oneOf(const char*, std::string&, const std::vector<std::string>&) {}
   void named(const char*, std::string&, std::string_view, const std::vector<std::string>&) {}
@@ -106,6 +116,19 @@ class YamlReader {
     parse(child, yaml_detail::joinKey(prefix_, key), value);
   }
 
+  // The same, the value (each element of a list) within `domain`.
+  template <class T>
+  void operator()(const char* key, T& value, const Domain& domain) {
+    (*this)(key, value);
+    const YAML::Node child = std::as_const(node_)[key];
+    if (child.IsDefined()) checkDomain(child, yaml_detail::joinKey(prefix_, key), value, domain);
+  }
+  template <class T>
+  void required(const char* key, T& value, const Domain& domain) {
+    required(key, value);
+    checkDomain(std::as_const(node_)[key], yaml_detail::joinKey(prefix_, key), value, domain);
+  }
+
   void oneOf(const char* key, std::string& value, std::initializer_list<std::string_view> choices);
   void oneOf(const char* key, std::string& value, const std::vector<std::string>& choices);
   // A name from a registry of `kind` (e.g. "perception source") whose names are `known`: an unknown
@@ -120,6 +143,10 @@ class YamlReader {
 
  private:
   [[noreturn]] void typeError(const YAML::Node& node, const std::string& key, std::string_view expected) const;
+  [[noreturn]] void domainError(const YAML::Node& node, const std::string& key, const std::string& value,
+                                const std::string& allowed) const;
+  template <class T>
+  void checkDomain(const YAML::Node& node, const std::string& key, const T& value, const Domain& domain) const;
 
   YAML::Node node_;
   std::string source_;
@@ -158,6 +185,7 @@ void YamlReader::parse(const YAML::Node& node, const std::string& key, T& value)
     } catch (const YAML::Exception&) {
       typeError(node, key, "a number");
     }
+    if (!std::isfinite(value)) typeError(node, key, "a finite number");
   } else if constexpr (std::is_same_v<T, std::string>) {
     if (!node.IsScalar()) typeError(node, key, "a string");
     value = node.Scalar();
@@ -187,6 +215,27 @@ void YamlReader::parse(const YAML::Node& node, const std::string& key, T& value)
     readYaml(node, source_, value, key);
   } else {
     static_assert(sizeof(T) == 0, "unsupported config field type");
+  }
+}
+
+template <class T>
+void YamlReader::checkDomain(const YAML::Node& node, const std::string& key, const T& value, const Domain& domain) const {
+  using namespace yaml_detail;
+  if constexpr (IsOptional<T>::value) {
+    if (value) checkDomain(node, key, *value, domain);
+  } else if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    if (!domain.contains(static_cast<double>(value))) domainError(node, key, node.Scalar(), domain.describe());
+  } else if constexpr (IsVector<T>::value || IsStdArray<T>::value) {
+    for (std::size_t i = 0; i < value.size(); ++i) checkDomain(node[i], key + "[" + std::to_string(i) + "]", value[i], domain);
+    if constexpr (std::is_arithmetic_v<typename T::value_type>) {
+      if (domain.ordered_pair && value.size() == 2 && value[0] > value[1]) {
+        domainError(node, key, "[" + node[0].Scalar() + ", " + node[1].Scalar() + "]", "[min, max] with min <= max");
+      }
+    }
+  } else if constexpr (IsMap<T>::value) {
+    for (const auto& [name, item] : value) checkDomain(node[name], joinKey(key, name), item, domain);
+  } else {
+    static_assert(sizeof(T) == 0, "a domain applies to numbers and lists of them");
   }
 }
 
@@ -229,7 +278,15 @@ class YamlWriter {
     node_[key] = encode(value);
   }
   template <class T>
+  void operator()(const char* key, T& value, const Domain&) {
+    node_[key] = encode(value);
+  }
+  template <class T>
   void required(const char* key, T& value) {
+    node_[key] = encode(value);
+  }
+  template <class T>
+  void required(const char* key, T& value, const Domain&) {
     node_[key] = encode(value);
   }
   void oneOf(const char* key, std::string& value, std::initializer_list<std::string_view>) { node_[key] = value; }

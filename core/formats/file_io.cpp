@@ -1,5 +1,6 @@
 #include "core/formats/file_io.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <fstream>
 
@@ -7,7 +8,23 @@
 
 namespace occloop {
 
+void requireRegularFileIfPresent(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw FormatError(path.string() + ": not a regular file (a folder, FIFO or device cannot be read as one)");
+  }
+}
+
+bool isSafeFileName(std::string_view name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
 std::vector<char> readFileBytes(const std::filesystem::path& path) {
+  requireRegularFileIfPresent(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path.string() + ": cannot open (does the file exist?)");
   in.seekg(0, std::ios::end);

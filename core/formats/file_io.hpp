@@ -9,11 +9,17 @@
 
 namespace occloop {
 
-// Throws FormatError naming the path when the file cannot be opened or read.
+// Throws FormatError naming the path when the file cannot be opened or read, or is not a regular
+// file (a FIFO would block the reader, a device never end).
 std::vector<char> readFileBytes(const std::filesystem::path& path);
 std::string readFileText(const std::filesystem::path& path);
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 // A label as a file or folder name: every character but letters and digits becomes '_'.
 std::string fileSafeName(std::string_view label);
+// True for a name that stays inside the folder it is joined to: letters, digits, '_', '-' and
+// '.', not empty, not "." or "..".
+bool isSafeFileName(std::string_view name);
+// Throws FormatError naming the path when it exists and is not a regular file.
+void requireRegularFileIfPresent(const std::filesystem::path& path);
 
 }  // namespace occloop

@@ -4,6 +4,7 @@
 // however it exits, so a crashed holder never leaves it stuck.
 
 #include <filesystem>
+#include <string>
 
 namespace occloop {
 
@@ -15,6 +16,21 @@ class ExclusiveFileLock {
   ~ExclusiveFileLock();
   ExclusiveFileLock(const ExclusiveFileLock&) = delete;
   ExclusiveFileLock& operator=(const ExclusiveFileLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// The lock of a results folder (<dir>/.occloop.lock): one run writes into a folder at a time. A
+// second run fails at once, naming the holder's pid and command; the lock of a process that died
+// is free again (the kernel dropped it), so the next run takes it over.
+class OutputFolderLock {
+ public:
+  // Creates `dir` if needed. Throws std::runtime_error when another process holds the lock.
+  OutputFolderLock(const std::filesystem::path& dir, const std::string& command);
+  ~OutputFolderLock();
+  OutputFolderLock(const OutputFolderLock&) = delete;
+  OutputFolderLock& operator=(const OutputFolderLock&) = delete;
 
  private:
   int fd_ = -1;

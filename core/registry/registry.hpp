@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
+
 namespace occloop {
 
 template <class Factory>
@@ -51,6 +53,15 @@ class ParamReader {
     known_.push_back(key);
     auto it = params_.find(key);
     return it == params_.end() ? fallback : it->second;
+  }
+  // The same within `domain`: a value outside throws std::invalid_argument naming the owner, the
+  // key, the value and the domain.
+  double get(const std::string& key, double fallback, const Domain& domain) {
+    const double v = get(key, fallback);
+    if (!domain.contains(v)) {
+      throw std::invalid_argument(fmt::format("{}: parameter '{}': {}, allowed {}", owner_, key, v, domain.describe()));
+    }
+    return v;
   }
   // Throws std::invalid_argument naming the owner, the unknown key and the known ones.
   void finish() const {

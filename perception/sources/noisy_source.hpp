@@ -17,6 +17,7 @@
 #include <memory>
 #include <string>
 
+#include "core/config/domain.hpp"
 #include "perception/sources/perception_source.hpp"
 
 namespace occloop {
@@ -40,13 +41,13 @@ struct NoiseModel {
   template <class A>
   void visit(A& a) {
     a("name", name);
-    a("drop", drop);
-    a("position_sigma_m", position_sigma_m);
-    a("yaw_sigma_rad", yaw_sigma_rad);
-    a("false_positives", false_positives);
-    a("false_positive_range_m", false_positive_range_m);
-    a("dilate", dilate);
-    a("erode", erode);
+    a("drop", drop, Domain::fraction());
+    a("position_sigma_m", position_sigma_m, Domain::nonNegative());
+    a("yaw_sigma_rad", yaw_sigma_rad, Domain::nonNegative());
+    a("false_positives", false_positives, Domain::closed(0, 1000));
+    a("false_positive_range_m", false_positive_range_m, Domain::positive());
+    a("dilate", dilate, Domain::closed(0, 100));
+    a("erode", erode, Domain::closed(0, 100));
     a("seed", seed);
   }
 };

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "core/registry/registry.hpp"
 #include "core/vehicle/ego_state.hpp"
 #include "perception/scene/scene_estimate.hpp"
@@ -62,7 +63,7 @@ struct SourceOptions {
   template <class A>
   void visit(A& a) {
     a("path", path);
-    a("score_threshold", score_threshold);
+    a("score_threshold", score_threshold, Domain::fraction());
   }
 };
 

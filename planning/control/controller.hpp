@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "core/config/domain.hpp"
 #include "core/registry/registry.hpp"
 #include "planning/control/kinematic_bicycle.hpp"
 #include "planning/core/trajectory.hpp"
@@ -41,20 +42,20 @@ struct ControllerParams {
   BicycleModelParams model;
   template <class A>
   void visit(A& a) {
-    a("q_lateral", q_lateral);
-    a("q_heading", q_heading);
-    a("q_steering", q_steering);
-    a("r_steering_rate", r_steering_rate);
-    a("lqr_dt", lqr_dt);
-    a("lqr_horizon", lqr_horizon);
-    a("kp_speed", kp_speed);
-    a("ki_speed", ki_speed);
-    a("kd_speed", kd_speed);
-    a("speed_lookahead_s", speed_lookahead_s);
-    a("stopping_speed", stopping_speed);
-    a("stopping_gain", stopping_gain);
-    a("lookahead_min_m", lookahead_min_m);
-    a("lookahead_gain_s", lookahead_gain_s);
+    a("q_lateral", q_lateral, Domain::nonNegative());
+    a("q_heading", q_heading, Domain::nonNegative());
+    a("q_steering", q_steering, Domain::nonNegative());
+    a("r_steering_rate", r_steering_rate, Domain::positive());
+    a("lqr_dt", lqr_dt, Domain::openClosed(0, 1));
+    a("lqr_horizon", lqr_horizon, Domain::closed(1, 1000));
+    a("kp_speed", kp_speed, Domain::nonNegative());
+    a("ki_speed", ki_speed, Domain::nonNegative());
+    a("kd_speed", kd_speed, Domain::nonNegative());
+    a("speed_lookahead_s", speed_lookahead_s, Domain::nonNegative());
+    a("stopping_speed", stopping_speed, Domain::nonNegative());
+    a("stopping_gain", stopping_gain, Domain::nonNegative());
+    a("lookahead_min_m", lookahead_min_m, Domain::positive());
+    a("lookahead_gain_s", lookahead_gain_s, Domain::nonNegative());
     a("model", model);
   }
 };

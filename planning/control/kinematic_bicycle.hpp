@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "core/config/domain.hpp"
 #include "core/vehicle/vehicle_params.hpp"
 
 namespace occloop {
@@ -33,11 +34,11 @@ struct BicycleModelParams {
   double max_jerk = 8.37;                   // m/s^3 (nuPlan's comfort bound on |jerk|)
   template <class A>
   void visit(A& a) {
-    a("acceleration_time_constant", acceleration_time_constant);
-    a("steering_time_constant", steering_time_constant);
-    a("max_acceleration", max_acceleration);
-    a("max_deceleration", max_deceleration);
-    a("max_jerk", max_jerk);
+    a("acceleration_time_constant", acceleration_time_constant, Domain::nonNegative());
+    a("steering_time_constant", steering_time_constant, Domain::nonNegative());
+    a("max_acceleration", max_acceleration, Domain::positive());
+    a("max_deceleration", max_deceleration, Domain::positive());
+    a("max_jerk", max_jerk, Domain::positive());
   }
 };
 

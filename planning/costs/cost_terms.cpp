@@ -1,5 +1,6 @@
 #include "planning/costs/cost_terms.hpp"
 
+#include "core/config/domain.hpp"
 #include "planning/collision/box_collision.hpp"
 
 #include <algorithm>
@@ -27,8 +28,8 @@ class SafetyCost : public CostTerm {
  public:
   SafetyCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
     ParamReader p(params, "cost term 'safety'");
-    margin_ = p.get("margin_m", 1.0);
-    speed_scale_ = p.get("speed_scale", 1.0);
+    margin_ = p.get("margin_m", 1.0, Domain::nonNegative());
+    speed_scale_ = p.get("speed_scale", 1.0, Domain::nonNegative());
     p.finish();
   }
   std::string name() const override { return "safety"; }
@@ -57,7 +58,7 @@ class HeadwayCost : public CostTerm {
  public:
   HeadwayCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
     ParamReader p(params, "cost term 'headway'");
-    distance_ = p.get("distance_m", 10.0);
+    distance_ = p.get("distance_m", 10.0, Domain::nonNegative());
     p.finish();
   }
   std::string name() const override { return "headway"; }
@@ -111,11 +112,11 @@ class ComfortCost : public CostTerm {
  public:
   ComfortCost(const std::map<std::string, double>& params, double) {
     ParamReader p(params, "cost term 'comfort'");
-    lat_ = p.get("max_lateral_accel", 3.0);
-    lon_ = p.get("max_longitudinal_accel", 3.0);
-    jerk_ = p.get("max_jerk", 1.0);
-    curvature_rate_weight_ = p.get("curvature_rate_weight", 0.0);
-    from_ego_speed_ = p.get("from_ego_speed", 1.0) != 0.0;
+    lat_ = p.get("max_lateral_accel", 3.0, Domain::positive());
+    lon_ = p.get("max_longitudinal_accel", 3.0, Domain::positive());
+    jerk_ = p.get("max_jerk", 1.0, Domain::positive());
+    curvature_rate_weight_ = p.get("curvature_rate_weight", 0.0, Domain::nonNegative());
+    from_ego_speed_ = p.get("from_ego_speed", 1.0, Domain::closed(0, 1)) != 0.0;
     p.finish();
   }
   std::string name() const override { return "comfort"; }
@@ -180,7 +181,7 @@ class BoxCollisionCost : public CostTerm {
  public:
   BoxCollisionCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
     ParamReader p(params, "cost term 'box_collision'");
-    height_ = p.get("ego_height_m", 1.56);
+    height_ = p.get("ego_height_m", 1.56, Domain::openClosed(0, 10));
     p.finish();
   }
   std::string name() const override { return "box_collision"; }
@@ -230,7 +231,7 @@ class SpeedLimitCost : public CostTerm {
  public:
   SpeedLimitCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
     ParamReader p(params, "cost term 'speed_limit'");
-    limit_ = p.get("limit_mps", 13.9);
+    limit_ = p.get("limit_mps", 13.9, Domain::positive());
     p.finish();
   }
   std::string name() const override { return "speed_limit"; }
@@ -253,8 +254,8 @@ class LearnedVolumeCost : public CostTerm {
  public:
   LearnedVolumeCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
     ParamReader p(params, "cost term 'learned_volume'");
-    factor_ = p.get("factor", 100.0);
-    volume_clamp_ = p.get("volume_clamp", 1000.0);
+    factor_ = p.get("factor", 100.0, Domain::nonNegative());
+    volume_clamp_ = p.get("volume_clamp", 1000.0, Domain::positive());
     p.finish();
   }
   std::string name() const override { return "learned_volume"; }
@@ -286,7 +287,7 @@ class ProgressCost : public CostTerm {
  public:
   ProgressCost(const std::map<std::string, double>& params, double) {
     ParamReader p(params, "cost term 'progress'");
-    target_weight_ = p.get("target_weight", 1.0);
+    target_weight_ = p.get("target_weight", 1.0, Domain::nonNegative());
     p.finish();
   }
   std::string name() const override { return "progress"; }
@@ -326,7 +327,7 @@ void registerBuiltinCostTerms() {
   });
   r.add("lane_divider", [](const auto& p, double clamp) -> std::unique_ptr<CostTerm> {
     ParamReader reader(p, "cost term 'lane_divider'");
-    const double radius = reader.get("radius_m", 1.0);
+    const double radius = reader.get("radius_m", 1.0, Domain::openClosed(0, 20));
     reader.finish();
     if (!(radius > 0)) throw std::invalid_argument("cost term 'lane_divider': radius_m must be positive");
     return std::make_unique<StaticLayerCost>("lane_divider", clamp, &CostContext::StaticSums::lane, radius);

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "core/registry/registry.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/costs/cost_context.hpp"
@@ -62,8 +63,8 @@ struct CostTermSpec {
   void visit(A& a) {
     a.required("name", name);
     a.named("name", name, "cost term", costTermNames());
-    a("weight", weight);
-    a("clamp", clamp);
+    a("weight", weight, Domain::nonNegative());
+    a("clamp", clamp, Domain::positive());
     a("params", params);
   }
 };

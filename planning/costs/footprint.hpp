@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "core/vehicle/vehicle_params.hpp"
 #include "core/grid/voxel_grid.hpp"
 
@@ -25,9 +26,9 @@ struct EgoFootprint {
 
   template <class A>
   void visit(A& a) {
-    a("length", length);
-    a("width", width);
-    a("center_ahead_of_rear_axle", center_ahead_of_rear_axle);
+    a("length", length, Domain::openClosed(0, 30));
+    a("width", width, Domain::openClosed(0, 10));
+    a("center_ahead_of_rear_axle", center_ahead_of_rear_axle, Domain::closed(-15, 15));
   }
 };
 

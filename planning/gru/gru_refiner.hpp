@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/refine/refiner.hpp"
@@ -30,10 +31,10 @@ struct GruRefinerParams {
   int steps = 6;
   template <class A>
   void visit(A& a) {
-    a("hidden", hidden);
-    a("in_channels", in_channels);
-    a("bev_downsample", bev_downsample);
-    a("steps", steps);
+    a("hidden", hidden, Domain::closed(1, 8192));
+    a("in_channels", in_channels, Domain::closed(1, 1024));
+    a("bev_downsample", bev_downsample, Domain::closed(1, 64));
+    a("steps", steps, Domain::closed(1, 100));
   }
 };
 
@@ -73,10 +74,10 @@ struct GruTrainerParams {
   std::uint64_t seed = 0;
   template <class A>
   void visit(A& a) {
-    a("learning_rate", learning_rate);
-    a("weight_decay", weight_decay);
-    a("grad_clip", grad_clip);
-    a("batch_size", batch_size);
+    a("learning_rate", learning_rate, Domain::positive());
+    a("weight_decay", weight_decay, Domain::nonNegative());
+    a("grad_clip", grad_clip, Domain::positive());
+    a("batch_size", batch_size, Domain::closed(1, 4096));
     a("seed", seed);
   }
 };

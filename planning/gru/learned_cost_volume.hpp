@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/costs/cost_volume.hpp"
@@ -44,11 +45,11 @@ struct LearnedCostVolumeParams {
   double speed_scale = 0.1;  // the speed plane: ego speed (m/s) x this
   template <class A>
   void visit(A& a) {
-    a("in_channels", in_channels);
-    a("channels", channels);
-    a("downsample", downsample);
-    a("steps", steps);
-    a("speed_scale", speed_scale);
+    a("in_channels", in_channels, Domain::closed(1, 1024));
+    a("channels", channels, Domain::closed(1, 1024));
+    a("downsample", downsample, Domain::closed(1, 64));
+    a("steps", steps, Domain::closed(1, 100));
+    a("speed_scale", speed_scale, Domain::nonNegative());
   }
 };
 
@@ -103,10 +104,10 @@ struct CostVolumeTrainerParams {
   template <class A>
   void visit(A& a) {
     a.oneOf("loss", loss, {"stp3", "hinge"});
-    a("learning_rate", learning_rate);
-    a("weight_decay", weight_decay);
-    a("grad_clip", grad_clip);
-    a("batch_size", batch_size);
+    a("learning_rate", learning_rate, Domain::positive());
+    a("weight_decay", weight_decay, Domain::nonNegative());
+    a("grad_clip", grad_clip, Domain::positive());
+    a("batch_size", batch_size, Domain::closed(1, 4096));
     a("seed", seed);
   }
 };

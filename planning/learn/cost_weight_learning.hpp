@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/planners/planner.hpp"
 
@@ -28,10 +29,10 @@ struct WeightLearningParams {
   std::vector<std::string> fixed_terms;  // terms whose weight stays at its initial value
   template <class A>
   void visit(A& a) {
-    a("margin_per_metre", margin_per_metre);
+    a("margin_per_metre", margin_per_metre, Domain::nonNegative());
     a("l2", l2);
-    a("softplus_beta", softplus_beta);
-    a("max_iterations", max_iterations);
+    a("softplus_beta", softplus_beta, Domain::positive());
+    a("max_iterations", max_iterations, Domain::closed(1, 1000000));
     a("fixed_terms", fixed_terms);
   }
 };

@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "planning/control/kinematic_bicycle.hpp"
 #include "planning/costs/footprint.hpp"
 #include "planning/planners/planner.hpp"
@@ -26,10 +27,10 @@ struct IdmParams {
   double min_gap_m = 1.0;          // nuPlan's IDM agents: 1.0 m, 1.5 s
   template <class A>
   void visit(A& a) {
-    a("max_accel", max_accel);
-    a("comfortable_decel", comfortable_decel);
-    a("headway_s", headway_s);
-    a("min_gap_m", min_gap_m);
+    a("max_accel", max_accel, Domain::positive());
+    a("comfortable_decel", comfortable_decel, Domain::positive());
+    a("headway_s", headway_s, Domain::nonNegative());
+    a("min_gap_m", min_gap_m, Domain::nonNegative());
   }
 };
 
@@ -48,17 +49,17 @@ struct PdmParams {
   EgoFootprint footprint;
   template <class A>
   void visit(A& a) {
-    a("lateral_offsets_m", lateral_offsets_m);
-    a("speed_fractions", speed_fractions);
-    a("speed_limit_mps", speed_limit_mps);
+    a("lateral_offsets_m", lateral_offsets_m, Domain::closed(-10, 10));
+    a("speed_fractions", speed_fractions, Domain::closed(0, 2));
+    a("speed_limit_mps", speed_limit_mps, Domain::positive());
     a("idm", idm);
-    a("rollout_dt", rollout_dt);
-    a("output_dt", output_dt);
-    a("lookahead_min_m", lookahead_min_m);
-    a("lookahead_time_s", lookahead_time_s);
-    a("leader_search_m", leader_search_m);
-    a("ttc_s", ttc_s);
-    a("emergency_decel", emergency_decel);
+    a("rollout_dt", rollout_dt, Domain::openClosed(0, 1));
+    a("output_dt", output_dt, Domain::openClosed(0, 5));
+    a("lookahead_min_m", lookahead_min_m, Domain::positive());
+    a("lookahead_time_s", lookahead_time_s, Domain::nonNegative());
+    a("leader_search_m", leader_search_m, Domain::positive());
+    a("ttc_s", ttc_s, Domain::nonNegative());
+    a("emergency_decel", emergency_decel, Domain::positive());
     a("footprint", footprint);
   }
 };

@@ -160,9 +160,9 @@ struct BaselineParams {
   double deceleration = 3.0;  // stop: m/s^2
   template <class A>
   void visit(A& a) {
-    a("steps", steps);
-    a("dt", dt);
-    a("deceleration", deceleration);
+    a("steps", steps, Domain::closed(1, 100));
+    a("dt", dt, Domain::openClosed(0, 10));
+    a("deceleration", deceleration, Domain::positive());
   }
 };
 

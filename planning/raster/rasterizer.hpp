@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "core/config/domain.hpp"
 #include "core/registry/registry.hpp"
 #include "perception/scene/scene_estimate.hpp"
 #include "planning/core/planning_input.hpp"
@@ -32,11 +33,11 @@ struct RasterizerParams {
   double z_max = kBevObstacleZMax;
   template <class A>
   void visit(A& a) {
-    a("steps", steps);
-    a("dt", dt);
+    a("steps", steps, Domain::closed(1, 100));
+    a("dt", dt, Domain::openClosed(0, 10));
     a.oneOf("classes", classes, rasterizerClassSubsets());
-    a("z_min", z_min);
-    a("z_max", z_max);
+    a("z_min", z_min, Domain::closed(-10, 10));
+    a("z_max", z_max, Domain::closed(-10, 10));
   }
 };
 

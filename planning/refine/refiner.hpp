@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "core/config/domain.hpp"
 #include "core/registry/registry.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
@@ -24,11 +25,11 @@ struct CeresRefinerParams {
   int max_iterations = 50;
   template <class A>
   void visit(A& a) {
-    a("stay_weight", stay_weight);
-    a("jerk_weight", jerk_weight);
-    a("curvature_weight", curvature_weight);
-    a("safety_weight", safety_weight);
-    a("max_iterations", max_iterations);
+    a("stay_weight", stay_weight, Domain::nonNegative());
+    a("jerk_weight", jerk_weight, Domain::nonNegative());
+    a("curvature_weight", curvature_weight, Domain::nonNegative());
+    a("safety_weight", safety_weight, Domain::nonNegative());
+    a("max_iterations", max_iterations, Domain::closed(0, 100000));
   }
 };
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 
@@ -36,18 +37,18 @@ struct Stp3SamplerParams {
 
   template <class A>
   void visit(A& a) {
-    a("num_samples", num_samples);
-    a("steps", steps);
-    a("dt", dt);
-    a("straight_fraction", straight_fraction);
-    a("circle_fraction", circle_fraction);
-    a("mirror_fraction", mirror_fraction);
-    a("clothoid_scale", clothoid_scale);
-    a("acceleration", acceleration);
-    a("speed", speed);
-    a("current_speed_fraction", current_speed_fraction);
-    a("max_steering", max_steering);
-    a("steering_to_curvature", steering_to_curvature);
+    a("num_samples", num_samples, Domain::closed(1, 200000));
+    a("steps", steps, Domain::closed(1, 100));
+    a("dt", dt, Domain::openClosed(0, 10));
+    a("straight_fraction", straight_fraction, Domain::fraction());
+    a("circle_fraction", circle_fraction, Domain::fraction());
+    a("mirror_fraction", mirror_fraction, Domain::fraction());
+    a("clothoid_scale", clothoid_scale, Domain::positive().ordered());
+    a("acceleration", acceleration, Domain::closed(-30, 30).ordered());
+    a("speed", speed, Domain::closed(0, 100).ordered());
+    a("current_speed_fraction", current_speed_fraction, Domain::fraction());
+    a("max_steering", max_steering, Domain::openClosed(0, 1.6));
+    a("steering_to_curvature", steering_to_curvature, Domain::positive());
     a("seed", seed);
   }
 };
@@ -63,12 +64,12 @@ struct LatticeSamplerParams {
 
   template <class A>
   void visit(A& a) {
-    a("steps", steps);
-    a("dt", dt);
-    a("speeds", speeds);
-    a("accelerations", accelerations);
-    a("curvatures", curvatures);
-    a("curvature_rates", curvature_rates);
+    a("steps", steps, Domain::closed(1, 100));
+    a("dt", dt, Domain::openClosed(0, 10));
+    a("speeds", speeds, Domain::closed(0, 100));
+    a("accelerations", accelerations, Domain::closed(-30, 30));
+    a("curvatures", curvatures, Domain::closed(-1, 1));
+    a("curvature_rates", curvature_rates, Domain::closed(-1, 1));
     a("include_current_speed", include_current_speed);
   }
 };
@@ -86,15 +87,15 @@ struct OmplCurvesSamplerParams {
 
   template <class A>
   void visit(A& a) {
-    a("steps", steps);
-    a("dt", dt);
+    a("steps", steps, Domain::closed(1, 100));
+    a("dt", dt, Domain::openClosed(0, 10));
     a.oneOf("curve", curve, {"dubins", "reeds_shepp"});
-    a("turning_radius", turning_radius);
-    a("goal_distances", goal_distances);
-    a("goal_lateral_offsets", goal_lateral_offsets);
-    a("goal_headings", goal_headings);
-    a("speeds", speeds);
-    a("accelerations", accelerations);
+    a("turning_radius", turning_radius, Domain::positive());
+    a("goal_distances", goal_distances, Domain::positive());
+    a("goal_lateral_offsets", goal_lateral_offsets, Domain::closed(-50, 50));
+    a("goal_headings", goal_headings, Domain::closed(-3.15, 3.15));
+    a("speeds", speeds, Domain::closed(0, 100));
+    a("accelerations", accelerations, Domain::closed(-30, 30));
   }
 };
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
 #include "sim/pipeline/bootstrap.hpp"
 #include "sim/pipeline/pipeline_config.hpp"
@@ -38,7 +39,7 @@ struct ClosedLoopExperimentConfig {
     a("scenarios", scenarios);  // optional for `occloop regress`, which brings its own library
     a("params", params);
     a("scoring", scoring);
-    a("bootstrap", bootstrap);
+    a("bootstrap", bootstrap, Domain::closed(0, 1000000));
     a("seed", seed);
     a("open_loop_summary", open_loop_summary);
   }

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "planning/control/kinematic_bicycle.hpp"
 #include "sim/world/actor_shapes.hpp"
 #include "sim/world/sumo_net.hpp"
@@ -40,20 +41,20 @@ struct ScoringConfig {
          max_abs_yaw_accel = 1.93, max_abs_lon_jerk = 4.13;
   template <class A>
   void visit(A& a) {
-    a("static_collision_multiplier", static_collision_multiplier);
-    a("drivable_tolerance_m", drivable_tolerance_m);
-    a("min_progress_ratio", min_progress_ratio);
-    a("red_light_multiplier", red_light_multiplier);
-    a("wrong_way_window_s", wrong_way_window_s);
-    a("wrong_way_ok_m", wrong_way_ok_m);
-    a("wrong_way_max_m", wrong_way_max_m);
-    a("weight_progress", weight_progress);
-    a("weight_ttc", weight_ttc);
-    a("weight_speed_limit", weight_speed_limit);
-    a("weight_comfort", weight_comfort);
-    a("min_ttc_s", min_ttc_s);
-    a("ttc_horizon_s", ttc_horizon_s);
-    a("speed_limit_tolerance", speed_limit_tolerance);
+    a("static_collision_multiplier", static_collision_multiplier, Domain::fraction());
+    a("drivable_tolerance_m", drivable_tolerance_m, Domain::nonNegative());
+    a("min_progress_ratio", min_progress_ratio, Domain::nonNegative());
+    a("red_light_multiplier", red_light_multiplier, Domain::fraction());
+    a("wrong_way_window_s", wrong_way_window_s, Domain::positive());
+    a("wrong_way_ok_m", wrong_way_ok_m, Domain::nonNegative());
+    a("wrong_way_max_m", wrong_way_max_m, Domain::nonNegative());
+    a("weight_progress", weight_progress, Domain::nonNegative());
+    a("weight_ttc", weight_ttc, Domain::nonNegative());
+    a("weight_speed_limit", weight_speed_limit, Domain::nonNegative());
+    a("weight_comfort", weight_comfort, Domain::nonNegative());
+    a("min_ttc_s", min_ttc_s, Domain::nonNegative());
+    a("ttc_horizon_s", ttc_horizon_s, Domain::positive());
+    a("speed_limit_tolerance", speed_limit_tolerance, Domain::positive());
     a("min_lon_accel", min_lon_accel);
     a("max_lon_accel", max_lon_accel);
     a("max_abs_lat_accel", max_abs_lat_accel);

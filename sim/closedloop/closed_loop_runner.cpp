@@ -55,7 +55,8 @@ void spawnActors(TrafficSim& sim, const BuiltScenario& s) {
   }
 }
 
-// Actors whose stop time has come stand still from then on (each once), and so do the stand-ins.
+// Actors whose stop time has come stand still from then on (each once), and so do the stand-ins;
+// an actor that stops at a position gets its stop as soon as it is in the simulation.
 void holdStopped(TrafficSim& sim, const BuiltScenario& s, double t, std::set<std::string>& held) {
   const auto hold = [&](const std::string& id) {
     if (held.count(id) || !sim.actor(id)) return;
@@ -65,6 +66,10 @@ void holdStopped(TrafficSim& sim, const BuiltScenario& s, double t, std::set<std
   for (const auto& a : s.config.actors) {
     const std::optional<double> stop = a.parked() ? 0.0 : a.stop_at;
     if (stop && *stop <= t + 1e-9) hold(a.id);
+    if (a.stop_position && !held.count(a.id) && sim.actor(a.id)) {
+      sim.stopAt(a.id, a.stopEdge(), *a.stop_position, a.lane_change ? a.lane_change->lane : a.lane);
+      held.insert(a.id);
+    }
   }
   for (const auto& st : s.stand_ins) hold(st.type_id);
 }

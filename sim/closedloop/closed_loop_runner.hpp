@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "planning/control/controller.hpp"
 #include "sim/closedloop/closed_loop_metrics.hpp"
 #include "sim/closedloop/scenario.hpp"
@@ -36,16 +37,16 @@ struct ClosedLoopParams {
   VisibilityParams visibility;  // observation: what the rig could not see removed (off by default)
   template <class A>
   void visit(A& a) {
-    a("replan_rate_hz", replan_rate_hz);
+    a("replan_rate_hz", replan_rate_hz, Domain::openClosed(0, 10));
     a.named("controller", controller, "controller", controllerNames());
     a("controller_params", controller_params);
     a("end_on_collision", end_on_collision);
-    a("box_range_m", box_range_m);
-    a("occupancy_range_m", occupancy_range_m);
+    a("box_range_m", box_range_m, Domain::openClosed(0, 1000));
+    a("occupancy_range_m", occupancy_range_m, Domain::closed(0, 1000));
     a.oneOf("annotation", annotation, {"body", "full_extent"});
-    a("stop_for_yellow_decel", stop_for_yellow_decel);
-    a("series_actor_range_m", series_actor_range_m);
-    a("latency_steps", latency_steps);
+    a("stop_for_yellow_decel", stop_for_yellow_decel, Domain::nonNegative());
+    a("series_actor_range_m", series_actor_range_m, Domain::nonNegative());
+    a("latency_steps", latency_steps, Domain::closed(0, 100));
     a("visibility", visibility);
   }
 };

@@ -44,6 +44,22 @@ void checkPosition(const SumoLane& lane, double position, const fs::path& file, 
   }
 }
 
+// "Stop at s": on the departure edge ahead of the departure position, or on an edge of the route;
+// on the lane the actor drives there (after its scripted lane change, if it has one).
+void checkStopPosition(const ScenarioActor& a, const std::string& key, const SumoNet& net, const fs::path& file) {
+  if (a.stop_at) fail(file, key + ".stop_position", "give one of 'stop_at' (s) and 'stop_position' (m), not both");
+  if (a.parked()) fail(file, key + ".stop_position", "a parked actor (lateral or heading offset) stands still anyway");
+  const std::string& edge = a.stopEdge();
+  const bool on_route = edge == a.edge || std::find(a.route.begin(), a.route.end(), edge) != a.route.end();
+  if (!on_route) fail(file, key + ".stop_edge", "'" + edge + "' is neither the departure edge nor on the actor's route");
+  const int lane = a.lane_change ? a.lane_change->lane : a.lane;
+  checkPosition(laneOf(edgeOf(net, edge, file, key + ".stop_edge"), lane, file, key + ".lane"), *a.stop_position, file,
+                key + ".stop_position");
+  if (edge == a.edge && !(*a.stop_position > a.position)) {
+    fail(file, key + ".stop_position", fmt::format("{} (allowed: ahead of the departure position {})", *a.stop_position, a.position));
+  }
+}
+
 void checkActor(const ScenarioActor& a, const std::string& key, const SumoNet& net, const fs::path& file,
                 std::set<std::string>& ids) {
   if (!ids.insert(a.id).second || a.id == "ego" || a.id.rfind(kStandInTypePrefix, 0) == 0) {
@@ -59,6 +75,7 @@ void checkActor(const ScenarioActor& a, const std::string& key, const SumoNet& n
     }
   }
   for (std::size_t k = 0; k < a.route.size(); ++k) edgeOf(net, a.route[k], file, fmt::format("{}.route[{}]", key, k));
+  if (a.stop_position) checkStopPosition(a, key, net, file);
   const auto& types = shapedVehicleTypes();
   if (std::find(types.begin(), types.end(), a.type) == types.end()) {
     fail(file, key + ".type", fmt::format("unknown vehicle type '{}' (known: {})", a.type, fmt::join(types, ", ")));
@@ -77,6 +94,16 @@ void checkZone(const ConstructionZone& z, const std::string& key, const SumoNet&
     fail(file, key + ".width", fmt::format("{} (allowed: 0 .. the lane's width {:.2f} m; 0: all of it)", z.width, lane.width));
   }
   if (!(z.taper >= 0 && std::isfinite(z.taper))) fail(file, key + ".taper", fmt::format("{} (allowed: >= 0)", z.taper));
+}
+
+void checkClosure(const LaneClosure& z, const std::string& key, const SumoNet& net, const fs::path& file,
+                  std::set<std::string>& ids) {
+  if (!ids.insert(z.id).second) fail(file, key + ".id", "'" + z.id + "' is taken");
+  const SumoLane& lane = laneOf(edgeOf(net, z.edge, file, key + ".edge"), z.lane, file, key + ".lane");
+  if (lane.pedestrian_only) fail(file, key + ".lane", "lane '" + lane.id + "' is a sidewalk");
+  checkPosition(lane, z.from, file, key + ".from");
+  checkPosition(lane, z.to, file, key + ".to");
+  if (!(z.to > z.from)) fail(file, key + ".to", fmt::format("{} (allowed: > from = {})", z.to, z.from));
 }
 
 void checkPedestrian(const CrossingPedestrian& p, const std::string& key, const SumoNet& net, const fs::path& file,
@@ -114,6 +141,9 @@ void checkNames(const ScenarioConfig& c, const SumoNet& net, const fs::path& fil
   }
   for (std::size_t i = 0; i < c.static_objects.construction_zones.size(); ++i) {
     checkZone(c.static_objects.construction_zones[i], fmt::format("static.construction_zones[{}]", i), net, file, zones);
+  }
+  for (std::size_t i = 0; i < c.static_objects.lane_closures.size(); ++i) {
+    checkClosure(c.static_objects.lane_closures[i], fmt::format("static.lane_closures[{}]", i), net, file, zones);
   }
   for (std::size_t i = 0; i < c.pedestrians.size(); ++i) {
     const CrossingPedestrian& p = c.pedestrians[i];
@@ -190,14 +220,18 @@ void addConstructionZone(const ConstructionZone& z, const SumoLane& lane, World&
   }
 }
 
+// A stopped stand-in vehicle that covers `from` .. `to` m of a lane, for SUMO's drivers.
+BuiltScenario::StandIn standInCovering(const std::string& id, const std::string& edge, const SumoLane& lane, double from,
+                                       double to) {
+  return BuiltScenario::StandIn{id, fmt::format("{}_{}", kStandInTypePrefix, id), edge, lane.index, to, to - from, lane.width};
+}
+
 // A zone that leaves a car at its lane's centre less than kConstructionClearance closes the lane
 // for SUMO's drivers: a stand-in covering the taper and the zone.
 std::optional<BuiltScenario::StandIn> standInOf(const ConstructionZone& z, const SumoLane& lane) {
   const double free_right = -0.5 * kStandInCarWidth - (-0.5 * lane.width + zoneReach(z, lane));
   if (free_right >= kConstructionClearance) return std::nullopt;
-  const double start = std::max(0.0, z.from - z.taper);
-  return BuiltScenario::StandIn{z.id, fmt::format("{}_{}", kStandInTypePrefix, z.id), z.edge, z.lane, z.to, z.to - start,
-                                lane.width};
+  return standInCovering(z.id, z.edge, lane, std::max(0.0, z.from - z.taper), z.to);
 }
 
 // The stand-ins' vehicle types for SUMO (they may drive anywhere: vClass "ignoring").
@@ -243,7 +277,8 @@ Walker crossingWalker(const CrossingPedestrian& p, const SumoNet& net) {
 }
 
 // The `static` section and the crossings made concrete: parked vehicles join the actors, zones
-// put their objects into the world (and their stand-ins into SUMO), crossings their walkers.
+// put their objects into the world (and their stand-ins into SUMO), lane closures their stand-ins,
+// crossings their walkers.
 void addStaticObjects(BuiltScenario& b, const fs::path& work) {
   const ScenarioConfig& c = b.config;
   for (const auto& p : c.static_objects.parked) b.config.actors.push_back(p.actor());
@@ -251,6 +286,9 @@ void addStaticObjects(BuiltScenario& b, const fs::path& work) {
     const SumoLane& lane = laneAt(b.net, z.edge, z.lane);
     addConstructionZone(z, lane, b.world);
     if (auto s = standInOf(z, lane)) b.stand_ins.push_back(*s);
+  }
+  for (const auto& z : c.static_objects.lane_closures) {
+    b.stand_ins.push_back(standInCovering(z.id, z.edge, laneAt(b.net, z.edge, z.lane), z.from, z.to));
   }
   if (!b.stand_ins.empty()) b.files.additional.push_back(writeStandInTypes(b.stand_ins, work));
   for (const auto& p : c.pedestrians) b.world.walkers.push_back(crossingWalker(p, b.net));
@@ -279,17 +317,22 @@ double polylineLength(const std::vector<Eigen::Vector2d>& line) {
 SumoScenarioFiles sumoFiles(const ScenarioConfig& c, const fs::path& net_file, const fs::path& work) {
   SumoScenarioFiles files;
   files.net = net_file;
-  // Every actor's type joins the traffic's mix (with no weight of its own), so that SUMO knows it.
+  std::set<std::string> actor_types;
+  for (const auto& a : c.actors) actor_types.insert(a.type);
+  for (const auto& p : c.static_objects.parked) actor_types.insert(p.type);
   TripGenerationParams trips = c.random_trips.value_or(TripGenerationParams{});
-  if (!c.random_trips) trips.vehicle_mix.clear();
-  for (const auto& a : c.actors) trips.vehicle_mix.emplace(a.type, 0.0);
-  for (const auto& p : c.static_objects.parked) trips.vehicle_mix.emplace(p.type, 0.0);
   trips.seed = c.seed;
-  // With traffic, the types reach SUMO with its routes; without, as additional files.
+  // With traffic, its types reach SUMO with its routes and the actors' as an additional file;
+  // without, every actor's type (with no weight of its own) as additional files.
   if (c.random_trips) {
     files.routes = generateRoutes(net_file, trips, work / "traffic");
+    if (!actor_types.empty()) {
+      files.additional.push_back(writeActorTypes(actor_types, work / "traffic.rou.xml", work / "traffic"));
+    }
     return files;
   }
+  trips.vehicle_mix.clear();
+  for (const auto& t : actor_types) trips.vehicle_mix.emplace(t, 0.0);
   const VehicleTypeFiles types = writeVehicleTypes(trips.vehicle_mix, work / "traffic");
   files.additional.push_back(types.ego);
   if (!types.standalone.empty()) files.additional.push_back(types.standalone);
@@ -346,6 +389,10 @@ struct KeyNames {
   void operator()(const char* key, T&) {
     out->push_back(key);
   }
+  template <class T>
+  void operator()(const char* key, T&, const Domain&) {
+    out->push_back(key);
+  }
 };
 }  // namespace
 
@@ -386,11 +433,7 @@ fs::path sourceNet(const ScenarioNet& net, const fs::path& scenario_file) {
 
 void checkRegressionKeys(const ScenarioConfig& c, const fs::path& file) {
   // The name is a folder name of every result: letters, digits, '_', '-', '.', not "." or "..".
-  const bool safe = !c.name.empty() && c.name != "." && c.name != ".." &&
-                    std::all_of(c.name.begin(), c.name.end(), [](char ch) {
-                      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
-                    });
-  if (!safe) fail(file, "name", "'" + c.name + "' (allowed: letters, digits, '_', '-', '.'; it names result folders)");
+  if (!isSafeFileName(c.name)) fail(file, "name", "'" + c.name + "' (allowed: letters, digits, '_', '-', '.'; it names result folders)");
   const int nets = !c.net.file.empty() + !c.net.sumo_home.empty() + c.net.generate.has_value();
   if (nets > 1) fail(file, "net", "give one of 'file', 'sumo_home' and 'generate'");
   const auto& names = scenarioCriterionNames();
@@ -409,12 +452,6 @@ void checkRegressionKeys(const ScenarioConfig& c, const fs::path& file) {
   std::set<std::uint64_t> seeds;
   for (const auto s : c.seeds) {
     if (!seeds.insert(s).second) fail(file, "seeds", fmt::format("seed {} is listed twice", s));
-  }
-  const ScenarioCriteria& k = c.criteria;
-  for (const auto& [key, v] : {std::pair{"min_score", k.min_score}, {"min_route_completion", k.min_route_completion},
-                               {"min_progress_ratio", k.min_progress_ratio}, {"max_deceleration", k.max_deceleration},
-                               {"min_ttc_s", k.min_ttc_s}}) {
-    if (!(v >= 0) || !std::isfinite(v)) fail(file, std::string("criteria.") + key, fmt::format("{} (allowed: >= 0)", v));
   }
 }
 }  // namespace

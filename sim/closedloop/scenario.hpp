@@ -12,8 +12,10 @@
 //   world: {building_probability: 0.5}                                          # the static world
 //   actors:                      # placed at (edge, lane, position, depart) with a speed
 //     - {id: blocker, type: truck_pipes, edge: A0B0, lane: 0, position: 120, speed: 0, stop_at: 0}
+//     - {id: lead, edge: A0B0, position: 40, speed: 10, stop_position: 200}   # brakes to stop there
 //   static:                      # what stands still for the whole episode
 //     construction_zones: [{id: works, edge: A0B0, lane: 0, from: 80, to: 110, width: 0}]
+//     lane_closures: [{id: boom, edge: A0B0, lane: 0, from: 140, to: 160}]   # for SUMO's drivers only
 //     parked: [{id: bus, type: bus, edge: A0B0, lane: 0, position: 95, lateral_offset: -1.2}]
 //   pedestrians: [{id: child, edge: A0B0, position: 100, from: right, start_distance: 20}]  # mid-block
 //   visibility: {boxes: true, occupancy: true}   # every row sees what the rig sees (occlusion)
@@ -32,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "sim/sensors/visibility_filter.hpp"
 #include "sim/traffic/scenario_generation.hpp"
 #include "sim/traffic/traffic_sim.hpp"
@@ -64,7 +67,7 @@ struct SignalPhase {
   template <class A>
   void visit(A& a) {
     a.required("state", state);
-    a.required("duration", duration);
+    a.required("duration", duration, Domain::openClosed(0, 3600));
   }
 };
 
@@ -78,7 +81,7 @@ struct TrafficLightProgramme {
   void visit(A& a) {
     a.required("id", id);
     a.required("phases", phases);
-    a("offset", offset);
+    a("offset", offset, Domain::nonNegative());
   }
 };
 
@@ -90,9 +93,9 @@ struct ActorLaneChange {
   double duration = 2.0;
   template <class A>
   void visit(A& a) {
-    a.required("at", at);
+    a.required("at", at, Domain::closed(0, 3600));
     a.required("lane", lane);
-    a("duration", duration);
+    a("duration", duration, Domain::openClosed(0, 3600));
   }
 };
 
@@ -106,6 +109,11 @@ struct ScenarioActor {
   double depart = 0.0;              // s after the start
   double speed = 0.0;               // m/s at departure
   std::optional<double> stop_at;    // s: from then on it stands still (0: a stopped vehicle)
+  // Or "stop at s": SUMO's driver brakes to stand (for good) with its front at `stop_position` m
+  // along its lane of `stop_edge` (default: the departure edge; else an edge of its route).
+  std::optional<double> stop_position;
+  std::string stop_edge;
+  const std::string& stopEdge() const { return stop_edge.empty() ? edge : stop_edge; }
   std::optional<ActorLaneChange> lane_change;
   // Parked off its lane's centre: the body centre `lateral_offset` m to the left of the lane at
   // `position`, turned by `heading_offset_deg` (counter-clockwise). A parked actor stands still
@@ -120,13 +128,15 @@ struct ScenarioActor {
     a.required("edge", edge);
     a("route", route);
     a("lane", lane);
-    a("position", position);
-    a("depart", depart);
-    a("speed", speed);
-    a("stop_at", stop_at);
+    a("position", position, Domain::closed(0, 100000));
+    a("depart", depart, Domain::closed(0, 3600));
+    a("speed", speed, Domain::closed(0, 100));
+    a("stop_at", stop_at, Domain::closed(0, 3600));
+    a("stop_position", stop_position, Domain::closed(0, 100000));
+    a("stop_edge", stop_edge);
     a("lane_change", lane_change);
-    a("lateral_offset", lateral_offset);
-    a("heading_offset_deg", heading_offset_deg);
+    a("lateral_offset", lateral_offset, Domain::closed(-20, 20));
+    a("heading_offset_deg", heading_offset_deg, Domain::closed(-360, 360));
   }
 };
 
@@ -149,9 +159,9 @@ struct ParkedVehicle {
     a("type", type);
     a.required("edge", edge);
     a("lane", lane);
-    a.required("position", position);
-    a("lateral_offset", lateral_offset);
-    a("heading_offset_deg", heading_offset_deg);
+    a.required("position", position, Domain::closed(0, 100000));
+    a("lateral_offset", lateral_offset, Domain::closed(-20, 20));
+    a("heading_offset_deg", heading_offset_deg, Domain::closed(-360, 360));
   }
 };
 
@@ -173,19 +183,40 @@ struct ConstructionZone {
     a.required("id", id);
     a.required("edge", edge);
     a("lane", lane);
-    a.required("from", from);
-    a.required("to", to);
-    a("width", width);
-    a("taper", taper);
+    a.required("from", from, Domain::nonNegative());
+    a.required("to", to, Domain::nonNegative());
+    a("width", width, Domain::closed(0, 20));
+    a("taper", taper, Domain::closed(0, 1000));
+  }
+};
+
+// A stretch of a lane closed for SUMO's drivers alone (the `static` section): nothing is added to
+// the project's world, but a stopped stand-in vehicle covers `from` .. `to` m along the lane, so
+// that reactive traffic does not drive through what only the project's side has there (a crane's
+// boom overhanging the lane, a load reaching past its vehicle's lane).
+struct LaneClosure {
+  std::string id;
+  std::string edge;
+  int lane = 0;
+  double from = 0.0, to = 0.0;  // m along the lane
+  template <class A>
+  void visit(A& a) {
+    a.required("id", id);
+    a.required("edge", edge);
+    a("lane", lane);
+    a.required("from", from, Domain::nonNegative());
+    a.required("to", to, Domain::nonNegative());
   }
 };
 
 struct ScenarioStatic {
   std::vector<ConstructionZone> construction_zones;
+  std::vector<LaneClosure> lane_closures;
   std::vector<ParkedVehicle> parked;
   template <class A>
   void visit(A& a) {
     a("construction_zones", construction_zones);
+    a("lane_closures", lane_closures);
     a("parked", parked);
   }
 };
@@ -210,12 +241,12 @@ struct CrossingPedestrian {
   void visit(A& a) {
     a.required("id", id);
     a.required("edge", edge);
-    a.required("position", position);
+    a.required("position", position, Domain::closed(0, 100000));
     a.oneOf("from", from, {"right", "left"});
-    a("start_time", start_time);
-    a("start_distance", start_distance);
-    a("speed", speed);
-    a("kerb_offset", kerb_offset);
+    a("start_time", start_time, Domain::closed(0, 3600));
+    a("start_distance", start_distance, Domain::closed(0, 1000));
+    a("speed", speed, Domain::closed(0, 100));
+    a("kerb_offset", kerb_offset, Domain::closed(0, 10));
   }
 };
 
@@ -228,8 +259,8 @@ struct ScenarioEgo {
   void visit(A& a) {
     a.required("route", route);
     a("lane", lane);
-    a("position", position);
-    a("speed", speed);
+    a("position", position, Domain::closed(0, 100000));
+    a("speed", speed, Domain::closed(0, 100));
   }
 };
 
@@ -249,11 +280,11 @@ struct ScenarioCriteria {
     a("no_at_fault_collision", no_at_fault_collision);
     a("no_red_light_violation", no_red_light_violation);
     a("drivable_compliant", drivable_compliant);
-    a("min_score", min_score);
-    a("min_route_completion", min_route_completion);
-    a("min_progress_ratio", min_progress_ratio);
-    a("max_deceleration", max_deceleration);
-    a("min_ttc_s", min_ttc_s);
+    a("min_score", min_score, Domain::fraction());
+    a("min_route_completion", min_route_completion, Domain::fraction());
+    a("min_progress_ratio", min_progress_ratio, Domain::nonNegative());
+    a("max_deceleration", max_deceleration, Domain::nonNegative());
+    a("min_ttc_s", min_ttc_s, Domain::nonNegative());
   }
 };
 // The criteria's names, as `expect` and the reports spell them.
@@ -304,7 +335,7 @@ struct ScenarioConfig {
   void visit(A& a) {
     a.required("name", name);
     a("seed", seed);
-    a("duration", duration);
+    a("duration", duration, Domain::openClosed(0, 3600));
     a.oneOf("mode", mode, {"reactive", "non_reactive"});
     a.required("net", net);
     a("traffic_lights", traffic_lights);
@@ -348,8 +379,8 @@ struct BuiltScenario {
     double yaw = 0.0;
   };
   std::vector<ParkedPose> parked;                 // the parked actors' poses, world frame
-  // The construction zones' stand-ins for SUMO: a stopped vehicle of type `type_id` (its length
-  // the zone's) with its front at `front` m along (edge, lane).
+  // The construction zones' and lane closures' stand-ins for SUMO: a stopped vehicle of type
+  // `type_id` (its length the zone's) with its front at `front` m along (edge, lane).
   struct StandIn {
     std::string id, type_id, edge;
     int lane = 0;

@@ -103,8 +103,8 @@ void drawHeader(Canvas& canvas, const ScenarioConfig& c, const MapView& view) {
   canvas.text(x0, y0 - 6, fmt::format("{:g} m", bar_m), {20, 20, 20}, 11);
 }
 
-// Cones and barriers (orange), the lanes closed for SUMO's drivers (a red outline), and the
-// mid-block crossings (a line from where the pedestrian waits, with its start time).
+// Cones and barriers (orange), the lanes closed for SUMO's drivers (a red outline), where actors
+// stop at a position (a dark red bar), and the mid-block crossings (a line from where the pedestrian waits, with its start time).
 void drawStatic(Canvas& canvas, const BuiltScenario& s, const MapView& view) {
   for (const auto& o : s.world.objects) {
     if (!o.annotation || (o.category != "movable_object.trafficcone" && o.category != "movable_object.barrier")) continue;
@@ -117,6 +117,13 @@ void drawStatic(Canvas& canvas, const BuiltScenario& s, const MapView& view) {
     canvas.polyline(rectangle(mid, st.length, st.width, view), {200, 30, 30}, 1.5, true);
     const Eigen::Vector2d at = view(front.xy);
     canvas.text(at.x() + 6, at.y() + 14, st.id + ": lane closed for SUMO", {200, 30, 30}, 11);
+  }
+  for (const auto& a : s.config.actors) {  // "stop at s": a bar across the lane where its front stops
+    if (!a.stop_position) continue;
+    const Pose at = lanePose(s.net, a.stopEdge(), a.lane_change ? a.lane_change->lane : a.lane, *a.stop_position);
+    canvas.fillPolygon(rectangle(at, 0.8, 3.0, view), {150, 20, 20});
+    const Eigen::Vector2d px = view(at.xy);
+    canvas.text(px.x() + 6, px.y() + 14, a.id + " stops here", {150, 20, 20}, 11);
   }
   for (const auto& p : s.config.pedestrians) {
     for (const auto& w : s.world.walkers) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "sim/openloop/openloop_report.hpp"
 #include "sim/openloop/openloop_summary.hpp"
 #include "sim/openloop/sample_builder.hpp"
@@ -47,9 +48,9 @@ struct OpenLoopConfig {
     a("split", split);
     a("samples", samples);
     a("rows", rows);
-    a("max_samples", max_samples);
+    a("max_samples", max_samples, Domain::closed(0, 100000000));
     a("export_dir", export_dir);
-    a("bootstrap", bootstrap);
+    a("bootstrap", bootstrap, Domain::closed(0, 1000000));
     a("seed", seed);
     a("sections", sections);
   }

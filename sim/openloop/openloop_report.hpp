@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "core/image/image.hpp"
 #include "sim/openloop/openloop_summary.hpp"
 
@@ -24,7 +25,7 @@ struct OpenLoopReportConfig {
   template <class A>
   void visit(A& a) {
     a("compare", compare);
-    a("snapshots", snapshots);
+    a("snapshots", snapshots, Domain::closed(0, 10000));
   }
 };
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "core/formats/nuscenes/can_bus.hpp"
 #include "core/formats/nuscenes/dataset.hpp"
 #include "core/formats/nuscenes/map_expansion.hpp"
@@ -36,8 +37,8 @@ struct SampleBuilderParams {
   void visit(A& a) {
     a("map", map);
     a("can_bus", can_bus);
-    a("past", past);
-    a("future", future);
+    a("past", past, Domain::closed(0, 100));
+    a("future", future, Domain::closed(1, 100));
     a("scenes", scenes);
     a("occupancy_index", occupancy_index);
   }

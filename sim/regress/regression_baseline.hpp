@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
+
 namespace occloop {
 
 struct RegressTolerances {
@@ -22,8 +24,8 @@ struct RegressTolerances {
   bool new_collision = true;
   template <class A>
   void visit(A& a) {
-    a("score_drop", score_drop);
-    a("route_completion_drop", route_completion_drop);
+    a("score_drop", score_drop, Domain::nonNegative());
+    a("route_completion_drop", route_completion_drop, Domain::nonNegative());
     a("new_collision", new_collision);
   }
 };

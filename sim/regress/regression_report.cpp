@@ -99,6 +99,19 @@ std::string cell(const std::vector<nlohmann::json>& ls) {
   return fmt::format("{} {}", fmt::join(parts, ", "), score);
 }
 
+// A case's message on one line: its first line and, where the message goes on (an error's log
+// tail), the last non-empty line of the rest (the child's own error, as a rule).
+std::string oneLine(const std::string& message) {
+  const std::size_t nl = message.find('\n');
+  if (nl == std::string::npos) return message;
+  std::string last;
+  std::istringstream rest(message.substr(nl + 1));
+  for (std::string l; std::getline(rest, l);) {
+    if (l.find_first_not_of(" \t\r") != std::string::npos) last = l;
+  }
+  return message.substr(0, nl) + (last.empty() ? "" : " " + last);
+}
+
 std::string failuresMarkdown(const std::vector<nlohmann::json>& lines) {
   std::string md;
   for (const auto& l : lines) {
@@ -107,7 +120,7 @@ std::string failuresMarkdown(const std::vector<nlohmann::json>& lines) {
     const std::string what = s == "error" ? l.value("message", "") : s == "xpass" ? "an expected failure did not happen"
                                                                                   : fmt::format("{}", fmt::join(l.value("failed", std::vector<std::string>{}), ", "));
     md += fmt::format("- {} seed {} / {}: {}: {} (log: {})\n", l.value("scenario", ""), l.value("seed", 0ULL), l.value("row", ""),
-                      s, what.substr(0, what.find('\n')), l.value("log", ""));
+                      s, oneLine(what), l.value("log", ""));
   }
   return md.empty() ? "" : "\n## Failures, errors and unexpected passes\n\n" + md;
 }

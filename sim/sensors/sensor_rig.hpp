@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "core/geometry/camera.hpp"
 #include "core/geometry/transform.hpp"
 
@@ -29,12 +30,12 @@ struct LidarSpec {
     a("channel", channel);
     a("translation", translation);
     a("rotation", rotation);
-    a("beams", beams);
-    a("vertical_fov_deg", vertical_fov_deg);
-    a("azimuth_steps", azimuth_steps);
-    a("max_range_m", max_range_m);
-    a("range_noise_m", range_noise_m);
-    a("dropout", dropout);
+    a("beams", beams, Domain::closed(1, 1024));
+    a("vertical_fov_deg", vertical_fov_deg, Domain::closed(-90, 90).ordered());
+    a("azimuth_steps", azimuth_steps, Domain::closed(1, 100000));
+    a("max_range_m", max_range_m, Domain::openClosed(0, 1000));
+    a("range_noise_m", range_noise_m, Domain::nonNegative());
+    a("dropout", dropout, Domain::fraction());
   }
 };
 
@@ -51,8 +52,8 @@ struct CameraSpec {
     a.required("translation", translation);
     a.required("rotation", rotation);
     a.required("intrinsic", intrinsic);
-    a("width", width);
-    a("height", height);
+    a("width", width, Domain::closed(1, 20000));
+    a("height", height, Domain::closed(1, 20000));
   }
 };
 

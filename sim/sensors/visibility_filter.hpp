@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "perception/sources/perception_source.hpp"
 #include "sim/sensors/sensor_rig.hpp"
 #include "sim/world/actor_shapes.hpp"
@@ -35,9 +36,9 @@ struct VisibilityParams {
   void visit(A& a) {
     a("boxes", boxes);
     a("occupancy", occupancy);
-    a("min_lidar_points", min_lidar_points);
-    a("pixel_stride", pixel_stride);
-    a("camera_range_m", camera_range_m);
+    a("min_lidar_points", min_lidar_points, Domain::closed(1, 100000));
+    a("pixel_stride", pixel_stride, Domain::closed(1, 1000));
+    a("camera_range_m", camera_range_m, Domain::openClosed(0, 1000));
     a("sensor_rig", sensor_rig);
   }
 };

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 
 namespace occloop {
@@ -48,7 +49,7 @@ struct SweepConfig {
   void visit(A& a) {
     a("experiment", experiment);
     a("rows", rows);
-    a("max_samples", max_samples);
+    a("max_samples", max_samples, Domain::closed(0, 100000000));
     a("grid", grid);
     a("list", list);
   }

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/formats/file_lock.hpp"
 #include "core/classes/class_tables.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/vehicle/vehicle_params.hpp"
@@ -451,7 +452,12 @@ void appendUnique(std::vector<Row>& into, const std::vector<Row>& rows, std::set
 SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, const fs::path& config_dir) {
   Stopwatch watch;
   if (cfg.scenes < 1) throw std::invalid_argument("synth: scenes must be at least 1");
+  if (!isSafeFileName(cfg.version)) {
+    throw ConfigError("synth: version '" + cfg.version + "' must be a folder name (letters, digits, '_', '-', '.'); it names " +
+                      "the tables' folder inside --out");
+  }
   const SensorRig rig = SensorRig::load(resolveConfigPath(cfg.sensor_rig, config_dir));
+  const OutputFolderLock lock(out, "synth");  // two runs into one folder would corrupt each other's parts
   fs::create_directories(out / ".parts");
   // A folder holds one set: resuming with another config would mix scenes of both.
   const std::string resolved = emitYaml(toYaml(cfg));

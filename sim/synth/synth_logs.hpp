@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "sim/traffic/scenario_generation.hpp"
 #include "sim/traffic/traffic_sim.hpp"
 #include "sim/world/world.hpp"
@@ -43,20 +44,20 @@ struct SynthConfig {
   template <class A>
   void visit(A& a) {
     a("version", version);
-    a("scenes", scenes);
-    a("scene_seconds", scene_seconds);
-    a("warmup_seconds", warmup_seconds);
-    a("keyframe_interval", keyframe_interval);
+    a("scenes", scenes, Domain::closed(1, 10000));
+    a("scene_seconds", scene_seconds, Domain::openClosed(0, 3600));
+    a("warmup_seconds", warmup_seconds, Domain::closed(0, 3600));
+    a("keyframe_interval", keyframe_interval, Domain::closed(0.05, 60));
     a("sweeps", sweeps);
     a("cameras", cameras);
-    a("camera_scale", camera_scale);
+    a("camera_scale", camera_scale, Domain::openClosed(0, 2));
     a("camera_depth", camera_depth);
     a("camera_semantic", camera_semantic);
-    a("val_fraction", val_fraction);
+    a("val_fraction", val_fraction, Domain::fraction());
     a.oneOf("annotation_policy", annotation_policy, {"body", "full_extent"});
-    a("annotation_range_m", annotation_range_m);
+    a("annotation_range_m", annotation_range_m, Domain::openClosed(0, 1000));
     a("sensor_rig", sensor_rig);
-    a("visibility_pixel_stride", visibility_pixel_stride);
+    a("visibility_pixel_stride", visibility_pixel_stride, Domain::closed(1, 1000));
     a("camera_visibility", camera_visibility);
     a("seed", seed);
     a("net", net);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <pugixml.hpp>
 #include <sstream>
 
 #include "core/process/external_tool.hpp"
@@ -49,6 +50,17 @@ const std::map<std::string, VehicleTypeDims>& vehicleTypeDims() {
   return dims;
 }
 
+namespace {
+
+// A vType element for SUMO (with `probability` inside a distribution; 0: none).
+std::string vTypeXml(const std::string& name, const VehicleTypeDims& d, double probability) {
+  const std::string p = probability > 0 ? fmt::format(" probability=\"{}\"", probability) : "";
+  return fmt::format("<vType id=\"{}\" vClass=\"{}\" length=\"{}\" width=\"{}\" height=\"{}\"{}/>\n", name, d.vclass,
+                     d.length, d.width, d.height, p);
+}
+
+}  // namespace
+
 VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, const fs::path& stem) {
   const auto& dims = vehicleTypeDims();
   // Types with a probability form the distribution "mix"; those without stand alone (scripted
@@ -66,12 +78,10 @@ VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, con
     }
     const VehicleTypeDims& d = it->second;
     if (prob > 0) {
-      types << fmt::format("    <vType id=\"{}\" vClass=\"{}\" length=\"{}\" width=\"{}\" height=\"{}\" probability=\"{}\"/>\n",
-                           name, d.vclass, d.length, d.width, d.height, prob);
+      types << "    " << vTypeXml(name, d, prob);
       any_drawn = true;
     } else {
-      standalone << fmt::format("  <vType id=\"{}\" vClass=\"{}\" length=\"{}\" width=\"{}\" height=\"{}\"/>\n", name,
-                                d.vclass, d.length, d.width, d.height);
+      standalone << "  " << vTypeXml(name, d, 0.0);
       any_standalone = true;
     }
   }
@@ -121,6 +131,29 @@ std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerat
     out.push_back(persons);
   }
   return out;
+}
+
+fs::path writeActorTypes(const std::set<std::string>& types, const fs::path& routes, const fs::path& stem) {
+  const auto& dims = vehicleTypeDims();
+  std::string xml = "<additional>\n";
+  for (const auto& name : types) {
+    const auto it = dims.find(name);
+    if (it == dims.end()) throw std::invalid_argument("writeActorTypes: unknown vehicle type '" + name + "'");
+    xml += "  " + vTypeXml(name, it->second, 0.0);
+  }
+  const fs::path file = stem.string() + ".actors.add.xml";
+  std::ofstream(file) << xml << "</additional>\n";
+  pugi::xml_document doc;
+  if (!doc.load_file(routes.c_str())) throw std::runtime_error("writeActorTypes: cannot parse " + routes.string());
+  std::vector<pugi::xml_node> defined;
+  for (const pugi::xpath_node& n : doc.select_nodes("//vType")) {
+    if (types.count(n.node().attribute("id").value())) defined.push_back(n.node());
+  }
+  for (auto& n : defined) n.parent().remove_child(n);
+  if (!defined.empty() && !doc.save_file(routes.c_str(), "    ")) {
+    throw std::runtime_error("writeActorTypes: cannot write " + routes.string());
+  }
+  return file;
 }
 
 }  // namespace occloop

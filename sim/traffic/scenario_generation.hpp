@@ -4,8 +4,11 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
+
+#include "core/config/domain.hpp"
 
 namespace occloop {
 
@@ -25,14 +28,14 @@ struct NetGenerationParams {
   template <class A>
   void visit(A& a) {
     a.oneOf("kind", kind, {"grid", "spider", "rand"});
-    a("grid_number", grid_number);
-    a("grid_length", grid_length);
-    a("spider_arms", spider_arms);
-    a("spider_circles", spider_circles);
-    a("spider_space", spider_space);
-    a("rand_iterations", rand_iterations);
-    a("lanes", lanes);
-    a("speed_limit", speed_limit);
+    a("grid_number", grid_number, Domain::closed(2, 100));
+    a("grid_length", grid_length, Domain::closed(10, 10000));
+    a("spider_arms", spider_arms, Domain::closed(3, 100));
+    a("spider_circles", spider_circles, Domain::closed(1, 100));
+    a("spider_space", spider_space, Domain::closed(10, 10000));
+    a("rand_iterations", rand_iterations, Domain::closed(1, 100000));
+    a("lanes", lanes, Domain::closed(1, 10));
+    a("speed_limit", speed_limit, Domain::openClosed(0, 100));
     a("sidewalks", sidewalks);
     a("crossings", crossings);
     a("seed", seed);
@@ -56,13 +59,13 @@ struct TripGenerationParams {
   std::uint64_t seed = 1;
   template <class A>
   void visit(A& a) {
-    a("vehicle_mix", vehicle_mix);
-    a("begin", begin);
-    a("end", end);
-    a("vehicle_period", vehicle_period);
+    a("vehicle_mix", vehicle_mix, Domain::nonNegative());
+    a("begin", begin, Domain::nonNegative());
+    a("end", end, Domain::nonNegative());
+    a("vehicle_period", vehicle_period, Domain::closed(0.01, 100000));
     a("pedestrians", pedestrians);
-    a("pedestrian_period", pedestrian_period);
-    a("fringe_factor", fringe_factor);
+    a("pedestrian_period", pedestrian_period, Domain::closed(0.01, 100000));
+    a("fringe_factor", fringe_factor, Domain::nonNegative());
     a("seed", seed);
   }
 };
@@ -95,6 +98,14 @@ VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, con
 // probability 0, <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.
 std::vector<std::filesystem::path> generateRoutes(const std::filesystem::path& net_file, const TripGenerationParams& params,
                                                   const std::filesystem::path& stem);
+
+// The vehicle types that scripted actors name, for SUMO to load at its start beside random traffic:
+// SUMO reads route files as the simulation goes, and duarouter defines a type where a trip first
+// uses it, so an actor inserted at the start could not name it. Writes <stem>.actors.add.xml (an
+// additional file) and removes these types' definitions from `routes` (duarouter's output), so
+// that each is defined once.
+std::filesystem::path writeActorTypes(const std::set<std::string>& types, const std::filesystem::path& routes,
+                                      const std::filesystem::path& stem);
 
 // Runs a command line, its output to `log`; throws naming the command and the log's tail on failure.
 void runTool(const std::string& command, const std::filesystem::path& log, const std::string& what);

@@ -207,6 +207,16 @@ void TrafficSim::holdSpeed(const std::string& id, double speed) {
   }
 }
 
+void TrafficSim::stopAt(const std::string& id, const std::string& edge, double position, int lane) {
+  constexpr double kForGood = 1e7;  // s: a stop that outlasts any episode
+  try {
+    libsumo::Vehicle::setStop(id, edge, position, lane, kForGood);
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error(fmt::format("TrafficSim: '{}' cannot stop at {:.1f} m of '{}' lane {}: {}", id, position,
+                                         edge, lane, e.what()));
+  }
+}
+
 void TrafficSim::forceLaneChange(const std::string& id, int lane, double duration) {
   constexpr int kAvoidImmediateCollisionsOnly = 0b0100000000;  // laneChangeMode bits 8-9 = 1, the rest 0
   try {

@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/config/domain.hpp"
+
 namespace occloop {
 
 struct TrafficSimParams {
@@ -26,7 +28,7 @@ struct TrafficSimParams {
   std::vector<std::string> extra_args;    // appended to the SUMO command line
   template <class A>
   void visit(A& a) {
-    a("step_length", step_length);
+    a("step_length", step_length, Domain::openClosed(0, 10));
     a("seed", seed);
     a.oneOf("collision_action", collision_action, {"none", "warn", "teleport", "remove"});
     a("check_junction_collisions", check_junction_collisions);
@@ -116,6 +118,9 @@ class TrafficSim {
   // Holds a vehicle at `speed` from now on (0: it stops where it is and stays; SUMO's drivers
   // behind it brake or change lanes).
   void holdSpeed(const std::string& id, double speed);
+  // Makes a vehicle brake to stand, for good, with its front at `position` m along lane `lane` of
+  // `edge` (an edge of its route still ahead; SUMO's stop semantics).
+  void stopAt(const std::string& id, const std::string& edge, double position, int lane);
   // Moves a vehicle to lane `lane` of its edge within `duration` s, whatever the gap: its own
   // lane-change model stops (a scripted cut-in), SUMO only avoids an immediate collision.
   void forceLaneChange(const std::string& id, int lane, double duration);

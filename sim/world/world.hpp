@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/domain.hpp"
 #include "core/geometry/box.hpp"
 #include "sim/world/sumo_net.hpp"
 
@@ -82,24 +83,24 @@ struct WorldParams {
   std::uint64_t seed = 1;
   template <class A>
   void visit(A& a) {
-    a("ground_resolution", ground_resolution);
-    a("margin", margin);
-    a("building_probability", building_probability);
-    a("building_length", building_length);
-    a("building_depth", building_depth);
-    a("building_height", building_height);
-    a("building_gap", building_gap);
-    a("building_setback", building_setback);
-    a("tree_spacing", tree_spacing);
-    a("canopy_diameter", canopy_diameter);
-    a("tree_probability", tree_probability);
-    a("pole_spacing", pole_spacing);
-    a("sign_probability", sign_probability);
-    a("construction_zones_per_km", construction_zones_per_km);
-    a("parking_lot_probability", parking_lot_probability);
-    a("parked_cars", parked_cars);
-    a("parked_occupancy", parked_occupancy);
-    a("walkers_per_km", walkers_per_km);
+    a("ground_resolution", ground_resolution, Domain::closed(0.02, 10));
+    a("margin", margin, Domain::closed(0, 10000));
+    a("building_probability", building_probability, Domain::fraction());
+    a("building_length", building_length, Domain::positive().ordered());
+    a("building_depth", building_depth, Domain::positive().ordered());
+    a("building_height", building_height, Domain::positive().ordered());
+    a("building_gap", building_gap, Domain::nonNegative().ordered());
+    a("building_setback", building_setback, Domain::nonNegative().ordered());
+    a("tree_spacing", tree_spacing, Domain::closed(0.5, 10000).ordered());
+    a("canopy_diameter", canopy_diameter, Domain::positive().ordered());
+    a("tree_probability", tree_probability, Domain::fraction());
+    a("pole_spacing", pole_spacing, Domain::closed(1, 100000));
+    a("sign_probability", sign_probability, Domain::fraction());
+    a("construction_zones_per_km", construction_zones_per_km, Domain::closed(0, 100));
+    a("parking_lot_probability", parking_lot_probability, Domain::fraction());
+    a("parked_cars", parked_cars, Domain::closed(0, 100).ordered());
+    a("parked_occupancy", parked_occupancy, Domain::fraction());
+    a("walkers_per_km", walkers_per_km, Domain::closed(0, 1000));
     a("seed", seed);
   }
 };

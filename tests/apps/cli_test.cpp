@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include <array>
 #include <cstdio>
 
 #include "core/formats/image_io.hpp"
@@ -58,6 +58,37 @@ TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
   EXPECT_NE(missing.out.find("/nonexistent/dataroot"), std::string::npos) << missing.out;
 }
 
+// Settings outside their domain stop the command before it writes anything, naming the file, line,
+// key and the allowed values (or the option); a version that would leave --out is refused.
+TEST(Cli, SettingsOutsideTheirDomainAreRefusedBeforeAnythingRuns) {
+  testing::TempDir dir;
+  const std::string tiny = testing::readText(testing::projectRoot() / "configs/synth/tiny.yaml");
+  // The tiny config with one top-level `key: value` line replaced (or added).
+  const auto synth = [&](const std::string& name, const std::string& line) {
+    const std::string key = line.substr(0, line.find(':') + 1);
+    std::string text = "\n" + tiny;
+    const std::size_t at = text.find("\n" + key);
+    if (at == std::string::npos) text += line;
+    else text.replace(at + 1, text.find('\n', at + 1) - at, line);
+    testing::writeText(dir / name, text.substr(1));
+    return occloop("synth --config " + (dir / name).string() + " --out " + (dir / ("out_" + name)).string());
+  };
+  for (const auto& [name, extra, expect] : std::vector<std::array<std::string, 3>>{
+           {"a.yaml", "keyframe_interval: 0\n", "key 'keyframe_interval': 0, allowed 0.05 .. 60"},
+           {"b.yaml", "visibility_pixel_stride: 0\n", "key 'visibility_pixel_stride': 0, allowed 1 .. 1000"},
+           {"c.yaml", "val_fraction: 7\n", "key 'val_fraction': 7, allowed 0 .. 1"},
+           {"d.yaml", "scene_seconds: 0\n", "key 'scene_seconds': 0, allowed (0, 3600]"},
+           {"e.yaml", "version: ../x\n", "version '../x' must be a folder name"}}) {
+    const CliRun r = synth(name, extra);
+    EXPECT_NE(r.code, 0) << name;
+    EXPECT_NE(r.out.find(expect), std::string::npos) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "x")) << "nothing outside --out";
+  }
+  const CliRun speed = occloop("plan-viz --dataroot " + dir.path().string() + " --speed -5");
+  EXPECT_NE(speed.code, 0);
+  EXPECT_NE(speed.out.find("--speed"), std::string::npos) << speed.out;
+}
+
 TEST(Cli, RenderWritesTheBevAndSixCameras) {
   const auto root = testing::fixture("nuscenes-1frame");
   if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
@@ -103,7 +134,8 @@ std::string treeHash(const std::filesystem::path& root) {
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
     const auto rel = std::filesystem::relative(e.path(), root);
-    if (e.is_regular_file() && rel.string().rfind(".parts", 0) != 0) files.push_back(rel);
+    // (the parts and the folder's lock file are not the set's data)
+    if (e.is_regular_file() && rel.string().rfind(".parts", 0) != 0 && rel.filename() != ".occloop.lock") files.push_back(rel);
   }
   std::sort(files.begin(), files.end());
   std::uint64_t h = kFnv1aBasis;

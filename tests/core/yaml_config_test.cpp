@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -90,6 +93,82 @@ TEST(YamlConfig, ResolvedConfigRoundTrips) {
   EXPECT_EQ(back.horizons, p.horizons);
   EXPECT_DOUBLE_EQ(*back.costs.at("a").clamp, 5);
   EXPECT_FALSE(back.safety.clamp);
+}
+
+struct BoundedParams {
+  double dt = 0.5;
+  int steps = 6;
+  double fraction = 0.2;
+  std::array<double, 2> speed = {0, 15};
+  std::vector<double> weights = {1, 2};
+  std::optional<double> limit;
+  std::map<std::string, double> mix = {{"car", 1.0}};
+  template <class A>
+  void visit(A& a) {
+    a("dt", dt, Domain::positive());
+    a("steps", steps, Domain::closed(1, 100));
+    a("fraction", fraction, Domain::fraction());
+    a("speed", speed, Domain::nonNegative().ordered());
+    a("weights", weights, Domain::nonNegative());
+    a("limit", limit, Domain::halfOpen(0, 10));
+    a("mix", mix, Domain::nonNegative());
+  }
+};
+
+// A value outside its declared domain names the file, the line, the key, the value and the domain.
+TEST(YamlConfig, ValuesOutsideTheirDomainNameFileLineKeyValueAndDomain) {
+  const auto ok = loadYamlString<BoundedParams>("dt: 0.1\nsteps: 100\nfraction: 1\nspeed: [2, 2]\nlimit: 0\n");
+  EXPECT_EQ(ok.steps, 100);
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("steps: 3\ndt: 0\n", "a.yaml"), ConfigError, "a.yaml:2:",
+                            "key 'dt': 0, allowed > 0");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("steps: 0\n", "b.yaml"), ConfigError, "b.yaml:1:",
+                            "key 'steps': 0, allowed 1 .. 100");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("fraction: 7\n", "c.yaml"), ConfigError, "c.yaml:1:",
+                            "key 'fraction': 7, allowed 0 .. 1");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("speed: [9, 3]\n", "d.yaml"), ConfigError, "d.yaml:1:",
+                            "key 'speed': [9, 3], allowed [min, max] with min <= max");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("speed: [-1, 3]\n", "e.yaml"), ConfigError,
+                            "key 'speed[0]': -1, allowed [min, max] with each >= 0");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("weights: [1, -2]\n", "f.yaml"), ConfigError,
+                            "key 'weights[1]': -2");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("limit: 10\n", "g.yaml"), ConfigError,
+                            "key 'limit': 10, allowed [0, 10)");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("mix: {car: 1, bus: -0.5}\n", "h.yaml"), ConfigError,
+                            "key 'mix.bus': -0.5");
+}
+
+TEST(YamlConfig, NonFiniteNumbersDuplicateKeysAndSecondDocumentsAreErrors) {
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("dt: .nan\n", "a.yaml"), ConfigError, "a.yaml:1:",
+                            "'dt'", "a finite number");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>("name: x\nhorizons: [1, .inf]\n", "b.yaml"), ConfigError,
+                            "'horizons[1]'", "a finite number");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>("name: x\nseed: 1\nseed: 2\n", "c.yaml"), ConfigError,
+                            "c.yaml:3:", "key 'seed' is given twice (first at line 2)");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>("name: x\nsafety:\n  weight: 1\n  weight: 2\n", "d.yaml"),
+                            ConfigError, "d.yaml:4:", "'weight' is given twice");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>("name: x\n---\nname: y\n", "e.yaml"), ConfigError, "e.yaml:",
+                            "a second YAML document");
+  EXPECT_EQ(loadYamlString<ExperimentParams>("---\nname: x\n", "f.yaml").name, "x");  // one document, marked
+  EXPECT_EQ(loadYamlString<BoundedParams>("", "g.yaml").steps, 6);  // an empty file keeps the defaults
+}
+
+TEST(YamlConfig, AConfigThatIsNotARegularFileIsRefused) {
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir / "folder.yaml");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlFile<BoundedParams>(dir / "folder.yaml"), ConfigError, "folder.yaml",
+                            "not a regular file");
+}
+
+TEST(Domain, DescribesItselfAndChecksBothEnds) {
+  EXPECT_EQ(Domain::positive().describe(), "> 0");
+  EXPECT_EQ(Domain::closed(1, 5).describe(), "1 .. 5");
+  EXPECT_EQ(Domain::halfOpen(0, 1).describe(), "[0, 1)");
+  EXPECT_EQ(Domain::atLeast(2).describe(), ">= 2");
+  EXPECT_FALSE(Domain::positive().contains(0));
+  EXPECT_TRUE(Domain::nonNegative().contains(0));
+  EXPECT_FALSE(Domain::any().contains(std::nan("")));
+  EXPECT_FALSE(Domain::halfOpen(0, 1).contains(1));
+  EXPECT_TRUE(Domain::openClosed(0, 1).contains(1));
 }
 
 }  // namespace

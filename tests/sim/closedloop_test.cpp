@@ -233,10 +233,10 @@ TEST(ClosedLoop, ScriptedActorsMayUseTypesOutsideTheTrafficMix) {
                      "actors: [{id: crane, type: construction_crane, edge: B0A0, lane: 0, position: 60, speed: 0, stop_at: 0}]\n"
                      "ego: {route: [A0B0], position: 20, speed: 5}\n");
   const BuiltScenario s = buildScenario(loadScenario(dir / "mixed.yaml"), dir / "mixed.yaml", dir / "work");
-  const bool standalone = std::any_of(s.files.routes.begin(), s.files.routes.end(), [](const auto& f) {
-    return f.filename() == "traffic.standalone.add.xml";
+  const bool own_types = std::any_of(s.files.additional.begin(), s.files.additional.end(), [](const auto& f) {
+    return f.filename() == "traffic.actors.add.xml";
   });
-  EXPECT_TRUE(standalone);
+  EXPECT_TRUE(own_types);
   const PlanningStack stack(pipeline("gt_boxes", "boxes", "vehicle_pedestrian"));
   // SUMO refuses a vehicle of an unknown type when it is added: the episode would throw.
   const EpisodeResult r = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}});

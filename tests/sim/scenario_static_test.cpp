@@ -1,8 +1,8 @@
 // The static part of a scenario and its scripted pedestrians: construction zones put cones and
 // barriers into the world and, where they leave a car no room, close the lane for SUMO's drivers
-// (who then change lanes before the taper); parked vehicles are stopped actors; a mid-block
-// crossing waits, crosses once and stands; the occluded pedestrian is invisible behind its bus
-// until it steps out; the expert's run is cached exactly and recorded again when its key changes.
+// (who then change lanes before the taper), and so do lane closures; an actor stops at a
+// position; parked vehicles are stopped actors; a mid-block crossing waits, crosses once and
+// stands; the occluded pedestrian is invisible behind its bus until it steps out; the expert's run is cached exactly and recorded again when its key changes.
 
 #include <gtest/gtest.h>
 
@@ -38,6 +38,20 @@ BuiltScenario buildLibrary(const std::string& file, const testing::TempDir& dir,
 
 const SumoLane& lane0(const BuiltScenario& b, const std::string& edge) { return b.net.edge(edge)->lanes.at(0); }
 
+// An actor's offset (m, left positive) from the centre of lane 0 of A0B0 when it first reaches
+// `s` m along it in an expert run (NaN if it never does).
+double lateralOfAt(const BuiltScenario& b, const ExpertRun& run, const std::string& id, double s) {
+  const SumoLane& lane = b.net.edge("A0B0")->lanes.at(0);
+  for (const auto& step : run.traffic) {
+    for (const auto& a : step) {
+      if (a.id != id) continue;
+      const PolylinePoint at = projectOntoPolyline(lane.shape, a.center.head<2>());
+      if (at.s >= s) return at.lateral;
+    }
+  }
+  return std::nan("");
+}
+
 TEST(ScenarioStatic, MalformedStaticEntriesNameFileKeyAndValue) {
   testing::TempDir dir;
   const std::string ego = "ego: {route: [A0B0], position: 10}\n";
@@ -57,6 +71,17 @@ TEST(ScenarioStatic, MalformedStaticEntriesNameFileKeyAndValue) {
                             ConfigError, "e.yaml", "pedestrians[0].speed", "0");
   OCCLOOP_EXPECT_THROW_WITH(buildText(dir, "f", ego + "actors: [{id: occloop_standin_x, edge: A0B0, position: 50}]\n"),
                             ConfigError, "f.yaml", "actors[0].id", "occloop_standin");
+  OCCLOOP_EXPECT_THROW_WITH(buildText(dir, "h", ego + "actors: [{id: x, edge: A0B0, position: 50, stop_at: 3, stop_position: 90}]\n"),
+                            ConfigError, "h.yaml", "actors[0].stop_position", "not both");
+  OCCLOOP_EXPECT_THROW_WITH(buildText(dir, "i", ego + "actors: [{id: x, edge: A0B0, position: 50, stop_position: 40}]\n"),
+                            ConfigError, "i.yaml", "actors[0].stop_position", "40");
+  OCCLOOP_EXPECT_THROW_WITH(
+      buildText(dir, "j", ego + "actors: [{id: x, edge: A0B0, position: 50, stop_position: 40, stop_edge: B0B1}]\n"),
+      ConfigError, "j.yaml", "actors[0].stop_edge", "B0B1");
+  OCCLOOP_EXPECT_THROW_WITH(buildText(dir, "k", ego + "static: {lane_closures: [{id: c, edge: A0B0, from: 90, to: 90}]}\n"),
+                            ConfigError, "k.yaml", "static.lane_closures[0].to", "90");
+  OCCLOOP_EXPECT_THROW_WITH(buildText(dir, "l", ego + "static: {lane_closures: [{id: c, edge: A0B0, lane: 4, from: 9, to: 90}]}\n"),
+                            ConfigError, "l.yaml", "static.lane_closures[0].lane", "4");
   testing::writeText(dir / "g.yaml", "name: g\n" + kNet + ego + "pedestrians: [{id: p, edge: A0B0, position: 9, start_time: 1, from: up}]\n");
   OCCLOOP_EXPECT_THROW_WITH(loadScenario(dir / "g.yaml"), ConfigError, "g.yaml:5", "pedestrians[0].from", "up");
 }
@@ -97,26 +122,69 @@ TEST(ScenarioStatic, SumosDriversChangeLanesBeforeAClosedLane) {
   open.actors.erase(std::remove_if(open.actors.begin(), open.actors.end(), [](const ScenarioActor& a) { return a.id != "lead_car"; }),
                     open.actors.end());
   const BuiltScenario without = buildScenario(open, with_zone.source, dir / "work_open");
-  const auto lateralOfLeadAt = [](const BuiltScenario& b, const ExpertRun& run, double s) {
-    const SumoLane& lane = b.net.edge("A0B0")->lanes.at(0);
-    for (const auto& step : run.traffic) {
-      for (const auto& a : step) {
-        if (a.id != "lead_car") continue;
-        const PolylinePoint at = projectOntoPolyline(lane.shape, a.center.head<2>());
-        if (at.s >= s) return at.lateral;
-      }
-    }
-    return std::nan("");
-  };
   const ExpertRun closed_run = recordExpert(with_zone), open_run = recordExpert(without);
-  EXPECT_GT(lateralOfLeadAt(with_zone, closed_run, 140.0), 2.5) << "in the left lane at the taper";
-  EXPECT_LT(std::abs(lateralOfLeadAt(without, open_run, 140.0)), 0.5) << "without the zone it keeps its lane";
+  EXPECT_GT(lateralOfAt(with_zone, closed_run, "lead_car", 140.0), 2.5) << "in the left lane at the taper";
+  EXPECT_LT(std::abs(lateralOfAt(without, open_run, "lead_car", 140.0)), 0.5) << "without the zone it keeps its lane";
   bool stand_in_in_sumo = false;
   for (const auto& a : closed_run.traffic.at(10)) stand_in_in_sumo = stand_in_in_sumo || isStandIn(a);
   EXPECT_TRUE(stand_in_in_sumo);
   for (const auto& s : sceneShapes(with_zone.world, closed_run.traffic.at(10), 1.0, "ego")) {
     EXPECT_EQ(s.id.rfind(kStandInTypePrefix, 0), std::string::npos) << s.id;
   }
+}
+
+// A lane closure adds nothing to the project's world, yet SUMO's drivers keep out of it: the car
+// ahead of the ego changes to the left lane before it.
+TEST(ScenarioStatic, SumosDriversChangeLanesBeforeALaneClosure) {
+  testing::TempDir dir;
+  const std::string body = "ego: {route: [A0B0], position: 10}\nmode: non_reactive\n"
+                           "actors: [{id: lead_car, type: car, edge: A0B0, lane: 0, position: 60, speed: 8}]\n";
+  const BuiltScenario closed = buildText(dir, "closed", body + "static: {lane_closures: [{id: boom, edge: A0B0, from: 140, to: 160}]}\n");
+  const BuiltScenario open = buildText(dir, "open", body);
+  EXPECT_EQ(closed.world.objects.size(), open.world.objects.size());
+  ASSERT_EQ(closed.stand_ins.size(), 1u);
+  EXPECT_NEAR(closed.stand_ins[0].front, 160.0, 1e-9);
+  EXPECT_NEAR(closed.stand_ins[0].length, 20.0, 1e-9);
+  EXPECT_GT(lateralOfAt(closed, recordExpert(closed), "lead_car", 150.0), 2.5) << "in the left lane beside the closure";
+  EXPECT_LT(std::abs(lateralOfAt(open, recordExpert(open), "lead_car", 150.0)), 0.5) << "without it, it keeps its lane";
+}
+
+// "Stop at s": the bus brakes to stand with its front at its stop position and stays there.
+TEST(ScenarioStatic, AnActorThatStopsAtAPositionStandsThere) {
+  testing::TempDir dir;
+  const BuiltScenario b = buildLibrary("bus_stop_ahead.yaml", dir, "non_reactive");
+  const ExpertRun run = recordExpert(b);
+  const SumoLane& lane = lane0(b, "A0B0");
+  double last_front = -1, last_speed = -1, earlier_speed = -1;
+  for (std::size_t k = 0; k < run.traffic.size(); ++k) {
+    for (const auto& a : run.traffic[k]) {
+      if (a.id != "bus") continue;
+      last_front = projectOntoPolyline(lane.shape, a.frontBumper()).s;
+      last_speed = a.speed;
+      if (k == 20) earlier_speed = a.speed;
+    }
+  }
+  EXPECT_GT(earlier_speed, 5.0) << "driving before its stop";
+  EXPECT_NEAR(last_front, 180.0, 1.0);
+  EXPECT_NEAR(last_speed, 0.0, 1e-6);
+}
+
+// An actor of a type of the random traffic's mix (a vehicle cannot name a type inside SUMO's
+// distribution) gets its type on its own and is inserted, whether a trip drew the type or not.
+TEST(ScenarioStatic, ActorsOfTheRandomTrafficsTypesAreInserted) {
+  testing::TempDir dir;
+  const BuiltScenario b = buildText(dir, "t", "ego: {route: [A0B0], position: 10}\nseed: 2\nmode: non_reactive\n"
+                                              "random_trips: {end: 4, vehicle_period: 2, pedestrians: false, vehicle_mix: {car: 1, bus: 0.001}}\n"
+                                              "actors: [{id: x, type: bus, edge: A0B0, position: 90, speed: 5},\n"
+                                              "         {id: y, type: car, edge: A0B0, position: 60, speed: 5}]\n");
+  const ExpertRun run = recordExpert(b);
+  bool bus = false, car = false;
+  for (const auto& a : run.traffic.at(5)) {
+    bus = bus || (a.id == "x" && a.type_id == "bus");
+    car = car || (a.id == "y" && a.type_id == "car");
+  }
+  EXPECT_TRUE(bus);
+  EXPECT_TRUE(car);
 }
 
 TEST(ScenarioStatic, AParkedVehicleIsAStoppedActorAtItsPose) {

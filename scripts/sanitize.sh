@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The sanitizer and fuzzing tree: configures (once) and builds build-sanitize/ with clang
+# (OCCLOOP_SANITIZE_CORE: the core library, its unit tests under AddressSanitizer +
+# UndefinedBehaviorSanitizer, the libFuzzer targets of fuzz/), then runs its ctest (each fuzz
+# target for OCCLOOP_FUZZ_SECONDS, 5 by default). SANITIZE_BUILD_DIR changes the folder.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${SANITIZE_BUILD_DIR:-$root/build-sanitize}"
+if [[ ! -f "$build/build.ninja" ]]; then
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+    -DOCCLOOP_SANITIZE_CORE=ON -DOCCLOOP_BUILD_BENCH=OFF -DOCCLOOP_FUZZ_SECONDS="${OCCLOOP_FUZZ_SECONDS:-5}"
+fi
+cmake --build "$build" -j "$(nproc)"
+cd "$build"
+ctest --output-on-failure -j "$(nproc)" --timeout 600
