@@ -11,5 +11,8 @@ if [[ ! -f "$build/build.ninja" ]]; then
     -DOCCLOOP_SANITIZE_CORE=ON -DOCCLOOP_BUILD_BENCH=OFF -DOCCLOOP_FUZZ_SECONDS="${OCCLOOP_FUZZ_SECONDS:-5}"
 fi
 cmake --build "$build" -j "$(nproc)"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0:strict_string_checks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/scripts/lsan-suppressions.txt}"
 cd "$build"
 ctest --output-on-failure -j "$(nproc)" --timeout 600

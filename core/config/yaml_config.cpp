@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <yaml-cpp/eventhandler.h>
 
 namespace occloop {
 namespace yaml_detail {
@@ -121,23 +122,42 @@ void rejectDuplicateKeys(const YAML::Node& node, const std::string& source) {
   }
 }
 
+// Where documents start, for counting them with a bounded parse: yaml-cpp 0.7's LoadAll never
+// ends on some malformed texts (",'" gives empty documents without end).
+struct DocumentStarts : YAML::EventHandler {
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 }  // namespace
 
 YAML::Node parseYamlText(const std::string& text, const std::string& source) {
-  std::vector<YAML::Node> documents;
+  DocumentStarts starts;
+  YAML::Node document;
   try {
-    documents = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    for (int k = 0; k < 2 && parser.HandleNextDocument(starts); ++k) {
+    }
+    document = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
-  if (documents.size() > 1) {
-    const int line = documents[1].Mark().line + 1;
+  if (starts.marks.size() > 1) {
+    const int line = starts.marks[1].line + 1;
     throw ConfigError(source + ":" + (line > 0 ? std::to_string(line) + ": " : std::string(" ")) +
                       "a second YAML document (a config is one document; remove the '---' or split the file)");
   }
-  if (documents.empty()) return YAML::Node();
-  rejectDuplicateKeys(documents[0], source);
-  return documents[0];
+  rejectDuplicateKeys(document, source);
+  return document;
 }
 
 YAML::Node parseYamlFile(const std::filesystem::path& path) {

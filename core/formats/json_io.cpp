@@ -1,5 +1,9 @@
 #include "core/formats/json_io.hpp"
 
+#include <set>
+#include <string>
+#include <vector>
+
 #include "core/formats/file_io.hpp"
 #include "core/formats/npy.hpp"  // FormatError
 
@@ -7,11 +11,26 @@ namespace occloop {
 
 nlohmann::json readJsonFile(const std::filesystem::path& path) {
   const std::string text = readFileText(path);
+  // A key twice in one object is an error (the parser would keep one of the values).
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& value) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) keys.emplace_back();
+    if (event == Event::object_end && !keys.empty()) keys.pop_back();
+    if (event == Event::key && !keys.empty() && !keys.back().insert(value.get<std::string>()).second && duplicate.empty()) {
+      duplicate = value.get<std::string>();
+    }
+    return true;
+  };
+  nlohmann::json json;
   try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+    json = nlohmann::json::parse(text, check);
+  } catch (const nlohmann::json::exception& e) {  // syntax, and numbers out of range
     throw FormatError(path.string() + ": not valid JSON: " + e.what());
   }
+  if (!duplicate.empty()) throw FormatError(path.string() + ": key '" + duplicate + "' appears twice in one object");
+  return json;
 }
 
 void writeJsonFile(const std::filesystem::path& path, const nlohmann::ordered_json& json, int indent) {

@@ -2,6 +2,7 @@
 
 #include "core/formats/file_io.hpp"
 
+#include <fmt/format.h>
 #include <zip.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <numeric>
 #include <sstream>
+#include <string_view>
 
 namespace occloop {
 namespace {
@@ -113,6 +115,48 @@ std::string NpyArray::describe() const {
   return s.str();
 }
 
+namespace {
+
+// The header's shape, a Python tuple of non-negative integers: "(6, 4)", "(6,)", "()".
+std::vector<std::size_t> parseShape(const std::string& text, const std::string& what) {
+  constexpr std::size_t kMaxDims = 32;  // numpy's own limit
+  const auto bad = [&] { return FormatError(what + ": malformed npy shape '" + text + "'"); };
+  if (text.size() < 2 || text.front() != '(' || text.back() != ')') throw bad();
+  std::vector<std::size_t> shape;
+  std::istringstream in(text.substr(1, text.size() - 2));
+  for (std::string item; std::getline(in, item, ',');) {
+    const auto first = item.find_first_not_of(' '), last = item.find_last_not_of(' ');
+    if (first == std::string::npos) {  // only after the last dimension: "(6,)"
+      if (in.peek() != EOF || shape.empty()) throw bad();
+      continue;
+    }
+    const std::string digits = item.substr(first, last - first + 1);
+    if (digits.size() > 19 || digits.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    shape.push_back(std::stoull(digits));
+    if (shape.size() > kMaxDims) throw bad();
+  }
+  return shape;
+}
+
+// The data's byte count (shape product x item size), checked for overflow and against the bytes
+// the file has after its header, before anything is allocated.
+std::size_t checkedByteCount(const std::vector<std::size_t>& shape, std::size_t item, std::size_t available,
+                             const std::string& what) {
+  std::size_t n = item;
+  for (std::size_t d : shape) {
+    if (__builtin_mul_overflow(n, d, &n)) throw FormatError(what + ": npy shape's size overflows 64 bits");
+  }
+  if (n > available) {
+    std::ostringstream dims;
+    for (std::size_t i = 0; i < shape.size(); ++i) dims << (i ? ", " : "") << shape[i];
+    throw FormatError(what + ": truncated npy data: shape (" + dims.str() + ") needs " + std::to_string(n) +
+                      " bytes, file has " + std::to_string(available));
+  }
+  return n;
+}
+
+}  // namespace
+
 NpyArray parseNpy(std::span<const std::byte> bytes, const std::string& what) {
   static const unsigned char kMagic[] = {0x93, 'N', 'U', 'M', 'P', 'Y'};
   if (bytes.size() < 10 || std::memcmp(bytes.data(), kMagic, 6) != 0) {
@@ -142,7 +186,12 @@ NpyArray parseNpy(std::span<const std::byte> bytes, const std::string& what) {
   descr = descr.substr(1, descr.size() - 2);
   const char order = descr[0];
   const char kind = descr[1];
-  const std::size_t size = std::stoul(descr.substr(2));
+  const std::string size_text = descr.substr(2);
+  if (std::string_view("<>|=").find(order) == std::string_view::npos || size_text.empty() || size_text.size() > 2 ||
+      size_text.find_first_not_of("0123456789") != std::string::npos) {
+    throw FormatError(what + ": malformed npy dtype '" + descr + "'");
+  }
+  const std::size_t size = std::stoul(size_text);
   NpyArray array;
   bool found = false;
   for (const auto& i : kDTypes) {
@@ -154,20 +203,10 @@ NpyArray parseNpy(std::span<const std::byte> bytes, const std::string& what) {
   if (!found) throw FormatError(what + ": unsupported npy dtype '" + descr + "'");
 
   const std::string fortran = headerField(header, "fortran_order", what);
+  if (fortran != "True" && fortran != "False") throw FormatError(what + ": npy fortran_order is '" + fortran + "'");
   const bool fortran_order = fortran == "True";
-  std::string shape_text = headerField(header, "shape", what);
-  for (char& c : shape_text) {
-    if (c == '(' || c == ')' || c == ',') c = ' ';
-  }
-  std::istringstream shape_in(shape_text);
-  std::size_t dim;
-  while (shape_in >> dim) array.shape.push_back(dim);
-
-  const std::size_t nbytes = array.size() * size;
-  if (offset + nbytes > bytes.size()) {
-    throw FormatError(what + ": truncated npy data: " + array.describe() + " needs " + std::to_string(nbytes) +
-                      " bytes, file has " + std::to_string(bytes.size() - offset));
-  }
+  array.shape = parseShape(headerField(header, "shape", what), what);
+  const std::size_t nbytes = checkedByteCount(array.shape, size, bytes.size() - offset, what);
   array.data.assign(bytes.begin() + offset, bytes.begin() + offset + nbytes);
   if (order == '>') byteSwap(array.data, size);
   if (fortran_order && array.shape.size() > 1) array.data = fortranToC(array.data, array.shape, size);
@@ -209,6 +248,27 @@ void writeNpy(const std::filesystem::path& path, const NpyArray& array) {
   writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
+namespace {
+
+// A member's recorded size, checked before anything is allocated: at most kMaxNpzMemberBytes, and
+// no more than its compressed bytes can give (DEFLATE expands at most 1032-fold; a stored member is
+// its compressed size).
+void checkMemberSize(const zip_stat_t& st, const std::string& what) {
+  constexpr zip_uint64_t kDeflateMaxRatio = 1032;
+  if (!(st.valid & ZIP_STAT_SIZE) || !(st.valid & ZIP_STAT_COMP_SIZE)) throw FormatError(what + ": member without sizes");
+  if (st.size > kMaxNpzMemberBytes) {
+    throw FormatError(fmt::format("{}: member of {} bytes, allowed at most {}", what, st.size, kMaxNpzMemberBytes));
+  }
+  const bool stored = (st.valid & ZIP_STAT_COMP_METHOD) && st.comp_method == ZIP_CM_STORE;
+  const zip_uint64_t most = stored ? st.comp_size : st.comp_size * kDeflateMaxRatio + 64;
+  if (st.size > most) {
+    throw FormatError(fmt::format("{}: member claims {} bytes from {} compressed (corrupt archive)", what, st.size,
+                                  st.comp_size));
+  }
+}
+
+}  // namespace
+
 NpzArchive readNpz(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw FormatError(path.string() + ": no such file");
   int code = 0;
@@ -228,14 +288,18 @@ NpzArchive readNpz(const std::filesystem::path& path) {
     }
     std::string name = st.name;
     const std::string what = path.string() + ":" + name;
+    checkMemberSize(st, what);
     zip_file_t* zf = zip_fopen_index(za, i, 0);
     if (!zf) throw FormatError(what + ": cannot open member: " + zip_strerror(za));
     std::vector<std::byte> bytes(st.size);
     const zip_int64_t got = zip_fread(zf, bytes.data(), st.size);
-    std::string err = got < 0 ? zip_file_strerror(zf) : "";
+    // Reading on to the end makes libzip compare the member's CRC-32 with the one it records.
+    std::byte past = {};
+    const zip_int64_t end = got < 0 ? 0 : zip_fread(zf, &past, 1);
+    std::string err = got < 0 || end < 0 ? zip_file_strerror(zf) : "";
     zip_fclose(zf);
-    if (got < 0 || static_cast<zip_uint64_t>(got) != st.size) {
-      throw FormatError(what + ": truncated or corrupt member (" + (err.empty() ? "short read" : err) + ")");
+    if (got < 0 || end != 0 || static_cast<zip_uint64_t>(got) != st.size) {
+      throw FormatError(what + ": truncated or corrupt member (" + (err.empty() ? "not the size it records" : err) + ")");
     }
     if (name.size() > 4 && name.substr(name.size() - 4) == ".npy") name.resize(name.size() - 4);
     out.emplace(name, parseNpy(bytes, what));

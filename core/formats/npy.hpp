@@ -88,6 +88,12 @@ NpyArray readNpy(const std::filesystem::path& path);
 void writeNpy(const std::filesystem::path& path, const NpyArray& array);
 
 using NpzArchive = std::map<std::string, NpyArray>;  // member name without ".npy"
+// The largest npz member read (bytes, uncompressed): 4 GiB, far above any array of the formats
+// read here (an occupancy or flow volume is tens of MB).
+inline constexpr std::uint64_t kMaxNpzMemberBytes = std::uint64_t{4} << 30;
+// Reads every member; a member larger than kMaxNpzMemberBytes or than its compressed bytes can
+// give, one whose CRC-32 does not match, or a malformed npy inside is a FormatError naming the file
+// and member.
 NpzArchive readNpz(const std::filesystem::path& path);
 // compress = true matches numpy.savez_compressed, false numpy.savez.
 void writeNpz(const std::filesystem::path& path, const NpzArchive& arrays, bool compress = true);

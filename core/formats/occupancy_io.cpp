@@ -1,5 +1,8 @@
 #include "core/formats/occupancy_io.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
 
 #include "core/formats/json_io.hpp"
 #include "core/log/log.hpp"
@@ -118,10 +121,17 @@ VoxelGridSpec gridFromJson(const nlohmann::json& j, const std::string& what) {
   try {
     VoxelGridSpec s;
     s.name = j.value("name", std::string("custom"));
+    constexpr int kMaxDim = 4096;  // cells along an axis: far above any published grid (Occ3D 200, OpenOcc 512)
     for (int a = 0; a < 3; ++a) {
       s.min[a] = j.at("min").at(a).get<double>();
       s.voxel_size[a] = j.at("voxel_size").at(a).get<double>();
-      s.dims[a] = j.at("dims").at(a).get<int>();
+      const double dim = j.at("dims").at(a).get<double>();
+      if (!std::isfinite(s.min[a]) || !(s.voxel_size[a] > 0) || !std::isfinite(s.voxel_size[a]) ||
+          !(dim >= 1 && dim <= kMaxDim && dim == std::trunc(dim))) {
+        throw FormatError(fmt::format("{}: 'grid' axis {}: min {}, voxel_size {}, dims {} (allowed: finite min, "
+                                      "voxel_size > 0, dims 1 .. {})", what, a, s.min[a], s.voxel_size[a], dim, kMaxDim));
+      }
+      s.dims[a] = static_cast<int>(dim);
     }
     return s;
   } catch (const nlohmann::json::exception& e) {
@@ -291,6 +301,19 @@ OpenOccV1Files writeOpenOccV1(const fs::path& prefix, const OccupancyVolume& v) 
   return files;
 }
 
+namespace {
+
+VolumeFrame frameOf(const nlohmann::json& frame, const fs::path& path) {
+  try {
+    if (frame.is_string()) return volumeFrameFromString(frame.get<std::string>());
+  } catch (const std::invalid_argument& e) {
+    throw FormatError(path.string() + ": " + e.what());
+  }
+  throw FormatError(path.string() + ": 'frame' is " + frame.dump() + " (allowed: \"lidar\", \"ego\")");
+}
+
+}  // namespace
+
 OpenOccIndex readOpenOccIndex(const fs::path& path) {
   nlohmann::json j = readJsonFile(path);
   OpenOccIndex index;
@@ -298,7 +321,7 @@ OpenOccIndex readOpenOccIndex(const fs::path& path) {
   if (j.contains("scenes")) {
     scenes = &j["scenes"];
     if (j.contains("grid")) index.spec = gridFromJson(j["grid"], path.string());
-    if (j.contains("frame")) index.frame = volumeFrameFromString(j["frame"].get<std::string>());
+    if (j.contains("frame")) index.frame = frameOf(j["frame"], path);
   }
   if (!scenes->is_object()) throw FormatError(path.string() + ": expected scene -> sample token -> paths");
   for (const auto& [scene, samples] : scenes->items()) {

@@ -109,5 +109,64 @@ TEST(Npy, TruncatedDataIsAnError) {
   OCCLOOP_EXPECT_THROW_WITH(parseNpy(std::vector<std::byte>(4), "tiny.npy"), FormatError, "tiny.npy", "bad magic");
 }
 
+// An npy file with the given header dictionary and `data_bytes` bytes of data.
+std::vector<std::byte> npyWithHeader(std::string header, std::size_t data_bytes) {
+  header.append(128 - 10 - header.size() - 1, ' ');
+  header.push_back('\n');
+  std::vector<std::byte> bytes;
+  const unsigned char prefix[] = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0, static_cast<unsigned char>(header.size()), 0};
+  for (unsigned char c : prefix) bytes.push_back(std::byte(c));
+  for (char c : header) bytes.push_back(std::byte(c));
+  bytes.resize(bytes.size() + data_bytes);
+  return bytes;
+}
+
+// Header fields are parsed strictly, and the shape's size is checked (overflow included) before
+// anything is allocated.
+TEST(Npy, MalformedHeaderFieldsAndOverflowingShapesAreErrors) {
+  const auto parse = [](const std::string& header) { return parseNpy(npyWithHeader(header, 64), "h.npy"); };
+  OCCLOOP_EXPECT_THROW_WITH(parse("{'descr': '<u1', 'fortran_order': False, 'shape': (4294967296, 4294967296, 16), }"),
+                            FormatError, "h.npy", "overflows 64 bits");
+  OCCLOOP_EXPECT_THROW_WITH(parse("{'descr': '<u1', 'fortran_order': False, 'shape': (100000, 100000), }"), FormatError,
+                            "h.npy", "truncated npy data", "10000000000 bytes");
+  OCCLOOP_EXPECT_THROW_WITH(parse("{'descr': '<u1', 'fortran_order': False, 'shape': (6, x), }"), FormatError,
+                            "malformed npy shape");
+  OCCLOOP_EXPECT_THROW_WITH(parse("{'descr': '<u1', 'fortran_order': False, 'shape': (-6,), }"), FormatError,
+                            "malformed npy shape");
+  OCCLOOP_EXPECT_THROW_WITH(parse("{'descr': '<fX', 'fortran_order': False, 'shape': (6,), }"), FormatError,
+                            "malformed npy dtype '<fX'");
+  OCCLOOP_EXPECT_THROW_WITH(parse("{'descr': '<u1', 'fortran_order': Fahse, 'shape': (6,), }"), FormatError,
+                            "fortran_order is 'Fahse'");
+  EXPECT_EQ(parse("{'descr': '<u1', 'fortran_order': False, 'shape': (8, 8, ), }").size(), 64u);
+}
+
+// A member whose bytes do not match its CRC-32 is not read; nor is one that claims more bytes than
+// its compressed data can give (nothing that size is allocated).
+TEST(Npz, CorruptMembersAreRefusedBeforeTheyAreUsed) {
+  testing::TempDir dir;
+  NpzArchive in;
+  in["labels"] = NpyArray::from<std::uint8_t>({64, 64}, std::vector<std::uint8_t>(4096, 7));
+  writeNpz(dir / "stored.npz", in, false);
+  std::string bytes = testing::readText(dir / "stored.npz");
+  const std::size_t data = bytes.find(std::string(64, '\x07'));
+  ASSERT_NE(data, std::string::npos);
+  bytes[data + 10] = 9;
+  testing::writeText(dir / "crc.npz", bytes);
+  OCCLOOP_EXPECT_THROW_WITH(readNpz(dir / "crc.npz"), FormatError, "crc.npz:labels.npy", "CRC");
+
+  writeNpz(dir / "deflated.npz", in, true);
+  bytes = testing::readText(dir / "deflated.npz");
+  // The member's uncompressed size in its local header (offset 22) and central directory entry
+  // (offset 24) set to 4 GiB - 16 (0xfffffff0; all ones would mark a ZIP64 size).
+  for (const auto& [signature, offset] : {std::pair{std::string("PK\x03\x04"), 22}, {std::string("PK\x01\x02"), 24}}) {
+    const std::size_t at = bytes.find(signature);
+    ASSERT_NE(at, std::string::npos);
+    bytes[at + offset] = '\xf0';
+    for (int k = 1; k < 4; ++k) bytes[at + offset + k] = '\xff';
+  }
+  testing::writeText(dir / "huge.npz", bytes);
+  OCCLOOP_EXPECT_THROW_WITH(readNpz(dir / "huge.npz"), FormatError, "huge.npz", "labels.npy", "claims 4294967280 bytes");
+}
+
 }  // namespace
 }  // namespace occloop

@@ -35,7 +35,16 @@ TEST_F(BrokenDataset, MissingFieldNamesTableTokenAndField) {
 TEST_F(BrokenDataset, WrongTypeNamesTheField) {
   replaceInTable("ego_pose", "\"timestamp\": 1532402927647951", "\"timestamp\": \"yesterday\"");
   OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "ego_pose.json", "row 0",
-                            "expected an integer in field 'timestamp'");
+                            "expected a 64-bit signed integer in field 'timestamp'");
+}
+
+// A timestamp past int64's range (or a float one past it) is an error, not a wrapped negative time.
+TEST_F(BrokenDataset, IntegersOutOfRangeNameTheField) {
+  replaceInTable("ego_pose", "\"timestamp\": 1532402927647951", "\"timestamp\": 18446744073709551615");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "ego_pose.json", "row 0",
+                            "expected a 64-bit signed integer in field 'timestamp'");
+  replaceInTable("ego_pose", "18446744073709551615", "1e300");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "ego_pose.json", "'timestamp'");
 }
 
 TEST_F(BrokenDataset, SyntaxErrorNamesTheTable) {

@@ -153,5 +153,25 @@ TEST(OpenOccIndex, ReadsThePublishedLayout) {
   EXPECT_EQ(idx.frame, VolumeFrame::Lidar);
 }
 
+// An index's grid and frame are checked: a bad frame, a zero or non-finite voxel, a dims entry
+// that no grid has, a key twice.
+TEST(OpenOccIndex, MalformedGridFrameAndDuplicateKeysAreErrors) {
+  testing::TempDir tmp;
+  const std::string scenes = R"("scenes": {"s": {"t": "s/0.npy"}})";
+  const auto index = [&](const std::string& name, const std::string& head) {
+    testing::writeText(tmp / name, "{" + head + ", " + scenes + "}");
+    return readOpenOccIndex(tmp / name);
+  };
+  const std::string grid = R"("grid": {"min": [-50, -50, -5], "voxel_size": [0.5, 0.5, 0.5], "dims": )";
+  OCCLOOP_EXPECT_THROW_WITH(index("a.json", R"("frame": "`lidar")"), FormatError, "a.json", "unknown volume frame");
+  OCCLOOP_EXPECT_THROW_WITH(index("b.json", R"("frame": 3)"), FormatError, "b.json", "'frame' is 3");
+  OCCLOOP_EXPECT_THROW_WITH(index("c.json", grid + "[200, 200, 1e300]}"), FormatError, "c.json", "axis 2", "dims 1 .. 4096");
+  OCCLOOP_EXPECT_THROW_WITH(index("d.json", R"("grid": {"min": [0, 0, 0], "voxel_size": [0, 1, 1], "dims": [1, 1, 1]})"),
+                            FormatError, "d.json", "axis 0", "voxel_size > 0");
+  OCCLOOP_EXPECT_THROW_WITH(index("e.json", R"("frame": "ego", "frame": "lidar")"), FormatError, "e.json",
+                            "key 'frame' appears twice");
+  EXPECT_EQ(index("f.json", grid + "[200, 200, 16]}").spec.dims[2], 16);
+}
+
 }  // namespace
 }  // namespace occloop

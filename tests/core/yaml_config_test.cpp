@@ -150,6 +150,8 @@ TEST(YamlConfig, NonFiniteNumbersDuplicateKeysAndSecondDocumentsAreErrors) {
                             "a second YAML document");
   EXPECT_EQ(loadYamlString<ExperimentParams>("---\nname: x\n", "f.yaml").name, "x");  // one document, marked
   EXPECT_EQ(loadYamlString<BoundedParams>("", "g.yaml").steps, 6);  // an empty file keeps the defaults
+  // yaml-cpp's own LoadAll never ends on this text (a fuzzer's find): an error, at once.
+  EXPECT_THROW(loadYamlString<BoundedParams>(",'", "h.yaml"), ConfigError);
 }
 
 TEST(YamlConfig, AConfigThatIsNotARegularFileIsRefused) {

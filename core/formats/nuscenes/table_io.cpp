@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
@@ -86,12 +88,20 @@ class RowView {
   std::int64_t i64(std::string_view key) const {
     const Field& f = get(key);
     if (f.kind == Field::Kind::Int) return f.integer;
-    if (f.kind == Field::Kind::Float && f.number == static_cast<double>(static_cast<std::int64_t>(f.number))) {
+    constexpr double kTwoTo63 = 9223372036854775808.0;  // a float in [-2^63, 2^63) fits int64
+    if (f.kind == Field::Kind::Float && std::isfinite(f.number) && f.number >= -kTwoTo63 && f.number < kTwoTo63 &&
+        f.number == std::trunc(f.number)) {
       return static_cast<std::int64_t>(f.number);
     }
-    fail(key, "expected an integer in field");
+    fail(key, "expected a 64-bit signed integer in field");
   }
-  int i32(std::string_view key) const { return static_cast<int>(i64(key)); }
+  int i32(std::string_view key) const {
+    const std::int64_t v = i64(key);
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+      fail(key, "expected a 32-bit integer in field");
+    }
+    return static_cast<int>(v);
+  }
   bool boolean(std::string_view key) const {
     const Field& f = get(key);
     if (f.kind != Field::Kind::Bool) fail(key, "expected true/false in field");
@@ -140,8 +150,9 @@ class RowSax {
     });
   }
   bool number_integer(std::int64_t v) { return numberValue(static_cast<double>(v), v, true); }
-  bool number_unsigned(std::uint64_t v) {
-    return numberValue(static_cast<double>(v), static_cast<std::int64_t>(v), true);
+  bool number_unsigned(std::uint64_t v) {  // past int64's range: a number, never an integer field
+    const bool fits = v <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+    return numberValue(static_cast<double>(v), fits ? static_cast<std::int64_t>(v) : 0, fits);
   }
   bool number_float(double v, const std::string&) { return numberValue(v, 0, false); }
   bool string(std::string& v) {
