@@ -21,7 +21,26 @@ struct InfoArgs {
   std::string version = "v1.0-mini";
   bool check_files = false;
   bool json = false;
+  bool strict = false;
 };
+
+// A row's channel and category for the counts, whatever its references (a dangling one is listed
+// among the problems; the counts go on).
+std::string channelOf(const nuscenes::Dataset& ds, const nuscenes::SampleData& sd) {
+  try {
+    return ds.sensorOf(sd).channel;
+  } catch (const nuscenes::DatasetError&) {
+    return "(unknown sensor)";
+  }
+}
+
+std::string categoryOf(const nuscenes::Dataset& ds, const nuscenes::SampleAnnotation& a) {
+  try {
+    return ds.category(ds.instance(a.instance_token).category_token).name;
+  } catch (const nuscenes::DatasetError&) {
+    return "(unknown category)";
+  }
+}
 
 std::string utcTime(std::int64_t t_us) {
   const std::time_t s = static_cast<std::time_t>(t_us / 1000000);
@@ -43,7 +62,7 @@ int runInfo(const InfoArgs& args) {
   std::size_t key_frames = 0, sweeps = 0;
   std::map<std::string, std::pair<std::size_t, std::size_t>> per_channel;  // key frames, sweeps
   for (const auto& sd : t.sample_data) {
-    const std::string channel = ds.sensorOf(sd).channel;
+    const std::string channel = channelOf(ds, sd);
     if (sd.is_key_frame) {
       ++key_frames;
       ++per_channel[channel].first;
@@ -55,7 +74,7 @@ int runInfo(const InfoArgs& args) {
   std::map<std::string, std::size_t> per_category, per_detection;
   std::size_t not_evaluated = 0;
   for (const auto& a : t.sample_annotation) {
-    const auto& cat = ds.category(ds.instance(a.instance_token).category_token).name;
+    const std::string cat = categoryOf(ds, a);
     ++per_category[cat];
     if (auto d = detectionClassOfCategory(cat)) {
       ++per_detection[std::string(toString(*d))];
@@ -72,8 +91,11 @@ int runInfo(const InfoArgs& args) {
   }
   double scene_seconds = 0;
   for (const auto& sc : t.scene) {
-    const auto samples = ds.samplesOf(sc);
-    if (samples.size() > 1) scene_seconds += 1e-6 * double(samples.back()->timestamp - samples.front()->timestamp);
+    try {
+      const auto samples = ds.samplesOf(sc);
+      if (samples.size() > 1) scene_seconds += 1e-6 * double(samples.back()->timestamp - samples.front()->timestamp);
+    } catch (const nuscenes::DatasetError&) {  // a broken chain: among the problems, left out of the time
+    }
   }
 
   if (args.json) {
@@ -95,8 +117,9 @@ int runInfo(const InfoArgs& args) {
     j["last_sample_utc"] = utcTime(t_max);
     j["scene_seconds"] = scene_seconds;
     j["problems"] = ds.problems();
+    j["problem_count"] = ds.problemCount();
     std::cout << j.dump(2) << "\n";
-    return 0;
+    return args.strict && ds.problemCount() > 0 ? 2 : 0;
   }
 
   std::cout << "dataset   " << args.dataroot << " (" << args.version << "), loaded in " << fmt::format("{:.2f}", load_s)
@@ -115,15 +138,19 @@ int runInfo(const InfoArgs& args) {
     std::cout << fmt::format("  {:<18} {:<7} key frames {:>8}  sweeps {:>8}\n", s.channel, s.modality, pc.first,
                              pc.second);
   }
+  if (const auto unknown = per_channel.find("(unknown sensor)"); unknown != per_channel.end()) {
+    std::cout << fmt::format("  {:<26} key frames {:>8}  sweeps {:>8}\n", unknown->first, unknown->second.first,
+                             unknown->second.second);
+  }
   std::cout << "\nannotations per detection class\n";
   for (const auto& [name, n] : per_detection) std::cout << fmt::format("  {:<22} {:>8}\n", name, n);
   if (not_evaluated) std::cout << fmt::format("  {:<22} {:>8}\n", "(not evaluated)", not_evaluated);
   std::cout << "\nannotations per category\n";
   for (const auto& [name, n] : per_category) std::cout << fmt::format("  {:<38} {:>8}\n", name, n);
-  std::cout << "\nproblems: " << (ds.problems().empty() ? "none" : std::to_string(ds.problems().size())) << "\n";
+  std::cout << "\nproblems: " << (ds.problemCount() == 0 ? "none" : std::to_string(ds.problemCount())) << "\n";
   for (const auto& p : ds.problems()) std::cout << "  " << p << "\n";
   if (!args.check_files) std::cout << "(sensor files not checked; pass --check-files)\n";
-  return 0;
+  return args.strict && ds.problemCount() > 0 ? 2 : 0;
 }
 
 }  // namespace
@@ -138,6 +165,7 @@ Command addInfoCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--check-files", args->check_files, "Also check that every sample_data file exists");
   sub->add_flag("--json", args->json, "Print JSON instead of text");
+  sub->add_flag("--strict", args->strict, "Exit with code 2 when the dataset has any problem");
   return {sub, [args] { return runInfo(*args); }};
 }
 

@@ -22,6 +22,9 @@ struct SynthArgs {
 
 int runSynth(const SynthArgs& args) {
   const auto config = loadYamlFile<SynthConfig>(args.config);
+  if (const std::string problem = synthVersionProblem(config); !problem.empty()) {
+    throw ConfigError(args.config + ": key 'version': " + problem);
+  }
   std::unique_ptr<tbb::global_control> threads;
   if (args.threads > 0) {
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);

@@ -1,6 +1,12 @@
 # Helpers that give every project target the same warnings and include root.
 
-set(OCCLOOP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+set(OCCLOOP_WARNINGS -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND OCCLOOP_WARNINGS -Wshadow=local)  # GCC's spelling; clang (the sanitizer tree) has no =local
+else()
+  list(APPEND OCCLOOP_WARNINGS -Wshadow-uncaptured-local)
+endif()
+list(APPEND OCCLOOP_WARNINGS -Wnon-virtual-dtor)
 
 function(occloop_target_defaults target)
   target_compile_options(${target} PRIVATE ${OCCLOOP_WARNINGS})

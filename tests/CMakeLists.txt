@@ -105,3 +105,12 @@ add_test(NAME Slurm.RegressShardsOnSlurmMergeToTheLocalRun
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_regress_test.sh $<TARGET_FILE:occloop>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Slurm.RegressShardsOnSlurmMergeToTheLocalRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# A seeded sample of the bad-input suite (scripts/badinput.py): malformed configs, scenarios and
+# nuScenes tables through plan-viz, check-scenario, synth and info; a crash, a hang or an unclear
+# message fails it. The whole suite: scripts/badinput.py (see README, "Configuration").
+add_test(NAME BadInput.ASampleOfTheSuiteIsRefusedClearly
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/badinput.py --occloop $<TARGET_FILE:occloop> --per-command 12
+                 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/badinput
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(BadInput.ASampleOfTheSuiteIsRefusedClearly PROPERTIES TIMEOUT 900 ENVIRONMENT SUMO_HOME=/usr/share/sumo)

@@ -54,6 +54,12 @@ void registerBuiltinCostTerms();
 // How a term enters the planner: name, weight, per-pose clamp and parameters.
 std::vector<std::string> costTermNames();  // built-ins included
 
+// Bounds of a term's weight and per-pose clamp: far above any useful setting (ST-P3's largest
+// weight is 5, its clamp 100), and low enough that weight x clamp summed over a trajectory's poses
+// and terms stays finite in the planner's float totals.
+inline constexpr double kMaxCostWeight = 1e6;
+inline constexpr double kMaxCostClamp = 1e6;
+
 struct CostTermSpec {
   std::string name;
   double weight = 1.0;
@@ -63,8 +69,8 @@ struct CostTermSpec {
   void visit(A& a) {
     a.required("name", name);
     a.named("name", name, "cost term", costTermNames());
-    a("weight", weight, Domain::nonNegative());
-    a("clamp", clamp, Domain::positive());
+    a("weight", weight, Domain::closed(0, kMaxCostWeight));
+    a("clamp", clamp, Domain::openClosed(0, kMaxCostClamp));
     a("params", params);
   }
 };

@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -119,12 +121,16 @@ Plan SamplingPlanner::plan(const PlanningInput& input) const {
                                                               : candidatesForCommand(plan.candidates, input.command);
   float best = std::numeric_limits<float>::infinity();
   for (int i : plan.allowed) {
-    if (plan.costs.total[i] < best) {
+    if (std::isfinite(plan.costs.total[i]) && plan.costs.total[i] < best) {
       best = plan.costs.total[i];
       plan.chosen = i;
     }
   }
-  if (plan.chosen < 0) throw std::logic_error("sampling planner: the command allowed no candidate");
+  if (plan.allowed.empty()) throw std::logic_error("sampling planner: the command allowed no candidate");
+  if (plan.chosen < 0) {
+    throw std::runtime_error(fmt::format("sampling planner: none of the {} allowed candidates has a finite cost (a cost "
+                                         "term's weight, clamp or parameters overflow)", plan.allowed.size()));
+  }
   plan.selected = plan.candidates.trajectory(plan.chosen);
   t0 = std::chrono::steady_clock::now();
   plan.trajectory = refiner_->refine(ctx, plan.selected, plan.candidates.initial_speed[plan.chosen]);

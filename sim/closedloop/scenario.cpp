@@ -82,28 +82,25 @@ void checkActor(const ScenarioActor& a, const std::string& key, const SumoNet& n
   }
 }
 
+// A stretch of a lane (a zone's, a closure's): a free id, a vehicle lane of the net, from < to on it.
+const SumoLane& checkStretch(const std::string& id, const std::string& edge, int lane_index, double from, double to,
+                             const std::string& key, const SumoNet& net, const fs::path& file, std::set<std::string>& ids) {
+  if (!ids.insert(id).second) fail(file, key + ".id", "'" + id + "' is taken");
+  const SumoLane& lane = laneOf(edgeOf(net, edge, file, key + ".edge"), lane_index, file, key + ".lane");
+  if (lane.pedestrian_only) fail(file, key + ".lane", "lane '" + lane.id + "' is a sidewalk");
+  checkPosition(lane, from, file, key + ".from");
+  checkPosition(lane, to, file, key + ".to");
+  if (!(to > from)) fail(file, key + ".to", fmt::format("{} (allowed: > from = {})", to, from));
+  return lane;
+}
+
 void checkZone(const ConstructionZone& z, const std::string& key, const SumoNet& net, const fs::path& file,
                std::set<std::string>& ids) {
-  if (!ids.insert(z.id).second) fail(file, key + ".id", "'" + z.id + "' is taken");
-  const SumoLane& lane = laneOf(edgeOf(net, z.edge, file, key + ".edge"), z.lane, file, key + ".lane");
-  if (lane.pedestrian_only) fail(file, key + ".lane", "lane '" + lane.id + "' is a sidewalk");
-  checkPosition(lane, z.from, file, key + ".from");
-  checkPosition(lane, z.to, file, key + ".to");
-  if (!(z.to > z.from)) fail(file, key + ".to", fmt::format("{} (allowed: > from = {})", z.to, z.from));
+  const SumoLane& lane = checkStretch(z.id, z.edge, z.lane, z.from, z.to, key, net, file, ids);
   if (!(z.width >= 0 && z.width <= lane.width)) {
     fail(file, key + ".width", fmt::format("{} (allowed: 0 .. the lane's width {:.2f} m; 0: all of it)", z.width, lane.width));
   }
   if (!(z.taper >= 0 && std::isfinite(z.taper))) fail(file, key + ".taper", fmt::format("{} (allowed: >= 0)", z.taper));
-}
-
-void checkClosure(const LaneClosure& z, const std::string& key, const SumoNet& net, const fs::path& file,
-                  std::set<std::string>& ids) {
-  if (!ids.insert(z.id).second) fail(file, key + ".id", "'" + z.id + "' is taken");
-  const SumoLane& lane = laneOf(edgeOf(net, z.edge, file, key + ".edge"), z.lane, file, key + ".lane");
-  if (lane.pedestrian_only) fail(file, key + ".lane", "lane '" + lane.id + "' is a sidewalk");
-  checkPosition(lane, z.from, file, key + ".from");
-  checkPosition(lane, z.to, file, key + ".to");
-  if (!(z.to > z.from)) fail(file, key + ".to", fmt::format("{} (allowed: > from = {})", z.to, z.from));
 }
 
 void checkPedestrian(const CrossingPedestrian& p, const std::string& key, const SumoNet& net, const fs::path& file,
@@ -143,7 +140,8 @@ void checkNames(const ScenarioConfig& c, const SumoNet& net, const fs::path& fil
     checkZone(c.static_objects.construction_zones[i], fmt::format("static.construction_zones[{}]", i), net, file, zones);
   }
   for (std::size_t i = 0; i < c.static_objects.lane_closures.size(); ++i) {
-    checkClosure(c.static_objects.lane_closures[i], fmt::format("static.lane_closures[{}]", i), net, file, zones);
+    const LaneClosure& z = c.static_objects.lane_closures[i];
+    checkStretch(z.id, z.edge, z.lane, z.from, z.to, fmt::format("static.lane_closures[{}]", i), net, file, zones);
   }
   for (std::size_t i = 0; i < c.pedestrians.size(); ++i) {
     const CrossingPedestrian& p = c.pedestrians[i];

@@ -449,13 +449,16 @@ void appendUnique(std::vector<Row>& into, const std::vector<Row>& rows, std::set
 
 }  // namespace
 
+std::string synthVersionProblem(const SynthConfig& cfg) {
+  if (isSafeFileName(cfg.version)) return "";
+  return "version '" + cfg.version + "' must be a folder name (letters, digits, '_', '-', '.'); it names the tables' " +
+         "folder inside --out";
+}
+
 SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, const fs::path& config_dir) {
   Stopwatch watch;
   if (cfg.scenes < 1) throw std::invalid_argument("synth: scenes must be at least 1");
-  if (!isSafeFileName(cfg.version)) {
-    throw ConfigError("synth: version '" + cfg.version + "' must be a folder name (letters, digits, '_', '-', '.'); it names " +
-                      "the tables' folder inside --out");
-  }
+  if (const std::string problem = synthVersionProblem(cfg); !problem.empty()) throw ConfigError("synth: " + problem);
   const SensorRig rig = SensorRig::load(resolveConfigPath(cfg.sensor_rig, config_dir));
   const OutputFolderLock lock(out, "synth");  // two runs into one folder would corrupt each other's parts
   fs::create_directories(out / ".parts");

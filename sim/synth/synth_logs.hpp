@@ -76,6 +76,10 @@ struct SynthSummary {
   std::vector<std::string> train_scenes, val_scenes;
 };
 
+// What is wrong with the config's `version` (it names the tables' folder inside the output
+// folder, so it must be a plain folder name), or "" when nothing is.
+std::string synthVersionProblem(const SynthConfig& config);
+
 // Generates (or resumes) the set into `out`. `config_dir` resolves relative paths in the config.
 SynthSummary generateSynthLogs(const SynthConfig& config, const std::filesystem::path& out,
                                const std::filesystem::path& config_dir = ".");

@@ -45,6 +45,25 @@ TEST(Cli, InfoOnTheFixture) {
   EXPECT_NE(r.out.find("problems: none"), std::string::npos);
   const CliRun json = occloop("info " + root->string() + " --json");
   EXPECT_NE(json.out.find("\"annotations\": 68"), std::string::npos) << json.out;
+  EXPECT_EQ(occloop("info " + root->string() + " --strict").code, 0);
+}
+
+// With problems, info lists them all and counts what it can; --strict makes them an exit code.
+TEST(Cli, InfoListsEveryProblemAndStrictFails) {
+  const auto root = testing::fixture("nuscenes-1frame");
+  if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
+  testing::TempDir dir;
+  testing::copyTree(*root, dir.path());
+  const auto table = dir / "v1.0-mini" / "calibrated_sensor.json";
+  std::string text = testing::readText(table);
+  text.replace(text.find("247d2c4a18e3b80bbf2a36e8074afa45"), 32, std::string(32, '0'));
+  testing::writeText(table, text);
+  const CliRun r = occloop("info " + dir.path().string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("problems: 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(unknown sensor)"), std::string::npos) << r.out;
+  const CliRun strict = occloop("info " + dir.path().string() + " --strict");
+  EXPECT_EQ(strict.code, 2) << strict.out;
 }
 
 TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {

@@ -47,6 +47,21 @@ TEST_F(BrokenDataset, IntegersOutOfRangeNameTheField) {
   OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "ego_pose.json", "'timestamp'");
 }
 
+TEST_F(BrokenDataset, AFieldTwiceInARowIsAnError) {
+  replaceInTable("sample_annotation", "\"num_lidar_pts\": 1,", "\"num_lidar_pts\": 1, \"num_lidar_pts\": 2,");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "sample_annotation.json",
+                            "field 'num_lidar_pts' appears twice", "(row 0)");
+}
+
+// A row without a token is listed, not indexed silently.
+TEST_F(BrokenDataset, AnEmptyTokenIsAProblem) {
+  replaceInTable("log", "\"token\": \"", "\"token\": \"\", \"x\": \"");
+  const Dataset ds = Dataset::load(dir_.path());
+  std::string all;
+  for (const auto& p : ds.problems()) all += p + "\n";
+  EXPECT_NE(all.find("log: row 0 has an empty token"), std::string::npos) << all;
+}
+
 TEST_F(BrokenDataset, SyntaxErrorNamesTheTable) {
   replaceInTable("sample_annotation", "\"num_lidar_pts\": 1,", "\"num_lidar_pts\": 1,,");
   OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "sample_annotation.json", "syntax error");
@@ -81,6 +96,29 @@ TEST_F(BrokenDataset, DanglingReferencesAreProblemsNotCrashes) {
       << ds.problems()[0];
   OCCLOOP_EXPECT_THROW_WITH(ds.instance(Token::fromString("00000000000000000000000000000000")), DatasetError,
                             "instance: no row with token '00000000000000000000000000000000'");
+}
+
+// Every problem is listed, the load goes on: a negative box size, a zero quaternion, a dangling
+// visibility and a calibrated sensor whose sensor is missing (which the key frames' ordering by
+// channel used to trip over).
+TEST_F(BrokenDataset, GeometryAndReferenceProblemsAreAllListed) {
+  replaceInTable("sample_annotation", "   0.621,\n   0.669,", "   -0.621,\n   0.669,");
+  replaceInTable("sample_annotation", "\"visibility_token\": \"4\"", "\"visibility_token\": \"9\"");
+  replaceInTable("ego_pose", "   0.572032043007975,\n   -0.0016977767831313393,\n   0.011798001911690925,\n   -0.8201446619206935",
+                 "   0,\n   0,\n   0,\n   0");
+  replaceInTable("calibrated_sensor", "\"sensor_token\": \"247d2c4a18e3b80bbf2a36e8074afa45\"",
+                 "\"sensor_token\": \"00000000000000000000000000000000\"");
+  const Dataset ds = Dataset::load(dir_.path());
+  std::string all;
+  for (const auto& p : ds.problems()) all += p + "\n";
+  EXPECT_EQ(ds.problemCount(), 4u) << all;
+  for (const char* expected :
+       {"sample_annotation c36ec1cbabd42d6d375ad87a2640e322: size [-0.621, 0.669, 1.642] (allowed: positive, finite)",
+        "sample_annotation c36ec1cbabd42d6d375ad87a2640e322: visibility_token 9 not in visibility",
+        "ego_pose 9e4d8226b96b9b4907c268b9cb0a6dbb: rotation [0, 0, 0, 0] is not a unit quaternion",
+        "calibrated_sensor d7b351c3677541b578992c1b69994eb7: sensor_token 00000000000000000000000000000000 not in sensor"}) {
+    EXPECT_NE(all.find(expected), std::string::npos) << expected << "\n" << all;
+  }
 }
 
 TEST(NuScenesDataset, MissingVersionFolderListsWhatExists) {

@@ -1,8 +1,13 @@
 #include "core/formats/nuscenes/dataset.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
+#include <functional>
 #include <limits>
 #include <set>
+#include <string>
 
 #include "core/log/log.hpp"
 
@@ -32,11 +37,81 @@ void buildIndex(const std::vector<Row>& rows, TokenIndex& index, const char* tab
                 const std::function<void(std::string)>& report) {
   std::vector<std::pair<Token, std::uint32_t>> entries;
   entries.reserve(rows.size());
-  for (std::uint32_t i = 0; i < rows.size(); ++i) entries.emplace_back(rows[i].token, i);
+  for (std::uint32_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].token.empty()) report(std::string(table) + ": row " + std::to_string(i) + " has an empty token");
+    entries.emplace_back(rows[i].token, i);
+  }
   std::vector<Token> dups;
   index.build(std::move(entries), &dups);
   for (const auto& d : dups) report(std::string(table) + ": duplicate token " + d.str());
 }
+// How far a rotation's norm may be from 1 (nuScenes' quaternions are unit to ~1e-9).
+constexpr double kUnitQuaternionTolerance = 1e-3;
+
+bool finite(const std::array<double, 3>& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+
+bool unitQuaternion(const Quat& q) {
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  return std::isfinite(n) && std::abs(n - 1.0) <= kUnitQuaternionTolerance;
+}
+
+std::string describe(const Quat& q) { return fmt::format("[{}, {}, {}, {}]", q[0], q[1], q[2], q[3]); }
+
+// Geometry a reader would use as it is: finite translations, unit rotations, positive box sizes
+// and focal lengths.
+void checkGeometry(const Tables& t, const std::function<void(std::string)>& report) {
+  for (const SampleAnnotation& a : t.sample_annotation) {
+    const std::string row = "sample_annotation " + a.token.str();
+    if (!finite(a.translation)) report(row + ": translation is not finite");
+    if (!(a.size[0] > 0 && a.size[1] > 0 && a.size[2] > 0) || !finite(a.size)) {
+      report(fmt::format("{}: size [{}, {}, {}] (allowed: positive, finite)", row, a.size[0], a.size[1], a.size[2]));
+    }
+    if (!unitQuaternion(a.rotation)) report(row + ": rotation " + describe(a.rotation) + " is not a unit quaternion");
+  }
+  for (const EgoPose& e : t.ego_pose) {
+    if (!finite(e.translation)) report("ego_pose " + e.token.str() + ": translation is not finite");
+    if (!unitQuaternion(e.rotation)) {
+      report("ego_pose " + e.token.str() + ": rotation " + describe(e.rotation) + " is not a unit quaternion");
+    }
+  }
+  for (const CalibratedSensor& c : t.calibrated_sensor) {
+    const std::string row = "calibrated_sensor " + c.token.str();
+    if (!finite(c.translation)) report(row + ": translation is not finite");
+    if (!unitQuaternion(c.rotation)) report(row + ": rotation " + describe(c.rotation) + " is not a unit quaternion");
+    const auto& k = c.camera_intrinsic;
+    if (!k.empty() && (k.size() != 9 || !(k[0] > 0 && k[4] > 0) || !std::all_of(k.begin(), k.end(), [](double v) {
+          return std::isfinite(v);
+        }))) {
+      report(row + ": camera_intrinsic is not a 3 x 3 matrix with positive finite focal lengths");
+    }
+  }
+}
+
+// The small tables' references (visibility, attributes) and the sample chain's prev/next.
+void checkReferences(const Tables& t, const TokenIndex& samples, const std::function<void(std::string)>& report) {
+  std::set<Token> visibility, attributes;
+  for (const auto& v : t.visibility) visibility.insert(v.token);
+  for (const auto& a : t.attribute) attributes.insert(a.token);
+  for (const SampleAnnotation& a : t.sample_annotation) {
+    const std::string row = "sample_annotation " + a.token.str();
+    if (!a.visibility_token.empty() && !visibility.count(a.visibility_token)) {
+      report(row + ": visibility_token " + a.visibility_token.str() + " not in visibility");
+    }
+    for (const Token& at : a.attribute_tokens) {
+      if (!attributes.count(at)) report(row + ": attribute_token " + at.str() + " not in attribute");
+    }
+  }
+  for (const Sample& s : t.sample) {
+    if (s.next.empty()) continue;
+    const auto n = samples.find(s.next);
+    if (!n) {
+      report("sample " + s.token.str() + ": next " + s.next.str() + " not in sample");
+    } else if (!(t.sample[*n].prev == s.token)) {
+      report("sample " + s.token.str() + ": next " + s.next.str() + " does not point back (prev)");
+    }
+  }
+}
+
 }  // namespace
 
 Dataset Dataset::load(const std::filesystem::path& dataroot, const std::string& version,
@@ -187,11 +262,17 @@ void Dataset::index() {
               std::to_string(n));
     }
   }
-  // Key-frame sample_data in a stable order: by channel name.
+  checkGeometry(t, report);
+  checkReferences(t, sample_index_, report);
+  // Key-frame sample_data in a stable order: by channel name (a row whose sensor is missing, a
+  // problem listed above, sorts first).
+  const auto channel = [this](std::uint32_t k) {
+    const auto cs = calibrated_sensor_index_.find(tables_.sample_data[k].calibrated_sensor_token);
+    const auto sensor = cs ? sensor_index_.find(tables_.calibrated_sensor[*cs].sensor_token) : std::nullopt;
+    return sensor ? tables_.sensor[*sensor].channel : std::string();
+  };
   for (auto& list : sample_key_data_) {
-    std::sort(list.begin(), list.end(), [this](std::uint32_t a, std::uint32_t b) {
-      return sensorOf(tables_.sample_data[a]).channel < sensorOf(tables_.sample_data[b]).channel;
-    });
+    std::sort(list.begin(), list.end(), [&](std::uint32_t a, std::uint32_t b) { return channel(a) < channel(b); });
   }
 }
 

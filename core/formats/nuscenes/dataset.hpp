@@ -56,7 +56,8 @@ class Dataset {
   const std::filesystem::path& dataroot() const { return dataroot_; }
   const std::string& version() const { return version_; }
   const Tables& tables() const { return tables_; }
-  const std::vector<std::string>& problems() const { return problems_; }
+  const std::vector<std::string>& problems() const { return problems_; }  // the first 50 (and a "..." line)
+  std::size_t problemCount() const { return problem_count_; }             // all of them
 
   // Row lookups; throw DatasetError "<table>: no row with token <t>".
   const Scene& scene(const Token& t) const;

@@ -184,6 +184,9 @@ class RowSax {
   }
   bool key(std::string& k) {
     if (skip_ > 0) return true;
+    for (std::size_t i = 0; i < used_; ++i) {  // a field twice would keep one value silently
+      if (fields_[i].key == k) return fail("field '" + k + "' appears twice");
+    }
     if (used_ == fields_.size()) fields_.emplace_back();
     Field& f = fields_[used_++];
     f.key.swap(k);
