@@ -174,7 +174,7 @@ def build_cases(args, work):
         for mutation, table, text in json_table_mutations(nus):
             cases.append({"command": "info", "input": "nuscenes-1frame/v1.0-mini/" + table, "mutation": mutation,
                           "table": table, "text": text, "timeout": 60,
-                          "names": [table, table.removesuffix(".json") + " "]})  # a problem names the table
+                          "names": [table] + [table.removesuffix(".json") + c for c in " :"]})  # problems name the table
     rng = random.Random(args.seed)
     by_command = {}
     for c in cases:
