@@ -50,15 +50,21 @@ TEST(Npy, HeaderIsNumpyCompatible) {
   EXPECT_EQ(text.back(), '\n');
 }
 
-// A Fortran-ordered big-endian int16 (2, 3) array, as numpy writes np.asfortranarray(a.astype('>i2')).
-TEST(Npy, ReadsFortranOrderAndBigEndian) {
-  std::string header = "{'descr': '>i2', 'fortran_order': True, 'shape': (2, 3), }";
+// An npy file with the given header dictionary and `data_bytes` bytes of data.
+std::vector<std::byte> npyWithHeader(std::string header, std::size_t data_bytes) {
   header.append(128 - 10 - header.size() - 1, ' ');
   header.push_back('\n');
   std::vector<std::byte> bytes;
   const unsigned char prefix[] = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0, static_cast<unsigned char>(header.size()), 0};
   for (unsigned char c : prefix) bytes.push_back(std::byte(c));
   for (char c : header) bytes.push_back(std::byte(c));
+  bytes.resize(bytes.size() + data_bytes);
+  return bytes;
+}
+
+// A Fortran-ordered big-endian int16 (2, 3) array, as numpy writes np.asfortranarray(a.astype('>i2')).
+TEST(Npy, ReadsFortranOrderAndBigEndian) {
+  std::vector<std::byte> bytes = npyWithHeader("{'descr': '>i2', 'fortran_order': True, 'shape': (2, 3), }", 0);
   // C-order values 0..5 of a (2,3) array; Fortran order lists columns: 0 3 1 4 2 5.
   for (int v : {0, 3, 1, 4, 2, 5}) {
     bytes.push_back(std::byte(0));
@@ -107,18 +113,6 @@ TEST(Npy, TruncatedDataIsAnError) {
   bytes.resize(bytes.size() - 8);
   OCCLOOP_EXPECT_THROW_WITH(parseNpy(bytes, "short.npy"), FormatError, "short.npy", "truncated npy data");
   OCCLOOP_EXPECT_THROW_WITH(parseNpy(std::vector<std::byte>(4), "tiny.npy"), FormatError, "tiny.npy", "bad magic");
-}
-
-// An npy file with the given header dictionary and `data_bytes` bytes of data.
-std::vector<std::byte> npyWithHeader(std::string header, std::size_t data_bytes) {
-  header.append(128 - 10 - header.size() - 1, ' ');
-  header.push_back('\n');
-  std::vector<std::byte> bytes;
-  const unsigned char prefix[] = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0, static_cast<unsigned char>(header.size()), 0};
-  for (unsigned char c : prefix) bytes.push_back(std::byte(c));
-  for (char c : header) bytes.push_back(std::byte(c));
-  bytes.resize(bytes.size() + data_bytes);
-  return bytes;
 }
 
 // Header fields are parsed strictly, and the shape's size is checked (overflow included) before
