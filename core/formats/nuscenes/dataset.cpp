@@ -112,6 +112,54 @@ void checkReferences(const Tables& t, const TokenIndex& samples, const std::func
   }
 }
 
+// Instances name a category and a first annotation, calibrated sensors a sensor.
+void checkInstancesAndSensors(const Tables& t, const TokenIndex& categories, const TokenIndex& annotations,
+                              const TokenIndex& sensors, const std::function<void(std::string)>& report) {
+  for (const Instance& inst : t.instance) {
+    if (!categories.find(inst.category_token)) {
+      report("instance " + inst.token.str() + ": category_token " + inst.category_token.str() + " not in category");
+    }
+    if (!annotations.find(inst.first_annotation_token)) {
+      report("instance " + inst.token.str() + ": first_annotation_token not in sample_annotation");
+    }
+  }
+  for (const CalibratedSensor& cs : t.calibrated_sensor) {
+    if (!sensors.find(cs.sensor_token)) {
+      report("calibrated_sensor " + cs.token.str() + ": sensor_token " + cs.sensor_token.str() + " not in sensor");
+    }
+  }
+}
+
+// Each scene's log, and its sample chain from first to last: every link present, no cycle, as
+// many samples as nbr_samples says.
+void checkSceneChains(const Tables& t, const TokenIndex& samples, const TokenIndex& logs,
+                      const std::function<void(std::string)>& report) {
+  for (const Scene& sc : t.scene) {
+    if (!logs.find(sc.log_token)) report("scene " + sc.name + ": log_token not in log");
+    int n = 0;
+    Token cur = sc.first_sample_token;
+    std::set<Token> seen;
+    while (!cur.empty()) {
+      auto s = samples.find(cur);
+      if (!s) {
+        report("scene " + sc.name + ": sample chain reaches " + cur.str() + ", not in sample");
+        break;
+      }
+      if (!seen.insert(cur).second) {
+        report("scene " + sc.name + ": sample chain has a cycle at " + cur.str());
+        break;
+      }
+      ++n;
+      if (cur == sc.last_sample_token) break;
+      cur = t.sample[*s].next;
+    }
+    if (n != sc.nbr_samples) {
+      report("scene " + sc.name + ": nbr_samples is " + std::to_string(sc.nbr_samples) + " but the chain has " +
+             std::to_string(n));
+    }
+  }
+}
+
 }  // namespace
 
 Dataset Dataset::load(const std::filesystem::path& dataroot, const std::string& version,
@@ -225,43 +273,8 @@ void Dataset::index() {
       }
     }
   }
-  for (const Instance& inst : t.instance) {
-    if (!category_index_.find(inst.category_token)) {
-      problem("instance " + inst.token.str() + ": category_token " + inst.category_token.str() + " not in category");
-    }
-    if (!annotation_index_.find(inst.first_annotation_token)) {
-      problem("instance " + inst.token.str() + ": first_annotation_token not in sample_annotation");
-    }
-  }
-  for (const CalibratedSensor& cs : t.calibrated_sensor) {
-    if (!sensor_index_.find(cs.sensor_token)) {
-      problem("calibrated_sensor " + cs.token.str() + ": sensor_token " + cs.sensor_token.str() + " not in sensor");
-    }
-  }
-  for (const Scene& sc : t.scene) {
-    if (!log_index_.find(sc.log_token)) problem("scene " + sc.name + ": log_token not in log");
-    int n = 0;
-    Token cur = sc.first_sample_token;
-    std::set<Token> seen;
-    while (!cur.empty()) {
-      auto s = sample_index_.find(cur);
-      if (!s) {
-        problem("scene " + sc.name + ": sample chain reaches " + cur.str() + ", not in sample");
-        break;
-      }
-      if (!seen.insert(cur).second) {
-        problem("scene " + sc.name + ": sample chain has a cycle at " + cur.str());
-        break;
-      }
-      ++n;
-      if (cur == sc.last_sample_token) break;
-      cur = t.sample[*s].next;
-    }
-    if (n != sc.nbr_samples) {
-      problem("scene " + sc.name + ": nbr_samples is " + std::to_string(sc.nbr_samples) + " but the chain has " +
-              std::to_string(n));
-    }
-  }
+  checkInstancesAndSensors(t, category_index_, annotation_index_, sensor_index_, report);
+  checkSceneChains(t, sample_index_, log_index_, report);
   checkGeometry(t, report);
   checkReferences(t, sample_index_, report);
   // Key-frame sample_data in a stable order: by channel name (a row whose sensor is missing, a
