@@ -4,6 +4,7 @@ add_executable(occloop
   cmd_render.cpp
   cmd_convert_occ.cpp
   cmd_render_occ.cpp
+  cmd_eval_occ.cpp
   cmd_plan_viz.cpp
   cmd_synth.cpp
   cmd_openloop.cpp
@@ -13,6 +14,7 @@ add_executable(occloop
   cmd_regress.cpp
   cmd_check_scenario.cpp
   dataset_args.cpp
+  cli_checks.cpp
   registries.cpp
 )
 target_link_libraries(occloop PRIVATE occloop_core occloop_perception occloop_planning occloop_gru occloop_occnet occloop_openloop occloop_closedloop occloop_sweep occloop_regress occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

@@ -7,7 +7,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
+#include "core/formats/file_io.hpp"
 #include "core/formats/occupancy_io.hpp"
 #include "core/log/log.hpp"
 
@@ -23,27 +25,6 @@ struct ConvertArgs {
   std::string scene, sample;
 };
 
-SE3 parseTransform(const std::string& text) {
-  if (text.empty()) return SE3();
-  std::vector<double> v;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    try {
-      v.push_back(std::stod(item));
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--transform: '" + item + "' is not a number");
-    }
-  }
-  if (v.size() == 4) {
-    return SE3(quaternionFromYaw(v[3] * M_PI / 180.0), Eigen::Vector3d(v[0], v[1], v[2]));
-  }
-  if (v.size() == 7) {
-    return SE3(quaternionFromWxyz({v[3], v[4], v[5], v[6]}), Eigen::Vector3d(v[0], v[1], v[2]));
-  }
-  throw std::invalid_argument("--transform takes 'x,y,z,yaw_deg' or 'x,y,z,qw,qx,qy,qz', got '" + text + "'");
-}
-
 VolumeFrame nativeFrame(OccFormat f) { return f == OccFormat::OpenOccV1 ? VolumeFrame::Lidar : VolumeFrame::Ego; }
 std::string nativeGrid(OccFormat f) { return f == OccFormat::OpenOccV1 ? "openocc_v1" : std::string(toString(f)); }
 
@@ -57,7 +38,7 @@ int runConvert(const ConvertArgs& args) {
   if (!args.resample_to.empty()) {
     const VoxelGridSpec spec = VoxelGridSpec::preset(args.resample_to);
     const VolumeFrame frame = args.target_frame.empty() ? nativeFrame(target) : volumeFrameFromString(args.target_frame);
-    volume = volume.resampled(spec, frame, parseTransform(args.transform));
+    volume = volume.resampled(spec, frame, (args.transform.empty() ? SE3() : parsePoseText(args.transform, "--transform")));
     std::cout << "resampled to " << spec.describe() << " (" << toString(frame) << " frame), "
               << volume.numOccupied() << " occupied voxels\n";
   } else if (!args.transform.empty()) {
@@ -85,8 +66,10 @@ int runConvert(const ConvertArgs& args) {
     const std::string scene = !args.scene.empty()             ? args.scene
                               : in.parent_path().has_parent_path() ? in.parent_path().parent_path().filename().string()
                                                                    : std::string("scene");
-    fs::create_directories(out / scene);
-    const auto files = writeOpenOccV1(out / scene / sample, volume);
+    const fs::path scene_dir = childPath(out, scene, "scene (--scene, or the input's grandparent folder)");
+    const fs::path sample_stem = childPath(scene_dir, sample, "sample (--sample, or the input's parent folder)");
+    fs::create_directories(scene_dir);
+    const auto files = writeOpenOccV1(sample_stem, volume);
     OpenOccIndex index;
     index.spec = volume.spec();
     index.frame = volume.frame();
@@ -123,7 +106,8 @@ Command addConvertOccCommand(CLI::App& app) {
   sub->add_option("--resample-to", args->resample_to, "Resample onto a preset grid (majority vote per voxel)")
       ->check(CLI::IsMember({"openocc_v1", "occ3d", "openocc_v2"}));
   sub->add_option("--transform", args->transform,
-                  "Target-from-source transform for resampling: 'x,y,z,yaw_deg' or 'x,y,z,qw,qx,qy,qz'");
+                  "Target-from-source transform for resampling: 'x,y,z,yaw_deg' or 'x,y,z,qw,qx,qy,qz'")
+      ->check(poseText());
   sub->add_option("--target-frame", args->target_frame, "Frame of the resampled volume (lidar|ego)")
       ->check(CLI::IsMember({"lidar", "ego"}));
   sub->add_option("--scene", args->scene, "Scene name for the OpenOcc v1 layout (default: from the input path)");

@@ -56,6 +56,7 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   writeRunInfo(out, "learn-weights");
 
   // Examples: the planner's candidates and the expert on the training split.
+  requireVersionFolder(dataroot, cfg.inputs.version, args.config);
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
   const std::string& planner_file = cfg.inputs.pipeline.planner;
   const PlanningStack stack(cfg.inputs.pipeline, LoopProvides{/*route_centreline=*/false});

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "apps/dataset_args.hpp"
 #include "core/formats/file_lock.hpp"
@@ -34,8 +35,13 @@ int runOpenLoopCommand(const OpenLoopArgs& args) {
   auto config = loadYamlFile<OpenLoopConfig>(args.config);
   if (args.max_samples >= 0) config.max_samples = args.max_samples;
   if (!args.export_dir.empty()) config.export_dir = args.export_dir;
+  requireVersionFolder(args.dataroot, config.version, args.config);
   const OutputFolderLock lock(args.out, "openloop");
-  runOpenLoop(config, args.dataroot, args.out);
+  try {
+    runOpenLoop(config, args.dataroot, args.out);
+  } catch (const ConfigError& e) {  // found while running (a row's planner file, its horizon): name the experiment
+    throw ConfigError(args.config + ": " + e.what());
+  }
   std::cout << readFileText(std::filesystem::path(args.out) / "summary.md");  // the tables and the paired differences
   std::cout << "\nwritten: " << args.out
             << "/{results.jsonl, summary.json, summary.md, paired_differences.json, config.resolved.yaml}\n";
@@ -132,7 +138,9 @@ Command addSweepCommand(CLI::App& app) {
   sub->add_option("--config", args->config, "Sweep config (configs/experiments/sweep_*.yaml)")->required()->check(CLI::ExistingFile);
   addDatasetOptions(sub, args->dataset);
   sub->add_option("--out", args->out, "Results folder (default: results/sweep/<config name>; a rerun resumes)");
-  sub->add_option("--jobs", args->jobs, "Variants run at once")->capture_default_str()->check(CLI::Range(1, 256));
+  sub->add_option("--jobs", args->jobs, "Variants run at once")
+      ->capture_default_str()
+      ->check(inDomain(Domain::closed(1, 256)));
   return {sub, [args] { return runSweep(*args); }};
 }
 
@@ -152,7 +160,8 @@ Command addOpenLoopCommand(CLI::App& app) {
   sub->add_option("--config", args->config, "Experiment config")->capture_default_str()->check(CLI::ExistingFile);
   sub->add_option("--dataroot", args->dataroot, "Dataroot (e.g. a synthetic set)")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--out", args->out, "Results folder (a rerun resumes)")->capture_default_str();
-  sub->add_option("--max-samples", args->max_samples, "Limit the number of samples (0: all)")->check(CLI::Range(0, 100000000));
+  sub->add_option("--max-samples", args->max_samples, "Limit the number of samples (0: all)")
+      ->check(inDomain(Domain::closed(0, 100000000)));
   sub->add_option("--export", args->export_dir, "Write what the metrics consumed per sample as .npz into this folder");
   return {sub, [args] { return runOpenLoopCommand(*args); }};
 }

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "core/formats/image_io.hpp"
 #include "core/formats/nuscenes/dataset.hpp"
@@ -32,15 +33,6 @@ struct PlanVizArgs {
   double range = 40;
 };
 
-SE3 parsePose(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) v.push_back(std::stod(item));
-  if (v.size() != 4) throw std::invalid_argument("--lidar-to-ego takes 'x,y,z,yaw_deg', got '" + text + "'");
-  return SE3(quaternionFromYaw(v[3] * M_PI / 180.0), Eigen::Vector3d(v[0], v[1], v[2]));
-}
-
 int runPlanViz(const PlanVizArgs& args) {
   SceneEstimate scene;
   std::string title;
@@ -49,7 +41,7 @@ int runPlanViz(const PlanVizArgs& args) {
   if (!args.occupancy.empty()) {
     OccFormat format;
     scene.occupancy = readOccupancyFile(args.occupancy, &format);
-    if (scene.occupancy->frame() == VolumeFrame::Lidar) scene.ego_from_occupancy = parsePose(args.lidar_to_ego);
+    if (scene.occupancy->frame() == VolumeFrame::Lidar) scene.ego_from_occupancy = parsePoseText(args.lidar_to_ego, "--lidar-to-ego");
     if (rasterizer.empty()) rasterizer = "occupancy";
     title = fmt::format("{} ({})", fs::path(args.occupancy).filename().string(), toString(format));
   } else if (!args.dataroot.empty()) {
@@ -109,15 +101,19 @@ Command addPlanVizCommand(CLI::App& app) {
   sub->add_option("--version", args->version, "Table version folder")->capture_default_str();
   sub->add_option("--sample", args->sample, "Sample token (default: the first)");
   sub->add_option("--lidar-to-ego", args->lidar_to_ego, "Ego-from-LiDAR 'x,y,z,yaw_deg' for LiDAR-frame volumes")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(poseText());
   sub->add_option("--planner", args->planner_config, "Planner config YAML (default: sampling with ST-P3 defaults)");
   sub->add_option("--rasterizer", args->rasterizer, "boxes | occupancy | segmentation (default: from the input)");
   sub->add_option("--classes", args->classes, "Obstacle classes: vehicle_pedestrian, vehicle, all, full")
       ->capture_default_str();
-  sub->add_option("--speed", args->speed, "Ego speed (m/s); default from the log, else 5")->check(CLI::Range(0.0, 100.0));
+  sub->add_option("--speed", args->speed, "Ego speed (m/s); default from the log, else 5")
+      ->check(inDomain(Domain::closed(0.0, 100.0)));
   sub->add_option("--command", args->command, "left | forward | right")->capture_default_str();
   sub->add_option("--out", args->out, "Output PNG")->capture_default_str();
-  sub->add_option("--range", args->range, "Half width of the picture (m)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  sub->add_option("--range", args->range, "Half width of the picture (m)")
+      ->capture_default_str()
+      ->check(inDomain(Domain::closed(1.0, 1000.0)));
   return {sub, [args] { return runPlanViz(*args); }};
 }
 

@@ -10,6 +10,7 @@
 #include <memory>
 #include <regex>
 
+#include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "core/formats/file_lock.hpp"
 #include "core/config/yaml_config.hpp"
@@ -99,10 +100,13 @@ Command addRegressCommand(CLI::App& app) {
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  sub->add_option("--jobs", args->jobs, "Cases run at once")->capture_default_str()->check(CLI::Range(1, 256));
-  sub->add_option("--timeout", args->timeout_s, "Seconds a case may run before it is killed and recorded as an error")
+  sub->add_option("--jobs", args->jobs, "Cases run at once")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(inDomain(Domain::closed(1, 256)));
+  sub->add_option("--timeout", args->timeout_s,
+                  "Seconds a case may run before it is killed and recorded as an error")
+      ->capture_default_str()
+      ->check(inDomain(Domain::positive()));
   sub->add_option("--shard", args->shard, "Run shard i of N (by scenario name)")->capture_default_str();
   sub->add_option("--baseline", args->baseline, "A stored run (a regression folder or a baseline) to compare with")
       ->check(CLI::ExistingDirectory);

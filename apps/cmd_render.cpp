@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <iostream>
 
+#include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
+#include "core/formats/file_io.hpp"
 #include "core/formats/image_io.hpp"
 #include "core/formats/nuscenes/dataset.hpp"
 #include "core/log/log.hpp"
@@ -43,7 +45,7 @@ int runRender(const RenderArgs& args) {
     opts.view.pixels_per_m = args.pixels_per_m;
     opts.z_min = -1.0;
     opts.z_max = 4.0;
-    const auto path = fs::path(args.out) / (stem + "_lidar_bev.png");
+    const auto path = childPath(args.out, stem + "_lidar_bev.png", "sample token");
     writePng(path, renderLidarBev(pts, boxes, opts,
                                   fmt::format("LIDAR_TOP  {} points  {} boxes  (ego frame, colour = height)",
                                               cloud.size(), boxes.size())));
@@ -62,7 +64,7 @@ int runRender(const RenderArgs& args) {
     cam.height = image.height;
     const auto boxes = ds.boxes(sample, nuscenes::BoxFrame::Sensor, sd);
     const int inside = drawBoxesOnImage(image, cam, boxes);
-    const auto path = fs::path(args.out) / (stem + "_" + sensor.channel + ".png");
+    const auto path = childPath(args.out, stem + "_" + sensor.channel + ".png", "sample token and channel");
     writePng(path, image);
     std::cout << path.string() << "  (" << inside << " box centres in view)\n";
   }
@@ -78,8 +80,12 @@ Command addRenderCommand(CLI::App& app) {
   sub->add_option("--version", args->version, "Table version folder")->capture_default_str();
   sub->add_option("--sample", args->sample, "Sample token (default: the first sample)");
   sub->add_option("--out", args->out, "Output folder")->capture_default_str();
-  sub->add_option("--range", args->range_m, "Half width of the BEV picture (m)")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
-  sub->add_option("--pixels-per-m", args->pixels_per_m, "BEV resolution")->capture_default_str()->check(CLI::Range(0.1, 100.0));
+  sub->add_option("--range", args->range_m, "Half width of the BEV picture (m)")
+      ->capture_default_str()
+      ->check(inDomain(Domain::closed(1.0, 1000.0)));
+  sub->add_option("--pixels-per-m", args->pixels_per_m, "BEV resolution")
+      ->capture_default_str()
+      ->check(inDomain(Domain::closed(0.1, 100.0)));
   return {sub, [args] { return runRender(*args); }};
 }
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "core/formats/image_io.hpp"
 #include "core/formats/occupancy_io.hpp"
@@ -38,7 +39,9 @@ Command addRenderOccCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("render-occ", "Top-down PNG of an occupancy volume in class colours");
   sub->add_option("in", args->in, "An OpenOcc index .json or folder, an _occ.npy, or a labels.npz")->required();
   sub->add_option("--out", args->out, "Output PNG")->capture_default_str();
-  sub->add_option("--pixels-per-voxel", args->pixels_per_voxel, "Picture scale")->capture_default_str()->check(CLI::Range(1, 64));
+  sub->add_option("--pixels-per-voxel", args->pixels_per_voxel, "Picture scale")
+      ->capture_default_str()
+      ->check(inDomain(Domain::closed(1, 64)));
   return {sub, [args] { return runRenderOcc(*args); }};
 }
 

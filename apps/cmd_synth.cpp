@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "core/config/yaml_config.hpp"
 #include "sim/synth/synth_logs.hpp"
@@ -51,7 +52,8 @@ Command addSynthCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("synth", "Generate synthetic logs in the nuScenes format (resumes)");
   sub->add_option("--config", args->config, "Synthetic set config")->capture_default_str()->check(CLI::ExistingFile);
   sub->add_option("--out", args->out, "Output dataroot")->required();
-  sub->add_option("--threads", args->threads, "Worker threads for ray casting (0: all cores)")->check(CLI::Range(0, 1024));
+  sub->add_option("--threads", args->threads, "Worker threads for ray casting (0: all cores)")
+      ->check(inDomain(Domain::closed(0, 1024)));
   return {sub, [args] { return runSynth(*args); }};
 }
 

@@ -298,9 +298,13 @@ TrainedModel trainModel(const TrainGruConfig& cfg, const std::string& name, cons
       partition(buildSplit(cfg, inputs, ds, stack, cfg.train_split, cfg.max_train_samples, dataroot), held_out);
   SplitData val = buildSplit(cfg, val_inputs, ds, stack, cfg.val_split, cfg.max_val_samples, dataroot);
   if (train.samples.empty() || select.samples.empty() || val.samples.empty()) {
-    throw std::runtime_error(fmt::format("train-gru: {}: no samples to {} (selection scenes: {})", name,
-                                         train.samples.empty() ? "train on" : select.samples.empty() ? "select with" : "validate on",
-                                         fmt::join(held_out, ", ")));
+    throw ConfigError(fmt::format(
+        "train-gru: {}: no samples to {}: {} training and {} selection samples in train_split '{}' (held out: {}), {} "
+        "in val_split '{}'. A sample needs samples.past + samples.future = {} key frames of its scene around it, "
+        "and max_train_samples / max_val_samples keep the first ones",
+        name, train.samples.empty() ? "train on" : select.samples.empty() ? "select with" : "validate on",
+        train.samples.size(), select.samples.size(), cfg.train_split, fmt::join(held_out, ", "), val.samples.size(),
+        cfg.val_split, cfg.inputs.samples.past + cfg.inputs.samples.future));
   }
   std::cout << fmt::format("train-gru: {}: {} training, {} selection and {} validation samples ({:.0f} s to build)\n", name,
                            train.samples.size(), select.samples.size(), val.samples.size(),
@@ -345,9 +349,15 @@ int runTrainGru(const TrainGruArgs& args) {
   saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
   writeRunInfo(out, "train-gru");
   const auto t0 = std::chrono::steady_clock::now();
+  requireVersionFolder(dataroot, cfg.inputs.version, args.config);
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
-  const std::set<std::string> held_out =
-      selectionScenes(splitSceneNames(ds, dataroot, cfg.train_split), cfg.selection_fraction);
+  const std::vector<std::string> train_scenes = splitSceneNames(ds, dataroot, cfg.train_split);
+  if (train_scenes.size() < 2) {
+    throw ConfigError(fmt::format("{}: train_split '{}' of {} has {} scene(s); selection_fraction holds scenes out of "
+                                  "it to choose the epoch, so it needs at least two",
+                                  args.config, cfg.train_split, dataroot.string(), train_scenes.size()));
+  }
+  const std::set<std::string> held_out = selectionScenes(train_scenes, cfg.selection_fraction);
   std::cout << fmt::format("train-gru: {} scenes of {} held out to choose the epoch: {}\n", held_out.size(), cfg.train_split,
                            fmt::join(held_out, ", "));
   const bool volume = cfg.cost_volume.train;
@@ -358,7 +368,14 @@ int runTrainGru(const TrainGruArgs& args) {
   for (const auto& row : models) {
     const std::string label = row.name.empty() ? "model" : rowLabel(row);
     const fs::path dir = row.name.empty() ? out : out / fileSafeName(label);
-    const TrainedModel m = trainModel(cfg, label, row.pipeline, ds, dataroot, held_out, dir);
+    TrainedModel m;
+    try {
+      m = trainModel(cfg, label, row.pipeline, ds, dataroot, held_out, dir);
+    } catch (const ConfigError& e) {  // found while building the samples: name the config
+      throw ConfigError(args.config + ": " + e.what());
+    } catch (const std::invalid_argument& e) {  // e.g. model.steps unlike the planner's steps
+      throw ConfigError(args.config + ": " + label + ": " + e.what());
+    }
     table += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} |", label, m.epoch, m.l2_argmin[0], m.l2_argmin[1], m.l2_argmin[2]);
     if (volume) table += fmt::format(" {:.2f} | {:.2f} | {:.2f} |", m.l2_volume[0], m.l2_volume[1], m.l2_volume[2]);
     table += fmt::format(" {:.2f} | {:.2f} | {:.2f} |\n", m.l2_gru[0], m.l2_gru[1], m.l2_gru[2]);

@@ -19,6 +19,7 @@ Command addInfoCommand(CLI::App& app);
 Command addRenderCommand(CLI::App& app);
 Command addConvertOccCommand(CLI::App& app);
 Command addRenderOccCommand(CLI::App& app);
+Command addEvalOccCommand(CLI::App& app);
 Command addPlanVizCommand(CLI::App& app);
 Command addSynthCommand(CLI::App& app);
 Command addOpenLoopCommand(CLI::App& app);

@@ -1,6 +1,8 @@
 #include "apps/dataset_args.hpp"
 
 #include "apps/commands.hpp"
+#include "core/config/yaml_config.hpp"
+#include "core/formats/nuscenes/dataset.hpp"
 
 namespace occloop::apps {
 
@@ -12,6 +14,12 @@ void addDatasetOptions(CLI::App* sub, DatasetArgs& args) {
 
 std::filesystem::path resolveDataroot(const DatasetArgs& args) {
   return !args.dataroot.empty() ? std::filesystem::path(args.dataroot) : ensureSynthSet(args.synth_config, args.cache);
+}
+
+void requireVersionFolder(const std::filesystem::path& dataroot, const std::string& version, const std::string& config) {
+  if (const std::string problem = nuscenes::versionFolderProblem(dataroot, version); !problem.empty()) {
+    throw ConfigError(config + ": key 'version': '" + version + "': " + problem);
+  }
 }
 
 }  // namespace occloop::apps

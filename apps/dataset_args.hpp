@@ -15,5 +15,7 @@ struct DatasetArgs {
 };
 void addDatasetOptions(CLI::App* sub, DatasetArgs& args);
 std::filesystem::path resolveDataroot(const DatasetArgs& args);
+// Throws ConfigError naming `config` and its key 'version' unless <dataroot>/<version> is a folder.
+void requireVersionFolder(const std::filesystem::path& dataroot, const std::string& version, const std::string& config);
 
 }  // namespace occloop::apps

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <vector>
 
+#include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "core/log/log.hpp"
 
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
       occloop::apps::addRenderCommand(app),
       occloop::apps::addConvertOccCommand(app),
       occloop::apps::addRenderOccCommand(app),
+      occloop::apps::addEvalOccCommand(app),
       occloop::apps::addPlanVizCommand(app),
       occloop::apps::addSynthCommand(app),
       occloop::apps::addOpenLoopCommand(app),
@@ -32,6 +34,7 @@ int main(int argc, char** argv) {
       occloop::apps::addCheckScenarioCommand(app),
       occloop::apps::addMergeCommand(app),
   };
+  occloop::apps::refuseEmptyText(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,9 +3,11 @@
 # the shared fixtures' files, see run_fuzzer.sh) after replaying its committed regression inputs
 # (fuzz/regressions/<target>/: every crash found, kept). scripts/fuzz.sh runs them long.
 set(OCCLOOP_FUZZ_SECONDS 5 CACHE STRING "Seconds each fuzz target runs in ctest")
-set(OCCLOOP_FUZZ_TARGETS npy nuscenes_tables openocc_index yaml_config)
+set(OCCLOOP_FUZZ_TARGETS npy nuscenes_tables openocc_index map_expansion yaml_config scenario)
+# The scenario loader is simulation code; its reading half needs only the core and headers.
+set(fuzz_scenario_sources ${PROJECT_SOURCE_DIR}/sim/closedloop/scenario_config.cpp)
 foreach(name IN LISTS OCCLOOP_FUZZ_TARGETS)
-  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  add_executable(fuzz_${name} fuzz_${name}.cpp ${fuzz_${name}_sources})
   target_link_libraries(fuzz_${name} PRIVATE occloop_core)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   occloop_target_defaults(fuzz_${name})

@@ -49,6 +49,19 @@ def seeds(name):
         return {"index.json": json.dumps(index).encode(), "published.json": json.dumps(published).encode()}
     if name == "yaml_config":
         return {"minimal.yaml": b"name: x\nnet: {generate: {kind: grid}}\nego: {route: [A0B0]}\n"}
+    if name == "scenario":
+        return {"minimal.yaml": b"name: x\nnet: {generate: {kind: grid}}\nego: {route: [A0B0]}\n"
+                                b"traffic_lights: [{id: B0, phases: [{state: r, duration: 15}, {state: G, duration: 30}]}]\n"
+                                b"expect: [{row: Bbox GT, fails: [no_at_fault_collision]}]\nseeds: [0, 1]\n"}
+    if name == "map_expansion":
+        nodes = [{"token": f"n{i}", "x": float(x), "y": float(y)} for i, (x, y) in enumerate([(0, 0), (10, 0), (10, 10), (0, 10)])]
+        expansion = {"version": "1.3", "node": nodes,
+                     "line": [{"token": "l0", "node_tokens": ["n0", "n1"]}],
+                     "polygon": [{"token": "p0", "exterior_node_tokens": ["n0", "n1", "n2", "n3"], "holes": []}],
+                     "drivable_area": [{"token": "d0", "polygon_tokens": ["p0"]}],
+                     "lane": [{"token": "a0", "polygon_token": "p0"}],
+                     "lane_divider": [{"token": "ld0", "line_token": "l0"}]}
+        return {"expansion.json": json.dumps(expansion).encode()}
     raise SystemExit(f"make_seeds.py: unknown target {name}")
 
 

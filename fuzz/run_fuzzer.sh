@@ -19,6 +19,7 @@ case "$name" in
   nuscenes_tables) [ -d "$fixtures" ] && cp "$fixtures"/nuscenes-1frame/v1.0-mini/*.json "$seeds"/ 2>/dev/null || true ;;
   npy) [ -d "$fixtures" ] && find "$fixtures/occ3d-1frame" -name '*.npz' -exec cp {} "$seeds"/ \; || true ;;
   yaml_config) cp "$root"/configs/synth/*.yaml "$root"/scenarios/*.yaml "$seeds"/ ;;
+  scenario) cp "$root"/scenarios/*.yaml "$seeds"/ ;;
 esac
 
 shopt -s nullglob

@@ -1,6 +1,7 @@
 occloop_library(occloop_perception
   SOURCES
     metrics/occupancy_metrics.cpp
+    metrics/ssc_evaluation.cpp
     sources/perception_source.cpp
     scene/map_raster.cpp
     sources/noisy_source.cpp

@@ -2,12 +2,18 @@
 """The bad-input suite: malformed inputs to the subcommands, as a careless user would give them.
 
     scripts/badinput.py [--occloop build/bin/occloop] [--out results/badinput] [--per-command N]
-                        [--commands plan-viz,check-scenario,synth,info] [--seed S]
+                        [--commands plan-viz,check-scenario,synth,info,...] [--seed S]
 
-Each case is a config or table with one mutation: a value replaced by one outside any domain (0,
--1, huge, NaN, infinity, a string, a list, a map, null), a key deleted, an unknown or duplicated
-key, a second YAML document, a truncated or garbled file, an empty file, a folder or a missing path
-in its place. Each case runs the subcommand in its own process with a time limit and is classified:
+Each case is a config, table, occupancy file or command-line option with one mutation: a value
+replaced by one outside any domain (0, -1, huge, NaN, infinity, a string, a list, a map, null, a
+path that leaves the output folder), a key deleted, an unknown or duplicated key, a second YAML
+document, a truncated or garbled file, an empty file, a folder or a missing path in its place; for
+occupancy files, labels outside the class table, fractional or NaN labels, wrong shapes, a shape
+whose product overflows, a missing member, a bad zip CRC. Commands: the configs of plan-viz,
+check-scenario, synth, openloop, closedloop and train-gru; the nuScenes tables through info; the
+occupancy files through render-occ, convert-occ and plan-viz (occ-files); and every option of
+every subcommand (cli). openloop, closedloop, train-gru and the cli cases of openloop run on a tiny
+synthetic set the suite makes first. Each case runs the subcommand in its own process with a time limit and is classified:
   rejected   non-zero exit with a message that names the file (or table) and no library internals
   accepted   exit 0 (a mutation can be valid: a weight of 0, a seed of -1 is refused only where
              the domain says so)
@@ -15,6 +21,7 @@ in its place. Each case runs the subcommand in its own process with a time limit
              stoul, vector::reserve, an uncaught exception)
   crash      killed by a signal (SIGSEGV, SIGABRT, SIGFPE, ...)
   hang       still running at the time limit
+  base-failed the suite's own unmutated config (one per command) did not run: the suite is broken
 Writes <out>/cases.jsonl (one line per case: command, mutation, outcome, the message's last line)
 and <out>/summary.md; exits 1 when any case crashed, hung or was unclear. Deterministic for a seed.
 """
@@ -24,17 +31,25 @@ import json
 import math
 import os
 import random
+import re
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
+import zipfile
 from pathlib import Path
 
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 FIXTURES = ROOT.parent / "shared" / "fixtures"
+sys.path.insert(0, str(ROOT / "fuzz"))
+from make_seeds import npy, npz  # noqa: E402  (the .npy and .npz writers the fuzz seeds use)
 BAD_VALUES = [0, -1, -1e9, 1e9, 1e308, float("nan"), float("inf"), "x", [], {}, None, True]
+BAD_OPTION_VALUES = ["0", "-1", "-5", "1e308", "nan", "inf", "x", "", "../../../occloop-escape", "/dev/null",
+                     "18446744073709551617"]
+ALL_COMMANDS = "plan-viz,check-scenario,synth,info,openloop,closedloop,train-gru,occ-files,cli"
 INTERNALS = ["bad_alloc", "stoul", "stoi", "stod", "vector::", "basic_string", "terminate called",
              "std::invalid_argument", "std::out_of_range", "what():", "Assertion", "out_of_range.4"]
 
@@ -68,11 +83,11 @@ def yaml_mutations(text):
         for v in BAD_VALUES:
             t = copy.deepcopy(tree)
             set_path(t, path, v)
-            out.append((f"{'.'.join(map(str, path))} = {v!r}", yaml.safe_dump(t, sort_keys=False), "file"))
+            out.append((f"{'.'.join(map(str, path))} = {v!r}", yaml.safe_dump(t, sort_keys=False), "file", v))
     for key in list(tree) if isinstance(tree, dict) else []:
         t = copy.deepcopy(tree)
         del t[key]
-        out.append((f"delete {key}", yaml.safe_dump(t, sort_keys=False), "file"))
+        out.append((f"delete {key}", yaml.safe_dump(t, sort_keys=False), "file", None))
     first = text.strip().splitlines()
     first_key = next((l for l in first if l and not l.startswith((" ", "#", "-"))), "x: 1")
     out += [("unknown key", text + "\nno_such_setting: 1\n", "file"),
@@ -83,7 +98,16 @@ def yaml_mutations(text):
             ("empty", "", "file"),
             ("a folder", None, "folder"),
             ("missing", None, "missing")]
-    return out
+    return [m if len(m) == 4 else m + (None,) for m in out]
+
+
+def value_names(value):
+    """A string value the mutation set also identifies the problem when a message names it (a path)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return []
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        value = str(value)
+    return [value] if isinstance(value, str) and len(value) > 3 else []
 
 
 def json_table_mutations(dataroot):
@@ -108,6 +132,100 @@ def json_table_mutations(dataroot):
     return out
 
 
+# ---- occupancy files --------------------------------------------------------------------------
+
+def occ3d_mutations(labels_npz):
+    """(name, bytes) for the Occ3D fixture's labels.npz, one problem each."""
+    with zipfile.ZipFile(labels_npz) as z:
+        raw = {i.filename[:-4]: z.read(i.filename) for i in z.infolist()}
+    data = {k: v[10 + struct.unpack("<H", v[8:10])[0]:] for k, v in raw.items()}
+    n = len(data["semantics"])
+    shape = (200, 200, 16)
+
+    def with_member(name, blob, drop=None):
+        m = dict(raw)
+        if blob is None:
+            del m[name]
+        else:
+            m[name] = blob
+        return npz(m, True)
+
+    sem64 = bytearray(b"".join(struct.pack("<q", b) for b in data["semantics"]))
+    sem64[8 * 1000:8 * 1001] = struct.pack("<q", 259)
+    semf = bytearray(b"".join(struct.pack("<f", float(b)) for b in data["semantics"]))
+    semf[4 * 5:4 * 6] = struct.pack("<f", 3.7)
+    maskf = bytearray(b"".join(struct.pack("<f", float(b)) for b in data["mask_camera"]))
+    maskf[0:4] = struct.pack("<f", float("nan"))
+    sem_bad_label = bytearray(data["semantics"])
+    sem_bad_label[77] = 200
+    stored = bytearray(npz(raw, False))
+    at = stored.find(data["mask_lidar"][:64])
+    stored[at + 5000] ^= 0x55
+    out = [("semantics label 259 (int64)", with_member("semantics", npy("<i8", shape, bytes(sem64)))),
+           ("semantics label 3.7 (float32)", with_member("semantics", npy("<f4", shape, bytes(semf)))),
+           ("semantics label 200 (uint8)", with_member("semantics", npy("|u1", shape, bytes(sem_bad_label)))),
+           ("mask_camera NaN (float32)", with_member("mask_camera", npy("<f4", shape, bytes(maskf)))),
+           ("semantics shape (200, 200, 15)", with_member("semantics", npy("|u1", (200, 200, 15), data["semantics"][: n - n // 16]))),
+           ("semantics shape product overflows", with_member("semantics", npy("|u1", (2 ** 62, 8, 1), data["semantics"][:64]))),
+           ("semantics 2-d", with_member("semantics", npy("|u1", (40000, 16), data["semantics"]))),
+           ("semantics dtype <c8", with_member("semantics", npy("<c8", shape, data["semantics"] * 8))),
+           ("semantics dtype object", with_member("semantics", npy("|O", shape, data["semantics"]))),
+           ("semantics header garbled", with_member("semantics", raw["semantics"][:20] + b"}}}" + raw["semantics"][23:])),
+           ("no semantics member", with_member("semantics", None)),
+           ("mask_lidar CRC mismatch (stored)", bytes(stored)),
+           ("truncated", (labels_npz.read_bytes())[: labels_npz.stat().st_size // 2]),
+           ("not a zip", b"\x00\xff{[: ,'\n" * 50),
+           ("empty", b"")]
+    return out
+
+
+def openocc_v1_mutations(occ_npy):
+    """(name, bytes) for an OpenOcc v1 _occ.npy ((N, 2) int64 rows [flat index, class])."""
+    raw = occ_npy.read_bytes()
+    body = raw[10 + struct.unpack("<H", raw[8:10])[0]:]
+    rows = len(body) // 16
+
+    def edit(row, col, value, fmt="<q"):
+        b = bytearray(body)
+        b[16 * row + 8 * col:16 * row + 8 * col + 8] = struct.pack(fmt, value)
+        return npy("<i8", (rows, 2), bytes(b))
+
+    return [("class 17", edit(3, 1, 17)), ("class -1", edit(3, 1, -1)), ("flat index past the grid", edit(0, 0, 640000)),
+            ("flat index -5", edit(0, 0, -5)), ("shape (N, 3)", npy("<i8", (rows * 2 // 3, 3), body[: (rows * 2 // 3) * 24])),
+            ("float rows 3.7", npy("<f8", (rows, 2), struct.pack("<dd", 12.0, 3.7) + body[16:])),
+            ("rows claim more data", npy("<i8", (rows * 4, 2), body)),
+            ("empty", b""), ("truncated", raw[: len(raw) // 2])]
+
+
+# ---- command-line options -----------------------------------------------------------------------
+
+def options_of(occloop, command):
+    """The value-taking --options of a subcommand, from its --help."""
+    text = subprocess.run([occloop, command, "--help"], capture_output=True, text=True, cwd=ROOT).stdout
+    opts = []
+    for line in text.splitlines():
+        m = re.match(r"^\s+(?:-\w,)?(--[a-z][a-z0-9-]*)\s+([A-Z]+)(?=[\s:=]|$)", line)
+        if m and m.group(1) != "--help":
+            opts.append(m.group(1))
+    return opts
+
+
+def cli_cases(occloop, bases, timeout):
+    """Every option of each command's base command line, set to each bad value in turn."""
+    cases = []
+    for command, base in bases.items():
+        for opt in options_of(occloop, command):
+            for v in BAD_OPTION_VALUES:
+                argv = list(base)
+                if opt in argv:
+                    argv[argv.index(opt) + 1] = v
+                else:
+                    argv += [opt, v]
+                cases.append({"command": "cli", "input": command, "mutation": f"{opt} {v!r}", "argv": argv,
+                              "timeout": timeout, "names": [opt, v if v else opt]})
+    return cases
+
+
 def classify(proc, timed_out, names):
     if timed_out:
         return "hang", ""
@@ -123,9 +241,9 @@ def classify(proc, timed_out, names):
     return "rejected", last
 
 
-def run(argv, timeout, names):
+def run(argv, timeout, names, cwd):
     try:
-        proc = subprocess.run(argv, capture_output=True, text=True, timeout=timeout, errors="replace")
+        proc = subprocess.run(argv, capture_output=True, text=True, timeout=timeout, errors="replace", cwd=cwd)
         return classify(proc, False, names)
     except subprocess.TimeoutExpired:
         return classify(None, True, names)
@@ -145,15 +263,97 @@ def place(work, name, text, kind):
     if kind == "folder":
         path.mkdir()
     elif kind == "file":
-        path.write_text(text)
+        if isinstance(text, bytes):
+            path.write_bytes(text)
+        else:
+            path.write_text(text)
     return path
 
 
 def yaml_cases(command, sources, argv_of, timeout, work):
+    """A project file's mutations, run from the project root (the file's relative paths resolve there)."""
     for src in sources:
-        for mutation, text, kind in yaml_mutations(src.read_text()):
+        yield {"command": command, "input": str(src.relative_to(ROOT)), "mutation": "none (the file itself)",
+               "text": src.read_text(), "kind": "file", "argv_of": argv_of, "timeout": timeout, "names": [src.name],
+               "base": True, "cwd": ROOT}
+        for mutation, text, kind, value in yaml_mutations(src.read_text()):
             yield {"command": command, "input": str(src.relative_to(ROOT)), "mutation": mutation, "text": text,
-                   "kind": kind, "argv_of": argv_of, "timeout": timeout, "names": [src.name]}
+                   "kind": kind, "argv_of": argv_of, "timeout": timeout, "names": [src.name] + value_names(value),
+                   "cwd": ROOT}
+
+
+# ---- the tiny synthetic set and the base configs of the commands that run on it ------------------
+
+def make_tiny_set(occloop, work):
+    """configs/synth/tiny.yaml with three scenes (two to train on: train-gru holds one out), made once
+    for the cases that need a dataroot."""
+    root = work / "tiny"
+    config = work / "tiny_synth.yaml"
+    text = (ROOT / "configs/synth/tiny.yaml").read_text()
+    config.write_text(text.replace("scenes: 2", "scenes: 3").replace("val_fraction: 0.5", "val_fraction: 0.34")
+                      .replace("scene_seconds: 3.0", "scene_seconds: 5.0"))
+    print("making the tiny synthetic set ...", flush=True)
+    subprocess.run([occloop, "synth", "--config", str(config), "--out", str(root)], check=True, capture_output=True,
+                   cwd=ROOT)
+    return root
+
+
+def openloop_base():
+    return f"""version: v1.0-synth
+split: synth_val
+samples: {{past: 2, future: 6, occupancy_index: occupancy/openocc_v1/occ_gt_val.json}}
+bootstrap: 50
+seed: 0
+max_samples: 3
+rows:
+  - {{name: "Bbox GT", source: gt_boxes, rasterizer: boxes, planner: {ROOT}/configs/planners/stp3.yaml}}
+  - {{name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full,
+     planner: {ROOT}/configs/planners/stp3.yaml}}
+"""
+
+
+def closedloop_base():
+    return f"""rows:
+  - {{name: "Bbox GT", source: gt_boxes, rasterizer: boxes, planner: {ROOT}/configs/planners/stp3_closedloop.yaml}}
+scenarios:
+  - {ROOT}/scenarios/stopped_vehicle.yaml
+params: {{replan_rate_hz: 10, controller: lqr_pid, end_on_collision: true}}
+scoring: {ROOT}/configs/scoring/nuplan_closedloop.yaml
+bootstrap: 50
+seed: 0
+"""
+
+
+def train_gru_base():
+    return f"""version: v1.0-synth
+train_split: synth_train
+val_split: synth_val
+selection_fraction: 0.5
+samples: {{past: 2, future: 6}}
+rows:
+  - {{name: "Bbox GT", source: gt_boxes, rasterizer: boxes, planner: {ROOT}/configs/planners/stp3.yaml}}
+model: {{hidden: 16, in_channels: 9, bev_downsample: 4, steps: 6}}
+training: {{learning_rate: 0.0005, weight_decay: 0.01, grad_clip: 35.0, batch_size: 2, seed: 0}}
+epochs: 1
+max_train_samples: 0
+max_val_samples: 4
+"""
+
+
+def text_cases(command, name, text, argv_of, timeout):
+    """The base config itself (which must be accepted), then its mutations."""
+    yield {"command": command, "input": name, "mutation": "none (the base config)", "text": text, "kind": "file",
+           "argv_of": argv_of, "timeout": timeout, "names": [name], "base": True}
+    for mutation, t, kind, value in yaml_mutations(text):
+        yield {"command": command, "input": name, "mutation": mutation, "text": t, "kind": kind,
+               "argv_of": argv_of, "timeout": timeout, "names": [name] + value_names(value)}
+
+
+def byte_cases(command, name, mutations, argv_of, timeout):
+    extra = [("a folder", None, "folder"), ("missing", None, "missing")]
+    for mutation, data, kind in [(m, d, "file") for m, d in mutations] + extra:
+        yield {"command": command, "input": name, "mutation": mutation, "text": data, "kind": kind,
+               "argv_of": argv_of, "timeout": timeout, "names": [name]}
 
 
 def build_cases(args, work):
@@ -175,13 +375,52 @@ def build_cases(args, work):
             cases.append({"command": "info", "input": "nuscenes-1frame/v1.0-mini/" + table, "mutation": mutation,
                           "table": table, "text": text, "timeout": 60,
                           "names": [table] + [table.removesuffix(".json") + c for c in " :"]})  # problems name the table
+    needs_set = {"openloop", "closedloop", "train-gru", "cli"} & set(args.commands)
+    tiny = make_tiny_set(args.occloop, work) if needs_set else None
+    if "openloop" in args.commands:
+        cases += text_cases("openloop", "openloop.yaml", openloop_base(),
+                            lambda f: ["openloop", "--config", str(f), "--dataroot", str(tiny), "--out", str(work / "out")], 120)
+    if "closedloop" in args.commands:
+        cases += text_cases("closedloop", "closedloop.yaml", closedloop_base(),
+                            lambda f: ["closedloop", "--config", str(f), "--out", str(work / "out")], 180)
+    if "train-gru" in args.commands:
+        cases += text_cases("train-gru", "train_gru.yaml", train_gru_base(),
+                            lambda f: ["train-gru", "--config", str(f), "--dataroot", str(tiny), "--out", str(work / "out")], 180)
+    if "occ-files" in args.commands and occ.exists():
+        for cmd, argv_of in [("render-occ", lambda f: ["render-occ", str(f), "--out", str(work / "out.png")]),
+                             ("convert-occ", lambda f: ["convert-occ", str(f), str(work / "out"), "--to", "openocc_v1"]),
+                             ("plan-viz", lambda f: ["plan-viz", "--occupancy", str(f), "--classes", "full",
+                                                     "--out", str(work / "out.png")])]:
+            cases += [dict(c, command="occ-files") for c in byte_cases(cmd, "labels.npz", occ3d_mutations(occ), argv_of, 60)]
+        v1 = work / "v1"
+        subprocess.run([args.occloop, "convert-occ", str(occ), str(v1), "--to", "openocc_v1", "--scene", "s",
+                        "--sample", "t"], check=True, capture_output=True, cwd=ROOT)
+        for m, data in openocc_v1_mutations(v1 / "s" / "t_occ.npy"):
+            cases.append({"command": "occ-files", "input": "t_occ.npy", "mutation": m, "text": data, "kind": "file",
+                          "argv_of": lambda f: ["render-occ", str(f), "--out", str(work / "out.png")], "timeout": 60,
+                          "names": ["t_occ.npy"], "place_in": v1 / "s"})
+    if "cli" in args.commands and occ.exists() and nus.exists():
+        planner = str(ROOT / "configs/planners/stp3.yaml")
+        cfg = work / "cli_openloop.yaml"
+        cfg.write_text(openloop_base())
+        bases = {"plan-viz": ["plan-viz", "--occupancy", str(occ), "--classes", "full", "--planner", planner,
+                              "--out", str(work / "out.png")],
+                 "render": ["render", str(nus), "--out", str(work / "out")],
+                 "render-occ": ["render-occ", str(occ), "--out", str(work / "out.png")],
+                 "convert-occ": ["convert-occ", str(occ), str(work / "out"), "--to", "openocc_v1"],
+                 "info": ["info", str(nus)],
+                 "check-scenario": ["check-scenario", str(ROOT / "scenarios/stopped_vehicle.yaml"), "--out", str(work / "out")],
+                 "openloop": ["openloop", "--config", str(cfg), "--dataroot", str(tiny), "--out", str(work / "out")]}
+        cases += cli_cases(args.occloop, bases, 120)
     rng = random.Random(args.seed)
     by_command = {}
     for c in cases:
         by_command.setdefault(c["command"], []).append(c)
     picked = []
     for command, cs in by_command.items():
-        picked += cs if len(cs) <= args.per_command else rng.sample(cs, args.per_command)
+        bases = [c for c in cs if c.get("base")]
+        rest = [c for c in cs if not c.get("base")]
+        picked += bases + (rest if len(rest) <= args.per_command else rng.sample(rest, args.per_command))
     return picked
 
 
@@ -203,7 +442,7 @@ def main():
     ap.add_argument("--occloop", default=str(ROOT / "build/bin/occloop"))
     ap.add_argument("--out", default=str(ROOT / "results/badinput"))
     ap.add_argument("--per-command", type=int, default=400)
-    ap.add_argument("--commands", default="plan-viz,check-scenario,synth,info")
+    ap.add_argument("--commands", default=ALL_COMMANDS)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     args.commands = args.commands.split(",")
@@ -214,29 +453,35 @@ def main():
     counts = {}
     with tempfile.TemporaryDirectory(prefix="occloop-badinput-") as tmp, open(out / "cases.jsonl", "w") as log:
         work = Path(tmp)
+        cwd = work / "c1" / "c2" / "c3" / "c4" / "c5"  # "../../../x" from here stays inside the work folder
+        cwd.mkdir(parents=True)
         cases = build_cases(args, work)
         for k, c in enumerate(cases):
-            for stale in ("synth_out", "cs", "plan.png"):  # every case starts from nothing
+            for stale in ("synth_out", "cs", "plan.png", "out", "out.png"):  # every case starts from nothing
                 clear(work / stale)
             if c["command"] == "info":
                 argv = ["info", str(info_dataroot(work, c["table"], c["text"])), "--strict"]
+            elif "argv" in c:
+                argv = c["argv"]
             else:
-                f = place(work, Path(c["input"]).name, c["text"], c["kind"])
+                f = place(c.get("place_in", work), Path(c["input"]).name, c["text"], c["kind"])
                 argv = c["argv_of"](f)
-            outcome, last = run([args.occloop] + argv, c["timeout"], c["names"])
+            outcome, last = run([args.occloop] + argv, c["timeout"], c["names"], c.get("cwd", cwd))
+            if c.get("base") and outcome != "accepted":
+                outcome = "base-failed"  # the suite's own base config must run
             counts.setdefault(c["command"], {}).setdefault(outcome, 0)
             counts[c["command"]][outcome] += 1
             log.write(json.dumps({"command": c["command"], "input": c["input"], "mutation": c["mutation"],
                                   "outcome": outcome, "message": last[:300]}) + "\n")
             log.flush()
             print(f"[{k + 1}/{len(cases)}] {c['command']} {c['input']}: {c['mutation']}: {outcome}", flush=True)
-    kinds = ["rejected", "accepted", "unclear", "crash", "hang"]
+    kinds = ["rejected", "accepted", "unclear", "crash", "hang", "base-failed"]
     lines = ["| command | tried | " + " | ".join(kinds) + " |", "|---|---|" + "---|" * len(kinds)]
     for command, cs in counts.items():
         lines.append(f"| {command} | {sum(cs.values())} | " + " | ".join(str(cs.get(k, 0)) for k in kinds) + " |")
     (out / "summary.md").write_text("# Bad-input suite\n\n" + "\n".join(lines) + "\n")
     print("\n".join(lines))
-    bad = sum(cs.get(k, 0) for cs in counts.values() for k in ("unclear", "crash", "hang"))
+    bad = sum(cs.get(k, 0) for cs in counts.values() for k in ("unclear", "crash", "hang", "base-failed"))
     return 1 if bad else 0
 
 

@@ -78,6 +78,7 @@ occloop_library(occloop_sim
 # The closed loop: scenarios, the runner (observe -> plan -> control -> SUMO), metrics and score.
 occloop_library(occloop_closedloop
   SOURCES
+    closedloop/scenario_config.cpp
     closedloop/scenario.cpp
     closedloop/closed_loop_metrics.cpp
     closedloop/traffic_signals.cpp

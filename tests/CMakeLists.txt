@@ -14,6 +14,7 @@ occloop_test(occloop_core_tests
     core/yaml_config_test.cpp
     core/file_io_test.cpp
     core/npy_test.cpp
+    core/lidar_io_test.cpp
     core/image_io_test.cpp
     core/external_tool_test.cpp
     core/occupancy_io_test.cpp
@@ -106,11 +107,12 @@ add_test(NAME Slurm.RegressShardsOnSlurmMergeToTheLocalRun
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Slurm.RegressShardsOnSlurmMergeToTheLocalRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
-# A seeded sample of the bad-input suite (scripts/badinput.py): malformed configs, scenarios and
-# nuScenes tables through plan-viz, check-scenario, synth and info; a crash, a hang or an unclear
-# message fails it. The whole suite: scripts/badinput.py (see README, "Configuration").
+# A seeded sample of the bad-input suite (scripts/badinput.py): malformed configs, scenarios,
+# nuScenes tables, occupancy files and command-line options through ten subcommands; a crash, a
+# hang, an unclear message or a base config that does not run fails it. The whole suite:
+# scripts/badinput.py (see README, "Configuration").
 add_test(NAME BadInput.ASampleOfTheSuiteIsRefusedClearly
-         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/badinput.py --occloop $<TARGET_FILE:occloop> --per-command 12
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/badinput.py --occloop $<TARGET_FILE:occloop> --per-command 6
                  --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/badinput
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(BadInput.ASampleOfTheSuiteIsRefusedClearly PROPERTIES TIMEOUT 900 ENVIRONMENT SUMO_HOME=/usr/share/sumo)

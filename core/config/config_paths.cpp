@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/config/yaml_config.hpp"  // ConfigError
+
 namespace occloop {
 
 namespace fs = std::filesystem;
@@ -20,6 +22,16 @@ fs::path besideConfigOrGiven(const fs::path& config_dir, const std::string& p) {
   const fs::path q = p;
   if (q.is_absolute()) return q;
   return fs::exists(config_dir / q) ? config_dir / q : q;
+}
+
+fs::path referencedFile(const fs::path& config_file, const std::string& key, const std::string& p) {
+  const fs::path dir = config_file.parent_path();
+  const fs::path file = besideConfigOrGiven(dir, p);
+  if (!fs::is_regular_file(file)) {
+    throw ConfigError(config_file.string() + ": key '" + key + "': no such file '" + p + "' (looked in " +
+                      (dir.empty() ? fs::path(".") : dir).string() + " and the working directory)");
+  }
+  return file;
 }
 
 }  // namespace occloop

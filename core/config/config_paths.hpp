@@ -16,5 +16,9 @@ std::filesystem::path resolveConfigPath(const std::string& p, const std::filesys
 // `p` beside the config (config_dir / p) where that exists, else as given: how an experiment
 // names its scenarios and scoring file.
 std::filesystem::path besideConfigOrGiven(const std::filesystem::path& config_dir, const std::string& p);
+// besideConfigOrGiven(config_file's folder, p) for the file a config's `key` names, which must be a
+// regular file: otherwise a ConfigError "<config_file>: key '<key>': no such file '<p>' ...".
+std::filesystem::path referencedFile(const std::filesystem::path& config_file, const std::string& key,
+                                     const std::string& p);
 
 }  // namespace occloop

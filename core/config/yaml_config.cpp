@@ -1,5 +1,7 @@
 #include "core/config/yaml_config.hpp"
 
+#include "core/formats/file_io.hpp"
+
 #include <algorithm>
 
 #include <fmt/format.h>
@@ -79,6 +81,19 @@ void YamlReader::oneOf(const char* key, std::string& value, const std::vector<st
   const YAML::Node child = std::as_const(node_)[key];
   throw ConfigError(yaml_detail::where(source_, child.IsDefined() ? child : node_) + "key '" +
                     yaml_detail::joinKey(prefix_, key) + "': '" + value + "' is not one of: " + known);
+}
+
+void YamlReader::fileName(const char* key, std::string& value, bool is_required) {
+  if (is_required) {
+    required(key, value);
+  } else {
+    (*this)(key, value);
+  }
+  const YAML::Node child = std::as_const(node_)[key];
+  if (!child.IsDefined() || isSafeFileName(value)) return;
+  throw ConfigError(yaml_detail::where(source_, child) + "key '" + yaml_detail::joinKey(prefix_, key) + "': '" + value +
+                    "' is not a file name (allowed: letters, digits, '_', '-', '.'; it names a file or folder inside "
+                    "the output folder)");
 }
 
 void YamlReader::named(const char* key, std::string& value, std::string_view kind, const std::vector<std::string>& known) {

@@ -15,7 +15,8 @@
 //
 // Every error is a ConfigError whose message starts "<file>:<line>: " and names the dotted key:
 // unknown keys (with the list of known ones), wrong types, missing required keys, values outside
-// a oneOf list, names that a registry does not hold (`named`, with the registry's names), numbers
+// a oneOf list, names that a registry does not hold (`named`, with the registry's names), names
+// that would leave the output folder they name a file in (`fileName`), numbers
 // outside the domain a field declares (`a("dt", dt, Domain::positive())`, core/config/domain.hpp),
 // non-finite floating-point values, a key given twice in a mapping, a second YAML document.
 // Supported field types: bool, integers, floating point, std::string, std::vector, std::array,
@@ -85,6 +86,7 @@ class NullArchive {
   void oneOf(const char*, std::string&, std::initializer_list<std::string_view>) {}
   void oneOf(const char*, std::string&, const std::vector<std::string>&) {}
   void named(const char*, std::string&, std::string_view, const std::vector<std::string>&) {}
+  void fileName(const char*, std::string&, bool = false) {}
 };
 
 std::string where(const std::string& source, const YAML::Node& node);
@@ -134,6 +136,9 @@ class YamlReader {
   // A name from a registry of `kind` (e.g. "perception source") whose names are `known`: an unknown
   // name is an error listing them.
   void named(const char* key, std::string& value, std::string_view kind, const std::vector<std::string>& known);
+  // A name that becomes a file or folder name under an output folder (a sensor channel, a
+  // version): letters, digits, '_', '-', '.', never "." or ".." (core/formats/file_io.hpp).
+  void fileName(const char* key, std::string& value, bool required = false);
 
   // Throws for keys that no visit call named.
   void finish() const;
@@ -292,6 +297,7 @@ class YamlWriter {
   void oneOf(const char* key, std::string& value, std::initializer_list<std::string_view>) { node_[key] = value; }
   void oneOf(const char* key, std::string& value, const std::vector<std::string>&) { node_[key] = value; }
   void named(const char* key, std::string& value, std::string_view, const std::vector<std::string>&) { node_[key] = value; }
+  void fileName(const char* key, std::string& value, bool = false) { node_[key] = value; }
   const YAML::Node& node() const { return node_; }
 
   template <class T>

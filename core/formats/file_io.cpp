@@ -23,6 +23,14 @@ bool isSafeFileName(std::string_view name) {
   });
 }
 
+std::filesystem::path childPath(const std::filesystem::path& dir, std::string_view name, std::string_view what) {
+  if (!isSafeFileName(name)) {
+    throw FormatError(std::string(what) + " '" + std::string(name) + "' cannot name a file inside " + dir.string() +
+                      " (allowed: letters, digits, '_', '-', '.'; not '.' or '..')");
+  }
+  return dir / name;
+}
+
 std::vector<char> readFileBytes(const std::filesystem::path& path) {
   requireRegularFileIfPresent(path);
   std::ifstream in(path, std::ios::binary);

@@ -19,6 +19,9 @@ std::string fileSafeName(std::string_view label);
 // True for a name that stays inside the folder it is joined to: letters, digits, '_', '-' and
 // '.', not empty, not "." or "..".
 bool isSafeFileName(std::string_view name);
+// `dir / name` for a name taken from data or a config (a token, a scene name, a channel): throws
+// FormatError naming `what` and the name unless isSafeFileName(name), so nothing lands outside `dir`.
+std::filesystem::path childPath(const std::filesystem::path& dir, std::string_view name, std::string_view what);
 // Throws FormatError naming the path when it exists and is not a regular file.
 void requireRegularFileIfPresent(const std::filesystem::path& path);
 

@@ -14,6 +14,7 @@ LidarPointCloud readPcdBin(const std::filesystem::path& path, int dims) {
                       std::to_string(dims) + "-float points (truncated?)");
   }
   const std::size_t n = bytes.size() / stride;
+  if (n == 0) throw FormatError(path.string() + ": the point cloud is empty (0 bytes)");
   LidarPointCloud cloud;
   cloud.xyz.resize(3, static_cast<Eigen::Index>(n));
   cloud.intensity.resize(n);
@@ -21,6 +22,13 @@ LidarPointCloud readPcdBin(const std::filesystem::path& path, int dims) {
   const float* f = reinterpret_cast<const float*>(bytes.data());
   for (std::size_t i = 0; i < n; ++i) {
     const float* p = f + i * dims;
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]) || (dims > 3 && !std::isfinite(p[3]))) {
+      throw FormatError(path.string() + ": point " + std::to_string(i) + " has a non-finite coordinate or intensity");
+    }
+    if (dims > 4 && !(p[4] >= 0.0f && p[4] <= 255.0f)) {
+      throw FormatError(path.string() + ": point " + std::to_string(i) + " has ring index " + std::to_string(p[4]) +
+                        ", outside 0..255");
+    }
     cloud.xyz.col(static_cast<Eigen::Index>(i)) << p[0], p[1], p[2];
     cloud.intensity[i] = dims > 3 ? p[3] : 0.0f;
     cloud.ring[i] = dims > 4 ? static_cast<std::uint8_t>(std::lround(p[4])) : 0;

@@ -102,6 +102,18 @@ std::string toString(DType dtype) {
   return std::string(i.size == 1 ? "|" : "<") + i.kind + std::to_string(i.size);
 }
 
+std::string typeName(DType dtype) { return info(dtype).name; }
+
+namespace npy_detail {
+
+void throwUnrepresentable(const std::string& what, std::size_t element, const std::string& value,
+                          const std::string& target) {
+  throw FormatError(what + ": element " + std::to_string(element) + " is " + value + ", which is not a " +
+                    (target == "float32" || target == "float64" ? "finite " + target : target) + " value");
+}
+
+}  // namespace npy_detail
+
 std::size_t NpyArray::size() const {
   return std::accumulate(shape.begin(), shape.end(), std::size_t{1}, std::multiplies<>());
 }

@@ -4,12 +4,16 @@
 // Arrays are held in C order, little-endian; Fortran-ordered and big-endian files are converted
 // on reading. Errors (FormatError) name the file and, for npz, the member.
 
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <utility>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <span>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -25,6 +29,7 @@ class FormatError : public std::runtime_error {
 enum class DType { Bool, U8, I8, U16, I16, U32, I32, U64, I64, F32, F64 };
 std::size_t itemSize(DType dtype);
 std::string toString(DType dtype);  // the numpy descr, e.g. "<f4"
+std::string typeName(DType dtype);  // numpy's name, e.g. "float32"
 
 template <class T>
 constexpr DType dtypeOf() {
@@ -71,9 +76,11 @@ struct NpyArray {
     }
   }
 
-  // Elements converted to T from whatever numeric dtype the array holds.
+  // Elements converted to T from whatever numeric dtype the array holds, each one checked: an
+  // integer T takes only the values it holds exactly (a label 259 into uint8, or 3.7, or NaN is a
+  // FormatError naming `what`, the element and the value), a floating-point T only finite values.
   template <class T>
-  std::vector<T> toVector() const;
+  std::vector<T> toVector(const std::string& what = "npy array") const;
   // Direct view; throws FormatError unless dtype matches T exactly.
   template <class T>
   std::span<const T> view() const;
@@ -111,13 +118,48 @@ std::span<const T> NpyArray::view() const {
   return {reinterpret_cast<const T*>(data.data()), size()};
 }
 
+namespace npy_detail {
+
+// Whether `v` converts to T without changing its value (and, for a floating-point T, is finite).
+template <class T, class S>
+bool representable(S v) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return std::isfinite(static_cast<double>(v)) && std::isfinite(static_cast<T>(v));
+  } else if constexpr (std::is_floating_point_v<S>) {
+    // [lo, 2^digits): the upper end is exact as a double, unlike the largest T.
+    const double lo = std::is_signed_v<T> ? -std::ldexp(1.0, std::numeric_limits<T>::digits) : 0.0;
+    const double hi = std::ldexp(1.0, std::numeric_limits<T>::digits);
+    return std::isfinite(v) && v == std::trunc(v) && v >= lo && v < hi;
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return v == S{0} || v == S{1};
+  } else {
+    return std::in_range<T>(v);
+  }
+}
+
+[[noreturn]] void throwUnrepresentable(const std::string& what, std::size_t element, const std::string& value,
+                                       const std::string& target);
+
+}  // namespace npy_detail
+
 template <class T>
-std::vector<T> NpyArray::toVector() const {
+std::vector<T> NpyArray::toVector(const std::string& what) const {
   std::vector<T> out(size());
   auto convert = [&](auto tag) {
     using S = decltype(tag);
     const S* src = reinterpret_cast<const S*>(data.data());
-    for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<T>(src[i]);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if constexpr (std::is_same_v<S, bool>) {
+        out[i] = static_cast<T>(src[i]);
+      } else {
+        if (!npy_detail::representable<T>(src[i])) {
+          std::ostringstream value;
+          value << +src[i];
+          npy_detail::throwUnrepresentable(what, i, value.str(), typeName(dtypeOf<T>()));
+        }
+        out[i] = static_cast<T>(src[i]);
+      }
+    }
   };
   switch (dtype) {
     case DType::Bool: convert(bool{}); break;

@@ -148,17 +148,17 @@ OccupancyVolume occ3dFrom(const NpzArchive& npz, const fs::path& path) {
   const NpyArray& sem = npzMember(npz, "semantics", path);
   checkDense(sem, spec, path.string() + ":semantics");
   OccupancyVolume v(spec, VolumeFrame::Ego, ClassScheme::Occ3D);
-  v.labels() = denseToFlat(sem.toVector<std::uint8_t>(), spec);
+  v.labels() = denseToFlat(sem.toVector<std::uint8_t>(path.string() + ":semantics"), spec);
   checkLabels(v.labels(), ClassScheme::Occ3D, path.string() + ":semantics");
   if (npz.count("mask_camera")) {
     const NpyArray& m = npz.at("mask_camera");
     checkDense(m, spec, path.string() + ":mask_camera");
-    v.enableCameraMask() = denseToFlat(m.toVector<std::uint8_t>(), spec);
+    v.enableCameraMask() = denseToFlat(m.toVector<std::uint8_t>(path.string() + ":mask_camera"), spec);
   }
   if (npz.count("mask_lidar")) {
     const NpyArray& m = npz.at("mask_lidar");
     checkDense(m, spec, path.string() + ":mask_lidar");
-    v.enableLidarMask() = denseToFlat(m.toVector<std::uint8_t>(), spec);
+    v.enableLidarMask() = denseToFlat(m.toVector<std::uint8_t>(path.string() + ":mask_lidar"), spec);
   }
   return v;
 }
@@ -185,12 +185,12 @@ OccupancyVolume openOccV2From(const NpzArchive& npz, const fs::path& path) {
   const NpyArray& sem = npzMember(npz, "semantics", path);
   checkDense(sem, spec, path.string() + ":semantics");
   OccupancyVolume v(spec, VolumeFrame::Ego, ClassScheme::OpenOcc);
-  v.labels() = denseToFlat(sem.toVector<std::uint8_t>(), spec);
+  v.labels() = denseToFlat(sem.toVector<std::uint8_t>(path.string() + ":semantics"), spec);
   checkLabels(v.labels(), ClassScheme::OpenOcc, path.string() + ":semantics");
   if (npz.count("flow")) {
     const NpyArray& f = npz.at("flow");
     checkDense(f, spec, path.string() + ":flow", 2);
-    v.enableFlow() = toFlow(denseToFlat(f.toVector<float>(), spec, 2));
+    v.enableFlow() = toFlow(denseToFlat(f.toVector<float>(path.string() + ":flow"), spec, 2));
   }
   return v;
 }
@@ -231,7 +231,7 @@ OccupancyVolume readOpenOccV1(const fs::path& occ_file, const VoxelGridSpec& spe
   if (occ.shape.size() != 2 || occ.shape[1] != 2) {
     throw FormatError(files.occ.string() + " is " + occ.describe() + ", expected (N, 2) [flat index, class]");
   }
-  const auto rows = occ.toVector<std::int64_t>();
+  const auto rows = occ.toVector<std::int64_t>(files.occ.string());
   OccupancyVolume v(spec, frame, ClassScheme::OpenOcc);
   const std::int64_t n_voxels = spec.numVoxels();
   for (std::size_t r = 0; r < occ.shape[0]; ++r) {
@@ -252,14 +252,14 @@ OccupancyVolume readOpenOccV1(const fs::path& occ_file, const VoxelGridSpec& spe
       throw FormatError(files.flow.string() + " is " + flow.describe() + ", expected (" +
                         std::to_string(occ.shape[0]) + ", 2), row-aligned with " + files.occ.filename().string());
     }
-    const auto f = flow.toVector<float>();
+    const auto f = flow.toVector<float>(files.flow.string());
     auto& vf = v.enableFlow();
     for (std::size_t r = 0; r < occ.shape[0]; ++r) vf[rows[2 * r]] = {f[2 * r], f[2 * r + 1]};
   }
   if (fs::exists(files.invalid)) {
     const NpyArray inv = readNpy(files.invalid);
     auto& mask = v.enableCameraMask(1);
-    for (std::int64_t flat : inv.toVector<std::int64_t>()) {
+    for (std::int64_t flat : inv.toVector<std::int64_t>(files.invalid.string())) {
       if (flat < 0 || flat >= n_voxels) {
         throw FormatError(files.invalid.string() + ": flat index " + std::to_string(flat) + " outside the grid");
       }

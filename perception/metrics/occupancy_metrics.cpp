@@ -6,6 +6,16 @@
 
 namespace occloop {
 
+namespace {
+constexpr double kOpenOccEpsilon = 1e-6;  // OccNet's SSCMetrics: diag / (row + col - diag + 1e-6)
+}  // namespace
+
+ClassScheme sscConventionScheme(const std::string& convention) {
+  if (convention == "openocc") return ClassScheme::OpenOcc;
+  if (convention == "occ3d") return ClassScheme::Occ3D;
+  throw std::invalid_argument("unknown occupancy metric convention '" + convention + "' (known: openocc, occ3d)");
+}
+
 OccupancyConfusion::OccupancyConfusion(ClassScheme scheme)
     : scheme_(scheme), n_(numLabels(scheme)), matrix_(static_cast<std::size_t>(n_ * n_), 0) {}
 
@@ -29,40 +39,55 @@ void OccupancyConfusion::add(const OccupancyVolume& pred, const OccupancyVolume&
   }
 }
 
-double OccupancyConfusion::iou(int label) const {
+void OccupancyConfusion::requireConvention(const std::string& convention) const {
+  if (sscConventionScheme(convention) != scheme_) {
+    throw std::invalid_argument("the " + convention + " convention needs " + convention + " labels, not " +
+                                std::string(toString(scheme_)));
+  }
+}
+
+double OccupancyConfusion::iou(int label, const std::string& convention) const {
+  requireConvention(convention);
   std::int64_t tp = count(label, label), fp = 0, fn = 0;
   for (int k = 0; k < n_; ++k) {
     if (k == label) continue;
     fp += count(k, label);
     fn += count(label, k);
   }
-  const std::int64_t denom = tp + fp + fn;
-  return denom == 0 ? std::numeric_limits<double>::quiet_NaN() : double(tp) / double(denom);
+  const double denom = static_cast<double>(tp + fp + fn);
+  if (scheme_ == ClassScheme::OpenOcc) return static_cast<double>(tp) / (denom + kOpenOccEpsilon);
+  return denom == 0 ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>(tp) / denom;
+}
+
+std::vector<int> OccupancyConfusion::averagedLabels(const std::string& convention) const {
+  requireConvention(convention);
+  std::vector<int> labels;
+  for (int l = 0; l < n_ - 1; ++l) labels.push_back(l);  // every label but free, the last
+  return labels;
+}
+
+double OccupancyConfusion::meanOf(const std::vector<int>& labels, const std::string& convention) const {
+  double sum = 0.0;
+  int n = 0;
+  for (int l : labels) {
+    const double v = iou(l, convention);
+    if (std::isnan(v)) continue;  // occ3d's nanmean; openocc's IoUs are never NaN
+    sum += v;
+    ++n;
+  }
+  return n == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / n;
 }
 
 double OccupancyConfusion::meanIoU(const std::string& convention) const {
-  int first = 0, last = 0;  // inclusive range of labels averaged
-  if (convention == "openocc") {
-    if (scheme_ != ClassScheme::OpenOcc) throw std::invalid_argument("the openocc mIoU needs OpenOcc labels");
-    first = 0;
-    last = 15;
-  } else if (convention == "occ3d") {
-    if (scheme_ != ClassScheme::Occ3D) throw std::invalid_argument("the occ3d mIoU needs Occ3D labels");
-    first = 0;
-    last = 16;
-  } else {
-    throw std::invalid_argument("unknown mIoU convention '" + convention + "' (known: openocc, occ3d)");
-  }
-  double sum = 0;
-  int n = 0;
-  for (int l = first; l <= last; ++l) {
-    const double v = iou(l);
-    if (!std::isnan(v)) {
-      sum += v;
-      ++n;
-    }
-  }
-  return n == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / n;
+  return meanOf(averagedLabels(convention), convention);
+}
+
+double OccupancyConfusion::foregroundMeanIoU(const std::string& convention) const {
+  requireConvention(convention);
+  const int first = scheme_ == ClassScheme::OpenOcc ? 0 : 1;  // Occ3D's 0 is "others"
+  std::vector<int> labels;
+  for (int l = first; l < first + openocc::kFirstBackground; ++l) labels.push_back(l);
+  return meanOf(labels, convention);
 }
 
 double OccupancyConfusion::geometricIoU() const {
@@ -77,8 +102,7 @@ double OccupancyConfusion::geometricIoU() const {
       if (go && !po) fn += c;
     }
   }
-  const std::int64_t denom = tp + fp + fn;
-  return denom == 0 ? std::numeric_limits<double>::quiet_NaN() : double(tp) / double(denom);
+  return tp == 0 ? 0.0 : static_cast<double>(tp) / static_cast<double>(tp + fp + fn);
 }
 
 }  // namespace occloop

@@ -1,5 +1,7 @@
 #include "perception/sources/prediction_sources.hpp"
 
+#include "core/formats/file_io.hpp"
+
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -111,7 +113,7 @@ class PredictedOccupancy : public PerceptionSource {
       }
       s.occupancy = readOpenOccV1Entry(path_, *index_, index_->entries[it->second]);
     } else {
-      const fs::path file = path_ / o.scene / o.sample_token / "labels.npz";
+      const fs::path file = childPath(childPath(path_, o.scene, "scene"), o.sample_token, "sample token") / "labels.npz";
       if (!fs::exists(file)) throw std::invalid_argument("pred_occupancy: no prediction for sample " + o.sample_token + ": " + file.string());
       s.occupancy = readOcc3d(file);
     }

@@ -41,12 +41,12 @@ LoadedScenario loadedScenario(const fs::path& file, const std::optional<std::uin
   return l;
 }
 
-std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg, const fs::path& dir,
+std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg, const fs::path& config_file,
                                           const ClosedLoopSelection& sel) {
   std::vector<LoadedScenario> out;
   std::set<std::string> names;
-  for (const auto& s : cfg.scenarios) {
-    const fs::path file = besideConfigOrGiven(dir, s);
+  for (std::size_t i = 0; i < cfg.scenarios.size(); ++i) {
+    const fs::path file = referencedFile(config_file, fmt::format("scenarios[{}]", i), cfg.scenarios[i]);
     if (!sel.scenario.empty() && fs::weakly_canonical(file) != fs::weakly_canonical(sel.scenario)) continue;
     LoadedScenario l = loadedScenario(file, sel.seed);
     if (!names.insert(l.config.name).second) throw ConfigError(file.string() + ": a second scenario named '" + l.config.name + "'");
@@ -228,9 +228,9 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
                                                 const ClosedLoopSelection& sel) {
   const auto cfg = loadYamlFile<ClosedLoopExperimentConfig>(config_file);
   const fs::path dir = config_file.parent_path();
-  const fs::path scoring_file = besideConfigOrGiven(dir, cfg.scoring);
+  const fs::path scoring_file = referencedFile(config_file, "scoring", cfg.scoring);
   const auto scoring = loadYamlFile<ScoringConfig>(scoring_file);
-  const std::vector<LoadedScenario> scenarios = loadScenarios(cfg, dir, sel);
+  const std::vector<LoadedScenario> scenarios = loadScenarios(cfg, config_file, sel);
   std::vector<RowConfig> rows;
   for (const auto& r : cfg.rows) {
     if (sel.row.empty() || rowLabel(r) == sel.row) rows.push_back(r);

@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 [[noreturn]] void fail(const fs::path& file, const std::string& key, const std::string& what) {
-  throw ConfigError(file.string() + ": " + key + ": " + what);
+  scenarioKeyError(file, key, what);
 }
 
 const SumoEdge& edgeOf(const SumoNet& net, const std::string& id, const fs::path& file, const std::string& key) {
@@ -366,53 +366,6 @@ void checkTrafficLights(const ScenarioConfig& c, const SumoNet& net, const fs::p
   }
 }
 
-}  // namespace
-
-std::string TrafficLightProgramme::stateAt(double t, int links) const {
-  double cycle = 0.0;
-  for (const auto& p : phases) cycle += p.duration;
-  double into = std::fmod(t + offset, cycle);
-  if (into < 0) into += cycle;
-  std::size_t k = 0;
-  while (k + 1 < phases.size() && into >= phases[k].duration) into -= phases[k++].duration;
-  const std::string& st = phases[k].state;
-  return st.size() == 1 ? std::string(static_cast<std::size_t>(links), st[0]) : st;
-}
-
-namespace {
-// Collects the keys a visit() names.
-struct KeyNames {
-  std::vector<std::string>* out;
-  template <class T>
-  void operator()(const char* key, T&) {
-    out->push_back(key);
-  }
-  template <class T>
-  void operator()(const char* key, T&, const Domain&) {
-    out->push_back(key);
-  }
-};
-}  // namespace
-
-const std::vector<std::string>& scenarioCriterionNames() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    KeyNames collect{&out};
-    ScenarioCriteria c;
-    c.visit(collect);
-    return out;
-  }();
-  return names;
-}
-
-const ExpectedFailure* ScenarioConfig::expected(const std::string& row) const {
-  for (const auto& e : expect) {
-    if (e.row == row) return &e;
-  }
-  return nullptr;
-}
-
-namespace {
 // The net file a scenario names: beside the scenario, or below $SUMO_HOME.
 fs::path sourceNet(const ScenarioNet& net, const fs::path& scenario_file) {
   fs::path path;
@@ -428,50 +381,7 @@ fs::path sourceNet(const ScenarioNet& net, const fs::path& scenario_file) {
   if (!fs::is_regular_file(path)) fail(scenario_file, key, "no such file: " + path.string());
   return path;
 }
-
-void checkRegressionKeys(const ScenarioConfig& c, const fs::path& file) {
-  // The name is a folder name of every result: letters, digits, '_', '-', '.', not "." or "..".
-  if (!isSafeFileName(c.name)) fail(file, "name", "'" + c.name + "' (allowed: letters, digits, '_', '-', '.'; it names result folders)");
-  const int nets = !c.net.file.empty() + !c.net.sumo_home.empty() + c.net.generate.has_value();
-  if (nets > 1) fail(file, "net", "give one of 'file', 'sumo_home' and 'generate'");
-  const auto& names = scenarioCriterionNames();
-  std::set<std::string> rows;
-  for (std::size_t i = 0; i < c.expect.size(); ++i) {
-    const ExpectedFailure& e = c.expect[i];
-    const std::string key = fmt::format("expect[{}]", i);
-    if (!rows.insert(e.row).second) fail(file, key + ".row", "'" + e.row + "' is listed twice");
-    if (e.fails.empty()) fail(file, key + ".fails", "empty (name the criteria the row is expected to fail)");
-    for (const auto& f : e.fails) {
-      if (std::find(names.begin(), names.end(), f) == names.end()) {
-        fail(file, key + ".fails", fmt::format("unknown criterion '{}' (known: {})", f, fmt::join(names, ", ")));
-      }
-    }
-  }
-  std::set<std::uint64_t> seeds;
-  for (const auto s : c.seeds) {
-    if (!seeds.insert(s).second) fail(file, "seeds", fmt::format("seed {} is listed twice", s));
-  }
-}
 }  // namespace
-
-ScenarioActor ParkedVehicle::actor() const {
-  ScenarioActor a;
-  a.id = id;
-  a.type = type;
-  a.edge = edge;
-  a.lane = lane;
-  a.position = position;
-  a.stop_at = 0.0;
-  a.lateral_offset = lateral_offset;
-  a.heading_offset_deg = heading_offset_deg;
-  return a;
-}
-
-ScenarioConfig loadScenario(const fs::path& file) {
-  ScenarioConfig c = loadYamlFile<ScenarioConfig>(file);
-  checkRegressionKeys(c, file);
-  return c;
-}
 
 BuiltScenario buildScenario(const ScenarioConfig& c, const fs::path& scenario_file, const fs::path& work) {
   if (!(c.duration > 0)) fail(scenario_file, "duration", "must be positive");

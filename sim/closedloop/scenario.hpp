@@ -357,6 +357,8 @@ struct ScenarioConfig {
 // Loads a scenario file; throws ConfigError naming the file, line and key (an `expect` naming an
 // unknown criterion or a row twice, a seed listed twice, a negative bound, included).
 ScenarioConfig loadScenario(const std::filesystem::path& file);
+// Throws ConfigError "<file>: <key>: <what>", the form of every scenario check's error.
+[[noreturn]] void scenarioKeyError(const std::filesystem::path& file, const std::string& key, const std::string& what);
 
 // How far (m) a construction zone may reach into a lane before it closes the lane for SUMO's
 // drivers: a car 1.8 m wide at the lane's centre keeps 0.3 m from it.

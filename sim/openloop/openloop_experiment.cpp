@@ -66,6 +66,11 @@ void runSample(const OpenLoopConfig& cfg, const OpenLoopSample& s, Rows& rows, R
       continue;
     }
     const Plan plan = stack.plan(stack.input(s.observation, estimate, expertEndpoint(s)));
+    if (plan.trajectory.size() != s.gt_future.size()) {
+      throw ConfigError(fmt::format("row '{}' plans {} steps, but the samples hold {} future key frames "
+                                    "(samples.future); the metrics compare them step by step: make them equal",
+                                    rows.labels[r], plan.trajectory.size(), s.gt_future.size()));
+    }
     nlohmann::json line = scorePlan(gt, plan.trajectory);
     line["row"] = rows.labels[r];
     line["sample"] = token;

@@ -33,7 +33,7 @@ void exportSample(const std::filesystem::path& dir, const std::string& row, cons
       {m.obstacles_lidar.size(), std::size_t(m.grid.ny), std::size_t(m.grid.nx)}, occ);
   const auto command = static_cast<std::int32_t>(s.observation.route.command);
   npz["command"] = NpyArray::from<std::int32_t>({}, std::vector<std::int32_t>{command});
-  writeNpz(folder / (s.observation.sample_token + ".npz"), npz);
+  writeNpz(childPath(folder, s.observation.sample_token + ".npz", "sample token"), npz);
 }
 
 }  // namespace occloop

@@ -135,7 +135,7 @@ void writeOpenLoopReport(const fs::path& report_dir, const OpenLoopReportConfig&
     both.blit(panels[0], 0, 0);
     both.blit(panels[1], panels[0].width, 0);
     const std::string file = "snapshot_" + d.sample.substr(0, 12) + ".png";
-    writePng(report_dir / file, both.toImage());
+    writePng(childPath(report_dir, file, "sample token"), both.toImage());
     snapshots.push_back(file);
   }
   std::string md = "# Open-loop comparison\n\n" + summaryMarkdown(summary) + "\n";

@@ -27,7 +27,7 @@ struct LidarSpec {
   SE3 egoFromLidar() const { return SE3::fromNuScenes(translation, rotation); }
   template <class A>
   void visit(A& a) {
-    a("channel", channel);
+    a.fileName("channel", channel);
     a("translation", translation);
     a("rotation", rotation);
     a("beams", beams, Domain::closed(1, 1024));
@@ -48,7 +48,7 @@ struct CameraSpec {
   PinholeCamera camera(double scale = 1.0) const;
   template <class A>
   void visit(A& a) {
-    a.required("channel", channel);
+    a.fileName("channel", channel, true);
     a.required("translation", translation);
     a.required("rotation", rotation);
     a.required("intrinsic", intrinsic);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -440,6 +441,41 @@ class SceneGenerator {
   SceneResult result_;
 };
 
+// A finished part's DONE marker: "key_frames annotations points irregular obstacle", five
+// non-negative integers and nothing else.
+std::optional<SceneResult> parseDoneMarker(const std::string& text) {
+  std::istringstream in(text);
+  SceneResult r;
+  if (!(in >> r.key_frames >> r.annotations >> r.points >> r.irregular_frames >> r.obstacle_frames)) return std::nullopt;
+  in >> std::ws;
+  if (!in.eof()) return std::nullopt;
+  for (std::int64_t v : {r.key_frames, r.annotations, r.points, r.irregular_frames, r.obstacle_frames}) {
+    if (v < 0) return std::nullopt;
+  }
+  return r;
+}
+
+// Whether a part whose DONE marker exists holds what the marker says: the marker parses, the
+// part's tables read back with as many key frames and annotations, and its occupancy index is
+// there. Empty when it does; otherwise why not (the part is then generated again).
+std::string finishedPartProblem(const fs::path& part) {
+  const auto marker = parseDoneMarker(readFileText(part / "DONE"));
+  if (!marker) return "its DONE marker is not five non-negative counts";
+  if (!fs::is_regular_file(part / "occupancy_index.json")) return "occupancy_index.json is missing";
+  try {
+    const nuscenes::Tables t = nuscenes::readTables(part / "tables");
+    if (static_cast<std::int64_t>(t.sample.size()) != marker->key_frames ||
+        static_cast<std::int64_t>(t.sample_annotation.size()) != marker->annotations) {
+      return fmt::format("its tables hold {} key frames and {} annotations, the marker says {} and {}", t.sample.size(),
+                         t.sample_annotation.size(), marker->key_frames, marker->annotations);
+    }
+    readJsonFile(part / "occupancy_index.json");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
 template <class Row>
 void appendUnique(std::vector<Row>& into, const std::vector<Row>& rows, std::set<Token>& seen) {
   for (const auto& r : rows) {
@@ -477,8 +513,12 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
     names.push_back(name);
     const fs::path part = out / ".parts" / name;
     if (fs::exists(part / "DONE")) {
-      ++summary.scenes_reused;
-      continue;
+      const std::string problem = finishedPartProblem(part);
+      if (problem.empty()) {
+        ++summary.scenes_reused;
+        continue;
+      }
+      log().warn("synth: the finished part {} is not usable ({}); generating it again", part.string(), problem);
     }
     fs::remove_all(part);
     fs::create_directories(part);
@@ -529,11 +569,12 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
   splits["synth_val"] = summary.val_scenes;
   saveYamlFile(splits, out / "splits.yaml");
   for (const auto& name : names) {
-    std::int64_t k = 0, a = 0, p = 0, irr = 0, obs = 0;
-    std::istringstream(readFileText(out / ".parts" / name / "DONE")) >> k >> a >> p >> irr >> obs;
-    summary.lidar_points += p;
-    summary.irregular_frames += irr;
-    summary.obstacle_frames += obs;
+    const fs::path marker = out / ".parts" / name / "DONE";
+    const auto r = parseDoneMarker(readFileText(marker));
+    if (!r) throw FormatError(marker.string() + ": not five non-negative counts");
+    summary.lidar_points += r->points;
+    summary.irregular_frames += r->irregular_frames;
+    summary.obstacle_frames += r->obstacle_frames;
   }
   summary.seconds = watch.seconds();
   writeFileAtomically(out / "COMPLETE", fmt::format("{} scenes, {} key frames\n", cfg.scenes, summary.key_frames));

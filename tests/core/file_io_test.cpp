@@ -31,6 +31,10 @@ TEST(FileIo, OnlyRegularFilesAreRead) {
 TEST(FileIo, SafeNamesStayInTheirFolder) {
   for (const char* ok : {"v1.0-synth", "a_b", "x.y-z"}) EXPECT_TRUE(isSafeFileName(ok)) << ok;
   for (const char* bad : {"", ".", "..", "../x", "a/b", "/abs", "a b", "x\\y"}) EXPECT_FALSE(isSafeFileName(bad)) << bad;
+  // A name from data joins its folder only when it is safe; otherwise the error names what it is.
+  EXPECT_EQ(childPath("out/rows", "abc.npz", "sample token"), std::filesystem::path("out/rows/abc.npz"));
+  OCCLOOP_EXPECT_THROW_WITH(childPath("out/rows", "../../../tmp/x.npz", "sample token"), FormatError,
+                            "sample token '../../../tmp/x.npz' cannot name a file inside out/rows");
 }
 
 // The holder runs in a child process: the parent's attempt fails at once naming the child's pid;

@@ -162,5 +162,23 @@ TEST(Npz, CorruptMembersAreRefusedBeforeTheyAreUsed) {
   OCCLOOP_EXPECT_THROW_WITH(readNpz(dir / "huge.npz"), FormatError, "huge.npz", "labels.npy", "claims 4294967280 bytes");
 }
 
+// Converting checks every element: a label 259 or 3.7 does not become a uint8, NaN no integer,
+// and a NaN or an infinity no float; the error names the array, the element and the value.
+TEST(Npy, ConversionsRefuseValuesTheTargetDoesNotHold) {
+  const NpyArray wide = NpyArray::from<std::int64_t>({3}, std::vector<std::int64_t>{4, 259, 1});
+  OCCLOOP_EXPECT_THROW_WITH(wide.toVector<std::uint8_t>("x.npz:semantics"), FormatError, "x.npz:semantics",
+                            "element 1 is 259", "not a uint8 value");
+  EXPECT_EQ(wide.toVector<std::int16_t>(), (std::vector<std::int16_t>{4, 259, 1}));
+  const NpyArray frac = NpyArray::from<float>({2}, std::vector<float>{2.0f, 3.7f});
+  OCCLOOP_EXPECT_THROW_WITH(frac.toVector<std::uint8_t>("labels"), FormatError, "element 1 is 3.7");
+  const NpyArray neg = NpyArray::from<std::int8_t>({1}, std::vector<std::int8_t>{-1});
+  OCCLOOP_EXPECT_THROW_WITH(neg.toVector<std::uint64_t>(), FormatError, "element 0 is -1");
+  const NpyArray big = NpyArray::from<double>({2}, std::vector<double>{9.3e18, std::nan("")});
+  OCCLOOP_EXPECT_THROW_WITH(big.toVector<std::int64_t>(), FormatError, "element 0 is 9.3e+18");
+  OCCLOOP_EXPECT_THROW_WITH(big.toVector<float>("flow"), FormatError, "flow: element 1 is nan", "finite float32");
+  EXPECT_EQ(NpyArray::from<double>({1}, std::vector<double>{-9.2e18}).toVector<std::int64_t>()[0],
+            static_cast<std::int64_t>(-9.2e18));
+}
+
 }  // namespace
 }  // namespace occloop

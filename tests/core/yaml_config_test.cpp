@@ -137,6 +137,26 @@ TEST(YamlConfig, ValuesOutsideTheirDomainNameFileLineKeyValueAndDomain) {
                             "key 'mix.bus': -0.5");
 }
 
+struct NamedOutput {
+  std::string channel = "CAM_FRONT";
+  std::string version;
+  template <class A>
+  void visit(A& a) {
+    a.fileName("channel", channel);
+    a.fileName("version", version, true);
+  }
+};
+
+// A name that becomes a file or folder under the output may not leave it.
+TEST(YamlConfig, FileNamesThatLeaveTheOutputFolderAreErrors) {
+  EXPECT_EQ(loadYamlString<NamedOutput>("version: v1.0-x\n").channel, "CAM_FRONT");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<NamedOutput>("version: v1\nchannel: ../../etc\n", "r.yaml"), ConfigError,
+                            "r.yaml:2:", "key 'channel': '../../etc' is not a file name");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<NamedOutput>("channel: X\n", "s.yaml"), ConfigError,
+                            "missing required key 'version'");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<NamedOutput>("version: ..\n", "t.yaml"), ConfigError, "'..' is not a file name");
+}
+
 TEST(YamlConfig, NonFiniteNumbersDuplicateKeysAndSecondDocumentsAreErrors) {
   OCCLOOP_EXPECT_THROW_WITH(loadYamlString<BoundedParams>("dt: .nan\n", "a.yaml"), ConfigError, "a.yaml:1:",
                             "'dt'", "a finite number");

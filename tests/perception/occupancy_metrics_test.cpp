@@ -1,34 +1,177 @@
+// Occupancy metrics in the two conventions, on hand-built volumes whose answers are worked out
+// here, and on the real Occ3D frame (against itself and against an eroded copy).
+
 #include "perception/metrics/occupancy_metrics.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "core/formats/occupancy_io.hpp"
+#include "perception/metrics/ssc_evaluation.hpp"
+#include "tests/support/test_support.hpp"
+
 namespace occloop {
 namespace {
 
-TEST(OccupancyConfusion, HandComputedIoUs) {
-  const auto spec = VoxelGridSpec::fromRange({0, 0, 0}, {4, 1, 1}, {1, 1, 1});
-  OccupancyVolume gt(spec, VolumeFrame::Ego, ClassScheme::OpenOcc), pred = gt;
-  // gt:   car car free truck ; pred: car free car truck
-  gt.setLabel(0, 0, 0, openocc::kCar);
-  gt.setLabel(1, 0, 0, openocc::kCar);
-  gt.setLabel(3, 0, 0, openocc::kTruck);
-  pred.setLabel(0, 0, 0, openocc::kCar);
-  pred.setLabel(2, 0, 0, openocc::kCar);
-  pred.setLabel(3, 0, 0, openocc::kTruck);
+constexpr double kEps = 1e-6;  // OccNet's SSCMetrics epsilon
+
+// gt:   car car free truck ; pred: car free car truck (OpenOcc labels, 4 x 1 x 1 grid).
+struct FourVoxels {
+  VoxelGridSpec spec = VoxelGridSpec::fromRange({0, 0, 0}, {4, 1, 1}, {1, 1, 1});
+  OccupancyVolume gt{spec, VolumeFrame::Ego, ClassScheme::OpenOcc}, pred{spec, VolumeFrame::Ego, ClassScheme::OpenOcc};
+  FourVoxels() {
+    gt.setLabel(0, 0, 0, openocc::kCar);
+    gt.setLabel(1, 0, 0, openocc::kCar);
+    gt.setLabel(3, 0, 0, openocc::kTruck);
+    pred.setLabel(0, 0, 0, openocc::kCar);
+    pred.setLabel(2, 0, 0, openocc::kCar);
+    pred.setLabel(3, 0, 0, openocc::kTruck);
+  }
+};
+
+// OccNet's code: an absent class is 0 and stays in the 16-class mean; the epsilon is kept.
+TEST(OccupancyConfusion, OpenOccConventionCountsAbsentClassesAsZero) {
+  FourVoxels f;
   OccupancyConfusion c(ClassScheme::OpenOcc);
-  c.add(pred, gt);
-  EXPECT_DOUBLE_EQ(c.iou(openocc::kCar), 1.0 / 3.0);  // TP 1, FP 1, FN 1
-  EXPECT_DOUBLE_EQ(c.iou(openocc::kTruck), 1.0);
-  EXPECT_TRUE(std::isnan(c.iou(openocc::kBus)));
-  EXPECT_DOUBLE_EQ(c.meanIoU("openocc"), (1.0 / 3.0 + 1.0) / 2.0);
+  c.add(f.pred, f.gt);
+  EXPECT_DOUBLE_EQ(c.iou(openocc::kCar, "openocc"), 1.0 / (3.0 + kEps));  // TP 1, FP 1, FN 1
+  EXPECT_DOUBLE_EQ(c.iou(openocc::kTruck, "openocc"), 1.0 / (1.0 + kEps));
+  EXPECT_EQ(c.iou(openocc::kBus, "openocc"), 0.0);
+  EXPECT_DOUBLE_EQ(c.meanIoU("openocc"), (1.0 / (3.0 + kEps) + 1.0 / (1.0 + kEps)) / 16.0);
+  EXPECT_DOUBLE_EQ(c.foregroundMeanIoU("openocc"), (1.0 / (3.0 + kEps) + 1.0 / (1.0 + kEps)) / 10.0);
   EXPECT_DOUBLE_EQ(c.geometricIoU(), 2.0 / 4.0);  // TP 2 (x0, x3), FP 1 (x2), FN 1 (x1)
-  // A camera mask that hides voxel 1 removes the false negative.
-  gt.enableCameraMask(1)[spec.flatIndex(1, 0, 0)] = 0;
+  // A camera mask that hides voxel 1 removes the false negative from both sides.
+  f.gt.enableCameraMask(1)[f.spec.flatIndex(1, 0, 0)] = 0;
   OccupancyConfusion masked(ClassScheme::OpenOcc);
-  masked.add(pred, gt);
+  masked.add(f.pred, f.gt);
   EXPECT_EQ(masked.voxelsCounted(), 3);
-  EXPECT_DOUBLE_EQ(masked.iou(openocc::kCar), 0.5);
+  EXPECT_DOUBLE_EQ(masked.iou(openocc::kCar, "openocc"), 1.0 / (2.0 + kEps));
+  EXPECT_DOUBLE_EQ(masked.geometricIoU(), 2.0 / 3.0);
   EXPECT_THROW(masked.meanIoU("occ3d"), std::invalid_argument);
+  EXPECT_THROW(masked.meanIoU("semantickitti"), std::invalid_argument);
+  // Nothing occupied in both: IoU_geo is 0, as in the reference (not NaN).
+  OccupancyConfusion empty(ClassScheme::OpenOcc);
+  empty.add(OccupancyVolume(f.spec, VolumeFrame::Ego, ClassScheme::OpenOcc), f.gt);
+  EXPECT_EQ(empty.geometricIoU(), 0.0);
+}
+
+// Occ3D's code: 0 / 0 is NaN and the nanmean over labels 0-16 leaves it out.
+TEST(OccupancyConfusion, Occ3dConventionLeavesAbsentClassesOut) {
+  FourVoxels f;
+  const OccupancyVolume gt = f.gt.withScheme(ClassScheme::Occ3D), pred = f.pred.withScheme(ClassScheme::Occ3D);
+  OccupancyConfusion c(ClassScheme::Occ3D);
+  c.add(pred, gt);
+  const int car = openOccToOcc3d(openocc::kCar), truck = openOccToOcc3d(openocc::kTruck);
+  EXPECT_DOUBLE_EQ(c.iou(car, "occ3d"), 1.0 / 3.0);
+  EXPECT_TRUE(std::isnan(c.iou(occ3d::kOthers, "occ3d")));
+  EXPECT_DOUBLE_EQ(c.meanIoU("occ3d"), (1.0 / 3.0 + 1.0) / 2.0);
+  EXPECT_EQ(c.averagedLabels("occ3d").size(), 17u);
+  EXPECT_EQ(c.iou(truck, "occ3d"), 1.0);
+}
+
+std::optional<OccupancyVolume> occ3dFixture() {
+  const auto dir = testing::fixture("occ3d-1frame");
+  if (!dir) return std::nullopt;
+  return readOcc3d(*dir / "labels.npz");
+}
+
+// Per label: voxels inside the camera mask.
+std::vector<std::int64_t> maskedCounts(const OccupancyVolume& v, const OccupancyVolume& mask_of) {
+  std::vector<std::int64_t> n(numLabels(v.scheme()), 0);
+  for (std::size_t i = 0; i < v.labels().size(); ++i) n[v.labels()[i]] += mask_of.cameraMask()[i] != 0;
+  return n;
+}
+
+TEST(OccupancyConfusion, RealFrameAgainstItself) {
+  const auto gt = occ3dFixture();
+  if (!gt) GTEST_SKIP() << testing::fixtureMissingMessage("occ3d-1frame");
+  OccupancyConfusion occ3d(ClassScheme::Occ3D);
+  occ3d.add(*gt, *gt);
+  EXPECT_DOUBLE_EQ(occ3d.meanIoU("occ3d"), 1.0);  // the classes present, each 1; the rest NaN
+  EXPECT_DOUBLE_EQ(occ3d.geometricIoU(), 1.0);
+  // In OpenOcc labels the absent classes count 0: mIoU = sum over present n / (n + eps) / 16.
+  const OccupancyVolume open = gt->withScheme(ClassScheme::OpenOcc);
+  OccupancyConfusion c(ClassScheme::OpenOcc);
+  c.add(open, open);
+  const auto n = maskedCounts(open, open);
+  double expected = 0.0;
+  int present = 0;
+  for (int l = 0; l < 16; ++l) {
+    if (n[l] == 0) continue;
+    expected += double(n[l]) / (double(n[l]) + kEps) / 16.0;
+    ++present;
+  }
+  EXPECT_GE(present, 8);
+  EXPECT_LT(present, 16);  // so the quirk shows: mIoU < 1 for a perfect prediction
+  EXPECT_DOUBLE_EQ(c.meanIoU("openocc"), expected);
+}
+
+// An eroded copy (an occupied voxel whose +x neighbour is free becomes free) predicts a subset of
+// the ground truth with the same labels: IoU_c = |pred_c| / |gt_c| and IoU_geo the same for
+// occupied voxels, counted inside the camera mask.
+TEST(OccupancyConfusion, RealFrameAgainstAnErodedCopy) {
+  const auto gt = occ3dFixture();
+  if (!gt) GTEST_SKIP() << testing::fixtureMissingMessage("occ3d-1frame");
+  OccupancyVolume pred = *gt;
+  const auto& s = gt->spec();
+  for (int z = 0; z < s.dims.z(); ++z) {
+    for (int y = 0; y < s.dims.y(); ++y) {
+      for (int x = 0; x + 1 < s.dims.x(); ++x) {
+        if (gt->label(x + 1, y, z) == occ3d::kFree) pred.setLabel(x, y, z, occ3d::kFree);
+      }
+    }
+  }
+  OccupancyConfusion c(ClassScheme::Occ3D);
+  c.add(pred, *gt);
+  const auto ng = maskedCounts(*gt, *gt), np = maskedCounts(pred, *gt);
+  double sum = 0.0;
+  int present = 0;
+  std::int64_t occ_gt = 0, occ_pred = 0;
+  for (int l = 0; l < occ3d::kFree; ++l) {
+    occ_gt += ng[l];
+    occ_pred += np[l];
+    if (ng[l] == 0) continue;
+    EXPECT_DOUBLE_EQ(c.iou(l, "occ3d"), double(np[l]) / double(ng[l])) << l;
+    sum += double(np[l]) / double(ng[l]);
+    ++present;
+  }
+  EXPECT_DOUBLE_EQ(c.meanIoU("occ3d"), sum / present);
+  EXPECT_DOUBLE_EQ(c.geometricIoU(), double(occ_pred) / double(occ_gt));
+  EXPECT_LT(c.geometricIoU(), 0.95);  // the erosion removed something
+}
+
+// eval-occ end to end: two frames in the Occ3D folder layout (the real frame, and an eroded copy as
+// the second prediction), matched by token, give the numbers of one confusion matrix over both; a
+// ground-truth frame without a prediction is an error.
+TEST(SscEvaluation, FoldersAreMatchedByTokenIntoOneMatrix) {
+  const auto occ = occ3dFixture();
+  if (!occ) GTEST_SKIP() << testing::fixtureMissingMessage("occ3d-1frame");
+  testing::TempDir dir;
+  const auto put = [&](const std::string& frame, const OccupancyVolume& v) {
+    std::filesystem::create_directories(dir / frame);
+    writeOcc3d(dir / frame / "labels.npz", v);
+  };
+  put("gt/scene-1/tok_a", *occ);
+  put("gt/scene-1/tok_b", *occ);
+  put("pred/scene-1/tok_a", *occ);
+  OccupancyVolume eroded = *occ;
+  for (std::size_t i = 0; i + 1 < eroded.labels().size(); i += 2) eroded.labels()[i] = occ3d::kFree;
+  put("pred/scene-1/tok_b", eroded);
+  const SscEvaluation e = evaluateSsc(dir / "gt", dir / "pred", "occ3d");
+  OccupancyConfusion expected(ClassScheme::Occ3D);
+  expected.add(*occ, *occ);
+  expected.add(eroded, *occ);
+  EXPECT_EQ(e.frames, 2);
+  EXPECT_DOUBLE_EQ(e.camera_mask.meanIoU("occ3d"), expected.meanIoU("occ3d"));
+  EXPECT_EQ(e.camera_mask.voxelsCounted(), expected.voxelsCounted());
+  EXPECT_GT(e.all_voxels.voxelsCounted(), e.camera_mask.voxelsCounted());
+  const std::string md = toMarkdown(e);
+  EXPECT_NE(md.find("| mIoU |"), std::string::npos);
+  EXPECT_EQ(toJson(e)["frames"], 2);
+  std::filesystem::remove_all(dir / "pred/scene-1/tok_b");
+  OCCLOOP_EXPECT_THROW_WITH(evaluateSsc(dir / "gt", dir / "pred", "occ3d"), std::invalid_argument,
+                            "no prediction for 1 of the 2 ground-truth samples", "tok_b");
 }
 
 }  // namespace

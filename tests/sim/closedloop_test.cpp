@@ -279,10 +279,14 @@ TEST(ClosedLoopExperiment, WritesResultsResumesAndNarrows) {
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 2);
   runClosedLoop(dir / "exp.yaml", dir / "out");
   EXPECT_EQ(testing::readText(dir / "out/results.jsonl"), results);  // nothing computed again
-  const auto one = runClosedLoop(dir / "exp.yaml", dir / "out_cv", {"", "cv", ""});
+  ClosedLoopSelection only_cv;
+  only_cv.row = "cv";
+  const auto one = runClosedLoop(dir / "exp.yaml", dir / "out_cv", only_cv);
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0].name, "cv");
-  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "exp.yaml", dir / "out_x", {"", "nope", ""}), ConfigError, "no row labelled 'nope'");
+  ClosedLoopSelection unknown;
+  unknown.row = "nope";
+  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "exp.yaml", dir / "out_x", unknown), ConfigError, "no row labelled 'nope'");
 }
 
 }  // namespace

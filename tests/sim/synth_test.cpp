@@ -108,5 +108,38 @@ TEST_F(SynthTest, RerunReusesFinishedScenes) {
   EXPECT_EQ(again.key_frames, summary_->key_frames);
 }
 
+// A DONE marker is checked against its part, not trusted: a garbled marker, or a part whose tables
+// lost a file, makes that scene be generated again (and only that one).
+TEST_F(SynthTest, BrokenFinishedPartsAreGeneratedAgain) {
+  const auto cfg = loadYamlFile<SynthConfig>(testing::projectRoot() / "configs/synth/tiny.yaml");
+  const auto part0 = dir_->path() / ".parts/synth-0000", part1 = dir_->path() / ".parts/synth-0001";
+  testing::writeText(part0 / "DONE", "7 x\n");
+  SynthSummary again = generateSynthLogs(cfg, dir_->path(), testing::projectRoot());
+  EXPECT_EQ(again.scenes_written, 1);
+  EXPECT_EQ(again.scenes_reused, 1);
+  EXPECT_EQ(again.key_frames, summary_->key_frames);
+  std::filesystem::remove(part1 / "tables/sample_annotation.json");
+  again = generateSynthLogs(cfg, dir_->path(), testing::projectRoot());
+  EXPECT_EQ(again.scenes_written, 1);
+  EXPECT_EQ(again.annotations, summary_->annotations);
+  EXPECT_EQ(again.lidar_points, summary_->lidar_points);
+}
+
+// A lidarseg label that no category's index holds is an error naming the file and the point.
+TEST_F(SynthTest, LidarsegLabelsOutsideTheCategoriesAreRefused) {
+  const auto ds = nuscenes::Dataset::load(dir_->path(), "v1.0-synth");
+  const nuscenes::Lidarseg& seg = ds.tables().lidarseg.front();
+  const auto file = dir_->path() / seg.filename;
+  const std::string original = testing::readText(file);
+  std::string bad = original;
+  bad[3] = static_cast<char>(200);
+  testing::writeText(file, bad);
+  const auto& sd = ds.sampleData(seg.sample_data_token);
+  const std::string where = "point 3 of " + file.string();
+  OCCLOOP_EXPECT_THROW_WITH(ds.loadLidarseg(sd), nuscenes::DatasetError, where.c_str(), "has label 200");
+  testing::writeText(file, original);
+  EXPECT_EQ(ds.loadLidarseg(sd)->size(), original.size());
+}
+
 }  // namespace
 }  // namespace occloop

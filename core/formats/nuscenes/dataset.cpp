@@ -1,5 +1,7 @@
 #include "core/formats/nuscenes/dataset.hpp"
 
+#include "core/classes/class_tables.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -162,22 +164,25 @@ void checkSceneChains(const Tables& t, const TokenIndex& samples, const TokenInd
 
 }  // namespace
 
+std::string versionFolderProblem(const std::filesystem::path& dataroot, const std::string& version) {
+  if (!std::filesystem::is_directory(dataroot)) return dataroot.string() + ": dataroot does not exist or is not a folder";
+  const auto version_dir = dataroot / version;
+  if (version.empty() || std::filesystem::is_directory(version_dir)) {
+    return version.empty() ? dataroot.string() + ": an empty version names no folder" : "";
+  }
+  std::string found;
+  for (const auto& e : std::filesystem::directory_iterator(dataroot)) {
+    if (e.is_directory() && e.path().filename().string().rfind("v1.0", 0) == 0) {
+      found += (found.empty() ? "" : ", ") + e.path().filename().string();
+    }
+  }
+  return version_dir.string() + ": no such version folder" + (found.empty() ? std::string() : " (found: " + found + ")");
+}
+
 Dataset Dataset::load(const std::filesystem::path& dataroot, const std::string& version,
                       const DatasetOptions& options) {
-  if (!std::filesystem::is_directory(dataroot)) {
-    throw DatasetError(dataroot.string() + ": dataroot does not exist or is not a folder");
-  }
+  if (const std::string problem = versionFolderProblem(dataroot, version); !problem.empty()) throw DatasetError(problem);
   const auto version_dir = dataroot / version;
-  if (!std::filesystem::is_directory(version_dir)) {
-    std::string found;
-    for (const auto& e : std::filesystem::directory_iterator(dataroot)) {
-      if (e.is_directory() && e.path().filename().string().rfind("v1.0", 0) == 0) {
-        found += (found.empty() ? "" : ", ") + e.path().filename().string();
-      }
-    }
-    throw DatasetError(version_dir.string() + ": no such version folder" +
-                       (found.empty() ? std::string() : " (found: " + found + ")"));
-  }
   Dataset ds;
   ds.dataroot_ = dataroot;
   ds.version_ = version;
@@ -470,7 +475,21 @@ std::optional<std::vector<std::uint8_t>> Dataset::loadLidarseg(const SampleData&
   if (!std::filesystem::exists(path)) {
     throw DatasetError("lidarseg " + l.token.str() + ": file not found: " + path.string());
   }
-  return readLidarseg(path, loadLidar(sd).size());
+  auto labels = readLidarseg(path, loadLidar(sd).size());
+  // A label is a category index of category.json (nuScenes' 32 where the table has no index field).
+  std::vector<bool> known(256, false);
+  bool any_index = false;
+  for (const Category& c : tables_.category) {
+    if (c.index >= 0 && c.index < 256) known[static_cast<std::size_t>(c.index)] = any_index = true;
+  }
+  if (!any_index) std::fill(known.begin(), known.begin() + lidarseg::kNumCategories, true);
+  for (std::size_t p = 0; p < labels.size(); ++p) {
+    if (!known[labels[p]]) {
+      throw DatasetError("lidarseg " + l.token.str() + ": point " + std::to_string(p) + " of " + path.string() +
+                         " has label " + std::to_string(labels[p]) + ", which no category's index holds");
+    }
+  }
+  return labels;
 }
 
 }  // namespace occloop::nuscenes

@@ -47,6 +47,10 @@ struct DatasetOptions {
 // The frame to express boxes in.
 enum class BoxFrame { Global, Ego, Sensor };
 
+// Why <dataroot>/<version> is not a version folder ("" when it is): the dataroot missing, or the
+// version folder absent, with the version folders that are there.
+std::string versionFolderProblem(const std::filesystem::path& dataroot, const std::string& version);
+
 class Dataset {
  public:
   // Reads <dataroot>/<version>/*.json.

@@ -1,0 +1,49 @@
+// occloop eval-occ --gt GT --pred PRED [--convention openocc|occ3d] --out DIR: semantic occupancy
+// metrics of predictions against ground truth (perception/metrics/ssc_evaluation.hpp).
+
+#include <filesystem>
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "core/formats/file_io.hpp"
+#include "core/formats/file_lock.hpp"
+#include "core/formats/json_io.hpp"
+#include "perception/metrics/ssc_evaluation.hpp"
+
+namespace occloop::apps {
+namespace {
+
+struct EvalOccArgs {
+  std::string gt, pred;
+  std::string convention = "openocc";
+  std::string out = "results/eval_occ";
+};
+
+int runEvalOcc(const EvalOccArgs& args) {
+  const std::filesystem::path out = args.out;
+  const OutputFolderLock lock(out, "eval-occ");
+  const SscEvaluation e = evaluateSsc(args.gt, args.pred, args.convention);
+  writeJsonFile(out / "occupancy_metrics.json", toJson(e), 2);
+  const std::string md = toMarkdown(e);
+  writeFileAtomically(out / "occupancy_metrics.md", md);
+  std::cout << md << "\nwritten: " << out.string() << "/{occupancy_metrics.md, occupancy_metrics.json}\n";
+  return 0;
+}
+
+}  // namespace
+
+Command addEvalOccCommand(CLI::App& app) {
+  auto args = std::make_shared<EvalOccArgs>();
+  const char* forms = "an OpenOcc v1 index .json or a folder of <scene>/<sample_token>/labels.npz";
+  CLI::App* sub = app.add_subcommand("eval-occ", "Semantic occupancy metrics (mIoU, IoU_geo) of predictions");
+  sub->add_option("--gt", args->gt, std::string("Ground truth: ") + forms)->required();
+  sub->add_option("--pred", args->pred, std::string("Predictions: ") + forms)->required();
+  sub->add_option("--convention", args->convention,
+                  "openocc (OccNet's SSCMetrics) or occ3d (Occ3D's Metric_mIoU); see README")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"openocc", "occ3d"}));
+  sub->add_option("--out", args->out, "Results folder")->capture_default_str();
+  return {sub, [args] { return runEvalOcc(*args); }};
+}
+
+}  // namespace occloop::apps

@@ -1,0 +1,160 @@
+#include "perception/metrics/ssc_evaluation.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <stdexcept>
+
+#include "core/formats/occupancy_io.hpp"
+#include "core/log/log.hpp"
+
+namespace occloop {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<OccupancyFrame> indexFrames(const fs::path& json) {
+  const auto index = std::make_shared<OpenOccIndex>(readOpenOccIndex(json));
+  std::vector<OccupancyFrame> frames;
+  for (const auto& e : index->entries) {
+    frames.push_back({e.scene, e.sample_token, [json, index, e] { return readOpenOccV1Entry(json, *index, e); }});
+  }
+  return frames;
+}
+
+// <dir>/<scene>/<token>/labels.npz, scenes and tokens in name order.
+std::vector<OccupancyFrame> folderFrames(const fs::path& dir) {
+  std::map<std::pair<std::string, std::string>, fs::path> found;
+  for (const auto& scene : fs::directory_iterator(dir)) {
+    if (!scene.is_directory()) continue;
+    for (const auto& sample : fs::directory_iterator(scene.path())) {
+      const fs::path file = sample.path() / "labels.npz";
+      if (sample.is_directory() && fs::is_regular_file(file)) {
+        found[{scene.path().filename().string(), sample.path().filename().string()}] = file;
+      }
+    }
+  }
+  std::vector<OccupancyFrame> frames;
+  for (const auto& [key, file] : found) {
+    frames.push_back({key.first, key.second, [file] { return readOccupancyFile(file); }});
+  }
+  return frames;
+}
+
+const char* kSourceForms = "an OpenOcc v1 index .json, or a folder of <scene>/<sample_token>/labels.npz";
+
+OccupancyVolume inScheme(const OccupancyVolume& v, ClassScheme scheme, std::int64_t* others) {
+  if (v.scheme() == scheme) return v;
+  std::int64_t unmapped = 0;
+  OccupancyVolume out = v.withScheme(scheme, &unmapped);
+  *others += unmapped;
+  return out;
+}
+
+void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyFrame& pred_frame) {
+  const ClassScheme scheme = sscConventionScheme(e.convention);
+  const OccupancyVolume gt = inScheme(gt_frame.load(), scheme, &e.others_to_free);
+  const OccupancyVolume pred = inScheme(pred_frame.load(), scheme, &e.others_to_free);
+  if (!pred.spec().sameGrid(gt.spec()) || pred.frame() != gt.frame()) {
+    throw std::invalid_argument(fmt::format("sample {}: the prediction is on {} ({} frame), the ground truth on {} "
+                                            "({} frame)",
+                                            gt_frame.sample_token, pred.spec().describe(), toString(pred.frame()),
+                                            gt.spec().describe(), toString(gt.frame())));
+  }
+  e.camera_mask.add(pred, gt, true);
+  e.all_voxels.add(pred, gt, false);
+  ++e.frames;
+}
+
+double percent(double v) { return std::isnan(v) ? v : 100.0 * v; }
+
+std::string cell(double v) { return std::isnan(v) ? std::string("nan") : fmt::format("{:.2f}", 100.0 * v); }
+
+std::string_view className(ClassScheme scheme, int label) {
+  return scheme == ClassScheme::OpenOcc ? openocc::kNames[label] : occ3d::kNames[label];
+}
+
+}  // namespace
+
+std::vector<OccupancyFrame> listOccupancyFrames(const fs::path& source) {
+  if (fs::is_regular_file(source) && source.extension() == ".json") return indexFrames(source);
+  if (fs::is_directory(source)) {
+    auto frames = folderFrames(source);
+    if (!frames.empty()) return frames;
+    throw std::invalid_argument(source.string() + ": no <scene>/<sample_token>/labels.npz below it (give " +
+                                kSourceForms + ")");
+  }
+  throw std::invalid_argument(source.string() + ": not found or not " + kSourceForms);
+}
+
+SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& prediction, const std::string& convention) {
+  SscEvaluation e(convention);
+  const auto gt = listOccupancyFrames(ground_truth);
+  const auto pred = listOccupancyFrames(prediction);
+  std::map<std::string, std::size_t> pred_of;
+  for (std::size_t i = 0; i < pred.size(); ++i) pred_of[pred[i].sample_token] = i;
+  std::vector<std::string> missing;
+  for (const auto& f : gt) {
+    if (!pred_of.count(f.sample_token)) missing.push_back(f.sample_token);
+  }
+  if (!missing.empty()) {
+    throw std::invalid_argument(fmt::format("{}: no prediction for {} of the {} ground-truth samples (first: {})",
+                                            prediction.string(), missing.size(), gt.size(), missing.front()));
+  }
+  Progress progress("eval-occ", static_cast<std::int64_t>(gt.size()));
+  for (const auto& f : gt) {
+    addFrame(e, f, pred[pred_of.at(f.sample_token)]);
+    progress.advance();
+  }
+  progress.finish();
+  return e;
+}
+
+nlohmann::ordered_json toJson(const SscEvaluation& e) {
+  nlohmann::ordered_json j;
+  j["convention"] = e.convention;
+  j["frames"] = e.frames;
+  j["others_to_free"] = e.others_to_free;
+  for (const auto& [key, c] : {std::pair{"camera_mask", &e.camera_mask}, std::pair{"all_voxels", &e.all_voxels}}) {
+    nlohmann::ordered_json m;
+    m["voxels"] = c->voxelsCounted();
+    m["miou"] = percent(c->meanIoU(e.convention));
+    m["foreground_miou"] = percent(c->foregroundMeanIoU(e.convention));
+    m["iou_geo"] = percent(c->geometricIoU());
+    nlohmann::ordered_json per_class;
+    for (int l : c->averagedLabels(e.convention)) per_class[std::string(className(c->scheme(), l))] = percent(c->iou(l, e.convention));
+    m["per_class_iou"] = per_class;
+    j[key] = m;
+  }
+  return j;
+}
+
+std::string toMarkdown(const SscEvaluation& e) {
+  const OccupancyConfusion& m = e.camera_mask;
+  const OccupancyConfusion& a = e.all_voxels;
+  std::string md = fmt::format("# Occupancy metrics ({} convention, {} frames)\n\n", e.convention, e.frames);
+  md += "| | camera mask | all voxels |\n|---|---|---|\n";
+  md += fmt::format("| mIoU | {} | {} |\n", cell(m.meanIoU(e.convention)), cell(a.meanIoU(e.convention)));
+  md += fmt::format("| foreground mIoU | {} | {} |\n", cell(m.foregroundMeanIoU(e.convention)),
+                    cell(a.foregroundMeanIoU(e.convention)));
+  md += fmt::format("| IoU_geo | {} | {} |\n", cell(m.geometricIoU()), cell(a.geometricIoU()));
+  for (int l : m.averagedLabels(e.convention)) {
+    md += fmt::format("| {} | {} | {} |\n", className(m.scheme(), l), cell(m.iou(l, e.convention)),
+                      cell(a.iou(l, e.convention)));
+  }
+  md += e.convention == "openocc"
+            ? "\nOccNet's SSCMetrics: one confusion matrix over all frames; IoU = TP / (TP + FP + FN + 1e-6); mIoU "
+              "the mean over the 16 classes, a class absent from both counting as 0; foreground: classes 0-9.\n"
+            : "\nOcc3D's Metric_mIoU: one confusion matrix over all frames; IoU = TP / (TP + FP + FN), nan for a "
+              "class absent from both; mIoU the nanmean over labels 0-16 (others included); IoU_geo is not part of "
+              "Occ3D's code (the openocc formula on Occ3D labels).\n";
+  if (e.others_to_free > 0) {
+    md += fmt::format("{} voxels of Occ3D class 'others' have no OpenOcc class and were counted as free.\n",
+                      e.others_to_free);
+  }
+  return md;
+}
+
+}  // namespace occloop

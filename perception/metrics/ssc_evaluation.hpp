@@ -1,0 +1,49 @@
+#pragma once
+// Evaluating predicted occupancy against ground truth over a dataset (occloop eval-occ): the frames
+// of both sides matched by sample token, each pair added to one confusion matrix with the ground
+// truth's camera mask and one without, in a named convention (occupancy_metrics.hpp).
+//
+// Either side is an OpenOcc v1 index JSON (its entries), or a folder holding
+// <scene>/<sample_token>/labels.npz (the Occ3D layout, Occ3D or OpenOcc v2 volumes). Volumes are
+// converted to the convention's class scheme: Occ3D's "others" becomes free in the openocc
+// convention (counted in `others_to_free`); OpenOcc labels keep their classes in the occ3d one.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "perception/metrics/occupancy_metrics.hpp"
+
+namespace occloop {
+
+struct OccupancyFrame {
+  std::string scene, sample_token;
+  std::function<OccupancyVolume()> load;
+};
+// The frames of a source (see above), in the source's order; throws naming the path when it is
+// neither an index nor a folder with labels.npz files.
+std::vector<OccupancyFrame> listOccupancyFrames(const std::filesystem::path& source);
+
+struct SscEvaluation {
+  std::string convention;
+  std::int64_t frames = 0;
+  std::int64_t others_to_free = 0;  // Occ3D "others" voxels made free (openocc convention)
+  OccupancyConfusion camera_mask, all_voxels;
+  explicit SscEvaluation(const std::string& conv)
+      : convention(conv), camera_mask(sscConventionScheme(conv)), all_voxels(sscConventionScheme(conv)) {}
+};
+
+// Every ground-truth frame must have a prediction (an error lists the first missing tokens);
+// predictions of other samples are ignored.
+SscEvaluation evaluateSsc(const std::filesystem::path& ground_truth, const std::filesystem::path& prediction,
+                          const std::string& convention);
+
+// Per-class IoU with and without the camera mask, mIoU, foreground mIoU and IoU_geo (x 100).
+nlohmann::ordered_json toJson(const SscEvaluation& e);
+std::string toMarkdown(const SscEvaluation& e);
+
+}  // namespace occloop
