@@ -22,13 +22,15 @@ SE3 parsePoseText(const std::string& text, const std::string& option) {
     } catch (const std::exception&) {
       throw bad("has '" + item + "', which is not a number");
     }
-    if (used != item.size() || !std::isfinite(x)) throw bad("has '" + item + "', which is not a finite number");
+    if (used != item.size() || !std::isfinite(x))
+      throw bad("has '" + item + "', which is not a finite number");
     v.push_back(x);
   }
   if (v.size() == 4) return SE3(quaternionFromYaw(v[3] * M_PI / 180.0), Eigen::Vector3d(v[0], v[1], v[2]));
   if (v.size() == 7) {
     const double norm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
-    if (std::abs(norm - 1.0) > 1e-3) throw bad("has a quaternion of norm " + std::to_string(norm) + ", not 1");
+    if (std::abs(norm - 1.0) > 1e-3)
+      throw bad("has a quaternion of norm " + std::to_string(norm) + ", not 1");
     return SE3(quaternionFromWxyz({v[3], v[4], v[5], v[6]}), Eigen::Vector3d(v[0], v[1], v[2]));
   }
   throw bad("has " + std::to_string(v.size()) + " numbers");

@@ -4,7 +4,6 @@
 // words as the config domains (core/config/domain.hpp): "--speed: nan, allowed 0 .. 100".
 
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <string>
 
@@ -53,8 +52,9 @@ inline CLI::Validator poseText() {
 inline void refuseEmptyText(CLI::App& app) {
   for (CLI::Option* opt : app.get_options()) {
     if (opt->get_type_name().rfind("TEXT", 0) != 0) continue;
-    opt->check(CLI::Validator([](std::string& text) { return text.empty() ? std::string("an empty value") : ""; },
-                              "", "non-empty"));
+    opt->check(
+        CLI::Validator([](std::string& text) { return text.empty() ? std::string("an empty value") : ""; },
+                       "", "non-empty"));
   }
   for (CLI::App* sub : app.get_subcommands({})) refuseEmptyText(*sub);
 }

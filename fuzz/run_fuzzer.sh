@@ -29,6 +29,11 @@ if [ "${#regressions[@]}" -gt 0 ]; then
   "$fuzzer" "${regressions[@]}" > "$work/$name.regressions.log" 2>&1 || { cat "$work/$name.regressions.log"; exit 1; }
 fi
 echo "fuzz $name: $seconds s from $(ls "$seeds" | wc -l) seeds"
+status=0
 "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
-  -artifact_prefix="$artifacts/" "$corpus" "$seeds" 2>&1 | tail -n 25
-exit "${PIPESTATUS[0]}"
+  -artifact_prefix="$artifacts/" "$corpus" "$seeds" > "$work/$name.log" 2>&1 || status=$?
+# The last coverage line (executions, edges covered, features, corpus), then the end of the log
+# (a crash's report, or the final statistics).
+grep -E '^#[0-9]+[[:space:]]+(DONE|pulse|NEW|REDUCE)' "$work/$name.log" | tail -n 1 || true
+tail -n 25 "$work/$name.log"
+exit "$status"

@@ -40,6 +40,8 @@ occloop_test(occloop_perception_tests
     perception/map_raster_test.cpp
     perception/noisy_source_test.cpp
     perception/volume_tensor_test.cpp
+    perception/deformable_attention_test.cpp
+    perception/backbone_test.cpp
     perception/segmentation_source_test.cpp
   LINK occloop_perception occloop_occnet
 )

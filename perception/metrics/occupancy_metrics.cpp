@@ -13,7 +13,8 @@ constexpr double kOpenOccEpsilon = 1e-6;  // OccNet's SSCMetrics: diag / (row + 
 ClassScheme sscConventionScheme(const std::string& convention) {
   if (convention == "openocc") return ClassScheme::OpenOcc;
   if (convention == "occ3d") return ClassScheme::Occ3D;
-  throw std::invalid_argument("unknown occupancy metric convention '" + convention + "' (known: openocc, occ3d)");
+  throw std::invalid_argument("unknown occupancy metric convention '" + convention +
+                              "' (known: openocc, occ3d)");
 }
 
 OccupancyConfusion::OccupancyConfusion(ClassScheme scheme)
@@ -33,7 +34,8 @@ void OccupancyConfusion::add(const OccupancyVolume& pred, const OccupancyVolume&
   const auto& g = gt.labels();
   for (std::size_t i = 0; i < g.size(); ++i) {
     if (masked && !gt.cameraMask()[i]) continue;
-    if (g[i] >= n_ || p[i] >= n_) throw std::out_of_range("OccupancyConfusion: label outside the class table");
+    if (g[i] >= n_ || p[i] >= n_)
+      throw std::out_of_range("OccupancyConfusion: label outside the class table");
     ++matrix_[static_cast<std::size_t>(g[i]) * n_ + p[i]];
     ++counted_;
   }

@@ -34,7 +34,8 @@ class OccupancyConfusion {
 
   // Adds one frame. Both volumes must share grid and scheme; voxels outside the ground truth's
   // camera mask are skipped when it has one and `use_camera_mask` is set.
-  void add(const OccupancyVolume& prediction, const OccupancyVolume& ground_truth, bool use_camera_mask = true);
+  void add(const OccupancyVolume& prediction, const OccupancyVolume& ground_truth,
+           bool use_camera_mask = true);
 
   ClassScheme scheme() const { return scheme_; }
   std::int64_t count(int gt_label, int pred_label) const { return matrix_[gt_label * n_ + pred_label]; }

@@ -19,7 +19,8 @@ std::vector<OccupancyFrame> indexFrames(const fs::path& json) {
   const auto index = std::make_shared<OpenOccIndex>(readOpenOccIndex(json));
   std::vector<OccupancyFrame> frames;
   for (const auto& e : index->entries) {
-    frames.push_back({e.scene, e.sample_token, [json, index, e] { return readOpenOccV1Entry(json, *index, e); }});
+    frames.push_back(
+        {e.scene, e.sample_token, [json, index, e] { return readOpenOccV1Entry(json, *index, e); }});
   }
   return frames;
 }
@@ -58,10 +59,11 @@ void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyF
   const OccupancyVolume gt = inScheme(gt_frame.load(), scheme, &e.others_to_free);
   const OccupancyVolume pred = inScheme(pred_frame.load(), scheme, &e.others_to_free);
   if (!pred.spec().sameGrid(gt.spec()) || pred.frame() != gt.frame()) {
-    throw std::invalid_argument(fmt::format("sample {}: the prediction is on {} ({} frame), the ground truth on {} "
-                                            "({} frame)",
-                                            gt_frame.sample_token, pred.spec().describe(), toString(pred.frame()),
-                                            gt.spec().describe(), toString(gt.frame())));
+    throw std::invalid_argument(
+        fmt::format("sample {}: the prediction is on {} ({} frame), the ground truth on {} "
+                    "({} frame)",
+                    gt_frame.sample_token, pred.spec().describe(), toString(pred.frame()),
+                    gt.spec().describe(), toString(gt.frame())));
   }
   e.camera_mask.add(pred, gt, true);
   e.all_voxels.add(pred, gt, false);
@@ -89,7 +91,8 @@ std::vector<OccupancyFrame> listOccupancyFrames(const fs::path& source) {
   throw std::invalid_argument(source.string() + ": not found or not " + kSourceForms);
 }
 
-SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& prediction, const std::string& convention) {
+SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& prediction,
+                          const std::string& convention) {
   SscEvaluation e(convention);
   const auto gt = listOccupancyFrames(ground_truth);
   const auto pred = listOccupancyFrames(prediction);
@@ -100,8 +103,9 @@ SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& predicti
     if (!pred_of.count(f.sample_token)) missing.push_back(f.sample_token);
   }
   if (!missing.empty()) {
-    throw std::invalid_argument(fmt::format("{}: no prediction for {} of the {} ground-truth samples (first: {})",
-                                            prediction.string(), missing.size(), gt.size(), missing.front()));
+    throw std::invalid_argument(
+        fmt::format("{}: no prediction for {} of the {} ground-truth samples (first: {})",
+                    prediction.string(), missing.size(), gt.size(), missing.front()));
   }
   Progress progress("eval-occ", static_cast<std::int64_t>(gt.size()));
   for (const auto& f : gt) {
@@ -117,14 +121,16 @@ nlohmann::ordered_json toJson(const SscEvaluation& e) {
   j["convention"] = e.convention;
   j["frames"] = e.frames;
   j["others_to_free"] = e.others_to_free;
-  for (const auto& [key, c] : {std::pair{"camera_mask", &e.camera_mask}, std::pair{"all_voxels", &e.all_voxels}}) {
+  for (const auto& [key, c] :
+       {std::pair{"camera_mask", &e.camera_mask}, std::pair{"all_voxels", &e.all_voxels}}) {
     nlohmann::ordered_json m;
     m["voxels"] = c->voxelsCounted();
     m["miou"] = percent(c->meanIoU(e.convention));
     m["foreground_miou"] = percent(c->foregroundMeanIoU(e.convention));
     m["iou_geo"] = percent(c->geometricIoU());
     nlohmann::ordered_json per_class;
-    for (int l : c->averagedLabels(e.convention)) per_class[std::string(className(c->scheme(), l))] = percent(c->iou(l, e.convention));
+    for (int l : c->averagedLabels(e.convention))
+      per_class[std::string(className(c->scheme(), l))] = percent(c->iou(l, e.convention));
     m["per_class_iou"] = per_class;
     j[key] = m;
   }
@@ -144,12 +150,16 @@ std::string toMarkdown(const SscEvaluation& e) {
     md += fmt::format("| {} | {} | {} |\n", className(m.scheme(), l), cell(m.iou(l, e.convention)),
                       cell(a.iou(l, e.convention)));
   }
-  md += e.convention == "openocc"
-            ? "\nOccNet's SSCMetrics: one confusion matrix over all frames; IoU = TP / (TP + FP + FN + 1e-6); mIoU "
-              "the mean over the 16 classes, a class absent from both counting as 0; foreground: classes 0-9.\n"
-            : "\nOcc3D's Metric_mIoU: one confusion matrix over all frames; IoU = TP / (TP + FP + FN), nan for a "
-              "class absent from both; mIoU the nanmean over labels 0-16 (others included); IoU_geo is not part of "
-              "Occ3D's code (the openocc formula on Occ3D labels).\n";
+  md +=
+      e.convention == "openocc"
+          ? "\nOccNet's SSCMetrics: one confusion matrix over all frames; IoU = TP / (TP + FP + FN + 1e-6); "
+            "mIoU "
+            "the mean over the 16 classes, a class absent from both counting as 0; foreground: classes 0-9.\n"
+          : "\nOcc3D's Metric_mIoU: one confusion matrix over all frames; IoU = TP / (TP + FP + FN), nan for "
+            "a "
+            "class absent from both; mIoU the nanmean over labels 0-16 (others included); IoU_geo is not "
+            "part of "
+            "Occ3D's code (the openocc formula on Occ3D labels).\n";
   if (e.others_to_free > 0) {
     md += fmt::format("{} voxels of Occ3D class 'others' have no OpenOcc class and were counted as free.\n",
                       e.others_to_free);

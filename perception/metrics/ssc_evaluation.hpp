@@ -8,11 +8,10 @@
 // converted to the convention's class scheme: Occ3D's "others" becomes free in the openocc
 // convention (counted in `others_to_free`); OpenOcc labels keep their classes in the occ3d one.
 
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 

@@ -2,6 +2,8 @@
 occloop_library(occloop_occnet
   SOURCES
     volume_tensor.cpp
+    deformable_attention.cpp
+    backbone.cpp
     occnet_source.cpp
   PUBLIC
     occloop_perception ${TORCH_LIBRARIES}

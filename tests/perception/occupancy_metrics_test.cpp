@@ -19,7 +19,8 @@ constexpr double kEps = 1e-6;  // OccNet's SSCMetrics epsilon
 // gt:   car car free truck ; pred: car free car truck (OpenOcc labels, 4 x 1 x 1 grid).
 struct FourVoxels {
   VoxelGridSpec spec = VoxelGridSpec::fromRange({0, 0, 0}, {4, 1, 1}, {1, 1, 1});
-  OccupancyVolume gt{spec, VolumeFrame::Ego, ClassScheme::OpenOcc}, pred{spec, VolumeFrame::Ego, ClassScheme::OpenOcc};
+  OccupancyVolume gt{spec, VolumeFrame::Ego, ClassScheme::OpenOcc},
+      pred{spec, VolumeFrame::Ego, ClassScheme::OpenOcc};
   FourVoxels() {
     gt.setLabel(0, 0, 0, openocc::kCar);
     gt.setLabel(1, 0, 0, openocc::kCar);
@@ -59,7 +60,8 @@ TEST(OccupancyConfusion, OpenOccConventionCountsAbsentClassesAsZero) {
 // Occ3D's code: 0 / 0 is NaN and the nanmean over labels 0-16 leaves it out.
 TEST(OccupancyConfusion, Occ3dConventionLeavesAbsentClassesOut) {
   FourVoxels f;
-  const OccupancyVolume gt = f.gt.withScheme(ClassScheme::Occ3D), pred = f.pred.withScheme(ClassScheme::Occ3D);
+  const OccupancyVolume gt = f.gt.withScheme(ClassScheme::Occ3D),
+                        pred = f.pred.withScheme(ClassScheme::Occ3D);
   OccupancyConfusion c(ClassScheme::Occ3D);
   c.add(pred, gt);
   const int car = openOccToOcc3d(openocc::kCar), truck = openOccToOcc3d(openocc::kTruck);

@@ -1,0 +1,128 @@
+#include "perception/occnet/deformable_attention.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace occloop {
+namespace F = torch::nn::functional;
+
+DeformableAttentionImpl::DeformableAttentionImpl(const DeformableAttentionOptions& options)
+    : options_(options) {
+  const auto& o = options_;
+  if (o.embed_dims % o.heads != 0) {
+    throw std::invalid_argument("deformable attention: embed_dims " + std::to_string(o.embed_dims) +
+                                " is not a multiple of heads " + std::to_string(o.heads));
+  }
+  if (o.spatial_dims != 2 && o.spatial_dims != 3) {
+    throw std::invalid_argument("deformable attention: spatial_dims must be 2 or 3");
+  }
+  sampling_offsets = register_module("sampling_offsets",
+                                     torch::nn::Linear(o.embed_dims, o.heads * o.points * o.spatial_dims));
+  attention_weights =
+      register_module("attention_weights", torch::nn::Linear(o.embed_dims, o.heads * o.points));
+  value_proj = register_module("value_proj", torch::nn::Linear(o.embed_dims, o.embed_dims));
+  output_proj = register_module("output_proj", torch::nn::Linear(o.embed_dims, o.embed_dims));
+  // As the reference initialises them: offsets start at zero with a bias spreading the points
+  // of each head outwards in its own direction, attention uniform.
+  torch::NoGradGuard no_grad;
+  torch::nn::init::zeros_(sampling_offsets->weight);
+  auto bias = torch::zeros({o.heads, o.points, o.spatial_dims});
+  for (int64_t m = 0; m < o.heads; ++m) {
+    const double angle = 2.0 * M_PI * static_cast<double>(m) / static_cast<double>(o.heads);
+    for (int64_t k = 0; k < o.points; ++k) {
+      bias[m][k][0] = std::cos(angle) * static_cast<double>(k + 1);
+      bias[m][k][1] = std::sin(angle) * static_cast<double>(k + 1);
+    }
+  }
+  sampling_offsets->bias.copy_(bias.flatten());
+  torch::nn::init::zeros_(attention_weights->weight);
+  torch::nn::init::zeros_(attention_weights->bias);
+}
+
+torch::Tensor DeformableAttentionImpl::forward(const torch::Tensor& query,
+                                               const torch::Tensor& reference_points,
+                                               const torch::Tensor& value) {
+  const auto& o = options_;
+  const int64_t n = query.size(0), q = query.size(1), c = o.embed_dims, d = o.spatial_dims;
+  const int64_t head_dims = c / o.heads;
+  if (value.dim() != 2 + d || value.size(1) != c || reference_points.size(-1) != d) {
+    throw std::invalid_argument("deformable attention: value must be (N, C, " +
+                                std::string(d == 3 ? "Z, " : "") + "H, W) and reference points (N, Q, " +
+                                std::to_string(d) + ")");
+  }
+  // Map sizes in the (x, y[, z]) order of the coordinates: W, H[, Z].
+  std::vector<int64_t> size_xyz = {value.size(-1), value.size(-2)};
+  if (d == 3) size_xyz.push_back(value.size(-3));
+  const auto scale = torch::tensor(std::vector<float>(size_xyz.begin(), size_xyz.end()), query.options());
+
+  // Values per head: (N * heads, head_dims, [Z,] H, W).
+  auto flat = value.flatten(2).transpose(1, 2);      // (N, S, C)
+  flat = value_proj->forward(flat).transpose(1, 2);  // (N, C, S)
+  std::vector<int64_t> head_shape = {n * o.heads, head_dims};
+  for (int64_t i = 2; i < value.dim(); ++i) head_shape.push_back(value.size(i));
+  const auto values = flat.reshape(head_shape);
+
+  const auto offsets = sampling_offsets->forward(query).view({n, q, o.heads, o.points, d});
+  const auto weights = attention_weights->forward(query).view({n, q, o.heads, o.points}).softmax(-1);
+  const auto locations = reference_points.view({n, q, 1, 1, d}) + offsets / scale;  // (N, Q, heads, K, D)
+  // grid_sample's grid in [-1, 1], one row per head: (N * heads, Q, K[, 1], D).
+  auto grid = (2.0 * locations - 1.0).permute({0, 2, 1, 3, 4}).reshape({n * o.heads, q, o.points, d});
+  if (d == 3) grid = grid.unsqueeze(3);
+  auto sampled = F::grid_sample(
+      values, grid,
+      F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(false));
+  if (d == 3) sampled = sampled.squeeze(-1);  // (N * heads, head_dims, Q, K)
+  const auto w = weights.permute({0, 2, 1, 3}).reshape({n * o.heads, 1, q, o.points});
+  auto out = (sampled * w).sum(-1);                             // (N * heads, head_dims, Q)
+  out = out.view({n, o.heads * head_dims, q}).transpose(1, 2);  // (N, Q, C)
+  return output_proj->forward(out);
+}
+
+torch::Tensor alignToCurrentFrame(const torch::Tensor& features, const torch::Tensor& previous_from_current,
+                                  const std::vector<double>& cell_size, const std::vector<double>& origin) {
+  const int64_t d = features.dim() - 2;
+  if ((d != 2 && d != 3) || static_cast<int64_t>(cell_size.size()) != d ||
+      static_cast<int64_t>(origin.size()) != d) {
+    throw std::invalid_argument(
+        "alignToCurrentFrame: features (N, C, H, W) or (N, C, Z, H, W) with a cell size and "
+        "origin per axis");
+  }
+  const auto opts = features.options().dtype(torch::kFloat32);
+  // Cell centres of the current grid in metres, (x, y[, z]) per cell in the map's memory order.
+  std::vector<torch::Tensor> axes;  // indexed x, y, z
+  std::vector<int64_t> size_xyz = {features.size(-1), features.size(-2)};
+  if (d == 3) size_xyz.push_back(features.size(-3));
+  for (int64_t a = 0; a < d; ++a) {
+    axes.push_back(torch::arange(size_xyz[a], opts).add(0.5).mul(cell_size[a]).add(origin[a]));
+  }
+  std::vector<torch::Tensor> mesh;  // meshgrid in memory order ([z,] y, x)
+  if (d == 3) {
+    mesh = torch::meshgrid({axes[2], axes[1], axes[0]}, "ij");
+    std::swap(mesh[0], mesh[2]);  // now x, y, z
+  } else {
+    mesh = torch::meshgrid({axes[1], axes[0]}, "ij");
+    std::swap(mesh[0], mesh[1]);  // now x, y
+  }
+  // Homogeneous points (x, y, z, 1); a BEV has z = 0.
+  const auto zeros = torch::zeros_like(mesh[0]);
+  const auto ones = torch::ones_like(mesh[0]);
+  const auto points = torch::stack({mesh[0], mesh[1], d == 3 ? mesh[2] : zeros, ones}, -1);
+  const auto moved = torch::matmul(points, previous_from_current.to(opts).transpose(0, 1));
+  // Back to grid_sample's [-1, 1] coordinates of the previous grid.
+  std::vector<torch::Tensor> normalized;
+  for (int64_t a = 0; a < d; ++a) {
+    const double extent = cell_size[a] * static_cast<double>(size_xyz[a]);
+    normalized.push_back(moved.select(-1, a).sub(origin[a]).div(extent).mul(2.0).sub(1.0));
+  }
+  auto grid = torch::stack(normalized, -1).unsqueeze(0);  // (1, [Z,] H, W, D)
+  std::vector<int64_t> batch = grid.sizes().vec();
+  batch[0] = features.size(0);
+  grid = grid.expand(batch);
+  return F::grid_sample(
+      features, grid,
+      F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(false));
+}
+
+}  // namespace occloop

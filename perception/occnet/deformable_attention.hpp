@@ -1,0 +1,52 @@
+#pragma once
+// Multi-head deformable attention over a 2-D (BEV, image) or 3-D (voxel) feature map, the
+// attention of BEVFormer's encoder and OccNet's voxel decoder (reference.md section 3):
+//
+//   DA(q, p, V) = sum_m W_m sum_k A_mk W'_m V(p + dp_mk)
+//
+// for a query q with reference point p: per head m, K sampling offsets dp_mk and weights A_mk
+// (softmax over the K points) are linear in q; V is sampled bilinearly (2-D) or trilinearly (3-D)
+// at p + dp_mk with zeros outside (torch::grid_sample, so the same code runs on CPU and CUDA).
+// W'_m is the value projection of head m, W_m the output projection.
+//
+// Coordinates: a reference point is normalized to [0, 1] per axis, in the map's (x, y[, z])
+// order, the centre of cell i of n at (i + 0.5) / n (grid_sample with align_corners = false).
+// Offsets are in cells: the sampling location is p + dp / (W, H[, Z]).
+
+#include <torch/torch.h>
+
+namespace occloop {
+
+struct DeformableAttentionOptions {
+  int64_t embed_dims = 256;
+  int64_t heads = 8;
+  int64_t points = 4;
+  int64_t spatial_dims = 3;  // 2: value (N, C, H, W); 3: value (N, C, Z, H, W)
+};
+
+class DeformableAttentionImpl : public torch::nn::Module {
+ public:
+  explicit DeformableAttentionImpl(const DeformableAttentionOptions& options);
+
+  // query (N, Q, C), reference_points (N, Q, D) in [0, 1], value (N, C, [Z,] H, W) -> (N, Q, C).
+  torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& reference_points,
+                        const torch::Tensor& value);
+
+  const DeformableAttentionOptions& options() const { return options_; }
+  torch::nn::Linear sampling_offsets{nullptr}, attention_weights{nullptr}, value_proj{nullptr},
+      output_proj{nullptr};
+
+ private:
+  DeformableAttentionOptions options_;
+};
+TORCH_MODULE(DeformableAttention);
+
+// The features of the previous frame in the current frame's cells: each current cell centre is
+// moved by `previous_from_current` (a 4 x 4 rigid transform, metres) into the previous frame and
+// the previous features sampled there (zeros where it falls outside). `features` is (N, C, H, W)
+// (a BEV: x along W, y along H) or (N, C, Z, H, W) (a voxel grid); `cell_size` and `origin` (the
+// minimum corner, metres) give the grid's metric extent per axis (x, y[, z]).
+torch::Tensor alignToCurrentFrame(const torch::Tensor& features, const torch::Tensor& previous_from_current,
+                                  const std::vector<double>& cell_size, const std::vector<double>& origin);
+
+}  // namespace occloop
