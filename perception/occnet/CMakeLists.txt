@@ -4,6 +4,7 @@ occloop_library(occloop_occnet
     volume_tensor.cpp
     deformable_attention.cpp
     backbone.cpp
+    heads.cpp
     occnet_source.cpp
   PUBLIC
     occloop_perception ${TORCH_LIBRARIES}

@@ -1,0 +1,48 @@
+#include "perception/occnet/heads.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace occloop {
+namespace nn = torch::nn;
+
+VoxelMlpImpl::VoxelMlpImpl(const VoxelMlpOptions& o) {
+  mlp = register_module(
+      "mlp", nn::Sequential(nn::Linear(o.in_channels, o.hidden), nn::Linear(o.hidden, o.hidden),
+                            nn::LayerNorm(nn::LayerNormOptions({o.hidden})), nn::ReLU(true),
+                            nn::Linear(o.hidden, o.hidden), nn::LayerNorm(nn::LayerNormOptions({o.hidden})),
+                            nn::ReLU(true), nn::Linear(o.hidden, o.out_channels)));
+}
+
+torch::Tensor VoxelMlpImpl::forward(const torch::Tensor& voxels) {
+  // Channels last for the Linear layers, then back.
+  const auto x = voxels.movedim(1, -1);
+  return mlp->forward(x).movedim(-1, 1);
+}
+
+torch::Tensor sigmoidFocalLoss(const torch::Tensor& logits, const torch::Tensor& labels,
+                               const FocalLossOptions& o, double avg_factor) {
+  const int64_t k = logits.size(1);
+  if (labels.dim() != logits.dim() - 1)
+    throw std::invalid_argument("focal loss: labels must be (N, ...) for logits (N, K, ...)");
+  // One-hot targets with an extra column for free, dropped: free voxels are negatives everywhere.
+  const auto target =
+      torch::one_hot(labels.clamp(0, k), k + 1).narrow(-1, 0, k).movedim(-1, 1).to(logits.dtype());
+  const auto p = torch::sigmoid(logits);
+  const auto ce = nn::functional::binary_cross_entropy_with_logits(
+      logits, target, nn::functional::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone));
+  const auto p_t = p * target + (1 - p) * (1 - target);
+  const auto alpha_t = o.alpha * target + (1 - o.alpha) * (1 - target);
+  const auto loss = alpha_t * ce * (1 - p_t).pow(o.gamma);
+  const double n = avg_factor > 0 ? avg_factor : std::max<double>(1.0, (labels < k).sum().item<double>());
+  return loss.sum() / n;
+}
+
+torch::Tensor foregroundFlowL1(const torch::Tensor& flow, const torch::Tensor& target_flow,
+                               const torch::Tensor& foreground, double avg_factor) {
+  const auto mask = foreground.unsqueeze(1).to(flow.dtype());
+  const double n = avg_factor > 0 ? avg_factor : std::max<double>(1.0, foreground.sum().item<double>());
+  return ((flow - target_flow).abs() * mask).sum() / n;
+}
+
+}  // namespace occloop

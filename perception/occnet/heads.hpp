@@ -1,0 +1,49 @@
+#pragma once
+// OccNet's heads on the voxel descriptor (reference.md section 3) and their losses.
+//
+// The occupancy head is an MLP per voxel: Linear(C -> 128), two x (Linear + LayerNorm + ReLU),
+// Linear(-> classes), the classes without free (free has no channel; at inference a constant
+// score is appended before the argmax, volume_tensor.hpp). The flow head has the same shape with
+// 2 outputs (vx, vy). Losses: sigmoid focal loss (gamma 2, alpha 0.25) over every voxel, free ones
+// as all-negative targets, divided by the number of non-free voxels; L1 on the flow of
+// foreground voxels, divided by their number. The divisors are arguments so data-parallel
+// training can pass counts all-reduced over the processes.
+
+#include <torch/torch.h>
+
+namespace occloop {
+
+struct VoxelMlpOptions {
+  int64_t in_channels = 64;
+  int64_t hidden = 128;
+  int64_t out_channels = 16;
+};
+
+class VoxelMlpImpl : public torch::nn::Module {
+ public:
+  explicit VoxelMlpImpl(const VoxelMlpOptions& options);
+  // (N, C, Z, H, W) -> (N, out, Z, H, W).
+  torch::Tensor forward(const torch::Tensor& voxels);
+
+ private:
+  torch::nn::Sequential mlp{nullptr};
+};
+TORCH_MODULE(VoxelMlp);
+
+struct FocalLossOptions {
+  double gamma = 2.0;
+  double alpha = 0.25;
+};
+
+// logits (N, K, ...) against labels (N, ...) with values 0..K (K = free: no positive channel).
+// Returns the summed focal loss divided by `avg_factor` (the number of non-free voxels when
+// given as 0: counted here).
+torch::Tensor sigmoidFocalLoss(const torch::Tensor& logits, const torch::Tensor& labels,
+                               const FocalLossOptions& o, double avg_factor = 0.0);
+
+// flow (N, 2, ...) against target_flow (N, 2, ...) on the voxels where `foreground` (N, ...) is
+// true: the summed absolute error divided by `avg_factor` (their number when 0).
+torch::Tensor foregroundFlowL1(const torch::Tensor& flow, const torch::Tensor& target_flow,
+                               const torch::Tensor& foreground, double avg_factor = 0.0);
+
+}  // namespace occloop
