@@ -18,22 +18,24 @@ DeformableAttentionImpl::DeformableAttentionImpl(const DeformableAttentionOption
   if (o.spatial_dims != 2 && o.spatial_dims != 3) {
     throw std::invalid_argument("deformable attention: spatial_dims must be 2 or 3");
   }
-  sampling_offsets = register_module("sampling_offsets",
-                                     torch::nn::Linear(o.embed_dims, o.heads * o.points * o.spatial_dims));
-  attention_weights =
-      register_module("attention_weights", torch::nn::Linear(o.embed_dims, o.heads * o.points));
+  const int64_t samples = o.heads * o.levels * o.points;
+  sampling_offsets =
+      register_module("sampling_offsets", torch::nn::Linear(o.embed_dims, samples * o.spatial_dims));
+  attention_weights = register_module("attention_weights", torch::nn::Linear(o.embed_dims, samples));
   value_proj = register_module("value_proj", torch::nn::Linear(o.embed_dims, o.embed_dims));
   output_proj = register_module("output_proj", torch::nn::Linear(o.embed_dims, o.embed_dims));
   // As the reference initialises them: offsets start at zero with a bias spreading the points
-  // of each head outwards in its own direction, attention uniform.
+  // of each head outwards in its own direction (the same on every level), attention uniform.
   torch::NoGradGuard no_grad;
   torch::nn::init::zeros_(sampling_offsets->weight);
-  auto bias = torch::zeros({o.heads, o.points, o.spatial_dims});
+  auto bias = torch::zeros({o.heads, o.levels, o.points, o.spatial_dims});
   for (int64_t m = 0; m < o.heads; ++m) {
     const double angle = 2.0 * M_PI * static_cast<double>(m) / static_cast<double>(o.heads);
-    for (int64_t k = 0; k < o.points; ++k) {
-      bias[m][k][0] = std::cos(angle) * static_cast<double>(k + 1);
-      bias[m][k][1] = std::sin(angle) * static_cast<double>(k + 1);
+    for (int64_t l = 0; l < o.levels; ++l) {
+      for (int64_t k = 0; k < o.points; ++k) {
+        bias[m][l][k][0] = std::cos(angle) * static_cast<double>(k + 1);
+        bias[m][l][k][1] = std::sin(angle) * static_cast<double>(k + 1);
+      }
     }
   }
   sampling_offsets->bias.copy_(bias.flatten());
@@ -41,41 +43,65 @@ DeformableAttentionImpl::DeformableAttentionImpl(const DeformableAttentionOption
   torch::nn::init::zeros_(attention_weights->bias);
 }
 
+namespace {
+
+// One level's values sampled at `locations` (N, Q, heads, K, D) in [0, 1]: (N * heads, hd, Q, K).
+torch::Tensor sampleLevel(const torch::Tensor& head_values, const torch::Tensor& locations) {
+  const int64_t n = locations.size(0), q = locations.size(1), heads = locations.size(2);
+  const int64_t k = locations.size(3), d = locations.size(4);
+  // grid_sample's grid in [-1, 1], one row per head: (N * heads, Q, K[, 1], D).
+  auto grid = (2.0 * locations - 1.0).permute({0, 2, 1, 3, 4}).reshape({n * heads, q, k, d});
+  if (d == 3) grid = grid.unsqueeze(3);
+  auto sampled = F::grid_sample(
+      head_values, grid,
+      F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(false));
+  return d == 3 ? sampled.squeeze(-1) : sampled;
+}
+
+}  // namespace
+
 torch::Tensor DeformableAttentionImpl::forward(const torch::Tensor& query,
                                                const torch::Tensor& reference_points,
                                                const torch::Tensor& value) {
+  return forward(query, reference_points, std::vector<torch::Tensor>{value});
+}
+
+torch::Tensor DeformableAttentionImpl::forward(const torch::Tensor& query,
+                                               const torch::Tensor& reference_points,
+                                               const std::vector<torch::Tensor>& values) {
   const auto& o = options_;
   const int64_t n = query.size(0), q = query.size(1), c = o.embed_dims, d = o.spatial_dims;
   const int64_t head_dims = c / o.heads;
-  if (value.dim() != 2 + d || value.size(1) != c || reference_points.size(-1) != d) {
-    throw std::invalid_argument("deformable attention: value must be (N, C, " +
-                                std::string(d == 3 ? "Z, " : "") + "H, W) and reference points (N, Q, " +
-                                std::to_string(d) + ")");
+  if (static_cast<int64_t>(values.size()) != o.levels || reference_points.size(-1) != d) {
+    throw std::invalid_argument("deformable attention: " + std::to_string(o.levels) +
+                                " value maps and reference points (N, Q, " + std::to_string(d) + ") needed");
   }
-  // Map sizes in the (x, y[, z]) order of the coordinates: W, H[, Z].
-  std::vector<int64_t> size_xyz = {value.size(-1), value.size(-2)};
-  if (d == 3) size_xyz.push_back(value.size(-3));
-  const auto scale = torch::tensor(std::vector<float>(size_xyz.begin(), size_xyz.end()), query.options());
-
-  // Values per head: (N * heads, head_dims, [Z,] H, W).
-  auto flat = value.flatten(2).transpose(1, 2);      // (N, S, C)
-  flat = value_proj->forward(flat).transpose(1, 2);  // (N, C, S)
-  std::vector<int64_t> head_shape = {n * o.heads, head_dims};
-  for (int64_t i = 2; i < value.dim(); ++i) head_shape.push_back(value.size(i));
-  const auto values = flat.reshape(head_shape);
-
-  const auto offsets = sampling_offsets->forward(query).view({n, q, o.heads, o.points, d});
-  const auto weights = attention_weights->forward(query).view({n, q, o.heads, o.points}).softmax(-1);
-  const auto locations = reference_points.view({n, q, 1, 1, d}) + offsets / scale;  // (N, Q, heads, K, D)
-  // grid_sample's grid in [-1, 1], one row per head: (N * heads, Q, K[, 1], D).
-  auto grid = (2.0 * locations - 1.0).permute({0, 2, 1, 3, 4}).reshape({n * o.heads, q, o.points, d});
-  if (d == 3) grid = grid.unsqueeze(3);
-  auto sampled = F::grid_sample(
-      values, grid,
-      F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kZeros).align_corners(false));
-  if (d == 3) sampled = sampled.squeeze(-1);  // (N * heads, head_dims, Q, K)
-  const auto w = weights.permute({0, 2, 1, 3}).reshape({n * o.heads, 1, q, o.points});
-  auto out = (sampled * w).sum(-1);                             // (N * heads, head_dims, Q)
+  const auto offsets = sampling_offsets->forward(query).view({n, q, o.heads, o.levels, o.points, d});
+  const auto weights = attention_weights->forward(query)
+                           .view({n, q, o.heads, o.levels * o.points})
+                           .softmax(-1)
+                           .view({n, q, o.heads, o.levels, o.points});
+  torch::Tensor out;
+  for (int64_t l = 0; l < o.levels; ++l) {
+    const torch::Tensor& value = values[static_cast<std::size_t>(l)];
+    if (value.dim() != 2 + d || value.size(1) != c) {
+      throw std::invalid_argument("deformable attention: a value map must be (N, " + std::to_string(c) +
+                                  ", " + std::string(d == 3 ? "Z, " : "") + "H, W)");
+    }
+    // Map sizes in the (x, y[, z]) order of the coordinates: W, H[, Z]; offsets are in cells.
+    std::vector<float> size_xyz = {static_cast<float>(value.size(-1)), static_cast<float>(value.size(-2))};
+    if (d == 3) size_xyz.push_back(static_cast<float>(value.size(-3)));
+    const auto scale = torch::tensor(size_xyz, query.options());
+    // Values per head: (N * heads, head_dims, [Z,] H, W).
+    const auto flat = value_proj->forward(value.flatten(2).transpose(1, 2)).transpose(1, 2);  // (N, C, S)
+    std::vector<int64_t> head_shape = {n * o.heads, head_dims};
+    for (int64_t i = 2; i < value.dim(); ++i) head_shape.push_back(value.size(i));
+    const auto locations = reference_points.view({n, q, 1, 1, d}) + offsets.select(3, l) / scale;
+    const auto sampled = sampleLevel(flat.reshape(head_shape), locations);  // (N * heads, hd, Q, K)
+    const auto w = weights.select(3, l).permute({0, 2, 1, 3}).reshape({n * o.heads, 1, q, o.points});
+    const auto level_out = (sampled * w).sum(-1);  // (N * heads, hd, Q)
+    out = l == 0 ? level_out : out + level_out;
+  }
   out = out.view({n, o.heads * head_dims, q}).transpose(1, 2);  // (N, Q, C)
   return output_proj->forward(out);
 }

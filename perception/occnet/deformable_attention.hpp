@@ -2,11 +2,12 @@
 // Multi-head deformable attention over a 2-D (BEV, image) or 3-D (voxel) feature map, the
 // attention of BEVFormer's encoder and OccNet's voxel decoder (reference.md section 3):
 //
-//   DA(q, p, V) = sum_m W_m sum_k A_mk W'_m V(p + dp_mk)
+//   DA(q, p, {V_l}) = sum_m W_m sum_l sum_k A_mlk W'_m V_l(p + dp_mlk)
 //
-// for a query q with reference point p: per head m, K sampling offsets dp_mk and weights A_mk
-// (softmax over the K points) are linear in q; V is sampled bilinearly (2-D) or trilinearly (3-D)
-// at p + dp_mk with zeros outside (torch::grid_sample, so the same code runs on CPU and CUDA).
+// for a query q with reference point p: per head m, level l (one map, or FPN levels) and point k,
+// the sampling offsets dp_mlk and weights A_mlk (softmax over the L x K points of a head) are
+// linear in q; V_l is sampled bilinearly (2-D) or trilinearly (3-D) at p + dp_mlk with zeros
+// outside (torch::grid_sample, so the same code runs on CPU and CUDA).
 // W'_m is the value projection of head m, W_m the output projection.
 //
 // Coordinates: a reference point is normalized to [0, 1] per axis, in the map's (x, y[, z])
@@ -15,6 +16,8 @@
 
 #include <torch/torch.h>
 
+#include <vector>
+
 namespace occloop {
 
 struct DeformableAttentionOptions {
@@ -22,6 +25,7 @@ struct DeformableAttentionOptions {
   int64_t heads = 8;
   int64_t points = 4;
   int64_t spatial_dims = 3;  // 2: value (N, C, H, W); 3: value (N, C, Z, H, W)
+  int64_t levels = 1;        // maps of one query (FPN levels): K points on each, softmax over all
 };
 
 class DeformableAttentionImpl : public torch::nn::Module {
@@ -31,6 +35,9 @@ class DeformableAttentionImpl : public torch::nn::Module {
   // query (N, Q, C), reference_points (N, Q, D) in [0, 1], value (N, C, [Z,] H, W) -> (N, Q, C).
   torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& reference_points,
                         const torch::Tensor& value);
+  // The same over `levels` maps of any sizes (the reference point is shared, normalized per map).
+  torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& reference_points,
+                        const std::vector<torch::Tensor>& values);
 
   const DeformableAttentionOptions& options() const { return options_; }
   torch::nn::Linear sampling_offsets{nullptr}, attention_weights{nullptr}, value_proj{nullptr},

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 namespace occloop {
@@ -31,8 +32,9 @@ double trilinear(const torch::Tensor& v, double x, double y, double z) {  // v: 
   return out;
 }
 
-// DA(q, p, V) = W_out( concat_m sum_k softmax_k(A q)_mk * (W' V)_m(p + dp_mk) ), evaluated voxel by
-// voxel with the module's own weights, random offsets and attention included.
+// DA(q, p, {V_l}) = W_out( concat_m sum_l sum_k softmax_lk(A q)_mlk * (W' V_l)_m(p + dp_mlk) ),
+// evaluated voxel by voxel with the module's own weights (random offsets and attention), on two
+// maps of different sizes.
 TEST(DeformableAttention, ThreeDimensionalEqualsItsFormula) {
   torch::manual_seed(3);
   DeformableAttentionOptions o;
@@ -40,37 +42,52 @@ TEST(DeformableAttention, ThreeDimensionalEqualsItsFormula) {
   o.heads = 2;
   o.points = 3;
   o.spatial_dims = 3;
+  o.levels = 2;
   DeformableAttention da(o);
   {
     torch::NoGradGuard g;  // non-trivial offsets and attention, not the initial ones
     da->sampling_offsets->weight.normal_(0.0, 0.5);
     da->attention_weights->weight.normal_(0.0, 0.5);
   }
-  const int64_t Z = 3, H = 4, W = 5, Q = 4;
-  const auto value = torch::randn({1, o.embed_dims, Z, H, W});
+  const int64_t Q = 4;
+  const std::vector<std::array<int64_t, 3>> sizes = {{3, 4, 5}, {2, 2, 3}};  // (Z, H, W) per level
+  std::vector<torch::Tensor> values;
+  for (const auto& zhw : sizes) values.push_back(torch::randn({1, o.embed_dims, zhw[0], zhw[1], zhw[2]}));
   const auto query = torch::randn({1, Q, o.embed_dims});
   const auto ref = torch::rand({1, Q, 3});
-  const auto out = da->forward(query, ref, value);
+  const auto out = da->forward(query, ref, values);
   ASSERT_EQ(out.sizes(), (std::vector<int64_t>{1, Q, o.embed_dims}));
 
   torch::NoGradGuard g;
   const int64_t hd = o.embed_dims / o.heads;
-  const auto projected = da->value_proj->forward(value.flatten(2).transpose(1, 2))
-                             .transpose(1, 2)
-                             .reshape({o.embed_dims, Z, H, W});
-  const auto offsets = da->sampling_offsets->forward(query).view({Q, o.heads, o.points, 3});
-  const auto attn = da->attention_weights->forward(query).view({Q, o.heads, o.points}).softmax(-1);
+  std::vector<torch::Tensor> projected;
+  for (std::size_t l = 0; l < values.size(); ++l) {
+    const auto& zhw = sizes[l];
+    projected.push_back(da->value_proj->forward(values[l].flatten(2).transpose(1, 2))
+                            .transpose(1, 2)
+                            .reshape({o.embed_dims, zhw[0], zhw[1], zhw[2]}));
+  }
+  const auto offsets = da->sampling_offsets->forward(query).view({Q, o.heads, o.levels, o.points, 3});
+  const auto attn = da->attention_weights->forward(query)
+                        .view({Q, o.heads, o.levels * o.points})
+                        .softmax(-1)
+                        .view({Q, o.heads, o.levels, o.points});
   for (int64_t qi = 0; qi < Q; ++qi) {
     std::vector<float> heads_out(o.embed_dims, 0.0f);
     for (int64_t m = 0; m < o.heads; ++m) {
-      for (int64_t k = 0; k < o.points; ++k) {
-        // In cells: p * size + dp.
-        const double x = ref[0][qi][0].item<double>() * W + offsets[qi][m][k][0].item<double>();
-        const double y = ref[0][qi][1].item<double>() * H + offsets[qi][m][k][1].item<double>();
-        const double z = ref[0][qi][2].item<double>() * Z + offsets[qi][m][k][2].item<double>();
-        const double a = attn[qi][m][k].item<double>();
-        for (int64_t c = 0; c < hd; ++c)
-          heads_out[m * hd + c] += a * trilinear(projected[m * hd + c], x, y, z);
+      for (int64_t l = 0; l < o.levels; ++l) {
+        const auto& zhw = sizes[static_cast<std::size_t>(l)];
+        for (int64_t k = 0; k < o.points; ++k) {
+          // In cells: p * size + dp.
+          const double x = ref[0][qi][0].item<double>() * zhw[2] + offsets[qi][m][l][k][0].item<double>();
+          const double y = ref[0][qi][1].item<double>() * zhw[1] + offsets[qi][m][l][k][1].item<double>();
+          const double z = ref[0][qi][2].item<double>() * zhw[0] + offsets[qi][m][l][k][2].item<double>();
+          const double a = attn[qi][m][l][k].item<double>();
+          for (int64_t c = 0; c < hd; ++c) {
+            heads_out[m * hd + c] +=
+                a * trilinear(projected[static_cast<std::size_t>(l)][m * hd + c], x, y, z);
+          }
+        }
       }
     }
     const auto expected = da->output_proj->forward(torch::tensor(heads_out).view({1, o.embed_dims}));
@@ -91,7 +108,7 @@ TEST(DeformableAttention, TwoDimensionalShapesAndTheInitialSpread) {
   const auto b = da->sampling_offsets->bias.view({4, 2, 2});
   EXPECT_FLOAT_EQ(b[0][1][0].item<float>(), 2.0f);
   EXPECT_NEAR(b[0][1][1].item<float>(), 0.0f, 1e-6);
-  EXPECT_THROW(DeformableAttention(DeformableAttentionOptions{10, 4, 2, 2}), std::invalid_argument);
+  EXPECT_THROW(DeformableAttention(DeformableAttentionOptions{10, 4, 2, 2, 1}), std::invalid_argument);
 }
 
 // A previous frame 2 cells (1 m at 0.5 m) behind: the ego moved +1 m in x, so what the previous
