@@ -43,6 +43,7 @@ occloop_test(occloop_perception_tests
     perception/deformable_attention_test.cpp
     perception/backbone_test.cpp
     perception/heads_test.cpp
+    perception/camera_projection_test.cpp
     perception/segmentation_source_test.cpp
   LINK occloop_perception occloop_occnet
 )

@@ -5,6 +5,7 @@ occloop_library(occloop_occnet
     deformable_attention.cpp
     backbone.cpp
     heads.cpp
+    camera_projection.cpp
     occnet_source.cpp
   PUBLIC
     occloop_perception ${TORCH_LIBRARIES}
