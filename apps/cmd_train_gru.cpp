@@ -351,7 +351,12 @@ int runTrainGru(const TrainGruArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   requireVersionFolder(dataroot, cfg.inputs.version, args.config);
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
-  const std::vector<std::string> train_scenes = splitSceneNames(ds, dataroot, cfg.train_split);
+  std::vector<std::string> train_scenes;
+  try {
+    train_scenes = splitSceneNames(ds, dataroot, cfg.train_split);
+  } catch (const ConfigError& e) {
+    throw ConfigError(args.config + ": key 'train_split': " + e.what());
+  }
   if (train_scenes.size() < 2) {
     throw ConfigError(fmt::format("{}: train_split '{}' of {} has {} scene(s); selection_fraction holds scenes out of "
                                   "it to choose the epoch, so it needs at least two",

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "planning/gru/training_limits.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/refine/refiner.hpp"
@@ -74,9 +75,9 @@ struct GruTrainerParams {
   std::uint64_t seed = 0;
   template <class A>
   void visit(A& a) {
-    a("learning_rate", learning_rate, Domain::positive());
-    a("weight_decay", weight_decay, Domain::nonNegative());
-    a("grad_clip", grad_clip, Domain::positive());
+    a("learning_rate", learning_rate, Domain::openClosed(0, kMaxOptimizerSetting));
+    a("weight_decay", weight_decay, Domain::closed(0, kMaxOptimizerSetting));
+    a("grad_clip", grad_clip, Domain::openClosed(0, kMaxOptimizerSetting));
     a("batch_size", batch_size, Domain::closed(1, 4096));
     a("seed", seed);
   }

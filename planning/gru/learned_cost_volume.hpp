@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "planning/gru/training_limits.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/costs/cost_volume.hpp"
@@ -104,9 +105,9 @@ struct CostVolumeTrainerParams {
   template <class A>
   void visit(A& a) {
     a.oneOf("loss", loss, {"stp3", "hinge"});
-    a("learning_rate", learning_rate, Domain::positive());
-    a("weight_decay", weight_decay, Domain::nonNegative());
-    a("grad_clip", grad_clip, Domain::positive());
+    a("learning_rate", learning_rate, Domain::openClosed(0, kMaxOptimizerSetting));
+    a("weight_decay", weight_decay, Domain::closed(0, kMaxOptimizerSetting));
+    a("grad_clip", grad_clip, Domain::openClosed(0, kMaxOptimizerSetting));
     a("batch_size", batch_size, Domain::closed(1, 4096));
     a("seed", seed);
   }

@@ -249,7 +249,11 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
   std::map<std::string, std::string> fingerprints;
   const std::string scoring_text = readFileText(scoring_file);
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    stacks.emplace_back(rows[r].pipeline);
+    try {
+      stacks.emplace_back(rows[r].pipeline);
+    } catch (const ConfigError& e) {  // the row's planner file: name the experiment and the row
+      throw ConfigError(fmt::format("{}: row '{}': planner: {}", config_file.string(), labels[r], e.what()));
+    }
     fingerprints[labels[r]] = closedLoopRowFingerprint(rows[r], cfg, scoring_text);
   }
   ResultsLog results(out / "results.jsonl", fingerprints, "episode");

@@ -37,8 +37,13 @@ struct Rows {
 Rows buildRows(const OpenLoopConfig& cfg) {
   Rows rows;
   rows.labels = rowLabels(cfg.rows, "open-loop config");
-  for (const auto& row : cfg.rows) {
-    rows.stacks.emplace_back(row.pipeline, LoopProvides{/*route_centreline=*/false});
+  for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
+    const RowConfig& row = cfg.rows[r];
+    try {
+      rows.stacks.emplace_back(row.pipeline, LoopProvides{/*route_centreline=*/false});
+    } catch (const ConfigError& e) {  // the row's planner file: name the row (the command names the experiment)
+      throw ConfigError(fmt::format("row '{}': planner: {}", rows.labels[r], e.what()));
+    }
     rows.missing.push_back(rows.stacks.back().missing());
   }
   return rows;

@@ -46,9 +46,18 @@ std::vector<std::string> splitScenes(const std::filesystem::path& dataroot, cons
   if (split == "all") return {};
   const std::filesystem::path file = dataroot / "splits.yaml";
   const YAML::Node node = parseYamlFile(file);
-  if (!node[split]) throw ConfigError(file.string() + ": no split named '" + split + "'");
+  if (!node.IsMap() || !node[split]) {
+    std::string known = "all";
+    if (node.IsMap()) {
+      for (const auto& kv : node) known += ", " + kv.first.Scalar();
+    }
+    throw ConfigError(file.string() + ": no split named '" + split + "' (known: " + known + ")");
+  }
   std::vector<std::string> scenes;
-  for (const auto& n : node[split]) scenes.push_back(n.as<std::string>());
+  for (const auto& n : node[split]) {
+    if (!n.IsScalar()) throw ConfigError(file.string() + ": split '" + split + "' holds something other than scene names");
+    scenes.push_back(n.Scalar());
+  }
   return scenes;
 }
 
