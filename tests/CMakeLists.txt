@@ -44,6 +44,7 @@ occloop_test(occloop_perception_tests
     perception/backbone_test.cpp
     perception/heads_test.cpp
     perception/camera_projection_test.cpp
+    perception/bev_encoder_test.cpp
     perception/segmentation_source_test.cpp
   LINK occloop_perception occloop_occnet
 )

@@ -6,6 +6,7 @@ occloop_library(occloop_occnet
     backbone.cpp
     heads.cpp
     camera_projection.cpp
+    bev_encoder.cpp
     occnet_source.cpp
   PUBLIC
     occloop_perception ${TORCH_LIBRARIES}

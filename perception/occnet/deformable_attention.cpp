@@ -23,7 +23,9 @@ DeformableAttentionImpl::DeformableAttentionImpl(const DeformableAttentionOption
       register_module("sampling_offsets", torch::nn::Linear(o.embed_dims, samples * o.spatial_dims));
   attention_weights = register_module("attention_weights", torch::nn::Linear(o.embed_dims, samples));
   value_proj = register_module("value_proj", torch::nn::Linear(o.embed_dims, o.embed_dims));
-  output_proj = register_module("output_proj", torch::nn::Linear(o.embed_dims, o.embed_dims));
+  if (o.output_projection) {
+    output_proj = register_module("output_proj", torch::nn::Linear(o.embed_dims, o.embed_dims));
+  }
   // As the reference initialises them: offsets start at zero with a bias spreading the points
   // of each head outwards in its own direction (the same on every level), attention uniform.
   torch::NoGradGuard no_grad;
@@ -66,44 +68,77 @@ torch::Tensor DeformableAttentionImpl::forward(const torch::Tensor& query,
   return forward(query, reference_points, std::vector<torch::Tensor>{value});
 }
 
+torch::Tensor deformableSample(const std::vector<torch::Tensor>& values,
+                               const torch::Tensor& reference_points, const torch::Tensor& offsets,
+                               const torch::Tensor& weights) {
+  const int64_t n = offsets.size(0), q = offsets.size(1), heads = offsets.size(2), levels = offsets.size(3);
+  const int64_t points = offsets.size(4), d = offsets.size(5);
+  if (static_cast<int64_t>(values.size()) != levels) {
+    throw std::invalid_argument("deformable attention: " + std::to_string(levels) + " value maps needed, " +
+                                std::to_string(values.size()) + " given");
+  }
+  // Reference points per sampling point: (N, Q, 1, K, D); with G groups point k uses group k % G.
+  torch::Tensor ref;
+  if (reference_points.dim() == 3) {
+    ref = reference_points.view({n, q, 1, 1, d});
+  } else {
+    const int64_t groups = reference_points.size(2);
+    if (points % groups != 0) {
+      throw std::invalid_argument("deformable attention: " + std::to_string(points) +
+                                  " points do not split into " + std::to_string(groups) +
+                                  " reference groups");
+    }
+    ref = reference_points.repeat({1, 1, points / groups, 1}).view({n, q, 1, points, d});
+  }
+  torch::Tensor out;
+  for (int64_t l = 0; l < levels; ++l) {
+    const torch::Tensor& value = values[static_cast<std::size_t>(l)];
+    const int64_t c = value.size(1), head_dims = c / heads;
+    if (value.dim() != 2 + d || c % heads != 0) {
+      throw std::invalid_argument("deformable attention: a value map must be (N, C, " +
+                                  std::string(d == 3 ? "Z, " : "") + "H, W) with C a multiple of the heads");
+    }
+    // Map sizes in the (x, y[, z]) order of the coordinates: W, H[, Z]; offsets are in cells.
+    std::vector<float> size_xyz = {static_cast<float>(value.size(-1)), static_cast<float>(value.size(-2))};
+    if (d == 3) size_xyz.push_back(static_cast<float>(value.size(-3)));
+    const auto scale = torch::tensor(size_xyz, offsets.options());
+    std::vector<int64_t> head_shape = {n * heads, head_dims};  // (N * heads, head_dims, [Z,] H, W)
+    for (int64_t i = 2; i < value.dim(); ++i) head_shape.push_back(value.size(i));
+    const auto locations = ref + offsets.select(3, l) / scale;               // (N, Q, heads, K, D)
+    const auto sampled = sampleLevel(value.reshape(head_shape), locations);  // (N * heads, hd, Q, K)
+    const auto w = weights.select(3, l).permute({0, 2, 1, 3}).reshape({n * heads, 1, q, points});
+    const auto level_out = (sampled * w).sum(-1);  // (N * heads, hd, Q)
+    out = l == 0 ? level_out : out + level_out;
+  }
+  return out.view({n, -1, q}).transpose(1, 2);  // (N, Q, C)
+}
+
 torch::Tensor DeformableAttentionImpl::forward(const torch::Tensor& query,
                                                const torch::Tensor& reference_points,
                                                const std::vector<torch::Tensor>& values) {
   const auto& o = options_;
   const int64_t n = query.size(0), q = query.size(1), c = o.embed_dims, d = o.spatial_dims;
-  const int64_t head_dims = c / o.heads;
   if (static_cast<int64_t>(values.size()) != o.levels || reference_points.size(-1) != d) {
     throw std::invalid_argument("deformable attention: " + std::to_string(o.levels) +
-                                " value maps and reference points (N, Q, " + std::to_string(d) + ") needed");
+                                " value maps and reference points (N, Q, [G,] " + std::to_string(d) +
+                                ") needed");
+  }
+  std::vector<torch::Tensor> projected;
+  for (const auto& value : values) {
+    if (value.dim() != 2 + d || value.size(1) != c) {
+      throw std::invalid_argument("deformable attention: a value map must be (N, " + std::to_string(c) +
+                                  ", " + std::string(d == 3 ? "Z, " : "") + "H, W)");
+    }
+    std::vector<int64_t> shape = value.sizes().vec();
+    projected.push_back(value_proj->forward(value.flatten(2).transpose(1, 2)).transpose(1, 2).reshape(shape));
   }
   const auto offsets = sampling_offsets->forward(query).view({n, q, o.heads, o.levels, o.points, d});
   const auto weights = attention_weights->forward(query)
                            .view({n, q, o.heads, o.levels * o.points})
                            .softmax(-1)
                            .view({n, q, o.heads, o.levels, o.points});
-  torch::Tensor out;
-  for (int64_t l = 0; l < o.levels; ++l) {
-    const torch::Tensor& value = values[static_cast<std::size_t>(l)];
-    if (value.dim() != 2 + d || value.size(1) != c) {
-      throw std::invalid_argument("deformable attention: a value map must be (N, " + std::to_string(c) +
-                                  ", " + std::string(d == 3 ? "Z, " : "") + "H, W)");
-    }
-    // Map sizes in the (x, y[, z]) order of the coordinates: W, H[, Z]; offsets are in cells.
-    std::vector<float> size_xyz = {static_cast<float>(value.size(-1)), static_cast<float>(value.size(-2))};
-    if (d == 3) size_xyz.push_back(static_cast<float>(value.size(-3)));
-    const auto scale = torch::tensor(size_xyz, query.options());
-    // Values per head: (N * heads, head_dims, [Z,] H, W).
-    const auto flat = value_proj->forward(value.flatten(2).transpose(1, 2)).transpose(1, 2);  // (N, C, S)
-    std::vector<int64_t> head_shape = {n * o.heads, head_dims};
-    for (int64_t i = 2; i < value.dim(); ++i) head_shape.push_back(value.size(i));
-    const auto locations = reference_points.view({n, q, 1, 1, d}) + offsets.select(3, l) / scale;
-    const auto sampled = sampleLevel(flat.reshape(head_shape), locations);  // (N * heads, hd, Q, K)
-    const auto w = weights.select(3, l).permute({0, 2, 1, 3}).reshape({n * o.heads, 1, q, o.points});
-    const auto level_out = (sampled * w).sum(-1);  // (N * heads, hd, Q)
-    out = l == 0 ? level_out : out + level_out;
-  }
-  out = out.view({n, o.heads * head_dims, q}).transpose(1, 2);  // (N, Q, C)
-  return output_proj->forward(out);
+  const auto out = deformableSample(projected, reference_points, offsets, weights);
+  return output_proj ? output_proj->forward(out) : out;
 }
 
 torch::Tensor alignToCurrentFrame(const torch::Tensor& features, const torch::Tensor& previous_from_current,

@@ -24,8 +24,9 @@ struct DeformableAttentionOptions {
   int64_t embed_dims = 256;
   int64_t heads = 8;
   int64_t points = 4;
-  int64_t spatial_dims = 3;  // 2: value (N, C, H, W); 3: value (N, C, Z, H, W)
-  int64_t levels = 1;        // maps of one query (FPN levels): K points on each, softmax over all
+  int64_t spatial_dims = 3;       // 2: value (N, C, H, W); 3: value (N, C, Z, H, W)
+  int64_t levels = 1;             // maps of one query (FPN levels): K points on each, softmax over all
+  bool output_projection = true;  // false: the heads' concatenation, for a caller with its own
 };
 
 class DeformableAttentionImpl : public torch::nn::Module {
@@ -36,6 +37,8 @@ class DeformableAttentionImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& reference_points,
                         const torch::Tensor& value);
   // The same over `levels` maps of any sizes (the reference point is shared, normalized per map).
+  // Reference points may also come in G groups, (N, Q, G, D): point k starts from group k % G
+  // (BEVFormer's pillar anchors: the points of a query split over its anchors).
   torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& reference_points,
                         const std::vector<torch::Tensor>& values);
 
@@ -47,6 +50,14 @@ class DeformableAttentionImpl : public torch::nn::Module {
   DeformableAttentionOptions options_;
 };
 TORCH_MODULE(DeformableAttention);
+
+// The sampling at the core of DeformableAttention, for modules that make their own offsets and
+// weights (temporal self-attention): `values` one per level, already projected, (N, C, [Z,] H, W);
+// `reference_points` (N, Q, D) or (N, Q, G, D); `offsets` (N, Q, heads, levels, K, D) in cells;
+// `weights` (N, Q, heads, levels, K), normalized. Returns (N, Q, C), the heads concatenated.
+torch::Tensor deformableSample(const std::vector<torch::Tensor>& values,
+                               const torch::Tensor& reference_points, const torch::Tensor& offsets,
+                               const torch::Tensor& weights);
 
 // The features of the previous frame in the current frame's cells: each current cell centre is
 // moved by `previous_from_current` (a 4 x 4 rigid transform, metres) into the previous frame and
