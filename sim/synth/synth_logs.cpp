@@ -483,6 +483,34 @@ void appendUnique(std::vector<Row>& into, const std::vector<Row>& rows, std::set
   }
 }
 
+// Generates every scene's part under <out>/.parts/ that is not finished (a valid DONE marker),
+// counting the parts written and reused in `summary`; returns the parts' names in scene order.
+std::vector<std::string> generateParts(const SynthConfig& cfg, const SensorRig& rig, const fs::path& out,
+                                       SynthSummary& summary) {
+  std::vector<std::string> names;
+  for (int i = 0; i < cfg.scenes; ++i) {
+    const std::string name = fmt::format("synth-{:04d}", i);
+    names.push_back(name);
+    const fs::path part = out / ".parts" / name;
+    if (fs::exists(part / "DONE")) {
+      const std::string problem = finishedPartProblem(part);
+      if (problem.empty()) {
+        ++summary.scenes_reused;
+        continue;
+      }
+      log().warn("synth: the finished part {} is not usable ({}); generating it again", part.string(), problem);
+    }
+    fs::remove_all(part);
+    fs::create_directories(part);
+    log().info("synth: scene {} ({}/{})", name, i + 1, cfg.scenes);
+    const SceneResult r = SceneGenerator(cfg, rig, out, i).run(part);
+    writeFileAtomically(part / "DONE", fmt::format("{} {} {} {} {}\n", r.key_frames, r.annotations, r.points,
+                                                   r.irregular_frames, r.obstacle_frames));
+    ++summary.scenes_written;
+  }
+  return names;
+}
+
 }  // namespace
 
 std::string synthVersionProblem(const SynthConfig& cfg) {
@@ -507,27 +535,7 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
   }
   writeFileAtomically(resolved_file, resolved);
   SynthSummary summary;
-  std::vector<std::string> names;
-  for (int i = 0; i < cfg.scenes; ++i) {
-    const std::string name = fmt::format("synth-{:04d}", i);
-    names.push_back(name);
-    const fs::path part = out / ".parts" / name;
-    if (fs::exists(part / "DONE")) {
-      const std::string problem = finishedPartProblem(part);
-      if (problem.empty()) {
-        ++summary.scenes_reused;
-        continue;
-      }
-      log().warn("synth: the finished part {} is not usable ({}); generating it again", part.string(), problem);
-    }
-    fs::remove_all(part);
-    fs::create_directories(part);
-    log().info("synth: scene {} ({}/{})", name, i + 1, cfg.scenes);
-    const SceneResult r = SceneGenerator(cfg, rig, out, i).run(part);
-    writeFileAtomically(part / "DONE", fmt::format("{} {} {} {} {}\n", r.key_frames, r.annotations, r.points,
-                                                   r.irregular_frames, r.obstacle_frames));
-    ++summary.scenes_written;
-  }
+  const std::vector<std::string> names = generateParts(cfg, rig, out, summary);
   // Assemble the version folder from the parts.
   nuscenes::Tables all;
   addSharedTables(all, rig);
