@@ -23,22 +23,7 @@ TemporalSelfAttentionImpl::TemporalSelfAttentionImpl(const BevAttentionOptions& 
   attention_weights = register_module("attention_weights", nn::Linear(2 * o.embed_dims, samples));
   value_proj = register_module("value_proj", nn::Linear(o.embed_dims, o.embed_dims));
   output_proj = register_module("output_proj", nn::Linear(o.embed_dims, o.embed_dims));
-  // Initialised like DeformableAttention: directional offsets per head, uniform attention.
-  torch::NoGradGuard no_grad;
-  nn::init::zeros_(sampling_offsets->weight);
-  auto bias = torch::zeros({o.heads, kQueue, o.points, 2});
-  for (int64_t m = 0; m < o.heads; ++m) {
-    const double angle = 2.0 * M_PI * static_cast<double>(m) / static_cast<double>(o.heads);
-    for (int64_t b = 0; b < kQueue; ++b) {
-      for (int64_t k = 0; k < o.points; ++k) {
-        bias[m][b][k][0] = std::cos(angle) * static_cast<double>(k + 1);
-        bias[m][b][k][1] = std::sin(angle) * static_cast<double>(k + 1);
-      }
-    }
-  }
-  sampling_offsets->bias.copy_(bias.flatten());
-  nn::init::zeros_(attention_weights->weight);
-  nn::init::zeros_(attention_weights->bias);
+  initDeformableSampling(sampling_offsets, attention_weights, o.heads, kQueue, o.points);
 }
 
 torch::Tensor TemporalSelfAttentionImpl::forward(const torch::Tensor& query, const torch::Tensor& previous,

@@ -26,17 +26,23 @@ DeformableAttentionImpl::DeformableAttentionImpl(const DeformableAttentionOption
   if (o.output_projection) {
     output_proj = register_module("output_proj", torch::nn::Linear(o.embed_dims, o.embed_dims));
   }
+  initDeformableSampling(sampling_offsets, attention_weights, o.heads, o.levels, o.points);
+}
+
+void initDeformableSampling(torch::nn::Linear& sampling_offsets, torch::nn::Linear& attention_weights,
+                            int64_t heads, int64_t groups, int64_t points) {
   // As the reference initialises them: offsets start at zero with a bias spreading the points
-  // of each head outwards in its own direction (the same on every level), attention uniform.
+  // of each head outwards in its own direction (the same in every group), attention uniform.
   torch::NoGradGuard no_grad;
+  const int64_t dims = sampling_offsets->bias.numel() / (heads * groups * points);
   torch::nn::init::zeros_(sampling_offsets->weight);
-  auto bias = torch::zeros({o.heads, o.levels, o.points, o.spatial_dims});
-  for (int64_t m = 0; m < o.heads; ++m) {
-    const double angle = 2.0 * M_PI * static_cast<double>(m) / static_cast<double>(o.heads);
-    for (int64_t l = 0; l < o.levels; ++l) {
-      for (int64_t k = 0; k < o.points; ++k) {
-        bias[m][l][k][0] = std::cos(angle) * static_cast<double>(k + 1);
-        bias[m][l][k][1] = std::sin(angle) * static_cast<double>(k + 1);
+  auto bias = torch::zeros({heads, groups, points, dims});
+  for (int64_t m = 0; m < heads; ++m) {
+    const double angle = 2.0 * M_PI * static_cast<double>(m) / static_cast<double>(heads);
+    for (int64_t g = 0; g < groups; ++g) {
+      for (int64_t k = 0; k < points; ++k) {
+        bias[m][g][k][0] = std::cos(angle) * static_cast<double>(k + 1);
+        bias[m][g][k][1] = std::sin(angle) * static_cast<double>(k + 1);
       }
     }
   }

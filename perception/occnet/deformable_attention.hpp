@@ -51,6 +51,13 @@ class DeformableAttentionImpl : public torch::nn::Module {
 };
 TORCH_MODULE(DeformableAttention);
 
+// The reference's initialisation of a deformable attention's offsets (zero weights, a bias that
+// sends the K points of head m, in each of `groups` (levels, or BEVFormer's queue), 1..K cells out
+// along the angle 2 pi m / heads) and attention weights (uniform). The offsets' output layout is
+// (heads, groups, points, dims).
+void initDeformableSampling(torch::nn::Linear& sampling_offsets, torch::nn::Linear& attention_weights,
+                            int64_t heads, int64_t groups, int64_t points);
+
 // The sampling at the core of DeformableAttention, for modules that make their own offsets and
 // weights (temporal self-attention): `values` one per level, already projected, (N, C, [Z,] H, W);
 // `reference_points` (N, Q, D) or (N, Q, G, D); `offsets` (N, Q, heads, levels, K, D) in cells;
