@@ -45,6 +45,7 @@ occloop_test(occloop_perception_tests
     perception/heads_test.cpp
     perception/camera_projection_test.cpp
     perception/bev_encoder_test.cpp
+    perception/occnet_model_test.cpp
     perception/segmentation_source_test.cpp
   LINK occloop_perception occloop_occnet
 )

@@ -7,6 +7,9 @@ occloop_library(occloop_occnet
     heads.cpp
     camera_projection.cpp
     bev_encoder.cpp
+    voxel_decoder.cpp
+    occnet_config.cpp
+    occnet_model.cpp
     occnet_source.cpp
   PUBLIC
     occloop_perception ${TORCH_LIBRARIES}

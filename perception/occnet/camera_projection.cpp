@@ -19,6 +19,32 @@ torch::Tensor pillarPoints(int64_t h, int64_t w, const std::vector<double>& heig
       .reshape({h * w, static_cast<int64_t>(heights.size()), 3});
 }
 
+namespace {
+
+// Cell centres of a Z x H x W volume in metres, (Z*H*W, 3) x y z, memory order z, y, x.
+torch::Tensor gridCentres(int64_t z, int64_t h, int64_t w, const std::array<double, 6>& range) {
+  const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
+  auto axis = [&](int64_t n, double lo, double hi) {
+    return torch::arange(n, opts).add(0.5).mul((hi - lo) / static_cast<double>(n)).add(lo);
+  };
+  const auto mesh = torch::meshgrid({axis(z, range[2], range[5]), axis(h, range[1], range[4]),
+                                     axis(w, range[0], range[3])}, "ij");
+  return torch::stack({mesh[2], mesh[1], mesh[0]}, -1).reshape({z * h * w, 3});
+}
+
+}  // namespace
+
+torch::Tensor voxelPoints(int64_t z, int64_t h, int64_t w, int64_t anchors, const std::array<double, 6>& range) {
+  if (z < 1 || h < 1 || w < 1 || anchors < 1) throw std::invalid_argument("voxelPoints: an empty grid or no anchors");
+  const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
+  const auto size = torch::tensor({(range[3] - range[0]) / static_cast<double>(w),
+                                   (range[4] - range[1]) / static_cast<double>(h),
+                                   (range[5] - range[2]) / static_cast<double>(z)}, opts);
+  const auto centres = gridCentres(z, h, w, range);  // (Z*H*W, 3)
+  const auto t = anchors == 1 ? torch::zeros({1}, opts) : torch::linspace(-0.3, 0.3, anchors, opts);
+  return centres.unsqueeze(1) + t.view({1, anchors, 1}) * size.view({1, 1, 3});
+}
+
 CameraHits projectToCameras(const torch::Tensor& points, const torch::Tensor& img_from_frame,
                             const std::array<int64_t, 2>& image_hw, double min_depth) {
   if (points.dim() != 4 || points.size(3) != 3 || img_from_frame.dim() != 4 || img_from_frame.size(2) != 4 ||

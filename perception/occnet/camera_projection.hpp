@@ -15,6 +15,12 @@ namespace occloop {
 torch::Tensor pillarPoints(int64_t h, int64_t w, const std::vector<double>& heights,
                            const std::array<double, 4>& range);
 
+// The reference points of voxel queries: for each cell of a Z x H x W volume (memory order z, y,
+// x) `anchors` points on the cell's diagonal, at the centre plus t_j times the voxel size on all
+// three axes, t = linspace(-0.3, 0.3, anchors) (OccNet's {-0.3, -0.1, 0.1, 0.3} for four; the
+// centre for one): (Z * H * W, anchors, 3). `range` is {x_min, y_min, z_min, x_max, y_max, z_max}.
+torch::Tensor voxelPoints(int64_t z, int64_t h, int64_t w, int64_t anchors, const std::array<double, 6>& range);
+
 struct CameraHits {
   torch::Tensor uv;    // (cams, N, Q, D, 2): image coordinates normalized to [0, 1] (u / W, v / H)
   torch::Tensor mask;  // (cams, N, Q, D): in front of the camera and inside the image

@@ -20,6 +20,11 @@ torch::Tensor VoxelMlpImpl::forward(const torch::Tensor& voxels) {
   return mlp->forward(x).movedim(-1, 1);
 }
 
+void VoxelMlpImpl::setOutputBias(double value) {
+  torch::NoGradGuard no_grad;
+  mlp->ptr<nn::LinearImpl>(mlp->size() - 1)->bias.fill_(value);
+}
+
 torch::Tensor sigmoidFocalLoss(const torch::Tensor& logits, const torch::Tensor& labels,
                                const FocalLossOptions& o, double avg_factor) {
   const int64_t k = logits.size(1);

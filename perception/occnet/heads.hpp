@@ -24,6 +24,9 @@ class VoxelMlpImpl : public torch::nn::Module {
   explicit VoxelMlpImpl(const VoxelMlpOptions& options);
   // (N, C, Z, H, W) -> (N, out, Z, H, W).
   torch::Tensor forward(const torch::Tensor& voxels);
+  // Sets the last layer's bias to `value` (the reference starts the occupancy logits at the
+  // class prior, log(p / (1 - p))).
+  void setOutputBias(double value);
 
  private:
   torch::nn::Sequential mlp{nullptr};

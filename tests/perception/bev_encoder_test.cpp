@@ -8,11 +8,12 @@
 namespace occloop {
 namespace {
 
-BevAttentionOptions small() {
-  BevAttentionOptions o;
+AttentionLayerOptions small() {
+  AttentionLayerOptions o;
   o.embed_dims = 16;
   o.heads = 2;
-  o.points = 2;
+  o.temporal_points = 2;
+  o.spatial_points = 4;
   o.levels = 2;
   o.anchors = 2;
   o.ffn_dims = 32;
@@ -29,12 +30,12 @@ TEST(BevEncoder, TemporalAttentionWithoutAPreviousBevUsesTheCurrentOne) {
   }
   const int64_t h = 3, w = 4;
   const auto query = torch::randn({2, h * w, 16});
-  const auto first = tsa->forward(query, torch::Tensor(), h, w);
+  const auto first = tsa->forward(query, torch::Tensor(), {h, w});
   ASSERT_EQ(first.sizes(), (std::vector<int64_t>{2, h * w, 16}));
   const auto as_map = query.transpose(1, 2).reshape({2, 16, h, w});
-  EXPECT_TRUE(torch::allclose(first, tsa->forward(query, as_map, h, w)));
-  EXPECT_FALSE(torch::allclose(first, tsa->forward(query, torch::randn({2, 16, h, w}), h, w)));
-  EXPECT_EQ(bevReferencePoints(2, 4)[5][0].item<float>(), 0.375f);  // row 1, column 1: x = 1.5 / 4
+  EXPECT_TRUE(torch::allclose(first, tsa->forward(query, as_map, {h, w})));
+  EXPECT_FALSE(torch::allclose(first, tsa->forward(query, torch::randn({2, 16, h, w}), {h, w})));
+  EXPECT_EQ(gridReferencePoints({2, 4})[5][0].item<float>(), 0.375f);  // row 1, column 1: x = 1.5 / 4
 }
 
 // Two cameras: query 0 seen by camera 0 only, query 1 by both, query 2 by none. Camera 1's
@@ -67,12 +68,12 @@ TEST(BevEncoder, SpatialAttentionAveragesTheCamerasThatSeeAQuery) {
 }
 
 TEST(BevEncoder, ALayerKeepsTheQueriesShape) {
-  BevEncoderLayer layer(small());
+  QueryLayer layer(small());
   const int64_t h = 2, w = 3, cams = 2;
   std::vector<torch::Tensor> features = {torch::randn({1, cams, 16, 6, 8}),
                                          torch::randn({1, cams, 16, 3, 4})};
   const auto out =
-      layer->forward(torch::randn({1, h * w, 16}), torch::Tensor(), h, w, features,
+      layer->forward(torch::randn({1, h * w, 16}), torch::Tensor(), {h, w}, features,
                      torch::rand({cams, 1, h * w, 2, 2}), torch::ones({cams, 1, h * w, 2}, torch::kBool));
   EXPECT_EQ(out.sizes(), (std::vector<int64_t>{1, h * w, 16}));
 }

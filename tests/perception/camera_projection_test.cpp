@@ -16,6 +16,20 @@ TEST(CameraProjection, PillarsSitAtCellCentresAndTheGivenHeights) {
   EXPECT_FLOAT_EQ(p[1 * 4 + 2][1][2].item<float>(), 2.0f);
 }
 
+// OccNet's four points of a voxel on its diagonal: the centre plus {-0.3, -0.1, 0.1, 0.3} of
+// the voxel's size on every axis.
+TEST(CameraProjection, VoxelPointsSitOnEachVoxelsDiagonal) {
+  const auto p = voxelPoints(2, 1, 2, 4, {0.0, 0.0, -1.0, 4.0, 1.0, 3.0});  // 2 x 1 x 2 m voxels
+  ASSERT_EQ(p.sizes(), (std::vector<int64_t>{4, 4, 3}));
+  // Voxel (z 1, y 0, x 1): centre (3, 0.5, 2); anchor 0 at -0.3 voxel sizes.
+  const auto v = p[1 * 2 + 1];
+  EXPECT_NEAR(v[0][0].item<float>(), 3.0 - 0.6, 1e-6);
+  EXPECT_NEAR(v[0][1].item<float>(), 0.5 - 0.3, 1e-6);
+  EXPECT_NEAR(v[0][2].item<float>(), 2.0 - 0.6, 1e-6);
+  EXPECT_NEAR(v[2][2].item<float>(), 2.0 + 0.2, 1e-6);
+  EXPECT_NEAR(voxelPoints(1, 1, 1, 1, {0.0, 0.0, 0.0, 1.0, 1.0, 1.0})[0][0][2].item<float>(), 0.5, 1e-6);
+}
+
 // A camera at the origin looking along +x (image right = -y, down = -z), f = 100 px, principal
 // point (50, 40) in a 100 x 80 image.
 torch::Tensor forwardCamera() {
