@@ -13,3 +13,8 @@ target_link_libraries(occloop_bench_sim PRIVATE occloop_openloop occloop_closedl
 occloop_target_defaults(occloop_bench_sim)
 target_compile_definitions(occloop_bench_sim PRIVATE OCCLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(occloop_bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_executable(occloop_bench_occnet occnet_bench.cpp)
+target_link_libraries(occloop_bench_occnet PRIVATE occloop_occnet CLI11::CLI11)
+occloop_target_defaults(occloop_bench_occnet)
+set_target_properties(occloop_bench_occnet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/config/yaml_config.hpp"
+
 namespace occloop {
 
 void checkOccNetConfig(const OccNetConfig& c, const std::string& source) {
@@ -22,6 +24,20 @@ void checkOccNetConfig(const OccNetConfig& c, const std::string& source) {
   if (c.fpn.levels < static_cast<int>(c.backbone.out_stages.size()))
     fail("fpn.levels", "must be at least the number of backbone.out_stages");
   if (c.backbone.out_stages.empty()) fail("backbone.out_stages", "needs at least one stage");
+}
+
+OccExperimentConfig loadOccExperimentConfig(const std::string& path) {
+  auto config = loadYamlFile<OccExperimentConfig>(path);
+  try {
+    checkOccNetConfig(config.model, path);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  if (static_cast<int64_t>(config.data.channels.size()) != config.model.cameras) {
+    throw ConfigError(path + ": data.channels: " + std::to_string(config.data.channels.size()) +
+                      " cameras, model.cameras is " + std::to_string(config.model.cameras));
+  }
+  return config;
 }
 
 }  // namespace occloop

@@ -13,10 +13,12 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "core/config/training_limits.hpp"
 
 namespace occloop {
 
@@ -149,8 +151,113 @@ struct OccNetConfig {
   }
 };
 
+// Where train-occ reads its frames: a nuScenes-layout dataroot with OpenOcc v1 occupancy (the
+// synthetic set's exact occupancy, or converted labels) and the cameras of `channels`.
+struct OccDataConfig {
+  std::string version = "v1.0-synth";
+  std::string train_split = "synth_train";
+  std::string val_split = "synth_val";
+  std::string train_occupancy_index = "occupancy/openocc_v1/occ_gt_train.json";
+  std::string val_occupancy_index = "occupancy/openocc_v1/occ_gt_val.json";
+  std::vector<std::string> channels = {"CAM_FRONT",      "CAM_FRONT_RIGHT", "CAM_FRONT_LEFT",
+                                       "CAM_BACK",       "CAM_BACK_LEFT",   "CAM_BACK_RIGHT"};
+  std::array<int64_t, 2> image_size{450, 800};  // H, W the images are resized to (the paper: 0.5 x 1600 x 900)
+  int64_t queue = 3;             // frames per training sample: the earlier ones only build the temporal state
+  int64_t max_train_frames = 0;  // 0: all
+  int64_t max_val_frames = 0;
+  template <class A>
+  void visit(A& a) {
+    a.fileName("version", version);
+    a("train_split", train_split);
+    a("val_split", val_split);
+    a("train_occupancy_index", train_occupancy_index);
+    a("val_occupancy_index", val_occupancy_index);
+    a("channels", channels);
+    a("image_size", image_size, Domain::closed(8, 4096));
+    a("queue", queue, Domain::closed(1, 16));
+    a("max_train_frames", max_train_frames, Domain::closed(0, 10000000));
+    a("max_val_frames", max_val_frames, Domain::closed(0, 10000000));
+  }
+};
+
+struct OccLossWeights {
+  double occupancy = 1.0;
+  double flow = 0.25;
+  double segmentation = 1.0;
+  template <class A>
+  void visit(A& a) {
+    a("occupancy", occupancy, Domain::closed(0, 1e3));
+    a("flow", flow, Domain::closed(0, 1e3));
+    a("segmentation", segmentation, Domain::closed(0, 1e3));
+  }
+};
+
+// The public code's schedule: AdamW, backbone lr x 0.1, cosine to min_lr_ratio after a linear
+// warm-up from warmup_ratio, gradient clipping.
+struct OccTrainConfig {
+  int64_t epochs = 24;
+  int64_t batch_size = 1;
+  double learning_rate = 2e-4;
+  double backbone_lr_multiplier = 0.1;
+  double weight_decay = 0.01;
+  double grad_clip = 35.0;
+  int64_t warmup_iterations = 500;
+  double warmup_ratio = 1.0 / 3.0;
+  double min_lr_ratio = 1e-3;
+  std::uint64_t seed = 0;
+  OccLossWeights losses;
+  int64_t validate_every = 1;  // epochs
+  template <class A>
+  void visit(A& a) {
+    a("epochs", epochs, Domain::closed(1, 100000));
+    a("batch_size", batch_size, Domain::closed(1, 1024));
+    a("learning_rate", learning_rate, Domain::openClosed(0, kMaxOptimizerSetting));
+    a("backbone_lr_multiplier", backbone_lr_multiplier, Domain::closed(0, 1e3));
+    a("weight_decay", weight_decay, Domain::closed(0, kMaxOptimizerSetting));
+    a("grad_clip", grad_clip, Domain::openClosed(0, kMaxOptimizerSetting));
+    a("warmup_iterations", warmup_iterations, Domain::closed(0, 100000000));
+    a("warmup_ratio", warmup_ratio, Domain::fraction());
+    a("min_lr_ratio", min_lr_ratio, Domain::fraction());
+    a("seed", seed);
+    a("losses", losses);
+    a("validate_every", validate_every, Domain::closed(1, 100000));
+  }
+};
+
+// The published figures of the model a config reproduces (the paper's tables), printed beside
+// ours by the benchmark and the training summary; none where the config is our own.
+struct OccPublishedFigures {
+  std::optional<double> parameters_m;  // millions
+  std::optional<double> iou_geo;       // OpenOcc, percent
+  std::optional<double> miou;
+  template <class A>
+  void visit(A& a) {
+    a("parameters_m", parameters_m, Domain::positive());
+    a("iou_geo", iou_geo, Domain::closed(0, 100));
+    a("miou", miou, Domain::closed(0, 100));
+  }
+};
+
+// A configs/perception/*.yaml file: the model, its data and its training.
+struct OccExperimentConfig {
+  OccNetConfig model;
+  OccDataConfig data;
+  OccTrainConfig train;
+  OccPublishedFigures published;
+  template <class A>
+  void visit(A& a) {
+    a("model", model);
+    a("data", data);
+    a("train", train);
+    a("published", published);
+  }
+};
+
 // What a config must hold beyond its fields' domains (grid range ordered, decoder lists of equal
 // length, widths that split into the heads); the message names `source` and the key.
 void checkOccNetConfig(const OccNetConfig& config, const std::string& source);
+// Reads and checks a configs/perception/*.yaml file (ConfigError naming file, line and key; the
+// model's consistency errors name the file and key).
+OccExperimentConfig loadOccExperimentConfig(const std::string& path);
 
 }  // namespace occloop

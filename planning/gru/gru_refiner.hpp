@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
-#include "planning/gru/training_limits.hpp"
+#include "core/config/training_limits.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/refine/refiner.hpp"

@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
-#include "planning/gru/training_limits.hpp"
+#include "core/config/training_limits.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/costs/cost_volume.hpp"

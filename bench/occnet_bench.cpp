@@ -1,0 +1,117 @@
+// The OccNet family's size and speed at the configs' sizes: parameter counts by part beside the
+// paper's, and (with --forward N) the time and peak memory of N inference passes of one frame
+// with the temporal state of the previous one, on random images seen by a ring of six cameras.
+//
+//   occloop_bench_occnet configs/perception/occnet_r50.yaml [more.yaml ...]        counts only
+//   occloop_bench_occnet --forward 3 [--device cuda] [--threads 2] configs/perception/occnet_r50.yaml
+// Peak memory is the process's peak resident set (CPU) or torch's peak allocation (CUDA): run one
+// config per process for clean figures.
+
+#include <sys/resource.h>
+#include <torch/torch.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "perception/occnet/occnet_config.hpp"
+#include "perception/occnet/occnet_model.hpp"
+
+namespace {
+using namespace occloop;
+
+// Six cameras 60 degrees apart at 1.5 m, 70 degrees wide (nuScenes-like), as img_from_frame.
+torch::Tensor cameraRing(int64_t cams, int64_t h, int64_t w) {
+  std::vector<torch::Tensor> out;
+  const double f = w / (2.0 * std::tan(35.0 * M_PI / 180.0));
+  for (int64_t i = 0; i < cams; ++i) {
+    const double yaw = 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(cams);
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    auto cam = torch::zeros({4, 4}, torch::kFloat64);
+    cam[0][0] = s, cam[0][1] = -c;  // image right
+    cam[1][2] = -1, cam[1][3] = 1.5;  // image down, the camera 1.5 m up
+    cam[2][0] = c, cam[2][1] = s;   // depth
+    cam[3][3] = 1;
+    auto k = torch::eye(4, torch::kFloat64);
+    k[0][0] = k[1][1] = f;
+    k[0][2] = w / 2.0;
+    k[1][2] = h / 2.0;
+    out.push_back(torch::matmul(k, cam).to(torch::kFloat32));
+  }
+  return torch::stack(out).unsqueeze(0);
+}
+
+double millions(int64_t n) { return static_cast<double>(n) / 1e6; }
+
+void printCounts(const std::string& path, const OccExperimentConfig& config, OccNet& model) {
+  const auto n = countParameters(model);
+  std::printf("%s (%s, ResNet-%d)\n", path.c_str(), config.model.kind.c_str(), config.model.backbone.depth);
+  std::printf("  parameters (M): backbone %.2f, FPN + embeddings %.2f, queries %.2f, encoder %.2f, "
+              "decoder/lift %.2f, heads %.2f, total %.2f",
+              millions(n.backbone), millions(n.neck), millions(n.queries), millions(n.encoder),
+              millions(n.decoder), millions(n.heads), millions(n.total));
+  if (config.published.parameters_m) std::printf(" (paper %.0f)", *config.published.parameters_m);
+  std::printf("\n");
+}
+
+void timeForward(const OccExperimentConfig& config, OccNet& model, int passes, const torch::Device& device) {
+  torch::NoGradGuard no_grad;
+  model->eval();
+  const auto& c = config.model;
+  const int64_t h = config.data.image_size[0], w = config.data.image_size[1];
+  OccNetInput in;
+  in.images = torch::randn({1, c.cameras, 3, h, w}, device);
+  in.img_from_frame = cameraRing(c.cameras, h, w).to(device);
+  in.world_from_frame = torch::eye(4, device).unsqueeze(0);
+  OccNetState state = model->forward(in).state;  // the first frame, untimed: builds the state
+  double total = 0.0;
+  for (int i = 0; i < passes; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    auto out = model->forward(in, state);
+    if (device.is_cuda()) torch::cuda::synchronize();
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state = std::move(out.state);
+  }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("  forward, %lld x %lld images, %s: %.3f s a frame (%.2f frames/s) over %d passes, peak RSS %.2f GB\n",
+              static_cast<long long>(h), static_cast<long long>(w), device.str().c_str(), total / passes,
+              passes / total, passes, static_cast<double>(usage.ru_maxrss) / (1024.0 * 1024.0));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"OccNet-family parameter counts and forward time"};
+  std::vector<std::string> configs;
+  int passes = 0, threads = 0;
+  std::string device_name = "cpu";
+  app.add_option("configs", configs, "configs/perception/*.yaml")->required()->check(CLI::ExistingFile);
+  app.add_option("--forward", passes, "inference passes to time (0: counts only)")->check(CLI::Range(0, 1000));
+  app.add_option("--device", device_name, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  app.add_option("--threads", threads, "torch threads (0: torch's default)")->check(CLI::Range(0, 1024));
+  CLI11_PARSE(app, argc, argv);
+  if (threads > 0) torch::set_num_threads(threads);
+  if (device_name == "cuda" && !torch::cuda::is_available()) {
+    std::fprintf(stderr, "--device cuda: this libtorch has no CUDA device\n");
+    return 2;
+  }
+  const torch::Device device(device_name == "cuda" ? torch::kCUDA : torch::kCPU);
+  for (const auto& path : configs) {
+    try {
+      const auto config = loadOccExperimentConfig(path);
+      torch::manual_seed(0);
+      OccNet model(config.model);
+      model->to(device);
+      printCounts(path, config, model);
+      if (passes > 0) timeForward(config, model, passes, device);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", path.c_str(), e.what());
+      return 1;
+    }
+  }
+  return 0;
+}

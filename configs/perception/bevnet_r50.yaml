@@ -1,0 +1,28 @@
+# BEVNet R50, the paper's BEV baseline (the public code's bevformer "tiny" occupancy config): the
+# BEV encoder of OccNet with three layers, each BEV cell lifted to a 16-high column of 128 by one
+# Linear, the same occupancy head.
+published: {parameters_m: 39, iou_geo: 36.11, miou: 17.37}   # the paper's tables (reference.md section 3)
+model:
+  kind: bevnet
+  cameras: 6
+  backbone: {depth: 50, base_width: 64, norm: group, out_stages: [3]}
+  fpn: {channels: 256, levels: 1}
+  grid: {bev_h: 200, bev_w: 200, range: [-50, -50, -5, 50, 50, 3], occupancy: [16, 200, 200],
+         segmentation: [200, 200]}
+  encoder: {embed_dims: 256, heads: 8, temporal_points: 4, spatial_points: 8, anchors: 4, ffn_dims: 512,
+            layers: 3}
+  lift: {z: 16, channels: 128}   # Linear(256 -> 16 x 128) per BEV cell
+  heads: {classes: 16, hidden: 128, flow: false, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
+data:
+  image_size: [450, 800]
+  queue: 3
+train:
+  epochs: 24
+  batch_size: 1
+  learning_rate: 2.0e-4
+  backbone_lr_multiplier: 0.1
+  weight_decay: 0.01
+  grad_clip: 35
+  warmup_iterations: 500
+  warmup_ratio: 0.333333
+  min_lr_ratio: 0.001

@@ -1,0 +1,28 @@
+# OccNet R50 at the paper's size (reference.md section 3; the public code's hybrid "tiny" config):
+# ResNet-50 stage 4 into a one-level FPN, a 200 x 200 x 256 BEV with one encoder layer, the cascade
+# of four voxel stages (Z 2/4/8/16, C 128/128/64/64), images at half of 1600 x 900. Train where a GPU is (docs in README, "OccNet").
+published: {parameters_m: 40, iou_geo: 37.69, miou: 19.48}   # the paper's tables (reference.md section 3)
+model:
+  kind: occnet
+  cameras: 6
+  backbone: {depth: 50, base_width: 64, norm: group, out_stages: [3]}
+  fpn: {channels: 256, levels: 1}
+  grid: {bev_h: 200, bev_w: 200, range: [-50, -50, -5, 50, 50, 3], occupancy: [16, 200, 200],
+         segmentation: [200, 200]}
+  encoder: {embed_dims: 256, heads: 8, temporal_points: 4, spatial_points: 8, anchors: 4, ffn_dims: 512,
+            layers: 1}
+  decoder: {z: [2, 4, 8, 16], channels: [128, 128, 64, 64], layers_per_stage: 1, ffn_ratio: 2}
+  heads: {classes: 16, hidden: 128, flow: false, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
+data:
+  image_size: [450, 800]
+  queue: 3
+train:
+  epochs: 24
+  batch_size: 1
+  learning_rate: 2.0e-4
+  backbone_lr_multiplier: 0.1
+  weight_decay: 0.01
+  grad_clip: 35
+  warmup_iterations: 500
+  warmup_ratio: 0.333333
+  min_lr_ratio: 0.001
