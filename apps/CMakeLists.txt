@@ -9,6 +9,7 @@ add_executable(occloop
   cmd_synth.cpp
   cmd_openloop.cpp
   cmd_train_gru.cpp
+  cmd_train_occ.cpp
   cmd_learn_weights.cpp
   cmd_closedloop.cpp
   cmd_regress.cpp

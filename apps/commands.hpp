@@ -26,6 +26,7 @@ Command addOpenLoopCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addSweepCommand(CLI::App& app);
 Command addTrainGruCommand(CLI::App& app);
+Command addTrainOccCommand(CLI::App& app);
 Command addLearnWeightsCommand(CLI::App& app);
 Command addClosedLoopCommand(CLI::App& app);
 Command addRenderEpisodeCommand(CLI::App& app);

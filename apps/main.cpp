@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
       occloop::apps::addCompareCommand(app),
       occloop::apps::addSweepCommand(app),
       occloop::apps::addTrainGruCommand(app),
+      occloop::apps::addTrainOccCommand(app),
       occloop::apps::addLearnWeightsCommand(app),
       occloop::apps::addClosedLoopCommand(app),
       occloop::apps::addRenderEpisodeCommand(app),

@@ -172,4 +172,7 @@ std::string_view labelName(ClassScheme scheme, std::uint8_t label) {
   return scheme == ClassScheme::OpenOcc ? openocc::kNames[label] : occ3d::kNames[label];
 }
 
+bool isVehicleCategory(std::string_view category) { return category.rfind("vehicle.", 0) == 0; }
+bool isPedestrianCategory(std::string_view category) { return category.rfind("human.pedestrian.", 0) == 0; }
+
 }  // namespace occloop

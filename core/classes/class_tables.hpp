@@ -79,6 +79,11 @@ std::uint8_t openOccToOcc3d(std::uint8_t openocc_label);
 // lidarseg evaluation label (1-16) -> OpenOcc label; 0 (ignored) -> nullopt.
 std::optional<std::uint8_t> lidarsegEvalToOpenOcc(std::uint8_t eval_label);
 
+// ST-P3's BEV segmentation classes of a nuScenes category name: "vehicle.*" and
+// "human.pedestrian.*".
+bool isVehicleCategory(std::string_view category);
+bool isPedestrianCategory(std::string_view category);
+
 // Number of labels (classes + free) and the free label of a scheme.
 int numLabels(ClassScheme scheme);
 std::uint8_t freeLabel(ClassScheme scheme);

@@ -10,6 +10,8 @@ occloop_library(occloop_occnet
     voxel_decoder.cpp
     occnet_config.cpp
     occnet_model.cpp
+    occ_training_data.cpp
+    occ_trainer.cpp
     occnet_source.cpp
   PUBLIC
     occloop_perception ${TORCH_LIBRARIES}

@@ -60,7 +60,7 @@ class GtSegmentation : public PerceptionSource {
     const auto cells = static_cast<std::size_t>(seg.grid.numCells());
     seg.obstacle.assign(cells * seg.steps, 0.f);
     for (const Box3D& b : o.gt_boxes) {
-      const bool vehicle = b.category.rfind("vehicle.", 0) == 0, pedestrian = b.category.rfind("human.pedestrian.", 0) == 0;
+      const bool vehicle = isVehicleCategory(b.category), pedestrian = isPedestrianCategory(b.category);
       if (!vehicle && !pedestrian) continue;
       const Eigen::Vector3d v = b.hasVelocity() ? b.velocity : Eigen::Vector3d::Zero();
       for (int k = 0; k < seg.steps; ++k) {

@@ -1,0 +1,245 @@
+// occloop train-occ --config configs/perception/X.yaml: trains an OccNet-family model on the
+// frames with occupancy of a dataroot's training split, validating on its validation split every
+// `train.validate_every` epochs. The weights kept are the last epoch's (model.pt): the validation
+// split chooses nothing, so its numbers are held-out figures. An interrupted run resumes from
+// resume.pt (written after every epoch) when started again with the same model config.
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "apps/cli_checks.hpp"
+#include "apps/commands.hpp"
+#include "apps/dataset_args.hpp"
+#include "core/config/yaml_config.hpp"
+#include "core/formats/file_io.hpp"
+#include "core/formats/file_lock.hpp"
+#include "core/formats/image_io.hpp"
+#include "core/log/log.hpp"
+#include "core/viz/charts.hpp"
+#include "perception/occnet/occ_trainer.hpp"
+#include "sim/openloop/log_samples.hpp"
+#include "sim/pipeline/run_info.hpp"
+
+namespace occloop::apps {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TrainOccArgs {
+  std::string config = "configs/perception/occnet_tiny.yaml";
+  DatasetArgs dataset;
+  std::string out = "results/train_occ";
+  std::string device = "cpu";
+  int threads = 0;
+  bool restart = false;
+};
+
+struct EpochRecord {
+  int64_t epoch = 0;
+  OccLosses train;
+  double learning_rate = 0.0, seconds = 0.0;
+  bool validated = false;
+  double miou = 0.0, iou_geo = 0.0, foreground_miou = 0.0, miou_all = 0.0, iou_geo_all = 0.0;
+};
+
+nlohmann::json toJson(const EpochRecord& r) {
+  nlohmann::json j = {{"epoch", r.epoch},
+                      {"loss", r.train.total},
+                      {"loss_occupancy", r.train.occupancy},
+                      {"loss_flow", r.train.flow},
+                      {"loss_segmentation", r.train.segmentation},
+                      {"learning_rate", r.learning_rate},
+                      {"seconds", r.seconds}};
+  if (r.validated) {
+    j["val"] = {{"miou", r.miou}, {"iou_geo", r.iou_geo}, {"foreground_miou", r.foreground_miou},
+                {"miou_all_voxels", r.miou_all}, {"iou_geo_all_voxels", r.iou_geo_all}};
+  }
+  return j;
+}
+
+std::vector<EpochRecord> readEpochs(const fs::path& file) {
+  std::vector<EpochRecord> out;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    const auto j = nlohmann::json::parse(line);
+    EpochRecord r;
+    r.epoch = j.at("epoch");
+    r.train.total = j.at("loss");
+    r.train.occupancy = j.at("loss_occupancy");
+    r.learning_rate = j.at("learning_rate");
+    r.seconds = j.at("seconds");
+    if (j.contains("val")) {
+      r.validated = true;
+      r.miou = j["val"].at("miou");
+      r.iou_geo = j["val"].at("iou_geo");
+      r.foreground_miou = j["val"].at("foreground_miou");
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+// Loss per epoch and the validation metrics (x 100) per validated epoch.
+void writeCurves(const std::vector<EpochRecord>& epochs, const fs::path& file) {
+  LineSeries loss{"training loss", {40, 90, 200}, {}, {}, {}}, occ{"occupancy (focal)", {220, 120, 50}, {}, {}, {}};
+  LineSeries miou{"mIoU", {40, 150, 80}, {}, {}, {}}, geo{"IoU_geo", {150, 60, 160}, {}, {}, {}},
+      fg{"foreground mIoU", {200, 60, 60}, {}, {}, {}};
+  for (const auto& e : epochs) {
+    loss.x.push_back(e.epoch), loss.y.push_back(e.train.total);
+    occ.x.push_back(e.epoch), occ.y.push_back(e.train.occupancy);
+    if (!e.validated) continue;
+    miou.x.push_back(e.epoch), miou.y.push_back(100 * e.miou);
+    geo.x.push_back(e.epoch), geo.y.push_back(100 * e.iou_geo);
+    fg.x.push_back(e.epoch), fg.y.push_back(100 * e.foreground_miou);
+  }
+  const ImageRGB top = lineChart("train-occ: training loss per epoch", "epoch", "loss", {loss, occ});
+  const ImageRGB bottom = lineChart("validation (camera mask)", "epoch", "%", {miou, geo, fg});
+  ImageRGB both(top.width, top.height + bottom.height);
+  std::copy(top.pixels.begin(), top.pixels.end(), both.pixels.begin());
+  std::copy(bottom.pixels.begin(), bottom.pixels.end(), both.pixels.begin() + static_cast<std::ptrdiff_t>(top.pixels.size()));
+  writePng(file, both);
+}
+
+OccFrameSet frameSet(const nuscenes::Dataset& ds, const fs::path& dataroot, const OccExperimentConfig& cfg,
+                     const std::string& config_file, bool train) {
+  const std::string& split = train ? cfg.data.train_split : cfg.data.val_split;
+  const std::string key = train ? "data.train_split" : "data.val_split";
+  std::vector<std::string> scenes;
+  try {
+    scenes = splitSceneNames(ds, dataroot, split);
+  } catch (const ConfigError& e) {
+    throw ConfigError(config_file + ": key '" + key + "': " + e.what());
+  }
+  const fs::path index = dataroot / (train ? cfg.data.train_occupancy_index : cfg.data.val_occupancy_index);
+  if (!fs::exists(index)) {
+    throw ConfigError(fmt::format("{}: key 'data.{}_occupancy_index': {} does not exist (train-occ reads OpenOcc v1 "
+                                  "occupancy: the synthetic set writes it, convert-occ converts other layouts)",
+                                  config_file, train ? "train" : "val", index.string()));
+  }
+  return OccFrameSet::build(ds, index, scenes, cfg.data.channels, train ? cfg.data.max_train_frames : cfg.data.max_val_frames);
+}
+
+EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExperimentConfig& cfg,
+                     const torch::Device& device, EpochRecord r) {
+  Progress progress("validation", static_cast<int64_t>(val.size()));
+  const OccValidation v = validateOccNet(trainer.model(), val, cfg, device,
+                                         [&](std::size_t done, std::size_t) { progress.set(static_cast<int64_t>(done)); });
+  progress.finish();
+  r.validated = true;
+  r.miou = v.masked.meanIoU("openocc");
+  r.iou_geo = v.masked.geometricIoU();
+  r.foreground_miou = v.masked.foregroundMeanIoU("openocc");
+  r.miou_all = v.all.meanIoU("openocc");
+  r.iou_geo_all = v.all.geometricIoU();
+  std::cout << fmt::format("  val ({} frames, {:.1f} frames/s): mIoU {:.2f}, IoU_geo {:.2f}, foreground mIoU {:.2f} "
+                           "(camera mask); all voxels: mIoU {:.2f}, IoU_geo {:.2f}\n",
+                           v.frames, v.frames / std::max(1e-9, v.seconds), 100 * r.miou, 100 * r.iou_geo,
+                           100 * r.foreground_miou, 100 * r.miou_all, 100 * r.iou_geo_all);
+  return r;
+}
+
+// One epoch over the training frames in a seeded order; returns the mean losses.
+OccLosses trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccExperimentConfig& cfg, int64_t epoch,
+                     int64_t total_iterations) {
+  std::vector<std::size_t> order(train.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::mt19937_64 rng(cfg.train.seed * 1000003ULL + static_cast<std::uint64_t>(epoch));
+  std::shuffle(order.begin(), order.end(), rng);
+  const auto batch = static_cast<std::size_t>(cfg.train.batch_size);
+  Progress progress(fmt::format("epoch {}/{}", epoch + 1, cfg.train.epochs), static_cast<int64_t>(order.size()));
+  OccLosses sum;
+  int64_t steps = 0;
+  for (std::size_t i = 0; i < order.size(); i += batch) {
+    const std::vector<std::size_t> frames(order.begin() + static_cast<std::ptrdiff_t>(i),
+                                          order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), i + batch)));
+    const OccLosses l = trainer.step(train, frames, total_iterations);
+    sum.total += l.total, sum.occupancy += l.occupancy, sum.flow += l.flow, sum.segmentation += l.segmentation;
+    ++steps;
+    progress.advance(static_cast<int64_t>(frames.size()));
+  }
+  progress.finish();
+  const double n = static_cast<double>(std::max<int64_t>(1, steps));
+  return {sum.occupancy / n, sum.flow / n, sum.segmentation / n, sum.total / n};
+}
+
+int runTrainOcc(const TrainOccArgs& args) {
+  const auto cfg = loadOccExperimentConfig(args.config);
+  if (args.threads > 0) torch::set_num_threads(args.threads);
+  if (args.device == "cuda" && !torch::cuda::is_available()) throw std::runtime_error("--device cuda: this libtorch has no CUDA device");
+  const torch::Device device(args.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  const fs::path dataroot = resolveDataroot(args.dataset);
+  const fs::path out = args.out;
+  const OutputFolderLock lock(out, "train-occ");
+  saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
+  writeRunInfo(out, "train-occ");
+  requireVersionFolder(dataroot, cfg.data.version, args.config);
+  const auto ds = nuscenes::Dataset::load(dataroot, cfg.data.version);
+  const OccFrameSet train = frameSet(ds, dataroot, cfg, args.config, true);
+  const OccFrameSet val = frameSet(ds, dataroot, cfg, args.config, false);
+  const int64_t steps_per_epoch = (static_cast<int64_t>(train.size()) + cfg.train.batch_size - 1) / cfg.train.batch_size;
+  const int64_t total_iterations = steps_per_epoch * cfg.train.epochs;
+  OccTrainer trainer(cfg, device);
+  const auto counts = countParameters(trainer.model());
+  std::cout << fmt::format("train-occ: {} ({}), {:.2f}M parameters; {} training frames ({} scenes' worth), {} validation "
+                           "frames; {} epochs of {} steps\n",
+                           args.config, cfg.model.kind, counts.total / 1e6, train.size(), cfg.data.train_split, val.size(),
+                           cfg.train.epochs, steps_per_epoch);
+  int64_t first_epoch = 0;
+  std::vector<EpochRecord> epochs;
+  const fs::path resume = out / "resume.pt", epochs_file = out / "epochs.jsonl";
+  if (!args.restart && fs::exists(resume)) {
+    first_epoch = trainer.loadResume(resume);
+    epochs = readEpochs(epochs_file);
+    epochs.resize(std::min<std::size_t>(epochs.size(), static_cast<std::size_t>(first_epoch)));
+    std::cout << fmt::format("train-occ: resuming after epoch {} (iteration {})\n", first_epoch, trainer.iteration());
+  } else {
+    fs::remove(epochs_file);
+  }
+  for (int64_t epoch = first_epoch; epoch < cfg.train.epochs; ++epoch) {
+    const Stopwatch watch;
+    EpochRecord r;
+    r.epoch = epoch + 1;
+    r.train = trainEpoch(trainer, train, cfg, epoch, total_iterations);
+    r.learning_rate = trainer.learningRate();
+    r.seconds = watch.seconds();
+    std::cout << fmt::format("epoch {}/{}: loss {:.4f} (occupancy {:.4f}, flow {:.4f}, segmentation {:.4f}), lr {:.2e}, {:.0f} s\n",
+                             r.epoch, cfg.train.epochs, r.train.total, r.train.occupancy, r.train.flow,
+                             r.train.segmentation, r.learning_rate, r.seconds);
+    if (r.epoch % cfg.train.validate_every == 0 || r.epoch == cfg.train.epochs) r = validate(trainer, val, cfg, device, r);
+    epochs.push_back(r);
+    std::string lines;
+    for (const auto& e : epochs) lines += toJson(e).dump() + "\n";
+    writeFileAtomically(epochs_file, lines);
+    saveOccNetCheckpoint(trainer.model(), out / "model.pt");
+    trainer.saveResume(resume, r.epoch);
+    writeCurves(epochs, out / "curves.png");
+  }
+  std::cout << fmt::format("train-occ: written {}/ (model.pt + model.pt.yaml, epochs.jsonl, curves.png, resume.pt)\n",
+                           out.string());
+  return 0;
+}
+
+}  // namespace
+
+Command addTrainOccCommand(CLI::App& app) {
+  auto args = std::make_shared<TrainOccArgs>();
+  args->dataset.synth_config = "configs/synth/perception.yaml";  // the set with cameras
+  CLI::App* sub = app.add_subcommand("train-occ", "Train an OccNet-family model on occupancy labels; validate per epoch");
+  sub->add_option("--config", args->config, "Model and training config (configs/perception/)")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
+  addDatasetOptions(sub, args->dataset);
+  sub->add_option("--out", args->out, "Results folder")->capture_default_str();
+  sub->add_option("--device", args->device, "cpu or cuda")->capture_default_str()->check(CLI::IsMember({"cpu", "cuda"}));
+  sub->add_option("--threads", args->threads, "torch threads (0: torch's default)")->check(inDomain(Domain::closed(0, 1024)));
+  sub->add_flag("--restart", args->restart, "Start again even where resume.pt exists");
+  return {sub, [args] { return runTrainOcc(*args); }};
+}
+
+}  // namespace occloop::apps

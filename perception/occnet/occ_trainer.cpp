@@ -1,0 +1,269 @@
+#include "perception/occnet/occ_trainer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "core/config/yaml_config.hpp"
+#include "perception/occnet/heads.hpp"
+
+namespace occloop {
+namespace F = torch::nn::functional;
+
+namespace {
+
+constexpr double kFocalGamma = 2.0, kFocalAlpha = 0.25;  // reference.md section 3
+
+// The parameter groups of AdamW: the backbone (at backbone_lr_multiplier) and the rest.
+std::vector<torch::optim::OptimizerParamGroup> parameterGroups(OccNet& model, const OccTrainConfig& t) {
+  std::vector<torch::Tensor> backbone, rest;
+  for (const auto& p : model->named_parameters()) {
+    (p.key().rfind("backbone.", 0) == 0 ? backbone : rest).push_back(p.value());
+  }
+  auto options = [&](double multiplier) {
+    auto o = std::make_unique<torch::optim::AdamWOptions>(t.learning_rate * multiplier);
+    o->weight_decay(t.weight_decay);
+    return o;
+  };
+  std::vector<torch::optim::OptimizerParamGroup> groups;
+  groups.emplace_back(backbone, options(t.backbone_lr_multiplier));
+  groups.emplace_back(rest, options(1.0));
+  return groups;
+}
+
+// Dotted key -> value of every scalar (and list) in a YAML tree.
+void flatten(const YAML::Node& node, const std::string& prefix, std::map<std::string, std::string>& out) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) flatten(kv.second, yaml_detail::joinKey(prefix, kv.first.as<std::string>()), out);
+  } else if (node.IsSequence()) {
+    out[prefix] = emitYaml(node);
+  } else {
+    out[prefix] = node.IsNull() ? "" : node.as<std::string>();
+  }
+}
+
+// "model.a: x here, y in the checkpoint; ..." for the keys whose values differ.
+std::string configDifference(const OccNetConfig& here, const OccNetConfig& saved) {
+  std::map<std::string, std::string> a, b;
+  flatten(toYaml(here), "model", a);
+  flatten(toYaml(saved), "model", b);
+  std::string out;
+  for (const auto& [key, value] : a) {
+    const auto it = b.find(key);
+    const std::string other = it == b.end() ? "(absent)" : it->second;
+    if (other != value) out += (out.empty() ? "" : "; ") + key + ": " + value + " here, " + other + " in the checkpoint";
+  }
+  return out;
+}
+
+// The loss sums of one output row against its targets.
+struct LossSums {
+  torch::Tensor occupancy, flow, segmentation;
+};
+
+LossSums lossSums(const OccNetOutput& out, const OccTargets& t, int64_t row, const OccNetConfig& c) {
+  LossSums s;
+  const auto labels = t.labels.narrow(0, row, 1);
+  s.occupancy = sigmoidFocalLoss(out.occupancy, labels, {kFocalGamma, kFocalAlpha}, 1.0);
+  if (out.flow.defined()) {
+    s.flow = foregroundFlowL1(out.flow, t.flow.narrow(0, row, 1), labels < openocc::kFirstBackground, 1.0);
+  }
+  if (out.segmentation.defined() && c.heads.segmentation_classes > 0) {
+    s.segmentation = F::binary_cross_entropy_with_logits(
+        out.segmentation, t.segmentation.narrow(0, row, 1),
+        F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kSum));
+  }
+  return s;
+}
+
+}  // namespace
+
+double occLearningRateFactor(const OccTrainConfig& t, int64_t iteration, int64_t total_iterations) {
+  const double progress = total_iterations > 0 ? std::min(1.0, static_cast<double>(iteration) / total_iterations) : 0.0;
+  const double cosine = t.min_lr_ratio + (1.0 - t.min_lr_ratio) * 0.5 * (1.0 + std::cos(M_PI * progress));
+  if (iteration >= t.warmup_iterations) return cosine;
+  const double k = (1.0 - static_cast<double>(iteration) / t.warmup_iterations) * (1.0 - t.warmup_ratio);
+  return cosine * (1.0 - k);
+}
+
+OccTrainer::OccTrainer(const OccExperimentConfig& config, const torch::Device& device)
+    : config_(config), device_(device) {
+  torch::manual_seed(config.train.seed);
+  model_ = OccNet(config.model);
+  model_->to(device_);
+  optimizer_ = std::make_unique<torch::optim::AdamW>(parameterGroups(model_, config.train));
+  learning_rate_ = config.train.learning_rate;
+}
+
+OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>& frames, bool backward) {
+  const auto& c = config_.model;
+  const OccTargets targets = set.targets(frames, c);
+  // The batch's divisors (see the header): counts over every sample of the batch.
+  const double occupied = std::max(1.0, (targets.labels < c.heads.classes).sum().item<double>());
+  const double foreground = std::max(1.0, (targets.labels < openocc::kFirstBackground).sum().item<double>());
+  const double cells = std::max<double>(1.0, static_cast<double>(targets.segmentation.numel()));
+  const auto& w = config_.train.losses;
+  OccLosses sum;
+  for (std::size_t b = 0; b < frames.size(); ++b) {
+    OccNetState state;
+    const auto queue = set.queueOf(frames[b], config_.data.queue);
+    {
+      torch::NoGradGuard no_grad;  // the history only builds the state
+      for (std::size_t q = 0; q + 1 < queue.size(); ++q) {
+        auto in = set.input({queue[q]}, config_.data.image_size);
+        state = model_->forward({in.images.to(device_), in.img_from_frame.to(device_), in.world_from_frame.to(device_)},
+                                state).state.detached();
+      }
+    }
+    auto in = set.input({queue.back()}, config_.data.image_size);
+    const auto out = model_->forward(
+        {in.images.to(device_), in.img_from_frame.to(device_), in.world_from_frame.to(device_)}, state);
+    OccTargets row{targets.labels.to(device_), targets.camera_mask, targets.flow.to(device_),
+                   targets.segmentation.to(device_)};
+    const LossSums s = lossSums(out, row, static_cast<int64_t>(b), c);
+    torch::Tensor loss = s.occupancy * (w.occupancy / occupied);
+    sum.occupancy += s.occupancy.item<double>() / occupied;
+    if (s.flow.defined()) {
+      loss = loss + s.flow * (w.flow / foreground);
+      sum.flow += s.flow.item<double>() / foreground;
+    }
+    if (s.segmentation.defined()) {
+      loss = loss + s.segmentation * (w.segmentation / cells);
+      sum.segmentation += s.segmentation.item<double>() / cells;
+    }
+    sum.total += loss.item<double>();
+    if (backward) loss.backward();
+  }
+  return sum;
+}
+
+OccLosses OccTrainer::step(const OccFrameSet& set, const std::vector<std::size_t>& frames, int64_t total_iterations) {
+  model_->train();
+  const double factor = occLearningRateFactor(config_.train, iteration_, total_iterations);
+  learning_rate_ = config_.train.learning_rate * factor;
+  auto& groups = optimizer_->param_groups();
+  const double multipliers[2] = {config_.train.backbone_lr_multiplier, 1.0};
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    static_cast<torch::optim::AdamWOptions&>(groups[g].options()).lr(learning_rate_ * multipliers[g]);
+  }
+  optimizer_->zero_grad();
+  const OccLosses losses = run(set, frames, true);
+  torch::nn::utils::clip_grad_norm_(model_->parameters(), config_.train.grad_clip);
+  optimizer_->step();
+  ++iteration_;
+  return losses;
+}
+
+OccLosses OccTrainer::evaluateLosses(const OccFrameSet& set, const std::vector<std::size_t>& frames) {
+  model_->eval();
+  torch::NoGradGuard no_grad;
+  return run(set, frames, false);
+}
+
+void OccTrainer::saveResume(const std::filesystem::path& file, int64_t epoch) const {
+  torch::serialize::OutputArchive archive, weights, optimizer;
+  model_->save(weights);
+  optimizer_->save(optimizer);
+  archive.write("model", weights);
+  archive.write("optimizer", optimizer);
+  archive.write("epoch", torch::tensor(epoch));
+  archive.write("iteration", torch::tensor(iteration_));
+  archive.write("model_config", c10::IValue(emitYaml(toYaml(config_.model))));
+  const auto partial = file.string() + ".partial";
+  archive.save_to(partial);
+  std::filesystem::rename(partial, file);  // a run stopped while saving keeps the previous one
+}
+
+int64_t OccTrainer::loadResume(const std::filesystem::path& file) {
+  try {
+    torch::serialize::InputArchive archive, weights, optimizer;
+    archive.load_from(file.string());
+    c10::IValue saved;
+    archive.read("model_config", saved);
+    const auto saved_config = loadYamlString<OccNetConfig>(saved.toStringRef(), file.string() + ":model_config");
+    const std::string diff = configDifference(config_.model, saved_config);
+    if (!diff.empty()) throw std::runtime_error("written for another model config: " + diff);
+    archive.read("model", weights);
+    model_->load(weights);
+    archive.read("optimizer", optimizer);
+    optimizer_->load(optimizer);
+    torch::Tensor epoch, iteration;
+    archive.read("epoch", epoch);
+    archive.read("iteration", iteration);
+    iteration_ = iteration.item<int64_t>();
+    return epoch.item<int64_t>();
+  } catch (const c10::Error& e) {
+    throw std::runtime_error("resume " + file.string() + ": " + e.what_without_backtrace());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("resume " + file.string() + ": " + e.what());
+  }
+}
+
+OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccNetConfig& model,
+                                const OccupancyVolume& like) {
+  const auto labels =
+      occupancyLabels(out.occupancy.narrow(0, row, 1), model.heads.free_score).to(torch::kCPU, torch::kUInt8).contiguous();
+  OccupancyVolume v(modelVoxelGrid(model), like.frame(), like.scheme());
+  if (static_cast<std::size_t>(labels.numel()) != v.labels().size()) {
+    throw std::invalid_argument("predictedVolume: the prediction is not on model.grid");
+  }
+  std::memcpy(v.labels().data(), labels.data_ptr<std::uint8_t>(), v.labels().size());
+  return v.spec().sameGrid(like.spec(), 1e-6) ? v : v.resampled(like.spec(), like.frame(), SE3());
+}
+
+OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExperimentConfig& config,
+                             const torch::Device& device, const OccProgress& progress) {
+  model->eval();
+  torch::NoGradGuard no_grad;
+  OccValidation v(ClassScheme::OpenOcc);
+  const auto start = std::chrono::steady_clock::now();
+  OccNetState state;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const OccFrame& f = set.frames()[i];
+    if (f.previous < 0) state = {};  // a new scene
+    auto in = set.input({i}, config.data.image_size);
+    auto out = model->forward({in.images.to(device), in.img_from_frame.to(device), in.world_from_frame.to(device)}, state);
+    state = out.state;
+    const OccupancyVolume gt = set.volume(i);
+    const OccupancyVolume pred = predictedVolume(out, 0, config.model, gt);
+    v.masked.add(pred, gt, true);
+    v.all.add(pred, gt, false);
+    v.per_scene.try_emplace(f.scene, ClassScheme::OpenOcc).first->second.add(pred, gt, true);
+    ++v.frames;
+    if (progress) progress(i + 1, set.size());
+  }
+  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return v;
+}
+
+void saveOccNetCheckpoint(OccNet& model, const std::filesystem::path& file) {
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  const auto partial = file.string() + ".partial";
+  torch::save(model, partial);
+  saveYamlFile(toYaml(model->config()), file.string() + ".yaml");
+  std::filesystem::rename(partial, file);
+}
+
+OccNet loadOccNetCheckpoint(const std::filesystem::path& file, const OccNetConfig* expected) {
+  if (!std::filesystem::exists(file)) throw std::runtime_error("OccNet checkpoint not found: " + file.string());
+  const auto yaml = file.string() + ".yaml";
+  if (!std::filesystem::exists(yaml)) {
+    throw std::runtime_error("OccNet checkpoint " + file.string() + ": its model config " + yaml + " is missing");
+  }
+  const auto config = loadYamlFile<OccNetConfig>(yaml);
+  if (expected) {
+    const std::string diff = configDifference(*expected, config);
+    if (!diff.empty()) throw std::runtime_error("OccNet checkpoint " + file.string() + " has another model config: " + diff);
+  }
+  OccNet model(config);
+  try {
+    torch::load(model, file.string());
+  } catch (const c10::Error& e) {
+    throw std::runtime_error("OccNet checkpoint " + file.string() + ": cannot load: " + e.what_without_backtrace());
+  }
+  model->eval();
+  return model;
+}
+
+}  // namespace occloop

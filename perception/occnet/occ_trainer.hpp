@@ -1,0 +1,95 @@
+#pragma once
+// Training and validation of an OccNet-family model (train-occ): the public code's recipe
+// (occnet_config.hpp, OccTrainConfig) on the frames of an OccFrameSet.
+//
+// A training sample is a frame with up to `data.queue - 1` earlier frames of its scene: those run
+// without gradients and only build the temporal state (BEVFormer's obtain_history_bev), the last
+// one is supervised. Losses, each a sum over the batch divided by the batch's count:
+//   occupancy     sigmoid focal loss over every voxel (free as all-negative), / occupied voxels
+//   flow          L1 on foreground voxels (OpenOcc classes 0-9), / foreground voxels
+//   segmentation  binary cross-entropy per BEV cell and layer, / cells x layers
+// weighted by train.losses. The divisors are counts over the whole batch, so a batch split over
+// data-parallel processes gives the gradient of the whole batch once the counts are all-reduced.
+
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "perception/metrics/occupancy_metrics.hpp"
+#include "perception/occnet/occ_training_data.hpp"
+#include "perception/occnet/occnet_config.hpp"
+#include "perception/occnet/occnet_model.hpp"
+
+namespace occloop {
+
+struct OccLosses {
+  double occupancy = 0.0, flow = 0.0, segmentation = 0.0, total = 0.0;
+};
+
+// The learning-rate factor (of train.learning_rate) at `iteration` of `total_iterations`: mmcv's
+// cosine annealing to min_lr_ratio, multiplied during the warm-up by mmcv's linear warm-up
+// 1 - (1 - i / warmup) (1 - warmup_ratio).
+double occLearningRateFactor(const OccTrainConfig& train, int64_t iteration, int64_t total_iterations);
+
+class OccTrainer {
+ public:
+  OccTrainer(const OccExperimentConfig& config, const torch::Device& device);
+
+  // One optimisation step on the samples ending at `frames`; `total_iterations` sizes the schedule.
+  OccLosses step(const OccFrameSet& set, const std::vector<std::size_t>& frames, int64_t total_iterations);
+  // The losses of the samples without updating.
+  OccLosses evaluateLosses(const OccFrameSet& set, const std::vector<std::size_t>& frames);
+
+  OccNet& model() { return model_; }
+  int64_t iteration() const { return iteration_; }
+  double learningRate() const { return learning_rate_; }
+
+  // Everything a resumed run needs (weights, optimizer state, iteration, `epoch` done).
+  void saveResume(const std::filesystem::path& file, int64_t epoch) const;
+  // Returns the epochs done; throws std::runtime_error naming the file when it cannot be read or
+  // was written for another model config.
+  int64_t loadResume(const std::filesystem::path& file);
+
+ private:
+  OccLosses run(const OccFrameSet& set, const std::vector<std::size_t>& frames, bool backward);
+
+  OccExperimentConfig config_;
+  torch::Device device_;
+  OccNet model_{nullptr};
+  std::unique_ptr<torch::optim::AdamW> optimizer_;
+  int64_t iteration_ = 0;
+  double learning_rate_ = 0.0;
+};
+
+// Validation: every frame of the set in scene order, the temporal state carried from frame to
+// frame within a scene (as at inference), confusion matrices with and without the camera mask,
+// and the masked one per scene (for intervals over scenes).
+struct OccValidation {
+  explicit OccValidation(ClassScheme scheme) : masked(scheme), all(scheme) {}
+  OccupancyConfusion masked, all;
+  std::map<std::string, OccupancyConfusion> per_scene;
+  int64_t frames = 0;
+  double seconds = 0.0;
+};
+using OccProgress = std::function<void(std::size_t done, std::size_t total)>;
+OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExperimentConfig& config,
+                             const torch::Device& device, const OccProgress& progress = {});
+
+// The predicted volume of one output row on the ground truth's grid, frame and scheme (resampled
+// from the model's grid where they differ: each ground-truth voxel takes the label of the model
+// voxel it lies in).
+OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccNetConfig& model,
+                                const OccupancyVolume& like);
+
+// Model checkpoints: the weights in `file` and the model config beside them in `file`.yaml, so a
+// checkpoint alone rebuilds its model.
+void saveOccNetCheckpoint(OccNet& model, const std::filesystem::path& file);
+// The model of a checkpoint in evaluation mode; std::runtime_error naming the file when it is
+// missing, corrupt, or (with `expected`) of another model config than `expected` (the keys that differ).
+OccNet loadOccNetCheckpoint(const std::filesystem::path& file, const OccNetConfig* expected = nullptr);
+
+}  // namespace occloop
