@@ -62,25 +62,37 @@ nlohmann::json toJson(const EpochRecord& r) {
   return j;
 }
 
+EpochRecord fromJson(const nlohmann::json& j) {
+  EpochRecord r;
+  r.epoch = j.at("epoch");
+  r.train = {j.at("loss_occupancy"), j.at("loss_flow"), j.at("loss_segmentation"), j.at("loss")};
+  r.learning_rate = j.at("learning_rate");
+  r.seconds = j.at("seconds");
+  if (j.contains("val")) {
+    const auto& v = j["val"];
+    r.validated = true;
+    r.miou = v.at("miou");
+    r.iou_geo = v.at("iou_geo");
+    r.foreground_miou = v.at("foreground_miou");
+    r.miou_all = v.at("miou_all_voxels");
+    r.iou_geo_all = v.at("iou_geo_all_voxels");
+  }
+  return r;
+}
+
+// The epochs a previous run recorded (resume); throws naming the file for a line it cannot read.
 std::vector<EpochRecord> readEpochs(const fs::path& file) {
   std::vector<EpochRecord> out;
   std::ifstream in(file);
+  int line_no = 0;
   for (std::string line; std::getline(in, line);) {
+    ++line_no;
     if (line.empty()) continue;
-    const auto j = nlohmann::json::parse(line);
-    EpochRecord r;
-    r.epoch = j.at("epoch");
-    r.train.total = j.at("loss");
-    r.train.occupancy = j.at("loss_occupancy");
-    r.learning_rate = j.at("learning_rate");
-    r.seconds = j.at("seconds");
-    if (j.contains("val")) {
-      r.validated = true;
-      r.miou = j["val"].at("miou");
-      r.iou_geo = j["val"].at("iou_geo");
-      r.foreground_miou = j["val"].at("foreground_miou");
+    try {
+      out.push_back(fromJson(nlohmann::json::parse(line)));
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": " + e.what());
     }
-    out.push_back(r);
   }
   return out;
 }

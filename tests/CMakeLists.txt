@@ -46,6 +46,7 @@ occloop_test(occloop_perception_tests
     perception/camera_projection_test.cpp
     perception/bev_encoder_test.cpp
     perception/occnet_model_test.cpp
+    perception/occnet_training_test.cpp
     perception/segmentation_source_test.cpp
   LINK occloop_perception occloop_occnet
 )
@@ -90,7 +91,7 @@ occloop_test(occloop_openloop_tests
 
 # The command-line front end, run as a user would.
 occloop_test(occloop_apps_tests
-  SOURCES apps/cli_test.cpp apps/regress_cli_test.cpp
+  SOURCES apps/cli_test.cpp apps/regress_cli_test.cpp apps/train_occ_cli_test.cpp
   LINK occloop_core nlohmann_json::nlohmann_json
 )
 target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")

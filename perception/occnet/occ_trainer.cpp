@@ -57,13 +57,10 @@ std::string configDifference(const OccNetConfig& here, const OccNetConfig& saved
   return out;
 }
 
-// The loss sums of one output row against its targets.
-struct LossSums {
-  torch::Tensor occupancy, flow, segmentation;
-};
+}  // namespace
 
-LossSums lossSums(const OccNetOutput& out, const OccTargets& t, int64_t row, const OccNetConfig& c) {
-  LossSums s;
+OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& t, int64_t row, const OccNetConfig& c) {
+  OccLossSums s;
   const auto labels = t.labels.narrow(0, row, 1);
   s.occupancy = sigmoidFocalLoss(out.occupancy, labels, {kFocalGamma, kFocalAlpha}, 1.0);
   if (out.flow.defined()) {
@@ -76,8 +73,6 @@ LossSums lossSums(const OccNetOutput& out, const OccTargets& t, int64_t row, con
   }
   return s;
 }
-
-}  // namespace
 
 double occLearningRateFactor(const OccTrainConfig& t, int64_t iteration, int64_t total_iterations) {
   const double progress = total_iterations > 0 ? std::min(1.0, static_cast<double>(iteration) / total_iterations) : 0.0;
@@ -103,6 +98,8 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
   const double occupied = std::max(1.0, (targets.labels < c.heads.classes).sum().item<double>());
   const double foreground = std::max(1.0, (targets.labels < openocc::kFirstBackground).sum().item<double>());
   const double cells = std::max<double>(1.0, static_cast<double>(targets.segmentation.numel()));
+  const OccTargets on_device{targets.labels.to(device_), targets.camera_mask, targets.flow.to(device_),
+                             targets.segmentation.to(device_)};
   const auto& w = config_.train.losses;
   OccLosses sum;
   for (std::size_t b = 0; b < frames.size(); ++b) {
@@ -119,9 +116,7 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
     auto in = set.input({queue.back()}, config_.data.image_size);
     const auto out = model_->forward(
         {in.images.to(device_), in.img_from_frame.to(device_), in.world_from_frame.to(device_)}, state);
-    OccTargets row{targets.labels.to(device_), targets.camera_mask, targets.flow.to(device_),
-                   targets.segmentation.to(device_)};
-    const LossSums s = lossSums(out, row, static_cast<int64_t>(b), c);
+    const OccLossSums s = occLossSums(out, on_device, static_cast<int64_t>(b), c);
     torch::Tensor loss = s.occupancy * (w.occupancy / occupied);
     sum.occupancy += s.occupancy.item<double>() / occupied;
     if (s.flow.defined()) {

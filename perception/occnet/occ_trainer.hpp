@@ -30,6 +30,14 @@ struct OccLosses {
   double occupancy = 0.0, flow = 0.0, segmentation = 0.0, total = 0.0;
 };
 
+// The unnormalized losses of one output row against row `row` of the targets: the focal-loss sum,
+// the flow L1 sum on foreground voxels (undefined without a flow head) and the BCE sum of the BEV
+// segmentation (undefined without its head).
+struct OccLossSums {
+  torch::Tensor occupancy, flow, segmentation;
+};
+OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& targets, int64_t row, const OccNetConfig& model);
+
 // The learning-rate factor (of train.learning_rate) at `iteration` of `total_iterations`: mmcv's
 // cosine annealing to min_lr_ratio, multiplied during the warm-up by mmcv's linear warm-up
 // 1 - (1 - i / warmup) (1 - warmup_ratio).

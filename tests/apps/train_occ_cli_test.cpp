@@ -1,0 +1,78 @@
+// train-occ as a user runs it, on the tiny synthetic set (six cameras at 200 x 112, exact
+// occupancy): epochs recorded, a checkpoint, curves, validation metrics; a second run resumes; a
+// config inconsistent with itself names the file and key.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/apps/cli_run.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+using testing::occloop;
+
+// The tiny OccNet config trained for `epochs` on a few frames of the tiny set.
+std::string tinyTraining(int epochs) {
+  std::string cfg = testing::readText(testing::projectRoot() / "configs/perception/occnet_tiny.yaml");
+  cfg.replace(cfg.find("epochs: 6"), 9, "epochs: " + std::to_string(epochs));
+  cfg.replace(cfg.find("  queue: 2\n"), 11, "  queue: 2\n  max_train_frames: 3\n  max_val_frames: 2\n");
+  return cfg;
+}
+
+TEST(TrainOccCli, TrainsRecordsAndResumes) {
+  testing::TempDir dir;
+  const std::string root = testing::projectRoot().string();
+  testing::writeText(dir / "two.yaml", tinyTraining(2));
+  const std::string common = " --synth-config " + root + "/configs/synth/tiny.yaml --cache " + (dir / "cache").string() +
+                             " --out " + (dir / "out").string();
+  const auto r = occloop("train-occ --config " + (dir / "two.yaml").string() + common);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("3 training frames"), std::string::npos) << r.out;
+  for (const char* f : {"model.pt", "model.pt.yaml", "resume.pt", "curves.png", "epochs.jsonl", "config.resolved.yaml"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
+  }
+  std::vector<nlohmann::json> epochs;
+  std::ifstream in(dir / "out" / "epochs.jsonl");
+  for (std::string line; std::getline(in, line);) epochs.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(epochs.size(), 2u);
+  EXPECT_TRUE(epochs[1].contains("val"));
+  EXPECT_GT(epochs[0]["loss"].get<double>(), 0.0);
+  // Three epochs asked for: the run resumes after the two done and adds one.
+  testing::writeText(dir / "three.yaml", tinyTraining(3));
+  const auto again = occloop("train-occ --config " + (dir / "three.yaml").string() + common);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("resuming after epoch 2"), std::string::npos) << again.out;
+  EXPECT_EQ(again.out.find("epoch 1/3:"), std::string::npos) << again.out;
+  EXPECT_EQ(testing::readText(dir / "out" / "epochs.jsonl").find(epochs[0].dump()), 0u);
+  // Another model config in the same folder: resume.pt refuses it, naming the key.
+  std::string wider = tinyTraining(3);
+  wider.replace(wider.find("ffn_dims: 128"), 13, "ffn_dims: 256");
+  testing::writeText(dir / "wider.yaml", wider);
+  const auto refused = occloop("train-occ --config " + (dir / "wider.yaml").string() + common);
+  EXPECT_NE(refused.code, 0);
+  EXPECT_NE(refused.out.find("model.encoder.ffn_dims: 256 here, 128 in the checkpoint"), std::string::npos) << refused.out;
+}
+
+TEST(TrainOccCli, InconsistentConfigsNameTheFileAndKey) {
+  testing::TempDir dir;
+  std::string cfg = tinyTraining(1);
+  cfg.replace(cfg.find("spatial_points: 8"), 17, "spatial_points: 6");
+  testing::writeText(dir / "bad.yaml", cfg);
+  const auto r = occloop("train-occ --config " + (dir / "bad.yaml").string() + " --dataroot " + (dir / "none").string() +
+                         " --out " + (dir / "out").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("bad.yaml: model.encoder.spatial_points: must be a multiple of encoder.anchors"), std::string::npos)
+      << r.out;
+  cfg = tinyTraining(1);
+  cfg.replace(cfg.find("cameras: 6"), 10, "cameras: 5");
+  testing::writeText(dir / "cams.yaml", cfg);
+  const auto c = occloop("train-occ --config " + (dir / "cams.yaml").string() + " --dataroot " + (dir / "none").string() +
+                         " --out " + (dir / "out").string());
+  EXPECT_NE(c.out.find("data.channels: 6 cameras, model.cameras is 5"), std::string::npos) << c.out;
+}
+
+}  // namespace
+}  // namespace occloop

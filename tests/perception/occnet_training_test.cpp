@@ -1,0 +1,136 @@
+// Training an OccNet-family model: the losses overfit a few frames, the schedule's worked values,
+// checkpoints that reload to identical outputs, and clear errors for the wrong or a corrupt file.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "perception/metrics/occupancy_metrics.hpp"
+#include "perception/occnet/occ_trainer.hpp"
+#include "tests/perception/occnet_test_model.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+using testing_occnet::tinyConfig;
+using testing_occnet::tinyInput;
+
+// A scene on the tiny 4 x 8 x 12 grid: ground (driveable surface, 10) in the bottom layer, a car
+// (class 3... any object class) block, and a wall (manmade, 13); the rest free (5 classes: 0-4,
+// free 5 in the tiny config's scheme).
+OccTargets sceneTargets(int classes) {
+  auto labels = torch::full({1, 4, 8, 12}, classes, torch::kInt64);
+  labels.select(1, 0).fill_(0);                                      // ground
+  labels.narrow(1, 1, 2).narrow(2, 2, 3).narrow(3, 4, 3).fill_(1);  // a car
+  labels.narrow(1, 1, 3).narrow(2, 6, 2).fill_(2);                  // a wall along one side
+  OccTargets t;
+  t.labels = labels;
+  t.camera_mask = torch::ones({1, 4, 8, 12}, torch::kBool);
+  t.flow = torch::zeros({1, 2, 4, 8, 12});
+  t.segmentation = torch::zeros({1, 4, 8, 12});
+  t.segmentation.select(1, 0).narrow(1, 0, 6).fill_(1);  // drivable in front of the wall
+  return t;
+}
+
+double meanIoU(const torch::Tensor& predicted, const torch::Tensor& labels, int classes) {
+  // The openocc convention on the tiny scheme's labels: IoU per class present, averaged.
+  double sum = 0;
+  int n = 0;
+  for (int c = 0; c < classes; ++c) {
+    const auto p = predicted == c, g = labels == c;
+    const double inter = (p & g).sum().item<double>(), uni = (p | g).sum().item<double>();
+    if (g.any().item<bool>()) sum += inter / uni, ++n;
+  }
+  return sum / n;
+}
+
+// Two frames (the second with the first's state) learnt from the same cameras: after 150 AdamW
+// steps the loss is below a third of its start and the mean IoU over the three present classes
+// is above 0.8 (it starts at 0: everything is free at the class prior).
+TEST(OccNetTraining, AFewFramesOverfit) {
+  torch::manual_seed(11);
+  auto config = tinyConfig("occnet");
+  config.decoder.channels = {16, 16};
+  config.heads.hidden = 32;
+  OccNet model(config);
+  torch::optim::AdamW opt(model->parameters(), torch::optim::AdamWOptions(1e-2).weight_decay(0.0));
+  const OccTargets t = sceneTargets(static_cast<int>(config.heads.classes));
+  const auto first = tinyInput(1, 0.0), second = tinyInput(1, 0.0);
+  const double occupied = (t.labels < config.heads.classes).sum().item<double>();
+  std::vector<double> losses;
+  double start_iou = -1;
+  for (int step = 0; step < 150; ++step) {
+    opt.zero_grad();
+    OccNetState state;
+    {
+      torch::NoGradGuard g;
+      state = model->forward(first).state.detached();
+    }
+    const auto out = model->forward(second, state);
+    if (step == 0) start_iou = meanIoU(occupancyLabels(out.occupancy, 0.25), t.labels, 3);
+    const auto s = occLossSums(out, t, 0, config);
+    const auto loss = s.occupancy / occupied + s.flow / occupied + s.segmentation / t.segmentation.numel();
+    loss.backward();
+    opt.step();
+    losses.push_back(loss.item<double>());
+  }
+  torch::NoGradGuard g;
+  const auto out = model->forward(second, model->forward(first).state);
+  const double iou = meanIoU(occupancyLabels(out.occupancy, 0.25), t.labels, 3);
+  EXPECT_EQ(start_iou, 0.0);
+  EXPECT_LT(losses.back(), losses.front() / 3.0) << losses.front() << " -> " << losses.back();
+  EXPECT_GT(iou, 0.8) << losses[10] << " " << losses[50] << " " << losses[100];
+}
+
+TEST(OccNetTraining, TheScheduleWarmsUpThenFollowsTheCosine) {
+  OccTrainConfig t;
+  t.warmup_iterations = 10;
+  t.warmup_ratio = 0.25;
+  t.min_lr_ratio = 0.1;
+  // Iteration 0: the warm-up's start (ratio) times the cosine at 0 (1).
+  EXPECT_NEAR(occLearningRateFactor(t, 0, 100), 0.25, 1e-12);
+  // Iteration 5: cosine(0.05) = 0.1 + 0.9 * (1 + cos(0.05 pi)) / 2, times 1 - 0.5 * 0.75.
+  const double c5 = 0.1 + 0.9 * 0.5 * (1 + std::cos(0.05 * M_PI));
+  EXPECT_NEAR(occLearningRateFactor(t, 5, 100), c5 * 0.625, 1e-12);
+  EXPECT_NEAR(occLearningRateFactor(t, 50, 100), 0.55, 1e-12);  // half way: the mean of 1 and 0.1
+  EXPECT_NEAR(occLearningRateFactor(t, 100, 100), 0.1, 1e-12);
+}
+
+TEST(OccNetTraining, ACheckpointReloadsToIdenticalOutputs) {
+  testing::TempDir dir;
+  torch::manual_seed(12);
+  const auto config = tinyConfig("occnet");
+  OccNet model(config);
+  model->eval();
+  saveOccNetCheckpoint(model, dir / "model.pt");
+  OccNet loaded = loadOccNetCheckpoint(dir / "model.pt", &config);
+  torch::NoGradGuard g;
+  const auto in = tinyInput(1);
+  const auto a = model->forward(in), b = loaded->forward(in);
+  EXPECT_TRUE(torch::equal(a.occupancy, b.occupancy));
+  EXPECT_TRUE(torch::equal(a.segmentation, b.segmentation));
+  EXPECT_TRUE(torch::equal(model->forward(in, a.state).occupancy, loaded->forward(in, b.state).occupancy));
+}
+
+TEST(OccNetTraining, TheWrongConfigOrACorruptFileIsAClearError) {
+  testing::TempDir dir;
+  const auto config = tinyConfig("occnet");
+  OccNet model(config);
+  saveOccNetCheckpoint(model, dir / "model.pt");
+  auto other = config;
+  other.encoder.layers = 2;
+  OCCLOOP_EXPECT_THROW_WITH(loadOccNetCheckpoint(dir / "model.pt", &other), std::runtime_error,
+                            "model.encoder.layers: 2 here, 1 in the checkpoint");
+  // Weights of another architecture under a matching config file: torch's own error, named.
+  OccNet bevnet(tinyConfig("bevnet"));
+  torch::save(bevnet, (dir / "model.pt").string());
+  OCCLOOP_EXPECT_THROW_WITH(loadOccNetCheckpoint(dir / "model.pt"), std::runtime_error, "model.pt: cannot load");
+  std::ofstream(dir / "model.pt", std::ios::trunc) << "not a checkpoint";
+  OCCLOOP_EXPECT_THROW_WITH(loadOccNetCheckpoint(dir / "model.pt"), std::runtime_error, "model.pt: cannot load");
+  std::filesystem::remove(dir / "model.pt.yaml");
+  OCCLOOP_EXPECT_THROW_WITH(loadOccNetCheckpoint(dir / "model.pt"), std::runtime_error, "model.pt.yaml is missing");
+  EXPECT_THROW(loadOccNetCheckpoint(dir / "absent.pt"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace occloop
