@@ -134,7 +134,7 @@ OccFrameSet frameSet(const nuscenes::Dataset& ds, const fs::path& dataroot, cons
                                   "occupancy: the synthetic set writes it, convert-occ converts other layouts)",
                                   config_file, train ? "train" : "val", index.string()));
   }
-  return OccFrameSet::build(ds, index, scenes, cfg.data.channels, train ? cfg.data.max_train_frames : cfg.data.max_val_frames);
+  return OccFrameSet::build(ds, index, scenes, cfg.model.input.channels, train ? cfg.data.max_train_frames : cfg.data.max_val_frames);
 }
 
 EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExperimentConfig& cfg,

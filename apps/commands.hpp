@@ -27,6 +27,7 @@ Command addCompareCommand(CLI::App& app);
 Command addSweepCommand(CLI::App& app);
 Command addTrainGruCommand(CLI::App& app);
 Command addTrainOccCommand(CLI::App& app);
+Command addInferCommand(CLI::App& app);
 Command addLearnWeightsCommand(CLI::App& app);
 Command addClosedLoopCommand(CLI::App& app);
 Command addRenderEpisodeCommand(CLI::App& app);

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
       occloop::apps::addSweepCommand(app),
       occloop::apps::addTrainGruCommand(app),
       occloop::apps::addTrainOccCommand(app),
+      occloop::apps::addInferCommand(app),
       occloop::apps::addLearnWeightsCommand(app),
       occloop::apps::addClosedLoopCommand(app),
       occloop::apps::addRenderEpisodeCommand(app),

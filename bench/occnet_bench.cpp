@@ -61,10 +61,10 @@ void timeForward(const OccExperimentConfig& config, OccNet& model, int passes, c
   torch::NoGradGuard no_grad;
   model->eval();
   const auto& c = config.model;
-  const int64_t h = config.data.image_size[0], w = config.data.image_size[1];
+  const int64_t h = config.model.input.image_size[0], w = config.model.input.image_size[1];
   OccNetInput in;
-  in.images = torch::randn({1, c.cameras, 3, h, w}, device);
-  in.img_from_frame = cameraRing(c.cameras, h, w).to(device);
+  in.images = torch::randn({1, c.cameras(), 3, h, w}, device);
+  in.img_from_frame = cameraRing(c.cameras(), h, w).to(device);
   in.world_from_frame = torch::eye(4, device).unsqueeze(0);
   OccNetState state = model->forward(in).state;  // the first frame, untimed: builds the state
   double total = 0.0;

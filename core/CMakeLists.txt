@@ -16,6 +16,7 @@ occloop_library(occloop_core
     formats/file_io.cpp
     formats/file_lock.cpp
     process/external_tool.cpp
+    formats/bev_segmentation_io.cpp
     formats/json_io.cpp
     formats/npy.cpp
     formats/image_io.cpp

@@ -5,7 +5,9 @@
 published: {iou_geo: 41.08, miou: 26.98}   # the paper's tables (reference.md section 3)
 model:
   kind: occnet
-  cameras: 6
+  input:
+    channels: [CAM_FRONT, CAM_FRONT_RIGHT, CAM_FRONT_LEFT, CAM_BACK, CAM_BACK_LEFT, CAM_BACK_RIGHT]
+    image_size: [900, 1600]
   backbone: {depth: 101, base_width: 64, norm: group, out_stages: [1, 2, 3]}
   fpn: {channels: 256, levels: 3}
   grid: {bev_h: 200, bev_w: 200, range: [-50, -50, -5, 50, 50, 3], occupancy: [16, 200, 200],
@@ -15,7 +17,6 @@ model:
   decoder: {z: [2, 4, 8, 16], channels: [128, 128, 64, 64], layers_per_stage: 1, ffn_ratio: 2}
   heads: {classes: 16, hidden: 128, flow: false, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
 data:
-  image_size: [900, 1600]
   queue: 4
 train:
   epochs: 24

@@ -4,7 +4,9 @@
 published: {parameters_m: 40, iou_geo: 37.69, miou: 19.48}   # the paper's tables (reference.md section 3)
 model:
   kind: occnet
-  cameras: 6
+  input:
+    channels: [CAM_FRONT, CAM_FRONT_RIGHT, CAM_FRONT_LEFT, CAM_BACK, CAM_BACK_LEFT, CAM_BACK_RIGHT]
+    image_size: [450, 800]
   backbone: {depth: 50, base_width: 64, norm: group, out_stages: [3]}
   fpn: {channels: 256, levels: 1}
   grid: {bev_h: 200, bev_w: 200, range: [-50, -50, -5, 50, 50, 3], occupancy: [16, 200, 200],
@@ -14,7 +16,6 @@ model:
   decoder: {z: [2, 4, 8, 16], channels: [128, 128, 64, 64], layers_per_stage: 1, ffn_ratio: 2}
   heads: {classes: 16, hidden: 128, flow: false, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
 data:
-  image_size: [450, 800]
   queue: 3
 train:
   epochs: 24

@@ -4,7 +4,9 @@
 # voxels; evaluated on the 16 x 200 x 200 ground truth), images at 200 x 112. The shipped checkpoint is trained from it.
 model:
   kind: occnet
-  cameras: 6
+  input:
+    channels: [CAM_FRONT, CAM_FRONT_RIGHT, CAM_FRONT_LEFT, CAM_BACK, CAM_BACK_LEFT, CAM_BACK_RIGHT]
+    image_size: [112, 200]
   backbone: {depth: 18, base_width: 16, norm: group, out_stages: [2, 3]}
   fpn: {channels: 64, levels: 2}
   grid: {bev_h: 50, bev_w: 50, range: [-50, -50, -5, 50, 50, 3], occupancy: [8, 50, 50],
@@ -14,7 +16,6 @@ model:
   decoder: {z: [2, 4, 8], channels: [32, 32, 16], layers_per_stage: 1, ffn_ratio: 2}
   heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
 data:
-  image_size: [112, 200]
   queue: 2
 train:
   epochs: 6

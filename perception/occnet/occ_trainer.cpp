@@ -108,12 +108,12 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
     {
       torch::NoGradGuard no_grad;  // the history only builds the state
       for (std::size_t q = 0; q + 1 < queue.size(); ++q) {
-        auto in = set.input({queue[q]}, config_.data.image_size);
+        auto in = set.input({queue[q]}, config_.model.input.image_size);
         state = model_->forward({in.images.to(device_), in.img_from_frame.to(device_), in.world_from_frame.to(device_)},
                                 state).state.detached();
       }
     }
-    auto in = set.input({queue.back()}, config_.data.image_size);
+    auto in = set.input({queue.back()}, config_.model.input.image_size);
     const auto out = model_->forward(
         {in.images.to(device_), in.img_from_frame.to(device_), in.world_from_frame.to(device_)}, state);
     const OccLossSums s = occLossSums(out, on_device, static_cast<int64_t>(b), c);
@@ -204,6 +204,10 @@ OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccN
     throw std::invalid_argument("predictedVolume: the prediction is not on model.grid");
   }
   std::memcpy(v.labels().data(), labels.data_ptr<std::uint8_t>(), v.labels().size());
+  if (out.flow.defined()) {  // (1, 2, Z, H, W) -> per voxel (vx, vy)
+    const auto flow = out.flow.narrow(0, row, 1)[0].permute({1, 2, 3, 0}).to(torch::kCPU, torch::kFloat32).contiguous();
+    std::memcpy(static_cast<void*>(v.enableFlow().data()), flow.data_ptr<float>(), v.labels().size() * 2 * sizeof(float));
+  }
   return v.spec().sameGrid(like.spec(), 1e-6) ? v : v.resampled(like.spec(), like.frame(), SE3());
 }
 
@@ -217,7 +221,7 @@ OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExp
   for (std::size_t i = 0; i < set.size(); ++i) {
     const OccFrame& f = set.frames()[i];
     if (f.previous < 0) state = {};  // a new scene
-    auto in = set.input({i}, config.data.image_size);
+    auto in = set.input({i}, config.model.input.image_size);
     auto out = model->forward({in.images.to(device), in.img_from_frame.to(device), in.world_from_frame.to(device)}, state);
     state = out.state;
     const OccupancyVolume gt = set.volume(i);

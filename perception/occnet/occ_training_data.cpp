@@ -88,7 +88,7 @@ OccFrameSet OccFrameSet::build(const nuscenes::Dataset& ds, const std::filesyste
                                int64_t max_frames) {
   OccFrameSet set;
   set.index_json_ = index_json;
-  set.index_ = readOpenOccIndex(index_json);
+  if (!index_json.empty()) set.index_ = readOpenOccIndex(index_json);
   std::map<std::string, std::size_t> entry_of;
   for (std::size_t i = 0; i < set.index_.entries.size(); ++i) entry_of[set.index_.entries[i].sample_token] = i;
   const std::set<std::string> wanted(scenes.begin(), scenes.end());
@@ -104,16 +104,17 @@ OccFrameSet OccFrameSet::build(const nuscenes::Dataset& ds, const std::filesyste
     for (const nuscenes::Sample* s : ds.samplesOf(scene)) {
       if (max_frames > 0 && static_cast<int64_t>(set.frames_.size()) >= max_frames) return set;
       const auto entry = entry_of.find(s->token.str());
-      if (entry == entry_of.end()) continue;  // the index covers this split's frames only
+      if (!index_json.empty() && entry == entry_of.end()) continue;  // the index covers this split's frames only
       const nuscenes::SampleData* lidar = ds.sampleDataOf(*s, "LIDAR_TOP");
       if (!lidar) throw std::runtime_error("sample " + s->token.str() + ": no LIDAR_TOP key frame");
       OccFrame f;
       f.scene = scene.name;
       f.sample_token = s->token.str();
-      f.entry = entry->second;
+      f.entry = entry == entry_of.end() ? 0 : entry->second;
       const SE3 global_from_frame =
           set.index_.frame == VolumeFrame::Lidar ? ds.globalFromSensor(*lidar) : ds.globalFromEgo(*lidar);
       f.world_from_frame = global_from_frame.matrix();
+      set.ego_from_frame_.push_back(ds.globalFromEgo(*lidar).inverse() * global_from_frame);
       for (const auto& channel : channels) {
         const nuscenes::SampleData* cam = ds.sampleDataOf(*s, channel);
         if (!cam) throw std::runtime_error("sample " + f.sample_token + " (" + scene.name + "): no " + channel + " image");
@@ -131,8 +132,9 @@ OccFrameSet OccFrameSet::build(const nuscenes::Dataset& ds, const std::filesyste
     }
   }
   if (set.frames_.empty()) {
-    throw std::runtime_error(index_json.string() + ": no frame of the " + std::to_string(scenes.size()) +
-                             " scenes asked for has occupancy in this index");
+    throw std::runtime_error((index_json.empty() ? ds.dataroot().string() : index_json.string()) + ": no frame of the " +
+                             std::to_string(scenes.size()) + " scenes asked for" +
+                             (index_json.empty() ? "" : " has occupancy in this index"));
   }
   return set;
 }
@@ -168,6 +170,7 @@ OccNetInput OccFrameSet::input(const std::vector<std::size_t>& frames, const std
 }
 
 OccupancyVolume OccFrameSet::volume(std::size_t frame) const {
+  if (!hasLabels()) throw std::logic_error("OccFrameSet: frames without an occupancy index have no labels");
   return readOpenOccV1Entry(index_json_, index_, index_.entries[frames_[frame].entry]);
 }
 

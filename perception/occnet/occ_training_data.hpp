@@ -47,13 +47,18 @@ class OccFrameSet {
  public:
   // The key frames of `scenes` (in scene then time order) with an entry in the index at
   // `index_json` and every channel; at most `max_frames` (0: all), whole scenes first. Throws
-  // std::runtime_error naming the index, the sample or the channel that is missing.
+  // std::runtime_error naming the index, the sample or the channel that is missing. Without an
+  // index (an empty path: inference) every key frame of the scenes, in the LiDAR frame, and no
+  // targets.
   static OccFrameSet build(const nuscenes::Dataset& dataset, const std::filesystem::path& index_json,
                            const std::vector<std::string>& scenes, const std::vector<std::string>& channels,
                            int64_t max_frames = 0);
 
   const std::vector<OccFrame>& frames() const { return frames_; }
   const OpenOccIndex& index() const { return index_; }
+  bool hasLabels() const { return !index_json_.empty(); }
+  // The frame of the grids (OpenOcc v1: the LiDAR frame) in the key frame's ego frame.
+  const SE3& egoFromFrame(std::size_t frame) const { return ego_from_frame_[frame]; }
   std::size_t size() const { return frames_.size(); }
   // The frames of a training sample ending at `frame`: up to `queue` frames back in its scene,
   // oldest first.
@@ -69,6 +74,7 @@ class OccFrameSet {
   std::filesystem::path index_json_;
   OpenOccIndex index_;
   std::vector<OccFrame> frames_;
+  std::vector<SE3> ego_from_frame_;
   std::vector<std::vector<Box3D>> boxes_;           // per frame, in the frame's frame
   std::vector<const nuscenes::MapExpansion*> maps_;  // per frame, null without a map
   std::map<std::string, nuscenes::MapExpansion> map_by_location_;

@@ -23,6 +23,7 @@ void checkOccNetConfig(const OccNetConfig& c, const std::string& source) {
     fail("encoder.spatial_points", "must be a multiple of encoder.anchors");
   if (c.fpn.levels < static_cast<int>(c.backbone.out_stages.size()))
     fail("fpn.levels", "must be at least the number of backbone.out_stages");
+  if (c.input.channels.empty() || c.input.channels.size() > 32) fail("input.channels", "one to 32 cameras");
   if (c.backbone.out_stages.empty()) fail("backbone.out_stages", "needs at least one stage");
 }
 
@@ -32,10 +33,6 @@ OccExperimentConfig loadOccExperimentConfig(const std::string& path) {
     checkOccNetConfig(config.model, path);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
-  }
-  if (static_cast<int64_t>(config.data.channels.size()) != config.model.cameras) {
-    throw ConfigError(path + ": data.channels: " + std::to_string(config.data.channels.size()) +
-                      " cameras, model.cameras is " + std::to_string(config.model.cameras));
   }
   return config;
 }

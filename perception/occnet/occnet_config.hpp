@@ -125,9 +125,22 @@ struct OccNetHeadsConfig {
   }
 };
 
+// What the model sees: the cameras by channel, in this order, and the size its images are resized
+// to (H, W; the paper: half of 1600 x 900).
+struct OccNetInputConfig {
+  std::vector<std::string> channels = {"CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_FRONT_LEFT",
+                                       "CAM_BACK",  "CAM_BACK_LEFT",   "CAM_BACK_RIGHT"};
+  std::array<int64_t, 2> image_size{450, 800};
+  template <class A>
+  void visit(A& a) {
+    a("channels", channels);
+    a("image_size", image_size, Domain::closed(8, 4096));
+  }
+};
+
 struct OccNetConfig {
   std::string kind = "occnet";
-  int64_t cameras = 6;
+  OccNetInputConfig input;
   OccNetBackboneConfig backbone;
   OccNetFpnConfig fpn;
   OccNetGridConfig grid;
@@ -139,7 +152,7 @@ struct OccNetConfig {
   template <class A>
   void visit(A& a) {
     a.oneOf("kind", kind, {"occnet", "bevnet", "voxelnet"});
-    a("cameras", cameras, Domain::closed(1, 32));
+    a("input", input);
     a("backbone", backbone);
     a("fpn", fpn);
     a("grid", grid);
@@ -149,19 +162,17 @@ struct OccNetConfig {
     a("voxelnet_z", voxelnet_z, Domain::closed(1, 256));
     a("heads", heads);
   }
+  int64_t cameras() const { return static_cast<int64_t>(input.channels.size()); }
 };
 
 // Where train-occ reads its frames: a nuScenes-layout dataroot with OpenOcc v1 occupancy (the
-// synthetic set's exact occupancy, or converted labels) and the cameras of `channels`.
+// synthetic set's exact occupancy, or converted labels) and the cameras of model.input.
 struct OccDataConfig {
   std::string version = "v1.0-synth";
   std::string train_split = "synth_train";
   std::string val_split = "synth_val";
   std::string train_occupancy_index = "occupancy/openocc_v1/occ_gt_train.json";
   std::string val_occupancy_index = "occupancy/openocc_v1/occ_gt_val.json";
-  std::vector<std::string> channels = {"CAM_FRONT",      "CAM_FRONT_RIGHT", "CAM_FRONT_LEFT",
-                                       "CAM_BACK",       "CAM_BACK_LEFT",   "CAM_BACK_RIGHT"};
-  std::array<int64_t, 2> image_size{450, 800};  // H, W the images are resized to (the paper: 0.5 x 1600 x 900)
   int64_t queue = 3;             // frames per training sample: the earlier ones only build the temporal state
   int64_t max_train_frames = 0;  // 0: all
   int64_t max_val_frames = 0;
@@ -172,8 +183,6 @@ struct OccDataConfig {
     a("val_split", val_split);
     a("train_occupancy_index", train_occupancy_index);
     a("val_occupancy_index", val_occupancy_index);
-    a("channels", channels);
-    a("image_size", image_size, Domain::closed(8, 4096));
     a("queue", queue, Domain::closed(1, 16));
     a("max_train_frames", max_train_frames, Domain::closed(0, 10000000));
     a("max_val_frames", max_val_frames, Domain::closed(0, 10000000));

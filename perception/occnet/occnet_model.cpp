@@ -81,7 +81,7 @@ OccNetImpl::OccNetImpl(const OccNetConfig& c) : config_(c) {
   f.out_channels = c.fpn.channels;
   f.num_outs = c.fpn.levels;
   neck = register_module("neck", Fpn(f));
-  camera_embeds_ = register_parameter("camera_embeds", torch::randn({c.cameras, c.fpn.channels}) * 0.02);
+  camera_embeds_ = register_parameter("camera_embeds", torch::randn({c.cameras(), c.fpn.channels}) * 0.02);
   level_embeds_ = register_parameter("level_embeds", torch::randn({c.fpn.levels, c.fpn.channels}) * 0.02);
   const int64_t embed = c.encoder.embed_dims;
   if (c.kind == "voxelnet") {
@@ -124,8 +124,8 @@ OccNetImpl::OccNetImpl(const OccNetConfig& c) : config_(c) {
 
 CameraFeatures OccNetImpl::encodeImages(const OccNetInput& input) {
   const auto& im = input.images;
-  if (im.dim() != 5 || im.size(1) != config_.cameras || im.size(2) != 3) {
-    throw std::invalid_argument("OccNet: images must be (N, " + std::to_string(config_.cameras) +
+  if (im.dim() != 5 || im.size(1) != config_.cameras() || im.size(2) != 3) {
+    throw std::invalid_argument("OccNet: images must be (N, " + std::to_string(config_.cameras()) +
                                 ", 3, H, W), got " + std::to_string(im.dim()) + " dimensions");
   }
   const int64_t n = im.size(0), cams = im.size(1);

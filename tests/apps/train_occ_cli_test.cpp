@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/formats/bev_segmentation_io.hpp"
+#include "core/formats/occupancy_io.hpp"
 #include "tests/apps/cli_run.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -67,11 +69,46 @@ TEST(TrainOccCli, InconsistentConfigsNameTheFileAndKey) {
   EXPECT_NE(r.out.find("bad.yaml: model.encoder.spatial_points: must be a multiple of encoder.anchors"), std::string::npos)
       << r.out;
   cfg = tinyTraining(1);
-  cfg.replace(cfg.find("cameras: 6"), 10, "cameras: 5");
-  testing::writeText(dir / "cams.yaml", cfg);
-  const auto c = occloop("train-occ --config " + (dir / "cams.yaml").string() + " --dataroot " + (dir / "none").string() +
+  cfg.replace(cfg.find("decoder: {z: [2, 4, 8]"), 22, "decoder: {z: [2, 4]");
+  testing::writeText(dir / "stages.yaml", cfg);
+  const auto c = occloop("train-occ --config " + (dir / "stages.yaml").string() + " --dataroot " + (dir / "none").string() +
                          " --out " + (dir / "out").string());
-  EXPECT_NE(c.out.find("data.channels: 6 cameras, model.cameras is 5"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("stages.yaml: model.decoder: z and channels need one entry per stage"), std::string::npos) << c.out;
+}
+
+// A checkpoint trained a step on the tiny set runs on the real six-camera nuScenes frame (1600 x
+// 900 images, real calibration): a valid OpenOcc v1 index and files on the openocc_v1 grid, the
+// Occ3D layout, and the BEV segmentation with its index.
+TEST(TrainOccCli, InferenceOnTheRealFixtureFrameWritesValidFiles) {
+  const auto fixture = testing::fixture("nuscenes-1frame");
+  if (!fixture) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
+  testing::TempDir dir;
+  const std::string root = testing::projectRoot().string();
+  std::string cfg = tinyTraining(1);
+  cfg.replace(cfg.find("max_train_frames: 3"), 19, "max_train_frames: 1");
+  testing::writeText(dir / "one.yaml", cfg);
+  const auto trained = occloop("train-occ --config " + (dir / "one.yaml").string() + " --synth-config " + root +
+                               "/configs/synth/tiny.yaml --cache " + (dir / "cache").string() + " --out " +
+                               (dir / "model").string());
+  ASSERT_EQ(trained.code, 0) << trained.out;
+  const auto r = occloop("infer --checkpoint " + (dir / "model" / "model.pt").string() + " --dataroot " +
+                         fixture->string() + " --version v1.0-mini --split all --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("infer: 1 frames of 1 scenes"), std::string::npos) << r.out;
+  const auto index_file = dir / "out" / "openocc_v1" / "occ_pred.json";
+  const OpenOccIndex index = readOpenOccIndex(index_file);
+  ASSERT_EQ(index.entries.size(), 1u);
+  EXPECT_EQ(index.entries[0].sample_token, "ca9a282c9e77460f8360f564131a8af5");
+  const OccupancyVolume v = readOpenOccV1Entry(index_file, index, index.entries[0]);
+  EXPECT_EQ(v.spec().dims, Eigen::Vector3i(200, 200, 16));
+  EXPECT_EQ(v.frame(), VolumeFrame::Lidar);
+  EXPECT_TRUE(v.hasFlow());
+  const auto occ3d = readOcc3d(dir / "out" / "occ3d" / "scene-fixture" / "ca9a282c9e77460f8360f564131a8af5" / "labels.npz");
+  EXPECT_EQ(occ3d.scheme(), ClassScheme::Occ3D);
+  const auto seg = readBevSegmentationIndex(dir / "out" / "segmentation" / "index.json");
+  ASSERT_EQ(seg.samples.size(), 1u);
+  EXPECT_EQ(seg.layers.size(), 4u);
+  EXPECT_EQ(seg.grid.nx, 100);
 }
 
 }  // namespace

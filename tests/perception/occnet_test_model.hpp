@@ -35,7 +35,8 @@ inline torch::Tensor ringCameras(int64_t h, int64_t w) {
 inline OccNetConfig tinyConfig(const std::string& kind) {
   OccNetConfig c;
   c.kind = kind;
-  c.cameras = 4;
+  c.input.channels = {"CAM_FRONT", "CAM_LEFT", "CAM_BACK", "CAM_RIGHT"};
+  c.input.image_size = {32, 48};
   c.backbone.depth = 18;
   c.backbone.base_width = 8;
   c.backbone.out_stages = {2, 3};
