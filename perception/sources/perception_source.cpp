@@ -160,6 +160,7 @@ void registerBuiltinPerceptionSources() {
   r.add("gt_segmentation_occupancy", [](const SourceOptions&) { return std::make_unique<GtSegmentationFromOccupancy>(); });
   r.add("pred_boxes", [](const SourceOptions& o) { return makePredictedBoxesSource(o); });
   r.add("pred_occupancy", [](const SourceOptions& o) { return makePredictedOccupancySource(o); });
+  r.add("pred_segmentation", [](const SourceOptions& o) { return makePredictedSegmentationSource(o); });
 }
 
 std::unique_ptr<PerceptionSource> makePerceptionSource(const std::string& name, const SourceOptions& options) {

@@ -11,7 +11,9 @@
 //                    detection_name, detection_score}]}}, global frame), above a score threshold
 //   pred_occupancy   any model's occupancy from files: an OpenOcc v1 index JSON (our layout or the
 //                    published one), or a folder in the Occ3D layout <path>/<scene>/<token>/labels.npz
-// The OccNet model becomes a further source with the same interface.
+//   pred_segmentation  any model's BEV segmentation from `occloop infer`'s files (an index.json,
+//                    core/formats/bev_segmentation_io.hpp), cells at or above the score threshold
+//   occnet           the OccNet model itself (perception/occnet/occnet_source.hpp)
 
 #include <functional>
 #include <memory>
@@ -58,8 +60,10 @@ class PerceptionSource {
 
 // What a source may need beyond its name: where predictions are, and a detection score threshold.
 struct SourceOptions {
-  std::string path;              // pred_boxes: a nuScenes detection results JSON; pred_occupancy: see below
-  double score_threshold = 0.3;  // pred_boxes: detections below it are dropped
+  std::string path;              // pred_boxes: a nuScenes detection results JSON; pred_occupancy,
+                                 // pred_segmentation: see above
+  double score_threshold = 0.3;  // pred_boxes: detections below it are dropped; pred_segmentation:
+                                 // cells below it are free
   template <class A>
   void visit(A& a) {
     a("path", path);

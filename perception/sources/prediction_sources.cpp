@@ -3,10 +3,13 @@
 #include "core/formats/file_io.hpp"
 
 #include <filesystem>
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
+#include "core/formats/bev_segmentation_io.hpp"
 #include "core/formats/json_io.hpp"
+#include "core/formats/npy.hpp"
 #include "core/formats/occupancy_io.hpp"
 
 namespace occloop {
@@ -127,7 +130,81 @@ class PredictedOccupancy : public PerceptionSource {
   std::map<std::string, std::size_t> entry_of_;
 };
 
+// BEV segmentation from a model's per-sample npz files (core/formats/bev_segmentation_io.hpp),
+// resampled into the ego-frame planning grid: each planning cell takes the model cell its centre
+// falls in (nearest), a layer counts where its probability reaches the threshold. The model
+// predicts the present only, so the obstacle layer (vehicle or pedestrian) is the same at every
+// future step.
+class PredictedSegmentation : public PerceptionSource {
+ public:
+  explicit PredictedSegmentation(const SourceOptions& o) : path_(o.path), threshold_(o.score_threshold) {
+    if (o.path.empty()) throw std::invalid_argument("pred_segmentation: source_options.path (a segmentation index.json) is not set");
+    if (!fs::exists(path_)) throw std::invalid_argument("pred_segmentation: no such file: " + o.path);
+    index_ = readBevSegmentationIndex(path_);
+    for (const char* layer : {"drivable_area", "lane_divider", "vehicle", "pedestrian"}) {
+      if (std::find(index_.layers.begin(), index_.layers.end(), layer) == index_.layers.end()) {
+        throw std::invalid_argument("pred_segmentation: " + path_.string() + " has no layer " + layer);
+      }
+    }
+  }
+  std::string name() const override { return "pred_segmentation"; }
+  SceneEstimate estimate(const Observation& o) const override {
+    const auto it = index_.samples.find(o.sample_token);
+    if (it == index_.samples.end()) {
+      throw std::invalid_argument("pred_segmentation: " + path_.string() + " has no entry for sample " + o.sample_token);
+    }
+    const fs::path file = path_.parent_path() / it->second.file;
+    const NpzArchive npz = readNpz(file);
+    const BevGridSpec& src = index_.grid;
+    auto layer = [&](const std::string& name) {
+      const NpyArray& a = npzMember(npz, name, file);
+      if (a.shape.size() != 2 || a.shape[0] != static_cast<std::size_t>(src.ny) || a.shape[1] != static_cast<std::size_t>(src.nx)) {
+        throw FormatError(file.string() + ": " + name + " is not the index's " + std::to_string(src.ny) + " x " +
+                          std::to_string(src.nx) + " grid");
+      }
+      return a.toVector<float>(file.string() + ":" + name);
+    };
+    const auto drivable = layer("drivable_area"), divider = layer("lane_divider"), vehicle = layer("vehicle"),
+               pedestrian = layer("pedestrian");
+    BevSegmentation seg;
+    const BevGridSpec& g = seg.grid;
+    const auto cells = static_cast<std::size_t>(g.numCells());
+    std::vector<float> d(cells, 0.f), l(cells, 0.f), obstacle(cells, 0.f);
+    const SE3 frame_from_ego = it->second.ego_from_frame.inverse();
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
+        const Eigen::Vector2d c = g.centerOf(i, j);
+        const Eigen::Vector3d p = frame_from_ego * Eigen::Vector3d(c.x(), c.y(), 0.0);
+        const auto cell = src.cellOf(p.head<2>());
+        if (!cell) continue;
+        const auto k = static_cast<std::size_t>(src.flatIndex(cell->x(), cell->y()));
+        const auto flat = static_cast<std::size_t>(g.flatIndex(i, j));
+        d[flat] = drivable[k] >= threshold_ ? 1.f : 0.f;
+        l[flat] = divider[k] >= threshold_ ? 1.f : 0.f;
+        obstacle[flat] = std::max(vehicle[k], pedestrian[k]) >= threshold_ ? 1.f : 0.f;
+      }
+    }
+    seg.obstacle.clear();
+    for (int k = 0; k < seg.steps; ++k) seg.obstacle.insert(seg.obstacle.end(), obstacle.begin(), obstacle.end());
+    seg.drivable = std::move(d);
+    seg.lane_divider = std::move(l);
+    SceneEstimate s;
+    s.map = o.map;
+    s.segmentation = std::move(seg);
+    return s;
+  }
+
+ private:
+  fs::path path_;
+  double threshold_;
+  BevSegmentationIndex index_;
+};
+
 }  // namespace
+
+std::unique_ptr<PerceptionSource> makePredictedSegmentationSource(const SourceOptions& options) {
+  return std::make_unique<PredictedSegmentation>(options);
+}
 
 std::unique_ptr<PerceptionSource> makePredictedBoxesSource(const SourceOptions& options) {
   return std::make_unique<PredictedBoxes>(options);

@@ -9,5 +9,6 @@ namespace occloop {
 
 std::unique_ptr<PerceptionSource> makePredictedBoxesSource(const SourceOptions& options);
 std::unique_ptr<PerceptionSource> makePredictedOccupancySource(const SourceOptions& options);
+std::unique_ptr<PerceptionSource> makePredictedSegmentationSource(const SourceOptions& options);
 
 }  // namespace occloop

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "core/classes/class_tables.hpp"
+#include "core/formats/bev_segmentation_io.hpp"
+#include "core/formats/npy.hpp"
+#include "tests/support/test_support.hpp"
 #include "perception/sources/perception_source.hpp"
 
 namespace occloop {
@@ -46,6 +49,57 @@ TEST(GtSegmentationOccupancy, ProjectsVehicleVoxelsInTheBandAndMovesThemByFlow) 
   EXPECT_EQ(set, 2);  // the car and the pedestrian, at step 0
   Observation none;
   EXPECT_THROW(source->estimate(none), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// pred_segmentation: a model's 10 x 10 grid of 2 m cells in a frame turned 90 degrees from the ego
+// (the LiDAR frame's x is the ego's -y) is read into the ego-frame planning grid; probabilities at
+// the threshold or above count, the obstacle layer is the same at every step.
+TEST(PredSegmentation, ReadsTheModelsGridIntoTheEgoFrame) {
+  registerBuiltinPerceptionSources();
+  testing::TempDir dir;
+  BevSegmentationIndex index;
+  index.grid.min_x = -10, index.grid.min_y = -10, index.grid.resolution = 2, index.grid.nx = 10, index.grid.ny = 10;
+  index.layers = bevSegmentationLayers();
+  const SE3 ego_from_frame(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())), {0, 0, 0});
+  index.samples["tok"] = {"scene-a", "scene-a/tok.npz", ego_from_frame};
+  std::vector<float> zeros(100, 0.f), vehicle(100, 0.f), drivable(100, 0.9f);
+  vehicle[5 * 10 + 8] = 0.6f;  // the frame's cell (x 6..8, y 0..2): ego x = -y, y = x -> around (-1, 7)
+  NpzArchive npz;
+  for (const auto& [name, values] : std::vector<std::pair<std::string, std::vector<float>>>{
+           {"drivable_area", drivable}, {"lane_divider", zeros}, {"vehicle", vehicle}, {"pedestrian", zeros}}) {
+    npz[name] = NpyArray::from<float>({10, 10}, values);
+  }
+  std::filesystem::create_directories(dir / "scene-a");
+  writeNpz(dir / "scene-a" / "tok.npz", npz);
+  writeBevSegmentationIndex(dir / "index.json", index);
+  SourceOptions options;
+  options.path = (dir / "index.json").string();
+  options.score_threshold = 0.5;
+  const auto source = makePerceptionSource("pred_segmentation", options);
+  Observation o;
+  o.sample_token = "tok";
+  const SceneEstimate e = source->estimate(o);
+  ASSERT_TRUE(e.segmentation);
+  const BevSegmentation& seg = *e.segmentation;
+  const auto cells = static_cast<std::size_t>(seg.grid.numCells());
+  const auto at = [&](int k, double x, double y) {
+    return seg.obstacle[k * cells + seg.grid.flatIndex(seg.grid.cellOf({x, y})->x(), seg.grid.cellOf({x, y})->y())];
+  };
+  EXPECT_EQ(at(0, -1.0, 7.0), 1.f);
+  EXPECT_EQ(at(6, -1.0, 7.0), 1.f);  // the present held for every step
+  EXPECT_EQ(at(0, 7.0, -1.0), 0.f);  // where it would be without the rotation
+  EXPECT_EQ((*seg.drivable)[seg.grid.flatIndex(seg.grid.cellOf({0.0, 0.0})->x(), seg.grid.cellOf({0.0, 0.0})->y())], 1.f);
+  EXPECT_EQ((*seg.drivable)[seg.grid.flatIndex(seg.grid.cellOf({30.0, 0.0})->x(), seg.grid.cellOf({30.0, 0.0})->y())], 0.f);
+  o.sample_token = "other";
+  OCCLOOP_EXPECT_THROW_WITH(source->estimate(o), std::invalid_argument, "has no entry for sample other");
+  options.path = (dir / "absent.json").string();
+  OCCLOOP_EXPECT_THROW_WITH(makePerceptionSource("pred_segmentation", options), std::invalid_argument, "absent.json");
 }
 
 }  // namespace

@@ -207,7 +207,7 @@ TEST(ClosedLoopContract, EverySourceRunsOrIsForLogsOnly) {
       {"gt_occupancy", {"occupancy", "full"}},
       {"gt_segmentation", {"segmentation", "vehicle_pedestrian"}},
       {"gt_segmentation_occupancy", {"segmentation", "vehicle_pedestrian"}}};
-  const std::set<std::string> logs_only = {"pred_boxes", "pred_occupancy"};
+  const std::set<std::string> logs_only = {"pred_boxes", "pred_occupancy", "pred_segmentation"};
   for (const auto& name : perceptionSourceNames()) {
     if (logs_only.count(name)) continue;
     const auto r = representation.find(name);
