@@ -10,7 +10,9 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
+#include <thread>
 
 #include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
@@ -21,8 +23,10 @@
 #include "core/formats/image_io.hpp"
 #include "core/log/log.hpp"
 #include "core/viz/charts.hpp"
+#include "perception/occnet/data_parallel.hpp"
 #include "perception/occnet/occ_trainer.hpp"
 #include "sim/openloop/log_samples.hpp"
+#include "sim/pipeline/process_pool.hpp"
 #include "sim/pipeline/run_info.hpp"
 
 namespace occloop::apps {
@@ -37,6 +41,9 @@ struct TrainOccArgs {
   std::string device = "cpu";
   int threads = 0;
   bool restart = false;
+  int processes = 1;
+  int rank = -1, world_size = 1;  // a worker of --processes
+  std::string rendezvous;
 };
 
 struct EpochRecord {
@@ -158,13 +165,13 @@ EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExper
 
 // One epoch over the training frames in a seeded order; returns the mean losses.
 OccLosses trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccExperimentConfig& cfg, int64_t epoch,
-                     int64_t total_iterations) {
+                     int64_t total_iterations, bool show_progress) {
   std::vector<std::size_t> order(train.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::mt19937_64 rng(cfg.train.seed * 1000003ULL + static_cast<std::uint64_t>(epoch));
   std::shuffle(order.begin(), order.end(), rng);
   const auto batch = static_cast<std::size_t>(cfg.train.batch_size);
-  Progress progress(fmt::format("epoch {}/{}", epoch + 1, cfg.train.epochs), static_cast<int64_t>(order.size()));
+  Progress progress(fmt::format("epoch {}/{}", epoch + 1, cfg.train.epochs), show_progress ? static_cast<int64_t>(order.size()) : 0);
   OccLosses sum;
   int64_t steps = 0;
   for (std::size_t i = 0; i < order.size(); i += batch) {
@@ -180,61 +187,117 @@ OccLosses trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccExp
   return {sum.occupancy / n, sum.flow / n, sum.segmentation / n, sum.total / n};
 }
 
-int runTrainOcc(const TrainOccArgs& args) {
-  const auto cfg = loadOccExperimentConfig(args.config);
-  if (args.threads > 0) torch::set_num_threads(args.threads);
+// The epochs done (from resume.pt unless --restart) and their records.
+int64_t resumeOrStart(OccTrainer& trainer, const fs::path& out, bool restart, bool writer,
+                      std::vector<EpochRecord>& epochs) {
+  const fs::path resume = out / "resume.pt", epochs_file = out / "epochs.jsonl";
+  if (restart || !fs::exists(resume)) {
+    if (writer) fs::remove(epochs_file);
+    return 0;
+  }
+  const int64_t done = trainer.loadResume(resume);
+  epochs = readEpochs(epochs_file);
+  epochs.resize(std::min<std::size_t>(epochs.size(), static_cast<std::size_t>(done)));
+  if (writer) std::cout << fmt::format("train-occ: resuming after epoch {} (iteration {})\n", done, trainer.iteration());
+  return done;
+}
+
+void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epochs, const fs::path& out) {
+  std::string lines;
+  for (const auto& e : epochs) lines += toJson(e).dump() + "\n";
+  writeFileAtomically(out / "epochs.jsonl", lines);
+  saveOccNetCheckpoint(trainer.model(), out / "model.pt");
+  trainer.saveResume(out / "resume.pt", epochs.back().epoch);
+  writeCurves(epochs, out / "curves.png");
+}
+
+// The training run of one process: every process trains its share of each batch; the first
+// (or only) one also validates and writes the results, the others wait for it at each epoch's end.
+int trainProcess(const TrainOccArgs& args, const OccExperimentConfig& cfg, const fs::path& dataroot, DataParallelGroup* group) {
+  const bool writer = !group || group->rank() == 0;
   if (args.device == "cuda" && !torch::cuda::is_available()) throw std::runtime_error("--device cuda: this libtorch has no CUDA device");
   const torch::Device device(args.device == "cuda" ? torch::kCUDA : torch::kCPU);
-  const fs::path dataroot = resolveDataroot(args.dataset);
   const fs::path out = args.out;
-  const OutputFolderLock lock(out, "train-occ");
-  saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
-  writeRunInfo(out, "train-occ");
+  std::optional<OutputFolderLock> lock;
+  if (writer) {
+    lock.emplace(out, "train-occ");
+    saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
+    writeRunInfo(out, "train-occ");
+  }
   requireVersionFolder(dataroot, cfg.data.version, args.config);
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.data.version);
   const OccFrameSet train = frameSet(ds, dataroot, cfg, args.config, true);
   const OccFrameSet val = frameSet(ds, dataroot, cfg, args.config, false);
   const int64_t steps_per_epoch = (static_cast<int64_t>(train.size()) + cfg.train.batch_size - 1) / cfg.train.batch_size;
-  const int64_t total_iterations = steps_per_epoch * cfg.train.epochs;
-  OccTrainer trainer(cfg, device);
-  const auto counts = countParameters(trainer.model());
-  std::cout << fmt::format("train-occ: {} ({}), {:.2f}M parameters; {} training frames ({} scenes' worth), {} validation "
-                           "frames; {} epochs of {} steps\n",
-                           args.config, cfg.model.kind, counts.total / 1e6, train.size(), cfg.data.train_split, val.size(),
-                           cfg.train.epochs, steps_per_epoch);
-  int64_t first_epoch = 0;
-  std::vector<EpochRecord> epochs;
-  const fs::path resume = out / "resume.pt", epochs_file = out / "epochs.jsonl";
-  if (!args.restart && fs::exists(resume)) {
-    first_epoch = trainer.loadResume(resume);
-    epochs = readEpochs(epochs_file);
-    epochs.resize(std::min<std::size_t>(epochs.size(), static_cast<std::size_t>(first_epoch)));
-    std::cout << fmt::format("train-occ: resuming after epoch {} (iteration {})\n", first_epoch, trainer.iteration());
-  } else {
-    fs::remove(epochs_file);
+  OccTrainer trainer(cfg, device, group);
+  if (writer) {
+    std::cout << fmt::format("train-occ: {} ({}), {:.2f}M parameters; {} training frames ({}), {} validation frames; {} "
+                             "epochs of {} steps{}\n",
+                             args.config, cfg.model.kind, countParameters(trainer.model()).total / 1e6, train.size(),
+                             cfg.data.train_split, val.size(), cfg.train.epochs, steps_per_epoch,
+                             group ? fmt::format(", over {} processes", group->world()) : "");
   }
-  for (int64_t epoch = first_epoch; epoch < cfg.train.epochs; ++epoch) {
+  std::vector<EpochRecord> epochs;
+  for (int64_t epoch = resumeOrStart(trainer, out, args.restart, writer, epochs); epoch < cfg.train.epochs; ++epoch) {
     const Stopwatch watch;
     EpochRecord r;
     r.epoch = epoch + 1;
-    r.train = trainEpoch(trainer, train, cfg, epoch, total_iterations);
+    r.train = trainEpoch(trainer, train, cfg, epoch, steps_per_epoch * cfg.train.epochs, writer);
     r.learning_rate = trainer.learningRate();
     r.seconds = watch.seconds();
-    std::cout << fmt::format("epoch {}/{}: loss {:.4f} (occupancy {:.4f}, flow {:.4f}, segmentation {:.4f}), lr {:.2e}, {:.0f} s\n",
-                             r.epoch, cfg.train.epochs, r.train.total, r.train.occupancy, r.train.flow,
-                             r.train.segmentation, r.learning_rate, r.seconds);
-    if (r.epoch % cfg.train.validate_every == 0 || r.epoch == cfg.train.epochs) r = validate(trainer, val, cfg, device, r);
-    epochs.push_back(r);
-    std::string lines;
-    for (const auto& e : epochs) lines += toJson(e).dump() + "\n";
-    writeFileAtomically(epochs_file, lines);
-    saveOccNetCheckpoint(trainer.model(), out / "model.pt");
-    trainer.saveResume(resume, r.epoch);
-    writeCurves(epochs, out / "curves.png");
+    if (writer) {
+      std::cout << fmt::format("epoch {}/{}: loss {:.4f} (occupancy {:.4f}, flow {:.4f}, segmentation {:.4f}), lr {:.2e}, {:.0f} s\n",
+                               r.epoch, cfg.train.epochs, r.train.total, r.train.occupancy, r.train.flow,
+                               r.train.segmentation, r.learning_rate, r.seconds);
+      if (r.epoch % cfg.train.validate_every == 0 || r.epoch == cfg.train.epochs) r = validate(trainer, val, cfg, device, r);
+      epochs.push_back(r);
+      writeEpochOutputs(trainer, epochs, out);
+    }
+    if (group) group->barrier();
   }
-  std::cout << fmt::format("train-occ: written {}/ (model.pt + model.pt.yaml, epochs.jsonl, curves.png, resume.pt)\n",
-                           out.string());
+  if (writer) std::cout << fmt::format("train-occ: written {}/ (model.pt + model.pt.yaml, epochs.jsonl, curves.png, resume.pt)\n", out.string());
   return 0;
+}
+
+// --processes N: N copies of this command, each told its rank, meeting at <out>/.rendezvous, each
+// logging to <out>/rank<r>.log (rank 0's is the run's report, printed at the end).
+int launchProcesses(const TrainOccArgs& args, const fs::path& dataroot) {
+  const fs::path out = args.out, store = out / ".rendezvous";
+  fs::create_directories(out);
+  fs::remove(store);
+  const int threads = args.threads > 0 ? args.threads
+                                        : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / args.processes);
+  std::vector<ChildJob> jobs;
+  for (int rank = 0; rank < args.processes; ++rank) {
+    ChildJob job;
+    job.argv = {currentExecutable().string(), "train-occ", "--config", args.config, "--dataroot", dataroot.string(),
+                "--out", args.out, "--device", args.device, "--threads", std::to_string(threads),
+                "--rank", std::to_string(rank), "--world-size", std::to_string(args.processes),
+                "--rendezvous", store.string()};
+    if (args.restart) job.argv.push_back("--restart");
+    job.log = out / fmt::format("rank{}.log", rank);
+    jobs.push_back(std::move(job));
+  }
+  std::cout << fmt::format("train-occ: {} processes of {} torch threads; rank 0 reports to {}\n", args.processes, threads,
+                           jobs[0].log.string());
+  std::vector<std::string> failures;
+  runChildProcesses(jobs, args.processes, [&](std::size_t rank, const ChildOutcome& o) {
+    if (!o.ok) failures.push_back(fmt::format("rank {}: {} (see {})", rank, o.describe(), jobs[rank].log.string()));
+  });
+  fs::remove(store);
+  std::cout << readFileText(jobs[0].log);
+  for (const auto& f : failures) std::cerr << "train-occ: " << f << "\n";
+  return failures.empty() ? 0 : 1;
+}
+
+int runTrainOcc(const TrainOccArgs& args) {
+  const auto cfg = loadOccExperimentConfig(args.config);
+  if (args.threads > 0) torch::set_num_threads(args.threads);
+  const fs::path dataroot = resolveDataroot(args.dataset);  // once, before any worker starts
+  if (args.processes > 1 && args.rank < 0) return launchProcesses(args, dataroot);
+  std::unique_ptr<DataParallelGroup> group;
+  if (args.world_size > 1) group = std::make_unique<DataParallelGroup>(args.rank, args.world_size, args.rendezvous);
+  return trainProcess(args, cfg, dataroot, group.get());
 }
 
 }  // namespace
@@ -251,6 +314,13 @@ Command addTrainOccCommand(CLI::App& app) {
   sub->add_option("--device", args->device, "cpu or cuda")->capture_default_str()->check(CLI::IsMember({"cpu", "cuda"}));
   sub->add_option("--threads", args->threads, "torch threads (0: torch's default)")->check(inDomain(Domain::closed(0, 1024)));
   sub->add_flag("--restart", args->restart, "Start again even where resume.pt exists");
+  sub->add_option("--processes", args->processes, "Data-parallel training over this many processes (Gloo)")
+      ->capture_default_str()
+      ->check(inDomain(Domain::closed(1, 64)));
+  // Set by --processes for each worker it starts.
+  sub->add_option("--rank", args->rank)->group("")->check(inDomain(Domain::closed(0, 63)));
+  sub->add_option("--world-size", args->world_size)->group("")->check(inDomain(Domain::closed(1, 64)));
+  sub->add_option("--rendezvous", args->rendezvous)->group("");
   return {sub, [args] { return runTrainOcc(*args); }};
 }
 

@@ -92,7 +92,7 @@ occloop_test(occloop_openloop_tests
 # The command-line front end, run as a user would.
 occloop_test(occloop_apps_tests
   SOURCES apps/cli_test.cpp apps/regress_cli_test.cpp apps/train_occ_cli_test.cpp
-  LINK occloop_core nlohmann_json::nlohmann_json
+  LINK occloop_core occloop_occnet nlohmann_json::nlohmann_json
 )
 target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")
 add_dependencies(occloop_apps_tests occloop)

@@ -12,6 +12,7 @@ occloop_library(occloop_occnet
     occnet_model.cpp
     occ_training_data.cpp
     occ_trainer.cpp
+    data_parallel.cpp
     occnet_source.cpp
   PUBLIC
     occloop_perception ${TORCH_LIBRARIES}

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/config/yaml_config.hpp"
+#include "perception/occnet/data_parallel.hpp"
 #include "perception/occnet/heads.hpp"
 
 namespace occloop {
@@ -82,22 +83,35 @@ double occLearningRateFactor(const OccTrainConfig& t, int64_t iteration, int64_t
   return cosine * (1.0 - k);
 }
 
-OccTrainer::OccTrainer(const OccExperimentConfig& config, const torch::Device& device)
-    : config_(config), device_(device) {
+OccTrainer::OccTrainer(const OccExperimentConfig& config, const torch::Device& device, DataParallelGroup* group)
+    : config_(config), device_(device), group_(group) {
   torch::manual_seed(config.train.seed);
   model_ = OccNet(config.model);
   model_->to(device_);
+  if (group_) group_->broadcast(model_->parameters());  // one start for every process
   optimizer_ = std::make_unique<torch::optim::AdamW>(parameterGroups(model_, config.train));
   learning_rate_ = config.train.learning_rate;
 }
 
-OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>& frames, bool backward) {
+OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>& batch, bool backward) {
   const auto& c = config_.model;
-  const OccTargets targets = set.targets(frames, c);
+  std::vector<std::size_t> frames;  // this process's share of the batch
+  const int rank = group_ ? group_->rank() : 0, world = group_ ? group_->world() : 1;
+  for (std::size_t i = static_cast<std::size_t>(rank); i < batch.size(); i += static_cast<std::size_t>(world)) {
+    frames.push_back(batch[i]);
+  }
+  OccTargets targets;
+  std::vector<double> counts = {0.0, 0.0, 0.0};
+  if (!frames.empty()) {
+    targets = set.targets(frames, c);
+    counts = {(targets.labels < c.heads.classes).sum().item<double>(),
+              (targets.labels < openocc::kFirstBackground).sum().item<double>(),
+              static_cast<double>(targets.segmentation.numel())};
+  }
   // The batch's divisors (see the header): counts over every sample of the batch.
-  const double occupied = std::max(1.0, (targets.labels < c.heads.classes).sum().item<double>());
-  const double foreground = std::max(1.0, (targets.labels < openocc::kFirstBackground).sum().item<double>());
-  const double cells = std::max<double>(1.0, static_cast<double>(targets.segmentation.numel()));
+  if (group_) counts = group_->sum(counts);
+  const double occupied = std::max(1.0, counts[0]), foreground = std::max(1.0, counts[1]), cells = std::max(1.0, counts[2]);
+  if (frames.empty()) return reduced({});
   const OccTargets on_device{targets.labels.to(device_), targets.camera_mask, targets.flow.to(device_),
                              targets.segmentation.to(device_)};
   const auto& w = config_.train.losses;
@@ -130,7 +144,13 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
     sum.total += loss.item<double>();
     if (backward) loss.backward();
   }
-  return sum;
+  return reduced(sum);
+}
+
+OccLosses OccTrainer::reduced(const OccLosses& local) {
+  if (!group_) return local;
+  const auto s = group_->sum({local.occupancy, local.flow, local.segmentation, local.total});
+  return {s[0], s[1], s[2], s[3]};
 }
 
 OccLosses OccTrainer::step(const OccFrameSet& set, const std::vector<std::size_t>& frames, int64_t total_iterations) {
@@ -144,6 +164,7 @@ OccLosses OccTrainer::step(const OccFrameSet& set, const std::vector<std::size_t
   }
   optimizer_->zero_grad();
   const OccLosses losses = run(set, frames, true);
+  if (group_) group_->sumGradients(model_->parameters());
   torch::nn::utils::clip_grad_norm_(model_->parameters(), config_.train.grad_clip);
   optimizer_->step();
   ++iteration_;

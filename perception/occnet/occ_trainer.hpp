@@ -43,9 +43,14 @@ OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& targets, int6
 // 1 - (1 - i / warmup) (1 - warmup_ratio).
 double occLearningRateFactor(const OccTrainConfig& train, int64_t iteration, int64_t total_iterations);
 
+class DataParallelGroup;
+
 class OccTrainer {
  public:
-  OccTrainer(const OccExperimentConfig& config, const torch::Device& device);
+  // With `group` (data-parallel training: it outlives the trainer), this process takes the
+  // frames of each batch at positions rank, rank + world, ... and the reported losses are the
+  // whole batch's.
+  OccTrainer(const OccExperimentConfig& config, const torch::Device& device, DataParallelGroup* group = nullptr);
 
   // One optimisation step on the samples ending at `frames`; `total_iterations` sizes the schedule.
   OccLosses step(const OccFrameSet& set, const std::vector<std::size_t>& frames, int64_t total_iterations);
@@ -63,12 +68,15 @@ class OccTrainer {
   int64_t loadResume(const std::filesystem::path& file);
 
  private:
-  OccLosses run(const OccFrameSet& set, const std::vector<std::size_t>& frames, bool backward);
+  OccLosses run(const OccFrameSet& set, const std::vector<std::size_t>& batch, bool backward);
+  // The whole batch's losses from this process's (summed over the group).
+  OccLosses reduced(const OccLosses& local);
 
   OccExperimentConfig config_;
   torch::Device device_;
   OccNet model_{nullptr};
   std::unique_ptr<torch::optim::AdamW> optimizer_;
+  DataParallelGroup* group_ = nullptr;
   int64_t iteration_ = 0;
   double learning_rate_ = 0.0;
 };

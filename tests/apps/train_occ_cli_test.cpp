@@ -9,6 +9,7 @@
 
 #include "core/formats/bev_segmentation_io.hpp"
 #include "core/formats/occupancy_io.hpp"
+#include "perception/occnet/occ_trainer.hpp"
 #include "tests/apps/cli_run.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -74,6 +75,35 @@ TEST(TrainOccCli, InconsistentConfigsNameTheFileAndKey) {
   const auto c = occloop("train-occ --config " + (dir / "stages.yaml").string() + " --dataroot " + (dir / "none").string() +
                          " --out " + (dir / "out").string());
   EXPECT_NE(c.out.find("stages.yaml: model.decoder: z and channels need one entry per stage"), std::string::npos) << c.out;
+}
+
+// Data-parallel training: two Gloo processes with one frame each of a batch of two take the
+// step that one process takes on the whole batch. Each sample's forward and backward are the same
+// computation in both runs, the loss divisors are the batch's counts in both, and the gradient is
+// the sum of the two samples' either way, so the weights agree to float rounding (stated
+// tolerance: 1e-6 absolute on every weight).
+TEST(TrainOccCli, TwoGlooProcessesMatchOneWithTheWholeBatch) {
+  testing::TempDir dir;
+  const std::string root = testing::projectRoot().string();
+  std::string cfg = tinyTraining(1);
+  cfg.replace(cfg.find("max_train_frames: 3"), 19, "max_train_frames: 2");
+  cfg.replace(cfg.find("batch_size: 1"), 13, "batch_size: 2");
+  testing::writeText(dir / "batch2.yaml", cfg);
+  const std::string common = " --config " + (dir / "batch2.yaml").string() + " --synth-config " + root +
+                             "/configs/synth/tiny.yaml --cache " + (dir / "cache").string() + " --threads 1";
+  const auto one = occloop("train-occ" + common + " --out " + (dir / "one").string());
+  ASSERT_EQ(one.code, 0) << one.out;
+  const auto two = occloop("train-occ" + common + " --processes 2 --out " + (dir / "two").string());
+  ASSERT_EQ(two.code, 0) << two.out;
+  EXPECT_NE(two.out.find("over 2 processes"), std::string::npos) << two.out;
+  OccNet a = loadOccNetCheckpoint(dir / "one" / "model.pt"), b = loadOccNetCheckpoint(dir / "two" / "model.pt");
+  OccNet start(a->config());  // to check that the step moved the weights at all
+  const auto pa = a->named_parameters(), pb = b->named_parameters();
+  double max_diff = 0.0;
+  for (const auto& p : pa) max_diff = std::max(max_diff, (p.value() - pb[p.key()]).abs().max().item<double>());
+  EXPECT_LE(max_diff, 1e-6);
+  const auto head = "occupancy_head.mlp.7.bias";
+  EXPECT_GT((pa[head] - start->named_parameters()[head]).abs().max().item<double>(), 1e-5);
 }
 
 // A checkpoint trained a step on the tiny set runs on the real six-camera nuScenes frame (1600 x
