@@ -11,6 +11,7 @@ add_executable(occloop
   cmd_train_gru.cpp
   cmd_train_occ.cpp
   cmd_infer.cpp
+  torch_args.cpp
   cmd_learn_weights.cpp
   cmd_closedloop.cpp
   cmd_regress.cpp

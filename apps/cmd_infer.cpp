@@ -12,6 +12,7 @@
 #include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "apps/dataset_args.hpp"
+#include "apps/torch_args.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/bev_segmentation_io.hpp"
 #include "core/formats/file_io.hpp"
@@ -34,8 +35,7 @@ struct InferArgs {
   std::string version = "v1.0-synth";
   std::string split = "synth_val";
   std::string out = "results/infer";
-  std::string device = "cpu";
-  int threads = 0;
+  TorchArgs torch;
   int64_t max_frames = 0;
 };
 
@@ -104,9 +104,7 @@ class InferenceWriter {
 };
 
 int runInfer(const InferArgs& args) {
-  if (args.threads > 0) torch::set_num_threads(args.threads);
-  if (args.device == "cuda" && !torch::cuda::is_available()) throw std::runtime_error("--device cuda: this libtorch has no CUDA device");
-  const torch::Device device(args.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  const torch::Device device = torchDevice(args.torch);
   OccNet model = loadOccNetCheckpoint(args.checkpoint);
   model->to(device);
   const OccNetConfig& c = model->config();
@@ -155,8 +153,7 @@ Command addInferCommand(CLI::App& app) {
   sub->add_option("--version", args->version, "Dataset version folder")->capture_default_str();
   sub->add_option("--split", args->split, "A split of <dataroot>/splits.yaml, or all")->capture_default_str();
   sub->add_option("--out", args->out, "Results folder")->capture_default_str();
-  sub->add_option("--device", args->device, "cpu or cuda")->capture_default_str()->check(CLI::IsMember({"cpu", "cuda"}));
-  sub->add_option("--threads", args->threads, "torch threads (0: torch's default)")->check(inDomain(Domain::closed(0, 1024)));
+  addTorchOptions(sub, args->torch);
   sub->add_option("--max-frames", args->max_frames, "At most this many key frames (0: all)")->check(inDomain(Domain::closed(0, 1e7)));
   return {sub, [args] { return runInfer(*args); }};
 }

@@ -17,6 +17,7 @@
 #include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "apps/dataset_args.hpp"
+#include "apps/torch_args.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/formats/file_lock.hpp"
@@ -38,8 +39,7 @@ struct TrainOccArgs {
   std::string config = "configs/perception/occnet_tiny.yaml";
   DatasetArgs dataset;
   std::string out = "results/train_occ";
-  std::string device = "cpu";
-  int threads = 0;
+  TorchArgs torch;
   bool restart = false;
   int processes = 1;
   int rank = -1, world_size = 1;  // a worker of --processes
@@ -215,8 +215,7 @@ void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epoc
 // (or only) one also validates and writes the results, the others wait for it at each epoch's end.
 int trainProcess(const TrainOccArgs& args, const OccExperimentConfig& cfg, const fs::path& dataroot, DataParallelGroup* group) {
   const bool writer = !group || group->rank() == 0;
-  if (args.device == "cuda" && !torch::cuda::is_available()) throw std::runtime_error("--device cuda: this libtorch has no CUDA device");
-  const torch::Device device(args.device == "cuda" ? torch::kCUDA : torch::kCPU);
+  const torch::Device device = torchDevice(args.torch, group ? group->rank() : 0);  // one GPU a process
   const fs::path out = args.out;
   std::optional<OutputFolderLock> lock;
   if (writer) {
@@ -265,13 +264,14 @@ int launchProcesses(const TrainOccArgs& args, const fs::path& dataroot) {
   const fs::path out = args.out, store = out / ".rendezvous";
   fs::create_directories(out);
   fs::remove(store);
-  const int threads = args.threads > 0 ? args.threads
-                                        : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / args.processes);
+  const int threads = args.torch.threads > 0
+                          ? args.torch.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / args.processes);
   std::vector<ChildJob> jobs;
   for (int rank = 0; rank < args.processes; ++rank) {
     ChildJob job;
     job.argv = {currentExecutable().string(), "train-occ", "--config", args.config, "--dataroot", dataroot.string(),
-                "--out", args.out, "--device", args.device, "--threads", std::to_string(threads),
+                "--out", args.out, "--device", args.torch.device, "--threads", std::to_string(threads),
                 "--rank", std::to_string(rank), "--world-size", std::to_string(args.processes),
                 "--rendezvous", store.string()};
     if (args.restart) job.argv.push_back("--restart");
@@ -292,7 +292,6 @@ int launchProcesses(const TrainOccArgs& args, const fs::path& dataroot) {
 
 int runTrainOcc(const TrainOccArgs& args) {
   const auto cfg = loadOccExperimentConfig(args.config);
-  if (args.threads > 0) torch::set_num_threads(args.threads);
   const fs::path dataroot = resolveDataroot(args.dataset);  // once, before any worker starts
   if (args.processes > 1 && args.rank < 0) return launchProcesses(args, dataroot);
   std::unique_ptr<DataParallelGroup> group;
@@ -311,8 +310,7 @@ Command addTrainOccCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   addDatasetOptions(sub, args->dataset);
   sub->add_option("--out", args->out, "Results folder")->capture_default_str();
-  sub->add_option("--device", args->device, "cpu or cuda")->capture_default_str()->check(CLI::IsMember({"cpu", "cuda"}));
-  sub->add_option("--threads", args->threads, "torch threads (0: torch's default)")->check(inDomain(Domain::closed(0, 1024)));
+  addTorchOptions(sub, args->torch);
   sub->add_flag("--restart", args->restart, "Start again even where resume.pt exists");
   sub->add_option("--processes", args->processes, "Data-parallel training over this many processes (Gloo)")
       ->capture_default_str()
