@@ -1,5 +1,8 @@
 #include "perception/occnet/backbone.hpp"
 
+#include <fstream>
+#include <map>
+#include <regex>
 #include <stdexcept>
 
 namespace occloop {
@@ -145,6 +148,68 @@ int64_t parameterCount(const torch::nn::Module& module) {
   int64_t n = 0;
   for (const auto& p : module.parameters()) n += p.numel();
   return n;
+}
+
+namespace {
+
+// This module's name of a torchvision ResNet key, or "" for keys it has no place for (fc.*).
+std::string ownName(const std::string& key, bool bottleneck) {
+  static const std::regex stem(R"(^(conv1|bn1)\.(.+)$)");
+  static const std::regex block(R"(^(layer[1-4]\.\d+)\.(conv|bn)([1-3])\.(.+)$)");
+  std::smatch m;
+  if (std::regex_match(key, m, stem)) return std::string("stem.") + (m[1] == "conv1" ? "0" : "1") + "." + m[2].str();
+  if (std::regex_match(key, m, block)) {
+    // Body order: conv, norm, relu per unit: unit k's conv at 3 (k - 1), its norm one after.
+    const int k = std::stoi(m[3].str());
+    if (!bottleneck && k == 3) return "";
+    const int index = 3 * (k - 1) + (m[2] == "bn" ? 1 : 0);
+    return m[1].str() + ".body." + std::to_string(index) + "." + m[4].str();
+  }
+  if (key.find(".downsample.") != std::string::npos) return key;
+  return "";
+}
+
+}  // namespace
+
+int64_t loadTorchvisionResNet(ResNetImpl& net, const std::filesystem::path& file) {
+  const std::string what = "torchvision weights " + file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(what + ": cannot open the file");
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  torch::IValue value;
+  try {
+    value = torch::pickle_load(bytes);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(what + ": not a torch.save file: " + e.what_without_backtrace());
+  }
+  if (!value.isGenericDict()) throw std::runtime_error(what + ": not a state dict (save dict(model.state_dict()))");
+  const bool bottleneck = layoutOf(net.options().depth).bottleneck;
+  auto params = net.named_parameters();
+  auto buffers = net.named_buffers();
+  std::map<std::string, bool> filled;
+  for (const auto& p : params) filled[p.key()] = false;
+  int64_t copied = 0;
+  torch::NoGradGuard no_grad;
+  for (const auto& item : value.toGenericDict()) {
+    const std::string key = item.key().toStringRef();
+    const std::string name = ownName(key, bottleneck);
+    torch::Tensor* target = name.empty() ? nullptr : params.find(name);
+    if (!target) target = name.empty() ? nullptr : buffers.find(name);
+    if (!target) continue;  // fc.*, or BatchNorm statistics in a GroupNorm net
+    const torch::Tensor source = item.value().toTensor();
+    if (source.sizes() != target->sizes()) {
+      throw std::runtime_error(what + ": " + key + " has shape " + c10::str(source.sizes()) + ", " + name + " here " +
+                               c10::str(target->sizes()) + " (another depth or width?)");
+    }
+    target->copy_(source);
+    filled[name] = true;
+    ++copied;
+  }
+  for (const auto& [name, done] : filled) {
+    if (!done) throw std::runtime_error(what + ": has no weight for " + name + " (not a torchvision ResNet-" +
+                                        std::to_string(net.options().depth) + "?)");
+  }
+  return copied;
 }
 
 }  // namespace occloop

@@ -13,6 +13,7 @@
 
 #include <torch/torch.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ class ResNetImpl : public torch::nn::Module {
   std::vector<torch::Tensor> forward(const torch::Tensor& images);
   // Channels of each returned map.
   std::vector<int64_t> outChannels() const;
+  const BackboneOptions& options() const { return options_; }
 
  private:
   BackboneOptions options_;
@@ -57,6 +59,16 @@ class FpnImpl : public torch::nn::Module {
   std::vector<torch::nn::Conv2d> lateral_, output_, extra_;
 };
 TORCH_MODULE(Fpn);
+
+// Loads torchvision ResNet weights (ImageNet) into `net` from a state dict a user saved with
+//   python3 -c "import torch, torchvision; m = torchvision.models.resnet50(weights='IMAGENET1K_V2');
+//               torch.save(dict(m.state_dict()), 'resnet50.pt')"
+// (nothing is downloaded here: the file is the user's). Names are mapped from torchvision's
+// (conv1, bn1, layerS.B.convK / bnK / downsample.N) to this module's; the classifier (fc.*) is
+// skipped, and BatchNorm statistics are skipped by a GroupNorm net (whose affine weights load).
+// Returns the number of tensors copied. Throws std::runtime_error naming the file and key for an
+// unreadable file, a tensor of another shape, or a weight of `net` the file lacks.
+int64_t loadTorchvisionResNet(ResNetImpl& net, const std::filesystem::path& state_dict);
 
 // The number of trainable parameters of a module.
 int64_t parameterCount(const torch::nn::Module& module);

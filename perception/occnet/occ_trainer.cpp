@@ -87,6 +87,7 @@ OccTrainer::OccTrainer(const OccExperimentConfig& config, const torch::Device& d
     : config_(config), device_(device), group_(group) {
   torch::manual_seed(config.train.seed);
   model_ = OccNet(config.model);
+  if (!config.model.backbone.weights.empty()) loadTorchvisionResNet(*model_->backbone, config.model.backbone.weights);
   model_->to(device_);
   if (group_) group_->broadcast(model_->parameters());  // one start for every process
   optimizer_ = std::make_unique<torch::optim::AdamW>(parameterGroups(model_, config.train));

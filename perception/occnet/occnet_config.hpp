@@ -27,12 +27,16 @@ struct OccNetBackboneConfig {
   int64_t base_width = 64;
   std::string norm = "group";
   std::vector<int> out_stages = {3};
+  // A torchvision ResNet state dict to start training from (backbone.hpp, loadTorchvisionResNet);
+  // empty: from scratch. Read by train-occ only, not when a checkpoint is loaded.
+  std::string weights;
   template <class A>
   void visit(A& a) {
     a("depth", depth, Domain::closed(18, 101));  // 18, 34, 50 or 101: the backbone says which
     a("base_width", base_width, Domain::closed(1, 512));
     a.oneOf("norm", norm, {"group", "batch"});
     a("out_stages", out_stages, Domain::closed(0, 3));
+    a("weights", weights);
   }
 };
 
