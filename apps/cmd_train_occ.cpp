@@ -6,7 +6,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -19,6 +21,7 @@
 #include "apps/dataset_args.hpp"
 #include "apps/torch_args.hpp"
 #include "core/config/yaml_config.hpp"
+#include "core/formats/bev_segmentation_io.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/formats/file_lock.hpp"
 #include "core/formats/image_io.hpp"
@@ -52,6 +55,7 @@ struct EpochRecord {
   double learning_rate = 0.0, seconds = 0.0;
   bool validated = false;
   double miou = 0.0, iou_geo = 0.0, foreground_miou = 0.0, miou_all = 0.0, iou_geo_all = 0.0;
+  std::vector<double> segmentation_iou;  // per layer of bevSegmentationLayers()
 };
 
 nlohmann::json toJson(const EpochRecord& r) {
@@ -65,6 +69,12 @@ nlohmann::json toJson(const EpochRecord& r) {
   if (r.validated) {
     j["val"] = {{"miou", r.miou}, {"iou_geo", r.iou_geo}, {"foreground_miou", r.foreground_miou},
                 {"miou_all_voxels", r.miou_all}, {"iou_geo_all_voxels", r.iou_geo_all}};
+    nlohmann::json seg = nlohmann::json::object();
+    for (std::size_t l = 0; l < r.segmentation_iou.size(); ++l) {
+      const double v = r.segmentation_iou[l];
+      seg[bevSegmentationLayers()[l]] = std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
+    }
+    j["val"]["segmentation_iou"] = seg;
   }
   return j;
 }
@@ -83,6 +93,13 @@ EpochRecord fromJson(const nlohmann::json& j) {
     r.foreground_miou = v.at("foreground_miou");
     r.miou_all = v.at("miou_all_voxels");
     r.iou_geo_all = v.at("iou_geo_all_voxels");
+    if (v.contains("segmentation_iou")) {
+      for (const auto& layer : bevSegmentationLayers()) {
+        if (!v["segmentation_iou"].contains(layer)) break;
+        const auto& x = v["segmentation_iou"][layer];
+        r.segmentation_iou.push_back(x.is_null() ? std::numeric_limits<double>::quiet_NaN() : x.get<double>());
+      }
+    }
   }
   return r;
 }
@@ -156,10 +173,15 @@ EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExper
   r.foreground_miou = v.masked.foregroundMeanIoU("openocc");
   r.miou_all = v.all.meanIoU("openocc");
   r.iou_geo_all = v.all.geometricIoU();
+  r.segmentation_iou = v.segmentation.iou();
+  std::string seg;
+  for (std::size_t l = 0; l < r.segmentation_iou.size(); ++l) {
+    seg += fmt::format("{}{} {:.2f}", l ? ", " : "; BEV segmentation IoU: ", bevSegmentationLayers()[l], 100 * r.segmentation_iou[l]);
+  }
   std::cout << fmt::format("  val ({} frames, {:.1f} frames/s): mIoU {:.2f}, IoU_geo {:.2f}, foreground mIoU {:.2f} "
-                           "(camera mask); all voxels: mIoU {:.2f}, IoU_geo {:.2f}\n",
+                           "(camera mask); all voxels: mIoU {:.2f}, IoU_geo {:.2f}{}\n",
                            v.frames, v.frames / std::max(1e-9, v.seconds), 100 * r.miou, 100 * r.iou_geo,
-                           100 * r.foreground_miou, 100 * r.miou_all, 100 * r.iou_geo_all);
+                           100 * r.foreground_miou, 100 * r.miou_all, 100 * r.iou_geo_all, seg);
   return r;
 }
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "core/config/yaml_config.hpp"
@@ -233,6 +234,24 @@ OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccN
   return v.spec().sameGrid(like.spec(), 1e-6) ? v : v.resampled(like.spec(), like.frame(), SE3());
 }
 
+void BevSegmentationCounts::add(const torch::Tensor& predicted, const torch::Tensor& target) {
+  const auto p = predicted.to(torch::kCPU) > 0.5, t = target.to(torch::kCPU) > 0.5;
+  const int64_t layers = p.size(0);
+  if (intersection.empty()) intersection.assign(static_cast<std::size_t>(layers), 0.0), union_.assign(static_cast<std::size_t>(layers), 0.0);
+  for (int64_t l = 0; l < layers; ++l) {
+    intersection[static_cast<std::size_t>(l)] += (p[l] & t[l]).sum().item<double>();
+    union_[static_cast<std::size_t>(l)] += (p[l] | t[l]).sum().item<double>();
+  }
+}
+
+std::vector<double> BevSegmentationCounts::iou() const {
+  std::vector<double> out;
+  for (std::size_t l = 0; l < intersection.size(); ++l) {
+    out.push_back(union_[l] > 0 ? intersection[l] / union_[l] : std::numeric_limits<double>::quiet_NaN());
+  }
+  return out;
+}
+
 OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExperimentConfig& config,
                              const torch::Device& device, const OccProgress& progress) {
   model->eval();
@@ -251,6 +270,7 @@ OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExp
     v.masked.add(pred, gt, true);
     v.all.add(pred, gt, false);
     v.per_scene.try_emplace(f.scene, ClassScheme::OpenOcc).first->second.add(pred, gt, true);
+    if (out.segmentation.defined()) v.segmentation.add(torch::sigmoid(out.segmentation[0]), set.segmentationTarget(i, config.model));
     ++v.frames;
     if (progress) progress(i + 1, set.size());
   }

@@ -84,10 +84,20 @@ class OccTrainer {
 // Validation: every frame of the set in scene order, the temporal state carried from frame to
 // frame within a scene (as at inference), confusion matrices with and without the camera mask,
 // and the masked one per scene (for intervals over scenes).
+// BEV segmentation: per layer, the cells predicted (probability >= 0.5) and labelled, summed over
+// the frames (one IoU per layer for the dataset, as the occupancy confusion).
+struct BevSegmentationCounts {
+  std::vector<double> intersection, union_;
+  void add(const torch::Tensor& predicted, const torch::Tensor& target);  // (layers, H, W), 0/1
+  // intersection / union per layer; NaN for a layer neither side has.
+  std::vector<double> iou() const;
+};
+
 struct OccValidation {
   explicit OccValidation(ClassScheme scheme) : masked(scheme), all(scheme) {}
   OccupancyConfusion masked, all;
   std::map<std::string, OccupancyConfusion> per_scene;
+  BevSegmentationCounts segmentation;
   int64_t frames = 0;
   double seconds = 0.0;
 };

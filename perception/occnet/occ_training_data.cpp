@@ -174,8 +174,27 @@ OccupancyVolume OccFrameSet::volume(std::size_t frame) const {
   return readOpenOccV1Entry(index_json_, index_, index_.entries[frames_[frame].entry]);
 }
 
-OccTargets OccFrameSet::targets(const std::vector<std::size_t>& frames, const OccNetConfig& model) const {
+torch::Tensor OccFrameSet::segmentationTarget(std::size_t i, const OccNetConfig& model) const {
   const BevGridSpec seg_grid = segmentationGrid(model);
+  const auto cells = static_cast<std::size_t>(seg_grid.numCells());
+  std::vector<float> drivable(cells, 0.f), divider(cells, 0.f), vehicle(cells, 0.f), pedestrian(cells, 0.f);
+  if (const auto* map = maps_[i]) {
+    const MapRaster m = rasterizeMap(*map, SE3(Eigen::Isometry3d(frames_[i].world_from_frame)), seg_grid);
+    drivable = m.drivable;
+    divider = m.lane_divider;
+  }
+  for (const Box3D& b : boxes_[i]) {
+    if (isVehicleCategory(b.category)) fillFootprint(vehicle, seg_grid, b);
+    if (isPedestrianCategory(b.category)) fillFootprint(pedestrian, seg_grid, b);
+  }
+  std::vector<torch::Tensor> layers;
+  for (auto* layer : {&drivable, &divider, &vehicle, &pedestrian}) {
+    layers.push_back(torch::tensor(*layer).view({seg_grid.ny, seg_grid.nx}));
+  }
+  return torch::stack(layers).narrow(0, 0, std::min<int64_t>(4, model.heads.segmentation_classes));
+}
+
+OccTargets OccFrameSet::targets(const std::vector<std::size_t>& frames, const OccNetConfig& model) const {
   std::vector<torch::Tensor> labels, masks, flows, segs;
   const VoxelGridSpec grid = modelVoxelGrid(model);
   for (const std::size_t i : frames) {
@@ -192,22 +211,7 @@ OccTargets OccFrameSet::targets(const std::vector<std::size_t>& frames, const Oc
                  .clone();
     }
     flows.push_back(flow);
-    const auto cells = static_cast<std::size_t>(seg_grid.numCells());
-    std::vector<float> drivable(cells, 0.f), divider(cells, 0.f), vehicle(cells, 0.f), pedestrian(cells, 0.f);
-    if (const auto* map = maps_[i]) {
-      const MapRaster m = rasterizeMap(*map, SE3(Eigen::Isometry3d(frames_[i].world_from_frame)), seg_grid);
-      drivable = m.drivable;
-      divider = m.lane_divider;
-    }
-    for (const Box3D& b : boxes_[i]) {
-      if (isVehicleCategory(b.category)) fillFootprint(vehicle, seg_grid, b);
-      if (isPedestrianCategory(b.category)) fillFootprint(pedestrian, seg_grid, b);
-    }
-    std::vector<torch::Tensor> layers;
-    for (auto* layer : {&drivable, &divider, &vehicle, &pedestrian}) {
-      layers.push_back(torch::tensor(*layer).view({seg_grid.ny, seg_grid.nx}));
-    }
-    segs.push_back(torch::stack(layers).narrow(0, 0, std::min<int64_t>(4, model.heads.segmentation_classes)));
+    segs.push_back(segmentationTarget(i, model));
   }
   return {torch::stack(labels), torch::stack(masks), torch::stack(flows), torch::stack(segs)};
 }

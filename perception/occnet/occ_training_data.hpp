@@ -67,6 +67,8 @@ class OccFrameSet {
   // The model's input for frames (one batch row each), images resized to `image_size` (H, W).
   OccNetInput input(const std::vector<std::size_t>& frames, const std::array<int64_t, 2>& image_size) const;
   OccTargets targets(const std::vector<std::size_t>& frames, const OccNetConfig& model) const;
+  // One frame's BEV segmentation target (layers, H, W) on the model's segmentation grid.
+  torch::Tensor segmentationTarget(std::size_t frame, const OccNetConfig& model) const;
   // The ground-truth volume of one frame, as the index stores it.
   OccupancyVolume volume(std::size_t frame) const;
 

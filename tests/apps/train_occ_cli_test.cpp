@@ -41,7 +41,8 @@ TEST(TrainOccCli, TrainsRecordsAndResumes) {
   std::ifstream in(dir / "out" / "epochs.jsonl");
   for (std::string line; std::getline(in, line);) epochs.push_back(nlohmann::json::parse(line));
   ASSERT_EQ(epochs.size(), 2u);
-  EXPECT_TRUE(epochs[1].contains("val"));
+  ASSERT_TRUE(epochs[1].contains("val"));
+  EXPECT_TRUE(epochs[1]["val"]["segmentation_iou"].contains("drivable_area")) << epochs[1].dump();
   EXPECT_GT(epochs[0]["loss"].get<double>(), 0.0);
   // Three epochs asked for: the run resumes after the two done and adds one.
   testing::writeText(dir / "three.yaml", tinyTraining(3));

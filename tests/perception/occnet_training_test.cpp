@@ -82,6 +82,26 @@ TEST(OccNetTraining, AFewFramesOverfit) {
   EXPECT_GT(iou, 0.8) << losses[10] << " " << losses[50] << " " << losses[100];
 }
 
+// Two frames of a 2 x 2 grid, two layers: layer 0 predicted 3 cells of which 2 are labelled, of 3
+// labelled (IoU 2 / 4); layer 1 never predicted nor labelled (NaN).
+TEST(OccNetTraining, SegmentationIoUCountsEveryFrame) {
+  BevSegmentationCounts c;
+  const auto frame = [](std::vector<float> p0, std::vector<float> t0) {
+    auto p = torch::zeros({2, 2, 2}), t = torch::zeros({2, 2, 2});
+    p[0] = torch::tensor(p0).view({2, 2});
+    t[0] = torch::tensor(t0).view({2, 2});
+    return std::make_pair(p, t);
+  };
+  const auto [p1, t1] = frame({0.9f, 0.7f, 0.2f, 0.f}, {1, 0, 1, 0});  // 1 shared, union 3
+  const auto [p2, t2] = frame({0.6f, 0.f, 0.f, 0.f}, {1, 0, 0, 0});    // 1 shared, union 1
+  c.add(p1, t1);
+  c.add(p2, t2);
+  const auto iou = c.iou();
+  ASSERT_EQ(iou.size(), 2u);
+  EXPECT_DOUBLE_EQ(iou[0], 2.0 / 4.0);
+  EXPECT_TRUE(std::isnan(iou[1]));
+}
+
 TEST(OccNetTraining, TheScheduleWarmsUpThenFollowsTheCosine) {
   OccTrainConfig t;
   t.warmup_iterations = 10;
