@@ -44,14 +44,15 @@ class InferenceWriter {
  public:
   InferenceWriter(fs::path out, const OccNetConfig& model) : out_(std::move(out)), model_(model) {
     occ_.spec = VoxelGridSpec::preset("openocc_v1");
-    occ_.frame = VolumeFrame::Lidar;
-    seg_.grid = segmentationGridOf(model);
+    occ_.frame = volumeFrameFromString(model.grid.frame);
+    seg_.grid = modelSegmentationGrid(model);
+    seg_.frame = model.grid.frame;
     seg_.layers.assign(bevSegmentationLayers().begin(),
                        bevSegmentationLayers().begin() + std::min<int64_t>(4, model.heads.segmentation_classes));
   }
 
   void add(const OccFrame& f, int frame_in_scene, const SE3& ego_from_frame, const OccNetOutput& out) {
-    const OccupancyVolume like(occ_.spec, VolumeFrame::Lidar, ClassScheme::OpenOcc);
+    const OccupancyVolume like(occ_.spec, occ_.frame, ClassScheme::OpenOcc);
     const OccupancyVolume v = predictedVolume(out, 0, model_, like);
     const fs::path scene_dir = childPath(out_ / "openocc_v1", f.scene, "scene name");
     const auto files = writeOpenOccV1(scene_dir / fmt::format("{:03d}", frame_in_scene), v);
@@ -71,16 +72,6 @@ class InferenceWriter {
   }
 
  private:
-  static BevGridSpec segmentationGridOf(const OccNetConfig& c) {
-    BevGridSpec g;
-    g.min_x = c.grid.range[0];
-    g.min_y = c.grid.range[1];
-    g.nx = static_cast<int>(c.grid.segmentation[1]);
-    g.ny = static_cast<int>(c.grid.segmentation[0]);
-    g.resolution = (c.grid.range[3] - c.grid.range[0]) / g.nx;
-    return g;
-  }
-
   void writeSegmentation(const OccFrame& f, const SE3& ego_from_frame, const OccNetOutput& out) {
     const auto probs = torch::sigmoid(out.segmentation[0]).to(torch::kCPU, torch::kFloat32).contiguous();
     NpzArchive npz;
@@ -115,7 +106,8 @@ int runInfer(const InferArgs& args) {
   requireVersionFolder(dataroot, args.version, "--version");
   const auto ds = nuscenes::Dataset::load(dataroot, args.version);
   const auto scenes = splitSceneNames(ds, dataroot, args.split);
-  const OccFrameSet frames = OccFrameSet::build(ds, {}, scenes, c.input.channels, args.max_frames);
+  const OccFrameSet frames =
+      OccFrameSet::build(ds, {}, scenes, c.input.channels, args.max_frames, volumeFrameFromString(c.grid.frame));
   InferenceWriter writer(out, c);
   Progress progress("infer", static_cast<int64_t>(frames.size()));
   const Stopwatch watch;

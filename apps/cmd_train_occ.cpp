@@ -158,7 +158,13 @@ OccFrameSet frameSet(const nuscenes::Dataset& ds, const fs::path& dataroot, cons
                                   "occupancy: the synthetic set writes it, convert-occ converts other layouts)",
                                   config_file, train ? "train" : "val", index.string()));
   }
-  return OccFrameSet::build(ds, index, scenes, cfg.model.input.channels, train ? cfg.data.max_train_frames : cfg.data.max_val_frames);
+  try {
+    return OccFrameSet::build(ds, index, scenes, cfg.model.input.channels,
+                              train ? cfg.data.max_train_frames : cfg.data.max_val_frames,
+                              volumeFrameFromString(cfg.model.grid.frame));
+  } catch (const std::invalid_argument& e) {  // the index in another frame than the model's
+    throw ConfigError(config_file + ": " + e.what());
+  }
 }
 
 EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExperimentConfig& cfg,

@@ -191,6 +191,9 @@ int64_t loadTorchvisionResNet(ResNetImpl& net, const std::filesystem::path& file
   int64_t copied = 0;
   torch::NoGradGuard no_grad;
   for (const auto& item : value.toGenericDict()) {
+    if (!item.key().isString() || !item.value().isTensor()) {
+      throw std::runtime_error(what + ": an entry that is not a name and a tensor (save dict(model.state_dict()))");
+    }
     const std::string key = item.key().toStringRef();
     const std::string name = ownName(key, bottleneck);
     torch::Tensor* target = name.empty() ? nullptr : params.find(name);

@@ -124,6 +124,18 @@ torch::Tensor QueryLayerImpl::forward(const torch::Tensor& query, const torch::T
   return norm3_->forward(x + ffn_->forward(x));
 }
 
+CameraHits projectIntoFeatures(const torch::Tensor& points, const CameraFeatures& cameras) {
+  CameraHits hits = projectToCameras(points, cameras.img_from_frame, cameras.image_hw);
+  const auto& [h, w] = cameras.image_hw;
+  const auto& [ph, pw] = cameras.padded_hw;
+  if (ph != h || pw != w) {
+    const auto scale = torch::tensor({static_cast<float>(w) / static_cast<float>(pw), static_cast<float>(h) / static_cast<float>(ph)},
+                                     hits.uv.options());
+    hits.uv = hits.uv * scale;
+  }
+  return hits;
+}
+
 torch::Tensor learnedPositionalEmbedding(const nn::Embedding& rows, const nn::Embedding& cols) {
   const int64_t h = rows->weight.size(0), w = cols->weight.size(0);
   const auto row = rows->weight.unsqueeze(1).expand({h, w, rows->weight.size(1)});
@@ -164,7 +176,7 @@ torch::Tensor BevEncoderImpl::forward(const CameraFeatures& cameras, const torch
                           .to(cameras.img_from_frame.device())
                           .unsqueeze(0)
                           .expand({n, -1, -1, -1});
-  const auto hits = projectToCameras(points, cameras.img_from_frame, cameras.image_hw);
+  const auto hits = projectIntoFeatures(points, cameras);
   auto x = (queries_->weight + learnedPositionalEmbedding(row_embed_, col_embed_)).unsqueeze(0).expand({n, -1, -1});
   const GridShape shape = {o.bev_h, o.bev_w};
   for (auto& layer : layers_) x = layer->forward(x, previous, shape, cameras.levels, hits.uv, hits.mask);

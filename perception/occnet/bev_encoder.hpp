@@ -23,6 +23,7 @@
 #include <array>
 #include <vector>
 
+#include "perception/occnet/camera_projection.hpp"
 #include "perception/occnet/deformable_attention.hpp"
 
 namespace occloop {
@@ -94,12 +95,19 @@ torch::Tensor gridReferencePoints(const GridShape& shape);
 using GridRange = std::array<double, 6>;
 
 // What the encoders see of the cameras: per FPN level (N, cams, C, h_l, w_l), the projections
-// (N, cams, 4, 4) from the grid's frame to the pixels of images of `image_hw`.
+// (N, cams, 4, 4) from the grid's frame to the pixels of images of `image_hw`. The images were
+// padded (right and bottom) to `padded_hw`, a multiple of every level's stride, so each level's
+// map covers exactly the padded image.
 struct CameraFeatures {
   std::vector<torch::Tensor> levels;
   torch::Tensor img_from_frame;
   std::array<int64_t, 2> image_hw{0, 0};
+  std::array<int64_t, 2> padded_hw{0, 0};
 };
+
+// Reference points (N, Q, D, 3) in the cameras: seen where they fall inside the image (not its
+// padding), uv normalized to the padded image that the feature maps span.
+CameraHits projectIntoFeatures(const torch::Tensor& points, const CameraFeatures& cameras);
 
 struct BevEncoderOptions {
   AttentionLayerOptions layer;  // spatial_dims 2

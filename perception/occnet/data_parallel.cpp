@@ -3,10 +3,15 @@
 #include <torch/csrc/distributed/c10d/FileStore.hpp>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
 namespace occloop {
+
+namespace {
+constexpr std::chrono::milliseconds kCollectiveTimeout = std::chrono::hours(24);
+}  // namespace
 
 DataParallelGroup::DataParallelGroup(int rank, int world, const std::filesystem::path& store)
     : rank_(rank), world_(world) {
@@ -14,7 +19,9 @@ DataParallelGroup::DataParallelGroup(int rank, int world, const std::filesystem:
     throw std::invalid_argument("data-parallel group: rank " + std::to_string(rank) + " of " + std::to_string(world));
   }
   auto file_store = c10::make_intrusive<c10d::FileStore>(store.string(), world);
-  auto options = c10d::ProcessGroupGloo::Options::create();
+  // Rank 0 validates while the others wait at a barrier: a long collective timeout (c10d's
+  // default, 30 min, is shorter than a full-size validation on CPUs).
+  auto options = c10d::ProcessGroupGloo::Options::create(kCollectiveTimeout);
   options->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname("127.0.0.1"));
   group_ = c10::make_intrusive<c10d::ProcessGroupGloo>(file_store, rank, world, options);
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/config/yaml_config.hpp"
+#include "core/formats/file_io.hpp"
 #include "perception/occnet/data_parallel.hpp"
 #include "perception/occnet/heads.hpp"
 
@@ -114,7 +115,7 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
   if (group_) counts = group_->sum(counts);
   const double occupied = std::max(1.0, counts[0]), foreground = std::max(1.0, counts[1]), cells = std::max(1.0, counts[2]);
   if (frames.empty()) return reduced({});
-  const OccTargets on_device{targets.labels.to(device_), targets.camera_mask, targets.flow.to(device_),
+  const OccTargets on_device{targets.labels.to(device_), targets.flow.to(device_),
                              targets.segmentation.to(device_)};
   const auto& w = config_.train.losses;
   OccLosses sum;
@@ -122,12 +123,15 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
     OccNetState state;
     const auto queue = set.queueOf(frames[b], config_.data.queue);
     {
-      torch::NoGradGuard no_grad;  // the history only builds the state
+      torch::NoGradGuard no_grad;  // the history only builds the state (in eval mode, as BEVFormer)
+      const bool training = model_->is_training();
+      model_->eval();
       for (std::size_t q = 0; q + 1 < queue.size(); ++q) {
         auto in = set.input({queue[q]}, config_.model.input.image_size);
         state = model_->forward({in.images.to(device_), in.img_from_frame.to(device_), in.world_from_frame.to(device_)},
                                 state).state.detached();
       }
+      model_->train(training);
     }
     auto in = set.input({queue.back()}, config_.model.input.image_size);
     const auto out = model_->forward(
@@ -196,7 +200,7 @@ void OccTrainer::saveResume(const std::filesystem::path& file, int64_t epoch) co
 int64_t OccTrainer::loadResume(const std::filesystem::path& file) {
   try {
     torch::serialize::InputArchive archive, weights, optimizer;
-    archive.load_from(file.string());
+    archive.load_from(file.string(), device_);  // onto this process's device, wherever it was saved
     c10::IValue saved;
     archive.read("model_config", saved);
     const auto saved_config = loadYamlString<OccNetConfig>(saved.toStringRef(), file.string() + ":model_config");
@@ -282,7 +286,7 @@ void saveOccNetCheckpoint(OccNet& model, const std::filesystem::path& file) {
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   const auto partial = file.string() + ".partial";
   torch::save(model, partial);
-  saveYamlFile(toYaml(model->config()), file.string() + ".yaml");
+  writeFileAtomically(file.string() + ".yaml", emitYaml(toYaml(model->config())) + "\n");
   std::filesystem::rename(partial, file);
 }
 
@@ -299,7 +303,7 @@ OccNet loadOccNetCheckpoint(const std::filesystem::path& file, const OccNetConfi
   }
   OccNet model(config);
   try {
-    torch::load(model, file.string());
+    torch::load(model, file.string(), torch::kCPU);  // the caller moves it to its device
   } catch (const c10::Error& e) {
     throw std::runtime_error("OccNet checkpoint " + file.string() + ": cannot load: " + e.what_without_backtrace());
   }

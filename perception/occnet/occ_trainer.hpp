@@ -5,7 +5,8 @@
 // A training sample is a frame with up to `data.queue - 1` earlier frames of its scene: those run
 // without gradients and only build the temporal state (BEVFormer's obtain_history_bev), the last
 // one is supervised. Losses, each a sum over the batch divided by the batch's count:
-//   occupancy     sigmoid focal loss over every voxel (free as all-negative), / occupied voxels
+//   occupancy     sigmoid focal loss over every voxel (free as all-negative; the camera mask is
+//                 the metrics', not the loss's, as the public OpenOcc code), / occupied voxels
 //   flow          L1 on foreground voxels (OpenOcc classes 0-9), / foreground voxels
 //   segmentation  binary cross-entropy per BEV cell and layer, / cells x layers
 // weighted by train.losses. The divisors are counts over the whole batch, so a batch split over

@@ -30,8 +30,9 @@ Eigen::Matrix4d imgFromFrame(const nuscenes::Dataset& ds, const nuscenes::Sample
   return k * camera_from_frame.matrix();
 }
 
-// The BEV grid of the model's segmentation output over the grid range (square cells).
-BevGridSpec segmentationGrid(const OccNetConfig& c) {
+}  // namespace
+
+BevGridSpec modelSegmentationGrid(const OccNetConfig& c) {
   const auto& r = c.grid.range;
   const double res_x = (r[3] - r[0]) / static_cast<double>(c.grid.segmentation[1]);
   const double res_y = (r[4] - r[1]) / static_cast<double>(c.grid.segmentation[0]);
@@ -46,6 +47,8 @@ BevGridSpec segmentationGrid(const OccNetConfig& c) {
   g.ny = static_cast<int>(c.grid.segmentation[0]);
   return g;
 }
+
+namespace {
 
 void fillFootprint(std::vector<float>& layer, const BevGridSpec& grid, const Box3D& box) {
   const auto c = box.bevCorners();
@@ -85,10 +88,17 @@ torch::Tensor imageTensor(const ImageRGB& image, const std::array<int64_t, 2>& s
 
 OccFrameSet OccFrameSet::build(const nuscenes::Dataset& ds, const std::filesystem::path& index_json,
                                const std::vector<std::string>& scenes, const std::vector<std::string>& channels,
-                               int64_t max_frames) {
+                               int64_t max_frames, VolumeFrame frame) {
   OccFrameSet set;
   set.index_json_ = index_json;
-  if (!index_json.empty()) set.index_ = readOpenOccIndex(index_json);
+  set.index_.frame = frame;
+  if (!index_json.empty()) {
+    set.index_ = readOpenOccIndex(index_json);
+    if (set.index_.frame != frame) {
+      throw std::invalid_argument(index_json.string() + ": the occupancy is in the " + std::string(toString(set.index_.frame)) +
+                                  " frame, model.grid.frame is " + std::string(toString(frame)));
+    }
+  }
   std::map<std::string, std::size_t> entry_of;
   for (std::size_t i = 0; i < set.index_.entries.size(); ++i) entry_of[set.index_.entries[i].sample_token] = i;
   const std::set<std::string> wanted(scenes.begin(), scenes.end());
@@ -175,7 +185,7 @@ OccupancyVolume OccFrameSet::volume(std::size_t frame) const {
 }
 
 torch::Tensor OccFrameSet::segmentationTarget(std::size_t i, const OccNetConfig& model) const {
-  const BevGridSpec seg_grid = segmentationGrid(model);
+  const BevGridSpec seg_grid = modelSegmentationGrid(model);
   const auto cells = static_cast<std::size_t>(seg_grid.numCells());
   std::vector<float> drivable(cells, 0.f), divider(cells, 0.f), vehicle(cells, 0.f), pedestrian(cells, 0.f);
   if (const auto* map = maps_[i]) {
@@ -195,15 +205,13 @@ torch::Tensor OccFrameSet::segmentationTarget(std::size_t i, const OccNetConfig&
 }
 
 OccTargets OccFrameSet::targets(const std::vector<std::size_t>& frames, const OccNetConfig& model) const {
-  std::vector<torch::Tensor> labels, masks, flows, segs;
+  std::vector<torch::Tensor> labels, flows, segs;
   const VoxelGridSpec grid = modelVoxelGrid(model);
   for (const std::size_t i : frames) {
     OccupancyVolume v = volume(i);
     if (!v.spec().sameGrid(grid, 1e-6)) v = v.resampled(grid, v.frame(), SE3());
     const auto& d = v.spec().dims;
     labels.push_back(labelsToTensor(v));
-    masks.push_back(v.hasCameraMask() ? torch::tensor(v.cameraMask()).view({d.z(), d.y(), d.x()}) != 0
-                                      : torch::ones({d.z(), d.y(), d.x()}, torch::kBool));
     auto flow = torch::zeros({2, d.z(), d.y(), d.x()});
     if (v.hasFlow()) {
       flow = torch::from_blob(const_cast<Eigen::Vector2f*>(v.flow().data()), {d.z(), d.y(), d.x(), 2}, torch::kFloat32)
@@ -213,7 +221,7 @@ OccTargets OccFrameSet::targets(const std::vector<std::size_t>& frames, const Oc
     flows.push_back(flow);
     segs.push_back(segmentationTarget(i, model));
   }
-  return {torch::stack(labels), torch::stack(masks), torch::stack(flows), torch::stack(segs)};
+  return {torch::stack(labels), torch::stack(flows), torch::stack(segs)};
 }
 
 }  // namespace occloop

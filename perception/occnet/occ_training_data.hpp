@@ -6,8 +6,7 @@
 // projections, the temporal alignment's poses and the BEV segmentation targets are all in it.
 // Targets: labels (Z, H, W) on the model's grid (model.grid: its range and occupancy dims; where
 // that is not the index's grid, the labels are resampled onto it by majority vote, flow averaged,
-// as a coarse model trains at its own resolution), the camera mask (the index's `_occ_invalid`
-// voxels are 0, all ones without it), flow (2, Z, H, W), and BEV segmentation (drivable area and
+// as a coarse model trains at its own resolution), flow (2, Z, H, W), and BEV segmentation (drivable area and
 // lane dividers from the map expansion, vehicle and pedestrian box footprints), each layer 0/1.
 
 #include <torch/torch.h>
@@ -38,7 +37,6 @@ struct OccFrame {
 
 struct OccTargets {
   torch::Tensor labels;        // (N, Z, H, W) int64, 0..classes (classes = free)
-  torch::Tensor camera_mask;   // (N, Z, H, W) bool
   torch::Tensor flow;          // (N, 2, Z, H, W)
   torch::Tensor segmentation;  // (N, 4, H, W) float 0/1 on the model's segmentation grid
 };
@@ -48,11 +46,16 @@ class OccFrameSet {
   // The key frames of `scenes` (in scene then time order) with an entry in the index at
   // `index_json` and every channel; at most `max_frames` (0: all), whole scenes first. Throws
   // std::runtime_error naming the index, the sample or the channel that is missing. Without an
-  // index (an empty path: inference) every key frame of the scenes, in the LiDAR frame, and no
-  // targets.
+  // index (an empty path: inference) every key frame of the scenes, in `frame`, and no targets;
+  // with one, the index's frame must be `frame` (std::invalid_argument otherwise).
   static OccFrameSet build(const nuscenes::Dataset& dataset, const std::filesystem::path& index_json,
                            const std::vector<std::string>& scenes, const std::vector<std::string>& channels,
-                           int64_t max_frames = 0);
+                           int64_t max_frames = 0, VolumeFrame frame = VolumeFrame::Lidar);
+  OccFrameSet() = default;
+  OccFrameSet(OccFrameSet&&) = default;  // maps_ points into map_by_location_'s nodes, which a move keeps
+  OccFrameSet& operator=(OccFrameSet&&) = default;
+  OccFrameSet(const OccFrameSet&) = delete;
+  OccFrameSet& operator=(const OccFrameSet&) = delete;
 
   const std::vector<OccFrame>& frames() const { return frames_; }
   const OpenOccIndex& index() const { return index_; }
@@ -84,6 +87,10 @@ class OccFrameSet {
 
 // The model's occupancy grid: grid.range divided into grid.occupancy (Z, H, W) voxels.
 VoxelGridSpec modelVoxelGrid(const OccNetConfig& model);
+
+// The model's BEV segmentation grid: grid.range divided into grid.segmentation (H, W) cells, which
+// must be square (std::invalid_argument naming the key otherwise).
+BevGridSpec modelSegmentationGrid(const OccNetConfig& model);
 
 // An RGB image as the model reads it: (3, H, W) resized (bilinear) to `size` and normalized by
 // kImageMean / kImageStd.

@@ -6,6 +6,10 @@
 
 namespace occloop {
 
+namespace {
+constexpr int64_t kOpenOccClasses = 16;  // reference.md section 1: OpenOcc's classes, free not counted
+}  // namespace
+
 void checkOccNetConfig(const OccNetConfig& c, const std::string& source) {
   auto fail = [&](const std::string& key, const std::string& why) {
     throw std::invalid_argument(source + ": model." + key + ": " + why);
@@ -33,6 +37,10 @@ OccExperimentConfig loadOccExperimentConfig(const std::string& path) {
     checkOccNetConfig(config.model, path);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
+  }
+  if (config.model.heads.classes != kOpenOccClasses) {
+    throw ConfigError(path + ": model.heads.classes: " + std::to_string(config.model.heads.classes) +
+                      "; train-occ reads OpenOcc labels, " + std::to_string(kOpenOccClasses) + " classes and free");
   }
   return config;
 }

@@ -56,8 +56,10 @@ struct OccNetGridConfig {
   std::array<double, 6> range{-50.0, -50.0, -5.0, 50.0, 50.0, 3.0};  // x, y, z min; x, y, z max (m)
   std::array<int64_t, 3> occupancy{16, 200, 200};                      // Z, H, W of the labels
   std::array<int64_t, 2> segmentation{200, 200};                       // H, W of the BEV labels
+  std::string frame = "lidar";  // the grids' frame: OpenOcc v1's LiDAR frame, or the ego frame
   template <class A>
   void visit(A& a) {
+    a.oneOf("frame", frame, {"lidar", "ego"});
     a("bev_h", bev_h, Domain::closed(1, 1024));
     a("bev_w", bev_w, Domain::closed(1, 1024));
     a("range", range);
@@ -125,7 +127,7 @@ struct OccNetHeadsConfig {
     a("flow", flow);
     a("free_score", free_score, Domain::closed(0, 1));
     a("class_prior", class_prior, Domain::openClosed(0, 0.5));
-    a("segmentation_classes", segmentation_classes, Domain::closed(0, 64));
+    a("segmentation_classes", segmentation_classes, Domain::closed(0, 4));
   }
 };
 

@@ -1,5 +1,6 @@
 #include "perception/occnet/occnet_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -46,6 +47,14 @@ VoxelDecoderOptions decoderOptions(const OccNetConfig& c) {
 // Channels of the occupancy descriptor the heads read.
 int64_t descriptorChannels(const OccNetConfig& c) {
   return c.kind == "occnet" ? c.decoder.channels.back() : c.lift.channels;
+}
+
+// The stride of the coarsest FPN level: the backbone's last stage returned (stage s: 2^(s + 2)),
+// doubled by each extra level beyond the backbone's.
+int64_t coarsestStride(const OccNetConfig& c) {
+  const int last = *std::max_element(c.backbone.out_stages.begin(), c.backbone.out_stages.end());
+  const int extra = c.fpn.levels - static_cast<int>(c.backbone.out_stages.size());
+  return int64_t{1} << (last + 2 + extra);
 }
 
 // Each sample's previous features resampled into its current frame.
@@ -129,7 +138,12 @@ CameraFeatures OccNetImpl::encodeImages(const OccNetInput& input) {
                                 ", 3, H, W), got " + std::to_string(im.dim()) + " dimensions");
   }
   const int64_t n = im.size(0), cams = im.size(1);
-  const auto levels = neck->forward(backbone->forward(im.flatten(0, 1)));
+  // Padded to a multiple of the coarsest level's stride, so that every level spans the same image.
+  const int64_t stride = coarsestStride(config_);
+  const int64_t ph = (im.size(3) + stride - 1) / stride * stride, pw = (im.size(4) + stride - 1) / stride * stride;
+  auto flat = im.flatten(0, 1);
+  if (ph != im.size(3) || pw != im.size(4)) flat = F::pad(flat, F::PadFuncOptions({0, pw - im.size(4), 0, ph - im.size(3)}));
+  const auto levels = neck->forward(backbone->forward(flat));
   CameraFeatures cameras;
   for (std::size_t l = 0; l < levels.size(); ++l) {
     const auto& f = levels[l];
@@ -138,6 +152,7 @@ CameraFeatures OccNetImpl::encodeImages(const OccNetInput& input) {
   }
   cameras.img_from_frame = input.img_from_frame;
   cameras.image_hw = {im.size(3), im.size(4)};
+  cameras.padded_hw = {ph, pw};
   return cameras;
 }
 

@@ -40,7 +40,7 @@ torch::Tensor runVoxelLayers(std::vector<QueryLayer>& layers, const torch::Tenso
                           .to(queries.device())
                           .unsqueeze(0)
                           .expand({n, -1, -1, -1});
-  const auto hits = projectToCameras(points, cameras.img_from_frame, cameras.image_hw);
+  const auto hits = projectIntoFeatures(points, cameras);
   auto x = queries;
   for (auto& layer : layers) x = layer->forward(x, previous, shape, levels, hits.uv, hits.mask);
   return x.transpose(1, 2).reshape({n, c, shape[0], shape[1], shape[2]});

@@ -141,7 +141,7 @@ class PredictedSegmentation : public PerceptionSource {
     if (o.path.empty()) throw std::invalid_argument("pred_segmentation: source_options.path (a segmentation index.json) is not set");
     if (!fs::exists(path_)) throw std::invalid_argument("pred_segmentation: no such file: " + o.path);
     index_ = readBevSegmentationIndex(path_);
-    for (const char* layer : {"drivable_area", "lane_divider", "vehicle", "pedestrian"}) {
+    for (const auto& layer : bevSegmentationLayers()) {
       if (std::find(index_.layers.begin(), index_.layers.end(), layer) == index_.layers.end()) {
         throw std::invalid_argument("pred_segmentation: " + path_.string() + " has no layer " + layer);
       }
@@ -164,8 +164,8 @@ class PredictedSegmentation : public PerceptionSource {
       }
       return a.toVector<float>(file.string() + ":" + name);
     };
-    const auto drivable = layer("drivable_area"), divider = layer("lane_divider"), vehicle = layer("vehicle"),
-               pedestrian = layer("pedestrian");
+    const auto& names = bevSegmentationLayers();  // drivable area, lane divider, vehicle, pedestrian
+    const auto drivable = layer(names[0]), divider = layer(names[1]), vehicle = layer(names[2]), pedestrian = layer(names[3]);
     BevSegmentation seg;
     const BevGridSpec& g = seg.grid;
     const auto cells = static_cast<std::size_t>(g.numCells());

@@ -78,5 +78,25 @@ TEST(BevEncoder, ALayerKeepsTheQueriesShape) {
   EXPECT_EQ(out.sizes(), (std::vector<int64_t>{1, h * w, 16}));
 }
 
+// Images padded from 450 to 480 rows (a multiple of stride 32): a point at the image centre lies
+// at 225 / 480 of the padded map the features span, and the padding itself is not "seen".
+TEST(BevEncoder, ProjectionsLandOnThePaddedFeatureMaps) {
+  auto cam = torch::zeros({4, 4});
+  cam[0][1] = -1, cam[1][2] = -1, cam[2][0] = 1, cam[3][3] = 1;  // looking along +x
+  auto k = torch::eye(4);
+  k[0][0] = k[1][1] = 400, k[0][2] = 400, k[1][2] = 225;
+  CameraFeatures cameras;
+  cameras.img_from_frame = torch::matmul(k, cam).view({1, 1, 4, 4});
+  cameras.image_hw = {450, 800};
+  cameras.padded_hw = {480, 800};
+  // Ahead at the centre; and 10 m ahead, 5.85 m down: v = 225 + 400 * 0.585 = 459 px, in the padding.
+  const auto points = torch::tensor({10.0f, 0.0f, 0.0f, 10.0f, 0.0f, -5.85f}).view({1, 2, 1, 3});
+  const CameraHits hits = projectIntoFeatures(points, cameras);
+  EXPECT_NEAR(hits.uv[0][0][0][0][1].item<float>(), 225.0f / 480.0f, 1e-6);
+  EXPECT_NEAR(hits.uv[0][0][0][0][0].item<float>(), 0.5f, 1e-6);
+  EXPECT_TRUE(hits.mask[0][0][0][0].item<bool>());
+  EXPECT_FALSE(hits.mask[0][0][1][0].item<bool>());
+}
+
 }  // namespace
 }  // namespace occloop

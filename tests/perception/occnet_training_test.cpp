@@ -25,7 +25,6 @@ OccTargets sceneTargets(int classes) {
   labels.narrow(1, 1, 3).narrow(2, 6, 2).fill_(2);                  // a wall along one side
   OccTargets t;
   t.labels = labels;
-  t.camera_mask = torch::ones({1, 4, 8, 12}, torch::kBool);
   t.flow = torch::zeros({1, 2, 4, 8, 12});
   t.segmentation = torch::zeros({1, 4, 8, 12});
   t.segmentation.select(1, 0).narrow(1, 0, 6).fill_(1);  // drivable in front of the wall
