@@ -8,6 +8,7 @@
 // config per process for clean figures.
 
 #include <sys/resource.h>
+#include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
 
 #include <CLI/CLI.hpp>
@@ -57,7 +58,8 @@ void printCounts(const std::string& path, const OccExperimentConfig& config, Occ
   std::printf("\n");
 }
 
-void timeForward(const OccExperimentConfig& config, OccNet& model, int passes, const torch::Device& device) {
+void timeForward(const OccExperimentConfig& config, OccNet& model, int passes, const torch::Device& device,
+                 const std::string& profile) {
   torch::NoGradGuard no_grad;
   model->eval();
   const auto& c = config.model;
@@ -74,6 +76,10 @@ void timeForward(const OccExperimentConfig& config, OccNet& model, int passes, c
     if (device.is_cuda()) torch::cuda::synchronize();
     total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     state = std::move(out.state);
+  }
+  if (!profile.empty()) {  // one more pass, its operators traced
+    const torch::autograd::profiler::RecordProfile guard(profile);
+    model->forward(in, state);
   }
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -93,6 +99,8 @@ int main(int argc, char** argv) {
   app.add_option("--forward", passes, "inference passes to time (0: counts only)")->check(CLI::Range(0, 1000));
   app.add_option("--device", device_name, "cpu or cuda")->check(CLI::IsMember({"cpu", "cuda"}));
   app.add_option("--threads", threads, "torch threads (0: torch's default)")->check(CLI::Range(0, 1024));
+  std::string profile;
+  app.add_option("--profile", profile, "after the timed passes, trace one pass's operators into this file (chrome://tracing)");
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) torch::set_num_threads(threads);
   if (device_name == "cuda" && !torch::cuda::is_available()) {
@@ -107,7 +115,7 @@ int main(int argc, char** argv) {
       OccNet model(config.model);
       model->to(device);
       printCounts(path, config, model);
-      if (passes > 0) timeForward(config, model, passes, device);
+      if (passes > 0) timeForward(config, model, passes, device, profile);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: %s\n", path.c_str(), e.what());
       return 1;

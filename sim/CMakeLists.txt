@@ -68,6 +68,7 @@ occloop_library(occloop_sim
     sensors/camera_visibility.cpp
     sensors/visibility_filter.cpp
     sensors/camera_render.cpp
+    sensors/observation_cameras.cpp
     synth/synth_logs.cpp
   PUBLIC
     occloop_core occloop_perception nlohmann_json::nlohmann_json

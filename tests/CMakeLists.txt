@@ -48,6 +48,7 @@ occloop_test(occloop_perception_tests
     perception/occnet_model_test.cpp
     perception/occnet_training_test.cpp
     perception/segmentation_source_test.cpp
+    perception/occnet_source_test.cpp
   LINK occloop_perception occloop_occnet
 )
 
@@ -104,7 +105,7 @@ occloop_test(occloop_regress_tests
 
 occloop_test(occloop_closedloop_tests
   SOURCES sim/closedloop_test.cpp sim/scenario_static_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp
-  LINK occloop_closedloop
+  LINK occloop_closedloop occloop_occnet
 )
 
 # The Slurm scripts on a one-node cluster started by the test itself (skipped, exit 77, where Slurm

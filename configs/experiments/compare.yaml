@@ -13,7 +13,7 @@ sections:
   - {first_row: "Bbox GT", caption: "**The same planner's argmin** (no refinement):"}
   - {first_row: "Bbox GT, ompl_curves", caption: "**Baselines** (other planners on boxes; ST-P3's own segmentation labels, drawn from the boxes):"}
   - {first_row: "Bbox GT - noisy GT (detector: drop 20%, 0.5 m, 1 FP)", caption: "**Noisy GT** (each representation's sensitivity to perception errors, argmin):"}
-  - {first_row: "Bbox pred (file)", caption: "**Predictions** (any model's outputs from files; OccNet):"}
+  - {first_row: "Bbox pred (file)", caption: "**Predictions** (any model's outputs from files; OccNet tiny on the cameras, with its representation's GT-row planner):"}
 rows:
   # The whole ST-P3 planner (sampling, costs, GRU refinement), its GRU trained per representation.
   - {name: "Bbox GT, GRU-refined", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_gru.yaml}
@@ -47,4 +47,9 @@ rows:
      source_options: {path: predictions/detections.json, score_threshold: 0.3}}
   - {name: "Occupancy pred (file)", source: pred_occupancy, rasterizer: occupancy, classes: vehicle_pedestrian,
      source_options: {path: predictions/occupancy/occ_pred.json}}
-  - {name: "Occupancy pred (OccNet)", source: occnet, rasterizer: occupancy}
+  # OccNet tiny (the shipped checkpoint, models/occnet_tiny) on the validation scenes' cameras, each
+  # row with the planner of the GT row of its representation (Occupancy GT, Segmentation GT).
+  - {name: "Occupancy pred (OccNet)", source: occnet, rasterizer: occupancy, classes: vehicle_pedestrian,
+     source_options: {path: models/occnet_tiny/model.pt}}
+  - {name: "Segmentation pred (OccNet)", source: occnet, rasterizer: segmentation,
+     source_options: {path: models/occnet_tiny/model.pt, score_threshold: 0.5}}

@@ -1,6 +1,7 @@
 # The embedded default set of the main job: enough scenes for planning statistics (40 scenes of
 # 51 key frames: 1,800 key frames with 6 future key frames each), key-frame LiDAR and exact
-# occupancy, no camera images or intermediate sweeps, so that it generates quickly.
+# occupancy, no intermediate sweeps, and camera images for the validation scenes only (at OccNet
+# tiny's input size, 200 x 113: the OccNet rows are scored on them), so that it generates quickly.
 version: v1.0-synth
 scenes: 40
 scene_seconds: 25.0
@@ -25,3 +26,6 @@ world: {construction_zones_per_km: 12, building_probability: 0.9, parking_lot_pr
 # Camera-visibility masks cost ~50 ms and ~2 MB a key frame; the planning comparison does not use
 # them (configs/synth/perception.yaml writes them).
 camera_visibility: false
+cameras: true
+camera_scenes: val
+camera_scale: 0.125

@@ -10,8 +10,6 @@
 namespace occloop {
 namespace F = torch::nn::functional;
 
-namespace {
-
 torch::Tensor matrixTensor(const Eigen::Matrix4d& m) {
   auto t = torch::empty({4, 4}, torch::kFloat64);
   for (int r = 0; r < 4; ++r) {
@@ -20,17 +18,13 @@ torch::Tensor matrixTensor(const Eigen::Matrix4d& m) {
   return t.to(torch::kFloat32);
 }
 
-// The projection from the occupancy's frame to a camera's pixels at the camera's own time.
-Eigen::Matrix4d imgFromFrame(const nuscenes::Dataset& ds, const nuscenes::SampleData& cam,
-                             const SE3& global_from_frame) {
-  const PinholeCamera pc = ds.camera(cam);
-  Eigen::Matrix4d k = Eigen::Matrix4d::Identity();
-  k.topLeftCorner<3, 3>() = pc.intrinsic;
-  const SE3 camera_from_frame = (ds.globalFromEgo(cam) * pc.ego_from_camera).inverse() * global_from_frame;
-  return k * camera_from_frame.matrix();
+CameraTensors cameraTensors(const ImageRGB& image, const Eigen::Matrix4d& img_from_frame, const std::array<int64_t, 2>& size) {
+  // The intrinsics follow the resize: pixel coordinates scale by the size ratios.
+  Eigen::Matrix4d scale = Eigen::Matrix4d::Identity();
+  scale(0, 0) = static_cast<double>(size[1]) / image.width;
+  scale(1, 1) = static_cast<double>(size[0]) / image.height;
+  return {imageTensor(image, size), matrixTensor(scale * img_from_frame)};
 }
-
-}  // namespace
 
 BevGridSpec modelSegmentationGrid(const OccNetConfig& c) {
   const auto& r = c.grid.range;
@@ -129,7 +123,7 @@ OccFrameSet OccFrameSet::build(const nuscenes::Dataset& ds, const std::filesyste
         const nuscenes::SampleData* cam = ds.sampleDataOf(*s, channel);
         if (!cam) throw std::runtime_error("sample " + f.sample_token + " (" + scene.name + "): no " + channel + " image");
         f.images.push_back(ds.pathOf(*cam));
-        f.img_from_frame.push_back(imgFromFrame(ds, *cam, global_from_frame));
+        f.img_from_frame.push_back(ds.imgFromFrame(*cam, global_from_frame));
         const PinholeCamera pc = ds.camera(*cam);
         f.image_hw.push_back({pc.height, pc.width});
       }
@@ -165,12 +159,9 @@ OccNetInput OccFrameSet::input(const std::vector<std::size_t>& frames, const std
     std::vector<torch::Tensor> cams, projs;
     for (std::size_t c = 0; c < f.images.size(); ++c) {
       const ImageRGB image = f.images[c].extension() == ".png" ? readPng(f.images[c]) : readJpeg(f.images[c]);
-      cams.push_back(imageTensor(image, size));
-      // The intrinsics follow the resize: pixel coordinates scale by the size ratios.
-      Eigen::Matrix4d scale = Eigen::Matrix4d::Identity();
-      scale(0, 0) = static_cast<double>(size[1]) / image.width;
-      scale(1, 1) = static_cast<double>(size[0]) / image.height;
-      projs.push_back(matrixTensor(scale * f.img_from_frame[c]));
+      CameraTensors t = cameraTensors(image, f.img_from_frame[c], size);
+      cams.push_back(std::move(t.image));
+      projs.push_back(std::move(t.img_from_frame));
     }
     images.push_back(torch::stack(cams));
     projections.push_back(torch::stack(projs));

@@ -21,6 +21,7 @@
 #include "core/formats/nuscenes/dataset.hpp"
 #include "core/formats/nuscenes/map_expansion.hpp"
 #include "core/formats/occupancy_io.hpp"
+#include "core/image/image.hpp"
 #include "perception/occnet/occnet_model.hpp"
 
 namespace occloop {
@@ -95,5 +96,15 @@ BevGridSpec modelSegmentationGrid(const OccNetConfig& model);
 // An RGB image as the model reads it: (3, H, W) resized (bilinear) to `size` and normalized by
 // kImageMean / kImageStd.
 torch::Tensor imageTensor(const ImageRGB& image, const std::array<int64_t, 2>& size);
+
+// One camera as the model reads it: its image (imageTensor) and its projection from the model's
+// frame (4, 4), the intrinsics scaled by the resize.
+struct CameraTensors {
+  torch::Tensor image, img_from_frame;
+};
+CameraTensors cameraTensors(const ImageRGB& image, const Eigen::Matrix4d& img_from_frame, const std::array<int64_t, 2>& size);
+
+// A 4 x 4 matrix as a float32 tensor.
+torch::Tensor matrixTensor(const Eigen::Matrix4d& m);
 
 }  // namespace occloop

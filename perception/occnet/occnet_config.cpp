@@ -6,9 +6,6 @@
 
 namespace occloop {
 
-namespace {
-constexpr int64_t kOpenOccClasses = 16;  // reference.md section 1: OpenOcc's classes, free not counted
-}  // namespace
 
 void checkOccNetConfig(const OccNetConfig& c, const std::string& source) {
   auto fail = [&](const std::string& key, const std::string& why) {

@@ -22,6 +22,10 @@
 
 namespace occloop {
 
+// OpenOcc's classes, free not counted (reference.md section 1): what train-occ learns and the
+// `occnet` source predicts.
+inline constexpr int64_t kOpenOccClasses = 16;
+
 struct OccNetBackboneConfig {
   int depth = 50;
   int64_t base_width = 64;

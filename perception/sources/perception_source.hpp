@@ -13,7 +13,8 @@
 //                    published one), or a folder in the Occ3D layout <path>/<scene>/<token>/labels.npz
 //   pred_segmentation  any model's BEV segmentation from `occloop infer`'s files (an index.json,
 //                    core/formats/bev_segmentation_io.hpp), cells at or above the score threshold
-//   occnet           the OccNet model itself (perception/occnet/occnet_source.hpp)
+//   occnet           the OccNet model itself on the observation's cameras (a train-occ checkpoint;
+//                    perception/occnet/occnet_source.hpp): occupancy and BEV segmentation
 
 #include <functional>
 #include <memory>
@@ -22,14 +23,35 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "core/image/image.hpp"
 #include "core/registry/registry.hpp"
 #include "core/vehicle/ego_state.hpp"
 #include "perception/scene/scene_estimate.hpp"
 
 namespace occloop {
 
+// One camera's image at a key frame: what a camera-based model (the `occnet` source) reads. The
+// log's image (any size) in the open loop, one rendered from the world in the closed loop.
+struct CameraFrame {
+  std::string channel;  // e.g. CAM_FRONT
+  ImageRGB image;
+  // Pixels of `image` (homogeneous, the depth in the third row) from points in the observation's
+  // ego frame: the intrinsics times the camera's pose at its own time, so the ego's motion between
+  // the camera's exposure and the key frame is folded in.
+  Eigen::Matrix4d img_from_ego = Eigen::Matrix4d::Identity();
+};
+
+// The cameras a source reads: the loop fills Observation::cameras with these channels. The closed
+// loop renders them at width x height (the source's input size, which costs least); the open loop
+// reads the log's images at their own size.
+struct CameraRequest {
+  std::vector<std::string> channels;
+  int width = 0, height = 0;
+};
+
 // What the ego may know at time t, in the ego frame of that key frame: its own state and route
-// (what the loop observes of the ego), and the privileged ground truth an oracle source may read.
+// (what the loop observes of the ego), its cameras where a source asks for them, and the
+// privileged ground truth an oracle source may read.
 struct Observation {
   std::string scene, sample_token;
   std::int64_t timestamp_us = 0;
@@ -41,6 +63,7 @@ struct Observation {
   std::optional<OccupancyVolume> gt_occupancy;  // in its own frame...
   SE3 ego_from_occupancy;                      // ...mapped into the ego frame by this
   std::optional<MapRaster> map;
+  std::vector<CameraFrame> cameras;  // the channels of the source's CameraRequest, in its order
 };
 
 class PerceptionSource {
@@ -56,6 +79,8 @@ class PerceptionSource {
   // Whether estimate() reads the observation's ground-truth occupancy (a loop that builds
   // observations may skip voxelizing the world for sources that do not).
   virtual bool readsOccupancy() const { return false; }
+  // The cameras estimate() reads (none: the loop need not load or render images).
+  virtual std::optional<CameraRequest> readsCameras() const { return std::nullopt; }
 };
 
 // What a source may need beyond its name: where predictions are, and a detection score threshold.

@@ -130,11 +130,39 @@ class PredictedOccupancy : public PerceptionSource {
   std::map<std::string, std::size_t> entry_of_;
 };
 
+}  // namespace
+
+BevSegmentation segmentationFromLayers(const std::array<const float*, 4>& layers, const BevGridSpec& src,
+                                       const SE3& ego_from_frame, double threshold) {
+  BevSegmentation seg;
+  const BevGridSpec& g = seg.grid;
+  const auto cells = static_cast<std::size_t>(g.numCells());
+  std::vector<float> d(cells, 0.f), l(cells, 0.f), obstacle(cells, 0.f);
+  const SE3 frame_from_ego = ego_from_frame.inverse();
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const Eigen::Vector2d c = g.centerOf(i, j);
+      const Eigen::Vector3d p = frame_from_ego * Eigen::Vector3d(c.x(), c.y(), 0.0);
+      const auto cell = src.cellOf(p.head<2>());
+      if (!cell) continue;
+      const auto k = static_cast<std::size_t>(src.flatIndex(cell->x(), cell->y()));
+      const auto flat = static_cast<std::size_t>(g.flatIndex(i, j));
+      d[flat] = layers[0][k] >= threshold ? 1.f : 0.f;
+      l[flat] = layers[1][k] >= threshold ? 1.f : 0.f;
+      obstacle[flat] = std::max(layers[2][k], layers[3][k]) >= threshold ? 1.f : 0.f;
+    }
+  }
+  seg.obstacle.clear();
+  for (int k = 0; k < seg.steps; ++k) seg.obstacle.insert(seg.obstacle.end(), obstacle.begin(), obstacle.end());
+  seg.drivable = std::move(d);
+  seg.lane_divider = std::move(l);
+  return seg;
+}
+
+namespace {
+
 // BEV segmentation from a model's per-sample npz files (core/formats/bev_segmentation_io.hpp),
-// resampled into the ego-frame planning grid: each planning cell takes the model cell its centre
-// falls in (nearest), a layer counts where its probability reaches the threshold. The model
-// predicts the present only, so the obstacle layer (vehicle or pedestrian) is the same at every
-// future step.
+// resampled into the ego-frame planning grid by segmentationFromLayers.
 class PredictedSegmentation : public PerceptionSource {
  public:
   explicit PredictedSegmentation(const SourceOptions& o) : path_(o.path), threshold_(o.score_threshold) {
@@ -166,28 +194,8 @@ class PredictedSegmentation : public PerceptionSource {
     };
     const auto& names = bevSegmentationLayers();  // drivable area, lane divider, vehicle, pedestrian
     const auto drivable = layer(names[0]), divider = layer(names[1]), vehicle = layer(names[2]), pedestrian = layer(names[3]);
-    BevSegmentation seg;
-    const BevGridSpec& g = seg.grid;
-    const auto cells = static_cast<std::size_t>(g.numCells());
-    std::vector<float> d(cells, 0.f), l(cells, 0.f), obstacle(cells, 0.f);
-    const SE3 frame_from_ego = it->second.ego_from_frame.inverse();
-    for (int j = 0; j < g.ny; ++j) {
-      for (int i = 0; i < g.nx; ++i) {
-        const Eigen::Vector2d c = g.centerOf(i, j);
-        const Eigen::Vector3d p = frame_from_ego * Eigen::Vector3d(c.x(), c.y(), 0.0);
-        const auto cell = src.cellOf(p.head<2>());
-        if (!cell) continue;
-        const auto k = static_cast<std::size_t>(src.flatIndex(cell->x(), cell->y()));
-        const auto flat = static_cast<std::size_t>(g.flatIndex(i, j));
-        d[flat] = drivable[k] >= threshold_ ? 1.f : 0.f;
-        l[flat] = divider[k] >= threshold_ ? 1.f : 0.f;
-        obstacle[flat] = std::max(vehicle[k], pedestrian[k]) >= threshold_ ? 1.f : 0.f;
-      }
-    }
-    seg.obstacle.clear();
-    for (int k = 0; k < seg.steps; ++k) seg.obstacle.insert(seg.obstacle.end(), obstacle.begin(), obstacle.end());
-    seg.drivable = std::move(d);
-    seg.lane_divider = std::move(l);
+    BevSegmentation seg = segmentationFromLayers({drivable.data(), divider.data(), vehicle.data(), pedestrian.data()}, src,
+                                                 it->second.ego_from_frame, threshold_);
     SceneEstimate s;
     s.map = o.map;
     s.segmentation = std::move(seg);

@@ -320,6 +320,7 @@ class Episode {
     if (params.visibility.any()) {
       visibility_.emplace(s.world, SensorRig::load(params.visibility.sensor_rig), params.visibility);
     }
+    if (const auto request = stack.readsCameras()) cameras_.emplace(s.world, SensorRig::load(params.camera_rig), *request);
     spawnActors(*sim_, s);
     applySignalProgrammes(*sim_, s, 0.0);
     ego_ = bicycleOf(insertEgo(*sim_, s.config, /*external=*/true));
@@ -402,6 +403,7 @@ class Episode {
       const VisibilityStats v = clock_.time("visibility", [&] { return visibility_->apply(obs, seen.shapes); });
       line["unseen"] = {{"boxes", v.boxes_dropped}, {"voxels", v.voxels_freed}};
     }
+    if (cameras_) clock_.time("cameras", [&] { cameras_->render(obs, seen.shapes); });
     PlanningStack::Step step = clock_.time("plan", [&] { return stack_.run(std::move(obs)); });
     if (step.estimate.occupancy) spare_volume_ = std::move(*step.estimate.occupancy);  // the next observation's buffers
     // The plan starts from the pose it was made for; the controller tracks it from where it is now.
@@ -494,6 +496,7 @@ class Episode {
   std::unique_ptr<TrafficSim> sim_;
   bool replay_ = false;
   ObserveParams op_;
+  std::optional<ObservationCameras> cameras_;  // a camera source's images, rendered at each replan
   std::optional<VisibilityFilter> visibility_;
   BicycleState ego_, previous_;
   std::vector<Walker> walkers_;  // the world's, with the start times of triggered crossings

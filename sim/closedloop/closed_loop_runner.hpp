@@ -18,6 +18,7 @@
 #include "sim/closedloop/closed_loop_metrics.hpp"
 #include "sim/closedloop/scenario.hpp"
 #include "sim/pipeline/planning_stack.hpp"
+#include "sim/sensors/observation_cameras.hpp"
 #include "sim/sensors/visibility_filter.hpp"
 #include "sim/world/observe.hpp"
 
@@ -35,6 +36,8 @@ struct ClosedLoopParams {
   double series_actor_range_m = 60.0;  // actors within this of the ego go into the time series
   int latency_steps = 0;  // a replan sees the world (and the ego) as it was this many 0.1 s steps ago
   VisibilityParams visibility;  // observation: what the rig could not see removed (off by default)
+  // The rig a camera source's images are rendered from (only when a row's source reads cameras).
+  std::string camera_rig = "configs/sensors/nuscenes_rig.yaml";
   template <class A>
   void visit(A& a) {
     a("replan_rate_hz", replan_rate_hz, Domain::openClosed(0, 10));
@@ -48,6 +51,7 @@ struct ClosedLoopParams {
     a("series_actor_range_m", series_actor_range_m, Domain::nonNegative());
     a("latency_steps", latency_steps, Domain::closed(0, 100));
     a("visibility", visibility);
+    a("camera_rig", camera_rig);
   }
 };
 

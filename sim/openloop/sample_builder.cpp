@@ -177,6 +177,14 @@ void SampleBuilder::addMapAndOccupancy(Observation& o) const {
   o.ego_from_occupancy = o.gt_occupancy->frame() == VolumeFrame::Lidar ? o.ego_from_lidar : SE3();
 }
 
+void SampleBuilder::addCameras(const nuscenes::Sample& s, Observation& o) const {
+  for (const auto& channel : camera_channels_) {
+    const nuscenes::SampleData* cam = ds_.sampleDataOf(s, channel);
+    if (!cam) continue;
+    o.cameras.push_back({channel, ds_.loadImage(*cam), ds_.imgFromFrame(*cam, o.global_from_ego)});
+  }
+}
+
 OpenLoopSample SampleBuilder::build(const Token& token) const {
   const nuscenes::Sample& s = ds_.sample(token);
   const nuscenes::SampleData* lidar = ds_.sampleDataOf(s, "LIDAR_TOP");
@@ -194,6 +202,7 @@ OpenLoopSample SampleBuilder::build(const Token& token) const {
   addFuture(ds_, s, params_.future, out);
   o.route.command = commandFromFinalOffset(out.gt_future.points.back().y);
   addMapAndOccupancy(o);
+  addCameras(s, o);
   return out;
 }
 

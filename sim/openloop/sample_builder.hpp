@@ -70,16 +70,23 @@ class SampleBuilder {
   SampleBuilder(const nuscenes::Dataset& dataset, SampleBuilderParams params);
   // Sample tokens that pass the filter, in scene and time order.
   const std::vector<nuscenes::Token>& tokens() const { return tokens_; }
-  // Builds one sample (loads its occupancy when an index is configured).
+  // Builds one sample (loads its occupancy when an index is configured, and the key frame's images
+  // of the camera channels set by loadCameras).
   OpenLoopSample build(const nuscenes::Token& sample_token) const;
+  // Which cameras build() puts into the observation (a camera source's CameraRequest; none by
+  // default). A channel the sample has no image of is left out (the source names it); an image
+  // file that is missing or corrupt is an error naming it.
+  void loadCameras(std::vector<std::string> channels) { camera_channels_ = std::move(channels); }
 
  private:
   bool egoFromCanBus(const std::string& scene, std::int64_t t_us, EgoState& ego) const;
   void addMapAndOccupancy(Observation& o) const;
+  void addCameras(const nuscenes::Sample& s, Observation& o) const;
 
   const nuscenes::Dataset& ds_;
   SampleBuilderParams params_;
   std::vector<nuscenes::Token> tokens_;
+  std::vector<std::string> camera_channels_;
   std::optional<OpenOccIndex> occ_index_;
   std::filesystem::path occ_index_file_;
   std::map<std::string, std::size_t> occ_by_token_;

@@ -43,6 +43,8 @@ class PlanningStack {
   const std::string& missing() const { return missing_; }  // why not available; empty when it is
   // Whether the source reads the observation's ground-truth occupancy (false when unavailable).
   bool readsOccupancy() const { return source_ && source_->readsOccupancy(); }
+  // The cameras the source reads (none when unavailable or when it reads none).
+  std::optional<CameraRequest> readsCameras() const { return source_ ? source_->readsCameras() : std::nullopt; }
 
   struct Step {
     SceneEstimate estimate;

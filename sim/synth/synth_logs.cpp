@@ -179,7 +179,7 @@ class SceneGenerator {
         {lidar_calib_, tok("sensor/" + rig_.lidar.channel), rig_.lidar.translation, rig_.lidar.rotation, {}});
     for (const auto& c : rig_.cameras) {
       // Images are rendered at camera_scale: the intrinsics written are those of the images.
-      const PinholeCamera image_cam = c.camera(cfg_.cameras ? cfg_.camera_scale : 1.0);
+      const PinholeCamera image_cam = c.camera(sceneHasCameras(cfg_, index_) ? cfg_.camera_scale : 1.0);
       std::vector<double> k;
       for (int r = 0; r < 3; ++r) {
         for (int col = 0; col < 3; ++col) k.push_back(image_cam.intrinsic(r, col));
@@ -310,7 +310,7 @@ class SceneGenerator {
 
     const int frame_index = static_cast<int>(tables_.sample.size());
     tables_.sample.push_back({sample_token, ts, Token{}, Token{}, Token{}});
-    if (cfg_.cameras) {
+    if (sceneHasCameras(cfg_, index_)) {
       for (std::size_t c = 0; c < image_cameras_.size(); ++c) {
         const std::string& channel = rig_.cameras[c].channel;
         const PinholeCamera& cam = image_cameras_[c];
@@ -384,13 +384,13 @@ class SceneGenerator {
     req.frame = VolumeFrame::Lidar;
     req.world_from_volume = world_from_lidar;
     OccupancyVolume occ = voxelize(world_, shapes, req);
-    if (cfg_.camera_visibility) markCameraVisibility(occ, cameras_, ego_from_lidar.inverse(), cfg_.visibility_pixel_stride);
+    if (sceneHasVisibilityMasks(cfg_, index_)) markCameraVisibility(occ, cameras_, ego_from_lidar.inverse(), cfg_.visibility_pixel_stride);
     // Index paths are relative to the index files in occupancy/openocc_v1/.
     const std::string occ_prefix = fmt::format("{}/{:03d}", name_, frame_index);
     writeOpenOccV1(out_ / "occupancy" / "openocc_v1" / occ_prefix, occ);
     auto& entry = occ_index_[name_][sample_token.str()];
     entry = {{"occ_path", occ_prefix + "_occ.npy"}, {"flow_path", occ_prefix + "_flow.npy"}};
-    if (cfg_.camera_visibility) entry["invalid_path"] = occ_prefix + "_occ_invalid.npy";
+    if (sceneHasVisibilityMasks(cfg_, index_)) entry["invalid_path"] = occ_prefix + "_occ_invalid.npy";
   }
 
   // Fraction of the box's centre and shrunken corners that some camera sees unoccluded -> token 1-4.
@@ -513,6 +513,22 @@ std::vector<std::string> generateParts(const SynthConfig& cfg, const SensorRig& 
 
 }  // namespace
 
+bool isValScene(const SynthConfig& cfg, int index) {
+  const int n_val = std::max(1, static_cast<int>(std::lround(cfg.scenes * cfg.val_fraction)));
+  return index >= cfg.scenes - n_val;
+}
+
+namespace {
+
+bool inCameraScenes(const SynthConfig& cfg, int index) {
+  return cfg.camera_scenes == "all" || (cfg.camera_scenes == "val") == isValScene(cfg, index);
+}
+
+}  // namespace
+
+bool sceneHasCameras(const SynthConfig& cfg, int index) { return cfg.cameras && inCameraScenes(cfg, index); }
+bool sceneHasVisibilityMasks(const SynthConfig& cfg, int index) { return cfg.camera_visibility && inCameraScenes(cfg, index); }
+
 std::string synthVersionProblem(const SynthConfig& cfg) {
   if (isSafeFileName(cfg.version)) return "";
   return "version '" + cfg.version + "' must be a folder name (letters, digits, '_', '-', '.'); it names the tables' " +
@@ -541,7 +557,6 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
   addSharedTables(all, rig);
   std::set<Token> seen;
   nlohmann::ordered_json occ_train = nlohmann::ordered_json::object(), occ_val = nlohmann::ordered_json::object();
-  const int n_val = std::max(1, static_cast<int>(std::lround(cfg.scenes * cfg.val_fraction)));
   for (int i = 0; i < cfg.scenes; ++i) {
     const fs::path part = out / ".parts" / names[i];
     const nuscenes::Tables t = nuscenes::readTables(part / "tables");
@@ -558,7 +573,7 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
     append(all.lidarseg, t.lidarseg);
     summary.key_frames += static_cast<std::int64_t>(t.sample.size());
     summary.annotations += static_cast<std::int64_t>(t.sample_annotation.size());
-    const bool val = i >= cfg.scenes - n_val;
+    const bool val = isValScene(cfg, i);
     (val ? summary.val_scenes : summary.train_scenes).push_back(names[i]);
     const auto idx = readJsonFile(part / "occupancy_index.json");
     for (const auto& [scene, samples] : idx.items()) (val ? occ_val : occ_train)[scene] = samples;

@@ -27,6 +27,9 @@ struct SynthConfig {
   double keyframe_interval = 0.5;
   bool sweeps = false;  // 20 Hz LiDAR sweeps between key frames
   bool cameras = false;  // render the six cameras at key frames (JPEG)
+  // Which scenes get the camera outputs (images, depth, semantic, visibility masks): all | train |
+  // val (e.g. a planning set whose validation split a camera model is scored on).
+  std::string camera_scenes = "all";
   double camera_scale = 0.5;  // image size relative to 1600 x 900 (intrinsics scaled to match)
   bool camera_depth = false;     // also depth/<CAM>/<image>.npy (float32 z-depth in m, 0 = sky)
   bool camera_semantic = false;  // also semantic/<CAM>/<image>.png (OpenOcc label, 255 = sky)
@@ -50,6 +53,7 @@ struct SynthConfig {
     a("keyframe_interval", keyframe_interval, Domain::closed(0.05, 60));
     a("sweeps", sweeps);
     a("cameras", cameras);
+    a.oneOf("camera_scenes", camera_scenes, {"all", "train", "val"});
     a("camera_scale", camera_scale, Domain::openClosed(0, 2));
     a("camera_depth", camera_depth);
     a("camera_semantic", camera_semantic);
@@ -66,6 +70,14 @@ struct SynthConfig {
     a("traffic", traffic);
   }
 };
+
+// Whether scene `index` (0-based) is in the validation split: the last round(scenes x val_fraction)
+// scenes (at least one).
+bool isValScene(const SynthConfig& cfg, int index);
+// Whether scene `index` gets camera images (cameras, at camera_scenes) / visibility masks
+// (camera_visibility, at camera_scenes).
+bool sceneHasCameras(const SynthConfig& cfg, int index);
+bool sceneHasVisibilityMasks(const SynthConfig& cfg, int index);
 
 struct SynthSummary {
   int scenes_written = 0, scenes_reused = 0;

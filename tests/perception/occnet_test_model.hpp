@@ -3,9 +3,11 @@
 // origin, a 4 x 6 BEV over 12 x 8 m, labels on a 4 x 8 x 12 grid.
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "perception/occnet/occ_trainer.hpp"
 #include "perception/occnet/occnet_model.hpp"
 
 namespace occloop::testing_occnet {
@@ -72,6 +74,23 @@ inline OccNetInput tinyInput(int64_t n, double x = 0.0) {
   pose[0][3] = x;
   in.world_from_frame = pose.unsqueeze(0).expand({n, -1, -1}).contiguous();
   return in;
+}
+
+// A tiny OccNet checkpoint as the `occnet` source reads it (OpenOcc's 16 classes, the BEV
+// segmentation head) at `file`, reading `channels`. Its free score is 0, so every voxel takes its
+// highest-scoring class and any change of the model's input or state shows in the labels.
+inline std::filesystem::path saveTinySourceModel(const std::filesystem::path& file,
+                                                 const std::vector<std::string>& channels = {"CAM_FRONT", "CAM_LEFT",
+                                                                                             "CAM_BACK", "CAM_RIGHT"}) {
+  OccNetConfig c = tinyConfig("occnet");
+  c.input.channels = channels;
+  c.heads.classes = 16;
+  c.heads.free_score = 0.0;
+  c.heads.segmentation_classes = 4;
+  torch::manual_seed(3);
+  OccNet model(c);
+  saveOccNetCheckpoint(model, file);
+  return file;
 }
 
 }  // namespace occloop::testing_occnet

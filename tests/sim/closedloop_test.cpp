@@ -12,6 +12,8 @@
 #include <set>
 
 #include "core/config/yaml_config.hpp"
+#include "perception/occnet/occnet_source.hpp"
+#include "tests/perception/occnet_test_model.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -164,6 +166,9 @@ TEST(ClosedLoop, MalformedScenariosNameFileAndKey) {
 }
 
 // A short straight road with one car ahead, for running every registered part through the loop.
+const std::vector<std::string> kRigChannels = {"CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_FRONT_LEFT",
+                                               "CAM_BACK",  "CAM_BACK_LEFT",   "CAM_BACK_RIGHT"};
+
 BuiltScenario shortScenario(const testing::TempDir& dir) {
   testing::writeText(dir / "short.yaml",
                      "name: short\nseed: 4\nduration: 3\n"
@@ -206,15 +211,24 @@ TEST(ClosedLoopContract, EverySourceRunsOrIsForLogsOnly) {
       {"gt_boxes", {"boxes", "vehicle_pedestrian"}},
       {"gt_occupancy", {"occupancy", "full"}},
       {"gt_segmentation", {"segmentation", "vehicle_pedestrian"}},
-      {"gt_segmentation_occupancy", {"segmentation", "vehicle_pedestrian"}}};
+      {"gt_segmentation_occupancy", {"segmentation", "vehicle_pedestrian"}},
+      {"occnet", {"occupancy", "full"}}};
   const std::set<std::string> logs_only = {"pred_boxes", "pred_occupancy", "pred_segmentation"};
+  // The OccNet source on the rig's six cameras, rendered from the world at the model's input size.
+  registerOccNetSource();
+  std::map<std::string, SourceOptions> options;
+  options["occnet"].path = testing_occnet::saveTinySourceModel(dir / "occnet" / "model.pt", kRigChannels).string();
   for (const auto& name : perceptionSourceNames()) {
     if (logs_only.count(name)) continue;
     const auto r = representation.find(name);
     ASSERT_NE(r, representation.end()) << "source '" << name << "': give it a representation here or list it as logs-only";
-    const PlanningStack stack(pipeline(name, r->second.first, r->second.second));
+    PipelineConfig p = pipeline(name, r->second.first, r->second.second);
+    p.source_options = options[name];
+    const PlanningStack stack(p);
     ASSERT_TRUE(stack.available()) << name << ": " << stack.missing();
-    expectEpisodeRuns(runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}}), name);
+    const EpisodeResult result = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}});
+    expectEpisodeRuns(result, name);
+    EXPECT_EQ(result.stage_ms.count("cameras"), stack.readsCameras() ? 1u : 0u) << name;  // rendered only when read
   }
   // A source that reads predictions by sample token has nothing to read in the closed loop.
   PipelineConfig pred = pipeline("pred_boxes", "boxes", "vehicle_pedestrian");

@@ -8,7 +8,10 @@
 #include "core/config/yaml_config.hpp"
 #include <nlohmann/json.hpp>
 #include "core/formats/npy.hpp"
+#include "perception/occnet/occnet_source.hpp"
+#include "sim/openloop/sample_builder.hpp"
 #include "sim/synth/synth_logs.hpp"
+#include "tests/perception/occnet_test_model.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -153,6 +156,68 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   EXPECT_NEAR(preds[3].l2.at[2].mean, preds[2].l2.at[2].mean, 1e-9);
   EXPECT_EQ(preds[4].samples, 0);
   EXPECT_NE(preds[4].missing.find("nothing.json"), std::string::npos) << preds[4].missing;
+}
+
+// The OccNet source in log replay: the samples carry the key frames' images with their
+// projections, and the model's occupancy and segmentation rows plan on them; a camera the set
+// lacks makes its row missing, naming the camera.
+TEST(OpenLoop, OccNetRowsPlanOnTheLogsCameras) {
+  testing::TempDir dir;
+  const auto synth = loadYamlFile<SynthConfig>(testing::projectRoot() / "configs/synth/tiny.yaml");
+  generateSynthLogs(synth, dir / "data", testing::projectRoot());
+  const std::vector<std::string> rig = {"CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_FRONT_LEFT",
+                                        "CAM_BACK",  "CAM_BACK_LEFT",   "CAM_BACK_RIGHT"};
+  const auto ds = nuscenes::Dataset::load(dir / "data", "v1.0-synth");
+  SampleBuilderParams sp;
+  sp.past = 0;
+  SampleBuilder builder(ds, sp);
+  builder.loadCameras(rig);
+  ASSERT_FALSE(builder.tokens().empty());
+  const Observation o = builder.build(builder.tokens()[0]).observation;
+  ASSERT_EQ(o.cameras.size(), 6u);
+  EXPECT_EQ(o.cameras[0].channel, "CAM_FRONT");
+  EXPECT_EQ(o.cameras[0].image.width, 200);  // tiny.yaml renders at 1/8 of 1600 x 900
+  EXPECT_EQ(o.cameras[0].image.height, 113);
+  // A point 10 m ahead of the front camera at its height lands near the image's centre column,
+  // 10 m deep; behind the back camera it is.
+  const auto project = [&](std::size_t cam, const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    const Eigen::Vector4d h = o.cameras[cam].img_from_ego * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+    return {h.x() / h.z(), h.y() / h.z(), h.z()};
+  };
+  const Eigen::Vector3d ahead = project(0, {11.7, 0.0, 1.5});
+  EXPECT_NEAR(ahead.x(), 100.0, 6.0);
+  EXPECT_NEAR(ahead.y(), 56.0, 6.0);
+  EXPECT_NEAR(ahead.z(), 10.0, 0.3);
+  EXPECT_LT(project(3, {11.7, 0.0, 1.5}).z(), 0.0);
+
+  registerOccNetSource();
+  OpenLoopConfig cfg;
+  cfg.split = "all";
+  cfg.samples.past = 0;
+  cfg.bootstrap = 20;
+  const std::string planner = (testing::projectRoot() / "configs/planners/stp3.yaml").string();
+  const auto row = [&](std::string name, std::string rasterizer, const std::filesystem::path& model) {
+    RowConfig r;
+    r.name = std::move(name);
+    r.pipeline.source = "occnet";
+    r.pipeline.source_options.path = model.string();
+    r.pipeline.rasterizer = std::move(rasterizer);
+    r.pipeline.planner = planner;
+    return r;
+  };
+  const auto model = testing_occnet::saveTinySourceModel(dir / "model" / "model.pt", rig);
+  std::vector<std::string> other = rig;
+  other.back() = "CAM_SIDE";
+  const auto side = testing_occnet::saveTinySourceModel(dir / "side" / "model.pt", other);
+  cfg.rows = {row("Occupancy pred (OccNet)", "occupancy", model), row("Segmentation pred (OccNet)", "segmentation", model),
+              row("Side camera", "occupancy", side)};
+  const auto rows = runOpenLoop(cfg, dir / "data", dir / "out");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].samples, 2);
+  EXPECT_TRUE(std::isfinite(rows[0].l2.at[2].mean));
+  EXPECT_EQ(rows[1].samples, 2);
+  EXPECT_EQ(rows[2].samples, 0);
+  EXPECT_NE(rows[2].missing.find("no CAM_SIDE image"), std::string::npos) << rows[2].missing;
 }
 
 }  // namespace

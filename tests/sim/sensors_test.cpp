@@ -4,6 +4,7 @@
 #include "sim/sensors/camera_render.hpp"
 #include "sim/sensors/camera_visibility.hpp"
 #include "sim/sensors/lidar_sim.hpp"
+#include "sim/sensors/observation_cameras.hpp"
 #include "sim/sensors/ray_caster.hpp"
 #include "sim/sensors/sensor_rig.hpp"
 #include "tests/support/test_support.hpp"
@@ -133,6 +134,45 @@ TEST(CameraRender, ObjectsSkyAndGroundLandWhereTheyShould) {
   // Sky is bluer than the road.
   const auto sky = img.rgb.get(200, 5), road = img.rgb.get(20, 220);
   EXPECT_GT(sky[2], road[2]);
+}
+
+// A camera source's images in the closed loop: the rig's cameras at the request's size, the world
+// and the actors in view, and each image's projection from the ego frame showing where things are.
+TEST(ObservationCameras, RenderTheRequestAtItsSizeWithProjectionsFromTheEgo) {
+  World world{GroundMap({-100, -100}, {100, 100}, 0.5, openocc::kDriveableSurface), {}, {}, {}, {}};
+  World walled = world;
+  walled.objects.push_back({"wall", "static.manmade", {wall(-5, 10, 1, 10, 3)}, {}, {}});  // 15 m behind the ego
+  const SensorRig rig = SensorRig::load(testing::projectRoot() / "configs" / "sensors" / "nuscenes_rig.yaml");
+  CameraRequest request{{"CAM_FRONT", "CAM_BACK"}, 200, 112};
+  const ObservationCameras cameras(world, rig, request);
+  ActorShape car;
+  car.parts.push_back(wall(22, 10, 4.5, 1.9, 1.6, openocc::kCar));  // the ego is at (10, 10), facing +x
+  Observation o;
+  o.global_from_ego = SE3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(10, 10, 0));
+  cameras.render(o, {car});
+  ASSERT_EQ(o.cameras.size(), 2u);
+  EXPECT_EQ(o.cameras[1].channel, "CAM_BACK");
+  EXPECT_EQ(o.cameras[0].image.width, 200);
+  EXPECT_EQ(o.cameras[0].image.height, 112);
+  EXPECT_TRUE(o.ego_from_lidar.matrix().isApprox(rig.lidar.egoFromLidar().matrix()));
+  // Where the car's rear face projects, the front image differs from a render without the car.
+  const Eigen::Vector4d p = o.cameras[0].img_from_ego * Eigen::Vector4d(12 - 2.25, 0, 0.8, 1);
+  ASSERT_GT(p.z(), 0);
+  const int u = static_cast<int>(p.x() / p.z()), v = static_cast<int>(p.y() / p.z());
+  ASSERT_TRUE(u >= 0 && u < 200 && v >= 0 && v < 112);
+  EXPECT_NEAR(u, 100, 8);  // straight ahead
+  Observation empty = o;
+  cameras.render(empty, {});
+  EXPECT_NE(o.cameras[0].image.get(u, v), empty.cameras[0].image.get(u, v));
+  EXPECT_EQ(o.cameras[0].image.get(5, 5), empty.cameras[0].image.get(5, 5));  // the sky is the same
+  // The world's own objects are in view too: the wall behind shows in the back camera's centre.
+  Observation behind = empty;
+  ObservationCameras(walled, rig, request).render(behind, {});
+  EXPECT_NE(behind.cameras[1].image.get(100, 56), empty.cameras[1].image.get(100, 56));
+  OCCLOOP_EXPECT_THROW_WITH(ObservationCameras(world, rig, CameraRequest{{"CAM_SIDE"}, 20, 10}), std::invalid_argument,
+                            "no camera CAM_SIDE");
+  OCCLOOP_EXPECT_THROW_WITH(ObservationCameras(world, rig, CameraRequest{{"CAM_FRONT"}, 0, 10}), std::invalid_argument,
+                            "no image size");
 }
 
 }  // namespace

@@ -409,6 +409,14 @@ PinholeCamera Dataset::camera(const SampleData& sd) const {
   return cam;
 }
 
+Eigen::Matrix4d Dataset::imgFromFrame(const SampleData& sd, const SE3& global_from_frame) const {
+  const PinholeCamera pc = camera(sd);
+  Eigen::Matrix4d k = Eigen::Matrix4d::Identity();
+  k.topLeftCorner<3, 3>() = pc.intrinsic;
+  const SE3 camera_from_frame = (globalFromEgo(sd) * pc.ego_from_camera).inverse() * global_from_frame;
+  return k * camera_from_frame.matrix();
+}
+
 Eigen::Vector3d Dataset::velocity(const SampleAnnotation& cur, double max_time_diff) const {
   const bool has_prev = !cur.prev.empty(), has_next = !cur.next.empty();
   const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());

@@ -95,6 +95,9 @@ class Dataset {
   SE3 egoFromSensor(const SampleData& sd) const;
   SE3 globalFromSensor(const SampleData& sd) const { return globalFromEgo(sd) * egoFromSensor(sd); }
   PinholeCamera camera(const SampleData& sd) const;  // throws for non-camera sample_data
+  // A camera's pixels (homogeneous 4 x 4: intrinsics times camera_from_frame) from points in a
+  // frame whose pose is `global_from_frame`, the camera at its own time (its own ego pose).
+  Eigen::Matrix4d imgFromFrame(const SampleData& camera_sd, const SE3& global_from_frame) const;
 
   // Boxes. velocity() is the devkit's box_velocity (global frame; NaN when it cannot be derived).
   Eigen::Vector3d velocity(const SampleAnnotation& ann, double max_time_diff_s = 1.5) const;
