@@ -1,10 +1,13 @@
-// occloop eval-occ --gt GT --pred PRED [--convention openocc|occ3d] --out DIR: semantic occupancy
-// metrics of predictions against ground truth (perception/metrics/ssc_evaluation.hpp).
+// occloop eval-occ --gt GT --pred PRED [--convention openocc|occ3d] [--dataroot DIR] --out DIR:
+// semantic occupancy metrics of predictions against ground truth, and with the frames' dataroot
+// RayIoU and the occupancy -> LiDAR-seg mIoU (perception/metrics/ssc_evaluation.hpp).
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "apps/commands.hpp"
+#include "apps/dataset_args.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/formats/file_lock.hpp"
 #include "core/formats/json_io.hpp"
@@ -16,13 +19,19 @@ namespace {
 struct EvalOccArgs {
   std::string gt, pred;
   std::string convention = "openocc";
+  std::string dataroot, version = "v1.0-synth";
   std::string out = "results/eval_occ";
 };
 
 int runEvalOcc(const EvalOccArgs& args) {
   const std::filesystem::path out = args.out;
   const OutputFolderLock lock(out, "eval-occ");
-  const SscEvaluation e = evaluateSsc(args.gt, args.pred, args.convention);
+  std::optional<nuscenes::Dataset> ds;
+  if (!args.dataroot.empty()) {
+    requireVersionFolder(args.dataroot, args.version, "--version");
+    ds.emplace(nuscenes::Dataset::load(args.dataroot, args.version));
+  }
+  const SscEvaluation e = evaluateSsc(args.gt, args.pred, args.convention, ds ? &*ds : nullptr);
   writeJsonFile(out / "occupancy_metrics.json", toJson(e), 2);
   const std::string md = toMarkdown(e);
   writeFileAtomically(out / "occupancy_metrics.md", md);
@@ -42,6 +51,10 @@ Command addEvalOccCommand(CLI::App& app) {
                   "openocc (OccNet's SSCMetrics) or occ3d (Occ3D's Metric_mIoU); see README")
       ->capture_default_str()
       ->check(CLI::IsMember({"openocc", "occ3d"}));
+  sub->add_option("--dataroot", args->dataroot,
+                  "The frames' nuScenes-layout dataroot: adds RayIoU (1/2/4 m) and the occupancy -> LiDAR-seg mIoU")
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--version", args->version, "Dataset version folder (with --dataroot)")->capture_default_str();
   sub->add_option("--out", args->out, "Results folder")->capture_default_str();
   return {sub, [args] { return runEvalOcc(*args); }};
 }

@@ -49,6 +49,8 @@ occloop_test(occloop_perception_tests
     perception/occnet_training_test.cpp
     perception/segmentation_source_test.cpp
     perception/occnet_source_test.cpp
+    perception/ray_metrics_test.cpp
+    perception/lidarseg_metrics_test.cpp
   LINK occloop_perception occloop_occnet
 )
 

@@ -1,7 +1,8 @@
 # The embedded default set of the main job: enough scenes for planning statistics (40 scenes of
 # 51 key frames: 1,800 key frames with 6 future key frames each), key-frame LiDAR and exact
-# occupancy, no intermediate sweeps, and camera images for the validation scenes only (at OccNet
-# tiny's input size, 200 x 113: the OccNet rows are scored on them), so that it generates quickly.
+# occupancy, no intermediate sweeps, and camera images for the validation scenes only (1/8 of
+# 1600 x 900: 200 x 113, about OccNet tiny's 200 x 112 input; the OccNet rows are scored on them),
+# so that it generates quickly.
 version: v1.0-synth
 scenes: 40
 scene_seconds: 25.0

@@ -156,4 +156,8 @@ void writeJpeg(const std::filesystem::path& path, const ImageRGB& image, int qua
   writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(buf), size));
 }
 
+ImageRGB readImage(const std::filesystem::path& path) {
+  return path.extension() == ".png" ? readPng(path) : readJpeg(path);
+}
+
 }  // namespace occloop

@@ -25,4 +25,7 @@ ImageRGB readJpeg(const std::filesystem::path& path);
 ImageRGB decodeJpeg(const std::vector<unsigned char>& bytes, const std::string& what);
 void writeJpeg(const std::filesystem::path& path, const ImageRGB& image, int quality = 90);
 
+// A camera image: PNG where the extension says .png, else JPEG (nuScenes' images).
+ImageRGB readImage(const std::filesystem::path& path);
+
 }  // namespace occloop

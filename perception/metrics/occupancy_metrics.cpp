@@ -6,10 +6,6 @@
 
 namespace occloop {
 
-namespace {
-constexpr double kOpenOccEpsilon = 1e-6;  // OccNet's SSCMetrics: diag / (row + col - diag + 1e-6)
-}  // namespace
-
 ClassScheme sscConventionScheme(const std::string& convention) {
   if (convention == "openocc") return ClassScheme::OpenOcc;
   if (convention == "occ3d") return ClassScheme::Occ3D;

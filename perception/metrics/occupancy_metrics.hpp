@@ -25,6 +25,9 @@
 
 namespace occloop {
 
+// OccNet's SSCMetrics: the IoU of a class is diag / (row + col - diag + 1e-6).
+inline constexpr double kOpenOccEpsilon = 1e-6;
+
 // "openocc" or "occ3d"; throws std::invalid_argument naming the known ones otherwise.
 ClassScheme sscConventionScheme(const std::string& convention);
 

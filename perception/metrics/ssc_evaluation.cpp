@@ -54,7 +54,37 @@ OccupancyVolume inScheme(const OccupancyVolume& v, ClassScheme scheme, std::int6
   return out;
 }
 
-void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyFrame& pred_frame) {
+// RayIoU and (where the frame has lidarseg labels) the LiDAR segmentation of one frame, from its
+// sample in the dataset; volumes in the LiDAR frame get the rays and points in that frame.
+void addDatasetMetrics(SscEvaluation& e, const nuscenes::Dataset& ds, const std::string& token,
+                       const OccupancyVolume& gt, const OccupancyVolume& pred) {
+  const auto index = ds.sampleIndex(nuscenes::Token::fromString(token));
+  if (!index) throw std::invalid_argument("sample " + token + ": not in the dataset " + ds.dataroot().string());
+  const nuscenes::Sample& sample = ds.tables().sample[*index];
+  const nuscenes::SampleData* lidar = ds.sampleDataOf(sample, "LIDAR_TOP");
+  if (!lidar) throw std::invalid_argument("sample " + token + ": no LIDAR_TOP key frame");
+  std::vector<SE3> global_from_lidar;
+  for (const nuscenes::Sample* s : ds.samplesOf(ds.sceneOf(sample))) {
+    if (const nuscenes::SampleData* sd = ds.sampleDataOf(*s, "LIDAR_TOP")) global_from_lidar.push_back(ds.globalFromSensor(*sd));
+  }
+  const SE3 ego_from_lidar = ds.egoFromSensor(*lidar);
+  const SE3 volume_from_ego = gt.frame() == VolumeFrame::Lidar ? ego_from_lidar.inverse() : SE3();
+  std::vector<Eigen::Vector3d> origins, directions;
+  for (const auto& o : rayIoUOrigins(global_from_lidar, ds.globalFromEgo(*lidar))) origins.push_back(volume_from_ego * o);
+  for (const auto& d : rayIoUDirections()) directions.push_back(volume_from_ego.rotation() * d);
+  if (!e.rays) e.rays.emplace(gt.scheme());
+  e.rays->add(gt, pred, origins, directions);
+  const auto labels = ds.loadLidarseg(*lidar);
+  if (!labels) return;
+  if (!e.lidarseg) e.lidarseg.emplace();
+  Eigen::Matrix3Xf points = ds.loadLidar(*lidar).xyz;
+  if (gt.frame() != VolumeFrame::Lidar) points = ego_from_lidar.transformPoints(points.cast<double>()).cast<float>();
+  e.lidarseg->add(points, *labels, pred.scheme() == ClassScheme::OpenOcc ? pred : pred.withScheme(ClassScheme::OpenOcc));
+  ++e.lidarseg_frames;
+}
+
+void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyFrame& pred_frame,
+              const nuscenes::Dataset* dataset) {
   const ClassScheme scheme = sscConventionScheme(e.convention);
   const OccupancyVolume gt = inScheme(gt_frame.load(), scheme, &e.others_to_free);
   const OccupancyVolume pred = inScheme(pred_frame.load(), scheme, &e.others_to_free);
@@ -68,6 +98,7 @@ void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyF
   e.camera_mask.add(pred, gt, true);
   e.all_voxels.add(pred, gt, false);
   ++e.frames;
+  if (dataset) addDatasetMetrics(e, *dataset, gt_frame.sample_token, gt, pred);
 }
 
 double percent(double v) { return std::isnan(v) ? v : 100.0 * v; }
@@ -76,6 +107,32 @@ std::string cell(double v) { return std::isnan(v) ? std::string("nan") : fmt::fo
 
 std::string_view className(ClassScheme scheme, int label) {
   return scheme == ClassScheme::OpenOcc ? openocc::kNames[label] : occ3d::kNames[label];
+}
+
+// RayIoU and the LiDAR segmentation, where the evaluation had the dataset.
+std::string datasetMetricsMarkdown(const SscEvaluation& e) {
+  std::string md;
+  if (e.rays) {
+    const RayIoUAccumulator& r = *e.rays;
+    md += fmt::format("\n## RayIoU ({} rays scored)\n\n| | 1 m | 2 m | 4 m |\n|---|---|---|---|\n", r.rays());
+    md += fmt::format("| RayIoU | {} | {} | {} |\n", cell(r.rayIoU(0)), cell(r.rayIoU(1)), cell(r.rayIoU(2)));
+    for (int c = 0; c < r.classes(); ++c) {
+      md += fmt::format("| {} | {} | {} | {} |\n", className(r.scheme(), c), cell(r.iou(0, c)), cell(r.iou(1, c)), cell(r.iou(2, c)));
+    }
+    md += fmt::format("\nRayIoU {} (SparseOcc's ray_metrics: the nanmean over thresholds and classes; a class absent "
+                      "from both is left out).\n", cell(r.rayIoU()));
+  }
+  if (e.lidarseg) {
+    const LidarSegFromOccupancy& l = *e.lidarseg;
+    md += fmt::format("\n## Occupancy -> LiDAR segmentation ({} frames, {} points; {} on predicted-free voxels and {} "
+                      "outside the grid left out)\n\n| class | IoU |\n|---|---|\n", e.lidarseg_frames, l.scored(),
+                      l.predictedFree(), l.outside());
+    md += fmt::format("| mIoU | {} |\n", cell(l.meanIoU()));
+    for (int c = 0; c < LidarSegFromOccupancy::kClasses; ++c) md += fmt::format("| {} | {} |\n", openocc::kNames[c], cell(l.iou(c)));
+    md += "\nOccNet's occupancy2lidarseg: each point takes its voxel's class; IoU = TP / (TP + FP + FN + 1e-6), the mean "
+          "over the 16 classes.\n";
+  }
+  return md;
 }
 
 }  // namespace
@@ -92,7 +149,7 @@ std::vector<OccupancyFrame> listOccupancyFrames(const fs::path& source) {
 }
 
 SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& prediction,
-                          const std::string& convention) {
+                          const std::string& convention, const nuscenes::Dataset* dataset) {
   SscEvaluation e(convention);
   const auto gt = listOccupancyFrames(ground_truth);
   const auto pred = listOccupancyFrames(prediction);
@@ -109,7 +166,7 @@ SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& predicti
   }
   Progress progress("eval-occ", static_cast<std::int64_t>(gt.size()));
   for (const auto& f : gt) {
-    addFrame(e, f, pred[pred_of.at(f.sample_token)]);
+    addFrame(e, f, pred[pred_of.at(f.sample_token)], dataset);
     progress.advance();
   }
   progress.finish();
@@ -133,6 +190,22 @@ nlohmann::ordered_json toJson(const SscEvaluation& e) {
       per_class[std::string(className(c->scheme(), l))] = percent(c->iou(l, e.convention));
     m["per_class_iou"] = per_class;
     j[key] = m;
+  }
+  if (e.rays) {
+    const RayIoUAccumulator& r = *e.rays;
+    nlohmann::ordered_json rays = {{"rays", r.rays()}, {"rayiou", percent(r.rayIoU())}};
+    for (std::size_t t = 0; t < kRayIoUThresholds.size(); ++t) rays[fmt::format("rayiou_{:.0f}m", kRayIoUThresholds[t])] = percent(r.rayIoU(t));
+    for (int c = 0; c < r.classes(); ++c) {
+      for (std::size_t t = 0; t < kRayIoUThresholds.size(); ++t) rays["per_class"][std::string(className(r.scheme(), c))].push_back(percent(r.iou(t, c)));
+    }
+    j["rayiou"] = rays;
+  }
+  if (e.lidarseg) {
+    const LidarSegFromOccupancy& l = *e.lidarseg;
+    nlohmann::ordered_json seg = {{"frames", e.lidarseg_frames}, {"points", l.scored()}, {"points_predicted_free", l.predictedFree()},
+                                  {"points_outside", l.outside()}, {"miou", percent(l.meanIoU())}};
+    for (int c = 0; c < LidarSegFromOccupancy::kClasses; ++c) seg["per_class_iou"][std::string(openocc::kNames[c])] = percent(l.iou(c));
+    j["lidarseg"] = seg;
   }
   return j;
 }
@@ -164,7 +237,7 @@ std::string toMarkdown(const SscEvaluation& e) {
     md += fmt::format("{} voxels of Occ3D class 'others' have no OpenOcc class and were counted as free.\n",
                       e.others_to_free);
   }
-  return md;
+  return md + datasetMetricsMarkdown(e);
 }
 
 }  // namespace occloop

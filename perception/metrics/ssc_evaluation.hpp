@@ -7,15 +7,25 @@
 // <scene>/<sample_token>/labels.npz (the Occ3D layout, Occ3D or OpenOcc v2 volumes). Volumes are
 // converted to the convention's class scheme: Occ3D's "others" becomes free in the openocc
 // convention (counted in `others_to_free`); OpenOcc labels keep their classes in the occ3d one.
+//
+// With the frames' dataset (a nuScenes-layout dataroot holding the samples), two metrics more:
+// RayIoU (ray_metrics.hpp; origins from the scene's LIDAR_TOP key frames, rays in the volumes'
+// own grid: on Occ3D volumes the reference's numbers) and, on the frames with lidarseg labels,
+// occupancy -> LiDAR segmentation mIoU in OccNet's convention (lidarseg_metrics.hpp; OpenOcc
+// labels).
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "core/formats/nuscenes/dataset.hpp"
+#include "perception/metrics/lidarseg_metrics.hpp"
 #include "perception/metrics/occupancy_metrics.hpp"
+#include "perception/metrics/ray_metrics.hpp"
 
 namespace occloop {
 
@@ -32,14 +42,18 @@ struct SscEvaluation {
   std::int64_t frames = 0;
   std::int64_t others_to_free = 0;  // Occ3D "others" voxels made free (openocc convention)
   OccupancyConfusion camera_mask, all_voxels;
+  std::optional<RayIoUAccumulator> rays;      // with a dataset
+  std::optional<LidarSegFromOccupancy> lidarseg;  // with a dataset
+  std::int64_t lidarseg_frames = 0;
   explicit SscEvaluation(const std::string& conv)
       : convention(conv), camera_mask(sscConventionScheme(conv)), all_voxels(sscConventionScheme(conv)) {}
 };
 
 // Every ground-truth frame must have a prediction (an error lists the first missing tokens);
 // predictions of other samples are ignored.
+// `dataset` (may be null) has the frames' samples: std::invalid_argument names a token it lacks.
 SscEvaluation evaluateSsc(const std::filesystem::path& ground_truth, const std::filesystem::path& prediction,
-                          const std::string& convention);
+                          const std::string& convention, const nuscenes::Dataset* dataset = nullptr);
 
 // Per-class IoU with and without the camera mask, mIoU, foreground mIoU and IoU_geo (x 100).
 nlohmann::ordered_json toJson(const SscEvaluation& e);

@@ -158,7 +158,7 @@ OccNetInput OccFrameSet::input(const std::vector<std::size_t>& frames, const std
     const OccFrame& f = frames_[i];
     std::vector<torch::Tensor> cams, projs;
     for (std::size_t c = 0; c < f.images.size(); ++c) {
-      const ImageRGB image = f.images[c].extension() == ".png" ? readPng(f.images[c]) : readJpeg(f.images[c]);
+      const ImageRGB image = readImage(f.images[c]);
       CameraTensors t = cameraTensors(image, f.img_from_frame[c], size);
       cams.push_back(std::move(t.image));
       projs.push_back(std::move(t.img_from_frame));

@@ -7,11 +7,13 @@
 // as for every source.
 //
 // Temporal state is the source's own: it keeps the last frame's OccNetState and hands it to the
-// next frame, stepping it at the training queue's key-frame interval (kOccNetHistoryStep: frames
-// closer than that reuse the older state and do not replace it, as a 10 Hz closed loop would).
-// It drops the state when the observation's scene differs from the state's, when time goes back,
-// or when more than kOccNetMaxHistoryGap has passed (samples that a resumed run skipped): that
-// frame is a scene's first.
+// next frame, stepping it at about the training queue's key-frame interval (0.5 s): a frame at
+// least kOccNetHistoryStep after the state's replaces it; closer frames (a 10 Hz closed loop)
+// use the older state and do not replace it. It drops the state when the observation's scene
+// differs from the state's, when time goes back, or when the state is more than
+// kOccNetMaxHistoryGap old (one skipped key frame, as a resumed run skips the samples it has):
+// that frame is a scene's first. A closed loop replanning below about 1.3 Hz therefore runs
+// every frame as a first one.
 //
 // Rows of one process with the same checkpoint share one model and its state (one forward pass
 // per observation, whatever the number of rows reading it). The model runs on CUDA where libtorch
@@ -21,8 +23,9 @@
 
 namespace occloop {
 
-inline constexpr std::int64_t kOccNetHistoryStep = 500'000 - 1'000;  // us: a key frame (0.5 s), less a margin
-inline constexpr std::int64_t kOccNetMaxHistoryGap = 1'000'000;      // us
+// us: nuScenes' key frames come 0.45-0.55 s apart, the synthetic ones 0.5 s.
+inline constexpr std::int64_t kOccNetHistoryStep = 450'000;
+inline constexpr std::int64_t kOccNetMaxHistoryGap = 750'000;
 
 void registerOccNetSource();
 

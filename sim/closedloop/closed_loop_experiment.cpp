@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 
 #include "core/config/config_paths.hpp"
@@ -95,6 +96,24 @@ ClosedLoopParams scenarioParams(const ClosedLoopParams& params, const LoadedScen
   return p;
 }
 
+// Why each row cannot run here (empty: it can): its stack's reason, or the camera rig's where the
+// row's source reads cameras (params.camera_rig, resolved beside the experiment, is made absolute).
+std::vector<std::string> rowsMissing(const std::vector<PlanningStack>& stacks, ClosedLoopParams& params, const fs::path& dir) {
+  std::vector<std::string> missing;
+  std::optional<SensorRig> rig;
+  for (const auto& stack : stacks) {
+    missing.push_back(stack.missing());
+    const auto request = stack.readsCameras();
+    if (!missing.back().empty() || !request) continue;
+    if (!rig) {
+      params.camera_rig = resolveConfigPath(params.camera_rig, dir).string();
+      rig = SensorRig::load(params.camera_rig);
+    }
+    missing.back() = cameraRequestProblem(*rig, *request);
+  }
+  return missing;
+}
+
 }  // namespace
 
 std::string closedLoopEpisodeId(const fs::path& file, const ScenarioConfig& config, bool with_seed) {
@@ -107,7 +126,7 @@ std::string closedLoopRowFingerprint(const RowConfig& row, const ClosedLoopExper
                                      const std::string& scoring_text) {
   std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.params)) + "\n" + scoring_text + "\n" +
                      std::to_string(kEvaluationVersion) + "\n";
-  text += plannerFingerprintText(row.pipeline.planner);
+  text += plannerFingerprintText(row.pipeline.planner) + sourceFileStamp(row.pipeline);
   return fmt::format("{:016x}", fnv1a64(text));
 }
 
@@ -256,12 +275,13 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
     }
     fingerprints[labels[r]] = closedLoopRowFingerprint(rows[r], cfg, scoring_text);
   }
+  const std::vector<std::string> missing = rowsMissing(stacks, params, dir);
   ResultsLog results(out / "results.jsonl", fingerprints, "episode");
   Progress progress("closedloop", static_cast<std::int64_t>(scenarios.size() * rows.size()));
   for (const auto& sc : scenarios) {
     std::vector<std::size_t> todo;
     for (std::size_t r = 0; r < rows.size(); ++r) {
-      if (stacks[r].available() && !results.done(labels[r], sc.episode)) todo.push_back(r);
+      if (missing[r].empty() && !results.done(labels[r], sc.episode)) todo.push_back(r);
     }
     if (todo.empty()) {
       progress.advance(static_cast<std::int64_t>(rows.size()));
@@ -294,7 +314,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
   for (const auto& s : scenarios) wanted.insert(s.episode);
   std::vector<ClosedLoopSummaryRow> summary;
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    summary.push_back(summarizeRow(labels[r], results.lines(), wanted, stacks[r].missing(), cfg));
+    summary.push_back(summarizeRow(labels[r], results.lines(), wanted, missing[r], cfg));
   }
   writeJsonFile(out / "summary.json", summaryJson(summary), 1);
   const std::string comparison = writeComparison(cfg, dir, sel, labels, results.lines(), wanted, summary, out);

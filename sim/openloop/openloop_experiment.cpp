@@ -76,14 +76,14 @@ void runSample(const OpenLoopConfig& cfg, const OpenLoopSample& s, Rows& rows, R
   for (std::size_t r = 0; r < rows.stacks.size(); ++r) {
     const PlanningStack& stack = rows.stacks[r];
     if (!stack.available() || results.done(rows.labels[r], token)) continue;
-    SceneEstimate estimate;
-    try {
-      estimate = stack.estimate(s.observation);
-    } catch (const std::invalid_argument& e) {  // e.g. a predictions file without this sample
+    PlanningInput input;
+    try {  // a predictions file without this sample, an estimate without the rasterizer's layers
+      input = stack.input(s.observation, stack.estimate(s.observation), expertEndpoint(s));
+    } catch (const std::invalid_argument& e) {
       rows.missing[r] = e.what();
       continue;
     }
-    const Plan plan = stack.plan(stack.input(s.observation, estimate, expertEndpoint(s)));
+    const Plan plan = stack.plan(input);
     if (plan.trajectory.size() != s.gt_future.size()) {
       throw ConfigError(fmt::format("row '{}' plans {} steps, but the samples hold {} future key frames "
                                     "(samples.future); the metrics compare them step by step: make them equal",
@@ -99,7 +99,8 @@ void runSample(const OpenLoopConfig& cfg, const OpenLoopSample& s, Rows& rows, R
   }
 }
 
-// One row's plan on a sample, drawn with the GT boxes (planned on the row's own input, as scored).
+// One row's plan on a sample, drawn with the GT boxes (planned on the row's own input, as scored;
+// a source with temporal state, occnet, sees the sample as a scene's first here).
 std::optional<ImageRGB> snapshotPanel(const SampleBuilder& builder, const Rows& rows, const std::string& sample,
                                       std::size_t r, bool collides) {
   const PlanningStack& stack = rows.stacks[r];
@@ -131,13 +132,7 @@ std::string datasetIdentity(const fs::path& dataroot, const std::string& version
 std::string rowFingerprint(const OpenLoopConfig& cfg, const RowConfig& row, const std::string& dataset) {
   std::string text = emitYaml(toYaml(row)) + "\n" + emitYaml(toYaml(cfg.samples)) + "\n" + cfg.version + "\n" +
                      std::to_string(kEvaluationVersion) + "\n" + dataset + "\n" + cfg.metric_classes + "\n";
-  const PipelineConfig& p = row.pipeline;
-  text += plannerFingerprintText(p.planner);
-  // A predictions file rewritten in place gives other results.
-  if (!p.source_options.path.empty() && fs::is_regular_file(p.source_options.path)) {
-    text += fmt::format("\n{} {}", fs::file_size(p.source_options.path),
-                        fs::last_write_time(p.source_options.path).time_since_epoch().count());
-  }
+  text += plannerFingerprintText(row.pipeline.planner) + sourceFileStamp(row.pipeline);
   return fmt::format("{:016x}", fnv1a64(text));
 }
 

@@ -1,6 +1,9 @@
 #include "sim/pipeline/pipeline_config.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <filesystem>
 
 #include "core/config/yaml_config.hpp"
 
@@ -25,6 +28,13 @@ std::vector<std::string> rowLabels(const std::vector<RowConfig>& rows, const std
     }
   }
   return labels;
+}
+
+std::string sourceFileStamp(const PipelineConfig& pipeline) {
+  const std::string& path = pipeline.source_options.path;
+  if (path.empty() || !std::filesystem::is_regular_file(path)) return "";
+  return fmt::format("\n{} {}", std::filesystem::file_size(path),
+                     std::filesystem::last_write_time(path).time_since_epoch().count());
 }
 
 }  // namespace occloop

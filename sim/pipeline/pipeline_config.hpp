@@ -64,4 +64,9 @@ std::string rowLabel(const RowConfig& row);
 // The rows' labels in order; throws ConfigError (naming `source`) when two rows share one.
 std::vector<std::string> rowLabels(const std::vector<RowConfig>& rows, const std::string& source);
 
+// The file a pipeline's source reads (source_options.path: predictions, a checkpoint), stamped by
+// size and modification time for the results' fingerprints ("\n<size> <mtime>"; empty where the
+// path is not a file): one rewritten in place gives other results.
+std::string sourceFileStamp(const PipelineConfig& pipeline);
+
 }  // namespace occloop

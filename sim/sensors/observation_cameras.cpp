@@ -8,13 +8,28 @@
 
 namespace occloop {
 
+namespace {
+
+const CameraSpec* rigCamera(const SensorRig& rig, const std::string& channel) {
+  const auto spec = std::find_if(rig.cameras.begin(), rig.cameras.end(), [&](const CameraSpec& c) { return c.channel == channel; });
+  return spec == rig.cameras.end() ? nullptr : &*spec;
+}
+
+}  // namespace
+
+std::string cameraRequestProblem(const SensorRig& rig, const CameraRequest& request) {
+  if (request.width < 1 || request.height < 1) return "cameras: the request has no image size";
+  for (const auto& channel : request.channels) {
+    if (!rigCamera(rig, channel)) return "cameras: the sensor rig has no camera " + channel;
+  }
+  return "";
+}
+
 ObservationCameras::ObservationCameras(const World& world, const SensorRig& rig, const CameraRequest& request)
     : world_(world), channels_(request.channels), ego_from_lidar_(rig.lidar.egoFromLidar()) {
-  if (request.width < 1 || request.height < 1) throw std::invalid_argument("cameras: the request has no image size");
+  if (const std::string problem = cameraRequestProblem(rig, request); !problem.empty()) throw std::invalid_argument(problem);
   for (const auto& channel : request.channels) {
-    const auto spec = std::find_if(rig.cameras.begin(), rig.cameras.end(), [&](const CameraSpec& c) { return c.channel == channel; });
-    if (spec == rig.cameras.end()) throw std::invalid_argument("cameras: the sensor rig has no camera " + channel);
-    PinholeCamera cam = spec->camera();
+    PinholeCamera cam = rigCamera(rig, channel)->camera();
     // Scale the image to the request (the two axes apart: 1600 x 900 to 200 x 112 is not one factor).
     const double sx = static_cast<double>(request.width) / cam.width, sy = static_cast<double>(request.height) / cam.height;
     cam.intrinsic.row(0) *= sx;

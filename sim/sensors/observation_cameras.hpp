@@ -3,6 +3,7 @@
 // the simulated world (renderCamera: the static world and the actors' shapes) at the request's
 // size, which is the model's input size, so no pixel is rendered that the model would discard.
 
+#include <string>
 #include <vector>
 
 #include "perception/sources/perception_source.hpp"
@@ -12,10 +13,13 @@
 
 namespace occloop {
 
+// What keeps the rig from serving the request ("cameras: the sensor rig has no camera X", or a
+// request without a positive size), or "" when nothing does.
+std::string cameraRequestProblem(const SensorRig& rig, const CameraRequest& request);
+
 class ObservationCameras {
  public:
-  // Keeps a reference to `world`. Throws std::invalid_argument naming a channel of the request
-  // that the rig lacks, or a request without a positive size.
+  // Keeps a reference to `world`. Throws std::invalid_argument with cameraRequestProblem's reason.
   ObservationCameras(const World& world, const SensorRig& rig, const CameraRequest& request);
   // Sets o.cameras (the request's channels, at o.global_from_ego) and o.ego_from_lidar (the rig's),
   // the world's static parts and `shapes` (the actors at the observation's time) in view.

@@ -96,9 +96,16 @@ TEST(OccNetSource, KeepsItsStateThroughASceneAndDropsItAtAChangeAGapOrTimeGoingB
   const Observation a0 = observation("a", 0, 1), a1 = observation("a", 500'000, 2);
   labels(*s, a0);
   EXPECT_NE(labels(*s, a1), fresh(a1));  // the previous frame's state is used
-  const Observation b = observation("b", 1'000'000, 3);
+  // a1, a key frame later, replaced the state: a2 continues from it (from a0's it would be a
+  // first frame, a0 being a second away).
+  const Observation a2 = observation("a", 1'000'000, 8);
+  EXPECT_NE(labels(*s, a2), fresh(a2));
+  const auto skipping = source_of("skip");  // one key frame skipped: a first frame
+  labels(*skipping, a0);
+  EXPECT_EQ(labels(*skipping, a2), fresh(a2));
+  const Observation b = observation("b", 1'200'000, 3);
   EXPECT_EQ(labels(*s, b), fresh(b));  // another scene: a first frame
-  const Observation b_gap = observation("b", 1'000'000 + kOccNetMaxHistoryGap + 500'000, 4);
+  const Observation b_gap = observation("b", 1'200'000 + kOccNetMaxHistoryGap + 1, 4);
   EXPECT_EQ(labels(*s, b_gap), fresh(b_gap));  // samples skipped (a resumed run): a first frame
   const Observation b_back = observation("b", 600'000, 5);
   EXPECT_EQ(labels(*s, b_back), fresh(b_back));  // time went back (a scene run again): a first frame
@@ -139,6 +146,26 @@ TEST(OccNetSource, NamesAMissingCheckpointAndRefusesACorruptOne) {
   SourceOptions corrupt;
   corrupt.path = good.string();
   EXPECT_THROW(makePerceptionSource("occnet", corrupt), std::runtime_error);
+}
+
+// The checkpoint the main job's OccNet rows run: committed, at most 10 MB, the tiny config's model
+// exactly (a retrained config without a retrained checkpoint fails here), and a source builds on it.
+TEST(OccNetSource, TheShippedCheckpointIsTheTinyConfigsModel) {
+  const fs::path file = testing::projectRoot() / "models" / "occnet_tiny" / "model.pt";
+  ASSERT_TRUE(fs::exists(file)) << file;
+  EXPECT_LE(fs::file_size(file), 10u * 1024 * 1024);
+  const OccExperimentConfig config = loadOccExperimentConfig((testing::projectRoot() / "configs/perception/occnet_tiny.yaml").string());
+  OccNet model = loadOccNetCheckpoint(file, &config.model);  // refuses another model config, by key
+  EXPECT_EQ(countParameters(model).total, [&] {
+    OccNet fresh(config.model);
+    return countParameters(fresh).total;
+  }());
+  registerOccNetSource();
+  SourceOptions options;
+  options.path = file.string();
+  const auto request = makePerceptionSource("occnet", options)->readsCameras();
+  ASSERT_TRUE(request);
+  EXPECT_EQ(request->channels, config.model.input.channels);
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 
 #include "core/config/yaml_config.hpp"
 #include "core/formats/nuscenes/dataset.hpp"
+#include "core/classes/class_tables.hpp"
 #include "core/formats/occupancy_io.hpp"
+#include "perception/metrics/ssc_evaluation.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -98,6 +100,25 @@ TEST_F(SynthTest, OccupancyOfEveryKeyFrameIsIndexed) {
   std::int64_t fg = 0, bg = 0;
   for (int l = 0; l < 16; ++l) (openocc::isForeground(l) ? fg : bg) += counts[l];
   EXPECT_GT(bg, fg);  // background dominates
+}
+
+// eval-occ with the dataset: the exact occupancy against itself has RayIoU 1 (origins from the
+// scene's key frames), and the LiDAR points' lidarseg labels agree with their voxels' classes.
+TEST_F(SynthTest, TheExactOccupancyScoresItselfByRaysAndLidarPoints) {
+  const auto index_file = dir_->path() / "occupancy/openocc_v1/occ_gt_train.json";
+  const auto ds = nuscenes::Dataset::load(dir_->path(), "v1.0-synth");
+  const SscEvaluation e = evaluateSsc(index_file, index_file, "openocc", &ds);
+  ASSERT_TRUE(e.rays);
+  EXPECT_GT(e.rays->rays(), 1000);
+  EXPECT_DOUBLE_EQ(e.rays->rayIoU(), 1.0);
+  ASSERT_TRUE(e.lidarseg);
+  EXPECT_EQ(e.lidarseg_frames, e.frames);
+  EXPECT_GT(e.lidarseg->scored(), 10000);
+  EXPECT_GT(e.lidarseg->iou(openocc::kDriveableSurface), 0.8);
+  EXPECT_GT(e.lidarseg->iou(openocc::kManmade), 0.5);
+  const auto j = toJson(e);
+  EXPECT_TRUE(j.contains("rayiou") && j["rayiou"].contains("rayiou_2m"));
+  EXPECT_NE(toMarkdown(e).find("## RayIoU"), std::string::npos);
 }
 
 TEST_F(SynthTest, RerunReusesFinishedScenes) {

@@ -473,7 +473,7 @@ std::filesystem::path Dataset::pathOf(const SampleData& sd) const {
 
 LidarPointCloud Dataset::loadLidar(const SampleData& sd) const { return readPcdBin(pathOf(sd), 5); }
 
-ImageRGB Dataset::loadImage(const SampleData& sd) const { return readJpeg(pathOf(sd)); }
+ImageRGB Dataset::loadImage(const SampleData& sd) const { return readImage(pathOf(sd)); }
 
 std::optional<std::vector<std::uint8_t>> Dataset::loadLidarseg(const SampleData& sd) const {
   auto i = lidarseg_by_sd_.find(sd.token);
