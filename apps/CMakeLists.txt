@@ -5,6 +5,8 @@ add_executable(occloop
   cmd_convert_occ.cpp
   cmd_render_occ.cpp
   cmd_eval_occ.cpp
+  cmd_eval_det.cpp
+  cmd_baseline_occ.cpp
   cmd_plan_viz.cpp
   cmd_synth.cpp
   cmd_openloop.cpp

@@ -1,6 +1,7 @@
 // occloop eval-occ --gt GT --pred PRED [--convention openocc|occ3d] [--dataroot DIR] --out DIR:
 // semantic occupancy metrics of predictions against ground truth, and with the frames' dataroot
-// RayIoU and the occupancy -> LiDAR-seg mIoU (perception/metrics/ssc_evaluation.hpp).
+// RayIoU and the occupancy -> LiDAR-seg mIoU (perception/metrics/ssc_evaluation.hpp), and with a BEV
+// segmentation index its IoU per layer (perception/metrics/bev_segmentation_metrics.hpp).
 
 #include <filesystem>
 #include <iostream>
@@ -11,6 +12,8 @@
 #include "core/formats/file_io.hpp"
 #include "core/formats/file_lock.hpp"
 #include "core/formats/json_io.hpp"
+#include "core/config/yaml_config.hpp"
+#include "perception/metrics/bev_segmentation_metrics.hpp"
 #include "perception/metrics/ssc_evaluation.hpp"
 
 namespace occloop::apps {
@@ -20,6 +23,7 @@ struct EvalOccArgs {
   std::string gt, pred;
   std::string convention = "openocc";
   std::string dataroot, version = "v1.0-synth";
+  std::string segmentation;  // a BEV segmentation index (with dataroot)
   std::string out = "results/eval_occ";
 };
 
@@ -31,9 +35,16 @@ int runEvalOcc(const EvalOccArgs& args) {
     requireVersionFolder(args.dataroot, args.version, "--version");
     ds.emplace(nuscenes::Dataset::load(args.dataroot, args.version));
   }
+  if (!args.segmentation.empty() && !ds) throw ConfigError("--segmentation needs --dataroot (the labels come from its maps and boxes)");
   const SscEvaluation e = evaluateSsc(args.gt, args.pred, args.convention, ds ? &*ds : nullptr);
-  writeJsonFile(out / "occupancy_metrics.json", toJson(e), 2);
-  const std::string md = toMarkdown(e);
+  auto json = toJson(e);
+  std::string md = toMarkdown(e);
+  if (!args.segmentation.empty()) {
+    const BevSegmentationEvaluation seg = evaluateBevSegmentation(*ds, args.segmentation);
+    json["bev_segmentation"] = toJson(seg);
+    md += toMarkdown(seg);
+  }
+  writeJsonFile(out / "occupancy_metrics.json", json, 2);
   writeFileAtomically(out / "occupancy_metrics.md", md);
   std::cout << md << "\nwritten: " << out.string() << "/{occupancy_metrics.md, occupancy_metrics.json}\n";
   return 0;
@@ -54,6 +65,9 @@ Command addEvalOccCommand(CLI::App& app) {
   sub->add_option("--dataroot", args->dataroot,
                   "The frames' nuScenes-layout dataroot: adds RayIoU (1/2/4 m) and the occupancy -> LiDAR-seg mIoU")
       ->check(CLI::ExistingDirectory);
+  sub->add_option("--segmentation", args->segmentation,
+                  "A BEV segmentation index (infer's segmentation/index.json), with --dataroot: adds BEV segmentation IoU")
+      ->check(CLI::ExistingFile);
   sub->add_option("--version", args->version, "Dataset version folder (with --dataroot)")->capture_default_str();
   sub->add_option("--out", args->out, "Results folder")->capture_default_str();
   return {sub, [args] { return runEvalOcc(*args); }};

@@ -1,8 +1,9 @@
 // occloop infer --checkpoint model.pt: runs an OccNet-family checkpoint over every key frame of a
 // split (the temporal state carried through each scene) and writes its occupancy (OpenOcc v1 and
-// the Occ3D layout) and BEV segmentation (core/formats/bev_segmentation_io.hpp), so that the open
-// loop's pred_occupancy and pred_segmentation sources read them. Detections are not written: the
-// detection head is not built yet.
+// the Occ3D layout), BEV segmentation (core/formats/bev_segmentation_io.hpp) and, with a detection
+// head, its detections (detections.json, the nuScenes detection results format, global frame), so
+// that the open loop's pred_occupancy, pred_segmentation and pred_boxes sources read them and
+// eval-occ / eval-det score them.
 
 #include <fmt/format.h>
 
@@ -20,6 +21,7 @@
 #include "core/formats/npy.hpp"
 #include "core/formats/occupancy_io.hpp"
 #include "core/log/log.hpp"
+#include "perception/metrics/detection_io.hpp"
 #include "perception/occnet/occ_trainer.hpp"
 #include "sim/openloop/log_samples.hpp"
 #include "sim/pipeline/run_info.hpp"
@@ -64,12 +66,23 @@ class InferenceWriter {
     fs::create_directories(occ3d_dir);
     writeOcc3d(occ3d_dir / "labels.npz", occ3d);
     if (out.segmentation.defined()) writeSegmentation(f, ego_from_frame, out);
+    if (out.detection.defined()) {
+      const Eigen::Isometry3d global_from_frame(f.world_from_frame);
+      detections_[f.sample_token] = predictedDetections(out, 0, model_, f.sample_token, SE3(global_from_frame));
+    }
   }
 
   void finish() {
     writeOpenOccIndex(out_ / "openocc_v1" / "occ_pred.json", occ_);
     if (!seg_.samples.empty()) writeBevSegmentationIndex(out_ / "segmentation" / "index.json", seg_);
+    if (!detections_.sampleTokens().empty()) {
+      writeDetectionResults(out_ / "detections.json", detections_,
+                            {{"use_camera", true}, {"use_lidar", false}, {"use_radar", false}, {"use_map", false},
+                             {"use_external", false}});
+    }
   }
+
+  bool hasDetections() const { return !detections_.sampleTokens().empty(); }
 
  private:
   void writeSegmentation(const OccFrame& f, const SE3& ego_from_frame, const OccNetOutput& out) {
@@ -92,6 +105,7 @@ class InferenceWriter {
   OccNetConfig model_;
   OpenOccIndex occ_;
   BevSegmentationIndex seg_;
+  EvalBoxes detections_;
 };
 
 int runInfer(const InferArgs& args) {
@@ -126,9 +140,10 @@ int runInfer(const InferArgs& args) {
   progress.finish();
   writer.finish();
   std::cout << fmt::format("infer: {} frames of {} scenes ({}) in {:.1f} s ({:.2f} frames/s); written {}/openocc_v1/occ_pred.json, "
-                           "{}/occ3d/, {}/segmentation/index.json\n",
+                           "{}/occ3d/, {}/segmentation/index.json{}\n",
                            frames.size(), scenes.size(), args.split, watch.seconds(), frames.size() / std::max(1e-9, watch.seconds()),
-                           out.string(), out.string(), out.string());
+                           out.string(), out.string(), out.string(),
+                           writer.hasDetections() ? ", " + (out / "detections.json").string() : "");
   return 0;
 }
 

@@ -13,6 +13,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <array>
 #include <random>
 #include <thread>
 
@@ -56,6 +57,9 @@ struct EpochRecord {
   bool validated = false;
   double miou = 0.0, iou_geo = 0.0, foreground_miou = 0.0, miou_all = 0.0, iou_geo_all = 0.0;
   std::vector<double> segmentation_iou;  // per layer of bevSegmentationLayers()
+  // With a detection head: validation mAP and the TP errors but attributes (OccValidation).
+  std::optional<double> detection_map;
+  std::array<double, 4> detection_errors{};
 };
 
 nlohmann::json toJson(const EpochRecord& r) {
@@ -64,6 +68,7 @@ nlohmann::json toJson(const EpochRecord& r) {
                       {"loss_occupancy", r.train.occupancy},
                       {"loss_flow", r.train.flow},
                       {"loss_segmentation", r.train.segmentation},
+                      {"loss_detection", r.train.detection},
                       {"learning_rate", r.learning_rate},
                       {"seconds", r.seconds}};
   if (r.validated) {
@@ -75,6 +80,10 @@ nlohmann::json toJson(const EpochRecord& r) {
       seg[bevSegmentationLayers()[l]] = std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
     }
     j["val"]["segmentation_iou"] = seg;
+    if (r.detection_map) {
+      j["val"]["detection_map"] = *r.detection_map;
+      for (int e = 0; e < 4; ++e) j["val"][kTpMetricNames[static_cast<std::size_t>(e)]] = r.detection_errors[static_cast<std::size_t>(e)];
+    }
   }
   return j;
 }
@@ -82,7 +91,8 @@ nlohmann::json toJson(const EpochRecord& r) {
 EpochRecord fromJson(const nlohmann::json& j) {
   EpochRecord r;
   r.epoch = j.at("epoch");
-  r.train = {j.at("loss_occupancy"), j.at("loss_flow"), j.at("loss_segmentation"), j.at("loss")};
+  r.train = {j.at("loss_occupancy"), j.at("loss_flow"), j.at("loss_segmentation"), j.value("loss_detection", 0.0),
+             j.at("loss")};
   r.learning_rate = j.at("learning_rate");
   r.seconds = j.at("seconds");
   if (j.contains("val")) {
@@ -99,6 +109,10 @@ EpochRecord fromJson(const nlohmann::json& j) {
         const auto& x = v["segmentation_iou"][layer];
         r.segmentation_iou.push_back(x.is_null() ? std::numeric_limits<double>::quiet_NaN() : x.get<double>());
       }
+    }
+    if (v.contains("detection_map")) {
+      r.detection_map = v["detection_map"].get<double>();
+      for (int e = 0; e < 4; ++e) r.detection_errors[static_cast<std::size_t>(e)] = v.at(kTpMetricNames[static_cast<std::size_t>(e)]).get<double>();
     }
   }
   return r;
@@ -123,18 +137,22 @@ std::vector<EpochRecord> readEpochs(const fs::path& file) {
 
 // Loss per epoch and the validation metrics (x 100) per validated epoch.
 void writeCurves(const std::vector<EpochRecord>& epochs, const fs::path& file) {
-  LineSeries loss{"training loss", {40, 90, 200}, {}, {}, {}}, occ{"occupancy (focal)", {220, 120, 50}, {}, {}, {}};
+  LineSeries loss{"training loss", {40, 90, 200}, {}, {}, {}}, occ{"occupancy (focal)", {220, 120, 50}, {}, {}, {}},
+      det{"detection", {120, 120, 120}, {}, {}, {}};
   LineSeries miou{"mIoU", {40, 150, 80}, {}, {}, {}}, geo{"IoU_geo", {150, 60, 160}, {}, {}, {}},
       fg{"foreground mIoU", {200, 60, 60}, {}, {}, {}};
   for (const auto& e : epochs) {
     loss.x.push_back(e.epoch), loss.y.push_back(e.train.total);
     occ.x.push_back(e.epoch), occ.y.push_back(e.train.occupancy);
+    if (e.train.detection > 0) det.x.push_back(e.epoch), det.y.push_back(e.train.detection);
     if (!e.validated) continue;
     miou.x.push_back(e.epoch), miou.y.push_back(100 * e.miou);
     geo.x.push_back(e.epoch), geo.y.push_back(100 * e.iou_geo);
     fg.x.push_back(e.epoch), fg.y.push_back(100 * e.foreground_miou);
   }
-  const ImageRGB top = lineChart("train-occ: training loss per epoch", "epoch", "loss", {loss, occ});
+  std::vector<LineSeries> losses = {loss, occ};
+  if (!det.x.empty()) losses.push_back(det);
+  const ImageRGB top = lineChart("train-occ: training loss per epoch", "epoch", "loss", losses);
   const ImageRGB bottom = lineChart("validation (camera mask)", "epoch", "%", {miou, geo, fg});
   ImageRGB both(top.width, top.height + bottom.height);
   std::copy(top.pixels.begin(), top.pixels.end(), both.pixels.begin());
@@ -184,6 +202,12 @@ EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExper
   for (std::size_t l = 0; l < r.segmentation_iou.size(); ++l) {
     seg += fmt::format("{}{} {:.2f}", l ? ", " : "; BEV segmentation IoU: ", bevSegmentationLayers()[l], 100 * r.segmentation_iou[l]);
   }
+  if (v.detection) {
+    r.detection_map = v.detection->mean_ap;
+    for (std::size_t e = 0; e < 4; ++e) r.detection_errors[e] = v.detection->tp_errors[e];
+    seg += fmt::format("; detection mAP {:.2f} (mATE {:.3f}, mASE {:.3f}, mAOE {:.3f}, mAVE {:.3f})", 100 * *r.detection_map,
+                       r.detection_errors[0], r.detection_errors[1], r.detection_errors[2], r.detection_errors[3]);
+  }
   std::cout << fmt::format("  val ({} frames, {:.1f} frames/s): mIoU {:.2f}, IoU_geo {:.2f}, foreground mIoU {:.2f} "
                            "(camera mask); all voxels: mIoU {:.2f}, IoU_geo {:.2f}{}\n",
                            v.frames, v.frames / std::max(1e-9, v.seconds), 100 * r.miou, 100 * r.iou_geo,
@@ -206,13 +230,14 @@ OccLosses trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccExp
     const std::vector<std::size_t> frames(order.begin() + static_cast<std::ptrdiff_t>(i),
                                           order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), i + batch)));
     const OccLosses l = trainer.step(train, frames, total_iterations);
-    sum.total += l.total, sum.occupancy += l.occupancy, sum.flow += l.flow, sum.segmentation += l.segmentation;
+    sum.total += l.total, sum.occupancy += l.occupancy, sum.flow += l.flow, sum.segmentation += l.segmentation,
+        sum.detection += l.detection;
     ++steps;
     progress.advance(static_cast<int64_t>(frames.size()));
   }
   progress.finish();
   const double n = static_cast<double>(std::max<int64_t>(1, steps));
-  return {sum.occupancy / n, sum.flow / n, sum.segmentation / n, sum.total / n};
+  return {sum.occupancy / n, sum.flow / n, sum.segmentation / n, sum.detection / n, sum.total / n};
 }
 
 // The epochs done (from resume.pt unless --restart) and their records.
@@ -273,9 +298,10 @@ int trainProcess(const TrainOccArgs& args, const OccExperimentConfig& cfg, const
     r.learning_rate = trainer.learningRate();
     r.seconds = watch.seconds();
     if (writer) {
-      std::cout << fmt::format("epoch {}/{}: loss {:.4f} (occupancy {:.4f}, flow {:.4f}, segmentation {:.4f}), lr {:.2e}, {:.0f} s\n",
+      std::cout << fmt::format("epoch {}/{}: loss {:.4f} (occupancy {:.4f}, flow {:.4f}, segmentation {:.4f}, detection "
+                               "{:.4f}), lr {:.2e}, {:.0f} s\n",
                                r.epoch, cfg.train.epochs, r.train.total, r.train.occupancy, r.train.flow,
-                               r.train.segmentation, r.learning_rate, r.seconds);
+                               r.train.segmentation, r.train.detection, r.learning_rate, r.seconds);
       if (r.epoch % cfg.train.validate_every == 0 || r.epoch == cfg.train.epochs) r = validate(trainer, val, cfg, device, r);
       epochs.push_back(r);
       writeEpochOutputs(trainer, epochs, out);

@@ -20,6 +20,8 @@ Command addRenderCommand(CLI::App& app);
 Command addConvertOccCommand(CLI::App& app);
 Command addRenderOccCommand(CLI::App& app);
 Command addEvalOccCommand(CLI::App& app);
+Command addEvalDetCommand(CLI::App& app);
+Command addBaselineOccCommand(CLI::App& app);
 Command addPlanVizCommand(CLI::App& app);
 Command addSynthCommand(CLI::App& app);
 Command addOpenLoopCommand(CLI::App& app);

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
       occloop::apps::addConvertOccCommand(app),
       occloop::apps::addRenderOccCommand(app),
       occloop::apps::addEvalOccCommand(app),
+      occloop::apps::addEvalDetCommand(app),
+      occloop::apps::addBaselineOccCommand(app),
       occloop::apps::addPlanVizCommand(app),
       occloop::apps::addSynthCommand(app),
       occloop::apps::addOpenLoopCommand(app),

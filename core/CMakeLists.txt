@@ -11,6 +11,7 @@ occloop_library(occloop_core
     config/config_paths.cpp
     log/log.cpp
     math/fast_trig.cpp
+    math/linear_assignment.cpp
     image/image.cpp
     image/canvas.cpp
     formats/file_io.cpp

@@ -4,6 +4,10 @@ occloop_library(occloop_perception
     metrics/ssc_evaluation.cpp
     metrics/ray_metrics.cpp
     metrics/lidarseg_metrics.cpp
+    metrics/detection_eval.cpp
+    metrics/detection_io.cpp
+    metrics/bev_segmentation_metrics.cpp
+    metrics/occupancy_baselines.cpp
     sources/perception_source.cpp
     scene/map_raster.cpp
     sources/noisy_source.cpp

@@ -25,6 +25,7 @@ occloop_test(occloop_core_tests
     core/progress_test.cpp
     core/bev_render_test.cpp
     core/fast_trig_test.cpp
+    core/linear_assignment_test.cpp
     core/vehicle_params_test.cpp
   LINK occloop_core nlohmann_json::nlohmann_json
 )
@@ -51,6 +52,9 @@ occloop_test(occloop_perception_tests
     perception/occnet_source_test.cpp
     perception/ray_metrics_test.cpp
     perception/lidarseg_metrics_test.cpp
+    perception/detection_eval_test.cpp
+    perception/detection_head_test.cpp
+    perception/occupancy_baselines_test.cpp
   LINK occloop_perception occloop_occnet
 )
 

@@ -48,7 +48,10 @@ rows:
   - {name: "Occupancy pred (file)", source: pred_occupancy, rasterizer: occupancy, classes: vehicle_pedestrian,
      source_options: {path: predictions/occupancy/occ_pred.json}}
   # OccNet tiny (the shipped checkpoint, models/occnet_tiny) on the validation scenes' cameras, each
-  # row with the planner of the GT row of its representation (Occupancy GT, Segmentation GT).
+  # row with the planner of the GT row of its representation (Bbox GT, Occupancy GT, Segmentation
+  # GT); its detections at score >= 0.3, as the file row's.
+  - {name: "Bbox pred (OccNet)", source: occnet, rasterizer: boxes,
+     source_options: {path: models/occnet_tiny/model.pt, score_threshold: 0.3}}
   - {name: "Occupancy pred (OccNet)", source: occnet, rasterizer: occupancy, classes: vehicle_pedestrian,
      source_options: {path: models/occnet_tiny/model.pt}}
   - {name: "Segmentation pred (OccNet)", source: occnet, rasterizer: segmentation,

@@ -14,6 +14,8 @@ model:
   encoder: {embed_dims: 256, heads: 8, temporal_points: 4, spatial_points: 8, anchors: 4, ffn_dims: 512,
             layers: 3}
   lift: {z: 16, channels: 128}   # Linear(256 -> 16 x 128) per BEV cell
+  # No detection head here, so that the parameter count compares with the paper's occupancy model;
+  # BEVFormer's would be detection: {queries: 900, layers: 6, points: 4, max_boxes: 300}.
   heads: {classes: 16, hidden: 128, flow: false, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
 data:
   queue: 3

@@ -13,7 +13,8 @@ model:
   encoder: {embed_dims: 64, heads: 4, temporal_points: 4, spatial_points: 8, anchors: 4, ffn_dims: 128,
             layers: 3}
   lift: {z: 8, channels: 16}   # Linear(64 -> 8 x 16) per BEV cell
-  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
+  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4,
+          detection: {queries: 100, layers: 2, points: 4, max_boxes: 100}}
 data:
   queue: 2
 train:

@@ -1,5 +1,6 @@
 # OccNet at a size that trains on a 2-core CPU: the same architecture (BEV encoder, cascade voxel
-# decoder, temporal state, heads) with a ResNet-18 of base width 16, a 50 x 50 BEV of 64 (2 m cells),
+# decoder, temporal state, heads: occupancy + flow, BEV segmentation, and a 3-D detection head of
+# 100 queries and 2 layers) with a ResNet-18 of base width 16, a 50 x 50 BEV of 64 (2 m cells),
 # three voxel stages (Z 2/4/8), trained on the labels resampled to its 8 x 50 x 50 grid (2 x 2 x 1 m
 # voxels; evaluated on the 16 x 200 x 200 ground truth), images at 200 x 112. The shipped checkpoint is trained from it.
 model:
@@ -14,7 +15,8 @@ model:
   encoder: {embed_dims: 64, heads: 4, temporal_points: 4, spatial_points: 8, anchors: 4, ffn_dims: 128,
             layers: 1}
   decoder: {z: [2, 4, 8], channels: [32, 32, 16], layers_per_stage: 1, ffn_ratio: 2}
-  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
+  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4,
+          detection: {queries: 100, layers: 2, points: 4, max_boxes: 100}}
 data:
   queue: 2
 train:

@@ -16,6 +16,8 @@ model:
             layers: 3}
   voxelnet_z: 4                  # voxel queries 4 x 200 x 200 of 256, built from the images by 3-D layers
   lift: {z: 16, channels: 128}   # Linear(4 x 256 -> 16 x 128) per BEV cell
+  # No detection head here, so that the parameter count compares with the paper's occupancy model;
+  # BEVFormer's would be detection: {queries: 900, layers: 6, points: 4, max_boxes: 300}.
   heads: {classes: 16, hidden: 128, flow: false, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
 data:
   queue: 3

@@ -14,7 +14,8 @@ model:
             layers: 3}
   voxelnet_z: 2                 # voxel queries 2 x 50 x 50 of 64
   lift: {z: 8, channels: 16}   # Linear(2 x 64 -> 8 x 16) per BEV cell
-  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4}
+  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4,
+          detection: {queries: 100, layers: 2, points: 4, max_boxes: 100}}
 data:
   queue: 2
 train:

@@ -111,6 +111,19 @@ std::optional<std::uint8_t> indexOfName(const std::array<std::string_view, N>& n
 
 std::string_view toString(DetectionClass c) { return kDetectionNames[static_cast<int>(c)]; }
 
+std::optional<DetectionClass> detectionClassNamed(std::string_view name) {
+  const auto i = indexOfName(kDetectionNames, name);
+  if (!i) return std::nullopt;
+  return static_cast<DetectionClass>(*i);
+}
+
+std::string_view categoryOfDetectionClass(DetectionClass c) {
+  static constexpr std::array<std::string_view, kNumDetectionClasses> kCategories = {
+      "vehicle.car",     "vehicle.truck",      "vehicle.trailer",        "vehicle.bus.rigid",          "vehicle.construction",
+      "vehicle.bicycle", "vehicle.motorcycle", "human.pedestrian.adult", "movable_object.trafficcone", "movable_object.barrier"};
+  return kCategories[static_cast<int>(c)];
+}
+
 std::optional<DetectionClass> detectionClassOfCategory(std::string_view cat) {
   using D = DetectionClass;
   if (cat == "movable_object.barrier") return D::Barrier;

@@ -65,6 +65,11 @@ enum class DetectionClass : std::uint8_t {
 };
 inline constexpr int kNumDetectionClasses = 10;
 std::string_view toString(DetectionClass c);
+// The class of a detection name ("car", ...); nullopt for another name.
+std::optional<DetectionClass> detectionClassNamed(std::string_view name);
+// The nuScenes category a detection of the class stands for in a scene estimate (the class's
+// first category: vehicle.bus.rigid for bus, human.pedestrian.adult for pedestrian).
+std::string_view categoryOfDetectionClass(DetectionClass c);
 // The devkit's category_to_detection_name: nullopt for categories that are not evaluated.
 std::optional<DetectionClass> detectionClassOfCategory(std::string_view category);
 // The OpenOcc label of a detection class (the first ten OpenOcc classes are the detection classes).

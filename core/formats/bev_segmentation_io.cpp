@@ -67,4 +67,23 @@ BevSegmentationIndex readBevSegmentationIndex(const std::filesystem::path& json)
   }
 }
 
+std::vector<std::vector<float>> readBevSegmentationLayers(const std::filesystem::path& index_json,
+                                                          const BevSegmentationIndex& index,
+                                                          const BevSegmentationEntry& entry,
+                                                          const std::vector<std::string>& names) {
+  const std::filesystem::path file = index_json.parent_path() / entry.file;
+  const NpzArchive npz = readNpz(file);
+  const BevGridSpec& g = index.grid;
+  std::vector<std::vector<float>> layers;
+  for (const auto& name : names) {
+    const NpyArray& a = npzMember(npz, name, file);
+    if (a.shape.size() != 2 || a.shape[0] != static_cast<std::size_t>(g.ny) || a.shape[1] != static_cast<std::size_t>(g.nx)) {
+      throw FormatError(file.string() + ": " + name + " is not the index's " + std::to_string(g.ny) + " x " +
+                        std::to_string(g.nx) + " grid");
+    }
+    layers.push_back(a.toVector<float>(file.string() + ":" + name));
+  }
+  return layers;
+}
+
 }  // namespace occloop

@@ -40,4 +40,12 @@ void writeBevSegmentationIndex(const std::filesystem::path& json, const BevSegme
 // Throws FormatError naming the file and key for a malformed index.
 BevSegmentationIndex readBevSegmentationIndex(const std::filesystem::path& json);
 
+// One sample's layers `names` (each ny * nx floats, row y, column x), read from the index's folder;
+// FormatError naming the file and member for a missing member, a shape other than the index
+// grid's, or a non-finite value.
+std::vector<std::vector<float>> readBevSegmentationLayers(const std::filesystem::path& index_json,
+                                                          const BevSegmentationIndex& index,
+                                                          const BevSegmentationEntry& entry,
+                                                          const std::vector<std::string>& names);
+
 }  // namespace occloop

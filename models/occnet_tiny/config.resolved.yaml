@@ -70,6 +70,11 @@ model:
     free_score: 0.25
     class_prior: 0.01
     segmentation_classes: 4
+    detection:
+      queries: 100
+      layers: 2
+      points: 4
+      max_boxes: 100
 data:
   version: v1.0-synth
   train_split: synth_train
@@ -94,6 +99,8 @@ train:
     occupancy: 1
     flow: 0.25
     segmentation: 1
+    detection_classes: 2
+    detection_boxes: 0.25
   validate_every: 1
 published:
   parameters_m: ~

@@ -69,4 +69,9 @@ heads:
   free_score: 0.25
   class_prior: 0.01
   segmentation_classes: 4
+  detection:
+    queries: 100
+    layers: 2
+    points: 4
+    max_boxes: 100
 

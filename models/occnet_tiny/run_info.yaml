@@ -1,5 +1,5 @@
 occloop_version: 0.1.0
-git_commit: 6a45f3805d9eb2de81512a2df68a2e33a4649c07
+git_commit: 43c8d9b473d7513d209f84a261acb3ac1315c881
 git_dirty: true
 build_type: Release
 compiler: GNU 12.2.0

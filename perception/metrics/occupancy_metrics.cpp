@@ -16,6 +16,13 @@ ClassScheme sscConventionScheme(const std::string& convention) {
 OccupancyConfusion::OccupancyConfusion(ClassScheme scheme)
     : scheme_(scheme), n_(numLabels(scheme)), matrix_(static_cast<std::size_t>(n_ * n_), 0) {}
 
+OccupancyConfusion& OccupancyConfusion::operator+=(const OccupancyConfusion& other) {
+  if (other.scheme_ != scheme_) throw std::invalid_argument("OccupancyConfusion: cannot add matrices of two class schemes");
+  for (std::size_t i = 0; i < matrix_.size(); ++i) matrix_[i] += other.matrix_[i];
+  counted_ += other.counted_;
+  return *this;
+}
+
 void OccupancyConfusion::add(const OccupancyVolume& pred, const OccupancyVolume& gt, bool use_camera_mask) {
   if (pred.scheme() != scheme_ || gt.scheme() != scheme_) {
     throw std::invalid_argument("OccupancyConfusion: volumes must use the " + std::string(toString(scheme_)) +

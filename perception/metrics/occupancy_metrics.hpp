@@ -40,6 +40,9 @@ class OccupancyConfusion {
   void add(const OccupancyVolume& prediction, const OccupancyVolume& ground_truth,
            bool use_camera_mask = true);
 
+  // Adds another matrix of the same scheme (std::invalid_argument otherwise): the frames of both.
+  OccupancyConfusion& operator+=(const OccupancyConfusion& other);
+
   ClassScheme scheme() const { return scheme_; }
   std::int64_t count(int gt_label, int pred_label) const { return matrix_[gt_label * n_ + pred_label]; }
   // The label's IoU in the convention (see above): openocc with its epsilon, occ3d NaN for 0 / 0.

@@ -2,13 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
 
 #include "core/formats/occupancy_io.hpp"
 #include "core/log/log.hpp"
+#include "core/math/random.hpp"
 
 namespace occloop {
 namespace fs = std::filesystem;
@@ -97,6 +100,7 @@ void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyF
   }
   e.camera_mask.add(pred, gt, true);
   e.all_voxels.add(pred, gt, false);
+  e.per_scene.try_emplace(gt_frame.scene, sscConventionScheme(e.convention)).first->second.add(pred, gt, true);
   ++e.frames;
   if (dataset) addDatasetMetrics(e, *dataset, gt_frame.sample_token, gt, pred);
 }
@@ -107,6 +111,22 @@ std::string cell(double v) { return std::isnan(v) ? std::string("nan") : fmt::fo
 
 std::string_view className(ClassScheme scheme, int label) {
   return scheme == ClassScheme::OpenOcc ? openocc::kNames[label] : occ3d::kNames[label];
+}
+
+std::string interval(const std::array<double, 2>& ci) { return fmt::format("[{}, {}]", cell(ci[0]), cell(ci[1])); }
+
+// The intervals over scenes and each scene's numbers.
+std::string sceneMarkdown(const SscEvaluation& e) {
+  const SscSceneIntervals ci = sceneIntervals(e);
+  std::string md = fmt::format("\n## Over scenes (camera mask)\n\n95% intervals over the {} scenes ({} scene-bootstrap "
+                               "resamples): mIoU {}, foreground mIoU {}, IoU_geo {}.\n\n| scene | voxels | mIoU | "
+                               "foreground mIoU | IoU_geo |\n|---|---|---|---|---|\n",
+                               ci.scenes, ci.resamples, interval(ci.miou), interval(ci.foreground_miou), interval(ci.iou_geo));
+  for (const auto& [scene, c] : e.per_scene) {
+    md += fmt::format("| {} | {} | {} | {} | {} |\n", scene, c.voxelsCounted(), cell(c.meanIoU(e.convention)),
+                      cell(c.foregroundMeanIoU(e.convention)), cell(c.geometricIoU()));
+  }
+  return md;
 }
 
 // RayIoU and the LiDAR segmentation, where the evaluation had the dataset.
@@ -173,6 +193,35 @@ SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& predicti
   return e;
 }
 
+SscSceneIntervals sceneIntervals(const SscEvaluation& e, int resamples, std::uint64_t seed) {
+  SscSceneIntervals out;
+  out.scenes = e.per_scene.size();
+  out.resamples = resamples;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.miou = out.foreground_miou = out.iou_geo = {nan, nan};
+  if (out.scenes < 2 || resamples <= 0) return out;
+  std::vector<const OccupancyConfusion*> scenes;
+  for (const auto& [name, c] : e.per_scene) scenes.push_back(&c);
+  Random rng(seed);
+  std::vector<double> miou, fg, geo;
+  for (int b = 0; b < resamples; ++b) {
+    OccupancyConfusion sum(sscConventionScheme(e.convention));
+    for (std::size_t i = 0; i < scenes.size(); ++i) sum += *scenes[rng.next() % scenes.size()];
+    miou.push_back(sum.meanIoU(e.convention));
+    fg.push_back(sum.foregroundMeanIoU(e.convention));
+    geo.push_back(sum.geometricIoU());
+  }
+  const auto quantiles = [&](std::vector<double>& v) {  // NaN (an occ3d mean of nothing) sorts last
+    std::sort(v.begin(), v.end(), [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; });
+    return std::array<double, 2>{v[static_cast<std::size_t>(0.025 * (resamples - 1))],
+                                 v[static_cast<std::size_t>(0.975 * (resamples - 1))]};
+  };
+  out.miou = quantiles(miou);
+  out.foreground_miou = quantiles(fg);
+  out.iou_geo = quantiles(geo);
+  return out;
+}
+
 nlohmann::ordered_json toJson(const SscEvaluation& e) {
   nlohmann::ordered_json j;
   j["convention"] = e.convention;
@@ -190,6 +239,15 @@ nlohmann::ordered_json toJson(const SscEvaluation& e) {
       per_class[std::string(className(c->scheme(), l))] = percent(c->iou(l, e.convention));
     m["per_class_iou"] = per_class;
     j[key] = m;
+  }
+  const SscSceneIntervals ci = sceneIntervals(e);
+  const auto pair = [](const std::array<double, 2>& v) { return nlohmann::ordered_json{percent(v[0]), percent(v[1])}; };
+  j["camera_mask"]["intervals_over_scenes"] = {{"scenes", ci.scenes}, {"resamples", ci.resamples}, {"miou", pair(ci.miou)},
+                                               {"foreground_miou", pair(ci.foreground_miou)}, {"iou_geo", pair(ci.iou_geo)}};
+  for (const auto& [scene, c] : e.per_scene) {
+    j["camera_mask"]["per_scene"][scene] = {{"voxels", c.voxelsCounted()}, {"miou", percent(c.meanIoU(e.convention))},
+                                            {"foreground_miou", percent(c.foregroundMeanIoU(e.convention))},
+                                            {"iou_geo", percent(c.geometricIoU())}};
   }
   if (e.rays) {
     const RayIoUAccumulator& r = *e.rays;
@@ -237,7 +295,7 @@ std::string toMarkdown(const SscEvaluation& e) {
     md += fmt::format("{} voxels of Occ3D class 'others' have no OpenOcc class and were counted as free.\n",
                       e.others_to_free);
   }
-  return md + datasetMetricsMarkdown(e);
+  return md + sceneMarkdown(e) + datasetMetricsMarkdown(e);
 }
 
 }  // namespace occloop

@@ -1,7 +1,8 @@
 #pragma once
 // Evaluating predicted occupancy against ground truth over a dataset (occloop eval-occ): the frames
 // of both sides matched by sample token, each pair added to one confusion matrix with the ground
-// truth's camera mask and one without, in a named convention (occupancy_metrics.hpp).
+// truth's camera mask and one without, in a named convention (occupancy_metrics.hpp), and one per
+// scene for intervals over scenes.
 //
 // Either side is an OpenOcc v1 index JSON (its entries), or a folder holding
 // <scene>/<sample_token>/labels.npz (the Occ3D layout, Occ3D or OpenOcc v2 volumes). Volumes are
@@ -14,7 +15,9 @@
 // occupancy -> LiDAR segmentation mIoU in OccNet's convention (lidarseg_metrics.hpp; OpenOcc
 // labels).
 
+#include <array>
 #include <cstdint>
+#include <map>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -42,6 +45,7 @@ struct SscEvaluation {
   std::int64_t frames = 0;
   std::int64_t others_to_free = 0;  // Occ3D "others" voxels made free (openocc convention)
   OccupancyConfusion camera_mask, all_voxels;
+  std::map<std::string, OccupancyConfusion> per_scene;  // camera mask, by the ground truth's scene
   std::optional<RayIoUAccumulator> rays;      // with a dataset
   std::optional<LidarSegFromOccupancy> lidarseg;  // with a dataset
   std::int64_t lidarseg_frames = 0;
@@ -55,7 +59,20 @@ struct SscEvaluation {
 SscEvaluation evaluateSsc(const std::filesystem::path& ground_truth, const std::filesystem::path& prediction,
                           const std::string& convention, const nuscenes::Dataset* dataset = nullptr);
 
-// Per-class IoU with and without the camera mask, mIoU, foreground mIoU and IoU_geo (x 100).
+// 95% intervals over scenes of the camera-mask mIoU, foreground mIoU and IoU_geo: the scenes are
+// drawn with replacement `resamples` times (seeded), their matrices summed and the metric taken,
+// the 2.5 % and 97.5 % quantiles reported (frames of one scene, which are not independent, move
+// together). NaN with fewer than two scenes.
+struct SscSceneIntervals {
+  std::array<double, 2> miou{}, foreground_miou{}, iou_geo{};
+  std::size_t scenes = 0;
+  int resamples = 0;
+};
+inline constexpr int kSscSceneResamples = 1000;
+SscSceneIntervals sceneIntervals(const SscEvaluation& e, int resamples = kSscSceneResamples, std::uint64_t seed = 0);
+
+// Per-class IoU with and without the camera mask, mIoU, foreground mIoU and IoU_geo (x 100), the
+// intervals over scenes and each scene's numbers.
 nlohmann::ordered_json toJson(const SscEvaluation& e);
 std::string toMarkdown(const SscEvaluation& e);
 

@@ -5,6 +5,7 @@ occloop_library(occloop_occnet
     deformable_attention.cpp
     backbone.cpp
     heads.cpp
+    detection_head.cpp
     camera_projection.cpp
     bev_encoder.cpp
     voxel_decoder.cpp

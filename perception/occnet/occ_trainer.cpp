@@ -10,6 +10,7 @@
 #include "core/formats/file_io.hpp"
 #include "perception/occnet/data_parallel.hpp"
 #include "perception/occnet/heads.hpp"
+#include "perception/metrics/detection_io.hpp"
 
 namespace occloop {
 namespace F = torch::nn::functional;
@@ -74,6 +75,11 @@ OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& t, int64_t ro
         out.segmentation, t.segmentation.narrow(0, row, 1),
         F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kSum));
   }
+  if (out.detection.defined() && row < static_cast<int64_t>(t.detection.size())) {
+    const DetectionLossSums d = detectionLossSums(out.detection, 0, t.detection[static_cast<std::size_t>(row)]);
+    s.detection_classes = d.classification;
+    s.detection_boxes = d.regression;
+  }
   return s;
 }
 
@@ -104,19 +110,22 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
     frames.push_back(batch[i]);
   }
   OccTargets targets;
-  std::vector<double> counts = {0.0, 0.0, 0.0};
+  std::vector<double> counts = {0.0, 0.0, 0.0, 0.0};
   if (!frames.empty()) {
     targets = set.targets(frames, c);
+    double boxes = 0.0;
+    for (const auto& d : targets.detection) boxes += static_cast<double>(d.size());
     counts = {(targets.labels < c.heads.classes).sum().item<double>(),
               (targets.labels < openocc::kFirstBackground).sum().item<double>(),
-              static_cast<double>(targets.segmentation.numel())};
+              static_cast<double>(targets.segmentation.numel()), boxes};
   }
   // The batch's divisors (see the header): counts over every sample of the batch.
   if (group_) counts = group_->sum(counts);
-  const double occupied = std::max(1.0, counts[0]), foreground = std::max(1.0, counts[1]), cells = std::max(1.0, counts[2]);
+  const double occupied = std::max(1.0, counts[0]), foreground = std::max(1.0, counts[1]), cells = std::max(1.0, counts[2]),
+               boxes = std::max(1.0, counts[3]);
   if (frames.empty()) return reduced({});
   const OccTargets on_device{targets.labels.to(device_), targets.flow.to(device_),
-                             targets.segmentation.to(device_)};
+                             targets.segmentation.to(device_), targets.detection};
   const auto& w = config_.train.losses;
   OccLosses sum;
   for (std::size_t b = 0; b < frames.size(); ++b) {
@@ -147,6 +156,11 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
       loss = loss + s.segmentation * (w.segmentation / cells);
       sum.segmentation += s.segmentation.item<double>() / cells;
     }
+    if (s.detection_classes.defined()) {
+      const auto detection = (s.detection_classes * w.detection_classes + s.detection_boxes * w.detection_boxes) / boxes;
+      loss = loss + detection;
+      sum.detection += detection.item<double>();
+    }
     sum.total += loss.item<double>();
     if (backward) loss.backward();
   }
@@ -155,8 +169,8 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
 
 OccLosses OccTrainer::reduced(const OccLosses& local) {
   if (!group_) return local;
-  const auto s = group_->sum({local.occupancy, local.flow, local.segmentation, local.total});
-  return {s[0], s[1], s[2], s[3]};
+  const auto s = group_->sum({local.occupancy, local.flow, local.segmentation, local.detection, local.total});
+  return {s[0], s[1], s[2], s[3], s[4]};
 }
 
 OccLosses OccTrainer::step(const OccFrameSet& set, const std::vector<std::size_t>& frames, int64_t total_iterations) {
@@ -239,22 +253,46 @@ OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccN
 }
 
 void BevSegmentationCounts::add(const torch::Tensor& predicted, const torch::Tensor& target) {
-  const auto p = predicted.to(torch::kCPU) > 0.5, t = target.to(torch::kCPU) > 0.5;
-  const int64_t layers = p.size(0);
-  if (intersection.empty()) intersection.assign(static_cast<std::size_t>(layers), 0.0), union_.assign(static_cast<std::size_t>(layers), 0.0);
-  for (int64_t l = 0; l < layers; ++l) {
-    intersection[static_cast<std::size_t>(l)] += (p[l] & t[l]).sum().item<double>();
-    union_[static_cast<std::size_t>(l)] += (p[l] | t[l]).sum().item<double>();
+  const auto p = predicted.to(torch::kCPU, torch::kFloat32).contiguous(), t = target.to(torch::kCPU, torch::kFloat32).contiguous();
+  for (int64_t l = 0; l < p.size(0); ++l) {
+    const float *pp = p[l].data_ptr<float>(), *tp = t[l].data_ptr<float>();
+    const auto n = static_cast<std::size_t>(p[l].numel());
+    BevSegmentationConfusion::add(static_cast<int>(l), std::vector<float>(pp, pp + n), std::vector<float>(tp, tp + n));
   }
 }
 
-std::vector<double> BevSegmentationCounts::iou() const {
-  std::vector<double> out;
-  for (std::size_t l = 0; l < intersection.size(); ++l) {
-    out.push_back(union_[l] > 0 ? intersection[l] / union_[l] : std::numeric_limits<double>::quiet_NaN());
+std::vector<DetectionBox> predictedDetections(const OccNetOutput& out, int64_t row, const OccNetConfig& model,
+                                              const std::string& sample_token, const SE3& target_from_frame) {
+  std::vector<DetectionBox> boxes;
+  if (!out.detection.defined()) return boxes;
+  for (const Detection& d : decodeDetections(out.detection, row, model.heads.detection.max_boxes)) {
+    const Box3D box = d.box.transformed(target_from_frame);
+    DetectionBox b = detectionBoxOf(box, d.name, d.score, sample_token);
+    b.attribute = std::string(detectionAttribute(d.name, box.velocity.head<2>().norm()));
+    boxes.push_back(std::move(b));
   }
-  return out;
+  return boxes;
 }
+
+namespace {
+
+// One validation frame's GT and predicted boxes, in the model's frame (see OccValidation).
+void addDetectionFrame(OccValidation& v, const OccNetOutput& out, const OccFrameSet& set, std::size_t i,
+                       const OccNetConfig& model) {
+  const std::string& token = set.frames()[i].sample_token;
+  auto& gt = v.detection_gt[token];
+  for (const Box3D& box : set.boxes(i)) {
+    const auto c = detectionClassOfCategory(box.category);
+    if (c && (box.size.array() > 0.0).all()) gt.push_back(detectionBoxOf(box, *c, -1.0, token));  // as detectionTargets
+  }
+  auto& pred = v.detection_pred[token];
+  pred = predictedDetections(out, 0, model, token);
+  for (auto* list : {&gt, &pred}) {
+    for (auto& b : *list) b.ego_dist = b.translation.head<2>().norm(), b.attribute.clear();
+  }
+}
+
+}  // namespace
 
 OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExperimentConfig& config,
                              const torch::Device& device, const OccProgress& progress) {
@@ -275,10 +313,17 @@ OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExp
     v.all.add(pred, gt, false);
     v.per_scene.try_emplace(f.scene, ClassScheme::OpenOcc).first->second.add(pred, gt, true);
     if (out.segmentation.defined()) v.segmentation.add(torch::sigmoid(out.segmentation[0]), set.segmentationTarget(i, config.model));
+    if (out.detection.defined()) addDetectionFrame(v, out, set, i, config.model);
     ++v.frames;
     if (progress) progress(i + 1, set.size());
   }
   v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!v.detection_gt.sampleTokens().empty()) {  // a detection head
+    const DetectionEvalConfig eval;
+    filterEvalBoxes(v.detection_gt, eval, {});
+    filterEvalBoxes(v.detection_pred, eval, {});
+    v.detection = evaluateDetections(v.detection_gt, v.detection_pred, eval);
+  }
   return v;
 }
 

@@ -9,6 +9,8 @@
 //                 the metrics', not the loss's, as the public OpenOcc code), / occupied voxels
 //   flow          L1 on foreground voxels (OpenOcc classes 0-9), / foreground voxels
 //   segmentation  binary cross-entropy per BEV cell and layer, / cells x layers
+//   detection     the detection head's focal classification and L1 box sums over its layers
+//                 (detection_head.hpp), / boxes
 // weighted by train.losses. The divisors are counts over the whole batch, so a batch split over
 // data-parallel processes gives the gradient of the whole batch once the counts are all-reduced.
 
@@ -17,9 +19,12 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "perception/metrics/bev_segmentation_metrics.hpp"
+#include "perception/metrics/detection_eval.hpp"
 #include "perception/metrics/occupancy_metrics.hpp"
 #include "perception/occnet/occ_training_data.hpp"
 #include "perception/occnet/occnet_config.hpp"
@@ -28,14 +33,14 @@
 namespace occloop {
 
 struct OccLosses {
-  double occupancy = 0.0, flow = 0.0, segmentation = 0.0, total = 0.0;
+  double occupancy = 0.0, flow = 0.0, segmentation = 0.0, detection = 0.0, total = 0.0;
 };
 
 // The unnormalized losses of one output row against row `row` of the targets: the focal-loss sum,
 // the flow L1 sum on foreground voxels (undefined without a flow head) and the BCE sum of the BEV
-// segmentation (undefined without its head).
+// segmentation (undefined without its head), the detection head's sums (undefined without it).
 struct OccLossSums {
-  torch::Tensor occupancy, flow, segmentation;
+  torch::Tensor occupancy, flow, segmentation, detection_classes, detection_boxes;
 };
 OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& targets, int64_t row, const OccNetConfig& model);
 
@@ -85,20 +90,21 @@ class OccTrainer {
 // Validation: every frame of the set in scene order, the temporal state carried from frame to
 // frame within a scene (as at inference), confusion matrices with and without the camera mask,
 // and the masked one per scene (for intervals over scenes).
-// BEV segmentation: per layer, the cells predicted (probability >= 0.5) and labelled, summed over
-// the frames (one IoU per layer for the dataset, as the occupancy confusion).
-struct BevSegmentationCounts {
-  std::vector<double> intersection, union_;
-  void add(const torch::Tensor& predicted, const torch::Tensor& target);  // (layers, H, W), 0/1
-  // intersection / union per layer; NaN for a layer neither side has.
-  std::vector<double> iou() const;
+// BEV segmentation: BevSegmentationConfusion (bev_segmentation_metrics.hpp) fed with tensors.
+struct BevSegmentationCounts : BevSegmentationConfusion {
+  void add(const torch::Tensor& predicted, const torch::Tensor& target);  // (layers, H, W): probabilities, 0/1
 };
 
+// Detection (with a detection head): the devkit's evaluation (detection_eval.hpp) in the model's
+// frame, ego distances from its origin, without attributes or point counts (so without NDS:
+// eval-det on infer's results file gives the full protocol).
 struct OccValidation {
   explicit OccValidation(ClassScheme scheme) : masked(scheme), all(scheme) {}
   OccupancyConfusion masked, all;
   std::map<std::string, OccupancyConfusion> per_scene;
   BevSegmentationCounts segmentation;
+  EvalBoxes detection_gt, detection_pred;
+  std::optional<DetectionMetrics> detection;
   int64_t frames = 0;
   double seconds = 0.0;
 };
@@ -111,6 +117,12 @@ OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExp
 // voxel it lies in).
 OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccNetConfig& model,
                                 const OccupancyVolume& like);
+
+// The detections of one output row as evaluation boxes of `sample_token`, in the model's frame
+// moved by `target_from_frame` (identity: the model's frame; the frame's pose: global), at most
+// heads.detection.max_boxes, with mmdetection3d's attributes. Empty without a detection head.
+std::vector<DetectionBox> predictedDetections(const OccNetOutput& out, int64_t row, const OccNetConfig& model,
+                                              const std::string& sample_token, const SE3& target_from_frame = SE3());
 
 // Model checkpoints: the weights in `file` and the model config beside them in `file`.yaml, so a
 // checkpoint alone rebuilds its model.

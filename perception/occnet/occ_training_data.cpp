@@ -4,6 +4,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "perception/metrics/bev_segmentation_metrics.hpp"
 #include "perception/occnet/volume_tensor.hpp"
 #include "perception/scene/map_raster.hpp"
 
@@ -41,17 +42,6 @@ BevGridSpec modelSegmentationGrid(const OccNetConfig& c) {
   g.ny = static_cast<int>(c.grid.segmentation[0]);
   return g;
 }
-
-namespace {
-
-void fillFootprint(std::vector<float>& layer, const BevGridSpec& grid, const Box3D& box) {
-  const auto c = box.bevCorners();
-  std::vector<Eigen::Vector2d> ring;
-  for (int k = 0; k < 4; ++k) ring.emplace_back(c.col(k));
-  fillPolygon(layer, grid, ring, 1.f);
-}
-
-}  // namespace
 
 VoxelGridSpec modelVoxelGrid(const OccNetConfig& c) {
   const auto& r = c.grid.range;
@@ -177,21 +167,9 @@ OccupancyVolume OccFrameSet::volume(std::size_t frame) const {
 
 torch::Tensor OccFrameSet::segmentationTarget(std::size_t i, const OccNetConfig& model) const {
   const BevGridSpec seg_grid = modelSegmentationGrid(model);
-  const auto cells = static_cast<std::size_t>(seg_grid.numCells());
-  std::vector<float> drivable(cells, 0.f), divider(cells, 0.f), vehicle(cells, 0.f), pedestrian(cells, 0.f);
-  if (const auto* map = maps_[i]) {
-    const MapRaster m = rasterizeMap(*map, SE3(Eigen::Isometry3d(frames_[i].world_from_frame)), seg_grid);
-    drivable = m.drivable;
-    divider = m.lane_divider;
-  }
-  for (const Box3D& b : boxes_[i]) {
-    if (isVehicleCategory(b.category)) fillFootprint(vehicle, seg_grid, b);
-    if (isPedestrianCategory(b.category)) fillFootprint(pedestrian, seg_grid, b);
-  }
+  const auto labels = bevSegmentationLabels(maps_[i], SE3(Eigen::Isometry3d(frames_[i].world_from_frame)), boxes_[i], seg_grid);
   std::vector<torch::Tensor> layers;
-  for (auto* layer : {&drivable, &divider, &vehicle, &pedestrian}) {
-    layers.push_back(torch::tensor(*layer).view({seg_grid.ny, seg_grid.nx}));
-  }
+  for (const auto& layer : labels) layers.push_back(torch::tensor(layer).view({seg_grid.ny, seg_grid.nx}));
   return torch::stack(layers).narrow(0, 0, std::min<int64_t>(4, model.heads.segmentation_classes));
 }
 
@@ -212,7 +190,11 @@ OccTargets OccFrameSet::targets(const std::vector<std::size_t>& frames, const Oc
     flows.push_back(flow);
     segs.push_back(segmentationTarget(i, model));
   }
-  return {torch::stack(labels), torch::stack(flows), torch::stack(segs)};
+  OccTargets t{torch::stack(labels), torch::stack(flows), torch::stack(segs), {}};
+  if (model.heads.detection.queries > 0) {
+    for (const std::size_t i : frames) t.detection.push_back(detectionTargets(boxes_[i], model.grid.range));
+  }
+  return t;
 }
 
 }  // namespace occloop

@@ -7,7 +7,8 @@
 // Targets: labels (Z, H, W) on the model's grid (model.grid: its range and occupancy dims; where
 // that is not the index's grid, the labels are resampled onto it by majority vote, flow averaged,
 // as a coarse model trains at its own resolution), flow (2, Z, H, W), and BEV segmentation (drivable area and
-// lane dividers from the map expansion, vehicle and pedestrian box footprints), each layer 0/1.
+// lane dividers from the map expansion, vehicle and pedestrian box footprints), each layer 0/1,
+// and with a detection head the frame's boxes (detectionTargets).
 
 #include <torch/torch.h>
 
@@ -40,6 +41,7 @@ struct OccTargets {
   torch::Tensor labels;        // (N, Z, H, W) int64, 0..classes (classes = free)
   torch::Tensor flow;          // (N, 2, Z, H, W)
   torch::Tensor segmentation;  // (N, 4, H, W) float 0/1 on the model's segmentation grid
+  std::vector<DetectionTargets> detection;  // per row, with a detection head (detection_head.hpp)
 };
 
 class OccFrameSet {
@@ -73,6 +75,8 @@ class OccFrameSet {
   OccTargets targets(const std::vector<std::size_t>& frames, const OccNetConfig& model) const;
   // One frame's BEV segmentation target (layers, H, W) on the model's segmentation grid.
   torch::Tensor segmentationTarget(std::size_t frame, const OccNetConfig& model) const;
+  // A frame's annotated boxes in the model's frame (every category, with velocity where known).
+  const std::vector<Box3D>& boxes(std::size_t frame) const { return boxes_[frame]; }
   // The ground-truth volume of one frame, as the index stores it.
   OccupancyVolume volume(std::size_t frame) const;
 

@@ -117,6 +117,21 @@ struct OccNetLiftConfig {
   }
 };
 
+// The DETR-style 3-D detection head on the BEV (detection_head.hpp); 0 queries: none.
+struct OccNetDetectionConfig {
+  int64_t queries = 0;
+  int64_t layers = 6;
+  int64_t points = 4;      // deformable sampling points per head into the BEV
+  int64_t max_boxes = 300;  // detections kept per frame (BEVFormer's max_num)
+  template <class A>
+  void visit(A& a) {
+    a("queries", queries, Domain::closed(0, 100000));
+    a("layers", layers, Domain::closed(1, 32));
+    a("points", points, Domain::closed(1, 64));
+    a("max_boxes", max_boxes, Domain::closed(1, 500));  // the devkit's max_boxes_per_sample
+  }
+};
+
 struct OccNetHeadsConfig {
   int64_t classes = 16;  // occupied classes (free has no channel)
   int64_t hidden = 128;
@@ -124,6 +139,7 @@ struct OccNetHeadsConfig {
   double free_score = 0.25;   // the constant logit-free score appended before the argmax
   double class_prior = 0.01;  // the occupancy bias starts at log(p / (1 - p)), as the reference
   int64_t segmentation_classes = 4;  // drivable area, lane divider, vehicle, pedestrian
+  OccNetDetectionConfig detection;
   template <class A>
   void visit(A& a) {
     a("classes", classes, Domain::closed(1, 255));
@@ -132,6 +148,7 @@ struct OccNetHeadsConfig {
     a("free_score", free_score, Domain::closed(0, 1));
     a("class_prior", class_prior, Domain::openClosed(0, 0.5));
     a("segmentation_classes", segmentation_classes, Domain::closed(0, 4));
+    a("detection", detection);
   }
 };
 
@@ -203,11 +220,15 @@ struct OccLossWeights {
   double occupancy = 1.0;
   double flow = 0.25;
   double segmentation = 1.0;
+  double detection_classes = 2.0;  // BEVFormer's focal classification loss weight
+  double detection_boxes = 0.25;   // and its L1 box loss weight
   template <class A>
   void visit(A& a) {
     a("occupancy", occupancy, Domain::closed(0, 1e3));
     a("flow", flow, Domain::closed(0, 1e3));
     a("segmentation", segmentation, Domain::closed(0, 1e3));
+    a("detection_classes", detection_classes, Domain::closed(0, 1e3));
+    a("detection_boxes", detection_boxes, Domain::closed(0, 1e3));
   }
 };
 

@@ -129,6 +129,17 @@ OccNetImpl::OccNetImpl(const OccNetConfig& c) : config_(c) {
         nn::Sequential(nn::Conv2d(nn::Conv2dOptions(embed, c.heads.hidden, 3).padding(1)), nn::ReLU(true),
                        nn::Conv2d(nn::Conv2dOptions(c.heads.hidden, c.heads.segmentation_classes, 1))));
   }
+  if (c.heads.detection.queries > 0) {
+    DetectionHeadOptions d;
+    d.embed_dims = embed;
+    d.queries = c.heads.detection.queries;
+    d.layers = c.heads.detection.layers;
+    d.heads = c.encoder.heads;
+    d.points = c.heads.detection.points;
+    d.ffn_dims = c.encoder.ffn_dims;
+    d.range = c.grid.range;
+    detection_head_ = register_module("detection_head", DetectionHead(d));
+  }
 }
 
 CameraFeatures OccNetImpl::encodeImages(const OccNetInput& input) {
@@ -218,6 +229,7 @@ OccNetOutput OccNetImpl::forward(const OccNetInput& input, const OccNetState& pr
     }
     out.segmentation = seg;
   }
+  if (detection_head_) out.detection = detection_head_->forward(bev_features);
   return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The OccNet family as one module (occnet_config.hpp says which kind): images -> ResNet + FPN ->
-// BEV encoder -> cascade voxel decoder (or BEVNet's / VoxelNet's lift) -> heads.
+// BEV encoder -> cascade voxel decoder (or BEVNet's / VoxelNet's lift) -> heads (occupancy and
+// flow on the voxels; BEV segmentation and 3-D detection on the BEV).
 //
 // Temporal state is the caller's (a perception source keeps it per scene and drops it at a scene
 // change; training runs a queue's earlier frames without gradients): forward takes the previous
@@ -13,6 +14,7 @@
 
 #include "perception/occnet/backbone.hpp"
 #include "perception/occnet/bev_encoder.hpp"
+#include "perception/occnet/detection_head.hpp"
 #include "perception/occnet/heads.hpp"
 #include "perception/occnet/occnet_config.hpp"
 #include "perception/occnet/voxel_decoder.hpp"
@@ -41,6 +43,7 @@ struct OccNetOutput {
   torch::Tensor occupancy;     // (N, classes, Z, H, W) logits on grid.occupancy (free: no channel)
   torch::Tensor flow;          // (N, 2, Z, H, W) when heads.flow, else undefined
   torch::Tensor segmentation;  // (N, segmentation_classes, H, W) logits on grid.segmentation
+  DetectionOutput detection;   // when heads.detection.queries > 0
   OccNetState state;
 };
 
@@ -73,6 +76,7 @@ class OccNetImpl : public torch::nn::Module {
   torch::nn::Conv2d compact_{nullptr};
   VoxelMlp occupancy_head_{nullptr}, flow_head_{nullptr};
   torch::nn::Sequential segmentation_head_{nullptr};
+  DetectionHead detection_head_{nullptr};
 };
 TORCH_MODULE(OccNet);
 

@@ -22,6 +22,7 @@ struct OccNetPrediction {
   OccupancyVolume occupancy;        // on the openocc_v1 grid
   std::vector<float> segmentation;  // layers x cells on the model's segmentation grid (probabilities)
   int layers = 0;
+  std::vector<Detection> detections;  // best first
 };
 
 // One checkpoint's model and temporal state, shared by the sources of one process that name it.
@@ -84,6 +85,7 @@ class OccNetRunner {
       p.layers = static_cast<int>(probs.size(0));
       p.segmentation.assign(probs.data_ptr<float>(), probs.data_ptr<float>() + probs.numel());
     }
+    if (out.detection.defined()) p.detections = decodeDetections(out.detection, 0, c.heads.detection.max_boxes);
     return p;
   }
 
@@ -139,6 +141,12 @@ class OccNetSource : public PerceptionSource {
       const float* base = p->segmentation.data();
       s.segmentation = segmentationFromLayers({base, base + cells, base + 2 * cells, base + 3 * cells},
                                               modelSegmentationGrid(runner_->config()), s.ego_from_occupancy, threshold_);
+    }
+    for (const Detection& d : p->detections) {
+      if (d.score < threshold_) break;  // best first
+      Box3D box = d.box.transformed(s.ego_from_occupancy);
+      box.category = std::string(categoryOfDetectionClass(d.name));
+      s.boxes.push_back(std::move(box));
     }
     return s;
   }

@@ -2,9 +2,10 @@
 // The `occnet` perception source: an OccNet-family checkpoint of `occloop train-occ`
 // (source_options.path: its model.pt, the model config beside it) run on the observation's
 // cameras, in either loop. It fills the scene estimate's occupancy (the openocc_v1 grid in the
-// model's frame, so that the rasterizers see what a GT volume gives them) and BEV segmentation
-// (segmentationFromLayers at source_options.score_threshold); the map comes from the observation,
-// as for every source.
+// model's frame, so that the rasterizers see what a GT volume gives them), BEV segmentation
+// (segmentationFromLayers at source_options.score_threshold) and, with a detection head, the
+// boxes it detects at or above that score (ego frame, each class's first nuScenes category); the
+// map comes from the observation, as for every source.
 //
 // Temporal state is the source's own: it keeps the last frame's OccNetState and hands it to the
 // next frame, stepping it at about the training queue's key-frame interval (0.5 s): a frame at

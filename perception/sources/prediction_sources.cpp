@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "core/classes/class_tables.hpp"
 #include "core/formats/bev_segmentation_io.hpp"
 #include "core/formats/json_io.hpp"
 #include "core/formats/npy.hpp"
@@ -19,19 +20,8 @@ namespace {
 
 // A detection class's nuScenes category (the class names of the detection challenge).
 std::string categoryOfDetection(const std::string& name) {
-  static const std::map<std::string, std::string> table = {
-      {"car", "vehicle.car"},
-      {"truck", "vehicle.truck"},
-      {"bus", "vehicle.bus.rigid"},
-      {"trailer", "vehicle.trailer"},
-      {"construction_vehicle", "vehicle.construction"},
-      {"pedestrian", "human.pedestrian.adult"},
-      {"motorcycle", "vehicle.motorcycle"},
-      {"bicycle", "vehicle.bicycle"},
-      {"traffic_cone", "movable_object.trafficcone"},
-      {"barrier", "movable_object.barrier"}};
-  const auto it = table.find(name);
-  return it == table.end() ? std::string() : it->second;
+  const auto c = detectionClassNamed(name);
+  return c ? std::string(categoryOfDetectionClass(*c)) : std::string();
 }
 
 template <std::size_t N>
@@ -181,19 +171,10 @@ class PredictedSegmentation : public PerceptionSource {
     if (it == index_.samples.end()) {
       throw std::invalid_argument("pred_segmentation: " + path_.string() + " has no entry for sample " + o.sample_token);
     }
-    const fs::path file = path_.parent_path() / it->second.file;
-    const NpzArchive npz = readNpz(file);
+    const auto layers = readBevSegmentationLayers(path_, index_, it->second, bevSegmentationLayers());
     const BevGridSpec& src = index_.grid;
-    auto layer = [&](const std::string& name) {
-      const NpyArray& a = npzMember(npz, name, file);
-      if (a.shape.size() != 2 || a.shape[0] != static_cast<std::size_t>(src.ny) || a.shape[1] != static_cast<std::size_t>(src.nx)) {
-        throw FormatError(file.string() + ": " + name + " is not the index's " + std::to_string(src.ny) + " x " +
-                          std::to_string(src.nx) + " grid");
-      }
-      return a.toVector<float>(file.string() + ":" + name);
-    };
-    const auto& names = bevSegmentationLayers();  // drivable area, lane divider, vehicle, pedestrian
-    const auto drivable = layer(names[0]), divider = layer(names[1]), vehicle = layer(names[2]), pedestrian = layer(names[3]);
+    // drivable area, lane divider, vehicle, pedestrian
+    const auto &drivable = layers[0], &divider = layers[1], &vehicle = layers[2], &pedestrian = layers[3];
     BevSegmentation seg = segmentationFromLayers({drivable.data(), divider.data(), vehicle.data(), pedestrian.data()}, src,
                                                  it->second.ego_from_frame, threshold_);
     SceneEstimate s;

@@ -386,3 +386,38 @@ TEST(Cli, ClosedLoopIsDeterministicAcrossProcessesAndRejectsMalformedScenarios) 
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// The trivial baselines as a user runs them: baseline-occ fits on the tiny set's training scene
+// and writes one prediction for each validation frame; eval-occ scores it, with its per-scene
+// numbers (one validation scene: no interval, reported as null).
+TEST(Cli, BaselineOccPredictsEveryFrameForEvalOcc) {
+  testing::TempDir dir;
+  const auto root = testing::projectRoot();
+  const CliRun set = occloop("synth --config " + (root / "configs/synth/tiny.yaml").string() + " --out " + (dir / "set").string());
+  ASSERT_EQ(set.code, 0) << set.out;
+  const auto occ = dir / "set" / "occupancy" / "openocc_v1";
+  const CliRun fit = occloop("baseline-occ --kind majority --train " + (occ / "occ_gt_train.json").string() + " --gt " +
+                             (occ / "occ_gt_val.json").string() + " --out " + (dir / "majority").string());
+  ASSERT_EQ(fit.code, 0) << fit.out;
+  const auto pred = dir / "majority" / "openocc_v1" / "occ_pred.json";
+  EXPECT_EQ(readOpenOccIndex(pred).entries.size(), readOpenOccIndex(occ / "occ_gt_val.json").entries.size());
+  const CliRun eval = occloop("eval-occ --gt " + (occ / "occ_gt_val.json").string() + " --pred " + pred.string() + " --out " +
+                              (dir / "eval").string());
+  ASSERT_EQ(eval.code, 0) << eval.out;
+  EXPECT_NE(eval.out.find("## Over scenes"), std::string::npos) << eval.out;
+  const auto j = nlohmann::json::parse(testing::readText(dir / "eval" / "occupancy_metrics.json"));
+  const auto& scenes = j["camera_mask"]["intervals_over_scenes"];
+  EXPECT_EQ(scenes["scenes"].get<int>(), 1);
+  EXPECT_TRUE(scenes["miou"][0].is_null());
+  EXPECT_EQ(j["camera_mask"]["per_scene"].size(), 1u);
+  EXPECT_GT(j["camera_mask"]["iou_geo"].get<double>(), 5.0);  // the prior knows the road
+  const CliRun bad = occloop("baseline-occ --kind median --train " + (occ / "occ_gt_train.json").string() + " --gt " +
+                             (occ / "occ_gt_val.json").string() + " --out " + (dir / "x").string());
+  EXPECT_NE(bad.code, 0);
+}
+
+}  // namespace
+}  // namespace occloop

@@ -9,6 +9,7 @@
 
 #include "core/formats/bev_segmentation_io.hpp"
 #include "core/formats/occupancy_io.hpp"
+#include "perception/metrics/detection_io.hpp"
 #include "perception/occnet/occ_trainer.hpp"
 #include "tests/apps/cli_run.hpp"
 #include "tests/support/test_support.hpp"
@@ -43,7 +44,9 @@ TEST(TrainOccCli, TrainsRecordsAndResumes) {
   ASSERT_EQ(epochs.size(), 2u);
   ASSERT_TRUE(epochs[1].contains("val"));
   EXPECT_TRUE(epochs[1]["val"]["segmentation_iou"].contains("drivable_area")) << epochs[1].dump();
+  EXPECT_TRUE(epochs[1]["val"].contains("detection_map")) << epochs[1].dump();
   EXPECT_GT(epochs[0]["loss"].get<double>(), 0.0);
+  EXPECT_GT(epochs[0]["loss_detection"].get<double>(), 0.0);
   // Three epochs asked for: the run resumes after the two done and adds one.
   testing::writeText(dir / "three.yaml", tinyTraining(3));
   const auto again = occloop("train-occ --config " + (dir / "three.yaml").string() + common);
@@ -109,7 +112,7 @@ TEST(TrainOccCli, TwoGlooProcessesMatchOneWithTheWholeBatch) {
 
 // A checkpoint trained a step on the tiny set runs on the real six-camera nuScenes frame (1600 x
 // 900 images, real calibration): a valid OpenOcc v1 index and files on the openocc_v1 grid, the
-// Occ3D layout, and the BEV segmentation with its index.
+// Occ3D layout, the BEV segmentation with its index, and detections that eval-det scores.
 TEST(TrainOccCli, InferenceOnTheRealFixtureFrameWritesValidFiles) {
   const auto fixture = testing::fixture("nuscenes-1frame");
   if (!fixture) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
@@ -140,6 +143,25 @@ TEST(TrainOccCli, InferenceOnTheRealFixtureFrameWritesValidFiles) {
   ASSERT_EQ(seg.samples.size(), 1u);
   EXPECT_EQ(seg.layers.size(), 4u);
   EXPECT_EQ(seg.grid.nx, 100);
+  // The detections: a nuScenes results file of the frame's 100 best, in the global frame (the
+  // frame's ego is near (411, 1181) m), which eval-det scores against the frame's annotations.
+  const EvalBoxes dets = readDetectionResults(dir / "out" / "detections.json", {});
+  ASSERT_EQ(dets.sampleTokens(), (std::vector<std::string>{"ca9a282c9e77460f8360f564131a8af5"}));
+  ASSERT_EQ(dets.at(dets.sampleTokens()[0]).size(), 100u);
+  EXPECT_GT(dets.at(dets.sampleTokens()[0])[0].translation.x(), 300.0);
+  const auto eval = occloop("eval-det --dataroot " + fixture->string() + " --version v1.0-mini --split all --results " +
+                            (dir / "out" / "detections.json").string() + " --out " + (dir / "det").string());
+  ASSERT_EQ(eval.code, 0) << eval.out;
+  EXPECT_NE(eval.out.find("| car |"), std::string::npos) << eval.out;
+  const auto metrics = nlohmann::json::parse(testing::readText(dir / "det" / "detection_metrics.json"));
+  EXPECT_GE(metrics["nd_score"].get<double>(), 0.0);
+  EXPECT_GT(metrics["classes"]["car"]["gt_boxes"].get<int>(), 0);
+  // A results file that lacks the split's sample is refused, naming it.
+  testing::writeText(dir / "empty.json", R"({"meta": {}, "results": {}})");
+  const auto refused = occloop("eval-det --dataroot " + fixture->string() + " --version v1.0-mini --split all --results " +
+                               (dir / "empty.json").string() + " --out " + (dir / "det2").string());
+  EXPECT_NE(refused.code, 0);
+  EXPECT_NE(refused.out.find("no entry for sample ca9a282c9e77460f8360f564131a8af5"), std::string::npos) << refused.out;
 }
 
 }  // namespace

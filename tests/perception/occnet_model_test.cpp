@@ -23,6 +23,9 @@ TEST_P(OccNetKinds, OutputsLandOnTheLabelGrids) {
   EXPECT_EQ(out.occupancy.sizes(), (std::vector<int64_t>{2, 5, 4, 8, 12}));
   EXPECT_EQ(out.flow.sizes(), (std::vector<int64_t>{2, 2, 4, 8, 12}));
   EXPECT_EQ(out.segmentation.sizes(), (std::vector<int64_t>{2, 4, 8, 12}));
+  ASSERT_EQ(out.detection.logits.size(), 2u);  // one per decoder layer of the detection head
+  EXPECT_EQ(out.detection.logits.back().sizes(), (std::vector<int64_t>{2, 6, 10}));
+  EXPECT_EQ(out.detection.codes.back().sizes(), (std::vector<int64_t>{2, 6, 10}));
   EXPECT_TRUE(torch::isfinite(out.occupancy).all().item<bool>());
   const auto labels = occupancyLabels(out.occupancy, 0.25);
   EXPECT_EQ(labels.sizes(), (std::vector<int64_t>{2, 4, 8, 12}));
@@ -54,7 +57,11 @@ TEST_P(OccNetKinds, EveryPartGetsAGradient) {
   torch::manual_seed(5);
   OccNet model(tinyConfig(GetParam()));
   const auto out = model->forward(tinyInput(1));
-  (out.occupancy.sum() + out.flow.sum() + out.segmentation.sum()).backward();
+  auto total = out.occupancy.sum() + out.flow.sum() + out.segmentation.sum();
+  for (std::size_t l = 0; l < out.detection.logits.size(); ++l) {
+    total = total + out.detection.logits[l].sum() + out.detection.codes[l].sum();
+  }
+  total.backward();
   for (const auto& p : model->named_parameters()) {
     ASSERT_TRUE(p.value().grad().defined()) << p.key();
     EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key();

@@ -83,6 +83,26 @@ TEST(OccNetSource, EstimatesOccupancyAndSegmentationFromTheCameras) {
   OCCLOOP_EXPECT_THROW_WITH(source->estimate(next), std::invalid_argument, "no CAM_RIGHT image");
 }
 
+TEST(OccNetSource, ReportsItsDetectionsAtOrAboveTheScoreThreshold) {
+  testing::TempDir dir;
+  registerOccNetSource();
+  SourceOptions options;
+  options.path = savedModel(dir.path(), "a").string();
+  options.score_threshold = 0.0;
+  const Observation o = observation("s", 0, 1);
+  const SceneEstimate all = makePerceptionSource("occnet", options)->estimate(o);
+  ASSERT_EQ(all.boxes.size(), 8u);  // heads.detection.max_boxes
+  for (const Box3D& b : all.boxes) {
+    EXPECT_TRUE(detectionClassOfCategory(b.category)) << b.category;
+    EXPECT_LE(std::abs(b.center.x()), 6.0);  // the model's 12 x 8 m range, the ego frame here its frame
+    EXPECT_LE(std::abs(b.center.y()), 4.0);
+    EXPECT_TRUE(b.hasVelocity());
+  }
+  options.score_threshold = 1.0;
+  options.path = savedModel(dir.path(), "b").string();  // another runner: no cached prediction
+  EXPECT_TRUE(makePerceptionSource("occnet", options)->estimate(o).boxes.empty());
+}
+
 TEST(OccNetSource, KeepsItsStateThroughASceneAndDropsItAtAChangeAGapOrTimeGoingBack) {
   testing::TempDir dir;
   registerOccNetSource();

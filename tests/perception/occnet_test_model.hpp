@@ -63,6 +63,10 @@ inline OccNetConfig tinyConfig(const std::string& kind) {
   c.heads.classes = 5;
   c.heads.hidden = 8;
   c.heads.flow = true;
+  c.heads.detection.queries = 6;
+  c.heads.detection.layers = 2;
+  c.heads.detection.points = 2;
+  c.heads.detection.max_boxes = 6;
   return c;
 }
 
@@ -77,7 +81,7 @@ inline OccNetInput tinyInput(int64_t n, double x = 0.0) {
 }
 
 // A tiny OccNet checkpoint as the `occnet` source reads it (OpenOcc's 16 classes, the BEV
-// segmentation head) at `file`, reading `channels`. Its free score is 0, so every voxel takes its
+// segmentation head, a detection head of 8 queries) at `file`, reading `channels`. Its free score is 0, so every voxel takes its
 // highest-scoring class and any change of the model's input or state shows in the labels.
 inline std::filesystem::path saveTinySourceModel(const std::filesystem::path& file,
                                                  const std::vector<std::string>& channels = {"CAM_FRONT", "CAM_LEFT",
@@ -87,6 +91,8 @@ inline std::filesystem::path saveTinySourceModel(const std::filesystem::path& fi
   c.heads.classes = 16;
   c.heads.free_score = 0.0;
   c.heads.segmentation_classes = 4;
+  c.heads.detection.queries = 8;
+  c.heads.detection.max_boxes = 8;
   torch::manual_seed(3);
   OccNet model(c);
   saveOccNetCheckpoint(model, file);

@@ -128,6 +128,8 @@ TEST(OccNetTraining, ACheckpointReloadsToIdenticalOutputs) {
   const auto a = model->forward(in), b = loaded->forward(in);
   EXPECT_TRUE(torch::equal(a.occupancy, b.occupancy));
   EXPECT_TRUE(torch::equal(a.segmentation, b.segmentation));
+  EXPECT_TRUE(torch::equal(a.detection.logits.back(), b.detection.logits.back()));
+  EXPECT_TRUE(torch::equal(a.detection.codes.back(), b.detection.codes.back()));
   EXPECT_TRUE(torch::equal(model->forward(in, a.state).occupancy, loaded->forward(in, b.state).occupancy));
 }
 

@@ -176,5 +176,32 @@ TEST(SscEvaluation, FoldersAreMatchedByTokenIntoOneMatrix) {
                             "no prediction for 1 of the 2 ground-truth samples", "tok_b");
 }
 
+// Intervals over scenes: the scenes' matrices are resampled whole. Two scenes, one predicted
+// exactly and one with the FourVoxels errors: a draw holds 0, 1 or 2 copies of the perfect scene,
+// so the interval runs from the imperfect scene alone to the perfect one alone, around the pooled
+// value; one scene has no interval.
+TEST(SscEvaluation, IntervalsOverScenesResampleWholeScenes) {
+  FourVoxels f;
+  SscEvaluation e("openocc");
+  OccupancyConfusion perfect(ClassScheme::OpenOcc), imperfect(ClassScheme::OpenOcc);
+  perfect.add(f.gt, f.gt);
+  imperfect.add(f.pred, f.gt);
+  e.per_scene.emplace("scene-a", perfect);
+  e.camera_mask = perfect;
+  const SscSceneIntervals one = sceneIntervals(e);
+  EXPECT_EQ(one.scenes, 1u);
+  EXPECT_TRUE(std::isnan(one.iou_geo[0]));
+  e.per_scene.emplace("scene-b", imperfect);
+  e.camera_mask += imperfect;
+  const SscSceneIntervals ci = sceneIntervals(e, 400, 7);
+  EXPECT_DOUBLE_EQ(ci.iou_geo[0], imperfect.geometricIoU());  // 1 in 4 draws is the imperfect scene twice
+  EXPECT_DOUBLE_EQ(ci.iou_geo[1], 1.0);
+  EXPECT_LT(ci.iou_geo[0], e.camera_mask.geometricIoU());
+  EXPECT_DOUBLE_EQ(e.camera_mask.geometricIoU(), 5.0 / 7.0);  // TP 3 + 2, FP + FN 2
+  EXPECT_NEAR(ci.miou[1], perfect.meanIoU("openocc"), 1e-6);  // twice the counts: the epsilon weighs half
+  // The same seed, the same interval.
+  EXPECT_EQ(sceneIntervals(e, 400, 7).miou, ci.miou);
+}
+
 }  // namespace
 }  // namespace occloop

@@ -8,6 +8,9 @@
 #include "core/formats/nuscenes/dataset.hpp"
 #include "core/classes/class_tables.hpp"
 #include "core/formats/occupancy_io.hpp"
+#include "core/formats/bev_segmentation_io.hpp"
+#include "core/formats/npy.hpp"
+#include "perception/metrics/bev_segmentation_metrics.hpp"
 #include "perception/metrics/ssc_evaluation.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -119,6 +122,46 @@ TEST_F(SynthTest, TheExactOccupancyScoresItselfByRaysAndLidarPoints) {
   const auto j = toJson(e);
   EXPECT_TRUE(j.contains("rayiou") && j["rayiou"].contains("rayiou_2m"));
   EXPECT_NE(toMarkdown(e).find("## RayIoU"), std::string::npos);
+}
+
+// eval-occ --segmentation: the key frames' own BEV labels, written as predictions in infer's layout,
+// score IoU 1 on every layer they have; emptying the vehicle layer scores it 0.
+TEST_F(SynthTest, TheBevSegmentationLabelsScoreThemselves) {
+  const auto ds = nuscenes::Dataset::load(dir_->path(), "v1.0-synth");
+  BevSegmentationIndex index;
+  index.grid.min_x = index.grid.min_y = -50.0;
+  index.grid.resolution = 1.0;
+  index.grid.nx = index.grid.ny = 100;
+  index.layers = bevSegmentationLayers();
+  const auto writeIndex = [&](const std::filesystem::path& dir, bool drop_vehicles) {
+    BevSegmentationIndex out = index;
+    for (const auto& sample : ds.tables().sample) {
+      const nuscenes::SampleData* lidar = ds.sampleDataOf(sample, "LIDAR_TOP");
+      const auto map = nuscenes::readMapExpansion(dir_->path() / "maps" / "expansion" /
+                                                  (ds.log(ds.sceneOf(sample).log_token).location + ".json"));
+      auto labels = bevSegmentationLabels(&map, ds.globalFromSensor(*lidar), ds.boxes(sample, nuscenes::BoxFrame::Sensor, lidar),
+                                          index.grid);
+      if (drop_vehicles) labels[2].assign(labels[2].size(), 0.f);
+      NpzArchive npz;
+      for (std::size_t l = 0; l < labels.size(); ++l) npz[index.layers[l]] = NpyArray::from<float>({100, 100}, labels[l]);
+      std::filesystem::create_directories(dir);
+      writeNpz(dir / (sample.token.str() + ".npz"), npz);
+      out.samples[sample.token.str()] = {ds.sceneOf(sample).name, sample.token.str() + ".npz", ds.egoFromSensor(*lidar)};
+    }
+    writeBevSegmentationIndex(dir / "index.json", out);
+    return evaluateBevSegmentation(ds, dir / "index.json");
+  };
+  const BevSegmentationEvaluation self = writeIndex(dir_->path() / "seg_self", false);
+  EXPECT_EQ(self.frames, static_cast<std::int64_t>(ds.tables().sample.size()));
+  const auto iou = self.confusion.iou();
+  ASSERT_EQ(iou.size(), 4u);
+  EXPECT_DOUBLE_EQ(iou[0], 1.0);  // drivable area
+  EXPECT_DOUBLE_EQ(iou[2], 1.0);  // vehicles
+  EXPECT_GT(self.confusion.unions()[0], 1000.0);
+  const BevSegmentationEvaluation blind = writeIndex(dir_->path() / "seg_blind", true);
+  EXPECT_DOUBLE_EQ(blind.confusion.iou()[2], 0.0);
+  EXPECT_DOUBLE_EQ(blind.confusion.iou()[0], 1.0);
+  EXPECT_NE(toMarkdown(blind).find("| vehicle | 0.00 |"), std::string::npos) << toMarkdown(blind);
 }
 
 TEST_F(SynthTest, RerunReusesFinishedScenes) {
