@@ -1,11 +1,14 @@
 # OccNet in the closed loop: the shipped tiny checkpoint (models/occnet_tiny) driving on cameras
-# rendered from the simulated world at its input size, beside the same planner on the exact
-# occupancy and on boxes. Replanning at 2 Hz, the key-frame rate the model was trained at (its
-# temporal state steps once per 0.5 s), keeps an episode to about one model pass a replan.
+# rendered from the simulated world at its input size, its detections, occupancy and segmentation
+# one row each, beside the same planner on the exact occupancy and on boxes. Replanning at 2 Hz,
+# the key-frame rate the model was trained at (its temporal state steps once per 0.5 s), keeps an
+# episode to about one model pass a replan.
 rows:
   - {name: "Bbox GT", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_closedloop.yaml}
   - {name: "Occupancy GT", source: gt_occupancy, rasterizer: occupancy, classes: vehicle_pedestrian,
      planner: configs/planners/stp3_closedloop.yaml}
+  - {name: "Bbox pred (OccNet)", source: occnet, rasterizer: boxes,
+     source_options: {path: models/occnet_tiny/model.pt, score_threshold: 0.3}, planner: configs/planners/stp3_closedloop.yaml}
   - {name: "Occupancy pred (OccNet)", source: occnet, rasterizer: occupancy, classes: vehicle_pedestrian,
      source_options: {path: models/occnet_tiny/model.pt}, planner: configs/planners/stp3_closedloop.yaml}
   - {name: "Segmentation pred (OccNet)", source: occnet, rasterizer: segmentation,
