@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -303,15 +304,18 @@ DetectionMetrics evaluateDetections(const EvalBoxes& gt, const EvalBoxes& pred, 
     m.gt_boxes[static_cast<std::size_t>(k)] = static_cast<int>(boxesOf(gt, c).size());
     m.pred_boxes[static_cast<std::size_t>(k)] = static_cast<int>(boxesOf(pred, c).size());
     auto& ap = m.ap[static_cast<std::size_t>(k)];
+    std::optional<DetectionCurves> at_tp;  // the TP threshold's curves, when it is one of dist_ths (the devkit's: 2 m)
     for (const double th : config.dist_ths) {
-      ap.push_back(detectionAp(accumulateDetections(gt, pred, c, th), config.min_recall, config.min_precision));
+      DetectionCurves curves = accumulateDetections(gt, pred, c, th);
+      ap.push_back(detectionAp(curves, config.min_recall, config.min_precision));
+      if (th == config.dist_th_tp) at_tp = std::move(curves);
     }
     m.class_ap[static_cast<std::size_t>(k)] = std::accumulate(ap.begin(), ap.end(), 0.0) / static_cast<double>(ap.size());
     ap_sum += m.class_ap[static_cast<std::size_t>(k)];
-    const DetectionCurves at_tp = accumulateDetections(gt, pred, c, config.dist_th_tp);
+    if (!at_tp) at_tp = accumulateDetections(gt, pred, c, config.dist_th_tp);
     for (int e = 0; e < kNumTpMetrics; ++e) {
       const auto metric = static_cast<TpMetric>(e);
-      const double v = tpMetricUndefined(c, metric) ? kNaN : detectionTpError(at_tp, config.min_recall, metric);
+      const double v = tpMetricUndefined(c, metric) ? kNaN : detectionTpError(*at_tp, config.min_recall, metric);
       m.tp[static_cast<std::size_t>(k)][static_cast<std::size_t>(e)] = v;
       per_metric[static_cast<std::size_t>(e)].push_back(v);
     }
