@@ -60,8 +60,7 @@ struct CompareArgs {
 // The synthetic set of a config in the cache (generated now, or reused when complete).
 std::filesystem::path ensureSynthSet(const std::string& synth_config, const std::string& cache_arg) {
   const auto synth = loadYamlFile<SynthConfig>(synth_config);
-  const std::string text = emitYaml(toYaml(synth));
-  const std::uint64_t h = fnv1a64(text);
+  const std::uint64_t h = fnv1a64(synthResolvedText(synth));
   const char* env = std::getenv("OCCLOOP_CACHE");
   const std::filesystem::path cache = !cache_arg.empty() ? cache_arg : env ? env : ".cache";
   const std::filesystem::path dataroot = cache / fmt::format("synth-{:016x}", h);

@@ -81,7 +81,7 @@ occloop_test(occloop_gru_tests
 )
 
 occloop_test(occloop_sim_tests
-  SOURCES sim/sumo_environment_test.cpp sim/traffic_sim_test.cpp sim/world_test.cpp sim/sensors_test.cpp sim/visibility_filter_test.cpp sim/synth_test.cpp
+  SOURCES sim/sumo_environment_test.cpp sim/traffic_sim_test.cpp sim/world_test.cpp sim/voxelizer_test.cpp sim/sensors_test.cpp sim/visibility_filter_test.cpp sim/synth_test.cpp
   LINK occloop_sim
 )
 
@@ -110,7 +110,7 @@ occloop_test(occloop_regress_tests
 )
 
 occloop_test(occloop_closedloop_tests
-  SOURCES sim/closedloop_test.cpp sim/scenario_static_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp
+  SOURCES sim/closedloop_test.cpp sim/scenario_static_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp sim/scenario_traffic_test.cpp
   LINK occloop_closedloop occloop_occnet
 )
 

@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bumped whenever the loop or a metric changes, so that a resumed run does not mix old lines in.
-constexpr int kEvaluationVersion = 2;  // 2: traffic lights, driving direction, non_reactive mode
+constexpr int kEvaluationVersion = 3;  // 2: traffic lights, driving direction, non_reactive mode; 3: overlap voxelizer, traffic warm-up and route traffic
 
 struct LoadedScenario {
   fs::path file;
@@ -78,7 +78,8 @@ nlohmann::json episodeLine(const std::string& row, const LoadedScenario& sc, con
                       {"speed_limit_score", m.speed_limit_score}, {"comfortable", m.comfortable},
                       {"max_abs_jerk", m.max_abs_jerk}, {"min_lon_accel", m.min_lon_accel},
                       {"max_lon_accel", m.max_lon_accel},
-                      {"red_light_violations", m.red_light_violations}, {"max_wrong_way_m", m.max_wrong_way_m}};
+                      {"red_light_violations", m.red_light_violations}, {"max_wrong_way_m", m.max_wrong_way_m},
+                      {"actor_share", m.actor_share}};
   if (std::isfinite(m.min_ttc_s)) j["min_ttc_s"] = m.min_ttc_s;
   j["collisions"] = nlohmann::json::array();
   for (const auto& c : r.collisions) j["collisions"].push_back(collisionJson(c));
@@ -202,6 +203,31 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
   return comparisonMarkdown(paired, ranks);
 }
 
+// Per scenario and row, the share of steps with an actor near the ego: does the traffic come?
+std::string trafficMarkdown(const std::vector<LoadedScenario>& scenarios, const std::vector<std::string>& labels,
+                            const std::vector<nlohmann::json>& lines, double near_m) {
+  std::string md = fmt::format("\n## Traffic near the ego\n\nShare of the steps with an actor within {:g} m of the ego.\n\n"
+                               "| scenario |", near_m);
+  for (const auto& label : labels) md += " " + label + " |";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < labels.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& sc : scenarios) {
+    md += "| " + sc.config.name + " |";
+    for (const auto& label : labels) {
+      std::string cell = " - |";
+      for (const auto& j : lines) {
+        if (j.value("row", "") == label && j.value("episode", "") == sc.episode && j.contains("actor_share")) {
+          cell = fmt::format(" {:.2f} |", j["actor_share"].get<double>());
+        }
+      }
+      md += cell;
+    }
+    md += "\n";
+  }
+  return md;
+}
+
 // The episodes' pictures, by scenario (links relative to the results folder).
 std::string episodesMarkdown(const std::vector<LoadedScenario>& scenarios, const std::vector<std::string>& labels,
                              const fs::path& out) {
@@ -293,7 +319,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
                                               : sel.expert_cache / fmt::format("{}@{}.expert.json", sc.config.name, sc.config.seed));
     const ClosedLoopParams episode_params = scenarioParams(params, sc);
     fs::create_directories(out / "episodes" / sc.config.name);
-    writeJsonFile(out / "episodes" / sc.config.name / "roads.json", roadsJson(roadsOf(built.net)), -1);
+    writeJsonFile(out / "episodes" / sc.config.name / "roads.json", roadsJson(roadsOf(built.net, built.world)), -1);
     for (std::size_t r : todo) {
       const EpisodeResult ep = runEpisode(built, stacks[r], episode_params, scoring, expert);
       const fs::path series = out / "episodes" / sc.config.name / (fileSafeName(labels[r]) + ".jsonl");
@@ -319,6 +345,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
   writeJsonFile(out / "summary.json", summaryJson(summary), 1);
   const std::string comparison = writeComparison(cfg, dir, sel, labels, results.lines(), wanted, summary, out);
   writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary) + "\n" + comparison +
+                                              trafficMarkdown(scenarios, labels, results.lines(), scoring.actor_near_m) +
                                               episodesMarkdown(scenarios, labels, out));
   return summary;
 }

@@ -288,6 +288,9 @@ EpisodeMetrics episodeMetrics(const EpisodeTrace& trace, double expert_progress_
   m.red_light_violations = trace.red_light_violations;
   const double dt = steps.size() > 1 ? steps[1].t - steps[0].t : 0.1;
   m.max_wrong_way_m = maxWrongWayInWindow(trace.wrong_way_m, static_cast<int>(std::lround(sc.wrong_way_window_s / dt)));
+  const auto near = std::count_if(trace.nearest_actor_m.begin(), trace.nearest_actor_m.end(),
+                                  [&](double d) { return d <= sc.actor_near_m; });
+  m.actor_share = trace.nearest_actor_m.empty() ? 0.0 : double(near) / double(trace.nearest_actor_m.size());
   score(sc, m);
   return m;
 }

@@ -39,6 +39,9 @@ struct ScoringConfig {
   // Comfort bounds (nuPlan).
   double min_lon_accel = -4.05, max_lon_accel = 2.40, max_abs_lat_accel = 4.89, max_abs_yaw_rate = 0.95,
          max_abs_yaw_accel = 1.93, max_abs_lon_jerk = 4.13;
+  // Reported, not scored: the share of steps with an actor within this distance of the ego's box
+  // (does a traffic scenario's traffic reach the ego at all?).
+  double actor_near_m = 30.0;
   template <class A>
   void visit(A& a) {
     a("static_collision_multiplier", static_collision_multiplier, Domain::fraction());
@@ -61,6 +64,7 @@ struct ScoringConfig {
     a("max_abs_yaw_rate", max_abs_yaw_rate);
     a("max_abs_yaw_accel", max_abs_yaw_accel);
     a("max_abs_lon_jerk", max_abs_lon_jerk);
+    a("actor_near_m", actor_near_m, Domain::nonNegative());
   }
 };
 
@@ -113,6 +117,7 @@ struct EpisodeMetrics {
   double max_lon_accel = 0, min_lon_accel = 0, max_abs_lat_accel = 0, max_abs_yaw_rate = 0, max_abs_jerk = 0;
   int red_light_violations = 0;
   double max_wrong_way_m = 0.0;  // the most driven against the lane's direction in one window
+  double actor_share = 0.0;      // share of steps with an actor within ScoringConfig::actor_near_m
   std::map<std::string, double> multipliers, subscores;
   double score = 0.0;
 };
@@ -124,6 +129,7 @@ struct EpisodeTrace {
   std::vector<bool> on_drivable;
   std::vector<double> ttc;          // s, infinity when none within the horizon
   std::vector<double> wrong_way_m;  // m driven against the direction of the lane the ego is on
+  std::vector<double> nearest_actor_m;  // m from the ego's box to the nearest actor, infinity when none
   int red_light_violations = 0;     // stop lines passed at red
 };
 

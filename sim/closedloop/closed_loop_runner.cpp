@@ -31,6 +31,17 @@ std::unique_ptr<TrafficSim> openSim(const BuiltScenario& s) {
   return TrafficSim::open(s.files, p);
 }
 
+// The traffic alone for the scenario's warm-up (random trips fill the net; programmed lights run
+// their programme at the episode's negative times), so that the episode starts in traffic.
+void warmUp(TrafficSim& sim, const BuiltScenario& s) {
+  const double warmup = s.config.warmupSeconds();
+  const int steps = static_cast<int>(std::lround(warmup / kStep));
+  for (int k = 0; k < steps; ++k) {
+    applySignalProgrammes(sim, s, k * kStep - warmup);
+    sim.step();
+  }
+}
+
 void spawnActors(TrafficSim& sim, const BuiltScenario& s) {
   for (const auto& a : s.config.actors) {
     TrafficSim::VehicleSpawn v;
@@ -183,6 +194,7 @@ class StageClock {
 
 ExpertRun recordExpert(const BuiltScenario& s) {
   auto sim = openSim(s);
+  warmUp(*sim, s);
   spawnActors(*sim, s);
   applySignalProgrammes(*sim, s, 0.0);
   insertEgo(*sim, s.config, /*external=*/false);
@@ -321,6 +333,7 @@ class Episode {
       visibility_.emplace(s.world, SensorRig::load(params.visibility.sensor_rig), params.visibility);
     }
     if (const auto request = stack.readsCameras()) cameras_.emplace(s.world, SensorRig::load(params.camera_rig), *request);
+    warmUp(*sim_, s);
     spawnActors(*sim_, s);
     applySignalProgrammes(*sim_, s, 0.0);
     ego_ = bicycleOf(insertEgo(*sim_, s.config, /*external=*/true));
@@ -353,19 +366,22 @@ class Episode {
   // The actors the ego meets after k steps: SUMO's (reactive) or the expert run's (non_reactive).
   void updateTraffic(int k) {
     if (!replay_) {
-      shapes_ = sceneShapes(walkers_, sim_->actors(), sim_->time(), kEgo);
+      shapes_ = sceneShapes(walkers_, sim_->actors(), walkerClock(), kEgo);
       return;
     }
     const auto& rec = expert_.traffic[std::min<std::size_t>(static_cast<std::size_t>(k), expert_.traffic.size() - 1)];
     shapes_ = sceneShapes(walkers_, rec, k * kStep, kEgo);
   }
 
+  // The reactive walkers' clock: SUMO's, less the warm-up (the ego's insertion counts).
+  double walkerClock() const { return sim_->time() - s_.config.warmupSeconds(); }
+
   // Crossings that wait for the ego step out once its front is near enough (each once).
   void triggerCrossings(double t, nlohmann::json& line) {
     for (const auto& c : s_.crossing_triggers) {
       Walker& w = walkers_[c.walker];
       if (std::isfinite(w.start_time) || c.route_arc - front_arc_ > c.distance) continue;
-      w.start_time = replay_ ? t : sim_->time();  // the clock updateTraffic moves the walkers by
+      w.start_time = replay_ ? t : walkerClock();  // the clock updateTraffic moves the walkers by
       line["steps_out"].push_back(w.id);
     }
   }
@@ -463,6 +479,7 @@ class Episode {
                  {"lateral_m", on_route.lateral}, {"on_drivable", r_.on_drivable.back()}});
     if (std::isfinite(r_.ttc.back())) line["ttc_s"] = r_.ttc.back();
     const double nearest = nearestActorDistance(ego_, shapes_);
+    r_.nearest_actor_m.push_back(nearest);
     if (std::isfinite(nearest)) line["nearest_actor_m"] = nearest;
     if (!signals_.empty()) line["signal"] = {{"tls", signals_[0].tls}, {"distance", signals_[0].distance}, {"state", std::string(1, signals_[0].state)}};
     if (red) line["red_light_violation"] = true;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "core/classes/class_tables.hpp"
 #include "core/formats/image_io.hpp"
 #include "core/geometry/box.hpp"
 #include "core/image/canvas.hpp"
@@ -56,6 +57,20 @@ void drawRoads(Canvas& canvas, const EpisodeRoads& roads, const EgoFrame& ego, c
     for (const auto& p : l.centre) px.push_back(view.toPixel(ego(p)));
     canvas.polyline(px, road, l.width * view.pixels_per_m);
     canvas.polyline(px, {255, 255, 255}, 1.0, false, 0.6);  // the lane's centre, faint
+  }
+}
+
+// The static objects near the ego, translucent in their class colours (a canopy over a road
+// shows the road beneath).
+void drawStatics(Canvas& canvas, const EpisodeRoads& roads, const EgoFrame& ego, const BevView& view) {
+  const double reach = 1.5 * view.half_range_m;
+  for (const auto& f : roads.statics) {
+    const Eigen::Vector2d at = ego({f.rect[0], f.rect[1]});
+    if (at.cwiseAbs().maxCoeff() > reach + 0.5 * std::hypot(f.rect[3], f.rect[4])) continue;
+    const auto& c = openocc::kColors[std::min<std::size_t>(f.label, openocc::kColors.size() - 1)];
+    const auto px = rectPixels(nlohmann::json(f.rect), ego, view);
+    canvas.fillPolygon(px, {c[0], c[1], c[2]}, 0.45);
+    canvas.polyline(px, {90, 90, 90}, 1.0, true, 0.7);
   }
 }
 
@@ -128,6 +143,17 @@ EpisodeRoads roadsOf(const SumoNet& net) {
   return r;
 }
 
+EpisodeRoads roadsOf(const SumoNet& net, const World& world) {
+  EpisodeRoads r = roadsOf(net);
+  for (const auto& o : world.objects) {
+    for (const auto& p : o.parts) {
+      const Box3D& b = p.box;
+      r.statics.push_back({{b.center.x(), b.center.y(), b.yaw(), b.length(), b.width()}, p.label});
+    }
+  }
+  return r;
+}
+
 nlohmann::ordered_json roadsJson(const EpisodeRoads& roads) {
   const auto points = [](const std::vector<Eigen::Vector2d>& ps) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
@@ -137,6 +163,8 @@ nlohmann::ordered_json roadsJson(const EpisodeRoads& roads) {
   nlohmann::ordered_json j = {{"lanes", nlohmann::ordered_json::array()}, {"junctions", nlohmann::ordered_json::array()}};
   for (const auto& l : roads.lanes) j["lanes"].push_back({{"centre", points(l.centre)}, {"width", l.width}});
   for (const auto& p : roads.junctions) j["junctions"].push_back(points(p));
+  j["statics"] = nlohmann::ordered_json::array();
+  for (const auto& f : roads.statics) j["statics"].push_back({{"rect", f.rect}, {"label", f.label}});
   return j;
 }
 
@@ -158,6 +186,15 @@ EpisodeRoads roadsFromJson(const nlohmann::json& j) {
     r.lanes.push_back({points(l.value("centre", nlohmann::json()), "lanes[].centre"), l["width"].get<double>()});
   }
   for (const auto& p : j.value("junctions", nlohmann::json::array())) r.junctions.push_back(points(p, "junctions[]"));
+  for (const auto& f : j.value("statics", nlohmann::json::array())) {  // absent in files of older runs
+    const auto& rect = f.is_object() ? f.value("rect", nlohmann::json()) : nlohmann::json();
+    const bool numbers = rect.is_array() && rect.size() == 5 &&
+                         std::all_of(rect.begin(), rect.end(), [](const nlohmann::json& v) { return v.is_number(); });
+    if (!numbers || !f.contains("label") || !f["label"].is_number_unsigned() || f["label"].get<unsigned>() > 255) {
+      throw std::invalid_argument("statics: an entry is not {rect: [x, y, yaw, length, width], label: 0-255}");
+    }
+    r.statics.push_back({rect.get<std::array<double, 5>>(), static_cast<std::uint8_t>(f["label"].get<unsigned>())});
+  }
   return r;
 }
 
@@ -169,6 +206,7 @@ ImageRGB renderEpisodeFrame(const std::vector<nlohmann::json>& series, std::size
   Canvas canvas(view.size(), view.size(), {235, 235, 235});
   const EgoFrame ego(series.at(k));
   drawRoads(canvas, roads, ego, view);
+  drawStatics(canvas, roads, ego, view);
   drawActors(canvas, series[k], ego, view);
   drawTrailAndPlan(canvas, series, k, ego, view);
   drawBevDecorations(canvas, view, caption);

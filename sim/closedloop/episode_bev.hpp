@@ -2,14 +2,17 @@
 // Top-down pictures of an episode from its stored time series (episodes/<scenario>/<row>.jsonl),
 // in the ego's frame at each step (+x up): the actors' boxes in their class colours with the parts
 // that stick out of them (loads, booms), the ego, its trail and its current plan, collisions.
-// The roads come from the scenario's net, stored once per scenario beside the series
-// (episodes/<scenario>/roads.json) so that `occloop render-episode` can redraw them too; other
-// static objects (buildings, trees) are not drawn.
+// The roads come from the scenario's net and the static objects (buildings, trees, poles, signs,
+// cones, barriers: what the ego can hit but SUMO never reports) from its world, stored once per
+// scenario beside the series (episodes/<scenario>/roads.json) so that `occloop render-episode`
+// can redraw them too.
 //
 //   writeEpisodeStrip   <row>.bev.png: the key moments side by side (start, closest approach,
 //                       first collision, end)
 //   writeEpisodeVideo   <row>.mp4: every other step (5 frames a second, real time) through ffmpeg
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -19,6 +22,7 @@
 
 #include "core/image/image.hpp"
 #include "sim/world/sumo_net.hpp"
+#include "sim/world/world.hpp"
 
 namespace occloop {
 
@@ -30,8 +34,16 @@ struct EpisodeRoads {
   };
   std::vector<Lane> lanes;
   std::vector<std::vector<Eigen::Vector2d>> junctions;
+  // Each part of a static object, top down: [x, y, yaw, length, width] with its OpenOcc class.
+  struct Footprint {
+    std::array<double, 5> rect{};
+    std::uint8_t label = 14;
+  };
+  std::vector<Footprint> statics;
 };
 EpisodeRoads roadsOf(const SumoNet& net);
+// The same with the world's static objects.
+EpisodeRoads roadsOf(const SumoNet& net, const World& world);
 nlohmann::ordered_json roadsJson(const EpisodeRoads& roads);
 // Throws std::invalid_argument naming the field for a malformed file's content.
 EpisodeRoads roadsFromJson(const nlohmann::json& j);

@@ -312,7 +312,29 @@ double polylineLength(const std::vector<Eigen::Vector2d>& line) {
   return s;
 }
 
-SumoScenarioFiles sumoFiles(const ScenarioConfig& c, const fs::path& net_file, const fs::path& work) {
+// The route traffic's trips: through the ego's route edges and, where asked, the edges running the
+// other way between the same junctions (oncoming traffic), seeded apart from the random trips.
+ThroughTraffic throughTraffic(const ScenarioConfig& c, const SumoNet& net) {
+  ThroughTraffic t;
+  if (!c.route_traffic || !(c.route_traffic->period > 0)) return t;
+  t.period = c.route_traffic->period;
+  t.seed = c.seed + 2;  // random trips draw with the seed, pedestrians with seed + 1
+  std::set<std::string> added;
+  const auto add = [&](const std::string& id) {
+    if (added.insert(id).second) t.via_edges.push_back(id);
+  };
+  for (const auto& id : c.ego.route) {
+    add(id);
+    const SumoEdge* e = net.edge(id);
+    if (!c.route_traffic->oncoming || !e) continue;
+    for (const auto& other : net.edges) {
+      if (other.isNormal() && other.from == e->to && other.to == e->from) add(other.id);
+    }
+  }
+  return t;
+}
+
+SumoScenarioFiles sumoFiles(const ScenarioConfig& c, const SumoNet& net, const fs::path& net_file, const fs::path& work) {
   SumoScenarioFiles files;
   files.net = net_file;
   std::set<std::string> actor_types;
@@ -323,7 +345,8 @@ SumoScenarioFiles sumoFiles(const ScenarioConfig& c, const fs::path& net_file, c
   // With traffic, its types reach SUMO with its routes and the actors' as an additional file;
   // without, every actor's type (with no weight of its own) as additional files.
   if (c.random_trips) {
-    files.routes = generateRoutes(net_file, trips, work / "traffic");
+    trips.end += c.warmupSeconds();  // the trips' clock starts with the warm-up
+    files.routes = generateRoutes(net_file, trips, work / "traffic", throughTraffic(c, net));
     if (!actor_types.empty()) {
       files.additional.push_back(writeActorTypes(actor_types, work / "traffic.rou.xml", work / "traffic"));
     }
@@ -403,7 +426,7 @@ BuiltScenario buildScenario(const ScenarioConfig& c, const fs::path& scenario_fi
   b.net = SumoNet::load(net_file);
   checkNames(c, b.net, scenario_file);
   checkTrafficLights(c, b.net, scenario_file);
-  b.files = sumoFiles(c, net_file, work);  // (the parked vehicles' types are among the actors')
+  b.files = sumoFiles(c, b.net, net_file, work);  // (the parked vehicles' types are among the actors')
   WorldParams wp = c.world;
   wp.seed = c.seed;
   b.world = buildWorld(b.net, wp);

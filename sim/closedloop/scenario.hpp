@@ -8,6 +8,8 @@
 //   net: {generate: {kind: grid, grid_number: 2, grid_length: 300, lanes: 1}}   # or {file: town.net.xml}
 //                                # or {sumo_home: tools/game/ramp/ramp.net.xml} (relative to $SUMO_HOME)
 //   random_trips: {end: 60, vehicle_period: 5, pedestrians: false}              # optional seeded traffic
+//   route_traffic: {period: 3, oncoming: true}   # seeded trips through the ego's route (default with random_trips)
+//   warmup: 60                   # s the traffic runs before the ego enters (default 60 with random_trips)
 //   traffic_lights: [{id: B0, phases: [{state: r, duration: 15}, {state: G, duration: 30}]}]  # optional
 //   world: {building_probability: 0.5}                                          # the static world
 //   actors:                      # placed at (edge, lane, position, depart) with a speed
@@ -250,6 +252,23 @@ struct CrossingPedestrian {
   }
 };
 
+// Random trips that meet the ego: randomTrips.py again with the ego's route edges (and, where
+// `oncoming`, the edges that run the other way between the same junctions) as each trip's way
+// point, seeded by the scenario's seed. A period of 0 adds none.
+struct RouteTrafficParams {
+  double period = 3.0;  // s between departures, over random_trips' begin..end
+  bool oncoming = true;
+  template <class A>
+  void visit(A& a) {
+    a("period", period, Domain::closed(0, 100000));
+    a("oncoming", oncoming);
+  }
+};
+
+// The warm-up of a scenario with random trips when it names none (s): long enough for trips from
+// the fringe to cross a town of a few blocks before the ego enters.
+inline constexpr double kDefaultTrafficWarmup = 60.0;
+
 struct ScenarioEgo {
   std::vector<std::string> route;  // SUMO edges, in order
   int lane = 0;
@@ -275,6 +294,9 @@ struct ScenarioCriteria {
   double min_progress_ratio = 0.0;    // the ego's progress over the expert's
   double max_deceleration = 0.0;      // m/s^2: the hardest braking allowed
   double min_ttc_s = 0.0;             // s: the least time to collision allowed
+  // The least share of the episode's steps with an actor within the scoring's `actor_near_m` of
+  // the ego: a traffic scenario whose traffic never comes fails for that reason.
+  double min_actor_share = 0.0;
   template <class A>
   void visit(A& a) {
     a("no_at_fault_collision", no_at_fault_collision);
@@ -285,6 +307,7 @@ struct ScenarioCriteria {
     a("min_progress_ratio", min_progress_ratio, Domain::nonNegative());
     a("max_deceleration", max_deceleration, Domain::nonNegative());
     a("min_ttc_s", min_ttc_s, Domain::nonNegative());
+    a("min_actor_share", min_actor_share, Domain::fraction());
   }
 };
 // The criteria's names, as `expect` and the reports spell them.
@@ -313,7 +336,14 @@ struct ScenarioConfig {
   std::string mode = "reactive";
   ScenarioNet net;
   std::vector<TrafficLightProgramme> traffic_lights;
+  // Seeded background traffic. Its begin and end count on the traffic's clock, which starts
+  // `warmup` s before the episode; the end is extended by the warm-up, so trips keep departing
+  // as long into the episode as without one.
   std::optional<TripGenerationParams> random_trips;
+  std::optional<RouteTrafficParams> route_traffic;  // loadScenario fills the default with random trips
+  // s the traffic (random trips, programmed lights) runs alone before the scripted actors and the
+  // ego enter; loadScenario fills kDefaultTrafficWarmup with random trips, 0 without.
+  std::optional<double> warmup;
   WorldParams world;
   std::vector<ScenarioActor> actors;
   ScenarioStatic static_objects;              // `static`: construction zones, parked vehicles
@@ -327,6 +357,7 @@ struct ScenarioConfig {
   std::vector<std::uint64_t> seeds;  // a run per seed; empty: `seed` alone
   ScenarioCriteria criteria;
   std::vector<ExpectedFailure> expect;
+  double warmupSeconds() const { return warmup.value_or(0.0); }
   // The seeds to run: `seeds`, or `seed`.
   std::vector<std::uint64_t> seedList() const { return seeds.empty() ? std::vector<std::uint64_t>{seed} : seeds; }
   // The expected failure of a row, or null.
@@ -340,6 +371,8 @@ struct ScenarioConfig {
     a.required("net", net);
     a("traffic_lights", traffic_lights);
     a("random_trips", random_trips);
+    a("route_traffic", route_traffic);
+    a("warmup", warmup, Domain::closed(0, 3600));
     a("world", world);
     a("actors", actors);
     a("static", static_objects);

@@ -113,6 +113,12 @@ ScenarioActor ParkedVehicle::actor() const {
 ScenarioConfig loadScenario(const fs::path& file) {
   ScenarioConfig c = loadYamlFile<ScenarioConfig>(file);
   checkRegressionKeys(c, file);
+  // The defaults that depend on random trips, filled here so the resolved scenario shows them.
+  if (!c.warmup) c.warmup = c.random_trips ? kDefaultTrafficWarmup : 0.0;
+  if (!c.route_traffic && c.random_trips) c.route_traffic = RouteTrafficParams{};
+  if (c.route_traffic && c.route_traffic->period > 0 && !c.random_trips) {
+    scenarioKeyError(file, "route_traffic", "needs random_trips (its vehicle mix and its begin and end)");
+  }
   return c;
 }
 

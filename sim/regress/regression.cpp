@@ -98,6 +98,7 @@ std::vector<std::string> failedCriteria(const ScenarioCriteria& c, const nlohman
   if (c.max_deceleration > 0 && -number("min_lon_accel", 0) > c.max_deceleration) failed.push_back("max_deceleration");
   // No time to collision recorded: nothing came within the horizon.
   if (c.min_ttc_s > 0 && number("min_ttc_s", c.min_ttc_s) < c.min_ttc_s) failed.push_back("min_ttc_s");
+  if (c.min_actor_share > 0 && number("actor_share", 0) < c.min_actor_share) failed.push_back("min_actor_share");
   return failed;
 }
 
@@ -176,7 +177,8 @@ nlohmann::json caseLine(const RegressCase& c, const ChildOutcome& outcome, const
   line["failed"] = failed;
   nlohmann::json metrics;
   for (const char* k : {"score", "route_completion", "progress_ratio", "collisions_at_fault", "at_fault_by_kind",
-                        "at_fault_outside_box", "min_lon_accel", "min_ttc_s", "red_light_violations", "end_reason"}) {
+                        "at_fault_outside_box", "min_lon_accel", "min_ttc_s", "red_light_violations", "actor_share",
+                        "end_reason"}) {
     if (episode.contains(k)) metrics[k] = episode[k];
   }
   line["metrics"] = metrics;

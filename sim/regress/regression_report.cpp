@@ -46,6 +46,16 @@ std::map<std::string, std::vector<nlohmann::json>> byScenario(const std::vector<
   return out;
 }
 
+// The share of steps with an actor near the ego over a scenario's cases: the mean and the least.
+std::pair<double, double> actorShare(const std::vector<nlohmann::json>& ls) {
+  double mean = 0, least = 1;
+  for (const auto& l : ls) {
+    mean += regressMetric(l, "actor_share") / double(ls.size());
+    least = std::min(least, regressMetric(l, "actor_share"));
+  }
+  return {mean, ls.empty() ? 0.0 : least};
+}
+
 nlohmann::ordered_json countsJson(const RegressReport& r) {
   return {{"cases", r.cases}, {"passed", r.passed}, {"failed", r.failed}, {"expected_failures", r.expected_failures},
           {"unexpected_passes", r.unexpected_passes}, {"errors", r.errors}};
@@ -70,7 +80,8 @@ nlohmann::ordered_json rowJson(const std::vector<nlohmann::json>& lines, const s
     for (double s : scores) mean += s / scores.size();
     scenarios[name] = {{"seeds", ls.size()}, {"statuses", statuses}, {"score_mean", mean},
                        {"score_min", *std::min_element(scores.begin(), scores.end())},
-                       {"score_max", *std::max_element(scores.begin(), scores.end())}};
+                       {"score_max", *std::max_element(scores.begin(), scores.end())},
+                       {"actor_share_mean", actorShare(ls).first}};
   }
   nlohmann::ordered_json j = {{"row", row}};
   j.update(countsJson(r));
@@ -158,14 +169,21 @@ std::string regressSummaryMarkdown(const std::vector<nlohmann::json>& unsorted, 
                       j["errors"].get<int>(), j["mean_score"].get<double>(), j["at_fault_collision_cases"].get<int>());
   }
   std::map<std::string, std::string> tags;
-  for (const auto& l : lines) tags[l.value("scenario", "")] = fmt::format("{}", fmt::join(l.value("tags", std::vector<std::string>{}), ", "));
-  md += "\n## Scenario x row\n\nStatus (over the scenario's seeds) and score (mean [min, max] over seeds).\n\n| scenario | tags |";
+  std::map<std::string, std::vector<nlohmann::json>> cases;
+  for (const auto& l : lines) {
+    tags[l.value("scenario", "")] = fmt::format("{}", fmt::join(l.value("tags", std::vector<std::string>{}), ", "));
+    cases[l.value("scenario", "")].push_back(l);
+  }
+  md += "\n## Scenario x row\n\nStatus (over the scenario's seeds) and score (mean [min, max] over seeds). Traffic "
+        "near: the share of steps with an actor within the scoring's `actor_near_m` of the ego, mean [least] over the "
+        "scenario's cases.\n\n| scenario | tags | traffic near |";
   for (const auto& row : rows) md += " " + row + " |";
-  md += "\n|---|---|";
+  md += "\n|---|---|---|";
   for (std::size_t i = 0; i < rows.size(); ++i) md += "---|";
   md += "\n";
   for (const auto& [scenario, t] : tags) {
-    md += fmt::format("| {} | {} |", scenario, t);
+    const auto [share, least] = actorShare(cases[scenario]);
+    md += fmt::format("| {} | {} | {:.2f} [{:.2f}] |", scenario, t, share, least);
     for (const auto& row : rows) {
       const auto ls = byScenario(lines, row);
       const auto it = ls.find(scenario);

@@ -529,6 +529,10 @@ bool inCameraScenes(const SynthConfig& cfg, int index) {
 bool sceneHasCameras(const SynthConfig& cfg, int index) { return cfg.cameras && inCameraScenes(cfg, index); }
 bool sceneHasVisibilityMasks(const SynthConfig& cfg, int index) { return cfg.camera_visibility && inCameraScenes(cfg, index); }
 
+std::string synthResolvedText(const SynthConfig& cfg) {
+  return "# generator version " + std::to_string(kSynthGeneratorVersion) + "\n" + emitYaml(toYaml(cfg));
+}
+
 std::string synthVersionProblem(const SynthConfig& cfg) {
   if (isSafeFileName(cfg.version)) return "";
   return "version '" + cfg.version + "' must be a folder name (letters, digits, '_', '-', '.'); it names the tables' " +
@@ -543,11 +547,12 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
   const OutputFolderLock lock(out, "synth");  // two runs into one folder would corrupt each other's parts
   fs::create_directories(out / ".parts");
   // A folder holds one set: resuming with another config would mix scenes of both.
-  const std::string resolved = emitYaml(toYaml(cfg));
+  const std::string resolved = synthResolvedText(cfg);
   const fs::path resolved_file = out / "synth.resolved.yaml";
   if (fs::exists(resolved_file) && readFileText(resolved_file) != resolved) {
-    throw std::runtime_error(out.string() + " holds a synthetic set made with another config (see " +
-                             resolved_file.string() + "); choose another --out or delete the folder");
+    throw std::runtime_error(out.string() + " holds a synthetic set made with another config or generator version (see " +
+                             resolved_file.string() + "; this one is " + std::to_string(kSynthGeneratorVersion) +
+                             "); choose another --out or delete the folder");
   }
   writeFileAtomically(resolved_file, resolved);
   SynthSummary summary;

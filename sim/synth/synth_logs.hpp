@@ -71,6 +71,12 @@ struct SynthConfig {
   }
 };
 
+// What the same config generates changes with this version (2: the overlap voxelizer marks every
+// voxel a part overlaps). A set's synth.resolved.yaml holds it above the resolved config
+// (synthResolvedText), and the cache keys sets by that text, so a new version makes a new set.
+inline constexpr int kSynthGeneratorVersion = 2;
+std::string synthResolvedText(const SynthConfig& cfg);
+
 // Whether scene `index` (0-based) is in the validation split: the last round(scenes x val_fraction)
 // scenes (at least one).
 bool isValScene(const SynthConfig& cfg, int index);

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
+#include <set>
+#include <tuple>
 #include <pugixml.hpp>
 #include <sstream>
 
@@ -106,7 +109,73 @@ VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, con
   return files;
 }
 
-std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerationParams& p, const fs::path& stem) {
+void mergeRouteFiles(const fs::path& routes, const fs::path& extra) {
+  pugi::xml_document main, more;
+  if (!main.load_file(routes.c_str())) throw std::runtime_error("mergeRouteFiles: cannot parse " + routes.string());
+  if (!more.load_file(extra.c_str())) throw std::runtime_error("mergeRouteFiles: cannot parse " + extra.string());
+  pugi::xml_node root = main.document_element();
+  std::set<std::pair<std::string, std::string>> defined;  // (element, id) of what is not a departure
+  std::vector<std::pair<double, pugi::xml_node>> departures;
+  for (pugi::xml_node n : root.children()) {
+    if (n.attribute("depart")) {
+      departures.emplace_back(n.attribute("depart").as_double(), n);
+    } else if (n.attribute("id")) {
+      defined.emplace(n.name(), n.attribute("id").value());
+    }
+  }
+  std::vector<std::pair<double, pugi::xml_node>> added;
+  for (pugi::xml_node n : more.document_element().children()) {
+    if (n.type() != pugi::node_element) continue;
+    if (n.attribute("depart")) {
+      added.emplace_back(n.attribute("depart").as_double(), n);
+    } else if (!n.attribute("id") || !defined.count({n.name(), n.attribute("id").value()})) {
+      if (departures.empty()) {
+        root.append_copy(n);
+      } else {
+        root.insert_copy_before(n, departures.front().second);
+      }
+    }
+  }
+  // Every departure, old and new, in order; the old ones are moved, the new ones copied.
+  std::vector<std::tuple<double, int, std::size_t>> order;
+  for (std::size_t k = 0; k < departures.size(); ++k) order.emplace_back(departures[k].first, 0, k);
+  for (std::size_t k = 0; k < added.size(); ++k) order.emplace_back(added[k].first, 1, k);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+  for (const auto& [depart, from_extra, k] : order) {
+    if (from_extra) {
+      root.append_copy(added[k].second);
+    } else {
+      root.append_move(departures[k].second);
+    }
+  }
+  if (!main.save_file(routes.c_str(), "    ")) throw std::runtime_error("mergeRouteFiles: cannot write " + routes.string());
+}
+
+namespace {
+
+// randomTrips.py once more for trips through the given edges (its via weights), merged into the
+// vehicles' route file.
+void addThroughTraffic(const fs::path& net_file, const TripGenerationParams& p, const ThroughTraffic& through,
+                       const fs::path& types_file, const fs::path& vehicles, const fs::path& stem) {
+  const std::string prefix = stem.string() + ".through";
+  std::string weights = "<edgedata>\n  <interval begin=\"0\" end=\"1e9\">\n";
+  for (const auto& e : through.via_edges) weights += fmt::format("    <edge id=\"{}\" value=\"1\"/>\n", e);
+  std::ofstream(prefix + ".via.xml") << weights << "  </interval>\n</edgedata>\n";
+  const std::string python = "python3 " + shellQuote(sumoTool("randomTrips.py").string());
+  runTool(fmt::format("{} -n {} -a {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate "
+                      "--weights-prefix {} --intermediate 1 --prefix through --trip-attributes {}",
+                      python, shellQuote(net_file.string()), shellQuote(types_file.string()),
+                      shellQuote(prefix + ".trips.xml"), shellQuote(prefix + ".rou.xml"), p.begin, p.end, through.period,
+                      p.fringe_factor, through.seed, shellQuote(prefix), shellQuote("type=\"mix\"")),
+          prefix + ".log", "randomTrips.py (through traffic)");
+  mergeRouteFiles(vehicles, prefix + ".rou.xml");
+}
+
+}  // namespace
+
+std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerationParams& p, const fs::path& stem,
+                                     const ThroughTraffic& through) {
   if (!fs::exists(net_file)) throw std::runtime_error("generateRoutes: net not found: " + net_file.string());
   const std::string python = "python3 " + shellQuote(sumoTool("randomTrips.py").string());
   const VehicleTypeFiles type_files = writeVehicleTypes(p.vehicle_mix, stem);
@@ -121,6 +190,9 @@ std::vector<fs::path> generateRoutes(const fs::path& net_file, const TripGenerat
                       shellQuote(vehicles.string()), p.begin, p.end, p.vehicle_period, p.fringe_factor, p.seed,
                       shellQuote("type=\"mix\"")),
           stem.string() + ".trips.log", "randomTrips.py (vehicles)");
+  if (through.period > 0 && !through.via_edges.empty()) {
+    addThroughTraffic(net_file, p, through, types_file, vehicles, stem);
+  }
   out.push_back(vehicles);
   if (p.pedestrians) {
     const fs::path persons = stem.string() + ".ped.rou.xml";

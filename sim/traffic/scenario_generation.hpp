@@ -2,6 +2,7 @@
 // SUMO scenarios made at run time: nets from netgenerate (grid, spider, random) and routes from
 // randomTrips.py, both seeded, so the same parameters give the same files.
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -92,12 +93,27 @@ struct VehicleTypeFiles {
 };
 VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, const std::filesystem::path& stem);
 
+// Trips that pass through chosen edges (a route the ego drives, say): randomTrips.py with those
+// edges as its only way points, one per trip, drawn by their own seed. None with a period of 0.
+struct ThroughTraffic {
+  std::vector<std::string> via_edges;
+  double period = 0.0;  // s between departures
+  std::uint64_t seed = 1;
+};
+
 // Runs randomTrips.py (and duarouter through it) for vehicles of the configured mix, and again for
 // pedestrians when asked. Returns the files to load, in order: <stem>.ego.add.xml (the ego's vType
 // "ego", sized by configs/vehicle), <stem>.standalone.add.xml where the mix has types of
-// probability 0, <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml.
+// probability 0, <stem>.rou.xml and, with pedestrians, <stem>.ped.rou.xml. Through traffic, where
+// asked, is routed the same way and merged into <stem>.rou.xml in order of departure (SUMO reads
+// a route file in that order).
 std::vector<std::filesystem::path> generateRoutes(const std::filesystem::path& net_file, const TripGenerationParams& params,
-                                                  const std::filesystem::path& stem);
+                                                  const std::filesystem::path& stem, const ThroughTraffic& through = {});
+
+// Moves the vehicles of `extra` (a duarouter output) into `routes`, every element with a departure
+// in order of departure (stable: `routes`' first on a tie); types and routes that `routes` defines
+// already are not copied again. Throws naming a file that cannot be read or written.
+void mergeRouteFiles(const std::filesystem::path& routes, const std::filesystem::path& extra);
 
 // The vehicle types that scripted actors name, for SUMO to load at its start beside random traffic:
 // SUMO reads route files as the simulation goes, and duarouter defines a type where a trip first

@@ -1,39 +1,180 @@
 #include "sim/world/voxelizer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
+#include <utility>
 
 namespace occloop {
+
+namespace {
+
+// Overlaps thinner than this (m) are rounding noise of a box that touches a voxel's face.
+constexpr double kTouchTolerance = 1e-6;
+
+// The voxel indices along one axis whose half-open range [lo, lo + size) lies within [a, b] of
+// the grid (clamped), as a first bound; the exact overlap test follows per voxel.
+std::pair<int, int> indexSpan(double a, double b, double origin, double size, int count) {
+  const double f0 = std::floor((a - origin) / size), f1 = std::floor((b - origin) / size);
+  const int i0 = static_cast<int>(std::clamp(f0, -1.0, double(count)));
+  const int i1 = static_cast<int>(std::clamp(f1, -1.0, double(count)));
+  return {std::max(i0, 0), std::min(i1, count - 1)};
+}
+
+// Whether the open intervals (lo, lo + size) and (a, b) overlap by more than the tolerance.
+bool overlaps(double lo, double size, double a, double b) {
+  return lo < b - kTouchTolerance && lo + size > a + kTouchTolerance;
+}
+
+// A part's box in the volume frame, with the inner box of a shell (empty for a solid part).
+struct PartBox {
+  Eigen::Vector3d center, half, inner;  // inner: half extents of the hollow, <= 0 where none
+  Eigen::Matrix3d volume_from_box;      // columns: the box's axes in the volume frame
+  bool hollow = false;
+
+  PartBox(const WorldPart& part, const SE3& volume_from_world) {
+    const Box3D b = part.box.transformed(volume_from_world);
+    center = b.center;
+    half = 0.5 * b.size;
+    volume_from_box = b.rotation.toRotationMatrix();
+    inner = (half.array() - double(part.shell)).matrix();
+    hollow = part.shell > 0 && (inner.array() > 0).all();
+  }
+  // Its box axis z is the volume's (up to sign): the box is an upright prism in the volume.
+  bool upright() const { return std::abs(volume_from_box(2, 2)) > 1.0 - 1e-14; }
+  // Whether the closed voxel [lo, lo + size] lies inside the hollow (closed), so it holds no wall.
+  bool voxelInHollow(const Eigen::Vector3d& lo, const Eigen::Vector3d& size) const {
+    if (!hollow) return false;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d p(lo.x() + ((corner & 1) ? size.x() : 0.0), lo.y() + ((corner & 2) ? size.y() : 0.0),
+                              lo.z() + ((corner & 4) ? size.z() : 0.0));
+      const Eigen::Vector3d l = volume_from_box.transpose() * (p - center);
+      if ((l.cwiseAbs().array() > inner.array()).any()) return false;
+    }
+    return true;
+  }
+};
+
+// Separating-axis test of an oriented box against an axis-aligned voxel (centre v, half extents
+// e): their interiors overlap unless some axis among the 15 (three of each box, nine cross
+// products) separates them, touching counting as separated.
+bool boxOverlapsVoxel(const PartBox& box, const Eigen::Vector3d& v, const Eigen::Vector3d& e) {
+  const Eigen::Matrix3d& axes = box.volume_from_box;  // column k: the box's axis k
+  const Eigen::Vector3d t = box.center - v;
+  const auto separated = [&](const Eigen::Vector3d& axis) {
+    const double norm = axis.norm();
+    if (norm < 1e-9) return false;  // parallel edges: the face axes decide
+    const double r_box = (axes.transpose() * axis).cwiseAbs().dot(box.half);
+    const double r_voxel = axis.cwiseAbs().dot(e);
+    return std::abs(t.dot(axis)) >= r_box + r_voxel - kTouchTolerance * norm;
+  };
+  for (int k = 0; k < 3; ++k) {
+    if (separated(Eigen::Vector3d::Unit(k)) || separated(axes.col(k))) return false;
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (separated(Eigen::Vector3d::Unit(i).cross(axes.col(k)))) return false;
+    }
+  }
+  return true;
+}
+
+// The x range [a, b] that the footprint (a convex polygon) covers inside the strip y0 <= y <= y1,
+// or none where the two share no area.
+std::optional<std::pair<double, double>> footprintInStrip(const std::array<Eigen::Vector2d, 4>& poly, double y0,
+                                                          double y1) {
+  double ymin = poly[0].y(), ymax = poly[0].y();
+  for (const auto& p : poly) ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+  if (!overlaps(y0, y1 - y0, ymin, ymax)) return std::nullopt;
+  double a = INFINITY, b = -INFINITY;
+  for (std::size_t k = 0; k < poly.size(); ++k) {
+    const Eigen::Vector2d& p = poly[k];
+    const Eigen::Vector2d& q = poly[(k + 1) % poly.size()];
+    if (p.y() >= y0 && p.y() <= y1) a = std::min(a, p.x()), b = std::max(b, p.x());
+    for (const double yb : {y0, y1}) {
+      if ((p.y() - yb) * (q.y() - yb) < 0) {  // the edge crosses the strip's border
+        const double x = p.x() + (yb - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
+        a = std::min(a, x), b = std::max(b, x);
+      }
+    }
+  }
+  if (!(a <= b)) return std::nullopt;
+  return std::make_pair(a, b);
+}
+
+// Calls mark(x, y, z) for every voxel the box overlaps with positive volume (by the separating
+// axes alone where `general`, else by a prism's rows for an upright box).
+template <class Mark>
+void forOverlappedVoxels(const PartBox& box, const VoxelGridSpec& spec, bool general, Mark&& mark) {
+  const Eigen::Vector3d& size = spec.voxel_size;
+  const Eigen::Vector3d reach = box.volume_from_box.cwiseAbs() * box.half;
+  const Eigen::Vector3d lo = box.center - reach, hi = box.center + reach;
+  const auto [x0, x1] = indexSpan(lo.x(), hi.x(), spec.min.x(), size.x(), spec.dims.x());
+  const auto [y0, y1] = indexSpan(lo.y(), hi.y(), spec.min.y(), size.y(), spec.dims.y());
+  const auto [z0, z1] = indexSpan(lo.z(), hi.z(), spec.min.z(), size.z(), spec.dims.z());
+  const auto voxelMin = [&](int x, int y, int z) {
+    return Eigen::Vector3d(spec.min.x() + x * size.x(), spec.min.y() + y * size.y(), spec.min.z() + z * size.z());
+  };
+  if (general || !box.upright()) {
+    for (int z = z0; z <= z1; ++z) {
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+          const Eigen::Vector3d vmin = voxelMin(x, y, z);
+          if (!boxOverlapsVoxel(box, vmin + 0.5 * size, 0.5 * size)) continue;
+          if (box.hollow && box.voxelInHollow(vmin, size)) continue;
+          mark(x, y, z);
+        }
+      }
+    }
+    return;
+  }
+  // An upright prism: the z extent is an interval, and per row of voxels the footprint's x range
+  // inside the row's strip gives the overlapped ones.
+  const Eigen::Vector2d ax = box.volume_from_box.col(0).head<2>() * box.half.x();
+  const Eigen::Vector2d ay = box.volume_from_box.col(1).head<2>() * box.half.y();
+  const Eigen::Vector2d c = box.center.head<2>();
+  const std::array<Eigen::Vector2d, 4> footprint = {c + ax + ay, c - ax + ay, c - ax - ay, c + ax - ay};
+  for (int z = z0; z <= z1; ++z) {
+    const double zmin = spec.min.z() + z * size.z();
+    if (!overlaps(zmin, size.z(), lo.z(), hi.z())) continue;
+    for (int y = y0; y <= y1; ++y) {
+      const double ymin = spec.min.y() + y * size.y();
+      const auto range = footprintInStrip(footprint, ymin, ymin + size.y());
+      if (!range) continue;
+      const auto [xa, xb] = indexSpan(range->first, range->second, spec.min.x(), size.x(), spec.dims.x());
+      for (int x = xa; x <= xb; ++x) {
+        if (!overlaps(spec.min.x() + x * size.x(), size.x(), range->first, range->second)) continue;
+        if (box.hollow && box.voxelInHollow(voxelMin(x, y, z), size)) continue;
+        mark(x, y, z);
+      }
+    }
+  }
+}
+
+}  // namespace
 
 void voxelizeParts(const std::vector<WorldPart>& parts, const SE3& volume_from_world, const Eigen::Vector2f& flow,
                    OccupancyVolume& volume) {
   const VoxelGridSpec& spec = volume.spec();
   const bool with_flow = volume.hasFlow();
   for (const WorldPart& part : parts) {
-    const Box3D b = part.box.transformed(volume_from_world);
-    const auto corners = b.corners();
-    const Eigen::Vector3d lo = corners.rowwise().minCoeff(), hi = corners.rowwise().maxCoeff();
-    const Eigen::Vector3i i0 = spec.floorIndex(lo).cwiseMax(0);
-    const Eigen::Vector3i i1 = spec.floorIndex(hi).cwiseMin(spec.dims - Eigen::Vector3i::Ones());
-    if ((i0.array() > i1.array()).any()) continue;
-    const Eigen::Matrix3d local_from_volume = b.rotation.conjugate().toRotationMatrix();
-    const Eigen::Vector3d half = 0.5 * b.size;
-    const Eigen::Vector3d inner = (half.array() - double(part.shell)).matrix();
-    for (int z = i0.z(); z <= i1.z(); ++z) {
-      for (int y = i0.y(); y <= i1.y(); ++y) {
-        for (int x = i0.x(); x <= i1.x(); ++x) {
-          const Eigen::Vector3d l = local_from_volume * (spec.centerOf({x, y, z}) - b.center);
-          if (std::abs(l.x()) > half.x() || std::abs(l.y()) > half.y() || std::abs(l.z()) > half.z()) continue;
-          if (part.shell > 0 && std::abs(l.x()) < inner.x() && std::abs(l.y()) < inner.y() && std::abs(l.z()) < inner.z()) {
-            continue;  // inside a shell
-          }
-          const std::int64_t flat = spec.flatIndex(x, y, z);
-          volume.labels()[flat] = part.label;
-          if (with_flow) volume.enableFlow()[flat] = flow;
-        }
-      }
-    }
+    const PartBox box(part, volume_from_world);
+    forOverlappedVoxels(box, spec, /*general=*/false, [&](int x, int y, int z) {
+      const std::int64_t flat = spec.flatIndex(x, y, z);
+      volume.labels()[flat] = part.label;
+      if (with_flow) volume.enableFlow()[flat] = flow;
+    });
   }
+}
+
+std::vector<std::int64_t> overlappedVoxels(const WorldPart& part, const SE3& volume_from_world, const VoxelGridSpec& spec,
+                                           bool separating_axes_only) {
+  std::vector<std::int64_t> out;
+  forOverlappedVoxels(PartBox(part, volume_from_world), spec, separating_axes_only,
+                      [&](int x, int y, int z) { out.push_back(spec.flatIndex(x, y, z)); });
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 namespace {

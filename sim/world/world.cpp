@@ -306,6 +306,32 @@ class WorldBuilder {
     world_.objects.push_back(std::move(o));
   }
 
+  // Whether any part of an object that stands on the ground (its box starts there) covers a
+  // driveable cell of any road, sampled at the ground's resolution: a tree placed beside one edge
+  // may land on another that crosses it (a flat world has no overpass). What hangs above the
+  // ground (a canopy, a light's arm) may reach over a road.
+  bool standsOnRoad(const std::vector<WorldPart>& parts) const {
+    const double step = 0.5 * world_.ground.resolution();
+    for (const auto& p : parts) {
+      if (p.box.center.z() - 0.5 * p.box.height() > 0.1) continue;
+      const Eigen::Matrix3d r = p.box.rotation.toRotationMatrix();
+      const int nu = static_cast<int>(std::ceil(p.box.length() / step)), nv = static_cast<int>(std::ceil(p.box.width() / step));
+      for (int i = 0; i <= nu; ++i) {
+        for (int j = 0; j <= nv; ++j) {
+          const Eigen::Vector3d local((double(i) / nu - 0.5) * p.box.length(), (double(j) / nv - 0.5) * p.box.width(), 0.0);
+          const Eigen::Vector3d w = p.box.center + r * local;
+          if (world_.ground.isDrivable(w.x(), w.y())) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  // Adds a roadside object unless it would stand on a road.
+  void addRoadside(WorldObject o) {
+    if (!standsOnRoad(o.parts)) world_.objects.push_back(std::move(o));
+  }
+
   // Buildings beyond the sidewalk.
   void buildings(const EdgeSide& e) {
     for (double s = rng_.uniform(0, 8); s < e.length;) {
@@ -320,7 +346,7 @@ class WorldBuilder {
         placement_.add(b);
         WorldPart walls = part(b, kManmade, kSegManmade, 40.f);
         walls.shell = 1.0f;  // the occupancy of a building is its walls and roof, not its inside
-        world_.objects.push_back({newId("building"), "static.manmade", {walls}, {}, ""});
+        addRoadside({newId("building"), "static.manmade", {walls}, {}, ""});
       }
       s += bl + rng_.uniform(p_.building_gap[0], p_.building_gap[1]);
     }
@@ -345,10 +371,10 @@ class WorldBuilder {
       const double trunk_h = rng_.uniform(2.2, 3.2), canopy = rng_.uniform(p_.canopy_diameter[0], p_.canopy_diameter[1]);
       const Box3D trunk = makeBox(trunk_xy, 0.0, st.dir, 0.35, 0.35, trunk_h);
       const Box3D crown = makeBox(trunk_xy, trunk_h, st.dir, canopy, canopy, rng_.uniform(2.0, 4.0));
-      world_.objects.push_back({newId("tree"), "static.vegetation",
-                                {part(trunk, kVegetation, kSegVegetation, 25.f), part(crown, kVegetation, kSegVegetation, 15.f)},
-                                {},
-                                ""});
+      addRoadside({newId("tree"), "static.vegetation",
+                   {part(trunk, kVegetation, kSegVegetation, 25.f), part(crown, kVegetation, kSegVegetation, 15.f)},
+                   {},
+                   ""});
     }
   }
 
@@ -359,8 +385,8 @@ class WorldBuilder {
       const Eigen::Vector2d base = st.point + rightOf(st) * offset;
       const Box3D pole = makeBox(base, 0.0, st.dir, 0.2, 0.2, 6.5);
       const Box3D arm = makeBox(base - rightOf(st) * 1.4, 6.2, st.dir, 0.15, 2.8, 0.15);
-      world_.objects.push_back({newId("pole"), "static.manmade",
-                                {part(pole, kManmade, kSegManmade, 60.f), part(arm, kManmade, kSegManmade, 60.f)}, {}, ""});
+      addRoadside({newId("pole"), "static.manmade",
+                   {part(pole, kManmade, kSegManmade, 60.f), part(arm, kManmade, kSegManmade, 60.f)}, {}, ""});
     }
   }
 
@@ -371,8 +397,8 @@ class WorldBuilder {
     const Eigen::Vector2d base = st.point + rightOf(st) * offset;
     const Box3D post = makeBox(base, 0.0, st.dir, 0.08, 0.08, 2.2);
     const Box3D plate = makeBox(base, 2.2, st.dir, 0.05, 0.75, 0.75);
-    world_.objects.push_back({newId("sign"), "static.manmade",
-                              {part(post, kManmade, kSegManmade, 80.f), part(plate, kManmade, kSegManmade, 200.f)}, {}, ""});
+    addRoadside({newId("sign"), "static.manmade",
+                 {part(post, kManmade, kSegManmade, 80.f), part(plate, kManmade, kSegManmade, 200.f)}, {}, ""});
   }
 
   // Construction zones: cones and barriers along the right border of the road, reaching up to

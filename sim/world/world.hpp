@@ -136,6 +136,8 @@ WorldObject constructionBarrier(const std::string& id, const Eigen::Vector2d& ba
                                 double length = 2.0);
 
 // Deterministic for a net and params (the placement draws from a generator seeded by params.seed).
+// No building, tree, pole or sign stands on driveable ground (what hangs above it may reach over
+// a road); construction zones' cones and barriers stand in their lane by design.
 World buildWorld(const SumoNet& net, const WorldParams& params);
 
 }  // namespace occloop

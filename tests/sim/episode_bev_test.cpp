@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/classes/class_tables.hpp"
 #include "core/process/external_tool.hpp"
 #include "core/viz/bev_render.hpp"
 #include "tests/support/test_support.hpp"
@@ -59,6 +60,13 @@ TEST(EpisodeBev, AFrameShowsActorsPartsAndRoadsInTheEgoFrame) {
   // Ten steps on the truck is 5 m nearer in the ego's frame.
   const ImageRGB later = renderEpisodeFrame(series, 10, "t", roads);
   EXPECT_TRUE(drawnAt(later, view.toPixel({13.0, 3.0}), background));
+  // A tree of the static world (a vegetation canopy) 10 m ahead and 8 m to the left is drawn;
+  // without it that spot is background.
+  EXPECT_FALSE(drawnAt(frame, view.toPixel({10.0, 8.0}), background));
+  roads.statics.push_back({{10.0, 8.0, 0.0, 4.0, 4.0}, openocc::kVegetation});
+  const ImageRGB with_tree = renderEpisodeFrame(series, 0, "t", roads);
+  EXPECT_TRUE(drawnAt(with_tree, view.toPixel({10.0, 8.0}), background));
+  EXPECT_FALSE(drawnAt(with_tree, view.toPixel({10.0, 11.0}), background));  // past its canopy
 }
 
 TEST(EpisodeBev, RoadsFileRoundTripsAndMalformedOnesNameTheField) {
@@ -70,6 +78,14 @@ TEST(EpisodeBev, RoadsFileRoundTripsAndMalformedOnesNameTheField) {
   EXPECT_EQ(back.lanes[0].centre[1], Eigen::Vector2d(10, 0));
   EXPECT_EQ(back.lanes[0].width, 3.0);
   EXPECT_EQ(back.junctions[0].size(), 3u);
+  EXPECT_TRUE(back.statics.empty());
+  r.statics.push_back({{5.0, 2.0, 0.3, 1.0, 0.5}, openocc::kManmade});
+  const EpisodeRoads with_statics = roadsFromJson(nlohmann::json::parse(roadsJson(r).dump()));
+  ASSERT_EQ(with_statics.statics.size(), 1u);
+  EXPECT_EQ(with_statics.statics[0].rect[2], 0.3);
+  EXPECT_EQ(with_statics.statics[0].label, openocc::kManmade);
+  OCCLOOP_EXPECT_THROW_WITH(roadsFromJson(nlohmann::json::parse(R"({"statics": [{"rect": [0, 0, 0], "label": 14}]})")),
+                            std::invalid_argument, "statics");
   OCCLOOP_EXPECT_THROW_WITH(roadsFromJson(nlohmann::json::parse(R"({"lanes": [{"centre": [[0, 0]]}]})")),
                             std::invalid_argument, "width");
   OCCLOOP_EXPECT_THROW_WITH(roadsFromJson(nlohmann::json::parse(R"({"junctions": [[[0, "a"]]]})")),

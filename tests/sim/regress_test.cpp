@@ -33,6 +33,14 @@ TEST(Regress, EachCriterionFailsByNameAndAZeroBoundIsNotChecked) {
   e["min_lon_accel"] = -1.0;
   e["red_light_violations"] = 1;
   EXPECT_EQ(failedCriteria(c, e), (std::vector<std::string>{"no_red_light_violation", "min_ttc_s"}));
+  // Traffic that never comes near the ego fails a traffic scenario by name.
+  ScenarioCriteria traffic;
+  traffic.min_actor_share = 0.3;
+  nlohmann::json lonely = episode(0.9, 0, 1.0);
+  lonely["actor_share"] = 0.1;
+  EXPECT_EQ(failedCriteria(traffic, lonely), std::vector<std::string>{"min_actor_share"});
+  lonely["actor_share"] = 0.45;
+  EXPECT_TRUE(failedCriteria(traffic, lonely).empty());
 }
 
 TEST(Regress, StatusesFollowTheExpectedFailures) {
@@ -147,7 +155,7 @@ TEST(Regress, ReportsCountStatusesAndTheJunitXmlValidatesAgainstTheCommittedSche
   EXPECT_FALSE(r.ok());
   const std::string md = regressSummaryMarkdown(lines, rows);
   EXPECT_NE(md.find("| Bbox GT | 3 | 1 | 1 | 1 | 0 | 0 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| a_stop | t | **fail** x1, pass x1 0.40 [0.00, 0.80] |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| a_stop | t | 0.00 [0.00] | **fail** x1, pass x1 0.40 [0.00, 0.80] |"), std::string::npos) << md;
   EXPECT_NE(md.find("a_stop seed 1 / Occupancy: error: killed by signal 11"), std::string::npos) << md;
   // The same lines in another order give the same reports (shards merge to the unsharded run's).
   auto shuffled = lines;

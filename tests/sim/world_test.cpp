@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/classes/class_tables.hpp"
 #include "sim/traffic/scenario_generation.hpp"
 #include "sim/world/actor_shapes.hpp"
@@ -93,6 +95,37 @@ TEST_F(WorldTest, PlacementIsSeededAndKeepsBuildingsOffTheRoad) {
   EXPECT_GT(overhanging, 0);
 }
 
+// Cells of driveable ground under the parts of an object that start at the ground.
+int drivableCellsUnder(const World& w, const WorldObject& o) {
+  int n = 0;
+  for (const auto& p : o.parts) {
+    if (p.box.center.z() - 0.5 * p.box.height() > 0.1) continue;  // a canopy or an arm may hang over a road
+    const auto c = p.box.bevCorners();
+    for (int k = 0; k < 4; ++k) n += w.ground.isDrivable(c(0, k), c(1, k));
+    n += w.ground.isDrivable(p.box.center.x(), p.box.center.y());
+  }
+  return n;
+}
+
+// No building, tree, pole or sign stands on a road, on the generated grid and on real nets (a
+// motorway interchange whose roads cross in a flat world, and a city).
+TEST_F(WorldTest, NoRoadsideObjectStandsOnARoad) {
+  std::vector<SumoNet> nets = {*net_};
+  for (const char* f : {"/usr/share/sumo/tools/game/A10KW/osm.net.xml", "/usr/share/sumo/tools/game/bs3d/bs.net.xml"}) {
+    if (std::filesystem::exists(f)) nets.push_back(SumoNet::load(f));
+  }
+  for (const SumoNet& net : nets) {
+    const World w = buildWorld(net, WorldParams{});
+    int roadside = 0;
+    for (const auto& o : w.objects) {
+      if (o.category != "static.manmade" && o.category != "static.vegetation") continue;
+      ++roadside;
+      EXPECT_EQ(drivableCellsUnder(w, o), 0) << o.id;
+    }
+    EXPECT_GT(roadside, 20);
+  }
+}
+
 ActorState truckWithPipes() {
   ActorState a;
   a.id = "t1";
@@ -138,7 +171,12 @@ TEST_F(WorldTest, OccupancyHoldsTheExactShapeAndTheBodyBoxMissesTheLoad) {
   r.spec = VoxelGridSpec::preset("occ3d");
   r.world_from_volume = SE3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(50, 0, 0));  // ego at (50, 0)
   const OccupancyVolume v = voxelize(w, {truck}, r);
-  // The pipes' voxels (2-5 m behind the body, 1.0-1.5 m up) are truck, with the truck's flow.
+  // The pipes' voxels (2-5 m behind the body, 1.0-1.5 m up) are truck, with the truck's flow:
+  // the voxels the body box does not overlap lie in the layers the pipes overlap (0.4 m voxels:
+  // centres above 0.8 m and below 1.7 m).
+  WorldPart body;
+  body.box = truck.body;
+  const auto body_voxels = overlappedVoxels(body, r.world_from_volume.inverse(), v.spec());
   int load_voxels = 0;
   for (int z = 0; z < 16; ++z) {
     for (int y = 0; y < 200; ++y) {
@@ -146,10 +184,10 @@ TEST_F(WorldTest, OccupancyHoldsTheExactShapeAndTheBodyBoxMissesTheLoad) {
         const Eigen::Vector3d c = v.spec().centerOf({x, y, z});
         const Eigen::Vector3d world = r.world_from_volume * c;
         if (v.label(x, y, z) != openocc::kTruck) continue;
-        if (!truck.body.contains(world)) {
+        if (!std::binary_search(body_voxels.begin(), body_voxels.end(), v.spec().flatIndex(x, y, z))) {
           ++load_voxels;
-          EXPECT_GT(world.z(), 0.9);
-          EXPECT_LT(world.z(), 1.6);
+          EXPECT_GT(world.z(), 0.8);
+          EXPECT_LT(world.z(), 1.7);
           EXPECT_NEAR(v.flow()[v.spec().flatIndex(x, y, z)].x(), 4.0f, 1e-5);
         }
       }
