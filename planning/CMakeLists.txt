@@ -8,6 +8,7 @@ occloop_library(occloop_planning
     costs/footprint.cpp
     costs/cost_context.cpp
     costs/cost_terms.cpp
+    costs/route_cost_terms.cpp
     costs/cost_volume.cpp
     costs/normalization.cpp
     refine/refiner.cpp

@@ -4,6 +4,7 @@
 # Run: occloop closedloop --config configs/experiments/closedloop_visibility.yaml --out DIR
 # The filter is a setting of the experiment; this file's rows are the visible ones, and
 # closedloop_default.yaml at 2 Hz gives the oracle's numbers for the same scenarios.
+# closedloop_visibility_object.yaml is the same at occupancy_level: object (seen objects kept whole).
 rows:
   - {name: "Bbox GT (visible)", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_closedloop.yaml}
   - {name: "Occupancy GT (full, visible)", source: gt_occupancy, rasterizer: occupancy, classes: full,
@@ -17,7 +18,7 @@ scenarios:
   - ../../scenarios/red_light.yaml
 params:
   replan_rate_hz: 2
-  visibility: {boxes: true, occupancy: true, sensor_rig: ../sensors/nuscenes_rig.yaml}
+  visibility: {boxes: true, occupancy: true, occupancy_level: voxel, sensor_rig: ../sensors/nuscenes_rig.yaml}
 scoring: ../scoring/nuplan_closedloop.yaml
 bootstrap: 1000
 seed: 0

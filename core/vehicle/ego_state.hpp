@@ -28,6 +28,9 @@ struct EgoState {
 struct Route {
   Command command = Command::Forward;
   std::vector<Eigen::Vector2d> centreline;  // ego frame, ahead of the ego; empty where unknown
+  // The plan the ego is following, made at the last replan, as (t s from now, x, y) in the ego
+  // frame; empty where the loop has none (log replay, the first replan).
+  std::vector<Eigen::Vector3d> previous_plan;
 };
 
 }  // namespace occloop

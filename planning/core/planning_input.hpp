@@ -49,6 +49,7 @@ struct PlanningInput {
   std::optional<FeatureMap> feature;
   std::vector<Box3D> boxes;  // obstacle boxes (ego frame) where the representation has them
   std::vector<Eigen::Vector2d> route_centreline;  // ego frame; empty where the loop has no route
+  std::vector<Eigen::Vector3d> previous_plan;     // (t s from now, x, y), ego frame; Route::previous_plan
 
   // Throws std::invalid_argument naming the first non-finite field ("ego.speed", ...).
   void validate() const;

@@ -117,6 +117,7 @@ class ComfortCost : public CostTerm {
     jerk_ = p.get("max_jerk", 1.0, Domain::positive());
     curvature_rate_weight_ = p.get("curvature_rate_weight", 0.0, Domain::nonNegative());
     from_ego_speed_ = p.get("from_ego_speed", 1.0, Domain::closed(0, 1)) != 0.0;
+    from_ego_acceleration_ = p.get("from_ego_acceleration", 0.0, Domain::closed(0, 1)) != 0.0;
     p.finish();
   }
   std::string name() const override { return "comfort"; }
@@ -130,7 +131,9 @@ class ComfortCost : public CostTerm {
       double max_lat = 0, max_lon = 0, max_jerk = 0, max_dk = 0;
       // The first acceleration is taken from the ego's actual speed, so a candidate that starts at
       // another speed pays for the jump (from_ego_speed: 0 uses the candidate's own initial speed).
-      double prev_v = from_ego_speed_ ? ego_speed : c.initial_speed[i], prev_yaw = 0, prev_a = 0, prev_k = 0;
+      double prev_v = from_ego_speed_ ? ego_speed : c.initial_speed[i], prev_yaw = 0, prev_k = 0;
+      // The first jerk from the ego's current acceleration where asked (ST-P3 starts at the second).
+      double prev_a = from_ego_acceleration_ ? ctx.input().ego.acceleration : 0.0;
       bool have_k = false;
       double px = 0, py = 0;
       const int q0 = c.index(i, 0);
@@ -141,7 +144,7 @@ class ComfortCost : public CostTerm {
         const double a_lon = (v - prev_v) * inv_dt;
         max_lat = std::max(max_lat, std::abs(0.5 * (v + prev_v) * dyaw * inv_dt));
         max_lon = std::max(max_lon, std::abs(a_lon));
-        if (k > 0) max_jerk = std::max(max_jerk, std::abs(a_lon - prev_a) * inv_dt);
+        if (k > 0 || from_ego_acceleration_) max_jerk = std::max(max_jerk, std::abs(a_lon - prev_a) * inv_dt);
         if (curvature) {
           const double ddx = c.x[q] - px, ddy = c.y[q] - py;
           const double ds = std::sqrt(ddx * ddx + ddy * ddy);
@@ -172,7 +175,7 @@ class ComfortCost : public CostTerm {
     return d;
   }
   double lat_, lon_, jerk_, curvature_rate_weight_;
-  bool from_ego_speed_ = true;
+  bool from_ego_speed_ = true, from_ego_acceleration_ = false;
 };
 
 // Exact ego-box vs obstacle-box checks (FCL) where the input carries boxes: per pose, 1 for each
@@ -337,6 +340,7 @@ void registerBuiltinCostTerms() {
   r.add("box_collision", [](const auto& p, double clamp) { return std::make_unique<BoxCollisionCost>(p, clamp); });
   r.add("learned_volume", [](const auto& p, double clamp) { return std::make_unique<LearnedVolumeCost>(p, clamp); });
   r.add("speed_limit", [](const auto& p, double clamp) { return std::make_unique<SpeedLimitCost>(p, clamp); });
+  registerRouteCostTerms(r);
 }
 
 std::vector<CostTermSpec> defaultCostTerms() {

@@ -12,7 +12,9 @@
 //   lane_divider  sum_fp((1 - d)^2) for cells within radius_m of a divider    (radius_m = 1)
 //   comfort       clamp(max|a_lat| - 3, 0, 30)^2 + clamp(max|a_lon| - 3, 0, 30)^2
 //                 + clamp(max|jerk| - 1, 0, 20)^2 + curvature_rate_weight * max|dkappa/ds|,
-//                 the first acceleration measured from the ego's current speed (from_ego_speed = 1)
+//                 the first acceleration measured from the ego's current speed (from_ego_speed = 1),
+//                 the first jerk from its current acceleration where from_ego_acceleration = 1
+//                 (ST-P3: 0, the first jerk is not counted)
 //   progress      -max forward distance + target_weight * distance of the end to the target
 //   box_collision per pose, the obstacle boxes (moved with their velocities) that the rotated ego box
 //                 intersects, checked exactly with FCL (needs PlanningInput::boxes; not a default)
@@ -20,6 +22,18 @@
 //                 ST-P3's learned cost volume (factor 100, volume_clamp 1000) predicted by the
 //                 planner's cost_volume model (planning/costs/cost_volume.hpp)
 //   speed_limit   sum over poses of max(0, v - limit_mps)^2 (not in the ST-P3 defaults; limit 13.9 m/s)
+//
+// Terms for driving a route (closed loop; 0 for every candidate where the input has no route or
+// previous plan, so they cost nothing in log replay; planning/costs/route_cost_terms.cpp):
+//   route_tracking per pose, lateral_weight * max(0, |d| - dead_zone_m)^2 + heading_weight * e^2:
+//                 d the pose's signed distance to PlanningInput::route_centreline (the lane the
+//                 route uses), e its heading error to the centreline's tangent there (rad)
+//                 (lateral_weight 1 /m^2, heading_weight 4 /rad^2, dead_zone_m 0)
+//   wrong_side    per pose, max(0, d - lane_half_width_m)^2 for a pose left of the route's lane
+//                 by d (on a two-way road, the oncoming lanes; lane_half_width_m 1.6)
+//   consistency   per pose at t_k within the previous plan's horizon, |p_k - q(t_k)|^2, q the
+//                 previous plan (PlanningInput::previous_plan, linear in time from the ego at
+//                 t = 0): a plan that keeps to what the ego is already doing
 
 #include <functional>
 #include <map>
@@ -50,6 +64,8 @@ using CostTermFactory =
     std::function<std::unique_ptr<CostTerm>(const std::map<std::string, double>& params, double clamp)>;
 Registry<CostTermFactory>& costTermRegistry();
 void registerBuiltinCostTerms();
+// The route terms into the registry (called by registerBuiltinCostTerms).
+void registerRouteCostTerms(Registry<CostTermFactory>& registry);
 
 // How a term enters the planner: name, weight, per-pose clamp and parameters.
 std::vector<std::string> costTermNames();  // built-ins included

@@ -197,6 +197,34 @@ __attribute__((target("avx2"))) void clothoidPoints4(const double* kappa0_in, co
 }
 #endif
 
+// Arc length and speed at t = dt .. steps * dt of a profile whose acceleration ramps from a0 to
+// accel at the profile's jerk: integrated exactly per sub-step (the acceleration is piecewise
+// linear in time; the sub-step holding the ramp's end is approximated), stopping rather than
+// reversing.
+void rampedSpeedProfile(const CurveProfile& p, int steps, double dt, double* s_out, float* v_out) {
+  constexpr int kSub = 20;
+  const double h = dt / kSub;
+  const double ramp_s = std::abs(p.accel - p.a0) / p.jerk;
+  double t = 0.0, v = std::max(0.0, p.v0), s = 0.0;
+  const auto accelAt = [&](double time) { return time >= ramp_s ? p.accel : p.a0 + (p.accel - p.a0) * time / ramp_s; };
+  for (int k = 0; k < steps; ++k) {
+    for (int m = 0; m < kSub; ++m, t += h) {
+      const double a0 = accelAt(t), a1 = accelAt(t + h);
+      const double v1 = v + 0.5 * (a0 + a1) * h;
+      if (v1 <= 0.0) {  // stops within the sub-step: the distance to the stop, then it stands
+        const double a = 0.5 * (a0 + a1);
+        s += a < 0 ? v * v / (-2.0 * a) : 0.0;
+        v = 0.0;
+        continue;
+      }
+      s += h * (v + h * (a0 / 3.0 + a1 / 6.0));  // exact for a linear acceleration over the sub-step
+      v = v1;
+    }
+    s_out[k] = s;
+    v_out[k] = static_cast<float>(v);
+  }
+}
+
 }  // namespace
 
 void appendCurvatureProfileCandidates(const std::vector<CurveProfile>& profiles, int steps, double dt, CandidateSet& out,
@@ -214,15 +242,19 @@ void appendCurvatureProfileCandidates(const std::vector<CurveProfile>& profiles,
     const CurveProfile& p = profiles[c];
     // Arc length and speed at each output time; the vehicle stops rather than reverses.
     const double v_start = std::max(0.0, p.v0);
-    const double t_stop = p.accel < 0 ? v_start / -p.accel : std::numeric_limits<double>::infinity();
     const std::size_t o = first + c * steps;
     double* s = arc.data() + c * steps;
-    for (int k = 0; k < steps; ++k) {
-      const double t = std::min((k + 1) * dt, t_stop);
-      s[k] = v_start * t + 0.5 * p.accel * t * t;
-      out.v[o + k] = static_cast<float>(std::max(0.0, v_start + p.accel * (k + 1) * dt));
-      out.yaw[o + k] = static_cast<float>(p.kappa0 * s[k] + 0.5 * p.rate * s[k] * s[k]);
+    if (p.jerk > 0) {
+      rampedSpeedProfile(p, steps, dt, s, out.v.data() + o);
+    } else {
+      const double t_stop = p.accel < 0 ? v_start / -p.accel : std::numeric_limits<double>::infinity();
+      for (int k = 0; k < steps; ++k) {
+        const double t = std::min((k + 1) * dt, t_stop);
+        s[k] = v_start * t + 0.5 * p.accel * t * t;
+        out.v[o + k] = static_cast<float>(std::max(0.0, v_start + p.accel * (k + 1) * dt));
+      }
     }
+    for (int k = 0; k < steps; ++k) out.yaw[o + k] = static_cast<float>(p.kappa0 * s[k] + 0.5 * p.rate * s[k] * s[k]);
     out.initial_speed.push_back(static_cast<float>(v_start));
     if (p.rate != 0.0) {
       clothoids.push_back(c);
@@ -296,6 +328,12 @@ class Stp3Sampler : public TrajectorySampler {
     const int n_straight = static_cast<int>(std::lround(p_.num_samples * p_.straight_fraction));
     std::vector<CurveProfile> profiles;
     profiles.reserve(p_.num_samples);
+    // Which candidates ramp their acceleration: every round(1 / fraction)-th, by index, so that
+    // the random draws (and so every other candidate) stay those of ST-P3's sampler.
+    const bool ramps = p_.ramped_fraction > 0 && input.ego.speed >= p_.ramp_min_speed;
+    const auto ramped = [&](int i) {
+      return ramps && std::floor((i + 1) * p_.ramped_fraction) > std::floor(i * p_.ramped_fraction);
+    };
     for (int i = 0; i < p_.num_samples; ++i) {
       const double v0 = unit(rng) < p_.current_speed_fraction ? input.ego.speed : uniform(p_.speed);
       const double accel = uniform(p_.acceleration);
@@ -312,6 +350,7 @@ class Stp3Sampler : public TrajectorySampler {
         }
       }
       profiles.push_back({v0, accel, k0, rate});
+      if (ramped(i)) profiles.back().a0 = input.ego.acceleration, profiles.back().jerk = p_.acceleration_jerk;
     }
     appendCurvatureProfileCandidates(profiles, p_.steps, p_.dt, out);
     return out;

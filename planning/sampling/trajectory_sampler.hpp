@@ -33,6 +33,14 @@ struct Stp3SamplerParams {
   double current_speed_fraction = 0.2;                 // samples that keep the current speed
   double max_steering = 0.5;                           // rad, for circle curvatures
   double steering_to_curvature = 2.0 / 2.588;          // kappa = this * steering (reference.md)
+  // Candidates whose acceleration starts at the ego's current one and moves to their sampled
+  // acceleration at `acceleration_jerk` (m/s^3) instead of jumping to it at t = 0 (ST-P3: none):
+  // a plan a controller can follow without a jerk.
+  double ramped_fraction = 0.0;
+  double acceleration_jerk = 3.0;
+  // Below this ego speed (m/s) no candidate ramps: from rest a ramp's first speeds stay under a
+  // controller's stopping threshold (lqr_pid's 0.2 m/s), and the ego would never set off.
+  double ramp_min_speed = 0.5;
   std::uint64_t seed = 0;
 
   template <class A>
@@ -49,6 +57,9 @@ struct Stp3SamplerParams {
     a("current_speed_fraction", current_speed_fraction, Domain::fraction());
     a("max_steering", max_steering, Domain::openClosed(0, 1.6));
     a("steering_to_curvature", steering_to_curvature, Domain::positive());
+    a("ramped_fraction", ramped_fraction, Domain::fraction());
+    a("acceleration_jerk", acceleration_jerk, Domain::openClosed(0, 1000));
+    a("ramp_min_speed", ramp_min_speed, Domain::closed(0, 100));
     a("seed", seed);
   }
 };
@@ -108,9 +119,11 @@ double initialCurvature(const EgoState& ego, double steering_to_curvature);
 void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, double rate, int steps, double dt,
                                      CandidateSet& out);
 
-// The parameters of one such candidate.
+// The parameters of one such candidate. With a jerk > 0 the acceleration starts at a0 and moves
+// to `accel` at that jerk (then stays), else it is `accel` from t = 0.
 struct CurveProfile {
   double v0, accel, kappa0, rate;
+  double a0 = 0.0, jerk = 0.0;
 };
 // Many at once: lines and circles in closed form, clothoids four at a time with AVX2 where the CPU
 // has it (`vectorised`), giving the same numbers as one at a time.

@@ -158,6 +158,19 @@ Route routeAhead(const BuiltScenario& s, const BicycleState& ego, double progres
   return r;
 }
 
+// The reference being tracked (world frame, timed) as Route::previous_plan at pose `ego` and time
+// t: its points after t, in that pose's frame, with their times from t.
+std::vector<Eigen::Vector3d> previousPlan(const Trajectory& reference, const BicycleState& ego, double t) {
+  const SE3 ego_from_world = worldFromEgo(ego).inverse();
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& p : reference.points) {
+    if (p.t <= t + 1e-9) continue;
+    const Eigen::Vector3d e = ego_from_world * Eigen::Vector3d(p.x, p.y, 0.0);
+    out.emplace_back(p.t - t, e.x(), e.y());
+  }
+  return out;
+}
+
 // The plan (ego frame at planning time) as a timed reference in the world, from the ego's pose now.
 Trajectory worldReference(const Trajectory& plan, const BicycleState& ego, double t) {
   const SE3 world_from_ego = worldFromEgo(ego);
@@ -413,6 +426,7 @@ class Episode {
     EgoObservation eo{fmt::format("{}#{}", s_.config.name, s_.config.seed), std::llround(seen.t * 1e6), worldFromEgo(seen.ego), {},
                       routeAhead(s_, seen.ego, seen.progress), {}};
     eo.state = {seen.ego.speed, seen.ego.acceleration, seen.ego.yawRate(egoVehicle().wheelbase), seen.ego.steering};
+    eo.route.previous_plan = previousPlan(reference_, seen.ego, seen.t);
     eo.stop_walls = stopWalls(seen.signals, s_.route_centreline, seen.front_arc, seen.ego.speed, params_.stop_for_yellow_decel);
     Observation obs = clock_.time("observe", [&] { return observe(s_.world, s_.map, seen.shapes, eo, op_, std::move(spare_volume_)); });
     if (visibility_) {

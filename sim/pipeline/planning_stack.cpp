@@ -32,6 +32,7 @@ PlanningInput planningInput(const Observation& observation, const SceneEstimate&
   input.ego = observation.ego;
   input.command = observation.route.command;
   input.route_centreline = observation.route.centreline;
+  input.previous_plan = observation.route.previous_plan;
   input.target = target;
   input.bev = rasterizer.rasterize(estimate, BevGridSpec::stp3());
   input.boxes = estimate.boxes;

@@ -6,9 +6,13 @@
 //   boxes      a box holding fewer than `min_lidar_points` points of a simulated LIDAR_TOP sweep
 //              (the rig's beams, dropout and range noise) is dropped: nuScenes' boxes with no
 //              LiDAR return
-//   occupancy  an occupied voxel that no camera ray reaches becomes free (Occ3D's camera mask:
-//              the free voxels a ray passes and the first occupied one it hits); the mask stays on
-//              the volume
+//   occupancy  at `occupancy_level: voxel`, an occupied voxel that no camera ray reaches becomes
+//              free (Occ3D's camera mask: the free voxels a ray passes and the first occupied one
+//              it hits), so of a stopped car only the faces the cameras see stay; at `object`, an
+//              object (an actor, or a static object of the world) any of whose voxels a camera
+//              sees keeps all of them, closer to what a model that completes shapes outputs, and
+//              an unseen object goes entirely (the ground and what belongs to no object as at
+//              `voxel`); the mask stays on the volume
 //
 // The sweep's draws are seeded by the observation's sample token, so an episode sees the same
 // sweeps in every run.
@@ -27,6 +31,7 @@ namespace occloop {
 struct VisibilityParams {
   bool boxes = false;      // drop boxes with no LiDAR return
   bool occupancy = false;  // free the occupied voxels outside the cameras' visibility mask
+  std::string occupancy_level = "voxel";  // voxel | object: what a seen voxel keeps (see above)
   int min_lidar_points = 1;
   int pixel_stride = 8;           // camera rays through every n-th pixel of the full-size images
   double camera_range_m = 80.0;   // camera rays end here
@@ -36,6 +41,7 @@ struct VisibilityParams {
   void visit(A& a) {
     a("boxes", boxes);
     a("occupancy", occupancy);
+    a.oneOf("occupancy_level", occupancy_level, {"voxel", "object"});
     a("min_lidar_points", min_lidar_points, Domain::closed(1, 100000));
     a("pixel_stride", pixel_stride, Domain::closed(1, 1000));
     a("camera_range_m", camera_range_m, Domain::openClosed(0, 1000));
@@ -65,7 +71,11 @@ class VisibilityFilter {
 
  private:
   int dropUnseenBoxes(Observation& o, const std::vector<ActorShape>& shapes, std::int64_t& points) const;
-  std::int64_t freeUnseenVoxels(OccupancyVolume& volume, const SE3& volume_from_ego) const;
+  std::int64_t freeUnseenVoxels(OccupancyVolume& volume, const SE3& volume_from_ego, const SE3& world_from_ego,
+                                const std::vector<ActorShape>& shapes) const;
+  // Marks in `keep` every voxel of each object with a seen occupied voxel (`keep` holds the mask).
+  void keepSeenObjects(const OccupancyVolume& volume, const SE3& volume_from_world, const std::vector<ActorShape>& shapes,
+                       std::vector<std::uint8_t>& keep) const;
 
   const World& world_;
   SensorRig rig_;
@@ -73,6 +83,7 @@ class VisibilityFilter {
   std::vector<PinholeCamera> cameras_;  // full size
   std::vector<WorldPart> static_parts_;
   std::vector<double> static_reach_;    // per static part: its centre's distance to its farthest corner (xy)
+  std::vector<std::size_t> static_object_;  // per static part: its object's index in world_.objects
 };
 
 }  // namespace occloop

@@ -130,6 +130,60 @@ TEST(CostTerms, SpeedLimitPenalisesSpeedAboveTheLimit) {
   EXPECT_FLOAT_EQ(evaluate("speed_limit", in, straight(12.0), 12.f, {{"limit_mps", 10.0}}), 6 * 4.f);
 }
 
+// A route along y = 1 (1 m to the ego's left), heading +x.
+std::vector<Eigen::Vector2d> routeAlongY(double y) {
+  std::vector<Eigen::Vector2d> line;
+  for (double x = -5; x <= 60; x += 2) line.emplace_back(x, y);
+  return line;
+}
+
+TEST(CostTerms, RouteTrackingPenalisesLateralAndHeadingErrorToTheRoute) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  // No route: nothing to track.
+  EXPECT_FLOAT_EQ(evaluate("route_tracking", in, straight(4.0), 4.f), 0.f);
+  // 1 m right of the route at every pose, heading along it: 6 x 1^2 x lateral_weight.
+  in.route_centreline = routeAlongY(1.0);
+  EXPECT_NEAR(evaluate("route_tracking", in, straight(4.0), 4.f, {{"lateral_weight", 2.0}}), 6 * 2.f, 1e-4);
+  // A dead zone of 0.5 m leaves 0.5 m: 6 x 0.25.
+  EXPECT_NEAR(evaluate("route_tracking", in, straight(4.0), 4.f, {{"dead_zone_m", 0.5}}), 6 * 0.25f, 1e-4);
+  // On the route but turned by 0.1 rad: 6 x heading_weight (4) x 0.01.
+  Trajectory turned = straight(4.0);
+  for (auto& p : turned.points) p.y = 1.0, p.yaw = 0.1;
+  EXPECT_NEAR(evaluate("route_tracking", in, turned, 4.f), 6 * 0.04f, 1e-4);
+  // The route bends left by 90 degrees at x = 10: a pose at (10, 6) heading +y is on it.
+  in.route_centreline = {{-5, 0}, {10, 0}, {10, 40}};
+  Trajectory bend;
+  bend.points = {{0.5, 2, 0, 0, 4}, {1.0, 10, 6, M_PI / 2, 4}};
+  EXPECT_NEAR(evaluate("route_tracking", in, bend, 4.f), 0.f, 1e-4);
+}
+
+TEST(CostTerms, WrongSideCountsOnlyWhatIsLeftOfTheRoutesLane) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  in.route_centreline = routeAlongY(-3.0);  // the route's lane 3 m to the right: the ego is 3 m left of it
+  // 3 m left, lane half width 1.6 m: (3 - 1.6)^2 = 1.96 per pose.
+  EXPECT_NEAR(evaluate("wrong_side", in, straight(4.0), 4.f), 6 * 1.96f, 1e-3);
+  // Right of the route costs nothing.
+  in.route_centreline = routeAlongY(3.0);
+  EXPECT_FLOAT_EQ(evaluate("wrong_side", in, straight(4.0), 4.f), 0.f);
+}
+
+TEST(CostTerms, ConsistencyMeasuresTheDistanceToThePreviousPlan) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  EXPECT_FLOAT_EQ(evaluate("consistency", in, straight(4.0), 4.f), 0.f);  // no previous plan
+  // The previous plan drove at 4 m/s 1 m to the left, up to t = 2.9 s (made 0.1 s ago): the poses
+  // at 0.5 .. 2.5 s are 1 m from it; the one at 3.0 s is past its end and not compared.
+  for (int k = 0; k < 6; ++k) in.previous_plan.emplace_back(0.4 + 0.5 * k, 4.0 * (0.4 + 0.5 * k), 1.0);
+  EXPECT_NEAR(evaluate("consistency", in, straight(4.0), 4.f), 5 * 1.f, 1e-4);
+  // Before its first point the plan runs from the ego (t = 0): a plan of one point (4, 2) at 1 s
+  // is at (2, 1) at 0.5 s (1 m from the pose (2, 0)) and at (4, 2) at 1 s (2 m from (4, 0));
+  // later poses are past its end.
+  in.previous_plan = {{1.0, 4.0, 2.0}};
+  EXPECT_NEAR(evaluate("consistency", in, straight(4.0), 4.f), 1.f + 4.f, 1e-4);
+}
+
 TEST(CostTerms, BoxCollisionChecksRotatedBoxesExactly) {
   PlanningInput in;
   in.bev = BevLayers::empty();
@@ -160,7 +214,7 @@ TEST(CostTerms, UnknownNamesAndParametersAreErrors) {
         << e.what();
   }
   registerBuiltinCostTerms();
-  EXPECT_EQ(costTermRegistry().names().size(), 9u);  // the eight hand-made terms and learned_volume
+  EXPECT_EQ(costTermRegistry().names().size(), 12u);  // the eight hand-made terms, learned_volume and the three route terms
 }
 
 CandidateSet threeCandidates() {

@@ -57,6 +57,64 @@ TEST(Stp3Sampler, StatisticsMatchTheConfiguredDistributions) {
   EXPECT_NEAR(accel_sum / accel_n, 2.0, 0.5);
 }
 
+// A candidate that ramps its acceleration from the ego's: at jerk j from a0 to a (reached at
+// T = |a - a0| / j), v(t) = v0 + a0 t + (a - a0) t^2 / (2 T) before T and linear after; the
+// others are ST-P3's, the same candidates as without ramps.
+TEST(Stp3Sampler, RampedCandidatesStartFromTheEgosAcceleration) {
+  CandidateSet c;
+  appendCurvatureProfileCandidates({{10.0, -3.0, 0.0, 0.0, 1.0, 2.0}}, 6, 0.5, c);  // a0 1, jerk 2: T = 2 s
+  const auto speedAt = [](double t) {
+    const double T = 2.0;
+    return t <= T ? 10.0 + t - 4.0 * t * t / (2 * T) : 10.0 + T - 4.0 * T / 2 - 3.0 * (t - T);
+  };
+  const auto distanceAt = [](double t) {  // the integral of speedAt
+    const double T = 2.0;
+    const double sT = 10.0 * T + T * T / 2 - 4.0 * T * T / 6;
+    return t <= T ? 10.0 * t + t * t / 2 - 4.0 * t * t * t / (6 * T) : sT + 8.0 * (t - T) - 1.5 * (t - T) * (t - T);
+  };
+  for (int k = 0; k < 6; ++k) {
+    const double t = 0.5 * (k + 1);
+    EXPECT_NEAR(c.v[k], speedAt(t), 1e-5) << t;
+    EXPECT_NEAR(c.x[k], distanceAt(t), 1e-4) << t;
+  }
+  // Braking to a stop: from 2 m/s, 0 to -4 m/s^2 in T = 0.5 s, it is at 1 m/s after
+  // 2 T - 4 T^2 / 6 = 0.83 m, then stops 1 / 8 m further at 0.75 s (an instant -4 m/s^2 stop
+  // takes 0.5 m) and stands.
+  CandidateSet stop;
+  appendCurvatureProfileCandidates({{2.0, -4.0, 0.0, 0.0, 0.0, 8.0}}, 6, 0.5, stop);
+  EXPECT_NEAR(stop.v[0], 1.f, 1e-4);
+  EXPECT_NEAR(stop.x[0], 2.0 * 0.5 - 4.0 * 0.25 / 6, 1e-4);
+  EXPECT_EQ(stop.v[5], 0.f);
+  EXPECT_NEAR(stop.x[5], 2.0 * 0.5 - 4.0 * 0.25 / 6 + 0.125, 1e-3);
+  EXPECT_NEAR(stop.x[5], stop.x[1], 1e-6);
+
+  Stp3SamplerParams p;
+  p.seed = 5;
+  p.current_speed_fraction = 1.0;
+  PlanningInput in = inputAt(8.0);
+  in.ego.acceleration = 1.5;
+  const CandidateSet plain = makeStp3Sampler(p)->sample(in);
+  p.ramped_fraction = 0.5;
+  p.acceleration_jerk = 3.0;
+  const CandidateSet ramped = makeStp3Sampler(p)->sample(in);
+  int ramps = 0;
+  for (int i = 0; i < plain.size(); ++i) {
+    const bool same = plain.v[plain.index(i, 0)] == ramped.v[ramped.index(i, 0)];
+    if (same) continue;
+    ++ramps;
+    // Its first half second: the acceleration moved from 1.5 by at most 3 m/s^3 x 0.5 s.
+    const double mean_accel = (ramped.v[ramped.index(i, 0)] - 8.0) / 0.5;
+    EXPECT_NEAR(mean_accel, 1.5, 0.75 + 1e-4) << i;
+  }
+  EXPECT_NEAR(ramps, 900, 60);  // half of them (those whose drawn acceleration is not 1.5 already)
+  // At rest nothing ramps.
+  in.ego.speed = 0.0;
+  p.ramped_fraction = 0.5;
+  const CandidateSet at_rest = makeStp3Sampler(p)->sample(in);
+  p.ramped_fraction = 0.0;
+  EXPECT_EQ(at_rest.v, makeStp3Sampler(p)->sample(in).v);
+}
+
 TEST(Stp3Sampler, IsAPureFunctionOfSeedAndInput) {
   Stp3SamplerParams p;
   p.seed = 3;

@@ -2,6 +2,7 @@
 
 #include "core/classes/class_tables.hpp"
 #include "sim/sensors/visibility_filter.hpp"
+#include "sim/world/voxelizer.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -107,6 +108,50 @@ TEST(VisibilityFilter, FreesTheOccupancyNoCameraSees) {
   EXPECT_EQ(out.numOccupied() + st.voxels_freed, wall + hidden + beside);
 }
 
+// At the object level a car the cameras see a face of keeps every voxel (at the voxel level only
+// its seen faces stay), and a car behind the wall goes entirely at both levels.
+TEST(VisibilityFilter, ObjectLevelKeepsASeenCarWholeAndDropsAnUnseenOne) {
+  const World world = walledWorld();
+  const std::vector<ActorShape> shapes = {car("hidden", 20, 0), car("seen", 6, 8)};
+  VoxelizeRequest r;
+  r.spec = VoxelGridSpec::preset("occ3d");
+  const OccupancyVolume exact = voxelize(world, shapes, r);
+  const auto carVoxels = [&](const ActorShape& s) {
+    std::vector<std::int64_t> all;
+    for (const auto& part : s.parts) {
+      const auto v = overlappedVoxels(part, SE3(), r.spec);
+      all.insert(all.end(), v.begin(), v.end());
+    }
+    return all;
+  };
+  const auto kept = [&](const OccupancyVolume& v, const ActorShape& s) {
+    int n = 0;
+    for (const std::int64_t i : carVoxels(s)) n += v.labels()[i] == openocc::kCar;
+    return n;
+  };
+  const int whole = kept(exact, shapes[1]);
+  ASSERT_GT(whole, 50);
+  ASSERT_GT(kept(exact, shapes[0]), 50);
+  const auto filtered = [&](const std::string& level) {
+    VisibilityParams p;
+    p.occupancy = true;
+    p.occupancy_level = level;
+    const VisibilityFilter filter(world, rig(), p);
+    Observation o;
+    o.gt_occupancy = exact;
+    filter.apply(o, shapes);
+    return *o.gt_occupancy;
+  };
+  const OccupancyVolume by_voxel = filtered("voxel"), by_object = filtered("object");
+  EXPECT_GT(kept(by_voxel, shapes[1]), 0);
+  EXPECT_LT(kept(by_voxel, shapes[1]), whole);  // its far side is not seen
+  EXPECT_EQ(kept(by_object, shapes[1]), whole);
+  EXPECT_EQ(kept(by_voxel, shapes[0]), 0);
+  EXPECT_EQ(kept(by_object, shapes[0]), 0);
+  // The wall is an object too: seen, it stays whole, its back face included.
+  EXPECT_GT(by_object.numOccupied(), by_voxel.numOccupied());
+}
+
 TEST(VisibilityFilter, RejectsSettingsOutsideTheirDomain) {
   const World world = walledWorld();
   VisibilityParams p;
@@ -115,6 +160,9 @@ TEST(VisibilityFilter, RejectsSettingsOutsideTheirDomain) {
   p = {};
   p.min_lidar_points = 0;
   EXPECT_THROW(VisibilityFilter(world, rig(), p), std::invalid_argument);
+  p = {};
+  p.occupancy_level = "pixel";
+  OCCLOOP_EXPECT_THROW_WITH(VisibilityFilter(world, rig(), p), std::invalid_argument, "pixel", "voxel, object");
 }
 
 }  // namespace
