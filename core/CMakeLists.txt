@@ -12,6 +12,7 @@ occloop_library(occloop_core
     log/log.cpp
     math/fast_trig.cpp
     math/linear_assignment.cpp
+    math/savitzky_golay.cpp
     image/image.cpp
     image/canvas.cpp
     formats/file_io.cpp

@@ -1,5 +1,6 @@
 # The main job's closed-loop comparison: the same ST-P3 planner (closed-loop variant: candidates
-# start at the current speed) on box, occupancy and segmentation inputs, the PDM-Closed-like
+# start at the current speed) on box, occupancy and segmentation inputs, the same three with its
+# lane-keeping variant (configs/planners/stp3_lanekeeping.yaml), the PDM-Closed-like
 # rule-based anchor (on the exact occupancy), and a constant-speed baseline, driving through SUMO
 # traffic that reacts to the ego.
 rows:
@@ -8,6 +9,11 @@ rows:
      planner: configs/planners/stp3_closedloop.yaml}
   - {name: "Segmentation GT", source: gt_segmentation_occupancy, rasterizer: segmentation,
      planner: configs/planners/stp3_closedloop.yaml}
+  - {name: "Bbox GT, lane-keeping", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_lanekeeping.yaml}
+  - {name: "Occupancy GT (full), lane-keeping", source: gt_occupancy, rasterizer: occupancy, classes: full,
+     planner: configs/planners/stp3_lanekeeping.yaml}
+  - {name: "Segmentation GT, lane-keeping", source: gt_segmentation_occupancy, rasterizer: segmentation,
+     planner: configs/planners/stp3_lanekeeping.yaml}
   - {name: "PDM-Closed-like (occupancy)", source: gt_occupancy, rasterizer: occupancy, classes: full,
      planner: configs/planners/pdm_closed.yaml}
   - {name: "Constant velocity", source: gt_boxes, rasterizer: boxes, planner: configs/planners/constant_velocity.yaml}

@@ -17,5 +17,8 @@ max_abs_lat_accel: 4.89
 max_abs_yaw_rate: 0.95
 max_abs_yaw_accel: 1.93
 max_abs_lon_jerk: 4.13
+max_abs_jerk: 8.37
+# How states become the values checked: nuplan (its Savitzky-Golay extraction) or raw (one-step differences).
+comfort_convention: nuplan
 # Reported, not scored: the share of steps with an actor this close to the ego (m).
 actor_near_m: 30.0

@@ -23,8 +23,8 @@
 //                 planner's cost_volume model (planning/costs/cost_volume.hpp)
 //   speed_limit   sum over poses of max(0, v - limit_mps)^2 (not in the ST-P3 defaults; limit 13.9 m/s)
 //
-// Terms for driving a route (closed loop; 0 for every candidate where the input has no route or
-// previous plan, so they cost nothing in log replay; planning/costs/route_cost_terms.cpp):
+// Terms for driving a route (planning/costs/route_cost_terms.cpp; the first three are 0 for every
+// candidate where the input has no route or previous plan, so they cost nothing in log replay):
 //   route_tracking per pose, lateral_weight * max(0, |d| - dead_zone_m)^2 + heading_weight * e^2:
 //                 d the pose's signed distance to PlanningInput::route_centreline (the lane the
 //                 route uses), e its heading error to the centreline's tangent there (rad)
@@ -34,6 +34,10 @@
 //   consistency   per pose at t_k within the previous plan's horizon, |p_k - q(t_k)|^2, q the
 //                 previous plan (PlanningInput::previous_plan, linear in time from the ego at
 //                 t = 0): a plan that keeps to what the ego is already doing
+//   stopping      once per candidate, the obstacle cells (the last layer) in the strip of the
+//                 ego's width from its front at the last pose to its stopping distance v^2 / (2
+//                 decel_mps2) there (decel_mps2 3): a plan that ends too fast to stop comfortably
+//                 before what it sees beyond its horizon (reads the BEV, so it works in both loops)
 
 #include <functional>
 #include <map>

@@ -1,5 +1,6 @@
 // The cost terms for driving a route (formulas in cost_terms.hpp): tracking the route's lane,
-// staying off the lanes left of it, and keeping to the previous plan.
+// staying off the lanes left of it, keeping to the previous plan, and ending the horizon slow
+// enough to stop before what lies ahead.
 
 #include <algorithm>
 #include <cmath>
@@ -183,12 +184,42 @@ class ConsistencyCost : public CostTerm {
   double clamp_;
 };
 
+class StoppingCost : public CostTerm {
+ public:
+  StoppingCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
+    ParamReader p(params, "cost term 'stopping'");
+    decel_ = p.get("decel_mps2", 3.0, Domain::openClosed(0, 100));
+    p.finish();
+  }
+  std::string name() const override { return "stopping"; }
+  void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
+    out.assign(c.size(), 0.f);
+    if (c.steps < 1) return;
+    const EgoFootprint& fp = ctx.footprint();
+    const int last = c.steps - 1;
+    const LayerPrefixSum& occ = ctx.obstacle(last, c.dt);
+    for (int i = 0; i < c.size(); ++i) {
+      const int q = c.index(i, last);
+      const double v = c.v[q], reach = v * v / (2.0 * decel_);
+      if (reach < 0.25) continue;  // shorter than half a cell
+      const double cy = std::cos(c.yaw[q]), sy = std::sin(c.yaw[q]);
+      const double along = fp.center_ahead_of_rear_axle + 0.5 * fp.length + 0.5 * reach;  // front to stop
+      const OrientedRect strip{c.x[q] + cy * along, c.y[q] + sy * along, cy, sy, 0.5 * reach, 0.5 * fp.width};
+      out[i] = clamp0(occ.sum(strip), clamp_);
+    }
+  }
+
+ private:
+  double clamp_, decel_;
+};
+
 }  // namespace
 
 void registerRouteCostTerms(Registry<CostTermFactory>& r) {
   r.add("route_tracking", [](const auto& p, double clamp) { return std::make_unique<RouteTrackingCost>(p, clamp); });
   r.add("wrong_side", [](const auto& p, double clamp) { return std::make_unique<WrongSideCost>(p, clamp); });
   r.add("consistency", [](const auto& p, double clamp) { return std::make_unique<ConsistencyCost>(p, clamp); });
+  r.add("stopping", [](const auto& p, double clamp) { return std::make_unique<StoppingCost>(p, clamp); });
 }
 
 }  // namespace occloop

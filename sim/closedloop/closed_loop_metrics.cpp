@@ -1,5 +1,7 @@
 #include "sim/closedloop/closed_loop_metrics.hpp"
 
+#include "core/math/savitzky_golay.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -173,9 +175,10 @@ bool onDrivable(const BicycleState& ego, const World& world, double tolerance_m)
 
 namespace {
 
-// Comfort from the realised states: longitudinal acceleration and jerk, lateral acceleration
-// (v x yaw rate), yaw rate and yaw acceleration.
-bool comfort(const std::vector<StepState>& steps, const ScoringConfig& sc, double wheelbase, EpisodeMetrics& m) {
+// Comfort from the realised states, each step's raw values and their differences over one step
+// (the `raw` convention): longitudinal acceleration and jerk, lateral acceleration (v x yaw rate),
+// yaw rate and yaw acceleration.
+bool comfortRaw(const std::vector<StepState>& steps, const ScoringConfig& sc, double wheelbase, EpisodeMetrics& m) {
   bool ok = true;
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const BicycleState& e = steps[k].ego;
@@ -195,6 +198,59 @@ bool comfort(const std::vector<StepState>& steps, const ScoringConfig& sc, doubl
     ok = ok && std::abs(jerk) <= sc.max_abs_lon_jerk && std::abs(yaw_accel) <= sc.max_abs_yaw_accel;
   }
   return ok;
+}
+
+// Rounded to 8 decimals, as nuPlan's extractors do.
+std::vector<double> rounded8(std::vector<double> v) {
+  for (double& x : v) x = std::round(x * 1e8) / 1e8;
+  return v;
+}
+
+// Whether every value lies strictly inside (lo, hi), nuPlan's within_bound.
+bool within(const std::vector<double>& v, double lo, double hi) {
+  return std::all_of(v.begin(), v.end(), [&](double x) { return x > lo && x < hi; });
+}
+
+// nuPlan's comfort (nuplan-devkit's state extractors and ego_*_metric, the `nuplan` convention):
+// accelerations smoothed by a Savitzky-Golay filter (window 8, degree 2), jerks its derivative
+// (window 15, degree 2), yaw rate and yaw acceleration derivatives of the unwrapped heading
+// (window 5; degree 2 and 3), each window cut to the episode's length, values rounded to 8
+// decimals, all strictly within the bounds; the lateral acceleration is v x yaw rate, the jerk
+// bound (8.37) applies to the magnitude of the acceleration. An episode too short for a fit (fewer
+// steps than a degree + 1) passes the checks it cannot make.
+bool comfortNuplan(const std::vector<StepState>& steps, const ScoringConfig& sc, double wheelbase, EpisodeMetrics& m) {
+  const int n = static_cast<int>(steps.size());
+  if (n < 2) return true;
+  const double dt = (steps.back().t - steps.front().t) / (n - 1);
+  std::vector<double> ax, ay, mag, heading;
+  for (const auto& s : steps) {
+    ax.push_back(s.ego.acceleration);
+    ay.push_back(s.ego.speed * s.ego.yawRate(wheelbase));
+    mag.push_back(std::hypot(ax.back(), ay.back()));
+    heading.push_back(heading.empty() ? s.ego.yaw : heading.back() + std::remainder(s.ego.yaw - heading.back(), 2 * M_PI));
+  }
+  const auto filter = [&](const std::vector<double>& y, int window, int degree, int deriv) {
+    window = std::min(window, n);
+    return window > degree ? rounded8(savitzkyGolay(y, window, degree, deriv, dt)) : std::vector<double>{};
+  };
+  const std::vector<double> lon = filter(ax, 8, 2, 0), lat = filter(ay, 8, 2, 0), magnitude = filter(mag, 8, 2, 0);
+  const std::vector<double> lon_jerk = lon.empty() ? lon : filter(lon, 15, 2, 1);
+  const std::vector<double> jerk = magnitude.empty() ? magnitude : filter(magnitude, 15, 2, 1);
+  const std::vector<double> yaw_rate = filter(heading, 5, 2, 1), yaw_accel = filter(heading, 5, 3, 2);
+  const auto extreme = [](const std::vector<double>& v, bool absolute, bool lowest) {
+    double e = 0.0;
+    for (double x : v) e = lowest ? std::min(e, x) : std::max(e, absolute ? std::abs(x) : x);
+    return e;
+  };
+  m.max_lon_accel = extreme(lon, false, false);
+  m.min_lon_accel = extreme(lon, false, true);
+  m.max_abs_lat_accel = extreme(lat, true, false);
+  m.max_abs_yaw_rate = extreme(yaw_rate, true, false);
+  m.max_abs_jerk = extreme(lon_jerk, true, false);
+  return within(lon, sc.min_lon_accel, sc.max_lon_accel) && within(lat, -sc.max_abs_lat_accel, sc.max_abs_lat_accel) &&
+         within(jerk, -sc.max_abs_jerk, sc.max_abs_jerk) && within(lon_jerk, -sc.max_abs_lon_jerk, sc.max_abs_lon_jerk) &&
+         within(yaw_accel, -sc.max_abs_yaw_accel, sc.max_abs_yaw_accel) &&
+         within(yaw_rate, -sc.max_abs_yaw_rate, sc.max_abs_yaw_rate);
 }
 
 // 1 at or under the limit; falls linearly to 0 at `tolerance` over it, averaged over time.
@@ -284,7 +340,7 @@ EpisodeMetrics episodeMetrics(const EpisodeTrace& trace, double expert_progress_
     if (steps[k].ego.speed > 0.05) m.min_ttc_s = std::min(m.min_ttc_s, ttc[k]);  // a stopped ego threatens nobody
   }
   m.speed_limit_score = speedLimitScore(steps, sc.speed_limit_tolerance);
-  m.comfortable = comfort(steps, sc, wheelbase, m);
+  m.comfortable = sc.comfort_convention == "raw" ? comfortRaw(steps, sc, wheelbase, m) : comfortNuplan(steps, sc, wheelbase, m);
   m.red_light_violations = trace.red_light_violations;
   const double dt = steps.size() > 1 ? steps[1].t - steps[0].t : 0.1;
   m.max_wrong_way_m = maxWrongWayInWindow(trace.wrong_way_m, static_cast<int>(std::lround(sc.wrong_way_window_s / dt)));

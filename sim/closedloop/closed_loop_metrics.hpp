@@ -36,9 +36,12 @@ struct ScoringConfig {
   double weight_progress = 5, weight_ttc = 5, weight_speed_limit = 4, weight_comfort = 2;
   double min_ttc_s = 0.95, ttc_horizon_s = 3.0;
   double speed_limit_tolerance = 2.23;       // m/s over the limit for a zero sub-score
-  // Comfort bounds (nuPlan).
+  // Comfort bounds (nuPlan), and how the states are turned into the values checked against them:
+  // `nuplan`, nuPlan's Savitzky-Golay extraction (closed_loop_metrics.cpp, comfortNuplan); `raw`,
+  // every step's own value and one-step differences (stricter: a replan's step shows in full).
   double min_lon_accel = -4.05, max_lon_accel = 2.40, max_abs_lat_accel = 4.89, max_abs_yaw_rate = 0.95,
-         max_abs_yaw_accel = 1.93, max_abs_lon_jerk = 4.13;
+         max_abs_yaw_accel = 1.93, max_abs_lon_jerk = 4.13, max_abs_jerk = 8.37;
+  std::string comfort_convention = "nuplan";
   // Reported, not scored: the share of steps with an actor within this distance of the ego's box
   // (does a traffic scenario's traffic reach the ego at all?).
   double actor_near_m = 30.0;
@@ -64,6 +67,8 @@ struct ScoringConfig {
     a("max_abs_yaw_rate", max_abs_yaw_rate);
     a("max_abs_yaw_accel", max_abs_yaw_accel);
     a("max_abs_lon_jerk", max_abs_lon_jerk);
+    a("max_abs_jerk", max_abs_jerk);
+    a.oneOf("comfort_convention", comfort_convention, {"nuplan", "raw"});
     a("actor_near_m", actor_near_m, Domain::nonNegative());
   }
 };

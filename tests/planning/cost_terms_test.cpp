@@ -184,6 +184,29 @@ TEST(CostTerms, ConsistencyMeasuresTheDistanceToThePreviousPlan) {
   EXPECT_NEAR(evaluate("consistency", in, straight(4.0), 4.f), 1.f + 4.f, 1e-4);
 }
 
+TEST(CostTerms, StoppingCountsObstaclesWithinTheStoppingDistanceBeyondTheHorizon) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  // An obstacle row across the road 30 m ahead of the origin, in every layer.
+  for (int k = 0; k < in.bev.steps; ++k) {
+    for (double y = -5; y <= 5; y += 0.5) {
+      const auto cell = in.bev.grid.cellOf({30.1, y});
+      ASSERT_TRUE(cell.has_value());
+      in.bev.obstacleLayer(k)[in.bev.grid.flatIndex(cell->x(), cell->y())] = 1.f;
+    }
+  }
+  // At 4 m/s the last pose is at 12 m, the front at 12 + 1.44 + 2.04 m, the stopping distance at
+  // 3 m/s^2 2.7 m: short of the obstacle (its cells' centres at x = 30.25). At 8 m/s the last pose
+  // is at 24 m, the front at 27.5 m, and 10.7 m of stopping distance reach the obstacle: its cells
+  // under the ego's width count.
+  EXPECT_FLOAT_EQ(evaluate("stopping", in, straight(4.0), 4.f), 0.f);
+  const float fast = evaluate("stopping", in, straight(8.0), 8.f);
+  EXPECT_GE(fast, 3.f);  // the 1.85 m width covers 3-4 cells of the row
+  EXPECT_LE(fast, 4.f);
+  // A harder braking assumption shortens the distance: 8 m/s at 20 m/s^2 stops in 1.6 m, at 29.1 m.
+  EXPECT_FLOAT_EQ(evaluate("stopping", in, straight(8.0), 8.f, {{"decel_mps2", 20.0}}), 0.f);
+}
+
 TEST(CostTerms, BoxCollisionChecksRotatedBoxesExactly) {
   PlanningInput in;
   in.bev = BevLayers::empty();
@@ -214,7 +237,7 @@ TEST(CostTerms, UnknownNamesAndParametersAreErrors) {
         << e.what();
   }
   registerBuiltinCostTerms();
-  EXPECT_EQ(costTermRegistry().names().size(), 12u);  // the eight hand-made terms, learned_volume and the three route terms
+  EXPECT_EQ(costTermRegistry().names().size(), 13u);  // the eight hand-made terms, learned_volume and the four route terms
 }
 
 CandidateSet threeCandidates() {

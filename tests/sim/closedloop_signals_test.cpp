@@ -209,6 +209,42 @@ TEST(DrivingDirection, AgainstTheLaneCountsOnTheLaneOnly) {
   EXPECT_DOUBLE_EQ(episodeMetrics(t, 0, 100, ScoringConfig{}, 2.588).multipliers.at("driving_direction_compliance"), 0.5);
 }
 
+// Comfort: a braking onset from 0 to -3 m/s^2 within one 0.1 s step is a 30 m/s^3 jerk step by
+// step (the raw convention fails it), but nuPlan's smoothing over 0.8 s and 1.5 s windows sees
+// 3 / 1.5 = 2 m/s^3 at most, within its 4.13 (the nuplan convention passes it); a hard jerk
+// held for a second fails both.
+TEST(ClosedLoopMetrics, ComfortConventionsSmoothOrNot) {
+  const auto episode = [](double jerk_time_s) {
+    EpisodeTrace t;
+    for (int k = 0; k < 60; ++k) {
+      StepState s;
+      s.t = 0.1 * k;
+      const double t_on = 2.0;
+      s.ego.acceleration = s.t < t_on ? 0.0 : -3.0 * std::min(1.0, (s.t - t_on + 0.1) / jerk_time_s);
+      s.ego.speed = 14.0;
+      s.speed_limit = 14;
+      t.steps.push_back(s);
+      t.on_drivable.push_back(true);
+      t.ttc.push_back(INFINITY);
+      t.wrong_way_m.push_back(0.0);
+    }
+    return t;
+  };
+  ScoringConfig nuplan, raw;
+  raw.comfort_convention = "raw";
+  const EpisodeTrace sudden = episode(0.1);
+  EXPECT_FALSE(episodeMetrics(sudden, 0, 100, raw, 2.588).comfortable);
+  const EpisodeMetrics smoothed = episodeMetrics(sudden, 0, 100, nuplan, 2.588);
+  EXPECT_TRUE(smoothed.comfortable) << smoothed.max_abs_jerk;
+  EXPECT_LT(smoothed.max_abs_jerk, 4.13);
+  EXPECT_GT(smoothed.max_abs_jerk, 1.0);
+  // -3 m/s^2 reached, and beyond the bound -4.05 at -5 m/s^2 held: both fail.
+  EpisodeTrace hard = episode(0.1);
+  for (auto& s : hard.steps) s.ego.acceleration *= 5.0 / 3.0;
+  EXPECT_FALSE(episodeMetrics(hard, 0, 100, nuplan, 2.588).comfortable);
+  EXPECT_FALSE(episodeMetrics(hard, 0, 100, raw, 2.588).comfortable);
+}
+
 }  // namespace
 }  // namespace occloop
 

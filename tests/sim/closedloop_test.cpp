@@ -76,6 +76,31 @@ TEST(ClosedLoop, BoxesHitAProtrudingLoadThatOccupancyAvoids) {
   EXPECT_GT(occ.result.metrics.score, 0.0);
 }
 
+// Past the red light's junction ST-P3's closed-loop variant drifts into the oncoming lane (nuPlan's
+// driving direction: more than 2 m against traffic within a second) and leaves the route's lane;
+// the lane-keeping variant (route tracking, wrong side, consistency, stopping) stays in its lane,
+// stops at the wall softly enough for nuPlan's comfort bounds and goes on at green.
+TEST(ClosedLoop, TheLaneKeepingVariantKeepsTheLaneThatTheClosedLoopVariantLeaves) {
+  testing::TempDir before_dir, after_dir;
+  PipelineConfig lane_keeping = pipeline("gt_boxes", "boxes", "vehicle_pedestrian");
+  lane_keeping.planner = (testing::projectRoot() / "configs/planners/stp3_lanekeeping.yaml").string();
+  const Episode before = runScenario("red_light.yaml", pipeline("gt_boxes", "boxes", "vehicle_pedestrian"), before_dir);
+  const Episode after = runScenario("red_light.yaml", lane_keeping, after_dir);
+  const auto maxLateral = [](const EpisodeResult& r) {
+    double m = 0;
+    for (const auto& s : r.steps) m = std::max(m, std::abs(s.lateral_offset_m));
+    return m;
+  };
+  EXPECT_GT(before.result.metrics.max_wrong_way_m, 2.0);
+  EXPECT_GT(maxLateral(before.result), 1.5);
+  EXPECT_EQ(after.result.metrics.max_wrong_way_m, 0.0);
+  EXPECT_LT(maxLateral(after.result), 1.0);
+  EXPECT_TRUE(after.result.metrics.drivable_compliant);
+  EXPECT_TRUE(after.result.metrics.comfortable);
+  EXPECT_EQ(after.result.metrics.red_light_violations, 0);
+  EXPECT_GT(after.result.metrics.progress_m, 0.8 * before.result.metrics.progress_m);  // it went on at green
+}
+
 // Replanning at 2 Hz: the controller tracks each plan for 0.5 s; the ego still stops in time.
 TEST(ClosedLoop, ReplanningAt2HzStillStopsForTheStoppedVehicle) {
   testing::TempDir dir;
