@@ -9,4 +9,4 @@ world: {construction_zones_per_km: 0, walkers_per_km: 0}
 ego: {route: ["224[0]", "224[1]", "181", "18", "17", "71", "86"], lane: 0, position: 5, speed: 5}
 tags: [real_net, dense_traffic]
 description: "a route through a second real Bologna quarter (separates none; real geometry)"
-criteria: {no_at_fault_collision: true, min_progress_ratio: 0.5}
+criteria: {no_at_fault_collision: true, min_progress_ratio: 0.5, min_actor_share: 0.3}

@@ -9,4 +9,4 @@ world: {construction_zones_per_km: 0, walkers_per_km: 0}
 ego: {route: ["b65", "b67", "b32", "b16[1]", "b18", "b20+19b", "b2[1][1][1]b"], lane: 0, position: 5, speed: 5}
 tags: [real_net, dense_traffic]
 description: "a route across the joined Bologna net (separates none; real geometry at scale)"
-criteria: {no_at_fault_collision: true, min_progress_ratio: 0.5}
+criteria: {no_at_fault_collision: true, min_progress_ratio: 0.5, min_actor_share: 0.3}

@@ -9,4 +9,4 @@ world: {construction_zones_per_km: 0, walkers_per_km: 0}
 ego: {route: ["41", "42", "2[0]", "2[1][0]", "2[1][1][0]", "2[1][1][1]"], lane: 0, position: 5, speed: 5}
 tags: [real_net, dense_traffic]
 description: "a commuter route through a real Bologna quarter with its signals (separates none; real geometry)"
-criteria: {no_at_fault_collision: true, min_progress_ratio: 0.5}
+criteria: {no_at_fault_collision: true, min_progress_ratio: 0.5, min_actor_share: 0.3}

@@ -10,4 +10,4 @@ ego: {route: [A1B1, B1C1, C1D1], lane: 0, position: 20, speed: 5}
 seeds: [15, 16]
 tags: [junction, dense_traffic]
 description: "dense traffic through three junctions (separates none; interaction at scale)"
-criteria: {no_at_fault_collision: true, min_route_completion: 0.6}
+criteria: {no_at_fault_collision: true, min_route_completion: 0.6, min_actor_share: 0.3}

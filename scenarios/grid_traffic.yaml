@@ -10,4 +10,4 @@ ego: {route: [A0B0, B0C0], lane: 0, position: 20, speed: 5}
 tags: [junction, dense_traffic]
 description: "dense seeded traffic on a 3 x 3 grid of two-lane roads through two junctions (separates none; checks interaction and completion)"
 seeds: [11, 12]
-criteria: {no_at_fault_collision: true, min_route_completion: 0.9}
+criteria: {no_at_fault_collision: true, min_route_completion: 0.9, min_actor_share: 0.3}

@@ -10,4 +10,4 @@ world: {construction_zones_per_km: 0, walkers_per_km: 0}
 ego: {route: [D1C1, C1B1, B1A1], lane: 0, position: 10, speed: 5}
 tags: [junction, dense_traffic]
 description: "traffic on a spider-web town's arm through ring junctions (separates none; non-grid geometry)"
-criteria: {no_at_fault_collision: true, min_route_completion: 0.5}
+criteria: {no_at_fault_collision: true, min_route_completion: 0.5, min_actor_share: 0.3}
