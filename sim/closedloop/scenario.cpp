@@ -316,17 +316,9 @@ double polylineLength(const std::vector<Eigen::Vector2d>& line) {
 // other way between the same junctions (oncoming traffic), seeded apart from the random trips.
 ThroughTraffic throughTraffic(const ScenarioConfig& c, const SumoNet& net) {
   ThroughTraffic t;
-  if (!c.route_traffic || !(c.route_traffic->period > 0) || c.ego.route.empty()) return t;
+  if (!c.route_traffic || !(c.route_traffic->period > 0)) return t;
   t.period = c.route_traffic->period;
-  t.seed = c.seed + 2;  // random trips draw with the seed, pedestrians with seed + 1 (along: seed + 3)
-  // The stream along the route enters it from the edges leading into its first edge (trips that
-  // started on the first edge itself would queue where the ego is inserted).
-  if (const SumoEdge* first = net.edge(c.ego.route.front())) {
-    for (const auto& e : net.edges) {
-      if (e.isNormal() && e.to == first->from && e.from != first->to) t.along_from.push_back(e.id);
-    }
-  }
-  if (!t.along_from.empty()) t.along_to = {c.ego.route.back()};
+  t.seed = c.seed + 2;  // random trips draw with the seed, pedestrians with seed + 1
   std::set<std::string> added;
   const auto add = [&](const std::string& id) {
     if (added.insert(id).second) t.via_edges.push_back(id);

@@ -254,9 +254,7 @@ struct CrossingPedestrian {
 
 // Random trips that meet the ego: randomTrips.py again with the ego's route edges (and, where
 // `oncoming`, the edges that run the other way between the same junctions) as each trip's way
-// point, and as many trips from the edges leading into the route's first edge to its last edge
-// (a stream along it; none where nothing leads in), seeded by the scenario's seed. A period of 0
-// adds none.
+// point, seeded by the scenario's seed. A period of 0 adds none.
 struct RouteTrafficParams {
   double period = 3.0;  // s between departures, over random_trips' begin..end
   bool oncoming = true;

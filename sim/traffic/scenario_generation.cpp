@@ -154,38 +154,22 @@ void mergeRouteFiles(const fs::path& routes, const fs::path& extra) {
 
 namespace {
 
-// An edge-weight file of randomTrips.py (--weights-prefix): these edges, weight 1.
-void writeEdgeWeights(const fs::path& file, const std::vector<std::string>& edges) {
-  std::string xml = "<edgedata>\n  <interval begin=\"0\" end=\"1e9\">\n";
-  for (const auto& e : edges) xml += fmt::format("    <edge id=\"{}\" value=\"1\"/>\n", e);
-  std::ofstream(file) << xml << "  </interval>\n</edgedata>\n";
-}
-
-// randomTrips.py once more with edge weights under `prefix` (.via.xml: the way point of every
-// trip; .src.xml / .dst.xml: where trips start and end), merged into the vehicles' route file.
-void addWeightedTrips(const fs::path& net_file, const TripGenerationParams& p, double period, std::uint64_t seed,
-                      bool via, const fs::path& types_file, const fs::path& vehicles, const std::string& prefix,
-                      const std::string& ids) {
-  const std::string python = "python3 " + shellQuote(sumoTool("randomTrips.py").string());
-  runTool(fmt::format("{} -n {} -a {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate "
-                      "--weights-prefix {} --intermediate {} --prefix {} --trip-attributes {}",
-                      python, shellQuote(net_file.string()), shellQuote(types_file.string()),
-                      shellQuote(prefix + ".trips.xml"), shellQuote(prefix + ".rou.xml"), p.begin, p.end, period,
-                      p.fringe_factor, seed, shellQuote(prefix), via ? 1 : 0, ids, shellQuote("type=\"mix\"")),
-          prefix + ".log", "randomTrips.py (" + ids + " traffic)");
-  mergeRouteFiles(vehicles, prefix + ".rou.xml");
-}
-
+// randomTrips.py once more for trips through the given edges (its via weights), merged into the
+// vehicles' route file.
 void addThroughTraffic(const fs::path& net_file, const TripGenerationParams& p, const ThroughTraffic& through,
                        const fs::path& types_file, const fs::path& vehicles, const fs::path& stem) {
   const std::string prefix = stem.string() + ".through";
-  writeEdgeWeights(prefix + ".via.xml", through.via_edges);
-  addWeightedTrips(net_file, p, through.period, through.seed, true, types_file, vehicles, prefix, "through");
-  if (through.along_from.empty() || through.along_to.empty()) return;
-  const std::string along = stem.string() + ".along";
-  writeEdgeWeights(along + ".src.xml", through.along_from);
-  writeEdgeWeights(along + ".dst.xml", through.along_to);
-  addWeightedTrips(net_file, p, through.period, through.seed + 1, false, types_file, vehicles, along, "along");
+  std::string weights = "<edgedata>\n  <interval begin=\"0\" end=\"1e9\">\n";
+  for (const auto& e : through.via_edges) weights += fmt::format("    <edge id=\"{}\" value=\"1\"/>\n", e);
+  std::ofstream(prefix + ".via.xml") << weights << "  </interval>\n</edgedata>\n";
+  const std::string python = "python3 " + shellQuote(sumoTool("randomTrips.py").string());
+  runTool(fmt::format("{} -n {} -a {} -o {} -r {} -b {} -e {} -p {} --fringe-factor {} --seed {} --validate "
+                      "--weights-prefix {} --intermediate 1 --prefix through --trip-attributes {}",
+                      python, shellQuote(net_file.string()), shellQuote(types_file.string()),
+                      shellQuote(prefix + ".trips.xml"), shellQuote(prefix + ".rou.xml"), p.begin, p.end, through.period,
+                      p.fringe_factor, through.seed, shellQuote(prefix), shellQuote("type=\"mix\"")),
+          prefix + ".log", "randomTrips.py (through traffic)");
+  mergeRouteFiles(vehicles, prefix + ".rou.xml");
 }
 
 }  // namespace

@@ -95,12 +95,8 @@ VehicleTypeFiles writeVehicleTypes(const std::map<std::string, double>& mix, con
 
 // Trips that pass through chosen edges (a route the ego drives, say): randomTrips.py with those
 // edges as its only way points, one per trip, drawn by their own seed. None with a period of 0.
-// And where `along_from` and `along_to` are given, as many trips again from those edges to these
-// (the start and the end of a route: a stream along it, ahead of and behind the ego), seeded by
-// seed + 1.
 struct ThroughTraffic {
   std::vector<std::string> via_edges;
-  std::vector<std::string> along_from, along_to;
   double period = 0.0;  // s between departures
   std::uint64_t seed = 1;
 };

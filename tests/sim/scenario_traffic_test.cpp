@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <pugixml.hpp>
 #include <set>
 #include <sstream>
@@ -75,29 +74,20 @@ TEST(ScenarioTraffic, RouteTrafficPassesThroughTheEgosRouteOrItsOncomingEdges) {
   pugi::xml_document doc;
   ASSERT_TRUE(doc.load_file((dir / "work" / "traffic.rou.xml").c_str()));
   const std::set<std::string> route = {"A0B0", "B0C0", "B0A0", "C0B0"};
-  int through = 0, along = 0;
+  int through = 0;
   double last_depart = -1.0;
   for (pugi::xml_node v : doc.document_element().children("vehicle")) {
     const double depart = v.attribute("depart").as_double();
     EXPECT_GE(depart, last_depart);
     last_depart = depart;
-    const std::string id = v.attribute("id").value();
-    std::istringstream in(v.child("route").attribute("edges").value());
-    std::vector<std::string> edges;
-    for (std::string e; in >> e;) edges.push_back(e);
-    if (id.rfind("along", 0) == 0) {  // from an edge into the route's first to its last
-      ++along;
-      ASSERT_GE(edges.size(), 2u);
-      EXPECT_EQ(b.net.edge(edges.front())->to, b.net.edge("A0B0")->from) << id;
-      EXPECT_EQ(edges[1], "A0B0") << id;
-      EXPECT_EQ(edges.back(), "B0C0") << id;
-    }
-    if (id.rfind("through", 0) != 0) continue;
+    if (std::string(v.attribute("id").value()).rfind("through", 0) != 0) continue;
     ++through;
-    EXPECT_TRUE(std::any_of(edges.begin(), edges.end(), [&](const std::string& e) { return route.count(e) > 0; })) << id;
+    std::istringstream edges(v.child("route").attribute("edges").value());
+    bool meets = false;
+    for (std::string e; edges >> e;) meets = meets || route.count(e);
+    EXPECT_TRUE(meets) << v.attribute("id").value();
   }
   EXPECT_GT(through, 10);  // (40 + 60 s) / 3 s, less what randomTrips could not route
-  EXPECT_GT(along, 10);
   EXPECT_GT(last_depart, 60.0);  // trips keep departing after the warm-up
 }
 
