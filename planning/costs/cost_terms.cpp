@@ -22,7 +22,6 @@ float CostTerm::evaluateOne(CostContext& ctx, const Trajectory& t, float initial
 
 namespace {
 
-inline float clamp0(float v, double hi) { return std::clamp(v, 0.f, static_cast<float>(hi)); }
 
 class SafetyCost : public CostTerm {
  public:
@@ -46,7 +45,7 @@ class SafetyCost : public CostTerm {
       const float* v = geo.speed(k);
       const std::int32_t* cand = geo.candidateOf(k);
       const float scale = static_cast<float>(speed_scale_);
-      for (int p = 0; p < n; ++p) out[cand[p]] += clamp0(base[p] + grown[p] * scale * v[p], clamp_);
+      for (int p = 0; p < n; ++p) out[cand[p]] += clampPoseCost(base[p] + grown[p] * scale * v[p], clamp_);
     }
   }
 
@@ -71,7 +70,7 @@ class HeadwayCost : public CostTerm {
     for (int k = 0; k < c.steps; ++k) {
       ctx.obstacleOnDrivable(k, c.dt).sumBatch(geo.step(k), ahead, sums.data());
       const std::int32_t* cand = geo.candidateOf(k);
-      for (int p = 0; p < n; ++p) out[cand[p]] += clamp0(sums[p], clamp_);
+      for (int p = 0; p < n; ++p) out[cand[p]] += clampPoseCost(sums[p], clamp_);
     }
   }
 
@@ -97,7 +96,7 @@ class StaticLayerCost : public CostTerm {
     for (int k = 0; k < c.steps; ++k) {
       const std::int32_t* cand = geo.candidateOf(k);
       const float* s = sums.data() + static_cast<std::size_t>(k) * n;
-      for (int p = 0; p < n; ++p) out[cand[p]] += clamp0(s[p], clamp_);
+      for (int p = 0; p < n; ++p) out[cand[p]] += clampPoseCost(s[p], clamp_);
     }
   }
 
@@ -221,7 +220,7 @@ class BoxCollisionCost : public CostTerm {
           flat.size.z() = ego.size.z();
           hits += boxesCollide(ego, flat) ? 1.f : 0.f;
         }
-        out[i] += clamp0(hits, clamp_);
+        out[i] += clampPoseCost(hits, clamp_);
       }
     }
   }
@@ -244,7 +243,7 @@ class SpeedLimitCost : public CostTerm {
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < c.steps; ++k) {
         const float over = std::max(0.f, c.v[c.index(i, k)] - static_cast<float>(limit_));
-        out[i] += clamp0(over * over, clamp_);
+        out[i] += clampPoseCost(over * over, clamp_);
       }
     }
   }
@@ -277,7 +276,7 @@ class LearnedVolumeCost : public CostTerm {
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < c.steps; ++k) {
         const int q = c.index(i, k);
-        out[i] += clamp0(f * std::clamp(volume->at(k, volume->cellOf(c.x[q], c.y[q])), 0.f, hi), clamp_);
+        out[i] += clampPoseCost(f * std::clamp(volume->at(k, volume->cellOf(c.x[q], c.y[q])), 0.f, hi), clamp_);
       }
     }
   }

@@ -39,6 +39,7 @@
 //                 decel_mps2) there (decel_mps2 3): a plan that ends too fast to stop comfortably
 //                 before what it sees beyond its horizon (reads the BEV, so it works in both loops)
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <memory>
@@ -70,6 +71,9 @@ Registry<CostTermFactory>& costTermRegistry();
 void registerBuiltinCostTerms();
 // The route terms into the registry (called by registerBuiltinCostTerms).
 void registerRouteCostTerms(Registry<CostTermFactory>& registry);
+
+// A per-pose cost clamped to [0, clamp], as every per-pose term clamps it (for the terms' sources).
+inline float clampPoseCost(float value, double clamp) { return std::clamp(value, 0.f, static_cast<float>(clamp)); }
 
 // How a term enters the planner: name, weight, per-pose clamp and parameters.
 std::vector<std::string> costTermNames();  // built-ins included

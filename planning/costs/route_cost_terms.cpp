@@ -11,8 +11,6 @@
 namespace occloop {
 namespace {
 
-inline float clamp0(float v, double hi) { return std::clamp(v, 0.f, static_cast<float>(hi)); }
-
 inline float wrapAngle(float a) {
   constexpr float kPi = static_cast<float>(M_PI), kTwoPi = static_cast<float>(2 * M_PI);
   while (a > kPi) a -= kTwoPi;
@@ -109,7 +107,7 @@ class RouteTrackingCost : public CostTerm {
     const auto dz = static_cast<float>(dead_zone_);
     forEachProjectedPose(route, c, [&](int i, float lateral, float heading) {
       const float off = std::max(0.f, std::abs(lateral) - dz);
-      out[i] += clamp0(lw * off * off + hw * heading * heading, clamp_);
+      out[i] += clampPoseCost(lw * off * off + hw * heading * heading, clamp_);
     });
   }
 
@@ -132,7 +130,7 @@ class WrongSideCost : public CostTerm {
     const auto half = static_cast<float>(half_width_);
     forEachProjectedPose(route, c, [&](int i, float lateral, float) {
       const float over = std::max(0.f, lateral - half);
-      out[i] += clamp0(over * over, clamp_);
+      out[i] += clampPoseCost(over * over, clamp_);
     });
   }
 
@@ -175,7 +173,7 @@ class ConsistencyCost : public CostTerm {
         if (!covered[k]) continue;
         const int q = c.index(i, k);
         const float dx = c.x[q] - qx[k], dy = c.y[q] - qy[k];
-        out[i] += clamp0(dx * dx + dy * dy, clamp_);
+        out[i] += clampPoseCost(dx * dx + dy * dy, clamp_);
       }
     }
   }
@@ -205,7 +203,7 @@ class StoppingCost : public CostTerm {
       const double cy = std::cos(c.yaw[q]), sy = std::sin(c.yaw[q]);
       const double along = fp.center_ahead_of_rear_axle + 0.5 * fp.length + 0.5 * reach;  // front to stop
       const OrientedRect strip{c.x[q] + cy * along, c.y[q] + sy * along, cy, sy, 0.5 * reach, 0.5 * fp.width};
-      out[i] = clamp0(occ.sum(strip), clamp_);
+      out[i] = clampPoseCost(occ.sum(strip), clamp_);
     }
   }
 
