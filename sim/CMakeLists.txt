@@ -84,6 +84,10 @@ occloop_library(occloop_closedloop
     closedloop/closed_loop_metrics.cpp
     closedloop/traffic_signals.cpp
     closedloop/closed_loop_comparison.cpp
+    closedloop/traffic_backend.cpp
+    closedloop/sumo_traffic.cpp
+    closedloop/observation_provider.cpp
+    closedloop/episode_observers.cpp
     closedloop/closed_loop_runner.cpp
     closedloop/closed_loop_experiment.cpp
     closedloop/episode_plots.cpp

@@ -16,9 +16,9 @@
 #include "core/log/log.hpp"
 #include "core/math/hash.hpp"
 #include "planning/planners/planner_config.hpp"
-#include "sim/closedloop/episode_plots.hpp"
 #include "sim/pipeline/results_log.hpp"
 #include "sim/pipeline/run_info.hpp"
+#include "sim/sensors/observation_cameras.hpp"
 
 namespace occloop {
 namespace fs = std::filesystem;
@@ -321,13 +321,9 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
     fs::create_directories(out / "episodes" / sc.config.name);
     writeJsonFile(out / "episodes" / sc.config.name / "roads.json", roadsJson(roadsOf(built.net, built.world)), -1);
     for (std::size_t r : todo) {
-      const EpisodeResult ep = runEpisode(built, stacks[r], episode_params, scoring, expert);
-      const fs::path series = out / "episodes" / sc.config.name / (fileSafeName(labels[r]) + ".jsonl");
-      fs::create_directories(series.parent_path());
-      std::string text;
-      for (const auto& line : ep.series) text += line.dump() + "\n";
-      writeFileAtomically(series, text);
-      writeEpisodePictures(ep.series, sc.config.name + " / " + labels[r], series);
+      EpisodeFilesObserver files(out / "episodes" / sc.config.name / (fileSafeName(labels[r]) + ".jsonl"),
+                                 sc.config.name + " / " + labels[r]);
+      const EpisodeResult ep = runEpisode(built, stacks[r], episode_params, scoring, expert, {&files});
       results.append(episodeLine(labels[r], sc, ep));
       log().info("closedloop: {} / {}: score {:.3f}, {} ({} steps)", sc.config.name, labels[r], ep.metrics.score,
                  ep.end_reason, ep.steps.size());
