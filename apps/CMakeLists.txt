@@ -22,6 +22,6 @@ add_executable(occloop
   cli_checks.cpp
   registries.cpp
 )
-target_link_libraries(occloop PRIVATE occloop_core occloop_perception occloop_planning occloop_gru occloop_occnet occloop_openloop occloop_closedloop occloop_sweep occloop_regress occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(occloop PRIVATE occloop_core occloop_perception occloop_planning occloop_gru occloop_learn occloop_occnet occloop_openloop occloop_closedloop occloop_sweep occloop_regress occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 occloop_target_defaults(occloop)
 set_target_properties(occloop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,4 +1,6 @@
-// occloop closedloop --config ... --out ... [--scenario FILE] [--row NAME]: rows x scenarios in SUMO.
+// occloop closedloop --config ... --out ... [--scenario FILE] [--row NAME]: rows x scenarios in SUMO;
+// with --dataroot DIR [--version V] [--split S], rows x the logged scenes of a nuScenes-layout
+// dataroot in nuPlan's non-reactive closed loop (configs/experiments/closedloop_logs.yaml).
 
 #include <iostream>
 #include <memory>
@@ -60,6 +62,12 @@ Command addClosedLoopCommand(CLI::App& app) {
   sub->add_option("--expert-cache", args->selection.expert_cache,
                   "Keep the scenarios' expert runs in this folder and reuse them (shared by concurrent runs)");
   CLI::Option* seed = sub->add_option("--seed", args->seed, "Run the scenarios with this seed instead of their own");
+  sub->add_option("--dataroot", args->selection.dataroot,
+                  "Drive the logged scenes of this nuScenes-layout dataroot instead of the scenarios (nuPlan's "
+                  "non-reactive closed loop; e.g. --config configs/experiments/closedloop_logs.yaml)")
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--version", args->selection.version, "With --dataroot: the table version (default: the experiment's logs.version)");
+  sub->add_option("--split", args->selection.split, "With --dataroot: the split of splits.yaml, or all (default: logs.split)");
   sub->add_option("--open-loop-summary", args->selection.open_loop_summary,
                   "An open-loop summary.json whose rows are ranked against the closed loop (overrides the experiment)")
       ->check(CLI::ExistingFile);

@@ -59,7 +59,8 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   requireVersionFolder(dataroot, cfg.inputs.version, args.config);
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.inputs.version);
   const std::string& planner_file = cfg.inputs.pipeline.planner;
-  const PlanningStack stack(cfg.inputs.pipeline, LoopProvides{/*route_centreline=*/false});
+  const PlanningStack stack(cfg.inputs.pipeline, LoopProvides{/*route_centreline=*/false}, logHorizon(cfg.inputs.samples),
+                            args.config + ": samples.future (the log's key frames, 0.5 s apart)");
   if (!stack.available()) throw std::invalid_argument("learn-weights: the pipeline cannot run here: " + stack.missing());
   const auto* planner = dynamic_cast<const SamplingPlanner*>(&stack.planner());
   if (!planner) throw ConfigError(planner_file + ": learn-weights needs a sampling planner");

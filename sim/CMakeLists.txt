@@ -1,10 +1,12 @@
-# Simulation, in six libraries (nuPlan calls both loops "simulation"):
+# Simulation, in seven libraries (nuPlan calls both loops "simulation"):
 #   occloop_pipeline  the row config, PlanningStack, results log, bootstrap, child processes, run info
 #   occloop_openloop  log replay: samples from nuScenes-layout logs, the open-loop experiment
 #   occloop_sim       SUMO traffic, the synthetic world, sensors and the log writer (links SUMO)
-#   occloop_closedloop scenarios, the closed-loop runner, its metrics and score (through occloop_sim)
+#   occloop_closedloop scenarios, the closed-loop runner, its metrics and score (through occloop_sim),
+#                     and the closed loop on logs (through occloop_openloop's splits)
 #   occloop_sweep     cost ablations: planner variants run as open- or closed-loop experiments
 #   occloop_regress   the scenario library x rows in child processes: criteria, reports, JUnit
+#   occloop_learn     learning on logs: the GRU refiner's and OccNet's training experiments (torch)
 # The two loops share the pipeline; only occloop_sim and occloop_closedloop link SUMO.
 
 # Build facts for run_info.yaml: versions at configure time, the git commit at build time.
@@ -58,6 +60,7 @@ occloop_library(occloop_sim
     traffic/scenario_generation.cpp
     world/sumo_net.cpp
     world/world.cpp
+    world/actor_types.cpp
     world/actor_shapes.cpp
     world/voxelizer.cpp
     world/world_map.cpp
@@ -86,7 +89,10 @@ occloop_library(occloop_closedloop
     closedloop/closed_loop_comparison.cpp
     closedloop/traffic_backend.cpp
     closedloop/sumo_traffic.cpp
+    closedloop/log_traffic.cpp
+    closedloop/log_episode.cpp
     closedloop/observation_provider.cpp
+    closedloop/episode_setting.cpp
     closedloop/episode_observers.cpp
     closedloop/closed_loop_runner.cpp
     closedloop/closed_loop_experiment.cpp
@@ -94,7 +100,7 @@ occloop_library(occloop_closedloop
     closedloop/episode_bev.cpp
     closedloop/scenario_render.cpp
   PUBLIC
-    occloop_pipeline occloop_sim
+    occloop_pipeline occloop_openloop occloop_sim
 )
 
 # Cost-function ablations over either loop: planner variants, each an experiment of its own.
@@ -115,4 +121,14 @@ occloop_library(occloop_regress
     occloop_closedloop
   PRIVATE
     pugixml::pugixml
+)
+
+# Learning on logs: the training experiments of the GRU refiner (`occloop train-gru`) and of the
+# OccNet family (`occloop train-occ`).
+occloop_library(occloop_learn
+  SOURCES
+    learn/gru_training.cpp
+    learn/occnet_training.cpp
+  PUBLIC
+    occloop_openloop occloop_gru occloop_occnet
 )

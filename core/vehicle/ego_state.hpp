@@ -31,6 +31,9 @@ struct Route {
   // The plan the ego is following, made at the last replan, as (t s from now, x, y) in the ego
   // frame; empty where the loop has none (log replay, the first replan).
   std::vector<Eigen::Vector3d> previous_plan;
+  // The logged ego's future from now as (t s, x, y) in the ego frame, where the loop replays a log
+  // (the log_future planner drives it); empty elsewhere.
+  std::vector<Eigen::Vector3d> expert_future;
 };
 
 }  // namespace occloop

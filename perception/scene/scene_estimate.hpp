@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/config/horizon.hpp"
 #include "core/geometry/box.hpp"
 #include "core/geometry/transform.hpp"
 #include "core/grid/occupancy_volume.hpp"
@@ -23,8 +24,8 @@ inline constexpr double kBevObstacleZMin = 0.1, kBevObstacleZMax = 2.0;
 // Cell (i, j) of a layer is at index j * nx + i (BevGridSpec::flatIndex).
 struct BevSegmentation {
   BevGridSpec grid;
-  int steps = 7;
-  double dt = 0.5;
+  int steps = Horizon::kStp3Steps + 1;
+  double dt = Horizon::kStp3Dt;
   std::vector<float> obstacle;                // steps * nx * ny
   std::optional<std::vector<float>> drivable;  // nx * ny
   std::optional<std::vector<float>> lane_divider;

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/config/horizon.hpp"
 #include "core/geometry/box.hpp"
 #include "core/grid/voxel_grid.hpp"
 #include "core/vehicle/ego_state.hpp"
@@ -27,13 +28,14 @@ struct FeatureMap {
 // The time-indexed BEV stack. Layer k of `obstacle` is the occupancy at t = k * dt.
 struct BevLayers {
   BevGridSpec grid;
-  int steps = 7;  // t = 0 .. 3.0 s
-  double dt = 0.5;
+  int steps = Horizon::kStp3Steps + 1;  // t = 0 .. 3.0 s
+  double dt = Horizon::kStp3Dt;
   std::vector<float> obstacle;      // steps * cells, in [0, 1]
   std::vector<float> drivable;      // cells, 1 = drivable
   std::vector<float> lane_divider;  // cells, 1 = divider
 
-  static BevLayers empty(const BevGridSpec& grid = BevGridSpec::stp3(), int steps = 7, double dt = 0.5);
+  static BevLayers empty(const BevGridSpec& grid = BevGridSpec::stp3(), int steps = Horizon::kStp3Steps + 1,
+                         double dt = Horizon::kStp3Dt);
   std::int64_t cells() const { return grid.numCells(); }
   float* obstacleLayer(int k) { return obstacle.data() + k * cells(); }
   const float* obstacleLayer(int k) const { return obstacle.data() + k * cells(); }
@@ -50,6 +52,7 @@ struct PlanningInput {
   std::vector<Box3D> boxes;  // obstacle boxes (ego frame) where the representation has them
   std::vector<Eigen::Vector2d> route_centreline;  // ego frame; empty where the loop has no route
   std::vector<Eigen::Vector3d> previous_plan;     // (t s from now, x, y), ego frame; Route::previous_plan
+  std::vector<Eigen::Vector3d> expert_future;     // (t s from now, x, y), ego frame; Route::expert_future
 
   // Throws std::invalid_argument naming the first non-finite field ("ego.speed", ...).
   void validate() const;

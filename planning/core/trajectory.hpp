@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/config/horizon.hpp"
+
 namespace occloop {
 
 struct TrajectoryPoint {
@@ -24,8 +26,8 @@ struct Trajectory {
 
 // Candidate trajectories as arrays (n candidates x steps poses), the layout the cost terms scan.
 struct CandidateSet {
-  int steps = 6;
-  double dt = 0.5;
+  int steps = Horizon::kStp3Steps;
+  double dt = Horizon::kStp3Dt;
   std::vector<float> x, y, yaw, v;  // n * steps, candidate-major
   std::vector<float> initial_speed;  // n: the speed at t = 0 of each candidate
 

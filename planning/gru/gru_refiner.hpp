@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/horizon.hpp"
 #include "core/config/domain.hpp"
 #include "core/config/training_limits.hpp"
 #include "planning/core/planning_input.hpp"
@@ -29,7 +30,7 @@ struct GruRefinerParams {
   int hidden = 256;
   int in_channels = 9;      // feature channels; the BEV stack has steps + 2 = 9
   int bev_downsample = 4;   // average-pooling of the BEV stack before the conv stack
-  int steps = 6;
+  int steps = Horizon::kStp3Steps;
   template <class A>
   void visit(A& a) {
     a("hidden", hidden, Domain::closed(1, 8192));

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/horizon.hpp"
 #include "core/config/domain.hpp"
 #include "core/config/training_limits.hpp"
 #include "planning/core/planning_input.hpp"
@@ -42,7 +43,7 @@ struct LearnedCostVolumeParams {
   int in_channels = 9;  // the BEV stack: steps + 2
   int channels = 16;
   int downsample = 4;
-  int steps = 6;
+  int steps = Horizon::kStp3Steps;
   double speed_scale = 0.1;  // the speed plane: ego speed (m/s) x this
   template <class A>
   void visit(A& a) {

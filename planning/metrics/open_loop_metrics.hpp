@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/horizon.hpp"
 #include "core/geometry/transform.hpp"
 #include "core/grid/voxel_grid.hpp"
 #include "planning/core/trajectory.hpp"
@@ -61,8 +62,8 @@ StepMetrics stepMetrics(const OpenLoopMetricInput& in, const std::string& conven
                         const EgoFootprint& footprint = {});
 
 // The convention's value at horizon T seconds (1, 2, 3) from per-step values.
-double l2At(const StepMetrics& m, double horizon_s, const std::string& convention, double dt = 0.5);
-double collisionAt(const StepMetrics& m, double horizon_s, const std::string& convention, double dt = 0.5);
+double l2At(const StepMetrics& m, double horizon_s, const std::string& convention, double dt = Horizon::kStp3Dt);
+double collisionAt(const StepMetrics& m, double horizon_s, const std::string& convention, double dt = Horizon::kStp3Dt);
 
 // The trajectory of the LiDAR origin in the current LiDAR frame (x right, y forward for nuScenes).
 std::vector<Eigen::Vector2d> lidarOriginTrack(const Trajectory& ego_frame, const SE3& ego_from_lidar);

@@ -1,5 +1,7 @@
 #include "planning/planners/pdm_planner.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -186,6 +188,11 @@ Trajectory sampled(const Rollout& r, const PdmParams& p) {
 }
 
 }  // namespace
+
+void PdmPlanner::checkHorizon(const Horizon& horizon) const {
+  if (std::abs(p_.output_dt - horizon.dt) < 1e-9) return;  // its poses cover the BEV stack's horizon
+  throw std::invalid_argument(fmt::format("params.output_dt {:g} s is not the horizon's dt ({})", p_.output_dt, horizon.text()));
+}
 
 Plan PdmPlanner::plan(const PlanningInput& in) const {
   in.validate();

@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "core/config/horizon.hpp"
 #include "core/config/domain.hpp"
 #include "planning/control/kinematic_bicycle.hpp"
 #include "planning/costs/footprint.hpp"
@@ -40,7 +41,7 @@ struct PdmParams {
   double speed_limit_mps = 13.9;
   IdmParams idm;
   double rollout_dt = 0.1;        // s
-  double output_dt = 0.5;         // s between the returned poses (the controller's reference)
+  double output_dt = Horizon::kStp3Dt;       // s between the returned poses (the controller's reference)
   double lookahead_min_m = 4.0;   // pure pursuit: max(min, time x speed)
   double lookahead_time_s = 0.8;
   double leader_search_m = 60.0;  // how far along the path an obstacle is looked for
@@ -72,6 +73,7 @@ class PdmPlanner : public Planner {
   explicit PdmPlanner(PdmParams params);  // throws std::invalid_argument for an empty proposal set
   std::string name() const override { return "pdm_closed"; }
   bool needsRouteCentreline() const override { return true; }
+  void checkHorizon(const Horizon& horizon) const override;
   // Throws std::invalid_argument when the input has no route centreline.
   Plan plan(const PlanningInput& input) const override;
 

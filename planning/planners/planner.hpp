@@ -9,6 +9,8 @@
 //   stop               brakes to a stop at a fixed deceleration (baseline)
 //   pdm_closed         route centreline offsets x IDM speeds, rolled out and scored (PDM-Closed-like
 //                      rule-based anchor; planning/planners/pdm_planner.hpp)
+//   log_future         the logged ego's future (PlanningInput::expert_future), nuPlan's log-future
+//                      planner: the reference row of a loop on logs
 //
 // plan() throws std::invalid_argument naming the field for a malformed input (NaN ego state,
 // BEV sizes that do not match the grid).
@@ -19,6 +21,7 @@
 #include <memory>
 #include <string>
 
+#include "core/config/horizon.hpp"
 #include "core/registry/registry.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
@@ -38,6 +41,12 @@ class Planner {
   virtual Plan plan(const PlanningInput& input) const = 0;
   // Whether plan() needs PlanningInput::route_centreline (which only the closed loop provides).
   virtual bool needsRouteCentreline() const { return false; }
+  // Whether plan() needs PlanningInput::expert_future (which only loops on logs provide).
+  virtual bool needsExpertFuture() const { return false; }
+  // Throws std::invalid_argument naming its own keys and values when its plans would not be
+  // `horizon`'s poses (a sampler's steps and dt, a baseline's, PDM's output_dt); PlanningStack
+  // adds the planner file and where the horizon was set.
+  virtual void checkHorizon(const Horizon& /*horizon*/) const {}
 };
 
 // `params` is the planner's YAML mapping (may be null for defaults); `source` names it in errors.
@@ -46,20 +55,6 @@ Registry<PlannerFactory>& plannerRegistry();
 void registerBuiltinPlanners();
 std::unique_ptr<Planner> makePlanner(const std::string& name, const YAML::Node& params = YAML::Node(),
                                      const std::string& source = "<defaults>");
-
-struct SamplerSpec {
-  std::string name = "stp3";
-  Stp3SamplerParams stp3;
-  LatticeSamplerParams lattice;
-  OmplCurvesSamplerParams ompl_curves;
-  template <class A>
-  void visit(A& a) {
-    a.oneOf("name", name, {"stp3", "lattice", "ompl_curves"});
-    a("stp3", stp3);
-    a("lattice", lattice);
-    a("ompl_curves", ompl_curves);
-  }
-};
 
 struct NormalizationSpec {
   std::string strategy = "none";
@@ -100,6 +95,7 @@ class SamplingPlanner : public Planner {
   explicit SamplingPlanner(SamplingPlannerParams params);
   std::string name() const override { return params_.sampler.name == "ompl_curves" ? "ompl_curves" : "sampling"; }
   Plan plan(const PlanningInput& input) const override;
+  void checkHorizon(const Horizon& horizon) const override;
   const SamplingPlannerParams& params() const { return params_; }
 
   // Scores given candidates (used by plan() and by cost-weight learning): fills plan.costs.

@@ -6,6 +6,8 @@
 #include <limits>
 
 #include "core/config/yaml_config.hpp"
+
+#include "core/config/horizon.hpp"
 #include "planning/planners/planner.hpp"
 #include "planning/planners/pdm_planner.hpp"
 
@@ -17,13 +19,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 SamplingPlanner::SamplingPlanner(SamplingPlannerParams params) : params_(std::move(params)) {
-  if (params_.sampler.name == "stp3") {
-    sampler_ = makeStp3Sampler(params_.sampler.stp3);
-  } else if (params_.sampler.name == "lattice") {
-    sampler_ = makeLatticeSampler(params_.sampler.lattice);
-  } else {
-    sampler_ = makeOmplCurvesSampler(params_.sampler.ompl_curves);
-  }
+  sampler_ = makeSampler(params_.sampler);
   if (params_.costs.empty()) throw std::invalid_argument("sampling planner: no cost terms configured");
   for (const auto& spec : params_.costs) {
     terms_.push_back(makeCostTerm(spec));
@@ -98,6 +94,22 @@ std::vector<std::string> SamplingPlanner::termNames() const {
   return names;
 }
 
+namespace {
+
+// "<key>: steps S, dt D" against the horizon; throws std::invalid_argument naming the key.
+void checkStepsAndDt(const std::string& key, int steps, double dt, const Horizon& horizon) {
+  if (Horizon{steps, dt} == horizon) return;
+  throw std::invalid_argument(fmt::format("{} plans {} x {:g} s (steps {}, dt {:g}), not the horizon's {}", key, steps, dt,
+                                          steps, dt, horizon.text()));
+}
+
+}  // namespace
+
+void SamplingPlanner::checkHorizon(const Horizon& horizon) const {
+  const Horizon own = sampler_->horizon();
+  checkStepsAndDt("params.sampler." + params_.sampler.name, own.steps, own.dt, horizon);
+}
+
 Plan SamplingPlanner::plan(const PlanningInput& input) const {
   input.validate();
   auto t0 = std::chrono::steady_clock::now();
@@ -161,8 +173,8 @@ Trajectory rollOut(double v0, double accel, double yaw_rate, int steps, double d
 namespace {
 
 struct BaselineParams {
-  int steps = 6;
-  double dt = 0.5;
+  int steps = Horizon::kStp3Steps;
+  double dt = Horizon::kStp3Dt;
   double deceleration = 3.0;  // stop: m/s^2
   template <class A>
   void visit(A& a) {
@@ -176,6 +188,7 @@ class ConstantVelocityPlanner : public Planner {
  public:
   explicit ConstantVelocityPlanner(BaselineParams p) : p_(p) {}
   std::string name() const override { return "constant_velocity"; }
+  void checkHorizon(const Horizon& h) const override { checkStepsAndDt("params", p_.steps, p_.dt, h); }
   Plan plan(const PlanningInput& input) const override {
     input.validate();
     Plan plan;
@@ -191,10 +204,49 @@ class StopPlanner : public Planner {
  public:
   explicit StopPlanner(BaselineParams p) : p_(p) {}
   std::string name() const override { return "stop"; }
+  void checkHorizon(const Horizon& h) const override { checkStepsAndDt("params", p_.steps, p_.dt, h); }
   Plan plan(const PlanningInput& input) const override {
     input.validate();
     Plan plan;
     plan.trajectory = plan.selected = rollOut(input.ego.speed, -std::abs(p_.deceleration), 0.0, p_.steps, p_.dt);
+    return plan;
+  }
+
+ private:
+  BaselineParams p_;
+};
+
+// nuPlan's log-future planner: the logged ego's future as the plan (the heading of each pose
+// along the path to it, the speed of its step), standing where the log ends within the horizon or
+// where its poses lie behind the ego (an ego that overran the log's stop). Only loops on logs give
+// the input a logged future.
+class LogFuturePlanner : public Planner {
+ public:
+  explicit LogFuturePlanner(BaselineParams p) : p_(p) {}
+  std::string name() const override { return "log_future"; }
+  bool needsExpertFuture() const override { return true; }
+  void checkHorizon(const Horizon& h) const override { checkStepsAndDt("params", p_.steps, p_.dt, h); }
+  Plan plan(const PlanningInput& input) const override {
+    input.validate();
+    if (input.expert_future.empty()) throw std::invalid_argument("log_future: the input has no logged future");
+    Plan plan;
+    double x = 0, y = 0, yaw = 0, v = input.ego.speed;
+    for (int k = 0; k < p_.steps; ++k) {
+      const double t = (k + 1) * p_.dt;
+      // A logged pose the ego has passed (behind it) is not driven back to: it stands instead of
+      // turning round (a bicycle cannot reverse), as it does where the log ends.
+      if (static_cast<std::size_t>(k) < input.expert_future.size() && input.expert_future[static_cast<std::size_t>(k)].y() > 0.0) {
+        const Eigen::Vector3d& f = input.expert_future[static_cast<std::size_t>(k)];
+        const double dx = f.y() - x, dy = f.z() - y, step = std::hypot(dx, dy);
+        if (step > 1e-3) yaw = std::atan2(dy, dx);
+        v = step / p_.dt;
+        x = f.y(), y = f.z();
+      } else {
+        v = 0.0;
+      }
+      plan.trajectory.points.push_back({t, x, y, yaw, v});
+    }
+    plan.selected = plan.trajectory;
     return plan;
   }
 
@@ -267,6 +319,9 @@ void registerBuiltinPlanners() {
   });
   r.add("stop", [](const YAML::Node& n, const std::string& src) {
     return std::make_unique<StopPlanner>(readParams<BaselineParams>(n, src));
+  });
+  r.add("log_future", [](const YAML::Node& n, const std::string& src) {
+    return std::make_unique<LogFuturePlanner>(readParams<BaselineParams>(n, src));
   });
   r.add("pdm_closed", [](const YAML::Node& n, const std::string& src) {
     return std::make_unique<PdmPlanner>(readParams<PdmParams>(n, src));

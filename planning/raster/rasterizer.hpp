@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "core/config/horizon.hpp"
 #include "core/config/domain.hpp"
 #include "core/registry/registry.hpp"
 #include "perception/scene/scene_estimate.hpp"
@@ -25,8 +26,8 @@ namespace occloop {
 std::vector<std::string> rasterizerClassSubsets();
 
 struct RasterizerParams {
-  int steps = 7;
-  double dt = 0.5;
+  int steps = Horizon::kStp3Steps + 1;  // layers t = 0 .. the horizon (PlanningStack sets both from it)
+  double dt = Horizon::kStp3Dt;
   // boxes: "vehicle_pedestrian" (ST-P3), "vehicle" (UniAD) or "all"; occupancy:
   // "vehicle_pedestrian" (the paper's main row) or "full" (foreground + manmade + vegetation).
   std::string classes = "vehicle_pedestrian";

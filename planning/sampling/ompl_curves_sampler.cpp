@@ -26,6 +26,7 @@ class OmplCurvesSampler : public TrajectorySampler {
     }
   }
   std::string name() const override { return "ompl_curves"; }
+  Horizon horizon() const override { return {p_.steps, p_.dt}; }
 
   CandidateSet sample(const PlanningInput& input) const override {
     CandidateSet out;

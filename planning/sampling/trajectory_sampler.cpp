@@ -311,6 +311,7 @@ class Stp3Sampler : public TrajectorySampler {
     }
   }
   std::string name() const override { return "stp3"; }
+  Horizon horizon() const override { return {p_.steps, p_.dt}; }
 
   CandidateSet sample(const PlanningInput& input) const override {
     Random rng(p_.seed);
@@ -368,6 +369,7 @@ class LatticeSampler : public TrajectorySampler {
     }
   }
   std::string name() const override { return "lattice"; }
+  Horizon horizon() const override { return {p_.steps, p_.dt}; }
 
   CandidateSet sample(const PlanningInput& input) const override {
     std::vector<double> speeds = p_.speeds;
@@ -392,6 +394,28 @@ class LatticeSampler : public TrajectorySampler {
 };
 
 }  // namespace
+
+Registry<SamplerFactory>& samplerRegistry() {
+  static Registry<SamplerFactory> registry("sampler");
+  return registry;
+}
+
+void registerBuiltinSamplers() {
+  auto& r = samplerRegistry();
+  r.add("stp3", [](const SamplerSpec& s) { return makeStp3Sampler(s.stp3); });
+  r.add("lattice", [](const SamplerSpec& s) { return makeLatticeSampler(s.lattice); });
+  r.add("ompl_curves", [](const SamplerSpec& s) { return makeOmplCurvesSampler(s.ompl_curves); });
+}
+
+std::vector<std::string> samplerNames() {
+  registerBuiltinSamplers();
+  return samplerRegistry().names();
+}
+
+std::unique_ptr<TrajectorySampler> makeSampler(const SamplerSpec& spec) {
+  registerBuiltinSamplers();
+  return samplerRegistry().get(spec.name)(spec);
+}
 
 std::unique_ptr<TrajectorySampler> makeStp3Sampler(const Stp3SamplerParams& params) {
   return std::make_unique<Stp3Sampler>(params);

@@ -10,11 +10,14 @@
 // are pure functions of their parameters and the input: the generator is seeded from `seed` on
 // every call, so the same input gives the same candidates in any order or thread.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "core/config/horizon.hpp"
 #include "core/config/domain.hpp"
+#include "core/registry/registry.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 
@@ -22,8 +25,8 @@ namespace occloop {
 
 struct Stp3SamplerParams {
   int num_samples = 1800;
-  int steps = 6;
-  double dt = 0.5;
+  int steps = Horizon::kStp3Steps;
+  double dt = Horizon::kStp3Dt;
   double straight_fraction = 0.2;  // of all samples
   double circle_fraction = 0.2;    // of the curves; the rest are clothoids
   double mirror_fraction = 0.5;    // of the curves, mirrored to the right
@@ -65,8 +68,8 @@ struct Stp3SamplerParams {
 };
 
 struct LatticeSamplerParams {
-  int steps = 6;
-  double dt = 0.5;
+  int steps = Horizon::kStp3Steps;
+  double dt = Horizon::kStp3Dt;
   std::vector<double> speeds = {0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 15.0};
   std::vector<double> accelerations = {-3.0, -1.5, 0.0, 1.5, 3.0};
   std::vector<double> curvatures = {-0.2, -0.12, -0.06, -0.03, -0.01, 0.0, 0.01, 0.03, 0.06, 0.12, 0.2};
@@ -86,8 +89,8 @@ struct LatticeSamplerParams {
 };
 
 struct OmplCurvesSamplerParams {
-  int steps = 6;
-  double dt = 0.5;
+  int steps = Horizon::kStp3Steps;
+  double dt = Horizon::kStp3Dt;
   std::string curve = "dubins";  // or "reeds_shepp"
   double turning_radius = 6.0;   // m
   std::vector<double> goal_distances = {5, 10, 15, 20, 28, 36};
@@ -135,6 +138,7 @@ class TrajectorySampler {
   virtual ~TrajectorySampler() = default;
   virtual std::string name() const = 0;
   virtual CandidateSet sample(const PlanningInput& input) const = 0;
+  virtual Horizon horizon() const = 0;  // the poses of its candidates (steps x dt)
 };
 
 std::unique_ptr<TrajectorySampler> makeStp3Sampler(const Stp3SamplerParams& params);
@@ -142,6 +146,32 @@ std::unique_ptr<TrajectorySampler> makeLatticeSampler(const LatticeSamplerParams
 // Dubins or Reeds-Shepp curves (OMPL state spaces) from the ego to goal poses on the drivable area,
 // each followed with several speed profiles.
 std::unique_ptr<TrajectorySampler> makeOmplCurvesSampler(const OmplCurvesSamplerParams& params);
+
+// A planner file's `sampler:`: the sampler's name (the registry's) and each built-in's parameters.
+struct SamplerSpec {
+  std::string name = "stp3";
+  Stp3SamplerParams stp3;
+  LatticeSamplerParams lattice;
+  OmplCurvesSamplerParams ompl_curves;
+  template <class A>
+  void visit(A& a);
+};
+
+// The samplers by name (stp3, lattice, ompl_curves); each factory reads its part of the spec.
+using SamplerFactory = std::function<std::unique_ptr<TrajectorySampler>(const SamplerSpec& spec)>;
+Registry<SamplerFactory>& samplerRegistry();
+void registerBuiltinSamplers();
+std::vector<std::string> samplerNames();  // built-ins included
+// Throws std::invalid_argument listing the registry's names for a name it does not hold.
+std::unique_ptr<TrajectorySampler> makeSampler(const SamplerSpec& spec);
+
+template <class A>
+void SamplerSpec::visit(A& a) {
+  a.named("name", name, "sampler", samplerNames());
+  a("stp3", stp3);
+  a("lattice", lattice);
+  a("ompl_curves", ompl_curves);
+}
 
 // Splits candidates into thirds by final lateral offset (ascending y: right to left; ties by index)
 // and returns, in index order, those the command allows: RIGHT the lowest third, FORWARD the

@@ -1,9 +1,11 @@
 #include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/closed_loop_comparison.hpp"
 #include "sim/closedloop/episode_bev.hpp"
+#include "sim/closedloop/log_episode.hpp"
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <optional>
@@ -17,6 +19,7 @@
 #include "core/math/hash.hpp"
 #include "planning/planners/planner_config.hpp"
 #include "sim/pipeline/results_log.hpp"
+#include "sim/openloop/sample_builder.hpp"
 #include "sim/pipeline/run_info.hpp"
 #include "sim/sensors/observation_cameras.hpp"
 
@@ -65,9 +68,16 @@ nlohmann::json collisionJson(const Collision& c) {
           {"inside_box", c.inside_box}, {"ego_speed", c.ego_speed}};
 }
 
-nlohmann::json episodeLine(const std::string& row, const LoadedScenario& sc, const EpisodeResult& r) {
+// What a summary knows of an episode: the scenario (or log window) it ran and its id in results.jsonl.
+struct EpisodeKey {
+  std::string name, episode;
+  std::uint64_t seed = 0;
+  std::string folder;  // episodes/<folder>/: the series and pictures
+};
+
+nlohmann::json episodeLine(const std::string& row, const EpisodeKey& sc, const EpisodeResult& r) {
   const EpisodeMetrics& m = r.metrics;
-  nlohmann::json j = {{"row", row}, {"scenario", sc.config.name}, {"episode", sc.episode}, {"seed", sc.config.seed},
+  nlohmann::json j = {{"row", row}, {"scenario", sc.name}, {"episode", sc.episode}, {"seed", sc.seed},
                       {"end_reason", r.end_reason},
                       {"steps", r.steps.size()}, {"score", m.score}, {"multipliers", m.multipliers},
                       {"subscores", m.subscores}, {"collisions_at_fault", m.collisions_at_fault},
@@ -204,7 +214,7 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
 }
 
 // Per scenario and row, the share of steps with an actor near the ego: does the traffic come?
-std::string trafficMarkdown(const std::vector<LoadedScenario>& scenarios, const std::vector<std::string>& labels,
+std::string trafficMarkdown(const std::vector<EpisodeKey>& scenarios, const std::vector<std::string>& labels,
                             const std::vector<nlohmann::json>& lines, double near_m) {
   std::string md = fmt::format("\n## Traffic near the ego\n\nShare of the steps with an actor within {:g} m of the ego.\n\n"
                                "| scenario |", near_m);
@@ -213,7 +223,7 @@ std::string trafficMarkdown(const std::vector<LoadedScenario>& scenarios, const 
   for (std::size_t i = 0; i < labels.size(); ++i) md += "---|";
   md += "\n";
   for (const auto& sc : scenarios) {
-    md += "| " + sc.config.name + " |";
+    md += "| " + sc.name + " |";
     for (const auto& label : labels) {
       std::string cell = " - |";
       for (const auto& j : lines) {
@@ -229,16 +239,16 @@ std::string trafficMarkdown(const std::vector<LoadedScenario>& scenarios, const 
 }
 
 // The episodes' pictures, by scenario (links relative to the results folder).
-std::string episodesMarkdown(const std::vector<LoadedScenario>& scenarios, const std::vector<std::string>& labels,
+std::string episodesMarkdown(const std::vector<EpisodeKey>& scenarios, const std::vector<std::string>& labels,
                              const fs::path& out) {
   std::string md = "\n## Episodes\n";
   for (const auto& sc : scenarios) {
-    md += "\n### " + sc.config.name + "\n\n";
+    md += "\n### " + sc.name + "\n\n";
     for (const auto& label : labels) {
-      const std::string stem = "episodes/" + sc.config.name + "/" + fileSafeName(label);
+      const std::string stem = "episodes/" + sc.folder + "/" + fileSafeName(label);
       if (!fs::exists(out / (stem + ".bev.png"))) continue;
       md += fmt::format("{}: [plots]({}.png){}\n\n![{} / {}]({}.bev.png)\n\n", label, stem,
-                        fs::exists(out / (stem + ".mp4")) ? fmt::format(", [video]({}.mp4)", stem) : "", sc.config.name,
+                        fs::exists(out / (stem + ".mp4")) ? fmt::format(", [video]({}.mp4)", stem) : "", sc.name,
                         label, stem);
     }
   }
@@ -269,81 +279,219 @@ std::string closedLoopSummaryMarkdown(const std::vector<ClosedLoopSummaryRow>& r
   return md;
 }
 
-std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, const fs::path& out,
-                                                const ClosedLoopSelection& sel) {
-  const auto cfg = loadYamlFile<ClosedLoopExperimentConfig>(config_file);
-  const fs::path dir = config_file.parent_path();
-  const fs::path scoring_file = referencedFile(config_file, "scoring", cfg.scoring);
-  const auto scoring = loadYamlFile<ScoringConfig>(scoring_file);
-  const std::vector<LoadedScenario> scenarios = loadScenarios(cfg, config_file, sel);
+namespace {
+
+// An experiment loaded for either loop: its config, scoring, rows and their stacks, fingerprints
+// and why a row cannot run.
+struct ExperimentSetup {
+  ClosedLoopExperimentConfig cfg;
+  fs::path dir;
+  ScoringConfig scoring;
+  std::string scoring_text;
+  ClosedLoopParams params;  // paths resolved
   std::vector<RowConfig> rows;
-  for (const auto& r : cfg.rows) {
-    if (sel.row.empty() || rowLabel(r) == sel.row) rows.push_back(r);
-  }
-  if (rows.empty()) throw ConfigError(config_file.string() + ": no row labelled '" + sel.row + "'");
-  const std::vector<std::string> labels = rowLabels(rows, config_file.string());
-  fs::create_directories(out / "scenarios");
-  saveYamlFile(toYaml(cfg), out / "config.resolved.yaml");
-  writeRunInfo(out, "closedloop");
-  for (const auto& s : scenarios) saveYamlFile(toYaml(s.config), out / "scenarios" / (s.config.name + ".resolved.yaml"));
-
-  ClosedLoopParams params = cfg.params;
-  if (params.visibility.any()) params.visibility.sensor_rig = resolveConfigPath(params.visibility.sensor_rig, dir).string();
-
+  std::vector<std::string> labels;
   std::vector<PlanningStack> stacks;
   std::map<std::string, std::string> fingerprints;
-  const std::string scoring_text = readFileText(scoring_file);
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    try {
-      stacks.emplace_back(rows[r].pipeline);
-    } catch (const ConfigError& e) {  // the row's planner file: name the experiment and the row
-      throw ConfigError(fmt::format("{}: row '{}': planner: {}", config_file.string(), labels[r], e.what()));
-    }
-    fingerprints[labels[r]] = closedLoopRowFingerprint(rows[r], cfg, scoring_text);
+  std::vector<std::string> missing;
+};
+
+ExperimentSetup loadSetup(const fs::path& config_file, const ClosedLoopSelection& sel) {
+  ExperimentSetup e;
+  e.cfg = loadYamlFile<ClosedLoopExperimentConfig>(config_file);
+  try {
+    replanEverySteps(e.cfg.params, e.cfg.horizon);
+  } catch (const std::invalid_argument& ex) {
+    throw ConfigError(config_file.string() + ": " + ex.what());
   }
-  const std::vector<std::string> missing = rowsMissing(stacks, params, dir);
-  ResultsLog results(out / "results.jsonl", fingerprints, "episode");
-  Progress progress("closedloop", static_cast<std::int64_t>(scenarios.size() * rows.size()));
+  e.dir = config_file.parent_path();
+  const fs::path scoring_file = referencedFile(config_file, "scoring", e.cfg.scoring);
+  e.scoring = loadYamlFile<ScoringConfig>(scoring_file);
+  e.scoring_text = readFileText(scoring_file);
+  for (const auto& r : e.cfg.rows) {
+    if (sel.row.empty() || rowLabel(r) == sel.row) e.rows.push_back(r);
+  }
+  if (e.rows.empty()) throw ConfigError(config_file.string() + ": no row labelled '" + sel.row + "'");
+  e.labels = rowLabels(e.rows, config_file.string());
+  e.params = e.cfg.params;
+  if (e.params.visibility.any()) e.params.visibility.sensor_rig = resolveConfigPath(e.params.visibility.sensor_rig, e.dir).string();
+  return e;
+}
+
+// The rows' stacks (after the scenarios have loaded: their errors come first) and fingerprints;
+// `extra` goes into every fingerprint (what else the episodes depend on).
+void buildStacks(ExperimentSetup& e, const fs::path& config_file, const LoopProvides& loop, const std::string& extra) {
+  for (std::size_t r = 0; r < e.rows.size(); ++r) {
+    try {
+      e.stacks.emplace_back(e.rows[r].pipeline, loop, e.cfg.horizon, config_file.string() + ": horizon");
+    } catch (const ConfigError& ex) {  // the row's planner file: name the experiment and the row
+      throw ConfigError(fmt::format("{}: row '{}': planner: {}", config_file.string(), e.labels[r], ex.what()));
+    }
+    const std::string fp = closedLoopRowFingerprint(e.rows[r], e.cfg, e.scoring_text);
+    e.fingerprints[e.labels[r]] = extra.empty() ? fp : fmt::format("{:016x}", fnv1a64(fp + "\n" + extra));
+  }
+}
+
+// summary.json, comparison.json and summary.md over the episodes of `keys`.
+std::vector<ClosedLoopSummaryRow> writeSummaries(const ExperimentSetup& e, const ClosedLoopSelection& sel,
+                                                 const std::vector<EpisodeKey>& keys, const ResultsLog& results,
+                                                 const fs::path& out) {
+  std::set<std::string> wanted;
+  for (const auto& k : keys) wanted.insert(k.episode);
+  std::vector<ClosedLoopSummaryRow> summary;
+  for (std::size_t r = 0; r < e.rows.size(); ++r) {
+    summary.push_back(summarizeRow(e.labels[r], results.lines(), wanted, e.missing[r], e.cfg));
+  }
+  writeJsonFile(out / "summary.json", summaryJson(summary), 1);
+  const std::string comparison = writeComparison(e.cfg, e.dir, sel, e.labels, results.lines(), wanted, summary, out);
+  writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary) + "\n" + comparison +
+                                              trafficMarkdown(keys, e.labels, results.lines(), e.scoring.actor_near_m) +
+                                              episodesMarkdown(keys, e.labels, out));
+  return summary;
+}
+
+void logEpisode(const std::string& name, const std::string& label, const EpisodeResult& ep) {
+  log().info("closedloop: {} / {}: score {:.3f}, {} ({} steps)", name, label, ep.metrics.score, ep.end_reason, ep.steps.size());
+}
+
+}  // namespace
+
+std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, const fs::path& out,
+                                                const ClosedLoopSelection& sel) {
+  if (!sel.dataroot.empty()) return runClosedLoopOnLogs(config_file, out, sel);
+  ExperimentSetup e = loadSetup(config_file, sel);
+  const std::vector<LoadedScenario> scenarios = loadScenarios(e.cfg, config_file, sel);
+  fs::create_directories(out / "scenarios");
+  saveYamlFile(toYaml(e.cfg), out / "config.resolved.yaml");
+  writeRunInfo(out, "closedloop");
+  for (const auto& s : scenarios) saveYamlFile(toYaml(s.config), out / "scenarios" / (s.config.name + ".resolved.yaml"));
+  buildStacks(e, config_file, LoopProvides{}, "");
+  e.missing = rowsMissing(e.stacks, e.params, e.dir);
+  ResultsLog results(out / "results.jsonl", e.fingerprints, "episode");
+  Progress progress("closedloop", static_cast<std::int64_t>(scenarios.size() * e.rows.size()));
+  std::vector<EpisodeKey> keys;
   for (const auto& sc : scenarios) {
+    keys.push_back({sc.config.name, sc.episode, sc.config.seed, sc.config.name});
     std::vector<std::size_t> todo;
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-      if (missing[r].empty() && !results.done(labels[r], sc.episode)) todo.push_back(r);
+    for (std::size_t r = 0; r < e.rows.size(); ++r) {
+      if (e.missing[r].empty() && !results.done(e.labels[r], sc.episode)) todo.push_back(r);
     }
     if (todo.empty()) {
-      progress.advance(static_cast<std::int64_t>(rows.size()));
+      progress.advance(static_cast<std::int64_t>(e.rows.size()));
       continue;
     }
     const BuiltScenario built = buildScenario(sc.config, sc.file, out / "work" / sc.config.name);
     const ExpertRun expert = cachedExpert(built, fmt::format("{}/{}", sc.episode, kEvaluationVersion),
                                           sel.expert_cache.empty() ? fs::path()
                                               : sel.expert_cache / fmt::format("{}@{}.expert.json", sc.config.name, sc.config.seed));
-    const ClosedLoopParams episode_params = scenarioParams(params, sc);
+    const ClosedLoopParams episode_params = scenarioParams(e.params, sc);
     fs::create_directories(out / "episodes" / sc.config.name);
     writeJsonFile(out / "episodes" / sc.config.name / "roads.json", roadsJson(roadsOf(built.net, built.world)), -1);
     for (std::size_t r : todo) {
-      EpisodeFilesObserver files(out / "episodes" / sc.config.name / (fileSafeName(labels[r]) + ".jsonl"),
-                                 sc.config.name + " / " + labels[r]);
-      const EpisodeResult ep = runEpisode(built, stacks[r], episode_params, scoring, expert, {&files});
-      results.append(episodeLine(labels[r], sc, ep));
-      log().info("closedloop: {} / {}: score {:.3f}, {} ({} steps)", sc.config.name, labels[r], ep.metrics.score,
-                 ep.end_reason, ep.steps.size());
+      EpisodeFilesObserver files(out / "episodes" / sc.config.name / (fileSafeName(e.labels[r]) + ".jsonl"),
+                                 sc.config.name + " / " + e.labels[r]);
+      const EpisodeResult ep = runEpisode(built, e.stacks[r], episode_params, e.scoring, expert, {&files});
+      results.append(episodeLine(e.labels[r], keys.back(), ep));
+      logEpisode(sc.config.name, e.labels[r], ep);
     }
-    progress.advance(static_cast<std::int64_t>(rows.size()));
+    progress.advance(static_cast<std::int64_t>(e.rows.size()));
   }
   progress.finish();
+  return writeSummaries(e, sel, keys, results, out);
+}
 
-  std::set<std::string> wanted;
-  for (const auto& s : scenarios) wanted.insert(s.episode);
-  std::vector<ClosedLoopSummaryRow> summary;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    summary.push_back(summarizeRow(labels[r], results.lines(), wanted, missing[r], cfg));
+namespace {
+
+// The drivable area of a log's map near its path, as the pictures' road surface.
+EpisodeRoads logRoads(const LoggedScene& scene, const EpisodeSetting& setting) {
+  EpisodeRoads roads;
+  const nuscenes::MapExpansion* map = scene.map();
+  if (!map || !map->layers.count("drivable_area")) return roads;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  for (const auto& p : setting.route_centreline) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  lo.array() -= 80.0;
+  hi.array() += 80.0;
+  for (const nuscenes::MapPolygon* poly : map->polygonsOf("drivable_area")) {
+    const bool near = std::any_of(poly->exterior.begin(), poly->exterior.end(), [&](const Eigen::Vector2d& p) {
+      return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+    });
+    if (near) roads.junctions.push_back(poly->exterior);
   }
-  writeJsonFile(out / "summary.json", summaryJson(summary), 1);
-  const std::string comparison = writeComparison(cfg, dir, sel, labels, results.lines(), wanted, summary, out);
-  writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary) + "\n" + comparison +
-                                              trafficMarkdown(scenarios, labels, results.lines(), scoring.actor_near_m) +
-                                              episodesMarkdown(scenarios, labels, out));
-  return summary;
+  return roads;
+}
+
+// The scenes of the run: the experiment's (or the split's) that the dataset holds, each checked.
+std::vector<LoggedScene> loggedScenes(const nuscenes::Dataset& ds, const fs::path& dataroot, const LogLoopConfig& logs,
+                                      const std::string& split) {
+  std::vector<std::string> names = logs.scenes;
+  if (names.empty()) names = splitScenes(dataroot, split);
+  std::vector<LoggedScene> scenes;
+  for (const auto& sc : ds.tables().scene) {
+    if (names.empty() || std::find(names.begin(), names.end(), sc.name) != names.end()) scenes.emplace_back(ds, sc);
+  }
+  if (scenes.empty()) {
+    throw ConfigError(fmt::format("closedloop --dataroot {}: no scene of split '{}' in the dataset", dataroot.string(), split));
+  }
+  return scenes;
+}
+
+}  // namespace
+
+std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_file, const fs::path& out,
+                                                      const ClosedLoopSelection& sel) {
+  const LoopProvides on_logs{/*route_centreline=*/true, /*expert_future=*/true};
+  ExperimentSetup e = loadSetup(config_file, sel);
+  if (e.params.traffic != "scenario" && e.params.traffic != "log_replay") {
+    throw ConfigError(config_file.string() + ": params.traffic '" + e.params.traffic + "': a loop on logs replays the log (log_replay)");
+  }
+  const std::string version = sel.version.empty() ? e.cfg.logs.version : sel.version;
+  const std::string split = sel.split.empty() ? e.cfg.logs.split : sel.split;
+  const auto ds = nuscenes::Dataset::load(sel.dataroot, version);
+  const std::vector<LoggedScene> scenes = loggedScenes(ds, sel.dataroot, e.cfg.logs, split);
+  fs::create_directories(out);
+  saveYamlFile(toYaml(e.cfg), out / "config.resolved.yaml");
+  writeRunInfo(out, "closedloop");
+  std::optional<LogOccupancy> occupancy;
+  const fs::path occupancy_index = e.cfg.logs.occupancy_index.empty() ? fs::path() : sel.dataroot / e.cfg.logs.occupancy_index;
+  if (!occupancy_index.empty() && fs::exists(occupancy_index)) occupancy.emplace(occupancy_index);
+  buildStacks(e, config_file, on_logs,
+              fmt::format("{}\n{}\n{}\n{}\n{}", fs::weakly_canonical(sel.dataroot).string(), version, split, e.cfg.logs.window_s,
+                          occupancy ? occupancy_index.string() : std::string()));
+  for (const auto& stack : e.stacks) e.missing.push_back(logLoopProblem(stack, occupancy.has_value()));
+  ResultsLog results(out / "results.jsonl", e.fingerprints, "episode");
+  std::vector<std::pair<const LoggedScene*, LogWindow>> windows;
+  for (const auto& scene : scenes) {
+    for (const auto& w : scene.windows(e.cfg.logs.window_s)) windows.emplace_back(&scene, w);
+  }
+  Progress progress("closedloop", static_cast<std::int64_t>(windows.size() * e.rows.size()));
+  std::vector<EpisodeKey> keys;
+  for (const auto& [scene, w] : windows) {
+    std::string folder = w.name;  // a scene's name, '@' and the window's start: a file name
+    for (char& c : folder) c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
+    keys.push_back({w.name, w.name, 0, folder});
+    const EpisodeSetting setting = scene->setting(w);
+    const fs::path dir = out / "episodes" / folder;
+    fs::create_directories(dir);
+    writeJsonFile(dir / "roads.json", roadsJson(logRoads(*scene, setting)), -1);
+    for (std::size_t r = 0; r < e.rows.size(); ++r) {
+      if (!e.missing[r].empty() || results.done(e.labels[r], w.name)) continue;
+      TrafficContext context;
+      context.tracks = &scene->tracks();
+      context.log_start_s = w.start_s;
+      context.ego_start = scene->egoStateAt(w.start_s);
+      const auto traffic = makeTrafficBackend("log_replay", context);
+      LogObservations observations(*scene, w, e.params.box_range_m, e.cfg.horizon,
+                                   e.stacks[r].readsOccupancy() && occupancy ? &*occupancy : nullptr);
+      EpisodeFilesObserver files(dir / (fileSafeName(e.labels[r]) + ".jsonl"), w.name + " / " + e.labels[r]);
+      const EpisodeResult ep = runEpisode(setting, *traffic, observations, e.stacks[r], e.params, e.scoring,
+                                          scene->expertProgress(w), {&files});
+      results.append(episodeLine(e.labels[r], keys.back(), ep));
+      logEpisode(w.name, e.labels[r], ep);
+    }
+    progress.advance(static_cast<std::int64_t>(e.rows.size()));
+  }
+  progress.finish();
+  return writeSummaries(e, sel, keys, results, out);
 }
 
 }  // namespace occloop

@@ -9,6 +9,7 @@
 //   rows:      [{name: "Bbox GT", source: gt_boxes, rasterizer: boxes, planner: ...}, ...]
 //   scenarios: [../../scenarios/stopped_vehicle.yaml, ...]   # relative to this file
 //   params:    {replan_rate_hz: 10, controller: lqr_pid}
+//   horizon:   {steps: 6, dt: 0.5}   # ST-P3's, the default
 //   scoring:   ../scoring/nuplan_closedloop.yaml
 
 #include <filesystem>
@@ -23,25 +24,48 @@
 
 namespace occloop {
 
+// The closed loop on logs (`occloop closedloop --dataroot DIR`): which scenes, and how they are cut.
+struct LogLoopConfig {
+  std::string version = "v1.0-synth";
+  std::string split = "synth_val";  // a split of <dataroot>/splits.yaml, or "all"
+  std::vector<std::string> scenes;  // by name (empty: the split's)
+  double window_s = 0.0;            // episodes of this length one after another (0: each scene whole)
+  // The occupancy labels (an OpenOcc v1 index JSON or a folder of them, relative to the dataroot):
+  // the occupancy at the simulated pose where the dataroot has them (LogOccupancy); empty: none.
+  std::string occupancy_index = "occupancy/openocc_v1";
+  template <class A>
+  void visit(A& a) {
+    a("version", version);
+    a("split", split);
+    a("scenes", scenes);
+    a("window_s", window_s, Domain::closed(0, 100000));
+    a("occupancy_index", occupancy_index);
+  }
+};
+
 struct ClosedLoopExperimentConfig {
   std::vector<RowConfig> rows;
   std::vector<std::string> scenarios;
   ClosedLoopParams params;
+  Horizon horizon;  // what every row plans (its planner file is checked against it)
   std::string scoring = "../scoring/nuplan_closedloop.yaml";
   int bootstrap = 1000;
   std::uint64_t seed = 0;
   // An open-loop summary.json (relative to this file) whose rows are ranked against the closed
   // loop's; empty: no open-vs-closed table. The CLI's --open-loop-summary overrides it.
   std::string open_loop_summary;
+  LogLoopConfig logs;  // what --dataroot runs on
   template <class A>
   void visit(A& a) {
     a.required("rows", rows);
     a("scenarios", scenarios);  // optional for `occloop regress`, which brings its own library
     a("params", params);
+    a("horizon", horizon);
     a("scoring", scoring);
     a("bootstrap", bootstrap, Domain::closed(0, 1000000));
     a("seed", seed);
     a("open_loop_summary", open_loop_summary);
+    a("logs", logs);
   }
 };
 
@@ -55,6 +79,10 @@ struct ClosedLoopSelection {
   // A folder for the scenarios' expert runs (<name>@<seed>.expert.json), shared by runs that
   // meet the same scenarios (the rows of a regression); empty: recorded each run.
   std::filesystem::path expert_cache;
+  // A nuScenes-layout dataroot: the closed loop on its logs instead of the scenarios
+  // (runClosedLoopOnLogs); version and split override the experiment's `logs`.
+  std::filesystem::path dataroot;
+  std::string version, split;
 };
 
 struct ClosedLoopSummaryRow {
@@ -81,6 +109,13 @@ std::string closedLoopRowFingerprint(const RowConfig& row, const ClosedLoopExper
 // lacks, writes the summary and returns it. `config_file` anchors the relative paths.
 std::vector<ClosedLoopSummaryRow> runClosedLoop(const std::filesystem::path& config_file, const std::filesystem::path& out,
                                                 const ClosedLoopSelection& selection = {});
+
+// nuPlan's non-reactive closed loop on the logs of selection.dataroot (log_episode.hpp): a
+// results folder as runClosedLoop's, an episode per scene (or window of `logs.window_s`). Rows
+// that cannot drive on logs are reported missing with the reason. Throws nuscenes::DatasetError
+// for a scene with fewer than two key frames.
+std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const std::filesystem::path& config_file,
+                                                      const std::filesystem::path& out, const ClosedLoopSelection& selection);
 
 std::string closedLoopSummaryMarkdown(const std::vector<ClosedLoopSummaryRow>& rows);
 

@@ -18,22 +18,12 @@ namespace {
 
 SE3 worldFromEgo(const BicycleState& s) { return SE3(quaternionFromYaw(s.yaw), Eigen::Vector3d(s.x, s.y, 0.0)); }
 
-double routeSpeedLimit(const BuiltScenario& s) {
-  double limit = INFINITY;
-  for (const auto& id : s.config.ego.route) {
-    double edge = 0;
-    for (const auto& l : s.net.edge(id)->lanes) edge = std::max(edge, l.speed);
-    limit = std::min(limit, edge);
-  }
-  return limit;
-}
-
 // The route ahead as the planner sees it: the ST-P3 command of the point max(3 s x speed, 10 m)
 // ahead, and the centre line from 5 m behind to 60 m ahead, in the ego frame.
-Route routeAhead(const BuiltScenario& s, const BicycleState& ego, double progress_m) {
+Route routeAhead(const EpisodeSetting& s, const BicycleState& ego, double progress_m) {
   const SE3 ego_from_world = worldFromEgo(ego).inverse();
   const auto inEgo = [&](const Eigen::Vector2d& p) { return (ego_from_world * Eigen::Vector3d(p.x(), p.y(), 0)).head<2>().eval(); };
-  const double start = s.config.ego.position;
+  const double start = s.route_start_m;
   Route r;
   const double ahead = std::max(3.0 * ego.speed, 10.0);
   r.command = commandFromFinalOffset(inEgo(pointAtArcLength(s.route_centreline, start + progress_m + ahead).xy).y());
@@ -83,28 +73,25 @@ WorldObservationParams worldObservationParams(const PlanningStack& stack, const 
 // The state of one episode while it runs; each step is replan (at the rate), advance, measure.
 class Episode {
  public:
-  Episode(const BuiltScenario& s, const PlanningStack& stack, const ClosedLoopParams& params, const ScoringConfig& scoring,
-          const ExpertRun& expert, const std::vector<StepObserver*>& extra_observers)
-      : scenario_(s), stack_(stack), params_(params), expert_(expert),
-        controller_(makeController(params.controller, params.controller_params)),
-        traffic_(makeTrafficBackend(trafficBackendFor(s.config, params.traffic), {&s, &expert})),
-        observations_(s.world, s.map, worldObservationParams(stack, params), result_.stage_ms),
-        metrics_(s, scoring, result_), series_(metrics_, result_, params.series_actor_range_m, result_.series),
-        scoring_(scoring) {
+  Episode(const EpisodeSetting& s, TrafficBackend& traffic, ObservationProvider& observations, const PlanningStack& stack,
+          const ClosedLoopParams& params, const ScoringConfig& scoring, double expert_progress_m,
+          const std::vector<StepObserver*>& extra_observers)
+      : setting_(s), traffic_(traffic), observations_(observations), stack_(stack), params_(params), scoring_(scoring),
+        expert_progress_m_(expert_progress_m), controller_(makeController(params.controller, params.controller_params)),
+        metrics_(s, scoring, result_), series_(metrics_, result_, params.series_actor_range_m, result_.series) {
     observers_ = {&metrics_, &series_};
     observers_.insert(observers_.end(), extra_observers.begin(), extra_observers.end());
-    for (const auto& c : s.crossing_triggers) crossing_started_.push_back(std::isfinite(s.world.walkers[c.walker].start_time));
-    ego_ = traffic_->start();
-    signals_ = traffic_->signalsAhead();
+    for (const auto& c : s.crossing_triggers) crossing_started_.push_back(std::isfinite(s.world->walkers[c.walker].start_time));
+    ego_ = traffic_.start();
+    signals_ = traffic_.signalsAhead();
     updateFrontArc();
     remember(0);
-    speed_limit_ = routeSpeedLimit(s);
     result_.end_reason = "time_out";
   }
 
   EpisodeResult run() {
-    const int every = std::max(1, static_cast<int>(std::lround(1.0 / (params_.replan_rate_hz * kSimulationStep))));
-    const int steps = static_cast<int>(std::lround(scenario_.config.duration / kSimulationStep));
+    const int every = replanEverySteps(params_, stack_.horizon());
+    const int steps = static_cast<int>(std::lround(setting_.duration_s / kSimulationStep));
     for (int k = 0; k < steps; ++k) {
       const double t = k * kSimulationStep;
       if (k % every == 0) replan(t);
@@ -113,7 +100,7 @@ class Episode {
       remember(k + 1);
       if (done) break;
     }
-    result_.metrics = episodeMetrics(result_, expert_.progress_m, scenario_.route_length, scoring_, egoVehicle().wheelbase);
+    result_.metrics = episodeMetrics(result_, expert_progress_m_, setting_.route_length_m, scoring_, egoVehicle().wheelbase);
     for (StepObserver* o : observers_) o->onEnd(result_);
     return std::move(result_);
   }
@@ -122,12 +109,12 @@ class Episode {
   // Crossings that wait for the ego step out once its front is near enough (each once).
   std::vector<std::string> triggerCrossings(double t) {
     std::vector<std::string> stepped_out;
-    for (std::size_t i = 0; i < scenario_.crossing_triggers.size(); ++i) {
-      const auto& c = scenario_.crossing_triggers[i];
+    for (std::size_t i = 0; i < setting_.crossing_triggers.size(); ++i) {
+      const auto& c = setting_.crossing_triggers[i];
       if (crossing_started_[i] || c.route_arc - front_arc_ > c.distance) continue;
-      traffic_->startWalker(c.walker, t);
+      traffic_.startWalker(c.walker, t);
       crossing_started_[i] = true;
-      stepped_out.push_back(scenario_.world.walkers[c.walker].id);
+      stepped_out.push_back(setting_.world->walkers[c.walker].id);
     }
     return stepped_out;
   }
@@ -135,7 +122,7 @@ class Episode {
   // The arc length of the ego's front along the route (red lights, walls), once per step.
   void updateFrontArc() {
     const Eigen::Vector2d front = bodyCentre(ego_) + 0.5 * egoVehicle().length * Eigen::Vector2d(std::cos(ego_.yaw), std::sin(ego_.yaw));
-    front_arc_ = projectOntoPolyline(scenario_.route_centreline, front).s;
+    front_arc_ = projectOntoPolyline(setting_.route_centreline, front).s;
   }
 
   // What the ego senses at a step, kept for `latency_steps` steps: a replan sees the oldest.
@@ -148,27 +135,26 @@ class Episode {
   };
 
   void remember(int k) {  // after k steps
-    sensed_.push_back({k * kSimulationStep, ego_, traffic_->shapes(), signals_, progress_, front_arc_});
+    sensed_.push_back({k * kSimulationStep, ego_, traffic_.shapes(), signals_, progress_, front_arc_});
     while (static_cast<int>(sensed_.size()) > params_.latency_steps + 1) sensed_.pop_front();
   }
 
   // What the ego saw `latency_steps` ago (or at the start, early on), as the observation's ego.
   EgoObservation sensedEgo(const Sensed& seen) const {
-    const ScenarioConfig& c = scenario_.config;
-    // The scene of a sample token is the scenario and its seed: a noisy row's draws are seeded by
+    // The scene of a sample token is the setting and its seed: a noisy row's draws are seeded by
     // scenario, seed and step (the token's timestamp).
-    EgoObservation eo{fmt::format("{}#{}", c.name, c.seed), std::llround(seen.t * 1e6), worldFromEgo(seen.ego), {},
-                      routeAhead(scenario_, seen.ego, seen.progress), {}};
+    EgoObservation eo{fmt::format("{}#{}", setting_.name, setting_.seed), std::llround(seen.t * 1e6), worldFromEgo(seen.ego), {},
+                      routeAhead(setting_, seen.ego, seen.progress), {}};
     eo.state = {seen.ego.speed, seen.ego.acceleration, seen.ego.yawRate(egoVehicle().wheelbase), seen.ego.steering};
     eo.route.previous_plan = previousPlan(reference_, seen.ego, seen.t);
-    eo.stop_walls = stopWalls(seen.signals, scenario_.route_centreline, seen.front_arc, seen.ego.speed, params_.stop_for_yellow_decel);
+    eo.stop_walls = stopWalls(seen.signals, setting_.route_centreline, seen.front_arc, seen.ego.speed, params_.stop_for_yellow_decel);
     return eo;
   }
 
   void replan(double t) {
     const Sensed& seen = sensed_.front();
     const EgoObservation eo = sensedEgo(seen);
-    Observation obs = observations_.observe(eo, seen.shapes);
+    Observation obs = observations_.observe(eo, seen.shapes, result_.stage_ms);
     PlanningStack::Step step = timedStage(result_.stage_ms, "plan", [&] { return stack_.run(std::move(obs)); });
     if (step.estimate.occupancy) observations_.recycle(std::move(*step.estimate.occupancy));
     // The plan starts from the pose it was made for; the controller tracks it from where it is now.
@@ -180,29 +166,29 @@ class Episode {
   // The controller moves the ego for step k; the traffic backend moves the others.
   void advance(int k) {
     const double t = k * kSimulationStep;
-    timedStage(result_.stage_ms, "traffic", [&] { traffic_->beginStep(k); });
+    timedStage(result_.stage_ms, "traffic", [&] { traffic_.beginStep(k); });
     previous_ego_ = ego_;
     ego_ = timedStage(result_.stage_ms, "control", [&] { return controller_->step(ego_, reference_, t, kSimulationStep); });
     timedStage(result_.stage_ms, "traffic", [&] {
-      traffic_->finishStep(k, ego_);
-      signals_ = traffic_->signalsAhead();
+      traffic_.finishStep(k, ego_);
+      signals_ = traffic_.signalsAhead();
     });
   }
 
   // The step to the observers; true when the episode ends.
   bool measure(double t) {
-    const PolylinePoint on_route = projectOntoPolyline(scenario_.route_centreline, bodyCentre(ego_));
-    progress_ = std::max(progress_, on_route.s - scenario_.config.ego.position);
-    const StepState state{t, ego_, progress_, on_route.lateral, speed_limit_};
+    const PolylinePoint on_route = projectOntoPolyline(setting_.route_centreline, bodyCentre(ego_));
+    progress_ = std::max(progress_, on_route.s - setting_.route_start_m);
+    const StepState state{t, ego_, progress_, on_route.lateral, setting_.speed_limit_mps};
     updateFrontArc();
     const std::vector<std::string> stepped_out = triggerCrossings(t);
-    const StepEvent event{t, ego_, previous_ego_, state, traffic_->shapes(), signals_, front_arc_, *traffic_, stepped_out};
+    const StepEvent event{t, ego_, previous_ego_, state, traffic_.shapes(), signals_, front_arc_, traffic_, stepped_out};
     for (StepObserver* o : observers_) o->onStep(event);
     return ended();
   }
 
   bool ended() {
-    if (progress_ >= scenario_.route_length - 1.0) {
+    if (progress_ >= setting_.route_length_m - 1.0) {
       result_.end_reason = "route_completed";
       return true;
     }
@@ -211,32 +197,58 @@ class Episode {
     return true;
   }
 
-  const BuiltScenario& scenario_;
+  const EpisodeSetting& setting_;
+  TrafficBackend& traffic_;
+  ObservationProvider& observations_;
   const PlanningStack& stack_;
   const ClosedLoopParams& params_;
-  const ExpertRun& expert_;
+  const ScoringConfig& scoring_;
+  double expert_progress_m_;
   EpisodeResult result_;
   std::unique_ptr<Controller> controller_;
-  std::unique_ptr<TrafficBackend> traffic_;
-  WorldObservations observations_;
   MetricsObserver metrics_;
   SeriesObserver series_;
-  const ScoringConfig& scoring_;
   std::vector<StepObserver*> observers_;     // metrics, series, then the caller's
   BicycleState ego_, previous_ego_;
   std::vector<TrafficSim::SignalAhead> signals_;  // ahead of the ego after the last step
   std::deque<Sensed> sensed_;
   std::vector<bool> crossing_started_;  // per crossing trigger
-  double speed_limit_ = 0.0, progress_ = 0.0, front_arc_ = 0.0;
+  double progress_ = 0.0, front_arc_ = 0.0;
   Trajectory reference_;  // the plan being tracked (world frame, timed)
 };
 
 }  // namespace
 
+int replanEverySteps(const ClosedLoopParams& params, const Horizon& horizon) {
+  const double steps = 1.0 / (params.replan_rate_hz * kSimulationStep);
+  const int every = static_cast<int>(std::lround(steps));
+  if (every < 1 || std::abs(steps - every) > 1e-6) {
+    throw std::invalid_argument(fmt::format("params.replan_rate_hz {:g}: the loop steps every {:g} s, so the rate must be "
+                                            "{:g} Hz / n (10, 5, 2, 1, ...)", params.replan_rate_hz, kSimulationStep,
+                                            1.0 / kSimulationStep));
+  }
+  if (every * kSimulationStep > horizon.seconds() + 1e-9) {
+    throw std::invalid_argument(fmt::format("params.replan_rate_hz {:g} replans every {:g} s, past the end of a plan "
+                                            "(horizon: {} = {:g} s)", params.replan_rate_hz, every * kSimulationStep,
+                                            horizon.text(), horizon.seconds()));
+  }
+  return every;
+}
+
+EpisodeResult runEpisode(const EpisodeSetting& setting, TrafficBackend& traffic, ObservationProvider& observations,
+                         const PlanningStack& stack, const ClosedLoopParams& params, const ScoringConfig& scoring,
+                         double expert_progress_m, const std::vector<StepObserver*>& observers) {
+  if (!stack.available()) throw std::invalid_argument("closed loop: the row cannot run here: " + stack.missing());
+  return Episode(setting, traffic, observations, stack, params, scoring, expert_progress_m, observers).run();
+}
+
 EpisodeResult runEpisode(const BuiltScenario& s, const PlanningStack& stack, const ClosedLoopParams& params,
                          const ScoringConfig& scoring, const ExpertRun& expert, const std::vector<StepObserver*>& observers) {
   if (!stack.available()) throw std::invalid_argument("closed loop: the row cannot run here: " + stack.missing());
-  return Episode(s, stack, params, scoring, expert, observers).run();
+  const EpisodeSetting setting = scenarioSetting(s);
+  const auto traffic = makeTrafficBackend(trafficBackendFor(s.config, params.traffic), {&s, &expert});
+  WorldObservations observations(s.world, s.map, worldObservationParams(stack, params));
+  return runEpisode(setting, *traffic, observations, stack, params, scoring, expert.progress_m, observers);
 }
 
 }  // namespace occloop

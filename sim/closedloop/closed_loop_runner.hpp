@@ -18,6 +18,8 @@
 #include "planning/control/controller.hpp"
 #include "sim/closedloop/closed_loop_metrics.hpp"
 #include "sim/closedloop/episode_observers.hpp"
+#include "sim/closedloop/episode_setting.hpp"
+#include "sim/closedloop/observation_provider.hpp"
 #include "sim/closedloop/scenario.hpp"
 #include "sim/closedloop/sumo_traffic.hpp"
 #include "sim/closedloop/traffic_backend.hpp"
@@ -70,7 +72,20 @@ struct EpisodeResult : EpisodeTrace {
   std::map<std::string, double> stage_ms;   // wall time per stage, summed (traffic, observe, plan, control, metrics)
 };
 
-// Runs one episode of `stack` in `scenario`; `observers` see every replan and step after the
+// The simulation steps between replans at params.replan_rate_hz. Throws std::invalid_argument
+// naming the keys for a rate that is not 10 Hz / n (the loop steps at 0.1 s) and for a replan
+// interval longer than `horizon` (the controller would run past the end of a plan).
+int replanEverySteps(const ClosedLoopParams& params, const Horizon& horizon);
+
+// Runs one episode of `stack` in `setting`: `traffic` moves the other road users, `observations`
+// builds what the row's source reads, `expert_progress_m` is the reference of the progress ratio;
+// `observers` see every replan and step after the loop's own (metrics, series) and the result at
+// the end. Throws std::invalid_argument when the stack cannot run here.
+EpisodeResult runEpisode(const EpisodeSetting& setting, TrafficBackend& traffic, ObservationProvider& observations,
+                         const PlanningStack& stack, const ClosedLoopParams& params, const ScoringConfig& scoring,
+                         double expert_progress_m, const std::vector<StepObserver*>& observers = {});
+
+// Runs one episode of `stack` in `scenario` (its setting, SUMO traffic and world observations); `observers` see every replan and step after the
 // loop's own (metrics, series) and the result at the end. Throws std::runtime_error when SUMO
 // cannot start the scenario or the ego cannot be inserted, std::invalid_argument when a
 // non_reactive scenario comes without the expert's traffic or params.traffic names a backend the

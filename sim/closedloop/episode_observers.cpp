@@ -9,14 +9,32 @@
 
 namespace occloop {
 
+MetricsObserver::MetricsObserver(const EpisodeSetting& setting, const ScoringConfig& scoring, EpisodeTrace& trace)
+    : setting_(setting), scoring_(scoring), trace_(trace) {
+  if (!setting.world && setting.map) map_drivable_.emplace(*setting.map);
+}
+
+bool MetricsObserver::drivable(const BicycleState& ego) const {
+  if (setting_.world) return onDrivable(ego, *setting_.world, scoring_.drivable_tolerance_m);
+  if (!map_drivable_) return true;  // nothing to check against
+  Box3D b = egoBox(ego);
+  b.size.x() = std::max(0.0, b.size.x() - 2 * scoring_.drivable_tolerance_m);
+  b.size.y() = std::max(0.0, b.size.y() - 2 * scoring_.drivable_tolerance_m);
+  const auto corners = b.bevCorners();
+  for (int k = 0; k < 4; ++k) {
+    if (!map_drivable_->contains(corners.col(k))) return false;
+  }
+  return true;
+}
+
 void MetricsObserver::onStep(const StepEvent& e) {
   trace_.steps.push_back(e.state);
-  fresh_ = detectCollisions(e.state, e.shapes, s_.world, hit_);
+  fresh_ = detectCollisions(e.state, e.shapes, setting_.world ? *setting_.world : no_world_, hit_);
   trace_.collisions.insert(trace_.collisions.end(), fresh_.begin(), fresh_.end());
   trace_.ttc.push_back(timeToCollision(e.ego, e.shapes, scoring_.ttc_horizon_s));
-  trace_.on_drivable.push_back(onDrivable(e.ego, s_.world, scoring_.drivable_tolerance_m));
+  trace_.on_drivable.push_back(drivable(e.ego));
   const Eigen::Vector2d moved = bodyCentre(e.ego) - bodyCentre(e.previous);
-  trace_.wrong_way_m.push_back(wrongWayDistance(s_.net, bodyCentre(e.ego), moved));
+  trace_.wrong_way_m.push_back(setting_.net ? wrongWayDistance(*setting_.net, bodyCentre(e.ego), moved) : 0.0);
   red_ = red_lights_.update(e.signals, e.front_arc_m,
                             [&](const std::string& tls, int link) { return e.traffic.signalState(tls, link); });
   trace_.red_light_violations = red_lights_.violations();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "sim/closedloop/closed_loop_metrics.hpp"
+#include "sim/closedloop/episode_setting.hpp"
 #include "sim/closedloop/scenario.hpp"
 #include "sim/closedloop/traffic_backend.hpp"
 #include "sim/closedloop/traffic_signals.hpp"
@@ -55,11 +56,12 @@ class StepObserver {
   virtual void onEnd(const EpisodeResult&) {}
 };
 
-// The metrics of every step into `trace`, against the scenario's exact world and its net.
+// The metrics of every step into `trace`, against the setting's exact world (its static objects
+// and ground) or, without one, its map's drivable area, and its net's lanes (without a net the
+// driving direction is not measured: 0 m against traffic).
 class MetricsObserver : public StepObserver {
  public:
-  MetricsObserver(const BuiltScenario& scenario, const ScoringConfig& scoring, EpisodeTrace& trace)
-      : s_(scenario), scoring_(scoring), trace_(trace) {}
+  MetricsObserver(const EpisodeSetting& setting, const ScoringConfig& scoring, EpisodeTrace& trace);
   void onStep(const StepEvent& e) override;
   // This step's new collisions and whether it passed a stop line at red.
   const std::vector<Collision>& fresh() const { return fresh_; }
@@ -67,9 +69,13 @@ class MetricsObserver : public StepObserver {
   bool redLight() const { return red_; }
 
  private:
-  const BuiltScenario& s_;
+  bool drivable(const BicycleState& ego) const;
+
+  const EpisodeSetting& setting_;
   const ScoringConfig& scoring_;
   EpisodeTrace& trace_;
+  const World no_world_;  // what a setting without a world collides with: nothing static
+  std::optional<MapDrivableArea> map_drivable_;
   std::map<std::string, bool> hit_;
   RedLightMonitor red_lights_;
   std::vector<Collision> fresh_;

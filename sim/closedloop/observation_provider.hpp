@@ -19,8 +19,10 @@ namespace occloop {
 class ObservationProvider {
  public:
   virtual ~ObservationProvider() = default;
-  // The observation at `ego` with the road users `shapes` (the world frame, at the sensed time).
-  virtual Observation observe(const EgoObservation& ego, const std::vector<ActorShape>& shapes) = 0;
+  // The observation at `ego` with the road users `shapes` (the world frame, at the sensed time);
+  // its stages' wall times added to `stage_ms`.
+  virtual Observation observe(const EgoObservation& ego, const std::vector<ActorShape>& shapes,
+                              std::map<std::string, double>& stage_ms) = 0;
   // What the last observation left out as unseen (none where the provider filters nothing).
   virtual std::optional<VisibilityStats> unseen() const { return std::nullopt; }
   // An observation's occupancy its user is done with: the next observation's buffers.
@@ -37,12 +39,11 @@ struct WorldObservationParams {
 
 class WorldObservations : public ObservationProvider {
  public:
-  // Keeps references to `world`, `map` and `stage_ms` (its stages' wall times, summed:
-  // observe, visibility, cameras). Throws std::invalid_argument when a rig cannot give the
-  // requested cameras.
-  WorldObservations(const World& world, const nuscenes::MapExpansion& map, const WorldObservationParams& params,
-                    std::map<std::string, double>& stage_ms);
-  Observation observe(const EgoObservation& ego, const std::vector<ActorShape>& shapes) override;
+  // Keeps references to `world` and `map`. Its stages: observe, visibility, cameras. Throws
+  // std::invalid_argument when a rig cannot give the requested cameras.
+  WorldObservations(const World& world, const nuscenes::MapExpansion& map, const WorldObservationParams& params);
+  Observation observe(const EgoObservation& ego, const std::vector<ActorShape>& shapes,
+                      std::map<std::string, double>& stage_ms) override;
   std::optional<VisibilityStats> unseen() const override { return unseen_; }
   void recycle(OccupancyVolume&& volume) override { spare_ = std::move(volume); }
 
@@ -52,7 +53,6 @@ class WorldObservations : public ObservationProvider {
   ObserveParams params_;
   std::optional<VisibilityFilter> visibility_;
   std::optional<ObservationCameras> cameras_;
-  std::map<std::string, double>& stage_ms_;
   std::optional<VisibilityStats> unseen_;
   OccupancyVolume spare_;
 };

@@ -11,6 +11,7 @@
 #include "core/vehicle/vehicle_params.hpp"
 #include "core/viz/bev_render.hpp"
 #include "sim/closedloop/episode_bev.hpp"
+#include "sim/world/actor_types.hpp"
 
 namespace occloop {
 namespace {
@@ -164,7 +165,8 @@ ImageRGB renderScenario(const BuiltScenario& s) {
   for (const auto& a : actors) {
     const auto it = dims.find(a.type);
     const double length = it == dims.end() ? 4.6 : it->second.length, width = it == dims.end() ? 1.9 : it->second.width;
-    const bool irregular = a.type == "truck_pipes" || a.type == "construction_crane" || a.type == "trailer_overhang";
+    const ActorType* type = findActorType(a.type);
+    const bool irregular = type && type->irregular;
     const auto box = rectangle(a.pose, length, width, view);
     canvas.fillPolygon(box, {90, 90, 90}, 0.8);
     canvas.polyline(box, irregular ? Rgb{230, 120, 0} : Rgb{30, 30, 30}, irregular ? 2.5 : 1.0, true);

@@ -4,6 +4,7 @@
 
 #include "core/vehicle/vehicle_params.hpp"
 #include "sim/closedloop/closed_loop_metrics.hpp"
+#include "sim/closedloop/log_traffic.hpp"
 #include "sim/closedloop/sumo_traffic.hpp"
 
 namespace occloop {
@@ -15,7 +16,10 @@ Registry<TrafficFactory>& trafficRegistry() {
   return registry;
 }
 
-void registerBuiltinTraffic() { registerSumoTraffic(); }
+void registerBuiltinTraffic() {
+  registerSumoTraffic();
+  registerLogTraffic();
+}
 
 std::vector<std::string> trafficBackendNames() {
   registerBuiltinTraffic();

@@ -7,6 +7,8 @@
 //                  brake for it
 //   sumo_replay    the ego meets the traffic of the expert's run (SUMO driving the ego's route),
 //                  replayed by position whatever the ego does; SUMO still runs the lights
+//   log_replay     every annotated agent of a logged scene along its interpolated track
+//                  (log_traffic.hpp), whatever the ego does: nuPlan's non-reactive agents
 // A scenario's `mode` (reactive / non_reactive) names one of the two unless the experiment's
 // `params.traffic` names a backend itself.
 //
@@ -16,6 +18,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,10 +66,16 @@ class TrafficBackend {
   virtual void startWalker(std::size_t walker, double t) = 0;
 };
 
-// What a backend is built from: the scenario and the expert's run (sumo_replay replays its traffic).
+class LoggedTracks;
+
+// What a backend is built from: a SUMO scenario and the expert's run (sumo_replay replays its
+// traffic), or a log's tracks with the ego's logged start (log_replay).
 struct TrafficContext {
   const BuiltScenario* scenario = nullptr;
   const ExpertRun* expert = nullptr;
+  const LoggedTracks* tracks = nullptr;
+  double log_start_s = 0.0;              // the episode's t = 0 on the log's clock
+  std::optional<BicycleState> ego_start;  // the ego's logged state there
 };
 
 using TrafficFactory = std::function<std::unique_ptr<TrafficBackend>(const TrafficContext&)>;

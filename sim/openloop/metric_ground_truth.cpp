@@ -1,5 +1,7 @@
 #include "sim/openloop/metric_ground_truth.hpp"
 
+#include "core/config/horizon.hpp"
+
 #include <algorithm>
 
 namespace occloop {
@@ -12,7 +14,7 @@ std::vector<float> layerOf(const BevLayers& b, int k) {
 RasterizerParams metricRaster(int steps, const std::string& classes) {
   RasterizerParams p;
   p.steps = steps;
-  p.dt = 0.5;
+  p.dt = Horizon::kStp3Dt;
   p.classes = classes;
   p.z_min = kBevObstacleZMin;
   p.z_max = kBevObstacleZMax;

@@ -201,6 +201,7 @@ OpenLoopSample SampleBuilder::build(const Token& token) const {
   out.ego_from_can_bus = egoFromCanBus(o.scene, s.timestamp, o.ego);
   addFuture(ds_, s, params_.future, out);
   o.route.command = commandFromFinalOffset(out.gt_future.points.back().y);
+  for (const auto& p : out.gt_future.points) o.route.expert_future.emplace_back(p.t, p.x, p.y);  // the log_future planner's
   addMapAndOccupancy(o);
   addCameras(s, o);
   return out;

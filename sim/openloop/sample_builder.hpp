@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "core/config/horizon.hpp"
 #include "core/formats/nuscenes/can_bus.hpp"
 #include "core/formats/nuscenes/dataset.hpp"
 #include "core/formats/nuscenes/map_expansion.hpp"
@@ -43,6 +44,10 @@ struct SampleBuilderParams {
     a("occupancy_index", occupancy_index);
   }
 };
+
+// The horizon of planning on logs: the future key frames the expert's trajectory has, 0.5 s apart
+// (nuScenes' 2 Hz key frames): what every stack planning on the samples must plan.
+inline Horizon logHorizon(const SampleBuilderParams& p) { return Horizon{p.future, Horizon::kStp3Dt}; }
 
 // A log sample: the observation (with the ego state and the GT command the loop observes), and
 // what only the log knows: the expert's future and the future boxes the metrics score against.

@@ -1,5 +1,7 @@
 #include "sim/pipeline/planning_stack.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -33,6 +35,7 @@ PlanningInput planningInput(const Observation& observation, const SceneEstimate&
   input.command = observation.route.command;
   input.route_centreline = observation.route.centreline;
   input.previous_plan = observation.route.previous_plan;
+  input.expert_future = observation.route.expert_future;
   input.target = target;
   input.bev = rasterizer.rasterize(estimate, BevGridSpec::stp3());
   input.boxes = estimate.boxes;
@@ -40,11 +43,21 @@ PlanningInput planningInput(const Observation& observation, const SceneEstimate&
   return input;
 }
 
-PlanningStack::PlanningStack(const PipelineConfig& config, const LoopProvides& loop) : config_(config) {
+PlanningStack::PlanningStack(const PipelineConfig& config, const LoopProvides& loop, const Horizon& horizon,
+                             const std::string& horizon_source)
+    : config_(config), horizon_(horizon) {
   try {
     planner_ = makePlanner(loadPlannerConfig(config_.planner));
+    try {
+      planner_->checkHorizon(horizon);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(fmt::format("{}: {}; the horizon is set by {}", config_.planner, e.what(), horizon_source));
+    }
     if (planner_->needsRouteCentreline() && !loop.route_centreline) {
       missing_ = "planner '" + planner_->name() + "' follows the route centreline, which log replay does not provide";
+    }
+    if (planner_->needsExpertFuture() && !loop.expert_future) {
+      missing_ = "planner '" + planner_->name() + "' drives the logged future, which only loops on logs provide";
     }
   } catch (const ConfigError&) {
     throw;  // a malformed planner file is the user's error: stop and name it
@@ -52,6 +65,8 @@ PlanningStack::PlanningStack(const PipelineConfig& config, const LoopProvides& l
     missing_ = std::string("planner: ") + e.what();  // e.g. a refiner whose checkpoint has not been trained yet
   }
   RasterizerParams rp;
+  rp.steps = horizon.steps + 1;  // t = 0 .. the horizon
+  rp.dt = horizon.dt;
   rp.classes = config_.classes;
   rasterizer_ = makeRasterizer(config_.rasterizer, rp);
   try {

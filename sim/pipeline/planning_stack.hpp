@@ -28,6 +28,7 @@ PlanningInput planningInput(const Observation& observation, const SceneEstimate&
 // What the loop running a stack gives its planner beyond the scene.
 struct LoopProvides {
   bool route_centreline = true;  // the closed loop has the route; log replay does not
+  bool expert_future = false;    // loops on logs have the logged future (Route::expert_future)
 };
 
 class PlanningStack {
@@ -36,9 +37,13 @@ class PlanningStack {
   // A part that is known but cannot be built here (a predictions file that is absent, a refiner
   // whose checkpoint has not been trained, a planner that needs what the loop does not provide)
   // leaves the stack unavailable, with the reason.
-  explicit PlanningStack(const PipelineConfig& config, const LoopProvides& loop = {});
+  // The rasterizer's BEV stack covers `horizon`; a planner whose file plans other poses is a
+  // ConfigError naming the file, its keys and `horizon_source` (where the horizon was set).
+  explicit PlanningStack(const PipelineConfig& config, const LoopProvides& loop = {}, const Horizon& horizon = {},
+                         const std::string& horizon_source = "the default horizon");
 
   const PipelineConfig& config() const { return config_; }
+  const Horizon& horizon() const { return horizon_; }
   bool available() const { return missing_.empty(); }
   const std::string& missing() const { return missing_; }  // why not available; empty when it is
   // Whether the source reads the observation's ground-truth occupancy (false when unavailable).
@@ -71,6 +76,7 @@ class PlanningStack {
   void require() const;
 
   PipelineConfig config_;
+  Horizon horizon_;
   std::unique_ptr<PerceptionSource> source_;
   std::unique_ptr<Rasterizer> rasterizer_;
   std::unique_ptr<Planner> planner_;

@@ -280,12 +280,14 @@ class SceneGenerator {
     for (auto& s : tables_.sample) s.scene_token = tables_.scene.back().token;
   }
 
+  // One LiDAR frame of the scene at the simulation's time: a sweep, or a key frame with its
+  // cameras, lidarseg, annotations and exact occupancy.
   void frame(TrafficSim& sim, const SE3& world_from_ego, const SE3& ego_from_lidar, std::int64_t ts, bool key) {
     const SE3 world_from_lidar = world_from_ego * ego_from_lidar;
     // The scene the sensors see: the static world and every actor but the ego.
     const std::vector<ActorShape> shapes = sceneShapes(world_, sim.actors(), sim.time(), "ego");
     std::vector<WorldPart> parts = static_parts_;
-    std::vector<std::string> owner = static_owner_;
+    std::vector<std::string> owner = static_owner_;  // per part: the actor's id or "static/<object>"
     for (const auto& s : shapes) {
       for (const auto& p : s.parts) {
         parts.push_back(p);
@@ -294,7 +296,30 @@ class SceneGenerator {
     }
     const RayScene scene(parts, &world_.ground);
     const LidarSweep sweep = simulateLidar(scene, rig_.lidar, world_from_lidar, seed_ * 7919ULL + static_cast<std::uint64_t>(ts));
-    const std::string sd_name = fmt::format("{}/lidar/{}", name_, ts);
+    const Token sd_token = writeLidar(sweep, world_from_ego, ts, key);
+    if (!key) return;
+
+    const int frame_index = static_cast<int>(tables_.sample.size());
+    const Token sample_token = tables_.sample_data.back().sample_token;
+    tables_.sample.push_back({sample_token, ts, Token{}, Token{}, Token{}});
+    if (sceneHasCameras(cfg_, index_)) writeCameras(scene, world_from_ego, ts, sample_token);
+    ++result_.key_frames;
+    // lidarseg of the key frame.
+    const std::string seg_file = fmt::format("lidarseg/{}/{}_lidarseg.bin", cfg_.version, sd_token.str());
+    fs::create_directories((out_ / seg_file).parent_path());
+    writeLidarseg(out_ / seg_file, sweep.lidarseg);
+    tables_.lidarseg.push_back({tok(lidarName(ts) + "/lidarseg"), sd_token, seg_file});
+    annotateKeyFrame(scene, owner, shapes, world_from_lidar.transformPoints(sweep.cloud.xyz.cast<double>()), world_from_ego,
+                     frame_index, sample_token);
+    writeOccupancy(shapes, world_from_lidar, ego_from_lidar, frame_index, sample_token);
+  }
+
+  std::string lidarName(std::int64_t ts) const { return fmt::format("{}/lidar/{}", name_, ts); }
+
+  // The sweep's points, its ego pose and its sample_data row (a key frame's with a new sample
+  // token); returns the sample_data token.
+  Token writeLidar(const LidarSweep& sweep, const SE3& world_from_ego, std::int64_t ts, bool key) {
+    const std::string sd_name = lidarName(ts);
     const Token sd_token = tok(sd_name), ego_token = tok(sd_name + "/ego_pose");
     const std::string file = fmt::format("{}/{}/occloop-{}__{}__{}.pcd.bin", key ? "samples" : "sweeps",
                                          rig_.lidar.channel, name_, rig_.lidar.channel, ts);
@@ -306,47 +331,43 @@ class SceneGenerator {
     tables_.sample_data.push_back(
         {sd_token, sample_token, ego_token, lidar_calib_, ts, "pcd", key, 0, 0, file, Token{}, Token{}});
     result_.points += static_cast<std::int64_t>(sweep.cloud.size());
-    if (!key) return;
+    return sd_token;
+  }
 
-    const int frame_index = static_cast<int>(tables_.sample.size());
-    tables_.sample.push_back({sample_token, ts, Token{}, Token{}, Token{}});
-    if (sceneHasCameras(cfg_, index_)) {
-      for (std::size_t c = 0; c < image_cameras_.size(); ++c) {
-        const std::string& channel = rig_.cameras[c].channel;
-        const PinholeCamera& cam = image_cameras_[c];
-        const CameraImages img = renderCamera(scene, cam, world_from_ego * cam.ego_from_camera);
-        const std::string cam_name = fmt::format("{}/{}/{}", name_, channel, ts);
-        const std::string cam_file = fmt::format("samples/{}/occloop-{}__{}__{}.jpg", channel, name_, channel, ts);
-        fs::create_directories((out_ / cam_file).parent_path());
-        writeJpeg(out_ / cam_file, img.rgb, 90);
-        const std::string stem = fs::path(cam_file).stem().string();
-        if (cfg_.camera_depth) {
-          const fs::path f = out_ / "depth" / channel / (stem + ".npy");
-          fs::create_directories(f.parent_path());
-          writeNpy(f, NpyArray::from<float>({std::size_t(cam.height), std::size_t(cam.width)}, img.depth));
-        }
-        if (cfg_.camera_semantic) {
-          const fs::path f = out_ / "semantic" / channel / (stem + ".png");
-          fs::create_directories(f.parent_path());
-          writePngGray(f, ImageGray{cam.width, cam.height, img.semantic});
-        }
-        const Token cam_ego = tok(cam_name + "/ego_pose");
-        tables_.ego_pose.push_back(
-            {cam_ego, ts, arr3(world_from_ego.translation()), quaternionToWxyz(world_from_ego.rotation())});
-        tables_.sample_data.push_back({tok(cam_name), sample_token, cam_ego, tok(name_ + "/calib/" + channel), ts, "jpg",
-                                       true, cam.height, cam.width, cam_file, Token{}, Token{}});
+  // Every camera's image of a key frame (with depth and semantics where configured).
+  void writeCameras(const RayScene& scene, const SE3& world_from_ego, std::int64_t ts, const Token& sample_token) {
+    for (std::size_t c = 0; c < image_cameras_.size(); ++c) {
+      const std::string& channel = rig_.cameras[c].channel;
+      const PinholeCamera& cam = image_cameras_[c];
+      const CameraImages img = renderCamera(scene, cam, world_from_ego * cam.ego_from_camera);
+      const std::string cam_name = fmt::format("{}/{}/{}", name_, channel, ts);
+      const std::string cam_file = fmt::format("samples/{}/occloop-{}__{}__{}.jpg", channel, name_, channel, ts);
+      fs::create_directories((out_ / cam_file).parent_path());
+      writeJpeg(out_ / cam_file, img.rgb, 90);
+      const std::string stem = fs::path(cam_file).stem().string();
+      if (cfg_.camera_depth) {
+        const fs::path f = out_ / "depth" / channel / (stem + ".npy");
+        fs::create_directories(f.parent_path());
+        writeNpy(f, NpyArray::from<float>({std::size_t(cam.height), std::size_t(cam.width)}, img.depth));
       }
+      if (cfg_.camera_semantic) {
+        const fs::path f = out_ / "semantic" / channel / (stem + ".png");
+        fs::create_directories(f.parent_path());
+        writePngGray(f, ImageGray{cam.width, cam.height, img.semantic});
+      }
+      const Token cam_ego = tok(cam_name + "/ego_pose");
+      tables_.ego_pose.push_back({cam_ego, ts, arr3(world_from_ego.translation()), quaternionToWxyz(world_from_ego.rotation())});
+      tables_.sample_data.push_back({tok(cam_name), sample_token, cam_ego, tok(name_ + "/calib/" + channel), ts, "jpg", true,
+                                     cam.height, cam.width, cam_file, Token{}, Token{}});
     }
-    ++result_.key_frames;
-    // lidarseg of the key frame.
-    const std::string seg_file = fmt::format("lidarseg/{}/{}_lidarseg.bin", cfg_.version, sd_token.str());
-    fs::create_directories((out_ / seg_file).parent_path());
-    writeLidarseg(out_ / seg_file, sweep.lidarseg);
-    tables_.lidarseg.push_back({tok(sd_name + "/lidarseg"), sd_token, seg_file});
+  }
 
-    // Annotations: actors and static detection-class objects near the ego.
-    const Eigen::Matrix3Xd points_world =
-        world_from_lidar.transformPoints(sweep.cloud.xyz.cast<double>());
+  // Annotations of a key frame: the actors and the static detection-class objects near the ego,
+  // with their LiDAR points and camera visibility; and the rates the planning comparison depends
+  // on (irregular actors and static obstacles near the ego).
+  void annotateKeyFrame(const RayScene& scene, const std::vector<std::string>& owner, const std::vector<ActorShape>& shapes,
+                        const Eigen::Matrix3Xd& points_world, const SE3& world_from_ego, int frame_index,
+                        const Token& sample_token) {
     const AnnotationPolicy policy = annotationPolicyFromString(cfg_.annotation_policy);
     auto annotate = [&](const std::string& instance, const std::string& category, const Box3D& box, const std::string& attribute,
                         const std::string& owner_id) {
@@ -365,7 +386,6 @@ class SceneGenerator {
       ++result_.annotations;
     };
     for (const auto& s : shapes) annotate(s.id, s.category, s.annotation(policy), attributeOf(s, s.velocity.norm()), s.id);
-    // Rates the planning comparison depends on: irregular actors and static obstacles near the ego.
     const Eigen::Vector2d ego_xy = world_from_ego.translation().head<2>();
     bool irregular = false, obstacle = false;
     for (const auto& sh : shapes) irregular = irregular || (sh.irregular && (sh.body.center.head<2>() - ego_xy).norm() < 30);
@@ -377,15 +397,18 @@ class SceneGenerator {
     for (const auto& o : world_.objects) {
       if (o.annotation) annotate("static-" + o.id, o.category, *o.annotation, o.attribute, "static/" + o.id);
     }
+  }
 
-    // The exact occupancy in the LiDAR frame (OpenOcc v1) with flow and camera visibility.
+  // The exact occupancy of a key frame in the LiDAR frame (OpenOcc v1) with flow and camera
+  // visibility, and its index entry (paths relative to the index files in occupancy/openocc_v1/).
+  void writeOccupancy(const std::vector<ActorShape>& shapes, const SE3& world_from_lidar, const SE3& ego_from_lidar,
+                      int frame_index, const Token& sample_token) {
     VoxelizeRequest req;
     req.spec = VoxelGridSpec::preset("openocc_v1");
     req.frame = VolumeFrame::Lidar;
     req.world_from_volume = world_from_lidar;
     OccupancyVolume occ = voxelize(world_, shapes, req);
     if (sceneHasVisibilityMasks(cfg_, index_)) markCameraVisibility(occ, cameras_, ego_from_lidar.inverse(), cfg_.visibility_pixel_stride);
-    // Index paths are relative to the index files in occupancy/openocc_v1/.
     const std::string occ_prefix = fmt::format("{}/{:03d}", name_, frame_index);
     writeOpenOccV1(out_ / "occupancy" / "openocc_v1" / occ_prefix, occ);
     auto& entry = occ_index_[name_][sample_token.str()];

@@ -44,12 +44,11 @@ void generateNet(const NetGenerationParams& p, const fs::path& net_file, const s
 }
 
 const std::map<std::string, VehicleTypeDims>& vehicleTypeDims() {
-  static const std::map<std::string, VehicleTypeDims> dims = {
-      {"car", {"passenger", 4.6, 1.9, 1.5}},        {"truck", {"truck", 8.5, 2.5, 3.4}},
-      {"truck_pipes", {"truck", 11.0, 2.5, 3.0}},   {"bus", {"bus", 12.0, 2.55, 3.2}},
-      {"trailer", {"trailer", 14.0, 2.55, 3.6}},    {"trailer_overhang", {"trailer", 12.5, 2.5, 2.2}},
-      {"construction_crane", {"truck", 10.5, 2.5, 3.2}}, {"motorcycle", {"motorcycle", 2.2, 0.9, 1.4}},
-      {"bicycle", {"bicycle", 1.8, 0.65, 1.7}}};
+  static const std::map<std::string, VehicleTypeDims> dims = [] {
+    std::map<std::string, VehicleTypeDims> out;
+    for (const auto& t : actorTypes()) out[t.name] = {t.vclass, t.length, t.width, t.height};
+    return out;
+  }();
   return dims;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "sim/world/actor_types.hpp"
 
 namespace occloop {
 
@@ -50,13 +51,8 @@ struct TripGenerationParams {
   bool pedestrians = true;       // person trips (needs sidewalks)
   double pedestrian_period = 2.0;
   double fringe_factor = 5.0;
-  // Vehicle types by probability: every type of sim/world/actor_shapes has a shape; "truck_pipes",
-  // "construction_crane" and "trailer_overhang" are the irregular ones.
-  std::map<std::string, double> vehicle_mix = {{"car", 0.70},         {"truck", 0.07},
-                                               {"truck_pipes", 0.05}, {"bus", 0.04},
-                                               {"trailer", 0.02},     {"trailer_overhang", 0.03},
-                                               {"construction_crane", 0.06}, {"motorcycle", 0.03},
-                                               {"bicycle", 0.03}};
+  // Vehicle types by probability (the table's shares by default, sim/world/actor_types.hpp).
+  std::map<std::string, double> vehicle_mix = defaultVehicleMix();
   std::uint64_t seed = 1;
   template <class A>
   void visit(A& a) {
@@ -71,7 +67,8 @@ struct TripGenerationParams {
   }
 };
 
-// A vehicle type's SUMO class and full extent (m): what SUMO's vType and the world's shapes use.
+// A vehicle type's SUMO class and full extent (m): what SUMO's vType and the world's shapes use,
+// from the table of sim/world/actor_types.hpp.
 struct VehicleTypeDims {
   const char* vclass;
   double length, width, height;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/classes/class_tables.hpp"
+#include "sim/world/actor_types.hpp"
 
 namespace occloop {
 
@@ -14,9 +15,11 @@ AnnotationPolicy annotationPolicyFromString(std::string_view name) {
 }
 
 const std::vector<std::string>& shapedVehicleTypes() {
-  static const std::vector<std::string> kTypes = {"car",     "truck",   "truck_pipes",        "bus",
-                                                  "trailer", "trailer_overhang", "construction_crane", "motorcycle",
-                                                  "bicycle"};
+  static const std::vector<std::string> kTypes = [] {
+    std::vector<std::string> names;
+    for (const auto& t : actorTypes()) names.push_back(t.name);
+    return names;
+  }();
   return kTypes;
 }
 

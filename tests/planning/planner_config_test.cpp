@@ -20,6 +20,7 @@ TEST(PlannerConfigs, EveryShippedConfigLoadsAndPlans) {
   in.ego.speed = 6;
   in.bev = makeRasterizer("boxes")->rasterize(scene, BevGridSpec::stp3());
   for (double x = -5.0; x <= 60.0; x += 2.0) in.route_centreline.push_back({x, 0.0});  // for planners that follow it
+  for (int k = 1; k <= 6; ++k) in.expert_future.emplace_back(0.5 * k, 3.0 * k, 0.0);     // and the logged future
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".yaml") continue;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "planning/planners/planner.hpp"
 #include "tests/planning/planning_scenes.hpp"
 #include "tests/support/test_support.hpp"
@@ -20,6 +22,7 @@ PlanningInput withBoxes(const std::vector<Box3D>& boxes, double speed, Command c
   in.bev = makeRasterizer("boxes")->rasterize(s, BevGridSpec::stp3());
   in.boxes = boxes;
   for (double x = -5.0; x <= 60.0; x += 2.0) in.route_centreline.push_back({x, 0.0});  // straight on
+  for (int k = 1; k <= 6; ++k) in.expert_future.emplace_back(0.5 * k, speed * 0.5 * k, 0.0);  // a log's: straight on
   return in;
 }
 
@@ -89,6 +92,35 @@ TEST_P(PlannerContract, EmptySceneObstacleAheadObstacleLeftAndNaN) {
   } else {
     expectWellFormed(planner->plan(bad), "no route");
   }
+  // A planner that drives the logged future says so when there is none.
+  bad = empty;
+  bad.expert_future.clear();
+  if (planner->needsExpertFuture()) {
+    OCCLOOP_EXPECT_THROW_WITH(planner->plan(bad), std::invalid_argument, "logged future");
+  } else {
+    expectWellFormed(planner->plan(bad), "no logged future");
+  }
+}
+
+TEST(LogFuturePlanner, PlansTheLoggedFutureAndStandsWhereTheLogEnds) {
+  PlanningInput in = withBoxes({}, 4.0, Command::Forward);
+  in.expert_future = {{0.5, 2.0, 0.0}, {1.0, 4.0, 1.0}, {1.5, 4.0, 1.0}};
+  const Plan plan = makePlanner("log_future")->plan(in);
+  expectWellFormed(plan, "log future");
+  EXPECT_DOUBLE_EQ(plan.trajectory.points[1].x, 4.0);
+  EXPECT_DOUBLE_EQ(plan.trajectory.points[1].y, 1.0);
+  EXPECT_NEAR(plan.trajectory.points[1].yaw, std::atan2(1.0, 2.0), 1e-12);
+  EXPECT_NEAR(plan.trajectory.points[0].v, 4.0, 1e-12);
+  EXPECT_DOUBLE_EQ(plan.trajectory.points[2].v, 0.0);  // stood still in the log
+  EXPECT_DOUBLE_EQ(plan.trajectory.points[5].x, 4.0);  // the log ends: it stands at the last pose
+  EXPECT_DOUBLE_EQ(plan.trajectory.points[5].v, 0.0);
+  // Logged poses behind the ego (it overran the log's stop): it stands where it is.
+  in.expert_future = {{0.5, -0.7, 0.0}, {1.0, -0.7, 0.0}};
+  const Plan overran = makePlanner("log_future")->plan(in);
+  for (const auto& p : overran.trajectory.points) {
+    EXPECT_DOUBLE_EQ(p.x, 0.0);
+    EXPECT_DOUBLE_EQ(p.v, 0.0);
+  }
 }
 
 std::vector<std::string> plannerNames() {
@@ -101,7 +133,7 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract, ::testing::ValuesIn(plann
 
 TEST(PlannerRegistry, ListsTheBuiltins) {
   const auto names = plannerNames();
-  for (const char* n : {"sampling", "ompl_curves", "constant_velocity", "stop", "pdm_closed"}) {
+  for (const char* n : {"sampling", "ompl_curves", "constant_velocity", "stop", "pdm_closed", "log_future"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
 }

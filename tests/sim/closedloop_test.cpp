@@ -14,6 +14,7 @@
 #include "core/config/yaml_config.hpp"
 #include "perception/occnet/occnet_source.hpp"
 #include "tests/perception/occnet_test_model.hpp"
+#include "tests/sim/short_scenario.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -190,19 +191,11 @@ TEST(ClosedLoop, MalformedScenariosNameFileAndKey) {
                             "tank", "truck_pipes");
 }
 
-// A short straight road with one car ahead, for running every registered part through the loop.
+// Every registered part runs through the loop on a short straight road with one car ahead.
 const std::vector<std::string> kRigChannels = {"CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_FRONT_LEFT",
                                                "CAM_BACK",  "CAM_BACK_LEFT",   "CAM_BACK_RIGHT"};
 
-BuiltScenario shortScenario(const testing::TempDir& dir) {
-  testing::writeText(dir / "short.yaml",
-                     "name: short\nseed: 4\nduration: 3\n"
-                     "net: {generate: {kind: grid, grid_number: 2, grid_length: 150, lanes: 1, sidewalks: false, crossings: false}}\n"
-                     "world: {construction_zones_per_km: 0, walkers_per_km: 0}\n"
-                     "actors: [{id: lead, type: car, edge: A0B0, lane: 0, position: 60, speed: 6}]\n"
-                     "ego: {route: [A0B0], position: 20, speed: 6}\n");
-  return buildScenario(loadScenario(dir / "short.yaml"), dir / "short.yaml", dir / "work");
-}
+using testing::shortScenario;
 
 void expectEpisodeRuns(const EpisodeResult& r, const std::string& what) {
   ASSERT_EQ(r.steps.size(), 30u) << what;
@@ -222,6 +215,10 @@ TEST(ClosedLoopContract, EveryPlannerDrives) {
     PipelineConfig p = pipeline("gt_boxes", "boxes", "vehicle_pedestrian");
     p.planner = (dir / (name + ".yaml")).string();
     const PlanningStack stack(p);
+    if (makePlanner(name)->needsExpertFuture()) {  // a SUMO scenario has no log to drive
+      EXPECT_NE(stack.missing().find("logged future"), std::string::npos) << name << ": " << stack.missing();
+      continue;
+    }
     ASSERT_TRUE(stack.available()) << name << ": " << stack.missing();
     expectEpisodeRuns(runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}}), name);
   }

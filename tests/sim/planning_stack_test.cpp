@@ -129,5 +129,33 @@ TEST(PlanningStack, MalformedPlannerFileStopsWithFileAndLine) {
   OCCLOOP_EXPECT_THROW_WITH(PlanningStack{p}, ConfigError, "no_such_file.yaml");
 }
 
+TEST(PlanningStack, EveryPartPlansTheOneHorizon) {
+  testing::TempDir dir;
+  testing::writeText(dir / "eight.yaml", "planner: sampling\nparams:\n  sampler: {name: stp3, stp3: {num_samples: 200, steps: 8}}\n");
+  PipelineConfig p = boxesPipeline();
+  p.planner = (dir / "eight.yaml").string();
+  // Under ST-P3's 6 x 0.5 s the file's 8 steps are a load error naming the file, its key and where
+  // the horizon was set; never a plan clamped to fit.
+  OCCLOOP_EXPECT_THROW_WITH((PlanningStack{p, LoopProvides{}, Horizon{}, "exp.yaml: horizon"}), ConfigError, "eight.yaml",
+                            "params.sampler.stp3", "steps 8", "6 x 0.5 s", "exp.yaml: horizon");
+  // Under a horizon of 8 x 0.5 s it plans 8 poses on a BEV stack that covers t = 0 .. 4 s.
+  const PlanningStack eight(p, LoopProvides{}, Horizon{8, 0.5}, "exp.yaml: horizon");
+  ASSERT_TRUE(eight.available()) << eight.missing();
+  const PlanningStack::Step step = eight.run(observationWithCarAhead(8.0));
+  EXPECT_EQ(step.plan.trajectory.size(), 8u);
+  EXPECT_EQ(step.input.bev.steps, 9);
+  EXPECT_DOUBLE_EQ(step.input.bev.dt, 0.5);
+  // The baselines and the PDM-like planner name their own keys.
+  PipelineConfig cv = boxesPipeline();
+  cv.planner = (testing::projectRoot() / "configs/planners/constant_velocity.yaml").string();
+  OCCLOOP_EXPECT_THROW_WITH((PlanningStack{cv, LoopProvides{}, Horizon{6, 0.25}, "h"}), ConfigError, "constant_velocity.yaml",
+                            "params plans 6 x 0.5 s", "6 x 0.25 s");
+  PipelineConfig pdm = boxesPipeline();
+  pdm.planner = (testing::projectRoot() / "configs/planners/pdm_closed.yaml").string();
+  OCCLOOP_EXPECT_THROW_WITH((PlanningStack{pdm, LoopProvides{}, Horizon{12, 0.25}, "h"}), ConfigError, "pdm_closed.yaml",
+                            "params.output_dt");
+  EXPECT_TRUE((PlanningStack{pdm, LoopProvides{}, Horizon{6, 0.5}, "h"}).available());
+}
+
 }  // namespace
 }  // namespace occloop

@@ -2,12 +2,14 @@
 // their registry, a backend that cannot run on a scenario says why, and step observers see every
 // replan and every step of an episode.
 
+#include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
 #include "sim/closedloop/traffic_backend.hpp"
 
 #include <gtest/gtest.h>
 
 #include "core/config/yaml_config.hpp"
+#include "tests/sim/short_scenario.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -30,15 +32,6 @@ TEST(TrafficBackend, TheScenarioModeNamesABackendUnlessTheExperimentDoes) {
   OCCLOOP_EXPECT_THROW_WITH(makeTrafficBackend("nope", {}), std::invalid_argument, "traffic backend", "nope", "sumo_reactive");
 }
 
-BuiltScenario straightRoad(const testing::TempDir& dir) {
-  testing::writeText(dir / "straight.yaml",
-                     "name: straight\nseed: 4\nduration: 3\n"
-                     "net: {generate: {kind: grid, grid_number: 2, grid_length: 150, lanes: 1, sidewalks: false, crossings: false}}\n"
-                     "world: {construction_zones_per_km: 0, walkers_per_km: 0}\n"
-                     "actors: [{id: lead, type: car, edge: A0B0, lane: 0, position: 60, speed: 6}]\n"
-                     "ego: {route: [A0B0], position: 20, speed: 6}\n");
-  return buildScenario(loadScenario(dir / "straight.yaml"), dir / "straight.yaml", dir / "work");
-}
 
 PlanningStack stp3OnBoxes() {
   PipelineConfig p;
@@ -48,11 +41,11 @@ PlanningStack stp3OnBoxes() {
 
 TEST(TrafficBackend, ReplayWithoutTheExpertsTrafficSaysWhy) {
   testing::TempDir dir;
-  const BuiltScenario s = straightRoad(dir);
+  const BuiltScenario s = testing::shortScenario(dir);
   ClosedLoopParams params;
   params.traffic = "sumo_replay";
   OCCLOOP_EXPECT_THROW_WITH(runEpisode(s, stp3OnBoxes(), params, ScoringConfig{}, ExpertRun{s.route_length, {}}),
-                            std::invalid_argument, "straight", "sumo_replay", "expert's recorded traffic");
+                            std::invalid_argument, "short", "sumo_replay", "expert's recorded traffic");
 }
 
 // Counts what it is told, and checks the loop tells it in order.
@@ -78,7 +71,7 @@ class CountingObserver : public StepObserver {
 
 TEST(StepObservers, SeeEveryReplanAndStepAndTheEnd) {
   testing::TempDir dir;
-  const BuiltScenario s = straightRoad(dir);
+  const BuiltScenario s = testing::shortScenario(dir);
   ClosedLoopParams params;
   params.replan_rate_hz = 2.0;
   CountingObserver counting;
@@ -89,6 +82,31 @@ TEST(StepObservers, SeeEveryReplanAndStepAndTheEnd) {
   EXPECT_EQ(counting.ended_with, 30);
   EXPECT_GE(counting.actors_seen, 30) << "the lead car is in every step's traffic";
   EXPECT_GT(r.stage_ms.at("traffic"), 0.0);
+}
+
+TEST(ReplanningRate, IsTenHertzOverNAndNoLongerThanAPlan) {
+  ClosedLoopParams p;
+  EXPECT_EQ(replanEverySteps(p, Horizon{}), 1);
+  p.replan_rate_hz = 2.0;
+  EXPECT_EQ(replanEverySteps(p, Horizon{}), 5);
+  p.replan_rate_hz = 3.0;  // every 3.33 steps: once rounded silently to 3.33 Hz
+  OCCLOOP_EXPECT_THROW_WITH(replanEverySteps(p, Horizon{}), std::invalid_argument, "replan_rate_hz 3", "10 Hz / n");
+  p.replan_rate_hz = 0.25;  // every 4 s, past a 3 s plan
+  OCCLOOP_EXPECT_THROW_WITH(replanEverySteps(p, Horizon{}), std::invalid_argument, "every 4 s", "6 x 0.5 s = 3 s");
+  EXPECT_EQ(replanEverySteps(p, Horizon{8, 0.5}), 40);
+}
+
+TEST(ClosedLoopExperiment, AHorizonThePlannerFileDoesNotPlanIsALoadErrorNamingBoth) {
+  testing::TempDir dir;
+  testing::writeText(dir / "exp.yaml", "rows: [{name: a, planner: " +
+                                           (testing::projectRoot() / "configs/planners/stp3_closedloop.yaml").string() +
+                                           "}]\nscenarios: [" + (testing::projectRoot() / "scenarios/stopped_vehicle.yaml").string() +
+                                           "]\nhorizon: {steps: 8}\nscoring: " +
+                                           (testing::projectRoot() / "configs/scoring/nuplan_closedloop.yaml").string() + "\n");
+  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "exp.yaml", dir / "out"), ConfigError, "exp.yaml", "row 'a'",
+                            "stp3_closedloop.yaml", "steps 6", "8 x 0.5 s", "exp.yaml: horizon");
+  testing::writeText(dir / "rate.yaml", "rows: [{name: a}]\nscenarios: []\nparams: {replan_rate_hz: 4}\n");
+  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "rate.yaml", dir / "out2"), ConfigError, "rate.yaml", "replan_rate_hz 4");
 }
 
 }  // namespace

@@ -1,0 +1,51 @@
+#pragma once
+// What a closed-loop episode drives through, whatever moves the traffic and builds the
+// observations: its name and seed (the observations' scene token), how long it lasts, the ego's
+// route, and what the metrics check against: a synthetic world's exact static objects and ground,
+// a SUMO net's lanes for the driving direction, or a log's map expansion for the drivable area.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/formats/nuscenes/map_expansion.hpp"
+#include "sim/closedloop/scenario.hpp"
+
+namespace occloop {
+
+struct EpisodeSetting {
+  std::string name;
+  std::uint64_t seed = 0;
+  double duration_s = 0.0;
+  std::vector<Eigen::Vector2d> route_centreline;  // world frame
+  double route_start_m = 0.0;   // the ego's start along the centreline
+  double route_length_m = 0.0;  // from there to the route's end
+  double speed_limit_mps = INFINITY;
+  // Crossings that wait for the ego (walkers of `world`).
+  std::vector<BuiltScenario::CrossingTrigger> crossing_triggers;
+  const World* world = nullptr;  // exact static objects and ground (null: none, e.g. a real log)
+  const SumoNet* net = nullptr;  // lanes for the driving direction (null: not measured)
+  const nuscenes::MapExpansion* map = nullptr;  // the drivable area where there is no world
+};
+
+// The setting of a SUMO scenario: its world, net and route.
+EpisodeSetting scenarioSetting(const BuiltScenario& scenario);
+
+// Whether a point lies on the map expansion's drivable area (its `drivable_area` polygons, holes
+// excluded): the drivable metric of episodes on logs. Polygons are found by their bounds.
+class MapDrivableArea {
+ public:
+  explicit MapDrivableArea(const nuscenes::MapExpansion& map);
+  bool contains(const Eigen::Vector2d& p) const;
+
+ private:
+  struct Ring {
+    std::vector<Eigen::Vector2d> points;
+    Eigen::Vector2d min, max;
+  };
+  std::vector<std::vector<Ring>> polygons_;  // exterior first, then the holes
+};
+
+}  // namespace occloop

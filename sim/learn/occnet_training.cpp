@@ -1,0 +1,281 @@
+#include "sim/learn/occnet_training.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <random>
+
+#include "core/config/yaml_config.hpp"
+#include "core/formats/bev_segmentation_io.hpp"
+#include "core/formats/file_io.hpp"
+#include "core/formats/image_io.hpp"
+#include "core/log/log.hpp"
+#include "core/viz/charts.hpp"
+#include "sim/openloop/log_samples.hpp"
+
+namespace occloop {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct EpochRecord {
+  int64_t epoch = 0;
+  OccLosses train;
+  double learning_rate = 0.0, seconds = 0.0;
+  bool validated = false;
+  double miou = 0.0, iou_geo = 0.0, foreground_miou = 0.0, miou_all = 0.0, iou_geo_all = 0.0;
+  std::vector<double> segmentation_iou;  // per layer of bevSegmentationLayers()
+  // With a detection head: validation mAP and the TP errors but attributes (OccValidation).
+  std::optional<double> detection_map;
+  std::array<double, 4> detection_errors{};
+};
+
+nlohmann::json toJson(const EpochRecord& r) {
+  nlohmann::json j = {{"epoch", r.epoch},
+                      {"loss", r.train.total},
+                      {"loss_occupancy", r.train.occupancy},
+                      {"loss_flow", r.train.flow},
+                      {"loss_segmentation", r.train.segmentation},
+                      {"loss_detection", r.train.detection},
+                      {"learning_rate", r.learning_rate},
+                      {"seconds", r.seconds}};
+  if (r.validated) {
+    j["val"] = {{"miou", r.miou}, {"iou_geo", r.iou_geo}, {"foreground_miou", r.foreground_miou},
+                {"miou_all_voxels", r.miou_all}, {"iou_geo_all_voxels", r.iou_geo_all}};
+    nlohmann::json seg = nlohmann::json::object();
+    for (std::size_t l = 0; l < r.segmentation_iou.size(); ++l) {
+      const double v = r.segmentation_iou[l];
+      seg[bevSegmentationLayers()[l]] = std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
+    }
+    j["val"]["segmentation_iou"] = seg;
+    if (r.detection_map) {
+      j["val"]["detection_map"] = *r.detection_map;
+      for (int e = 0; e < 4; ++e) j["val"][kTpMetricNames[static_cast<std::size_t>(e)]] = r.detection_errors[static_cast<std::size_t>(e)];
+    }
+  }
+  return j;
+}
+
+EpochRecord fromJson(const nlohmann::json& j) {
+  EpochRecord r;
+  r.epoch = j.at("epoch");
+  r.train = {j.at("loss_occupancy"), j.at("loss_flow"), j.at("loss_segmentation"), j.value("loss_detection", 0.0),
+             j.at("loss")};
+  r.learning_rate = j.at("learning_rate");
+  r.seconds = j.at("seconds");
+  if (j.contains("val")) {
+    const auto& v = j["val"];
+    r.validated = true;
+    r.miou = v.at("miou");
+    r.iou_geo = v.at("iou_geo");
+    r.foreground_miou = v.at("foreground_miou");
+    r.miou_all = v.at("miou_all_voxels");
+    r.iou_geo_all = v.at("iou_geo_all_voxels");
+    if (v.contains("segmentation_iou")) {
+      for (const auto& layer : bevSegmentationLayers()) {
+        if (!v["segmentation_iou"].contains(layer)) break;
+        const auto& x = v["segmentation_iou"][layer];
+        r.segmentation_iou.push_back(x.is_null() ? std::numeric_limits<double>::quiet_NaN() : x.get<double>());
+      }
+    }
+    if (v.contains("detection_map")) {
+      r.detection_map = v["detection_map"].get<double>();
+      for (int e = 0; e < 4; ++e) r.detection_errors[static_cast<std::size_t>(e)] = v.at(kTpMetricNames[static_cast<std::size_t>(e)]).get<double>();
+    }
+  }
+  return r;
+}
+
+// The epochs a previous run recorded (resume); throws naming the file for a line it cannot read.
+std::vector<EpochRecord> readEpochs(const fs::path& file) {
+  std::vector<EpochRecord> out;
+  std::ifstream in(file);
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty()) continue;
+    try {
+      out.push_back(fromJson(nlohmann::json::parse(line)));
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+// Loss per epoch and the validation metrics (x 100) per validated epoch.
+void writeCurves(const std::vector<EpochRecord>& epochs, const fs::path& file) {
+  LineSeries loss{"training loss", {40, 90, 200}, {}, {}, {}}, occ{"occupancy (focal)", {220, 120, 50}, {}, {}, {}},
+      det{"detection", {120, 120, 120}, {}, {}, {}};
+  LineSeries miou{"mIoU", {40, 150, 80}, {}, {}, {}}, geo{"IoU_geo", {150, 60, 160}, {}, {}, {}},
+      fg{"foreground mIoU", {200, 60, 60}, {}, {}, {}};
+  for (const auto& e : epochs) {
+    loss.x.push_back(e.epoch), loss.y.push_back(e.train.total);
+    occ.x.push_back(e.epoch), occ.y.push_back(e.train.occupancy);
+    if (e.train.detection > 0) det.x.push_back(e.epoch), det.y.push_back(e.train.detection);
+    if (!e.validated) continue;
+    miou.x.push_back(e.epoch), miou.y.push_back(100 * e.miou);
+    geo.x.push_back(e.epoch), geo.y.push_back(100 * e.iou_geo);
+    fg.x.push_back(e.epoch), fg.y.push_back(100 * e.foreground_miou);
+  }
+  std::vector<LineSeries> losses = {loss, occ};
+  if (!det.x.empty()) losses.push_back(det);
+  const ImageRGB top = lineChart("train-occ: training loss per epoch", "epoch", "loss", losses);
+  const ImageRGB bottom = lineChart("validation (camera mask)", "epoch", "%", {miou, geo, fg});
+  ImageRGB both(top.width, top.height + bottom.height);
+  std::copy(top.pixels.begin(), top.pixels.end(), both.pixels.begin());
+  std::copy(bottom.pixels.begin(), bottom.pixels.end(), both.pixels.begin() + static_cast<std::ptrdiff_t>(top.pixels.size()));
+  writePng(file, both);
+}
+
+OccFrameSet frameSet(const nuscenes::Dataset& ds, const fs::path& dataroot, const OccExperimentConfig& cfg,
+                     const std::string& config_file, bool train) {
+  const std::string& split = train ? cfg.data.train_split : cfg.data.val_split;
+  const std::string key = train ? "data.train_split" : "data.val_split";
+  std::vector<std::string> scenes;
+  try {
+    scenes = splitSceneNames(ds, dataroot, split);
+  } catch (const ConfigError& e) {
+    throw ConfigError(config_file + ": key '" + key + "': " + e.what());
+  }
+  const fs::path index = dataroot / (train ? cfg.data.train_occupancy_index : cfg.data.val_occupancy_index);
+  if (!fs::exists(index)) {
+    throw ConfigError(fmt::format("{}: key 'data.{}_occupancy_index': {} does not exist (train-occ reads OpenOcc v1 "
+                                  "occupancy: the synthetic set writes it, convert-occ converts other layouts)",
+                                  config_file, train ? "train" : "val", index.string()));
+  }
+  try {
+    return OccFrameSet::build(ds, index, scenes, cfg.model.input.channels,
+                              train ? cfg.data.max_train_frames : cfg.data.max_val_frames,
+                              volumeFrameFromString(cfg.model.grid.frame));
+  } catch (const std::invalid_argument& e) {  // the index in another frame than the model's
+    throw ConfigError(config_file + ": " + e.what());
+  }
+}
+
+EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExperimentConfig& cfg,
+                     const torch::Device& device, EpochRecord r) {
+  Progress progress("validation", static_cast<int64_t>(val.size()));
+  const OccValidation v = validateOccNet(trainer.model(), val, cfg, device,
+                                         [&](std::size_t done, std::size_t) { progress.set(static_cast<int64_t>(done)); });
+  progress.finish();
+  r.validated = true;
+  r.miou = v.masked.meanIoU("openocc");
+  r.iou_geo = v.masked.geometricIoU();
+  r.foreground_miou = v.masked.foregroundMeanIoU("openocc");
+  r.miou_all = v.all.meanIoU("openocc");
+  r.iou_geo_all = v.all.geometricIoU();
+  r.segmentation_iou = v.segmentation.iou();
+  std::string seg;
+  for (std::size_t l = 0; l < r.segmentation_iou.size(); ++l) {
+    seg += fmt::format("{}{} {:.2f}", l ? ", " : "; BEV segmentation IoU: ", bevSegmentationLayers()[l], 100 * r.segmentation_iou[l]);
+  }
+  if (v.detection) {
+    r.detection_map = v.detection->mean_ap;
+    for (std::size_t e = 0; e < 4; ++e) r.detection_errors[e] = v.detection->tp_errors[e];
+    seg += fmt::format("; detection mAP {:.2f} (mATE {:.3f}, mASE {:.3f}, mAOE {:.3f}, mAVE {:.3f})", 100 * *r.detection_map,
+                       r.detection_errors[0], r.detection_errors[1], r.detection_errors[2], r.detection_errors[3]);
+  }
+  std::cout << fmt::format("  val ({} frames, {:.1f} frames/s): mIoU {:.2f}, IoU_geo {:.2f}, foreground mIoU {:.2f} "
+                           "(camera mask); all voxels: mIoU {:.2f}, IoU_geo {:.2f}{}\n",
+                           v.frames, v.frames / std::max(1e-9, v.seconds), 100 * r.miou, 100 * r.iou_geo,
+                           100 * r.foreground_miou, 100 * r.miou_all, 100 * r.iou_geo_all, seg);
+  return r;
+}
+
+// One epoch over the training frames in a seeded order; returns the mean losses.
+OccLosses trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccExperimentConfig& cfg, int64_t epoch,
+                     int64_t total_iterations, bool show_progress) {
+  std::vector<std::size_t> order(train.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::mt19937_64 rng(cfg.train.seed * 1000003ULL + static_cast<std::uint64_t>(epoch));
+  std::shuffle(order.begin(), order.end(), rng);
+  const auto batch = static_cast<std::size_t>(cfg.train.batch_size);
+  Progress progress(fmt::format("epoch {}/{}", epoch + 1, cfg.train.epochs), show_progress ? static_cast<int64_t>(order.size()) : 0);
+  OccLosses sum;
+  int64_t steps = 0;
+  for (std::size_t i = 0; i < order.size(); i += batch) {
+    const std::vector<std::size_t> frames(order.begin() + static_cast<std::ptrdiff_t>(i),
+                                          order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), i + batch)));
+    const OccLosses l = trainer.step(train, frames, total_iterations);
+    sum.total += l.total, sum.occupancy += l.occupancy, sum.flow += l.flow, sum.segmentation += l.segmentation,
+        sum.detection += l.detection;
+    ++steps;
+    progress.advance(static_cast<int64_t>(frames.size()));
+  }
+  progress.finish();
+  const double n = static_cast<double>(std::max<int64_t>(1, steps));
+  return {sum.occupancy / n, sum.flow / n, sum.segmentation / n, sum.detection / n, sum.total / n};
+}
+
+// The epochs done (from resume.pt unless --restart) and their records.
+int64_t resumeOrStart(OccTrainer& trainer, const fs::path& out, bool restart, bool writer,
+                      std::vector<EpochRecord>& epochs) {
+  const fs::path resume = out / "resume.pt", epochs_file = out / "epochs.jsonl";
+  if (restart || !fs::exists(resume)) {
+    if (writer) fs::remove(epochs_file);
+    return 0;
+  }
+  const int64_t done = trainer.loadResume(resume);
+  epochs = readEpochs(epochs_file);
+  epochs.resize(std::min<std::size_t>(epochs.size(), static_cast<std::size_t>(done)));
+  if (writer) std::cout << fmt::format("train-occ: resuming after epoch {} (iteration {})\n", done, trainer.iteration());
+  return done;
+}
+
+void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epochs, const fs::path& out) {
+  std::string lines;
+  for (const auto& e : epochs) lines += toJson(e).dump() + "\n";
+  writeFileAtomically(out / "epochs.jsonl", lines);
+  saveOccNetCheckpoint(trainer.model(), out / "model.pt");
+  trainer.saveResume(out / "resume.pt", epochs.back().epoch);
+  writeCurves(epochs, out / "curves.png");
+}
+
+}  // namespace
+
+void trainOccNet(const OccTrainingRun& run, const OccExperimentConfig& cfg, const nuscenes::Dataset& ds,
+                 const fs::path& dataroot, const torch::Device& device, DataParallelGroup* group) {
+  const bool writer = !group || group->rank() == 0;
+  const fs::path out = run.out;
+  const OccFrameSet train = frameSet(ds, dataroot, cfg, run.config_file, true);
+  const OccFrameSet val = frameSet(ds, dataroot, cfg, run.config_file, false);
+  const int64_t steps_per_epoch = (static_cast<int64_t>(train.size()) + cfg.train.batch_size - 1) / cfg.train.batch_size;
+  OccTrainer trainer(cfg, device, group);
+  if (writer) {
+    std::cout << fmt::format("train-occ: {} ({}), {:.2f}M parameters; {} training frames ({}), {} validation frames; {} "
+                             "epochs of {} steps{}\n",
+                             run.config_file, cfg.model.kind, countParameters(trainer.model()).total / 1e6, train.size(),
+                             cfg.data.train_split, val.size(), cfg.train.epochs, steps_per_epoch,
+                             group ? fmt::format(", over {} processes", group->world()) : "");
+  }
+  std::vector<EpochRecord> epochs;
+  for (int64_t epoch = resumeOrStart(trainer, out, run.restart, writer, epochs); epoch < cfg.train.epochs; ++epoch) {
+    const Stopwatch watch;
+    EpochRecord r;
+    r.epoch = epoch + 1;
+    r.train = trainEpoch(trainer, train, cfg, epoch, steps_per_epoch * cfg.train.epochs, writer);
+    r.learning_rate = trainer.learningRate();
+    r.seconds = watch.seconds();
+    if (writer) {
+      std::cout << fmt::format("epoch {}/{}: loss {:.4f} (occupancy {:.4f}, flow {:.4f}, segmentation {:.4f}, detection "
+                               "{:.4f}), lr {:.2e}, {:.0f} s\n",
+                               r.epoch, cfg.train.epochs, r.train.total, r.train.occupancy, r.train.flow,
+                               r.train.segmentation, r.train.detection, r.learning_rate, r.seconds);
+      if (r.epoch % cfg.train.validate_every == 0 || r.epoch == cfg.train.epochs) r = validate(trainer, val, cfg, device, r);
+      epochs.push_back(r);
+      writeEpochOutputs(trainer, epochs, out);
+    }
+    if (group) group->barrier();
+  }
+  if (writer) std::cout << fmt::format("train-occ: written {}/ (model.pt + model.pt.yaml, epochs.jsonl, curves.png, resume.pt)\n", out.string());
+}
+
+}  // namespace occloop

@@ -1,0 +1,163 @@
+// nuPlan's non-reactive closed loop on logs: the logged future driven with perfect tracking
+// reproduces the logged ego path with a progress ratio of 1; the experiment runs rows on a
+// synthetic set and says why a row cannot drive there; a log of one key frame is refused.
+
+#include "sim/closedloop/log_episode.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/config/yaml_config.hpp"
+#include "sim/closedloop/closed_loop_experiment.hpp"
+#include "sim/closedloop/closed_loop_runner.hpp"
+#include "sim/synth/synth_logs.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace occloop {
+namespace {
+
+// The tiny synthetic set (2 scenes of 3 s, 7 key frames each), made once for the file's tests.
+const std::filesystem::path& tinySet() {
+  static testing::TempDir dir;
+  static const std::filesystem::path root = [] {
+    const auto synth = loadYamlFile<SynthConfig>(testing::projectRoot() / "configs/synth/tiny.yaml");
+    generateSynthLogs(synth, dir / "data", testing::projectRoot());
+    return dir / "data";
+  }();
+  return root;
+}
+
+PipelineConfig boxesWith(const std::string& planner) {
+  PipelineConfig p;
+  p.planner = (testing::projectRoot() / "configs/planners" / planner).string();
+  return p;
+}
+
+TEST(LogLoop, TheLoggedFutureWithPerfectTrackingDrivesTheLoggedPath) {
+  const auto ds = nuscenes::Dataset::load(tinySet(), "v1.0-synth");
+  const LoggedScene scene(ds, ds.tables().scene.front());
+  const LogWindow w = scene.windows(0).front();
+  EXPECT_NEAR(w.duration_s, 3.0, 1e-6);
+  const EpisodeSetting setting = scene.setting(w);
+  const PlanningStack stack(boxesWith("log_future.yaml"), LoopProvides{true, true});
+  ASSERT_TRUE(stack.available()) << stack.missing();
+  ClosedLoopParams params;
+  params.controller = "perfect_tracking";
+  params.replan_rate_hz = 2.0;
+  TrafficContext context;
+  context.tracks = &scene.tracks();
+  context.ego_start = scene.egoStateAt(0.0);
+  const auto traffic = makeTrafficBackend("log_replay", context);
+  LogObservations observations(scene, w, params.box_range_m, Horizon{});
+  const EpisodeResult r = runEpisode(setting, *traffic, observations, stack, params, ScoringConfig{}, scene.expertProgress(w));
+  ASSERT_EQ(r.steps.size(), 30u) << r.end_reason;
+  // Within 5 cm of the logged ego at every step: the plan's poses are the log's, 0.5 s apart, and
+  // perfect tracking puts the ego on their linear interpolation, as the log's own poses are.
+  double worst = 0.0;
+  for (const auto& st : r.steps) {
+    const Eigen::Vector3d logged = scene.egoPoseAt(st.t).translation();
+    worst = std::max(worst, std::hypot(st.ego.x - logged.x(), st.ego.y - logged.y()));
+  }
+  EXPECT_LT(worst, 0.05);
+  EXPECT_GT(scene.expertProgress(w), 5.0) << "the logged ego drives";
+  EXPECT_NEAR(r.metrics.progress_ratio, 1.0, 0.02);
+  EXPECT_EQ(r.metrics.collisions_at_fault, 0);
+  EXPECT_TRUE(r.metrics.drivable_compliant) << "the logged path lies on the map's drivable area";
+}
+
+// Occupied voxels whose centres lie inside `box` (global frame) and not inside `except`.
+int occupiedInside(const LogOccupancy::Frame& f, const Box3D& box, const std::optional<Box3D>& except = std::nullopt) {
+  const VoxelGridSpec& spec = f.volume.spec();
+  int n = 0;
+  for (int z = 0; z < spec.dims.z(); ++z) {
+    for (int y = 0; y < spec.dims.y(); ++y) {
+      for (int x = 0; x < spec.dims.x(); ++x) {
+        if (!f.volume.isOccupied(spec.flatIndex(x, y, z))) continue;
+        const Eigen::Vector3d c = f.global_from_volume * (spec.min + spec.voxel_size.cwiseProduct(Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5)));
+        n += box.contains(c) && !(except && except->contains(c));
+      }
+    }
+  }
+  return n;
+}
+
+TEST(LogLoop, TheOccupancyAtASimulatedTimeMovesTheAgentsWithTheLog) {
+  const auto ds = nuscenes::Dataset::load(tinySet(), "v1.0-synth");
+  const LoggedScene scene(ds, ds.tables().scene.front());
+  LogOccupancy occupancy(tinySet() / "occupancy" / "openocc_v1");
+  const double t0 = 0.5, t1 = 0.95;  // one key frame's labels for both
+  ASSERT_EQ(scene.keyFrameAt(t1).t, t0);
+  const LoggedTrack* mover = nullptr;
+  for (const auto& t : scene.tracks().tracks()) {
+    const auto a = LoggedTracks::boxAt(t, t0), b = LoggedTracks::boxAt(t, t1);
+    if (a && b && (b->center - a->center).norm() > 2.5 && t.category.rfind("vehicle.", 0) == 0) mover = &t;
+  }
+  ASSERT_NE(mover, nullptr) << "the tiny set has a vehicle moving 2.5 m in 0.45 s";
+  const Box3D at0 = *LoggedTracks::boxAt(*mover, t0), at1 = *LoggedTracks::boxAt(*mover, t1);
+  const auto f0 = occupancy.at(scene, t0, scene.tracks().shapesAt(t0));
+  const auto f1 = occupancy.at(scene, t1, scene.tracks().shapesAt(t1));
+  ASSERT_TRUE(f0 && f1);
+  EXPECT_GT(occupiedInside(*f0, at0), 20);
+  EXPECT_GT(occupiedInside(*f1, at1), 20) << "the vehicle is where the log has it at t1";
+  // Where it was and no longer is, its voxels are gone (freed and re-placed, not left behind); a
+  // voxel that overlaps the new box has its centre up to a voxel outside it.
+  Box3D near1 = at1;
+  near1.size.array() += 2 * f1->volume.spec().voxel_size.x();
+  EXPECT_GT(occupiedInside(*f0, at0, near1), 5);
+  EXPECT_EQ(occupiedInside(*f1, at0, near1), 0);
+  // The volume stays where the key frame's LiDAR was.
+  EXPECT_LT((f1->global_from_volume.translation() - scene.keyFrameAt(t0).global_from_lidar.translation()).norm(), 1e-9);
+}
+
+void writeExperiment(const std::filesystem::path& file, const std::string& rows,
+                     const std::string& params = "{replan_rate_hz: 2}") {
+  testing::writeText(file, "rows:\n" + rows + "params: " + params + "\nscoring: " +
+                               (testing::projectRoot() / "configs/scoring/nuplan_closedloop.yaml").string() +
+                               "\nbootstrap: 20\nlogs: {split: all}\n");
+}
+
+std::string row(const std::string& name, const std::string& source, const std::string& rasterizer, const std::string& planner) {
+  return "  - {name: \"" + name + "\", source: " + source + ", rasterizer: " + rasterizer + ", planner: " +
+         (testing::projectRoot() / "configs/planners" / planner).string() + "}\n";
+}
+
+TEST(LogLoop, TheExperimentDrivesRowsThroughEveryLoggedScene) {
+  testing::TempDir dir;
+  writeExperiment(dir / "exp.yaml", row("Log future", "gt_boxes", "boxes", "log_future.yaml") +
+                                        row("Bbox GT", "gt_boxes", "boxes", "stp3_closedloop.yaml") +
+                                        row("Occupancy GT", "gt_occupancy", "occupancy", "stp3_closedloop.yaml"));
+  ClosedLoopSelection sel;
+  sel.dataroot = tinySet();
+  const auto summary = runClosedLoop(dir / "exp.yaml", dir / "out", sel);
+  ASSERT_EQ(summary.size(), 3u);
+  EXPECT_EQ(summary[0].episodes, 2);  // one per scene
+  EXPECT_NEAR(summary[0].progress_ratio.mean, 1.0, 0.1);  // lqr_pid tracking the log: a little behind it
+  EXPECT_EQ(summary[0].at_fault_episodes, 0);
+  EXPECT_EQ(summary[1].episodes, 2);
+  EXPECT_EQ(summary[2].episodes, 2) << summary[2].missing;  // the set's labels at the simulated pose
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "episodes" / "synth-0000" / "Log_future.jsonl"));
+  // A rerun resumes: nothing left to drive, the same summary.
+  const auto again = runClosedLoop(dir / "exp.yaml", dir / "out", sel);
+  EXPECT_DOUBLE_EQ(again[1].score.mean, summary[1].score.mean);
+  // SUMO's backends cannot replay a log.
+  writeExperiment(dir / "sumo.yaml", row("Bbox GT", "gt_boxes", "boxes", "stp3_closedloop.yaml"),
+                  "{replan_rate_hz: 2, traffic: sumo_reactive}");
+  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "sumo.yaml", dir / "out2", sel), ConfigError, "sumo.yaml", "sumo_reactive",
+                            "log_replay");
+}
+
+TEST(LogLoop, ALogOfOneKeyFrameIsRefused) {
+  const auto root = testing::fixture("nuscenes-1frame");
+  if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
+  testing::TempDir dir;
+  writeExperiment(dir / "exp.yaml", row("Bbox GT", "gt_boxes", "boxes", "stp3_closedloop.yaml"));
+  ClosedLoopSelection sel;
+  sel.dataroot = *root;
+  sel.version = "v1.0-mini";
+  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "exp.yaml", dir / "out", sel), nuscenes::DatasetError, "1 key frame",
+                            "at least two", "logged future");
+}
+
+}  // namespace
+}  // namespace occloop
