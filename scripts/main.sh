@@ -4,7 +4,7 @@
 # it: the open-loop comparison table of box, occupancy and segmentation inputs with its report
 # (results/main/compare/{summary.md, report/}), the normalization ablation
 # (results/main/ablation_normalization), the closed-loop comparison in SUMO (results/main/closedloop),
-# `occloop info`, a render of its first key frame (LiDAR
+# nuPlan's non-reactive closed loop on the validation logs (results/main/closedloop_logs), `occloop info`, a render of its first key frame (LiDAR
 # BEV), the exact occupancy of that frame and one plan on it. Output goes to results/main/.
 #   scripts/main.sh                  the embedded default (configs/synth/default.yaml)
 #   scripts/main.sh DATAROOT [VER]   a nuScenes-layout dataroot of your own instead
@@ -36,6 +36,11 @@ else
     --open-loop-summary "$out/compare/summary.json" | tee "$out/closedloop.log"
   dataroot="$(sed -n 's/^default set \(.*\): .* key frames.*/\1/p' "$out/compare.log")"
   version="v1.0-synth"
+  # nuPlan's non-reactive closed loop on the same validation scenes' logs (the ego at its
+  # simulated pose, the agents replayed from the log), ranked against the open loop on those scenes
+  # (results/main/closedloop_logs/).
+  "$occloop" closedloop --config configs/experiments/closedloop_logs.yaml --dataroot "$dataroot" \
+    --out "$out/closedloop_logs" --open-loop-summary "$out/compare/summary.json" | tee "$out/closedloop_logs.log"
 fi
 "$occloop" info "$dataroot" --version "$version"
 "$occloop" render "$dataroot" --version "$version" --out "$out"

@@ -11,11 +11,16 @@
 # whole scenes, the default set's validation split.
 rows:
   - {name: "Log future", source: gt_boxes, rasterizer: boxes, planner: configs/planners/log_future.yaml}
+  # The rows of the main job's open-loop comparison by name (its ranks against these):
   - {name: "Bbox GT", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_closedloop.yaml}
+  - {name: "Occupancy GT (full)", source: gt_occupancy, rasterizer: occupancy, classes: full,
+     planner: configs/planners/stp3_closedloop.yaml}
+  - {name: "Segmentation GT", source: gt_segmentation_occupancy, rasterizer: segmentation,
+     planner: configs/planners/stp3_closedloop.yaml}
   - {name: "Bbox GT, lane-keeping", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_lanekeeping.yaml}
-  - {name: "Segmentation GT, lane-keeping", source: gt_segmentation, rasterizer: segmentation,
-     planner: configs/planners/stp3_lanekeeping.yaml}
   - {name: "Occupancy GT (full), lane-keeping", source: gt_occupancy, rasterizer: occupancy, classes: full,
+     planner: configs/planners/stp3_lanekeeping.yaml}
+  - {name: "Segmentation GT, lane-keeping", source: gt_segmentation_occupancy, rasterizer: segmentation,
      planner: configs/planners/stp3_lanekeeping.yaml}
   - {name: "PDM-like", source: gt_boxes, rasterizer: boxes, planner: configs/planners/pdm_closed.yaml}
   - {name: "Constant velocity", source: gt_boxes, rasterizer: boxes, planner: configs/planners/constant_velocity.yaml}
