@@ -4,7 +4,8 @@
 # it: the open-loop comparison table of box, occupancy and segmentation inputs with its report
 # (results/main/compare/{summary.md, report/}), the normalization ablation
 # (results/main/ablation_normalization), the closed-loop comparison in SUMO (results/main/closedloop),
-# nuPlan's non-reactive closed loop on the validation logs (results/main/closedloop_logs), `occloop info`, a render of its first key frame (LiDAR
+# nuPlan's non-reactive closed loop and NAVSIM's PDMS on the validation logs (results/main/closedloop_logs,
+# results/main/pdms_logs), `occloop info`, a render of its first key frame (LiDAR
 # BEV), the exact occupancy of that frame and one plan on it. Output goes to results/main/.
 #   scripts/main.sh                  the embedded default (configs/synth/default.yaml)
 #   scripts/main.sh DATAROOT [VER]   a nuScenes-layout dataroot of your own instead
@@ -41,6 +42,10 @@ else
   # (results/main/closedloop_logs/).
   "$occloop" closedloop --config configs/experiments/closedloop_logs.yaml --dataroot "$dataroot" \
     --out "$out/closedloop_logs" --open-loop-summary "$out/compare/summary.json" | tee "$out/closedloop_logs.log"
+  # NAVSIM's PDM score on the same logs (one plan per key frame, tracked 3 s), ranked the same way
+  # (results/main/pdms_logs/): open loop, PDMS and closed loop on one set of scenes.
+  "$occloop" closedloop --config configs/experiments/pdms_logs.yaml --dataroot "$dataroot" \
+    --out "$out/pdms_logs" --open-loop-summary "$out/compare/summary.json" | tee "$out/pdms_logs.log"
 fi
 "$occloop" info "$dataroot" --version "$version"
 "$occloop" render "$dataroot" --version "$version" --out "$out"

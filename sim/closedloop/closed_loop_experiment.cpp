@@ -333,9 +333,17 @@ void buildStacks(ExperimentSetup& e, const fs::path& config_file, const LoopProv
 }
 
 // summary.json, comparison.json and summary.md over the episodes of `keys`.
+std::string pdmsNote() {
+  return "In this table the score is the PDMS: NC x DAC x (5 TTC + 5 EP + 2 C) / 12 of one plan per key frame, made from "
+         "the logged state and tracked over the horizon against the logged agents; EP against the PDM-like planner on the "
+         "same window; intervals over scenes. Progress and collisions are the rollouts'.\n\n";
+}
+
+// `pdms` names NAVSIM's score where the lines' score is it (summary.md then says so and leaves out the
+// per-episode sections: a line per key frame).
 std::vector<ClosedLoopSummaryRow> writeSummaries(const ExperimentSetup& e, const ClosedLoopSelection& sel,
                                                  const std::vector<EpisodeKey>& keys, const ResultsLog& results,
-                                                 const fs::path& out) {
+                                                 const fs::path& out, const std::string& pdms = "") {
   std::set<std::string> wanted;
   for (const auto& k : keys) wanted.insert(k.episode);
   std::vector<ClosedLoopSummaryRow> summary;
@@ -344,6 +352,11 @@ std::vector<ClosedLoopSummaryRow> writeSummaries(const ExperimentSetup& e, const
   }
   writeJsonFile(out / "summary.json", summaryJson(summary), 1);
   const std::string comparison = writeComparison(e.cfg, e.dir, sel, e.labels, results.lines(), wanted, summary, out);
+  if (!pdms.empty()) {
+    writeFileAtomically(out / "summary.md", "# " + pdms + " (NAVSIM v1's PDM score over the planner's horizon)\n\n" +
+                                                closedLoopSummaryMarkdown(summary) + "\n" + pdmsNote() + comparison);
+    return summary;
+  }
   writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary) + "\n" + comparison +
                                               trafficMarkdown(keys, e.labels, results.lines(), e.scoring.actor_near_m) +
                                               episodesMarkdown(keys, e.labels, out));
@@ -437,6 +450,45 @@ std::vector<LoggedScene> loggedScenes(const nuscenes::Dataset& ds, const fs::pat
 
 }  // namespace
 
+namespace {
+
+// What the episodes of one log run share.
+struct LogRun {
+  const ExperimentSetup& e;
+  ClosedLoopParams params;
+  LogOccupancy* occupancy = nullptr;
+};
+
+EpisodeResult runLogEpisode(const LogRun& run, const LoggedScene& scene, const LogWindow& w, const PlanningStack& stack,
+                            const std::vector<StepObserver*>& observers) {
+  TrafficContext context;
+  context.tracks = &scene.tracks();
+  context.log_start_s = w.start_s;
+  context.ego_start = scene.egoStateAt(w.start_s);
+  const auto traffic = makeTrafficBackend("log_replay", context);
+  LogObservations observations(scene, w, run.params.box_range_m, run.e.cfg.horizon,
+                               stack.readsOccupancy() ? run.occupancy : nullptr);
+  return runEpisode(scene.setting(w), *traffic, observations, stack, run.params, run.e.scoring, scene.expertProgress(w),
+                    observers);
+}
+
+// The PDMS of an episode into its results line: `score` becomes the PDMS (the closed-loop score
+// kept as closed_loop_score), its terms beside it.
+void addPdms(nlohmann::json& line, const EpisodeResult& ep, double reference_progress_m, const PdmsConfig& config) {
+  const PdmScore p = pdmScore(ep.metrics, reference_progress_m, config);
+  line["closed_loop_score"] = line["score"];
+  line["score"] = p.score;
+  line["pdms"] = {{"nc", p.nc}, {"dac", p.dac}, {"ttc", p.ttc}, {"ep", p.ep}, {"comfort", p.comfort},
+                  {"reference_progress_m", reference_progress_m}};
+}
+
+std::string fileFolder(std::string name) {  // a scene's name, '@' or '#' and a number: a file name
+  for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
+  return name;
+}
+
+}  // namespace
+
 std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_file, const fs::path& out,
                                                       const ClosedLoopSelection& sel) {
   const LoopProvides on_logs{/*route_centreline=*/true, /*expert_future=*/true};
@@ -444,6 +496,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
   if (e.params.traffic != "scenario" && e.params.traffic != "log_replay") {
     throw ConfigError(config_file.string() + ": params.traffic '" + e.params.traffic + "': a loop on logs replays the log (log_replay)");
   }
+  const bool pdms = e.cfg.logs.mode == "pdms";
   const std::string version = sel.version.empty() ? e.cfg.logs.version : sel.version;
   const std::string split = sel.split.empty() ? e.cfg.logs.split : sel.split;
   const auto ds = nuscenes::Dataset::load(sel.dataroot, version);
@@ -454,44 +507,53 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
   std::optional<LogOccupancy> occupancy;
   const fs::path occupancy_index = e.cfg.logs.occupancy_index.empty() ? fs::path() : sel.dataroot / e.cfg.logs.occupancy_index;
   if (!occupancy_index.empty() && fs::exists(occupancy_index)) occupancy.emplace(occupancy_index);
-  buildStacks(e, config_file, on_logs,
-              fmt::format("{}\n{}\n{}\n{}\n{}", fs::weakly_canonical(sel.dataroot).string(), version, split, e.cfg.logs.window_s,
-                          occupancy ? occupancy_index.string() : std::string()));
+  buildStacks(e, config_file, on_logs, fmt::format("{}\n{}\n{}\n{}", fs::weakly_canonical(sel.dataroot).string(), version,
+                                                   split, emitYaml(toYaml(e.cfg.logs))));
   for (const auto& stack : e.stacks) e.missing.push_back(logLoopProblem(stack, occupancy.has_value()));
+  LogRun run{e, e.params, occupancy ? &*occupancy : nullptr};
+  if (pdms) run.params.replan_rate_hz = 1.0 / e.cfg.horizon.seconds();  // one plan, tracked over the horizon
+  PipelineConfig reference;
+  reference.planner = e.cfg.logs.pdms.reference_planner;
+  const PlanningStack reference_stack(reference, on_logs, e.cfg.horizon, config_file.string() + ": horizon");
   ResultsLog results(out / "results.jsonl", e.fingerprints, "episode");
   std::vector<std::pair<const LoggedScene*, LogWindow>> windows;
   for (const auto& scene : scenes) {
-    for (const auto& w : scene.windows(e.cfg.logs.window_s)) windows.emplace_back(&scene, w);
+    for (const auto& w : pdms ? scene.keyFrameWindows(e.cfg.horizon.seconds()) : scene.windows(e.cfg.logs.window_s)) {
+      windows.emplace_back(&scene, w);
+    }
   }
   Progress progress("closedloop", static_cast<std::int64_t>(windows.size() * e.rows.size()));
   std::vector<EpisodeKey> keys;
   for (const auto& [scene, w] : windows) {
-    std::string folder = w.name;  // a scene's name, '@' and the window's start: a file name
-    for (char& c : folder) c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
-    keys.push_back({w.name, w.name, 0, folder});
-    const EpisodeSetting setting = scene->setting(w);
-    const fs::path dir = out / "episodes" / folder;
-    fs::create_directories(dir);
-    writeJsonFile(dir / "roads.json", roadsJson(logRoads(*scene, setting)), -1);
+    // PDMS: grouped by scene for the intervals (windows of one scene are not independent).
+    keys.push_back({pdms ? scene->name() : w.name, w.name, 0, fileFolder(w.name)});
+    const fs::path dir = out / "episodes" / keys.back().folder;
+    if (!pdms) {
+      fs::create_directories(dir);
+      writeJsonFile(dir / "roads.json", roadsJson(logRoads(*scene, scene->setting(w))), -1);
+    }
+    std::optional<double> reference_progress;
     for (std::size_t r = 0; r < e.rows.size(); ++r) {
       if (!e.missing[r].empty() || results.done(e.labels[r], w.name)) continue;
-      TrafficContext context;
-      context.tracks = &scene->tracks();
-      context.log_start_s = w.start_s;
-      context.ego_start = scene->egoStateAt(w.start_s);
-      const auto traffic = makeTrafficBackend("log_replay", context);
-      LogObservations observations(*scene, w, e.params.box_range_m, e.cfg.horizon,
-                                   e.stacks[r].readsOccupancy() && occupancy ? &*occupancy : nullptr);
+      if (e.stacks[r].readsOccupancy() && !occupancy->covers(*scene, w)) {  // a scene the labels leave out
+        log().warn("closedloop: {} / {}: skipped, the occupancy index has no labels of some of its key frames", w.name,
+                   e.labels[r]);
+        continue;
+      }
       EpisodeFilesObserver files(dir / (fileSafeName(e.labels[r]) + ".jsonl"), w.name + " / " + e.labels[r]);
-      const EpisodeResult ep = runEpisode(setting, *traffic, observations, e.stacks[r], e.params, e.scoring,
-                                          scene->expertProgress(w), {&files});
-      results.append(episodeLine(e.labels[r], keys.back(), ep));
-      logEpisode(w.name, e.labels[r], ep);
+      const EpisodeResult ep = runLogEpisode(run, *scene, w, e.stacks[r], pdms ? std::vector<StepObserver*>{} : std::vector<StepObserver*>{&files});
+      nlohmann::json line = episodeLine(e.labels[r], keys.back(), ep);
+      if (pdms) {
+        if (!reference_progress) reference_progress = runLogEpisode(run, *scene, w, reference_stack, {}).metrics.progress_m;
+        addPdms(line, ep, *reference_progress, e.cfg.logs.pdms);
+      }
+      results.append(line);
+      if (!pdms) logEpisode(w.name, e.labels[r], ep);
     }
     progress.advance(static_cast<std::int64_t>(e.rows.size()));
   }
   progress.finish();
-  return writeSummaries(e, sel, keys, results, out);
+  return writeSummaries(e, sel, keys, results, out, pdms ? "PDMS@" + fmt::format("{:g}", e.cfg.horizon.seconds()) + "s" : "");
 }
 
 }  // namespace occloop

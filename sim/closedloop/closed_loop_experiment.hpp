@@ -19,6 +19,7 @@
 
 #include "core/config/domain.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
+#include "sim/closedloop/pdm_score.hpp"
 #include "sim/pipeline/bootstrap.hpp"
 #include "sim/pipeline/pipeline_config.hpp"
 
@@ -33,8 +34,15 @@ struct LogLoopConfig {
   // The occupancy labels (an OpenOcc v1 index JSON or a folder of them, relative to the dataroot):
   // the occupancy at the simulated pose where the dataroot has them (LogOccupancy); empty: none.
   std::string occupancy_index = "occupancy/openocc_v1";
+  // closed_loop: nuPlan's non-reactive closed loop over each window; pdms: NAVSIM's PDM score at
+  // every key frame with a full horizon ahead (one plan from the logged state, tracked over the
+  // horizon, pdm_score.hpp; window_s is not read), the results' score the PDMS.
+  std::string mode = "closed_loop";
+  PdmsConfig pdms;
   template <class A>
   void visit(A& a) {
+    a.oneOf("mode", mode, {"closed_loop", "pdms"});
+    a("pdms", pdms);
     a("version", version);
     a("split", split);
     a("scenes", scenes);

@@ -48,7 +48,8 @@ LoggedScene::LoggedScene(const nuscenes::Dataset& ds, const nuscenes::Scene& sce
   const std::int64_t t0 = samples.front()->timestamp;
   for (const auto* sample : samples) {
     if (const auto* sd = ds.sampleDataOf(*sample, "LIDAR_TOP")) {
-      key_frames_.push_back({sample->token.str(), 1e-6 * static_cast<double>(sample->timestamp - t0), ds.globalFromSensor(*sd)});
+      key_frames_.push_back({sample->token.str(), 1e-6 * static_cast<double>(sample->timestamp - t0), ds.globalFromSensor(*sd),
+                             ds.globalFromEgo(*sd)});
     }
   }
   for (const auto* sd : chain) poses_.push_back({1e-6 * static_cast<double>(sd->timestamp - t0), ds.globalFromEgo(*sd)});
@@ -118,6 +119,14 @@ std::vector<LogWindow> LoggedScene::windows(double length_s) const {
   return out;
 }
 
+std::vector<LogWindow> LoggedScene::keyFrameWindows(double length_s) const {
+  std::vector<LogWindow> out;
+  for (std::size_t k = 0; k < key_frames_.size(); ++k) {
+    if (key_frames_[k].t + length_s <= duration() + 1e-9) out.push_back({fmt::format("{}#{}", name_, k), key_frames_[k].t, length_s});
+  }
+  return out;
+}
+
 EpisodeSetting LoggedScene::setting(const LogWindow& w) const {
   EpisodeSetting e;
   e.name = w.name;
@@ -155,14 +164,23 @@ LogOccupancy::LogOccupancy(const std::filesystem::path& index) {
   }
 }
 
+bool LogOccupancy::covers(const LoggedScene& scene, const LogWindow& window) const {
+  if (!by_token_.count(scene.keyFrameAt(window.start_s).token)) return false;
+  for (const auto& key : scene.keyFrames()) {
+    if (key.t > window.start_s && key.t <= window.start_s + window.duration_s + 1e-9 && !by_token_.count(key.token)) return false;
+  }
+  return true;
+}
+
 std::optional<LogOccupancy::Frame> LogOccupancy::at(const LoggedScene& scene, double t, const std::vector<ActorShape>& shapes) {
   const LoggedScene::KeyFrame& key = scene.keyFrameAt(t);
   const auto entry = by_token_.find(key.token);
   if (entry == by_token_.end()) return std::nullopt;
-  const SE3 volume_from_global = key.global_from_lidar.inverse();
   if (loaded_token_ != key.token) {  // the key frame's volume with its annotated agents freed, once
     const auto& [file, idx] = indices_[entry->second.first];
     cleared_ = readOpenOccV1Entry(file, idx, idx.entries[entry->second.second]);
+    cleared_global_from_volume_ = cleared_.frame() == VolumeFrame::Lidar ? key.global_from_lidar : key.global_from_ego;
+    const SE3 volume_from_global = cleared_global_from_volume_.inverse();
     const std::uint8_t free = cleared_.freeLabel();
     for (const ActorShape& agent : scene.tracks().shapesAt(key.t)) {
       WorldPart grown = agent.parts.front();
@@ -176,7 +194,8 @@ std::optional<LogOccupancy::Frame> LogOccupancy::at(const LoggedScene& scene, do
     }
     loaded_token_ = key.token;
   }
-  Frame f{cleared_, key.global_from_lidar};
+  Frame f{cleared_, cleared_global_from_volume_};
+  const SE3 volume_from_global = cleared_global_from_volume_.inverse();
   for (const auto& agent : shapes) {
     const Eigen::Vector3d v = volume_from_global.rotate(agent.velocity.allFinite() ? agent.velocity : Eigen::Vector3d::Zero());
     voxelizeParts(agent.parts, volume_from_global, v.head<2>().cast<float>(), f.volume);

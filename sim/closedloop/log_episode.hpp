@@ -59,6 +59,8 @@ class LoggedScene {
 
   // The windows of `length_s` (0: the whole scene) one after another.
   std::vector<LogWindow> windows(double length_s) const;
+  // A window of `length_s` from every key frame that has that much log ahead (<scene>#<k>).
+  std::vector<LogWindow> keyFrameWindows(double length_s) const;
   // A window's setting: the logged path as the route, no world (the drivable area from the map).
   EpisodeSetting setting(const LogWindow& window) const;
   // How far the logged ego drove in the window: the progress reference.
@@ -67,9 +69,10 @@ class LoggedScene {
   struct KeyFrame {
     std::string token;
     double t = 0.0;
-    SE3 global_from_lidar;
+    SE3 global_from_lidar, global_from_ego;
   };
   const KeyFrame& keyFrameAt(double t) const;
+  const std::vector<KeyFrame>& keyFrames() const { return key_frames_; }
 
  private:
   struct Pose {
@@ -107,12 +110,15 @@ class LogOccupancy {
   };
   // None where the scene's key frame at or before `t` has no entry in the index.
   std::optional<Frame> at(const LoggedScene& scene, double t, const std::vector<ActorShape>& shapes);
+  // Whether every key frame the window reads has an entry.
+  bool covers(const LoggedScene& scene, const LogWindow& window) const;
 
  private:
   std::vector<std::pair<std::filesystem::path, OpenOccIndex>> indices_;
   std::map<std::string, std::pair<std::size_t, std::size_t>> by_token_;  // -> (index, entry)
   std::string loaded_token_;   // the key frame whose volume (agents freed) is `cleared_`
   OccupancyVolume cleared_;
+  SE3 cleared_global_from_volume_;  // its LiDAR's or ego's pose, as the index's frame says
 };
 
 // Why a row's stack cannot drive on logs (empty: it can); `occupancy` says whether the log has

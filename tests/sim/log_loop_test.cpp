@@ -161,3 +161,85 @@ TEST(LogLoop, ALogOfOneKeyFrameIsRefused) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+EpisodeMetrics cleanRollout(double progress_m) {
+  EpisodeMetrics m;
+  m.at_fault_by_kind = {{"vehicle", 0}, {"vru", 0}, {"static", 0}};
+  m.progress_m = progress_m;
+  m.subscores["time_to_collision"] = 1.0;
+  return m;
+}
+
+TEST(Pdms, ACollisionOrLeavingTheDrivableAreaZeroesIt) {
+  const PdmsConfig c;
+  EXPECT_DOUBLE_EQ(pdmScore(cleanRollout(20.0), 20.0, c).score, 1.0);
+  EpisodeMetrics hit = cleanRollout(20.0);
+  hit.at_fault_by_kind["vehicle"] = 1;
+  EXPECT_DOUBLE_EQ(pdmScore(hit, 20.0, c).score, 0.0);
+  hit.at_fault_by_kind["vehicle"] = 0;
+  hit.at_fault_by_kind["static"] = 1;  // a static object only: NC 0.5
+  EXPECT_DOUBLE_EQ(pdmScore(hit, 20.0, c).score, 0.5);
+  EpisodeMetrics off = cleanRollout(20.0);
+  off.drivable_compliant = false;
+  EXPECT_DOUBLE_EQ(pdmScore(off, 20.0, c).score, 0.0);
+  // Progress against the reference, NAVSIM's threshold below which it is 1, comfort.
+  EXPECT_DOUBLE_EQ(pdmScore(cleanRollout(10.0), 20.0, c).ep, 0.5);
+  EXPECT_NEAR(pdmScore(cleanRollout(10.0), 20.0, c).score, (5 + 5 * 0.5 + 2) / 12.0, 1e-12);
+  EXPECT_DOUBLE_EQ(pdmScore(cleanRollout(2.0), 4.0, c).ep, 1.0);
+  EpisodeMetrics jerky = cleanRollout(20.0);
+  jerky.comfortable = false;
+  EXPECT_NEAR(pdmScore(jerky, 20.0, c).score, 10.0 / 12.0, 1e-12);
+}
+
+// A worked TTC case: the ego at 10 m/s behind a standing car; 0.95 s is the threshold.
+TEST(Pdms, TheTimeToCollisionTermOfAWorkedCase) {
+  const auto rollout = [](double gap_m) {
+    EpisodeTrace trace;
+    BicycleState ego;
+    ego.speed = 10.0;
+    StepState st{0.1, ego, 1.0, 0.0, INFINITY};
+    trace.steps.push_back(st);
+    ActorShape car;
+    car.id = "car";
+    car.category = "vehicle.car";
+    const Box3D me = egoBox(ego);
+    car.body.center = me.center + Eigen::Vector3d(0.5 * me.length() + gap_m + 2.3, 0, 0);
+    car.body.size = {4.6, 1.9, 1.5};
+    car.full_extent = car.body;
+    car.parts = {{car.body, 1}};
+    trace.ttc.push_back(timeToCollision(ego, {car}, 3.0));
+    trace.on_drivable.push_back(true);
+    trace.wrong_way_m.push_back(0.0);
+    trace.nearest_actor_m.push_back(gap_m);
+    return pdmScore(episodeMetrics(trace, 1.0, 100.0, ScoringConfig{}, egoVehicle().wheelbase), 1.0, PdmsConfig{});
+  };
+  EXPECT_DOUBLE_EQ(rollout(8.0).ttc, 0.0) << "8 m at 10 m/s: 0.8 s to contact";
+  EXPECT_DOUBLE_EQ(rollout(12.0).ttc, 1.0) << "12 m: 1.2 s";
+  EXPECT_NEAR(rollout(8.0).score, 7.0 / 12.0, 1e-12);  // EP 1 (under the threshold), comfort 1
+}
+
+TEST(Pdms, EveryKeyFrameWithAHorizonAheadIsScored) {
+  testing::TempDir dir;
+  testing::writeText(dir / "exp.yaml", "rows:\n" + row("Log future", "gt_boxes", "boxes", "log_future.yaml") +
+                                           row("Constant velocity", "gt_boxes", "boxes", "constant_velocity.yaml") +
+                                           "scoring: " + (testing::projectRoot() / "configs/scoring/nuplan_closedloop.yaml").string() +
+                                           "\nbootstrap: 20\nlogs: {split: all, mode: pdms, pdms: {reference_planner: " +
+                                           (testing::projectRoot() / "configs/planners/pdm_closed.yaml").string() + "}}\n");
+  ClosedLoopSelection sel;
+  sel.dataroot = tinySet();
+  const auto summary = runClosedLoop(dir / "exp.yaml", dir / "out", sel);
+  EXPECT_EQ(summary[0].episodes, 2);  // 7 key frames of 3 s scenes: only the first has 3 s ahead
+  EXPECT_GT(summary[0].score.mean, 0.5) << "the logged future";
+  EXPECT_LT(summary[1].score.mean, summary[0].score.mean);
+  const std::string md = testing::readText(dir / "out" / "summary.md");
+  EXPECT_NE(md.find("PDMS@3s"), std::string::npos);
+  const std::string lines = testing::readText(dir / "out" / "results.jsonl");
+  EXPECT_NE(lines.find("\"pdms\""), std::string::npos);
+  EXPECT_NE(lines.find("reference_progress_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace occloop
