@@ -55,24 +55,37 @@ Command addRenderEpisodeCommand(CLI::App& app) {
 Command addClosedLoopCommand(CLI::App& app) {
   auto args = std::make_shared<ClosedLoopArgs>();
   CLI::App* sub = app.add_subcommand("closedloop", "Planners drive the ego through SUMO traffic that reacts to it, scored like nuPlan");
-  sub->add_option("--config", args->config, "Experiment: rows x scenarios")->capture_default_str()->check(CLI::ExistingFile);
+  CLI::Option* config = sub->add_option("--config", args->config, "Experiment: rows x scenarios (with --dataroot: "
+                                        "configs/experiments/closedloop_logs.yaml by default)")
+                            ->capture_default_str()
+                            ->check(CLI::ExistingFile);
   sub->add_option("--out", args->out, "Results folder (a rerun resumes)")->capture_default_str();
-  sub->add_option("--scenario", args->selection.scenario, "Run this scenario file only")->check(CLI::ExistingFile);
+  CLI::Option* scenario = sub->add_option("--scenario", args->selection.scenario, "Run this scenario file only")->check(CLI::ExistingFile);
   sub->add_option("--row", args->selection.row, "Run the row with this label only");
-  sub->add_option("--expert-cache", args->selection.expert_cache,
-                  "Keep the scenarios' expert runs in this folder and reuse them (shared by concurrent runs)");
+  CLI::Option* cache = sub->add_option("--expert-cache", args->selection.expert_cache,
+                                       "Keep the scenarios' expert runs in this folder and reuse them (shared by concurrent runs)");
   CLI::Option* seed = sub->add_option("--seed", args->seed, "Run the scenarios with this seed instead of their own");
   sub->add_option("--dataroot", args->selection.dataroot,
                   "Drive the logged scenes of this nuScenes-layout dataroot instead of the scenarios (nuPlan's "
-                  "non-reactive closed loop; e.g. --config configs/experiments/closedloop_logs.yaml)")
-      ->check(CLI::ExistingDirectory);
+                  "non-reactive closed loop; configs/experiments/pdms_logs.yaml for NAVSIM's PDMS)")
+      ->check(CLI::ExistingDirectory)
+      ->excludes(scenario)
+      ->excludes(seed)
+      ->excludes(cache);
   sub->add_option("--version", args->selection.version, "With --dataroot: the table version (default: the experiment's logs.version)");
   sub->add_option("--split", args->selection.split, "With --dataroot: the split of splits.yaml, or all (default: logs.split)");
+  sub->add_option("--rank-against", args->selection.rank_against,
+                  "Another closed-loop run's summary.json: its rows' scores ranked against this run's (e.g. PDMS vs the "
+                  "closed loop on the same logs)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--open-loop-summary", args->selection.open_loop_summary,
                   "An open-loop summary.json whose rows are ranked against the closed loop (overrides the experiment)")
       ->check(CLI::ExistingFile);
-  return {sub, [args, seed] {
+  return {sub, [args, seed, config] {
             if (seed->count() > 0) args->selection.seed = args->seed;
+            if (!args->selection.dataroot.empty() && config->count() == 0) {
+              args->config = "configs/experiments/closedloop_logs.yaml";
+            }
             return runClosedLoopCommand(*args);
           }};
 }

@@ -4,7 +4,9 @@
 // validation split for the chosen rows of an experiment.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -64,12 +66,18 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   if (!stack.available()) throw std::invalid_argument("learn-weights: the pipeline cannot run here: " + stack.missing());
   const auto* planner = dynamic_cast<const SamplingPlanner*>(&stack.planner());
   if (!planner) throw ConfigError(planner_file + ": learn-weights needs a sampling planner");
+  const std::vector<std::string> terms = planner->termNames();
+  for (const auto& f : cfg.learning.fixed_terms) {  // before the examples are built: a typo costs nothing
+    if (std::find(terms.begin(), terms.end(), f) == terms.end()) {
+      throw ConfigError(fmt::format("{}: learning.fixed_terms names '{}', not a cost term of {} (its terms: {})", args.config, f,
+                                    planner_file, fmt::join(terms, ", ")));
+    }
+  }
   std::vector<WeightLearningExample> examples;
   forEachSplitInput(ds, dataroot, cfg.inputs, stack, cfg.train_split, cfg.max_train_samples, SampleCut::Spread,
                     [&](const OpenLoopSample& s, const PlanningInput& input) {
                       examples.push_back(makeWeightLearningExample(*planner, input, s.gt_future));
                     });
-  const std::vector<std::string> terms = planner->termNames();
   std::vector<double> initial;
   for (const auto& c : planner->params().costs) initial.push_back(c.weight);
   const LearnedWeights learned = learnCostWeights(examples, terms, initial, cfg.learning);

@@ -106,7 +106,8 @@ Command addPlanVizCommand(CLI::App& app) {
   sub->add_option("--planner", args->planner_config, "Planner config YAML (default: sampling with ST-P3 defaults)");
   sub->add_option("--rasterizer", args->rasterizer, "boxes | occupancy | segmentation (default: from the input)");
   sub->add_option("--classes", args->classes, "Obstacle classes: vehicle_pedestrian, vehicle, all, full")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember(rasterizerClassSubsets()));
   sub->add_option("--speed", args->speed, "Ego speed (m/s); default from the log, else 5")
       ->check(inDomain(Domain::closed(0.0, 100.0)));
   sub->add_option("--command", args->command, "left | forward | right")->capture_default_str();

@@ -45,7 +45,8 @@ else
   # NAVSIM's PDM score on the same logs (one plan per key frame, tracked 3 s), ranked the same way
   # (results/main/pdms_logs/): open loop, PDMS and closed loop on one set of scenes.
   "$occloop" closedloop --config configs/experiments/pdms_logs.yaml --dataroot "$dataroot" \
-    --out "$out/pdms_logs" --open-loop-summary "$out/compare/summary.json" | tee "$out/pdms_logs.log"
+    --out "$out/pdms_logs" --open-loop-summary "$out/compare/summary.json" \
+    --rank-against "$out/closedloop_logs/summary.json" | tee "$out/pdms_logs.log"
 fi
 "$occloop" info "$dataroot" --version "$version"
 "$occloop" render "$dataroot" --version "$version" --out "$out"

@@ -2,6 +2,9 @@
 
 #include <ceres/ceres.h>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -101,6 +104,12 @@ LearnedWeights learnCostWeights(const std::vector<WeightLearningExample>& exampl
   if (static_cast<int>(initial.size()) != n) throw std::invalid_argument("learnCostWeights: one initial weight per term");
   for (const auto& e : examples) {
     if (static_cast<int>(e.expert.size()) != n) throw std::invalid_argument("learnCostWeights: example has another term count");
+  }
+  for (const auto& f : p.fixed_terms) {
+    if (std::find(terms.begin(), terms.end(), f) == terms.end()) {
+      throw std::invalid_argument(fmt::format("fixed_terms names '{}', not a cost term of the planner (its terms: {})", f,
+                                              fmt::join(terms, ", ")));
+    }
   }
   LearnedWeights out;
   out.terms = terms;

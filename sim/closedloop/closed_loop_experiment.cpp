@@ -4,6 +4,7 @@
 #include "sim/closedloop/log_episode.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cctype>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "core/config/config_paths.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
+#include "core/formats/format_error.hpp"
 #include "core/formats/json_io.hpp"
 #include "core/log/log.hpp"
 #include "core/math/hash.hpp"
@@ -185,6 +187,33 @@ nlohmann::ordered_json summaryJson(const std::vector<ClosedLoopSummaryRow>& rows
 
 // Paired differences against the first row and, where an open-loop summary is given, the rank
 // agreement of the two loops: comparison.json, and the markdown for summary.md.
+// The rank agreement of this run's row scores with another closed-loop run's (its summary.json)
+// over the rows both scored: into js["versus_closed_loop"], and the markdown of it.
+std::string rankAgainst(const fs::path& other_file, const std::vector<ClosedLoopSummaryRow>& summary, nlohmann::ordered_json& js) {
+  if (!fs::is_regular_file(other_file)) throw std::runtime_error("closedloop: no closed-loop summary at " + other_file.string());
+  const nlohmann::json other = readJsonFile(other_file);
+  if (!other.is_array()) throw FormatError(other_file.string() + ": not a closed-loop summary.json (an array of rows)");
+  std::vector<std::string> rows;
+  std::vector<double> mine, theirs;
+  for (const auto& r : summary) {
+    if (r.episodes == 0) continue;
+    for (const auto& o : other) {
+      if (!o.is_object() || o.value("row", "") != r.name || o.value("episodes", 0) == 0 || !o.contains("score") ||
+          !o["score"].is_number()) {
+        continue;
+      }
+      rows.push_back(r.name);
+      mine.push_back(r.score.mean);
+      theirs.push_back(o["score"].get<double>());
+    }
+  }
+  const double rho = spearmanRho(mine, theirs), tau = kendallTauB(mine, theirs);
+  js["versus_closed_loop"] = {{"summary", other_file.string()}, {"rows", rows}, {"spearman", rho}, {"kendall_tau_b", tau}};
+  return fmt::format("\n## Against another closed-loop run\n\nRank agreement of this run's scores with those of {} over the "
+                     "{} rows both scored ({}): Spearman {:.2f}, Kendall tau-b {:.2f}.\n",
+                     other_file.string(), rows.size(), fmt::join(rows, ", "), rho, tau);
+}
+
 std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::path& dir, const ClosedLoopSelection& sel,
                             const std::vector<std::string>& labels, const std::vector<nlohmann::json>& lines,
                             const std::set<std::string>& wanted, const std::vector<ClosedLoopSummaryRow>& summary,
@@ -209,8 +238,10 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
     js["open_vs_closed"].push_back({{"open_metric", r.open_metric}, {"rows", r.rows}, {"spearman", r.spearman}, {"kendall_tau_b", r.kendall}});
   }
   if (!open.empty()) js["open_loop_summary"] = open.string();
+  std::string versus;
+  if (!sel.rank_against.empty()) versus = rankAgainst(sel.rank_against, summary, js);
   writeJsonFile(out / "comparison.json", js, 1);
-  return comparisonMarkdown(paired, ranks);
+  return comparisonMarkdown(paired, ranks) + versus;
 }
 
 // Per scenario and row, the share of steps with an actor near the ego: does the traffic come?

@@ -82,6 +82,9 @@ struct ClosedLoopSelection {
   std::string scenario;
   std::string row;
   std::string open_loop_summary;  // overrides the experiment's (a path as given)
+  // Another closed-loop run's summary.json whose rows' scores are ranked against this run's (e.g.
+  // PDMS against the closed loop on the same logs); empty: none.
+  std::string rank_against;
   // Runs the scenarios with this seed instead of their own (`seed`, or the first of `seeds`).
   std::optional<std::uint64_t> seed;
   // A folder for the scenarios' expert runs (<name>@<seed>.expert.json), shared by runs that

@@ -311,6 +311,22 @@ TEST(Cli, LearnWeightsWritesAPlannerAndComparesItWithTheHandSetOne) {
   EXPECT_NE(summary.find("| Bbox GT, learned weights |"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| Bbox GT, hand-set weights |"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| progress | 0.5 | 0.5 |"), std::string::npos) << summary;  // fixed
+  // A fixed term the planner has not is refused before any example is built.
+  {
+    std::ofstream cfg(dir / "nope.yaml");
+    cfg << "train_split: synth_train\nsamples: {past: 0, future: 6}\nplanner: " << root
+        << "/configs/planners/stp3.yaml\nlearning: {fixed_terms: [nope]}\n";
+  }
+  const CliRun nope = occloop("learn-weights --config " + (dir / "nope.yaml").string() + " --synth-config " + root +
+                              "/configs/synth/tiny.yaml --cache " + (dir / "cache").string() + " --out " + (dir / "out2").string());
+  EXPECT_NE(nope.code, 0);
+  EXPECT_NE(nope.out.find("fixed_terms names 'nope'"), std::string::npos) << nope.out;
+  EXPECT_NE(nope.out.find("safety"), std::string::npos) << nope.out;  // the planner's terms listed
+  // plan-viz takes only the class subsets there are.
+  const CliRun classes = occloop("plan-viz --classes bogus --out " + (dir / "x.png").string());
+  EXPECT_NE(classes.code, 0);
+  EXPECT_NE(classes.out.find("bogus"), std::string::npos) << classes.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 
 TEST(Cli, ConvertOccRoundTripsOcc3dThroughOpenOccV1) {
@@ -382,6 +398,23 @@ TEST(Cli, ClosedLoopIsDeterministicAcrossProcessesAndRejectsMalformedScenarios) 
   EXPECT_NE(bad.out.find("bad.yaml:"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("unknown key 'ego_speed'"), std::string::npos) << bad.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "c/results.jsonl"));
+}
+
+// The closed loop on logs as a user runs it: --dataroot picks the logs experiment, drives the
+// logged scenes, and refuses the SUMO-only options beside it.
+TEST(Cli, ClosedLoopOnLogsDrivesTheLoggedScenes) {
+  testing::TempDir dir;
+  const auto root = testing::projectRoot();
+  const CliRun set = occloop("synth --config " + (root / "configs/synth/tiny.yaml").string() + " --out " + (dir / "set").string());
+  ASSERT_EQ(set.code, 0) << set.out;
+  const CliRun r = occloop("closedloop --dataroot " + (dir / "set").string() + " --split all --row 'Log future' --out " +
+                           (dir / "logs").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("| Log future | 2 |"), std::string::npos) << r.out;
+  const CliRun both = occloop("closedloop --dataroot " + (dir / "set").string() + " --scenario " +
+                              (root / "scenarios/stopped_vehicle.yaml").string() + " --out " + (dir / "x").string());
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.out.find("excludes"), std::string::npos) << both.out;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "core/config/yaml_config.hpp"
 #include "sim/closedloop/closed_loop_experiment.hpp"
@@ -239,6 +240,18 @@ TEST(Pdms, EveryKeyFrameWithAHorizonAheadIsScored) {
   const std::string lines = testing::readText(dir / "out" / "results.jsonl");
   EXPECT_NE(lines.find("\"pdms\""), std::string::npos);
   EXPECT_NE(lines.find("reference_progress_m"), std::string::npos);
+  // Ranked against the closed loop on the same logs: both rows scored in both.
+  testing::writeText(dir / "cl.yaml", "rows:\n" + row("Log future", "gt_boxes", "boxes", "log_future.yaml") +
+                                          row("Constant velocity", "gt_boxes", "boxes", "constant_velocity.yaml") + "scoring: " +
+                                          (testing::projectRoot() / "configs/scoring/nuplan_closedloop.yaml").string() +
+                                          "\nbootstrap: 20\nlogs: {split: all}\n");
+  runClosedLoop(dir / "cl.yaml", dir / "cl", sel);
+  sel.rank_against = (dir / "cl" / "summary.json").string();
+  runClosedLoop(dir / "exp.yaml", dir / "ranked", sel);
+  const auto comparison = nlohmann::json::parse(testing::readText(dir / "ranked" / "comparison.json"));
+  ASSERT_TRUE(comparison.contains("versus_closed_loop"));
+  EXPECT_EQ(comparison["versus_closed_loop"]["rows"].size(), 2u);
+  EXPECT_DOUBLE_EQ(comparison["versus_closed_loop"]["spearman"].get<double>(), 1.0) << "the log future first in both";
 }
 
 }  // namespace
