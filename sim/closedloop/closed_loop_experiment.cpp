@@ -10,7 +10,9 @@
 #include <cmath>
 #include <fstream>
 #include <optional>
+#include <random>
 #include <set>
+#include <sstream>
 
 #include "core/config/config_paths.hpp"
 #include "core/config/yaml_config.hpp"
@@ -187,9 +189,66 @@ nlohmann::ordered_json summaryJson(const std::vector<ClosedLoopSummaryRow>& rows
 
 // Paired differences against the first row and, where an open-loop summary is given, the rank
 // agreement of the two loops: comparison.json, and the markdown for summary.md.
-// The rank agreement of this run's row scores with another closed-loop run's (its summary.json)
-// over the rows both scored: into js["versus_closed_loop"], and the markdown of it.
-std::string rankAgainst(const fs::path& other_file, const std::vector<ClosedLoopSummaryRow>& summary, nlohmann::ordered_json& js) {
+// Per row and scenario, the mean score of results lines (of the `wanted` episodes; all when empty).
+using ScoresByScenario = std::map<std::string, std::map<std::string, double>>;
+ScoresByScenario scoresByScenario(const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted) {
+  std::map<std::string, std::map<std::string, std::vector<double>>> all;
+  for (const auto& j : lines) {
+    if (!j.is_object() || !j.contains("score") || !j["score"].is_number()) continue;
+    if (!wanted.empty() && !wanted.count(j.value("episode", ""))) continue;
+    all[j.value("row", "")][j.value("scenario", "")].push_back(j["score"].get<double>());
+  }
+  ScoresByScenario out;
+  for (const auto& [row, by] : all) {
+    for (const auto& [sc, v] : by) {
+      double sum = 0;
+      for (double x : v) sum += x;
+      out[row][sc] = sum / static_cast<double>(v.size());
+    }
+  }
+  return out;
+}
+
+// Spearman's rho of two runs' row means over `scenarios`, and its 95% interval from resampling
+// the scenarios (`resamples` draws seeded by `seed`).
+IntervalEstimate rankAgreementOverScenarios(const ScoresByScenario& a, const ScoresByScenario& b,
+                                            const std::vector<std::string>& rows, const std::vector<std::string>& scenarios,
+                                            int resamples, std::uint64_t seed) {
+  const auto rho = [&](const std::vector<std::size_t>& draw) {
+    std::vector<double> x, y;
+    for (const auto& r : rows) {
+      double sa = 0, sb = 0;
+      for (std::size_t i : draw) sa += a.at(r).at(scenarios[i]), sb += b.at(r).at(scenarios[i]);
+      x.push_back(sa), y.push_back(sb);
+    }
+    return spearmanRho(x, y);
+  };
+  std::vector<std::size_t> all(scenarios.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  IntervalEstimate e{rho(all), {NAN, NAN}};
+  if (scenarios.size() < 2 || resamples <= 0) return e;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, scenarios.size() - 1);
+  std::vector<double> draws;
+  for (int k = 0; k < resamples; ++k) {
+    std::vector<std::size_t> d(scenarios.size());
+    for (auto& i : d) i = pick(rng);
+    if (const double r = rho(d); std::isfinite(r)) draws.push_back(r);
+  }
+  if (draws.empty()) return e;
+  std::sort(draws.begin(), draws.end());
+  const auto at = [&](double q) { return draws[static_cast<std::size_t>(std::lround(q * static_cast<double>(draws.size() - 1)))]; };
+  e.ci = {at(0.025), at(0.975)};
+  return e;
+}
+
+// The rank agreement of this run's row scores with another closed-loop run's (its summary.json and
+// the results.jsonl beside it) over the rows both scored, with an interval from resampling the
+// scenarios both ran where the other run's results are there: into js["versus_closed_loop"], and
+// the markdown of it.
+std::string rankAgainst(const fs::path& other_file, const std::vector<ClosedLoopSummaryRow>& summary,
+                        const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted,
+                        const ClosedLoopExperimentConfig& cfg, nlohmann::ordered_json& js) {
   if (!fs::is_regular_file(other_file)) throw std::runtime_error("closedloop: no closed-loop summary at " + other_file.string());
   const nlohmann::json other = readJsonFile(other_file);
   if (!other.is_array()) throw FormatError(other_file.string() + ": not a closed-loop summary.json (an array of rows)");
@@ -209,9 +268,34 @@ std::string rankAgainst(const fs::path& other_file, const std::vector<ClosedLoop
   }
   const double rho = spearmanRho(mine, theirs), tau = kendallTauB(mine, theirs);
   js["versus_closed_loop"] = {{"summary", other_file.string()}, {"rows", rows}, {"spearman", rho}, {"kendall_tau_b", tau}};
+  std::string interval;
+  const fs::path other_lines_file = other_file.parent_path() / "results.jsonl";
+  if (fs::is_regular_file(other_lines_file) && rows.size() >= 2) {
+    std::vector<nlohmann::json> other_lines;  // read only: that run's folder is not this run's to change
+    std::istringstream text(readFileText(other_lines_file));
+    for (std::string line; std::getline(text, line);) {
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+      if (!j.is_discarded()) other_lines.push_back(j);
+    }
+    const ScoresByScenario a = scoresByScenario(lines, wanted), b = scoresByScenario(other_lines, {});
+    std::vector<std::string> scenarios;  // run by every row in both
+    for (const auto& [sc, v] : a.at(rows.front())) {
+      bool everywhere = true;
+      for (const auto& r : rows) everywhere = everywhere && a.count(r) && a.at(r).count(sc) && b.count(r) && b.at(r).count(sc);
+      if (everywhere) scenarios.push_back(sc);
+    }
+    if (!scenarios.empty()) {
+      const IntervalEstimate e = rankAgreementOverScenarios(a, b, rows, scenarios, cfg.bootstrap, cfg.seed + 5);
+      js["versus_closed_loop"]["spearman_over_scenarios"] = e.mean;
+      js["versus_closed_loop"]["spearman_over_scenarios_ci"] = e.ci;
+      js["versus_closed_loop"]["scenarios"] = scenarios.size();
+      interval = fmt::format(" Over the {} scenarios both ran, Spearman {:.2f} [{:.2f}, {:.2f}] (95% interval from resampling "
+                             "the scenarios).", scenarios.size(), e.mean, e.ci[0], e.ci[1]);
+    }
+  }
   return fmt::format("\n## Against another closed-loop run\n\nRank agreement of this run's scores with those of {} over the "
-                     "{} rows both scored ({}): Spearman {:.2f}, Kendall tau-b {:.2f}.\n",
-                     other_file.string(), rows.size(), fmt::join(rows, ", "), rho, tau);
+                     "{} rows both scored ({}): Spearman {:.2f}, Kendall tau-b {:.2f}.{}\n",
+                     other_file.string(), rows.size(), fmt::join(rows, ", "), rho, tau, interval);
 }
 
 std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::path& dir, const ClosedLoopSelection& sel,
@@ -239,7 +323,7 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
   }
   if (!open.empty()) js["open_loop_summary"] = open.string();
   std::string versus;
-  if (!sel.rank_against.empty()) versus = rankAgainst(sel.rank_against, summary, js);
+  if (!sel.rank_against.empty()) versus = rankAgainst(sel.rank_against, summary, lines, wanted, cfg, js);
   writeJsonFile(out / "comparison.json", js, 1);
   return comparisonMarkdown(paired, ranks) + versus;
 }

@@ -252,6 +252,9 @@ TEST(Pdms, EveryKeyFrameWithAHorizonAheadIsScored) {
   ASSERT_TRUE(comparison.contains("versus_closed_loop"));
   EXPECT_EQ(comparison["versus_closed_loop"]["rows"].size(), 2u);
   EXPECT_DOUBLE_EQ(comparison["versus_closed_loop"]["spearman"].get<double>(), 1.0) << "the log future first in both";
+  EXPECT_EQ(comparison["versus_closed_loop"]["scenarios"].get<int>(), 2);  // resampled over the two scenes
+  const auto ci = comparison["versus_closed_loop"]["spearman_over_scenarios_ci"];
+  EXPECT_LE(ci[0].get<double>(), ci[1].get<double>());
 }
 
 }  // namespace
