@@ -87,6 +87,7 @@ occloop_library(occloop_closedloop
     closedloop/closed_loop_metrics.cpp
     closedloop/traffic_signals.cpp
     closedloop/closed_loop_comparison.cpp
+    closedloop/open_loop_scenes.cpp
     closedloop/traffic_backend.cpp
     closedloop/sumo_traffic.cpp
     closedloop/log_traffic.cpp

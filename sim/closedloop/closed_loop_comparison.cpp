@@ -154,8 +154,19 @@ std::string comparisonMarkdown(const std::vector<PairedDifference>& paired, cons
     md += "## Does the open loop predict the closed loop?\n\nRank agreement of the rows found in both (open-loop "
           "metric: lower is better, mean over its horizons; closed loop: the score). 1: the same order, -1: reversed.\n\n"
           "| open-loop metric | rows | Spearman rho | Kendall tau-b |\n|---|---|---|---|\n";
+    const bool scenes = std::any_of(ranks.begin(), ranks.end(), [](const RankAgreement& r) { return r.scenes > 0; });
+    if (scenes) {  // the same scenes in both loops: the interval from resampling them
+      md.replace(md.rfind("|---|---|---|---|\n"), 18, "|---|---|---|---|---|\n");
+      md.insert(md.rfind(" |\n|---|"), " | Spearman over the scenes [95%]");
+    }
     for (const auto& r : ranks) {
-      md += fmt::format("| {} | {} | {:.2f} | {:.2f} |\n", r.open_metric, r.rows.size(), r.spearman, r.kendall);
+      md += fmt::format("| {} | {} | {:.2f} | {:.2f} |", r.open_metric, r.rows.size(), r.spearman, r.kendall);
+      if (scenes) {
+        md += r.scenes > 0 ? fmt::format(" {:.2f} [{:.2f}, {:.2f}] ({} scenes) |", r.spearman_over_scenes.mean,
+                                         r.spearman_over_scenes.ci[0], r.spearman_over_scenes.ci[1], r.scenes)
+                           : " - |";
+      }
+      md += "\n";
     }
     md += "\nWith a handful of rows and scenarios these are indications, not tests.\n";
   }

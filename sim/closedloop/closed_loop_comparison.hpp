@@ -4,6 +4,7 @@
 // their closed-loop ranking (Spearman's rho and Kendall's tau-b over the rows found in both).
 
 #include <nlohmann/json.hpp>
+#include <array>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,6 +33,10 @@ struct RankAgreement {
   std::string open_metric;  // e.g. "l2_m" (mean over its horizons)
   std::vector<std::string> rows;
   double spearman = 0.0, kendall = 0.0;  // > 0: a better open-loop metric goes with a better score
+  // Where both loops ran the same scenes (the closed loop on the open loop's logs): Spearman over
+  // them and its 95% interval from resampling them; 0 scenes: not computed.
+  int scenes = 0;
+  IntervalEstimate spearman_over_scenes;
 };
 
 // The rows of an open-loop summary.json (an array of rows with "row" and the metrics, each a

@@ -2,6 +2,7 @@
 #include "sim/closedloop/closed_loop_comparison.hpp"
 #include "sim/closedloop/episode_bev.hpp"
 #include "sim/closedloop/log_episode.hpp"
+#include "sim/closedloop/open_loop_scenes.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -189,6 +190,16 @@ nlohmann::ordered_json summaryJson(const std::vector<ClosedLoopSummaryRow>& rows
 
 // Paired differences against the first row and, where an open-loop summary is given, the rank
 // agreement of the two loops: comparison.json, and the markdown for summary.md.
+std::vector<nlohmann::json> readJsonLines(const fs::path& file) {  // unparsable lines left out
+  std::vector<nlohmann::json> out;
+  std::istringstream text(readFileText(file));
+  for (std::string line; std::getline(text, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (!j.is_discarded()) out.push_back(j);
+  }
+  return out;
+}
+
 // Per row and scenario, the mean score of results lines (of the `wanted` episodes; all when empty).
 using ScoresByScenario = std::map<std::string, std::map<std::string, double>>;
 ScoresByScenario scoresByScenario(const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted) {
@@ -271,12 +282,7 @@ std::string rankAgainst(const fs::path& other_file, const std::vector<ClosedLoop
   std::string interval;
   const fs::path other_lines_file = other_file.parent_path() / "results.jsonl";
   if (fs::is_regular_file(other_lines_file) && rows.size() >= 2) {
-    std::vector<nlohmann::json> other_lines;  // read only: that run's folder is not this run's to change
-    std::istringstream text(readFileText(other_lines_file));
-    for (std::string line; std::getline(text, line);) {
-      const nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-      if (!j.is_discarded()) other_lines.push_back(j);
-    }
+    const std::vector<nlohmann::json> other_lines = readJsonLines(other_lines_file);  // read only: not this run's folder
     const ScoresByScenario a = scoresByScenario(lines, wanted), b = scoresByScenario(other_lines, {});
     std::vector<std::string> scenarios;  // run by every row in both
     for (const auto& [sc, v] : a.at(rows.front())) {
@@ -298,6 +304,41 @@ std::string rankAgainst(const fs::path& other_file, const std::vector<ClosedLoop
                      other_file.string(), rows.size(), fmt::join(rows, ", "), rho, tau, interval);
 }
 
+// Where the open loop's results.jsonl (beside its summary) holds the scenes this run drove (the
+// closed loop on the same logs), each rank's Spearman over those scenes with an interval from
+// resampling them.
+void addOpenRankIntervals(std::vector<RankAgreement>& ranks, const fs::path& open_summary,
+                          const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted,
+                          const ClosedLoopExperimentConfig& cfg) {
+  const fs::path file = open_summary.parent_path() / "results.jsonl";
+  if (!fs::is_regular_file(file)) return;
+  const std::vector<nlohmann::json> open_lines = readJsonLines(file);
+  const ScoresByScenario closed = scoresByScenario(lines, wanted);
+  std::set<std::string> open_scenes;
+  for (const auto& j : open_lines) open_scenes.insert(j.value("scene", ""));
+  for (auto& rank : ranks) {
+    if (rank.rows.size() < 2 || !closed.count(rank.rows.front())) continue;
+    int shared = 0;  // a closed loop elsewhere (SUMO's scenarios) shares no scene: nothing to resample
+    for (const auto& [scenario, v] : closed.at(rank.rows.front())) shared += static_cast<int>(open_scenes.count(scenario));
+    if (shared < 2) continue;
+    ScoresByScenario open = openLoopMetricByScene(open_lines, rank.rows, rank.open_metric);
+    std::vector<std::string> scenes;  // driven by every row in both loops
+    for (const auto& [scene, v] : open.at(rank.rows.front())) {
+      bool everywhere = true;
+      for (const auto& row : rank.rows) {
+        everywhere = everywhere && closed.count(row) && closed.at(row).count(scene) && std::isfinite(open.at(row).at(scene));
+      }
+      if (everywhere) scenes.push_back(scene);
+    }
+    for (auto& [row, by_scene] : open) {
+      for (auto& [scene, v] : by_scene) v = -v;  // lower is better in the open loop
+    }
+    if (scenes.size() < 2) continue;
+    rank.scenes = static_cast<int>(scenes.size());
+    rank.spearman_over_scenes = rankAgreementOverScenarios(open, closed, rank.rows, scenes, cfg.bootstrap, cfg.seed + 6);
+  }
+}
+
 std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::path& dir, const ClosedLoopSelection& sel,
                             const std::vector<std::string>& labels, const std::vector<nlohmann::json>& lines,
                             const std::set<std::string>& wanted, const std::vector<ClosedLoopSummaryRow>& summary,
@@ -312,6 +353,7 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
     std::vector<std::pair<std::string, double>> scores;
     for (const auto& r : summary) scores.emplace_back(r.name, r.episodes > 0 ? r.score.mean : NAN);
     ranks = openClosedAgreement(nlohmann::json::parse(readFileText(open)), scores);
+    addOpenRankIntervals(ranks, open, lines, wanted, cfg);
   }
   nlohmann::ordered_json js = {{"paired", nlohmann::ordered_json::array()}, {"open_vs_closed", nlohmann::ordered_json::array()}};
   for (const auto& p : paired) {
@@ -320,6 +362,11 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
   }
   for (const auto& r : ranks) {
     js["open_vs_closed"].push_back({{"open_metric", r.open_metric}, {"rows", r.rows}, {"spearman", r.spearman}, {"kendall_tau_b", r.kendall}});
+    if (r.scenes > 0) {
+      js["open_vs_closed"].back()["scenes"] = r.scenes;
+      js["open_vs_closed"].back()["spearman_over_scenes"] = r.spearman_over_scenes.mean;
+      js["open_vs_closed"].back()["spearman_over_scenes_ci"] = r.spearman_over_scenes.ci;
+    }
   }
   if (!open.empty()) js["open_loop_summary"] = open.string();
   std::string versus;

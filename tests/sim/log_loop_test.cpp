@@ -12,6 +12,7 @@
 #include "core/config/yaml_config.hpp"
 #include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
+#include "sim/openloop/openloop_experiment.hpp"
 #include "sim/synth/synth_logs.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -255,6 +256,48 @@ TEST(Pdms, EveryKeyFrameWithAHorizonAheadIsScored) {
   EXPECT_EQ(comparison["versus_closed_loop"]["scenarios"].get<int>(), 2);  // resampled over the two scenes
   const auto ci = comparison["versus_closed_loop"]["spearman_over_scenarios_ci"];
   EXPECT_LE(ci[0].get<double>(), ci[1].get<double>());
+}
+
+}  // namespace
+}  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// Open vs closed on the same scenes: the open loop on the tiny set's logs and the closed loop on
+// them rank the same rows, with an interval from resampling the scenes.
+TEST(LogLoop, OpenAndClosedOnTheSameScenesRankWithAnInterval) {
+  testing::TempDir dir;
+  OpenLoopConfig open;
+  open.split = "all";
+  open.samples.past = 0;  // tiny scenes: one sample each
+  open.bootstrap = 20;
+  const auto openRow = [](const std::string& name, const std::string& planner) {
+    RowConfig r;
+    r.name = name;
+    r.pipeline.planner = (testing::projectRoot() / "configs/planners" / planner).string();
+    return r;
+  };
+  open.rows = {openRow("Log future", "log_future.yaml"), openRow("Constant velocity", "constant_velocity.yaml"),
+               openRow("Stop", "stop.yaml")};
+  runOpenLoop(open, tinySet(), dir / "open");
+  testing::writeText(dir / "cl.yaml", "rows:\n" + row("Log future", "gt_boxes", "boxes", "log_future.yaml") +
+                                          row("Constant velocity", "gt_boxes", "boxes", "constant_velocity.yaml") +
+                                          row("Stop", "gt_boxes", "boxes", "stop.yaml") + "scoring: " +
+                                          (testing::projectRoot() / "configs/scoring/nuplan_closedloop.yaml").string() +
+                                          "\nbootstrap: 20\nlogs: {split: all}\n");
+  ClosedLoopSelection sel;
+  sel.dataroot = tinySet();
+  sel.open_loop_summary = (dir / "open" / "summary.json").string();
+  runClosedLoop(dir / "cl.yaml", dir / "cl", sel);
+  const auto comparison = nlohmann::json::parse(testing::readText(dir / "cl" / "comparison.json"));
+  ASSERT_FALSE(comparison["open_vs_closed"].empty());
+  const auto& l2 = comparison["open_vs_closed"][0];
+  EXPECT_EQ(l2["open_metric"], "l2_m");
+  EXPECT_EQ(l2["rows"].size(), 3u);
+  EXPECT_EQ(l2["scenes"].get<int>(), 2);
+  EXPECT_LE(l2["spearman_over_scenes_ci"][0].get<double>(), l2["spearman_over_scenes_ci"][1].get<double>());
+  EXPECT_NE(testing::readText(dir / "cl" / "summary.md").find("Spearman over the scenes"), std::string::npos);
 }
 
 }  // namespace
