@@ -1,6 +1,7 @@
 // Bad nuScenes input gets an error that names the table, the row's token and the field.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "core/formats/nuscenes/dataset.hpp"
 #include "tests/support/test_support.hpp"
@@ -84,6 +85,28 @@ TEST_F(BrokenDataset, AbsentSensorFileNamesSampleDataAndPath) {
   const Dataset checked = Dataset::load(dir_.path(), "v1.0-mini", opts);
   ASSERT_EQ(checked.problems().size(), 1u);
   EXPECT_NE(checked.problems()[0].find("file missing"), std::string::npos);
+}
+
+TEST_F(BrokenDataset, CheckedFilesThatAreFoldersPipesOrCutPointCloudsAreProblems) {
+  const Dataset ds = Dataset::load(dir_.path());
+  const SampleData& lidar = *ds.sampleDataOf(ds.tables().sample.front(), "LIDAR_TOP");
+  const auto file = dir_.path() / lidar.filename;
+  DatasetOptions opts;
+  opts.check_files = true;
+  const auto problems = [&] { return Dataset::load(dir_.path(), "v1.0-mini", opts).problems(); };
+  ASSERT_TRUE(problems().empty());
+  std::filesystem::resize_file(file, std::filesystem::file_size(file) - 3);  // a cut point
+  ASSERT_EQ(problems().size(), 1u);
+  EXPECT_NE(problems()[0].find("not a multiple of a point's 20 bytes"), std::string::npos) << problems()[0];
+  EXPECT_NE(problems()[0].find(lidar.token.str()), std::string::npos);
+  std::filesystem::remove(file);
+  std::filesystem::create_directory(file);
+  ASSERT_EQ(problems().size(), 1u);
+  EXPECT_NE(problems()[0].find("names a folder"), std::string::npos) << problems()[0];
+  std::filesystem::remove(file);
+  ASSERT_EQ(::mkfifo(file.c_str(), 0600), 0);  // a pipe with no writer: a reader would wait forever
+  ASSERT_EQ(problems().size(), 1u);
+  EXPECT_NE(problems()[0].find("not a regular file"), std::string::npos) << problems()[0];
 }
 
 TEST_F(BrokenDataset, DanglingReferencesAreProblemsNotCrashes) {

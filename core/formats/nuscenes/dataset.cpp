@@ -188,17 +188,39 @@ Dataset Dataset::load(const std::filesystem::path& dataroot, const std::string& 
   ds.version_ = version;
   ds.tables_ = readTables(version_dir, TableReadOptions{options.threads});
   ds.index();
-  if (options.check_files) {
-    std::size_t missing = 0;
-    for (const auto& sd : ds.tables_.sample_data) {
-      if (!std::filesystem::exists(dataroot / sd.filename)) {
-        ++missing;
-        ds.problem("sample_data " + sd.token.str() + ": file missing: " + sd.filename);
+  if (options.check_files) ds.checkFiles();
+  return ds;
+}
+
+// Every sample_data file: there, a regular file (not a folder or a pipe, which would block a
+// reader), and a LiDAR .pcd.bin of whole points (5 floats of 4 bytes each).
+void Dataset::checkFiles() {
+  constexpr std::uintmax_t kPointBytes = 5 * sizeof(float);
+  std::size_t missing = 0;
+  for (const auto& sd : tables_.sample_data) {
+    const std::string where = "sample_data " + sd.token.str() + ": ";
+    if (sd.filename.empty()) {
+      problem(where + "empty filename");
+      continue;
+    }
+    const std::filesystem::path file = dataroot_ / sd.filename;
+    std::error_code ec;
+    const auto status = std::filesystem::status(file, ec);
+    if (!std::filesystem::exists(status)) {
+      ++missing;
+      problem(where + "file missing: " + sd.filename);
+    } else if (std::filesystem::is_directory(status)) {
+      problem(where + "filename names a folder: " + sd.filename);
+    } else if (!std::filesystem::is_regular_file(status)) {
+      problem(where + "not a regular file: " + sd.filename);
+    } else if (sd.filename.size() > 8 && sd.filename.compare(sd.filename.size() - 8, 8, ".pcd.bin") == 0) {
+      const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
+      if (!ec && bytes % kPointBytes != 0) {
+        problem(fmt::format("{}{} bytes, not a multiple of a point's {} bytes: {}", where, bytes, kPointBytes, sd.filename));
       }
     }
-    if (missing) occloop::log().warn("{} of {} sample_data files are missing", missing, ds.tables_.sample_data.size());
   }
-  return ds;
+  if (missing) occloop::log().warn("{} of {} sample_data files are missing", missing, tables_.sample_data.size());
 }
 
 void Dataset::problem(std::string text) {

@@ -41,7 +41,9 @@ class TokenIndex {
 
 struct DatasetOptions {
   int threads = 0;  // table parsing threads, 0 = hardware
-  bool check_files = false;  // stat every sample_data file and report the missing ones as problems
+  // Stat every sample_data file: missing ones, folders, non-regular files (pipes) and .pcd.bin
+  // files of a size that is not whole points are problems.
+  bool check_files = false;
 };
 
 // The frame to express boxes in.
@@ -116,6 +118,7 @@ class Dataset {
  private:
   void index();
   void problem(std::string text);
+  void checkFiles();  // DatasetOptions::check_files
   template <class Row>
   const Row& lookup(const std::vector<Row>& rows, const TokenIndex& idx, const Token& t, const char* table) const;
 
