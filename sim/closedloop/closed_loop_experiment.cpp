@@ -621,8 +621,8 @@ struct LogRun {
   LogOccupancy* occupancy = nullptr;
 };
 
-EpisodeResult runLogEpisode(const LogRun& run, const LoggedScene& scene, const LogWindow& w, const PlanningStack& stack,
-                            const std::vector<StepObserver*>& observers) {
+EpisodeResult runLogEpisode(const LogRun& run, const LoggedScene& scene, const LogWindow& w, const EpisodeSetting& setting,
+                            const PlanningStack& stack, const std::vector<StepObserver*>& observers) {
   TrafficContext context;
   context.tracks = &scene.tracks();
   context.log_start_s = w.start_s;
@@ -630,8 +630,7 @@ EpisodeResult runLogEpisode(const LogRun& run, const LoggedScene& scene, const L
   const auto traffic = makeTrafficBackend("log_replay", context);
   LogObservations observations(scene, w, run.params.box_range_m, run.e.cfg.horizon,
                                stack.readsOccupancy() ? run.occupancy : nullptr);
-  return runEpisode(scene.setting(w), *traffic, observations, stack, run.params, run.e.scoring, scene.expertProgress(w),
-                    observers);
+  return runEpisode(setting, *traffic, observations, stack, run.params, run.e.scoring, scene.expertProgress(w), observers);
 }
 
 // The PDMS of an episode into its results line: `score` becomes the PDMS (the closed-loop score
@@ -690,9 +689,10 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
     // PDMS: grouped by scene for the intervals (windows of one scene are not independent).
     keys.push_back({pdms ? scene->name() : w.name, w.name, 0, fileFolder(w.name)});
     const fs::path dir = out / "episodes" / keys.back().folder;
+    const EpisodeSetting setting = scene->setting(w);  // the window's route, for every row
     if (!pdms) {
       fs::create_directories(dir);
-      writeJsonFile(dir / "roads.json", roadsJson(logRoads(*scene, scene->setting(w))), -1);
+      writeJsonFile(dir / "roads.json", roadsJson(logRoads(*scene, setting)), -1);
     }
     std::optional<double> reference_progress;
     for (std::size_t r = 0; r < e.rows.size(); ++r) {
@@ -703,10 +703,11 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
         continue;
       }
       EpisodeFilesObserver files(dir / (fileSafeName(e.labels[r]) + ".jsonl"), w.name + " / " + e.labels[r]);
-      const EpisodeResult ep = runLogEpisode(run, *scene, w, e.stacks[r], pdms ? std::vector<StepObserver*>{} : std::vector<StepObserver*>{&files});
+      const std::vector<StepObserver*> observers = pdms ? std::vector<StepObserver*>{} : std::vector<StepObserver*>{&files};
+      const EpisodeResult ep = runLogEpisode(run, *scene, w, setting, e.stacks[r], observers);
       nlohmann::json line = episodeLine(e.labels[r], keys.back(), ep);
       if (pdms) {
-        if (!reference_progress) reference_progress = runLogEpisode(run, *scene, w, reference_stack, {}).metrics.progress_m;
+        if (!reference_progress) reference_progress = runLogEpisode(run, *scene, w, setting, reference_stack, {}).metrics.progress_m;
         addPdms(line, ep, *reference_progress, e.cfg.logs.pdms);
       }
       results.append(line);

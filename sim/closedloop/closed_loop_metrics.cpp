@@ -162,15 +162,19 @@ double nearestActorDistance(const BicycleState& ego, const std::vector<ActorShap
   return best;
 }
 
-bool onDrivable(const BicycleState& ego, const World& world, double tolerance_m) {
+bool onDrivable(const BicycleState& ego, double tolerance_m, const std::function<bool(const Eigen::Vector2d&)>& drivable_at) {
   Box3D b = egoBox(ego);
   b.size.x() = std::max(0.0, b.size.x() - 2 * tolerance_m);
   b.size.y() = std::max(0.0, b.size.y() - 2 * tolerance_m);
   const auto corners = b.bevCorners();
   for (int k = 0; k < 4; ++k) {
-    if (!world.ground.isDrivable(corners(0, k), corners(1, k))) return false;
+    if (!drivable_at(corners.col(k))) return false;
   }
   return true;
+}
+
+bool onDrivable(const BicycleState& ego, const World& world, double tolerance_m) {
+  return onDrivable(ego, tolerance_m, [&](const Eigen::Vector2d& p) { return world.ground.isDrivable(p.x(), p.y()); });
 }
 
 namespace {

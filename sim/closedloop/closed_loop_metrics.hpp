@@ -10,6 +10,7 @@
 // Each is split by what was hit (vehicle / VRU / static) and by whether the contact lies inside the
 // object's annotated box or only on what sticks out of it (a load, a boom, a cone, background).
 
+#include <functional>
 #include <limits>
 #include <map>
 #include <string>
@@ -150,7 +151,9 @@ double maxWrongWayInWindow(const std::vector<double>& wrong_way_m, int window_st
 // lane that points along it, and off every lane).
 double wrongWayDistance(const SumoNet& net, const Eigen::Vector2d& position, const Eigen::Vector2d& displacement);
 
-// Whether the ego's box, shrunk by the tolerance, lies on drivable ground.
+// Whether the ego's box, shrunk by the tolerance, lies on drivable ground: every corner where
+// `drivable_at` says so (a world's ground, a map's drivable area).
+bool onDrivable(const BicycleState& ego, double tolerance_m, const std::function<bool(const Eigen::Vector2d&)>& drivable_at);
 bool onDrivable(const BicycleState& ego, const World& world, double tolerance_m);
 
 }  // namespace occloop

@@ -17,14 +17,7 @@ MetricsObserver::MetricsObserver(const EpisodeSetting& setting, const ScoringCon
 bool MetricsObserver::drivable(const BicycleState& ego) const {
   if (setting_.world) return onDrivable(ego, *setting_.world, scoring_.drivable_tolerance_m);
   if (!map_drivable_) return true;  // nothing to check against
-  Box3D b = egoBox(ego);
-  b.size.x() = std::max(0.0, b.size.x() - 2 * scoring_.drivable_tolerance_m);
-  b.size.y() = std::max(0.0, b.size.y() - 2 * scoring_.drivable_tolerance_m);
-  const auto corners = b.bevCorners();
-  for (int k = 0; k < 4; ++k) {
-    if (!map_drivable_->contains(corners.col(k))) return false;
-  }
-  return true;
+  return onDrivable(ego, scoring_.drivable_tolerance_m, [&](const Eigen::Vector2d& p) { return map_drivable_->contains(p); });
 }
 
 void MetricsObserver::onStep(const StepEvent& e) {
