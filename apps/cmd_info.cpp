@@ -55,6 +55,7 @@ int runInfo(const InfoArgs& args) {
   Stopwatch watch;
   nuscenes::DatasetOptions opts;
   opts.check_files = args.check_files;
+  opts.warn_problems = false;  // listed below
   const auto ds = nuscenes::Dataset::load(args.dataroot, args.version, opts);
   const double load_s = watch.seconds();
   const auto& t = ds.tables();

@@ -103,6 +103,7 @@ ChildJob variantJob(const SweepVariant& v, const std::string& dataroot) {
 
 int runSweep(const SweepArgs& args) {
   const auto cfg = loadYamlFile<SweepConfig>(args.config);
+  checkSweepSize(cfg, args.config);
   const std::filesystem::path out =
       !args.out.empty() ? std::filesystem::path(args.out) : std::filesystem::path("results/sweep") / std::filesystem::path(args.config).stem();
   const OutputFolderLock lock(out, "sweep");
@@ -117,11 +118,14 @@ int runSweep(const SweepArgs& args) {
   for (const auto& v : variants) jobs.push_back(variantJob(v, dataroot));
   std::size_t finished = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t failed = runChildProcesses(jobs, args.jobs, [&](std::size_t i, bool ok) {
+  // A variant that failed (an error, or a signal that killed it) is named with how it ended; its
+  // folder keeps what it finished, and a rerun of the sweep resumes it.
+  const std::size_t failed = runChildProcesses(jobs, args.jobs, [&](std::size_t i, const ChildOutcome& outcome) {
     const SweepVariant& v = variants[i];
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << fmt::format("[{}/{}] {} {} ({:.0f} s since the start){}\n", ++finished, variants.size(), v.name,
-                             ok ? "done" : "FAILED", s, ok ? "" : "; see " + (v.dir / "log.txt").string())
+    const std::string how = outcome.ok ? "done" : "FAILED (" + outcome.describe() + ")";
+    std::cout << fmt::format("[{}/{}] {} {} ({:.0f} s since the start){}\n", ++finished, variants.size(), v.name, how,
+                             s, outcome.ok ? "" : "; see " + (v.dir / "log.txt").string())
               << std::flush;
   });
   std::cout << summarizeSweep(variants, out);

@@ -46,10 +46,11 @@ int runPlanViz(const PlanVizArgs& args) {
     title = fmt::format("{} ({})", fs::path(args.occupancy).filename().string(), toString(format));
   } else if (!args.dataroot.empty()) {
     const auto ds = nuscenes::Dataset::load(args.dataroot, args.version);
-    const nuscenes::Sample& s =
-        args.sample.empty() ? ds.tables().sample.front() : ds.sample(nuscenes::Token::fromString(args.sample));
+    const nuscenes::Sample& s = ds.sampleOrFirst(args.sample);
     const nuscenes::SampleData* lidar = ds.sampleDataOf(s, "LIDAR_TOP");
-    if (!lidar) throw std::runtime_error("sample " + s.token.str() + " has no LIDAR_TOP key frame");
+    if (!lidar) {
+      throw std::runtime_error("sample " + s.token.str() + " has no LIDAR_TOP key frame in sample_data");
+    }
     scene.boxes = ds.boxes(s, nuscenes::BoxFrame::Ego, lidar);
     if (speed < 0) {
       // Speed from the neighbouring key frames' ego poses, where they exist.

@@ -28,9 +28,7 @@ struct RenderArgs {
 
 int runRender(const RenderArgs& args) {
   const auto ds = nuscenes::Dataset::load(args.dataroot, args.version);
-  if (ds.tables().sample.empty()) throw std::runtime_error(args.dataroot + ": the dataset has no samples");
-  const nuscenes::Sample& sample =
-      args.sample.empty() ? ds.tables().sample.front() : ds.sample(nuscenes::Token::fromString(args.sample));
+  const nuscenes::Sample& sample = ds.sampleOrFirst(args.sample);
   fs::create_directories(args.out);
   const std::string stem = sample.token.str();
 

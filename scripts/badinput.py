@@ -9,7 +9,8 @@ replaced by one outside any domain (0, -1, huge, NaN, infinity, a string, a list
 path that leaves the output folder), a key deleted, an unknown or duplicated key, a second YAML
 document, a truncated or garbled file, an empty file, a folder or a missing path in its place; for
 occupancy files, labels outside the class table, fractional or NaN labels, wrong shapes, a shape
-whose product overflows, a missing member, a bad zip CRC. Commands: the configs of plan-viz,
+whose product overflows, a missing member, a bad zip CRC; YAML whose aliases expand ten deep;
+configs of absurd sizes (sizes); a table emptied, a FIFO or a row linking itself (tables). Commands: the configs of plan-viz,
 check-scenario, synth, openloop, closedloop and train-gru; the nuScenes tables through info; the
 occupancy files through render-occ, convert-occ and plan-viz (occ-files); and every option of
 every subcommand (cli). openloop, closedloop, train-gru and the cli cases of openloop run on a tiny
@@ -20,6 +21,7 @@ synthetic set the suite makes first. Each case runs the subcommand in its own pr
   unclear    non-zero exit whose message lacks the file or shows internals (std::bad_alloc,
              stoul, vector::reserve, an uncaught exception)
   crash      killed by a signal (SIGSEGV, SIGABRT, SIGFPE, ...)
+  silent     exit 0 from a value that cannot be right, without a warning that names its table
   hang       still running at the time limit
   base-failed the suite's own unmutated config (one per command) did not run: the suite is broken
 Writes <out>/cases.jsonl (one line per case: command, mutation, outcome, the message's last line)
@@ -49,7 +51,7 @@ from make_seeds import npy, npz  # noqa: E402  (the .npy and .npz writers the fu
 BAD_VALUES = [0, -1, -1e9, 1e9, 1e308, float("nan"), float("inf"), "x", [], {}, None, True]
 BAD_OPTION_VALUES = ["0", "-1", "-5", "1e308", "nan", "inf", "x", "", "../../../occloop-escape", "/dev/null",
                      "18446744073709551617"]
-ALL_COMMANDS = "plan-viz,check-scenario,synth,info,openloop,closedloop,train-gru,occ-files,cli"
+ALL_COMMANDS = "plan-viz,check-scenario,synth,info,tables,sizes,openloop,closedloop,train-gru,occ-files,cli"
 INTERNALS = ["bad_alloc", "stoul", "stoi", "stod", "vector::", "basic_string", "terminate called",
              "std::invalid_argument", "std::out_of_range", "what():", "Assertion", "out_of_range.4"]
 
@@ -90,6 +92,7 @@ def yaml_mutations(text):
         out.append((f"delete {key}", yaml.safe_dump(t, sort_keys=False), "file", None))
     first = text.strip().splitlines()
     first_key = next((l for l in first if l and not l.startswith((" ", "#", "-"))), "x: 1")
+    out += [(f"aliases ten deep ({shape})", bomb, "file", None, True) for shape, bomb in alias_bombs(text)]
     out += [("unknown key", text + "\nno_such_setting: 1\n", "file"),
             ("duplicate key", text + "\n" + first_key + "\n", "file"),
             ("second document", text + "\n---\n" + text, "file"),
@@ -98,7 +101,23 @@ def yaml_mutations(text):
             ("empty", "", "file"),
             ("a folder", None, "folder"),
             ("missing", None, "missing")]
-    return [m if len(m) == 4 else m + (None,) for m in out]
+    return [m + (None, False)[len(m) - 3:] if len(m) < 5 else m for m in out]
+
+
+def nested_anchors(indent):
+    """Ten anchors, each a list of ten aliases of the one before: 10^10 nodes once expanded."""
+    lines = [indent + "a0: &a0 [x, x, x, x, x, x, x, x, x, x]"]
+    lines += [indent + f"a{k}: &a{k} [" + ", ".join([f"*a{k - 1}"] * 10) + "]" for k in range(1, 10)]
+    return "\n".join(lines) + "\n"
+
+
+def alias_bombs(text):
+    """The "billion laughs" shapes: under an unknown top-level key, as a list of cost mappings, as a
+    mapping's values (a vehicle mix)."""
+    anchors = "bomb_anchors:\n" + nested_anchors("  ")
+    return [("an unknown key", text + "\n" + anchors),
+            ("a list of mappings", anchors + text + "\ncosts: [{name: *a9}, {name: *a9, weight: *a9}]\n"),
+            ("a mapping's values", anchors + text + "\nvehicle_mix: {car: *a9, bus: *a9}\n")]
 
 
 def value_names(value):
@@ -130,6 +149,62 @@ def json_table_mutations(dataroot):
                 (f"{table.name} not a list", table.name, "{}"),
                 (f"{table.name} duplicate key", table.name, text.replace('"token":', '"token": "x", "token":', 1))]
     return out
+
+
+def table_structure_cases(dataroot, work):
+    """Each reading command (info --strict, render, plan-viz) on the fixture with one table emptied
+    ([]), a FIFO in a table's place (a reader that opens it would wait forever) and a row whose
+    prev / next names itself: a clear error or an empty result, never a crash or a hang."""
+    commands = {"info": lambda root: ["info", str(root), "--strict"],
+                "render": lambda root: ["render", str(root), "--out", str(work / "out")],
+                "plan-viz": lambda root: ["plan-viz", "--dataroot", str(root), "--out", str(work / "out.png")]}
+    edits = []
+    for table in sorted((dataroot / "v1.0-mini").glob("*.json")):
+        edits.append((f"{table.name} = []", table.name, "[]", "file"))
+    edits.append(("sample.json is a FIFO", "sample.json", None, "fifo"))
+    for table in ("sample", "sample_data", "sample_annotation"):
+        rows = json.loads((dataroot / "v1.0-mini" / f"{table}.json").read_text())
+        rows[0]["next"] = rows[0]["token"]
+        edits.append((f"{table}.json row 0 next = its own token", f"{table}.json", json.dumps(rows), "file"))
+    # Values that cannot be right: render must say it drew on a broken set (a warning naming them)
+    for table, field, value in [("ego_pose", "translation", [1e308, 0.0, 0.0]),
+                                ("sample_annotation", "size", [-1.0, 2.0, 1.5]),
+                                ("ego_pose", "rotation", [0.0, 0.0, 0.0, 0.0]),
+                                ("calibrated_sensor", "camera_intrinsic", [[0.0] * 3] * 3),
+                                ("sample_annotation", "instance_token", "0" * 32)]:
+        rows = json.loads((dataroot / "v1.0-mini" / f"{table}.json").read_text())
+        row = next(r for r in rows if field != "camera_intrinsic" or r[field])
+        row[field] = value
+        yield {"command": "tables", "input": "render", "mutation": f"{table}.json {field} = {value!r}",
+               "table": f"{table}.json", "text": json.dumps(rows), "table_kind": "file", "must_warn": True,
+               "argv_of_root": commands["render"], "timeout": 30, "always": True, "names": [table]}
+    # info on every edit; the slower drawing commands on the tables they read a sample through
+    drawn = {"sample.json", "sample_data.json", "sample_annotation.json", "ego_pose.json", "calibrated_sensor.json"}
+    for (mutation, table, text, kind) in edits:
+        for command, argv_of in commands.items():
+            if command != "info" and (table not in drawn or "own token" in mutation):
+                continue
+            yield {"command": "tables", "input": command, "mutation": mutation, "table": table, "text": text,
+                   "table_kind": kind, "argv_of_root": argv_of, "timeout": 30, "always": True,
+                   "names": [table.removesuffix(".json")]}
+
+
+def absurd_size_cases(occ, work):
+    """Configs whose sizes multiply past what can be allocated: refused naming the keys and the
+    product, before anything is allocated (not std::bad_alloc)."""
+    def values(n, step):
+        return "[" + ", ".join(f"{k * step:.6g}" for k in range(n)) + "]"
+    lattice = ("planner: sampling\nparams:\n  sampler:\n    name: lattice\n    lattice:\n"
+               f"      speeds: {values(1000, 0.01)}\n      accelerations: {values(1000, 0.001)}\n"
+               f"      curvatures: {values(1000, 0.0001)}\n      curvature_rates: {values(100, 0.0001)}\n")
+    anchors = "anchors:\n  six: &six [1, 2, 3, 4, 5, 6]\n"
+    sweep = anchors + "grid:\n" + "".join(f"  costs.safety.w{k}: *six\n" for k in range(16))
+    yield {"command": "sizes", "input": "lattice_huge.yaml", "mutation": "1000 x 1000 x 1000 x 100 lattice",
+           "text": lattice, "kind": "file", "timeout": 30, "always": True, "names": ["lattice_huge.yaml", "curvatures"],
+           "argv_of": lambda f: ["plan-viz", "--occupancy", str(occ), "--planner", str(f), "--out", str(work / "out.png")]}
+    yield {"command": "sizes", "input": "sweep_huge.yaml", "mutation": "6^16 grid variants (aliased lists)",
+           "text": sweep, "kind": "file", "timeout": 30, "always": True, "names": ["sweep_huge.yaml", "variants"],
+           "argv_of": lambda f: ["sweep", "--config", str(f), "--out", str(work / "out")]}
 
 
 # ---- occupancy files --------------------------------------------------------------------------
@@ -241,10 +316,13 @@ def classify(proc, timed_out, names):
     return "rejected", last
 
 
-def run(argv, timeout, names, cwd):
+def run(argv, timeout, names, cwd, must_warn=False):
     try:
         proc = subprocess.run(argv, capture_output=True, text=True, timeout=timeout, errors="replace", cwd=cwd)
-        return classify(proc, False, names)
+        outcome, last = classify(proc, False, names)
+        if must_warn and outcome == "accepted" and not ("warning" in proc.stderr and any(n in proc.stderr for n in names)):
+            outcome = "silent"  # drew from a value that cannot be right without a word
+        return outcome, last
     except subprocess.TimeoutExpired:
         return classify(None, True, names)
 
@@ -271,15 +349,16 @@ def place(work, name, text, kind):
 
 
 def yaml_cases(command, sources, argv_of, timeout, work):
-    """A project file's mutations, run from the project root (the file's relative paths resolve there)."""
-    for src in sources:
+    """A project file's mutations, run from the project root (the file's relative paths resolve there);
+    the first file's class cases (the alias shapes) always run, the rest are sampled."""
+    for n, src in enumerate(sources):
         yield {"command": command, "input": str(src.relative_to(ROOT)), "mutation": "none (the file itself)",
                "text": src.read_text(), "kind": "file", "argv_of": argv_of, "timeout": timeout, "names": [src.name],
                "base": True, "cwd": ROOT}
-        for mutation, text, kind, value in yaml_mutations(src.read_text()):
+        for mutation, text, kind, value, always in yaml_mutations(src.read_text()):
             yield {"command": command, "input": str(src.relative_to(ROOT)), "mutation": mutation, "text": text,
                    "kind": kind, "argv_of": argv_of, "timeout": timeout, "names": [src.name] + value_names(value),
-                   "cwd": ROOT}
+                   "cwd": ROOT, "always": always and n == 0}
 
 
 # ---- the tiny synthetic set and the base configs of the commands that run on it ------------------
@@ -344,9 +423,9 @@ def text_cases(command, name, text, argv_of, timeout):
     """The base config itself (which must be accepted), then its mutations."""
     yield {"command": command, "input": name, "mutation": "none (the base config)", "text": text, "kind": "file",
            "argv_of": argv_of, "timeout": timeout, "names": [name], "base": True}
-    for mutation, t, kind, value in yaml_mutations(text):
+    for mutation, t, kind, value, always in yaml_mutations(text):
         yield {"command": command, "input": name, "mutation": mutation, "text": t, "kind": kind,
-               "argv_of": argv_of, "timeout": timeout, "names": [name] + value_names(value)}
+               "argv_of": argv_of, "timeout": timeout, "names": [name] + value_names(value), "always": always}
 
 
 def byte_cases(command, name, mutations, argv_of, timeout):
@@ -375,6 +454,10 @@ def build_cases(args, work):
             cases.append({"command": "info", "input": "nuscenes-1frame/v1.0-mini/" + table, "mutation": mutation,
                           "table": table, "text": text, "timeout": 60,
                           "names": [table] + [table.removesuffix(".json") + c for c in " :"]})  # problems name the table
+    if "sizes" in args.commands and occ.exists():
+        cases += list(absurd_size_cases(occ, work))
+    if "tables" in args.commands and nus.exists():
+        cases += list(table_structure_cases(nus, work))
     needs_set = {"openloop", "closedloop", "train-gru", "cli"} & set(args.commands)
     tiny = make_tiny_set(args.occloop, work) if needs_set else None
     if "openloop" in args.commands:
@@ -418,14 +501,15 @@ def build_cases(args, work):
         by_command.setdefault(c["command"], []).append(c)
     picked = []
     for command, cs in by_command.items():
-        bases = [c for c in cs if c.get("base")]
-        rest = [c for c in cs if not c.get("base")]
+        bases = [c for c in cs if c.get("base") or c.get("always")]  # the suite's bases and one case per class
+        rest = [c for c in cs if not (c.get("base") or c.get("always"))]
         picked += bases + (rest if len(rest) <= args.per_command else rng.sample(rest, args.per_command))
     return picked
 
 
-def info_dataroot(work, table, text):
-    """A copy of the nuScenes fixture's tables with one table replaced (sensor files linked)."""
+def info_dataroot(work, table, text, kind="file"):
+    """A copy of the nuScenes fixture's tables with one table replaced (sensor files linked); kind
+    "fifo" puts a named pipe with no writer in its place."""
     root = work / "nus"
     if root.exists():
         shutil.rmtree(root)
@@ -433,7 +517,11 @@ def info_dataroot(work, table, text):
     for sub in ("samples", "sweeps", "maps"):
         if (FIXTURES / "nuscenes-1frame" / sub).exists():
             os.symlink(FIXTURES / "nuscenes-1frame" / sub, root / sub)
-    (root / "v1.0-mini" / table).write_text(text)
+    if kind == "fifo":
+        (root / "v1.0-mini" / table).unlink()
+        os.mkfifo(root / "v1.0-mini" / table)
+    else:
+        (root / "v1.0-mini" / table).write_text(text)
     return root
 
 
@@ -459,14 +547,16 @@ def main():
         for k, c in enumerate(cases):
             for stale in ("synth_out", "cs", "plan.png", "out", "out.png"):  # every case starts from nothing
                 clear(work / stale)
-            if c["command"] == "info":
-                argv = ["info", str(info_dataroot(work, c["table"], c["text"])), "--strict"]
+            if "table" in c:
+                root = info_dataroot(work, c["table"], c["text"], c.get("table_kind", "file"))
+                argv = c["argv_of_root"](root) if "argv_of_root" in c else ["info", str(root), "--strict"]
             elif "argv" in c:
                 argv = c["argv"]
             else:
                 f = place(c.get("place_in", work), Path(c["input"]).name, c["text"], c["kind"])
                 argv = c["argv_of"](f)
-            outcome, last = run([args.occloop] + argv, c["timeout"], c["names"], c.get("cwd", cwd))
+            outcome, last = run([args.occloop] + argv, c["timeout"], c["names"], c.get("cwd", cwd),
+                                c.get("must_warn", False))
             if c.get("base") and outcome != "accepted":
                 outcome = "base-failed"  # the suite's own base config must run
             counts.setdefault(c["command"], {}).setdefault(outcome, 0)
@@ -475,13 +565,13 @@ def main():
                                   "outcome": outcome, "message": last[:300]}) + "\n")
             log.flush()
             print(f"[{k + 1}/{len(cases)}] {c['command']} {c['input']}: {c['mutation']}: {outcome}", flush=True)
-    kinds = ["rejected", "accepted", "unclear", "crash", "hang", "base-failed"]
+    kinds = ["rejected", "accepted", "unclear", "silent", "crash", "hang", "base-failed"]
     lines = ["| command | tried | " + " | ".join(kinds) + " |", "|---|---|" + "---|" * len(kinds)]
     for command, cs in counts.items():
         lines.append(f"| {command} | {sum(cs.values())} | " + " | ".join(str(cs.get(k, 0)) for k in kinds) + " |")
     (out / "summary.md").write_text("# Bad-input suite\n\n" + "\n".join(lines) + "\n")
     print("\n".join(lines))
-    bad = sum(cs.get(k, 0) for cs in counts.values() for k in ("unclear", "crash", "hang", "base-failed"))
+    bad = sum(cs.get(k, 0) for cs in counts.values() for k in ("unclear", "silent", "crash", "hang", "base-failed"))
     return 1 if bad else 0
 
 

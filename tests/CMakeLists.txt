@@ -132,6 +132,15 @@ add_test(NAME BadInput.ASampleOfTheSuiteIsRefusedClearly
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(BadInput.ASampleOfTheSuiteIsRefusedClearly PROPERTIES TIMEOUT 900 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
 
+# Faults a long run must survive (scripts/faults.py): SIGKILL mid-run and resume, a child killed
+# by a signal, a second run into a folder in use, a full disk (a file-size limit stands in for it).
+foreach(fault IN ITEMS regress-sigkill regress-child sweep-child closedloop-lock openloop-full-disk synth-full-disk)
+  add_test(NAME Faults.${fault}
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/faults.py ${fault} --occloop $<TARGET_FILE:occloop>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Faults.${fault} PROPERTIES TIMEOUT 600 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+endforeach()
+
 # The standalone forward benchmark (bench/standalone) builds from a list of sources of its own:
 # every .cpp that its files' includes reach must be on it.
 add_test(NAME StandaloneBench.SourcesCoverTheirIncludes

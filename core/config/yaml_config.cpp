@@ -118,24 +118,43 @@ void YamlReader::finish() const {
 
 namespace {
 
-// A key given twice in one mapping is an error (YAML forbids it; yaml-cpp would keep the first).
-void rejectDuplicateKeys(const YAML::Node& node, const std::string& source) {
-  if (node.IsSequence()) {
-    for (const auto& item : node) rejectDuplicateKeys(item, source);
-    return;
-  }
-  if (!node.IsMap()) return;
-  std::map<std::string, int> lines;
-  for (const auto& kv : node) {
-    const int line = kv.first.Mark().line + 1;
-    const auto [it, fresh] = lines.emplace(kv.first.IsScalar() ? kv.first.Scalar() : std::string("<complex key>"), line);
-    if (!fresh) {
-      throw ConfigError(source + ":" + std::to_string(line) + ": key '" + it->first + "' is given twice (first at line " +
-                        std::to_string(it->second) + ")");
+// One walk over the tree as its readers will see it (aliases expanded): a key given twice in one
+// mapping is an error (YAML forbids it; yaml-cpp would keep the first), and so is a tree of more
+// than kMaxYamlExpandedNodes nodes (the walk stops there, so a "billion laughs" costs at most that).
+// The bound's error names the line of the top-level key under which it was crossed (an alias's
+// own mark is its anchor's).
+class ExpandedTreeCheck {
+ public:
+  explicit ExpandedTreeCheck(const std::string& source) : source_(source) {}
+
+  void check(const YAML::Node& node, int top_line, bool top = true) {
+    if (++visited_ > kMaxYamlExpandedNodes) {
+      throw ConfigError(source_ + ":" + std::to_string(top_line) + ": the config expands to more than " +
+                        std::to_string(kMaxYamlExpandedNodes) +
+                        " YAML nodes once its aliases are expanded (anchors nested in anchors?); refused");
     }
-    rejectDuplicateKeys(kv.second, source);
+    if (node.IsSequence()) {
+      for (const auto& item : node) check(item, top_line, false);
+      return;
+    }
+    if (!node.IsMap()) return;
+    std::map<std::string, int> lines;
+    for (const auto& kv : node) {
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, fresh] =
+          lines.emplace(kv.first.IsScalar() ? kv.first.Scalar() : std::string("<complex key>"), line);
+      if (!fresh) {
+        throw ConfigError(source_ + ":" + std::to_string(line) + ": key '" + it->first +
+                          "' is given twice (first at line " + std::to_string(it->second) + ")");
+      }
+      check(kv.second, top ? line : top_line, false);
+    }
   }
-}
+
+ private:
+  const std::string& source_;
+  std::size_t visited_ = 0;
+};
 
 // Where documents start, for counting them with a bounded parse: yaml-cpp 0.7's LoadAll never
 // ends on some malformed texts (",'" gives empty documents without end).
@@ -171,7 +190,7 @@ YAML::Node parseYamlText(const std::string& text, const std::string& source) {
     throw ConfigError(source + ":" + (line > 0 ? std::to_string(line) + ": " : std::string(" ")) +
                       "a second YAML document (a config is one document; remove the '---' or split the file)");
   }
-  rejectDuplicateKeys(document, source);
+  ExpandedTreeCheck(source).check(document, document.Mark().line + 1);
   return document;
 }
 

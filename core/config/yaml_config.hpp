@@ -257,7 +257,13 @@ void readYaml(const YAML::Node& node, const std::string& source, T& out, const s
   reader.finish();
 }
 
-// Parses a YAML document (syntax errors carry the line too).
+// The most nodes a config may hold once its aliases are expanded (an alias is a reference to its
+// anchor's node, so ten anchors of ten aliases each are 10^10 nodes to every walk of the tree).
+// The shipped configs hold a few thousand; a config over the bound is refused while it is read.
+inline constexpr std::size_t kMaxYamlExpandedNodes = 1'000'000;
+
+// Parses a YAML document (syntax errors carry the line too). Refuses a second document, a key
+// given twice, and a tree of more than kMaxYamlExpandedNodes nodes after alias expansion.
 YAML::Node parseYamlText(const std::string& text, const std::string& source);
 YAML::Node parseYamlFile(const std::filesystem::path& path);
 

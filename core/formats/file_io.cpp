@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 
 #include "core/formats/format_error.hpp"
@@ -51,11 +53,15 @@ std::string readFileText(const std::filesystem::path& path) {
 
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
   const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw FormatError(path.string() + ": cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw FormatError(path.string() + ": write failed");
+  std::ofstream out(tmp, std::ios::binary);
+  if (!out) throw FormatError(path.string() + ": cannot open for writing: " + std::strerror(errno));
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();  // a full disk may show only here, as the buffer is flushed
+  if (!out) {
+    const int err = errno;
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);  // no half file left beside the real name
+    throw FormatError(path.string() + ": write failed: " + std::strerror(err));
   }
   std::filesystem::rename(tmp, path);
 }

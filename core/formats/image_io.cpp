@@ -20,6 +20,7 @@ struct FileCloser {
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
 FilePtr openFile(const std::filesystem::path& path, const char* mode) {
+  if (mode[0] == 'r') requireRegularFileIfPresent(path);
   FilePtr f(std::fopen(path.c_str(), mode));
   if (!f) {
     throw FormatError(path.string() + (mode[0] == 'r' ? ": cannot open (does the file exist?)"

@@ -283,6 +283,7 @@ void checkMemberSize(const zip_stat_t& st, const std::string& what) {
 
 NpzArchive readNpz(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw FormatError(path.string() + ": no such file");
+  requireRegularFileIfPresent(path);
   int code = 0;
   zip_t* za = zip_open(path.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &code);
   if (!za) {

@@ -141,6 +141,7 @@ DetectionGroundTruth loadDetectionGroundTruth(const nuscenes::Dataset& ds, const
 
 EvalBoxes readDetectionResults(const fs::path& file, const DetectionEvalConfig& config) {
   if (!fs::exists(file)) throw std::runtime_error("detection results not found: " + file.string());
+  requireRegularFileIfPresent(file);
   nlohmann::ordered_json j;
   try {
     std::ifstream in(file);

@@ -5,6 +5,8 @@
 #include <regex>
 #include <stdexcept>
 
+#include "core/formats/file_io.hpp"
+
 namespace occloop {
 namespace nn = torch::nn;
 
@@ -173,6 +175,7 @@ std::string ownName(const std::string& key, bool bottleneck) {
 
 int64_t loadTorchvisionResNet(ResNetImpl& net, const std::filesystem::path& file) {
   const std::string what = "torchvision weights " + file.string();
+  requireRegularFileIfPresent(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error(what + ": cannot open the file");
   const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -347,6 +347,7 @@ OccNet loadOccNetCheckpoint(const std::filesystem::path& file, const OccNetConfi
     if (!diff.empty()) throw std::runtime_error("OccNet checkpoint " + file.string() + " has another model config: " + diff);
   }
   OccNet model(config);
+  requireRegularFileIfPresent(file);
   try {
     torch::load(model, file.string(), torch::kCPU);  // the caller moves it to its device
   } catch (const c10::Error& e) {

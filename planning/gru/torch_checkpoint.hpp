@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/config/yaml_config.hpp"
+#include "core/formats/file_io.hpp"
 
 namespace occloop {
 
@@ -23,6 +24,7 @@ void saveTorchCheckpoint(Net& net, const std::filesystem::path& checkpoint) {
 // Loads saved weights into `net` in place; throws std::runtime_error naming `what` and the file.
 template <class Net>
 void loadTorchWeights(Net& net, const std::filesystem::path& checkpoint, const std::string& what) {
+  requireRegularFileIfPresent(checkpoint);
   try {
     torch::load(net, checkpoint.string());
   } catch (const c10::Error& e) {

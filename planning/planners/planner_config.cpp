@@ -83,7 +83,7 @@ void applyPlannerOverride(YAML::Node& params, const std::string& key, const std:
     YAML::Node next = node[parts[i]];
     node.reset(next);
   }
-  node[parts.back()] = YAML::Load(value);
+  node[parts.back()] = parseYamlText(value, source + ": override '" + key + "'");
 }
 
 PlannerConfig plannerConfigFromYaml(const YAML::Node& node, const std::string& source) {

@@ -330,7 +330,13 @@ void registerBuiltinPlanners() {
 
 std::unique_ptr<Planner> makePlanner(const std::string& name, const YAML::Node& params, const std::string& source) {
   registerBuiltinPlanners();
-  return plannerRegistry().get(name)(params, source);
+  const auto& factory = plannerRegistry().get(name);
+  try {
+    return factory(params, source);
+  } catch (const std::invalid_argument& e) {
+    // A part's own check (a sampler's size, a planner's parameter pair): named by the config file.
+    throw ConfigError(source + ": " + e.what());
+  }
 }
 
 }  // namespace occloop

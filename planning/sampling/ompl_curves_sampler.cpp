@@ -19,6 +19,11 @@ class OmplCurvesSampler : public TrajectorySampler {
  public:
   explicit OmplCurvesSampler(OmplCurvesSamplerParams p) : p_(std::move(p)) {
     if (p_.turning_radius <= 0) throw std::invalid_argument("ompl_curves sampler: turning_radius must be positive");
+    checkCandidateCount("ompl_curves", {{"goal_distances", p_.goal_distances.size()},
+                                        {"goal_lateral_offsets", p_.goal_lateral_offsets.size()},
+                                        {"goal_headings", p_.goal_headings.size()},
+                                        {"speeds", p_.speeds.size() + 1},
+                                        {"accelerations", p_.accelerations.size()}});
     if (p_.curve == "dubins") {
       space_ = std::make_shared<ob::DubinsStateSpace>(p_.turning_radius);
     } else {

@@ -1,14 +1,17 @@
 #include "planning/sampling/trajectory_sampler.hpp"
 
-#include "core/math/fast_trig.hpp"
-#include "core/math/fast_trig_avx2.hpp"
-#include "core/math/random.hpp"
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numeric>
 #include <stdexcept>
+
+#include "core/math/fast_trig.hpp"
+#include "core/math/fast_trig_avx2.hpp"
+#include "core/math/random.hpp"
 
 namespace occloop {
 
@@ -367,6 +370,10 @@ class LatticeSampler : public TrajectorySampler {
     if (p_.speeds.empty() || p_.accelerations.empty() || p_.curvatures.empty() || p_.curvature_rates.empty()) {
       throw std::invalid_argument("lattice sampler: speeds, accelerations, curvatures and curvature_rates must be non-empty");
     }
+    checkCandidateCount("lattice", {{"speeds", p_.speeds.size() + (p_.include_current_speed ? 1 : 0)},
+                                    {"accelerations", p_.accelerations.size()},
+                                    {"curvatures", p_.curvatures.size()},
+                                    {"curvature_rates", p_.curvature_rates.size()}});
   }
   std::string name() const override { return "lattice"; }
   Horizon horizon() const override { return {p_.steps, p_.dt}; }
@@ -394,6 +401,23 @@ class LatticeSampler : public TrajectorySampler {
 };
 
 }  // namespace
+
+void checkCandidateCount(const std::string& sampler,
+                         const std::vector<std::pair<std::string, std::size_t>>& axes) {
+  std::size_t product = 1;
+  bool over = false;
+  std::vector<std::string> parts;
+  for (const auto& [key, size] : axes) {
+    parts.push_back(fmt::format("{} {}", key, size));
+    if (size != 0 && product > kMaxCandidates / size) over = true;
+    product = over ? kMaxCandidates + 1 : product * size;
+  }
+  if (product <= kMaxCandidates) return;
+  const std::string total = over ? fmt::format("more than {}", kMaxCandidates) : std::to_string(product);
+  throw std::invalid_argument(
+      fmt::format("{} sampler: {} = {} candidates per plan; at most {} (fewer values in those keys)", sampler,
+                  fmt::join(parts, " x "), total, kMaxCandidates));
+}
 
 Registry<SamplerFactory>& samplerRegistry() {
   static Registry<SamplerFactory> registry("sampler");

@@ -23,6 +23,15 @@
 
 namespace occloop {
 
+// The most candidates a sampler may give one plan (stp3's num_samples bound too). A grid sampler
+// whose axes multiply past it is refused when it is built, before anything is allocated.
+inline constexpr std::size_t kMaxCandidates = 200000;
+
+// Throws std::invalid_argument naming the sampler, each axis (key and size) and their product when
+// the product exceeds kMaxCandidates (computed without overflow).
+void checkCandidateCount(const std::string& sampler,
+                         const std::vector<std::pair<std::string, std::size_t>>& axes);
+
 struct Stp3SamplerParams {
   int num_samples = 1800;
   int steps = Horizon::kStp3Steps;
@@ -48,7 +57,7 @@ struct Stp3SamplerParams {
 
   template <class A>
   void visit(A& a) {
-    a("num_samples", num_samples, Domain::closed(1, 200000));
+    a("num_samples", num_samples, Domain::closed(1, static_cast<double>(kMaxCandidates)));
     a("steps", steps, Domain::closed(1, 100));
     a("dt", dt, Domain::openClosed(0, 10));
     a("straight_fraction", straight_fraction, Domain::fraction());

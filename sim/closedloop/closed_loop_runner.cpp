@@ -246,7 +246,10 @@ EpisodeResult runEpisode(const BuiltScenario& s, const PlanningStack& stack, con
                          const ScoringConfig& scoring, const ExpertRun& expert, const std::vector<StepObserver*>& observers) {
   if (!stack.available()) throw std::invalid_argument("closed loop: the row cannot run here: " + stack.missing());
   const EpisodeSetting setting = scenarioSetting(s);
-  const auto traffic = makeTrafficBackend(trafficBackendFor(s.config, params.traffic), {&s, &expert});
+  TrafficContext context;
+  context.scenario = &s;
+  context.expert = &expert;
+  const auto traffic = makeTrafficBackend(trafficBackendFor(s.config, params.traffic), context);
   WorldObservations observations(s.world, s.map, worldObservationParams(stack, params));
   return runEpisode(setting, *traffic, observations, stack, params, scoring, expert.progress_m, observers);
 }

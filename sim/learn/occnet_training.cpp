@@ -96,6 +96,7 @@ EpochRecord fromJson(const nlohmann::json& j) {
 // The epochs a previous run recorded (resume); throws naming the file for a line it cannot read.
 std::vector<EpochRecord> readEpochs(const fs::path& file) {
   std::vector<EpochRecord> out;
+  requireRegularFileIfPresent(file);
   std::ifstream in(file);
   int line_no = 0;
   for (std::string line; std::getline(in, line);) {

@@ -1,6 +1,11 @@
 #include "sim/pipeline/results_log.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 #include "core/formats/file_io.hpp"
@@ -16,12 +21,26 @@ std::string dumpLine(const nlohmann::json& j) { return j.dump(-1, ' ', false, nl
 ResultsLog::ResultsLog(const std::filesystem::path& path, std::map<std::string, std::string> fingerprints, std::string key)
     : path_(path), fingerprints_(std::move(fingerprints)), key_(std::move(key)) {
   load();
-  out_.open(path_, std::ios::app);
-  if (!out_) throw std::runtime_error(path_.string() + ": cannot open for appending");
+  out_ = AppendFile(::open(path_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644));
+  if (out_.fd() < 0) throw std::runtime_error(path_.string() + ": cannot open for appending: " + std::strerror(errno));
+  bytes_ = std::filesystem::file_size(path_);
+}
+
+AppendFile& AppendFile::operator=(AppendFile&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = std::exchange(o.fd_, -1);
+  }
+  return *this;
+}
+
+AppendFile::~AppendFile() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void ResultsLog::load() {
   if (!std::filesystem::exists(path_)) return;
+  requireRegularFileIfPresent(path_);
   std::ifstream in(path_);
   std::string line, stale;
   while (std::getline(in, line)) {
@@ -54,8 +73,21 @@ void ResultsLog::append(nlohmann::json line) {
   const auto fp = fingerprints_.find(row);
   if (fp == fingerprints_.end()) throw std::invalid_argument("results log: no fingerprint for row '" + row + "'");
   line["fp"] = fp->second;
-  out_ << dumpLine(line) << "\n";
-  out_.flush();
+  const std::string text = dumpLine(line) + "\n";
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(out_.fd(), text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      // A full disk: the part of the line that was written is cut off again, so that the file
+      // holds whole lines only, and the run stops naming the file.
+      const int err = n < 0 ? errno : ENOSPC;
+      if (::ftruncate(out_.fd(), static_cast<off_t>(bytes_)) != 0) log().warn("{}: cannot cut a half line", path_.string());
+      throw std::runtime_error(path_.string() + ": cannot append a result line: " + std::strerror(err));
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  bytes_ += text.size();
   done_.insert({row, line.at(key_).get<std::string>()});
   lines_.push_back(std::move(line));
 }

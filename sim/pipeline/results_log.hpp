@@ -16,6 +16,22 @@
 
 namespace occloop {
 
+// An open file descriptor, closed with its owner (movable, not copyable).
+class AppendFile {
+ public:
+  AppendFile() = default;
+  explicit AppendFile(int fd) : fd_(fd) {}
+  AppendFile(AppendFile&& o) noexcept : fd_(std::exchange(o.fd_, -1)) {}
+  AppendFile& operator=(AppendFile&& o) noexcept;
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+  ~AppendFile();
+  int fd() const { return fd_; }
+
+ private:
+  int fd_ = -1;
+};
+
 class ResultsLog {
  public:
   // Opens (or creates) `path`. `fingerprints` maps each row label to its fingerprint; `key` names
@@ -24,7 +40,9 @@ class ResultsLog {
   ResultsLog(const std::filesystem::path& path, std::map<std::string, std::string> fingerprints, std::string key);
 
   bool done(const std::string& row, const std::string& item) const { return done_.count({row, item}) > 0; }
-  // Adds the row's fingerprint to `line` (which names its row and item), writes and flushes it.
+  // Adds the row's fingerprint to `line` (which names its row and item), writes and flushes it;
+  // throws std::runtime_error naming the file when it cannot (a full disk), the file cut back to
+  // its last whole line.
   void append(nlohmann::json line);
   // Every line of this run's rows: those kept from earlier runs, then those appended.
   const std::vector<nlohmann::json>& lines() const { return lines_; }
@@ -38,7 +56,8 @@ class ResultsLog {
   std::string key_;
   std::set<std::pair<std::string, std::string>> done_;
   std::vector<nlohmann::json> lines_;
-  std::ofstream out_;
+  AppendFile out_;            // unbuffered: a line is written whole or cut back, never left half
+  std::uintmax_t bytes_ = 0;  // the file's size after the last whole line
 };
 
 }  // namespace occloop

@@ -8,6 +8,8 @@
 #include <set>
 #include <tuple>
 
+#include "core/formats/file_io.hpp"
+
 namespace occloop {
 namespace {
 
@@ -110,6 +112,7 @@ nlohmann::ordered_json BaselineComparison::json() const {
 
 std::vector<nlohmann::json> regressionLines(const std::filesystem::path& dir) {
   const auto file = dir / "results.jsonl";
+  requireRegularFileIfPresent(file);
   std::ifstream in(file);
   if (!in) throw std::runtime_error("regress: no results.jsonl in " + dir.string());
   // Only the cases of the folder's last run (its summary.json): a reused folder keeps the lines

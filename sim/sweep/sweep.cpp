@@ -56,6 +56,7 @@ std::vector<RowConfig> sweptRows(const std::vector<RowConfig>& all, const SweepC
 std::vector<SweepVariant> expandVariants(const SweepConfig& cfg) {
   std::vector<SweepVariant> variants;
   std::vector<std::pair<std::string, std::vector<std::string>>> axes(cfg.grid.begin(), cfg.grid.end());
+  checkSweepSize(cfg, "sweep");
   if (!axes.empty()) {
     std::vector<std::size_t> idx(axes.size(), 0);
     while (true) {
@@ -262,6 +263,23 @@ std::string summarizeSweep(const std::vector<SweepVariant>& variants, const fs::
   writePng(out / "sweep.png", scatterPlot("Sweep: occupancy-based collision vs L2 at 3 s (a point per variant and row)",
                                           "L2 at 3 s (m)", "collision at 3 s (%)", points));
   return md;
+}
+
+void checkSweepSize(const SweepConfig& cfg, const std::string& source) {
+  std::size_t product = cfg.grid.empty() ? 0 : 1;
+  std::vector<std::string> parts;
+  for (const auto& [key, values] : cfg.grid) {
+    parts.push_back(fmt::format("{} ({} values)", key, values.size()));
+    const std::size_t n = values.size();
+    product = (n != 0 && product > kMaxSweepVariants / n) ? kMaxSweepVariants + 1 : product * n;
+  }
+  const std::size_t listed = cfg.list.size();
+  if (product + listed <= kMaxSweepVariants) return;
+  const std::string total = product > kMaxSweepVariants ? fmt::format("more than {}", kMaxSweepVariants)
+                                                        : std::to_string(product + listed);
+  throw ConfigError(fmt::format("{}: grid {}{} = {} variants; at most {} (fewer values in those keys)",
+                                source, fmt::join(parts, " x "),
+                                listed ? fmt::format(" + list ({})", listed) : "", total, kMaxSweepVariants));
 }
 
 }  // namespace occloop

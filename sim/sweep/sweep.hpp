@@ -39,6 +39,10 @@ struct SweepVariantConfig {
   }
 };
 
+// The most variants one sweep may expand to (each is a run folder of its own): a grid whose
+// value lists multiply past it is refused, naming the keys and the product, before any is made.
+inline constexpr std::size_t kMaxSweepVariants = 10000;
+
 struct SweepConfig {
   std::string experiment = "configs/experiments/compare.yaml";
   std::vector<std::string> rows;  // empty: all rows of the experiment that have a planner file
@@ -61,6 +65,10 @@ struct SweepVariant {
   std::filesystem::path dir, experiment_file;
   bool closed_loop = false;  // run with `occloop closedloop`, else `occloop openloop`
 };
+
+// Throws ConfigError (prefixed by source) when the grid's value lists times the list exceed
+// kMaxSweepVariants, naming each grid key's count and the product.
+void checkSweepSize(const SweepConfig& config, const std::string& source);
 
 // True for a closed-loop experiment file (it lists `scenarios`).
 bool isClosedLoopExperiment(const std::filesystem::path& experiment);

@@ -1,6 +1,10 @@
 #pragma once
 // Runs the occloop binary of the build (OCCLOOP_BINARY) as a user would, for the CLI tests.
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +28,26 @@ inline CliRun occloop(const std::string& args, const std::filesystem::path& cwd 
   while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
   const int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
+}
+
+// Starts `args` as occloop() does, in the background with its output into `log`; returns its pid
+// (the program's own: the shell execs it), for a test to signal and reap with finishOccloop.
+inline pid_t startOccloop(const std::string& args, const std::filesystem::path& log) {
+  const std::string cmd = "exec env SUMO_HOME=/usr/share/sumo " + std::string(OCCLOOP_BINARY) + " " + args + " > '" +
+                          log.string() + "' 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for a process startOccloop started; its raw wait status.
+inline int finishOccloop(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
 }
 
 }  // namespace occloop::testing

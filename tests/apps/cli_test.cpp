@@ -60,7 +60,9 @@ TEST(Cli, InfoListsEveryProblemAndStrictFails) {
   testing::writeText(table, text);
   const CliRun r = occloop("info " + dir.path().string());
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("problems: 1"), std::string::npos) << r.out;
+  // The LiDAR's calibration names no sensor, so the sample has no LIDAR_TOP key frame either.
+  EXPECT_NE(r.out.find("problems: 2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no LIDAR_TOP key frame"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(unknown sensor)"), std::string::npos) << r.out;
   const CliRun strict = occloop("info " + dir.path().string() + " --strict");
   EXPECT_EQ(strict.code, 2) << strict.out;

@@ -1,6 +1,7 @@
 // train-occ as a user runs it, on the tiny synthetic set (six cameras at 200 x 112, exact
-// occupancy): epochs recorded, a checkpoint, curves, validation metrics; a second run resumes; a
-// config inconsistent with itself names the file and key.
+// occupancy): epochs recorded, a checkpoint, curves, validation metrics; a second run resumes, and
+// so does one killed with SIGKILL, to the same weights; a config inconsistent with itself names the
+// file and key.
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,29 @@ std::string tinyTraining(int epochs) {
   return cfg;
 }
 
+// The same two-epoch training killed with SIGKILL once its first epoch is saved, then run
+// again: it resumes from resume.pt and ends with the weights of the uninterrupted run (`whole`).
+void expectAKilledRunResumesToTheSameWeights(const testing::TempDir& dir, std::string common,
+                                             const std::filesystem::path& whole) {
+  const std::string killed = (dir / "killed").string();
+  common.replace(common.find(" --out "), std::string::npos, " --out " + killed);
+  const std::string args = "train-occ --config " + (dir / "two.yaml").string() + common;
+  const pid_t pid = testing::startOccloop(args, dir / "killed.log");
+  const auto resume = std::filesystem::path(killed) / "resume.pt";  // the first epoch saved whole
+  for (int k = 0; k < 6000 && !std::filesystem::exists(resume); ++k) usleep(20000);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  const int status = testing::finishOccloop(pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before the kill: " << testing::readText(dir / "killed.log");
+  const auto again = occloop(args);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("resuming after epoch 1"), std::string::npos) << again.out;
+  OccNet a = loadOccNetCheckpoint(whole);
+  OccNet b = loadOccNetCheckpoint(std::filesystem::path(killed) / "model.pt");
+  const auto pa = a->named_parameters(), pb = b->named_parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (const auto& p : pa) EXPECT_TRUE(torch::equal(p.value(), pb[p.key()])) << p.key();
+}
+
 TEST(TrainOccCli, TrainsRecordsAndResumes) {
   testing::TempDir dir;
   const std::string root = testing::projectRoot().string();
@@ -48,6 +72,7 @@ TEST(TrainOccCli, TrainsRecordsAndResumes) {
   EXPECT_TRUE(epochs[1]["val"].contains("detection_map")) << epochs[1].dump();
   EXPECT_GT(epochs[0]["loss"].get<double>(), 0.0);
   EXPECT_GT(epochs[0]["loss_detection"].get<double>(), 0.0);
+  expectAKilledRunResumesToTheSameWeights(dir, common, dir / "out" / "model.pt");
   // Three epochs asked for: the run resumes after the two done and adds one.
   testing::writeText(dir / "three.yaml", tinyTraining(3));
   const auto again = occloop("train-occ --config " + (dir / "three.yaml").string() + common);

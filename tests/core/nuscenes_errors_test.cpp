@@ -123,7 +123,7 @@ TEST_F(BrokenDataset, DanglingReferencesAreProblemsNotCrashes) {
 
 // Every problem is listed, the load goes on: a negative box size, a zero quaternion, a dangling
 // visibility and a calibrated sensor whose sensor is missing (which the key frames' ordering by
-// channel used to trip over).
+// channel used to trip over; its sample then has no LIDAR_TOP key frame, the fifth).
 TEST_F(BrokenDataset, GeometryAndReferenceProblemsAreAllListed) {
   replaceInTable("sample_annotation", "   0.621,\n   0.669,", "   -0.621,\n   0.669,");
   replaceInTable("sample_annotation", "\"visibility_token\": \"4\"", "\"visibility_token\": \"9\"");
@@ -134,14 +134,80 @@ TEST_F(BrokenDataset, GeometryAndReferenceProblemsAreAllListed) {
   const Dataset ds = Dataset::load(dir_.path());
   std::string all;
   for (const auto& p : ds.problems()) all += p + "\n";
-  EXPECT_EQ(ds.problemCount(), 4u) << all;
+  EXPECT_EQ(ds.problemCount(), 5u) << all;
   for (const char* expected :
-       {"sample_annotation c36ec1cbabd42d6d375ad87a2640e322: size [-0.621, 0.669, 1.642] (allowed: positive, finite)",
+       {"sample ca9a282c9e77460f8360f564131a8af5: no LIDAR_TOP key frame in sample_data",
+        "sample_annotation c36ec1cbabd42d6d375ad87a2640e322: size [-0.621, 0.669, 1.642] (allowed: positive, "
+        "finite)",
         "sample_annotation c36ec1cbabd42d6d375ad87a2640e322: visibility_token 9 not in visibility",
         "ego_pose 9e4d8226b96b9b4907c268b9cb0a6dbb: rotation [0, 0, 0, 0] is not a unit quaternion",
-        "calibrated_sensor d7b351c3677541b578992c1b69994eb7: sensor_token 00000000000000000000000000000000 not in sensor"}) {
+        "calibrated_sensor d7b351c3677541b578992c1b69994eb7: sensor_token 00000000000000000000000000000000 "
+        "not in sensor"}) {
     EXPECT_NE(all.find(expected), std::string::npos) << expected << "\n" << all;
   }
+}
+
+// A token field that holds an object or null is a wrong type (not an empty link), named like any.
+TEST_F(BrokenDataset, AnObjectOrNullWhereATokenBelongsNamesTheField) {
+  const std::string instance = "\"instance_token\": \"3cc4f443c5d64865673008b6874bdad8\"";
+  replaceInTable("sample_annotation", instance,
+                 "\"instance_token\": {\"token\": \"3cc4f443c5d64865673008b6874bdad8\"}");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "sample_annotation.json", "row 0",
+                            "expected a token string in field 'instance_token'");
+  replaceInTable("sample_annotation", "{\"token\": \"3cc4f443c5d64865673008b6874bdad8\"}", "null");
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "sample_annotation.json", "not null",
+                            "'instance_token'");
+}
+
+// prev / next that name their own row or no row, and a sample without a LIDAR_TOP key frame, are
+// problems (info --strict fails on them), in each of the three linked tables.
+TEST_F(BrokenDataset, SelfAndDanglingLinksAndAMissingLidarKeyFrameAreProblems) {
+  const std::string sd = "2c65458849c3b0a317d8d6256b8c6f84";  // the LIDAR_TOP key frame
+  replaceInTable("sample_data", "\"is_key_frame\": true,\n  \"height\": 0",
+                 "\"is_key_frame\": false,\n  \"height\": 0");
+  replaceInTable("sample_data", "\"next\": \"\"", "\"next\": \"" + sd + "\"");
+  replaceInTable("sample_annotation", "\"prev\": \"\"", "\"prev\": \"11111111111111111111111111111111\"");
+  replaceInTable("sample", "\"next\": \"\"", "\"next\": \"ca9a282c9e77460f8360f564131a8af5\"");
+  const Dataset ds = Dataset::load(dir_.path());
+  std::string all;
+  for (const auto& p : ds.problems()) all += p + "\n";
+  for (const std::string& expected :
+       {"sample_data " + sd + ": next points at its own row",
+        std::string("sample_annotation c36ec1cbabd42d6d375ad87a2640e322: prev "
+                    "11111111111111111111111111111111 not in sample_annotation"),
+        std::string("sample ca9a282c9e77460f8360f564131a8af5: next points at its own row"),
+        std::string("sample ca9a282c9e77460f8360f564131a8af5: no LIDAR_TOP key frame in sample_data")}) {
+    EXPECT_NE(all.find(expected), std::string::npos) << expected << "\n" << all;
+  }
+}
+
+// A position no map holds (finite, but 1e308 m) is a problem like a NaN one.
+TEST_F(BrokenDataset, AnAbsurdTranslationIsAProblem) {
+  replaceInTable("ego_pose", "411.3039245605469", "1e308");
+  const Dataset ds = Dataset::load(dir_.path());
+  ASSERT_EQ(ds.problemCount(), 1u);
+  EXPECT_NE(
+      ds.problems()[0].find("ego_pose 9e4d8226b96b9b4907c268b9cb0a6dbb: translation is not finite or past"),
+      std::string::npos)
+      << ds.problems()[0];
+}
+
+// An empty sample table: the problems list the scene's chain, and asking for "the first sample"
+// is an error naming the table's file, not a read past the end.
+TEST_F(BrokenDataset, AnEmptySampleTableHasNoFirstSample) {
+  testing::writeText(table("sample"), "[]");
+  const Dataset ds = Dataset::load(dir_.path());
+  EXPECT_GT(ds.problemCount(), 0u);
+  OCCLOOP_EXPECT_THROW_WITH(ds.sampleOrFirst(""), DatasetError, "sample.json", "no rows");
+  OCCLOOP_EXPECT_THROW_WITH(ds.sampleOrFirst("ca9a282c9e77460f8360f564131a8af5"), DatasetError,
+                            "sample: no row");
+}
+
+// A FIFO (no writer) in a table's place is refused at once: a reader that opened it would wait.
+TEST_F(BrokenDataset, AFifoInATablesPlaceIsRefused) {
+  std::filesystem::remove(table("sample"));
+  ASSERT_EQ(::mkfifo(table("sample").c_str(), 0600), 0);
+  OCCLOOP_EXPECT_THROW_WITH(Dataset::load(dir_.path()), TableError, "sample.json", "not a regular file");
 }
 
 TEST(NuScenesDataset, MissingVersionFolderListsWhatExists) {

@@ -174,6 +174,38 @@ TEST(YamlConfig, NonFiniteNumbersDuplicateKeysAndSecondDocumentsAreErrors) {
   EXPECT_THROW(loadYamlString<BoundedParams>(",'", "h.yaml"), ConfigError);
 }
 
+// Ten anchors, each a list of ten aliases of the one before: 10^10 nodes once expanded.
+std::string nestedAnchors(const std::string& indent) {
+  std::string text = indent + "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int k = 1; k < 10; ++k) {
+    const std::string prev = "*a" + std::to_string(k - 1);
+    text += indent + "a" + std::to_string(k) + ": &a" + std::to_string(k) + " [";
+    for (int j = 0; j < 10; ++j) text += (j ? ", " : "") + prev;
+    text += "]\n";
+  }
+  return text;
+}
+
+TEST(YamlConfig, AliasesThatExpandPastTheBoundAreRefusedWhileReading) {
+  // Under an unknown top-level key, as a list of mappings, as a map's values: refused by the
+  // parse (before any reader walks it), naming the file, the line of the top-level key and the bound.
+  const std::string more = "more than " + std::to_string(kMaxYamlExpandedNodes);
+  const char* bound = more.c_str();
+  OCCLOOP_EXPECT_THROW_WITH(
+      loadYamlString<ExperimentParams>("name: x\nbomb:\n" + nestedAnchors("  "), "a.yaml"), ConfigError,
+      "a.yaml:2:", bound, "aliases");
+  OCCLOOP_EXPECT_THROW_WITH(
+      loadYamlString<ExperimentParams>(
+          "anchors:\n" + nestedAnchors("  ") + "costs: [{name: *a9}, {name: *a9}]\n", "b.yaml"),
+      ConfigError, "b.yaml:", bound);
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>(
+                                "anchors:\n" + nestedAnchors("  ") + "mix: {car: *a9, bus: *a9}\n", "c.yaml"),
+                            ConfigError, "c.yaml:", bound);
+  // Aliases that stay small are YAML as usual (then the reader's own checks apply).
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>("name: &n x\nother: *n\n", "d.yaml"),
+                            ConfigError, "d.yaml:2:", "unknown key 'other'");
+}
+
 TEST(YamlConfig, AConfigThatIsNotARegularFileIsRefused) {
   testing::TempDir dir;
   std::filesystem::create_directories(dir / "folder.yaml");

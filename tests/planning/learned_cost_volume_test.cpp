@@ -94,8 +94,9 @@ TEST(LearnedVolumeTerm, AVolumeOfHighCostAheadSlowsThePlanAndNeedsItsModel) {
   EXPECT_FLOAT_EQ(far, 500.f);  // the first pose (0.5 s) never reaches 12 m: five poses beyond
 
   // The term without a model, and a model without the term, are errors.
-  EXPECT_THROW(makePlanner("sampling", YAML::Load("costs: [{name: safety}, {name: learned_volume}]"), "t"), std::invalid_argument);
-  EXPECT_THROW(makePlanner("sampling", YAML::Load("cost_volume: {name: wall_test}"), "t"), std::invalid_argument);
+  EXPECT_THROW(makePlanner("sampling", YAML::Load("costs: [{name: safety}, {name: learned_volume}]"), "t"),
+               ConfigError);
+  EXPECT_THROW(makePlanner("sampling", YAML::Load("cost_volume: {name: wall_test}"), "t"), ConfigError);
 }
 
 // The expert drives slowly (v = 2 m/s) where the argmin goes fast (about 40 m in 3 s): both losses

@@ -50,7 +50,17 @@ void buildIndex(const std::vector<Row>& rows, TokenIndex& index, const char* tab
 // How far a rotation's norm may be from 1 (nuScenes' quaternions are unit to ~1e-9).
 constexpr double kUnitQuaternionTolerance = 1e-3;
 
-bool finite(const std::array<double, 3>& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+// The largest coordinate (m) a translation can hold: 10,000 km, past any map's or sensor's extent
+// (a 1e308 is finite but no position).
+constexpr double kMaxCoordinate = 1e7;
+
+const std::string kNotAPosition = fmt::format(": translation is not finite or past {:g} m", kMaxCoordinate);
+
+// Finite and within kMaxCoordinate of the origin on each axis.
+bool finiteAndBounded(const std::array<double, 3>& v) {
+  return std::all_of(v.begin(), v.end(),
+                     [](double x) { return std::isfinite(x) && std::abs(x) <= kMaxCoordinate; });
+}
 
 bool unitQuaternion(const Quat& q) {
   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -64,21 +74,21 @@ std::string describe(const Quat& q) { return fmt::format("[{}, {}, {}, {}]", q[0
 void checkGeometry(const Tables& t, const std::function<void(std::string)>& report) {
   for (const SampleAnnotation& a : t.sample_annotation) {
     const std::string row = "sample_annotation " + a.token.str();
-    if (!finite(a.translation)) report(row + ": translation is not finite");
-    if (!(a.size[0] > 0 && a.size[1] > 0 && a.size[2] > 0) || !finite(a.size)) {
+    if (!finiteAndBounded(a.translation)) report(row + kNotAPosition);
+    if (!(a.size[0] > 0 && a.size[1] > 0 && a.size[2] > 0) || !finiteAndBounded(a.size)) {
       report(fmt::format("{}: size [{}, {}, {}] (allowed: positive, finite)", row, a.size[0], a.size[1], a.size[2]));
     }
     if (!unitQuaternion(a.rotation)) report(row + ": rotation " + describe(a.rotation) + " is not a unit quaternion");
   }
   for (const EgoPose& e : t.ego_pose) {
-    if (!finite(e.translation)) report("ego_pose " + e.token.str() + ": translation is not finite");
+    if (!finiteAndBounded(e.translation)) report("ego_pose " + e.token.str() + kNotAPosition);
     if (!unitQuaternion(e.rotation)) {
       report("ego_pose " + e.token.str() + ": rotation " + describe(e.rotation) + " is not a unit quaternion");
     }
   }
   for (const CalibratedSensor& c : t.calibrated_sensor) {
     const std::string row = "calibrated_sensor " + c.token.str();
-    if (!finite(c.translation)) report(row + ": translation is not finite");
+    if (!finiteAndBounded(c.translation)) report(row + kNotAPosition);
     if (!unitQuaternion(c.rotation)) report(row + ": rotation " + describe(c.rotation) + " is not a unit quaternion");
     const auto& k = c.camera_intrinsic;
     if (!k.empty() && (k.size() != 9 || !(k[0] > 0 && k[4] > 0) || !std::all_of(k.begin(), k.end(), [](double v) {
@@ -89,8 +99,8 @@ void checkGeometry(const Tables& t, const std::function<void(std::string)>& repo
   }
 }
 
-// The small tables' references (visibility, attributes) and the sample chain's prev/next.
-void checkReferences(const Tables& t, const TokenIndex& samples, const std::function<void(std::string)>& report) {
+// The small tables' references (visibility, attributes).
+void checkReferences(const Tables& t, const std::function<void(std::string)>& report) {
   std::set<Token> visibility, attributes;
   for (const auto& v : t.visibility) visibility.insert(v.token);
   for (const auto& a : t.attribute) attributes.insert(a.token);
@@ -103,13 +113,43 @@ void checkReferences(const Tables& t, const TokenIndex& samples, const std::func
       if (!attributes.count(at)) report(row + ": attribute_token " + at.str() + " not in attribute");
     }
   }
-  for (const Sample& s : t.sample) {
-    if (s.next.empty()) continue;
-    const auto n = samples.find(s.next);
-    if (!n) {
-      report("sample " + s.token.str() + ": next " + s.next.str() + " not in sample");
-    } else if (!(t.sample[*n].prev == s.token)) {
-      report("sample " + s.token.str() + ": next " + s.next.str() + " does not point back (prev)");
+}
+
+// A table's prev / next links: each names a row of the same table other than its own, and the
+// row it names links back (its next is this row's prev, and so on).
+template <class Row>
+void checkLinks(const std::vector<Row>& rows, const TokenIndex& index, const char* table,
+                const std::function<void(std::string)>& report) {
+  for (const Row& r : rows) {
+    const std::string row = std::string(table) + " " + r.token.str();
+    for (const auto& [name, link] : {std::pair{"prev", &r.prev}, std::pair{"next", &r.next}}) {
+      if (link->empty()) continue;
+      if (*link == r.token) {
+        report(row + ": " + name + " points at its own row");
+        continue;
+      }
+      const auto other = index.find(*link);
+      if (!other) {
+        report(row + ": " + name + " " + link->str() + " not in " + table);
+        continue;
+      }
+      const Token& back = name == std::string_view("next") ? rows[*other].prev : rows[*other].next;
+      if (!(back == r.token)) {
+        report(row + ": " + name + " " + link->str() + " does not point back (" +
+               (name == std::string_view("next") ? "prev" : "next") + ")");
+      }
+    }
+  }
+}
+
+// Every sample has a LIDAR_TOP key frame (the sweep its boxes, occupancy and ego pose refer to).
+void checkLidarKeyFrames(const Tables& t, const std::vector<std::vector<std::uint32_t>>& key_data,
+                         const std::function<std::string(std::uint32_t)>& channel,
+                         const std::function<void(std::string)>& report) {
+  for (std::size_t i = 0; i < t.sample.size(); ++i) {
+    const auto& list = key_data[i];
+    if (std::none_of(list.begin(), list.end(), [&](std::uint32_t k) { return channel(k) == "LIDAR_TOP"; })) {
+      report("sample " + t.sample[i].token.str() + ": no LIDAR_TOP key frame in sample_data");
     }
   }
 }
@@ -132,10 +172,17 @@ void checkInstancesAndSensors(const Tables& t, const TokenIndex& categories, con
   }
 }
 
-// Each scene's log, and its sample chain from first to last: every link present, no cycle, as
-// many samples as nbr_samples says.
+// Each sample's scene, each scene's log, and its sample chain from first to last: every link
+// present, no cycle, as many samples as nbr_samples says.
 void checkSceneChains(const Tables& t, const TokenIndex& samples, const TokenIndex& logs,
                       const std::function<void(std::string)>& report) {
+  std::set<Token> scenes;
+  for (const Scene& sc : t.scene) scenes.insert(sc.token);
+  for (const Sample& s : t.sample) {
+    if (!scenes.count(s.scene_token)) {
+      report("sample " + s.token.str() + ": scene_token " + s.scene_token.str() + " not in scene");
+    }
+  }
   for (const Scene& sc : t.scene) {
     if (!logs.find(sc.log_token)) report("scene " + sc.name + ": log_token not in log");
     int n = 0;
@@ -189,7 +236,20 @@ Dataset Dataset::load(const std::filesystem::path& dataroot, const std::string& 
   ds.tables_ = readTables(version_dir, TableReadOptions{options.threads});
   ds.index();
   if (options.check_files) ds.checkFiles();
+  if (options.warn_problems) ds.warnProblems();
   return ds;
+}
+
+void Dataset::warnProblems() const {
+  if (problem_count_ == 0) return;
+  constexpr std::size_t kShown = 3;
+  std::string shown;
+  for (std::size_t i = 0; i < std::min(kShown, problems_.size()); ++i) shown += "\n  " + problems_[i];
+  occloop::log().warn(
+      "{}: the tables have {} problem(s); what is read from them may be wrong{}{}\n  (occloop info {} "
+      "--version {} lists them all)",
+      (dataroot_ / version_).string(), problem_count_, shown, problem_count_ > kShown ? "\n  ..." : "",
+      dataroot_.string(), version_);
 }
 
 // Every sample_data file: there, a regular file (not a folder or a pipe, which would block a
@@ -269,14 +329,6 @@ void Dataset::index() {
       problem("sample_data " + sd.token.str() + ": calibrated_sensor_token " + sd.calibrated_sensor_token.str() +
               " not in calibrated_sensor");
     }
-    if (!sd.next.empty()) {
-      auto n = sample_data_index_.find(sd.next);
-      if (!n) {
-        problem("sample_data " + sd.token.str() + ": next " + sd.next.str() + " not in sample_data");
-      } else if (!(t.sample_data[*n].prev == sd.token)) {
-        problem("sample_data " + sd.token.str() + ": next " + sd.next.str() + " does not point back (prev)");
-      }
-    }
   }
   for (std::uint32_t i = 0; i < t.sample_annotation.size(); ++i) {
     const SampleAnnotation& a = t.sample_annotation[i];
@@ -291,26 +343,22 @@ void Dataset::index() {
       problem("sample_annotation " + a.token.str() + ": instance_token " + a.instance_token.str() +
               " not in instance");
     }
-    if (!a.next.empty()) {
-      auto n = annotation_index_.find(a.next);
-      if (!n) {
-        problem("sample_annotation " + a.token.str() + ": next " + a.next.str() + " not in sample_annotation");
-      } else if (!(t.sample_annotation[*n].prev == a.token)) {
-        problem("sample_annotation " + a.token.str() + ": next does not point back (prev)");
-      }
-    }
   }
   checkInstancesAndSensors(t, category_index_, annotation_index_, sensor_index_, report);
   checkSceneChains(t, sample_index_, log_index_, report);
+  checkLinks(t.sample, sample_index_, "sample", report);
+  checkLinks(t.sample_data, sample_data_index_, "sample_data", report);
+  checkLinks(t.sample_annotation, annotation_index_, "sample_annotation", report);
   checkGeometry(t, report);
-  checkReferences(t, sample_index_, report);
+  checkReferences(t, report);
   // Key-frame sample_data in a stable order: by channel name (a row whose sensor is missing, a
   // problem listed above, sorts first).
-  const auto channel = [this](std::uint32_t k) {
+  const std::function<std::string(std::uint32_t)> channel = [this](std::uint32_t k) {
     const auto cs = calibrated_sensor_index_.find(tables_.sample_data[k].calibrated_sensor_token);
     const auto sensor = cs ? sensor_index_.find(tables_.calibrated_sensor[*cs].sensor_token) : std::nullopt;
     return sensor ? tables_.sensor[*sensor].channel : std::string();
   };
+  checkLidarKeyFrames(t, sample_key_data_, channel, report);
   for (auto& list : sample_key_data_) {
     std::sort(list.begin(), list.end(), [&](std::uint32_t a, std::uint32_t b) { return channel(a) < channel(b); });
   }
@@ -326,6 +374,15 @@ const Row& Dataset::lookup(const std::vector<Row>& rows, const TokenIndex& idx, 
 
 const Scene& Dataset::scene(const Token& t) const { return lookup(tables_.scene, scene_index_, t, "scene"); }
 const Sample& Dataset::sample(const Token& t) const { return lookup(tables_.sample, sample_index_, t, "sample"); }
+const Sample& Dataset::sampleOrFirst(const std::string& token_text) const {
+  if (!token_text.empty()) return sample(Token::fromString(token_text));
+  if (tables_.sample.empty()) {
+    throw DatasetError((dataroot_ / version_ / "sample.json").string() +
+                       ": the sample table has no rows, so there is no sample to use");
+  }
+  return tables_.sample.front();
+}
+
 const SampleData& Dataset::sampleData(const Token& t) const {
   return lookup(tables_.sample_data, sample_data_index_, t, "sample_data");
 }

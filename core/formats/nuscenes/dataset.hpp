@@ -44,6 +44,9 @@ struct DatasetOptions {
   // Stat every sample_data file: missing ones, folders, non-regular files (pipes) and .pcd.bin
   // files of a size that is not whole points are problems.
   bool check_files = false;
+  // Log a warning naming the first problems (table, token, field) when there are any: every
+  // reading command says it read a broken set; `info` lists them itself and turns this off.
+  bool warn_problems = true;
 };
 
 // The frame to express boxes in.
@@ -68,6 +71,9 @@ class Dataset {
   // Row lookups; throw DatasetError "<table>: no row with token <t>".
   const Scene& scene(const Token& t) const;
   const Sample& sample(const Token& t) const;
+  // The sample a command was given by its token text, or the first when the text is empty; throws
+  // DatasetError when the token names no sample or the table has none (sample.json is empty).
+  const Sample& sampleOrFirst(const std::string& token_text) const;
   const SampleData& sampleData(const Token& t) const;
   const SampleAnnotation& annotation(const Token& t) const;
   const Instance& instance(const Token& t) const;
@@ -118,6 +124,7 @@ class Dataset {
  private:
   void index();
   void problem(std::string text);
+  void warnProblems() const;
   void checkFiles();  // DatasetOptions::check_files
   template <class Row>
   const Row& lookup(const std::vector<Row>& rows, const TokenIndex& idx, const Token& t, const char* table) const;

@@ -24,7 +24,7 @@ using ordered_json = nlohmann::ordered_json;
 // arrays of numbers or strings. Field objects are reused from row to row, so steady-state parsing
 // allocates only what the row structs keep.
 struct Field {
-  enum class Kind { Null, Bool, Int, Float, String, Array };
+  enum class Kind { Null, Bool, Int, Float, String, Array, Object };
   std::string key;
   Kind kind = Kind::Null;
   bool boolean = false;
@@ -62,7 +62,9 @@ class RowView {
 
   Token token(std::string_view key) const {
     const Field& f = get(key);
-    if (f.kind == Field::Kind::Null) return Token{};
+    if (f.kind == Field::Kind::Null) {
+      fail(key, "expected a token string (an empty link is \"\"), not null, in field");
+    }
     if (f.kind != Field::Kind::String) fail(key, "expected a token string in field");
     auto t = Token::parse(f.text);
     if (!t) fail(key, "'" + f.text + "' is not a token in field");
@@ -173,8 +175,10 @@ class RowSax {
   }
   bool binary(binary_t&) { return fail("unexpected binary value"); }
   bool start_object(std::size_t) {
+    // An object as a field's value (or a list's item): the field is typed Object.
+    if (skip_ == 0 && depth_ >= 2) current().kind = Field::Kind::Object;
     if (skip_ > 0 || depth_ >= 2) {
-      ++skip_;  // nested objects are not part of the schema: skip them
+      ++skip_;  // nested objects are not part of the schema: skipped, their field typed Object
       return true;
     }
     if (depth_ != 1) return fail("expected the table to be a list of objects");
@@ -290,10 +294,15 @@ class RowSax {
 class MappedFile {
  public:
   explicit MappedFile(const std::filesystem::path& path) {
-    fd_ = ::open(path.c_str(), O_RDONLY);
+    // Non-blocking, so that a FIFO in a table's place is refused instead of waited on.
+    fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (fd_ < 0) throw TableError(path.string() + ": cannot open the table (does the file exist?)");
     struct stat st {};
-    ::fstat(fd_, &st);
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw TableError(path.string() +
+                       ": not a regular file (a table must be a file, not a folder, FIFO or device)");
+    }
     size_ = static_cast<std::size_t>(st.st_size);
     if (size_ > 0) {
       void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
