@@ -189,6 +189,21 @@ def table_structure_cases(dataroot, work):
                    "names": [table.removesuffix(".json")]}
 
 
+def empty_table_replays(tiny, work):
+    """The replaying commands (openloop, closedloop on logs) on the tiny set with a table emptied."""
+    config = work / "empty_tables_openloop.yaml"
+    config.write_text(openloop_base())
+    commands = {"openloop": lambda root: ["openloop", "--config", str(config), "--dataroot", str(root),
+                                          "--out", str(work / "out")],
+                "closedloop": lambda root: ["closedloop", "--dataroot", str(root), "--version", "v1.0-synth",
+                                            "--split", "synth_val", "--out", str(work / "out")]}
+    for table in ("sample.json", "sample_annotation.json", "ego_pose.json"):
+        for command, argv_of in commands.items():
+            yield {"command": "tables", "input": command, "mutation": f"tiny set {table} = []", "table": table,
+                   "text": "[]", "table_kind": "file", "set": tiny, "argv_of_root": argv_of, "timeout": 60,
+                   "always": True, "names": [table.removesuffix(".json")], "cwd": ROOT}
+
+
 def absurd_size_cases(occ, work):
     """Configs whose sizes multiply past what can be allocated: refused naming the keys and the
     product, before anything is allocated (not std::bad_alloc)."""
@@ -458,8 +473,10 @@ def build_cases(args, work):
         cases += list(absurd_size_cases(occ, work))
     if "tables" in args.commands and nus.exists():
         cases += list(table_structure_cases(nus, work))
-    needs_set = {"openloop", "closedloop", "train-gru", "cli"} & set(args.commands)
+    needs_set = {"openloop", "closedloop", "train-gru", "cli", "tables"} & set(args.commands)
     tiny = make_tiny_set(args.occloop, work) if needs_set else None
+    if "tables" in args.commands and tiny:
+        cases += list(empty_table_replays(tiny, work))
     if "openloop" in args.commands:
         cases += text_cases("openloop", "openloop.yaml", openloop_base(),
                             lambda f: ["openloop", "--config", str(f), "--dataroot", str(tiny), "--out", str(work / "out")], 120)
@@ -507,21 +524,25 @@ def build_cases(args, work):
     return picked
 
 
-def info_dataroot(work, table, text, kind="file"):
-    """A copy of the nuScenes fixture's tables with one table replaced (sensor files linked); kind
-    "fifo" puts a named pipe with no writer in its place."""
+def info_dataroot(work, table, text, kind="file", source=FIXTURES / "nuscenes-1frame"):
+    """A copy of a dataroot's tables (the nuScenes fixture's by default) with one table replaced
+    (everything else linked); kind "fifo" puts a named pipe with no writer in its place."""
     root = work / "nus"
     if root.exists():
         shutil.rmtree(root)
-    shutil.copytree(FIXTURES / "nuscenes-1frame" / "v1.0-mini", root / "v1.0-mini")
-    for sub in ("samples", "sweeps", "maps"):
-        if (FIXTURES / "nuscenes-1frame" / sub).exists():
-            os.symlink(FIXTURES / "nuscenes-1frame" / sub, root / sub)
+    root.mkdir()
+    version = "v1.0-mini"
+    for sub in Path(source).iterdir():
+        if sub.name.startswith("v1.0"):
+            shutil.copytree(sub, root / sub.name)
+            version = sub.name
+        else:
+            os.symlink(sub, root / sub.name)
+    (root / version / table).unlink()
     if kind == "fifo":
-        (root / "v1.0-mini" / table).unlink()
-        os.mkfifo(root / "v1.0-mini" / table)
+        os.mkfifo(root / version / table)
     else:
-        (root / "v1.0-mini" / table).write_text(text)
+        (root / version / table).write_text(text)
     return root
 
 
@@ -548,7 +569,8 @@ def main():
             for stale in ("synth_out", "cs", "plan.png", "out", "out.png"):  # every case starts from nothing
                 clear(work / stale)
             if "table" in c:
-                root = info_dataroot(work, c["table"], c["text"], c.get("table_kind", "file"))
+                root = info_dataroot(work, c["table"], c["text"], c.get("table_kind", "file"),
+                                     c.get("set", FIXTURES / "nuscenes-1frame"))
                 argv = c["argv_of_root"](root) if "argv_of_root" in c else ["info", str(root), "--strict"]
             elif "argv" in c:
                 argv = c["argv"]
