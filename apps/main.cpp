@@ -4,6 +4,7 @@
 
 #include <exception>
 #include <iostream>
+#include <new>
 #include <vector>
 
 #include "apps/cli_checks.hpp"
@@ -50,6 +51,12 @@ int main(int argc, char** argv) {
     for (const auto& c : commands) {
       if (c.app->parsed()) return c.run();
     }
+  } catch (const std::bad_alloc&) {
+    // The sizes the configs multiply (samplers, sweeps) are checked before anything is allocated;
+    // this is what is left: say what happened instead of a library's name for it.
+    std::cerr << "error: out of memory: the run asked for more memory than this machine has (a size in the config or "
+                 "the options too large?)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;
