@@ -138,6 +138,90 @@ std::vector<RankAgreement> openClosedAgreement(const nlohmann::json& open_summar
   return out;
 }
 
+namespace {
+
+// A summary row's metric at its last horizon (a list) or itself (a number).
+std::optional<double> lastHorizon(const nlohmann::json& row, const char* key) {
+  if (!row.contains(key)) return std::nullopt;
+  const auto& v = row[key];
+  if (v.is_number()) return v.get<double>();
+  if (v.is_array() && !v.empty() && v.back().is_number()) return v.back().get<double>();
+  return std::nullopt;
+}
+
+const nlohmann::json* rowNamed(const nlohmann::json& summary, const std::string& name) {
+  if (!summary.is_array()) return nullptr;
+  for (const auto& r : summary) {
+    if (r.is_object() && r.value("row", "") == name) return &r;
+  }
+  return nullptr;
+}
+
+std::string cell(const std::optional<double>& v, const char* format) {
+  return v && std::isfinite(*v) ? fmt::format(fmt::runtime(format), *v) : std::string("-");
+}
+
+}  // namespace
+
+std::vector<JoinedRow> joinMeasurements(const std::vector<std::pair<std::string, std::optional<IntervalEstimate>>>& scores,
+                                        const nlohmann::json& open_summary, const nlohmann::json& other_summary) {
+  std::vector<JoinedRow> out;
+  for (const auto& [name, score] : scores) {
+    JoinedRow j;
+    j.row = name;
+    j.score = score;
+    if (const nlohmann::json* o = rowNamed(open_summary, name); o && o->value("samples", 0) > 0) {
+      j.l2_m = lastHorizon(*o, "l2_m");
+      j.collision = lastHorizon(*o, "collision_stp3");
+      j.collision_occupancy = lastHorizon(*o, "collision_occupancy");
+    }
+    if (const nlohmann::json* o = rowNamed(other_summary, name); o && o->value("episodes", 0) > 0) {
+      j.other_score = lastHorizon(*o, "score");
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
+std::string joinedMarkdown(const std::vector<JoinedRow>& rows, const std::string& score_name,
+                           const std::string& other_name, bool with_open, bool with_other) {
+  std::string md = "## The loops side by side\n\n| row |";
+  if (with_open) md += " L2 (m) | Col % | Col-occ % |";
+  md += " " + score_name + " |";
+  if (with_other) md += " " + other_name + " |";
+  md += "\n|---|";
+  md += std::string(with_open ? "---|---|---|" : "") + "---|" + (with_other ? "---|" : "") + "\n";
+  for (const auto& r : rows) {
+    md += "| " + r.row + " |";
+    if (with_open) {
+      const auto pct = [](const std::optional<double>& v) { return v ? std::optional<double>(*v * 100) : v; };
+      md += " " + cell(r.l2_m, "{:.2f}") + " | " + cell(pct(r.collision), "{:.2f}") + " | " +
+            cell(pct(r.collision_occupancy), "{:.2f}") + " |";
+    }
+    md += r.score ? fmt::format(" {:.3f} [{:.3f}, {:.3f}] |", r.score->mean, r.score->ci[0], r.score->ci[1]) : " - |";
+    if (with_other) md += " " + cell(r.other_score, "{:.3f}") + " |";
+    md += "\n";
+  }
+  if (with_open) {
+    md += "\nL2, Col and Col-occ: the open loop's summary at its last horizon (3 s by default), over every sample "
+          "of its split; the scores: the episodes of each run. -: the summary has no such row.\n";
+  }
+  return md;
+}
+
+nlohmann::ordered_json joinedJson(const std::vector<JoinedRow>& rows) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  const auto value = [](const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(); };
+  for (const auto& r : rows) {
+    out.push_back({{"row", r.row}, {"l2_3s_m", value(r.l2_m)}, {"collision_3s", value(r.collision)},
+                   {"collision_occupancy_3s", value(r.collision_occupancy)},
+                   {"score", r.score ? nlohmann::ordered_json(r.score->mean) : nlohmann::ordered_json()},
+                   {"score_ci", r.score ? nlohmann::ordered_json(r.score->ci) : nlohmann::ordered_json()},
+                   {"other_score", value(r.other_score)}});
+  }
+  return out;
+}
+
 std::string comparisonMarkdown(const std::vector<PairedDifference>& paired, const std::vector<RankAgreement>& ranks) {
   std::string md;
   if (!paired.empty()) {

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <array>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -43,6 +44,24 @@ struct RankAgreement {
 // number or a list over horizons; lower is better) matched by name with closed-loop scores.
 std::vector<RankAgreement> openClosedAgreement(const nlohmann::json& open_summary,
                                                const std::vector<std::pair<std::string, double>>& closed_scores);
+
+// A row's measurements side by side: the open loop's L2, collision and occupancy-based collision at
+// its last horizon (3 s), this run's score, and another closed-loop run's score (--rank-against:
+// the closed loop on logs beside PDMS).
+struct JoinedRow {
+  std::string row;
+  std::optional<double> l2_m, collision, collision_occupancy;  // the open loop's summary, where it has the row
+  std::optional<IntervalEstimate> score;                       // this run (none: no episode)
+  std::optional<double> other_score;                           // the other run's summary, where it has the row
+};
+
+// Rows in this run's order; a summary that is null is left out (its columns stay empty).
+std::vector<JoinedRow> joinMeasurements(const std::vector<std::pair<std::string, std::optional<IntervalEstimate>>>& scores,
+                                        const nlohmann::json& open_summary, const nlohmann::json& other_summary);
+// The table, with `score_name` for this run's column and `other_name` for the other run's.
+std::string joinedMarkdown(const std::vector<JoinedRow>& rows, const std::string& score_name,
+                           const std::string& other_name, bool with_open, bool with_other);
+nlohmann::ordered_json joinedJson(const std::vector<JoinedRow>& rows);
 
 std::string comparisonMarkdown(const std::vector<PairedDifference>& paired, const std::vector<RankAgreement>& ranks);
 

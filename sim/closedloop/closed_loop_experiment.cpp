@@ -339,6 +339,24 @@ void addOpenRankIntervals(std::vector<RankAgreement>& ranks, const fs::path& ope
   }
 }
 
+// Each row's open-loop metrics, this run's score and the --rank-against run's score in one table
+// (and comparison.json's "measurements"); nothing without an open-loop summary or another run.
+std::string joinedTable(const ClosedLoopExperimentConfig& cfg, const ClosedLoopSelection& sel,
+                        const std::vector<ClosedLoopSummaryRow>& summary, const fs::path& open,
+                        nlohmann::ordered_json& js) {
+  if (open.empty() && sel.rank_against.empty()) return "";
+  std::vector<std::pair<std::string, std::optional<IntervalEstimate>>> scores;
+  for (const auto& r : summary) scores.emplace_back(r.name, r.episodes > 0 ? std::optional(r.score) : std::nullopt);
+  const nlohmann::json open_rows = open.empty() ? nlohmann::json() : readJsonFile(open);
+  const nlohmann::json other_rows = sel.rank_against.empty() ? nlohmann::json() : readJsonFile(sel.rank_against);
+  const auto rows = joinMeasurements(scores, open_rows, other_rows);
+  js["measurements"] = joinedJson(rows);
+  const bool pdms = !sel.dataroot.empty() && cfg.logs.mode == "pdms";
+  return joinedMarkdown(rows, pdms ? "PDMS (this run)" : "closed-loop score (this run)",
+                        "score in " + fs::path(sel.rank_against).parent_path().string(), !open.empty(), !sel.rank_against.empty()) +
+         "\n";
+}
+
 std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::path& dir, const ClosedLoopSelection& sel,
                             const std::vector<std::string>& labels, const std::vector<nlohmann::json>& lines,
                             const std::set<std::string>& wanted, const std::vector<ClosedLoopSummaryRow>& summary,
@@ -371,8 +389,9 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
   if (!open.empty()) js["open_loop_summary"] = open.string();
   std::string versus;
   if (!sel.rank_against.empty()) versus = rankAgainst(sel.rank_against, summary, lines, wanted, cfg, js);
+  const std::string joined = joinedTable(cfg, sel, summary, open, js);
   writeJsonFile(out / "comparison.json", js, 1);
-  return comparisonMarkdown(paired, ranks) + versus;
+  return joined + comparisonMarkdown(paired, ranks) + versus;
 }
 
 // Per scenario and row, the share of steps with an actor near the ego: does the traffic come?

@@ -56,5 +56,32 @@ TEST(ClosedLoopComparison, OpenLoopRowsAreMatchedByNameAndLowerIsBetter) {
   EXPECT_NE(comparisonMarkdown({}, r).find("Spearman"), std::string::npos);
 }
 
+// The three measurements of a row side by side: the open loop's at its last horizon, this run's
+// score with its interval, the other run's; a row a summary lacks (or has without samples) is "-".
+TEST(ClosedLoopComparison, TheLoopsAreJoinedByRowName) {
+  const nlohmann::json open = nlohmann::json::array(
+      {{{"row", "boxes"}, {"samples", 40}, {"l2_m", {1.0, 2.0, 3.5}}, {"collision_stp3", {0.0, 0.01, 0.02}},
+        {"collision_occupancy", {0.0, 0.0, 0.05}}},
+       {{"row", "occupancy"}, {"samples", 0}, {"l2_m", {1.0, 2.0, 3.0}}}});
+  const nlohmann::json other = nlohmann::json::array(
+      {{{"row", "boxes"}, {"episodes", 10}, {"score", 0.25}}, {{"row", "occupancy"}, {"episodes", 0}}});
+  IntervalEstimate s;
+  s.mean = 0.8;
+  s.ci = {0.7, 0.9};
+  const auto rows = joinMeasurements({{"boxes", s}, {"occupancy", std::nullopt}, {"log future", s}}, open, other);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_DOUBLE_EQ(*rows[0].l2_m, 3.5);
+  EXPECT_DOUBLE_EQ(*rows[0].collision_occupancy, 0.05);
+  EXPECT_DOUBLE_EQ(*rows[0].other_score, 0.25);
+  EXPECT_FALSE(rows[1].l2_m);  // its open-loop row has no samples
+  EXPECT_FALSE(rows[1].other_score);
+  EXPECT_FALSE(rows[1].score);
+  EXPECT_FALSE(rows[2].l2_m);  // in neither summary
+  const std::string md = joinedMarkdown(rows, "PDMS", "closed-loop score", true, true);
+  EXPECT_NE(md.find("| boxes | 3.50 | 2.00 | 5.00 | 0.800 [0.700, 0.900] | 0.250 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| occupancy | - | - | - | - | - |"), std::string::npos) << md;
+  EXPECT_EQ(joinedJson(rows)[0]["other_score"], 0.25);
+}
+
 }  // namespace
 }  // namespace occloop
