@@ -43,6 +43,7 @@ add_dependencies(occloop_pipeline occloop_git_info)
 occloop_library(occloop_openloop
   SOURCES
     openloop/sample_builder.cpp
+    openloop/logged_route.cpp
     openloop/metric_ground_truth.cpp
     openloop/openloop_export.cpp
     openloop/openloop_summary.cpp

@@ -6,12 +6,15 @@ samples:
   past: 3
   future: 6
   occupancy_index: occupancy/openocc_v1/occ_gt_val.json
+  # The route the log's ego drove, for the planners that follow one (the lane-keeping variant, the
+  # PDM-like planner), as the closed loop on logs gives it; the other rows ignore it.
+  route: logged
 bootstrap: 1000
 seed: 0
 sections:
   - {first_row: "Bbox GT, GRU-refined", caption: "**The whole ST-P3 planner** (sampling, costs, GRU refinement; one GRU trained per representation on its own BEV stack):"}
   - {first_row: "Bbox GT", caption: "**The same planner's argmin** (no refinement):"}
-  - {first_row: "Bbox GT, ompl_curves", caption: "**Baselines** (other planners on boxes; ST-P3's own segmentation labels, drawn from the boxes):"}
+  - {first_row: "Bbox GT, ompl_curves", caption: "**Baselines** (other planners on boxes; ST-P3's own segmentation labels, drawn from the boxes; the route-following planners of the closed loop on the logged route):"}
   - {first_row: "Bbox GT - noisy GT (detector: drop 20%, 0.5 m, 1 FP)", caption: "**Noisy GT** (each representation's sensitivity to perception errors, argmin):"}
   - {first_row: "Bbox pred (file)", caption: "**Predictions** (any model's outputs from files; OccNet tiny on the cameras, with its representation's GT-row planner):"}
 rows:
@@ -33,6 +36,13 @@ rows:
   - {name: "Bbox GT, ompl_curves", source: gt_boxes, rasterizer: boxes, planner: configs/planners/ompl_curves.yaml}
   - {name: "Constant velocity", source: gt_boxes, rasterizer: boxes, planner: configs/planners/constant_velocity.yaml}
   - {name: "Stop", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stop.yaml}
+  # The route-following planners of the closed loop on logs (by name: the loops side by side).
+  - {name: "Bbox GT, lane-keeping", source: gt_boxes, rasterizer: boxes, planner: configs/planners/stp3_lanekeeping.yaml}
+  - {name: "Occupancy GT (full), lane-keeping", source: gt_occupancy, rasterizer: occupancy, classes: full,
+     planner: configs/planners/stp3_lanekeeping.yaml}
+  - {name: "Segmentation GT, lane-keeping", source: gt_segmentation_occupancy, rasterizer: segmentation,
+     planner: configs/planners/stp3_lanekeeping.yaml}
+  - {name: "PDM-like", source: gt_boxes, rasterizer: boxes, planner: configs/planners/pdm_closed.yaml}
   - {name: "Segmentation GT (from boxes, ST-P3's labels)", source: gt_segmentation, rasterizer: segmentation}
   # Noisy GT: each representation's sensitivity to perception errors without a trained model.
   - {name: "Bbox GT", source: gt_boxes, rasterizer: boxes,

@@ -12,6 +12,7 @@
 #include "sim/closedloop/observation_provider.hpp"
 #include "sim/closedloop/stage_clock.hpp"
 #include "sim/closedloop/traffic_signals.hpp"
+#include "sim/openloop/logged_route.hpp"
 
 namespace occloop {
 namespace {
@@ -19,7 +20,7 @@ namespace {
 SE3 worldFromEgo(const BicycleState& s) { return SE3(quaternionFromYaw(s.yaw), Eigen::Vector3d(s.x, s.y, 0.0)); }
 
 // The route ahead as the planner sees it: the ST-P3 command of the point max(3 s x speed, 10 m)
-// ahead, and the centre line from 5 m behind to 60 m ahead, in the ego frame.
+// ahead, and routeWindow's centre line.
 Route routeAhead(const EpisodeSetting& s, const BicycleState& ego, double progress_m) {
   const SE3 ego_from_world = worldFromEgo(ego).inverse();
   const auto inEgo = [&](const Eigen::Vector2d& p) { return (ego_from_world * Eigen::Vector3d(p.x(), p.y(), 0)).head<2>().eval(); };
@@ -27,7 +28,7 @@ Route routeAhead(const EpisodeSetting& s, const BicycleState& ego, double progre
   Route r;
   const double ahead = std::max(3.0 * ego.speed, 10.0);
   r.command = commandFromFinalOffset(inEgo(pointAtArcLength(s.route_centreline, start + progress_m + ahead).xy).y());
-  for (double d = -5.0; d <= 60.0; d += 2.0) r.centreline.push_back(inEgo(pointAtArcLength(s.route_centreline, start + progress_m + d).xy));
+  r.centreline = routeWindow(s.route_centreline, start + progress_m, ego_from_world);
   return r;
 }
 

@@ -10,32 +10,10 @@
 #include "perception/scene/map_raster.hpp"
 #include "sim/closedloop/stage_clock.hpp"
 #include "sim/closedloop/traffic_backend.hpp"
+#include "sim/openloop/logged_route.hpp"
 #include "sim/world/voxelizer.hpp"
 
 namespace occloop {
-
-namespace {
-
-constexpr double kRouteBeyondLog = 30.0;  // m
-
-// The LIDAR_TOP sample_data of a scene from its first key frame to its last, sweeps included
-// (following `next`); the key frames alone where the chain is broken.
-std::vector<const nuscenes::SampleData*> lidarChain(const nuscenes::Dataset& ds, const std::vector<const nuscenes::Sample*>& samples) {
-  std::vector<const nuscenes::SampleData*> keys;
-  for (const auto* s : samples) {
-    if (const auto* sd = ds.sampleDataOf(*s, "LIDAR_TOP")) keys.push_back(sd);
-  }
-  if (keys.size() < 2) return keys;
-  std::vector<const nuscenes::SampleData*> chain = {keys.front()};
-  while (chain.back()->timestamp < keys.back()->timestamp && !chain.back()->next.empty()) {
-    const nuscenes::SampleData& next = ds.sampleData(chain.back()->next);
-    if (next.timestamp <= chain.back()->timestamp) break;
-    chain.push_back(&next);
-  }
-  return chain.back()->timestamp == keys.back()->timestamp ? chain : keys;
-}
-
-}  // namespace
 
 LoggedScene::LoggedScene(const nuscenes::Dataset& ds, const nuscenes::Scene& scene) : name_(scene.name), tracks_(ds, scene) {
   const auto samples = ds.samplesOf(scene);
@@ -54,16 +32,14 @@ LoggedScene::LoggedScene(const nuscenes::Dataset& ds, const nuscenes::Scene& sce
   }
   for (const auto* sd : chain) poses_.push_back({1e-6 * static_cast<double>(sd->timestamp - t0), ds.globalFromEgo(*sd)});
   pose_arc_.push_back(0.0);
-  path_.push_back(poses_.front().global_from_ego.translation().head<2>());
+  std::vector<SE3> global_from_ego = {poses_.front().global_from_ego};
   for (std::size_t i = 1; i < poses_.size(); ++i) {
     const Eigen::Vector2d p = poses_[i].global_from_ego.translation().head<2>();
     pose_arc_.push_back(pose_arc_.back() + (p - poses_[i - 1].global_from_ego.translation().head<2>()).norm());
-    if ((p - path_.back()).norm() > 1e-3) path_.push_back(p);
+    global_from_ego.push_back(poses_[i].global_from_ego);
   }
-  // The route goes on past the log's end, straight along the last heading, so that an ego at the
-  // logged end has not completed it: a window ends at its duration, as the log does.
-  const double yaw = yawOf(poses_.back().global_from_ego.rotation());
-  path_.push_back(path_.back() + kRouteBeyondLog * Eigen::Vector2d(std::cos(yaw), std::sin(yaw)));
+  // Past the log's end too: a window ends at its duration, as the log does.
+  path_ = loggedRoute(global_from_ego);
   const std::filesystem::path file = ds.dataroot() / "maps" / "expansion" / (ds.log(scene.log_token).location + ".json");
   if (std::filesystem::is_regular_file(file)) map_ = nuscenes::readMapExpansion(file);
 }

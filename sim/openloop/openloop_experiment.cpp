@@ -40,7 +40,7 @@ Rows buildRows(const OpenLoopConfig& cfg) {
   for (std::size_t r = 0; r < cfg.rows.size(); ++r) {
     const RowConfig& row = cfg.rows[r];
     try {
-      rows.stacks.emplace_back(row.pipeline, LoopProvides{/*route_centreline=*/false, /*expert_future=*/true}, logHorizon(cfg.samples),
+      rows.stacks.emplace_back(row.pipeline, LoopProvides{/*route_centreline=*/cfg.samples.route == "logged", /*expert_future=*/true}, logHorizon(cfg.samples),
                                "samples.future (the log's key frames, 0.5 s apart)");
     } catch (const ConfigError& e) {  // the row's planner file: name the row (the command names the experiment)
       throw ConfigError(fmt::format("row '{}': planner: {}", rows.labels[r], e.what()));

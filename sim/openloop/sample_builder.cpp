@@ -4,10 +4,23 @@
 #include <cmath>
 
 #include "core/config/yaml_config.hpp"
+#include "core/geometry/polyline.hpp"
 #include "perception/scene/map_raster.hpp"
+#include "sim/openloop/logged_route.hpp"
 
 namespace occloop {
 using nuscenes::Token;
+
+namespace {
+
+// The route a scene's ego drove: its LIDAR_TOP poses from the first key frame to the last.
+std::vector<Eigen::Vector2d> sceneRoute(const nuscenes::Dataset& ds, const std::vector<const nuscenes::Sample*>& samples) {
+  std::vector<SE3> poses;
+  for (const auto* sd : lidarChain(ds, samples)) poses.push_back(ds.globalFromEgo(*sd));
+  return poses.empty() ? std::vector<Eigen::Vector2d>{} : loggedRoute(poses);
+}
+
+}  // namespace
 
 SampleBuilder::SampleBuilder(const nuscenes::Dataset& ds, SampleBuilderParams params) : ds_(ds), params_(std::move(params)) {
   for (const auto& sc : ds_.tables().scene) {
@@ -29,6 +42,7 @@ SampleBuilder::SampleBuilder(const nuscenes::Dataset& ds, SampleBuilderParams pa
       }
     }
     const auto samples = ds_.samplesOf(sc);
+    if (params_.route == "logged" && !samples.empty()) route_of_scene_[sc.name] = sceneRoute(ds_, samples);
     for (int i = params_.past; i + params_.future < static_cast<int>(samples.size()); ++i) {
       if (ds_.sampleDataOf(*samples[i], "LIDAR_TOP")) tokens_.push_back(samples[i]->token);
     }
@@ -202,6 +216,10 @@ OpenLoopSample SampleBuilder::build(const Token& token) const {
   addFuture(ds_, s, params_.future, out);
   o.route.command = commandFromFinalOffset(out.gt_future.points.back().y);
   for (const auto& p : out.gt_future.points) o.route.expert_future.emplace_back(p.t, p.x, p.y);  // the log_future planner's
+  if (const auto r = route_of_scene_.find(o.scene); r != route_of_scene_.end()) {
+    const double s_m = projectOntoPolyline(r->second, o.global_from_ego.translation().head<2>()).s;
+    o.route.centreline = routeWindow(r->second, s_m, o.global_from_ego.inverse());
+  }
   addMapAndOccupancy(o);
   addCameras(s, o);
   return out;

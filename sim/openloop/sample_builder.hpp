@@ -34,10 +34,16 @@ struct SampleBuilderParams {
   // from steeranglefeedback (can_bus/<scene>_*.json), where a message lies within 0.1 s of the key
   // frame; otherwise (and for scenes without CAN data) from the key-frame ego poses.
   bool can_bus = true;
+  // "logged": each observation carries the route its scene's ego drove (sim/openloop/logged_route.hpp,
+  // in the ego frame), so that the planners that follow a route (PDM-like, the lane-keeping
+  // variant) plan on logs as in the closed loop on logs; the route holds the logged path beyond
+  // the horizon, a route the planner is given, not one it finds. "none": no route.
+  std::string route = "none";
   template <class A>
   void visit(A& a) {
     a("map", map);
     a("can_bus", can_bus);
+    a.oneOf("route", route, {"none", "logged"});
     a("past", past, Domain::closed(0, 100));
     a("future", future, Domain::closed(1, 100));
     a("scenes", scenes);
@@ -99,6 +105,7 @@ class SampleBuilder {
   std::map<std::string, std::string> location_of_scene_;
   std::map<std::string, std::vector<nuscenes::CanBusPose>> can_pose_;  // by scene name
   std::map<std::string, std::vector<nuscenes::CanBusSteer>> can_steer_;
+  std::map<std::string, std::vector<Eigen::Vector2d>> route_of_scene_;  // global; route: logged
 };
 
 }  // namespace occloop

@@ -6,6 +6,7 @@
 
 #include "core/classes/class_tables.hpp"
 #include "core/config/yaml_config.hpp"
+#include "core/geometry/polyline.hpp"
 #include <nlohmann/json.hpp>
 #include "core/formats/npy.hpp"
 #include "perception/occnet/occnet_source.hpp"
@@ -156,6 +157,48 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   EXPECT_NEAR(preds[3].l2.at[2].mean, preds[2].l2.at[2].mean, 1e-9);
   EXPECT_EQ(preds[4].samples, 0);
   EXPECT_NE(preds[4].missing.find("nothing.json"), std::string::npos) << preds[4].missing;
+}
+
+// samples.route: logged gives each observation the route its scene's ego drove, as the closed loop
+// gives its own (5 m behind to 60 m ahead at 2 m, ego frame): the expert's future lies on it, and
+// a route-following planner (PDM-like) plans there; without it that row is missing, saying why.
+TEST(OpenLoop, TheLoggedRouteLetsRouteFollowingPlannersPlanOnLogs) {
+  testing::TempDir dir;
+  const auto synth = loadYamlFile<SynthConfig>(testing::projectRoot() / "configs/synth/tiny.yaml");
+  generateSynthLogs(synth, dir / "data", testing::projectRoot());
+  const auto ds = nuscenes::Dataset::load(dir / "data", "v1.0-synth");
+  SampleBuilderParams sp;
+  sp.past = 0;
+  EXPECT_TRUE(SampleBuilder(ds, sp).build(SampleBuilder(ds, sp).tokens()[0]).observation.route.centreline.empty());
+  sp.route = "logged";
+  const SampleBuilder builder(ds, sp);
+  const OpenLoopSample sample = builder.build(builder.tokens()[0]);
+  const auto& line = sample.observation.route.centreline;
+  ASSERT_EQ(line.size(), 33u);  // -5, -3, ..., 59 m
+  EXPECT_NEAR(line[2].norm(), 0.0, 1.0);  // 2 m steps from 5 m behind: the third point is the ego's
+  EXPECT_LT(line.front().x(), 0.0);
+  for (const auto& p : sample.gt_future.points) {
+    EXPECT_LT(std::abs(projectOntoPolyline(line, {p.x, p.y}).lateral), 0.2) << p.t;  // the logged future lies on it
+  }
+
+  OpenLoopConfig cfg;
+  cfg.split = "all";
+  cfg.samples.past = 0;
+  cfg.bootstrap = 20;
+  RowConfig pdm;
+  pdm.name = "PDM-like";
+  pdm.pipeline.source = "gt_occupancy";
+  pdm.pipeline.rasterizer = "occupancy";
+  pdm.pipeline.planner = (testing::projectRoot() / "configs/planners/pdm_closed.yaml").string();
+  cfg.samples.occupancy_index = "occupancy/openocc_v1/occ_gt_train.json";
+  cfg.rows = {pdm};
+  const auto without = runOpenLoop(cfg, dir / "data", dir / "without");
+  EXPECT_EQ(without[0].samples, 0);
+  EXPECT_NE(without[0].missing.find("route"), std::string::npos) << without[0].missing;
+  cfg.samples.route = "logged";
+  const auto with = runOpenLoop(cfg, dir / "data", dir / "with");
+  EXPECT_EQ(with[0].samples, 1) << with[0].missing;
+  EXPECT_LT(with[0].l2.at[2].mean, 5.0);  // along the logged route, near the expert
 }
 
 // The OccNet source in log replay: the samples carry the key frames' images with their
