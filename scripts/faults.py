@@ -258,10 +258,16 @@ def closedloop_lock(occloop, work):
     suite = write_suite(work)
     out = work / "out"
     args = ["closedloop", "--config", suite[2], "--scenario", suite[0] + "/blocked.yaml", "--out", str(out)]
+    lock = out / ".occloop.lock"
     with open(work / "first.log", "w") as log:
         first = start(occloop, args, log)
         try:
-            wait_for(lambda: any(out.glob("*lock*")) or (out / "run_info.yaml").exists(), "the first run's lock")
+            wait_for(lambda: first.poll() is not None or (lock.exists() and f"pid {first.pid}" in lock.read_text()),
+                     "the first run's lock")
+            # Stopped (SIGSTOP) while it holds the folder: it still holds it when the second comes,
+            # however loaded the machine.
+            first.send_signal(signal.SIGSTOP)
+            check(first.poll() is None, "the first run ended before it could be held")
             code, text = run(occloop, args)
             check(code != 0, "the second run into the same --out exited 0")
             check(f"pid {first.pid}" in text, f"the refusal does not name the first run's pid {first.pid}:\n{text}")
