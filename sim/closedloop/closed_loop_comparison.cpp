@@ -183,14 +183,44 @@ std::vector<JoinedRow> joinMeasurements(const std::vector<std::pair<std::string,
   return out;
 }
 
+void addScoresOnOpenSamples(std::vector<JoinedRow>& rows, const std::vector<nlohmann::json>& lines,
+                            const std::set<std::string>& wanted, const std::vector<nlohmann::json>& open_lines) {
+  std::map<std::string, std::set<std::string>> open_samples;  // row -> samples
+  for (const auto& l : open_lines) {
+    if (l.contains("row") && l.contains("sample") && l["sample"].is_string()) {
+      open_samples[l["row"].get<std::string>()].insert(l["sample"].get<std::string>());
+    }
+  }
+  for (auto& r : rows) {
+    const auto samples = open_samples.find(r.row);
+    if (samples == open_samples.end()) continue;
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& l : lines) {
+      if (l.value("row", "") != r.row || !wanted.count(l.value("episode", "")) || !l.contains("sample") ||
+          !l["sample"].is_string() || !samples->second.count(l["sample"].get<std::string>()) || !l["score"].is_number()) {
+        continue;
+      }
+      sum += l["score"].get<double>();
+      ++n;
+    }
+    if (n > 0) {
+      r.score_on_open_samples = sum / n;
+      r.open_samples_scored = n;
+    }
+  }
+}
+
 std::string joinedMarkdown(const std::vector<JoinedRow>& rows, const std::string& score_name,
                            const std::string& other_name, bool with_open, bool with_other) {
   std::string md = "## The loops side by side\n\n| row |";
   if (with_open) md += " L2 (m) | Col % | Col-occ % |";
+  const bool same = std::any_of(rows.begin(), rows.end(), [](const JoinedRow& r) { return r.open_samples_scored > 0; });
   md += " " + score_name + " |";
+  if (same) md += " " + score_name + " on the open loop's samples (n) |";
   if (with_other) md += " " + other_name + " |";
   md += "\n|---|";
-  md += std::string(with_open ? "---|---|---|" : "") + "---|" + (with_other ? "---|" : "") + "\n";
+  md += std::string(with_open ? "---|---|---|" : "") + "---|" + (same ? "---|" : "") + (with_other ? "---|" : "") + "\n";
   for (const auto& r : rows) {
     md += "| " + r.row + " |";
     if (with_open) {
@@ -199,6 +229,10 @@ std::string joinedMarkdown(const std::vector<JoinedRow>& rows, const std::string
             cell(pct(r.collision_occupancy), "{:.2f}") + " |";
     }
     md += r.score ? fmt::format(" {:.3f} [{:.3f}, {:.3f}] |", r.score->mean, r.score->ci[0], r.score->ci[1]) : " - |";
+    if (same) {
+      md += r.score_on_open_samples ? fmt::format(" {:.3f} ({}) |", *r.score_on_open_samples, r.open_samples_scored)
+                                    : std::string(" - |");
+    }
     if (with_other) md += " " + cell(r.other_score, "{:.3f}") + " |";
     md += "\n";
   }
@@ -217,7 +251,8 @@ nlohmann::ordered_json joinedJson(const std::vector<JoinedRow>& rows) {
                    {"collision_occupancy_3s", value(r.collision_occupancy)},
                    {"score", r.score ? nlohmann::ordered_json(r.score->mean) : nlohmann::ordered_json()},
                    {"score_ci", r.score ? nlohmann::ordered_json(r.score->ci) : nlohmann::ordered_json()},
-                   {"other_score", value(r.other_score)}});
+                   {"other_score", value(r.other_score)}, {"score_on_open_samples", value(r.score_on_open_samples)},
+                   {"open_samples_scored", r.open_samples_scored}});
   }
   return out;
 }

@@ -53,11 +53,19 @@ struct JoinedRow {
   std::optional<double> l2_m, collision, collision_occupancy;  // the open loop's summary, where it has the row
   std::optional<IntervalEstimate> score;                       // this run (none: no episode)
   std::optional<double> other_score;                           // the other run's summary, where it has the row
+  // This run's mean score over the key frames the open loop scored for the row (lines with a
+  // "sample": PDMS), and how many: the same samples in both measurements.
+  std::optional<double> score_on_open_samples;
+  int open_samples_scored = 0;
 };
 
 // Rows in this run's order; a summary that is null is left out (its columns stay empty).
 std::vector<JoinedRow> joinMeasurements(const std::vector<std::pair<std::string, std::optional<IntervalEstimate>>>& scores,
                                         const nlohmann::json& open_summary, const nlohmann::json& other_summary);
+// Fills score_on_open_samples from this run's lines (in `wanted`, with "sample") and the open
+// loop's results lines ("row", "sample").
+void addScoresOnOpenSamples(std::vector<JoinedRow>& rows, const std::vector<nlohmann::json>& lines,
+                            const std::set<std::string>& wanted, const std::vector<nlohmann::json>& open_lines);
 // The table, with `score_name` for this run's column and `other_name` for the other run's.
 std::string joinedMarkdown(const std::vector<JoinedRow>& rows, const std::string& score_name,
                            const std::string& other_name, bool with_open, bool with_other);

@@ -343,13 +343,18 @@ void addOpenRankIntervals(std::vector<RankAgreement>& ranks, const fs::path& ope
 // (and comparison.json's "measurements"); nothing without an open-loop summary or another run.
 std::string joinedTable(const ClosedLoopExperimentConfig& cfg, const ClosedLoopSelection& sel,
                         const std::vector<ClosedLoopSummaryRow>& summary, const fs::path& open,
+                        const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted,
                         nlohmann::ordered_json& js) {
   if (open.empty() && sel.rank_against.empty()) return "";
   std::vector<std::pair<std::string, std::optional<IntervalEstimate>>> scores;
   for (const auto& r : summary) scores.emplace_back(r.name, r.episodes > 0 ? std::optional(r.score) : std::nullopt);
   const nlohmann::json open_rows = open.empty() ? nlohmann::json() : readJsonFile(open);
   const nlohmann::json other_rows = sel.rank_against.empty() ? nlohmann::json() : readJsonFile(sel.rank_against);
-  const auto rows = joinMeasurements(scores, open_rows, other_rows);
+  auto rows = joinMeasurements(scores, open_rows, other_rows);
+  const fs::path open_lines = open.empty() ? fs::path() : open.parent_path() / "results.jsonl";
+  if (!open_lines.empty() && fs::is_regular_file(open_lines)) {
+    addScoresOnOpenSamples(rows, lines, wanted, readJsonLines(open_lines));  // read only: the open loop's folder
+  }
   js["measurements"] = joinedJson(rows);
   const bool pdms = !sel.dataroot.empty() && cfg.logs.mode == "pdms";
   return joinedMarkdown(rows, pdms ? "PDMS (this run)" : "closed-loop score (this run)",
@@ -389,7 +394,7 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
   if (!open.empty()) js["open_loop_summary"] = open.string();
   std::string versus;
   if (!sel.rank_against.empty()) versus = rankAgainst(sel.rank_against, summary, lines, wanted, cfg, js);
-  const std::string joined = joinedTable(cfg, sel, summary, open, js);
+  const std::string joined = joinedTable(cfg, sel, summary, open, lines, wanted, js);
   writeJsonFile(out / "comparison.json", js, 1);
   return joined + comparisonMarkdown(paired, ranks) + versus;
 }
@@ -728,6 +733,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
       if (pdms) {
         if (!reference_progress) reference_progress = runLogEpisode(run, *scene, w, setting, reference_stack, {}).metrics.progress_m;
         addPdms(line, ep, *reference_progress, e.cfg.logs.pdms);
+        line["sample"] = w.sample_token;  // the open loop's key for the same key frame
       }
       results.append(line);
       if (!pdms) logEpisode(w.name, e.labels[r], ep);

@@ -87,10 +87,10 @@ std::vector<Eigen::Vector3d> LoggedScene::futureIn(double t, const SE3& global_f
 }
 
 std::vector<LogWindow> LoggedScene::windows(double length_s) const {
-  if (length_s <= 0 || length_s >= duration() - 1e-9) return {{name_, 0.0, duration()}};
+  if (length_s <= 0 || length_s >= duration() - 1e-9) return {{name_, 0.0, duration(), ""}};
   std::vector<LogWindow> out;
   for (double start = 0.0; start + length_s <= duration() + 1e-9; start += length_s) {
-    out.push_back({start == 0.0 ? name_ : fmt::format("{}@{:g}", name_, start), start, length_s});
+    out.push_back({start == 0.0 ? name_ : fmt::format("{}@{:g}", name_, start), start, length_s, ""});
   }
   return out;
 }
@@ -98,7 +98,9 @@ std::vector<LogWindow> LoggedScene::windows(double length_s) const {
 std::vector<LogWindow> LoggedScene::keyFrameWindows(double length_s) const {
   std::vector<LogWindow> out;
   for (std::size_t k = 0; k < key_frames_.size(); ++k) {
-    if (key_frames_[k].t + length_s <= duration() + 1e-9) out.push_back({fmt::format("{}#{}", name_, k), key_frames_[k].t, length_s});
+    if (key_frames_[k].t + length_s <= duration() + 1e-9) {
+      out.push_back({fmt::format("{}#{}", name_, k), key_frames_[k].t, length_s, key_frames_[k].token});
+    }
   }
   return out;
 }

@@ -35,6 +35,7 @@ namespace occloop {
 struct LogWindow {
   std::string name;  // the scene's, with @<start> for a window that does not start at its beginning
   double start_s = 0.0, duration_s = 0.0;
+  std::string sample_token;  // a key-frame window's key frame (keyFrameWindows); empty otherwise
 };
 
 class LoggedScene {

@@ -81,6 +81,25 @@ TEST(ClosedLoopComparison, TheLoopsAreJoinedByRowName) {
   EXPECT_NE(md.find("| boxes | 3.50 | 2.00 | 5.00 | 0.800 [0.700, 0.900] | 0.250 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| occupancy | - | - | - | - | - |"), std::string::npos) << md;
   EXPECT_EQ(joinedJson(rows)[0]["other_score"], 0.25);
+
+  // This run's score over the samples the open loop scored for the row: key frames k1, k2 of the
+  // three here (k3 the open loop left out; a line of another run's episode is not counted).
+  auto with_samples = rows;
+  const std::vector<nlohmann::json> lines = {
+      {{"row", "boxes"}, {"episode", "s#1"}, {"sample", "k1"}, {"score", 0.6}},
+      {{"row", "boxes"}, {"episode", "s#2"}, {"sample", "k2"}, {"score", 0.8}},
+      {{"row", "boxes"}, {"episode", "s#3"}, {"sample", "k3"}, {"score", 0.0}},
+      {{"row", "boxes"}, {"episode", "old#1"}, {"sample", "k1"}, {"score", 0.0}}};
+  const std::vector<nlohmann::json> open_lines = {{{"row", "boxes"}, {"sample", "k1"}},
+                                                  {{"row", "boxes"}, {"sample", "k2"}},
+                                                  {{"row", "occupancy"}, {"sample", "k3"}}};
+  addScoresOnOpenSamples(with_samples, lines, {"s#1", "s#2", "s#3"}, open_lines);
+  ASSERT_TRUE(with_samples[0].score_on_open_samples);
+  EXPECT_DOUBLE_EQ(*with_samples[0].score_on_open_samples, 0.7);
+  EXPECT_EQ(with_samples[0].open_samples_scored, 2);
+  EXPECT_FALSE(with_samples[1].score_on_open_samples);  // no line of this run for its sample
+  EXPECT_NE(joinedMarkdown(with_samples, "PDMS", "other", true, false).find("| 0.800 [0.700, 0.900] | 0.700 (2) |"),
+            std::string::npos);
 }
 
 }  // namespace
