@@ -92,7 +92,7 @@ def yaml_mutations(text):
         out.append((f"delete {key}", yaml.safe_dump(t, sort_keys=False), "file", None))
     first = text.strip().splitlines()
     first_key = next((l for l in first if l and not l.startswith((" ", "#", "-"))), "x: 1")
-    out += [(f"aliases ten deep ({shape})", bomb, "file", None, True) for shape, bomb in alias_bombs(text)]
+    out += [(f"YAML aliases ({shape})", bomb, "file", None, True) for shape, bomb in alias_bombs(text)]
     out += [("unknown key", text + "\nno_such_setting: 1\n", "file"),
             ("duplicate key", text + "\n" + first_key + "\n", "file"),
             ("second document", text + "\n---\n" + text, "file"),
@@ -104,20 +104,24 @@ def yaml_mutations(text):
     return [m + (None, False)[len(m) - 3:] if len(m) < 5 else m for m in out]
 
 
-def nested_anchors(indent):
-    """Ten anchors, each a list of ten aliases of the one before: 10^10 nodes once expanded."""
+def nested_anchors(indent, levels=10):
+    """`levels` anchors, each a list of ten aliases of the one before: 10^levels nodes once expanded."""
     lines = [indent + "a0: &a0 [x, x, x, x, x, x, x, x, x, x]"]
-    lines += [indent + f"a{k}: &a{k} [" + ", ".join([f"*a{k - 1}"] * 10) + "]" for k in range(1, 10)]
+    lines += [indent + f"a{k}: &a{k} [" + ", ".join([f"*a{k - 1}"] * 10) + "]" for k in range(1, levels)]
     return "\n".join(lines) + "\n"
 
 
 def alias_bombs(text):
-    """The "billion laughs" shapes: under an unknown top-level key, as a list of cost mappings, as a
-    mapping's values (a vehicle mix)."""
-    anchors = "bomb_anchors:\n" + nested_anchors("  ")
-    return [("an unknown key", text + "\n" + anchors),
-            ("a list of mappings", anchors + text + "\ncosts: [{name: *a9}, {name: *a9, weight: *a9}]\n"),
-            ("a mapping's values", anchors + text + "\nvehicle_mix: {car: *a9, bus: *a9}\n")]
+    """The "billion laughs" shapes: ten levels under an unknown top-level key; five levels (under the
+    bound alone) used twelve times as a list of cost mappings or as a mapping's values (a vehicle
+    mix), so that the bound is crossed where they are used; an anchor that holds its own alias."""
+    anchors = "bomb_anchors:\n" + nested_anchors("  ", 5)
+    costs = "[" + ", ".join(["{name: *a4}"] * 12) + "]"
+    mix = "{" + ", ".join(f"m{k}: *a4" for k in range(12)) + "}"
+    return [("an unknown key", text + "\nbomb_anchors:\n" + nested_anchors("  ")),
+            ("a list of mappings", anchors + text + f"\ncosts: {costs}\n"),
+            ("a mapping's values", anchors + text + f"\nvehicle_mix: {mix}\n"),
+            ("an anchor holding its own alias", text + "\nbomb_loop: &loop [*loop]\n")]
 
 
 def value_names(value):
@@ -212,13 +216,14 @@ def absurd_size_cases(occ, work):
     lattice = ("planner: sampling\nparams:\n  sampler:\n    name: lattice\n    lattice:\n"
                f"      speeds: {values(1000, 0.01)}\n      accelerations: {values(1000, 0.001)}\n"
                f"      curvatures: {values(1000, 0.0001)}\n      curvature_rates: {values(100, 0.0001)}\n")
-    anchors = "anchors:\n  six: &six [1, 2, 3, 4, 5, 6]\n"
-    sweep = anchors + "grid:\n" + "".join(f"  costs.safety.w{k}: *six\n" for k in range(16))
+    # the aliased value lists inside the grid, so that only the size check can refuse it
+    sweep = "grid:\n  costs.safety.w0: &six ['1', '2', '3', '4', '5', '6']\n" + "".join(
+        f"  costs.safety.w{k}: *six\n" for k in range(1, 16))
     yield {"command": "sizes", "input": "lattice_huge.yaml", "mutation": "1000 x 1000 x 1000 x 100 lattice",
-           "text": lattice, "kind": "file", "timeout": 30, "always": True, "names": ["lattice_huge.yaml", "curvatures"],
+           "text": lattice, "kind": "file", "timeout": 30, "always": True, "names": ["candidates per plan; at most"],
            "argv_of": lambda f: ["plan-viz", "--occupancy", str(occ), "--planner", str(f), "--out", str(work / "out.png")]}
     yield {"command": "sizes", "input": "sweep_huge.yaml", "mutation": "6^16 grid variants (aliased lists)",
-           "text": sweep, "kind": "file", "timeout": 30, "always": True, "names": ["sweep_huge.yaml", "variants"],
+           "text": sweep, "kind": "file", "timeout": 30, "always": True, "names": ["variants; at most"],
            "argv_of": lambda f: ["sweep", "--config", str(f), "--out", str(work / "out")]}
 
 

@@ -103,6 +103,20 @@ def processes_naming(text):
     return [p for p in out if p != os.getpid()]
 
 
+def kill_first_child(proc, what):
+    """SIGKILL the first child process of proc to appear (again if it ended before the signal)."""
+    end = time.monotonic() + 300
+    while time.monotonic() < end:
+        for pid in children(proc.pid):
+            try:
+                os.kill(pid, signal.SIGKILL)
+                return
+            except ProcessLookupError:
+                continue
+        time.sleep(0.05)
+    raise Fault(f"gave up waiting for {what}")
+
+
 # ---- the tiny regression suite ----------------------------------------------------------------
 
 def write_suite(work):
@@ -127,7 +141,10 @@ def case_results(out):
     """case/row -> (status, score) of a regression folder's results.jsonl (the last line per case)."""
     got = {}
     for l in lines(Path(out) / "results.jsonl"):
-        j = json.loads(l)
+        try:
+            j = json.loads(l)
+        except json.JSONDecodeError:
+            continue  # a line being appended while the run is polled
         if "case" in j:
             got[j["case"] + "/" + j["row"]] = (j["status"], j.get("metrics", {}).get("score"), j.get("message", ""))
     return got
@@ -159,9 +176,7 @@ def regress_child(occloop, work):
     out = work / "out"
     with open(work / "run.log", "w") as log:
         proc = start(occloop, ["regress"] + suite + ["--out", str(out)], log)
-        wait_for(lambda: children(proc.pid), "the first case's process")
-        victim = children(proc.pid)[0]
-        os.kill(victim, signal.SIGKILL)
+        kill_first_child(proc, "the first case's process")
         proc.wait()
     check(proc.returncode == 2, f"regress exited {proc.returncode}, not 2 (a case erred)")
     got = case_results(out)
@@ -292,8 +307,7 @@ rows:
     args = ["sweep", "--config", str(config), "--dataroot", str(work / "set"), "--out", str(work / "out"), "--jobs", "1"]
     with open(work / "run.log", "w") as log:
         proc = start(occloop, args, log)
-        wait_for(lambda: children(proc.pid), "the first variant's process")
-        os.kill(children(proc.pid)[0], signal.SIGKILL)
+        kill_first_child(proc, "the first variant's process")
         proc.wait()
     text = (work / "run.log").read_text()
     check(proc.returncode != 0, "the sweep exited 0 with a variant killed")

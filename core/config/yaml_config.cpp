@@ -120,21 +120,27 @@ namespace {
 
 // One walk over the tree as its readers will see it (aliases expanded): a key given twice in one
 // mapping is an error (YAML forbids it; yaml-cpp would keep the first), and so is a tree of more
-// than kMaxYamlExpandedNodes nodes (the walk stops there, so a "billion laughs" costs at most that).
+// than kMaxYamlExpandedNodes nodes or deeper than kMaxYamlDepth (the walk stops there, so a "billion
+// laughs" costs at most that, and a cycle ends instead of overflowing the stack).
 // The bound's error names the line of the top-level key under which it was crossed (an alias's
 // own mark is its anchor's).
 class ExpandedTreeCheck {
  public:
   explicit ExpandedTreeCheck(const std::string& source) : source_(source) {}
 
-  void check(const YAML::Node& node, int top_line, bool top = true) {
+  void check(const YAML::Node& node, int top_line, int depth = 0) {
     if (++visited_ > kMaxYamlExpandedNodes) {
       throw ConfigError(source_ + ":" + std::to_string(top_line) + ": the config expands to more than " +
                         std::to_string(kMaxYamlExpandedNodes) +
                         " YAML nodes once its aliases are expanded (anchors nested in anchors?); refused");
     }
+    if (depth > kMaxYamlDepth) {
+      throw ConfigError(source_ + ":" + std::to_string(top_line) + ": the config nests deeper than " +
+                        std::to_string(kMaxYamlDepth) + " levels once its aliases are expanded (an anchor "
+                        "that holds its own alias?); refused");
+    }
     if (node.IsSequence()) {
-      for (const auto& item : node) check(item, top_line, false);
+      for (const auto& item : node) check(item, top_line, depth + 1);
       return;
     }
     if (!node.IsMap()) return;
@@ -147,7 +153,7 @@ class ExpandedTreeCheck {
         throw ConfigError(source_ + ":" + std::to_string(line) + ": key '" + it->first +
                           "' is given twice (first at line " + std::to_string(it->second) + ")");
       }
-      check(kv.second, top ? line : top_line, false);
+      check(kv.second, depth == 0 ? line : top_line, depth + 1);
     }
   }
 

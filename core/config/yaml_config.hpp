@@ -261,9 +261,13 @@ void readYaml(const YAML::Node& node, const std::string& source, T& out, const s
 // anchor's node, so ten anchors of ten aliases each are 10^10 nodes to every walk of the tree).
 // The shipped configs hold a few thousand; a config over the bound is refused while it is read.
 inline constexpr std::size_t kMaxYamlExpandedNodes = 1'000'000;
+// The deepest a config may nest (mappings and lists in each other, aliases expanded): the shipped
+// ones nest under 10; an anchor that holds its own alias (`&a [*a]`) nests without end.
+inline constexpr int kMaxYamlDepth = 200;
 
 // Parses a YAML document (syntax errors carry the line too). Refuses a second document, a key
-// given twice, and a tree of more than kMaxYamlExpandedNodes nodes after alias expansion.
+// given twice, and a tree of more than kMaxYamlExpandedNodes nodes or deeper than kMaxYamlDepth
+// after alias expansion.
 YAML::Node parseYamlText(const std::string& text, const std::string& source);
 YAML::Node parseYamlFile(const std::filesystem::path& path);
 

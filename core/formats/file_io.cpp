@@ -63,7 +63,13 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view byt
     std::filesystem::remove(tmp, ignored);  // no half file left beside the real name
     throw FormatError(path.string() + ": write failed: " + std::strerror(err));
   }
-  std::filesystem::rename(tmp, path);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw FormatError(path.string() + ": cannot move the written file into place: " + ec.message());
+  }
 }
 
 std::string fileSafeName(std::string_view label) {

@@ -22,7 +22,7 @@ class OmplCurvesSampler : public TrajectorySampler {
     checkCandidateCount("ompl_curves", {{"goal_distances", p_.goal_distances.size()},
                                         {"goal_lateral_offsets", p_.goal_lateral_offsets.size()},
                                         {"goal_headings", p_.goal_headings.size()},
-                                        {"speeds", p_.speeds.size() + 1},
+                                        {"speeds (+ the current)", p_.speeds.size() + 1},
                                         {"accelerations", p_.accelerations.size()}});
     if (p_.curve == "dubins") {
       space_ = std::make_shared<ob::DubinsStateSpace>(p_.turning_radius);

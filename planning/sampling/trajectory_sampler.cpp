@@ -370,7 +370,8 @@ class LatticeSampler : public TrajectorySampler {
     if (p_.speeds.empty() || p_.accelerations.empty() || p_.curvatures.empty() || p_.curvature_rates.empty()) {
       throw std::invalid_argument("lattice sampler: speeds, accelerations, curvatures and curvature_rates must be non-empty");
     }
-    checkCandidateCount("lattice", {{"speeds", p_.speeds.size() + (p_.include_current_speed ? 1 : 0)},
+    checkCandidateCount("lattice", {{p_.include_current_speed ? "speeds (+ the current)" : "speeds",
+                                     p_.speeds.size() + (p_.include_current_speed ? 1 : 0)},
                                     {"accelerations", p_.accelerations.size()},
                                     {"curvatures", p_.curvatures.size()},
                                     {"curvature_rates", p_.curvature_rates.size()}});
@@ -407,6 +408,9 @@ void checkCandidateCount(const std::string& sampler,
   std::size_t product = 1;
   bool over = false;
   std::vector<std::string> parts;
+  for (const auto& axis : axes) {
+    if (axis.second == 0) return;  // an empty axis: no candidates at all (each sampler says so itself)
+  }
   for (const auto& [key, size] : axes) {
     parts.push_back(fmt::format("{} {}", key, size));
     if (size != 0 && product > kMaxCandidates / size) over = true;

@@ -1,6 +1,7 @@
 #include "sim/pipeline/results_log.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,7 +24,9 @@ ResultsLog::ResultsLog(const std::filesystem::path& path, std::map<std::string, 
   load();
   out_ = AppendFile(::open(path_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644));
   if (out_.fd() < 0) throw std::runtime_error(path_.string() + ": cannot open for appending: " + std::strerror(errno));
-  bytes_ = std::filesystem::file_size(path_);
+  struct stat st {};
+  if (::fstat(out_.fd(), &st) != 0) throw std::runtime_error(path_.string() + ": cannot stat: " + std::strerror(errno));
+  bytes_ = static_cast<std::uintmax_t>(st.st_size);  // of the file opened, not of the name
 }
 
 AppendFile& AppendFile::operator=(AppendFile&& o) noexcept {
@@ -73,6 +76,7 @@ void ResultsLog::append(nlohmann::json line) {
   const auto fp = fingerprints_.find(row);
   if (fp == fingerprints_.end()) throw std::invalid_argument("results log: no fingerprint for row '" + row + "'");
   line["fp"] = fp->second;
+  const std::string item = line.at(key_).get<std::string>();  // before writing: a line without its key is refused whole
   const std::string text = dumpLine(line) + "\n";
   std::size_t written = 0;
   while (written < text.size()) {
@@ -88,7 +92,7 @@ void ResultsLog::append(nlohmann::json line) {
     written += static_cast<std::size_t>(n);
   }
   bytes_ += text.size();
-  done_.insert({row, line.at(key_).get<std::string>()});
+  done_.insert({row, item});
   lines_.push_back(std::move(line));
 }
 

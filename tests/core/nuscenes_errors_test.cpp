@@ -138,7 +138,7 @@ TEST_F(BrokenDataset, GeometryAndReferenceProblemsAreAllListed) {
   for (const char* expected :
        {"sample ca9a282c9e77460f8360f564131a8af5: no LIDAR_TOP key frame in sample_data",
         "sample_annotation c36ec1cbabd42d6d375ad87a2640e322: size [-0.621, 0.669, 1.642] (allowed: positive, "
-        "finite)",
+        "finite, at most 1e+07 m)",
         "sample_annotation c36ec1cbabd42d6d375ad87a2640e322: visibility_token 9 not in visibility",
         "ego_pose 9e4d8226b96b9b4907c268b9cb0a6dbb: rotation [0, 0, 0, 0] is not a unit quaternion",
         "calibrated_sensor d7b351c3677541b578992c1b69994eb7: sensor_token 00000000000000000000000000000000 "

@@ -174,10 +174,10 @@ TEST(YamlConfig, NonFiniteNumbersDuplicateKeysAndSecondDocumentsAreErrors) {
   EXPECT_THROW(loadYamlString<BoundedParams>(",'", "h.yaml"), ConfigError);
 }
 
-// Ten anchors, each a list of ten aliases of the one before: 10^10 nodes once expanded.
-std::string nestedAnchors(const std::string& indent) {
+// `levels` anchors, each a list of ten aliases of the one before: 10^levels nodes once expanded.
+std::string nestedAnchors(const std::string& indent, int levels) {
   std::string text = indent + "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
-  for (int k = 1; k < 10; ++k) {
+  for (int k = 1; k < levels; ++k) {
     const std::string prev = "*a" + std::to_string(k - 1);
     text += indent + "a" + std::to_string(k) + ": &a" + std::to_string(k) + " [";
     for (int j = 0; j < 10; ++j) text += (j ? ", " : "") + prev;
@@ -186,24 +186,56 @@ std::string nestedAnchors(const std::string& indent) {
   return text;
 }
 
+// `n` uses of *a4 (111111 nodes each) in a flow list of `{name: *a4}` mappings or in one mapping.
+std::string usesOfA4(int n, bool mappings) {
+  std::string text = mappings ? "[" : "{";
+  for (int k = 0; k < n; ++k) {
+    if (k > 0) text += ", ";
+    if (mappings) {
+      text += "{name: *a4}";
+    } else {
+      text += "m";
+      text += std::to_string(k);
+      text += ": *a4";
+    }
+  }
+  text += mappings ? "]" : "}";
+  return text;
+}
+
 TEST(YamlConfig, AliasesThatExpandPastTheBoundAreRefusedWhileReading) {
-  // Under an unknown top-level key, as a list of mappings, as a map's values: refused by the
-  // parse (before any reader walks it), naming the file, the line of the top-level key and the bound.
+  // Ten levels under an unknown top-level key; five levels (123455 nodes, under the bound) used
+  // twelve times as a list of cost mappings or as a mapping's values (a vehicle mix): refused by
+  // the parse (before any reader walks it), naming the file, the line of the top-level key under
+  // which the bound was crossed, and the bound.
   const std::string more = "more than " + std::to_string(kMaxYamlExpandedNodes);
   const char* bound = more.c_str();
-  OCCLOOP_EXPECT_THROW_WITH(
-      loadYamlString<ExperimentParams>("name: x\nbomb:\n" + nestedAnchors("  "), "a.yaml"), ConfigError,
-      "a.yaml:2:", bound, "aliases");
-  OCCLOOP_EXPECT_THROW_WITH(
-      loadYamlString<ExperimentParams>(
-          "anchors:\n" + nestedAnchors("  ") + "costs: [{name: *a9}, {name: *a9}]\n", "b.yaml"),
-      ConfigError, "b.yaml:", bound);
-  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>(
-                                "anchors:\n" + nestedAnchors("  ") + "mix: {car: *a9, bus: *a9}\n", "c.yaml"),
-                            ConfigError, "c.yaml:", bound);
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>("name: x\nbomb:\n" + nestedAnchors("  ", 10), "a.yaml"),
+                            ConfigError, "a.yaml:2:", bound, "aliases");
+  const std::string anchors = "anchors:\n" + nestedAnchors("  ", 5);
+  EXPECT_NO_THROW(parseYamlText(anchors, "ok.yaml"));  // the anchors alone stay under the bound
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>(anchors + "costs: " + usesOfA4(12, true) + "\n", "b.yaml"),
+                            ConfigError, "b.yaml:7:", bound);
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>(anchors + "mix: " + usesOfA4(12, false) + "\n", "c.yaml"),
+                            ConfigError, "c.yaml:7:", bound);
   // Aliases that stay small are YAML as usual (then the reader's own checks apply).
-  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>("name: &n x\nother: *n\n", "d.yaml"),
-                            ConfigError, "d.yaml:2:", "unknown key 'other'");
+  OCCLOOP_EXPECT_THROW_WITH(loadYamlString<ExperimentParams>("name: &n x\nother: *n\n", "d.yaml"), ConfigError,
+                            "d.yaml:2:", "unknown key 'other'");
+}
+
+// An anchor that holds its own alias is a cycle, and a long chain of anchors is deep: both are
+// refused by the depth bound instead of overflowing the stack.
+TEST(YamlConfig, AnAnchorHoldingItsOwnAliasIsRefused) {
+  const std::string deeper = "deeper than " + std::to_string(kMaxYamlDepth);
+  OCCLOOP_EXPECT_THROW_WITH(parseYamlText("name: x\nloop: &a [*a]\n", "e.yaml"), ConfigError, "e.yaml:2:",
+                            deeper.c_str());
+  OCCLOOP_EXPECT_THROW_WITH(parseYamlText("loop: &a {b: *a}\n", "f.yaml"), ConfigError, "f.yaml:1:", deeper.c_str());
+  std::string chain = "c0: &c0 [x]\n";
+  for (int k = 1; k < 5000; ++k) {
+    const std::string name = std::to_string(k), prev = std::to_string(k - 1);
+    chain.append("c").append(name).append(": &c").append(name).append(" [*c").append(prev).append("]\n");
+  }
+  OCCLOOP_EXPECT_THROW_WITH(parseYamlText(chain, "g.yaml"), ConfigError, "g.yaml:", deeper.c_str());
 }
 
 TEST(YamlConfig, AConfigThatIsNotARegularFileIsRefused) {

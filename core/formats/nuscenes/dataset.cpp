@@ -76,7 +76,8 @@ void checkGeometry(const Tables& t, const std::function<void(std::string)>& repo
     const std::string row = "sample_annotation " + a.token.str();
     if (!finiteAndBounded(a.translation)) report(row + kNotAPosition);
     if (!(a.size[0] > 0 && a.size[1] > 0 && a.size[2] > 0) || !finiteAndBounded(a.size)) {
-      report(fmt::format("{}: size [{}, {}, {}] (allowed: positive, finite)", row, a.size[0], a.size[1], a.size[2]));
+      report(fmt::format("{}: size [{}, {}, {}] (allowed: positive, finite, at most {:g} m)", row, a.size[0], a.size[1],
+                         a.size[2], kMaxCoordinate));
     }
     if (!unitQuaternion(a.rotation)) report(row + ": rotation " + describe(a.rotation) + " is not a unit quaternion");
   }
@@ -121,22 +122,22 @@ template <class Row>
 void checkLinks(const std::vector<Row>& rows, const TokenIndex& index, const char* table,
                 const std::function<void(std::string)>& report) {
   for (const Row& r : rows) {
-    const std::string row = std::string(table) + " " + r.token.str();
+    const auto row = [&] { return std::string(table) + " " + r.token.str(); };  // built for a problem only
     for (const auto& [name, link] : {std::pair{"prev", &r.prev}, std::pair{"next", &r.next}}) {
       if (link->empty()) continue;
       if (*link == r.token) {
-        report(row + ": " + name + " points at its own row");
+        report(row() + ": " + name + " points at its own row");
         continue;
       }
       const auto other = index.find(*link);
       if (!other) {
-        report(row + ": " + name + " " + link->str() + " not in " + table);
+        report(row() + ": " + name + " " + link->str() + " not in " + table);
         continue;
       }
-      const Token& back = name == std::string_view("next") ? rows[*other].prev : rows[*other].next;
+      const bool next = name == std::string_view("next");
+      const Token& back = next ? rows[*other].prev : rows[*other].next;
       if (!(back == r.token)) {
-        report(row + ": " + name + " " + link->str() + " does not point back (" +
-               (name == std::string_view("next") ? "prev" : "next") + ")");
+        report(row() + ": " + name + " " + link->str() + " does not point back (" + (next ? "prev" : "next") + ")");
       }
     }
   }
@@ -247,7 +248,7 @@ void Dataset::warnProblems() const {
   for (std::size_t i = 0; i < std::min(kShown, problems_.size()); ++i) shown += "\n  " + problems_[i];
   occloop::log().warn(
       "{}: the tables have {} problem(s); what is read from them may be wrong{}{}\n  (occloop info {} "
-      "--version {} lists them all)",
+      "--version {} lists them)",
       (dataroot_ / version_).string(), problem_count_, shown, problem_count_ > kShown ? "\n  ..." : "",
       dataroot_.string(), version_);
 }
