@@ -51,6 +51,105 @@ std::string utcTime(std::int64_t t_us) {
   return buf;
 }
 
+// What `info` reports of a loaded dataset, counted once for the text and the JSON output.
+struct InfoCounts {
+  double load_s = 0;
+  std::size_t key_frames = 0, sweeps = 0, not_evaluated = 0;
+  std::map<std::string, std::pair<std::size_t, std::size_t>> per_channel;  // key frames, sweeps
+  std::map<std::string, std::size_t> per_category, per_detection;
+  std::int64_t t_min = 0, t_max = 0;
+  double scene_seconds = 0;
+};
+
+InfoCounts countDataset(const nuscenes::Dataset& ds) {
+  const auto& t = ds.tables();
+  InfoCounts c;
+  for (const auto& sd : t.sample_data) {
+    auto& pc = c.per_channel[channelOf(ds, sd)];
+    ++(sd.is_key_frame ? c.key_frames : c.sweeps);
+    ++(sd.is_key_frame ? pc.first : pc.second);
+  }
+  for (const auto& a : t.sample_annotation) {
+    const std::string cat = categoryOf(ds, a);
+    ++c.per_category[cat];
+    if (auto d = detectionClassOfCategory(cat)) {
+      ++c.per_detection[std::string(toString(*d))];
+    } else {
+      ++c.not_evaluated;
+    }
+  }
+  if (!t.sample.empty()) {
+    const auto [lo, hi] = std::minmax_element(t.sample.begin(), t.sample.end(),
+                                              [](const auto& a, const auto& b) { return a.timestamp < b.timestamp; });
+    c.t_min = lo->timestamp;
+    c.t_max = hi->timestamp;
+  }
+  for (const auto& sc : t.scene) {
+    try {
+      const auto samples = ds.samplesOf(sc);
+      if (samples.size() > 1) c.scene_seconds += 1e-6 * double(samples.back()->timestamp - samples.front()->timestamp);
+    } catch (const nuscenes::DatasetError&) {  // a broken chain: among the problems, left out of the time
+    }
+  }
+  return c;
+}
+
+void printJson(const InfoArgs& args, const nuscenes::Dataset& ds, const InfoCounts& c) {
+  const auto& t = ds.tables();
+  nlohmann::ordered_json j;
+  j["dataroot"] = args.dataroot;
+  j["version"] = args.version;
+  j["load_seconds"] = c.load_s;
+  j["scenes"] = t.scene.size();
+  j["samples"] = t.sample.size();
+  j["sample_data"] = t.sample_data.size();
+  j["key_frame_sample_data"] = c.key_frames;
+  j["sweeps"] = c.sweeps;
+  j["annotations"] = t.sample_annotation.size();
+  j["instances"] = t.instance.size();
+  j["lidarseg"] = t.lidarseg.size();
+  j["annotations_per_category"] = c.per_category;
+  j["annotations_per_detection_class"] = c.per_detection;
+  j["first_sample_utc"] = utcTime(c.t_min);
+  j["last_sample_utc"] = utcTime(c.t_max);
+  j["scene_seconds"] = c.scene_seconds;
+  j["problems"] = ds.problems();
+  j["problem_count"] = ds.problemCount();
+  std::cout << j.dump(2) << "\n";
+}
+
+void printText(const InfoArgs& args, const nuscenes::Dataset& ds, InfoCounts& c) {
+  const auto& t = ds.tables();
+  std::cout << "dataset   " << args.dataroot << " (" << args.version << "), loaded in "
+            << fmt::format("{:.2f}", c.load_s) << " s\n";
+  std::cout << "scenes    " << t.scene.size() << "   samples " << t.sample.size() << "   logs " << t.log.size()
+            << "   maps " << t.map.size() << "\n";
+  std::cout << "sample_data " << t.sample_data.size() << " (" << c.key_frames << " at key frames, " << c.sweeps
+            << " sweeps)   ego poses " << t.ego_pose.size() << "\n";
+  std::cout << "annotations " << t.sample_annotation.size() << " of " << t.instance.size() << " instances   lidarseg "
+            << t.lidarseg.size() << "\n";
+  std::cout << "time span " << utcTime(c.t_min) << " .. " << utcTime(c.t_max) << " UTC, "
+            << fmt::format("{:.1f}", c.scene_seconds) << " s of scenes\n";
+  std::cout << "\nsensors\n";
+  for (const auto& s : t.sensor) {
+    const auto& pc = c.per_channel[s.channel];
+    std::cout << fmt::format("  {:<18} {:<7} key frames {:>8}  sweeps {:>8}\n", s.channel, s.modality, pc.first,
+                             pc.second);
+  }
+  if (const auto unknown = c.per_channel.find("(unknown sensor)"); unknown != c.per_channel.end()) {
+    std::cout << fmt::format("  {:<26} key frames {:>8}  sweeps {:>8}\n", unknown->first, unknown->second.first,
+                             unknown->second.second);
+  }
+  std::cout << "\nannotations per detection class\n";
+  for (const auto& [name, n] : c.per_detection) std::cout << fmt::format("  {:<22} {:>8}\n", name, n);
+  if (c.not_evaluated) std::cout << fmt::format("  {:<22} {:>8}\n", "(not evaluated)", c.not_evaluated);
+  std::cout << "\nannotations per category\n";
+  for (const auto& [name, n] : c.per_category) std::cout << fmt::format("  {:<38} {:>8}\n", name, n);
+  std::cout << "\nproblems: " << (ds.problemCount() == 0 ? "none" : std::to_string(ds.problemCount())) << "\n";
+  for (const auto& p : ds.problems()) std::cout << "  " << p << "\n";
+  if (!args.check_files) std::cout << "(sensor files not checked; pass --check-files)\n";
+}
+
 int runInfo(const InfoArgs& args) {
   Stopwatch watch;
   nuscenes::DatasetOptions opts;
@@ -58,99 +157,13 @@ int runInfo(const InfoArgs& args) {
   opts.warn_problems = false;  // listed below
   const auto ds = nuscenes::Dataset::load(args.dataroot, args.version, opts);
   const double load_s = watch.seconds();
-  const auto& t = ds.tables();
-
-  std::size_t key_frames = 0, sweeps = 0;
-  std::map<std::string, std::pair<std::size_t, std::size_t>> per_channel;  // key frames, sweeps
-  for (const auto& sd : t.sample_data) {
-    const std::string channel = channelOf(ds, sd);
-    if (sd.is_key_frame) {
-      ++key_frames;
-      ++per_channel[channel].first;
-    } else {
-      ++sweeps;
-      ++per_channel[channel].second;
-    }
-  }
-  std::map<std::string, std::size_t> per_category, per_detection;
-  std::size_t not_evaluated = 0;
-  for (const auto& a : t.sample_annotation) {
-    const std::string cat = categoryOf(ds, a);
-    ++per_category[cat];
-    if (auto d = detectionClassOfCategory(cat)) {
-      ++per_detection[std::string(toString(*d))];
-    } else {
-      ++not_evaluated;
-    }
-  }
-  std::int64_t t_min = 0, t_max = 0;
-  if (!t.sample.empty()) {
-    const auto [lo, hi] = std::minmax_element(t.sample.begin(), t.sample.end(),
-                                              [](const auto& a, const auto& b) { return a.timestamp < b.timestamp; });
-    t_min = lo->timestamp;
-    t_max = hi->timestamp;
-  }
-  double scene_seconds = 0;
-  for (const auto& sc : t.scene) {
-    try {
-      const auto samples = ds.samplesOf(sc);
-      if (samples.size() > 1) scene_seconds += 1e-6 * double(samples.back()->timestamp - samples.front()->timestamp);
-    } catch (const nuscenes::DatasetError&) {  // a broken chain: among the problems, left out of the time
-    }
-  }
-
+  InfoCounts counts = countDataset(ds);
+  counts.load_s = load_s;
   if (args.json) {
-    nlohmann::ordered_json j;
-    j["dataroot"] = args.dataroot;
-    j["version"] = args.version;
-    j["load_seconds"] = load_s;
-    j["scenes"] = t.scene.size();
-    j["samples"] = t.sample.size();
-    j["sample_data"] = t.sample_data.size();
-    j["key_frame_sample_data"] = key_frames;
-    j["sweeps"] = sweeps;
-    j["annotations"] = t.sample_annotation.size();
-    j["instances"] = t.instance.size();
-    j["lidarseg"] = t.lidarseg.size();
-    j["annotations_per_category"] = per_category;
-    j["annotations_per_detection_class"] = per_detection;
-    j["first_sample_utc"] = utcTime(t_min);
-    j["last_sample_utc"] = utcTime(t_max);
-    j["scene_seconds"] = scene_seconds;
-    j["problems"] = ds.problems();
-    j["problem_count"] = ds.problemCount();
-    std::cout << j.dump(2) << "\n";
-    return args.strict && ds.problemCount() > 0 ? 2 : 0;
+    printJson(args, ds, counts);
+  } else {
+    printText(args, ds, counts);
   }
-
-  std::cout << "dataset   " << args.dataroot << " (" << args.version << "), loaded in " << fmt::format("{:.2f}", load_s)
-            << " s\n";
-  std::cout << "scenes    " << t.scene.size() << "   samples " << t.sample.size() << "   logs " << t.log.size()
-            << "   maps " << t.map.size() << "\n";
-  std::cout << "sample_data " << t.sample_data.size() << " (" << key_frames << " at key frames, " << sweeps
-            << " sweeps)   ego poses " << t.ego_pose.size() << "\n";
-  std::cout << "annotations " << t.sample_annotation.size() << " of " << t.instance.size() << " instances   lidarseg "
-            << t.lidarseg.size() << "\n";
-  std::cout << "time span " << utcTime(t_min) << " .. " << utcTime(t_max) << " UTC, "
-            << fmt::format("{:.1f}", scene_seconds) << " s of scenes\n";
-  std::cout << "\nsensors\n";
-  for (const auto& s : t.sensor) {
-    const auto& pc = per_channel[s.channel];
-    std::cout << fmt::format("  {:<18} {:<7} key frames {:>8}  sweeps {:>8}\n", s.channel, s.modality, pc.first,
-                             pc.second);
-  }
-  if (const auto unknown = per_channel.find("(unknown sensor)"); unknown != per_channel.end()) {
-    std::cout << fmt::format("  {:<26} key frames {:>8}  sweeps {:>8}\n", unknown->first, unknown->second.first,
-                             unknown->second.second);
-  }
-  std::cout << "\nannotations per detection class\n";
-  for (const auto& [name, n] : per_detection) std::cout << fmt::format("  {:<22} {:>8}\n", name, n);
-  if (not_evaluated) std::cout << fmt::format("  {:<22} {:>8}\n", "(not evaluated)", not_evaluated);
-  std::cout << "\nannotations per category\n";
-  for (const auto& [name, n] : per_category) std::cout << fmt::format("  {:<38} {:>8}\n", name, n);
-  std::cout << "\nproblems: " << (ds.problemCount() == 0 ? "none" : std::to_string(ds.problemCount())) << "\n";
-  for (const auto& p : ds.problems()) std::cout << "  " << p << "\n";
-  if (!args.check_files) std::cout << "(sensor files not checked; pass --check-files)\n";
   return args.strict && ds.problemCount() > 0 ? 2 : 0;
 }
 
