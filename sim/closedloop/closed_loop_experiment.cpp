@@ -257,12 +257,10 @@ IntervalEstimate rankAgreementOverScenarios(const ScoresByScenario& a, const Sco
 // the results.jsonl beside it) over the rows both scored, with an interval from resampling the
 // scenarios both ran where the other run's results are there: into js["versus_closed_loop"], and
 // the markdown of it.
-std::string rankAgainst(const fs::path& other_file, const std::vector<ClosedLoopSummaryRow>& summary,
-                        const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted,
-                        const ClosedLoopExperimentConfig& cfg, nlohmann::ordered_json& js) {
-  if (!fs::is_regular_file(other_file)) throw std::runtime_error("closedloop: no closed-loop summary at " + other_file.string());
-  const nlohmann::json other = readJsonFile(other_file);
-  if (!other.is_array()) throw FormatError(other_file.string() + ": not a closed-loop summary.json (an array of rows)");
+std::string rankAgainst(const fs::path& other_file, const nlohmann::json& other,
+                        const std::vector<ClosedLoopSummaryRow>& summary, const std::vector<nlohmann::json>& lines,
+                        const std::set<std::string>& wanted, const ClosedLoopExperimentConfig& cfg,
+                        nlohmann::ordered_json& js) {
   std::vector<std::string> rows;
   std::vector<double> mine, theirs;
   for (const auto& r : summary) {
@@ -304,15 +302,42 @@ std::string rankAgainst(const fs::path& other_file, const std::vector<ClosedLoop
                      other_file.string(), rows.size(), fmt::join(rows, ", "), rho, tau, interval);
 }
 
+// The runs a comparison reads, each read once: the open loop's summary and the results.jsonl beside
+// it (where there), another closed-loop run's summary (--rank-against); read only, other folders.
+struct ComparedRuns {
+  fs::path open, other;                     // empty: none
+  nlohmann::json open_summary, other_summary;  // null without
+  std::vector<nlohmann::json> open_lines;   // empty where the open loop's folder has none
+};
+
+ComparedRuns readComparedRuns(const ClosedLoopExperimentConfig& cfg, const fs::path& dir, const ClosedLoopSelection& sel) {
+  ComparedRuns c;
+  c.open = !sel.open_loop_summary.empty() ? fs::path(sel.open_loop_summary)
+           : cfg.open_loop_summary.empty() ? fs::path() : besideConfigOrGiven(dir, cfg.open_loop_summary);
+  if (!c.open.empty()) {
+    if (!fs::is_regular_file(c.open)) throw std::runtime_error("closedloop: no open-loop summary at " + c.open.string());
+    c.open_summary = readJsonFile(c.open);
+    const fs::path lines = c.open.parent_path() / "results.jsonl";
+    if (fs::is_regular_file(lines)) c.open_lines = readJsonLines(lines);
+  }
+  c.other = sel.rank_against;
+  if (!c.other.empty()) {
+    if (!fs::is_regular_file(c.other)) throw std::runtime_error("closedloop: no closed-loop summary at " + c.other.string());
+    c.other_summary = readJsonFile(c.other);
+    if (!c.other_summary.is_array()) {
+      throw FormatError(c.other.string() + ": not a closed-loop summary.json (an array of rows)");
+    }
+  }
+  return c;
+}
+
 // Where the open loop's results.jsonl (beside its summary) holds the scenes this run drove (the
 // closed loop on the same logs), each rank's Spearman over those scenes with an interval from
 // resampling them.
-void addOpenRankIntervals(std::vector<RankAgreement>& ranks, const fs::path& open_summary,
+void addOpenRankIntervals(std::vector<RankAgreement>& ranks, const std::vector<nlohmann::json>& open_lines,
                           const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted,
                           const ClosedLoopExperimentConfig& cfg) {
-  const fs::path file = open_summary.parent_path() / "results.jsonl";
-  if (!fs::is_regular_file(file)) return;
-  const std::vector<nlohmann::json> open_lines = readJsonLines(file);
+  if (open_lines.empty()) return;
   const ScoresByScenario closed = scoresByScenario(lines, wanted);
   std::set<std::string> open_scenes;
   for (const auto& j : open_lines) open_scenes.insert(j.value("scene", ""));
@@ -341,24 +366,18 @@ void addOpenRankIntervals(std::vector<RankAgreement>& ranks, const fs::path& ope
 
 // Each row's open-loop metrics, this run's score and the --rank-against run's score in one table
 // (and comparison.json's "measurements"); nothing without an open-loop summary or another run.
-std::string joinedTable(const ClosedLoopExperimentConfig& cfg, const ClosedLoopSelection& sel,
-                        const std::vector<ClosedLoopSummaryRow>& summary, const fs::path& open,
-                        const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted,
-                        nlohmann::ordered_json& js) {
-  if (open.empty() && sel.rank_against.empty()) return "";
+std::string joinedTable(const ClosedLoopExperimentConfig& cfg, const ClosedLoopSelection& sel, const ComparedRuns& runs,
+                        const std::vector<ClosedLoopSummaryRow>& summary, const std::vector<nlohmann::json>& lines,
+                        const std::set<std::string>& wanted, nlohmann::ordered_json& js) {
+  if (runs.open.empty() && runs.other.empty()) return "";
   std::vector<std::pair<std::string, std::optional<IntervalEstimate>>> scores;
   for (const auto& r : summary) scores.emplace_back(r.name, r.episodes > 0 ? std::optional(r.score) : std::nullopt);
-  const nlohmann::json open_rows = open.empty() ? nlohmann::json() : readJsonFile(open);
-  const nlohmann::json other_rows = sel.rank_against.empty() ? nlohmann::json() : readJsonFile(sel.rank_against);
-  auto rows = joinMeasurements(scores, open_rows, other_rows);
-  const fs::path open_lines = open.empty() ? fs::path() : open.parent_path() / "results.jsonl";
-  if (!open_lines.empty() && fs::is_regular_file(open_lines)) {
-    addScoresOnOpenSamples(rows, lines, wanted, readJsonLines(open_lines));  // read only: the open loop's folder
-  }
+  auto rows = joinMeasurements(scores, runs.open_summary, runs.other_summary);
+  if (!runs.open_lines.empty()) addScoresOnOpenSamples(rows, lines, wanted, runs.open_lines);
   js["measurements"] = joinedJson(rows);
   const bool pdms = !sel.dataroot.empty() && cfg.logs.mode == "pdms";
   return joinedMarkdown(rows, pdms ? "PDMS (this run)" : "closed-loop score (this run)",
-                        "score in " + fs::path(sel.rank_against).parent_path().string(), !open.empty(), !sel.rank_against.empty()) +
+                        "score in " + runs.other.parent_path().string(), !runs.open.empty(), !runs.other.empty()) +
          "\n";
 }
 
@@ -369,14 +388,12 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
   const auto paired = labels.size() > 1 ? pairedDifferences(lines, labels, labels.front(), wanted, cfg.bootstrap, cfg.seed + 3)
                                         : std::vector<PairedDifference>{};
   std::vector<RankAgreement> ranks;
-  const fs::path open = !sel.open_loop_summary.empty() ? fs::path(sel.open_loop_summary)
-                        : cfg.open_loop_summary.empty() ? fs::path() : besideConfigOrGiven(dir, cfg.open_loop_summary);
-  if (!open.empty()) {
-    if (!fs::is_regular_file(open)) throw std::runtime_error("closedloop: no open-loop summary at " + open.string());
+  const ComparedRuns runs = readComparedRuns(cfg, dir, sel);
+  if (!runs.open.empty()) {
     std::vector<std::pair<std::string, double>> scores;
     for (const auto& r : summary) scores.emplace_back(r.name, r.episodes > 0 ? r.score.mean : NAN);
-    ranks = openClosedAgreement(nlohmann::json::parse(readFileText(open)), scores);
-    addOpenRankIntervals(ranks, open, lines, wanted, cfg);
+    ranks = openClosedAgreement(runs.open_summary, scores);
+    addOpenRankIntervals(ranks, runs.open_lines, lines, wanted, cfg);
   }
   nlohmann::ordered_json js = {{"paired", nlohmann::ordered_json::array()}, {"open_vs_closed", nlohmann::ordered_json::array()}};
   for (const auto& p : paired) {
@@ -391,10 +408,10 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
       js["open_vs_closed"].back()["spearman_over_scenes_ci"] = r.spearman_over_scenes.ci;
     }
   }
-  if (!open.empty()) js["open_loop_summary"] = open.string();
+  if (!runs.open.empty()) js["open_loop_summary"] = runs.open.string();
   std::string versus;
-  if (!sel.rank_against.empty()) versus = rankAgainst(sel.rank_against, summary, lines, wanted, cfg, js);
-  const std::string joined = joinedTable(cfg, sel, summary, open, lines, wanted, js);
+  if (!runs.other.empty()) versus = rankAgainst(runs.other, runs.other_summary, summary, lines, wanted, cfg, js);
+  const std::string joined = joinedTable(cfg, sel, runs, summary, lines, wanted, js);
   writeJsonFile(out / "comparison.json", js, 1);
   return joined + comparisonMarkdown(paired, ranks) + versus;
 }

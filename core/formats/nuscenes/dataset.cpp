@@ -144,8 +144,8 @@ void checkLinks(const std::vector<Row>& rows, const TokenIndex& index, const cha
 }
 
 // Every sample has a LIDAR_TOP key frame (the sweep its boxes, occupancy and ego pose refer to).
-void checkLidarKeyFrames(const Tables& t, const std::vector<std::vector<std::uint32_t>>& key_data,
-                         const std::function<std::string(std::uint32_t)>& channel,
+template <class Channel>  // std::string(std::uint32_t sample_data row)
+void checkLidarKeyFrames(const Tables& t, const std::vector<std::vector<std::uint32_t>>& key_data, const Channel& channel,
                          const std::function<void(std::string)>& report) {
   for (std::size_t i = 0; i < t.sample.size(); ++i) {
     const auto& list = key_data[i];
@@ -354,7 +354,7 @@ void Dataset::index() {
   checkReferences(t, report);
   // Key-frame sample_data in a stable order: by channel name (a row whose sensor is missing, a
   // problem listed above, sorts first).
-  const std::function<std::string(std::uint32_t)> channel = [this](std::uint32_t k) {
+  const auto channel = [this](std::uint32_t k) {
     const auto cs = calibrated_sensor_index_.find(tables_.sample_data[k].calibrated_sensor_token);
     const auto sensor = cs ? sensor_index_.find(tables_.calibrated_sensor[*cs].sensor_token) : std::nullopt;
     return sensor ? tables_.sensor[*sensor].channel : std::string();
