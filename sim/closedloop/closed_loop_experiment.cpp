@@ -660,7 +660,25 @@ struct LogRun {
   const ExperimentSetup& e;
   ClosedLoopParams params;
   LogOccupancy* occupancy = nullptr;
+  const SampleBuilder* key_frames = nullptr;  // PDMS: the log's key frames, for rows that need them
 };
+
+// PDMS's key-frame samples where a row needs what the log recorded (cameras, predictions by
+// token): the open loop's observation of each key frame, its rows' camera channels loaded.
+std::optional<SampleBuilder> keyFrameSamples(const nuscenes::Dataset& ds, const ExperimentSetup& e,
+                                             const std::vector<LoggedScene>& scenes) {
+  std::vector<const PlanningStack*> needing;
+  for (std::size_t r = 0; r < e.stacks.size(); ++r) {
+    if (e.missing[r].empty() && needsKeyFrameObservation(e.stacks[r])) needing.push_back(&e.stacks[r]);
+  }
+  if (needing.empty()) return std::nullopt;
+  SampleBuilderParams params;
+  params.future = 1;  // any key frame with a next one: the windows have the horizon's log ahead
+  for (const auto& scene : scenes) params.scenes.push_back(scene.name());
+  std::optional<SampleBuilder> samples(std::in_place, ds, params);
+  samples->loadCameras(cameraChannels(needing));
+  return samples;
+}
 
 EpisodeResult runLogEpisode(const LogRun& run, const LoggedScene& scene, const LogWindow& w, const EpisodeSetting& setting,
                             const PlanningStack& stack, const std::vector<StepObserver*>& observers) {
@@ -669,9 +687,14 @@ EpisodeResult runLogEpisode(const LogRun& run, const LoggedScene& scene, const L
   context.log_start_s = w.start_s;
   context.ego_start = scene.egoStateAt(w.start_s);
   const auto traffic = makeTrafficBackend("log_replay", context);
-  LogObservations observations(scene, w, run.params.box_range_m, run.e.cfg.horizon,
-                               stack.readsOccupancy() ? run.occupancy : nullptr);
-  return runEpisode(setting, *traffic, observations, stack, run.params, run.e.scoring, scene.expertProgress(w), observers);
+  std::unique_ptr<ObservationProvider> observations;
+  if (run.key_frames && needsKeyFrameObservation(stack)) {
+    observations = std::make_unique<KeyFrameObservations>(*run.key_frames, scene, w, run.e.cfg.horizon);
+  } else {
+    observations = std::make_unique<LogObservations>(scene, w, run.params.box_range_m, run.e.cfg.horizon,
+                                                     stack.readsOccupancy() ? run.occupancy : nullptr);
+  }
+  return runEpisode(setting, *traffic, *observations, stack, run.params, run.e.scoring, scene.expertProgress(w), observers);
 }
 
 // The PDMS of an episode into its results line: `score` becomes the PDMS (the closed-loop score
@@ -711,8 +734,9 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
   if (!occupancy_index.empty() && fs::exists(occupancy_index)) occupancy.emplace(occupancy_index);
   buildStacks(e, config_file, on_logs, fmt::format("{}\n{}\n{}\n{}", fs::weakly_canonical(sel.dataroot).string(), version,
                                                    split, emitYaml(toYaml(e.cfg.logs))));
-  for (const auto& stack : e.stacks) e.missing.push_back(logLoopProblem(stack, occupancy.has_value()));
-  LogRun run{e, e.params, occupancy ? &*occupancy : nullptr};
+  for (const auto& stack : e.stacks) e.missing.push_back(logLoopProblem(stack, occupancy.has_value(), pdms));
+  const std::optional<SampleBuilder> key_frames = pdms ? keyFrameSamples(ds, e, scenes) : std::nullopt;
+  LogRun run{e, e.params, occupancy ? &*occupancy : nullptr, key_frames ? &*key_frames : nullptr};
   if (pdms) run.params.replan_rate_hz = 1.0 / e.cfg.horizon.seconds();  // one plan, tracked over the horizon
   PipelineConfig reference;
   reference.planner = e.cfg.logs.pdms.reference_planner;

@@ -181,15 +181,19 @@ std::optional<LogOccupancy::Frame> LogOccupancy::at(const LoggedScene& scene, do
   return f;
 }
 
-std::string logLoopProblem(const PlanningStack& stack, bool occupancy) {
+bool needsKeyFrameObservation(const PlanningStack& stack) {
+  return stack.available() && (stack.readsCameras() || stack.config().source.rfind("pred_", 0) == 0);
+}
+
+std::string logLoopProblem(const PlanningStack& stack, bool occupancy, bool key_frame) {
   if (!stack.available()) return stack.missing();
-  if (stack.readsCameras()) {
+  if (stack.readsCameras() && !key_frame) {
     return "its source reads cameras, which a log has at its logged poses only, not at the ego's simulated one";
   }
   if (stack.readsOccupancy() && !occupancy) {
     return "its source reads occupancy, and the log has no occupancy labels (logs.occupancy_index)";
   }
-  if (stack.config().source.rfind("pred_", 0) == 0) {
+  if (stack.config().source.rfind("pred_", 0) == 0 && !key_frame) {
     return "its source reads predictions by the log's sample tokens, which a simulated pose has not: the open loop's";
   }
   return "";
@@ -221,6 +225,22 @@ Observation LogObservations::observe(const EgoObservation& ego, const std::vecto
         o.ego_from_occupancy = ego_from_global * frame->global_from_volume;
       }
     }
+    return o;
+  });
+}
+
+Observation KeyFrameObservations::observe(const EgoObservation& ego, const std::vector<ActorShape>& /*shapes*/,
+                                          std::map<std::string, double>& stage_ms) {
+  if (ego.timestamp_us != 0 || window_.sample_token.empty()) {
+    throw std::logic_error(fmt::format("{}: the log's key-frame observation serves only a plan at a key frame, not at "
+                                       "{} us into the window", window_.name, ego.timestamp_us));
+  }
+  return timedStage(stage_ms, "observe", [&] {
+    Observation o = samples_.build(nuscenes::Token::fromString(window_.sample_token)).observation;
+    o.global_from_ego = ego.world_from_ego;
+    o.ego = ego.state;
+    o.route = ego.route;
+    o.route.expert_future = scene_.futureIn(window_.start_s, ego.world_from_ego, horizon_);
     return o;
   });
 }

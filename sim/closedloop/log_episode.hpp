@@ -27,6 +27,7 @@
 #include "sim/closedloop/episode_setting.hpp"
 #include "sim/closedloop/log_traffic.hpp"
 #include "sim/closedloop/observation_provider.hpp"
+#include "sim/openloop/sample_builder.hpp"
 #include "sim/pipeline/planning_stack.hpp"
 
 namespace occloop {
@@ -123,8 +124,13 @@ class LogOccupancy {
 };
 
 // Why a row's stack cannot drive on logs (empty: it can); `occupancy` says whether the log has
-// occupancy labels.
-std::string logLoopProblem(const PlanningStack& stack, bool occupancy);
+// occupancy labels, `key_frame` whether the row plans only at key frames with the ego at its logged
+// pose (PDMS), where the log's own sensors and predictions serve (KeyFrameObservations).
+std::string logLoopProblem(const PlanningStack& stack, bool occupancy, bool key_frame = false);
+
+// Whether a row's stack needs what the log recorded at a key frame (its cameras, or predictions
+// keyed by its sample token): PDMS gives it KeyFrameObservations.
+bool needsKeyFrameObservation(const PlanningStack& stack);
 
 // The observation at the simulated pose (see the header's comment); `window` gives the log's
 // clock; `occupancy` (may be null) the labels, read when `reads_occupancy`.
@@ -142,6 +148,25 @@ class LogObservations : public ObservationProvider {
   double box_range_m_;
   Horizon horizon_;
   LogOccupancy* occupancy_;
+};
+
+// PDMS's observation for a row that needs what the log recorded (needsKeyFrameObservation): the
+// window's key frame as the open loop builds it (SampleBuilder: its cameras, its token, which
+// prediction sources read by, its occupancy labels, the map), with the ego's pose, state and route
+// the loop gives (the logged pose at the key frame, so the log's sensors saw what the ego sees).
+// Only at the window's start: a replan later (the ego elsewhere) is std::logic_error.
+class KeyFrameObservations : public ObservationProvider {
+ public:
+  KeyFrameObservations(const SampleBuilder& samples, const LoggedScene& scene, const LogWindow& window, const Horizon& horizon)
+      : samples_(samples), scene_(scene), window_(window), horizon_(horizon) {}
+  Observation observe(const EgoObservation& ego, const std::vector<ActorShape>& shapes,
+                      std::map<std::string, double>& stage_ms) override;
+
+ private:
+  const SampleBuilder& samples_;
+  const LoggedScene& scene_;
+  LogWindow window_;
+  Horizon horizon_;
 };
 
 }  // namespace occloop

@@ -50,19 +50,6 @@ Rows buildRows(const OpenLoopConfig& cfg) {
   return rows;
 }
 
-// The camera channels any row's source reads (in first-asked order): the samples load their images.
-std::vector<std::string> cameraChannels(const Rows& rows) {
-  std::vector<std::string> channels;
-  for (const auto& stack : rows.stacks) {
-    if (const auto request = stack.readsCameras()) {
-      for (const auto& c : request->channels) {
-        if (std::find(channels.begin(), channels.end(), c) == channels.end()) channels.push_back(c);
-      }
-    }
-  }
-  return channels;
-}
-
 ResultsLog openResults(const OpenLoopConfig& cfg, const Rows& rows, const fs::path& dataroot, const fs::path& out) {
   const std::string dataset = datasetIdentity(dataroot, cfg.version);
   std::map<std::string, std::string> fingerprints;  // label -> fingerprint
@@ -165,7 +152,9 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   SampleBuilder builder(ds, sp);
   const std::vector<nuscenes::Token> tokens = cutTokens(builder.tokens(), cfg.max_samples, SampleCut::First);
   Rows rows = buildRows(cfg);
-  builder.loadCameras(cameraChannels(rows));
+  std::vector<const PlanningStack*> stacks;
+  for (const auto& stack : rows.stacks) stacks.push_back(&stack);
+  builder.loadCameras(cameraChannels(stacks));
   const std::map<std::string, std::string> captions = sectionCaptions(cfg, rows.labels);  // before the long part
   ResultsLog results = openResults(cfg, rows, dataroot, out);
 

@@ -132,4 +132,16 @@ PlanningStack::Step PlanningStack::run(Observation&& observation,
   return step;
 }
 
+std::vector<std::string> cameraChannels(const std::vector<const PlanningStack*>& stacks) {
+  std::vector<std::string> channels;
+  for (const PlanningStack* stack : stacks) {
+    if (const auto request = stack->readsCameras()) {
+      for (const auto& c : request->channels) {
+        if (std::find(channels.begin(), channels.end(), c) == channels.end()) channels.push_back(c);
+      }
+    }
+  }
+  return channels;
+}
+
 }  // namespace occloop

@@ -83,4 +83,7 @@ class PlanningStack {
   std::string missing_;
 };
 
+// The camera channels any of `stacks` reads, in first-asked order (what the samples load).
+std::vector<std::string> cameraChannels(const std::vector<const PlanningStack*>& stacks);
+
 }  // namespace occloop

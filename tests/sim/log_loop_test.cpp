@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/config/yaml_config.hpp"
+#include "perception/metrics/detection_io.hpp"
 #include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
@@ -256,6 +257,61 @@ TEST(Pdms, EveryKeyFrameWithAHorizonAheadIsScored) {
   EXPECT_EQ(comparison["versus_closed_loop"]["scenarios"].get<int>(), 2);  // resampled over the two scenes
   const auto ci = comparison["versus_closed_loop"]["spearman_over_scenarios_ci"];
   EXPECT_LE(ci[0].get<double>(), ci[1].get<double>());
+}
+
+// PDMS plans once per key frame with the ego at its logged pose, so a row that reads what the log
+// recorded there runs on the log's own sample: predictions keyed by its sample token (here a
+// detection results file holding the log's boxes) drive as the GT boxes do; the closed loop on
+// logs, whose ego is elsewhere, still refuses the row.
+TEST(Pdms, ARowReadingPredictionsByTokenPlansOnTheKeyFramesSample) {
+  testing::TempDir dir;
+  const auto ds = nuscenes::Dataset::load(tinySet(), "v1.0-synth");
+  EvalBoxes as_results;
+  const DetectionGroundTruth gt = loadDetectionGroundTruth(ds, {});
+  for (const auto& token : gt.boxes.sampleTokens()) {
+    for (DetectionBox b : gt.boxes.at(token)) {
+      b.score = 1.0;
+      if (!b.velocity.allFinite()) b.velocity.setZero();
+      as_results[token].push_back(b);
+    }
+  }
+  writeDetectionResults(dir / "boxes.json", as_results, {{"use_camera", true}});
+  const std::string planner = (testing::projectRoot() / "configs/planners/pdm_closed.yaml").string();
+  const std::string rows = "rows:\n" + row("Bbox GT", "gt_boxes", "boxes", "pdm_closed.yaml") +
+                           "  - {name: \"Bbox pred (file)\", source: pred_boxes, rasterizer: boxes, planner: " + planner +
+                           ", source_options: {path: " + (dir / "boxes.json").string() + "}}\n" + "scoring: " +
+                           (testing::projectRoot() / "configs/scoring/nuplan_closedloop.yaml").string() + "\nbootstrap: 20\n";
+  testing::writeText(dir / "pdms.yaml", rows + "logs: {split: all, mode: pdms, pdms: {reference_planner: " + planner + "}}\n");
+  testing::writeText(dir / "cl.yaml", rows + "logs: {split: all}\n");
+  ClosedLoopSelection sel;
+  sel.dataroot = tinySet();
+  const auto pdms = runClosedLoop(dir / "pdms.yaml", dir / "pdms", sel);
+  ASSERT_EQ(pdms.size(), 2u);
+  EXPECT_TRUE(pdms[1].missing.empty()) << pdms[1].missing;
+  EXPECT_EQ(pdms[1].episodes, pdms[0].episodes);
+  EXPECT_EQ(pdms[1].episodes, 2);
+  EXPECT_NEAR(pdms[1].score.mean, pdms[0].score.mean, 0.05) << "the log's boxes, read by token, plan as the GT boxes";
+  const auto closed = runClosedLoop(dir / "cl.yaml", dir / "cl", sel);
+  EXPECT_NE(closed[1].missing.find("sample tokens"), std::string::npos) << closed[1].missing;
+}
+
+TEST(Pdms, TheKeyFrameObservationServesOnlyThePlanAtTheKeyFrame) {
+  const auto ds = nuscenes::Dataset::load(tinySet(), "v1.0-synth");
+  const LoggedScene scene(ds, ds.tables().scene.front());
+  const auto windows = scene.keyFrameWindows(3.0);
+  ASSERT_FALSE(windows.empty());
+  SampleBuilderParams params;
+  params.future = 1;
+  const SampleBuilder samples(ds, params);
+  KeyFrameObservations observations(samples, scene, windows[0], Horizon{});
+  EgoObservation ego;
+  ego.world_from_ego = scene.egoPoseAt(windows[0].start_s);
+  std::map<std::string, double> stage_ms;
+  const Observation o = observations.observe(ego, {}, stage_ms);
+  EXPECT_EQ(o.sample_token, windows[0].sample_token);
+  EXPECT_FALSE(o.gt_boxes.empty()) << "the key frame's annotated boxes";
+  ego.timestamp_us = 100000;
+  EXPECT_THROW(observations.observe(ego, {}, stage_ms), std::logic_error);
 }
 
 }  // namespace
