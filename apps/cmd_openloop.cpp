@@ -14,6 +14,7 @@
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "core/math/hash.hpp"
+#include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/sweep/sweep.hpp"
 #include "sim/pipeline/process_pool.hpp"
@@ -29,7 +30,36 @@ struct OpenLoopArgs {
   std::string out = "results/openloop";
   int max_samples = -1;
   std::string export_dir;
+  std::string pdms;  // a PDMS experiment: its constants score the rows on the same key frames
 };
+
+// The section of a summary.md that starts with `heading` (to the next "## " heading), or "".
+std::string markdownSection(const std::string& md, const std::string& heading) {
+  const auto at = md.find(heading);
+  if (at == std::string::npos) return "";
+  const auto next = md.find("\n## ", at + heading.size());
+  return md.substr(at, next == std::string::npos ? std::string::npos : next + 1 - at);
+}
+
+// NAVSIM's PDMS and EPDMS of the open loop's rows on its key frames (a PDMS experiment's constants,
+// its rows replaced by the open loop's) into <out>/pdms/, and the loops side by side (L2, Col,
+// Col-occ and PDMS of the same samples) and the EPDMS table appended to the open loop's summary.md.
+void addPdms(const OpenLoopArgs& args, const OpenLoopConfig& config) {
+  const std::filesystem::path out(args.out);
+  ClosedLoopSelection sel;
+  sel.dataroot = args.dataroot;
+  sel.version = config.version;
+  sel.split = config.split;
+  sel.rows = config.rows;
+  sel.scenes = config.samples.scenes;
+  sel.open_loop_summary = std::filesystem::absolute(out / "summary.json").string();
+  runClosedLoop(args.pdms, out / "pdms", sel);
+  const std::string md = readFileText(out / "pdms" / "summary.md");
+  const std::string side = markdownSection(md, "## The loops side by side");
+  const std::string v2 = markdownSection(md, "## NAVSIM v2's EPDMS");
+  writeFileAtomically(out / "summary.md", readFileText(out / "summary.md") + "\n# NAVSIM's PDM score of these rows on these key frames (pdms/)\n\n" + side +
+                                              "\n" + v2);
+}
 
 int runOpenLoopCommand(const OpenLoopArgs& args) {
   auto config = loadYamlFile<OpenLoopConfig>(args.config);
@@ -39,12 +69,14 @@ int runOpenLoopCommand(const OpenLoopArgs& args) {
   const OutputFolderLock lock(args.out, "openloop");
   try {
     runOpenLoop(config, args.dataroot, args.out);
+    if (!args.pdms.empty()) addPdms(args, config);
   } catch (const ConfigError& e) {  // found while running (a row's planner file, its horizon): name the experiment
     throw ConfigError(args.config + ": " + e.what());
   }
   std::cout << readFileText(std::filesystem::path(args.out) / "summary.md");  // the tables and the paired differences
   std::cout << "\nwritten: " << args.out
-            << "/{results.jsonl, summary.json, summary.md, paired_differences.json, config.resolved.yaml}\n";
+            << "/{results.jsonl, summary.json, summary.md, paired_differences.json, config.resolved.yaml"
+            << (args.pdms.empty() ? "" : ", pdms/") << "}\n";
   return 0;
 }
 
@@ -166,6 +198,11 @@ Command addOpenLoopCommand(CLI::App& app) {
   sub->add_option("--max-samples", args->max_samples, "Limit the number of samples (0: all)")
       ->check(inDomain(Domain::closed(0, 100000000)));
   sub->add_option("--export", args->export_dir, "Write what the metrics consumed per sample as .npz into this folder");
+  sub->add_option("--pdms", args->pdms,
+                  "Also NAVSIM's PDMS and EPDMS of the rows on the same key frames (one plan each, tracked over the "
+                  "horizon against the logged agents) with this PDMS experiment's constants, its rows replaced by the "
+                  "open loop's (e.g. configs/experiments/pdms_logs.yaml): <out>/pdms/, and the tables in summary.md")
+      ->check(CLI::ExistingFile);
   return {sub, [args] { return runOpenLoopCommand(*args); }};
 }
 

@@ -96,6 +96,7 @@ occloop_library(occloop_closedloop
     closedloop/observation_provider.cpp
     closedloop/episode_setting.cpp
     closedloop/pdm_score.cpp
+    closedloop/pdms_scorer.cpp
     closedloop/episode_observers.cpp
     closedloop/closed_loop_runner.cpp
     closedloop/closed_loop_experiment.cpp

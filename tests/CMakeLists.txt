@@ -111,7 +111,7 @@ occloop_test(occloop_regress_tests
 )
 
 occloop_test(occloop_closedloop_tests
-  SOURCES sim/closedloop_test.cpp sim/scenario_static_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp sim/scenario_traffic_test.cpp sim/traffic_backend_test.cpp sim/log_traffic_test.cpp sim/log_loop_test.cpp
+  SOURCES sim/closedloop_test.cpp sim/scenario_static_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp sim/scenario_traffic_test.cpp sim/traffic_backend_test.cpp sim/log_traffic_test.cpp sim/log_loop_test.cpp sim/epdms_test.cpp
   LINK occloop_closedloop occloop_occnet
 )
 

@@ -3,6 +3,7 @@
 #include "sim/closedloop/episode_bev.hpp"
 #include "sim/closedloop/log_episode.hpp"
 #include "sim/closedloop/open_loop_scenes.hpp"
+#include "sim/closedloop/pdms_scorer.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -148,6 +149,23 @@ std::string closedLoopRowFingerprint(const RowConfig& row, const ClosedLoopExper
 
 namespace {
 
+// EPDMS (lines of PDMS on logs): its mean with an interval over scenes, each term's mean.
+void summarizeEpdms(const std::string& label, const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted,
+                    const ClosedLoopExperimentConfig& cfg, ClosedLoopSummaryRow& row) {
+  std::map<std::string, std::vector<double>> score;  // by scenario
+  std::map<std::string, std::pair<double, int>> terms;
+  for (const auto& j : lines) {
+    if (j["row"] != label || !wanted.count(j["episode"].get<std::string>()) || !j.contains("epdms")) continue;
+    score[j["scenario"].get<std::string>()].push_back(j["epdms"]["score"]);
+    for (const char* t : {"nc", "dac", "ddc", "ep", "ttc", "lk", "hc", "ec"}) {
+      if (j["epdms"][t].is_number()) terms[t].first += j["epdms"][t].get<double>(), ++terms[t].second;
+    }
+  }
+  if (score.empty()) return;
+  row.epdms = bootstrapMean(score, cfg.bootstrap, cfg.seed + 7);
+  for (const auto& [t, sum] : terms) row.epdms_terms[t] = sum.first / sum.second;
+}
+
 ClosedLoopSummaryRow summarizeRow(const std::string& label, const std::vector<nlohmann::json>& lines,
                                   const std::set<std::string>& wanted, const std::string& missing,
                                   const ClosedLoopExperimentConfig& cfg) {
@@ -170,6 +188,7 @@ ClosedLoopSummaryRow summarizeRow(const std::string& label, const std::vector<nl
     for (const auto& [kind, n] : j["at_fault_by_kind"].items()) row.at_fault_by_kind[kind] += n.get<int>();
   }
   if (row.episodes == 0) row.missing = missing.empty() ? "no episode" : missing;
+  summarizeEpdms(label, lines, wanted, cfg, row);
   row.score = bootstrapMean(score, cfg.bootstrap, cfg.seed);
   row.progress_ratio = bootstrapMean(progress, cfg.bootstrap, cfg.seed + 1);
   row.route_completion = bootstrapMean(completion, cfg.bootstrap, cfg.seed + 2);
@@ -184,6 +203,11 @@ nlohmann::ordered_json summaryJson(const std::vector<ClosedLoopSummaryRow>& rows
                   {"route_completion", r.route_completion.mean}, {"at_fault_episodes", r.at_fault_episodes},
                   {"at_fault_outside_box", r.at_fault_outside_box}, {"at_fault_by_kind", r.at_fault_by_kind},
                   {"failed", r.failed}, {"missing", r.missing}});
+    if (r.epdms) {
+      js.back()["epdms"] = r.epdms->mean;
+      js.back()["epdms_ci"] = r.epdms->ci;
+      js.back()["epdms_terms"] = r.epdms_terms;
+    }
   }
   return js;
 }
@@ -502,6 +526,8 @@ struct ExperimentSetup {
 ExperimentSetup loadSetup(const fs::path& config_file, const ClosedLoopSelection& sel) {
   ExperimentSetup e;
   e.cfg = loadYamlFile<ClosedLoopExperimentConfig>(config_file);
+  if (!sel.rows.empty()) e.cfg.rows = sel.rows;
+  if (!sel.scenes.empty()) e.cfg.logs.scenes = sel.scenes;
   try {
     replanEverySteps(e.cfg.params, e.cfg.horizon);
   } catch (const std::invalid_argument& ex) {
@@ -542,6 +568,30 @@ std::string pdmsNote() {
          "same window; intervals over scenes. Progress and collisions are the rollouts'.\n\n";
 }
 
+// NAVSIM v2's EPDMS of each row with its terms' means (rows without EPDMS lines left out).
+std::string epdmsMarkdown(const std::vector<ClosedLoopSummaryRow>& summary, const PdmsConfig& config) {
+  std::string md = "## NAVSIM v2's EPDMS over the same rollouts\n\n| row | EPDMS | NC | DAC | DDC | EP | TTC | LK | HC | EC |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|\n";
+  bool any = false;
+  for (const auto& r : summary) {
+    if (!r.epdms) continue;
+    any = true;
+    md += fmt::format("| {} | {:.3f} [{:.3f}, {:.3f}] |", r.name, r.epdms->mean, r.epdms->ci[0], r.epdms->ci[1]);
+    for (const char* t : {"nc", "dac", "ddc", "ep", "ttc", "lk", "hc", "ec"}) {
+      const auto it = r.epdms_terms.find(t);
+      md += it == r.epdms_terms.end() ? " - |" : fmt::format(" {:.3f} |", it->second);
+    }
+    md += "\n";
+  }
+  if (!any) return "";
+  return md + fmt::format("\nEPDMS = NC x DAC x DDC x (5 EP + 5 TTC + 2 LK + 2 HC + 2 EC) / 16 (pdm_score.hpp; EC's weight "
+                          "left out at a scene's first key frame); the terms are their means over the key frames. The human "
+                          "filter is {}: where the logged driver's own rollout scores 0 on NC, DAC, DDC, TTC or LK, the "
+                          "term is 1 for every row (the results lines keep `score_unfiltered` too, NAVSIM's released "
+                          "aggregate). Traffic-light compliance is not scored: the map expansion has no light states.\n\n",
+                          config.v2.human_filter ? "on" : "off");
+}
+
 // `pdms` names NAVSIM's score where the lines' score is it (summary.md then says so and leaves out the
 // per-episode sections: a line per key frame).
 std::vector<ClosedLoopSummaryRow> writeSummaries(const ExperimentSetup& e, const ClosedLoopSelection& sel,
@@ -557,7 +607,8 @@ std::vector<ClosedLoopSummaryRow> writeSummaries(const ExperimentSetup& e, const
   const std::string comparison = writeComparison(e.cfg, e.dir, sel, e.labels, results.lines(), wanted, summary, out);
   if (!pdms.empty()) {
     writeFileAtomically(out / "summary.md", "# " + pdms + " (NAVSIM v1's PDM score over the planner's horizon)\n\n" +
-                                                closedLoopSummaryMarkdown(summary) + "\n" + pdmsNote() + comparison);
+                                                closedLoopSummaryMarkdown(summary) + "\n" + pdmsNote() +
+                                                epdmsMarkdown(summary, e.cfg.logs.pdms) + comparison);
     return summary;
   }
   writeFileAtomically(out / "summary.md", "# Closed loop\n\n" + closedLoopSummaryMarkdown(summary) + "\n" + comparison +
@@ -698,13 +749,12 @@ EpisodeResult runLogEpisode(const LogRun& run, const LoggedScene& scene, const L
 }
 
 // The PDMS of an episode into its results line: `score` becomes the PDMS (the closed-loop score
-// kept as closed_loop_score), its terms beside it.
-void addPdms(nlohmann::json& line, const EpisodeResult& ep, double reference_progress_m, const PdmsConfig& config) {
-  const PdmScore p = pdmScore(ep.metrics, reference_progress_m, config);
+// kept as closed_loop_score), its terms beside it, and NAVSIM v2's EPDMS.
+void addPdms(nlohmann::json& line, const PdmsScorer::Scored& scored) {
   line["closed_loop_score"] = line["score"];
-  line["score"] = p.score;
-  line["pdms"] = {{"nc", p.nc}, {"dac", p.dac}, {"ttc", p.ttc}, {"ep", p.ep}, {"comfort", p.comfort},
-                  {"reference_progress_m", reference_progress_m}};
+  line["score"] = scored.v1.score;
+  line["pdms"] = scored.pdms;
+  line["epdms"] = scored.epdms;
 }
 
 std::string fileFolder(std::string name) {  // a scene's name, '@' or '#' and a number: a file name
@@ -738,9 +788,15 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
   const std::optional<SampleBuilder> key_frames = pdms ? keyFrameSamples(ds, e, scenes) : std::nullopt;
   LogRun run{e, e.params, occupancy ? &*occupancy : nullptr, key_frames ? &*key_frames : nullptr};
   if (pdms) run.params.replan_rate_hz = 1.0 / e.cfg.horizon.seconds();  // one plan, tracked over the horizon
-  PipelineConfig reference;
+  PipelineConfig reference, human;
   reference.planner = e.cfg.logs.pdms.reference_planner;
+  human.planner = e.cfg.logs.pdms.human_planner;
   const PlanningStack reference_stack(reference, on_logs, e.cfg.horizon, config_file.string() + ": horizon");
+  const PlanningStack human_stack(human, on_logs, e.cfg.horizon, config_file.string() + ": horizon");
+  PdmsScorer scorer(e.cfg.logs.pdms, e.scoring, reference_stack, human_stack, e.cfg.horizon.seconds(),
+                    [&](const LoggedScene& scene, const LogWindow& w, const PlanningStack& stack) {
+                      return runLogEpisode(run, scene, w, scene.setting(w), stack, {});
+                    });
   ResultsLog results(out / "results.jsonl", e.fingerprints, "episode");
   std::vector<std::pair<const LoggedScene*, LogWindow>> windows;
   for (const auto& scene : scenes) {
@@ -759,7 +815,6 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
       fs::create_directories(dir);
       writeJsonFile(dir / "roads.json", roadsJson(logRoads(*scene, setting)), -1);
     }
-    std::optional<double> reference_progress;
     for (std::size_t r = 0; r < e.rows.size(); ++r) {
       if (!e.missing[r].empty() || results.done(e.labels[r], w.name)) continue;
       if (e.stacks[r].readsOccupancy() && !occupancy->covers(*scene, w)) {  // a scene the labels leave out
@@ -772,8 +827,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
       const EpisodeResult ep = runLogEpisode(run, *scene, w, setting, e.stacks[r], observers);
       nlohmann::json line = episodeLine(e.labels[r], keys.back(), ep);
       if (pdms) {
-        if (!reference_progress) reference_progress = runLogEpisode(run, *scene, w, setting, reference_stack, {}).metrics.progress_m;
-        addPdms(line, ep, *reference_progress, e.cfg.logs.pdms);
+        addPdms(line, scorer.score(r, e.stacks[r], *scene, w, ep));
         line["sample"] = w.sample_token;  // the open loop's key for the same key frame
       }
       results.append(line);

@@ -94,6 +94,10 @@ struct ClosedLoopSelection {
   // (runClosedLoopOnLogs); version and split override the experiment's `logs`.
   std::filesystem::path dataroot;
   std::string version, split;
+  // Replace the experiment's rows and (on logs) its scenes where not empty: `openloop --pdms`
+  // scores the open loop's rows on its scenes with a PDMS experiment's constants.
+  std::vector<RowConfig> rows;
+  std::vector<std::string> scenes;
 };
 
 struct ClosedLoopSummaryRow {
@@ -105,6 +109,10 @@ struct ClosedLoopSummaryRow {
   std::map<std::string, int> at_fault_by_kind;
   std::vector<std::string> failed;  // scenarios with an at-fault collision
   std::string missing;              // why the row has no episodes
+  // PDMS on logs: NAVSIM v2's EPDMS over the same rollouts, and the mean of each of its terms
+  // (over the episodes that have it); unset elsewhere.
+  std::optional<IntervalEstimate> epdms;
+  std::map<std::string, double> epdms_terms;
 };
 
 // An episode's id in results.jsonl: <name>#<hash of the file's text> (an edited scenario is a new

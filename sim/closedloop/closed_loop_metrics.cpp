@@ -223,38 +223,22 @@ bool within(const std::vector<double>& v, double lo, double hi) {
 // bound (8.37) applies to the magnitude of the acceleration. An episode too short for a fit (fewer
 // steps than a degree + 1) passes the checks it cannot make.
 bool comfortNuplan(const std::vector<StepState>& steps, const ScoringConfig& sc, double wheelbase, EpisodeMetrics& m) {
-  const int n = static_cast<int>(steps.size());
-  if (n < 2) return true;
-  const double dt = (steps.back().t - steps.front().t) / (n - 1);
-  std::vector<double> ax, ay, mag, heading;
-  for (const auto& s : steps) {
-    ax.push_back(s.ego.acceleration);
-    ay.push_back(s.ego.speed * s.ego.yawRate(wheelbase));
-    mag.push_back(std::hypot(ax.back(), ay.back()));
-    heading.push_back(heading.empty() ? s.ego.yaw : heading.back() + std::remainder(s.ego.yaw - heading.back(), 2 * M_PI));
-  }
-  const auto filter = [&](const std::vector<double>& y, int window, int degree, int deriv) {
-    window = std::min(window, n);
-    return window > degree ? rounded8(savitzkyGolay(y, window, degree, deriv, dt)) : std::vector<double>{};
-  };
-  const std::vector<double> lon = filter(ax, 8, 2, 0), lat = filter(ay, 8, 2, 0), magnitude = filter(mag, 8, 2, 0);
-  const std::vector<double> lon_jerk = lon.empty() ? lon : filter(lon, 15, 2, 1);
-  const std::vector<double> jerk = magnitude.empty() ? magnitude : filter(magnitude, 15, 2, 1);
-  const std::vector<double> yaw_rate = filter(heading, 5, 2, 1), yaw_accel = filter(heading, 5, 3, 2);
+  if (steps.size() < 2) return true;
+  const ComfortSeries c = nuplanComfortSeries(steps, wheelbase);
   const auto extreme = [](const std::vector<double>& v, bool absolute, bool lowest) {
     double e = 0.0;
     for (double x : v) e = lowest ? std::min(e, x) : std::max(e, absolute ? std::abs(x) : x);
     return e;
   };
-  m.max_lon_accel = extreme(lon, false, false);
-  m.min_lon_accel = extreme(lon, false, true);
-  m.max_abs_lat_accel = extreme(lat, true, false);
-  m.max_abs_yaw_rate = extreme(yaw_rate, true, false);
-  m.max_abs_jerk = extreme(lon_jerk, true, false);
-  return within(lon, sc.min_lon_accel, sc.max_lon_accel) && within(lat, -sc.max_abs_lat_accel, sc.max_abs_lat_accel) &&
-         within(jerk, -sc.max_abs_jerk, sc.max_abs_jerk) && within(lon_jerk, -sc.max_abs_lon_jerk, sc.max_abs_lon_jerk) &&
-         within(yaw_accel, -sc.max_abs_yaw_accel, sc.max_abs_yaw_accel) &&
-         within(yaw_rate, -sc.max_abs_yaw_rate, sc.max_abs_yaw_rate);
+  m.max_lon_accel = extreme(c.lon, false, false);
+  m.min_lon_accel = extreme(c.lon, false, true);
+  m.max_abs_lat_accel = extreme(c.lat, true, false);
+  m.max_abs_yaw_rate = extreme(c.yaw_rate, true, false);
+  m.max_abs_jerk = extreme(c.lon_jerk, true, false);
+  return within(c.lon, sc.min_lon_accel, sc.max_lon_accel) && within(c.lat, -sc.max_abs_lat_accel, sc.max_abs_lat_accel) &&
+         within(c.jerk, -sc.max_abs_jerk, sc.max_abs_jerk) && within(c.lon_jerk, -sc.max_abs_lon_jerk, sc.max_abs_lon_jerk) &&
+         within(c.yaw_accel, -sc.max_abs_yaw_accel, sc.max_abs_yaw_accel) &&
+         within(c.yaw_rate, -sc.max_abs_yaw_rate, sc.max_abs_yaw_rate);
 }
 
 // 1 at or under the limit; falls linearly to 0 at `tolerance` over it, averaged over time.
@@ -317,6 +301,37 @@ double maxWrongWayInWindow(const std::vector<double>& wrong_way_m, int window_st
     best = std::max(best, sum);
   }
   return best;
+}
+
+ComfortSeries nuplanComfortSeries(const std::vector<StepState>& steps, double wheelbase, int yaw_accel_degree) {
+  ComfortSeries c;
+  const int n = static_cast<int>(steps.size());
+  if (n < 2) return c;
+  const double dt = (steps.back().t - steps.front().t) / (n - 1);
+  std::vector<double> ax, ay, mag, heading;
+  for (const auto& s : steps) {
+    ax.push_back(s.ego.acceleration);
+    ay.push_back(s.ego.speed * s.ego.yawRate(wheelbase));
+    mag.push_back(std::hypot(ax.back(), ay.back()));
+    heading.push_back(heading.empty() ? s.ego.yaw : heading.back() + std::remainder(s.ego.yaw - heading.back(), 2 * M_PI));
+  }
+  const auto filter = [&](const std::vector<double>& y, int window, int degree, int deriv) {
+    window = std::min(window, n);
+    return window > degree ? rounded8(savitzkyGolay(y, window, degree, deriv, dt)) : std::vector<double>{};
+  };
+  c.lon = filter(ax, 8, 2, 0);
+  c.lat = filter(ay, 8, 2, 0);
+  c.magnitude = filter(mag, 8, 2, 0);
+  if (!c.lon.empty()) c.lon_jerk = filter(c.lon, 15, 2, 1);
+  if (!c.magnitude.empty()) c.jerk = filter(c.magnitude, 15, 2, 1);
+  c.yaw_rate = filter(heading, 5, 2, 1);
+  c.yaw_accel = filter(heading, 5, yaw_accel_degree, 2);
+  return c;
+}
+
+bool nuplanComfortable(const std::vector<StepState>& steps, const ScoringConfig& scoring, double wheelbase) {
+  EpisodeMetrics scratch;
+  return comfortNuplan(steps, scoring, wheelbase, scratch);
 }
 
 EpisodeMetrics episodeMetrics(const EpisodeTrace& trace, double expert_progress_m, double route_length_m,

@@ -139,6 +139,18 @@ struct EpisodeTrace {
   int red_light_violations = 0;     // stop lines passed at red
 };
 
+// nuPlan's comfort values of a state sequence 0.1 s apart (the `nuplan` convention: Savitzky-Golay
+// smoothed, rounded to 8 decimals; see comfortNuplan in the .cpp): longitudinal and lateral
+// acceleration and the acceleration's magnitude (window 8, degree 2), their jerks (window 15), yaw
+// rate and yaw acceleration of the unwrapped heading (window 5; degree 2, and `yaw_accel_degree`).
+// A series is empty where the sequence is too short for its fit.
+struct ComfortSeries {
+  std::vector<double> lon, lat, magnitude, lon_jerk, jerk, yaw_rate, yaw_accel;
+};
+ComfortSeries nuplanComfortSeries(const std::vector<StepState>& steps, double wheelbase, int yaw_accel_degree = 3);
+// Whether the sequence meets nuPlan's comfort bounds (`scoring`'s) by nuPlan's extraction.
+bool nuplanComfortable(const std::vector<StepState>& steps, const ScoringConfig& scoring, double wheelbase);
+
 // Aggregates an episode's trace and scores it.
 EpisodeMetrics episodeMetrics(const EpisodeTrace& trace, double expert_progress_m, double route_length_m,
                               const ScoringConfig& scoring, double wheelbase);

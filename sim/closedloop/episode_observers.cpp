@@ -11,7 +11,7 @@ namespace occloop {
 
 MetricsObserver::MetricsObserver(const EpisodeSetting& setting, const ScoringConfig& scoring, EpisodeTrace& trace)
     : setting_(setting), scoring_(scoring), trace_(trace) {
-  if (!setting.world && setting.map) map_drivable_.emplace(*setting.map);
+  if (!setting.world && setting.map) map_drivable_.emplace(mapDrivableArea(*setting.map));
 }
 
 bool MetricsObserver::drivable(const BicycleState& ego) const {

@@ -75,7 +75,7 @@ class MetricsObserver : public StepObserver {
   const ScoringConfig& scoring_;
   EpisodeTrace& trace_;
   const World no_world_;  // what a setting without a world collides with: nothing static
-  std::optional<MapDrivableArea> map_drivable_;
+  std::optional<MapRegion> map_drivable_;
   std::map<std::string, bool> hit_;
   RedLightMonitor red_lights_;
   std::vector<Collision> fresh_;

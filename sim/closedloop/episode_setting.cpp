@@ -47,17 +47,15 @@ EpisodeSetting scenarioSetting(const BuiltScenario& s) {
   return e;
 }
 
-MapDrivableArea::MapDrivableArea(const nuscenes::MapExpansion& map) {
-  if (!map.layers.count("drivable_area")) return;
-  for (const nuscenes::MapPolygon* poly : map.polygonsOf("drivable_area")) {
-    std::vector<Ring> rings;
-    const auto ring = [](const std::vector<Eigen::Vector2d>& pts) {
-      Ring r{pts, Eigen::Vector2d::Constant(INFINITY), Eigen::Vector2d::Constant(-INFINITY)};
-      for (const auto& p : pts) r.min = r.min.cwiseMin(p), r.max = r.max.cwiseMax(p);
-      return r;
-    };
+MapRegion::MapRegion(const std::vector<const nuscenes::MapPolygon*>& polygons) {
+  const auto ring = [](const std::vector<Eigen::Vector2d>& pts) {
+    Ring r{pts, Eigen::Vector2d::Constant(INFINITY), Eigen::Vector2d::Constant(-INFINITY)};
+    for (const auto& p : pts) r.min = r.min.cwiseMin(p), r.max = r.max.cwiseMax(p);
+    return r;
+  };
+  for (const nuscenes::MapPolygon* poly : polygons) {
     if (poly->exterior.size() < 3) continue;
-    rings.push_back(ring(poly->exterior));
+    std::vector<Ring> rings{ring(poly->exterior)};
     for (const auto& h : poly->holes) {
       if (h.size() >= 3) rings.push_back(ring(h));
     }
@@ -65,7 +63,11 @@ MapDrivableArea::MapDrivableArea(const nuscenes::MapExpansion& map) {
   }
 }
 
-bool MapDrivableArea::contains(const Eigen::Vector2d& p) const {
+MapRegion mapDrivableArea(const nuscenes::MapExpansion& map) {
+  return MapRegion(map.polygonsOf("drivable_area"));
+}
+
+bool MapRegion::contains(const Eigen::Vector2d& p) const {
   for (const auto& rings : polygons_) {
     const Ring& ext = rings.front();
     if ((p.array() < ext.min.array()).any() || (p.array() > ext.max.array()).any()) continue;

@@ -33,12 +33,14 @@ struct EpisodeSetting {
 // The setting of a SUMO scenario: its world, net and route.
 EpisodeSetting scenarioSetting(const BuiltScenario& scenario);
 
-// Whether a point lies on the map expansion's drivable area (its `drivable_area` polygons, holes
-// excluded): the drivable metric of episodes on logs. Polygons are found by their bounds.
-class MapDrivableArea {
+// Whether a point lies in a set of map expansion polygons (holes excluded), found by their
+// bounds: the drivable area (the drivable metric of episodes on logs), lanes (EPDMS's driving
+// direction and lane keeping).
+class MapRegion {
  public:
-  explicit MapDrivableArea(const nuscenes::MapExpansion& map);
+  explicit MapRegion(const std::vector<const nuscenes::MapPolygon*>& polygons);
   bool contains(const Eigen::Vector2d& p) const;
+  bool empty() const { return polygons_.empty(); }
 
  private:
   struct Ring {
@@ -47,5 +49,8 @@ class MapDrivableArea {
   };
   std::vector<std::vector<Ring>> polygons_;  // exterior first, then the holes
 };
+
+// The map's `drivable_area` polygons (none where it has no such layer).
+MapRegion mapDrivableArea(const nuscenes::MapExpansion& map);
 
 }  // namespace occloop

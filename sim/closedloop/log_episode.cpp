@@ -42,6 +42,8 @@ LoggedScene::LoggedScene(const nuscenes::Dataset& ds, const nuscenes::Scene& sce
   path_ = loggedRoute(global_from_ego);
   const std::filesystem::path file = ds.dataroot() / "maps" / "expansion" / (ds.log(scene.log_token).location + ".json");
   if (std::filesystem::is_regular_file(file)) map_ = nuscenes::readMapExpansion(file);
+  t0_us_ = t0;
+  if (const auto f = nuscenes::findCanBusFile(ds.dataroot() / "can_bus", scene.name, "pose")) can_pose_ = nuscenes::readCanBusPose(*f);
 }
 
 SE3 LoggedScene::egoPoseAt(double t) const {
@@ -73,7 +75,48 @@ BicycleState LoggedScene::egoStateAt(double t) const {
   s.yaw = yawOf(pose.rotation());
   const double before = std::max(poses_.front().t, std::min(t, poses_.back().t - 0.05));
   s.speed = (pathArcAt(before + 0.05) - pathArcAt(before)) / 0.05;  // along the path, over 50 ms
+  s.acceleration = kinematicsAt(t).acceleration;
   return s;
+}
+
+LoggedScene::Kinematics LoggedScene::kinematicsAt(double t) const {
+  const auto utime = t0_us_ + static_cast<std::int64_t>(std::llround(t * 1e6));
+  if (const nuscenes::CanBusPose* m = nuscenes::nearestCanBusMessage(can_pose_, utime)) {
+    return {m->vel[0], m->accel[0], m->rotation_rate[2]};
+  }
+  const double h = 0.5 * kPoseDifference_s;
+  const double a = std::max(poses_.front().t, t - h), b = std::min(poses_.back().t, t + h);
+  if (!(b > a)) return {};
+  const double speed_a = (pathArcAt(std::min(a + 0.05, b)) - pathArcAt(a)) / std::min(0.05, b - a);
+  const double speed_b = (pathArcAt(b) - pathArcAt(std::max(b - 0.05, a))) / std::min(0.05, b - a);
+  return {(pathArcAt(b) - pathArcAt(a)) / (b - a), (speed_b - speed_a) / (b - a),
+          std::remainder(yawOf(egoPoseAt(b).rotation()) - yawOf(egoPoseAt(a).rotation()), 2 * M_PI) / (b - a)};
+}
+
+std::vector<Eigen::Vector2d> LoggedScene::drivenPositions() const {
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& p : poses_) out.push_back(p.global_from_ego.translation().head<2>());
+  return out;
+}
+
+std::vector<StepState> LoggedScene::loggedStates(double t, double seconds, double wheelbase) const {
+  constexpr double kStep = 0.1;
+  const int n = static_cast<int>(std::floor(seconds / kStep + 1e-9));
+  std::vector<StepState> out;
+  for (int k = n - 1; k >= 0; --k) {
+    const double at = t - k * kStep;
+    if (at < poses_.front().t - 1e-9) continue;
+    StepState s;
+    s.t = -k * kStep;
+    s.ego = egoStateAt(at);
+    const Kinematics kin = kinematicsAt(at);
+    s.ego.speed = kin.speed;
+    s.ego.acceleration = kin.acceleration;
+    const double yaw_rate = kin.yaw_rate;
+    s.ego.steering = s.ego.speed > 0.1 ? std::atan(wheelbase * yaw_rate / s.ego.speed) : 0.0;
+    out.push_back(s);
+  }
+  return out;
 }
 
 std::vector<Eigen::Vector3d> LoggedScene::futureIn(double t, const SE3& global_from_ego, const Horizon& horizon) const {

@@ -20,10 +20,12 @@
 #include <vector>
 
 #include "core/config/horizon.hpp"
+#include "core/formats/nuscenes/can_bus.hpp"
 #include "core/formats/nuscenes/dataset.hpp"
 #include "core/formats/nuscenes/map_expansion.hpp"
 #include "core/formats/occupancy_io.hpp"
 #include "planning/control/kinematic_bicycle.hpp"
+#include "sim/closedloop/closed_loop_metrics.hpp"
 #include "sim/closedloop/episode_setting.hpp"
 #include "sim/closedloop/log_traffic.hpp"
 #include "sim/closedloop/observation_provider.hpp"
@@ -52,12 +54,23 @@ class LoggedScene {
   const nuscenes::MapExpansion* map() const { return map_ ? &*map_ : nullptr; }
 
   // The logged ego at time t (clamped to the log): its pose, and its state (speed along the path
-  // between the neighbouring poses).
+  // between the neighbouring poses, acceleration as loggedStates has it).
   SE3 egoPoseAt(double t) const;
   BicycleState egoStateAt(double t) const;
   // The logged future from time t for `horizon`, as (t' s from t, x, y) in the frame
   // `global_from_ego` (past the log's end: its last pose).
   std::vector<Eigen::Vector3d> futureIn(double t, const SE3& global_from_ego, const Horizon& horizon) const;
+
+  // The logged ego as the loop's step states, 0.1 s apart, over the `seconds` up to `t` (its state
+  // at t last, at time 0; earlier ones at negative times; none before the log's start): the past
+  // of a window starting at t (EPDMS's history comfort). Speed, acceleration and yaw rate from the
+  // CAN bus pose message within 0.1 s where the scene has them (can_bus/<scene>_pose.json), else
+  // from the poses by central differences over kPoseDifference_s (key frames 0.5 s apart make the
+  // interpolated path's speed a staircase); the steering angle from the yaw rate.
+  std::vector<StepState> loggedStates(double t, double seconds, double wheelbase) const;
+  static constexpr double kPoseDifference_s = 0.5;
+  // The logged ego positions (key frames and sweeps): what the ego drove.
+  std::vector<Eigen::Vector2d> drivenPositions() const;
 
   // The windows of `length_s` (0: the whole scene) one after another.
   std::vector<LogWindow> windows(double length_s) const;
@@ -82,6 +95,10 @@ class LoggedScene {
     SE3 global_from_ego;
   };
   double pathArcAt(double t) const;
+  struct Kinematics {
+    double speed = 0.0, acceleration = 0.0, yaw_rate = 0.0;
+  };
+  Kinematics kinematicsAt(double t) const;  // CAN bus, else central differences of the poses
 
   std::string name_;
   std::vector<KeyFrame> key_frames_;
@@ -90,6 +107,8 @@ class LoggedScene {
   std::vector<Eigen::Vector2d> path_;        // the logged positions, without repeats
   LoggedTracks tracks_;
   std::optional<nuscenes::MapExpansion> map_;
+  std::vector<nuscenes::CanBusPose> can_pose_;  // none where the scene has no CAN bus pose file
+  std::int64_t t0_us_ = 0;                      // the first key frame's timestamp
 };
 
 // The occupancy at a simulated time from a log's labels (an OpenOcc v1 index): the volume of the

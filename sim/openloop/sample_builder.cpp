@@ -125,17 +125,6 @@ void egoFromPoses(const nuscenes::Dataset& ds, const nuscenes::Sample& s, int pa
   ego.acceleration = dt > 0 ? (ego.speed - v_prev) / dt : 0.0;
 }
 
-// The message nearest `t_us`, if within 0.1 s.
-template <class Message>
-const Message* nearestMessage(const std::vector<Message>& messages, std::int64_t t_us) {
-  if (messages.empty()) return nullptr;
-  const auto it = std::lower_bound(messages.begin(), messages.end(), t_us,
-                                   [](const auto& m, std::int64_t t) { return m.utime < t; });
-  const Message* best = it == messages.end() ? &messages.back() : &*it;
-  if (it != messages.begin() && std::abs(std::prev(it)->utime - t_us) < std::abs(best->utime - t_us)) best = &*std::prev(it);
-  return std::abs(best->utime - t_us) <= 100000 ? best : nullptr;
-}
-
 // The GT future: poses in the current ego frame and the boxes of each future key frame.
 void addFuture(const nuscenes::Dataset& ds, const nuscenes::Sample& s, int future_frames, OpenLoopSample& out) {
   const SE3 ego_from_global = out.observation.global_from_ego.inverse();
@@ -164,7 +153,7 @@ void addFuture(const nuscenes::Dataset& ds, const nuscenes::Sample& s, int futur
 bool SampleBuilder::egoFromCanBus(const std::string& scene, std::int64_t t_us, EgoState& ego) const {
   bool from_can = false;
   if (const auto p = can_pose_.find(scene); p != can_pose_.end()) {
-    if (const nuscenes::CanBusPose* m = nearestMessage(p->second, t_us)) {
+    if (const nuscenes::CanBusPose* m = nuscenes::nearestCanBusMessage(p->second, t_us)) {
       ego.speed = m->vel[0];
       ego.acceleration = m->accel[0];
       ego.yaw_rate = m->rotation_rate[2];
@@ -172,7 +161,7 @@ bool SampleBuilder::egoFromCanBus(const std::string& scene, std::int64_t t_us, E
     }
   }
   if (const auto st = can_steer_.find(scene); st != can_steer_.end()) {
-    if (const nuscenes::CanBusSteer* m = nearestMessage(st->second, t_us)) ego.steering_angle = m->value;
+    if (const nuscenes::CanBusSteer* m = nuscenes::nearestCanBusMessage(st->second, t_us)) ego.steering_angle = m->value;
   }
   return from_can;
 }

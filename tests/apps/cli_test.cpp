@@ -419,6 +419,30 @@ TEST(Cli, ClosedLoopOnLogsDrivesTheLoggedScenes) {
   EXPECT_NE(both.out.find("excludes"), std::string::npos) << both.out;
 }
 
+// openloop --pdms: NAVSIM's PDMS and EPDMS of the open loop's own rows on its key frames, with a
+// PDMS experiment's constants, beside L2 and collision in the open loop's summary.md.
+TEST(Cli, OpenLoopWithPdmsScoresTheSameRowsOnTheSameKeyFrames) {
+  testing::TempDir dir;
+  const auto root = testing::projectRoot();
+  const CliRun set = occloop("synth --config " + (root / "configs/synth/tiny.yaml").string() + " --out " + (dir / "set").string());
+  ASSERT_EQ(set.code, 0) << set.out;
+  testing::writeText(dir / "open.yaml", "split: all\nsamples: {past: 0}\nbootstrap: 20\nrows:\n  - {name: \"Log future\", planner: " +
+                                            (root / "configs/planners/log_future.yaml").string() + "}\n  - {name: \"Stop\", planner: " +
+                                            (root / "configs/planners/stop.yaml").string() + "}\n");
+  const CliRun r = occloop("openloop --config " + (dir / "open.yaml").string() + " --dataroot " + (dir / "set").string() +
+                           " --out " + (dir / "out").string() + " --pdms " + (root / "configs/experiments/pdms_logs.yaml").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("NAVSIM's PDM score of these rows"), std::string::npos) << r.out;
+  const std::string md = testing::readText(dir / "out" / "summary.md");
+  EXPECT_NE(md.find("| Log future |"), std::string::npos);
+  EXPECT_NE(md.find("(2) |"), std::string::npos) << "PDMS on the open loop's two samples: " << md;
+  EXPECT_NE(md.find("EPDMS"), std::string::npos);
+  const auto summary = nlohmann::json::parse(testing::readText(dir / "out" / "pdms" / "summary.json"));
+  ASSERT_EQ(summary.size(), 2u) << "the open loop's rows, not the PDMS experiment's";
+  EXPECT_EQ(summary[0]["row"], "Log future");
+  EXPECT_GT(summary[0]["score"].get<double>(), summary[1]["score"].get<double>()) << "the log future beats standing still";
+}
+
 }  // namespace
 }  // namespace occloop
 

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "core/config/yaml_config.hpp"
@@ -293,6 +295,53 @@ TEST(Pdms, ARowReadingPredictionsByTokenPlansOnTheKeyFramesSample) {
   EXPECT_NEAR(pdms[1].score.mean, pdms[0].score.mean, 0.05) << "the log's boxes, read by token, plan as the GT boxes";
   const auto closed = runClosedLoop(dir / "cl.yaml", dir / "cl", sel);
   EXPECT_NE(closed[1].missing.find("sample tokens"), std::string::npos) << closed[1].missing;
+}
+
+// EPDMS in the results lines; its extended comfort reads the row's rollout from the key frame
+// before, which a resumed run re-runs: the lines a resumed run writes equal the uninterrupted ones.
+TEST(Pdms, EpdmsIsScoredAndAResumedRunScoresItAsAnUninterruptedOne) {
+  testing::TempDir dir;
+  // A 1 s horizon, so that the tiny set's 3 s scenes have windows 0.5 s after another.
+  testing::writeText(dir / "log_future.yaml", "planner: log_future\nparams: {steps: 2, dt: 0.5}\n");
+  testing::writeText(dir / "constant_velocity.yaml", "planner: constant_velocity\nparams: {steps: 2, dt: 0.5}\n");
+  const auto own = [&](const std::string& name, const std::string& planner) {
+    return "  - {name: \"" + name + "\", source: gt_boxes, rasterizer: boxes, planner: " + (dir / planner).string() + "}\n";
+  };
+  testing::writeText(dir / "exp.yaml", "rows:\n" + own("Log future", "log_future.yaml") +
+                                           own("Constant velocity", "constant_velocity.yaml") + "scoring: " +
+                                           (testing::projectRoot() / "configs/scoring/nuplan_closedloop.yaml").string() +
+                                           "\nbootstrap: 20\nhorizon: {steps: 2, dt: 0.5}\nlogs: {split: all, mode: pdms, pdms: "
+                                           "{reference_planner: " + (testing::projectRoot() / "configs/planners/pdm_closed.yaml").string() +
+                                           ", human_planner: " + (dir / "log_future.yaml").string() + "}}\n");
+  ClosedLoopSelection sel;
+  sel.dataroot = tinySet();
+  const auto summary = runClosedLoop(dir / "exp.yaml", dir / "out", sel);
+  ASSERT_TRUE(summary[0].epdms.has_value());
+  EXPECT_GT(summary[0].epdms->mean, 0.5) << "the logged future";
+  const auto lines = [&] {
+    std::map<std::string, nlohmann::json> by_key;
+    std::istringstream text(testing::readText(dir / "out" / "results.jsonl"));
+    for (std::string l; std::getline(text, l);) {
+      const auto j = nlohmann::json::parse(l);
+      by_key[j["row"].get<std::string>() + "|" + j["episode"].get<std::string>()] = j["epdms"];
+    }
+    return by_key;
+  };
+  const auto full = lines();
+  int with_ec = 0;
+  for (const auto& [key, e] : full) with_ec += e["ec"].is_number();
+  EXPECT_GT(with_ec, 4) << "windows 0.5 s after another have a rollout before";
+  // Keep only each scene's first window's lines, and run again.
+  std::string kept;
+  std::istringstream text(testing::readText(dir / "out" / "results.jsonl"));
+  for (std::string l; std::getline(text, l);) {
+    if (nlohmann::json::parse(l)["episode"].get<std::string>().find("#0") != std::string::npos) kept += l + "\n";
+  }
+  testing::writeText(dir / "out" / "results.jsonl", kept);
+  runClosedLoop(dir / "exp.yaml", dir / "out", sel);
+  const auto resumed = lines();
+  ASSERT_EQ(resumed.size(), full.size());
+  for (const auto& [key, e] : full) EXPECT_EQ(resumed.at(key).dump(), e.dump()) << key;
 }
 
 TEST(Pdms, TheKeyFrameObservationServesOnlyThePlanAtTheKeyFrame) {

@@ -1,0 +1,88 @@
+#include "sim/closedloop/pdms_scorer.hpp"
+
+#include <cmath>
+
+#include "core/vehicle/vehicle_params.hpp"
+
+namespace occloop {
+
+namespace {
+
+nlohmann::json orNull(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+nlohmann::json epdmsJson(const EpdmScore& s) {
+  return {{"nc", s.nc}, {"dac", s.dac}, {"ddc", orNull(s.ddc)}, {"ep", s.ep}, {"ttc", s.ttc}, {"lk", s.lk},
+          {"hc", s.hc}, {"ec", orNull(s.ec)}, {"score", s.score}, {"score_unfiltered", s.score_unfiltered}};
+}
+
+}  // namespace
+
+PdmsScorer::PdmsScorer(const PdmsConfig& config, const ScoringConfig& scoring, const PlanningStack& reference,
+                       const PlanningStack& human, double window_s, Rollout rollout)
+    : config_(config), scoring_(scoring), reference_stack_(reference), human_stack_(human), window_s_(window_s),
+      rollout_(std::move(rollout)) {}
+
+const RouteLanes* PdmsScorer::lanes(const LoggedScene& scene) {
+  auto it = lanes_.find(scene.name());
+  if (it == lanes_.end()) {
+    std::optional<RouteLanes> l;
+    if (scene.map()) l.emplace(*scene.map(), scene.drivenPositions());
+    it = lanes_.emplace(scene.name(), std::move(l)).first;
+  }
+  return it->second ? &*it->second : nullptr;
+}
+
+std::optional<LogWindow> PdmsScorer::previousWindow(const LoggedScene& scene, const LogWindow& w) const {
+  std::optional<LogWindow> before;
+  for (const auto& k : scene.keyFrameWindows(window_s_)) {
+    if (k.start_s < w.start_s - 1e-9 && w.start_s - k.start_s <= config_.v2.previous_max_s + 1e-9) before = k;
+  }
+  return before;
+}
+
+EpdmScore PdmsScorer::terms(const PdmScore& v1, const LoggedScene& scene, const EpisodeResult& ep, const LogWindow& w,
+                            const std::vector<StepState>* previous, double previous_offset_s) {
+  const double wheelbase = egoVehicle().wheelbase;
+  const RouteLanes* l = lanes(scene);
+  const std::vector<StepState> history = scene.loggedStates(w.start_s, config_.v2.history_s, wheelbase);
+  const std::optional<double> ec =
+      previous ? extendedComfort(*previous, ep.steps, previous_offset_s, config_.v2, wheelbase) : std::nullopt;
+  return epdmTerms(v1, drivingDirectionCompliance(ep.steps, l, config_.v2), laneKeeping(ep.steps, l, config_.v2),
+                   historyComfort(history, ep.steps, scoring_, wheelbase), ec);
+}
+
+const PdmsScorer::WindowReference& PdmsScorer::reference(const LoggedScene& scene, const LogWindow& w) {
+  if (reference_ && reference_->window == w.name) return *reference_;
+  WindowReference r;
+  r.window = w.name;
+  r.progress_m = rollout_(scene, w, reference_stack_).metrics.progress_m;
+  const EpisodeResult human = rollout_(scene, w, human_stack_);
+  r.human = terms(pdmScore(human.metrics, r.progress_m, config_), scene, human, w, nullptr, 0.0);
+  reference_ = std::move(r);
+  return *reference_;
+}
+
+PdmsScorer::Scored PdmsScorer::score(std::size_t row, const PlanningStack& stack, const LoggedScene& scene,
+                                     const LogWindow& w, const EpisodeResult& ep) {
+  const WindowReference& ref = reference(scene, w);
+  Scored s;
+  s.v1 = pdmScore(ep.metrics, ref.progress_m, config_);
+  const std::optional<LogWindow> before = previousWindow(scene, w);
+  std::optional<std::vector<StepState>> previous;
+  if (before) {
+    const auto last = last_.find(row);
+    previous = last != last_.end() && last->second.first == before->name ? last->second.second
+                                                                         : rollout_(scene, *before, stack).steps;
+  }
+  s.v2 = epdmScore(terms(s.v1, scene, ep, w, previous ? &*previous : nullptr, before ? w.start_s - before->start_s : 0.0),
+                   &ref.human, config_);
+  last_[row] = {w.name, ep.steps};
+  s.pdms = {{"nc", s.v1.nc}, {"dac", s.v1.dac}, {"ttc", s.v1.ttc}, {"ep", s.v1.ep}, {"comfort", s.v1.comfort},
+            {"reference_progress_m", ref.progress_m}};
+  s.epdms = epdmsJson(s.v2);
+  s.epdms["human"] = {{"nc", ref.human.nc}, {"dac", ref.human.dac}, {"ddc", orNull(ref.human.ddc)}, {"ttc", ref.human.ttc},
+                      {"lk", ref.human.lk}};
+  return s;
+}
+
+}  // namespace occloop

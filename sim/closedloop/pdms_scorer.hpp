@@ -1,0 +1,63 @@
+#pragma once
+// NAVSIM's scores of the rollouts of PDMS on logs (pdm_score.hpp): per key-frame window the
+// reference planner's progress (EP) and the logged driver's own terms (EPDMS's human filter), each
+// scene's route lanes, and each row's rollout from the key frame before (EC), re-run where a
+// resumed run has not got it, so a resumed run scores as an uninterrupted one.
+
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/closedloop/closed_loop_runner.hpp"
+#include "sim/closedloop/log_episode.hpp"
+#include "sim/closedloop/pdm_score.hpp"
+
+namespace occloop {
+
+class PdmsScorer {
+ public:
+  // A stack's rollout in a window (the loop on logs with one plan).
+  using Rollout = std::function<EpisodeResult(const LoggedScene&, const LogWindow&, const PlanningStack&)>;
+  // `reference` plans EP's reference, `human` the logged driver's rollout; `window_s` is the
+  // windows' length (the key frames' windows are found again by it).
+  PdmsScorer(const PdmsConfig& config, const ScoringConfig& scoring, const PlanningStack& reference,
+             const PlanningStack& human, double window_s, Rollout rollout);
+
+  // The PDMS and EPDMS of row `row`'s rollout `ep` (its stack `stack`) in window `w` of `scene`: the
+  // results line's "pdms" and "epdms" objects, and its score (the PDMS).
+  struct Scored {
+    PdmScore v1;
+    EpdmScore v2;
+    nlohmann::json pdms, epdms;
+  };
+  Scored score(std::size_t row, const PlanningStack& stack, const LoggedScene& scene, const LogWindow& w,
+               const EpisodeResult& ep);
+
+ private:
+  struct WindowReference {
+    std::string window;
+    double progress_m = 0.0;  // the reference planner's
+    EpdmScore human;          // the logged driver's terms
+  };
+  const WindowReference& reference(const LoggedScene& scene, const LogWindow& w);
+  const RouteLanes* lanes(const LoggedScene& scene);
+  EpdmScore terms(const PdmScore& v1, const LoggedScene& scene, const EpisodeResult& ep, const LogWindow& w,
+                  const std::vector<StepState>* previous, double previous_offset_s);
+  // The window of the key frame before `w` (within previous_max_s), if any.
+  std::optional<LogWindow> previousWindow(const LoggedScene& scene, const LogWindow& w) const;
+
+  PdmsConfig config_;
+  ScoringConfig scoring_;
+  const PlanningStack& reference_stack_;
+  const PlanningStack& human_stack_;
+  double window_s_;
+  Rollout rollout_;
+  std::optional<WindowReference> reference_;
+  std::map<std::string, std::optional<RouteLanes>> lanes_;               // by scene
+  std::map<std::size_t, std::pair<std::string, std::vector<StepState>>> last_;  // by row: window, steps
+};
+
+}  // namespace occloop
