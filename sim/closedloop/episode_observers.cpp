@@ -20,6 +20,12 @@ bool MetricsObserver::drivable(const BicycleState& ego) const {
   return onDrivable(ego, scoring_.drivable_tolerance_m, [&](const Eigen::Vector2d& p) { return map_drivable_->contains(p); });
 }
 
+double MetricsObserver::wrongWay(const Eigen::Vector2d& centre, const Eigen::Vector2d& moved) const {
+  if (setting_.net) return wrongWayDistance(*setting_.net, centre, moved);
+  if (setting_.route_lanes && setting_.route_lanes->at(centre) == RouteLanes::Where::OffRoute) return moved.norm();
+  return 0.0;
+}
+
 void MetricsObserver::onStep(const StepEvent& e) {
   trace_.steps.push_back(e.state);
   fresh_ = detectCollisions(e.state, e.shapes, setting_.world ? *setting_.world : no_world_, hit_);
@@ -27,7 +33,7 @@ void MetricsObserver::onStep(const StepEvent& e) {
   trace_.ttc.push_back(timeToCollision(e.ego, e.shapes, scoring_.ttc_horizon_s));
   trace_.on_drivable.push_back(drivable(e.ego));
   const Eigen::Vector2d moved = bodyCentre(e.ego) - bodyCentre(e.previous);
-  trace_.wrong_way_m.push_back(setting_.net ? wrongWayDistance(*setting_.net, bodyCentre(e.ego), moved) : 0.0);
+  trace_.wrong_way_m.push_back(wrongWay(bodyCentre(e.ego), moved));
   red_ = red_lights_.update(e.signals, e.front_arc_m,
                             [&](const std::string& tls, int link) { return e.traffic.signalState(tls, link); });
   trace_.red_light_violations = red_lights_.violations();

@@ -57,8 +57,9 @@ class StepObserver {
 };
 
 // The metrics of every step into `trace`, against the setting's exact world (its static objects
-// and ground) or, without one, its map's drivable area, and its net's lanes (without a net the
-// driving direction is not measured: 0 m against traffic).
+// and ground) or, without one, its map's drivable area, and its net's lanes (without a net, a log's
+// route lanes: the metres driven off the lanes its ego drove, outside intersections; with
+// neither the driving direction is not measured: 0 m against traffic).
 class MetricsObserver : public StepObserver {
  public:
   MetricsObserver(const EpisodeSetting& setting, const ScoringConfig& scoring, EpisodeTrace& trace);
@@ -70,6 +71,7 @@ class MetricsObserver : public StepObserver {
 
  private:
   bool drivable(const BicycleState& ego) const;
+  double wrongWay(const Eigen::Vector2d& centre, const Eigen::Vector2d& moved) const;
 
   const EpisodeSetting& setting_;
   const ScoringConfig& scoring_;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/formats/format_error.hpp"
+
 namespace occloop {
 
 namespace {
@@ -27,6 +29,19 @@ bool insideRing(const std::vector<Eigen::Vector2d>& ring, const Eigen::Vector2d&
     }
   }
   return inside;
+}
+
+std::vector<const nuscenes::MapPolygon*> recordPolygons(const nuscenes::MapExpansion& map, const nuscenes::MapRecord& r,
+                                                        const std::string& layer) {
+  std::vector<const nuscenes::MapPolygon*> out;
+  for (const auto& t : r.polygon_tokens) {
+    const auto p = map.polygons.find(t);
+    if (p == map.polygons.end()) {
+      throw FormatError("map expansion: " + layer + " record " + r.token + " names unknown polygon " + t);
+    }
+    out.push_back(&p->second);
+  }
+  return out;
 }
 
 }  // namespace
@@ -77,6 +92,37 @@ bool MapRegion::contains(const Eigen::Vector2d& p) const {
     if (!in_hole) return true;
   }
   return false;
+}
+
+RouteLanes::RouteLanes(const nuscenes::MapExpansion& map, const std::vector<Eigen::Vector2d>& driven)
+    : intersections_(std::vector<const nuscenes::MapPolygon*>{}) {
+  for (const std::string layer : {"lane", "lane_connector", "road_block"}) {
+    const auto it = map.layers.find(layer);
+    if (it == map.layers.end()) continue;
+    for (const auto& record : it->second) {
+      MapRegion region(recordPolygons(map, record, layer));
+      const bool on_route = std::any_of(driven.begin(), driven.end(), [&](const auto& p) { return region.contains(p); });
+      (on_route ? route_ : others_).push_back(std::move(region));
+    }
+  }
+  std::vector<const nuscenes::MapPolygon*> crossings;
+  if (const auto it = map.layers.find("road_segment"); it != map.layers.end()) {
+    for (const auto& record : it->second) {
+      const auto flag = record.json_fields.find("is_intersection");
+      if (flag == record.json_fields.end() || flag->second != "true") continue;
+      for (const auto* p : recordPolygons(map, record, "road_segment")) crossings.push_back(p);
+    }
+  }
+  intersections_ = MapRegion(crossings);
+}
+
+RouteLanes::Where RouteLanes::at(const Eigen::Vector2d& p) const {
+  if (intersections_.contains(p)) return Where::Intersection;
+  const auto in = [&](const std::vector<MapRegion>& regions) {
+    return std::any_of(regions.begin(), regions.end(), [&](const MapRegion& r) { return r.contains(p); });
+  };
+  if (in(route_)) return Where::OnRoute;
+  return in(others_) ? Where::OffRoute : Where::Intersection;
 }
 
 }  // namespace occloop

@@ -15,6 +15,8 @@
 
 namespace occloop {
 
+class RouteLanes;
+
 struct EpisodeSetting {
   std::string name;
   std::uint64_t seed = 0;
@@ -28,6 +30,9 @@ struct EpisodeSetting {
   const World* world = nullptr;  // exact static objects and ground (null: none, e.g. a real log)
   const SumoNet* net = nullptr;  // lanes for the driving direction (null: not measured)
   const nuscenes::MapExpansion* map = nullptr;  // the drivable area where there is no world
+  // Without a net, the lanes the route uses (a log's: those its ego drove): the driving direction
+  // is measured as driving off them (null: not measured).
+  const RouteLanes* route_lanes = nullptr;
 };
 
 // The setting of a SUMO scenario: its world, net and route.
@@ -52,5 +57,23 @@ class MapRegion {
 
 // The map's `drivable_area` polygons (none where it has no such layer).
 MapRegion mapDrivableArea(const nuscenes::MapExpansion& map);
+
+// Where a point lies for the driving direction on logs (the closed loop's metric and EPDMS's DDC):
+// on the route (in a lane or lane connector that holds a point the logged ego drove, or in a road
+// block, the lanes of one direction, that holds one: NAVSIM's route lanes are its route's road
+// blocks' lanes), on another lane (off the route: another direction, or a road it did not take),
+// or in an intersection: a road segment marked is_intersection, or in no lane, lane connector or
+// road block at all (maps without connectors, as the synthetic ones, leave the junctions out).
+class RouteLanes {
+ public:
+  RouteLanes(const nuscenes::MapExpansion& map, const std::vector<Eigen::Vector2d>& driven);
+  enum class Where { OnRoute, OffRoute, Intersection };
+  Where at(const Eigen::Vector2d& p) const;
+
+ private:
+  std::vector<MapRegion> route_, others_;  // lanes, lane connectors and road blocks
+  MapRegion intersections_;
+};
+
 
 }  // namespace occloop

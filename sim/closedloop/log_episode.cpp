@@ -42,6 +42,7 @@ LoggedScene::LoggedScene(const nuscenes::Dataset& ds, const nuscenes::Scene& sce
   path_ = loggedRoute(global_from_ego);
   const std::filesystem::path file = ds.dataroot() / "maps" / "expansion" / (ds.log(scene.log_token).location + ".json");
   if (std::filesystem::is_regular_file(file)) map_ = nuscenes::readMapExpansion(file);
+  if (map_) route_lanes_.emplace(*map_, drivenPositions());
   t0_us_ = t0;
   if (const auto f = nuscenes::findCanBusFile(ds.dataroot() / "can_bus", scene.name, "pose")) can_pose_ = nuscenes::readCanBusPose(*f);
 }
@@ -157,6 +158,7 @@ EpisodeSetting LoggedScene::setting(const LogWindow& w) const {
   e.route_start_m = projectOntoPolyline(path_, bodyCentre(egoStateAt(w.start_s))).s;
   e.route_length_m = arcLengths(path_).back() - e.route_start_m;
   e.map = map();
+  e.route_lanes = routeLanes();
   return e;
 }
 

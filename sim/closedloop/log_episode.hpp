@@ -52,6 +52,8 @@ class LoggedScene {
   double duration() const { return poses_.back().t; }  // from the first to the last logged pose
   const LoggedTracks& tracks() const { return tracks_; }
   const nuscenes::MapExpansion* map() const { return map_ ? &*map_ : nullptr; }
+  // The map's lanes the logged ego drove through (null without a map expansion).
+  const RouteLanes* routeLanes() const { return route_lanes_ ? &*route_lanes_ : nullptr; }
 
   // The logged ego at time t (clamped to the log): its pose, and its state (speed along the path
   // between the neighbouring poses, acceleration as loggedStates has it).
@@ -76,7 +78,8 @@ class LoggedScene {
   std::vector<LogWindow> windows(double length_s) const;
   // A window of `length_s` from every key frame that has that much log ahead (<scene>#<k>).
   std::vector<LogWindow> keyFrameWindows(double length_s) const;
-  // A window's setting: the logged path as the route, no world (the drivable area from the map).
+  // A window's setting: the logged path as the route, no world (the drivable area from the map,
+  // the driving direction against the lanes the logged ego drove).
   EpisodeSetting setting(const LogWindow& window) const;
   // How far the logged ego drove in the window: the progress reference.
   double expertProgress(const LogWindow& window) const;
@@ -107,6 +110,7 @@ class LoggedScene {
   std::vector<Eigen::Vector2d> path_;        // the logged positions, without repeats
   LoggedTracks tracks_;
   std::optional<nuscenes::MapExpansion> map_;
+  std::optional<RouteLanes> route_lanes_;
   std::vector<nuscenes::CanBusPose> can_pose_;  // none where the scene has no CAN bus pose file
   std::int64_t t0_us_ = 0;                      // the first key frame's timestamp
 };

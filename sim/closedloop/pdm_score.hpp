@@ -95,21 +95,6 @@ struct PdmScore {
 // Throws std::invalid_argument for weights that sum to 0.
 PdmScore pdmScore(const EpisodeMetrics& rollout, double reference_progress_m, const PdmsConfig& config);
 
-// Where a point lies for EPDMS: on the route's lanes (the map's lanes and lane connectors that hold
-// a point the logged ego drove, NAVSIM's route lanes), on another lane, or in an intersection: a
-// road segment marked is_intersection, or in no lane or lane connector at all (maps without
-// connectors, as the synthetic ones, leave the junctions out of every lane).
-class RouteLanes {
- public:
-  RouteLanes(const nuscenes::MapExpansion& map, const std::vector<Eigen::Vector2d>& driven);
-  enum class Where { OnRoute, OffRoute, Intersection };
-  Where at(const Eigen::Vector2d& p) const;
-
- private:
-  std::vector<MapRegion> route_, others_;
-  MapRegion intersections_;
-};
-
 // The ego's body centre at each step (NAVSIM's ego centre).
 std::vector<Eigen::Vector2d> bodyCentres(const std::vector<StepState>& steps);
 

@@ -22,16 +22,6 @@ PdmsScorer::PdmsScorer(const PdmsConfig& config, const ScoringConfig& scoring, c
     : config_(config), scoring_(scoring), reference_stack_(reference), human_stack_(human), window_s_(window_s),
       rollout_(std::move(rollout)) {}
 
-const RouteLanes* PdmsScorer::lanes(const LoggedScene& scene) {
-  auto it = lanes_.find(scene.name());
-  if (it == lanes_.end()) {
-    std::optional<RouteLanes> l;
-    if (scene.map()) l.emplace(*scene.map(), scene.drivenPositions());
-    it = lanes_.emplace(scene.name(), std::move(l)).first;
-  }
-  return it->second ? &*it->second : nullptr;
-}
-
 std::optional<LogWindow> PdmsScorer::previousWindow(const LoggedScene& scene, const LogWindow& w) const {
   std::optional<LogWindow> before;
   for (const auto& k : scene.keyFrameWindows(window_s_)) {
@@ -43,7 +33,7 @@ std::optional<LogWindow> PdmsScorer::previousWindow(const LoggedScene& scene, co
 EpdmScore PdmsScorer::terms(const PdmScore& v1, const LoggedScene& scene, const EpisodeResult& ep, const LogWindow& w,
                             const std::vector<StepState>* previous, double previous_offset_s) {
   const double wheelbase = egoVehicle().wheelbase;
-  const RouteLanes* l = lanes(scene);
+  const RouteLanes* l = scene.routeLanes();
   const std::vector<StepState> history = scene.loggedStates(w.start_s, config_.v2.history_s, wheelbase);
   const std::optional<double> ec =
       previous ? extendedComfort(*previous, ep.steps, previous_offset_s, config_.v2, wheelbase) : std::nullopt;

@@ -1,7 +1,7 @@
 #pragma once
 // NAVSIM's scores of the rollouts of PDMS on logs (pdm_score.hpp): per key-frame window the
-// reference planner's progress (EP) and the logged driver's own terms (EPDMS's human filter), each
-// scene's route lanes, and each row's rollout from the key frame before (EC), re-run where a
+// reference planner's progress (EP) and the logged driver's own terms (EPDMS's human filter), and
+// each row's rollout from the key frame before (EC), re-run where a
 // resumed run has not got it, so a resumed run scores as an uninterrupted one.
 
 #include <functional>
@@ -43,7 +43,6 @@ class PdmsScorer {
     EpdmScore human;          // the logged driver's terms
   };
   const WindowReference& reference(const LoggedScene& scene, const LogWindow& w);
-  const RouteLanes* lanes(const LoggedScene& scene);
   EpdmScore terms(const PdmScore& v1, const LoggedScene& scene, const EpisodeResult& ep, const LogWindow& w,
                   const std::vector<StepState>* previous, double previous_offset_s);
   // The window of the key frame before `w` (within previous_max_s), if any.
@@ -56,7 +55,6 @@ class PdmsScorer {
   double window_s_;
   Rollout rollout_;
   std::optional<WindowReference> reference_;
-  std::map<std::string, std::optional<RouteLanes>> lanes_;               // by scene
   std::map<std::size_t, std::pair<std::string, std::vector<StepState>>> last_;  // by row: window, steps
 };
 

@@ -72,9 +72,9 @@ struct SynthConfig {
 };
 
 // What the same config generates changes with this version (2: the overlap voxelizer marks every
-// voxel a part overlaps). A set's synth.resolved.yaml holds it above the resolved config
+// voxel a part overlaps; 3: the map expansion has a road block per edge, the lanes of one direction). A set's synth.resolved.yaml holds it above the resolved config
 // (synthResolvedText), and the cache keys sets by that text, so a new version makes a new set.
-inline constexpr int kSynthGeneratorVersion = 2;
+inline constexpr int kSynthGeneratorVersion = 3;
 std::string synthResolvedText(const SynthConfig& cfg);
 
 // Whether scene `index` (0-based) is in the validation split: the last round(scenes x val_fraction)

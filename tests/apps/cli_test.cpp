@@ -173,7 +173,7 @@ std::string treeHash(const std::filesystem::path& root) {
 // The tiny synthetic set is byte-identical in two processes with different thread counts, and
 // matches the golden hash committed here (regenerate it deliberately when generation changes).
 TEST(Cli, SynthIsDeterministicAcrossProcessesAndThreads) {
-  const std::string kGolden = "456a106409aba774";  // Debian 12: SUMO 1.15, GCC 12
+  const std::string kGolden = "8d30085198d97c71";  // Debian 12: SUMO 1.15, GCC 12
   testing::TempDir dir;
   const std::string config = (testing::projectRoot() / "configs/synth/tiny.yaml").string();
   const CliRun a = occloop("synth --config " + config + " --out " + (dir / "a").string() + " --threads 1");

@@ -61,6 +61,15 @@ TEST(Epdms, DrivingOffTheRoutesLanesCostsByTheMetresOfOneSecond) {
   EXPECT_DOUBLE_EQ(*drivingDirectionCompliance(drive(1.75, 10.0, 30), &lanes, c), 1.0) << "on the route";
   EXPECT_DOUBLE_EQ(*drivingDirectionCompliance(drive(5.0, 10.0, 10, 62.0), &lanes, c), 1.0) << "inside the intersection";
   EXPECT_FALSE(drivingDirectionCompliance(drive(5.0, 10.0, 30), nullptr, c)) << "no map: not measured";
+  // A road block holding both lanes (one direction, two lanes): the other lane is on the route too.
+  nuscenes::MapExpansion one_way = twoLanes();
+  one_way.polygons["p-block"] = rectangle("p-block", -50, 0, 200, 7);
+  nuscenes::MapRecord block;
+  block.token = "block", block.polygon_tokens = {"p-block"};
+  one_way.layers["road_block"] = {block};
+  const RouteLanes both(one_way, {{0, 1.75}, {50, 1.75}});
+  EXPECT_EQ(both.at({10, 5.0}), RouteLanes::Where::OnRoute);
+  EXPECT_DOUBLE_EQ(*drivingDirectionCompliance(drive(5.0, 10.0, 30), &both, c), 1.0);
 }
 
 TEST(Epdms, LaneKeepingFailsAfterTwoSecondsOffTheCentreline) {
