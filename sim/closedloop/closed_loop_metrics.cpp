@@ -272,25 +272,29 @@ void score(const ScoringConfig& sc, EpisodeMetrics& m) {
 
 }  // namespace
 
-double wrongWayDistance(const SumoNet& net, const Eigen::Vector2d& p, const Eigen::Vector2d& d) {
+double wrongWayDistance(const SumoNet& net, const Eigen::Vector2d& p, const Eigen::Vector2d& d,
+                        const std::set<std::string>* route_lanes) {
   const double length = d.norm();
   if (length < 1e-6) return 0.0;
-  bool on_lane = false;
+  bool on_lane = false, along = false, on_route = false, along_route = false;
   for (const auto& e : net.edges) {
     for (const auto& l : e.lanes) {
       if (l.pedestrian_only) continue;
+      const bool route = route_lanes && route_lanes->count(l.id);
+      if (route_lanes && !route && !e.isNormal()) continue;  // another movement's junction lane
       for (std::size_t i = 1; i < l.shape.size(); ++i) {
         const Eigen::Vector2d a = l.shape[i - 1], seg = l.shape[i] - a;
         const double len2 = seg.squaredNorm();
         if (len2 < 1e-9) continue;
         const double u = std::clamp((p - a).dot(seg) / len2, 0.0, 1.0);
         if ((a + u * seg - p).norm() > 0.5 * l.width) continue;
-        if (seg.dot(d) >= 0.0) return 0.0;  // a lane there points along the motion
-        on_lane = true;
+        (route ? on_route : on_lane) = true;
+        if (seg.dot(d) >= 0.0) (route ? along_route : along) = true;
       }
     }
   }
-  return on_lane ? length : 0.0;
+  if (on_route) return along_route ? 0.0 : length;
+  return on_lane && !along ? length : 0.0;
 }
 
 double maxWrongWayInWindow(const std::vector<double>& wrong_way_m, int window_steps) {

@@ -13,6 +13,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -158,10 +159,14 @@ EpisodeMetrics episodeMetrics(const EpisodeTrace& trace, double expert_progress_
 // The most metres driven against traffic within any window of `window_steps` steps.
 double maxWrongWayInWindow(const std::vector<double>& wrong_way_m, int window_steps);
 
-// The metres of a displacement at `position` driven against traffic: the displacement's length
-// along the lanes holding the point when every vehicle lane there points the other way (0 on a
-// lane that points along it, and off every lane).
-double wrongWayDistance(const SumoNet& net, const Eigen::Vector2d& position, const Eigen::Vector2d& displacement);
+// The metres of a displacement at `position` driven against traffic. Without `route_lanes`: its
+// length when every vehicle lane holding the point points the other way (0 on a lane that points
+// along it, and off every lane). With the route's lanes (SumoNet::routeLaneIds; nuPlan's rule, which
+// reads the route's lanes and lane connectors): on a lane of the route, the route's lanes there
+// decide; elsewhere the other edges' lanes as above, while the junctions' internal lanes of other
+// movements do not count (crossing them inside a junction is not driving against traffic).
+double wrongWayDistance(const SumoNet& net, const Eigen::Vector2d& position, const Eigen::Vector2d& displacement,
+                        const std::set<std::string>* route_lanes = nullptr);
 
 // Whether the ego's box, shrunk by the tolerance, lies on drivable ground: every corner where
 // `drivable_at` says so (a world's ground, a map's drivable area).

@@ -21,7 +21,9 @@ bool MetricsObserver::drivable(const BicycleState& ego) const {
 }
 
 double MetricsObserver::wrongWay(const Eigen::Vector2d& centre, const Eigen::Vector2d& moved) const {
-  if (setting_.net) return wrongWayDistance(*setting_.net, centre, moved);
+  if (setting_.net) {
+    return wrongWayDistance(*setting_.net, centre, moved, setting_.route_lane_ids.empty() ? nullptr : &setting_.route_lane_ids);
+  }
   if (setting_.route_lanes && setting_.route_lanes->at(centre) == RouteLanes::Where::OffRoute) return moved.norm();
   return 0.0;
 }

@@ -58,6 +58,7 @@ EpisodeSetting scenarioSetting(const BuiltScenario& s) {
   e.crossing_triggers = s.crossing_triggers;
   e.world = &s.world;
   e.net = &s.net;
+  e.route_lane_ids = s.net.routeLaneIds(s.config.ego.route);
   e.map = &s.map;
   return e;
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ struct EpisodeSetting {
   std::vector<BuiltScenario::CrossingTrigger> crossing_triggers;
   const World* world = nullptr;  // exact static objects and ground (null: none, e.g. a real log)
   const SumoNet* net = nullptr;  // lanes for the driving direction (null: not measured)
+  std::set<std::string> route_lane_ids;  // the net's lanes the route uses (SumoNet::routeLaneIds)
   const nuscenes::MapExpansion* map = nullptr;  // the drivable area where there is no world
   // Without a net, the lanes the route uses (a log's: those its ego drove): the driving direction
   // is measured as driving off them (null: not measured).

@@ -78,6 +78,10 @@ SumoNet SumoNet::load(const std::filesystem::path& file) {
     grow(junction.shape);
     net.junctions.push_back(std::move(junction));
   }
+  for (const pugi::xml_node c : root.children("connection")) {
+    net.connections.push_back({c.attribute("from").as_string(), c.attribute("to").as_string(), c.attribute("via").as_string(),
+                               c.attribute("fromLane").as_int(), c.attribute("toLane").as_int()});
+  }
   for (const pugi::xml_node t : root.children("tlLogic")) {
     const std::string id = t.attribute("id").as_string();
     if (net.trafficLight(id)) continue;  // a second programme of the same light
@@ -99,6 +103,31 @@ const SumoJunction* SumoNet::junction(const std::string& id) const {
     if (j.id == id) return &j;
   }
   return nullptr;
+}
+
+std::set<std::string> SumoNet::routeLaneIds(const std::vector<std::string>& route) const {
+  std::set<std::string> ids;
+  for (const auto& id : route) {
+    if (const SumoEdge* e = edge(id)) {
+      for (const auto& l : e->lanes) ids.insert(l.id);
+    }
+  }
+  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+    std::vector<std::string> frontier;  // internal lanes on the way from route[i] to route[i + 1]
+    for (const auto& c : connections) {
+      if (c.from == route[i] && c.to == route[i + 1] && !c.via.empty()) frontier.push_back(c.via);
+    }
+    while (!frontier.empty()) {
+      const std::string via = frontier.back();
+      frontier.pop_back();
+      if (!ids.insert(via).second) continue;
+      const std::string internal_edge = via.substr(0, via.rfind('_'));
+      for (const auto& c : connections) {
+        if (c.from == internal_edge && c.to == route[i + 1] && !c.via.empty()) frontier.push_back(c.via);
+      }
+    }
+  }
+  return ids;
 }
 
 const SumoTrafficLight* SumoNet::trafficLight(const std::string& id) const {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -38,8 +39,17 @@ struct SumoTrafficLight {
   int links = 0;  // letters in a state string (the first phase's)
 };
 
+// A connection from a lane of one edge to a lane of the next, through a junction's internal lane
+// (`via`, empty where the connection has none); internal lanes chain by connections from their
+// internal edge.
+struct SumoConnection {
+  std::string from, to, via;
+  int from_lane = 0, to_lane = 0;
+};
+
 struct SumoNet {
   std::vector<SumoEdge> edges;
+  std::vector<SumoConnection> connections;
   std::vector<SumoJunction> junctions;
   std::vector<SumoTrafficLight> traffic_lights;  // the net's tlLogic programmes, one per id
   Eigen::Vector2d min = Eigen::Vector2d::Zero(), max = Eigen::Vector2d::Zero();  // of all shapes
@@ -49,6 +59,9 @@ struct SumoNet {
   const SumoEdge* edge(const std::string& id) const;
   const SumoJunction* junction(const std::string& id) const;
   const SumoTrafficLight* trafficLight(const std::string& id) const;
+  // The lanes a route of edges uses: every lane of its edges and the junctions' internal lanes of
+  // the connections between consecutive edges (nuPlan's route lanes and lane connectors).
+  std::set<std::string> routeLaneIds(const std::vector<std::string>& route) const;
 };
 
 }  // namespace occloop

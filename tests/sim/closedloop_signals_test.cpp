@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cmath>
 #include <map>
 
@@ -207,6 +209,36 @@ TEST(DrivingDirection, AgainstTheLaneCountsOnTheLaneOnly) {
   EXPECT_DOUBLE_EQ(episodeMetrics(t, 0, 100, ScoringConfig{}, 2.588).multipliers.at("driving_direction_compliance"), 0.0);
   for (auto& w : t.wrong_way_m) w *= 0.5;  // 4 m
   EXPECT_DOUBLE_EQ(episodeMetrics(t, 0, 100, ScoringConfig{}, 2.588).multipliers.at("driving_direction_compliance"), 0.5);
+}
+
+// nuPlan's rule: inside a junction only the route's own connector counts, so crossing another
+// movement's internal lane is not driving against traffic (the old rule counted it); an oncoming
+// road's lane still counts, and so does the route's own lane driven backwards.
+TEST(DrivingDirection, AJunctionCountsTheRoutesConnectorOnly) {
+  SumoNet net;
+  const auto edge = [&](const std::string& id, const std::string& function, std::vector<Eigen::Vector2d> shape) {
+    SumoEdge e;
+    e.id = id;
+    e.function = function;
+    SumoLane l;
+    l.id = id + "_0";
+    l.shape = std::move(shape);
+    e.lanes.push_back(l);
+    net.edges.push_back(e);
+  };
+  edge("in", "", {{0, 0}, {50, 0}});
+  edge("out", "", {{60, 0}, {110, 0}});
+  edge("back", "", {{110, 6.4}, {0, 6.4}});
+  edge(":J_0", "internal", {{50, 0}, {60, 0}});      // in -> out
+  edge(":J_1", "internal", {{60, 2.5}, {50, 2.5}});  // another movement, westward
+  net.connections.push_back({"in", "out", ":J_0_0", 0, 0});
+  const std::set<std::string> route = net.routeLaneIds({"in", "out"});
+  EXPECT_EQ(route, (std::set<std::string>{"in_0", "out_0", ":J_0_0"}));
+  EXPECT_DOUBLE_EQ(wrongWayDistance(net, {55, 0.5}, {1, 0}, &route), 0.0);   // on its connector
+  EXPECT_DOUBLE_EQ(wrongWayDistance(net, {55, 2.2}, {1, 0}), 1.0);           // the old rule: the westward one
+  EXPECT_DOUBLE_EQ(wrongWayDistance(net, {55, 2.2}, {1, 0}, &route), 0.0);   // not the route's: not counted
+  EXPECT_DOUBLE_EQ(wrongWayDistance(net, {30, 6.4}, {1, 0}, &route), 1.0);   // the oncoming road
+  EXPECT_DOUBLE_EQ(wrongWayDistance(net, {30, 0.0}, {-1, 0}, &route), 1.0);  // the route's lane backwards
 }
 
 // Comfort: a braking onset from 0 to -3 m/s^2 within one 0.1 s step is a 30 m/s^3 jerk step by
