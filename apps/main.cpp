@@ -10,8 +10,10 @@
 #include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "core/log/log.hpp"
+#include "core/process/allocator.hpp"
 
 int main(int argc, char** argv) {
+  occloop::keepFreedMemoryForReuse();  // before anything allocates much
   CLI::App app{"OccLoop: closed-loop motion planning with 3-D occupancy"};
   app.require_subcommand(1);
   std::string log_level = "info";

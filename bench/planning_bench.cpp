@@ -19,6 +19,7 @@
 
 #include <filesystem>
 
+#include "core/process/allocator.hpp"
 #include "planning/gru/gru_refiner.hpp"
 #include "planning/gru/learned_cost_volume.hpp"
 #include "planning/planners/planner.hpp"
@@ -187,4 +188,11 @@ BENCHMARK(BM_RasterizeBoxes)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  occloop::keepFreedMemoryForReuse();  // as the occloop command does (OCCLOOP_SYSTEM_MALLOC=1: glibc's defaults)
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -10,9 +10,10 @@
 //                              written; counter samples_per_s. N = 1 measures the fixed cost (loading
 //                              the tables, the occupancy index, the map), so that
 //                              per-sample cost = (t(N) - t(1)) / (N - 1).
-//   BM_ClosedLoop/row/rate_hz/visibility
+//   BM_ClosedLoop/row/rate_hz/visibility/planner
 //                              one 20 s closed-loop episode in dense reactive traffic (4 x 4 grid of
-//                              two-lane 200 m roads, a departure every 0.25 s), the ST-P3 planner on
+//                              two-lane 200 m roads, a departure every 0.25 s), the ST-P3 planner
+//                              (0 the closed-loop variant, 1 the lane-keeping one) on
 //                              row 0 Bbox GT or 1 Occupancy GT (full), replanning at rate_hz, with
 //                              (1) or without (0) the visibility filter of boxes and occupancy;
 //                              counters: real_time_factor (simulated / wall seconds), vehicles (mean
@@ -25,6 +26,7 @@
 #include <chrono>
 #include <cstdlib>
 
+#include "core/process/allocator.hpp"
 #include "core/log/log.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
@@ -184,7 +186,9 @@ void BM_ClosedLoop(benchmark::State& state) {
   p.source = state.range(0) == 0 ? "gt_boxes" : "gt_occupancy";
   p.rasterizer = state.range(0) == 0 ? "boxes" : "occupancy";
   p.classes = state.range(0) == 0 ? "vehicle_pedestrian" : "full";
-  p.planner = std::string(OCCLOOP_SOURCE_DIR) + "/configs/planners/stp3_closedloop.yaml";
+  const bool lane_keeping = state.range(3) == 1;
+  p.planner = std::string(OCCLOOP_SOURCE_DIR) + "/configs/planners/" +
+              (lane_keeping ? "stp3_lanekeeping.yaml" : "stp3_closedloop.yaml");
   const PlanningStack stack(p);
   ClosedLoopParams params;
   params.replan_rate_hz = static_cast<double>(state.range(1));
@@ -202,15 +206,27 @@ void BM_ClosedLoop(benchmark::State& state) {
   state.counters["real_time_factor"] = simulated / wall;
   const double sim_s = r.steps.size() * 0.1;
   for (const auto& [stage, ms] : r.stage_ms) state.counters[stage + "_ms_per_s"] = ms / sim_s;
-  state.SetLabel(p.source + (state.range(1) == 10 ? " @ 10 Hz" : " @ 2 Hz") + (state.range(2) == 1 ? ", visibility" : ""));
+  state.SetLabel(p.source + (state.range(1) == 10 ? " @ 10 Hz" : " @ 2 Hz") + (state.range(2) == 1 ? ", visibility" : "") +
+                 (lane_keeping ? ", lane-keeping" : ""));
 }
 BENCHMARK(BM_ClosedLoop)
-    ->Args({0, 10, 0})
-    ->Args({0, 2, 0})
-    ->Args({1, 10, 0})
-    ->Args({1, 2, 0})
-    ->Args({1, 10, 1})
-    ->Args({1, 2, 1})
+    ->Args({0, 10, 0, 0})
+    ->Args({0, 2, 0, 0})
+    ->Args({1, 10, 0, 0})
+    ->Args({1, 2, 0, 0})
+    ->Args({1, 10, 1, 0})
+    ->Args({1, 2, 1, 0})
+    ->Args({0, 10, 0, 1})
+    ->Args({0, 2, 0, 1})
+    ->Args({1, 10, 0, 1})
+    ->Args({1, 2, 0, 1})
     ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  occloop::keepFreedMemoryForReuse();  // as the occloop command does (OCCLOOP_SYSTEM_MALLOC=1: glibc's defaults)
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

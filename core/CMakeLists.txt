@@ -18,6 +18,7 @@ occloop_library(occloop_core
     formats/file_io.cpp
     formats/file_lock.cpp
     process/external_tool.cpp
+    process/allocator.cpp
     formats/bev_segmentation_io.cpp
     formats/json_io.cpp
     formats/npy.cpp
