@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
@@ -119,14 +120,17 @@ struct SweepArgs {
   DatasetArgs dataset;
   std::string out;
   int jobs = 2;
+  std::optional<std::uint64_t> seed;  // overrides the config's scenario_seed
 };
 
 // Each variant is `occloop openloop` (or `occloop closedloop`) in a child process, its output in
 // <dir>/log.txt.
-ChildJob variantJob(const SweepVariant& v, const std::string& dataroot) {
+ChildJob variantJob(const SweepVariant& v, const std::string& dataroot, const std::optional<std::uint64_t>& seed) {
   if (v.closed_loop) {
-    return {{currentExecutable().string(), "closedloop", "--config", v.experiment_file.string(), "--out", v.dir.string()},
-            v.dir / "log.txt"};
+    std::vector<std::string> args = {currentExecutable().string(), "closedloop", "--config", v.experiment_file.string(),
+                                     "--out", v.dir.string()};
+    if (seed) args.insert(args.end(), {"--seed", std::to_string(*seed)});
+    return {args, v.dir / "log.txt"};
   }
   return {{currentExecutable().string(), "openloop", "--config", v.experiment_file.string(), "--dataroot", dataroot,
            "--out", v.dir.string()},
@@ -134,7 +138,8 @@ ChildJob variantJob(const SweepVariant& v, const std::string& dataroot) {
 }
 
 int runSweep(const SweepArgs& args) {
-  const auto cfg = loadYamlFile<SweepConfig>(args.config);
+  auto cfg = loadYamlFile<SweepConfig>(args.config);
+  if (args.seed) cfg.scenario_seed = args.seed;
   checkSweepSize(cfg, args.config);
   const std::filesystem::path out =
       !args.out.empty() ? std::filesystem::path(args.out) : std::filesystem::path("results/sweep") / std::filesystem::path(args.config).stem();
@@ -147,7 +152,8 @@ int runSweep(const SweepArgs& args) {
   const std::string dataroot = closed ? std::string() : std::filesystem::absolute(resolveDataroot(args.dataset)).string();
   std::cout << fmt::format("sweep: {} variants, {} at a time; each writes <out>/<variant>/log.txt\n", variants.size(), args.jobs);
   std::vector<ChildJob> jobs;
-  for (const auto& v : variants) jobs.push_back(variantJob(v, dataroot));
+  if (cfg.scenario_seed && !closed) throw ConfigError(args.config + ": scenario_seed: an open-loop sweep has no scenarios");
+  for (const auto& v : variants) jobs.push_back(variantJob(v, dataroot, cfg.scenario_seed));
   std::size_t finished = 0;
   const auto t0 = std::chrono::steady_clock::now();
   // A variant that failed (an error, or a signal that killed it) is named with how it ended; its
@@ -176,6 +182,9 @@ Command addSweepCommand(CLI::App& app) {
   sub->add_option("--jobs", args->jobs, "Variants run at once")
       ->capture_default_str()
       ->check(inDomain(Domain::closed(1, 256)));
+  sub->add_option("--seed", args->seed,
+                  "Closed loop: run every scenario with this seed instead of its own (the config's scenario_seed; "
+                  "tune on some seeds, report on others)");
   return {sub, [args] { return runSweep(*args); }};
 }
 

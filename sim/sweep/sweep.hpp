@@ -21,6 +21,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,9 +50,13 @@ struct SweepConfig {
   int max_samples = 0;  // open loop only
   std::map<std::string, std::vector<std::string>> grid;
   std::vector<SweepVariantConfig> list;
+  // Closed loop only: run every scenario with this seed instead of its own (`closedloop --seed`),
+  // so that weights tuned on some seeds can be reported on others; empty: the scenarios' own.
+  std::optional<std::uint64_t> scenario_seed;
   template <class A>
   void visit(A& a) {
     a("experiment", experiment);
+    a("scenario_seed", scenario_seed);
     a("rows", rows);
     a("max_samples", max_samples, Domain::closed(0, 100000000));
     a("grid", grid);

@@ -184,6 +184,14 @@ TEST(Sweep, AClosedLoopSweepDrivesEachVariantThroughTheScenarios) {
   EXPECT_EQ(js[1]["at_fault_episodes"], 0) << js.dump();
   EXPECT_TRUE(std::filesystem::exists(dir / "out/sweep.png"));
   EXPECT_TRUE(std::filesystem::exists(dir / "out/01_as_shipped/episodes/blocked/Bbox_GT.jsonl"));
+  // --seed: every variant's scenarios run with that seed (recorded in the resolved sweep and in
+  // each episode's id), so weights tuned on one seed can be reported on another.
+  const CommandRun seeded =
+      occloop("sweep --config " + (dir / "sweep.yaml").string() + " --jobs 2 --seed 7 --out " + (dir / "seeded").string());
+  ASSERT_EQ(seeded.code, 0) << seeded.out;
+  EXPECT_NE(testing::readText(dir / "seeded/sweep.resolved.yaml").find("scenario_seed: 7"), std::string::npos);
+  EXPECT_NE(testing::readText(dir / "seeded/00_no_obstacle_costs/results.jsonl").find("@7"), std::string::npos);
+  EXPECT_EQ(testing::readText(dir / "out/00_no_obstacle_costs/results.jsonl").find("@7"), std::string::npos);
 }
 
 }  // namespace
