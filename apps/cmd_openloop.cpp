@@ -47,12 +47,16 @@ std::string markdownSection(const std::string& md, const std::string& heading) {
 // Col-occ and PDMS of the same samples) and the EPDMS table appended to the open loop's summary.md.
 void addPdms(const OpenLoopArgs& args, const OpenLoopConfig& config) {
   const std::filesystem::path out(args.out);
+  if (loadYamlFile<ClosedLoopExperimentConfig>(args.pdms).logs.mode != "pdms") {
+    throw ConfigError(args.pdms + ": logs.mode: --pdms takes a PDMS experiment (logs.mode: pdms, e.g. "
+                                  "configs/experiments/pdms_logs.yaml)");
+  }
   ClosedLoopSelection sel;
   sel.dataroot = args.dataroot;
   sel.version = config.version;
   sel.split = config.split;
   sel.rows = config.rows;
-  sel.scenes = config.samples.scenes;
+  sel.scenes = config.samples.scenes.empty() ? splitScenes(args.dataroot, config.split) : config.samples.scenes;
   sel.open_loop_summary = std::filesystem::absolute(out / "summary.json").string();
   runClosedLoop(args.pdms, out / "pdms", sel);
   const std::string md = readFileText(out / "pdms" / "summary.md");
@@ -152,7 +156,6 @@ int runSweep(const SweepArgs& args) {
   const std::string dataroot = closed ? std::string() : std::filesystem::absolute(resolveDataroot(args.dataset)).string();
   std::cout << fmt::format("sweep: {} variants, {} at a time; each writes <out>/<variant>/log.txt\n", variants.size(), args.jobs);
   std::vector<ChildJob> jobs;
-  if (cfg.scenario_seed && !closed) throw ConfigError(args.config + ": scenario_seed: an open-loop sweep has no scenarios");
   for (const auto& v : variants) jobs.push_back(variantJob(v, dataroot, cfg.scenario_seed));
   std::size_t finished = 0;
   const auto t0 = std::chrono::steady_clock::now();

@@ -14,7 +14,7 @@ inline constexpr long kTrimThresholdBytes = 256L << 20;  // free heap top kept b
 
 // Keeps freed memory for reuse (the thresholds above) unless the environment sets
 // OCCLOOP_SYSTEM_MALLOC=1 (glibc's defaults, e.g. to measure the difference). Called once at the
-// start of a program; a no-op where the C library is not glibc. Returns whether it changed them.
+// start of a program; a no-op where the C library is not glibc. Returns whether both were set.
 bool keepFreedMemoryForReuse();
 
 }  // namespace occloop

@@ -35,7 +35,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bumped whenever the loop or a metric changes, so that a resumed run does not mix old lines in.
-constexpr int kEvaluationVersion = 3;  // 2: traffic lights, driving direction, non_reactive mode; 3: overlap voxelizer, traffic warm-up and route traffic
+constexpr int kEvaluationVersion = 4;  // 2: traffic lights, driving direction, non_reactive mode; 3: overlap voxelizer, traffic warm-up and route traffic; 4: driving direction by the route's lanes (SUMO) and on logs, the logged start acceleration, EPDMS
 
 struct LoadedScenario {
   fs::path file;
@@ -794,7 +794,9 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
   const PlanningStack reference_stack(reference, on_logs, e.cfg.horizon, config_file.string() + ": horizon");
   const PlanningStack human_stack(human, on_logs, e.cfg.horizon, config_file.string() + ": horizon");
   PdmsScorer scorer(e.cfg.logs.pdms, e.scoring, reference_stack, human_stack, e.cfg.horizon.seconds(),
-                    [&](const LoggedScene& scene, const LogWindow& w, const PlanningStack& stack) {
+                    [&](const LoggedScene& scene, const LogWindow& w,
+                        const PlanningStack& stack) -> std::optional<EpisodeResult> {
+                      if (stack.readsOccupancy() && (!occupancy || !occupancy->covers(scene, w))) return std::nullopt;
                       return runLogEpisode(run, scene, w, scene.setting(w), stack, {});
                     });
   ResultsLog results(out / "results.jsonl", e.fingerprints, "episode");

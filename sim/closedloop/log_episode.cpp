@@ -87,10 +87,12 @@ LoggedScene::Kinematics LoggedScene::kinematicsAt(double t) const {
   }
   const double h = 0.5 * kPoseDifference_s;
   const double a = std::max(poses_.front().t, t - h), b = std::min(poses_.back().t, t + h);
-  if (!(b > a)) return {};
-  const double speed_a = (pathArcAt(std::min(a + 0.05, b)) - pathArcAt(a)) / std::min(0.05, b - a);
-  const double speed_b = (pathArcAt(b) - pathArcAt(std::max(b - 0.05, a))) / std::min(0.05, b - a);
-  return {(pathArcAt(b) - pathArcAt(a)) / (b - a), (speed_b - speed_a) / (b - a),
+  if (!(b > a + 0.05)) return {};
+  // Speeds over 50 ms at both ends; their centres lie b - a - 50 ms apart.
+  const double span = b - a - 0.05;
+  const double speed_a = (pathArcAt(a + 0.05) - pathArcAt(a)) / 0.05;
+  const double speed_b = (pathArcAt(b) - pathArcAt(b - 0.05)) / 0.05;
+  return {(pathArcAt(b) - pathArcAt(a)) / (b - a), span > 1e-3 ? (speed_b - speed_a) / span : 0.0,
           std::remainder(yawOf(egoPoseAt(b).rotation()) - yawOf(egoPoseAt(a).rotation()), 2 * M_PI) / (b - a)};
 }
 
@@ -102,7 +104,7 @@ std::vector<Eigen::Vector2d> LoggedScene::drivenPositions() const {
 
 std::vector<StepState> LoggedScene::loggedStates(double t, double seconds, double wheelbase) const {
   constexpr double kStep = 0.1;
-  const int n = static_cast<int>(std::floor(seconds / kStep + 1e-9));
+  const int n = static_cast<int>(std::floor(seconds / kStep + 1e-9)) + 1;  // -seconds .. 0, both ends
   std::vector<StepState> out;
   for (int k = n - 1; k >= 0; --k) {
     const double at = t - k * kStep;

@@ -63,8 +63,8 @@ class LoggedScene {
   // `global_from_ego` (past the log's end: its last pose).
   std::vector<Eigen::Vector3d> futureIn(double t, const SE3& global_from_ego, const Horizon& horizon) const;
 
-  // The logged ego as the loop's step states, 0.1 s apart, over the `seconds` up to `t` (its state
-  // at t last, at time 0; earlier ones at negative times; none before the log's start): the past
+  // The logged ego as the loop's step states, 0.1 s apart, from `seconds` before `t` to `t` (its
+  // state at t last, at time 0; earlier ones at negative times; none before the log's start): the past
   // of a window starting at t (EPDMS's history comfort). Speed, acceleration and yaw rate from the
   // CAN bus pose message within 0.1 s where the scene has them (can_bus/<scene>_pose.json), else
   // from the poses by central differences over kPoseDifference_s (key frames 0.5 s apart make the

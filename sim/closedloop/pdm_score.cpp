@@ -77,7 +77,7 @@ double laneKeeping(const std::vector<StepState>& steps, const RouteLanes* lanes,
 
 double historyComfort(const std::vector<StepState>& history, const std::vector<StepState>& rollout,
                       const ScoringConfig& scoring, double wheelbase) {
-  if (history.empty()) return 1.0;
+  if (history.size() < 2) return 1.0;  // at most the state the rollout starts from: no past
   std::vector<StepState> joined = history;
   joined.insert(joined.end(), rollout.begin(), rollout.end());
   return nuplanComfortable(joined, scoring, wheelbase) ? 1.0 : 0.0;

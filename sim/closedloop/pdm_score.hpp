@@ -11,9 +11,9 @@
 //
 // NAVSIM v2's extended score (navsim's pdm_scorer, v2), on the same rollout:
 //   EPDMS = NC x DAC x DDC x (5 EP + 5 TTC + 2 LK + 2 HC + 2 EC) / 16
-// DDC (driving direction): the ego centre's displacement while it is off the route's lanes (the
-// lanes the logged ego drove; steps in an intersection not counted), summed over each window of
-// `direction_window_s`; the most < 2 m: 1, < 6 m: 0.5, else 0. LK (lane keeping): 0 once the ego
+// DDC (driving direction): the ego centre's displacement while it is off the route (the lanes,
+// lane connectors and road blocks the logged ego drove; steps in an intersection not counted),
+// summed over each step and the `direction_window_s` / 0.1 s steps before it (NAVSIM's slice); the most < 2 m: 1, < 6 m: 0.5, else 0. LK (lane keeping): 0 once the ego
 // centre is more than `lane_keeping_m` from the route's centreline for `lane_keeping_s` on end
 // (intersection steps neither count nor break the run). HC (history comfort): nuPlan's comfort
 // over the logged past (`history_s`, 0.1 s apart) followed by the rollout (1 without a past). EC
@@ -103,7 +103,8 @@ std::optional<double> drivingDirectionCompliance(const std::vector<StepState>& s
                                                  const EpdmsConfig& config);
 // LK (see the header's comment); `lanes` null: no step counts as an intersection.
 double laneKeeping(const std::vector<StepState>& steps, const RouteLanes* lanes, const EpdmsConfig& config);
-// HC: nuPlan's comfort of `history` followed by `rollout` (1 where `history` is empty).
+// HC: nuPlan's comfort of `history` followed by `rollout` (1 where `history` holds at most one
+// state, the one the rollout starts from: no past).
 double historyComfort(const std::vector<StepState>& history, const std::vector<StepState>& rollout,
                       const ScoringConfig& scoring, double wheelbase);
 // EC: `current` against `previous`, which started `offset_s` earlier (nullopt where they share

@@ -1,6 +1,9 @@
 #include "sim/closedloop/pdms_scorer.hpp"
 
 #include <cmath>
+#include <stdexcept>
+
+#include "core/config/yaml_config.hpp"
 
 #include "core/vehicle/vehicle_params.hpp"
 
@@ -20,7 +23,18 @@ nlohmann::json epdmsJson(const EpdmScore& s) {
 PdmsScorer::PdmsScorer(const PdmsConfig& config, const ScoringConfig& scoring, const PlanningStack& reference,
                        const PlanningStack& human, double window_s, Rollout rollout)
     : config_(config), scoring_(scoring), reference_stack_(reference), human_stack_(human), window_s_(window_s),
-      rollout_(std::move(rollout)) {}
+      rollout_(std::move(rollout)) {
+  const EpdmsConfig& v = config.v2;
+  if (!(config.weight_progress + config.weight_ttc + v.weight_lane_keeping + v.weight_history_comfort > 0)) {
+    throw ConfigError("pdms: the weights of EPDMS's weighted terms (progress, TTC, lane keeping, history comfort) sum to 0");
+  }
+}
+
+EpisodeResult PdmsScorer::required(const LoggedScene& scene, const LogWindow& w, const PlanningStack& stack) const {
+  std::optional<EpisodeResult> r = rollout_(scene, w, stack);
+  if (!r) throw std::logic_error(w.name + ": the PDMS reference planners must run in every window");
+  return std::move(*r);
+}
 
 std::optional<LogWindow> PdmsScorer::previousWindow(const LoggedScene& scene, const LogWindow& w) const {
   std::optional<LogWindow> before;
@@ -45,8 +59,8 @@ const PdmsScorer::WindowReference& PdmsScorer::reference(const LoggedScene& scen
   if (reference_ && reference_->window == w.name) return *reference_;
   WindowReference r;
   r.window = w.name;
-  r.progress_m = rollout_(scene, w, reference_stack_).metrics.progress_m;
-  const EpisodeResult human = rollout_(scene, w, human_stack_);
+  r.progress_m = required(scene, w, reference_stack_).metrics.progress_m;
+  const EpisodeResult human = required(scene, w, human_stack_);
   r.human = terms(pdmScore(human.metrics, r.progress_m, config_), scene, human, w, nullptr, 0.0);
   reference_ = std::move(r);
   return *reference_;
@@ -58,13 +72,16 @@ PdmsScorer::Scored PdmsScorer::score(std::size_t row, const PlanningStack& stack
   Scored s;
   s.v1 = pdmScore(ep.metrics, ref.progress_m, config_);
   const std::optional<LogWindow> before = previousWindow(scene, w);
-  std::optional<std::vector<StepState>> previous;
+  std::optional<std::vector<StepState>> previous;  // none where the row could not run the window before
   if (before) {
     const auto last = last_.find(row);
-    previous = last != last_.end() && last->second.first == before->name ? last->second.second
-                                                                         : rollout_(scene, *before, stack).steps;
+    if (last != last_.end() && last->second.first == before->name) {
+      previous = last->second.second;
+    } else if (auto rerun = rollout_(scene, *before, stack)) {
+      previous = std::move(rerun->steps);
+    }
   }
-  s.v2 = epdmScore(terms(s.v1, scene, ep, w, previous ? &*previous : nullptr, before ? w.start_s - before->start_s : 0.0),
+  s.v2 = epdmScore(terms(s.v1, scene, ep, w, previous ? &*previous : nullptr, previous ? w.start_s - before->start_s : 0.0),
                    &ref.human, config_);
   last_[row] = {w.name, ep.steps};
   s.pdms = {{"nc", s.v1.nc}, {"dac", s.v1.dac}, {"ttc", s.v1.ttc}, {"ep", s.v1.ep}, {"comfort", s.v1.comfort},

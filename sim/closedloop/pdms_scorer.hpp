@@ -19,10 +19,12 @@ namespace occloop {
 
 class PdmsScorer {
  public:
-  // A stack's rollout in a window (the loop on logs with one plan).
-  using Rollout = std::function<EpisodeResult(const LoggedScene&, const LogWindow&, const PlanningStack&)>;
-  // `reference` plans EP's reference, `human` the logged driver's rollout; `window_s` is the
-  // windows' length (the key frames' windows are found again by it).
+  // A stack's rollout in a window (the loop on logs with one plan); nullopt where the stack cannot
+  // run in that window (its occupancy labels leave a key frame out).
+  using Rollout = std::function<std::optional<EpisodeResult>(const LoggedScene&, const LogWindow&, const PlanningStack&)>;
+  // `reference` plans EP's reference, `human` the logged driver's rollout (both must run in every
+  // window); `window_s` is the windows' length (the key frames' windows are found again by it).
+  // Throws ConfigError for EPDMS weights that sum to 0.
   PdmsScorer(const PdmsConfig& config, const ScoringConfig& scoring, const PlanningStack& reference,
              const PlanningStack& human, double window_s, Rollout rollout);
 
@@ -43,6 +45,7 @@ class PdmsScorer {
     EpdmScore human;          // the logged driver's terms
   };
   const WindowReference& reference(const LoggedScene& scene, const LogWindow& w);
+  EpisodeResult required(const LoggedScene& scene, const LogWindow& w, const PlanningStack& stack) const;
   EpdmScore terms(const PdmScore& v1, const LoggedScene& scene, const EpisodeResult& ep, const LogWindow& w,
                   const std::vector<StepState>* previous, double previous_offset_s);
   // The window of the key frame before `w` (within previous_max_s), if any.

@@ -136,6 +136,7 @@ std::vector<SweepVariant> prepareSweep(const SweepConfig& cfg, const fs::path& c
   const fs::path experiment_path = experimentPath(cfg, config_dir);
   const bool closed = isClosedLoopExperiment(experiment_path);
   if (closed && cfg.max_samples > 0) throw ConfigError(experiment_path.string() + ": max_samples is for open-loop experiments");
+  if (!closed && cfg.scenario_seed) throw ConfigError(experiment_path.string() + ": scenario_seed (--seed) is for closed-loop experiments");
   std::optional<OpenLoopConfig> open_base;
   std::optional<ClosedLoopExperimentConfig> closed_base;
   if (closed) closed_base = anchored(loadYamlFile<ClosedLoopExperimentConfig>(experiment_path), experiment_path.parent_path());
