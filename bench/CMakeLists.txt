@@ -3,12 +3,12 @@ target_link_libraries(occloop_bench_nuscenes_load PRIVATE occloop_core benchmark
 occloop_target_defaults(occloop_bench_nuscenes_load)
 set_target_properties(occloop_bench_nuscenes_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
-add_executable(occloop_bench_planning planning_bench.cpp)
+add_executable(occloop_bench_planning planning_bench.cpp bench_main.cpp)
 target_link_libraries(occloop_bench_planning PRIVATE occloop_planning occloop_gru benchmark::benchmark)
 occloop_target_defaults(occloop_bench_planning)
 set_target_properties(occloop_bench_planning PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
-add_executable(occloop_bench_sim sim_bench.cpp)
+add_executable(occloop_bench_sim sim_bench.cpp bench_main.cpp)
 target_link_libraries(occloop_bench_sim PRIVATE occloop_openloop occloop_closedloop occloop_sim TBB::tbb benchmark::benchmark)
 occloop_target_defaults(occloop_bench_sim)
 target_compile_definitions(occloop_bench_sim PRIVATE OCCLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

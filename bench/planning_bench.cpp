@@ -19,7 +19,6 @@
 
 #include <filesystem>
 
-#include "core/process/allocator.hpp"
 #include "planning/gru/gru_refiner.hpp"
 #include "planning/gru/learned_cost_volume.hpp"
 #include "planning/planners/planner.hpp"
@@ -187,12 +186,3 @@ void BM_RasterizeBoxes(benchmark::State& state) {
 BENCHMARK(BM_RasterizeBoxes)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-int main(int argc, char** argv) {
-  occloop::keepFreedMemoryForReuse();  // as the occloop command does (OCCLOOP_SYSTEM_MALLOC=1: glibc's defaults)
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

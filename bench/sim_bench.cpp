@@ -26,7 +26,6 @@
 #include <chrono>
 #include <cstdlib>
 
-#include "core/process/allocator.hpp"
 #include "core/log/log.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
@@ -221,12 +220,3 @@ BENCHMARK(BM_ClosedLoop)
     ->Args({1, 10, 0, 1})
     ->Args({1, 2, 0, 1})
     ->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
-
-int main(int argc, char** argv) {
-  occloop::keepFreedMemoryForReuse();  // as the occloop command does (OCCLOOP_SYSTEM_MALLOC=1: glibc's defaults)
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

@@ -766,7 +766,6 @@ std::string fileFolder(std::string name) {  // a scene's name, '@' or '#' and a 
 
 std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_file, const fs::path& out,
                                                       const ClosedLoopSelection& sel) {
-  const LoopProvides on_logs{/*route_centreline=*/true, /*expert_future=*/true};
   ExperimentSetup e = loadSetup(config_file, sel);
   if (e.params.traffic != "scenario" && e.params.traffic != "log_replay") {
     throw ConfigError(config_file.string() + ": params.traffic '" + e.params.traffic + "': a loop on logs replays the log (log_replay)");
@@ -782,21 +781,20 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
   std::optional<LogOccupancy> occupancy;
   const fs::path occupancy_index = e.cfg.logs.occupancy_index.empty() ? fs::path() : sel.dataroot / e.cfg.logs.occupancy_index;
   if (!occupancy_index.empty() && fs::exists(occupancy_index)) occupancy.emplace(occupancy_index);
-  buildStacks(e, config_file, on_logs, fmt::format("{}\n{}\n{}\n{}", fs::weakly_canonical(sel.dataroot).string(), version,
+  buildStacks(e, config_file, kLoopOnLogs, fmt::format("{}\n{}\n{}\n{}", fs::weakly_canonical(sel.dataroot).string(), version,
                                                    split, emitYaml(toYaml(e.cfg.logs))));
   for (const auto& stack : e.stacks) e.missing.push_back(logLoopProblem(stack, occupancy.has_value(), pdms));
   const std::optional<SampleBuilder> key_frames = pdms ? keyFrameSamples(ds, e, scenes) : std::nullopt;
   LogRun run{e, e.params, occupancy ? &*occupancy : nullptr, key_frames ? &*key_frames : nullptr};
   if (pdms) run.params.replan_rate_hz = 1.0 / e.cfg.horizon.seconds();  // one plan, tracked over the horizon
-  PipelineConfig reference, human;
-  reference.planner = e.cfg.logs.pdms.reference_planner;
-  human.planner = e.cfg.logs.pdms.human_planner;
-  const PlanningStack reference_stack(reference, on_logs, e.cfg.horizon, config_file.string() + ": horizon");
-  const PlanningStack human_stack(human, on_logs, e.cfg.horizon, config_file.string() + ": horizon");
-  PdmsScorer scorer(e.cfg.logs.pdms, e.scoring, reference_stack, human_stack, e.cfg.horizon.seconds(),
+  // Whether a stack has what it reads in a window: the occupancy labels of every key frame it reads.
+  const auto labelsCover = [&](const PlanningStack& stack, const LoggedScene& scene, const LogWindow& w) {
+    return !stack.readsOccupancy() || (occupancy && occupancy->covers(scene, w));
+  };
+  PdmsScorer scorer(e.cfg.logs.pdms, e.scoring, e.cfg.horizon, config_file.string() + ": horizon", e.cfg.horizon.seconds(),
                     [&](const LoggedScene& scene, const LogWindow& w,
                         const PlanningStack& stack) -> std::optional<EpisodeResult> {
-                      if (stack.readsOccupancy() && (!occupancy || !occupancy->covers(scene, w))) return std::nullopt;
+                      if (!labelsCover(stack, scene, w)) return std::nullopt;
                       return runLogEpisode(run, scene, w, scene.setting(w), stack, {});
                     });
   ResultsLog results(out / "results.jsonl", e.fingerprints, "episode");
@@ -819,7 +817,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
     }
     for (std::size_t r = 0; r < e.rows.size(); ++r) {
       if (!e.missing[r].empty() || results.done(e.labels[r], w.name)) continue;
-      if (e.stacks[r].readsOccupancy() && !occupancy->covers(*scene, w)) {  // a scene the labels leave out
+      if (!labelsCover(e.stacks[r], *scene, w)) {  // a scene the labels leave out
         log().warn("closedloop: {} / {}: skipped, the occupancy index has no labels of some of its key frames", w.name,
                    e.labels[r]);
         continue;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "core/formats/format_error.hpp"
-
 namespace occloop {
 
 namespace {
@@ -29,19 +27,6 @@ bool insideRing(const std::vector<Eigen::Vector2d>& ring, const Eigen::Vector2d&
     }
   }
   return inside;
-}
-
-std::vector<const nuscenes::MapPolygon*> recordPolygons(const nuscenes::MapExpansion& map, const nuscenes::MapRecord& r,
-                                                        const std::string& layer) {
-  std::vector<const nuscenes::MapPolygon*> out;
-  for (const auto& t : r.polygon_tokens) {
-    const auto p = map.polygons.find(t);
-    if (p == map.polygons.end()) {
-      throw FormatError("map expansion: " + layer + " record " + r.token + " names unknown polygon " + t);
-    }
-    out.push_back(&p->second);
-  }
-  return out;
 }
 
 }  // namespace
@@ -101,7 +86,7 @@ RouteLanes::RouteLanes(const nuscenes::MapExpansion& map, const std::vector<Eige
     const auto it = map.layers.find(layer);
     if (it == map.layers.end()) continue;
     for (const auto& record : it->second) {
-      MapRegion region(recordPolygons(map, record, layer));
+      MapRegion region(map.polygonsOf(layer, record));
       const bool on_route = std::any_of(driven.begin(), driven.end(), [&](const auto& p) { return region.contains(p); });
       (on_route ? route_ : others_).push_back(std::move(region));
     }
@@ -111,7 +96,7 @@ RouteLanes::RouteLanes(const nuscenes::MapExpansion& map, const std::vector<Eige
     for (const auto& record : it->second) {
       const auto flag = record.json_fields.find("is_intersection");
       if (flag == record.json_fields.end() || flag->second != "true") continue;
-      for (const auto* p : recordPolygons(map, record, "road_segment")) crossings.push_back(p);
+      for (const auto* p : map.polygonsOf("road_segment", record)) crossings.push_back(p);
     }
   }
   intersections_ = MapRegion(crossings);

@@ -68,12 +68,17 @@ double LoggedScene::pathArcAt(double t) const {
   return (1 - f) * pose_arc_[i - 1] + f * pose_arc_[i];
 }
 
-BicycleState LoggedScene::egoStateAt(double t) const {
+BicycleState LoggedScene::poseStateAt(double t) const {
   const SE3 pose = egoPoseAt(t);
   BicycleState s;
   s.x = pose.translation().x();
   s.y = pose.translation().y();
   s.yaw = yawOf(pose.rotation());
+  return s;
+}
+
+BicycleState LoggedScene::egoStateAt(double t) const {
+  BicycleState s = poseStateAt(t);
   const double before = std::max(poses_.front().t, std::min(t, poses_.back().t - 0.05));
   s.speed = (pathArcAt(before + 0.05) - pathArcAt(before)) / 0.05;  // along the path, over 50 ms
   s.acceleration = kinematicsAt(t).acceleration;
@@ -111,12 +116,11 @@ std::vector<StepState> LoggedScene::loggedStates(double t, double seconds, doubl
     if (at < poses_.front().t - 1e-9) continue;
     StepState s;
     s.t = -k * kStep;
-    s.ego = egoStateAt(at);
+    s.ego = poseStateAt(at);
     const Kinematics kin = kinematicsAt(at);
     s.ego.speed = kin.speed;
     s.ego.acceleration = kin.acceleration;
-    const double yaw_rate = kin.yaw_rate;
-    s.ego.steering = s.ego.speed > 0.1 ? std::atan(wheelbase * yaw_rate / s.ego.speed) : 0.0;
+    s.ego.steering = kin.speed > 0.1 ? std::atan(wheelbase * kin.yaw_rate / kin.speed) : 0.0;
     out.push_back(s);
   }
   return out;

@@ -34,6 +34,9 @@
 
 namespace occloop {
 
+// What the loop on logs gives its planners: the logged route and the logged future.
+inline constexpr LoopProvides kLoopOnLogs{/*route_centreline=*/true, /*expert_future=*/true};
+
 // One episode of a logged scene: `duration_s` from `start_s` (seconds from its first key frame).
 struct LogWindow {
   std::string name;  // the scene's, with @<start> for a window that does not start at its beginning
@@ -102,6 +105,7 @@ class LoggedScene {
     double speed = 0.0, acceleration = 0.0, yaw_rate = 0.0;
   };
   Kinematics kinematicsAt(double t) const;  // CAN bus, else central differences of the poses
+  BicycleState poseStateAt(double t) const;  // the pose's part of the state (x, y, yaw)
 
   std::string name_;
   std::vector<KeyFrame> key_frames_;

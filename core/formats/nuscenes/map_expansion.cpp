@@ -14,18 +14,25 @@ const std::vector<std::string>& mapExpansionLayerNames() {
   return kLayers;
 }
 
+std::vector<const MapPolygon*> MapExpansion::polygonsOf(const std::string& layer, const MapRecord& record) const {
+  std::vector<const MapPolygon*> out;
+  for (const auto& t : record.polygon_tokens) {
+    auto p = polygons.find(t);
+    if (p == polygons.end()) {
+      throw FormatError("map expansion: " + layer + " record " + record.token + " names unknown polygon " + t);
+    }
+    out.push_back(&p->second);
+  }
+  return out;
+}
+
 std::vector<const MapPolygon*> MapExpansion::polygonsOf(const std::string& layer) const {
   std::vector<const MapPolygon*> out;
   auto it = layers.find(layer);
   if (it == layers.end()) return out;
   for (const auto& r : it->second) {
-    for (const auto& t : r.polygon_tokens) {
-      auto p = polygons.find(t);
-      if (p == polygons.end()) {
-        throw FormatError("map expansion: " + layer + " record " + r.token + " names unknown polygon " + t);
-      }
-      out.push_back(&p->second);
-    }
+    const auto of_record = polygonsOf(layer, r);
+    out.insert(out.end(), of_record.begin(), of_record.end());
   }
   return out;
 }

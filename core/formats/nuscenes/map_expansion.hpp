@@ -40,6 +40,8 @@ struct MapExpansion {
 
   // Geometry of a layer's records; unknown tokens throw FormatError naming layer and record.
   std::vector<const MapPolygon*> polygonsOf(const std::string& layer) const;
+  // The polygons of one record of `layer` (the layer named in the error).
+  std::vector<const MapPolygon*> polygonsOf(const std::string& layer, const MapRecord& record) const;
   std::vector<const MapLine*> linesOf(const std::string& layer) const;
 };
 
