@@ -21,6 +21,7 @@ option(OCCLOOP_NCCL "Data-parallel training over NCCL (a CUDA libtorch)" OFF)
 option(OCCLOOP_SANITIZE_CORE "Build core, its tests and the fuzz targets with ASan + UBSan (clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(OccLoopBuildSpeed)
 include(OccLoopDependencies)
 include(OccLoopTargets)
 
@@ -52,6 +53,7 @@ if(OCCLOOP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(python)  # after enable_testing(): its pytest run is a ctest test
 if(OCCLOOP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -41,7 +41,4 @@ Command addMergeCommand(CLI::App& app);
 // the resolved config: generated now, or reused when complete. Prints what it did.
 std::filesystem::path ensureSynthSet(const std::string& synth_config, const std::string& cache);
 
-// Fills every registry (planners, rasterizers, cost terms, normalizations, refiners incl. the GRU).
-void registerAll();
-
 }  // namespace occloop::apps

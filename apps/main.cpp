@@ -9,6 +9,7 @@
 
 #include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
+#include "apps/registries.hpp"
 #include "core/log/log.hpp"
 #include "core/process/allocator.hpp"
 

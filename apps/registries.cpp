@@ -1,9 +1,8 @@
-// Fills every registry once, for all subcommands (the only app file that includes torch headers).
+// Fills every registry once, for all subcommands.
 
-#include "apps/commands.hpp"
+#include "apps/registries.hpp"
 #include "perception/occnet/occnet_source.hpp"
-#include "planning/gru/gru_refiner.hpp"
-#include "planning/gru/learned_cost_volume.hpp"
+#include "planning/gru/registration.hpp"
 #include "planning/planners/planner.hpp"
 #include "perception/sources/perception_source.hpp"
 #include "planning/raster/rasterizer.hpp"

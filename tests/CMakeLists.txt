@@ -36,12 +36,20 @@ if(OCCLOOP_SANITIZE_CORE)
   return()
 endif()
 
+# The unity build (cmake/OccLoopBuildSpeed.cmake) compiles a target's sources in batches of their
+# order; torch's headers cost ~13 s in each batch that includes them, so the sources that include
+# torch come last, in as few batches as they fill.
 occloop_test(occloop_perception_tests
   SOURCES
     perception/occupancy_metrics_test.cpp
     perception/map_raster_test.cpp
     perception/noisy_source_test.cpp
-    perception/volume_tensor_test.cpp
+    perception/segmentation_source_test.cpp
+    perception/ray_metrics_test.cpp
+    perception/lidarseg_metrics_test.cpp
+    perception/detection_eval_test.cpp
+    perception/occupancy_baselines_test.cpp
+    perception/volume_tensor_test.cpp  # torch's headers from here on
     perception/deformable_attention_test.cpp
     perception/backbone_test.cpp
     perception/heads_test.cpp
@@ -49,13 +57,8 @@ occloop_test(occloop_perception_tests
     perception/bev_encoder_test.cpp
     perception/occnet_model_test.cpp
     perception/occnet_training_test.cpp
-    perception/segmentation_source_test.cpp
     perception/occnet_source_test.cpp
-    perception/ray_metrics_test.cpp
-    perception/lidarseg_metrics_test.cpp
-    perception/detection_eval_test.cpp
     perception/detection_head_test.cpp
-    perception/occupancy_baselines_test.cpp
   LINK occloop_perception occloop_occnet
 )
 
@@ -111,16 +114,20 @@ occloop_test(occloop_regress_tests
 )
 
 occloop_test(occloop_closedloop_tests
-  SOURCES sim/closedloop_test.cpp sim/scenario_static_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp sim/scenario_traffic_test.cpp sim/traffic_backend_test.cpp sim/log_traffic_test.cpp sim/log_loop_test.cpp sim/epdms_test.cpp
+  SOURCES sim/scenario_static_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp sim/scenario_traffic_test.cpp sim/traffic_backend_test.cpp sim/log_traffic_test.cpp sim/log_loop_test.cpp
+          sim/epdms_test.cpp sim/closedloop_test.cpp  # torch's headers: last (see occloop_perception_tests)
   LINK occloop_closedloop occloop_occnet
 )
+
+# COST (seconds, about what each took here) lets ctest start the longest tests first on a machine
+# without its own timings (CTestCostData.txt), so none of them ends the run alone on one core.
 
 # The Slurm scripts on a one-node cluster started by the test itself (skipped, exit 77, where Slurm
 # is not installed or cannot start, unless CI=true).
 add_test(NAME Slurm.RegressShardsOnSlurmMergeToTheLocalRun
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_regress_test.sh $<TARGET_FILE:occloop>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(Slurm.RegressShardsOnSlurmMergeToTheLocalRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties(Slurm.RegressShardsOnSlurmMergeToTheLocalRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 COST 50)
 
 # A seeded sample of the bad-input suite (scripts/badinput.py): malformed configs, scenarios,
 # nuScenes tables, occupancy files and command-line options through ten subcommands; a crash, a
@@ -130,7 +137,7 @@ add_test(NAME BadInput.ASampleOfTheSuiteIsRefusedClearly
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/badinput.py --occloop $<TARGET_FILE:occloop> --per-command 6
                  --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/badinput
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(BadInput.ASampleOfTheSuiteIsRefusedClearly PROPERTIES TIMEOUT 900 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+set_tests_properties(BadInput.ASampleOfTheSuiteIsRefusedClearly PROPERTIES TIMEOUT 900 COST 120 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
 
 # Faults a long run must survive (scripts/faults.py): SIGKILL mid-run and resume, a child killed
 # by a signal, a second run into a folder in use, a full disk (a file-size limit stands in for it).
@@ -138,7 +145,7 @@ foreach(fault IN ITEMS regress-sigkill regress-child sweep-child closedloop-lock
   add_test(NAME Faults.${fault}
            COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/faults.py ${fault} --occloop $<TARGET_FILE:occloop>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Faults.${fault} PROPERTIES TIMEOUT 600 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+  set_tests_properties(Faults.${fault} PROPERTIES TIMEOUT 600 COST 10 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
 endforeach()
 
 # The standalone forward benchmark (bench/standalone) builds from a list of sources of its own:

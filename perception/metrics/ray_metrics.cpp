@@ -55,7 +55,7 @@ std::vector<Eigen::Vector3d> rayIoUOrigins(const std::vector<SE3>& global_from_l
   return out;
 }
 
-RayHit castRay(const OccupancyVolume& volume, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
+VolumeRayHit castRay(const OccupancyVolume& volume, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
   const VoxelGridSpec& g = volume.spec();
   const double size = g.voxel_size.x();
   const Eigen::Vector3d o = (origin - g.min) / size;  // voxel units
@@ -73,7 +73,7 @@ RayHit castRay(const OccupancyVolume& volume, const Eigen::Vector3d& origin, con
                              : std::numeric_limits<double>::infinity();
   }
   const std::uint8_t free = volume.freeLabel();
-  RayHit last;
+  VolumeRayHit last;
   for (int k = 0; k < kMaxSteps; ++k) {
     const int axis = t_max.x() < t_max.y() ? (t_max.x() < t_max.z() ? 0 : 2) : (t_max.y() < t_max.z() ? 1 : 2);
     const double exit = t_max[axis];  // where the ray leaves this voxel
@@ -99,9 +99,9 @@ void RayIoUAccumulator::add(const OccupancyVolume& gt, const OccupancyVolume& pr
   if (std::abs(s.x() - s.y()) > 1e-9 || std::abs(s.x() - s.z()) > 1e-9) throw std::invalid_argument("RayIoU: the voxels are not cubes");
   for (const auto& origin : origins) {
     for (const auto& direction : directions) {
-      const RayHit g = castRay(gt, origin, direction);
+      const VolumeRayHit g = castRay(gt, origin, direction);
       if (g.label == gt.freeLabel()) continue;  // the ground truth hits nothing: not scored
-      const RayHit p = castRay(pred, origin, direction);
+      const VolumeRayHit p = castRay(pred, origin, direction);
       ++rays_;
       if (g.label < classes_) ++gt_count_[g.label];
       if (p.label < classes_) ++pred_count_[p.label];

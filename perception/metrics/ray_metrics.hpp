@@ -40,12 +40,12 @@ std::vector<Eigen::Vector3d> rayIoUDirections();
 // every key frame's LiDAR pose, `global_from_ego` the current frame's ego pose.
 std::vector<Eigen::Vector3d> rayIoUOrigins(const std::vector<SE3>& global_from_lidar, const SE3& global_from_ego);
 
-struct RayHit {
+struct VolumeRayHit {
   std::uint8_t label = 0;
   double distance_m = -1.0;  // -1: the ray never enters the grid
 };
 // One ray through a volume: `origin` (m) and `direction` (unit) in the volume's frame.
-RayHit castRay(const OccupancyVolume& volume, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction);
+VolumeRayHit castRay(const OccupancyVolume& volume, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction);
 
 class RayIoUAccumulator {
  public:

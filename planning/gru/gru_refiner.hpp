@@ -22,6 +22,7 @@
 #include "core/config/training_limits.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
+#include "planning/gru/registration.hpp"
 #include "planning/refine/refiner.hpp"
 
 namespace occloop {
@@ -112,8 +113,5 @@ class GruTrainer {
 // Saves / loads a checkpoint: the weights plus "<checkpoint>.yaml" with the model parameters.
 void saveGruCheckpoint(GruRefinerNet& net, const std::filesystem::path& checkpoint);
 GruRefinerNet loadGruCheckpoint(const std::filesystem::path& checkpoint);
-
-// Adds "gru" to the refiner registry (spec.checkpoint names the trained model).
-void registerGruRefiner();
 
 }  // namespace occloop

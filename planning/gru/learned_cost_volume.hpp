@@ -34,6 +34,7 @@
 #include "core/config/training_limits.hpp"
 #include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
+#include "planning/gru/registration.hpp"
 #include "planning/costs/cost_volume.hpp"
 #include "planning/planners/planner.hpp"
 
@@ -142,8 +143,5 @@ class CostVolumeTrainer {
 // Saves / loads a checkpoint: the weights plus "<checkpoint>.yaml" with the model parameters.
 void saveCostVolumeCheckpoint(LearnedCostVolumeNet& net, const std::filesystem::path& checkpoint);
 LearnedCostVolumeNet loadCostVolumeCheckpoint(const std::filesystem::path& checkpoint);
-
-// Adds "learned" to the cost volume model registry (spec.checkpoint names the trained model).
-void registerLearnedCostVolume();
 
 }  // namespace occloop

@@ -69,11 +69,11 @@ std::optional<double> metricValue(const nlohmann::json& row, const std::string& 
 
 }  // namespace
 
-std::vector<PairedDifference> pairedDifferences(const std::vector<nlohmann::json>& lines,
+std::vector<ScorePairedDifference> pairedDifferences(const std::vector<nlohmann::json>& lines,
                                                 const std::vector<std::string>& rows, const std::string& reference,
                                                 const std::set<std::string>& wanted, int bootstrap, std::uint64_t seed) {
   const auto base = scoresByScenario(lines, reference, wanted);
-  std::vector<PairedDifference> out;
+  std::vector<ScorePairedDifference> out;
   for (const auto& row : rows) {
     if (row == reference) continue;
     std::map<std::string, std::vector<double>> diff;
@@ -81,7 +81,7 @@ std::vector<PairedDifference> pairedDifferences(const std::vector<nlohmann::json
       const auto b = base.find(sc);
       if (b != base.end()) diff[sc].push_back(score - b->second);
     }
-    PairedDifference d{row, reference, static_cast<int>(diff.size()), bootstrapMean(diff, bootstrap, seed)};
+    ScorePairedDifference d{row, reference, static_cast<int>(diff.size()), bootstrapMean(diff, bootstrap, seed)};
     out.push_back(d);
   }
   return out;
@@ -257,7 +257,7 @@ nlohmann::ordered_json joinedJson(const std::vector<JoinedRow>& rows) {
   return out;
 }
 
-std::string comparisonMarkdown(const std::vector<PairedDifference>& paired, const std::vector<RankAgreement>& ranks) {
+std::string comparisonMarkdown(const std::vector<ScorePairedDifference>& paired, const std::vector<RankAgreement>& ranks) {
   std::string md;
   if (!paired.empty()) {
     md += fmt::format("## Paired differences (score, row - {}, same scenarios)\n\n| row | scenarios | score difference |\n|---|---|---|\n",

@@ -14,7 +14,7 @@
 
 namespace occloop {
 
-struct PairedDifference {
+struct ScorePairedDifference {
   std::string row, versus;
   int scenarios = 0;         // scenarios both rows ran
   IntervalEstimate score;    // mean of (row - versus) per scenario, interval over scenarios
@@ -22,7 +22,7 @@ struct PairedDifference {
 
 // Every row against `reference` on the scenarios both ran (episode lines of results.jsonl with
 // "row", "episode", "scenario" and "score"; only the episodes in `wanted`).
-std::vector<PairedDifference> pairedDifferences(const std::vector<nlohmann::json>& lines,
+std::vector<ScorePairedDifference> pairedDifferences(const std::vector<nlohmann::json>& lines,
                                                 const std::vector<std::string>& rows, const std::string& reference,
                                                 const std::set<std::string>& wanted, int bootstrap, std::uint64_t seed);
 
@@ -71,6 +71,6 @@ std::string joinedMarkdown(const std::vector<JoinedRow>& rows, const std::string
                            const std::string& other_name, bool with_open, bool with_other);
 nlohmann::ordered_json joinedJson(const std::vector<JoinedRow>& rows);
 
-std::string comparisonMarkdown(const std::vector<PairedDifference>& paired, const std::vector<RankAgreement>& ranks);
+std::string comparisonMarkdown(const std::vector<ScorePairedDifference>& paired, const std::vector<RankAgreement>& ranks);
 
 }  // namespace occloop

@@ -410,7 +410,7 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
                             const std::set<std::string>& wanted, const std::vector<ClosedLoopSummaryRow>& summary,
                             const fs::path& out) {
   const auto paired = labels.size() > 1 ? pairedDifferences(lines, labels, labels.front(), wanted, cfg.bootstrap, cfg.seed + 3)
-                                        : std::vector<PairedDifference>{};
+                                        : std::vector<ScorePairedDifference>{};
   std::vector<RankAgreement> ranks;
   const ComparedRuns runs = readComparedRuns(cfg, dir, sel);
   if (!runs.open.empty()) {

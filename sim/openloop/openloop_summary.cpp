@@ -221,7 +221,7 @@ std::string signedInterval(const IntervalEstimate& e, double scale) {
 
 }  // namespace
 
-std::vector<PairedDifference> pairedDifferences(const std::string& reference, const std::vector<std::string>& labels,
+std::vector<OpenLoopPairedDifference> pairedDifferences(const std::string& reference, const std::vector<std::string>& labels,
                                                 const std::vector<nlohmann::json>& lines,
                                                 const std::set<std::string>& wanted, const SummaryOptions& options) {
   std::map<std::string, std::map<std::string, const nlohmann::json*>> by_row;  // row -> sample -> line
@@ -229,14 +229,14 @@ std::vector<PairedDifference> pairedDifferences(const std::string& reference, co
     const std::string sample = j["sample"];
     if (wanted.count(sample)) by_row[j["row"].get<std::string>()][sample] = &j;
   }
-  std::vector<PairedDifference> out;
+  std::vector<OpenLoopPairedDifference> out;
   for (const auto& label : labels) {
     if (label == reference || !by_row.count(label)) continue;
-    PairedDifference d;
+    OpenLoopPairedDifference d;
     d.row = label;
     const PairedValues v = pairedValues(by_row[reference], by_row[label], d.samples);
     if (d.samples == 0) continue;
-    HorizonMetric PairedDifference::*fields[] = {&PairedDifference::l2, &PairedDifference::col, &PairedDifference::col_occ};
+    HorizonMetric OpenLoopPairedDifference::*fields[] = {&OpenLoopPairedDifference::l2, &OpenLoopPairedDifference::col, &OpenLoopPairedDifference::col_occ};
     for (int m = 0; m < 3; ++m) {
       // The same seed for every row and metric: scene resamples are shared across the table.
       for (int h = 0; h < 3; ++h) (d.*fields[m]).at[h] = bootstrapMean(v[m][h], options.bootstrap, options.seed + 100 + h);
@@ -246,7 +246,7 @@ std::vector<PairedDifference> pairedDifferences(const std::string& reference, co
   return out;
 }
 
-std::string pairedDifferencesMarkdown(const std::string& reference, const std::vector<PairedDifference>& diffs) {
+std::string pairedDifferencesMarkdown(const std::string& reference, const std::vector<OpenLoopPairedDifference>& diffs) {
   std::string md = fmt::format(
       "\n## Paired differences (row - {}, same samples)\n\n"
       "| row | samples | L2 1s | L2 2s | L2 3s | Col 1s % | Col 2s % | Col 3s % | Col-occ 1s % | Col-occ 2s % | Col-occ 3s % |\n"
@@ -265,7 +265,7 @@ std::string pairedDifferencesMarkdown(const std::string& reference, const std::v
   return md;
 }
 
-nlohmann::ordered_json pairedDifferencesJson(const std::string& reference, const std::vector<PairedDifference>& diffs) {
+nlohmann::ordered_json pairedDifferencesJson(const std::string& reference, const std::vector<OpenLoopPairedDifference>& diffs) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const auto& d : diffs) {
     rows.push_back({{"row", d.row},

@@ -52,18 +52,18 @@ OpenLoopSummaryRow summarizeRow(const std::string& label, const std::vector<nloh
 // A row minus the reference row on the samples both have: L2, Col (stp3) and Col-occ at 1, 2 and
 // 3 s. The per-sample differences are resampled by scene, so both rows move together (the same
 // resamples for both): the interval of the difference, not of each row.
-struct PairedDifference {
+struct OpenLoopPairedDifference {
   std::string row;
   int samples = 0;  // shared with the reference
   HorizonMetric l2, col, col_occ;
 };
 
 // Every row of `labels` but the reference, in order; rows without shared samples are left out.
-std::vector<PairedDifference> pairedDifferences(const std::string& reference, const std::vector<std::string>& labels,
+std::vector<OpenLoopPairedDifference> pairedDifferences(const std::string& reference, const std::vector<std::string>& labels,
                                                 const std::vector<nlohmann::json>& lines,
                                                 const std::set<std::string>& wanted, const SummaryOptions& options);
-std::string pairedDifferencesMarkdown(const std::string& reference, const std::vector<PairedDifference>& diffs);
-nlohmann::ordered_json pairedDifferencesJson(const std::string& reference, const std::vector<PairedDifference>& diffs);
+std::string pairedDifferencesMarkdown(const std::string& reference, const std::vector<OpenLoopPairedDifference>& diffs);
+nlohmann::ordered_json pairedDifferencesJson(const std::string& reference, const std::vector<OpenLoopPairedDifference>& diffs);
 
 // summary.json: a list of rows with every metric, interval and the reason of missing rows.
 nlohmann::ordered_json summaryJson(const std::vector<OpenLoopSummaryRow>& rows);

@@ -25,7 +25,8 @@ struct SampleBuilderParams {
   int past = 3;
   int future = 6;
   std::vector<std::string> scenes;  // empty: all scenes
-  // Where the GT occupancy is: an OpenOcc v1 index JSON (or folder of them); empty: none.
+  // Where the GT occupancy is: an OpenOcc v1 index JSON (relative to the dataroot unless it exists
+  // as given); empty: none.
   std::string occupancy_index;
   // Rasterize the map expansion (maps/expansion/<location>.json, where present) into each
   // observation, so that every representation's planner sees the same drivable area and dividers.

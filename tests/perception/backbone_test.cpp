@@ -133,7 +133,7 @@ TEST(Backbone, TorchvisionWeightsOfAnotherNetAreRefusedByKey) {
   OCCLOOP_EXPECT_THROW_WITH(loadTorchvisionResNet(*net, dir / "bad.pt"), std::runtime_error,
                             "layer2.0.conv2.weight has shape", "layer2.0.body.3.weight");
   state = torchvisionState(net);
-  state.erase("layer4.1.bn2.weight");
+  ASSERT_EQ(state.erase("layer4.1.bn2.weight"), 1u);
   save(state, dir / "short.pt");
   OCCLOOP_EXPECT_THROW_WITH(loadTorchvisionResNet(*net, dir / "short.pt"), std::runtime_error,
                             "has no weight for layer4.1.body.4.weight");

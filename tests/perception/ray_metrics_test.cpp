@@ -44,7 +44,7 @@ TEST(RayIoU, TheReferencesRaysAndOrigins) {
 TEST(RayIoU, TheCastReportsTheHitVoxelsExitDistance) {
   OccupancyVolume v = emptyOcc3d();
   v.setLabel(120, 100, 5, kCar);  // x in [8.0, 8.4)
-  RayHit hit = castRay(v, kOrigin, {1, 0, 0});
+  VolumeRayHit hit = castRay(v, kOrigin, {1, 0, 0});
   EXPECT_EQ(hit.label, kCar);
   EXPECT_NEAR(hit.distance_m, 8.4, 1e-9);  // its far face
   // Nothing ahead: the last voxel (free) and the grid's exit, 40 m from the origin.

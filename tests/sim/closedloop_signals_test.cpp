@@ -19,7 +19,7 @@
 namespace occloop {
 namespace {
 
-PipelineConfig pipeline(const std::string& planner, const std::string& source = "gt_boxes",
+PipelineConfig plannerPipeline(const std::string& planner, const std::string& source = "gt_boxes",
                         const std::string& rasterizer = "boxes") {
   PipelineConfig p;
   p.source = source;
@@ -132,8 +132,8 @@ void expectStopsAtTheRedLight(const BuiltScenario& s, const PipelineConfig& p) {
 TEST(ClosedLoop, ARedLightStopsTheEgoAtTheLine) {
   testing::TempDir dir;
   const BuiltScenario s = built("red_light.yaml", dir);
-  expectStopsAtTheRedLight(s, pipeline("stp3_closedloop.yaml"));
-  PipelineConfig occ = pipeline("stp3_closedloop.yaml", "gt_occupancy", "occupancy");
+  expectStopsAtTheRedLight(s, plannerPipeline("stp3_closedloop.yaml"));
+  PipelineConfig occ = plannerPipeline("stp3_closedloop.yaml", "gt_occupancy", "occupancy");
   occ.classes = "full";
   expectStopsAtTheRedLight(s, occ);
 }
@@ -141,7 +141,7 @@ TEST(ClosedLoop, ARedLightStopsTheEgoAtTheLine) {
 TEST(ClosedLoop, ConstantVelocityRunsTheRedLightAndIsPenalized) {
   testing::TempDir dir;
   const BuiltScenario s = built("red_light.yaml", dir);
-  const PlanningStack stack(pipeline("constant_velocity.yaml"));
+  const PlanningStack stack(plannerPipeline("constant_velocity.yaml"));
   const EpisodeResult r = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}});
   EXPECT_EQ(r.metrics.red_light_violations, 1);
   EXPECT_DOUBLE_EQ(r.metrics.multipliers.at("red_light"), 0.7);
@@ -163,7 +163,7 @@ TEST(ClosedLoop, NonReactiveReplaysTheExpertsTrafficExactly) {
   const BuiltScenario s = buildScenario(cfg, path, dir / "work");
   const ExpertRun expert = recordExpert(s);
   ASSERT_EQ(expert.traffic.size(), static_cast<std::size_t>(std::lround(cfg.duration / 0.1)) + 1);
-  const PlanningStack stack(pipeline("constant_velocity.yaml"));
+  const PlanningStack stack(plannerPipeline("constant_velocity.yaml"));
   ClosedLoopParams params;
   params.end_on_collision = false;
   const EpisodeResult r = runEpisode(s, stack, params, ScoringConfig{}, expert);
@@ -289,7 +289,7 @@ namespace {
 TEST(ClosedLoop, ALateObservationIsTheWorldOfKStepsAgo) {
   testing::TempDir dir;
   const BuiltScenario s = built("stopped_vehicle.yaml", dir);
-  const PlanningStack stack(pipeline("stp3_closedloop.yaml"));
+  const PlanningStack stack(plannerPipeline("stp3_closedloop.yaml"));
   ClosedLoopParams late;
   late.latency_steps = 5;
   const EpisodeResult now = runEpisode(s, stack, ClosedLoopParams{}, ScoringConfig{}, ExpertRun{s.route_length, {}});
@@ -343,7 +343,7 @@ TEST(Observe, OccupancyBeyondTheSensingRangeIsFree) {
 TEST(ClosedLoop, NoisyRowsAreSeededAndChangeTheEpisode) {
   testing::TempDir dir;
   const BuiltScenario s = built("grid_traffic.yaml", dir);
-  PipelineConfig noisy = pipeline("stp3_closedloop.yaml");
+  PipelineConfig noisy = plannerPipeline("stp3_closedloop.yaml");
   noisy.noise.drop = 0.5;
   noisy.noise.position_sigma_m = 1.0;
   ClosedLoopParams p;
@@ -352,7 +352,7 @@ TEST(ClosedLoop, NoisyRowsAreSeededAndChangeTheEpisode) {
     const PlanningStack stack(c);
     return runEpisode(s, stack, p, ScoringConfig{}, ExpertRun{s.route_length, {}});
   };
-  const EpisodeResult a = run(noisy), b = run(noisy), clean = run(pipeline("stp3_closedloop.yaml"));
+  const EpisodeResult a = run(noisy), b = run(noisy), clean = run(plannerPipeline("stp3_closedloop.yaml"));
   ASSERT_EQ(a.series.size(), b.series.size());
   for (std::size_t k = 0; k < a.series.size(); ++k) ASSERT_EQ(a.series[k].dump(), b.series[k].dump()) << k;
   bool differs = a.series.size() != clean.series.size();

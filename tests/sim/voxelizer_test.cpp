@@ -81,7 +81,9 @@ TEST(OverlapVoxelizer, RotatedBoxesMarkEveryVoxelTheyCut) {
   // Every voxel whose centre is inside is among them (overlap includes the centre test).
   for (int y = 0; y < 8; ++y) {
     for (int x = 0; x < 8; ++x) {
-      if (diamond.box.contains(spec.centerOf({x, y, 0}))) EXPECT_TRUE(has(x, y)) << x << "," << y;
+      if (diamond.box.contains(spec.centerOf({x, y, 0}))) {
+        EXPECT_TRUE(has(x, y)) << x << "," << y;
+      }
     }
   }
 }

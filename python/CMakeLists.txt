@@ -1,0 +1,34 @@
+# The Python module: the package occloop (python/occloop/) with its extension occloop._occloop,
+# built into <build>/python/ for Debian's /usr/bin/python3 (its numpy, pandas and pytest); put that
+# folder on PYTHONPATH. Its tests run with pytest from ctest.
+
+set(PYBIND11_FINDPYTHON ON)
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)  # not a pyenv python3 first on PATH, which lacks numpy
+endif()
+find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+
+# NO_EXTRAS: no -flto, whose GCC bytecode lld (the project's linker) cannot read.
+pybind11_add_module(occloop_python MODULE NO_EXTRAS
+  src/module.cpp
+  src/convert.cpp
+  src/bind_data.cpp
+  src/bind_dataset.cpp
+  src/bind_planning.cpp
+  src/bind_runs.cpp
+)
+target_include_directories(occloop_python PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(occloop_python PRIVATE occloop_registries occloop_openloop occloop_pipeline)
+occloop_target_defaults(occloop_python)
+set(occloop_python_dir ${PROJECT_BINARY_DIR}/python/occloop)
+set_target_properties(occloop_python PROPERTIES CXX_VISIBILITY_PRESET hidden OUTPUT_NAME _occloop LIBRARY_OUTPUT_DIRECTORY ${occloop_python_dir})
+configure_file(occloop/__init__.py ${occloop_python_dir}/__init__.py COPYONLY)
+
+if(OCCLOOP_BUILD_TESTS)
+  add_test(NAME Python.Pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Python.Pytest PROPERTIES COST 30
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCCLOOP_BINARY=$<TARGET_FILE:occloop>;SUMO_HOME=/usr/share/sumo")
+endif()
