@@ -1,7 +1,7 @@
 # The registries, filled by the binary and the Python module (python/).
 occloop_library(occloop_registries
   SOURCES registries.cpp
-  PUBLIC occloop_planning occloop_gru occloop_perception occloop_occnet
+  PUBLIC occloop_planning occloop_gru occloop_perception occloop_occnet occloop_python_planner
 )
 
 add_executable(occloop
@@ -28,6 +28,6 @@ add_executable(occloop
   cmd_infer.cpp
   torch_args.cpp
 )
-target_link_libraries(occloop PRIVATE occloop_registries occloop_core occloop_perception occloop_planning occloop_gru occloop_learn occloop_occnet occloop_openloop occloop_closedloop occloop_sweep occloop_regress occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(occloop PRIVATE pybind11::embed occloop_registries occloop_core occloop_perception occloop_planning occloop_gru occloop_learn occloop_occnet occloop_openloop occloop_closedloop occloop_sweep occloop_regress occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 occloop_target_defaults(occloop)
 set_target_properties(occloop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -3,6 +3,7 @@
 #include "apps/registries.hpp"
 #include "perception/occnet/occnet_source.hpp"
 #include "planning/gru/registration.hpp"
+#include "python/planner/python_planner.hpp"
 #include "planning/planners/planner.hpp"
 #include "perception/sources/perception_source.hpp"
 #include "planning/raster/rasterizer.hpp"
@@ -15,6 +16,7 @@ void registerAll() {
   registerBuiltinCostTerms();
   registerBuiltinNormalizations();
   registerBuiltinRefiners();
+  registerPythonPlanner();
   registerGruRefiner();
   registerLearnedCostVolume();
   registerBuiltinPerceptionSources();

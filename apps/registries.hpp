@@ -1,6 +1,6 @@
 #pragma once
-// Every registry filled once (planners, rasterizers, cost terms, normalizations, refiners with the
-// GRU, the learned cost volume, perception sources with OccNet's): the `occloop` binary and the
+// Every registry filled once (planners with the `python` one, rasterizers, cost terms,
+// normalizations, refiners with the GRU, the learned cost volume, perception sources with OccNet's): the `occloop` binary and the
 // Python module call it before they read a config.
 
 namespace occloop::apps {

@@ -4,7 +4,8 @@ occloop_target_defaults(occloop_bench_nuscenes_load)
 set_target_properties(occloop_bench_nuscenes_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(occloop_bench_planning planning_bench.cpp bench_main.cpp)
-target_link_libraries(occloop_bench_planning PRIVATE occloop_planning occloop_gru benchmark::benchmark)
+target_link_libraries(occloop_bench_planning PRIVATE occloop_planning occloop_gru occloop_python_planner pybind11::embed benchmark::benchmark)
+target_compile_definitions(occloop_bench_planning PRIVATE OCCLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 occloop_target_defaults(occloop_bench_planning)
 set_target_properties(occloop_bench_planning PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 

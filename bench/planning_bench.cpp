@@ -9,6 +9,10 @@
 //   BM_SampleStp3          the ST-P3 sampler alone (1800 candidates x 6 poses).
 //   BM_RasterizeOccupancy  a 200 x 200 x 16 semantic volume with flow -> the 7-layer BEV stack.
 //   BM_RasterizeBoxes      60 boxes -> the BEV stack.
+//   BM_PlanPython/0        a planner written in Python that keeps its speed (python/examples/
+//                          keep_speed.py): what crossing into Python costs per plan (the input's
+//                          BEV stack and boxes copied into numpy, the poses back).
+//   BM_PlanPython/1        the Python route follower (configs/planners/python_route_follower.yaml).
 // Run with --benchmark_repetitions=10 --benchmark_report_aggregates_only=true for medians.
 
 #include <benchmark/benchmark.h>
@@ -22,6 +26,8 @@
 #include "planning/gru/gru_refiner.hpp"
 #include "planning/gru/learned_cost_volume.hpp"
 #include "planning/planners/planner.hpp"
+#include "planning/planners/planner_config.hpp"
+#include "python/planner/python_planner.hpp"
 #include "planning/sampling/trajectory_sampler.hpp"
 #include "planning/raster/rasterizer.hpp"
 
@@ -137,6 +143,23 @@ void BM_PlanSampling(benchmark::State& state) {
   state.SetLabel(labels[state.range(0)]);
 }
 BENCHMARK(BM_PlanSampling)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+
+void BM_PlanPython(benchmark::State& state) {
+  registerPythonPlanner();
+  const std::filesystem::path root = OCCLOOP_SOURCE_DIR;
+  const auto planner =
+      state.range(0) == 0
+          ? makePlanner("python", YAML::Load("{module: " + (root / "python/examples/keep_speed.py").string() + ", class: KeepSpeed}"), "bench")
+          : makePlanner(loadPlannerConfig(root / "configs/planners/python_route_follower.yaml"));
+  PlanningInput in = streetInput();
+  for (double x = -5.0; x <= 80.0; x += 2.0) in.route_centreline.push_back({x, 0.0});
+  for (auto _ : state) {
+    const Plan plan = planner->plan(in);
+    benchmark::DoNotOptimize(plan.trajectory.points.data());
+  }
+  state.SetLabel(state.range(0) == 0 ? "keep speed (the crossing alone)" : "route follower");
+}
+BENCHMARK(BM_PlanPython)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_SampleStp3(benchmark::State& state) {
   PlanningInput in;

@@ -46,6 +46,15 @@ find_package(SUMO REQUIRED)
 find_package(Torch REQUIRED)
 message(STATUS "occloop: libtorch ${Torch_VERSION} from ${Torch_DIR}")
 
+# Python: the module (python/) and the interpreter the binary embeds for planners written in
+# Python. Debian's /usr/bin/python3, not a pyenv python3 first on PATH, which lacks numpy.
+set(PYBIND11_FINDPYTHON ON)
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python COMPONENTS Interpreter Development.Module Development.Embed REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+
 if(OCCLOOP_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

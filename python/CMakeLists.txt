@@ -2,12 +2,17 @@
 # built into <build>/python/ for Debian's /usr/bin/python3 (its numpy, pandas and pytest); put that
 # folder on PYTHONPATH. Its tests run with pytest from ctest.
 
-set(PYBIND11_FINDPYTHON ON)
-if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python_EXECUTABLE /usr/bin/python3)  # not a pyenv python3 first on PATH, which lacks numpy
-endif()
-find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
-find_package(pybind11 CONFIG REQUIRED)
+# Python and pybind11 are found in cmake/OccLoopDependencies.cmake (the binary links the interpreter).
+
+# The `python` planner (planner/python_planner.hpp), registered by apps/registries.cpp. It links
+# no libpython: the executables that embed the interpreter link pybind11::embed themselves (the
+# occloop binary, its tests and benchmark), and the module uses the python3 that loads it (Debian's
+# links Python in statically: a second libpython in the process would be a second interpreter).
+occloop_library(occloop_python_planner
+  SOURCES planner/python_planner.cpp
+  PUBLIC occloop_planning
+  PRIVATE pybind11::pybind11
+)
 
 # NO_EXTRAS: no -flto, whose GCC bytecode lld (the project's linker) cannot read.
 pybind11_add_module(occloop_python MODULE NO_EXTRAS
@@ -19,7 +24,7 @@ pybind11_add_module(occloop_python MODULE NO_EXTRAS
   src/bind_runs.cpp
 )
 target_include_directories(occloop_python PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(occloop_python PRIVATE occloop_registries occloop_openloop occloop_pipeline)
+target_link_libraries(occloop_python PRIVATE occloop_registries occloop_openloop occloop_closedloop occloop_pipeline)
 occloop_target_defaults(occloop_python)
 set(occloop_python_dir ${PROJECT_BINARY_DIR}/python/occloop)
 set_target_properties(occloop_python PROPERTIES CXX_VISIBILITY_PRESET hidden OUTPUT_NAME _occloop LIBRARY_OUTPUT_DIRECTORY ${occloop_python_dir})

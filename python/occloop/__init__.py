@@ -17,10 +17,10 @@ import json
 from pathlib import Path
 
 from ._occloop import (ConfigError, Dataset, DatasetError, PlanningStack, Sample, Samples, Volume,
-                       read_occupancy, run_openloop, score)
+                       read_occupancy, run_closedloop, run_openloop, score)
 
 __all__ = ["ConfigError", "Dataset", "DatasetError", "PlanningStack", "Sample", "Samples", "Volume",
-           "read_occupancy", "run_openloop", "score", "records", "read_results"]
+           "read_occupancy", "run_closedloop", "run_openloop", "score", "records", "read_results"]
 
 
 def records(rows):

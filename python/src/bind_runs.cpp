@@ -1,11 +1,12 @@
-// occloop.run_openloop: an open-loop experiment (the rows of `occloop openloop`) into a results
-// folder, returning its summary rows.
+// occloop.run_openloop and occloop.run_closedloop: an experiment (as `occloop openloop` /
+// `occloop closedloop` run it) into a results folder, returning its summary rows.
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
 #include "python/src/bindings.hpp"
 #include "python/src/convert.hpp"
+#include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/openloop/openloop_summary.hpp"
 
@@ -23,6 +24,25 @@ void bindRuns(py::module_& m) {
   }, py::arg("config"), py::arg("dataroot"), py::arg("out"),
         "Runs an open-loop experiment (a config dict or a YAML file's path, as `occloop openloop --config`) on a "
         "dataroot into `out` (resuming what is there) and returns summary.json's rows.");
+  m.def("run_closedloop", [](const std::filesystem::path& config, const std::filesystem::path& out,
+                             const std::string& scenario, const std::string& row, const std::filesystem::path& dataroot) {
+    ClosedLoopSelection selection;
+    selection.scenario = scenario;
+    selection.row = row;
+    selection.dataroot = dataroot;
+    {
+      py::gil_scoped_release release;  // planners written in Python take it back per plan
+      if (dataroot.empty()) {
+        runClosedLoop(config, out, selection);
+      } else {
+        runClosedLoopOnLogs(config, out, selection);
+      }
+    }
+    return py::module_::import("json").attr("loads")(py::module_::import("pathlib").attr("Path")(out / "summary.json").attr("read_text")());
+  }, py::arg("config"), py::arg("out"), py::arg("scenario") = "", py::arg("row") = "", py::arg("dataroot") = "",
+        "Runs a closed-loop experiment file (as `occloop closedloop --config`; with dataroot, on its logs) into `out` "
+        "(resuming what is there), optionally one scenario file and / or one row, and returns summary.json's rows. "
+        "Episode lines: occloop.read_results(out).");
 }
 
 }  // namespace occloop::python

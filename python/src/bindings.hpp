@@ -14,7 +14,7 @@ namespace py = pybind11;
 void bindData(py::module_& m);      // Volume, read_occupancy (bind_data.cpp)
 void bindDataset(py::module_& m);   // Dataset (bind_dataset.cpp)
 void bindPlanning(py::module_& m);  // Samples, Sample, PlanningStack, score (bind_planning.cpp)
-void bindRuns(py::module_& m);      // run_openloop (bind_runs.cpp)
+void bindRuns(py::module_& m);      // run_openloop, run_closedloop (bind_runs.cpp)
 
 // Boxes as numpy columns: center, size, yaw, velocity; category, token and instance lists.
 py::dict boxesDict(const std::vector<Box3D>& boxes);

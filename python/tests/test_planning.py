@@ -81,3 +81,17 @@ def test_run_openloop_writes_a_results_folder_and_returns_its_rows(synth_set, tm
     lines = occloop.read_results(tmp_path / "out")
     assert len(lines) == 3
     assert set(lines["row"]) == {"Bbox GT"}
+
+
+def test_a_planner_written_in_python_plans_from_python_through_its_planner_file(synth_set):
+    ds = occloop.Dataset(synth_set, "v1.0-synth")
+    samples = occloop.Samples(ds, {"past": 3, "future": 6, "route": "logged"})
+    sample = samples.build(samples.tokens[0])
+    stack = occloop.PlanningStack(dict(BOXES_ROW, planner="configs/planners/python_route_follower.yaml"), route=True)
+    assert stack.available, stack.missing
+    trajectory = stack.plan(sample)["trajectory"]
+    assert trajectory.shape == (6, 5) and np.isfinite(trajectory).all()
+    np.testing.assert_allclose(trajectory[:, 0], [0.5, 1.0, 1.5, 2.0, 2.5, 3.0])
+    assert (np.diff(trajectory[:, 1]) >= -1e-9).all()  # forward along the logged route
+    without_route = occloop.PlanningStack(dict(BOXES_ROW, planner="configs/planners/python_route_follower.yaml"))
+    assert not without_route.available and "route" in without_route.missing
