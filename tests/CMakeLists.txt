@@ -72,16 +72,15 @@ occloop_test(occloop_planning_tests
     planning/rasterizer_test.cpp
     planning/planner_test.cpp
     planning/cost_weight_learning_test.cpp
-    planning/planner_config_test.cpp
     planning/open_loop_metrics_test.cpp
     planning/controller_test.cpp
   LINK occloop_planning
 )
 
-# Every registered planner through the planner contract, the `python` one (a class written in
-# Python, python/planner/) included, and that planner's own tests.
+# Every registered planner through the planner contract and every shipped planner file, the
+# `python` planner (a class written in Python, python/planner/) included, and its own tests.
 occloop_test(occloop_planner_contract_tests
-  SOURCES planning/planner_contract_test.cpp python/python_planner_test.cpp
+  SOURCES planning/planner_contract_test.cpp planning/planner_config_test.cpp python/python_planner_test.cpp
   LINK occloop_planning occloop_python_planner pybind11::embed
 )
 

@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
@@ -69,6 +70,25 @@ py::object pythonFromYaml(const YAML::Node& node) {
   return py::str(s);
 }
 
+// A module found by name came from an entry of sys.path that a child process (fork + exec of the
+// binary: regress, sweep) would not have where the parent added it at run time: that entry goes to
+// the front of this process's PYTHONPATH, which the children inherit.
+void exportSysPathEntryOf(const py::module_& module) {
+  if (!py::hasattr(module, "__file__") || module.attr("__file__").is_none()) return;
+  const fs::path file = fs::absolute(module.attr("__file__").cast<std::string>());
+  for (const auto& entry : py::module_::import("sys").attr("path")) {
+    const std::string dir = py::str(entry).cast<std::string>();
+    if (dir.empty() || file.string().rfind(fs::absolute(dir).string() + "/", 0) != 0) continue;
+    const char* old = std::getenv("PYTHONPATH");
+    const std::string now = old ? old : "";
+    const std::string absolute = fs::absolute(dir).string();
+    if ((":" + now + ":").find(":" + absolute + ":") == std::string::npos) {
+      setenv("PYTHONPATH", (now.empty() ? absolute : absolute + ":" + now).c_str(), 1);
+    }
+    return;
+  }
+}
+
 // The class named by the params: `module` a .py file (beside the planner file, else as given) or a
 // module name on sys.path.
 py::object plannerClass(const PythonPlannerParams& p, const std::string& source) {
@@ -83,6 +103,7 @@ py::object plannerClass(const PythonPlannerParams& p, const std::string& source)
     spec.attr("loader").attr("exec_module")(module);
   } else {
     module = py::module_::import(p.module.c_str());
+    exportSysPathEntryOf(module);
   }
   if (!py::hasattr(module, p.class_name.c_str())) {
     throw ConfigError(source + ": params.class '" + p.class_name + "': module '" + p.module + "' has no such class");

@@ -5,6 +5,10 @@
 #include "python/planner/python_planner.hpp"
 
 #include <gtest/gtest.h>
+#include <pybind11/embed.h>
+
+#include <cstdlib>
+#include <filesystem>
 
 #include "core/config/yaml_config.hpp"
 #include "planning/planners/planner_config.hpp"
@@ -88,6 +92,24 @@ TEST(PythonPlanner, PythonErrorsAndBadOutputsNameTheClass) {
                             "python planner Short", "(6, 3) array");
   OCCLOOP_EXPECT_THROW_WITH(plannerOf(dir, code, "  class: Nan\n")->plan(straightRoute({}, 5.0)), std::invalid_argument,
                             "non-finite pose at step 1");
+}
+
+// A module named (not a file) that the process found on a sys.path entry added at run time: the
+// entry is exported in PYTHONPATH, so child processes (regress, sweep) find the module too.
+TEST(PythonPlanner, AModuleFoundOnSysPathIsFoundByChildProcesses) {
+  testing::TempDir dir;
+  testing::writeText(dir / "sys_path_planner.py", "class P:\n    def plan(self, p):\n        return [[1, 0, 0]] * 6\n");
+  testing::writeText(dir / "planner.yaml", "planner: python\nparams: {module: sys_path_planner, class: P}\n");
+  makePlanner(loadPlannerConfig(testing::projectRoot() / "configs/planners/python_route_follower.yaml"));  // the interpreter
+  {
+    pybind11::gil_scoped_acquire gil;
+    pybind11::module_::import("sys").attr("path").attr("insert")(0, dir.path().string());
+  }
+  const auto planner = makePlanner(loadPlannerConfig(dir / "planner.yaml"));
+  EXPECT_EQ(planner->plan(straightRoute({}, 3.0)).trajectory.size(), 6u);
+  const char* exported = std::getenv("PYTHONPATH");
+  ASSERT_NE(exported, nullptr);
+  EXPECT_NE(std::string(exported).find(std::filesystem::absolute(dir.path()).string()), std::string::npos) << exported;
 }
 
 TEST(PythonPlanner, ABadPlannerFileIsAConfigErrorNamingIt) {
