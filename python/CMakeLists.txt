@@ -8,8 +8,9 @@
 # no libpython: the executables that embed the interpreter link pybind11::embed themselves (the
 # occloop binary, its tests and benchmark), and the module uses the python3 that loads it (Debian's
 # links Python in statically: a second libpython in the process would be a second interpreter).
+# With it, the numpy conversions the module shares (common/arrays.hpp).
 occloop_library(occloop_python_planner
-  SOURCES planner/python_planner.cpp
+  SOURCES planner/python_planner.cpp common/arrays.cpp
   PUBLIC occloop_planning
   PRIVATE pybind11::pybind11
 )

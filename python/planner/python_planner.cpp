@@ -13,6 +13,7 @@
 
 #include "core/config/yaml_config.hpp"
 #include "planning/planners/planner.hpp"
+#include "python/common/arrays.hpp"
 
 namespace occloop {
 
@@ -110,53 +111,16 @@ py::object plannerClass(const PythonPlannerParams& p, const std::string& source)
   }
   return module.attr(p.class_name.c_str());
 }
-template <class T>
-py::array_t<T> copyArray(const T* data, std::vector<py::ssize_t> shape) {
-  py::array_t<T> a(shape);
-  std::copy(data, data + a.size(), a.mutable_data());
-  return a;
-}
-
-py::array_t<double> pointRows(const std::vector<Eigen::Vector2d>& points) {
-  py::array_t<double> a({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
+// Points (Eigen vectors of 2 or 3) as an (N, 2) or (N, 3) array.
+template <class V>
+py::array_t<double> pointRows(const std::vector<V>& points) {
+  constexpr int dims = V::RowsAtCompileTime;
+  py::array_t<double> a({static_cast<py::ssize_t>(points.size()), py::ssize_t{dims}});
   auto w = a.mutable_unchecked<2>();
-  for (std::size_t k = 0; k < points.size(); ++k) w(k, 0) = points[k].x(), w(k, 1) = points[k].y();
-  return a;
-}
-
-py::array_t<double> pointRows(const std::vector<Eigen::Vector3d>& points) {
-  py::array_t<double> a({static_cast<py::ssize_t>(points.size()), py::ssize_t{3}});
-  auto w = a.mutable_unchecked<2>();
-  for (std::size_t k = 0; k < points.size(); ++k) w(k, 0) = points[k].x(), w(k, 1) = points[k].y(), w(k, 2) = points[k].z();
-  return a;
-}
-
-// BEV layers indexed [step, x cell, y cell] / [x cell, y cell] (the storage is y-major).
-py::object bevNamespace(const py::object& ns, const BevLayers& bev) {
-  const py::ssize_t nx = bev.grid.nx, ny = bev.grid.ny;
-  const py::object obstacle = copyArray(bev.obstacle.data(), {bev.steps, ny, nx}).attr("transpose")(0, 2, 1);
-  return ns(py::arg("obstacle") = obstacle,
-            py::arg("drivable") = copyArray(bev.drivable.data(), {ny, nx}).attr("T"),
-            py::arg("lane_divider") = copyArray(bev.lane_divider.data(), {ny, nx}).attr("T"),
-            py::arg("grid") = py::dict(py::arg("min_x") = bev.grid.min_x, py::arg("min_y") = bev.grid.min_y,
-                                       py::arg("resolution") = bev.grid.resolution, py::arg("nx") = bev.grid.nx,
-                                       py::arg("ny") = bev.grid.ny),
-            py::arg("dt") = bev.dt);
-}
-
-py::dict boxColumns(const std::vector<Box3D>& boxes) {
-  py::array_t<double> center({static_cast<py::ssize_t>(boxes.size()), py::ssize_t{3}}), size(center.request().shape),
-      velocity(center.request().shape), yaw(static_cast<py::ssize_t>(boxes.size()));
-  auto c = center.mutable_unchecked<2>(), s = size.mutable_unchecked<2>(), v = velocity.mutable_unchecked<2>();
-  auto y = yaw.mutable_unchecked<1>();
-  py::list category;
-  for (std::size_t k = 0; k < boxes.size(); ++k) {
-    for (int i = 0; i < 3; ++i) c(k, i) = boxes[k].center[i], s(k, i) = boxes[k].size[i], v(k, i) = boxes[k].velocity[i];
-    y(k) = boxes[k].yaw();
-    category.append(boxes[k].category);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    for (int i = 0; i < dims; ++i) w(k, i) = points[k][i];
   }
-  return py::dict(py::arg("center") = center, py::arg("size") = size, py::arg("yaw") = yaw,
-                  py::arg("velocity") = velocity, py::arg("category") = category);
+  return a;
 }
 
 py::object planningInputNamespace(const PlanningInput& in, const Horizon& horizon) {
@@ -167,33 +131,17 @@ py::object planningInputNamespace(const PlanningInput& in, const Horizon& horizo
             py::arg("command") = std::string(toString(in.command)),
             py::arg("target") = in.target ? py::object(py::make_tuple(in.target->x(), in.target->y())) : py::none(),
             py::arg("horizon") = ns(py::arg("steps") = horizon.steps, py::arg("dt") = horizon.dt),
-            py::arg("bev") = bevNamespace(ns, in.bev), py::arg("boxes") = boxColumns(in.boxes),
+            py::arg("bev") = ns(**python::bevArrays(in.bev)), py::arg("boxes") = python::boxColumns(in.boxes),
             py::arg("route_centreline") = pointRows(in.route_centreline),
             py::arg("previous_plan") = pointRows(in.previous_plan), py::arg("expert_future") = pointRows(in.expert_future));
 }
 
-// The planner's returned poses as a trajectory of the horizon: (N, 3) x, y, yaw or (N, 5) t, x, y,
-// yaw, v with N = horizon.steps and finite values.
-Trajectory trajectoryFromPython(const py::handle& result, const Horizon& horizon, const std::string& who) {
-  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
-  if (!a || a.ndim() != 2 || (a.shape(1) != 3 && a.shape(1) != 5) || a.shape(0) != horizon.steps) {
+// The poses plan() returned: the horizon's steps, finite (python/common/arrays.hpp).
+Trajectory horizonTrajectory(const py::handle& result, const Horizon& horizon, const std::string& who) {
+  Trajectory t = python::trajectoryFromArray(result, horizon.dt, who + ": plan()");
+  if (static_cast<int>(t.size()) != horizon.steps) {
     throw std::invalid_argument(who + ": plan() must return an (" + std::to_string(horizon.steps) +
                                 ", 3) array of x, y, yaw or (" + std::to_string(horizon.steps) + ", 5) of t, x, y, yaw, v");
-  }
-  const auto r = a.unchecked<2>();
-  Trajectory t;
-  Eigen::Vector2d last = Eigen::Vector2d::Zero();
-  for (py::ssize_t k = 0; k < r.shape(0); ++k) {
-    TrajectoryPoint p;
-    const bool full = r.shape(1) == 5;
-    p.t = full ? r(k, 0) : (k + 1) * horizon.dt;
-    p.x = r(k, full ? 1 : 0), p.y = r(k, full ? 2 : 1), p.yaw = r(k, full ? 3 : 2);
-    p.v = full ? r(k, 4) : (Eigen::Vector2d(p.x, p.y) - last).norm() / horizon.dt;
-    last = {p.x, p.y};
-    if (!std::isfinite(p.t) || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw) || !std::isfinite(p.v)) {
-      throw std::invalid_argument(who + ": plan() returned a non-finite pose at step " + std::to_string(k + 1));
-    }
-    t.points.push_back(p);
   }
   return t;
 }
@@ -228,7 +176,7 @@ class PythonPlanner final : public Planner {
     py::gil_scoped_acquire gil;
     Plan plan;
     try {
-      plan.trajectory = trajectoryFromPython(instance_->attr("plan")(planningInputNamespace(input, horizon_)), horizon_, who_);
+      plan.trajectory = horizonTrajectory(instance_->attr("plan")(planningInputNamespace(input, horizon_)), horizon_, who_);
     } catch (py::error_already_set& e) {
       throw std::runtime_error(who_ + ": " + e.what());
     }

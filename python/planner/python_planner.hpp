@@ -15,8 +15,8 @@
 // acceleration, yaw_rate, steering_angle), command ("left" | "forward" | "right"), target ((x, y)
 // or None), horizon (steps, dt), bev (obstacle [step, x cell, y cell], drivable and lane_divider
 // [x cell, y cell] float32 arrays, grid, dt), boxes (center, size, yaw, velocity columns,
-// category), route_centreline (N, 2), previous_plan and expert_future (N, 3: t, x, y), all in the
-// ego frame, as numpy copies the planner may keep. It returns the horizon's poses as an (N, 3)
+// category, token, instance), route_centreline (N, 2), previous_plan and expert_future (N, 3: t, x,
+// y), all in the ego frame, as numpy copies the planner may keep. It returns the horizon's poses as an (N, 3)
 // array of x, y, yaw (t = dt .. N dt, v from the spacing) or (N, 5) of t, x, y, yaw, v.
 //
 // The `occloop` binary starts an interpreter (Debian's libpython, with its numpy) the first time a

@@ -8,6 +8,7 @@
 #include "core/formats/nuscenes/dataset.hpp"
 #include "core/formats/occupancy_io.hpp"
 #include "core/grid/occupancy_volume.hpp"
+#include "python/common/arrays.hpp"
 #include "python/src/bindings.hpp"
 #include "python/src/convert.hpp"
 

@@ -4,8 +4,8 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "core/formats/nuscenes/dataset.hpp"
+#include "python/common/arrays.hpp"
 #include "python/src/bindings.hpp"
-#include "python/src/convert.hpp"
 
 namespace occloop::python {
 
@@ -63,30 +63,6 @@ py::list samples(const Dataset& ds, const std::string& scene) {
 
 }  // namespace
 
-py::dict boxesDict(const std::vector<Box3D>& boxes) {
-  const auto n = static_cast<py::ssize_t>(boxes.size());
-  std::vector<double> center, size, velocity, yaw;
-  py::list category, token, instance;
-  for (const auto& b : boxes) {
-    center.insert(center.end(), {b.center.x(), b.center.y(), b.center.z()});
-    size.insert(size.end(), {b.length(), b.width(), b.height()});
-    velocity.insert(velocity.end(), {b.velocity.x(), b.velocity.y(), b.velocity.z()});
-    yaw.push_back(b.yaw());
-    category.append(b.category);
-    token.append(b.token);
-    instance.append(b.instance);
-  }
-  py::dict d;
-  d["center"] = arrayOwning(std::move(center), {n, 3});
-  d["size"] = arrayOwning(std::move(size), {n, 3});
-  d["yaw"] = arrayOwning(std::move(yaw), {n});
-  d["velocity"] = arrayOwning(std::move(velocity), {n, 3});
-  d["category"] = category;
-  d["token"] = token;
-  d["instance"] = instance;
-  return d;
-}
-
 void bindDataset(py::module_& m) {
   py::class_<Dataset, std::shared_ptr<Dataset>>(m, "Dataset", "A nuScenes-layout dataroot (real nuScenes or synthetic logs).")
       .def(py::init([](const std::filesystem::path& dataroot, const std::string& version) {
@@ -103,7 +79,7 @@ void bindDataset(py::module_& m) {
       .def(
           "boxes",
           [](const Dataset& ds, const std::string& sample, const std::string& frame) {
-            return boxesDict(ds.boxes(ds.sample(Token::fromString(sample)), boxFrame(frame)));
+            return boxColumns(ds.boxes(ds.sample(Token::fromString(sample)), boxFrame(frame)));
           },
           py::arg("sample"), py::arg("frame") = "ego",
           "A sample's boxes in the global, ego or LIDAR_TOP frame: center (N, 3), size (N, 3; length, width, "

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "python/common/arrays.hpp"
 #include "python/src/bindings.hpp"
 #include "python/src/convert.hpp"
 #include "sim/openloop/metric_ground_truth.hpp"
@@ -22,33 +23,6 @@ struct Samples {
   SampleBuilderParams params;
   std::unique_ptr<SampleBuilder> builder;
 };
-
-py::array_t<double> trajectoryArray(const Trajectory& t) {
-  std::vector<double> v;
-  for (const auto& p : t.points) v.insert(v.end(), {p.t, p.x, p.y, p.yaw, p.v});
-  return arrayOwning(std::move(v), {static_cast<py::ssize_t>(t.size()), 5});
-}
-
-Trajectory trajectoryFrom(const py::array_t<double>& a) {
-  if (a.ndim() != 2 || a.shape(1) != 5) throw py::value_error("a trajectory is an (N, 5) array: t, x, y, yaw, v");
-  const auto r = a.unchecked<2>();
-  Trajectory t;
-  for (py::ssize_t k = 0; k < r.shape(0); ++k) t.points.push_back({r(k, 0), r(k, 1), r(k, 2), r(k, 3), r(k, 4)});
-  return t;
-}
-
-// BEV layers as arrays indexed [step, x cell, y cell] (obstacle) and [x cell, y cell].
-py::dict bevDict(BevLayers&& bev) {
-  const py::ssize_t nx = bev.grid.nx, ny = bev.grid.ny, steps = bev.steps;
-  py::dict d;
-  d["grid"] = py::dict(py::arg("min_x") = bev.grid.min_x, py::arg("min_y") = bev.grid.min_y,
-                       py::arg("resolution") = bev.grid.resolution, py::arg("nx") = bev.grid.nx, py::arg("ny") = bev.grid.ny);
-  d["dt"] = bev.dt;
-  d["obstacle"] = arrayOwning(std::move(bev.obstacle), {steps, ny, nx}).attr("transpose")(0, 2, 1);
-  d["drivable"] = arrayOwning(std::move(bev.drivable), {ny, nx}).attr("T");
-  d["lane_divider"] = arrayOwning(std::move(bev.lane_divider), {ny, nx}).attr("T");
-  return d;
-}
 
 py::dict planDict(Plan&& plan) {
   py::dict d;
@@ -82,7 +56,7 @@ void bindSample(py::module_& m) {
       })
       .def_property_readonly("gt_future", [](const OpenLoopSample& s) { return trajectoryArray(s.gt_future); },
                              "The expert's future in the ego frame: (N, 5) t, x, y, yaw, v.")
-      .def_property_readonly("boxes", [](const OpenLoopSample& s) { return boxesDict(s.observation.gt_boxes); },
+      .def_property_readonly("boxes", [](const OpenLoopSample& s) { return boxColumns(s.observation.gt_boxes); },
                              "The GT boxes in the ego frame (the columns of Dataset.boxes).")
       .def_property_readonly("occupancy", [](const OpenLoopSample& s) -> py::object {
         if (!s.observation.gt_occupancy) return py::none();
@@ -127,7 +101,7 @@ void bindStack(py::module_& m) {
       .def_property_readonly("missing", &PlanningStack::missing, "Why the stack cannot plan (empty when it can).")
       .def("rasterize", [](const PlanningStack& st, const OpenLoopSample& s) {
         PlanningInput in = st.input(s.observation, st.estimate(s.observation), expertEndpoint(s));
-        return bevDict(std::move(in.bev));
+        return bevArrays(std::move(in.bev));
       }, py::arg("sample"), "The sample's BEV cost layers as this stack's planner sees them.")
       .def("plan", [](const PlanningStack& st, const OpenLoopSample& s) {
         PlanningStack::Step step;
@@ -145,11 +119,11 @@ void bindPlanning(py::module_& m) {
   bindSample(m);
   bindSamples(m);
   bindStack(m);
-  m.def("score", [](const OpenLoopSample& s, const py::array_t<double>& trajectory, const std::string& metric_classes) {
+  m.def("score", [](const OpenLoopSample& s, const py::object& trajectory, const std::string& metric_classes) {
     MetricGroundTruth gt = metricGroundTruth(s, metric_classes);
-    return pythonFromJson(scorePlan(gt, trajectoryFrom(trajectory)));
+    return pythonFromJson(scorePlan(gt, trajectoryFromArray(trajectory, Horizon::kStp3Dt, "score(trajectory)")));
   }, py::arg("sample"), py::arg("trajectory"), py::arg("metric_classes") = "vehicle_pedestrian",
-        "The open-loop metrics of a trajectory ((N, 5), ego frame) on a sample, per step: l2, col_stp3, ... "
+        "The open-loop metrics of a trajectory ((N, 3) x, y, yaw or (N, 5) t, x, y, yaw, v; ego frame) on a sample, per step: l2, col_stp3, ... "
         "(the fields of an open-loop results line).");
 }
 

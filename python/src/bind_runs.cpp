@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "core/formats/file_io.hpp"
 #include "python/src/bindings.hpp"
 #include "python/src/convert.hpp"
 #include "sim/closedloop/closed_loop_experiment.hpp"
@@ -38,7 +39,7 @@ void bindRuns(py::module_& m) {
         runClosedLoopOnLogs(config, out, selection);
       }
     }
-    return py::module_::import("json").attr("loads")(py::module_::import("pathlib").attr("Path")(out / "summary.json").attr("read_text")());
+    return py::module_::import("json").attr("loads")(readFileText(out / "summary.json"));
   }, py::arg("config"), py::arg("out"), py::arg("scenario") = "", py::arg("row") = "", py::arg("dataroot") = "",
         "Runs a closed-loop experiment file (as `occloop closedloop --config`; with dataroot, on its logs) into `out` "
         "(resuming what is there), optionally one scenario file and / or one row, and returns summary.json's rows. "

@@ -3,10 +3,6 @@
 
 #include <pybind11/pybind11.h>
 
-#include <vector>
-
-#include "core/geometry/box.hpp"
-
 namespace occloop::python {
 
 namespace py = pybind11;
@@ -15,8 +11,5 @@ void bindData(py::module_& m);      // Volume, read_occupancy (bind_data.cpp)
 void bindDataset(py::module_& m);   // Dataset (bind_dataset.cpp)
 void bindPlanning(py::module_& m);  // Samples, Sample, PlanningStack, score (bind_planning.cpp)
 void bindRuns(py::module_& m);      // run_openloop, run_closedloop (bind_runs.cpp)
-
-// Boxes as numpy columns: center, size, yaw, velocity; category, token and instance lists.
-py::dict boxesDict(const std::vector<Box3D>& boxes);
 
 }  // namespace occloop::python

@@ -1,17 +1,13 @@
 #pragma once
 // Conversions at the Python boundary: Python values to YAML nodes (a config given as a dict is read
-// by the same strict reader as a file, so its errors name the key), JSON to Python values, and
-// numpy views of C++ storage (no copies of large arrays).
+// by the same strict reader as a file, so its errors name the key) and JSON to Python values. The
+// numpy arrays: python/common/arrays.hpp.
 
-#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <yaml-cpp/yaml.h>
 
-#include <cstddef>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <vector>
 
 #include "core/config/yaml_config.hpp"
 
@@ -32,26 +28,5 @@ T configFromPython(const py::handle& value, const std::string& source) {
 }
 
 py::object pythonFromJson(const nlohmann::json& value);
-
-// A numpy array over `data` (shape and strides in elements), kept alive by `owner`.
-template <class T>
-py::array_t<T> arrayView(T* data, const std::vector<py::ssize_t>& shape, const std::vector<py::ssize_t>& strides,
-                         py::handle owner) {
-  std::vector<py::ssize_t> byte_strides;
-  for (const py::ssize_t s : strides) byte_strides.push_back(s * static_cast<py::ssize_t>(sizeof(T)));
-  return py::array_t<T>(shape, byte_strides, data, owner);
-}
-
-// A numpy array that takes over `values` (moved, not copied), shaped `shape` (C order).
-template <class T>
-py::array_t<T> arrayOwning(std::vector<T>&& values, const std::vector<py::ssize_t>& shape) {
-  auto owned = std::make_unique<std::vector<T>>(std::move(values));
-  T* data = owned->data();
-  py::capsule owner(owned.get(), [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  owned.release();
-  std::vector<py::ssize_t> strides(shape.size(), 1);
-  for (std::size_t k = shape.size(); k-- > 1;) strides[k - 1] = strides[k] * shape[k];
-  return arrayView(data, shape, strides, owner);
-}
 
 }  // namespace occloop::python

@@ -10,15 +10,7 @@
 namespace occloop {
 namespace {
 
-PlanningInput straightRoad(const std::vector<Box3D>& boxes, double speed) {
-  SceneEstimate s;
-  s.boxes = boxes;
-  PlanningInput in;
-  in.ego.speed = speed;
-  in.bev = makeRasterizer("boxes")->rasterize(s, BevGridSpec::stp3());
-  for (double x = -5.0; x <= 60.0; x += 2.0) in.route_centreline.push_back({x, 0.0});
-  return in;
-}
+using testing::straightRoad;
 
 TEST(Idm, AcceleratesOnAFreeRoadAndBrakesCloseBehindAStoppedLeader) {
   const IdmParams p;

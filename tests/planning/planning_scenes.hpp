@@ -2,6 +2,7 @@
 // Small scenes built in the tests: boxes and occupancy volumes in the ego frame.
 
 #include "perception/scene/scene_estimate.hpp"
+#include "planning/core/planning_input.hpp"
 #include "planning/core/trajectory.hpp"
 #include "planning/costs/footprint.hpp"
 #include "planning/raster/rasterizer.hpp"
@@ -43,6 +44,18 @@ inline float footprintOverlap(const std::vector<float>& layer, const BevGridSpec
   float total = 0;
   for (const auto& q : t.points) total += p.sum(footprintRect(EgoFootprint{}, q.x, q.y, q.yaw));
   return total;
+}
+
+// The boxes rasterized on the ST-P3 grid, the ego at `speed`, and a straight route centreline
+// along +x from -5 m to 60 m.
+inline PlanningInput straightRoad(const std::vector<Box3D>& boxes, double speed) {
+  SceneEstimate s;
+  s.boxes = boxes;
+  PlanningInput in;
+  in.ego.speed = speed;
+  in.bev = makeRasterizer("boxes")->rasterize(s, BevGridSpec::stp3());
+  for (double x = -5.0; x <= 60.0; x += 2.0) in.route_centreline.push_back({x, 0.0});
+  return in;
 }
 
 // A BEV layer with the boxes filled (at their t = 0 positions).

@@ -22,16 +22,7 @@ namespace {
 // Before the contract test's instantiation reads the registry's names.
 const bool kRegistered = (registerPythonPlanner(), true);
 
-PlanningInput straightRoute(const std::vector<Box3D>& boxes, double speed) {
-  SceneEstimate s;
-  s.boxes = boxes;
-  PlanningInput in;
-  in.ego.speed = speed;
-  in.bev = makeRasterizer("boxes")->rasterize(s, BevGridSpec::stp3());
-  in.boxes = boxes;
-  for (double x = -5.0; x <= 80.0; x += 2.0) in.route_centreline.push_back({x, 0.0});
-  return in;
-}
+using testing::straightRoad;
 
 // A planner file of `params` (YAML) and the module `code` beside it.
 std::unique_ptr<Planner> plannerOf(const testing::TempDir& dir, const std::string& code, const std::string& params) {
@@ -44,8 +35,8 @@ TEST(PythonPlanner, TheExampleFollowsTheRouteAndSlowsForWhatIsAhead) {
   ASSERT_TRUE(kRegistered);
   const auto planner = makePlanner(loadPlannerConfig(testing::projectRoot() / "configs/planners/python_route_follower.yaml"));
   EXPECT_EQ(planner->name(), "python");
-  const Plan free = planner->plan(straightRoute({}, 6.0));
-  const Plan blocked = planner->plan(straightRoute({testing::carBox(14, 0)}, 6.0));
+  const Plan free = planner->plan(straightRoad({}, 6.0));
+  const Plan blocked = planner->plan(straightRoad({testing::carBox(14, 0)}, 6.0));
   ASSERT_EQ(free.trajectory.size(), 6u);
   EXPECT_NEAR(free.trajectory.points.back().y, 0.0, 1e-9);              // on the centreline
   EXPECT_GT(free.trajectory.points.back().x, 6.0 * 3.0);                 // speeds up towards 8 m/s
@@ -66,7 +57,7 @@ TEST(PythonPlanner, OptionsReachTheClassAndTheInputIsNumpy) {
       "        n = p.horizon.steps\n"
       "        return np.array([[self.step * (k + 1), 0.0, 0.0] for k in range(n)])\n";
   const auto planner = plannerOf(dir, code, "  class: Echo\n  options: {step: 2.5, label: 'y'}\n");
-  const Plan plan = planner->plan(straightRoute({}, 5.0));
+  const Plan plan = planner->plan(straightRoad({}, 5.0));
   ASSERT_EQ(plan.trajectory.size(), 6u);
   EXPECT_DOUBLE_EQ(plan.trajectory.points[3].x, 10.0);
   EXPECT_DOUBLE_EQ(plan.trajectory.points[3].t, 2.0);
@@ -86,11 +77,11 @@ TEST(PythonPlanner, PythonErrorsAndBadOutputsNameTheClass) {
       "class Nan:\n"
       "    def plan(self, p):\n"
       "        return np.full((6, 3), np.nan)\n";
-  OCCLOOP_EXPECT_THROW_WITH(plannerOf(dir, code, "  class: Raises\n")->plan(straightRoute({}, 5.0)), std::runtime_error,
+  OCCLOOP_EXPECT_THROW_WITH(plannerOf(dir, code, "  class: Raises\n")->plan(straightRoad({}, 5.0)), std::runtime_error,
                             "python planner Raises", "no plan today");
-  OCCLOOP_EXPECT_THROW_WITH(plannerOf(dir, code, "  class: Short\n")->plan(straightRoute({}, 5.0)), std::invalid_argument,
+  OCCLOOP_EXPECT_THROW_WITH(plannerOf(dir, code, "  class: Short\n")->plan(straightRoad({}, 5.0)), std::invalid_argument,
                             "python planner Short", "(6, 3) array");
-  OCCLOOP_EXPECT_THROW_WITH(plannerOf(dir, code, "  class: Nan\n")->plan(straightRoute({}, 5.0)), std::invalid_argument,
+  OCCLOOP_EXPECT_THROW_WITH(plannerOf(dir, code, "  class: Nan\n")->plan(straightRoad({}, 5.0)), std::invalid_argument,
                             "non-finite pose at step 1");
 }
 
@@ -106,7 +97,7 @@ TEST(PythonPlanner, AModuleFoundOnSysPathIsFoundByChildProcesses) {
     pybind11::module_::import("sys").attr("path").attr("insert")(0, dir.path().string());
   }
   const auto planner = makePlanner(loadPlannerConfig(dir / "planner.yaml"));
-  EXPECT_EQ(planner->plan(straightRoute({}, 3.0)).trajectory.size(), 6u);
+  EXPECT_EQ(planner->plan(straightRoad({}, 3.0)).trajectory.size(), 6u);
   const char* exported = std::getenv("PYTHONPATH");
   ASSERT_NE(exported, nullptr);
   EXPECT_NE(std::string(exported).find(std::filesystem::absolute(dir.path()).string()), std::string::npos) << exported;
