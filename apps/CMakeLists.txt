@@ -20,6 +20,7 @@ add_executable(occloop
   cmd_closedloop.cpp
   cmd_regress.cpp
   cmd_check_scenario.cpp
+  cmd_report.cpp
   dataset_args.cpp
   cli_checks.cpp
   # torch's headers: last, so that the unity build puts them in one batch (tests/CMakeLists.txt)
@@ -28,6 +29,6 @@ add_executable(occloop
   cmd_infer.cpp
   torch_args.cpp
 )
-target_link_libraries(occloop PRIVATE pybind11::embed occloop_registries occloop_core occloop_perception occloop_planning occloop_gru occloop_learn occloop_occnet occloop_openloop occloop_closedloop occloop_sweep occloop_regress occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(occloop PRIVATE pybind11::embed occloop_registries occloop_core occloop_perception occloop_planning occloop_gru occloop_learn occloop_occnet occloop_openloop occloop_closedloop occloop_sweep occloop_regress occloop_report occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 occloop_target_defaults(occloop)
 set_target_properties(occloop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

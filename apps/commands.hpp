@@ -36,6 +36,7 @@ Command addRenderEpisodeCommand(CLI::App& app);
 Command addRegressCommand(CLI::App& app);
 Command addCheckScenarioCommand(CLI::App& app);
 Command addMergeCommand(CLI::App& app);
+Command addReportCommand(CLI::App& app);
 
 // The synthetic set of a config in the cache (`cache`, else $OCCLOOP_CACHE, else .cache), keyed by
 // the resolved config: generated now, or reused when complete. Prints what it did.

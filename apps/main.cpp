@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
       occloop::apps::addRegressCommand(app),
       occloop::apps::addCheckScenarioCommand(app),
       occloop::apps::addMergeCommand(app),
+      occloop::apps::addReportCommand(app),
   };
   occloop::apps::refuseEmptyText(app);
   try {

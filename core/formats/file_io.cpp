@@ -78,4 +78,10 @@ std::string fileSafeName(std::string_view label) {
   return out;
 }
 
+std::string fileFolderName(std::string_view name) {
+  std::string out;
+  for (char c : name) out.push_back(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_');
+  return out;
+}
+
 }  // namespace occloop

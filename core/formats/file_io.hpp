@@ -16,6 +16,9 @@ std::string readFileText(const std::filesystem::path& path);
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 // A label as a file or folder name: every character but letters and digits becomes '_'.
 std::string fileSafeName(std::string_view label);
+// A name with '-' and '.' kept (a log window's "scene@12.0"): the episode folders of the closed
+// loop on logs.
+std::string fileFolderName(std::string_view name);
 // True for a name that stays inside the folder it is joined to: letters, digits, '_', '-' and
 // '.', not empty, not "." or "..".
 bool isSafeFileName(std::string_view name);

@@ -1,6 +1,7 @@
 #include "core/formats/json_io.hpp"
 
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,21 @@ nlohmann::json readJsonFile(const std::filesystem::path& path) {
   }
   if (!duplicate.empty()) throw FormatError(path.string() + ": key '" + duplicate + "' appears twice in one object");
   return json;
+}
+
+std::vector<nlohmann::json> readJsonLines(const std::filesystem::path& path, int* skipped) {
+  std::vector<nlohmann::json> out;
+  std::istringstream text(readFileText(path));
+  for (std::string line; std::getline(text, line);) {
+    if (line.empty()) continue;
+    nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (!j.is_discarded()) {
+      out.push_back(std::move(j));
+    } else if (skipped) {
+      ++*skipped;
+    }
+  }
+  return out;
 }
 
 void writeJsonFile(const std::filesystem::path& path, const nlohmann::ordered_json& json, int indent) {

@@ -214,16 +214,6 @@ nlohmann::ordered_json summaryJson(const std::vector<ClosedLoopSummaryRow>& rows
 
 // Paired differences against the first row and, where an open-loop summary is given, the rank
 // agreement of the two loops: comparison.json, and the markdown for summary.md.
-std::vector<nlohmann::json> readJsonLines(const fs::path& file) {  // unparsable lines left out
-  std::vector<nlohmann::json> out;
-  std::istringstream text(readFileText(file));
-  for (std::string line; std::getline(text, line);) {
-    const nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (!j.is_discarded()) out.push_back(j);
-  }
-  return out;
-}
-
 // Per row and scenario, the mean score of results lines (of the `wanted` episodes; all when empty).
 using ScoresByScenario = std::map<std::string, std::map<std::string, double>>;
 ScoresByScenario scoresByScenario(const std::vector<nlohmann::json>& lines, const std::set<std::string>& wanted) {
@@ -757,11 +747,6 @@ void addPdms(nlohmann::json& line, const PdmsScorer::Scored& scored) {
   line["epdms"] = scored.epdms;
 }
 
-std::string fileFolder(std::string name) {  // a scene's name, '@' or '#' and a number: a file name
-  for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
-  return name;
-}
-
 }  // namespace
 
 std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_file, const fs::path& out,
@@ -808,7 +793,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoopOnLogs(const fs::path& config_fil
   std::vector<EpisodeKey> keys;
   for (const auto& [scene, w] : windows) {
     // PDMS: grouped by scene for the intervals (windows of one scene are not independent).
-    keys.push_back({pdms ? scene->name() : w.name, w.name, 0, fileFolder(w.name)});
+    keys.push_back({pdms ? scene->name() : w.name, w.name, 0, fileFolderName(w.name)});
     const fs::path dir = out / "episodes" / keys.back().folder;
     const EpisodeSetting setting = scene->setting(w);  // the window's route, for every row
     if (!pdms) {
