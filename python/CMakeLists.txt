@@ -34,7 +34,12 @@ configure_file(occloop/__init__.py ${occloop_python_dir}/__init__.py COPYONLY)
 if(OCCLOOP_BUILD_TESTS)
   add_test(NAME Python.Pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+                   --ignore=${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_site.py
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Python.Pytest PROPERTIES COST 30
+  # The results browser in headless Chromium (Debian's chromium, chromium-driver, python3-selenium).
+  add_test(NAME Report.Browser
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_site.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Python.Pytest Report.Browser PROPERTIES COST 30
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OCCLOOP_BINARY=$<TARGET_FILE:occloop>;SUMO_HOME=/usr/share/sumo")
 endif()

@@ -178,7 +178,8 @@ std::string rowsSection(const ResultsRun& a, const ResultsRun& b) {
 std::string casesSection(const ResultsRun& a, const ResultsRun& b) {
   if (a.kind == RunKind::Sweep) return "";
   const ItemSpec spec = caseSpec(a.kind);
-  auto items = pairUp(Json(a.lines), Json(b.lines), spec);
+  const Json la(a.lines), lb(b.lines);  // kept alive: the pairs point into them
+  const auto items = pairUp(la, lb, spec);
   std::vector<std::pair<double, std::size_t>> changed;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const double c = change(items[i].first, items[i].second, spec);
