@@ -5,7 +5,7 @@
 # (results/main/compare/{summary.md, report/}), the normalization ablation
 # (results/main/ablation_normalization), the closed-loop comparison in SUMO (results/main/closedloop),
 # nuPlan's non-reactive closed loop and NAVSIM's PDMS on the validation logs (results/main/closedloop_logs,
-# results/main/pdms_logs), `occloop info`, a render of its first key frame (LiDAR
+# results/main/pdms_logs), the results browser over them (results/main/site/index.html), `occloop info`, a render of its first key frame (LiDAR
 # BEV), the exact occupancy of that frame and one plan on it. Output goes to results/main/.
 #   scripts/main.sh                  the embedded default (configs/synth/default.yaml)
 #   scripts/main.sh DATAROOT [VER]   a nuScenes-layout dataroot of your own instead
@@ -47,6 +47,9 @@ else
   "$occloop" closedloop --config configs/experiments/pdms_logs.yaml --dataroot "$dataroot" \
     --out "$out/pdms_logs" --open-loop-summary "$out/compare/summary.json" \
     --rank-against "$out/closedloop_logs/summary.json" | tee "$out/pdms_logs.log"
+  # The results browser over all of it: open results/main/site/index.html in a browser.
+  "$occloop" report "$out/compare" "$out/ablation_normalization" "$out/closedloop" "$out/closedloop_logs" \
+    "$out/pdms_logs" --title "OccLoop main job" --out "$out/site"
 fi
 "$occloop" info "$dataroot" --version "$version"
 "$occloop" render "$dataroot" --version "$version" --out "$out"

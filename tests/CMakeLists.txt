@@ -113,6 +113,12 @@ occloop_test(occloop_apps_tests
 target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")
 add_dependencies(occloop_apps_tests occloop)
 
+occloop_test(occloop_report_tests
+  SOURCES sim/report_test.cpp
+  LINK occloop_report
+)
+target_compile_definitions(occloop_report_tests PRIVATE OCCLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 occloop_test(occloop_regress_tests
   SOURCES sim/regress_test.cpp
   LINK occloop_regress

@@ -13,7 +13,7 @@ std::string valueWithInterval(const nlohmann::json& value, const nlohmann::json&
   const auto v = numberOf(value);
   std::string cell = v ? fmt::format("{:.{}f}", *v * scale, digits) : "–";
   if (const auto iv = intervalOf(ci)) {
-    cell += fmt::format("<br><span class=\"ci\">[{:.{}f}, {:.{}f}]</span>", (*iv)[0] * scale, digits, (*iv)[1] * scale, digits);
+    cell += fmt::format(" <span class=\"ci\">[{:.{}f}, {:.{}f}]</span>", (*iv)[0] * scale, digits, (*iv)[1] * scale, digits);
   }
   return cell;
 }
