@@ -127,6 +127,25 @@ fs::path caseFolder(const ResultsRun& run, const nlohmann::json& line) {
   return rel;
 }
 
+// With --baseline: the cases that regressed or improved against it (baseline_comparison.json).
+std::string baselineSection(const ResultsRun& run) {
+  const fs::path file = run.dir / "baseline_comparison.json";
+  if (!fs::is_regular_file(file)) return "";
+  const nlohmann::json c = readJsonFile(file);
+  std::string html = "<h2>Against the baseline</h2>\n";
+  for (const char* what : {"regressions", "improvements"}) {
+    const nlohmann::json list = c.value(what, nlohmann::json::array());
+    Table t;
+    t.head = {"scenario", "seed", "row", "what"};
+    for (const auto& x : list) {
+      t.rows.push_back({escapeHtml(x.value("scenario", "")), number(x.value("seed", nlohmann::json())), escapeHtml(x.value("row", "")),
+                        "<span class=\"text\">" + escapeHtml(x.value("what", "")) + "</span>"});
+    }
+    html += fmt::format("<h3>{} {}</h3>\n", list.size(), what) + (list.empty() ? "" : tableHtml(t));
+  }
+  return html;
+}
+
 }  // namespace
 
 RunSections closedLoopSections(SiteWriter& site, const ResultsRun& run) {
@@ -200,6 +219,7 @@ RunSections regressionSections(SiteWriter& site, const ResultsRun& run) {
                        run.summary.value("errors", 0)) +
            "<h2>Rows</h2>\n" + table + "<div class=\"charts\">" + barChart("Cases by status", rows, counts, "cases") + "</div>\n" +
            "<h2>Scenario x row</h2>\n" + matrixHtml(m, rows, page, true, summary_rows);
+  s.body += baselineSection(run);
   s.overview = matrixHtml(m, rows, "index.html", true, summary_rows);
   return s;
 }

@@ -4,6 +4,8 @@
 
 #include <set>
 
+#include <yaml-cpp/yaml.h>
+
 #include "core/config/yaml_config.hpp"
 #include "core/formats/file_io.hpp"
 #include "sim/report/diff_page.hpp"
@@ -35,13 +37,16 @@ std::string textBlock(const std::string& title, const std::string& text) {
 
 std::string runInfoLine(const ResultsRun& run) {
   std::string line = escapeHtml(runKindName(run.kind)) + " · " + escapeHtml(fs::absolute(run.dir).lexically_normal().string());
-  for (const char* key : {"command", "git_commit"}) {
-    const std::string tag = std::string(key) + ": ";
-    const auto at = run.run_info_text.find(tag);
-    if (at == std::string::npos) continue;
-    const std::string value = run.run_info_text.substr(at + tag.size(), run.run_info_text.find('\n', at) - at - tag.size());
-    line += " · " + escapeHtml(std::string(key) == "git_commit" ? value.substr(0, 10) : value);
+  YAML::Node info;
+  try {
+    info = YAML::Load(run.run_info_text);
+  } catch (const YAML::Exception&) {
+    return line + " · run_info.yaml does not parse";
   }
+  if (!info.IsMap()) return line;
+  if (info["command"]) line += " · " + escapeHtml(info["command"].as<std::string>(""));
+  if (info["git_commit"]) line += " · " + escapeHtml(info["git_commit"].as<std::string>("").substr(0, 10));
+  if (info["git_dirty"] && info["git_dirty"].as<std::string>("") == "true") line += " (with uncommitted changes)";
   return line;
 }
 

@@ -1,6 +1,9 @@
 #include "sim/report/results_run.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <map>
+#include <tuple>
 #include <set>
 
 #include "core/config/yaml_config.hpp"  // ConfigError
@@ -27,6 +30,26 @@ RunKind kindOf(const fs::path& dir, const nlohmann::json& summary, const std::ve
   }
   throw FormatError((dir / "summary.json").string() +
                     ": neither an open-loop nor a closed-loop summary (no row with 'samples' or 'episodes')");
+}
+
+// A regression folder reused by other filters, shards or edits keeps their lines too: only the
+// cases of its last run (summary.json's case_results) count, each by its last line.
+void keepCurrentCases(ResultsRun& run) {
+  if (!run.summary.is_object() || !run.summary.contains("case_results")) return;
+  using Key = std::tuple<std::string, std::uint64_t, std::string>;
+  const auto key = [](const nlohmann::json& l) { return Key{l.value("scenario", ""), l.value("seed", 0ULL), l.value("row", "")}; };
+  std::map<Key, std::size_t> last;
+  for (const auto& c : run.summary["case_results"]) last[key(c)] = SIZE_MAX;
+  for (std::size_t i = 0; i < run.lines.size(); ++i) {
+    const auto it = last.find(key(run.lines[i]));
+    if (it != last.end() && run.lines[i].contains("status")) it->second = i;
+  }
+  std::vector<nlohmann::json> kept;
+  for (std::size_t i = 0; i < run.lines.size(); ++i) {
+    const auto it = last.find(key(run.lines[i]));
+    if (it != last.end() && it->second == i) kept.push_back(std::move(run.lines[i]));
+  }
+  run.lines = std::move(kept);
 }
 
 void loadChildren(ResultsRun& run) {
@@ -90,6 +113,7 @@ ResultsRun loadResultsRun(const fs::path& dir) {
     run.summary = readJsonFile(dir / "summary.json");
     if (fs::is_regular_file(dir / "results.jsonl")) run.lines = readJsonLines(dir / "results.jsonl", &run.skipped_lines);
     run.kind = kindOf(dir, run.summary, run.lines);
+    if (run.kind == RunKind::Regression) keepCurrentCases(run);
     run.config_text = textIfPresent(dir / "config.resolved.yaml");
   }
   loadChildren(run);

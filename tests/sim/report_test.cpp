@@ -150,6 +150,28 @@ TEST(ReportSite, ARegressionCaseFolderThatLeavesTheRunIsRefused) {
   EXPECT_FALSE(fs::exists(tmp.path() / "site"));
 }
 
+TEST(ReportSite, ARegressionShowsTheCasesOfItsLastRunAndWhatRegressedAgainstItsBaseline) {
+  testing::TempDir tmp;
+  const fs::path rg = tmp.path() / "rg";
+  write(rg / "summary.json", R"({"cases": 1, "passed": 0, "failed": 1, "rows": [{"row": "Bbox GT", "cases": 1, "failed": 1}],
+                               "case_results": [{"scenario": "cut_in", "seed": 1, "row": "Bbox GT", "status": "fail"}]})");
+  write(rg / "results.jsonl",
+        R"({"row": "Bbox GT", "scenario": "cut_in", "seed": 1, "case": "cut_in@1", "status": "pass", "metrics": {"score": 0.9}})" "\n"
+        R"({"row": "Bbox GT", "scenario": "merge", "seed": 1, "case": "merge@1", "status": "pass", "metrics": {"score": 0.8}})" "\n"
+        R"({"row": "Bbox GT", "scenario": "cut_in", "seed": 1, "case": "cut_in@1", "status": "fail", "metrics": {"score": 0.1}})" "\n");
+  write(rg / "baseline_comparison.json",
+        R"({"regressions": [{"scenario": "cut_in", "seed": 1, "row": "Bbox GT", "what": "pass -> fail"}], "improvements": []})");
+  const ResultsRun run = loadResultsRun(rg);
+  ASSERT_EQ(run.lines.size(), 1u);  // merge belongs to another filter's run; cut_in's rerun replaces its first line
+  EXPECT_EQ(run.lines[0].value("status", ""), "fail");
+  writeReportSite({{rg}, tmp.path() / "site"});
+  const std::string page = read(tmp.path() / "site" / "runs" / "rg" / "index.html");
+  EXPECT_EQ(page.find("merge"), std::string::npos);
+  EXPECT_NE(page.find("status-fail"), std::string::npos);
+  EXPECT_NE(page.find("1 regressions"), std::string::npos);
+  EXPECT_NE(page.find("pass -&gt; fail"), std::string::npos);
+}
+
 TEST(ReportHtml, EscapesTextAndDrawsIntervalsOnlyWhereGiven) {
   EXPECT_EQ(escapeHtml("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;");
   EXPECT_EQ(number(nlohmann::json(0.12345), 2), "0.12");
