@@ -173,14 +173,14 @@ RunSections closedLoopSections(SiteWriter& site, const ResultsRun& run) {
     score[1].intervals.push_back(intervalOf(r.value("progress_ratio_ci", nlohmann::json())));
   }
   const std::string table = scalarTable(run.summary);
-  s.body = "<h2>Summary</h2>\n<p class=\"note\">Mean over the episodes, 95% bootstrap interval below.</p>\n" + table +
-           "<div class=\"charts\">" + barChart("Score and progress by row", rows, score, "", true) + "</div>\n";
+  s.body = "<h2>Summary</h2>\n<p class=\"note\">Mean over the episodes, 95% bootstrap interval beside it.</p>\n" + table +
+           "<h2>Scenario x row</h2>\n" + matrixHtml(m, rows, page, false, run.summary) + "<div class=\"charts\">" +
+           barChart("Score and progress by row", rows, score, "", true) + "</div>\n";
   if (fs::is_regular_file(run.dir / "comparison.json")) {
     const nlohmann::json c = readJsonFile(run.dir / "comparison.json");
     if (c.contains("paired")) s.body += "<h2>Paired differences</h2>\n" + scalarTable(c["paired"]);
     if (c.contains("open_vs_closed")) s.body += "<h2>Open-loop metrics ranked against the closed-loop score</h2>\n" + scalarTable(c["open_vs_closed"]);
   }
-  s.body += "<h2>Scenario x row</h2>\n" + matrixHtml(m, rows, page, false, run.summary);
   s.overview = matrixHtml(m, rows, "index.html", false, run.summary);
   return s;
 }

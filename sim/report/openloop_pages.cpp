@@ -81,7 +81,7 @@ RunSections openLoopSections(SiteWriter& site, const ResultsRun& run) {
   RunSections s;
   const nlohmann::json& rows = run.summary;
   const std::string table = horizonTable(rows, kMainMetrics, kPercent);
-  s.body = "<h2>Summary</h2>\n<p class=\"note\">Mean over the samples, 95% bootstrap interval below; collision rates in %.</p>\n" +
+  s.body = "<h2>Summary</h2>\n<p class=\"note\">Mean over the samples, 95% bootstrap interval beside it; collision rates in %.</p>\n" +
            table + horizonCharts(rows, "");
   if (const auto others = otherHorizonMetrics(rows); !others.empty()) {
     s.body += "<details><summary>The other conventions and collision variants</summary>\n" + horizonTable(rows, others, kPercent) +
@@ -91,7 +91,7 @@ RunSections openLoopSections(SiteWriter& site, const ResultsRun& run) {
     const nlohmann::json paired = readJsonFile(run.dir / "paired_differences.json");
     const nlohmann::json prow = paired.value("rows", nlohmann::json::array());
     s.body += fmt::format("<h2>Paired differences against {}</h2>\n<p class=\"note\">Row minus reference on the same samples, "
-                          "95% paired bootstrap interval below.</p>\n",
+                          "95% paired bootstrap interval beside it.</p>\n",
                           escapeHtml(paired.value("reference", "the first row")));
     s.body += horizonTable(prow, kMainMetrics, kPercent) + horizonCharts(prow, "difference: ");
   }
