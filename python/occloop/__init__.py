@@ -8,6 +8,7 @@
                                    "planner": "configs/planners/stp3.yaml"})
     plan = stack.plan(sample)                    # plan["trajectory"]: (6, 5) t, x, y, yaw, v
     metrics = occloop.score(sample, plan["trajectory"])
+    index = occloop.report(["results/main/closedloop"], "site")  # the results browser's site
 
 Arrays are numpy views of the C++ storage where one exists (Volume.labels, flow, masks) and take
 over C++ results without copying them otherwise. Errors are ConfigError (file, key and line),
@@ -17,10 +18,10 @@ import json
 from pathlib import Path
 
 from ._occloop import (ConfigError, Dataset, DatasetError, PlanningStack, Sample, Samples, Volume,
-                       read_occupancy, run_closedloop, run_openloop, score)
+                       read_occupancy, report, run_closedloop, run_openloop, score)
 
 __all__ = ["ConfigError", "Dataset", "DatasetError", "PlanningStack", "Sample", "Samples", "Volume",
-           "read_occupancy", "run_closedloop", "run_openloop", "score", "records", "read_results"]
+           "read_occupancy", "report", "run_closedloop", "run_openloop", "score", "records", "read_results"]
 
 
 def records(rows):

@@ -1,5 +1,6 @@
 // occloop.run_openloop and occloop.run_closedloop: an experiment (as `occloop openloop` /
-// `occloop closedloop` run it) into a results folder, returning its summary rows.
+// `occloop closedloop` run it) into a results folder, returning its summary rows; occloop.report:
+// the results browser's site over results folders.
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -10,6 +11,7 @@
 #include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
 #include "sim/openloop/openloop_summary.hpp"
+#include "sim/report/report_site.hpp"
 
 namespace occloop::python {
 
@@ -44,6 +46,18 @@ void bindRuns(py::module_& m) {
         "Runs a closed-loop experiment file (as `occloop closedloop --config`; with dataroot, on its logs) into `out` "
         "(resuming what is there), optionally one scenario file and / or one row, and returns summary.json's rows. "
         "Episode lines: occloop.read_results(out).");
+  m.def("report", [](const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out, bool diff,
+                     const std::string& title) {
+    report::ReportOptions o{dirs, out, diff, title};
+    report::ReportSummary s;
+    {
+      py::gil_scoped_release release;
+      s = report::writeReportSite(o);
+    }
+    return s.index;
+  }, py::arg("dirs"), py::arg("out"), py::arg("diff") = false, py::arg("title") = "OccLoop results",
+        "Writes the results browser's static site over results folders into `out` (as `occloop report`; diff=True "
+        "with two folders of one experiment adds diff.html) and returns the path of its index.html.");
 }
 
 }  // namespace occloop::python

@@ -180,3 +180,14 @@ def test_screenshots_of_the_overview_and_an_episode(site, browser):
         assert browser.save_screenshot(str(out / name))
         assert (out / name).stat().st_size > 20_000  # a page with tables and pictures, not a blank one
     shutil.copy(out / "overview.png", site / "overview.png")
+
+
+def test_the_site_is_written_from_python_too_and_bad_input_is_a_config_error(site, tmp_path):
+    import occloop
+    index = occloop.report([site / "closedloop"], tmp_path / "py_site", title="From Python")
+    assert Path(index) == tmp_path / "py_site" / "index.html"
+    text = Path(index).read_text()
+    assert "From Python" in text and "Occupancy GT (full)" in text
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(occloop.ConfigError, match="empty: not a results folder"):
+        occloop.report([tmp_path / "empty"], tmp_path / "other_site")
