@@ -138,37 +138,5 @@ occloop_library(occloop_learn
     occloop_openloop occloop_gru occloop_occnet
 )
 
-# The results browser's assets (its style, its glue and Chart.js from third_party/), embedded in the
-# binary so that a site can be written anywhere.
-set(report_assets
-  site.css=${CMAKE_CURRENT_SOURCE_DIR}/report/assets/site.css
-  site.js=${CMAKE_CURRENT_SOURCE_DIR}/report/assets/site.js
-  chart.umd.min.js=${PROJECT_SOURCE_DIR}/third_party/chartjs/chart.umd.min.js
-  chart.js.LICENSE.md=${PROJECT_SOURCE_DIR}/third_party/chartjs/LICENSE.md)
-set(report_asset_files ${report_assets})
-list(TRANSFORM report_asset_files REPLACE "^[^=]*=" "")
-add_custom_command(
-  OUTPUT ${generated}/report_assets.cpp
-  COMMAND ${CMAKE_COMMAND} "-DFILES=${report_assets}" -DNAMESPACE=occloop::report -DOUTPUT=${generated}/report_assets.cpp
-          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
-  DEPENDS ${report_asset_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
-  COMMENT "the results browser's assets"
-  VERBATIM)
-
-occloop_library(occloop_report
-  SOURCES
-    report/html.cpp
-    report/results_run.cpp
-    report/site_writer.cpp
-    report/run_tables.cpp
-    report/openloop_pages.cpp
-    report/closedloop_pages.cpp
-    report/sweep_pages.cpp
-    report/episode_page.cpp
-    report/diff_page.cpp
-    report/report_site.cpp
-    ${generated}/report_assets.cpp
-  PUBLIC
-    occloop_core nlohmann_json::nlohmann_json
-)
-set_source_files_properties(${generated}/report_assets.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The results browser (its own folder's CMakeLists: the sanitizer tree builds it with core).
+add_subdirectory(report)

@@ -31,7 +31,15 @@ occloop_test(occloop_core_tests
   LINK occloop_core nlohmann_json::nlohmann_json
 )
 
-# The sanitizer tree (OCCLOOP_SANITIZE_CORE) builds the core library alone: its tests end here.
+# The results browser: core only, so in the sanitizer tree too.
+occloop_test(occloop_report_tests
+  SOURCES sim/report_test.cpp
+  LINK occloop_report
+)
+target_compile_definitions(occloop_report_tests PRIVATE OCCLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The sanitizer tree (OCCLOOP_SANITIZE_CORE) builds the core library and the results browser alone:
+# its tests end here.
 if(OCCLOOP_SANITIZE_CORE)
   return()
 endif()
@@ -112,12 +120,6 @@ occloop_test(occloop_apps_tests
 )
 target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")
 add_dependencies(occloop_apps_tests occloop)
-
-occloop_test(occloop_report_tests
-  SOURCES sim/report_test.cpp
-  LINK occloop_report
-)
-target_compile_definitions(occloop_report_tests PRIVATE OCCLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 occloop_test(occloop_regress_tests
   SOURCES sim/regress_test.cpp

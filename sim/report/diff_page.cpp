@@ -131,7 +131,11 @@ std::string itemTable(const std::vector<std::pair<const Json*, const Json*>>& it
     const Json& any = a ? *a : *b;
     std::vector<std::string> cells = {escapeHtml(spec.key(any)) + (a ? "" : " (only in B)") + (b ? "" : " (only in A)")};
     for (const auto& x : spec.texts) {
-      const auto text = [&](const Json* j) { return j && j->contains(x) ? escapeHtml(j->value(x, Json()).get<std::string>()) : "–"; };
+      const auto text = [&](const Json* j) -> std::string {
+        if (!j || !j->contains(x)) return "–";
+        const Json& v = (*j)[x];
+        return escapeHtml(v.is_string() ? v.get<std::string>() : v.dump());
+      };
       cells.push_back(text(a) + " → " + text(b));
     }
     for (const auto& m : spec.metrics) {
@@ -167,8 +171,9 @@ std::string rowsSection(const ResultsRun& a, const ResultsRun& b) {
   if (a.kind == RunKind::Sweep) {
     for (const auto& e : ra) {
       for (const auto& [k, v] : e.items()) {
-        const bool known = std::any_of(spec.metrics.begin(), spec.metrics.end(), [&](const Metric& m) { return m.name == k; });
-        if (v.is_number() && !known) spec.metrics.push_back(field(k, 0));
+        const std::string& name = k;  // a structured binding cannot be captured (C++20 as clang 14 reads it)
+        const bool known = std::any_of(spec.metrics.begin(), spec.metrics.end(), [&](const Metric& m) { return m.name == name; });
+        if (v.is_number() && !known) spec.metrics.push_back(field(name, 0));
       }
     }
   }
