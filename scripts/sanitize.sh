@@ -7,7 +7,10 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SANITIZE_BUILD_DIR:-$root/build-sanitize}"
 if [[ ! -f "$build/build.ninja" ]]; then
+  # -O1 and line tables: what ASan's reports need (file:line stacks), about a third less compile time
+  # than RelWithDebInfo's -O2 -g.
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
     -DOCCLOOP_SANITIZE_CORE=ON -DOCCLOOP_BUILD_BENCH=OFF -DOCCLOOP_FUZZ_SECONDS="${OCCLOOP_FUZZ_SECONDS:-5}"
 fi
 cmake --build "$build" -j "$(nproc)"

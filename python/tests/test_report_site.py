@@ -153,6 +153,14 @@ def test_an_episode_page_has_its_video_pictures_and_cost_breakdown(site, browser
     assert drawn == 5  # four time series and the cost terms
 
 
+def test_a_regression_case_page_links_the_other_rows_on_its_episode(site, browser):
+    pages = sorted((site / "site" / "runs" / "regress" / "cases" / "stopped_vehicle").glob("seed*/Bbox_GT.html"))
+    assert pages, "no case page for stopped_vehicle / Bbox GT"
+    browser.get(pages[0].as_uri())
+    others = [a.text for a in browser.find_elements("css selector", "p a") if a.text == "Occupancy GT (full)"]
+    assert others, browser.find_element("tag name", "body").text[:500]
+
+
 def test_the_diff_page_shows_rows_and_changed_cases(site, browser):
     crawl(browser, site / "diff_site")
     browser.get((site / "diff_site" / "diff.html").as_uri())

@@ -98,11 +98,15 @@ void addToMatrix(Matrix& m, const std::string& scenario, const std::string& row,
   c.pages.push_back(std::move(page));
 }
 
-// Writes the pages of `episodes`, each told of its siblings (same folder, other rows).
+// Writes the pages of `episodes`, each told of its siblings (the same episode and seed, other rows;
+// in a regression each row's case has a folder of its own).
 int writeEpisodes(SiteWriter& site, std::vector<EpisodeRef>& episodes) {
-  std::map<std::string, std::vector<std::size_t>> byFolder;
-  for (std::size_t i = 0; i < episodes.size(); ++i) byFolder[episodes[i].files.parent_path().string()].push_back(i);
-  for (auto& [_, members] : byFolder) {
+  std::map<std::string, std::vector<std::size_t>> byEpisode;
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    const nlohmann::json& l = episodes[i].line;
+    byEpisode[l.value("episode", l.value("scenario", "")) + "@" + l.value("seed", nlohmann::json(0)).dump()].push_back(i);
+  }
+  for (auto& [_, members] : byEpisode) {
     for (std::size_t i : members) {
       for (std::size_t j : members) {
         if (i != j) episodes[i].siblings.emplace_back(episodes[j].line.value("row", ""), episodes[j].page);
