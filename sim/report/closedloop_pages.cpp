@@ -7,7 +7,6 @@
 #include <map>
 
 #include "core/formats/file_io.hpp"
-#include "core/formats/format_error.hpp"
 #include "core/formats/json_io.hpp"
 #include "sim/report/episode_page.hpp"
 #include "sim/report/html.hpp"
@@ -28,10 +27,13 @@ struct Matrix {
   std::map<std::string, std::map<std::string, Cell>> cells;
 };
 
-double lineScore(const nlohmann::json& line) {
-  if (line.contains("metrics")) return numberOf(line["metrics"].value("score", nlohmann::json())).value_or(0.0);
-  return numberOf(line.value("score", nlohmann::json())).value_or(0.0);
+// A closed-loop line has its metrics at the top, a regression line under "metrics".
+const nlohmann::json& metricsOf(const nlohmann::json& line) {
+  const auto it = line.find("metrics");
+  return it != line.end() && it->is_object() ? *it : line;
 }
+
+double lineScore(const nlohmann::json& line) { return numberIn(metricsOf(line), "score"); }
 
 std::string statusCell(const Cell& c, const std::string& from, bool regression) {
   double sum = 0;
@@ -39,8 +41,8 @@ std::string statusCell(const Cell& c, const std::string& from, bool regression) 
   bool at_fault = false;
   for (const auto* l : c.lines) {
     sum += lineScore(*l);
-    if (regression) ++statuses[l->value("status", "?")];
-    at_fault = at_fault || l->value("collisions_at_fault", 0) > 0;
+    if (regression) ++statuses[textOf(*l, "status").empty() ? "?" : textOf(*l, "status")];
+    at_fault = at_fault || numberIn(metricsOf(*l), "collisions_at_fault") > 0;
   }
   const double mean = c.lines.empty() ? 0.0 : sum / static_cast<double>(c.lines.size());
   std::string text;
@@ -49,7 +51,7 @@ std::string statusCell(const Cell& c, const std::string& from, bool regression) 
   std::string links;
   for (std::size_t i = 0; i < c.pages.size(); ++i) {
     if (c.pages[i].empty()) continue;
-    const std::string label = c.pages.size() == 1 ? text : fmt::format("seed {}", c.lines[i]->value("seed", 0));
+    const std::string label = c.pages.size() == 1 ? text : fmt::format("seed {}", textOf(*c.lines[i], "seed"));
     links += link(SiteWriter::href(from, c.pages[i]), label);
   }
   if (c.pages.size() != 1 || links.empty()) links = escapeHtml(text) + links;
@@ -60,13 +62,22 @@ std::string statusCell(const Cell& c, const std::string& from, bool regression) 
   return fmt::format("<td{}>{}</td>", style, links);
 }
 
+// The summary row of that name, or an empty object.
+const nlohmann::json& rowNamed(const nlohmann::json& summary_rows, const std::string& name) {
+  static const nlohmann::json none = nlohmann::json::object();
+  for (const auto& j : summary_rows) {
+    if (textOf(j, "row") == name) return j;
+  }
+  return none;
+}
+
 // The matrix's last line: each row's mean score (with its interval where the summary has one).
 std::string scoreFooter(const nlohmann::json& summary_rows, const std::vector<std::string>& rows) {
   std::string html = "<tr><th>mean score</th>";
   for (const auto& r : rows) {
-    const auto it = std::find_if(summary_rows.begin(), summary_rows.end(), [&](const nlohmann::json& j) { return j.value("row", "") == r; });
-    const nlohmann::json score = it == summary_rows.end() ? nlohmann::json() : it->value("score", it->value("mean_score", nlohmann::json()));
-    const std::string ci = it == summary_rows.end() ? "" : interval(it->value("score_ci", nlohmann::json()), 2);
+    const nlohmann::json& row = rowNamed(summary_rows, r);
+    const nlohmann::json score = row.value("score", row.value("mean_score", nlohmann::json()));
+    const std::string ci = interval(row.value("score_ci", nlohmann::json()), 2);
     html += "<th>" + number(score) + (ci.empty() ? "" : "<br><span class=\"ci\">" + ci + "</span>") + "</th>";
   }
   return html + "</tr>\n";
@@ -104,31 +115,17 @@ int writeEpisodes(SiteWriter& site, std::vector<EpisodeRef>& episodes) {
   std::map<std::string, std::vector<std::size_t>> byEpisode;
   for (std::size_t i = 0; i < episodes.size(); ++i) {
     const nlohmann::json& l = episodes[i].line;
-    byEpisode[l.value("episode", l.value("scenario", "")) + "@" + l.value("seed", nlohmann::json(0)).dump()].push_back(i);
+    byEpisode[(textOf(l, "episode").empty() ? textOf(l, "scenario") : textOf(l, "episode")) + "@" + l.value("seed", nlohmann::json(0)).dump()].push_back(i);
   }
   for (auto& [_, members] : byEpisode) {
     for (std::size_t i : members) {
       for (std::size_t j : members) {
-        if (i != j) episodes[i].siblings.emplace_back(episodes[j].line.value("row", ""), episodes[j].page);
+        if (i != j) episodes[i].siblings.emplace_back(textOf(episodes[j].line, "row"), episodes[j].page);
       }
     }
   }
   for (const auto& e : episodes) writeEpisodePage(site, e);
   return static_cast<int>(episodes.size());
-}
-
-// A regression line's case folder, checked to stay inside the run.
-fs::path caseFolder(const ResultsRun& run, const nlohmann::json& line) {
-  const std::string dir = line.value("dir", "");
-  fs::path rel;
-  for (const auto& part : fs::path(dir)) {
-    if (!isSafeFileName(part.string())) {
-      throw FormatError((run.dir / "results.jsonl").string() + ": case '" + line.value("case", "") + "' has the folder '" + dir +
-                        "', which leaves the run");
-    }
-    rel /= part;
-  }
-  return rel;
 }
 
 // With --baseline: the cases that regressed or improved against it (baseline_comparison.json).
@@ -142,8 +139,8 @@ std::string baselineSection(const ResultsRun& run) {
     Table t;
     t.head = {"scenario", "seed", "row", "what"};
     for (const auto& x : list) {
-      t.rows.push_back({escapeHtml(x.value("scenario", "")), number(x.value("seed", nlohmann::json())), escapeHtml(x.value("row", "")),
-                        "<span class=\"text\">" + escapeHtml(x.value("what", "")) + "</span>"});
+      t.rows.push_back({escapeHtml(textOf(x, "scenario")), number(x.value("seed", nlohmann::json())), escapeHtml(textOf(x, "row")),
+                        "<span class=\"text\">" + escapeHtml(textOf(x, "what")) + "</span>"});
     }
     html += fmt::format("<h3>{} {}</h3>\n", list.size(), what) + (list.empty() ? "" : tableHtml(t));
   }
@@ -158,7 +155,7 @@ RunSections closedLoopSections(SiteWriter& site, const ResultsRun& run) {
   Matrix m;
   std::vector<EpisodeRef> episodes;
   for (const auto& line : run.lines) {
-    const std::string row = line.value("row", ""), scenario = line.value("scenario", line.value("episode", ""));
+    const std::string row = textOf(line, "row"), scenario = (textOf(line, "scenario").empty() ? textOf(line, "episode") : textOf(line, "scenario"));
     const fs::path folder = episodeFolder(run.dir, line);
     std::string ep_page;
     if (!folder.empty() && fs::is_regular_file(folder / (fileSafeName(row) + ".jsonl"))) {
@@ -170,11 +167,12 @@ RunSections closedLoopSections(SiteWriter& site, const ResultsRun& run) {
   s.episodes = writeEpisodes(site, episodes);
   const std::vector<std::string> rows = run.rowNames();
   std::vector<ChartSeries> score = {{"score", {}, {}}, {"progress_ratio", {}, {}}};
-  for (const auto& r : run.summary) {
-    score[0].values.push_back(numberOf(r.value("score", nlohmann::json())));
-    score[0].intervals.push_back(intervalOf(r.value("score_ci", nlohmann::json())));
-    score[1].values.push_back(numberOf(r.value("progress_ratio", nlohmann::json())));
-    score[1].intervals.push_back(intervalOf(r.value("progress_ratio_ci", nlohmann::json())));
+  for (const auto& r : rows) {  // by name: the chart's categories are the rows
+    const nlohmann::json& summary_row = rowNamed(run.summary, r);
+    for (auto& series : score) {
+      series.values.push_back(numberOf(summary_row.value(series.label, nlohmann::json())));
+      series.intervals.push_back(intervalOf(summary_row.value(series.label + "_ci", nlohmann::json())));
+    }
   }
   const std::string table = scalarTable(run.summary);
   s.body = "<h2>Summary</h2>\n<p class=\"note\">Mean over the episodes, 95% bootstrap interval beside it.</p>\n" + table +
@@ -195,32 +193,34 @@ RunSections regressionSections(SiteWriter& site, const ResultsRun& run) {
   Matrix m;
   std::vector<EpisodeRef> episodes;
   for (const auto& line : run.lines) {
-    const std::string row = line.value("row", ""), scenario = line.value("scenario", "");
-    const fs::path rel = caseFolder(run, line);
+    const std::string row = textOf(line, "row"), scenario = textOf(line, "scenario");
+    const fs::path rel = fs::path(textOf(line, "dir"));  // checked to stay inside the run when loaded
     const fs::path case_dir = run.dir / rel;
     const fs::path files = case_dir / "episodes" / scenario / fileSafeName(row);
     std::string ep_page;
     if (!rel.empty() && fs::is_regular_file(fs::path(files).concat(".jsonl")) && fs::is_regular_file(case_dir / "results.jsonl")) {
       const std::vector<nlohmann::json> own = readJsonLines(case_dir / "results.jsonl");
       nlohmann::json full = own.empty() ? line : own.front();
-      full["status"] = line.value("status", "");
+      full["status"] = textOf(line, "status");
       ep_page = "runs/" + run.id + "/" + rel.generic_string() + ".html";
-      episodes.push_back({files, full, fmt::format("{} / {} (seed {})", scenario, row, line.value("seed", 0)), ep_page, page, {}});
+      episodes.push_back({files, full, fmt::format("{} / {} (seed {})", scenario, row, textOf(line, "seed")), ep_page, page, {}});
     }
     addToMatrix(m, scenario, row, line, ep_page);
   }
   s.episodes = writeEpisodes(site, episodes);
   const std::vector<std::string> rows = run.rowNames();
   const nlohmann::json summary_rows = run.summary.value("rows", nlohmann::json::array());
-  std::vector<ChartSeries> counts = {{"passed", {}, {}}, {"failed", {}, {}}, {"expected_failures", {}, {}}, {"errors", {}, {}}};
-  for (const auto& r : summary_rows) {
-    for (auto& c : counts) c.values.push_back(numberOf(r.value(c.label, nlohmann::json())));
+  std::vector<ChartSeries> counts = {{"passed", {}, {}}, {"failed", {}, {}}, {"expected_failures", {}, {}},
+                                     {"unexpected_passes", {}, {}}, {"errors", {}, {}}};
+  for (const auto& r : rows) {
+    const nlohmann::json& summary_row = rowNamed(summary_rows, r);
+    for (auto& c : counts) c.values.push_back(numberOf(summary_row.value(c.label, nlohmann::json())));
   }
   const std::string table = scalarTable(summary_rows);
   s.body = fmt::format("<p>{} cases: {} passed, {} failed, {} expected failures, {} unexpected passes, {} errors.</p>\n",
-                       run.summary.value("cases", 0), run.summary.value("passed", 0), run.summary.value("failed", 0),
-                       run.summary.value("expected_failures", 0), run.summary.value("unexpected_passes", 0),
-                       run.summary.value("errors", 0)) +
+                       textOf(run.summary, "cases"), textOf(run.summary, "passed"), textOf(run.summary, "failed"),
+                       textOf(run.summary, "expected_failures"), textOf(run.summary, "unexpected_passes"),
+                       textOf(run.summary, "errors")) +
            "<h2>Rows</h2>\n" + table + "<div class=\"charts\">" + barChart("Cases by status", rows, counts, "cases") + "</div>\n" +
            "<h2>Scenario x row</h2>\n" + matrixHtml(m, rows, page, true, summary_rows);
   s.body += baselineSection(run);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 
 #include "core/formats/file_io.hpp"
@@ -22,27 +23,33 @@ struct EpisodeSeries {
 
 const char* const kStateFields[] = {"speed", "acceleration", "steering", "lateral_m", "nearest_actor_m", "progress_m", "cost"};
 
+// A step's cost terms: an object, or none (a step between replans, or an odd line).
+nlohmann::json termsOf(const nlohmann::json& step) {
+  const auto it = step.find("cost_terms");
+  return it != step.end() && it->is_object() ? *it : nlohmann::json::object();
+}
+
 EpisodeSeries readSeries(const fs::path& jsonl) {
   EpisodeSeries s;
   if (!fs::is_regular_file(jsonl)) return s;
-  const std::vector<nlohmann::json> steps = readJsonLines(jsonl);
+  std::vector<nlohmann::json> steps = readJsonLines(jsonl);
+  steps.erase(std::remove_if(steps.begin(), steps.end(), [](const nlohmann::json& j) { return !j.is_object(); }), steps.end());
   for (const auto& step : steps) {
-    const nlohmann::json terms = step.value("cost_terms", nlohmann::json::object());  // a local: items() does not own
+    const nlohmann::json terms = termsOf(step);  // a local: items() does not own what it iterates
     for (const auto& [name, _] : terms.items()) s.terms[name].label = name;
   }
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const nlohmann::json& step = steps[i];
-    s.t.push_back(numberOf(step.value("t", nlohmann::json())).value_or(static_cast<double>(i)));
+    s.t.push_back(numberIn(step, "t", static_cast<double>(i)));
     for (const char* f : kStateFields) {
       s.state[f].label = f;
       s.state[f].values.push_back(numberOf(step.value(f, nlohmann::json())));
     }
-    const nlohmann::json terms = step.value("cost_terms", nlohmann::json::object());
-    std::vector<std::string> row = {number(s.t.back(), 1), escapeHtml(step.value("command", "")), number(step.value("cost", nlohmann::json()))};
-    for (auto& [name, series] : s.terms) {
-      series.values.push_back(numberOf(terms.value(name, nlohmann::json())));
-      row.push_back(number(terms.value(name, nlohmann::json())));
-    }
+    const nlohmann::json terms = termsOf(step);
+    for (auto& [name, series] : s.terms) series.values.push_back(numberOf(terms.value(name, nlohmann::json())));
+    if (terms.empty()) continue;  // no replan at this step: no row in the table
+    std::vector<std::string> row = {number(s.t.back(), 1), escapeHtml(textOf(step, "command")), number(step.value("cost", nlohmann::json()))};
+    for (const auto& [name, _] : s.terms) row.push_back(number(terms.value(name, nlohmann::json())));
     s.replans.push_back(std::move(row));
   }
   return s;
@@ -127,7 +134,7 @@ std::string seriesHtml(const EpisodeSeries& s) {
 
 fs::path episodeFolder(const fs::path& run_dir, const nlohmann::json& line) {
   for (const char* key : {"scenario", "episode"}) {
-    const std::string name = line.value(key, "");
+    const std::string name = textOf(line, key);
     if (name.empty()) continue;
     const fs::path dir = run_dir / "episodes" / fileFolderName(name);
     if (fs::is_directory(dir)) return dir;
@@ -137,7 +144,7 @@ fs::path episodeFolder(const fs::path& run_dir, const nlohmann::json& line) {
 
 void writeEpisodePage(SiteWriter& site, const EpisodeRef& e) {
   std::string body = fmt::format("<p class=\"note\">{} · {}</p>\n", link(SiteWriter::href(e.page, e.run_page), "back to the run"),
-                                 escapeHtml(e.line.value("episode", "")));
+                                 escapeHtml(textOf(e.line, "episode")));
   if (!e.siblings.empty()) {
     body += "<p>Other rows on this episode: ";
     for (const auto& [row, page] : e.siblings) body += link(SiteWriter::href(e.page, page), row) + " ";

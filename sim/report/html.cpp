@@ -68,6 +68,20 @@ std::optional<double> numberOf(const nlohmann::json& value) {
   return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
 }
 
+std::string textOf(const nlohmann::json& j, const char* key) {
+  if (!j.is_object()) return "";
+  const auto it = j.find(key);
+  if (it == j.end()) return "";
+  if (it->is_string()) return it->get<std::string>();
+  return it->is_number() ? it->dump() : "";
+}
+
+double numberIn(const nlohmann::json& j, const char* key, double fallback) {
+  if (!j.is_object()) return fallback;
+  const auto it = j.find(key);
+  return it == j.end() ? fallback : numberOf(*it).value_or(fallback);
+}
+
 std::optional<std::array<double, 2>> intervalOf(const nlohmann::json& ci) {
   if (!ci.is_array() || ci.size() != 2) return std::nullopt;
   const auto lo = numberOf(ci[0]), hi = numberOf(ci[1]);

@@ -50,5 +50,10 @@ std::string stackedBarChart(std::string_view title, const std::vector<double>& x
 // The [low, high] of a JSON two-number array, if it is one.
 std::optional<std::array<double, 2>> intervalOf(const nlohmann::json& ci);
 std::optional<double> numberOf(const nlohmann::json& value);
+// A field of an object as text: a string as it is, a number as JSON writes it, else "" (also when
+// `j` is no object), so that an odd results line shows as blank instead of stopping the report.
+std::string textOf(const nlohmann::json& j, const char* key);
+// A field of an object as a number, or `fallback`.
+double numberIn(const nlohmann::json& j, const char* key, double fallback = 0.0);
 
 }  // namespace occloop::report

@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <set>
 
+#include "core/formats/file_io.hpp"
 #include "core/formats/json_io.hpp"
 #include "sim/report/html.hpp"
 #include "sim/report/run_pages.hpp"
@@ -37,7 +39,7 @@ std::string horizonCharts(const nlohmann::json& rows, const std::string& what) {
     const std::string ci_key = m == "l2_m" ? "l2_ci" : m + "_ci";
     const double scale = m == "l2_m" ? 1.0 : kPercent;
     for (const auto& r : rows) {
-      ChartSeries s{r.value("row", ""), {}, {}};
+      ChartSeries s{textOf(r, "row"), {}, {}};
       const nlohmann::json v = r.value(m, nlohmann::json::array()), ci = r.value(ci_key, nlohmann::json::array());
       for (std::size_t h = 0; h < 3; ++h) {
         const auto value = h < v.size() ? numberOf(v[h]) : std::nullopt;
@@ -66,9 +68,13 @@ std::string pictures(SiteWriter& site, const ResultsRun& run) {
   if (files.empty()) return "";
   const std::string page = runPagePath(run);
   std::string html = "<h2>Pictures: BEV snapshots and the open loop's own charts</h2>\n<div class=\"gallery\">\n";
+  std::set<std::string> taken;
   for (const auto& f : files) {
+    // A name safe in a link ('#' or '%' in a file name would not be), distinct per folder.
     const std::string sub = f.parent_path() == run.dir ? "" : f.parent_path().filename().string() + "_";
-    const std::string rel = site.copy(f, "runs/" + run.id + "/files/" + sub + f.filename().string());
+    std::string name = fileFolderName(sub + f.filename().string());
+    for (int n = 2; !taken.insert(name).second; ++n) name = fmt::format("{}_{}", n, fileFolderName(sub + f.filename().string()));
+    const std::string rel = site.copy(f, "runs/" + run.id + "/files/" + name);
     html += fmt::format("<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a><figcaption>{1}</figcaption></figure>\n",
                         escapeHtml(SiteWriter::href(page, rel)), escapeHtml(f.filename().string()));
   }

@@ -76,33 +76,52 @@ std::string writeRun(SiteWriter& site, const ResultsRun& run, ReportSummary& sum
     body += "<h2>Runs inside</h2>\n<ul>\n";
     for (const auto& c : run.children) {
       body += "<li>" + link(SiteWriter::href(page, runPagePath(c)), c.title) + " (" + escapeHtml(runKindName(c.kind)) + ")</li>\n";
-      writeRun(site, c, summary);
+      children_overview += writeRun(site, c, summary);
     }
     body += "</ul>\n";
   }
   body += s.body + "<h2>Configuration and run info</h2>\n" + textBlock("config (resolved)", run.config_text) +
           textBlock("run_info.yaml", run.run_info_text);
   site.page(page, pageHtml(run.title, SiteWriter::rootFrom(page), escapeHtml(run.title), body));
-  return fmt::format("<h2>{}</h2>\n<p class=\"note\">{}</p>\n{}", link(page, run.title), runInfoLine(run), s.overview);
+  return fmt::format("<h2>{}</h2>\n<p class=\"note\">{}</p>\n{}", link(page, run.title), runInfoLine(run), s.overview) +
+         children_overview;
+}
+
+constexpr const char* kPartialMarker = ".occloop-report-partial";
+
+// The site's folder without a trailing separator ("site/" -> "site"), absolute.
+fs::path siteFolder(const fs::path& out) {
+  const fs::path a = fs::weakly_canonical(fs::absolute(out));
+  return a.has_filename() ? a : a.parent_path();
+}
+fs::path partialFolder(const fs::path& site) { return site.parent_path() / (site.filename().string() + ".partial"); }
+
+// `dir` may be replaced: absent, empty, or holding `marker` (what this command wrote there).
+void requireReplaceable(const fs::path& dir, const char* marker, const std::string& what) {
+  if (fs::exists(dir) && !(fs::is_directory(dir) && (fs::is_empty(dir) || fs::exists(dir / marker)))) {
+    throw ConfigError("report --out: " + what + " " + dir.string() +
+                      " exists and is not written by occloop report; remove it or give another folder");
+  }
 }
 
 void checkOut(const ReportOptions& o) {
   if (o.inputs.empty()) throw ConfigError("report: give at least one results folder");
   if (o.diff && o.inputs.size() != 2) throw ConfigError(fmt::format("report --diff: give two results folders (got {})", o.inputs.size()));
-  const fs::path out = fs::weakly_canonical(fs::absolute(o.out));
+  const fs::path site = siteFolder(o.out), partial = partialFolder(site);
+  const auto inside = [](const fs::path& a, const fs::path& b) {  // a is b or below it
+    const auto r = a.lexically_relative(b);
+    return !r.empty() && *r.begin() != "..";
+  };
   for (const auto& in : o.inputs) {
     const fs::path i = fs::weakly_canonical(fs::absolute(in));
-    const auto inside = [](const fs::path& a, const fs::path& b) {  // a is b or below it
-      const auto r = a.lexically_relative(b);
-      return !r.empty() && *r.begin() != "..";
-    };
-    if (inside(out, i) || inside(i, out)) {
-      throw ConfigError(fmt::format("report --out {}: overlaps the results folder {}; write the site elsewhere", o.out.string(), in.string()));
+    for (const fs::path& mine : {site, partial}) {
+      if (inside(mine, i) || inside(i, mine)) {
+        throw ConfigError(fmt::format("report --out {}: overlaps the results folder {}; write the site elsewhere", o.out.string(), in.string()));
+      }
     }
   }
-  if (fs::exists(o.out) && !(fs::is_directory(o.out) && (fs::is_empty(o.out) || fs::exists(o.out / kSiteMarker)))) {
-    throw ConfigError("report --out " + o.out.string() + ": exists and is not a site written by occloop report; remove it or give another folder");
-  }
+  requireReplaceable(site, kSiteMarker, "the site's folder");
+  requireReplaceable(partial, kPartialMarker, "the folder the site is written into first,");
 }
 
 // The overview's first table: every run given, with its kind and size.
@@ -131,9 +150,10 @@ ReportSummary writeReportSite(const ReportOptions& o) {
   }
   std::set<std::string> taken;
   assignIds(runs, taken, "");
-  const fs::path partial = fs::path(o.out).concat(".partial");
+  const fs::path out = siteFolder(o.out), partial = partialFolder(out);
   fs::remove_all(partial);
   SiteWriter site(partial);
+  site.write(kPartialMarker, "being written by occloop report\n");
   for (const auto& [name, bytes] : embeddedFiles()) site.write("assets/" + std::string(name), bytes);
   ReportSummary summary;
   std::string body = runsTable(runs);
@@ -142,11 +162,12 @@ ReportSummary writeReportSite(const ReportOptions& o) {
   if (o.diff) site.page("diff.html", diffPage(runs[0], runs[1]));
   site.page("index.html", pageHtml(o.title, "", "", body));
   site.write(kSiteMarker, "written by occloop report\n");
-  fs::remove_all(o.out);
-  fs::rename(partial, o.out);
+  fs::remove(partial / kPartialMarker);
+  fs::remove_all(out);
+  fs::rename(partial, out);
   summary.pages = site.pages();
   summary.files = site.files();
-  summary.index = o.out / "index.html";
+  summary.index = out / "index.html";
   return summary;
 }
 

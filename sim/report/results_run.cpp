@@ -1,7 +1,8 @@
 #include "sim/report/results_run.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
-#include <cstdint>
 #include <map>
 #include <tuple>
 #include <set>
@@ -10,6 +11,7 @@
 #include "core/formats/file_io.hpp"
 #include "core/formats/json_io.hpp"
 #include "core/formats/format_error.hpp"
+#include "sim/report/html.hpp"  // textOf
 
 namespace occloop::report {
 namespace fs = std::filesystem;
@@ -36,8 +38,8 @@ RunKind kindOf(const fs::path& dir, const nlohmann::json& summary, const std::ve
 // cases of its last run (summary.json's case_results) count, each by its last line.
 void keepCurrentCases(ResultsRun& run) {
   if (!run.summary.is_object() || !run.summary.contains("case_results")) return;
-  using Key = std::tuple<std::string, std::uint64_t, std::string>;
-  const auto key = [](const nlohmann::json& l) { return Key{l.value("scenario", ""), l.value("seed", 0ULL), l.value("row", "")}; };
+  using Key = std::tuple<std::string, std::string, std::string>;
+  const auto key = [](const nlohmann::json& l) { return Key{textOf(l, "scenario"), textOf(l, "seed"), textOf(l, "row")}; };
   std::map<Key, std::size_t> last;
   for (const auto& c : run.summary["case_results"]) last[key(c)] = SIZE_MAX;
   for (std::size_t i = 0; i < run.lines.size(); ++i) {
@@ -50,6 +52,33 @@ void keepCurrentCases(ResultsRun& run) {
     if (it != last.end() && it->second == i) kept.push_back(std::move(run.lines[i]));
   }
   run.lines = std::move(kept);
+}
+
+// A regression line's case folder ("dir") must stay inside the run: its pages are made from it.
+void checkCaseFolders(const ResultsRun& run) {
+  for (const auto& line : run.lines) {
+    const std::string dir = textOf(line, "dir");
+    for (const auto& part : fs::path(dir)) {
+      if (!isSafeFileName(part.string())) {
+        throw FormatError((run.dir / "results.jsonl").string() + ": case '" + textOf(line, "case") + "' has the folder '" + dir +
+                          "', which leaves the run");
+      }
+    }
+  }
+}
+
+// Summary rows must be objects (a row of a table); results lines that are not are left out as cut.
+void checkShapes(ResultsRun& run, const fs::path& summary_file) {
+  const nlohmann::json* rows = run.summary.is_array() ? &run.summary : nullptr;
+  if (run.summary.is_object() && run.summary.contains("rows")) rows = &run.summary["rows"];
+  if (run.summary.is_object() && !run.summary.contains("rows") && !run.summary.contains("cases")) rows = &run.summary;
+  if (!rows || !rows->is_array()) throw FormatError(summary_file.string() + ": its rows are not a list");
+  for (std::size_t i = 0; i < rows->size(); ++i) {
+    if (!(*rows)[i].is_object()) throw FormatError(fmt::format("{}: row {} is not an object", summary_file.string(), i + 1));
+  }
+  const auto end = std::remove_if(run.lines.begin(), run.lines.end(), [](const nlohmann::json& l) { return !l.is_object(); });
+  run.skipped_lines += static_cast<int>(run.lines.end() - end);
+  run.lines.erase(end, run.lines.end());
 }
 
 void loadChildren(ResultsRun& run) {
@@ -84,9 +113,8 @@ std::vector<std::string> ResultsRun::rowNames() const {
   std::vector<std::string> names;
   std::set<std::string> seen;
   const auto add = [&](const nlohmann::json& j) {
-    if (j.is_object() && j.contains("row") && j["row"].is_string() && seen.insert(j["row"].get<std::string>()).second) {
-      names.push_back(j["row"].get<std::string>());
-    }
+    const std::string name = textOf(j, "row");
+    if (!name.empty() && seen.insert(name).second) names.push_back(name);
   };
   const nlohmann::json& rows = summary.is_object() ? summary.value("rows", nlohmann::json::array()) : summary;
   if (rows.is_array()) std::for_each(rows.begin(), rows.end(), add);
@@ -104,6 +132,7 @@ ResultsRun loadResultsRun(const fs::path& dir) {
   if (fs::is_regular_file(dir / "sweep.json")) {
     run.kind = RunKind::Sweep;
     run.summary = readJsonFile(dir / "sweep.json");
+    checkShapes(run, dir / "sweep.json");
     run.config_text = textIfPresent(dir / "sweep.resolved.yaml");
   } else {
     if (!fs::is_regular_file(dir / "summary.json")) {
@@ -112,8 +141,12 @@ ResultsRun loadResultsRun(const fs::path& dir) {
     }
     run.summary = readJsonFile(dir / "summary.json");
     if (fs::is_regular_file(dir / "results.jsonl")) run.lines = readJsonLines(dir / "results.jsonl", &run.skipped_lines);
+    checkShapes(run, dir / "summary.json");
     run.kind = kindOf(dir, run.summary, run.lines);
-    if (run.kind == RunKind::Regression) keepCurrentCases(run);
+    if (run.kind == RunKind::Regression) {
+      keepCurrentCases(run);
+      checkCaseFolders(run);
+    }
     run.config_text = textIfPresent(dir / "config.resolved.yaml");
   }
   loadChildren(run);

@@ -55,7 +55,7 @@ std::string scalarTable(const nlohmann::json& rows) {
   bool failed = false, versus = false;
   for (const auto& r : rows) {
     for (const auto& [k, v] : r.items()) {
-      if (k == "failed") failed = true;
+      if (k == "failed" && v.is_array()) failed = true;  // a list of scenarios (a regression's is a count)
       if (k == "versus") versus = true;
       const bool ci = k.size() > 3 && k.substr(k.size() - 3) == "_ci";
       if (v.is_number() && !ci && std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
@@ -70,7 +70,7 @@ std::string scalarTable(const nlohmann::json& rows) {
   if (failed) t.head.push_back("failed (scenarios)");
   for (const auto& r : rows) {
     std::vector<std::string> cells = {escapeHtml(r.value(label, ""))};
-    if (versus) cells.push_back(escapeHtml(r.value("versus", "")));
+    if (versus) cells.push_back(escapeHtml(textOf(r, "versus")));
     for (const auto& k : keys) {
       const bool count = r.contains(k) && r[k].is_number_integer();
       cells.push_back(count ? std::to_string(r[k].get<long long>())
@@ -91,7 +91,7 @@ std::string horizonTable(const nlohmann::json& rows, const std::vector<std::stri
     for (std::size_t h : horizons) t.head.push_back(escapeHtml(m) + "<br>" + names[h]);
   }
   for (const auto& r : rows) {
-    std::vector<std::string> cells = {escapeHtml(r.value("row", "")), number(r.value("samples", nlohmann::json()), 0)};
+    std::vector<std::string> cells = {escapeHtml(textOf(r, "row")), number(r.value("samples", nlohmann::json()), 0)};
     for (const auto& m : metrics) {
       const double s = m.rfind("collision", 0) == 0 ? scale : 1.0;
       const nlohmann::json v = r.value(m, nlohmann::json::array()), ci = r.value(intervalKey(m), nlohmann::json::array());

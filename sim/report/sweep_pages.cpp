@@ -26,7 +26,7 @@ std::vector<std::string> metricNames(const nlohmann::json& entries) {
 std::vector<std::string> firstSeen(const nlohmann::json& entries, const char* key) {
   std::vector<std::string> out;
   for (const auto& e : entries) {
-    const std::string v = e.value(key, "");
+    const std::string v = textOf(e, key);
     if (std::find(out.begin(), out.end(), v) == out.end()) out.push_back(v);
   }
   return out;
@@ -47,11 +47,11 @@ RunSections sweepSections(SiteWriter&, const ResultsRun& run) {
     t.head = {"variant", "row", "items"};
     for (const auto& m : metrics) t.head.push_back(escapeHtml(m));
     for (const auto& e : entries) {
-      const std::string folder = fs::path(e.value("dir", "")).filename().string();
+      const std::string folder = fs::path(textOf(e, "dir")).filename().string();
       const auto it = child_pages.find(folder);
-      const std::string name = e.value("variant", "");
+      const std::string name = textOf(e, "variant");
       std::vector<std::string> cells = {it == child_pages.end() ? escapeHtml(name) : link(SiteWriter::href(from, it->second), name),
-                                        escapeHtml(e.value("row", "")),
+                                        escapeHtml(textOf(e, "row")),
                                         number(e.value("samples", e.value("episodes", nlohmann::json())), 0)};
       for (const auto& m : metrics) cells.push_back(number(e.value(m, nlohmann::json())));
       t.rows.push_back(std::move(cells));
@@ -65,7 +65,7 @@ RunSections sweepSections(SiteWriter&, const ResultsRun& run) {
       ChartSeries cs{r, {}, {}};
       for (const auto& v : variants) {
         const auto it = std::find_if(entries.begin(), entries.end(),
-                                     [&](const nlohmann::json& e) { return e.value("variant", "") == v && e.value("row", "") == r; });
+                                     [&](const nlohmann::json& e) { return textOf(e, "variant") == v && textOf(e, "row") == r; });
         cs.values.push_back(it == entries.end() ? std::nullopt : numberOf(it->value(m, nlohmann::json())));
       }
       series.push_back(std::move(cs));

@@ -172,6 +172,57 @@ TEST(ReportSite, ARegressionShowsTheCasesOfItsLastRunAndWhatRegressedAgainstItsB
   EXPECT_NE(page.find("pass -&gt; fail"), std::string::npos);
 }
 
+TEST(ReportSite, ASweepLinksEachVariantToItsOwnRunPage) {
+  testing::TempDir tmp;
+  const fs::path sw = tmp.path() / "sw";
+  write(sw / "sweep.json", R"([{"variant": "w=1", "row": "Bbox GT", "samples": 2, "l2_3s_m": 1.5, "dir": "/elsewhere/00_w_1"},
+                              {"variant": "w=2", "row": "Bbox GT", "samples": 2, "l2_3s_m": 2.5, "dir": "/elsewhere/01_w_2"}])");
+  openLoopRun(sw / "00_w_1");
+  openLoopRun(sw / "01_w_2");
+  const ReportSummary s = writeReportSite({{sw}, tmp.path() / "site"});
+  EXPECT_EQ(s.runs, 3);
+  const std::string page = read(tmp.path() / "site" / "runs" / "sw" / "index.html");
+  EXPECT_NE(page.find("href=\"../../runs/sw__01_w_2/index.html\""), std::string::npos);
+  EXPECT_NE(page.find("2.500"), std::string::npos);
+  EXPECT_NE(page.find("l2_3s_m by variant"), std::string::npos);  // its chart
+  EXPECT_TRUE(fs::is_regular_file(tmp.path() / "site" / "runs" / "sw__01_w_2" / "index.html"));
+  EXPECT_NE(read(tmp.path() / "site" / "index.html").find("runs/sw__00_w_1/index.html"), std::string::npos);
+}
+
+TEST(ReportSite, OddButValidInputShowsAsBlankOrIsRefusedNamingTheFile) {
+  testing::TempDir tmp;
+  const fs::path cl = closedLoopRun(tmp.path() / "cl", 0.9);
+  std::ofstream(cl / "results.jsonl", std::ios::app) << "null\n[1, 2]\n{\"row\": 3, \"scenario\": null, \"metrics\": null}\n";
+  std::ofstream(cl / "episodes" / "cut_in" / "Bbox_GT.jsonl", std::ios::app) << "{\"t\": 0.3, \"cost_terms\": null}\n";
+  write(cl / "report_dummy" / "x.txt", "");
+  const ResultsRun run = loadResultsRun(cl);
+  EXPECT_EQ(run.skipped_lines, 2);  // null and the list; the line with odd fields stays
+  writeReportSite({{cl}, tmp.path() / "site/"});  // a trailing separator names the same folder
+  const std::string episode = read(tmp.path() / "site" / "runs" / "cl" / "episodes" / "cut_in" / "Bbox_GT.html");
+  EXPECT_NE(episode.find("Every replan's terms (2)"), std::string::npos);  // the step without terms is no replan
+  writeReportSite({{cl}, tmp.path() / "site/"});                              // and is replaced, not emptied
+  EXPECT_TRUE(fs::is_regular_file(tmp.path() / "site" / "index.html"));
+  write(tmp.path() / "bad" / "summary.json", R"([{"row": "Bbox GT", "episodes": 1}, 7])");
+  try {
+    loadResultsRun(tmp.path() / "bad");
+    FAIL() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("summary.json: row 2 is not an object"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ReportSite, ARegressionCellMarksAnAtFaultCollisionFromTheCaseMetrics) {
+  testing::TempDir tmp;
+  const fs::path rg = tmp.path() / "rg";
+  write(rg / "summary.json", R"({"cases": 1, "rows": [{"row": "Bbox GT", "cases": 1, "failed": 1, "mean_score": 0.0}]})");
+  write(rg / "results.jsonl", R"({"row": "Bbox GT", "scenario": "cut_in", "seed": 1, "case": "cut_in@1", "status": "fail", )"
+                              R"("metrics": {"score": 0.0, "collisions_at_fault": 1}})" "\n");
+  writeReportSite({{rg}, tmp.path() / "site"});
+  const std::string index = read(tmp.path() / "site" / "index.html");
+  EXPECT_NE(index.find("fail 0.00 ✗"), std::string::npos);
+  EXPECT_EQ(read(tmp.path() / "site" / "runs" / "rg" / "index.html").find("failed (scenarios)"), std::string::npos);  // a count here
+}
+
 TEST(ReportHtml, EscapesTextAndDrawsIntervalsOnlyWhereGiven) {
   EXPECT_EQ(escapeHtml("<a href=\"x\">&'"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;");
   EXPECT_EQ(number(nlohmann::json(0.12345), 2), "0.12");
