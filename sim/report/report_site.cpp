@@ -68,7 +68,7 @@ std::string writeRun(SiteWriter& site, const ResultsRun& run, ReportSummary& sum
   const std::string page = runPagePath(run);
   std::string body = "<p class=\"note\">" + runInfoLine(run) + "</p>\n";
   if (run.skipped_lines > 0) {
-    body += fmt::format("<p class=\"note\">results.jsonl: {} lines that do not parse (an interrupted run) left out.</p>\n",
+    body += fmt::format("<p class=\"note\">results.jsonl: {} lines left out (cut by an interruption, or not a JSON object).</p>\n",
                         run.skipped_lines);
   }
   std::string children_overview;

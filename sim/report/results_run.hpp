@@ -21,7 +21,7 @@ struct ResultsRun {
   std::string id;                     // its folder in the site (runs/<id>/), set by the site
   nlohmann::json summary;             // summary.json (a sweep: sweep.json)
   std::vector<nlohmann::json> lines;  // results.jsonl (a sweep: none)
-  int skipped_lines = 0;              // lines of results.jsonl that do not parse (cut by an interruption)
+  int skipped_lines = 0;              // lines of results.jsonl left out: cut by an interruption, or no object
   std::string config_text;            // config.resolved.yaml (a sweep: sweep.resolved.yaml), or ""
   std::string run_info_text;          // run_info.yaml, or ""
   std::vector<ResultsRun> children;

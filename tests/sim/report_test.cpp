@@ -107,7 +107,7 @@ TEST(ReportSite, WritesTheOverviewRunPagesEpisodesAndItsAssets) {
   EXPECT_NE(episode.find("Occupancy GT"), std::string::npos);  // the other row of the episode
   EXPECT_TRUE(fs::is_regular_file(tmp.path() / "site" / "runs" / "cl" / "episodes" / "cut_in" / "Bbox_GT.mp4"));
   EXPECT_TRUE(fs::is_regular_file(tmp.path() / "site" / "runs" / "ol" / "files" / "report_snapshot_1.png"));
-  EXPECT_NE(read(tmp.path() / "site" / "runs" / "ol" / "index.html").find("results.jsonl: 1 lines that do not parse"), std::string::npos);
+  EXPECT_NE(read(tmp.path() / "site" / "runs" / "ol" / "index.html").find("results.jsonl: 1 lines left out"), std::string::npos);
   EXPECT_EQ(read(tmp.path() / "site" / "assets" / "chart.umd.min.js"),
             read(fs::path(OCCLOOP_SOURCE_DIR) / "third_party" / "chartjs" / "chart.umd.min.js"));
   EXPECT_FALSE(fs::exists(tmp.path() / "site.partial"));
