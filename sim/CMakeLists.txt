@@ -123,7 +123,7 @@ occloop_library(occloop_regress
     regress/regression_report.cpp
     regress/regression_baseline.cpp
   PUBLIC
-    occloop_closedloop
+    occloop_closedloop occloop_regress_cases
   PRIVATE
     pugixml::pugixml
 )

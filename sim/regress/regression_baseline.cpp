@@ -9,13 +9,13 @@
 #include <tuple>
 
 #include "core/formats/file_io.hpp"
+#include "core/formats/json_io.hpp"
+#include "sim/regress/current_cases.hpp"
 
 namespace occloop {
 namespace {
 
-using CaseKey = std::tuple<std::string, std::uint64_t, std::string>;  // scenario, seed, row
-
-CaseKey keyOf(const nlohmann::json& l) { return {l.value("scenario", ""), l.value("seed", 0ULL), l.value("row", "")}; }
+CaseKey keyOf(const nlohmann::json& l) { return caseKeyOf(l); }
 std::string nameOf(const CaseKey& k) { return fmt::format("{} seed {} / {}", std::get<0>(k), std::get<1>(k), std::get<2>(k)); }
 
 }  // namespace
@@ -113,28 +113,15 @@ nlohmann::ordered_json BaselineComparison::json() const {
 std::vector<nlohmann::json> regressionLines(const std::filesystem::path& dir) {
   const auto file = dir / "results.jsonl";
   requireRegularFileIfPresent(file);
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("regress: no results.jsonl in " + dir.string());
-  // Only the cases of the folder's last run (its summary.json): a reused folder keeps the lines
-  // of other filters, shards and edits in results.jsonl.
-  std::set<CaseKey> current;
+  if (!std::filesystem::is_regular_file(file)) throw std::runtime_error("regress: no results.jsonl in " + dir.string());
+  // Only the cases of the folder's last run (its summary.json) where it has one.
   const bool has_summary = std::filesystem::is_regular_file(dir / "summary.json");
+  nlohmann::json summary;
   if (has_summary) {
     std::ifstream s(dir / "summary.json");
-    const auto summary = nlohmann::json::parse(s, nullptr, false);
-    if (!summary.is_discarded() && summary.contains("case_results")) {
-      for (const auto& c : summary["case_results"]) current.insert(keyOf(c));
-    }
+    summary = nlohmann::json::parse(s, nullptr, false);
   }
-  std::map<CaseKey, nlohmann::json> last;
-  for (std::string l; std::getline(in, l);) {
-    const auto j = nlohmann::json::parse(l, nullptr, false);
-    if (j.is_discarded() || !j.contains("status")) continue;
-    if (!has_summary || current.count(keyOf(j))) last[keyOf(j)] = j;
-  }
-  std::vector<nlohmann::json> out;
-  for (auto& [k, j] : last) out.push_back(std::move(j));
-  return out;
+  return currentCaseLines(readJsonLines(file), has_summary ? &summary : nullptr);
 }
 
 }  // namespace occloop

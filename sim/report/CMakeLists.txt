@@ -19,6 +19,13 @@ add_custom_command(
   COMMENT "the results browser's assets"
   VERBATIM)
 
+# A regression folder's current cases, shared with occloop_regress (here: the sanitizer tree builds
+# this folder only).
+occloop_library(occloop_regress_cases
+  SOURCES ${PROJECT_SOURCE_DIR}/sim/regress/current_cases.cpp
+  PUBLIC occloop_core nlohmann_json::nlohmann_json
+)
+
 occloop_library(occloop_report
   SOURCES
     html.cpp
@@ -33,6 +40,6 @@ occloop_library(occloop_report
     report_site.cpp
     ${generated}/report_assets.cpp
   PUBLIC
-    occloop_core nlohmann_json::nlohmann_json
+    occloop_core occloop_regress_cases nlohmann_json::nlohmann_json
 )
 set_source_files_properties(${generated}/report_assets.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -3,14 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <map>
-#include <tuple>
 #include <set>
 
 #include "core/config/yaml_config.hpp"  // ConfigError
 #include "core/formats/file_io.hpp"
 #include "core/formats/json_io.hpp"
 #include "core/formats/format_error.hpp"
+#include "sim/regress/current_cases.hpp"
 #include "sim/report/html.hpp"  // textOf
 
 namespace occloop::report {
@@ -32,26 +31,6 @@ RunKind kindOf(const fs::path& dir, const nlohmann::json& summary, const std::ve
   }
   throw FormatError((dir / "summary.json").string() +
                     ": neither an open-loop nor a closed-loop summary (no row with 'samples' or 'episodes')");
-}
-
-// A regression folder reused by other filters, shards or edits keeps their lines too: only the
-// cases of its last run (summary.json's case_results) count, each by its last line.
-void keepCurrentCases(ResultsRun& run) {
-  if (!run.summary.is_object() || !run.summary.contains("case_results")) return;
-  using Key = std::tuple<std::string, std::string, std::string>;
-  const auto key = [](const nlohmann::json& l) { return Key{textOf(l, "scenario"), textOf(l, "seed"), textOf(l, "row")}; };
-  std::map<Key, std::size_t> last;
-  for (const auto& c : run.summary["case_results"]) last[key(c)] = SIZE_MAX;
-  for (std::size_t i = 0; i < run.lines.size(); ++i) {
-    const auto it = last.find(key(run.lines[i]));
-    if (it != last.end() && run.lines[i].contains("status")) it->second = i;
-  }
-  std::vector<nlohmann::json> kept;
-  for (std::size_t i = 0; i < run.lines.size(); ++i) {
-    const auto it = last.find(key(run.lines[i]));
-    if (it != last.end() && it->second == i) kept.push_back(std::move(run.lines[i]));
-  }
-  run.lines = std::move(kept);
 }
 
 // A regression line's case folder ("dir") must stay inside the run: its pages are made from it.
@@ -144,7 +123,8 @@ ResultsRun loadResultsRun(const fs::path& dir) {
     checkShapes(run, dir / "summary.json");
     run.kind = kindOf(dir, run.summary, run.lines);
     if (run.kind == RunKind::Regression) {
-      keepCurrentCases(run);
+      // As regress counts them: a reused folder's other lines left out, where summary.json names its cases.
+      run.lines = currentCaseLines(run.lines, run.summary.contains("case_results") ? &run.summary : nullptr);
       checkCaseFolders(run);
     }
     run.config_text = textIfPresent(dir / "config.resolved.yaml");
