@@ -92,23 +92,6 @@ struct CompareArgs {
   std::string out = "results/compare";
 };
 
-}  // namespace
-
-// The synthetic set of a config in the cache (generated now, or reused when complete).
-std::filesystem::path ensureSynthSet(const std::string& synth_config, const std::string& cache_arg) {
-  const auto synth = loadYamlFile<SynthConfig>(synth_config);
-  const std::uint64_t h = fnv1a64(synthResolvedText(synth));
-  const char* env = std::getenv("OCCLOOP_CACHE");
-  const std::filesystem::path cache = !cache_arg.empty() ? cache_arg : env ? env : ".cache";
-  const std::filesystem::path dataroot = cache / fmt::format("synth-{:016x}", h);
-  const SynthSummary s = generateSynthLogs(synth, dataroot, std::filesystem::path(synth_config).parent_path());
-  std::cout << fmt::format("default set {}: {} key frames ({} scenes generated now, {} reused)\n", dataroot.string(),
-                           s.key_frames, s.scenes_written, s.scenes_reused);
-  return dataroot;
-}
-
-namespace {
-
 // The embedded default: generate (or reuse) the synthetic set, then the comparison.
 int runCompare(const CompareArgs& args) {
   const std::filesystem::path dataroot = ensureSynthSet(args.synth_config, args.cache);

@@ -38,8 +38,4 @@ Command addCheckScenarioCommand(CLI::App& app);
 Command addMergeCommand(CLI::App& app);
 Command addReportCommand(CLI::App& app);
 
-// The synthetic set of a config in the cache (`cache`, else $OCCLOOP_CACHE, else .cache), keyed by
-// the resolved config: generated now, or reused when complete. Prints what it did.
-std::filesystem::path ensureSynthSet(const std::string& synth_config, const std::string& cache);
-
 }  // namespace occloop::apps

@@ -5,21 +5,37 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <string_view>
 #include <vector>
 
 #include "apps/cli_checks.hpp"
 #include "apps/commands.hpp"
 #include "apps/registries.hpp"
+#include "apps/torch_module.hpp"
 #include "core/log/log.hpp"
 #include "core/process/allocator.hpp"
 
-int main(int argc, char** argv) {
-  occloop::keepFreedMemoryForReuse();  // before anything allocates much
-  CLI::App app{"OccLoop: closed-loop motion planning with 3-D occupancy"};
-  app.require_subcommand(1);
-  std::string log_level = "info";
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")->capture_default_str();
-  const std::vector<occloop::apps::Command> commands = {
+namespace {
+
+// The subcommand the command line names: its first word that is neither an option nor the value
+// of --log-level ("" for none).
+std::string_view subcommandWord(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view word = argv[i];
+    if (word == "--log-level") {
+      ++i;
+    } else if (!word.starts_with('-')) {
+      return word;
+    }
+  }
+  return "";
+}
+
+// The commands in this binary; those that run torch (train-gru, train-occ, infer) come from the
+// torch module, loaded only where the command line names none of these (one of its commands, a
+// typo, or none: the help lists them all).
+std::vector<occloop::apps::Command> addCommands(CLI::App& app, std::string_view word) {
+  std::vector<occloop::apps::Command> commands = {
       occloop::apps::addInfoCommand(app),
       occloop::apps::addRenderCommand(app),
       occloop::apps::addConvertOccCommand(app),
@@ -32,9 +48,6 @@ int main(int argc, char** argv) {
       occloop::apps::addOpenLoopCommand(app),
       occloop::apps::addCompareCommand(app),
       occloop::apps::addSweepCommand(app),
-      occloop::apps::addTrainGruCommand(app),
-      occloop::apps::addTrainOccCommand(app),
-      occloop::apps::addInferCommand(app),
       occloop::apps::addLearnWeightsCommand(app),
       occloop::apps::addClosedLoopCommand(app),
       occloop::apps::addRenderEpisodeCommand(app),
@@ -43,6 +56,29 @@ int main(int argc, char** argv) {
       occloop::apps::addMergeCommand(app),
       occloop::apps::addReportCommand(app),
   };
+  const CLI::App& added = app;
+  const auto named = [&](const CLI::App* sub) { return sub->check_name(std::string(word)); };
+  if (added.get_subcommands(named).empty()) {
+    for (occloop::apps::Command& c : occloop::apps::torchModule().add_commands(app)) commands.push_back(std::move(c));
+  }
+  return commands;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  occloop::keepFreedMemoryForReuse();  // before anything allocates much
+  CLI::App app{"OccLoop: closed-loop motion planning with 3-D occupancy"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")->capture_default_str();
+  std::vector<occloop::apps::Command> commands;
+  try {
+    commands = addCommands(app, subcommandWord(argc, argv));
+  } catch (const std::exception& e) {  // the torch module could not be loaded
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
   occloop::apps::refuseEmptyText(app);
   try {
     app.parse(argc, argv);

@@ -1,8 +1,7 @@
 // Fills every registry once, for all subcommands.
 
 #include "apps/registries.hpp"
-#include "perception/occnet/occnet_source.hpp"
-#include "planning/gru/registration.hpp"
+#include "apps/torch_module.hpp"
 #include "python/planner/python_planner.hpp"
 #include "planning/planners/planner.hpp"
 #include "perception/sources/perception_source.hpp"
@@ -17,10 +16,8 @@ void registerAll() {
   registerBuiltinNormalizations();
   registerBuiltinRefiners();
   registerPythonPlanner();
-  registerGruRefiner();
-  registerLearnedCostVolume();
   registerBuiltinPerceptionSources();
-  registerOccNetSource();
+  registerTorchParts();  // OccNet's source, the GRU refiner, the learned cost volume: loaded on first use
 }
 
 }  // namespace occloop::apps

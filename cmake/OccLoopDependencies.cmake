@@ -54,6 +54,10 @@ if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python COMPONENTS Interpreter Development.Module Development.Embed REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
+# The executables that embed the interpreter link libpython even where their own objects call
+# none of it (the `python` planner's library does, and links no libpython: python/CMakeLists.txt):
+# without --no-as-needed, Debian's default --as-needed drops it.
+set(OCCLOOP_EMBED_PYTHON pybind11::embed -Wl,--push-state,--no-as-needed ${Python_LIBRARIES} -Wl,--pop-state)
 
 if(OCCLOOP_BUILD_TESTS)
   find_package(GTest REQUIRED)

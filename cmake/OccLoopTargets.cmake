@@ -15,10 +15,19 @@ function(occloop_target_defaults target)
   endif()
 endfunction()
 
-# occloop_library(NAME SOURCES ... LINK ...): a static library rooted at the source tree.
+# The project's libraries are shared, so that the torch module (apps/torch_module.hpp), which the
+# binary loads only when a run needs torch, uses the registries and code of the binary's own
+# libraries (one copy of each). The sanitizer tree, which has no torch module, keeps them static.
+if(OCCLOOP_SANITIZE_CORE)
+  set(OCCLOOP_LIBRARY_TYPE STATIC)
+else()
+  set(OCCLOOP_LIBRARY_TYPE SHARED)
+endif()
+
+# occloop_library(NAME SOURCES ... PUBLIC ... PRIVATE ...): a library rooted at the source tree.
 function(occloop_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
-  add_library(${name} STATIC ${ARG_SOURCES})
+  add_library(${name} ${OCCLOOP_LIBRARY_TYPE} ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)

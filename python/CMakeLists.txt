@@ -16,7 +16,10 @@ occloop_library(occloop_python_planner
 )
 
 # NO_EXTRAS: no -flto, whose GCC bytecode lld (the project's linker) cannot read.
+# common/arrays.cpp is compiled into both: pybind11's types are hidden, and so is every function
+# whose signature has one, so the planner's library cannot export them to the module.
 pybind11_add_module(occloop_python MODULE NO_EXTRAS
+  common/arrays.cpp
   src/module.cpp
   src/convert.cpp
   src/bind_data.cpp
@@ -26,6 +29,7 @@ pybind11_add_module(occloop_python MODULE NO_EXTRAS
 )
 target_include_directories(occloop_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(occloop_python PRIVATE occloop_registries occloop_openloop occloop_closedloop occloop_pipeline occloop_report)
+add_dependencies(occloop_python occloop_torch)  # loaded by the registries on first use of a torch part
 occloop_target_defaults(occloop_python)
 set(occloop_python_dir ${PROJECT_BINARY_DIR}/python/occloop)
 set_target_properties(occloop_python PROPERTIES CXX_VISIBILITY_PRESET hidden OUTPUT_NAME _occloop LIBRARY_OUTPUT_DIRECTORY ${occloop_python_dir})

@@ -89,7 +89,7 @@ occloop_test(occloop_planning_tests
 # `python` planner (a class written in Python, python/planner/) included, and its own tests.
 occloop_test(occloop_planner_contract_tests
   SOURCES planning/planner_contract_test.cpp planning/planner_config_test.cpp python/python_planner_test.cpp
-  LINK occloop_planning occloop_python_planner pybind11::embed
+  LINK occloop_planning occloop_python_planner ${OCCLOOP_EMBED_PYTHON}
 )
 
 occloop_test(occloop_gru_tests
@@ -108,18 +108,29 @@ occloop_test(occloop_pipeline_tests
           sim/process_pool_test.cpp sim/run_info_test.cpp
   LINK occloop_pipeline
 )
+# Their configs name the OccNet row: the registries' entries, which load the torch module only to
+# build one (apps/torch_module.hpp).
 occloop_test(occloop_openloop_tests
-  SOURCES sim/openloop_test.cpp sim/openloop_units_test.cpp sim/sweep_test.cpp
-  LINK occloop_openloop occloop_sweep occloop_sim occloop_occnet
+  SOURCES sim/openloop_units_test.cpp sim/sweep_test.cpp
+  LINK occloop_openloop occloop_sweep occloop_sim occloop_registries ${OCCLOOP_EMBED_PYTHON}
 )
 
 # The command-line front end, run as a user would.
 occloop_test(occloop_apps_tests
-  SOURCES apps/cli_test.cpp apps/regress_cli_test.cpp apps/train_occ_cli_test.cpp
-  LINK occloop_core occloop_occnet nlohmann_json::nlohmann_json
+  SOURCES apps/cli_test.cpp apps/regress_cli_test.cpp
+  LINK occloop_core nlohmann_json::nlohmann_json
 )
 target_compile_definitions(occloop_apps_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")
 add_dependencies(occloop_apps_tests occloop)
+
+# The tests that make and run OccNet-family models in both loops and through the command line:
+# apart, so that only their processes load libtorch (about half a second each).
+occloop_test(occloop_loop_torch_tests
+  SOURCES sim/openloop_test.cpp sim/closedloop_test.cpp apps/train_occ_cli_test.cpp
+  LINK occloop_openloop occloop_closedloop occloop_occnet nlohmann_json::nlohmann_json
+)
+target_compile_definitions(occloop_loop_torch_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")
+add_dependencies(occloop_loop_torch_tests occloop)
 
 occloop_test(occloop_regress_tests
   SOURCES sim/regress_test.cpp
@@ -128,8 +139,8 @@ occloop_test(occloop_regress_tests
 
 occloop_test(occloop_closedloop_tests
   SOURCES sim/scenario_static_test.cpp sim/closedloop_signals_test.cpp sim/closedloop_comparison_test.cpp sim/episode_bev_test.cpp sim/scenario_traffic_test.cpp sim/traffic_backend_test.cpp sim/log_traffic_test.cpp sim/log_loop_test.cpp
-          sim/epdms_test.cpp sim/closedloop_test.cpp  # torch's headers: last (see occloop_perception_tests)
-  LINK occloop_closedloop occloop_occnet
+          sim/epdms_test.cpp
+  LINK occloop_closedloop pugixml::pugixml
 )
 
 # COST (seconds, about what each took here) lets ctest start the longest tests first on a machine

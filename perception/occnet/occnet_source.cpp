@@ -165,11 +165,13 @@ class OccNetSource : public PerceptionSource {
 
 }  // namespace
 
+std::unique_ptr<PerceptionSource> makeOccNetSource(const SourceOptions& options) {
+  return std::make_unique<OccNetSource>(options);
+}
+
 void registerOccNetSource() {
   registerBuiltinPerceptionSources();
-  perceptionSourceRegistry().add("occnet", [](const SourceOptions& o) -> std::unique_ptr<PerceptionSource> {
-    return std::make_unique<OccNetSource>(o);
-  });
+  perceptionSourceRegistry().add(kOccNetSourceName, makeOccNetSource);
 }
 
 }  // namespace occloop

@@ -21,13 +21,22 @@
 // has a GPU, else on the CPU.
 
 #include <cstdint>
+#include <memory>
 
 namespace occloop {
+
+class PerceptionSource;
+struct SourceOptions;
+
+inline constexpr const char* kOccNetSourceName = "occnet";
 
 // us: nuScenes' key frames come 0.45-0.55 s apart, the synthetic ones 0.5 s.
 inline constexpr std::int64_t kOccNetHistoryStep = 450'000;
 inline constexpr std::int64_t kOccNetMaxHistoryGap = 750'000;
 
+// The source for `options` (checks the checkpoint and its config; see above).
+std::unique_ptr<PerceptionSource> makeOccNetSource(const SourceOptions& options);
+// Adds it to the perception source registry as "occnet".
 void registerOccNetSource();
 
 }  // namespace occloop

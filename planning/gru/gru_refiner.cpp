@@ -222,14 +222,16 @@ class GruRefiner : public Refiner {
 };
 }  // namespace
 
+std::unique_ptr<Refiner> makeGruRefiner(const RefinerSpec& spec) {
+  if (spec.checkpoint.empty()) {
+    throw std::invalid_argument("refiner 'gru' needs 'checkpoint' (a model trained by occloop train-gru)");
+  }
+  return std::make_unique<GruRefiner>(spec.checkpoint);
+}
+
 void registerGruRefiner() {
   registerBuiltinRefiners();
-  refinerRegistry().add("gru", [](const RefinerSpec& spec) -> std::unique_ptr<Refiner> {
-    if (spec.checkpoint.empty()) {
-      throw std::invalid_argument("refiner 'gru' needs 'checkpoint' (a model trained by occloop train-gru)");
-    }
-    return std::make_unique<GruRefiner>(spec.checkpoint);
-  });
+  refinerRegistry().add(kGruRefinerName, makeGruRefiner);
 }
 
 }  // namespace occloop

@@ -222,13 +222,15 @@ class LearnedCostVolumeModel : public CostVolumeModel {
 };
 }  // namespace
 
+std::unique_ptr<CostVolumeModel> makeLearnedCostVolume(const CostVolumeSpec& spec) {
+  if (spec.checkpoint.empty()) {
+    throw std::invalid_argument("cost volume 'learned' needs 'checkpoint' (a model trained by occloop train-gru)");
+  }
+  return std::make_unique<LearnedCostVolumeModel>(spec.checkpoint);
+}
+
 void registerLearnedCostVolume() {
-  costVolumeModelRegistry().add("learned", [](const CostVolumeSpec& spec) -> std::unique_ptr<CostVolumeModel> {
-    if (spec.checkpoint.empty()) {
-      throw std::invalid_argument("cost volume 'learned' needs 'checkpoint' (a model trained by occloop train-gru)");
-    }
-    return std::make_unique<LearnedCostVolumeModel>(spec.checkpoint);
-  });
+  costVolumeModelRegistry().add(kLearnedCostVolumeName, makeLearnedCostVolume);
 }
 
 }  // namespace occloop

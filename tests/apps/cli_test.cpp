@@ -22,13 +22,19 @@ namespace {
 using testing::CliRun;
 using testing::occloop;
 
+// The help lists the binary's own commands and the torch module's (train-gru, train-occ, infer;
+// apps/torch_module.hpp), and each kind's own help runs.
 TEST(Cli, HelpListsTheSubcommands) {
   const CliRun r = occloop("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"info", "render", "convert-occ", "render-occ", "plan-viz", "openloop", "closedloop"}) {
+  for (const char* cmd : {"info", "render", "convert-occ", "render-occ", "plan-viz", "openloop", "closedloop",
+                          "train-gru", "train-occ", "infer"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << r.out;
   }
   EXPECT_EQ(occloop("convert-occ --help").code, 0);
+  const CliRun infer = occloop("--log-level warn infer --help");
+  EXPECT_EQ(infer.code, 0) << infer.out;
+  EXPECT_NE(infer.out.find("--checkpoint"), std::string::npos) << infer.out;
   const CliRun bad = occloop("no-such-command");
   EXPECT_NE(bad.code, 0);
 }

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <set>
 
+#include "apps/torch_module.hpp"
 #include "core/config/yaml_config.hpp"
-#include "perception/occnet/occnet_source.hpp"
 #include "sim/openloop/log_samples.hpp"
 #include "sim/openloop/metric_ground_truth.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
@@ -133,7 +133,7 @@ TEST(SampleCut, FirstOrSpread) {
 
 // A config.resolved.yaml written before the pipeline refactor (rows with the same flat keys) loads.
 TEST(OpenLoopConfig, EarlierResolvedConfigsStillLoad) {
-  registerOccNetSource();  // the earlier comparison lists the OccNet row
+  apps::registerTorchParts();  // the earlier comparison lists the OccNet row
   const auto cfg = loadYamlFile<OpenLoopConfig>(testing::projectRoot() / "tests/sim/data/compare_resolved_0.1.yaml");
   ASSERT_GE(cfg.rows.size(), 10u);
   EXPECT_EQ(cfg.rows[0].name, "Bbox GT");

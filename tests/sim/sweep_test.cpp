@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "apps/torch_module.hpp"
 #include "core/config/yaml_config.hpp"
 #include "core/formats/json_io.hpp"
 #include "sim/closedloop/closed_loop_experiment.hpp"
-#include "perception/occnet/occnet_source.hpp"
 #include "planning/planners/planner_config.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -41,7 +41,7 @@ params:
 }
 
 TEST(Sweep, ExpandsTheGridAndTheListIntoRunnableVariants) {
-  registerOccNetSource();  // compare.yaml lists the OccNet row
+  apps::registerTorchParts();  // compare.yaml lists the OccNet row
   testing::TempDir dir;
   SweepConfig cfg;
   cfg.experiment = (testing::projectRoot() / "configs/experiments/compare.yaml").string();
