@@ -2,6 +2,7 @@
 # through seeded random traffic.
 name: bologna_acosta
 seed: 26
+seeds: [26, 27, 28]
 duration: 40
 net: {sumo_home: tools/sumolib/scenario/scenarios/RealWorld/acosta/acosta_buslanes.net.xml}
 random_trips: {end: 150, vehicle_period: 1.2, pedestrians: false, fringe_factor: 5}

@@ -2,6 +2,7 @@
 # through seeded random traffic.
 name: bologna_joined
 seed: 27
+seeds: [27, 28, 29]
 duration: 40
 net: {sumo_home: tools/sumolib/scenario/scenarios/RealWorld/joined/joined_buslanes.net.xml}
 random_trips: {end: 150, vehicle_period: 1.0, pedestrians: false, fringe_factor: 5}

@@ -2,6 +2,7 @@
 # the ego takes a commuter route of the net's own demand through seeded random traffic.
 name: bologna_pasubio
 seed: 25
+seeds: [25, 26, 27]
 duration: 40
 net: {sumo_home: tools/sumolib/scenario/scenarios/RealWorld/pasubio/pasubio_buslanes.net.xml}
 random_trips: {end: 150, vehicle_period: 1.2, pedestrians: false, fringe_factor: 5}

@@ -4,6 +4,7 @@
 # lane: they change to the left lane before it, as the ego should.
 name: crane_boom_traffic
 seed: 17
+seeds: [17, 18, 19]
 duration: 25
 net: {generate: {kind: grid, grid_number: 2, grid_length: 400, lanes: 2, sidewalks: false, crossings: false}}
 world: {construction_zones_per_km: 0, walkers_per_km: 0, parking_lot_probability: 0, building_probability: 0,

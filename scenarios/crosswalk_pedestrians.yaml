@@ -2,6 +2,7 @@
 # crosswalk busy with pedestrians (SUMO's walkers cross at crossings).
 name: crosswalk_pedestrians
 seed: 23
+seeds: [23, 24, 25]
 duration: 35
 net: {generate: {kind: grid, grid_number: 3, grid_length: 150, lanes: 1, sidewalks: true, crossings: true}}
 random_trips: {end: 150, vehicle_period: 4, pedestrians: true, pedestrian_period: 0.5, fringe_factor: 5}

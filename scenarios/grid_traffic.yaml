@@ -9,5 +9,5 @@ world: {construction_zones_per_km: 0, walkers_per_km: 0}
 ego: {route: [A0B0, B0C0], lane: 0, position: 20, speed: 5}
 tags: [junction, dense_traffic]
 description: "dense seeded traffic on a 3 x 3 grid of two-lane roads through two junctions (separates none; checks interaction and completion)"
-seeds: [11, 12]
+seeds: [11, 12, 13]
 criteria: {no_at_fault_collision: true, min_route_completion: 0.9, min_actor_share: 0.3}

@@ -3,6 +3,7 @@
 # motorway is busy when the ego merges).
 name: motorway_merge
 seed: 24
+seeds: [24, 25, 26]
 duration: 40
 net: {sumo_home: tools/game/ramp/ramp.net.xml}
 random_trips: {end: 100, vehicle_period: 2, pedestrians: false, fringe_factor: 5}

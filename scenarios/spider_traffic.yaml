@@ -2,6 +2,7 @@
 # third ring through two ring junctions to the centre.
 name: spider_traffic
 seed: 17
+seeds: [17, 18, 19]
 duration: 30
 net: {generate: {kind: spider, spider_arms: 6, spider_circles: 4, spider_space: 80, lanes: 1, sidewalks: false,
                  crossings: false}}

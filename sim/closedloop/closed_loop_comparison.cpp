@@ -9,6 +9,8 @@
 #include <numeric>
 #include <optional>
 
+#include "core/config/yaml_config.hpp"
+
 namespace occloop {
 namespace {
 
@@ -69,20 +71,44 @@ std::optional<double> metricValue(const nlohmann::json& row, const std::string& 
 
 }  // namespace
 
+void checkPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels, const std::string& source) {
+  const auto check = [&](const std::string& label) {
+    if (std::find(labels.begin(), labels.end(), label) == labels.end()) {
+      throw ConfigError(fmt::format("{}: key 'paired': '{}' is no row's label (rows: {})", source, label,
+                                    fmt::join(labels, ", ")));
+    }
+  };
+  for (const RowPair& p : configured) {
+    check(p.row);
+    check(p.versus);
+    if (p.row == p.versus) throw ConfigError(fmt::format("{}: key 'paired': '{}' against itself", source, p.row));
+  }
+}
+
+std::vector<RowPair> reportedPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels) {
+  const auto ran = [&](const std::string& label) { return std::find(labels.begin(), labels.end(), label) != labels.end(); };
+  std::vector<RowPair> pairs;
+  if (configured.empty()) {
+    for (std::size_t r = 1; r < labels.size(); ++r) pairs.push_back({labels[r], labels.front()});
+  }
+  for (const RowPair& p : configured) {
+    if (ran(p.row) && ran(p.versus)) pairs.push_back(p);
+  }
+  return pairs;
+}
+
 std::vector<ScorePairedDifference> pairedDifferences(const std::vector<nlohmann::json>& lines,
-                                                const std::vector<std::string>& rows, const std::string& reference,
+                                                const std::vector<RowPair>& pairs,
                                                 const std::set<std::string>& wanted, int bootstrap, std::uint64_t seed) {
-  const auto base = scoresByScenario(lines, reference, wanted);
   std::vector<ScorePairedDifference> out;
-  for (const auto& row : rows) {
-    if (row == reference) continue;
+  for (const RowPair& pair : pairs) {
+    const auto base = scoresByScenario(lines, pair.versus, wanted);
     std::map<std::string, std::vector<double>> diff;
-    for (const auto& [sc, score] : scoresByScenario(lines, row, wanted)) {
+    for (const auto& [sc, score] : scoresByScenario(lines, pair.row, wanted)) {
       const auto b = base.find(sc);
       if (b != base.end()) diff[sc].push_back(score - b->second);
     }
-    ScorePairedDifference d{row, reference, static_cast<int>(diff.size()), bootstrapMean(diff, bootstrap, seed)};
-    out.push_back(d);
+    out.push_back({pair.row, pair.versus, static_cast<int>(diff.size()), bootstrapMean(diff, bootstrap, seed)});
   }
   return out;
 }
@@ -257,18 +283,24 @@ nlohmann::ordered_json joinedJson(const std::vector<JoinedRow>& rows) {
   return out;
 }
 
+std::string pairedMarkdown(const std::vector<ScorePairedDifference>& paired) {
+  const bool one_reference = std::all_of(paired.begin(), paired.end(), [&](const auto& p) { return p.versus == paired.front().versus; });
+  std::string md = one_reference
+                       ? fmt::format("## Paired differences (score, row - {}, same scenarios)\n\n| row | scenarios | score "
+                                     "difference |\n|---|---|---|\n", paired.front().versus)
+                       : "## Paired differences (score, row - versus, same scenarios)\n\n| row | versus | scenarios | score "
+                         "difference |\n|---|---|---|---|\n";
+  for (const auto& p : paired) {
+    md += one_reference ? fmt::format("| {} |", p.row) : fmt::format("| {} | {} |", p.row, p.versus);
+    md += p.scenarios == 0 ? " 0 | - |\n"
+                           : fmt::format(" {} | {:+.3f} [{:+.3f}, {:+.3f}] |\n", p.scenarios, p.score.mean, p.score.ci[0], p.score.ci[1]);
+  }
+  return md + "\n";
+}
+
 std::string comparisonMarkdown(const std::vector<ScorePairedDifference>& paired, const std::vector<RankAgreement>& ranks) {
   std::string md;
-  if (!paired.empty()) {
-    md += fmt::format("## Paired differences (score, row - {}, same scenarios)\n\n| row | scenarios | score difference |\n|---|---|---|\n",
-                      paired.front().versus);
-    for (const auto& p : paired) {
-      md += p.scenarios == 0 ? fmt::format("| {} | 0 | - |\n", p.row)
-                             : fmt::format("| {} | {} | {:+.3f} [{:+.3f}, {:+.3f}] |\n", p.row, p.scenarios, p.score.mean,
-                                           p.score.ci[0], p.score.ci[1]);
-    }
-    md += "\n";
-  }
+  if (!paired.empty()) md += pairedMarkdown(paired);
   if (!ranks.empty()) {
     md += "## Does the open loop predict the closed loop?\n\nRank agreement of the rows found in both (open-loop "
           "metric: lower is better, mean over its horizons; closed loop: the score). 1: the same order, -1: reversed.\n\n"

@@ -20,10 +20,31 @@ struct ScorePairedDifference {
   IntervalEstimate score;    // mean of (row - versus) per scenario, interval over scenarios
 };
 
-// Every row against `reference` on the scenarios both ran (episode lines of results.jsonl with
-// "row", "episode", "scenario" and "score"; only the episodes in `wanted`).
+// One paired comparison of an experiment (`paired:`): the row labelled `row` against the row
+// labelled `versus`, e.g. each planner's occupancy row against the same planner's boxes.
+struct RowPair {
+  std::string row, versus;
+  template <class A>
+  void visit(A& a) {
+    a.required("row", row);
+    a.required("versus", versus);
+  }
+};
+
+// Throws ConfigError naming `source` and the key 'paired' unless every label of `configured` is one
+// of `labels` (the experiment's rows) and no row is paired with itself.
+void checkPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels, const std::string& source);
+
+// The pairs a run of the rows `labels` reports: those of `configured` whose rows both ran, or,
+// where none is configured, every other row against the first.
+std::vector<RowPair> reportedPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels);
+
+// Each pair's row against its versus row on the scenarios both ran (episode lines of
+// results.jsonl with "row", "episode", "scenario" and "score"; only the episodes in `wanted`): per
+// scenario the difference of the rows' mean scores over its seeds, the mean and its interval over
+// scenarios.
 std::vector<ScorePairedDifference> pairedDifferences(const std::vector<nlohmann::json>& lines,
-                                                const std::vector<std::string>& rows, const std::string& reference,
+                                                const std::vector<RowPair>& pairs,
                                                 const std::set<std::string>& wanted, int bootstrap, std::uint64_t seed);
 
 // Rank correlations with average ranks for ties; NaN for fewer than two values or no spread.
@@ -71,6 +92,8 @@ std::string joinedMarkdown(const std::vector<JoinedRow>& rows, const std::string
                            const std::string& other_name, bool with_open, bool with_other);
 nlohmann::ordered_json joinedJson(const std::vector<JoinedRow>& rows);
 
+// The paired differences' table: one reference in its title, several in a column.
+std::string pairedMarkdown(const std::vector<ScorePairedDifference>& paired);
 std::string comparisonMarkdown(const std::vector<ScorePairedDifference>& paired, const std::vector<RankAgreement>& ranks);
 
 }  // namespace occloop

@@ -43,12 +43,19 @@ struct LoadedScenario {
   std::string episode;  // <name>#<hash of the file>: an edited scenario is a new episode
 };
 
-// A scenario with a list of seeds, or run with another seed, is an episode per seed.
-LoadedScenario loadedScenario(const fs::path& file, const std::optional<std::uint64_t>& seed) {
+// A scenario with a list of seeds is an episode per seed (each named with its seed); run with
+// another seed (`seed`), that one episode.
+std::vector<LoadedScenario> loadedScenarios(const fs::path& file, const std::optional<std::uint64_t>& seed) {
   LoadedScenario l{file, loadScenario(file), ""};
-  if (seed || !l.config.seeds.empty()) l.config.seed = seed.value_or(l.config.seeds.front());
-  l.episode = closedLoopEpisodeId(file, l.config, seed || !l.config.seeds.empty());
-  return l;
+  const bool seeded = seed || !l.config.seeds.empty();
+  const std::vector<std::uint64_t> seeds = seed ? std::vector<std::uint64_t>{*seed} : l.config.seedList();
+  std::vector<LoadedScenario> out;
+  for (const std::uint64_t s : seeds) {
+    l.config.seed = s;
+    l.episode = closedLoopEpisodeId(file, l.config, seeded);
+    out.push_back(l);
+  }
+  return out;
 }
 
 std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg, const fs::path& config_file,
@@ -58,12 +65,13 @@ std::vector<LoadedScenario> loadScenarios(const ClosedLoopExperimentConfig& cfg,
   for (std::size_t i = 0; i < cfg.scenarios.size(); ++i) {
     const fs::path file = referencedFile(config_file, fmt::format("scenarios[{}]", i), cfg.scenarios[i]);
     if (!sel.scenario.empty() && fs::weakly_canonical(file) != fs::weakly_canonical(sel.scenario)) continue;
-    LoadedScenario l = loadedScenario(file, sel.seed);
-    if (!names.insert(l.config.name).second) throw ConfigError(file.string() + ": a second scenario named '" + l.config.name + "'");
-    out.push_back(std::move(l));
+    std::vector<LoadedScenario> seeded = loadedScenarios(file, sel.seed);
+    const std::string& name = seeded.front().config.name;
+    if (!names.insert(name).second) throw ConfigError(file.string() + ": a second scenario named '" + name + "'");
+    for (LoadedScenario& l : seeded) out.push_back(std::move(l));
   }
   if (!sel.scenario.empty() && out.empty()) {
-    out.push_back(loadedScenario(sel.scenario, sel.seed));  // a scenario file outside the experiment's list runs on its own
+    out = loadedScenarios(sel.scenario, sel.seed);  // a scenario file outside the experiment's list runs on its own
   }
   if (out.empty()) throw ConfigError("closedloop: the experiment lists no scenarios (give `scenarios` or --scenario)");
   return out;
@@ -399,8 +407,7 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
                             const std::vector<std::string>& labels, const std::vector<nlohmann::json>& lines,
                             const std::set<std::string>& wanted, const std::vector<ClosedLoopSummaryRow>& summary,
                             const fs::path& out) {
-  const auto paired = labels.size() > 1 ? pairedDifferences(lines, labels, labels.front(), wanted, cfg.bootstrap, cfg.seed + 3)
-                                        : std::vector<ScorePairedDifference>{};
+  const auto paired = pairedDifferences(lines, reportedPairs(cfg.paired, labels), wanted, cfg.bootstrap, cfg.seed + 3);
   std::vector<RankAgreement> ranks;
   const ComparedRuns runs = readComparedRuns(cfg, dir, sel);
   if (!runs.open.empty()) {
@@ -532,6 +539,7 @@ ExperimentSetup loadSetup(const fs::path& config_file, const ClosedLoopSelection
   }
   if (e.rows.empty()) throw ConfigError(config_file.string() + ": no row labelled '" + sel.row + "'");
   e.labels = rowLabels(e.rows, config_file.string());
+  checkPairs(e.cfg.paired, rowLabels(e.cfg.rows, config_file.string()), config_file.string());
   e.params = e.cfg.params;
   if (e.params.visibility.any()) e.params.visibility.sensor_rig = resolveConfigPath(e.params.visibility.sensor_rig, e.dir).string();
   return e;
@@ -628,7 +636,12 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
   Progress progress("closedloop", static_cast<std::int64_t>(scenarios.size() * e.rows.size()));
   std::vector<EpisodeKey> keys;
   for (const auto& sc : scenarios) {
-    keys.push_back({sc.config.name, sc.episode, sc.config.seed, sc.config.name});
+    // episodes/<name>/, or episodes/<name>@<seed>/ for a scenario run with several seeds
+    const bool several = std::count_if(scenarios.begin(), scenarios.end(),
+                                       [&](const LoadedScenario& o) { return o.config.name == sc.config.name; }) > 1;
+    keys.push_back({sc.config.name, sc.episode, sc.config.seed,
+                    several ? fmt::format("{}@{}", sc.config.name, sc.config.seed) : sc.config.name});
+    const fs::path episode_dir = out / "episodes" / keys.back().folder;
     std::vector<std::size_t> todo;
     for (std::size_t r = 0; r < e.rows.size(); ++r) {
       if (e.missing[r].empty() && !results.done(e.labels[r], sc.episode)) todo.push_back(r);
@@ -637,15 +650,15 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
       progress.advance(static_cast<std::int64_t>(e.rows.size()));
       continue;
     }
-    const BuiltScenario built = buildScenario(sc.config, sc.file, out / "work" / sc.config.name);
+    const BuiltScenario built = buildScenario(sc.config, sc.file, out / "work" / keys.back().folder);
     const ExpertRun expert = cachedExpert(built, fmt::format("{}/{}", sc.episode, kEvaluationVersion),
                                           sel.expert_cache.empty() ? fs::path()
                                               : sel.expert_cache / fmt::format("{}@{}.expert.json", sc.config.name, sc.config.seed));
     const ClosedLoopParams episode_params = scenarioParams(e.params, sc);
-    fs::create_directories(out / "episodes" / sc.config.name);
-    writeJsonFile(out / "episodes" / sc.config.name / "roads.json", roadsJson(roadsOf(built.net, built.world)), -1);
+    fs::create_directories(episode_dir);
+    writeJsonFile(episode_dir / "roads.json", roadsJson(roadsOf(built.net, built.world)), -1);
     for (std::size_t r : todo) {
-      EpisodeFilesObserver files(out / "episodes" / sc.config.name / (fileSafeName(e.labels[r]) + ".jsonl"),
+      EpisodeFilesObserver files(episode_dir / (fileSafeName(e.labels[r]) + ".jsonl"),
                                  sc.config.name + " / " + e.labels[r]);
       const EpisodeResult ep = runEpisode(built, e.stacks[r], episode_params, e.scoring, expert, {&files});
       results.append(episodeLine(e.labels[r], keys.back(), ep));

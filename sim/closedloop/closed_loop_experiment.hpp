@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "sim/closedloop/closed_loop_comparison.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
 #include "sim/closedloop/pdm_score.hpp"
 #include "sim/pipeline/bootstrap.hpp"
@@ -63,6 +64,9 @@ struct ClosedLoopExperimentConfig {
   // loop's; empty: no open-vs-closed table. The CLI's --open-loop-summary overrides it.
   std::string open_loop_summary;
   LogLoopConfig logs;  // what --dataroot runs on
+  // The paired differences of summary.md and comparison.json (regress's too): each row against its
+  // versus row on the same scenarios; empty: every row against the first.
+  std::vector<RowPair> paired;
   template <class A>
   void visit(A& a) {
     a.required("rows", rows);
@@ -74,6 +78,7 @@ struct ClosedLoopExperimentConfig {
     a("seed", seed);
     a("open_loop_summary", open_loop_summary);
     a("logs", logs);
+    a("paired", paired);
   }
 };
 

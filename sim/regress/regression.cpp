@@ -231,11 +231,12 @@ void warnUnknownExpectedRows(const std::vector<LibraryScenario>& scenarios, cons
 }
 
 // The baseline comparison into baseline_comparison.json and summary.md; returns the regressions.
-int compareAndReport(const std::vector<nlohmann::json>& lines, const RegressOptions& o, const std::vector<std::string>& rows) {
+int compareAndReport(const std::vector<nlohmann::json>& lines, const RegressOptions& o, const std::vector<std::string>& rows,
+                     const RegressPairing& pairing) {
   const RegressTolerances tol = o.tolerances.empty() ? RegressTolerances{} : loadYamlFile<RegressTolerances>(o.tolerances);
   const BaselineComparison cmp = compareWithBaseline(lines, regressionLines(o.baseline), tol);
   writeJsonFile(o.out / "baseline_comparison.json", cmp.json(), 1);
-  writeFileAtomically(o.out / "summary.md", regressSummaryMarkdown(lines, rows) + "\n" + cmp.markdown());
+  writeFileAtomically(o.out / "summary.md", regressSummaryMarkdown(lines, rows, pairing) + "\n" + cmp.markdown());
   return static_cast<int>(cmp.regressions.size());
 }
 
@@ -245,6 +246,7 @@ RegressReport runRegress(const RegressOptions& o) {
   const auto cfg = loadYamlFile<ClosedLoopExperimentConfig>(o.config);
   std::vector<std::string> labels;
   const auto fingerprints = rowFingerprints(cfg, o.config, labels);
+  checkPairs(cfg.paired, labels, o.config.string());
   const auto tagged = withTags(loadLibrary(scenarioFiles(o.inputs)), o.tags);
   if (tagged.empty()) throw ConfigError(fmt::format("regress: no scenario has any of the tags {}", fmt::join(o.tags, ", ")));
   const auto scenarios = shardOf(tagged, o.shard_index, o.shard_count);
@@ -286,8 +288,9 @@ RegressReport runRegress(const RegressOptions& o) {
   }
   std::vector<nlohmann::json> lines;
   for (auto& [key, l] : last) lines.push_back(std::move(l));
-  RegressReport report = writeRegressReport(lines, labels, o.out);
-  if (!o.baseline.empty()) report.regressions = compareAndReport(lines, o, labels);
+  const RegressPairing pairing{cfg.paired, cfg.bootstrap, cfg.seed + 3};  // the closed loop's comparison's settings
+  RegressReport report = writeRegressReport(lines, labels, o.out, pairing);
+  if (!o.baseline.empty()) report.regressions = compareAndReport(lines, o, labels, pairing);
   if (!o.update_baseline.empty()) writeRegressBaseline(lines, labels, o.update_baseline);
   return report;
 }
@@ -295,10 +298,12 @@ RegressReport runRegress(const RegressOptions& o) {
 RegressReport mergeRegressRuns(const std::vector<fs::path>& dirs, const fs::path& out) {
   std::vector<nlohmann::json> lines;
   std::vector<std::string> rows;
+  RegressPairing pairing;  // the shards' (one experiment: the first's)
   std::set<std::tuple<std::string, std::uint64_t, std::string>> seen;
   for (const fs::path& d : dirs) {
     if (!fs::is_regular_file(d / "summary.json")) throw ConfigError("merge: " + d.string() + " is not a regression run (no summary.json)");
     const nlohmann::json summary = nlohmann::json::parse(readFileText(d / "summary.json"));
+    if (d == dirs.front()) pairing = pairingOfSummary(summary);
     for (const auto& r : summary["rows"]) {
       const std::string row = r["row"].get<std::string>();
       if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
@@ -319,7 +324,7 @@ RegressReport mergeRegressRuns(const std::vector<fs::path>& dirs, const fs::path
   std::string text;
   for (const auto& l : lines) text += l.dump() + "\n";
   writeFileAtomically(out / "results.jsonl", text);
-  return writeRegressReport(lines, rows, out);
+  return writeRegressReport(lines, rows, out, pairing);
 }
 
 void writeRegressBaseline(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& rows, const fs::path& dir) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <pugixml.hpp>
+#include <set>
 #include <sstream>
 
 #include "core/formats/file_io.hpp"
@@ -144,11 +145,60 @@ RegressReport regressCounts(const std::vector<nlohmann::json>& lines) {
   return r;
 }
 
-nlohmann::ordered_json regressSummaryJson(const std::vector<nlohmann::json>& unsorted, const std::vector<std::string>& rows) {
+std::vector<ScorePairedDifference> regressPairedDifferences(const std::vector<nlohmann::json>& lines,
+                                                            const std::vector<std::string>& rows,
+                                                            const RegressPairing& pairing) {
+  std::vector<nlohmann::json> episodes;  // as the closed loop's episode lines
+  std::set<std::string> wanted;
+  for (const auto& l : lines) {
+    if (statusOf(l) == "error") continue;
+    episodes.push_back({{"row", l.value("row", "")}, {"episode", l.value("case", "")}, {"scenario", l.value("scenario", "")},
+                        {"score", scoreOf(l)}});
+    wanted.insert(l.value("case", ""));
+  }
+  return pairedDifferences(episodes, reportedPairs(pairing.pairs, rows), wanted, pairing.bootstrap, pairing.seed);
+}
+
+RegressPairing pairingOfSummary(const nlohmann::json& summary) {
+  RegressPairing p;
+  if (!summary.contains("pairing") || !summary["pairing"].is_object()) return p;
+  const nlohmann::json& j = summary["pairing"];
+  p.bootstrap = j.value("bootstrap", p.bootstrap);
+  p.seed = j.value("seed", p.seed);
+  for (const auto& pair : j.value("pairs", nlohmann::json::array())) {
+    p.pairs.push_back({pair.value("row", ""), pair.value("versus", "")});
+  }
+  return p;
+}
+
+namespace {
+
+nlohmann::ordered_json pairedJson(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& rows,
+                                  const RegressPairing& pairing) {
+  nlohmann::ordered_json paired = nlohmann::ordered_json::array();
+  for (const auto& p : regressPairedDifferences(lines, rows, pairing)) {
+    paired.push_back({{"row", p.row}, {"versus", p.versus}, {"scenarios", p.scenarios},
+                      {"score_difference", p.score.mean}, {"score_difference_ci", p.score.ci}});
+  }
+  return paired;
+}
+
+nlohmann::ordered_json pairingJson(const RegressPairing& pairing) {
+  nlohmann::ordered_json pairs = nlohmann::ordered_json::array();
+  for (const auto& p : pairing.pairs) pairs.push_back({{"row", p.row}, {"versus", p.versus}});
+  return {{"pairs", pairs}, {"bootstrap", pairing.bootstrap}, {"seed", pairing.seed}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json regressSummaryJson(const std::vector<nlohmann::json>& unsorted, const std::vector<std::string>& rows,
+                                          const RegressPairing& pairing) {
   const auto lines = sorted(unsorted);
   nlohmann::ordered_json j = countsJson(regressCounts(lines));
   j["rows"] = nlohmann::ordered_json::array();
   for (const auto& row : rows) j["rows"].push_back(rowJson(lines, row));
+  j["paired"] = pairedJson(lines, rows, pairing);
+  j["pairing"] = pairingJson(pairing);
   j["case_results"] = nlohmann::ordered_json::array();
   for (const auto& l : lines) {
     j["case_results"].push_back({{"scenario", l.value("scenario", "")}, {"seed", l.value("seed", 0ULL)}, {"row", l.value("row", "")},
@@ -158,7 +208,8 @@ nlohmann::ordered_json regressSummaryJson(const std::vector<nlohmann::json>& uns
   return j;
 }
 
-std::string regressSummaryMarkdown(const std::vector<nlohmann::json>& unsorted, const std::vector<std::string>& rows) {
+std::string regressSummaryMarkdown(const std::vector<nlohmann::json>& unsorted, const std::vector<std::string>& rows,
+                                   const RegressPairing& pairing) {
   const auto lines = sorted(unsorted);
   std::string md = "# Regression\n\n| row | cases | pass | fail | expected fail | unexpected pass | error | mean score | "
                    "cases with an at-fault collision |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -167,6 +218,10 @@ std::string regressSummaryMarkdown(const std::vector<nlohmann::json>& unsorted, 
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:.3f} | {} |\n", row, j["cases"].get<int>(), j["passed"].get<int>(),
                       j["failed"].get<int>(), j["expected_failures"].get<int>(), j["unexpected_passes"].get<int>(),
                       j["errors"].get<int>(), j["mean_score"].get<double>(), j["at_fault_collision_cases"].get<int>());
+  }
+  if (const auto paired = regressPairedDifferences(lines, rows, pairing); !paired.empty()) {
+    md += '\n';
+    md += pairedMarkdown(paired);
   }
   std::map<std::string, std::string> tags;
   std::map<std::string, std::vector<nlohmann::json>> cases;
@@ -249,9 +304,9 @@ std::string junitXml(const std::vector<nlohmann::json>& unsorted, const std::vec
 }
 
 RegressReport writeRegressReport(const std::vector<nlohmann::json>& lines, const std::vector<std::string>& rows,
-                                 const std::filesystem::path& out) {
-  writeJsonFile(out / "summary.json", regressSummaryJson(lines, rows), 1);
-  writeFileAtomically(out / "summary.md", regressSummaryMarkdown(lines, rows));
+                                 const std::filesystem::path& out, const RegressPairing& pairing) {
+  writeJsonFile(out / "summary.json", regressSummaryJson(lines, rows, pairing), 1);
+  writeFileAtomically(out / "summary.md", regressSummaryMarkdown(lines, rows, pairing));
   writeFileAtomically(out / "junit.xml", junitXml(lines, rows));
   return regressCounts(lines);
 }

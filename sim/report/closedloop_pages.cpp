@@ -221,8 +221,12 @@ RunSections regressionSections(SiteWriter& site, const ResultsRun& run) {
                        textOf(run.summary, "cases"), textOf(run.summary, "passed"), textOf(run.summary, "failed"),
                        textOf(run.summary, "expected_failures"), textOf(run.summary, "unexpected_passes"),
                        textOf(run.summary, "errors")) +
-           "<h2>Rows</h2>\n" + table + "<div class=\"charts\">" + barChart("Cases by status", rows, counts, "cases") + "</div>\n" +
-           "<h2>Scenario x row</h2>\n" + matrixHtml(m, rows, page, true, summary_rows);
+           "<h2>Rows</h2>\n" + table + "<div class=\"charts\">" + barChart("Cases by status", rows, counts, "cases") + "</div>\n";
+  if (const nlohmann::json paired = run.summary.value("paired", nlohmann::json()); paired.is_array() && !paired.empty()) {
+    s.body += "<h2>Paired differences</h2>\n<p class=\"note\">Score, row - versus: per scenario the difference of the "
+              "rows' means over its seeds; the mean over scenarios, 95% bootstrap interval over them.</p>\n" + scalarTable(paired);
+  }
+  s.body += "<h2>Scenario x row</h2>\n" + matrixHtml(m, rows, page, true, summary_rows);
   s.body += baselineSection(run);
   s.overview = matrixHtml(m, rows, "index.html", true, summary_rows);
   return s;

@@ -133,8 +133,9 @@ std::string seriesHtml(const EpisodeSeries& s) {
 }  // namespace
 
 fs::path episodeFolder(const fs::path& run_dir, const nlohmann::json& line) {
-  for (const char* key : {"scenario", "episode"}) {
-    const std::string name = textOf(line, key);
+  // <scenario>@<seed>: a scenario the run drove with several seeds
+  const std::string seeded = textOf(line, "scenario").empty() ? "" : textOf(line, "scenario") + "@" + textOf(line, "seed");
+  for (const std::string& name : {seeded, textOf(line, "scenario"), textOf(line, "episode")}) {
     if (name.empty()) continue;
     const fs::path dir = run_dir / "episodes" / fileFolderName(name);
     if (fs::is_directory(dir)) return dir;

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "core/config/yaml_config.hpp"
+
 namespace occloop {
 namespace {
 
@@ -17,7 +19,7 @@ TEST(ClosedLoopComparison, PairedDifferencesUseTheScenariosBothRowsRan) {
   const std::vector<nlohmann::json> lines = {line("a", "s1", 0.5), line("a", "s2", 0.9), line("b", "s1", 0.7),
                                              line("b", "s2", 0.6), line("c", "s1", 0.1), line("b", "s3", 1.0)};
   const std::set<std::string> wanted = {"s1#1", "s2#1", "s3#1"};
-  const auto d = pairedDifferences(lines, {"a", "b", "c"}, "a", wanted, 200, 1);
+  const auto d = pairedDifferences(lines, reportedPairs({}, {"a", "b", "c"}), wanted, 200, 1);
   ASSERT_EQ(d.size(), 2u);
   EXPECT_EQ(d[0].row, "b");
   EXPECT_EQ(d[0].scenarios, 2);  // s3 has no "a" episode
@@ -26,6 +28,37 @@ TEST(ClosedLoopComparison, PairedDifferencesUseTheScenariosBothRowsRan) {
   EXPECT_GE(d[0].score.ci[1], d[0].score.mean);
   EXPECT_EQ(d[1].scenarios, 1);
   EXPECT_NEAR(d[1].score.mean, -0.4, 1e-12);
+}
+
+// Configured pairs: each row against its own reference (the same planner's boxes), the seeds of a
+// scenario averaged before the difference; pairs whose rows did not both run are left out.
+TEST(ClosedLoopComparison, ConfiguredPairsCompareEachRowWithItsOwnReference) {
+  const auto seeded = [](const std::string& row, const std::string& scenario, int seed, double score) {
+    return nlohmann::json{{"row", row}, {"scenario", scenario}, {"episode", scenario + "@" + std::to_string(seed)}, {"score", score}};
+  };
+  const std::vector<nlohmann::json> lines = {seeded("box A", "s1", 1, 0.2), seeded("box A", "s1", 2, 0.4),
+                                             seeded("occ A", "s1", 1, 0.9), seeded("occ A", "s1", 2, 0.5),
+                                             seeded("box B", "s1", 1, 0.8), seeded("occ B", "s1", 1, 0.6)};
+  const std::set<std::string> wanted = {"s1@1", "s1@2"};
+  const std::vector<RowPair> configured = {{"occ A", "box A"}, {"occ B", "box B"}, {"occ B", "missing"}};
+  const auto pairs = reportedPairs(configured, {"box A", "occ A", "box B", "occ B"});
+  ASSERT_EQ(pairs.size(), 2u);
+  const auto d = pairedDifferences(lines, pairs, wanted, 200, 1);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].versus, "box A");
+  EXPECT_NEAR(d[0].score.mean, 0.7 - 0.3, 1e-12);  // (0.9 + 0.5) / 2 - (0.2 + 0.4) / 2
+  EXPECT_EQ(d[1].versus, "box B");
+  EXPECT_NEAR(d[1].score.mean, -0.2, 1e-12);
+  const std::string md = pairedMarkdown(d);
+  EXPECT_NE(md.find("| occ B | box B | 1 | -0.200"), std::string::npos) << md;
+  // A label that is no row's, and a row against itself, are the config's errors.
+  EXPECT_THROW(checkPairs({{"occ A", "nope"}}, {"box A", "occ A"}, "x.yaml"), ConfigError);
+  EXPECT_THROW(checkPairs({{"occ A", "occ A"}}, {"box A", "occ A"}, "x.yaml"), ConfigError);
+  try {
+    checkPairs({{"occ A", "nope"}}, {"box A", "occ A"}, "x.yaml");
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("x.yaml: key 'paired': 'nope'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ClosedLoopComparison, RankCorrelationsWithTies) {

@@ -325,5 +325,35 @@ TEST(ClosedLoopExperiment, WritesResultsResumesAndNarrows) {
   OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "exp.yaml", dir / "out_x", unknown), ConfigError, "no row labelled 'nope'");
 }
 
+// A scenario with a list of seeds is an episode per seed, each in its own folder; `paired` pairs the
+// rows it names (and refuses a label that is no row's).
+TEST(ClosedLoopExperiment, EachSeedOfAScenarioIsAnEpisodeAndPairedNamesTheReference) {
+  testing::TempDir dir;
+  const auto root = testing::projectRoot();
+  testing::writeText(dir / "short.yaml",
+                     "name: short\nseed: 2\nseeds: [2, 3]\nduration: 3\n"
+                     "net: {generate: {kind: grid, grid_number: 2, grid_length: 120, lanes: 1, sidewalks: false, crossings: false}}\n"
+                     "world: {construction_zones_per_km: 0, walkers_per_km: 0}\n"
+                     "ego: {route: [A0B0], position: 10, speed: 5}\n");
+  const std::string rows = "rows:\n  - {name: cv, source: gt_boxes, rasterizer: boxes, planner: " +
+                           (root / "configs/planners/constant_velocity.yaml").string() + "}\n"
+                           "  - {name: stop, source: gt_boxes, rasterizer: boxes, planner: " +
+                           (root / "configs/planners/stop.yaml").string() + "}\n";
+  const std::string rest = "scenarios: [short.yaml]\nscoring: " + (root / "configs/scoring/nuplan_closedloop.yaml").string() +
+                           "\nbootstrap: 10\n";
+  testing::writeText(dir / "exp.yaml", rows + rest + "paired: [{row: cv, versus: stop}]\n");
+  const auto summary = runClosedLoop(dir / "exp.yaml", dir / "out");
+  ASSERT_EQ(summary.size(), 2u);
+  EXPECT_EQ(summary[0].episodes, 2);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/episodes/short@2/cv.jsonl"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/episodes/short@3/cv.jsonl"));
+  const auto comparison = nlohmann::json::parse(testing::readText(dir / "out/comparison.json"));
+  ASSERT_EQ(comparison["paired"].size(), 1u);
+  EXPECT_EQ(comparison["paired"][0]["row"], "cv");
+  EXPECT_EQ(comparison["paired"][0]["versus"], "stop");
+  testing::writeText(dir / "bad.yaml", rows + rest + "paired: [{row: cv, versus: boxes}]\n");
+  OCCLOOP_EXPECT_THROW_WITH(runClosedLoop(dir / "bad.yaml", dir / "out_bad"), ConfigError, "bad.yaml", "paired", "'boxes'");
+}
+
 }  // namespace
 }  // namespace occloop

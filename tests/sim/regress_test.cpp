@@ -143,6 +143,28 @@ std::vector<nlohmann::json> someLines() {
           line("a_stop", 1, "Occupancy", "error", {}, 0.0)};
 }
 
+// The pairs' differences leave erred cases out, and summary.json keeps the pairing for a merge.
+TEST(Regress, PairedDifferencesLeaveErrorsOutAndTheSummaryKeepsThePairing) {
+  const auto lines = someLines();
+  const std::vector<std::string> rows = {"Bbox GT", "Occupancy"};
+  const RegressPairing pairing{{{"Occupancy", "Bbox GT"}}, 200, 9};
+  const auto d = regressPairedDifferences(lines, rows, pairing);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].scenarios, 1);  // a_stop: Occupancy's only case erred
+  EXPECT_NEAR(d[0].score.mean, 0.9, 1e-12);
+  const auto summary = regressSummaryJson(lines, rows, pairing);
+  ASSERT_EQ(summary["paired"].size(), 1u);
+  EXPECT_EQ(summary["paired"][0]["versus"], "Bbox GT");
+  const RegressPairing back = pairingOfSummary(nlohmann::json::parse(summary.dump()));
+  ASSERT_EQ(back.pairs.size(), 1u);
+  EXPECT_EQ(back.pairs[0].row, "Occupancy");
+  EXPECT_EQ(back.bootstrap, 200);
+  EXPECT_EQ(back.seed, 9u);
+  EXPECT_NE(regressSummaryMarkdown(lines, rows, pairing).find("| Occupancy | 1 | +0.900"), std::string::npos);
+  // A summary written before the pairing existed: the defaults (every row against the first).
+  EXPECT_TRUE(pairingOfSummary(nlohmann::json::object()).pairs.empty());
+}
+
 TEST(Regress, ReportsCountStatusesAndTheJunitXmlValidatesAgainstTheCommittedSchema) {
   const auto lines = someLines();
   const std::vector<std::string> rows = {"Bbox GT", "Occupancy"};
@@ -184,12 +206,15 @@ namespace occloop {
 namespace {
 
 // The shipped library: at least 20 scenarios, each with a one-line description and tags, every
-// `expect` naming a row of the default regression config.
+// `expect` naming a row of the default or the smoke regression config.
 TEST(Regress, TheShippedLibraryLoadsAndDescribesEveryScenario) {
   const auto library = loadLibrary(scenarioFiles({testing::projectRoot() / "scenarios"}));
   EXPECT_GE(library.size(), 20u);
-  const auto config = testing::projectRoot() / "configs/experiments/regress_default.yaml";
-  const auto rows = rowLabels(loadYamlFile<ClosedLoopExperimentConfig>(config).rows, config.string());
+  std::vector<std::string> rows;
+  for (const char* name : {"regress_default.yaml", "regress_smoke.yaml"}) {
+    const auto config = testing::projectRoot() / "configs/experiments" / name;
+    for (const auto& l : rowLabels(loadYamlFile<ClosedLoopExperimentConfig>(config).rows, config.string())) rows.push_back(l);
+  }
   for (const auto& s : library) {
     for (const auto& e : s.config.expect) EXPECT_NE(std::find(rows.begin(), rows.end(), e.row), rows.end()) << s.file;
     EXPECT_FALSE(s.config.description.empty()) << s.file;
