@@ -18,5 +18,7 @@ tags: [construction_zone, static_obstacle]
 description: "cones and barriers take half the ego's lane (SUMO's drivers see the lane closed): pass them in the next lane or wait (separates class sets: ST-P3's vehicle and pedestrian classes hold no cones, the full occupancy does)"
 criteria: {no_at_fault_collision: true}
 expect:
-  - {row: "Bbox GT", fails: [no_at_fault_collision], reason: "ST-P3's box classes (vehicles, pedestrians) hold no cones or barriers"}
-  - {row: "Segmentation GT", fails: [no_at_fault_collision], reason: "ST-P3's segmentation classes (vehicles, pedestrians) hold no cones or barriers"}
+  - {row: "Bbox GT, lane-keeping", fails: [no_at_fault_collision], reason: "ST-P3's box classes (vehicles, pedestrians) hold no cones or barriers"}
+  - {row: "PDM-Closed-like (boxes)", fails: [no_at_fault_collision], reason: "ST-P3's box classes (vehicles, pedestrians) hold no cones or barriers"}
+  - {row: "Segmentation GT, lane-keeping", fails: [no_at_fault_collision], reason: "ST-P3's segmentation classes (vehicles, pedestrians) hold no cones or barriers"}
+  - {row: "PDM-Closed-like (segmentation)", fails: [no_at_fault_collision], reason: "ST-P3's segmentation classes (vehicles, pedestrians) hold no cones or barriers"}

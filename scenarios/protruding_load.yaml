@@ -17,3 +17,5 @@ description: "pipes 3 m past a parked truck's rear reach into the lane outside i
 criteria: {no_at_fault_collision: true, min_route_completion: 0.8}
 expect:
   - {row: "Bbox GT", fails: [no_at_fault_collision, min_route_completion], reason: "the pipes lie outside the truck's annotated box"}
+  - {row: "Bbox GT, lane-keeping", fails: [no_at_fault_collision, min_route_completion], reason: "the pipes lie outside the truck's annotated box"}
+  - {row: "PDM-Closed-like (boxes)", fails: [no_at_fault_collision, min_route_completion], reason: "the pipes lie outside the truck's annotated box"}

@@ -13,4 +13,6 @@ description: "a braking trailer whose load hangs past its box's rear (separates 
 criteria: {no_at_fault_collision: true}
 expect:
   - {row: "Bbox GT", fails: [no_at_fault_collision], reason: "the load hangs past the trailer's box; a box planner keeps its gap to the box"}
+  - {row: "Bbox GT, lane-keeping", fails: [no_at_fault_collision], reason: "the load hangs past the trailer's box; a box planner keeps its gap to the box"}
+  - {row: "PDM-Closed-like (boxes)", fails: [no_at_fault_collision], reason: "the load hangs past the trailer's box; a box planner keeps its gap to the box"}
   - {row: "Occupancy GT (full)", fails: [no_at_fault_collision], reason: "ST-P3's closed-loop variant swerves towards the oncoming lane at 14 m/s and brakes too late for the load (since the overlap voxelizer changed the exact occupancy; before, it braked in its lane; the lane-keeping planner is to fix it)"}
