@@ -34,6 +34,7 @@ occloop_library(occloop_pipeline
     pipeline/bootstrap.cpp
     pipeline/process_pool.cpp
     pipeline/run_info.cpp
+    pipeline/row_pairs.cpp
     ${generated}/git_info.cpp
   PUBLIC
     occloop_core occloop_perception occloop_planning nlohmann_json::nlohmann_json

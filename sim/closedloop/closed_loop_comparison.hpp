@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sim/pipeline/bootstrap.hpp"
+#include "sim/pipeline/row_pairs.hpp"
 
 namespace occloop {
 
@@ -19,25 +20,6 @@ struct ScorePairedDifference {
   int scenarios = 0;         // scenarios both rows ran
   IntervalEstimate score;    // mean of (row - versus) per scenario, interval over scenarios
 };
-
-// One paired comparison of an experiment (`paired:`): the row labelled `row` against the row
-// labelled `versus`, e.g. each planner's occupancy row against the same planner's boxes.
-struct RowPair {
-  std::string row, versus;
-  template <class A>
-  void visit(A& a) {
-    a.required("row", row);
-    a.required("versus", versus);
-  }
-};
-
-// Throws ConfigError naming `source` and the key 'paired' unless every label of `configured` is one
-// of `labels` (the experiment's rows) and no row is paired with itself.
-void checkPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels, const std::string& source);
-
-// The pairs a run of the rows `labels` reports: those of `configured` whose rows both ran, or,
-// where none is configured, every other row against the first.
-std::vector<RowPair> reportedPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels);
 
 // Each pair's row against its versus row on the scenarios both ran (episode lines of
 // results.jsonl with "row", "episode", "scenario" and "score"; only the episodes in `wanted`): per

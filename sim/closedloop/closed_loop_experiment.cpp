@@ -87,6 +87,8 @@ struct EpisodeKey {
   std::string name, episode;
   std::uint64_t seed = 0;
   std::string folder;  // episodes/<folder>/: the series and pictures
+  bool one_of_seeds = false;  // the scenario runs several seeds: its tables name the seed
+  std::string title() const { return one_of_seeds ? fmt::format("{}@{}", name, seed) : name; }
 };
 
 nlohmann::json episodeLine(const std::string& row, const EpisodeKey& sc, const EpisodeResult& r) {
@@ -447,7 +449,7 @@ std::string trafficMarkdown(const std::vector<EpisodeKey>& scenarios, const std:
   for (std::size_t i = 0; i < labels.size(); ++i) md += "---|";
   md += "\n";
   for (const auto& sc : scenarios) {
-    md += "| " + sc.name + " |";
+    md += "| " + sc.title() + " |";
     for (const auto& label : labels) {
       std::string cell = " - |";
       for (const auto& j : lines) {
@@ -467,12 +469,12 @@ std::string episodesMarkdown(const std::vector<EpisodeKey>& scenarios, const std
                              const fs::path& out) {
   std::string md = "\n## Episodes\n";
   for (const auto& sc : scenarios) {
-    md += "\n### " + sc.name + "\n\n";
+    md += "\n### " + sc.title() + "\n\n";
     for (const auto& label : labels) {
       const std::string stem = "episodes/" + sc.folder + "/" + fileSafeName(label);
       if (!fs::exists(out / (stem + ".bev.png"))) continue;
       md += fmt::format("{}: [plots]({}.png){}\n\n![{} / {}]({}.bev.png)\n\n", label, stem,
-                        fs::exists(out / (stem + ".mp4")) ? fmt::format(", [video]({}.mp4)", stem) : "", sc.name,
+                        fs::exists(out / (stem + ".mp4")) ? fmt::format(", [video]({}.mp4)", stem) : "", sc.title(),
                         label, stem);
     }
   }
@@ -523,7 +525,10 @@ struct ExperimentSetup {
 ExperimentSetup loadSetup(const fs::path& config_file, const ClosedLoopSelection& sel) {
   ExperimentSetup e;
   e.cfg = loadYamlFile<ClosedLoopExperimentConfig>(config_file);
-  if (!sel.rows.empty()) e.cfg.rows = sel.rows;
+  if (!sel.rows.empty()) {  // another run's rows: the experiment's pairs among them
+    e.cfg.rows = sel.rows;
+    if (!e.cfg.paired.empty()) e.cfg.paired = reportedPairs(e.cfg.paired, rowLabels(e.cfg.rows, config_file.string()));
+  }
   if (!sel.scenes.empty()) e.cfg.logs.scenes = sel.scenes;
   try {
     replanEverySteps(e.cfg.params, e.cfg.horizon);
@@ -639,8 +644,8 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
     // episodes/<name>/, or episodes/<name>@<seed>/ for a scenario run with several seeds
     const bool several = std::count_if(scenarios.begin(), scenarios.end(),
                                        [&](const LoadedScenario& o) { return o.config.name == sc.config.name; }) > 1;
-    keys.push_back({sc.config.name, sc.episode, sc.config.seed,
-                    several ? fmt::format("{}@{}", sc.config.name, sc.config.seed) : sc.config.name});
+    keys.push_back({sc.config.name, sc.episode, sc.config.seed, sc.config.name, several});
+    keys.back().folder = keys.back().title();
     const fs::path episode_dir = out / "episodes" / keys.back().folder;
     std::vector<std::size_t> todo;
     for (std::size_t r = 0; r < e.rows.size(); ++r) {
@@ -659,7 +664,7 @@ std::vector<ClosedLoopSummaryRow> runClosedLoop(const fs::path& config_file, con
     writeJsonFile(episode_dir / "roads.json", roadsJson(roadsOf(built.net, built.world)), -1);
     for (std::size_t r : todo) {
       EpisodeFilesObserver files(episode_dir / (fileSafeName(e.labels[r]) + ".jsonl"),
-                                 sc.config.name + " / " + e.labels[r]);
+                                 keys.back().title() + " / " + e.labels[r]);
       const EpisodeResult ep = runEpisode(built, e.stacks[r], episode_params, e.scoring, expert, {&files});
       results.append(episodeLine(e.labels[r], keys.back(), ep));
       logEpisode(sc.config.name, e.labels[r], ep);

@@ -126,6 +126,37 @@ std::string rowFingerprint(const OpenLoopConfig& cfg, const RowConfig& row, cons
 
 namespace {
 
+// paired_differences.json and its markdown: every row against the first row with samples (the
+// experiment's reference, Bbox GT by default), or a table per reference of the configured pairs
+// (the json's "pairs"; its "reference" and "rows" the first of them).
+std::string writePairedDifferences(const OpenLoopConfig& cfg, const std::vector<OpenLoopSummaryRow>& summary,
+                                   const std::vector<std::string>& labels, const std::vector<nlohmann::json>& lines,
+                                   const std::set<std::string>& wanted, const SummaryOptions& options, const fs::path& out) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;  // reference -> its rows, in order
+  if (cfg.paired.empty()) {
+    const auto reference = std::find_if(summary.begin(), summary.end(), [](const auto& r) { return r.samples > 0; });
+    if (reference == summary.end()) return "";
+    groups.push_back({reference->name, labels});
+  }
+  for (const RowPair& p : cfg.paired) {
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& x) { return x.first == p.versus; });
+    if (g == groups.end()) g = groups.insert(groups.end(), {p.versus, {}});
+    g->second.push_back(p.row);
+  }
+  std::string md;
+  nlohmann::ordered_json pairs = nlohmann::ordered_json::array();
+  for (const auto& [reference, rows] : groups) {
+    const auto diffs = pairedDifferences(reference, rows, lines, wanted, options);
+    pairs.push_back(pairedDifferencesJson(reference, diffs));
+    md += pairedDifferencesMarkdown(reference, diffs);
+  }
+  if (groups.empty()) return "";
+  nlohmann::ordered_json js = pairs.front();
+  if (!cfg.paired.empty()) js["pairs"] = pairs;
+  writeJsonFile(out / "paired_differences.json", js, 1);
+  return md;
+}
+
 // The captions of the config's sections by the label of their first row; a section naming no
 // row is a ConfigError.
 std::map<std::string, std::string> sectionCaptions(const OpenLoopConfig& cfg, const std::vector<std::string>& labels) {
@@ -156,6 +187,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
   for (const auto& stack : rows.stacks) stacks.push_back(&stack);
   builder.loadCameras(cameraChannels(stacks));
   const std::map<std::string, std::string> captions = sectionCaptions(cfg, rows.labels);  // before the long part
+  checkPairs(cfg.paired, rows.labels, "open-loop config");
   ResultsLog results = openResults(cfg, rows, dataroot, out);
 
   Progress progress("openloop", static_cast<std::int64_t>(tokens.size()));
@@ -175,14 +207,7 @@ std::vector<OpenLoopSummaryRow> runOpenLoop(const OpenLoopConfig& cfg, const fs:
     summary.push_back(summarizeRow(rows.labels[r], results.lines(), wanted, rows.missing[r], options));
   }
   writeJsonFile(out / "summary.json", summaryJson(summary), 1);
-  // Every row against the first row with samples (the experiment's reference, Bbox GT by default).
-  const auto reference = std::find_if(summary.begin(), summary.end(), [](const auto& r) { return r.samples > 0; });
-  std::string paired;
-  if (reference != summary.end()) {
-    const auto diffs = pairedDifferences(reference->name, rows.labels, results.lines(), wanted, options);
-    writeJsonFile(out / "paired_differences.json", pairedDifferencesJson(reference->name, diffs), 1);
-    paired = pairedDifferencesMarkdown(reference->name, diffs);
-  }
+  const std::string paired = writePairedDifferences(cfg, summary, rows.labels, results.lines(), wanted, options, out);
   writeFileAtomically(out / "summary.md", summaryMarkdown(summary, captions) + paired);
   writeOpenLoopReport(out / "report", cfg.report, summary, rows.labels, results.lines(), wanted,
                       [&](const std::string& sample, std::size_t r, bool collides) {

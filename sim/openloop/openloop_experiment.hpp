@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "sim/pipeline/row_pairs.hpp"
 #include "sim/openloop/openloop_report.hpp"
 #include "sim/openloop/openloop_summary.hpp"
 #include "sim/openloop/sample_builder.hpp"
@@ -40,6 +41,9 @@ struct OpenLoopConfig {
   // The box metric's GT obstacles: vehicle + pedestrian boxes (ST-P3) or vehicles only.
   std::string metric_classes = "vehicle_pedestrian";
   std::vector<TableSection> sections;  // the main table split into captioned parts (none: one table)
+  // The paired differences' pairs (a table per reference); empty: every row against the first row
+  // with samples.
+  std::vector<RowPair> paired;
   template <class A>
   void visit(A& a) {
     a.oneOf("metric_classes", metric_classes, {"vehicle_pedestrian", "vehicle"});
@@ -53,6 +57,7 @@ struct OpenLoopConfig {
     a("bootstrap", bootstrap, Domain::closed(0, 1000000));
     a("seed", seed);
     a("sections", sections);
+    a("paired", paired);
   }
 };
 

@@ -95,11 +95,15 @@ RunSections openLoopSections(SiteWriter& site, const ResultsRun& run) {
   }
   if (fs::is_regular_file(run.dir / "paired_differences.json")) {
     const nlohmann::json paired = readJsonFile(run.dir / "paired_differences.json");
-    const nlohmann::json prow = paired.value("rows", nlohmann::json::array());
-    s.body += fmt::format("<h2>Paired differences against {}</h2>\n<p class=\"note\">Row minus reference on the same samples, "
-                          "95% paired bootstrap interval beside it.</p>\n",
-                          escapeHtml(paired.value("reference", "the first row")));
-    s.body += horizonTable(prow, kMainMetrics, kPercent) + horizonCharts(prow, "difference: ");
+    // the configured pairs, a table per reference ("pairs"), or every row against the first
+    const nlohmann::json groups = paired.contains("pairs") && paired["pairs"].is_array() ? paired["pairs"] : nlohmann::json::array({paired});
+    for (const auto& group : groups) {
+      const nlohmann::json prow = group.value("rows", nlohmann::json::array());
+      s.body += fmt::format("<h2>Paired differences against {}</h2>\n<p class=\"note\">Row minus reference on the same "
+                            "samples, 95% paired bootstrap interval beside it.</p>\n",
+                            escapeHtml(group.value("reference", "the first row")));
+      s.body += horizonTable(prow, kMainMetrics, kPercent) + horizonCharts(prow, "difference: ");
+    }
   }
   s.body += pictures(site, run);
   s.overview = "<p class=\"note\">At 3 s; collision rates in %.</p>\n" + horizonTable(rows, kMainMetrics, kPercent, {2});

@@ -71,6 +71,19 @@ TEST(OpenLoop, RunsRowsWritesResultsAndResumes) {
   EXPECT_EQ(npz.at("plan").shape, (std::vector<std::size_t>{6, 3}));
   EXPECT_EQ(npz.at("obstacles").shape, (std::vector<std::size_t>{6, 200, 200}));
   EXPECT_EQ(npz.at("command").size(), 1u);
+  // Every row against the first; with `paired`, a table per reference (and their labels checked).
+  EXPECT_EQ(nlohmann::json::parse(testing::readText(dir / "out" / "paired_differences.json"))["reference"], "Bbox GT");
+  OpenLoopConfig paired = cfg;
+  paired.paired = {{"Bbox GT", "Bbox GT - noisy GT (drop 100%)"}, {"Occupancy GT", "Bbox GT"}};
+  runOpenLoop(paired, dir / "data", dir / "out");
+  const auto pairs = nlohmann::json::parse(testing::readText(dir / "out" / "paired_differences.json"))["pairs"];
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0]["reference"], "Bbox GT - noisy GT (drop 100%)");
+  EXPECT_EQ(pairs[0]["rows"][0]["row"], "Bbox GT");
+  EXPECT_EQ(pairs[1]["rows"][0]["samples"], 1);  // Occupancy GT shares one sample with Bbox GT
+  EXPECT_NE(testing::readText(dir / "out" / "summary.md").find("row - Bbox GT - noisy GT (drop 100%)"), std::string::npos);
+  paired.paired = {{"Occupancy GT", "Bbox"}};
+  OCCLOOP_EXPECT_THROW_WITH(runOpenLoop(paired, dir / "data", dir / "out"), ConfigError, "paired", "'Bbox'");
   // A rerun keeps the lines and computes nothing again.
   const auto again = runOpenLoop(cfg, dir / "data", dir / "out");
   EXPECT_EQ(testing::readText(dir / "out" / "results.jsonl"), jsonl);
