@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "core/formats/image_io.hpp"
 #include "core/formats/occupancy_io.hpp"
@@ -37,6 +38,24 @@ TEST(Cli, HelpListsTheSubcommands) {
   EXPECT_NE(infer.out.find("--checkpoint"), std::string::npos) << infer.out;
   const CliRun bad = occloop("no-such-command");
   EXPECT_NE(bad.code, 0);
+}
+
+// Without the torch module beside the registries' library, a torch command is an error naming the
+// module's path, and the commands without torch run as before.
+TEST(Cli, AMissingTorchModuleIsAClearErrorAndOnlyTorchCommandsNeedIt) {
+  testing::TempDir dir;
+  const std::filesystem::path registries =
+      std::filesystem::path(OCCLOOP_BINARY).parent_path().parent_path() / "apps" / "liboccloop_registries.so";
+  ASSERT_TRUE(std::filesystem::exists(registries)) << registries;
+  std::filesystem::copy_file(registries, dir / "liboccloop_registries.so");
+  ::setenv("LD_LIBRARY_PATH", dir.path().c_str(), 1);  // searched before the binary's run path
+  const CliRun torch = occloop("infer --help");
+  const CliRun plain = occloop("info --help");
+  ::unsetenv("LD_LIBRARY_PATH");
+  EXPECT_EQ(torch.code, 1) << torch.out;
+  EXPECT_NE(torch.out.find("cannot load the torch module " + (dir / "liboccloop_torch.so").string()), std::string::npos)
+      << torch.out;
+  EXPECT_EQ(plain.code, 0) << plain.out;
 }
 
 TEST(Cli, InfoOnTheFixture) {
