@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <string>
@@ -20,6 +21,10 @@ struct ScorePairedDifference {
   int scenarios = 0;         // scenarios both rows ran
   IntervalEstimate score;    // mean of (row - versus) per scenario, interval over scenarios
 };
+
+// The paired differences' bootstrap seed of an experiment seeded `experiment_seed` (its own draws
+// apart from the summary's).
+inline std::uint64_t pairedBootstrapSeed(std::uint64_t experiment_seed) { return experiment_seed + 3; }
 
 // Each pair's row against its versus row on the scenarios both ran (episode lines of
 // results.jsonl with "row", "episode", "scenario" and "score"; only the episodes in `wanted`): per

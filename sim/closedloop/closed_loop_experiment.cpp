@@ -409,7 +409,8 @@ std::string writeComparison(const ClosedLoopExperimentConfig& cfg, const fs::pat
                             const std::vector<std::string>& labels, const std::vector<nlohmann::json>& lines,
                             const std::set<std::string>& wanted, const std::vector<ClosedLoopSummaryRow>& summary,
                             const fs::path& out) {
-  const auto paired = pairedDifferences(lines, reportedPairs(cfg.paired, labels), wanted, cfg.bootstrap, cfg.seed + 3);
+  const auto paired = pairedDifferences(lines, reportedPairs(cfg.paired, labels), wanted, cfg.bootstrap,
+                                        pairedBootstrapSeed(cfg.seed));
   std::vector<RankAgreement> ranks;
   const ComparedRuns runs = readComparedRuns(cfg, dir, sel);
   if (!runs.open.empty()) {
@@ -527,7 +528,7 @@ ExperimentSetup loadSetup(const fs::path& config_file, const ClosedLoopSelection
   e.cfg = loadYamlFile<ClosedLoopExperimentConfig>(config_file);
   if (!sel.rows.empty()) {  // another run's rows: the experiment's pairs among them
     e.cfg.rows = sel.rows;
-    if (!e.cfg.paired.empty()) e.cfg.paired = reportedPairs(e.cfg.paired, rowLabels(e.cfg.rows, config_file.string()));
+    e.cfg.paired = pairsAmong(e.cfg.paired, rowLabels(e.cfg.rows, config_file.string()));
   }
   if (!sel.scenes.empty()) e.cfg.logs.scenes = sel.scenes;
   try {

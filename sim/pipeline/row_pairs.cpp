@@ -23,15 +23,19 @@ void checkPairs(const std::vector<RowPair>& configured, const std::vector<std::s
   }
 }
 
-std::vector<RowPair> reportedPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels) {
+std::vector<RowPair> pairsAmong(const std::vector<RowPair>& configured, const std::vector<std::string>& labels) {
   const auto ran = [&](const std::string& label) { return std::find(labels.begin(), labels.end(), label) != labels.end(); };
   std::vector<RowPair> pairs;
-  if (configured.empty()) {
-    for (std::size_t r = 1; r < labels.size(); ++r) pairs.push_back({labels[r], labels.front()});
-  }
   for (const RowPair& p : configured) {
     if (ran(p.row) && ran(p.versus)) pairs.push_back(p);
   }
+  return pairs;
+}
+
+std::vector<RowPair> reportedPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels) {
+  if (!configured.empty()) return pairsAmong(configured, labels);
+  std::vector<RowPair> pairs;
+  for (std::size_t r = 1; r < labels.size(); ++r) pairs.push_back({labels[r], labels.front()});
   return pairs;
 }
 

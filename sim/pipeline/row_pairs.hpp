@@ -21,6 +21,9 @@ struct RowPair {
 // of `labels` (the experiment's rows) and no row is paired with itself.
 void checkPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels, const std::string& source);
 
+// The pairs of `configured` whose rows are both among `labels` (a run of some of the rows).
+std::vector<RowPair> pairsAmong(const std::vector<RowPair>& configured, const std::vector<std::string>& labels);
+
 // The pairs a run of the rows `labels` reports: those of `configured` whose rows both ran, or,
 // where none is configured, every other row against the first.
 std::vector<RowPair> reportedPairs(const std::vector<RowPair>& configured, const std::vector<std::string>& labels);

@@ -288,7 +288,7 @@ RegressReport runRegress(const RegressOptions& o) {
   }
   std::vector<nlohmann::json> lines;
   for (auto& [key, l] : last) lines.push_back(std::move(l));
-  const RegressPairing pairing{cfg.paired, cfg.bootstrap, cfg.seed + 3};  // the closed loop's comparison's settings
+  const RegressPairing pairing{cfg.paired, cfg.bootstrap, pairedBootstrapSeed(cfg.seed)};  // as the closed loop's
   RegressReport report = writeRegressReport(lines, labels, o.out, pairing);
   if (!o.baseline.empty()) report.regressions = compareAndReport(lines, o, labels, pairing);
   if (!o.update_baseline.empty()) writeRegressBaseline(lines, labels, o.update_baseline);

@@ -17,7 +17,7 @@ namespace occloop {
 struct RegressPairing {
   std::vector<RowPair> pairs;  // empty: every row against the first
   int bootstrap = 1000;
-  std::uint64_t seed = 3;
+  std::uint64_t seed = pairedBootstrapSeed(0);
 };
 
 struct RegressReport {

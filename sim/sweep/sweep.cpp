@@ -120,10 +120,10 @@ ClosedLoopExperimentConfig anchored(ClosedLoopExperimentConfig exp, const fs::pa
 }
 
 // The experiment's pairs whose rows a variant keeps (a variant may hold a few of the rows).
-std::vector<RowPair> pairsAmong(const std::vector<RowPair>& pairs, const std::vector<RowConfig>& rows) {
+std::vector<RowPair> pairsOfRows(const std::vector<RowPair>& pairs, const std::vector<RowConfig>& rows) {
   std::vector<std::string> labels;
   for (const auto& r : rows) labels.push_back(rowLabel(r));
-  return pairs.empty() ? pairs : reportedPairs(pairs, labels);
+  return pairsAmong(pairs, labels);
 }
 
 fs::path experimentPath(const SweepConfig& cfg, const fs::path& config_dir) {
@@ -161,7 +161,7 @@ std::vector<SweepVariant> prepareSweep(const SweepConfig& cfg, const fs::path& c
     if (closed) {
       ClosedLoopExperimentConfig exp = *closed_base;
       exp.rows = variantRows(rows, v, config_dir);
-      exp.paired = pairsAmong(exp.paired, exp.rows);
+      exp.paired = pairsOfRows(exp.paired, exp.rows);
       saveYamlFile(toYaml(exp), v.experiment_file);
       continue;
     }
@@ -171,7 +171,7 @@ std::vector<SweepVariant> prepareSweep(const SweepConfig& cfg, const fs::path& c
     exp.report.compare.clear();
     exp.report.snapshots = 0;
     exp.rows = variantRows(rows, v, config_dir);
-    exp.paired = pairsAmong(exp.paired, exp.rows);
+    exp.paired = pairsOfRows(exp.paired, exp.rows);
     exp.sections.clear();  // captions of the full experiment's rows; a variant holds a few of them
     saveYamlFile(toYaml(exp), v.experiment_file);
   }

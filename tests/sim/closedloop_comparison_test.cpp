@@ -43,6 +43,9 @@ TEST(ClosedLoopComparison, ConfiguredPairsCompareEachRowWithItsOwnReference) {
   const std::vector<RowPair> configured = {{"occ A", "box A"}, {"occ B", "box B"}, {"occ B", "missing"}};
   const auto pairs = reportedPairs(configured, {"box A", "occ A", "box B", "occ B"});
   ASSERT_EQ(pairs.size(), 2u);
+  // Without configured pairs: every row against the first, but none among a run's rows.
+  EXPECT_EQ(reportedPairs({}, {"box A", "occ A", "box B"}).size(), 2u);
+  EXPECT_TRUE(pairsAmong({}, {"box A", "occ A"}).empty());
   const auto d = pairedDifferences(lines, pairs, wanted, 200, 1);
   ASSERT_EQ(d.size(), 2u);
   EXPECT_EQ(d[0].versus, "box A");

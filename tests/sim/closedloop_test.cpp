@@ -279,16 +279,21 @@ TEST(ClosedLoop, ScriptedActorsMayUseTypesOutsideTheTrafficMix) {
   ASSERT_EQ(r.steps.size(), 30u);
 }
 
+// A scenario named "short" on a 2 x 2 grid without traffic; `head` gives its seed(s) and duration.
+void writeShortScenario(const std::filesystem::path& file, const std::string& head) {
+  testing::writeText(file, "name: short\n" + head +
+                               "net: {generate: {kind: grid, grid_number: 2, grid_length: 120, lanes: 1, sidewalks: false, "
+                               "crossings: false}}\n"
+                               "world: {construction_zones_per_km: 0, walkers_per_km: 0}\n"
+                               "ego: {route: [A0B0], position: 10, speed: 5}\n");
+}
+
 // The experiment: a results folder like the open loop's; a rerun computes nothing again; --row and
 // --scenario narrow it.
 TEST(ClosedLoopExperiment, WritesResultsResumesAndNarrows) {
   testing::TempDir dir;
   const auto root = testing::projectRoot();
-  testing::writeText(dir / "short.yaml",
-                     "name: short\nseed: 2\nduration: 4\n"
-                     "net: {generate: {kind: grid, grid_number: 2, grid_length: 120, lanes: 1, sidewalks: false, crossings: false}}\n"
-                     "world: {construction_zones_per_km: 0, walkers_per_km: 0}\n"
-                     "ego: {route: [A0B0], position: 10, speed: 5}\n");
+  writeShortScenario(dir / "short.yaml", "seed: 2\nduration: 4\n");
   const std::string planner = (root / "configs/planners/stp3_closedloop.yaml").string();
   testing::writeText(dir / "exp.yaml",
                      "rows:\n  - {name: boxes, source: gt_boxes, rasterizer: boxes, planner: " + planner + "}\n"
@@ -330,11 +335,7 @@ TEST(ClosedLoopExperiment, WritesResultsResumesAndNarrows) {
 TEST(ClosedLoopExperiment, EachSeedOfAScenarioIsAnEpisodeAndPairedNamesTheReference) {
   testing::TempDir dir;
   const auto root = testing::projectRoot();
-  testing::writeText(dir / "short.yaml",
-                     "name: short\nseed: 2\nseeds: [2, 3]\nduration: 3\n"
-                     "net: {generate: {kind: grid, grid_number: 2, grid_length: 120, lanes: 1, sidewalks: false, crossings: false}}\n"
-                     "world: {construction_zones_per_km: 0, walkers_per_km: 0}\n"
-                     "ego: {route: [A0B0], position: 10, speed: 5}\n");
+  writeShortScenario(dir / "short.yaml", "seed: 2\nseeds: [2, 3]\nduration: 3\n");
   const std::string rows = "rows:\n  - {name: cv, source: gt_boxes, rasterizer: boxes, planner: " +
                            (root / "configs/planners/constant_velocity.yaml").string() + "}\n"
                            "  - {name: stop, source: gt_boxes, rasterizer: boxes, planner: " +
