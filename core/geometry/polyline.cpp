@@ -13,6 +13,12 @@ std::vector<double> arcLengths(const std::vector<Eigen::Vector2d>& line) {
   return s;
 }
 
+double polylineLength(const std::vector<Eigen::Vector2d>& line) {
+  double s = 0;
+  for (std::size_t k = 1; k < line.size(); ++k) s += (line[k] - line[k - 1]).norm();
+  return s;
+}
+
 PolylinePoint projectOntoPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
   const std::vector<double> s = arcLengths(line);
   if (line.size() < 2 || s.back() <= 0) throw std::invalid_argument("polyline: fewer than two distinct vertices");

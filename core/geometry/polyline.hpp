@@ -16,6 +16,7 @@ struct PolylinePoint {
 };
 
 std::vector<double> arcLengths(const std::vector<Eigen::Vector2d>& line);
+double polylineLength(const std::vector<Eigen::Vector2d>& line);  // 0 for fewer than two vertices
 // Throws std::invalid_argument for a polyline of fewer than two distinct vertices.
 PolylinePoint projectOntoPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p);
 PolylinePoint pointAtArcLength(const std::vector<Eigen::Vector2d>& line, double s);

@@ -23,7 +23,7 @@
 //                 planner's cost_volume model (planning/costs/cost_volume.hpp)
 //   speed_limit   sum over poses of max(0, v - limit_mps)^2 (not in the ST-P3 defaults; limit 13.9 m/s)
 //
-// Terms for driving a route (planning/costs/route_cost_terms.cpp; the first three are 0 for every
+// Terms for driving a route (planning/costs/route_cost_terms.cpp; all but stopping are 0 for every
 // candidate where the input has no route or previous plan, so they cost nothing in log replay):
 //   route_tracking per pose, lateral_weight * max(0, |d| - dead_zone_m)^2 + heading_weight * e^2:
 //                 d the pose's signed distance to PlanningInput::route_centreline (the lane the
@@ -31,6 +31,12 @@
 //                 (lateral_weight 1 /m^2, heading_weight 4 /rad^2, dead_zone_m 0)
 //   wrong_side    per pose, max(0, d - lane_half_width_m)^2 for a pose left of the route's lane
 //                 by d (on a two-way road, the oncoming lanes; lane_half_width_m 1.6)
+//   curve_speed   per pose, max(0, v - V(s))^2, s the pose's arc length along the route and V the
+//                 speed from which the ego can still brake at decel_mps2 to every curve's speed
+//                 ahead: V(s) = min_{s' >= s} sqrt(lateral_accel_mps2 / kappa(s') + 2 decel_mps2
+//                 (s' - s)), kappa(s') the route's heading change over s' +- window_m divided by
+//                 2 window_m (lateral_accel_mps2 2.5, decel_mps2 2, window_m 4): a plan that takes a
+//                 junction's turn at a speed its lateral acceleration allows
 //   consistency   per pose at t_k within the previous plan's horizon, |p_k - q(t_k)|^2, q the
 //                 previous plan (PlanningInput::previous_plan, linear in time from the ego at
 //                 t = 0): a plan that keeps to what the ego is already doing

@@ -1,6 +1,6 @@
 // The cost terms for driving a route (formulas in cost_terms.hpp): tracking the route's lane,
-// staying off the lanes left of it, keeping to the previous plan, and ending the horizon slow
-// enough to stop before what lies ahead.
+// staying off the lanes left of it, slowing for its curves, keeping to the previous plan, and
+// ending the horizon slow enough to stop before what lies ahead.
 
 #include <algorithm>
 #include <cmath>
@@ -24,12 +24,14 @@ inline float wrapAngle(float a) {
 class RouteProjector {
  public:
   explicit RouteProjector(const std::vector<Eigen::Vector2d>& line) {
+    double arc = 0.0;
     for (std::size_t i = 0; i + 1 < line.size(); ++i) {
       const Eigen::Vector2d d = line[i + 1] - line[i];
       if (d.squaredNorm() < 1e-12) continue;  // repeated vertices
       seg_.push_back({static_cast<float>(line[i].x()), static_cast<float>(line[i].y()), static_cast<float>(d.x()),
                       static_cast<float>(d.y()), static_cast<float>(1.0 / d.squaredNorm()),
-                      static_cast<float>(std::atan2(d.y(), d.x()))});
+                      static_cast<float>(std::atan2(d.y(), d.x())), static_cast<float>(arc)});
+      arc += d.norm();
     }
   }
   bool empty() const { return seg_.empty(); }
@@ -60,10 +62,20 @@ class RouteProjector {
     lateral = std::copysign(std::sqrt(d), cross);
     heading_error = wrapAngle(yaw - s.heading);
   }
+  // Arc length along the line (from its first vertex) of a point's projection onto `segment`.
+  float arcLength(int segment, float x, float y) const {
+    const Segment& s = seg_[segment];
+    const float t = std::clamp(((x - s.x) * s.dx + (y - s.y) * s.dy) * s.inv_len2, 0.f, 1.f);
+    return s.arc + t * length(segment);
+  }
+  int segments() const { return static_cast<int>(seg_.size()); }
+  float length(int segment) const { return std::sqrt(1.f / seg_[segment].inv_len2); }
+  float heading(int segment) const { return seg_[segment].heading; }
+  float startArc(int segment) const { return seg_[segment].arc; }
 
  private:
   struct Segment {
-    float x, y, dx, dy, inv_len2, heading;
+    float x, y, dx, dy, inv_len2, heading, arc;  // arc: arc length at the segment's start
   };
   float distance2(int i, float x, float y) const {
     const Segment& s = seg_[i];
@@ -74,7 +86,14 @@ class RouteProjector {
   std::vector<Segment> seg_;
 };
 
-// Calls cost(candidate, pose, lateral, heading_error) for every pose of every candidate.
+// One pose of a candidate projected onto the route: the candidate, the pose's index into the
+// candidate set, the segment it projects onto, its signed lateral offset and heading error.
+struct ProjectedPose {
+  int candidate, index, segment;
+  float lateral, heading_error;
+};
+
+// Calls cost(pose) for every pose of every candidate, each a ProjectedPose.
 template <class F>
 void forEachProjectedPose(const RouteProjector& route, const CandidateSet& c, F&& cost) {
   const int start = route.start();
@@ -84,10 +103,54 @@ void forEachProjectedPose(const RouteProjector& route, const CandidateSet& c, F&
       const int q = c.index(i, k);
       float lateral = 0.f, heading = 0.f;
       route.project(c.x[q], c.y[q], c.yaw[q], segment, lateral, heading);
-      cost(i, lateral, heading);
+      cost(ProjectedPose{i, q, segment, lateral, heading});
     }
   }
 }
+
+// The fastest speed at each arc length of the route from which the ego can still brake at `decel`
+// to every curve's speed ahead: v_curve(s) = sqrt(a_lat / kappa(s)), kappa the heading change
+// over [s - window, s + window] divided by 2 window; envelope(s) = min over s' >= s of
+// sqrt(v_curve(s')^2 + 2 decel (s' - s)), the curvature taken at the line's vertices.
+class CurveSpeedEnvelope {
+ public:
+  CurveSpeedEnvelope(const RouteProjector& route, double a_lat, double decel, double window)
+      : route_(route), decel_(decel) {
+    const int n = route.segments();
+    for (int j = 0; j < n; ++j) arc_.push_back(route.startArc(j));
+    arc_.push_back(route.startArc(n - 1) + route.length(n - 1));
+    speed_.resize(arc_.size());
+    for (std::size_t j = 0; j < arc_.size(); ++j) {
+      const double turn = std::abs(wrapAngle(headingAt(arc_[j] + window) - headingAt(arc_[j] - window)));
+      const double kappa = turn / (2.0 * window);
+      speed_[j] = kappa > 1e-6 ? std::min(kNoBound, std::sqrt(a_lat / kappa)) : kNoBound;
+    }
+    for (int j = static_cast<int>(arc_.size()) - 2; j >= 0; --j) {
+      const double reach = speed_[j + 1] * speed_[j + 1] + 2.0 * decel * (arc_[j + 1] - arc_[j]);
+      speed_[j] = std::min(speed_[j], std::sqrt(reach));
+    }
+  }
+  // The envelope at arc length s: braking at decel to the next vertex's envelope (beyond the
+  // last vertex, the last one's).
+  float at(float s) const {
+    const auto next = std::lower_bound(arc_.begin(), arc_.end(), static_cast<double>(s));
+    if (next == arc_.end()) return static_cast<float>(speed_.back());
+    const std::size_t j = next - arc_.begin();
+    return static_cast<float>(std::sqrt(speed_[j] * speed_[j] + 2.0 * decel_ * (arc_[j] - s)));
+  }
+
+ private:
+  static constexpr double kNoBound = 1e3;  // m/s: a straight route bounds nothing
+  // The heading of the segment holding arc length s (the first or last one beyond the ends).
+  float headingAt(double s) const {
+    const auto hi = std::upper_bound(arc_.begin(), arc_.begin() + route_.segments(), s);
+    const int j = std::max(0, static_cast<int>(hi - arc_.begin()) - 1);
+    return route_.heading(j);
+  }
+  const RouteProjector& route_;
+  double decel_;
+  std::vector<double> arc_, speed_;  // per vertex: arc length, envelope
+};
 
 class RouteTrackingCost : public CostTerm {
  public:
@@ -105,9 +168,9 @@ class RouteTrackingCost : public CostTerm {
     if (route.empty()) return;
     const auto lw = static_cast<float>(lateral_weight_), hw = static_cast<float>(heading_weight_);
     const auto dz = static_cast<float>(dead_zone_);
-    forEachProjectedPose(route, c, [&](int i, float lateral, float heading) {
-      const float off = std::max(0.f, std::abs(lateral) - dz);
-      out[i] += clampPoseCost(lw * off * off + hw * heading * heading, clamp_);
+    forEachProjectedPose(route, c, [&](const ProjectedPose& p) {
+      const float off = std::max(0.f, std::abs(p.lateral) - dz);
+      out[p.candidate] += clampPoseCost(lw * off * off + hw * p.heading_error * p.heading_error, clamp_);
     });
   }
 
@@ -128,14 +191,40 @@ class WrongSideCost : public CostTerm {
     const RouteProjector route(ctx.input().route_centreline);
     if (route.empty()) return;
     const auto half = static_cast<float>(half_width_);
-    forEachProjectedPose(route, c, [&](int i, float lateral, float) {
-      const float over = std::max(0.f, lateral - half);
-      out[i] += clampPoseCost(over * over, clamp_);
+    forEachProjectedPose(route, c, [&](const ProjectedPose& p) {
+      const float over = std::max(0.f, p.lateral - half);
+      out[p.candidate] += clampPoseCost(over * over, clamp_);
     });
   }
 
  private:
   double clamp_, half_width_;
+};
+
+class CurveSpeedCost : public CostTerm {
+ public:
+  CurveSpeedCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
+    ParamReader p(params, "cost term 'curve_speed'");
+    lateral_accel_ = p.get("lateral_accel_mps2", 2.5, Domain::openClosed(0, 100));
+    decel_ = p.get("decel_mps2", 2.0, Domain::openClosed(0, 100));
+    window_ = p.get("window_m", 4.0, Domain::openClosed(0, 1000));
+    p.finish();
+  }
+  std::string name() const override { return "curve_speed"; }
+  void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
+    out.assign(c.size(), 0.f);
+    const RouteProjector route(ctx.input().route_centreline);
+    if (route.empty()) return;
+    const CurveSpeedEnvelope envelope(route, lateral_accel_, decel_, window_);
+    forEachProjectedPose(route, c, [&](const ProjectedPose& p) {
+      const float bound = envelope.at(route.arcLength(p.segment, c.x[p.index], c.y[p.index]));
+      const float over = std::max(0.f, c.v[p.index] - bound);
+      out[p.candidate] += clampPoseCost(over * over, clamp_);
+    });
+  }
+
+ private:
+  double clamp_, lateral_accel_, decel_, window_;
 };
 
 class ConsistencyCost : public CostTerm {
@@ -216,6 +305,7 @@ class StoppingCost : public CostTerm {
 void registerRouteCostTerms(Registry<CostTermFactory>& r) {
   r.add("route_tracking", [](const auto& p, double clamp) { return std::make_unique<RouteTrackingCost>(p, clamp); });
   r.add("wrong_side", [](const auto& p, double clamp) { return std::make_unique<WrongSideCost>(p, clamp); });
+  r.add("curve_speed", [](const auto& p, double clamp) { return std::make_unique<CurveSpeedCost>(p, clamp); });
   r.add("consistency", [](const auto& p, double clamp) { return std::make_unique<ConsistencyCost>(p, clamp); });
   r.add("stopping", [](const auto& p, double clamp) { return std::make_unique<StoppingCost>(p, clamp); });
 }

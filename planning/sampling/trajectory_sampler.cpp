@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/geometry/polyline.hpp"
 #include "core/math/fast_trig.hpp"
 #include "core/math/fast_trig_avx2.hpp"
 #include "core/math/random.hpp"
@@ -305,6 +306,37 @@ void appendCurvatureProfileCandidate(double v0, double accel, double kappa0, dou
 
 namespace {
 
+// The route candidates of Stp3SamplerParams (route_fraction), appended to `out`; their draws come
+// after every other candidate's, so those stay ST-P3's.
+void appendRouteCandidates(const PlanningInput& input, const Stp3SamplerParams& p, bool ramps, Random& rng,
+                           CandidateSet& out) {
+  const auto& line = input.route_centreline;
+  const int n = static_cast<int>(std::lround(p.num_samples * p.route_fraction));
+  if (n == 0 || line.size() < 2 || arcLengths(line).back() <= 0) return;
+  const PolylinePoint here = projectOntoPolyline(line, Eigen::Vector2d::Zero());
+  std::vector<double> dist(p.steps);
+  std::vector<float> speed(p.steps);
+  for (int i = 0; i < n; ++i) {
+    const double accel = rng.uniform(p.acceleration[0], p.acceleration[1]);
+    const double target = rng.uniform(-p.route_lateral_offset_m, p.route_lateral_offset_m);
+    const double blend = rng.uniform(p.route_blend_m[0], p.route_blend_m[1]);
+    CurveProfile profile{input.ego.speed, accel, 0.0, 0.0, accel, 1.0};  // the acceleration from t = 0
+    if (ramps) profile.a0 = input.ego.acceleration, profile.jerk = p.acceleration_jerk;
+    rampedSpeedProfile(profile, p.steps, p.dt, dist.data(), speed.data());
+    for (int k = 0; k < p.steps; ++k) {
+      const double u = std::min(1.0, dist[k] / blend);
+      const double d = here.lateral + (target - here.lateral) * u * u * (3.0 - 2.0 * u);
+      const double slope = u < 1.0 ? (target - here.lateral) * 6.0 * u * (1.0 - u) / blend : 0.0;  // dd/ds
+      const PolylinePoint at = pointAtArcLength(line, here.s + dist[k]);
+      out.x.push_back(static_cast<float>(at.xy.x() - d * std::sin(at.heading)));
+      out.y.push_back(static_cast<float>(at.xy.y() + d * std::cos(at.heading)));
+      out.yaw.push_back(static_cast<float>(at.heading + std::atan(slope)));
+      out.v.push_back(speed[k]);
+    }
+    out.initial_speed.push_back(static_cast<float>(input.ego.speed));
+  }
+}
+
 class Stp3Sampler : public TrajectorySampler {
  public:
   explicit Stp3Sampler(Stp3SamplerParams p) : p_(std::move(p)) {
@@ -357,6 +389,7 @@ class Stp3Sampler : public TrajectorySampler {
       if (ramped(i)) profiles.back().a0 = input.ego.acceleration, profiles.back().jerk = p_.acceleration_jerk;
     }
     appendCurvatureProfileCandidates(profiles, p_.steps, p_.dt, out);
+    appendRouteCandidates(input, p_, ramps, rng, out);
     return out;
   }
 

@@ -53,6 +53,15 @@ struct Stp3SamplerParams {
   // Below this ego speed (m/s) no candidate ramps: from rest a ramp's first speeds stay under a
   // controller's stopping threshold (lqr_pid's 0.2 m/s), and the ego would never set off.
   double ramp_min_speed = 0.5;
+  // Candidates along PlanningInput::route_centreline (none without a route; ST-P3: none), added
+  // after the others, `route_fraction` x num_samples of them: each keeps the current speed with a
+  // sampled acceleration (ramped as above) and moves from the ego's lateral offset to the route to
+  // a sampled offset within +-route_lateral_offset_m over a sampled blend length (m, smoothstep),
+  // so that a plan can follow a lane through a junction's turn, which a clothoid from the current
+  // curvature cannot.
+  double route_fraction = 0.0;
+  double route_lateral_offset_m = 1.0;
+  std::array<double, 2> route_blend_m = {5.0, 30.0};
   std::uint64_t seed = 0;
 
   template <class A>
@@ -72,6 +81,9 @@ struct Stp3SamplerParams {
     a("ramped_fraction", ramped_fraction, Domain::fraction());
     a("acceleration_jerk", acceleration_jerk, Domain::openClosed(0, 1000));
     a("ramp_min_speed", ramp_min_speed, Domain::closed(0, 100));
+    a("route_fraction", route_fraction, Domain::closed(0, 10));
+    a("route_lateral_offset_m", route_lateral_offset_m, Domain::closed(0, 20));
+    a("route_blend_m", route_blend_m, Domain::positive().ordered());
     a("seed", seed);
   }
 };

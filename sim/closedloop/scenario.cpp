@@ -153,20 +153,67 @@ void checkNames(const ScenarioConfig& c, const SumoNet& net, const fs::path& fil
   }
 }
 
-// The ego's lane along its route: the scenario's lane index where an edge has it, else its first
-// vehicle lane; consecutive lanes joined (junction gaps bridged by a straight line).
+// The lane of an edge the ego drives: the scenario's lane index where the edge has it, else its
+// first vehicle lane (nullptr where it has none).
+const SumoLane* egoLane(const SumoEdge& e, int lane_index) {
+  const SumoLane* chosen = nullptr;
+  for (const auto& l : e.lanes) {
+    if (!l.pedestrian_only && (!chosen || l.index == lane_index)) chosen = &l;
+  }
+  return chosen;
+}
+
+// Whether lane `from_lane` of edge `from` has a connection to edge `to` (to lane `to_lane`, or any
+// lane where it is negative).
+bool connects(const SumoNet& net, const std::string& from, int from_lane, const std::string& to, int to_lane) {
+  return std::any_of(net.connections.begin(), net.connections.end(), [&](const SumoConnection& c) {
+    return c.from == from && c.from_lane == from_lane && c.to == to && (to_lane < 0 || c.to_lane == to_lane);
+  });
+}
+
+// The lane the ego drives on each edge of its route, as a lane-level route planner picks them:
+// the first edge's is where it starts (the scenario's lane), and each later edge's, chosen from
+// the last edge back, is a lane from which the next edge's lane (or else the next edge) is
+// reached, the one nearest the scenario's lane index (a left turn from the left-turn lane).
+std::vector<const SumoLane*> routeLanes(const ScenarioConfig& c, const SumoNet& net) {
+  const auto& route = c.ego.route;
+  std::vector<const SumoLane*> lanes(route.size(), nullptr);
+  for (std::size_t i = route.size(); i-- > 0;) {
+    const SumoEdge& e = *net.edge(route[i]);
+    lanes[i] = egoLane(e, c.ego.lane);
+    if (i == 0 || i + 1 == route.size() || !lanes[i]) continue;
+    const int next = lanes[i + 1] ? lanes[i + 1]->index : -1;
+    const auto rank = [&](const SumoLane& l) {  // lower is better; 2 * lanes + 1: no connection
+      const int near = std::abs(l.index - c.ego.lane);
+      if (connects(net, route[i], l.index, route[i + 1], next)) return near;
+      if (connects(net, route[i], l.index, route[i + 1], -1)) return near + static_cast<int>(e.lanes.size());
+      return 2 * static_cast<int>(e.lanes.size()) + 1;
+    };
+    for (const auto& l : e.lanes) {
+      if (!l.pedestrian_only && rank(l) < rank(*lanes[i])) lanes[i] = &l;
+    }
+  }
+  return lanes;
+}
+
+// The ego's lane along its route: each edge's lane (routeLanes) and, between two edges, the
+// junction's connector from the one lane to the next (where the net has none, the line runs
+// straight across).
 std::vector<Eigen::Vector2d> routeCentreline(const ScenarioConfig& c, const SumoNet& net) {
   std::vector<Eigen::Vector2d> line;
-  for (const auto& id : c.ego.route) {
-    const SumoEdge& e = *net.edge(id);
-    const SumoLane* chosen = nullptr;
-    for (const auto& l : e.lanes) {
-      if (!l.pedestrian_only && (!chosen || l.index == c.ego.lane)) chosen = &l;
-    }
-    if (!chosen) continue;
-    for (const auto& p : chosen->shape) {
+  const auto append = [&](const SumoLane& lane) {
+    for (const auto& p : lane.shape) {
       if (line.empty() || (line.back() - p).norm() > 1e-6) line.push_back(p);
     }
+  };
+  const auto& route = c.ego.route;
+  const std::vector<const SumoLane*> lanes = routeLanes(c, net);
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    if (!lanes[i]) continue;
+    append(*lanes[i]);
+    if (i + 1 == route.size()) break;
+    const int next = lanes[i + 1] ? lanes[i + 1]->index : 0;
+    for (const SumoLane* connector : net.connectorLanes(route[i], lanes[i]->index, route[i + 1], next)) append(*connector);
   }
   return line;
 }
@@ -304,12 +351,6 @@ std::vector<BuiltScenario::CrossingTrigger> crossingTriggers(const BuiltScenario
     }
   }
   return out;
-}
-
-double polylineLength(const std::vector<Eigen::Vector2d>& line) {
-  double s = 0;
-  for (std::size_t k = 1; k < line.size(); ++k) s += (line[k] - line[k - 1]).norm();
-  return s;
 }
 
 // The route traffic's trips: through the ego's route edges and, where asked, the edges running the

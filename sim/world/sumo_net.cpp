@@ -2,6 +2,7 @@
 
 #include <pugixml.hpp>
 
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -128,6 +129,50 @@ std::set<std::string> SumoNet::routeLaneIds(const std::vector<std::string>& rout
     }
   }
   return ids;
+}
+
+namespace {
+
+// The edge of an internal lane's id and the lane's index (":B1_0_1" -> ":B1_0", 1).
+std::pair<std::string, int> edgeAndIndexOf(const std::string& lane_id) {
+  const auto cut = lane_id.rfind('_');
+  if (cut == std::string::npos) return {lane_id, 0};
+  return {lane_id.substr(0, cut), std::atoi(lane_id.c_str() + cut + 1)};
+}
+
+const SumoLane* laneOf(const SumoEdge* e, const std::string& lane_id) {
+  if (!e) return nullptr;
+  for (const auto& l : e->lanes) {
+    if (l.id == lane_id) return &l;
+  }
+  return nullptr;
+}
+
+// A connector is a lane or two (a junction split where left turns wait); more means a cycle.
+constexpr std::size_t kMaxConnectorLanes = 8;
+
+}  // namespace
+
+std::vector<const SumoLane*> SumoNet::connectorLanes(const std::string& from, int from_lane, const std::string& to,
+                                                     int to_lane) const {
+  const SumoConnection* first = nullptr;
+  for (const auto& c : connections) {
+    if (c.from != from || c.to != to || c.from_lane != from_lane || c.via.empty()) continue;
+    if (!first || c.to_lane == to_lane) first = &c;
+    if (c.to_lane == to_lane) break;
+  }
+  std::vector<const SumoLane*> out;
+  for (std::string via = first ? first->via : ""; !via.empty() && out.size() < kMaxConnectorLanes;) {
+    const auto [internal, index] = edgeAndIndexOf(via);
+    const SumoLane* lane = laneOf(edge(internal), via);
+    if (!lane) break;
+    out.push_back(lane);
+    via.clear();
+    for (const auto& c : connections) {  // a junction split into parts chains its internal lanes
+      if (c.from == internal && c.from_lane == index && c.to == to && !c.via.empty()) via = c.via;
+    }
+  }
+  return out;
 }
 
 const SumoTrafficLight* SumoNet::trafficLight(const std::string& id) const {

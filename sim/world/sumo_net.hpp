@@ -62,6 +62,11 @@ struct SumoNet {
   // The lanes a route of edges uses: every lane of its edges and the junctions' internal lanes of
   // the connections between consecutive edges (nuPlan's route lanes and lane connectors).
   std::set<std::string> routeLaneIds(const std::vector<std::string>& route) const;
+  // The internal lanes, in driving order, by which lane `from_lane` of edge `from` reaches edge
+  // `to` (a junction's lane connector; the one that ends on lane `to_lane` where there are
+  // several). Empty where that lane has no connection to `to` through the junction.
+  std::vector<const SumoLane*> connectorLanes(const std::string& from, int from_lane, const std::string& to,
+                                              int to_lane) const;
 };
 
 }  // namespace occloop

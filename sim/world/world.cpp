@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "core/classes/class_tables.hpp"
+#include "core/geometry/polyline.hpp"
 #include "core/math/random.hpp"
 #include "sim/world/actor_shapes.hpp"
 
@@ -111,11 +112,6 @@ Station stationAt(const std::vector<Eigen::Vector2d>& line, double s) {
     s -= len;
   }
   return {line.front(), {1, 0}};
-}
-double polylineLength(const std::vector<Eigen::Vector2d>& line) {
-  double l = 0;
-  for (std::size_t k = 1; k < line.size(); ++k) l += (line[k] - line[k - 1]).norm();
-  return l;
 }
 
 Box3D makeBox(const Eigen::Vector2d& centre, double z0, const Eigen::Vector2d& dir, double length, double width,

@@ -169,6 +169,35 @@ TEST(CostTerms, WrongSideCountsOnlyWhatIsLeftOfTheRoutesLane) {
   EXPECT_FLOAT_EQ(evaluate("wrong_side", in, straight(4.0), 4.f), 0.f);
 }
 
+TEST(CostTerms, CurveSpeedBoundsTheSpeedByTheRoutesCurvesAheadAndTheBrakingToThem) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  Trajectory fast;  // 12 m/s at x = 5, 10, 15
+  fast.points = {{0.5, 5, 0, 0, 12}, {1.0, 10, 0, 0, 12}, {1.5, 15, 0, 0, 12}};
+  EXPECT_FLOAT_EQ(evaluate("curve_speed", in, fast, 12.f), 0.f);  // no route
+  in.route_centreline = routeAlongY(0.0);  // straight: no curve bounds the speed
+  EXPECT_FLOAT_EQ(evaluate("curve_speed", in, fast, 12.f), 0.f);
+  // A left turn of 90 degrees at x = 30, arc length 35 from the route's start at x = -5: over
+  // +-4 m the heading turns by pi/2, kappa = (pi/2) / 8, the curve's speed sqrt(2.5 / kappa). A
+  // pose at arc length s may go sqrt(v_curve^2 + 2 * 2 * (35 - s)).
+  in.route_centreline = {{-5, 0}, {30, 0}, {30, 40}};
+  const double v_curve2 = 2.5 * 8.0 / (M_PI / 2);
+  double expected = 0.0;
+  for (const double x : {5.0, 10.0, 15.0}) {
+    const double over = 12.0 - std::sqrt(v_curve2 + 4.0 * (30.0 - x));
+    expected += over * over;
+  }
+  EXPECT_NEAR(evaluate("curve_speed", in, fast, 12.f), expected, 1e-3);
+  // Slow enough for the curve costs nothing; a softer lateral bound costs more, a harder less.
+  Trajectory slow = fast;
+  for (auto& p : slow.points) p.v = 5.0;
+  EXPECT_FLOAT_EQ(evaluate("curve_speed", in, slow, 5.f), 0.f);
+  EXPECT_GT(evaluate("curve_speed", in, fast, 12.f, {{"lateral_accel_mps2", 1.0}}), expected + 1.0);
+  EXPECT_LT(evaluate("curve_speed", in, fast, 12.f, {{"lateral_accel_mps2", 6.0}}), expected - 1.0);
+  // Braking assumed harder lets the ego come closer at speed: nothing is over at 20 m/s^2.
+  EXPECT_FLOAT_EQ(evaluate("curve_speed", in, fast, 12.f, {{"decel_mps2", 20.0}}), 0.f);
+}
+
 TEST(CostTerms, ConsistencyMeasuresTheDistanceToThePreviousPlan) {
   PlanningInput in;
   in.bev = BevLayers::empty();
@@ -237,7 +266,7 @@ TEST(CostTerms, UnknownNamesAndParametersAreErrors) {
         << e.what();
   }
   registerBuiltinCostTerms();
-  EXPECT_EQ(costTermRegistry().names().size(), 13u);  // the eight hand-made terms, learned_volume and the four route terms
+  EXPECT_EQ(costTermRegistry().names().size(), 14u);  // the eight hand-made terms, learned_volume and the five route terms
 }
 
 CandidateSet threeCandidates() {

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <random>
 
+#include "core/geometry/polyline.hpp"
+
 namespace occloop {
 namespace {
 
@@ -113,6 +115,40 @@ TEST(Stp3Sampler, RampedCandidatesStartFromTheEgosAcceleration) {
   const CandidateSet at_rest = makeStp3Sampler(p)->sample(in);
   p.ramped_fraction = 0.0;
   EXPECT_EQ(at_rest.v, makeStp3Sampler(p)->sample(in).v);
+}
+
+// Route candidates follow the route's lane through a turn: a route that runs straight to x = 10
+// and then turns left by 90 degrees; the ego 0.6 m right of it. Each candidate's poses lie on the
+// line shifted by an offset between the ego's and its target, its last heading is the route's
+// after the turn, and the other candidates are those without route candidates.
+TEST(Stp3Sampler, RouteCandidatesFollowTheRouteThroughATurn) {
+  Stp3SamplerParams p;
+  p.seed = 2;
+  p.num_samples = 100;
+  p.current_speed_fraction = 1.0;
+  p.acceleration = {0.0, 0.5};
+  PlanningInput in = inputAt(6.0);
+  const CandidateSet plain = makeStp3Sampler(p)->sample(in);
+  p.route_fraction = 0.3;
+  p.route_lateral_offset_m = 0.5;
+  EXPECT_EQ(makeStp3Sampler(p)->sample(in).size(), 100);  // no route: none added
+  in.route_centreline = {{-5, 0.6}, {10, 0.6}, {10, 40.6}};
+  const CandidateSet c = makeStp3Sampler(p)->sample(in);
+  ASSERT_EQ(c.size(), 130);
+  EXPECT_TRUE(std::equal(plain.x.begin(), plain.x.end(), c.x.begin()));
+  for (int i = 100; i < 130; ++i) {
+    for (int k = 0; k < c.steps; ++k) {
+      const int q = c.index(i, k);
+      const Eigen::Vector2d pose(c.x[q], c.y[q]);
+      const PolylinePoint on = projectOntoPolyline(in.route_centreline, pose);
+      EXPECT_LE(std::abs(on.lateral), 0.6 + 1e-3) << i << " " << k;  // from 0.6 m right to within 0.5 m
+      EXPECT_NEAR(c.v[q], 6.0 + 0.25 * (k + 1) * 0.5, 0.25 * (k + 1) * 0.5 + 1e-3);  // 0 .. 0.5 m/s^2
+    }
+    // 6 m/s or more for 3 s: 18 m or more along the route from x = 0, 8 m or more past the turn,
+    // heading +y.
+    EXPECT_NEAR(c.yaw[c.index(i, c.steps - 1)], M_PI / 2, 0.15) << i;
+    EXPECT_GT(c.y[c.index(i, c.steps - 1)], 0.6 + 8.0 - 0.5 - 1e-3) << i;
+  }
 }
 
 TEST(Stp3Sampler, IsAPureFunctionOfSeedAndInput) {

@@ -14,6 +14,7 @@
 #include <map>
 
 #include "core/config/yaml_config.hpp"
+#include "core/geometry/polyline.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -239,6 +240,71 @@ TEST(DrivingDirection, AJunctionCountsTheRoutesConnectorOnly) {
   EXPECT_DOUBLE_EQ(wrongWayDistance(net, {55, 2.2}, {1, 0}, &route), 0.0);   // not the route's: not counted
   EXPECT_DOUBLE_EQ(wrongWayDistance(net, {30, 6.4}, {1, 0}, &route), 1.0);   // the oncoming road
   EXPECT_DOUBLE_EQ(wrongWayDistance(net, {30, 0.0}, {-1, 0}, &route), 1.0);  // the route's lane backwards
+}
+
+// A junction's connector: the internal lanes from a lane of one edge to the next, chained where
+// the junction is split (a left turn's waiting point), the one to the requested lane first.
+TEST(SumoNet, ConnectorLanesFollowTheInternalLanesInDrivingOrder) {
+  SumoNet net;
+  const auto edge = [&](const std::string& id, int lanes) {
+    SumoEdge e;
+    e.id = id;
+    e.function = id[0] == ':' ? "internal" : "";
+    for (int i = 0; i < lanes; ++i) e.lanes.push_back(SumoLane{id + "_" + std::to_string(i), i});
+    net.edges.push_back(e);
+  };
+  edge("in", 2), edge("out", 2), edge(":J_0", 1), edge(":J_1", 1), edge(":J_2", 1);
+  net.connections = {{"in", "out", ":J_0_0", 1, 0}, {":J_0", "out", ":J_1_0", 0, 0},
+                     {":J_1", "out", "", 0, 0},    {"in", "out", ":J_2_0", 1, 1}};
+  const auto ids = [](const std::vector<const SumoLane*>& lanes) {
+    std::vector<std::string> out;
+    for (const SumoLane* l : lanes) out.push_back(l->id);
+    return out;
+  };
+  EXPECT_EQ(ids(net.connectorLanes("in", 1, "out", 0)), (std::vector<std::string>{":J_0_0", ":J_1_0"}));
+  EXPECT_EQ(ids(net.connectorLanes("in", 1, "out", 1)), (std::vector<std::string>{":J_2_0"}));
+  EXPECT_TRUE(net.connectorLanes("in", 0, "out", 0).empty());  // lane 0 has no connection to out
+  EXPECT_TRUE(net.connectorLanes("out", 1, "in", 0).empty());
+}
+
+// Every point of a route's centre line lies on the drivable ground (0.5 m apart).
+void expectDrivableAlong(const BuiltScenario& s) {
+  const auto& line = s.route_centreline;
+  for (double at = 0, length = polylineLength(line); at <= length; at += 0.5) {
+    const Eigen::Vector2d p = pointAtArcLength(line, at).xy;
+    ASSERT_TRUE(s.world.ground.isDrivable(p.x(), p.y())) << s.config.name << " at " << at << " m: (" << p.x() << ", " << p.y() << ")";
+  }
+}
+
+bool passesThrough(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p) {
+  return std::any_of(line.begin(), line.end(), [&](const Eigen::Vector2d& q) { return (q - p).norm() < 1e-6; });
+}
+
+// The route's centre line turns through the junction on its connector (it used to run straight
+// from one edge's end to the next edge's start, across the corner), from a lane that has one: on
+// a right turn it stays on the drivable ground and is longer than the chord; on SUMO's cross net
+// the left turn from 1si to 4o is made from 1si's left-turn lane (index 2; the scenario's lane 0
+// turns right only), which 1fi's connector reaches.
+TEST(Scenario, TheRouteCentrelineTurnsThroughTheJunctionsConnector) {
+  testing::TempDir dir;
+  const BuiltScenario right = built("right_turn_cyclist.yaml", dir);
+  expectDrivableAlong(right);
+  const SumoLane& in = right.net.edge("A1B1")->lanes.front();
+  const SumoLane& out = right.net.edge("B1B0")->lanes.front();
+  EXPECT_GT(polylineLength(right.route_centreline),
+            polylineLength(in.shape) + polylineLength(out.shape) + (in.shape.back() - out.shape.front()).norm());
+
+  testing::TempDir dir2;
+  const BuiltScenario left = built("four_way_left.yaml", dir2);
+  expectDrivableAlong(left);
+  for (const char* lane : {"1si_2", ":m1_1_2", ":0_8_0", ":0_14_0"}) {
+    const SumoEdge* e = left.net.edge(std::string(lane).substr(0, std::string(lane).rfind('_')));
+    ASSERT_NE(e, nullptr) << lane;
+    const auto l = std::find_if(e->lanes.begin(), e->lanes.end(), [&](const SumoLane& x) { return x.id == lane; });
+    ASSERT_NE(l, e->lanes.end()) << lane;
+    EXPECT_TRUE(passesThrough(left.route_centreline, l->shape.back())) << lane;
+  }
+  EXPECT_FALSE(passesThrough(left.route_centreline, left.net.edge("1si")->lanes.front().shape.back()));  // 1si_0
 }
 
 // Comfort: a braking onset from 0 to -3 m/s^2 within one 0.1 s step is a 30 m/s^3 jerk step by
