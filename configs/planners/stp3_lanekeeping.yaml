@@ -2,15 +2,19 @@
 # sampler (configs/planners/stp3_closedloop.yaml: every candidate at the current speed) and ST-P3's
 # costs, plus what a route-following sampling planner needs (planning/costs/route_cost_terms.cpp):
 # route_tracking (lateral and heading error to the centreline of the lane the route uses),
-# wrong_side (a pose left of that lane: the oncoming lanes of a two-way road), consistency
-# (distance to the previous replan's plan, so that the argmin of fresh samples does not jump
-# between replans) and stopping (obstacles within the stopping distance at 2.5 m/s^2 beyond the
-# last pose, so that it brakes early and softly for what it sees past its 3 s horizon); the first
-# three are 0 without a route or a previous plan. Candidates start from the ego's current
-# acceleration: 60% ramp from it to their sampled acceleration at 3 m/s^3 (the rest jump to it, as
-# ST-P3's, for emergencies), accelerations reach 1.5 m/s^2 at most (the controller overshoots by
-# ~0.3; nuPlan's comfort bound is 2.4), and the comfort term counts the first jerk from the
-# current acceleration. A first setting, tried on six scenarios of the library; not yet swept.
+# wrong_side (a pose left of that lane: the oncoming lanes of a two-way road), curve_speed (faster
+# than the route's curves ahead allow at 2.5 m/s^2 of lateral acceleration, braking to them at
+# 2 m/s^2), consistency (distance to the previous replan's plan, so that the argmin of fresh
+# samples does not jump between replans) and stopping (obstacles within the stopping distance at
+# 2.5 m/s^2 beyond the last pose, so that it brakes early and softly for what it sees past its 3 s
+# horizon; weight 8); the route terms are 0 without a route or a previous plan. Candidates: ST-P3's
+# 1800 lines, circles and clothoids plus 360 along the route (route_fraction 0.2: the route's
+# lane with a lateral offset blended in, the only candidates that follow a junction's turn), every
+# one of them starting from the ego's current acceleration and ramping to its own at 3 m/s^3;
+# accelerations reach 1.5 m/s^2 at most (the controller overshoots by ~0.3; nuPlan's comfort bound
+# is 2.4), and the comfort term counts the first jerk from the current acceleration. Chosen on the
+# regression library (scenarios/); configs/experiments/sweep_route_candidates.yaml measures each
+# choice on scenario seeds it never saw.
 planner: sampling
 params:
   sampler:
@@ -24,8 +28,9 @@ params:
       acceleration: [-6.0, 1.5]
       speed: [0.0, 15.0]
       current_speed_fraction: 1.0
-      ramped_fraction: 0.6
+      ramped_fraction: 1.0
       acceleration_jerk: 3.0
+      route_fraction: 0.2
       seed: 0
   costs:
     - {name: safety, weight: 1.0, params: {margin_m: 1.0}}
@@ -37,8 +42,9 @@ params:
     - {name: speed_limit, weight: 1.0, params: {limit_mps: 13.9}}
     - {name: route_tracking, weight: 1.0, params: {lateral_weight: 1.0, heading_weight: 4.0, dead_zone_m: 0.2}}
     - {name: wrong_side, weight: 5.0, params: {lane_half_width_m: 1.6}}
+    - {name: curve_speed, weight: 5.0, params: {lateral_accel_mps2: 2.5, decel_mps2: 2.0}}
     - {name: consistency, weight: 0.2}
-    - {name: stopping, weight: 2.0, params: {decel_mps2: 2.5}}
+    - {name: stopping, weight: 8.0, params: {decel_mps2: 2.5}}
   normalization: {strategy: none, terms: [safety]}
   refiner: {name: none}
   command_selection: final_offset
