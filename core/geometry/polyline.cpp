@@ -44,7 +44,11 @@ PolylinePoint projectOntoPolyline(const std::vector<Eigen::Vector2d>& line, cons
 }
 
 PolylinePoint pointAtArcLength(const std::vector<Eigen::Vector2d>& line, double target) {
-  const std::vector<double> s = arcLengths(line);
+  return pointAtArcLength(line, arcLengths(line), target);
+}
+
+PolylinePoint pointAtArcLength(const std::vector<Eigen::Vector2d>& line, const std::vector<double>& s, double target) {
+  if (s.size() != line.size()) throw std::invalid_argument("polyline: arc lengths of another line");
   if (line.size() < 2 || s.back() <= 0) throw std::invalid_argument("polyline: fewer than two distinct vertices");
   std::size_t k = 1;
   while (k + 1 < line.size() && (s[k] < target || s[k] <= s[k - 1])) ++k;

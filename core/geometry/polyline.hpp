@@ -20,5 +20,7 @@ double polylineLength(const std::vector<Eigen::Vector2d>& line);  // 0 for fewer
 // Throws std::invalid_argument for a polyline of fewer than two distinct vertices.
 PolylinePoint projectOntoPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& p);
 PolylinePoint pointAtArcLength(const std::vector<Eigen::Vector2d>& line, double s);
+// The same with the line's arc lengths given (arcLengths(line)), for many points on one line.
+PolylinePoint pointAtArcLength(const std::vector<Eigen::Vector2d>& line, const std::vector<double>& arcs, double s);
 
 }  // namespace occloop

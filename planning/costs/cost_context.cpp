@@ -1,6 +1,7 @@
 #include "planning/costs/cost_context.hpp"
 
 #include "core/math/fast_trig.hpp"
+#include "planning/costs/route_projector.hpp"
 
 #include <algorithm>
 #include <array>
@@ -96,6 +97,30 @@ void CostContext::forgetCandidates() {
   geometry_for_ = nullptr;
   geometry_size_ = 0;
   static_sums_valid_ = false;
+  route_for_ = nullptr;
+  route_size_ = 0;
+}
+
+const CostContext::RouteProjection& CostContext::routeProjection(const CandidateSet& c) {
+  if (route_for_ == &c && route_size_ == c.x.size()) return route_;
+  route_for_ = &c;
+  route_size_ = c.x.size();
+  route_ = {};
+  const RouteProjector route(input_.route_centreline);
+  if (route.empty()) return route_;
+  route_.lateral.resize(c.x.size());
+  route_.heading_error.resize(c.x.size());
+  route_.arc.resize(c.x.size());
+  const int start = route.start();
+  for (int i = 0; i < c.size(); ++i) {
+    int segment = start;  // each candidate's poses searched on from its previous pose's segment
+    for (int k = 0; k < c.steps; ++k) {
+      const int q = c.index(i, k);
+      route.project(c.x[q], c.y[q], c.yaw[q], segment, route_.lateral[q], route_.heading_error[q]);
+      route_.arc[q] = route.arcLength(segment, c.x[q], c.y[q]);
+    }
+  }
+  return route_;
 }
 
 const CostContext::PoseGeometry& CostContext::geometry(const CandidateSet& c) {

@@ -57,6 +57,14 @@ class CostContext {
     const std::int32_t* candidateOf(int k) const { return order.data() + static_cast<std::size_t>(k) * candidates; }
   };
   const PoseGeometry& geometry(const CandidateSet& candidates);
+  // Every pose of a candidate set projected onto input().route_centreline (RouteProjector), at
+  // CandidateSet::index(candidate, step): its signed lateral offset (left positive), heading error
+  // and arc length along the line. Empty without a route. Cached per candidate set like
+  // geometry(), so that the route terms project each pose once.
+  struct RouteProjection {
+    std::vector<float> lateral, heading_error, arc;
+  };
+  const RouteProjection& routeProjection(const CandidateSet& candidates);
   // The cost volume a model predicted for this input (the planner sets it before scoring; null
   // when it has no model). Not owned: it must outlive the scoring.
   void setCostVolume(const CostVolume* volume) { cost_volume_ = volume; }
@@ -76,6 +84,9 @@ class CostContext {
   const CandidateSet* geometry_for_ = nullptr;
   std::size_t geometry_size_ = 0;
   PoseGeometry geometry_;
+  const CandidateSet* route_for_ = nullptr;
+  std::size_t route_size_ = 0;
+  RouteProjection route_;
   const CostVolume* cost_volume_ = nullptr;
 };
 

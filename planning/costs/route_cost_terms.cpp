@@ -7,106 +7,10 @@
 
 #include "core/config/domain.hpp"
 #include "planning/costs/cost_terms.hpp"
+#include "planning/costs/route_projector.hpp"
 
 namespace occloop {
 namespace {
-
-inline float wrapAngle(float a) {
-  constexpr float kPi = static_cast<float>(M_PI), kTwoPi = static_cast<float>(2 * M_PI);
-  while (a > kPi) a -= kTwoPi;
-  while (a < -kPi) a += kTwoPi;
-  return a;
-}
-
-// A route centreline (ego frame) for many projections: each candidate's poses are searched from
-// the segment of its previous pose, moving to a neighbour while that one is nearer (poses move
-// along the route, so a search takes a few steps instead of every segment).
-class RouteProjector {
- public:
-  explicit RouteProjector(const std::vector<Eigen::Vector2d>& line) {
-    double arc = 0.0;
-    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-      const Eigen::Vector2d d = line[i + 1] - line[i];
-      if (d.squaredNorm() < 1e-12) continue;  // repeated vertices
-      seg_.push_back({static_cast<float>(line[i].x()), static_cast<float>(line[i].y()), static_cast<float>(d.x()),
-                      static_cast<float>(d.y()), static_cast<float>(1.0 / d.squaredNorm()),
-                      static_cast<float>(std::atan2(d.y(), d.x())), static_cast<float>(arc)});
-      arc += d.norm();
-    }
-  }
-  bool empty() const { return seg_.empty(); }
-  // The segment nearest to the origin (where every candidate starts).
-  int start() const {
-    int best = 0;
-    float best_d = INFINITY;
-    for (int i = 0; i < static_cast<int>(seg_.size()); ++i) {
-      const float d = distance2(i, 0.f, 0.f);
-      if (d < best_d) best_d = d, best = i;
-    }
-    return best;
-  }
-  // Signed lateral offset (left positive) and heading error of a pose; `segment` is the search's
-  // start and, on return, the segment found.
-  void project(float x, float y, float yaw, int& segment, float& lateral, float& heading_error) const {
-    float d = distance2(segment, x, y);
-    for (bool moved = true; moved;) {
-      moved = false;
-      for (const int next : {segment + 1, segment - 1}) {
-        if (next < 0 || next >= static_cast<int>(seg_.size())) continue;
-        const float dn = distance2(next, x, y);
-        if (dn < d) d = dn, segment = next, moved = true;
-      }
-    }
-    const Segment& s = seg_[segment];
-    const float cross = s.dx * (y - s.y) - s.dy * (x - s.x);
-    lateral = std::copysign(std::sqrt(d), cross);
-    heading_error = wrapAngle(yaw - s.heading);
-  }
-  // Arc length along the line (from its first vertex) of a point's projection onto `segment`.
-  float arcLength(int segment, float x, float y) const {
-    const Segment& s = seg_[segment];
-    const float t = std::clamp(((x - s.x) * s.dx + (y - s.y) * s.dy) * s.inv_len2, 0.f, 1.f);
-    return s.arc + t * length(segment);
-  }
-  int segments() const { return static_cast<int>(seg_.size()); }
-  float length(int segment) const { return std::sqrt(1.f / seg_[segment].inv_len2); }
-  float heading(int segment) const { return seg_[segment].heading; }
-  float startArc(int segment) const { return seg_[segment].arc; }
-
- private:
-  struct Segment {
-    float x, y, dx, dy, inv_len2, heading, arc;  // arc: arc length at the segment's start
-  };
-  float distance2(int i, float x, float y) const {
-    const Segment& s = seg_[i];
-    const float t = std::clamp(((x - s.x) * s.dx + (y - s.y) * s.dy) * s.inv_len2, 0.f, 1.f);
-    const float ex = x - (s.x + t * s.dx), ey = y - (s.y + t * s.dy);
-    return ex * ex + ey * ey;
-  }
-  std::vector<Segment> seg_;
-};
-
-// One pose of a candidate projected onto the route: the candidate, the pose's index into the
-// candidate set, the segment it projects onto, its signed lateral offset and heading error.
-struct ProjectedPose {
-  int candidate, index, segment;
-  float lateral, heading_error;
-};
-
-// Calls cost(pose) for every pose of every candidate, each a ProjectedPose.
-template <class F>
-void forEachProjectedPose(const RouteProjector& route, const CandidateSet& c, F&& cost) {
-  const int start = route.start();
-  for (int i = 0; i < c.size(); ++i) {
-    int segment = start;
-    for (int k = 0; k < c.steps; ++k) {
-      const int q = c.index(i, k);
-      float lateral = 0.f, heading = 0.f;
-      route.project(c.x[q], c.y[q], c.yaw[q], segment, lateral, heading);
-      cost(ProjectedPose{i, q, segment, lateral, heading});
-    }
-  }
-}
 
 // The fastest speed at each arc length of the route from which the ego can still brake at `decel`
 // to every curve's speed ahead: v_curve(s) = sqrt(a_lat / kappa(s)), kappa the heading change
@@ -121,7 +25,7 @@ class CurveSpeedEnvelope {
     arc_.push_back(route.startArc(n - 1) + route.length(n - 1));
     speed_.resize(arc_.size());
     for (std::size_t j = 0; j < arc_.size(); ++j) {
-      const double turn = std::abs(wrapAngle(headingAt(arc_[j] + window) - headingAt(arc_[j] - window)));
+      const double turn = std::abs(RouteProjector::wrapAngle(headingAt(arc_[j] + window) - headingAt(arc_[j] - window)));
       const double kappa = turn / (2.0 * window);
       speed_[j] = kappa > 1e-6 ? std::min(kNoBound, std::sqrt(a_lat / kappa)) : kNoBound;
     }
@@ -164,14 +68,17 @@ class RouteTrackingCost : public CostTerm {
   std::string name() const override { return "route_tracking"; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     out.assign(c.size(), 0.f);
-    const RouteProjector route(ctx.input().route_centreline);
-    if (route.empty()) return;
+    const auto& route = ctx.routeProjection(c);
+    if (route.lateral.empty()) return;
     const auto lw = static_cast<float>(lateral_weight_), hw = static_cast<float>(heading_weight_);
     const auto dz = static_cast<float>(dead_zone_);
-    forEachProjectedPose(route, c, [&](const ProjectedPose& p) {
-      const float off = std::max(0.f, std::abs(p.lateral) - dz);
-      out[p.candidate] += clampPoseCost(lw * off * off + hw * p.heading_error * p.heading_error, clamp_);
-    });
+    for (int i = 0; i < c.size(); ++i) {
+      for (int k = 0; k < c.steps; ++k) {
+        const int q = c.index(i, k);
+        const float off = std::max(0.f, std::abs(route.lateral[q]) - dz), e = route.heading_error[q];
+        out[i] += clampPoseCost(lw * off * off + hw * e * e, clamp_);
+      }
+    }
   }
 
  private:
@@ -188,13 +95,15 @@ class WrongSideCost : public CostTerm {
   std::string name() const override { return "wrong_side"; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     out.assign(c.size(), 0.f);
-    const RouteProjector route(ctx.input().route_centreline);
-    if (route.empty()) return;
+    const auto& route = ctx.routeProjection(c);
+    if (route.lateral.empty()) return;
     const auto half = static_cast<float>(half_width_);
-    forEachProjectedPose(route, c, [&](const ProjectedPose& p) {
-      const float over = std::max(0.f, p.lateral - half);
-      out[p.candidate] += clampPoseCost(over * over, clamp_);
-    });
+    for (int i = 0; i < c.size(); ++i) {
+      for (int k = 0; k < c.steps; ++k) {
+        const float over = std::max(0.f, route.lateral[c.index(i, k)] - half);
+        out[i] += clampPoseCost(over * over, clamp_);
+      }
+    }
   }
 
  private:
@@ -213,14 +122,17 @@ class CurveSpeedCost : public CostTerm {
   std::string name() const override { return "curve_speed"; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     out.assign(c.size(), 0.f);
+    const auto& projection = ctx.routeProjection(c);
+    if (projection.arc.empty()) return;
     const RouteProjector route(ctx.input().route_centreline);
-    if (route.empty()) return;
     const CurveSpeedEnvelope envelope(route, lateral_accel_, decel_, window_);
-    forEachProjectedPose(route, c, [&](const ProjectedPose& p) {
-      const float bound = envelope.at(route.arcLength(p.segment, c.x[p.index], c.y[p.index]));
-      const float over = std::max(0.f, c.v[p.index] - bound);
-      out[p.candidate] += clampPoseCost(over * over, clamp_);
-    });
+    for (int i = 0; i < c.size(); ++i) {
+      for (int k = 0; k < c.steps; ++k) {
+        const int q = c.index(i, k);
+        const float over = std::max(0.f, c.v[q] - envelope.at(projection.arc[q]));
+        out[i] += clampPoseCost(over * over, clamp_);
+      }
+    }
   }
 
  private:

@@ -312,7 +312,9 @@ void appendRouteCandidates(const PlanningInput& input, const Stp3SamplerParams& 
                            CandidateSet& out) {
   const auto& line = input.route_centreline;
   const int n = static_cast<int>(std::lround(p.num_samples * p.route_fraction));
-  if (n == 0 || line.size() < 2 || arcLengths(line).back() <= 0) return;
+  if (n == 0 || line.size() < 2) return;
+  const std::vector<double> arcs = arcLengths(line);
+  if (arcs.back() <= 0) return;
   const PolylinePoint here = projectOntoPolyline(line, Eigen::Vector2d::Zero());
   std::vector<double> dist(p.steps);
   std::vector<float> speed(p.steps);
@@ -327,7 +329,7 @@ void appendRouteCandidates(const PlanningInput& input, const Stp3SamplerParams& 
       const double u = std::min(1.0, dist[k] / blend);
       const double d = here.lateral + (target - here.lateral) * u * u * (3.0 - 2.0 * u);
       const double slope = u < 1.0 ? (target - here.lateral) * 6.0 * u * (1.0 - u) / blend : 0.0;  // dd/ds
-      const PolylinePoint at = pointAtArcLength(line, here.s + dist[k]);
+      const PolylinePoint at = pointAtArcLength(line, arcs, here.s + dist[k]);
       out.x.push_back(static_cast<float>(at.xy.x() - d * std::sin(at.heading)));
       out.y.push_back(static_cast<float>(at.xy.y() + d * std::cos(at.heading)));
       out.yaw.push_back(static_cast<float>(at.heading + std::atan(slope)));

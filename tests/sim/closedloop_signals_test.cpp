@@ -250,7 +250,12 @@ TEST(SumoNet, ConnectorLanesFollowTheInternalLanesInDrivingOrder) {
     SumoEdge e;
     e.id = id;
     e.function = id[0] == ':' ? "internal" : "";
-    for (int i = 0; i < lanes; ++i) e.lanes.push_back(SumoLane{id + "_" + std::to_string(i), i});
+    for (int i = 0; i < lanes; ++i) {
+      SumoLane l;
+      l.id = id + "_" + std::to_string(i);
+      l.index = i;
+      e.lanes.push_back(l);
+    }
     net.edges.push_back(e);
   };
   edge("in", 2), edge("out", 2), edge(":J_0", 1), edge(":J_1", 1), edge(":J_2", 1);
