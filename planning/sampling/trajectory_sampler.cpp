@@ -346,6 +346,12 @@ class Stp3Sampler : public TrajectorySampler {
     if (p_.clothoid_scale[0] <= 0 || p_.clothoid_scale[1] < p_.clothoid_scale[0]) {
       throw std::invalid_argument("stp3 sampler: clothoid_scale must be 0 < min <= max");
     }
+    const auto route = static_cast<std::size_t>(std::lround(p_.num_samples * p_.route_fraction));
+    if (static_cast<std::size_t>(p_.num_samples) + route > kMaxCandidates) {
+      throw std::invalid_argument(fmt::format("stp3 sampler: num_samples {} and route_fraction {:g} give {} candidates, more "
+                                              "than the {} a plan may have",
+                                              p_.num_samples, p_.route_fraction, p_.num_samples + route, kMaxCandidates));
+    }
   }
   std::string name() const override { return "stp3"; }
   Horizon horizon() const override { return {p_.steps, p_.dt}; }

@@ -81,7 +81,7 @@ struct Stp3SamplerParams {
     a("ramped_fraction", ramped_fraction, Domain::fraction());
     a("acceleration_jerk", acceleration_jerk, Domain::openClosed(0, 1000));
     a("ramp_min_speed", ramp_min_speed, Domain::closed(0, 100));
-    a("route_fraction", route_fraction, Domain::closed(0, 10));
+    a("route_fraction", route_fraction, Domain::fraction());
     a("route_lateral_offset_m", route_lateral_offset_m, Domain::closed(0, 20));
     a("route_blend_m", route_blend_m, Domain::positive().ordered());
     a("seed", seed);

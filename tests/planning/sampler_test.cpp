@@ -149,6 +149,9 @@ TEST(Stp3Sampler, RouteCandidatesFollowTheRouteThroughATurn) {
     EXPECT_NEAR(c.yaw[c.index(i, c.steps - 1)], M_PI / 2, 0.15) << i;
     EXPECT_GT(c.y[c.index(i, c.steps - 1)], 0.6 + 8.0 - 0.5 - 1e-3) << i;
   }
+  // Route candidates count towards the most a plan may have.
+  p.num_samples = static_cast<int>(kMaxCandidates) - 10;
+  EXPECT_THROW(makeStp3Sampler(p), std::invalid_argument);
 }
 
 TEST(Stp3Sampler, IsAPureFunctionOfSeedAndInput) {
