@@ -189,8 +189,11 @@ std::vector<const SumoLane*> routeLanes(const ScenarioConfig& c, const SumoNet& 
       if (connects(net, route[i], l.index, route[i + 1], -1)) return near + static_cast<int>(e.lanes.size());
       return 2 * static_cast<int>(e.lanes.size()) + 1;
     };
+    int best = rank(*lanes[i]);
     for (const auto& l : e.lanes) {
-      if (!l.pedestrian_only && rank(l) < rank(*lanes[i])) lanes[i] = &l;
+      if (l.pedestrian_only) continue;
+      const int r = rank(l);
+      if (r < best) best = r, lanes[i] = &l;
     }
   }
   return lanes;

@@ -143,6 +143,7 @@ std::string writePairedDifferences(const OpenLoopConfig& cfg, const std::vector<
     if (g == groups.end()) g = groups.insert(groups.end(), {p.versus, {}});
     g->second.push_back(p.row);
   }
+  if (groups.empty()) return "";
   std::string md;
   nlohmann::ordered_json pairs = nlohmann::ordered_json::array();
   for (const auto& [reference, rows] : groups) {
@@ -150,7 +151,6 @@ std::string writePairedDifferences(const OpenLoopConfig& cfg, const std::vector<
     pairs.push_back(pairedDifferencesJson(reference, diffs));
     md += pairedDifferencesMarkdown(reference, diffs);
   }
-  if (groups.empty()) return "";
   nlohmann::ordered_json js = pairs.front();
   if (!cfg.paired.empty()) js["pairs"] = pairs;
   writeJsonFile(out / "paired_differences.json", js, 1);
