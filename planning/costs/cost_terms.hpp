@@ -43,7 +43,10 @@
 //   stopping      once per candidate, the obstacle cells (the last layer) in the strip of the
 //                 ego's width from its front at the last pose to its stopping distance v^2 / (2
 //                 decel_mps2) there (decel_mps2 3): a plan that ends too fast to stop comfortably
-//                 before what it sees beyond its horizon (reads the BEV, so it works in both loops)
+//                 before what it sees beyond its horizon (reads the BEV, so it works in both loops);
+//                 with every_pose = 1 summed over every pose k (each with the layer of its time):
+//                 at speed the last pose's strip lies mostly beyond the BEV's 50 m, the earlier
+//                 poses' within it (every_pose 0)
 
 #include <algorithm>
 #include <functional>

@@ -188,28 +188,36 @@ class StoppingCost : public CostTerm {
   StoppingCost(const std::map<std::string, double>& params, double clamp) : clamp_(clamp) {
     ParamReader p(params, "cost term 'stopping'");
     decel_ = p.get("decel_mps2", 3.0, Domain::openClosed(0, 100));
+    every_pose_ = p.get("every_pose", 0.0, Domain::closed(0, 1)) != 0.0;
     p.finish();
   }
   std::string name() const override { return "stopping"; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     out.assign(c.size(), 0.f);
     if (c.steps < 1) return;
-    const EgoFootprint& fp = ctx.footprint();
     const int last = c.steps - 1;
-    const LayerPrefixSum& occ = ctx.obstacle(last, c.dt);
+    for (int k = every_pose_ ? 0 : last; k <= last; ++k) addPose(ctx, c, k, out);
+  }
+
+ private:
+  // Adds pose k's value to every candidate's: the obstacle cells of pose k's layer in the strip
+  // of the ego's width from its front there to its stopping distance.
+  void addPose(CostContext& ctx, const CandidateSet& c, int k, std::vector<float>& out) const {
+    const EgoFootprint& fp = ctx.footprint();
+    const LayerPrefixSum& occ = ctx.obstacle(k, c.dt);
     for (int i = 0; i < c.size(); ++i) {
-      const int q = c.index(i, last);
+      const int q = c.index(i, k);
       const double v = c.v[q], reach = v * v / (2.0 * decel_);
       if (reach < 0.25) continue;  // shorter than half a cell
       const double cy = std::cos(c.yaw[q]), sy = std::sin(c.yaw[q]);
       const double along = fp.center_ahead_of_rear_axle + 0.5 * fp.length + 0.5 * reach;  // front to stop
       const OrientedRect strip{c.x[q] + cy * along, c.y[q] + sy * along, cy, sy, 0.5 * reach, 0.5 * fp.width};
-      out[i] = clampPoseCost(occ.sum(strip), clamp_);
+      out[i] += clampPoseCost(occ.sum(strip), clamp_);
     }
   }
 
- private:
   double clamp_, decel_;
+  bool every_pose_ = false;
 };
 
 }  // namespace

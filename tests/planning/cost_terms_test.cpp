@@ -234,6 +234,29 @@ TEST(CostTerms, StoppingCountsObstaclesWithinTheStoppingDistanceBeyondTheHorizon
   EXPECT_LE(fast, 4.f);
   // A harder braking assumption shortens the distance: 8 m/s at 20 m/s^2 stops in 1.6 m, at 29.1 m.
   EXPECT_FLOAT_EQ(evaluate("stopping", in, straight(8.0), 8.f, {{"decel_mps2", 20.0}}), 0.f);
+  // every_pose: each pose's strip from its own front. At 8 m/s the poses lie at 4, 8, .., 24 m;
+  // the strips of the poses at 20 m (front 23.5 m, to 34.1 m) and 24 m reach the row, the one at
+  // 16 m ends at 30.15 m, short of the cells' centres: twice the last pose's value.
+  EXPECT_FLOAT_EQ(evaluate("stopping", in, straight(8.0), 8.f, {{"every_pose", 1.0}}), 2.f * fast);
+  EXPECT_FLOAT_EQ(evaluate("stopping", in, straight(4.0), 4.f, {{"every_pose", 1.0}}), 0.f);
+}
+
+TEST(CostTerms, StoppingAtEveryPoseSeesWhatTheLastPoseLeavesBeyondTheBev) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  // A row 40 m ahead, at 14 m/s: the last pose (42 m) is past it and its strip beyond the BEV's
+  // 50 m; the poses at 7 .. 35 m stop within 32.7 m of their fronts (3 m/s^2) and reach it.
+  for (int k = 0; k < in.bev.steps; ++k) {
+    for (double y = -5; y <= 5; y += 0.5) {
+      const auto cell = in.bev.grid.cellOf({40.1, y});
+      in.bev.obstacleLayer(k)[in.bev.grid.flatIndex(cell->x(), cell->y())] = 1.f;
+    }
+  }
+  EXPECT_FLOAT_EQ(evaluate("stopping", in, straight(14.0), 14.f), 0.f);
+  const float every = evaluate("stopping", in, straight(14.0), 14.f, {{"every_pose", 1.0}});
+  EXPECT_GE(every, 5 * 3.f);
+  EXPECT_LE(every, 5 * 4.f);
+  EXPECT_THROW(makeCostTerm({"stopping", 1, 100, {{"every_pose", 2.0}}}), std::invalid_argument);
 }
 
 TEST(CostTerms, BoxCollisionChecksRotatedBoxesExactly) {
