@@ -14,6 +14,7 @@ target_link_libraries(occloop_bench_sim PRIVATE occloop_openloop occloop_closedl
 occloop_target_defaults(occloop_bench_sim)
 target_compile_definitions(occloop_bench_sim PRIVATE OCCLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(occloop_bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_dependencies(occloop_bench_sim occloop_sumo)  # loaded when it opens a TrafficSim
 
 add_executable(occloop_bench_occnet occnet_bench.cpp)
 target_link_libraries(occloop_bench_occnet PRIVATE occloop_occnet CLI11::CLI11)

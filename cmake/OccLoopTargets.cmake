@@ -34,12 +34,23 @@ function(occloop_library name)
   occloop_target_defaults(${name})
 endfunction()
 
+# The test programs' own code is compiled at OCCLOOP_TEST_OPTIMIZATION (-O1: a third less compile
+# time than Release's -O3 for the same warnings; the libraries they test keep the build type's
+# flags). Empty: the build type's.
+set(OCCLOOP_TEST_OPTIMIZATION "-O1" CACHE STRING "Optimization flag of the test programs' own sources")
+
 # occloop_test(NAME SOURCES ... LINK ...): one gtest executable registered with ctest.
 function(occloop_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LINK} occloop_test_support GTest::gtest GTest::gtest_main)
   occloop_target_defaults(${name})
+  if(OCCLOOP_TEST_OPTIMIZATION AND NOT OCCLOOP_SANITIZE_CORE)
+    target_compile_options(${name} PRIVATE ${OCCLOOP_TEST_OPTIMIZATION})  # after the build type's -O3: it wins
+  endif()
+  if(TARGET occloop_sumo)  # loaded at run time by the tests that open a TrafficSim
+    add_dependencies(${name} occloop_sumo)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES ENVIRONMENT "OCCLOOP_SOURCE_DIR=${PROJECT_SOURCE_DIR}"

@@ -19,6 +19,7 @@ occloop_library(occloop_core
     formats/file_lock.cpp
     process/external_tool.cpp
     process/allocator.cpp
+    process/plugin_module.cpp
     formats/bev_segmentation_io.cpp
     formats/json_io.cpp
     formats/npy.cpp

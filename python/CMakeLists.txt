@@ -29,7 +29,7 @@ pybind11_add_module(occloop_python MODULE NO_EXTRAS
 )
 target_include_directories(occloop_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(occloop_python PRIVATE occloop_registries occloop_openloop occloop_closedloop occloop_pipeline occloop_report)
-add_dependencies(occloop_python occloop_torch)  # loaded by the registries on first use of a torch part
+add_dependencies(occloop_python occloop_torch occloop_sumo)  # loaded on first use of a torch part or of SUMO
 occloop_target_defaults(occloop_python)
 set(occloop_python_dir ${PROJECT_BINARY_DIR}/python/occloop)
 set_target_properties(occloop_python PROPERTIES CXX_VISIBILITY_PRESET hidden OUTPUT_NAME _occloop LIBRARY_OUTPUT_DIRECTORY ${occloop_python_dir})

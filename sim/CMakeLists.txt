@@ -1,14 +1,15 @@
 # Simulation, in eight libraries (nuPlan calls both loops "simulation"):
 #   occloop_pipeline  the row config, PlanningStack, results log, bootstrap, child processes, run info
 #   occloop_openloop  log replay: samples from nuScenes-layout logs, the open-loop experiment
-#   occloop_sim       SUMO traffic, the synthetic world, sensors and the log writer (links SUMO)
+#   occloop_sim       SUMO traffic, the synthetic world, sensors and the log writer (loads the
+#                     SUMO module, liboccloop_sumo.so, the one target that links libsumo)
 #   occloop_closedloop scenarios, the closed-loop runner, its metrics and score (through occloop_sim),
 #                     and the closed loop on logs (through occloop_openloop's splits)
 #   occloop_sweep     cost ablations: planner variants run as open- or closed-loop experiments
 #   occloop_regress   the scenario library x rows in child processes: criteria, reports, JUnit
 #   occloop_learn     learning on logs: the GRU refiner's and OccNet's training experiments (torch)
 #   occloop_report    the results browser: a static site over results folders (no SUMO, no torch)
-# The two loops share the pipeline; only occloop_sim and occloop_closedloop link SUMO.
+# The two loops share the pipeline; only occloop_sim and occloop_closedloop run SUMO.
 
 # Build facts for run_info.yaml: versions at configure time, the git commit at build time.
 execute_process(COMMAND sumo --version OUTPUT_VARIABLE sumo_version_text ERROR_QUIET)
@@ -79,8 +80,17 @@ occloop_library(occloop_sim
   PUBLIC
     occloop_core occloop_perception nlohmann_json::nlohmann_json
   PRIVATE
-    SUMO::libsumocpp TBB::tbb pugixml::pugixml
+    TBB::tbb pugixml::pugixml
 )
+
+# The SUMO module, liboccloop_sumo.so, beside liboccloop_sim.so (where traffic_sim.cpp looks for
+# it): the only code that calls libsumo, loaded the first time a process opens a TrafficSim
+# (sim/traffic/sumo_module.hpp). The binary, the test programs, the Python module and the
+# simulation benchmark depend on it, so that building any of them builds it.
+add_library(occloop_sumo MODULE traffic/libsumo_traffic_sim.cpp)
+target_link_libraries(occloop_sumo PRIVATE occloop_sim SUMO::libsumocpp fmt::fmt)
+occloop_target_defaults(occloop_sumo)
+set_target_properties(occloop_sumo PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # The closed loop: scenarios, the runner (observe -> plan -> control -> SUMO), metrics and score.
 occloop_library(occloop_closedloop

@@ -1,9 +1,9 @@
 #include "sim/traffic/sumo_environment.hpp"
 
-#include <libsumo/libsumo.h>
-
 #include <cstdlib>
 #include <stdexcept>
+
+#include "sim/traffic/sumo_module.hpp"
 
 namespace occloop {
 namespace fs = std::filesystem;
@@ -42,6 +42,6 @@ fs::path sumoTool(const std::string& name) {
   return p;
 }
 
-std::string libsumoVersion() { return libsumo::Simulation::getVersion().second; }
+std::string libsumoVersion() { return sumoModule().version(); }
 
 }  // namespace occloop

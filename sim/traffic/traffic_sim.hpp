@@ -1,5 +1,7 @@
 #pragma once
-// SUMO traffic in-process (libsumo), behind one class that owns the simulation's lifetime.
+// SUMO traffic in-process (libsumo), behind one class that owns the simulation's lifetime. The
+// class is an interface: libsumo's implementation lives in the SUMO module (sim/traffic/sumo_module.hpp),
+// which open() loads on its first call.
 //
 // libsumo is static and one-simulation-per-process: at most one TrafficSim may be open at a time
 // (a second open() throws); run parallel simulations as separate processes.
@@ -78,33 +80,33 @@ class TrafficSim {
  public:
   // Starts SUMO on the scenario; throws std::runtime_error naming the missing or malformed file.
   static std::unique_ptr<TrafficSim> open(const SumoScenarioFiles& files, const TrafficSimParams& params = {});
-  ~TrafficSim();
+  virtual ~TrafficSim();
   TrafficSim(const TrafficSim&) = delete;
   TrafficSim& operator=(const TrafficSim&) = delete;
 
-  double time() const;  // s
+  virtual double time() const = 0;  // s
   double stepLength() const { return params_.step_length; }
-  void step();
+  virtual void step() = 0;
   void stepUntil(double t);
 
   // Vehicles and persons in the simulation now, sorted by id (deterministic order).
-  std::vector<ActorState> actors() const;
-  std::optional<ActorState> actor(const std::string& id) const;
+  virtual std::vector<ActorState> actors() const = 0;
+  virtual std::optional<ActorState> actor(const std::string& id) const = 0;
   // Collisions SUMO detected in the last step.
-  std::vector<TrafficCollision> collisions() const;
-  int expectedVehicles() const;  // still to depart or running
-  std::vector<std::string> edgeIds() const;  // the net's edges, internal (junction) edges excluded
+  virtual std::vector<TrafficCollision> collisions() const = 0;
+  virtual int expectedVehicles() const = 0;  // still to depart or running
+  virtual std::vector<std::string> edgeIds() const = 0;  // the net's edges, internal (junction) edges excluded
   // The fastest route between two edges for a vehicle type; empty when there is none.
   struct Route {
     std::vector<std::string> edges;
     double length = 0.0;
   };
-  Route findRoute(const std::string& from_edge, const std::string& to_edge, const std::string& type_id) const;
+  virtual Route findRoute(const std::string& from_edge, const std::string& to_edge, const std::string& type_id) const = 0;
 
   // The ego: a vehicle of type `type_id` on the route of edges, inserted now. With `external`
   // set, SUMO neither drives it nor keeps its speed safe: moveEgo places it every step.
-  void addEgo(const std::string& id, const std::vector<std::string>& route_edges, const std::string& type_id,
-              bool external = true);
+  virtual void addEgo(const std::string& id, const std::vector<std::string>& route_edges, const std::string& type_id,
+                      bool external = true) = 0;
   // A vehicle of a loaded type on a route of edges, departing at `depart` (s, >= now) on lane
   // `lane` at `position` (m from the lane start) with `speed`. Throws std::runtime_error naming the
   // vehicle and SUMO's reason.
@@ -114,25 +116,25 @@ class TrafficSim {
     double depart = 0.0, position = 0.0, speed = 0.0;
     int lane = 0;
   };
-  void addVehicle(const VehicleSpawn& spawn);
+  virtual void addVehicle(const VehicleSpawn& spawn) = 0;
   // Holds a vehicle at `speed` from now on (0: it stops where it is and stays; SUMO's drivers
   // behind it brake or change lanes).
-  void holdSpeed(const std::string& id, double speed);
+  virtual void holdSpeed(const std::string& id, double speed) = 0;
   // Makes a vehicle brake to stand, for good, with its front at `position` m along lane `lane` of
   // `edge` (an edge of its route still ahead; SUMO's stop semantics).
-  void stopAt(const std::string& id, const std::string& edge, double position, int lane);
+  virtual void stopAt(const std::string& id, const std::string& edge, double position, int lane) = 0;
   // Moves a vehicle to lane `lane` of its edge within `duration` s, whatever the gap: its own
   // lane-change model stops (a scripted cut-in), SUMO only avoids an immediate collision.
-  void forceLaneChange(const std::string& id, int lane, double duration);
+  virtual void forceLaneChange(const std::string& id, int lane, double duration) = 0;
   // Hands a vehicle (in the simulation) to the caller: SUMO no longer drives it or keeps its speed
   // safe; moveVehicle places it every step.
-  void setExternal(const std::string& id);
+  virtual void setExternal(const std::string& id) = 0;
 
   // Places a vehicle with its body centre at `center` (world frame) heading `yaw`; effective at
   // the next step (moveToXY semantics), anywhere, also off the road. With `keep_route` the
   // position is matched onto the vehicle's route (the ego: route progress and traffic lights).
-  void moveVehicle(const std::string& id, const Eigen::Vector2d& center, double yaw, double speed,
-                   bool keep_route = false);
+  virtual void moveVehicle(const std::string& id, const Eigen::Vector2d& center, double yaw, double speed,
+                           bool keep_route = false) = 0;
 
   // Traffic lights. The signals ahead of a vehicle on its route (nearest first): the light's id,
   // the controlled link, the distance from the vehicle's front to the stop line, and the signal
@@ -143,13 +145,15 @@ class TrafficSim {
     double distance = 0.0;
     char state = 'r';
   };
-  std::vector<SignalAhead> signalsAhead(const std::string& vehicle_id) const;
-  std::string trafficLightState(const std::string& tls) const;  // one letter per link, now
+  virtual std::vector<SignalAhead> signalsAhead(const std::string& vehicle_id) const = 0;
+  virtual std::string trafficLightState(const std::string& tls) const = 0;  // one letter per link, now
   // Sets every link's signal (one letter per link) until the next call or the end of the run.
-  void setTrafficLightState(const std::string& tls, const std::string& state);
+  virtual void setTrafficLightState(const std::string& tls, const std::string& state) = 0;
+
+ protected:
+  explicit TrafficSim(TrafficSimParams params) : params_(std::move(params)) {}
 
  private:
-  TrafficSim(TrafficSimParams params) : params_(std::move(params)) {}
   TrafficSimParams params_;
 };
 

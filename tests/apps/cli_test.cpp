@@ -40,22 +40,43 @@ TEST(Cli, HelpListsTheSubcommands) {
   EXPECT_NE(bad.code, 0);
 }
 
+// Runs each of `commands` with a copy of one of the build's libraries (`library`, relative to the
+// build folder) alone in `dir`, found there before the binary's run path: a module that library
+// loads from its own folder is missing.
+std::vector<CliRun> withoutItsModule(const testing::TempDir& dir, const std::filesystem::path& library,
+                                     const std::vector<std::string>& commands) {
+  const std::filesystem::path built = std::filesystem::path(OCCLOOP_BINARY).parent_path().parent_path() / library;
+  EXPECT_TRUE(std::filesystem::exists(built)) << built;
+  std::filesystem::copy_file(built, dir / library.filename());
+  ::setenv("LD_LIBRARY_PATH", dir.path().c_str(), 1);
+  std::vector<CliRun> runs;
+  for (const std::string& c : commands) runs.push_back(occloop(c));
+  ::unsetenv("LD_LIBRARY_PATH");
+  return runs;
+}
+
 // Without the torch module beside the registries' library, a torch command is an error naming the
 // module's path, and the commands without torch run as before.
 TEST(Cli, AMissingTorchModuleIsAClearErrorAndOnlyTorchCommandsNeedIt) {
   testing::TempDir dir;
-  const std::filesystem::path registries =
-      std::filesystem::path(OCCLOOP_BINARY).parent_path().parent_path() / "apps" / "liboccloop_registries.so";
-  ASSERT_TRUE(std::filesystem::exists(registries)) << registries;
-  std::filesystem::copy_file(registries, dir / "liboccloop_registries.so");
-  ::setenv("LD_LIBRARY_PATH", dir.path().c_str(), 1);  // searched before the binary's run path
-  const CliRun torch = occloop("infer --help");
-  const CliRun plain = occloop("info --help");
-  ::unsetenv("LD_LIBRARY_PATH");
-  EXPECT_EQ(torch.code, 1) << torch.out;
-  EXPECT_NE(torch.out.find("cannot load the torch module " + (dir / "liboccloop_torch.so").string()), std::string::npos)
-      << torch.out;
-  EXPECT_EQ(plain.code, 0) << plain.out;
+  const auto runs = withoutItsModule(dir, "apps/liboccloop_registries.so", {"infer --help", "info --help"});
+  EXPECT_EQ(runs[0].code, 1) << runs[0].out;
+  EXPECT_NE(runs[0].out.find("cannot load " + (dir / "liboccloop_torch.so").string()), std::string::npos)
+      << runs[0].out;
+  EXPECT_EQ(runs[1].code, 0) << runs[1].out;
+}
+
+// The same for the SUMO module: a run that opens a SUMO simulation is an error naming the module's
+// path beside liboccloop_sim.so; a command that runs none (here a scenario's check) runs as before.
+TEST(Cli, AMissingSumoModuleIsAClearErrorAndOnlySumoRunsNeedIt) {
+  testing::TempDir dir;
+  const auto runs = withoutItsModule(dir, "sim/liboccloop_sim.so",
+                                     {"closedloop --scenario scenarios/cut_in.yaml --out " + (dir / "out").string(),
+                                      "check-scenario scenarios/cut_in.yaml --out " + (dir / "check").string()});
+  EXPECT_NE(runs[0].code, 0) << runs[0].out;
+  EXPECT_NE(runs[0].out.find("cannot load " + (dir / "liboccloop_sumo.so").string()), std::string::npos)
+      << runs[0].out;
+  EXPECT_EQ(runs[1].code, 0) << runs[1].out;
 }
 
 TEST(Cli, InfoOnTheFixture) {
