@@ -17,13 +17,7 @@
 namespace occloop {
 namespace {
 
-std::unique_ptr<TrafficSim> openSim(const BuiltScenario& s) {
-  TrafficSimParams p;
-  p.step_length = kSimulationStep;
-  p.seed = s.config.seed;
-  p.collision_action = "none";  // collisions are the metrics' to judge, not SUMO's to resolve
-  return TrafficSim::open(s.files, p);
-}
+std::unique_ptr<TrafficSim> openSim(const BuiltScenario& s) { return TrafficSim::open(s.files, closedLoopTrafficParams(s.config.seed)); }
 
 // The traffic alone for the scenario's warm-up (random trips fill the net; programmed lights run
 // their programme at the episode's negative times), so that the episode starts in traffic.
@@ -195,6 +189,15 @@ const BuiltScenario& scenarioOf(const TrafficContext& c, const char* backend) {
 }
 
 }  // namespace
+
+TrafficSimParams closedLoopTrafficParams(std::uint64_t seed) {
+  TrafficSimParams p;
+  p.step_length = kSimulationStep;
+  p.seed = seed;
+  p.collision_action = "none";  // collisions are the metrics' to judge, not SUMO's to resolve
+  p.extra_args = {"--time-to-teleport", "-1"};
+  return p;
+}
 
 void registerSumoTraffic() {
   trafficRegistry().add("sumo_reactive", [](const TrafficContext& c) -> std::unique_ptr<TrafficBackend> {

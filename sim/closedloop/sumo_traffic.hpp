@@ -4,13 +4,22 @@
 // trips, its actors are spawned, held, made to change lanes and its lights programmed as it
 // scripts; the ego is placed every step on its own route (moveToXY), so SUMO's drivers see it.
 
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "sim/closedloop/traffic_backend.hpp"
+#include "sim/traffic/traffic_sim.hpp"
 
 namespace occloop {
+
+// SUMO's parameters for a closed-loop episode with `seed`: 0.1 s steps, collisions left to the
+// metrics, and no teleporting. SUMO takes a vehicle that has waited longer than its time-to-teleport
+// (300 s by default) off its lane, the ego too however it is placed; with one edge of route left
+// the ego leaves the simulation, so an ego standing that long at a light or in a jam would end its
+// episode. No vehicle waits that long in the library's episodes (warm-up and duration < 300 s).
+TrafficSimParams closedLoopTrafficParams(std::uint64_t seed);
 
 // Records the expert's run of `scenario` (its traffic only for non_reactive scenarios).
 ExpertRun recordExpert(const BuiltScenario& scenario);

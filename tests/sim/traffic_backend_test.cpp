@@ -4,6 +4,7 @@
 
 #include "sim/closedloop/closed_loop_experiment.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
+#include "sim/closedloop/sumo_traffic.hpp"
 #include "sim/closedloop/traffic_backend.hpp"
 
 #include <gtest/gtest.h>
@@ -68,6 +69,33 @@ class CountingObserver : public StepObserver {
   int replans = 0, steps = 0, actors_seen = 0, ended_with = -1;
   double last_t = -1.0;
 };
+
+// SUMO takes a vehicle that has waited longer than its time-to-teleport (300 s by default) off the
+// road, the ego too: placed every step at a standstill on its one-edge route, it leaves the
+// simulation at 300 s. With the closed loop's parameters it stays where it is put.
+TEST(SumoTraffic, AnEgoStandingLongerThanSumosTeleportTimeStaysInTheSimulation) {
+  testing::TempDir dir;
+  const BuiltScenario s = testing::shortScenario(dir);
+  const auto standsUntil = [&](const TrafficSimParams& p) {
+    auto sim = TrafficSim::open(s.files, p);
+    TrafficSim::VehicleSpawn ego{kEgoId, kEgoId, {"A0B0"}, sim->time(), 30.0, 0.0, 0};
+    sim->addVehicle(ego);
+    sim->step();
+    const auto start = sim->actor(kEgoId);
+    EXPECT_TRUE(start);
+    if (!start) return 0.0;
+    sim->setExternal(kEgoId);
+    while (sim->time() < 330.0 && sim->actor(kEgoId)) {
+      sim->moveVehicle(kEgoId, start->center.head<2>(), start->yaw, 0.0, /*keep_route=*/true);
+      sim->step();
+    }
+    return sim->time();
+  };
+  TrafficSimParams sumo_default;
+  sumo_default.step_length = 0.1;
+  EXPECT_LT(standsUntil(sumo_default), 310.0);
+  EXPECT_GE(standsUntil(closedLoopTrafficParams(4)), 330.0);
+}
 
 TEST(StepObservers, SeeEveryReplanAndStepAndTheEnd) {
   testing::TempDir dir;
