@@ -6,15 +6,16 @@
 # than the route's curves ahead allow at 2.5 m/s^2 of lateral acceleration, braking to them at
 # 2 m/s^2), consistency (distance to the previous replan's plan, so that the argmin of fresh
 # samples does not jump between replans) and stopping (obstacles within the stopping distance at
-# 2.5 m/s^2 beyond the last pose, so that it brakes early and softly for what it sees past its 3 s
-# horizon; weight 8); the route terms are 0 without a route or a previous plan. Candidates: ST-P3's
-# 1800 lines, circles and clothoids plus 360 along the route (route_fraction 0.2: the route's
-# lane with a lateral offset blended in, the only candidates that follow a junction's turn), every
-# one of them starting from the ego's current acceleration and ramping to its own at 3 m/s^3;
-# accelerations reach 1.5 m/s^2 at most (the controller overshoots by ~0.3; nuPlan's comfort bound
-# is 2.4), and the comfort term counts the first jerk from the current acceleration. Chosen on the
-# regression library (scenarios/); configs/experiments/sweep_route_candidates.yaml measures each
-# choice on scenario seeds it never saw.
+# 2.5 m/s^2 ahead of every pose, each with the obstacles of its time, so that it brakes early and
+# softly for what it sees; weight 2); the route terms are 0 without a route or a previous plan.
+# Candidates: ST-P3's 1800 lines, circles and clothoids plus 360 along the route (route_fraction
+# 0.2: the route's lane with a lateral offset blended in, the only candidates that follow a
+# junction's turn), every one of them starting from the ego's current acceleration and ramping to
+# its own at 3 m/s^3; accelerations reach 1.5 m/s^2 at most (the controller overshoots by ~0.3;
+# nuPlan's comfort bound is 2.4), and the comfort term (weight 1: ten times ST-P3's, which the
+# early braking affords) counts the first jerk from the current acceleration. Chosen on the
+# regression library (scenarios/); configs/experiments/sweep_route_candidates.yaml and
+# sweep_stopping_comfort.yaml measure each choice on scenario seeds it never saw.
 planner: sampling
 params:
   sampler:
@@ -37,14 +38,14 @@ params:
     - {name: headway, weight: 1.0, params: {distance_m: 10.0}}
     - {name: drivable, weight: 5.0}
     - {name: lane_divider, weight: 1.0, params: {radius_m: 1.0}}
-    - {name: comfort, weight: 0.1, params: {from_ego_acceleration: 1, max_longitudinal_accel: 2.0}}
+    - {name: comfort, weight: 1.0, params: {from_ego_acceleration: 1, max_longitudinal_accel: 2.0}}
     - {name: progress, weight: 0.5}
     - {name: speed_limit, weight: 1.0, params: {limit_mps: 13.9}}
     - {name: route_tracking, weight: 1.0, params: {lateral_weight: 1.0, heading_weight: 4.0, dead_zone_m: 0.2}}
     - {name: wrong_side, weight: 5.0, params: {lane_half_width_m: 1.6}}
     - {name: curve_speed, weight: 5.0, params: {lateral_accel_mps2: 2.5, decel_mps2: 2.0}}
     - {name: consistency, weight: 0.2}
-    - {name: stopping, weight: 8.0, params: {decel_mps2: 2.5}}
+    - {name: stopping, weight: 2.0, params: {decel_mps2: 2.5, every_pose: 1}}
   normalization: {strategy: none, terms: [safety]}
   refiner: {name: none}
   command_selection: final_offset

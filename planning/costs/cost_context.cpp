@@ -24,6 +24,15 @@ const LayerPrefixSum& CostContext::obstacle(int pose, double traj_dt) {
   return *obstacle_[k];
 }
 
+const NonzeroCounts& CostContext::obstacleCounts() {
+  if (!obstacle_counts_) {
+    std::vector<const float*> layers;
+    for (int k = 0; k < input_.bev.steps; ++k) layers.push_back(input_.bev.obstacleLayer(k));
+    obstacle_counts_.emplace().build(layers, grid());
+  }
+  return *obstacle_counts_;
+}
+
 const LayerPrefixSum& CostContext::obstacleOnDrivable(int pose, double traj_dt) {
   const int k = layerOf(pose, traj_dt);
   if (!headway_[k]) {

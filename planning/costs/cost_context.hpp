@@ -25,6 +25,9 @@ class CostContext {
   const LayerPrefixSum& obstacle(int pose, double traj_dt);
   // Obstacle x drivable at pose k (the headway term's map).
   const LayerPrefixSum& obstacleOnDrivable(int pose, double traj_dt);
+  // Where any obstacle layer of the stack is non-zero: a rectangle over none of those cells sums
+  // to 0 in every layer (one table for all poses, so it is cheap to build).
+  const NonzeroCounts& obstacleCounts();
   // The static layers' sums under the plain footprint at every pose of `c`, both channels from one
   // pass over one interleaved prefix table: 1 - drivable, and the lane-divider cost (1 - d / r)^2
   // for cells within r = laneRadius() of a divider (d in metres), else 0. [k * n + p], in
@@ -77,6 +80,7 @@ class CostContext {
   const PlanningInput& input_;
   EgoFootprint footprint_;
   std::vector<std::optional<LayerPrefixSum>> obstacle_, headway_;
+  std::optional<NonzeroCounts> obstacle_counts_;
   std::optional<LayerPrefixSum> static_layers_;
   double lane_radius_ = 1.0;
   bool static_sums_valid_ = false;

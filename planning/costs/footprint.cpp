@@ -21,6 +21,43 @@ float LayerPrefixSum::sum(const OrientedRect& r) const {
   return total;
 }
 
+void NonzeroCounts::build(const std::vector<const float*>& layers, const BevGridSpec& grid) {
+  grid_ = grid;
+  const std::size_t stride = grid.nx + 1;
+  table_.assign(stride * (grid.ny + 1), 0);
+  std::vector<std::uint8_t> any(grid.nx);
+  for (int j = 0; j < grid.ny; ++j) {
+    const std::size_t row = static_cast<std::size_t>(j) * grid.nx;
+    std::fill(any.begin(), any.end(), 0);
+    for (const float* layer : layers) {
+      for (int i = 0; i < grid.nx; ++i) any[i] |= layer[row + i] != 0.f;
+    }
+    const std::int32_t* below = table_.data() + static_cast<std::size_t>(j) * stride;
+    std::int32_t* here = table_.data() + static_cast<std::size_t>(j + 1) * stride;
+    std::int32_t in_row = 0;
+    for (int i = 0; i < grid.nx; ++i) {
+      in_row += any[i];
+      here[i + 1] = below[i + 1] + in_row;
+    }
+  }
+}
+
+bool NonzeroCounts::anyNear(const OrientedRect& r) const {
+  using footprint_detail::fastFloor;
+  const double inv = 1.0 / grid_.resolution;
+  const double c = std::abs(r.cos_yaw), s = std::abs(r.sin_yaw);
+  const double ext_x = c * r.half_length + s * r.half_width, ext_y = s * r.half_length + c * r.half_width;
+  // Cell i's centre lies at min + (i + 0.5) res: the cells whose centres the box can hold, widened by one.
+  const int i0 = std::max(0, fastFloor((r.cx - ext_x - grid_.min_x) * inv - 0.5));
+  const int i1 = std::min(grid_.nx - 1, fastFloor((r.cx + ext_x - grid_.min_x) * inv - 0.5) + 1);
+  const int j0 = std::max(0, fastFloor((r.cy - ext_y - grid_.min_y) * inv - 0.5));
+  const int j1 = std::min(grid_.ny - 1, fastFloor((r.cy + ext_y - grid_.min_y) * inv - 0.5) + 1);
+  if (i0 > i1 || j0 > j1) return false;
+  const std::size_t stride = grid_.nx + 1;
+  const auto at = [&](int i, int j) { return table_[static_cast<std::size_t>(j) * stride + i]; };
+  return at(i1 + 1, j1 + 1) - at(i0, j1 + 1) - at(i1 + 1, j0) + at(i0, j0) > 0;
+}
+
 int LayerPrefixSum::count(const OrientedRect& r) const {
   int n = 0;
   forEachRectRow(grid_, r, [&](int, int i0, int i1) { n += i1 - i0 + 1; });

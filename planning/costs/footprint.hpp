@@ -128,6 +128,25 @@ class LayerPrefixSum {
   }
 };
 
+// Which cells of a layer are non-zero, as a summed-area table of counts (exact integers): whether
+// a rectangle can hold any of them, in O(1). A rectangle whose box of cells holds none sums to 0
+// whatever its rotation, so a sum over it can be skipped (the stopping term's strips, mostly over
+// free road).
+class NonzeroCounts {
+ public:
+  void build(const float* layer, const BevGridSpec& grid) { build(std::vector<const float*>{layer}, grid); }
+  // Of the cells that are non-zero in any of `layers` (one table for a stack of time steps).
+  void build(const std::vector<const float*>& layers, const BevGridSpec& grid);
+  // Whether any non-zero cell lies in the axis-aligned box of cells around `r` (one cell wider on
+  // every side than the cells whose centres `r` can hold). False: LayerPrefixSum::sum(r) of the
+  // same layer would add only zeros.
+  bool anyNear(const OrientedRect& r) const;
+
+ private:
+  BevGridSpec grid_;
+  std::vector<std::int32_t> table_;  // (ny + 1) x (nx + 1): non-zero cells below and left of each corner
+};
+
 namespace footprint_detail {
 // floor for |x| < 2^20, without a libm call (the build targets baseline x86-64).
 inline int fastFloor(double x) { return static_cast<int>(x + 1048576.0) - 1048576; }

@@ -205,6 +205,7 @@ class StoppingCost : public CostTerm {
   void addPose(CostContext& ctx, const CandidateSet& c, int k, std::vector<float>& out) const {
     const EgoFootprint& fp = ctx.footprint();
     const LayerPrefixSum& occ = ctx.obstacle(k, c.dt);
+    const NonzeroCounts& any = ctx.obstacleCounts();
     for (int i = 0; i < c.size(); ++i) {
       const int q = c.index(i, k);
       const double v = c.v[q], reach = v * v / (2.0 * decel_);
@@ -212,6 +213,7 @@ class StoppingCost : public CostTerm {
       const double cy = std::cos(c.yaw[q]), sy = std::sin(c.yaw[q]);
       const double along = fp.center_ahead_of_rear_axle + 0.5 * fp.length + 0.5 * reach;  // front to stop
       const OrientedRect strip{c.x[q] + cy * along, c.y[q] + sy * along, cy, sy, 0.5 * reach, 0.5 * fp.width};
+      if (!any.anyNear(strip)) continue;  // only free cells: 0
       out[i] += clampPoseCost(occ.sum(strip), clamp_);
     }
   }

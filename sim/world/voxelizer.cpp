@@ -206,25 +206,50 @@ OccupancyVolume voxelize(const World& world, const std::vector<ActorShape>& acto
   return volume;
 }
 
+namespace {
+
+// Ground: in every column, the voxel whose height range holds the ground plane (z = 0 in the world).
+void voxelizeGround(const World& world, const VoxelizeRequest& r, OccupancyVolume& volume) {
+  const VoxelGridSpec& spec = r.spec;
+  const SE3& world_from_volume = r.world_from_volume;
+  const double dz_world = world_from_volume.rotate(Eigen::Vector3d::UnitZ()).z();
+  const auto layerOf = [&](double z_ground) {
+    return static_cast<int>(std::floor((z_ground - spec.min.z()) / spec.voxel_size.z()));
+  };
+  // A volume turned about z alone (an ego or a level sensor): the rotation leaves heights as they
+  // are, so the plane lies at the same height under every column, and the ground point's x and y
+  // are those of the column centre at height 0 (bit for bit: the rotation's x and y do not read z).
+  const Eigen::Quaterniond& q = world_from_volume.rotation();
+  const bool level = q.x() == 0.0 && q.y() == 0.0 && dz_world == 1.0;
+  const int level_iz = level ? layerOf(-world_from_volume.translation().z()) : -1;
+  if (level && (level_iz < 0 || level_iz >= spec.dims.z())) return;
+  for (int y = 0; y < spec.dims.y(); ++y) {
+    for (int x = 0; x < spec.dims.x(); ++x) {
+      const Eigen::Vector3d c = spec.centerOf({x, y, 0});
+      if (level) {
+        const Eigen::Vector3d g = world_from_volume * Eigen::Vector3d(c.x(), c.y(), 0.0);
+        volume.setLabel(x, y, level_iz, world.ground.at(g.x(), g.y()));
+        continue;
+      }
+      // The ground point under the column: solve for z where the world height is 0.
+      const Eigen::Vector3d w0 = world_from_volume * Eigen::Vector3d(c.x(), c.y(), 0.0);
+      const double z_ground = dz_world != 0 ? -w0.z() / dz_world : 0.0;
+      const int iz = layerOf(z_ground);
+      if (iz < 0 || iz >= spec.dims.z()) continue;
+      const Eigen::Vector3d g = world_from_volume * Eigen::Vector3d(c.x(), c.y(), z_ground);
+      volume.setLabel(x, y, iz, world.ground.at(g.x(), g.y()));
+    }
+  }
+}
+
+}  // namespace
+
 void voxelizeInto(const World& world, const std::vector<ActorShape>& actors, const VoxelizeRequest& r,
                   OccupancyVolume& volume) {
   resetFor(r, volume);
   const VoxelGridSpec& spec = r.spec;
   const SE3 volume_from_world = r.world_from_volume.inverse();
-  // Ground: in every column, the voxel whose height range holds the ground plane (z = 0 in the world).
-  for (int y = 0; y < spec.dims.y(); ++y) {
-    for (int x = 0; x < spec.dims.x(); ++x) {
-      const Eigen::Vector3d c = spec.centerOf({x, y, 0});
-      // The ground point under the column: solve for z where the world height is 0.
-      const Eigen::Vector3d w0 = r.world_from_volume * Eigen::Vector3d(c.x(), c.y(), 0.0);
-      const double dz_world = r.world_from_volume.rotate(Eigen::Vector3d::UnitZ()).z();
-      const double z_ground = dz_world != 0 ? -w0.z() / dz_world : 0.0;
-      const int iz = static_cast<int>(std::floor((z_ground - spec.min.z()) / spec.voxel_size.z()));
-      if (iz < 0 || iz >= spec.dims.z()) continue;
-      const Eigen::Vector3d g = r.world_from_volume * Eigen::Vector3d(c.x(), c.y(), z_ground);
-      volume.setLabel(x, y, iz, world.ground.at(g.x(), g.y()));
-    }
-  }
+  voxelizeGround(world, r, volume);
   // Static objects, then actors (whose parts win where they overlap).
   const Eigen::Vector3d lo = spec.min, hi = spec.max();
   auto nearby = [&](const Box3D& world_box) {

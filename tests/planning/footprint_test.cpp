@@ -53,6 +53,44 @@ TEST(Footprint, PrefixSumsAreExactForRotatedRectangles) {
   }
 }
 
+// The counts of non-zero cells say where a rectangle can hold one: where they say none, its
+// centres hold only zeros (brute force over every cell); a rectangle over a non-zero cell's centre
+// is always near one; an empty layer has none anywhere.
+TEST(Footprint, NonzeroCountsFindEveryRectangleThatHoldsANonZeroCell) {
+  const BevGridSpec g = BevGridSpec::stp3();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> val(0.f, 1.f);
+  std::vector<float> layer(g.numCells(), 0.f);
+  for (auto& v : layer) v = val(rng) < 0.002f ? 0.5f + val(rng) : 0.f;  // ~80 sparse cells
+  NonzeroCounts counts;
+  counts.build(layer.data(), g);
+  std::uniform_real_distribution<double> pos(-52, 52), ang(-M_PI, M_PI), size(0.2, 20);
+  int skipped = 0, kept = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double yaw = ang(rng);
+    const OrientedRect r{pos(rng), pos(rng), std::cos(yaw), std::sin(yaw), size(rng), 0.2 + 0.1 * size(rng)};
+    bool holds = false;
+    for (int j = 0; j < g.ny && !holds; ++j) {
+      for (int i = 0; i < g.nx && !holds; ++i) {
+        const Eigen::Vector2d c = g.centerOf(i, j);
+        const double dx = c.x() - r.cx, dy = c.y() - r.cy;
+        const double u = r.cos_yaw * dx + r.sin_yaw * dy, w = -r.sin_yaw * dx + r.cos_yaw * dy;
+        holds = std::abs(u) <= r.half_length && std::abs(w) <= r.half_width && layer[g.flatIndex(i, j)] != 0.f;
+      }
+    }
+    const bool near = counts.anyNear(r);
+    if (holds) {
+      EXPECT_TRUE(near) << trial;
+    }
+    (near ? kept : skipped)++;
+  }
+  EXPECT_GT(skipped, 500);  // the test has teeth: most rectangles over a sparse layer are skipped
+  EXPECT_GT(kept, 100);
+  const std::vector<float> empty(g.numCells(), 0.f);
+  counts.build(empty.data(), g);
+  EXPECT_FALSE(counts.anyNear({0, 0, 1, 0, 60, 60}));
+}
+
 }  // namespace
 }  // namespace occloop
 
