@@ -48,6 +48,11 @@ function(occloop_test name)
   if(OCCLOOP_TEST_OPTIMIZATION AND NOT OCCLOOP_SANITIZE_CORE)
     target_compile_options(${name} PRIVATE ${OCCLOOP_TEST_OPTIMIZATION})  # after the build type's -O3: it wins
   endif()
+  if(OCCLOOP_SANITIZE_CORE)
+    # The sanitizer tree builds its libraries file by file (their includes stay checked there) and
+    # its test programs in unity batches, as the main build does.
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${OCCLOOP_UNITY_BATCH_SIZE})
+  endif()
   if(TARGET occloop_sumo)  # loaded at run time by the tests that open a TrafficSim
     add_dependencies(${name} occloop_sumo)
   endif()
