@@ -12,7 +12,7 @@
 # 0.2: the route's lane with a lateral offset blended in, the only candidates that follow a
 # junction's turn), every one of them starting from the ego's current acceleration and ramping to
 # its own at 3 m/s^3; accelerations reach 1.5 m/s^2 at most (the controller overshoots by ~0.3;
-# nuPlan's comfort bound is 2.4), and the comfort term (weight 1: ten times ST-P3's, which the
+# nuPlan's comfort bound is 2.4), and the comfort term (weight 0.5: five times ST-P3's, which the
 # early braking affords) counts the first jerk from the current acceleration. Chosen on the
 # regression library (scenarios/); configs/experiments/sweep_route_candidates.yaml and
 # sweep_stopping_comfort.yaml measure each choice on scenario seeds it never saw.
@@ -38,7 +38,7 @@ params:
     - {name: headway, weight: 1.0, params: {distance_m: 10.0}}
     - {name: drivable, weight: 5.0}
     - {name: lane_divider, weight: 1.0, params: {radius_m: 1.0}}
-    - {name: comfort, weight: 1.0, params: {from_ego_acceleration: 1, max_longitudinal_accel: 2.0}}
+    - {name: comfort, weight: 0.5, params: {from_ego_acceleration: 1, max_longitudinal_accel: 2.0}}
     - {name: progress, weight: 0.5}
     - {name: speed_limit, weight: 1.0, params: {limit_mps: 13.9}}
     - {name: route_tracking, weight: 1.0, params: {lateral_weight: 1.0, heading_weight: 4.0, dead_zone_m: 0.2}}
