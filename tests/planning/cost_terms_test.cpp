@@ -213,17 +213,21 @@ TEST(CostTerms, ConsistencyMeasuresTheDistanceToThePreviousPlan) {
   EXPECT_NEAR(evaluate("consistency", in, straight(4.0), 4.f), 1.f + 4.f, 1e-4);
 }
 
-TEST(CostTerms, StoppingCountsObstaclesWithinTheStoppingDistanceBeyondTheHorizon) {
-  PlanningInput in;
-  in.bev = BevLayers::empty();
-  // An obstacle row across the road 30 m ahead of the origin, in every layer.
+// An obstacle row across the road at x (|y| <= 5 m), in every layer of the BEV stack.
+void obstacleRowAcross(PlanningInput& in, double x) {
   for (int k = 0; k < in.bev.steps; ++k) {
     for (double y = -5; y <= 5; y += 0.5) {
-      const auto cell = in.bev.grid.cellOf({30.1, y});
+      const auto cell = in.bev.grid.cellOf({x, y});
       ASSERT_TRUE(cell.has_value());
       in.bev.obstacleLayer(k)[in.bev.grid.flatIndex(cell->x(), cell->y())] = 1.f;
     }
   }
+}
+
+TEST(CostTerms, StoppingCountsObstaclesWithinTheStoppingDistanceBeyondTheHorizon) {
+  PlanningInput in;
+  in.bev = BevLayers::empty();
+  obstacleRowAcross(in, 30.1);  // 30 m ahead of the origin
   // At 4 m/s the last pose is at 12 m, the front at 12 + 1.44 + 2.04 m, the stopping distance at
   // 3 m/s^2 2.7 m: short of the obstacle (its cells' centres at x = 30.25). At 8 m/s the last pose
   // is at 24 m, the front at 27.5 m, and 10.7 m of stopping distance reach the obstacle: its cells
@@ -246,12 +250,7 @@ TEST(CostTerms, StoppingAtEveryPoseSeesWhatTheLastPoseLeavesBeyondTheBev) {
   in.bev = BevLayers::empty();
   // A row 40 m ahead, at 14 m/s: the last pose (42 m) is past it and its strip beyond the BEV's
   // 50 m; the poses at 7 .. 35 m stop within 32.7 m of their fronts (3 m/s^2) and reach it.
-  for (int k = 0; k < in.bev.steps; ++k) {
-    for (double y = -5; y <= 5; y += 0.5) {
-      const auto cell = in.bev.grid.cellOf({40.1, y});
-      in.bev.obstacleLayer(k)[in.bev.grid.flatIndex(cell->x(), cell->y())] = 1.f;
-    }
-  }
+  obstacleRowAcross(in, 40.1);
   EXPECT_FLOAT_EQ(evaluate("stopping", in, straight(14.0), 14.f), 0.f);
   const float every = evaluate("stopping", in, straight(14.0), 14.f, {{"every_pose", 1.0}});
   EXPECT_GE(every, 5 * 3.f);
