@@ -36,6 +36,7 @@ add_executable(occloop
   cmd_eval_occ.cpp
   cmd_eval_det.cpp
   cmd_baseline_occ.cpp
+  cmd_annotate_occ.cpp
   cmd_plan_viz.cpp
   cmd_synth.cpp
   cmd_openloop.cpp
@@ -45,7 +46,7 @@ add_executable(occloop
   cmd_check_scenario.cpp
   cmd_report.cpp
 )
-target_link_libraries(occloop PRIVATE ${OCCLOOP_EMBED_PYTHON} occloop_cli occloop_registries occloop_core occloop_perception occloop_planning occloop_openloop occloop_closedloop occloop_sweep occloop_regress occloop_report occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(occloop PRIVATE ${OCCLOOP_EMBED_PYTHON} occloop_cli occloop_registries occloop_core occloop_perception occloop_annotation occloop_planning occloop_openloop occloop_closedloop occloop_sweep occloop_regress occloop_report occloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 occloop_target_defaults(occloop)
 set_target_properties(occloop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 add_dependencies(occloop occloop_torch occloop_sumo)  # the binary loads them

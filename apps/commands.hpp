@@ -22,6 +22,7 @@ Command addRenderOccCommand(CLI::App& app);
 Command addEvalOccCommand(CLI::App& app);
 Command addEvalDetCommand(CLI::App& app);
 Command addBaselineOccCommand(CLI::App& app);
+Command addAnnotateOccCommand(CLI::App& app);
 Command addPlanVizCommand(CLI::App& app);
 Command addSynthCommand(CLI::App& app);
 Command addOpenLoopCommand(CLI::App& app);

@@ -43,6 +43,7 @@ std::vector<occloop::apps::Command> addCommands(CLI::App& app, std::string_view 
       occloop::apps::addEvalOccCommand(app),
       occloop::apps::addEvalDetCommand(app),
       occloop::apps::addBaselineOccCommand(app),
+      occloop::apps::addAnnotateOccCommand(app),
       occloop::apps::addPlanVizCommand(app),
       occloop::apps::addSynthCommand(app),
       occloop::apps::addOpenLoopCommand(app),

@@ -29,7 +29,7 @@
 #include "core/log/log.hpp"
 #include "sim/closedloop/closed_loop_runner.hpp"
 #include "sim/openloop/openloop_experiment.hpp"
-#include "sim/sensors/camera_visibility.hpp"
+#include "core/grid/camera_visibility.hpp"
 #include "sim/sensors/lidar_sim.hpp"
 #include "sim/sensors/sensor_rig.hpp"
 #include "sim/traffic/scenario_generation.hpp"

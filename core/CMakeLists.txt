@@ -6,6 +6,7 @@ occloop_library(occloop_core
     geometry/polyline.cpp
     grid/voxel_grid.cpp
     grid/occupancy_volume.cpp
+    grid/camera_visibility.cpp
     classes/class_tables.cpp
     config/yaml_config.cpp
     config/config_paths.cpp
@@ -38,7 +39,7 @@ occloop_library(occloop_core
   PUBLIC
     Eigen3::Eigen yaml-cpp spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE
-    PkgConfig::LIBZIP PNG::PNG libjpeg-turbo::turbojpeg PkgConfig::CAIRO Threads::Threads
+    PkgConfig::LIBZIP PNG::PNG libjpeg-turbo::turbojpeg PkgConfig::CAIRO Threads::Threads TBB::tbb
 )
 
 # The vehicle file is compiled in (core/vehicle/vehicle_params.cpp): one home for the ego's numbers.

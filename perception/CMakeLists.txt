@@ -16,4 +16,18 @@ occloop_library(occloop_perception
     occloop_core
 )
 
+# The OpenOcc annotation pipeline (`occloop annotate-occ`): labels from LiDAR sweeps and boxes.
+occloop_library(occloop_annotation
+  SOURCES
+    annotation/box_track.cpp
+    annotation/scene_sweeps.cpp
+    annotation/voxel_votes.cpp
+    annotation/key_frame_annotator.cpp
+    annotation/annotate_occ.cpp
+  PUBLIC
+    occloop_core
+  PRIVATE
+    TBB::tbb
+)
+
 add_subdirectory(occnet)

@@ -72,7 +72,6 @@ occloop_library(occloop_sim
     sensors/sensor_rig.cpp
     sensors/ray_caster.cpp
     sensors/lidar_sim.cpp
-    sensors/camera_visibility.cpp
     sensors/visibility_filter.cpp
     sensors/camera_render.cpp
     sensors/observation_cameras.cpp

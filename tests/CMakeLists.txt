@@ -57,6 +57,7 @@ occloop_test(occloop_perception_tests
     perception/lidarseg_metrics_test.cpp
     perception/detection_eval_test.cpp
     perception/occupancy_baselines_test.cpp
+    perception/annotation_test.cpp
     perception/volume_tensor_test.cpp  # torch's headers from here on
     perception/deformable_attention_test.cpp
     perception/backbone_test.cpp
@@ -67,7 +68,7 @@ occloop_test(occloop_perception_tests
     perception/occnet_training_test.cpp
     perception/occnet_source_test.cpp
     perception/detection_head_test.cpp
-  LINK occloop_perception occloop_occnet
+  LINK occloop_perception occloop_occnet occloop_annotation
 )
 
 occloop_test(occloop_planning_tests

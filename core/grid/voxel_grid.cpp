@@ -26,6 +26,9 @@ VoxelGridSpec VoxelGridSpec::preset(const std::string& name) {
   if (name == "openocc_v1") {
     return fromRange({-50, -50, -5}, {50, 50, 3}, {0.5, 0.5, 0.5}, name);
   }
+  if (name == "openocc_v1_0.25") {  // the OccNet paper's voxel-size study
+    return fromRange({-50, -50, -5}, {50, 50, 3}, {0.25, 0.25, 0.25}, name);
+  }
   if (name == "occ3d" || name == "openocc_v2") {
     return fromRange({-40, -40, -1}, {40, 40, 5.4}, {0.4, 0.4, 0.4}, name);
   }
@@ -33,7 +36,7 @@ VoxelGridSpec VoxelGridSpec::preset(const std::string& name) {
   throw std::invalid_argument("unknown voxel grid preset '" + name + "' (known: " + known + ")");
 }
 
-std::vector<std::string> VoxelGridSpec::presetNames() { return {"openocc_v1", "occ3d", "openocc_v2"}; }
+std::vector<std::string> VoxelGridSpec::presetNames() { return {"openocc_v1", "openocc_v1_0.25", "occ3d", "openocc_v2"}; }
 
 Eigen::Vector3i VoxelGridSpec::floorIndex(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d f = (p - min).cwiseQuotient(voxel_size);

@@ -18,7 +18,8 @@ struct VoxelGridSpec {
   Eigen::Vector3d voxel_size = Eigen::Vector3d::Ones();
   Eigen::Vector3i dims = Eigen::Vector3i::Ones();
 
-  // Presets: "openocc_v1" (0.5 m, [-50,50]^2 x [-5,3], LiDAR frame), "occ3d" and "openocc_v2"
+  // Presets: "openocc_v1" (0.5 m, [-50,50]^2 x [-5,3], LiDAR frame), "openocc_v1_0.25" (the same
+  // range at 0.25 m, the paper's voxel-size study), "occ3d" and "openocc_v2"
   // (0.4 m, [-40,40]^2 x [-1,5.4], ego frame). Throws std::invalid_argument listing the names.
   static VoxelGridSpec preset(const std::string& name);
   static std::vector<std::string> presetNames();

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "core/math/hash.hpp"
-#include "sim/sensors/camera_visibility.hpp"
+#include "core/grid/camera_visibility.hpp"
 #include "sim/sensors/lidar_sim.hpp"
 #include "sim/sensors/ray_caster.hpp"
 #include "sim/world/voxelizer.hpp"

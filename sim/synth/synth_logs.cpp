@@ -26,7 +26,7 @@
 #include "core/log/log.hpp"
 #include "core/math/random.hpp"
 #include "sim/sensors/camera_render.hpp"
-#include "sim/sensors/camera_visibility.hpp"
+#include "core/grid/camera_visibility.hpp"
 #include "sim/sensors/lidar_sim.hpp"
 #include "sim/sensors/sensor_rig.hpp"
 #include "sim/world/actor_shapes.hpp"

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/grid/occupancy_volume.hpp"
+#include "core/grid/voxel_traversal.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace occloop {
@@ -77,6 +78,40 @@ TEST(OccupancyVolume, CountsAndResamplesByMajority) {
   EXPECT_EQ(shifted.label(1, 0, 0), openocc::kCar);
   EXPECT_EQ(shifted.label(0, 0, 0), openocc::kFree);
   EXPECT_EQ(shifted.numOccupied(), 1);  // the truck block moved out of the grid
+}
+
+}  // namespace
+}  // namespace occloop
+
+namespace occloop {
+namespace {
+
+TEST(VoxelTraversal, VisitsTheCrossedVoxelsInOrderAndStopsAtTheSegmentsEnd) {
+  const VoxelGridSpec g = VoxelGridSpec::fromRange({0, 0, 0}, {4, 4, 1}, {1, 1, 1});
+  std::vector<std::int64_t> seen;
+  auto record = [&](std::int64_t f) {
+    seen.push_back(f);
+    return true;
+  };
+  // Along x through the middle of row y = 1, from outside the grid to x = 2.5.
+  traverseVoxels(g, {-1.0, 1.5, 0.5}, {1.0, 0.0, 0.0}, 3.5, record);
+  EXPECT_EQ(seen, (std::vector<std::int64_t>{g.flatIndex(0, 1, 0), g.flatIndex(1, 1, 0), g.flatIndex(2, 1, 0)}));
+  // A diagonal crosses one face at a time; a visitor that returns false stops the walk.
+  seen.clear();
+  traverseVoxels(g, {0.5, 0.2, 0.5}, {1.0, 1.0, 0.0}, 10.0, record);
+  // x = 1 comes at t 0.5, y = 1 at t 0.8, x = 2 at 1.5, y = 2 at 1.8, ...
+  std::vector<std::int64_t> diagonal;
+  for (const auto& [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}, {3, 2}, {3, 3}}) {
+    diagonal.push_back(g.flatIndex(x, y, 0));
+  }
+  EXPECT_EQ(seen, diagonal);
+  seen.clear();
+  int calls = 0;
+  traverseVoxels(g, {0.5, 0.5, 0.5}, {1.0, 0.0, 0.0}, 10.0, [&](std::int64_t) { return ++calls < 2; });
+  EXPECT_EQ(calls, 2);
+  // A segment that misses the grid visits nothing.
+  traverseVoxels(g, {0.5, 5.5, 0.5}, {1.0, 0.0, 0.0}, 10.0, record);
+  EXPECT_TRUE(seen.empty());
 }
 
 }  // namespace

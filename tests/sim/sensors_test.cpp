@@ -2,7 +2,7 @@
 
 #include "core/classes/class_tables.hpp"
 #include "sim/sensors/camera_render.hpp"
-#include "sim/sensors/camera_visibility.hpp"
+#include "core/grid/camera_visibility.hpp"
 #include "sim/sensors/lidar_sim.hpp"
 #include "sim/sensors/observation_cameras.hpp"
 #include "sim/sensors/ray_caster.hpp"
