@@ -110,4 +110,16 @@ double OccupancyConfusion::geometricIoU() const {
   return tp == 0 ? 0.0 : static_cast<double>(tp) / static_cast<double>(tp + fp + fn);
 }
 
+double OccupancyConfusion::relativeDensity() const {
+  const int free = freeLabel(scheme_);
+  std::int64_t pred = 0, gt = 0;
+  for (int g = 0; g < n_; ++g) {
+    for (int p = 0; p < n_; ++p) {
+      pred += p != free ? count(g, p) : 0;
+      gt += g != free ? count(g, p) : 0;
+    }
+  }
+  return gt == 0 ? std::numeric_limits<double>::quiet_NaN() : double(pred) / double(gt);
+}
+
 }  // namespace occloop

@@ -54,6 +54,9 @@ class OccupancyConfusion {
   double foregroundMeanIoU(const std::string& convention) const;
   // Occupied-vs-free IoU; 0 when no voxel is occupied in both.
   double geometricIoU() const;
+  // Predicted occupied voxels / ground-truth occupied voxels (a label set's density against the
+  // exact one); NaN when the ground truth has none.
+  double relativeDensity() const;
   std::int64_t voxelsCounted() const { return counted_; }
 
  private:

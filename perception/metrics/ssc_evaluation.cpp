@@ -86,6 +86,21 @@ void addDatasetMetrics(SscEvaluation& e, const nuscenes::Dataset& ds, const std:
   ++e.lidarseg_frames;
 }
 
+bool isForegroundIn(ClassScheme scheme, std::uint8_t label) {
+  return scheme == ClassScheme::OpenOcc ? openocc::isForeground(label) : label >= 1 && label <= 10;
+}
+
+void addFlow(FlowEndPointError& f, const OccupancyVolume& pred, const OccupancyVolume& gt) {
+  if (!pred.hasFlow() || !gt.hasFlow()) return;
+  const bool masked = gt.hasCameraMask();
+  for (std::size_t i = 0; i < gt.labels().size(); ++i) {
+    if (masked && gt.cameraMask()[i] == 0) continue;
+    if (!isForegroundIn(gt.scheme(), gt.labels()[i]) || !isForegroundIn(pred.scheme(), pred.labels()[i])) continue;
+    f.sum += double((pred.flow()[i] - gt.flow()[i]).norm());
+    ++f.voxels;
+  }
+}
+
 void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyFrame& pred_frame,
               const nuscenes::Dataset* dataset) {
   const ClassScheme scheme = sscConventionScheme(e.convention);
@@ -101,6 +116,7 @@ void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyF
   e.camera_mask.add(pred, gt, true);
   e.all_voxels.add(pred, gt, false);
   e.per_scene.try_emplace(gt_frame.scene, sscConventionScheme(e.convention)).first->second.add(pred, gt, true);
+  addFlow(e.flow, pred, gt);
   ++e.frames;
   if (dataset) addDatasetMetrics(e, *dataset, gt_frame.sample_token, gt, pred);
 }
@@ -228,6 +244,10 @@ SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& predicti
   return e;
 }
 
+double FlowEndPointError::mean() const {
+  return voxels == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / double(voxels);
+}
+
 SscSceneIntervals sceneIntervals(const SscEvaluation& e, int resamples, std::uint64_t seed) {
   SscSceneIntervals out;
   out.scenes = e.per_scene.size();
@@ -320,12 +340,14 @@ nlohmann::ordered_json toJson(const SscEvaluation& e) {
     m["miou"] = percent(c->meanIoU(e.convention));
     m["foreground_miou"] = percent(c->foregroundMeanIoU(e.convention));
     m["iou_geo"] = percent(c->geometricIoU());
+    m["relative_density"] = c->relativeDensity();
     nlohmann::ordered_json per_class;
     for (int l : c->averagedLabels(e.convention))
       per_class[std::string(className(c->scheme(), l))] = percent(c->iou(l, e.convention));
     m["per_class_iou"] = per_class;
     j[key] = m;
   }
+  if (e.flow.voxels > 0) j["flow_epe"] = {{"voxels", e.flow.voxels}, {"mean_m_per_s", e.flow.mean()}};
   const SscSceneIntervals ci = sceneIntervals(e);
   const auto pair = [](const std::array<double, 2>& v) { return nlohmann::ordered_json{percent(v[0]), percent(v[1])}; };
   j["camera_mask"]["intervals_over_scenes"] = {{"scenes", ci.scenes}, {"resamples", ci.resamples}, {"miou", pair(ci.miou)},
@@ -363,6 +385,8 @@ std::string toMarkdown(const SscEvaluation& e) {
   md += fmt::format("| foreground mIoU | {} | {} |\n", cell(m.foregroundMeanIoU(e.convention)),
                     cell(a.foregroundMeanIoU(e.convention)));
   md += fmt::format("| IoU_geo | {} | {} |\n", cell(m.geometricIoU()), cell(a.geometricIoU()));
+  md += fmt::format("| relative density (predicted / true occupied) | {:.3f} | {:.3f} |\n", m.relativeDensity(),
+                    a.relativeDensity());
   for (int l : m.averagedLabels(e.convention)) {
     md += fmt::format("| {} | {} | {} |\n", className(m.scheme(), l), cell(m.iou(l, e.convention)),
                       cell(a.iou(l, e.convention)));
@@ -380,6 +404,10 @@ std::string toMarkdown(const SscEvaluation& e) {
   if (e.others_to_free > 0) {
     md += fmt::format("{} voxels of Occ3D class 'others' have no OpenOcc class and were counted as free.\n",
                       e.others_to_free);
+  }
+  if (e.flow.voxels > 0) {
+    md += fmt::format("Flow end-point error: {:.3f} m/s over {} foreground voxels that both label foreground.\n",
+                      e.flow.mean(), e.flow.voxels);
   }
   return md + sceneMarkdown(e) + datasetMetricsMarkdown(e);
 }

@@ -40,8 +40,17 @@ struct OccupancyFrame {
 // neither an index nor a folder with labels.npz files.
 std::vector<OccupancyFrame> listOccupancyFrames(const std::filesystem::path& source);
 
+// Flow end-point error (m/s) over the ground truth's foreground voxels (in its camera mask where it
+// has one) that the prediction also labels foreground, on frames where both carry flow.
+struct FlowEndPointError {
+  double sum = 0.0;
+  std::int64_t voxels = 0;
+  double mean() const;  // NaN without voxels
+};
+
 struct SscEvaluation {
   std::string convention;
+  FlowEndPointError flow;
   std::int64_t frames = 0;
   std::int64_t others_to_free = 0;  // Occ3D "others" voxels made free (openocc convention)
   OccupancyConfusion camera_mask, all_voxels;

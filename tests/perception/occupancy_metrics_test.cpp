@@ -176,6 +176,46 @@ TEST(SscEvaluation, FoldersAreMatchedByTokenIntoOneMatrix) {
                             "no prediction for 1 of the 2 ground-truth samples", "tok_b");
 }
 
+// A label set's density against the truth and its flow error: FourVoxels' prediction marks 3
+// occupied of the truth's 3 (1.0; 2 of 3 with one car dropped); flow counts the voxels that both
+// label foreground: voxel 0 (error 1 m/s) and voxel 3 (error 2 m/s), not voxel 2 (free in the
+// truth) or voxel 1 (free in the prediction).
+TEST(SscEvaluation, RelativeDensityAndFlowEndPointErrorOnWorkedVoxels) {
+  FourVoxels v;
+  OccupancyConfusion c(ClassScheme::OpenOcc);
+  c.add(v.pred, v.gt, false);
+  EXPECT_DOUBLE_EQ(c.relativeDensity(), 1.0);
+  OccupancyVolume fewer = v.pred;
+  fewer.setLabel(2, 0, 0, openocc::kFree);
+  OccupancyConfusion d(ClassScheme::OpenOcc);
+  d.add(fewer, v.gt, false);
+  EXPECT_DOUBLE_EQ(d.relativeDensity(), 2.0 / 3.0);
+  EXPECT_TRUE(std::isnan(OccupancyConfusion(ClassScheme::OpenOcc).relativeDensity()));
+
+  auto& gf = v.gt.enableFlow();
+  gf[0] = {1, 0};
+  gf[1] = {1, 0};
+  gf[3] = {0, 2};
+  auto& pf = v.pred.enableFlow();
+  pf[0] = {1, 1};
+  pf[2] = {5, 5};
+  testing::TempDir dir;
+  for (const auto& [side, vol] : {std::pair{"gt", &v.gt}, std::pair{"pred", &v.pred}}) {
+    std::filesystem::create_directories(dir / side / "scene-1");
+    writeOpenOccV1(dir / side / "scene-1" / "000", *vol);
+    OpenOccIndex index;
+    index.spec = v.spec;
+    index.frame = VolumeFrame::Ego;
+    index.entries.push_back({"scene-1", "tok", "scene-1/000_occ.npy", "scene-1/000_flow.npy", {}});
+    writeOpenOccIndex(dir / side / "index.json", index);
+  }
+  const SscEvaluation e = evaluateSsc(dir / "gt" / "index.json", dir / "pred" / "index.json", "openocc");
+  EXPECT_EQ(e.flow.voxels, 2);
+  EXPECT_NEAR(e.flow.mean(), 1.5, 1e-6);
+  EXPECT_NEAR(toJson(e)["flow_epe"]["mean_m_per_s"].get<double>(), 1.5, 1e-6);
+  EXPECT_DOUBLE_EQ(toJson(e)["all_voxels"]["relative_density"].get<double>(), 1.0);
+}
+
 // Intervals over scenes: the scenes' matrices are resampled whole. Two scenes, one predicted
 // exactly and one with the FourVoxels errors: a draw holds 0, 1 or 2 copies of the perfect scene,
 // so the interval runs from the imperfect scene alone to the perfect one alone, around the pooled

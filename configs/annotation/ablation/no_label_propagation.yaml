@@ -1,0 +1,7 @@
+# Ablation of the annotation pipeline: voxels with only unlabelled points dropped.
+# Labels only (the masks do not change them; eval-occ uses the exact set's camera mask).
+outputs: [openocc_v1]
+steps:
+  camera_mask: false
+  lidar_mask: false
+  label_propagation: false
