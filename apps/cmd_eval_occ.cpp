@@ -2,7 +2,10 @@
 // semantic occupancy metrics of predictions against ground truth, and with the frames' dataroot
 // RayIoU and the occupancy -> LiDAR-seg mIoU (perception/metrics/ssc_evaluation.hpp), and with a BEV
 // segmentation index its IoU per layer (perception/metrics/bev_segmentation_metrics.hpp); with
-// --against PRED2, the differences from another prediction with intervals paired by scene.
+// --against PRED2, the differences from another prediction with intervals paired by scene; with
+// --boxes, the irregular-object study (perception/metrics/irregular_objects.hpp).
+
+#include <fmt/format.h>
 
 #include <filesystem>
 #include <iostream>
@@ -15,6 +18,7 @@
 #include "core/formats/json_io.hpp"
 #include "core/config/yaml_config.hpp"
 #include "perception/metrics/bev_segmentation_metrics.hpp"
+#include "perception/metrics/detection_io.hpp"
 #include "perception/metrics/ssc_evaluation.hpp"
 
 namespace occloop::apps {
@@ -26,6 +30,8 @@ struct EvalOccArgs {
   std::string dataroot, version = "v1.0-synth";
   std::string segmentation;  // a BEV segmentation index (with dataroot)
   std::string against;       // another prediction, compared with --pred scene by scene
+  std::string boxes;         // "gt" or a detection results file (with dataroot): the irregular-object study
+  double box_min_score = 0.3;
   std::string out = "results/eval_occ";
 };
 
@@ -38,7 +44,20 @@ int runEvalOcc(const EvalOccArgs& args) {
     ds.emplace(nuscenes::Dataset::load(args.dataroot, args.version));
   }
   if (!args.segmentation.empty() && !ds) throw ConfigError("--segmentation needs --dataroot (the labels come from its maps and boxes)");
-  const SscEvaluation e = evaluateSsc(args.gt, args.pred, args.convention, ds ? &*ds : nullptr);
+  std::optional<SscBoxes> boxes;
+  if (!args.boxes.empty()) {
+    if (!ds) throw ConfigError("--boxes needs --dataroot (the boxes are placed with its poses)");
+    boxes.emplace();
+    boxes->min_score = args.box_min_score;
+    if (args.boxes == "gt") {
+      boxes->boxes = loadDetectionGroundTruth(*ds, {}).boxes;
+      boxes->source = "the annotated boxes of " + args.dataroot;
+    } else {
+      boxes->boxes = readDetectionResults(args.boxes, DetectionEvalConfig{});
+      boxes->source = fmt::format("{} (score >= {})", args.boxes, args.box_min_score);
+    }
+  }
+  const SscEvaluation e = evaluateSsc(args.gt, args.pred, args.convention, ds ? &*ds : nullptr, boxes ? &*boxes : nullptr);
   auto json = toJson(e);
   std::string md = toMarkdown(e);
   if (!args.segmentation.empty()) {
@@ -78,6 +97,11 @@ Command addEvalOccCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--against", args->against,
                   std::string("Another prediction (") + forms + "): the differences with intervals paired by scene");
+  sub->add_option("--boxes", args->boxes,
+                  "gt (the dataroot's annotations) or a detection results file, with --dataroot: boxes voxelized on the "
+                  "ground truth's grid against it, the irregular-object study (truck, trailer, construction vehicle)");
+  sub->add_option("--box-min-score", args->box_min_score, "Detections scored below are left out (with --boxes FILE)")
+      ->capture_default_str();
   sub->add_option("--version", args->version, "Dataset version folder (with --dataroot)")->capture_default_str();
   sub->add_option("--out", args->out, "Results folder")->capture_default_str();
   return {sub, [args] { return runEvalOcc(*args); }};

@@ -26,6 +26,9 @@ int runSynth(const SynthArgs& args) {
   if (const std::string problem = synthVersionProblem(config); !problem.empty()) {
     throw ConfigError(args.config + ": key 'version': " + problem);
   }
+  if (const std::string problem = synthGridsProblem(config); !problem.empty()) {
+    throw ConfigError(args.config + ": key 'occupancy_grids': " + problem);
+  }
   std::unique_ptr<tbb::global_control> threads;
   if (args.threads > 0) {
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);

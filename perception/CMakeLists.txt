@@ -2,6 +2,7 @@ occloop_library(occloop_perception
   SOURCES
     metrics/occupancy_metrics.cpp
     metrics/ssc_evaluation.cpp
+    metrics/irregular_objects.cpp
     metrics/ray_metrics.cpp
     metrics/lidarseg_metrics.cpp
     metrics/detection_eval.cpp

@@ -12,6 +12,7 @@
 #include "core/formats/occupancy_io.hpp"
 #include "core/log/log.hpp"
 #include "core/math/random.hpp"
+#include "perception/metrics/irregular_objects.hpp"
 
 namespace occloop {
 namespace fs = std::filesystem;
@@ -101,8 +102,28 @@ void addFlow(FlowEndPointError& f, const OccupancyVolume& pred, const OccupancyV
   }
 }
 
+// The boxes of the frame's sample voxelized on the ground truth's grid, added to their matrices.
+void addBoxes(SscEvaluation& e, const nuscenes::Dataset& ds, const SscBoxes& boxes, const std::string& token,
+              const OccupancyVolume& gt) {
+  const auto index = ds.sampleIndex(nuscenes::Token::fromString(token));
+  if (!index) throw std::invalid_argument("sample " + token + ": not in the dataset " + ds.dataroot().string());
+  const nuscenes::SampleData* lidar = ds.sampleDataOf(ds.tables().sample[*index], "LIDAR_TOP");
+  if (!lidar) throw std::invalid_argument("sample " + token + ": no LIDAR_TOP key frame");
+  const SE3 global_from_volume = gt.frame() == VolumeFrame::Lidar ? ds.globalFromSensor(*lidar) : ds.globalFromEgo(*lidar);
+  std::int64_t no_others = 0;  // boxes are OpenOcc classes: none is Occ3D's "others"
+  const OccupancyVolume voxels = inScheme(voxelizeBoxes(boxes.boxes.at(token), global_from_volume.inverse(), gt.spec(),
+                                                        gt.frame(), boxes.min_score),
+                                          gt.scheme(), &no_others);
+  if (!e.boxes_camera_mask) {
+    e.boxes_camera_mask.emplace(gt.scheme());
+    e.boxes_all_voxels.emplace(gt.scheme());
+  }
+  e.boxes_camera_mask->add(voxels, gt, true);
+  e.boxes_all_voxels->add(voxels, gt, false);
+}
+
 void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyFrame& pred_frame,
-              const nuscenes::Dataset* dataset) {
+              const nuscenes::Dataset* dataset, const SscBoxes* boxes) {
   const ClassScheme scheme = sscConventionScheme(e.convention);
   const OccupancyVolume gt = inScheme(gt_frame.load(), scheme, &e.others_to_free);
   const OccupancyVolume pred = inScheme(pred_frame.load(), scheme, &e.others_to_free);
@@ -119,6 +140,7 @@ void addFrame(SscEvaluation& e, const OccupancyFrame& gt_frame, const OccupancyF
   addFlow(e.flow, pred, gt);
   ++e.frames;
   if (dataset) addDatasetMetrics(e, *dataset, gt_frame.sample_token, gt, pred);
+  if (boxes) addBoxes(e, *dataset, *boxes, gt_frame.sample_token, gt);
 }
 
 double percent(double v) { return std::isnan(v) ? v : 100.0 * v; }
@@ -130,6 +152,42 @@ std::string_view className(ClassScheme scheme, int label) {
 }
 
 std::string interval(const std::array<double, 2>& ci) { return fmt::format("[{}, {}]", cell(ci[0]), cell(ci[1])); }
+
+// The irregular-object study: the boxes' and the prediction's IoU of truck, trailer and
+// construction vehicle, with the camera mask and on all voxels.
+struct IrregularRow {
+  const char* what;
+  const char* voxels;
+  IrregularObjectScores s;
+};
+std::vector<IrregularRow> irregularRows(const SscEvaluation& e) {
+  const std::string& c = e.convention;
+  return {{"boxes", "camera_mask", irregularObjectScores(*e.boxes_camera_mask, c)},
+          {"prediction", "camera_mask", irregularObjectScores(e.camera_mask, c)},
+          {"boxes", "all_voxels", irregularObjectScores(*e.boxes_all_voxels, c)},
+          {"prediction", "all_voxels", irregularObjectScores(e.all_voxels, c)}};
+}
+
+nlohmann::ordered_json irregularObjectsJson(const SscEvaluation& e) {
+  nlohmann::ordered_json j = {{"boxes", e.boxes_source}};
+  for (const IrregularRow& r : irregularRows(e)) {
+    j[r.voxels][r.what] = {{"truck", percent(r.s.iou[0])}, {"trailer", percent(r.s.iou[1])},
+                           {"construction_vehicle", percent(r.s.iou[2])}, {"miou", percent(r.s.miou)}};
+  }
+  return j;
+}
+
+std::string irregularObjectsMarkdown(const SscEvaluation& e) {
+  std::string md = fmt::format("\n## Irregular objects (the OccNet paper's table)\n\nBoxes: {}, voxelized on the ground "
+                               "truth's grid (a voxel whose centre lies in a box).\n\n| | voxels | truck | trailer | "
+                               "construction_vehicle | mIoU |\n|---|---|---|---|---|---|\n",
+                               e.boxes_source);
+  for (const IrregularRow& r : irregularRows(e)) {
+    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r.what, r.voxels, cell(r.s.iou[0]), cell(r.s.iou[1]),
+                      cell(r.s.iou[2]), cell(r.s.miou));
+  }
+  return md;
+}
 
 // The intervals over scenes and each scene's numbers.
 std::string sceneMarkdown(const SscEvaluation& e) {
@@ -220,8 +278,10 @@ std::vector<OccupancyFrame> listOccupancyFrames(const fs::path& source) {
 }
 
 SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& prediction,
-                          const std::string& convention, const nuscenes::Dataset* dataset) {
+                          const std::string& convention, const nuscenes::Dataset* dataset, const SscBoxes* boxes) {
+  if (boxes && !dataset) throw std::invalid_argument("boxes need the frames' dataset (their poses)");
   SscEvaluation e(convention);
+  if (boxes) e.boxes_source = boxes->source;
   const auto gt = listOccupancyFrames(ground_truth);
   const auto pred = listOccupancyFrames(prediction);
   std::map<std::string, std::size_t> pred_of;
@@ -237,7 +297,7 @@ SscEvaluation evaluateSsc(const fs::path& ground_truth, const fs::path& predicti
   }
   Progress progress("eval-occ", static_cast<std::int64_t>(gt.size()));
   for (const auto& f : gt) {
-    addFrame(e, f, pred[pred_of.at(f.sample_token)], dataset);
+    addFrame(e, f, pred[pred_of.at(f.sample_token)], dataset, boxes);
     progress.advance();
   }
   progress.finish();
@@ -348,6 +408,7 @@ nlohmann::ordered_json toJson(const SscEvaluation& e) {
     j[key] = m;
   }
   if (e.flow.voxels > 0) j["flow_epe"] = {{"voxels", e.flow.voxels}, {"mean_m_per_s", e.flow.mean()}};
+  if (e.boxes_camera_mask) j["irregular_objects"] = irregularObjectsJson(e);
   const SscSceneIntervals ci = sceneIntervals(e);
   const auto pair = [](const std::array<double, 2>& v) { return nlohmann::ordered_json{percent(v[0]), percent(v[1])}; };
   j["camera_mask"]["intervals_over_scenes"] = {{"scenes", ci.scenes}, {"resamples", ci.resamples}, {"miou", pair(ci.miou)},
@@ -405,6 +466,7 @@ std::string toMarkdown(const SscEvaluation& e) {
     md += fmt::format("{} voxels of Occ3D class 'others' have no OpenOcc class and were counted as free.\n",
                       e.others_to_free);
   }
+  if (e.boxes_camera_mask) md += irregularObjectsMarkdown(e);
   if (e.flow.voxels > 0) {
     md += fmt::format("Flow end-point error: {:.3f} m/s over {} foreground voxels that both label foreground.\n",
                       e.flow.mean(), e.flow.voxels);

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "core/formats/nuscenes/dataset.hpp"
+#include "perception/metrics/detection_eval.hpp"
 #include "perception/metrics/lidarseg_metrics.hpp"
 #include "perception/metrics/occupancy_metrics.hpp"
 #include "perception/metrics/ray_metrics.hpp"
@@ -58,15 +59,27 @@ struct SscEvaluation {
   std::optional<RayIoUAccumulator> rays;      // with a dataset
   std::optional<LidarSegFromOccupancy> lidarseg;  // with a dataset
   std::int64_t lidarseg_frames = 0;
+  // With boxes: the boxes voxelized on each ground-truth frame (irregular_objects.hpp) against it.
+  std::optional<OccupancyConfusion> boxes_camera_mask, boxes_all_voxels;
+  std::string boxes_source;
   explicit SscEvaluation(const std::string& conv)
       : convention(conv), camera_mask(sscConventionScheme(conv)), all_voxels(sscConventionScheme(conv)) {}
+};
+
+// Boxes to voxelize beside the prediction (the irregular-object study): by sample token, global frame.
+struct SscBoxes {
+  EvalBoxes boxes;
+  double min_score = 0.3;  // detections below are left out; ground-truth boxes (score -1) never are
+  std::string source;      // what they are, for the report ("annotations", a results file)
 };
 
 // Every ground-truth frame must have a prediction (an error lists the first missing tokens);
 // predictions of other samples are ignored.
 // `dataset` (may be null) has the frames' samples: std::invalid_argument names a token it lacks.
+// `boxes` (may be null; needs the dataset) adds the boxes' confusion matrices.
 SscEvaluation evaluateSsc(const std::filesystem::path& ground_truth, const std::filesystem::path& prediction,
-                          const std::string& convention, const nuscenes::Dataset* dataset = nullptr);
+                          const std::string& convention, const nuscenes::Dataset* dataset = nullptr,
+                          const SscBoxes* boxes = nullptr);
 
 // 95% intervals over scenes of the camera-mask mIoU, foreground mIoU and IoU_geo: the scenes are
 // drawn with replacement `resamples` times (seeded), their matrices summed and the metric taken,

@@ -1,6 +1,7 @@
 #include "sim/synth/synth_logs.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -48,6 +49,14 @@ const std::vector<std::string> kAttributes = {"vehicle.moving",      "vehicle.st
                                               "pedestrian.standing", "pedestrian.moving"};
 
 Token tok(const std::string& name) { return Token::fromName(name); }
+
+// A part's occupancy index of one grid (openocc_v1's keeps the name it always had).
+std::string partIndexFile(const std::string& grid) {
+  return grid == "openocc_v1" ? "occupancy_index.json" : "occupancy_index_" + grid + ".json";
+}
+
+// The grids the exact occupancy may be written on, all in the LiDAR frame.
+const std::vector<std::string> kOccupancyGrids = {"openocc_v1", "openocc_v1_0.25"};
 
 std::array<double, 3> arr3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -131,7 +140,9 @@ class SceneGenerator {
     writeStaticFiles();
     record(*sim);
     nuscenes::writeTables(tables_, part_dir / "tables");
-    writeJsonFile(part_dir / "occupancy_index.json", occ_index_);
+    for (const std::string& grid : cfg_.occupancy_grids) {
+      writeJsonFile(part_dir / partIndexFile(grid), occ_index_.count(grid) ? occ_index_.at(grid) : nlohmann::ordered_json::object());
+    }
     std::error_code ec;
     fs::remove_all(work, ec);
     return result_;
@@ -399,21 +410,24 @@ class SceneGenerator {
     }
   }
 
-  // The exact occupancy of a key frame in the LiDAR frame (OpenOcc v1) with flow and camera
-  // visibility, and its index entry (paths relative to the index files in occupancy/openocc_v1/).
+  // The exact occupancy of a key frame in the LiDAR frame (OpenOcc v1) on each configured grid,
+  // with flow and camera visibility, and its index entries (paths relative to the index files in
+  // occupancy/<grid>/).
   void writeOccupancy(const std::vector<ActorShape>& shapes, const SE3& world_from_lidar, const SE3& ego_from_lidar,
                       int frame_index, const Token& sample_token) {
-    VoxelizeRequest req;
-    req.spec = VoxelGridSpec::preset("openocc_v1");
-    req.frame = VolumeFrame::Lidar;
-    req.world_from_volume = world_from_lidar;
-    OccupancyVolume occ = voxelize(world_, shapes, req);
-    if (sceneHasVisibilityMasks(cfg_, index_)) markCameraVisibility(occ, cameras_, ego_from_lidar.inverse(), cfg_.visibility_pixel_stride);
-    const std::string occ_prefix = fmt::format("{}/{:03d}", name_, frame_index);
-    writeOpenOccV1(out_ / "occupancy" / "openocc_v1" / occ_prefix, occ);
-    auto& entry = occ_index_[name_][sample_token.str()];
-    entry = {{"occ_path", occ_prefix + "_occ.npy"}, {"flow_path", occ_prefix + "_flow.npy"}};
-    if (sceneHasVisibilityMasks(cfg_, index_)) entry["invalid_path"] = occ_prefix + "_occ_invalid.npy";
+    for (const std::string& grid : cfg_.occupancy_grids) {
+      VoxelizeRequest req;
+      req.spec = VoxelGridSpec::preset(grid);
+      req.frame = VolumeFrame::Lidar;
+      req.world_from_volume = world_from_lidar;
+      OccupancyVolume occ = voxelize(world_, shapes, req);
+      if (sceneHasVisibilityMasks(cfg_, index_)) markCameraVisibility(occ, cameras_, ego_from_lidar.inverse(), cfg_.visibility_pixel_stride);
+      const std::string occ_prefix = fmt::format("{}/{:03d}", name_, frame_index);
+      writeOpenOccV1(out_ / "occupancy" / grid / occ_prefix, occ);
+      auto& entry = occ_index_[grid][name_][sample_token.str()];
+      entry = {{"occ_path", occ_prefix + "_occ.npy"}, {"flow_path", occ_prefix + "_flow.npy"}};
+      if (sceneHasVisibilityMasks(cfg_, index_)) entry["invalid_path"] = occ_prefix + "_occ_invalid.npy";
+    }
   }
 
   // Fraction of the box's centre and shrunken corners that some camera sees unoccluded -> token 1-4.
@@ -460,7 +474,7 @@ class SceneGenerator {
   Token log_token_, lidar_calib_;
   std::map<std::string, std::vector<std::size_t>> instance_annotations_;
   std::map<std::string, Token> instance_category_;
-  nlohmann::ordered_json occ_index_ = nlohmann::ordered_json::object();
+  std::map<std::string, nlohmann::ordered_json> occ_index_;  // per grid: scene -> token -> paths
   SceneResult result_;
 };
 
@@ -481,10 +495,12 @@ std::optional<SceneResult> parseDoneMarker(const std::string& text) {
 // Whether a part whose DONE marker exists holds what the marker says: the marker parses, the
 // part's tables read back with as many key frames and annotations, and its occupancy index is
 // there. Empty when it does; otherwise why not (the part is then generated again).
-std::string finishedPartProblem(const fs::path& part) {
+std::string finishedPartProblem(const fs::path& part, const SynthConfig& cfg) {
   const auto marker = parseDoneMarker(readFileText(part / "DONE"));
   if (!marker) return "its DONE marker is not five non-negative counts";
-  if (!fs::is_regular_file(part / "occupancy_index.json")) return "occupancy_index.json is missing";
+  for (const std::string& grid : cfg.occupancy_grids) {
+    if (!fs::is_regular_file(part / partIndexFile(grid))) return partIndexFile(grid) + " is missing";
+  }
   try {
     const nuscenes::Tables t = nuscenes::readTables(part / "tables");
     if (static_cast<std::int64_t>(t.sample.size()) != marker->key_frames ||
@@ -492,7 +508,7 @@ std::string finishedPartProblem(const fs::path& part) {
       return fmt::format("its tables hold {} key frames and {} annotations, the marker says {} and {}", t.sample.size(),
                          t.sample_annotation.size(), marker->key_frames, marker->annotations);
     }
-    readJsonFile(part / "occupancy_index.json");
+    for (const std::string& grid : cfg.occupancy_grids) readJsonFile(part / partIndexFile(grid));
   } catch (const std::exception& e) {
     return e.what();
   }
@@ -516,7 +532,7 @@ std::vector<std::string> generateParts(const SynthConfig& cfg, const SensorRig& 
     names.push_back(name);
     const fs::path part = out / ".parts" / name;
     if (fs::exists(part / "DONE")) {
-      const std::string problem = finishedPartProblem(part);
+      const std::string problem = finishedPartProblem(part, cfg);
       if (problem.empty()) {
         ++summary.scenes_reused;
         continue;
@@ -553,7 +569,23 @@ bool sceneHasCameras(const SynthConfig& cfg, int index) { return cfg.cameras && 
 bool sceneHasVisibilityMasks(const SynthConfig& cfg, int index) { return cfg.camera_visibility && inCameraScenes(cfg, index); }
 
 std::string synthResolvedText(const SynthConfig& cfg) {
-  return "# generator version " + std::to_string(kSynthGeneratorVersion) + "\n" + emitYaml(toYaml(cfg));
+  // A set on the default grid alone keeps the text (and so the cache key) it had before the
+  // option existed.
+  YAML::Node node = toYaml(cfg);
+  if (cfg.occupancy_grids == SynthConfig().occupancy_grids) node.remove("occupancy_grids");
+  return "# generator version " + std::to_string(kSynthGeneratorVersion) + "\n" + emitYaml(node);
+}
+
+std::string synthGridsProblem(const SynthConfig& cfg) {
+  for (const std::string& grid : cfg.occupancy_grids) {
+    if (std::find(kOccupancyGrids.begin(), kOccupancyGrids.end(), grid) == kOccupancyGrids.end()) {
+      return fmt::format("occupancy_grids: '{}' is not one of {}", grid, fmt::join(kOccupancyGrids, ", "));
+    }
+  }
+  if (std::find(cfg.occupancy_grids.begin(), cfg.occupancy_grids.end(), "openocc_v1") == cfg.occupancy_grids.end()) {
+    return "occupancy_grids must hold openocc_v1 (the grid every reader of the set uses)";
+  }
+  return "";
 }
 
 std::string synthVersionProblem(const SynthConfig& cfg) {
@@ -562,10 +594,36 @@ std::string synthVersionProblem(const SynthConfig& cfg) {
          "folder inside --out";
 }
 
+namespace {
+
+// occupancy/<grid>/occ_gt_{train,val}.json from the parts' indexes of that grid.
+void writeOccupancyIndexes(const SynthConfig& cfg, const fs::path& out, const std::vector<std::string>& names,
+                           const std::string& grid) {
+  nlohmann::ordered_json occ_train = nlohmann::ordered_json::object(), occ_val = nlohmann::ordered_json::object();
+  for (int i = 0; i < cfg.scenes; ++i) {
+    const auto idx = readJsonFile(out / ".parts" / names[i] / partIndexFile(grid));
+    for (const auto& [scene, samples] : idx.items()) (isValScene(cfg, i) ? occ_val : occ_train)[scene] = samples;
+  }
+  const VoxelGridSpec spec = VoxelGridSpec::preset(grid);
+  const nlohmann::ordered_json grid_json = {{"name", grid},
+                                            {"min", {spec.min.x(), spec.min.y(), spec.min.z()}},
+                                            {"voxel_size", {spec.voxel_size.x(), spec.voxel_size.y(), spec.voxel_size.z()}},
+                                            {"dims", {spec.dims.x(), spec.dims.y(), spec.dims.z()}}};
+  for (const auto& [file, scenes] : {std::pair{"occ_gt_train.json", occ_train}, std::pair{"occ_gt_val.json", occ_val}}) {
+    writeJsonFile(out / "occupancy" / grid / file,
+                  {{"format", "openocc_v1"}, {"class_order", "openocc"}, {"frame", "lidar"}, {"grid", grid_json},
+                   {"scenes", scenes}},
+                  1);
+  }
+}
+
+}  // namespace
+
 SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, const fs::path& config_dir) {
   Stopwatch watch;
   if (cfg.scenes < 1) throw std::invalid_argument("synth: scenes must be at least 1");
   if (const std::string problem = synthVersionProblem(cfg); !problem.empty()) throw ConfigError("synth: " + problem);
+  if (const std::string problem = synthGridsProblem(cfg); !problem.empty()) throw ConfigError("synth: " + problem);
   const SensorRig rig = SensorRig::load(resolveConfigPath(cfg.sensor_rig, config_dir));
   const OutputFolderLock lock(out, "synth");  // two runs into one folder would corrupt each other's parts
   fs::create_directories(out / ".parts");
@@ -584,7 +642,6 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
   nuscenes::Tables all;
   addSharedTables(all, rig);
   std::set<Token> seen;
-  nlohmann::ordered_json occ_train = nlohmann::ordered_json::object(), occ_val = nlohmann::ordered_json::object();
   for (int i = 0; i < cfg.scenes; ++i) {
     const fs::path part = out / ".parts" / names[i];
     const nuscenes::Tables t = nuscenes::readTables(part / "tables");
@@ -603,18 +660,9 @@ SynthSummary generateSynthLogs(const SynthConfig& cfg, const fs::path& out, cons
     summary.annotations += static_cast<std::int64_t>(t.sample_annotation.size());
     const bool val = isValScene(cfg, i);
     (val ? summary.val_scenes : summary.train_scenes).push_back(names[i]);
-    const auto idx = readJsonFile(part / "occupancy_index.json");
-    for (const auto& [scene, samples] : idx.items()) (val ? occ_val : occ_train)[scene] = samples;
   }
   nuscenes::writeTables(all, out / cfg.version);
-  const nlohmann::ordered_json grid = {{"name", "openocc_v1"}, {"min", {-50.0, -50.0, -5.0}},
-                                       {"voxel_size", {0.5, 0.5, 0.5}}, {"dims", {200, 200, 16}}};
-  for (const auto& [file, scenes] : {std::pair{"occ_gt_train.json", occ_train}, std::pair{"occ_gt_val.json", occ_val}}) {
-    writeJsonFile(out / "occupancy" / "openocc_v1" / file,
-                  {{"format", "openocc_v1"}, {"class_order", "openocc"}, {"frame", "lidar"}, {"grid", grid},
-                   {"scenes", scenes}},
-                  1);
-  }
+  for (const std::string& grid : cfg.occupancy_grids) writeOccupancyIndexes(cfg, out, names, grid);
   YAML::Node splits;
   splits["synth_train"] = summary.train_scenes;
   splits["synth_val"] = summary.val_scenes;

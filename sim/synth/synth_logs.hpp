@@ -39,6 +39,9 @@ struct SynthConfig {
   std::string sensor_rig = "configs/sensors/nuscenes_rig.yaml";
   int visibility_pixel_stride = 8;
   bool camera_visibility = true;  // write the camera-visibility mask (_occ_invalid.npy) with the occupancy
+  // The grids of the exact occupancy (LiDAR frame, OpenOcc v1 files under occupancy/<grid>/):
+  // openocc_v1 always, openocc_v1_0.25 as well for the OccNet paper's voxel-size study.
+  std::vector<std::string> occupancy_grids = {"openocc_v1"};
   std::uint64_t seed = 1;
   NetGenerationParams net;
   TripGenerationParams trips;
@@ -63,6 +66,7 @@ struct SynthConfig {
     a("sensor_rig", sensor_rig);
     a("visibility_pixel_stride", visibility_pixel_stride, Domain::closed(1, 1000));
     a("camera_visibility", camera_visibility);
+    a("occupancy_grids", occupancy_grids);
     a("seed", seed);
     a("net", net);
     a("trips", trips);
@@ -97,6 +101,9 @@ struct SynthSummary {
 // What is wrong with the config's `version` (it names the tables' folder inside the output
 // folder, so it must be a plain folder name), or "" when nothing is.
 std::string synthVersionProblem(const SynthConfig& config);
+// What is wrong with its `occupancy_grids` (openocc_v1 and openocc_v1_0.25 known, openocc_v1
+// required), or "".
+std::string synthGridsProblem(const SynthConfig& config);
 
 // Generates (or resumes) the set into `out`. `config_dir` resolves relative paths in the config.
 SynthSummary generateSynthLogs(const SynthConfig& config, const std::filesystem::path& out,

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/formats/occupancy_io.hpp"
+#include "perception/metrics/irregular_objects.hpp"
 #include "perception/metrics/ssc_evaluation.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -214,6 +215,42 @@ TEST(SscEvaluation, RelativeDensityAndFlowEndPointErrorOnWorkedVoxels) {
   EXPECT_NEAR(e.flow.mean(), 1.5, 1e-6);
   EXPECT_NEAR(toJson(e)["flow_epe"]["mean_m_per_s"].get<double>(), 1.5, 1e-6);
   EXPECT_DOUBLE_EQ(toJson(e)["all_voxels"]["relative_density"].get<double>(), 1.0);
+}
+
+// The irregular-object study on a worked case: a truck box (x 2.1-6.1, y 3.1-5.1, z 0.6-2.6 on a
+// 1 m grid) holds 4 x 2 x 2 voxel centres; the truth's truck is its lower layer (8 voxels) and one
+// trailer voxel elsewhere. Truck IoU 8 / 16; trailer 0; construction vehicle absent from both (0 in
+// the openocc mean, left out of the occ3d nanmean). A detection below the score floor is dropped.
+TEST(IrregularObjects, BoxesVoxelizedByTheirCentresAndScoredOnTheThreeClasses) {
+  const VoxelGridSpec g = VoxelGridSpec::fromRange({0, 0, 0}, {8, 8, 4}, {1, 1, 1});
+  DetectionBox truck;
+  truck.translation = {4.1, 4.1, 1.6};
+  truck.size_wlh = {2.0, 4.0, 2.0};
+  truck.name = DetectionClass::Truck;
+  DetectionBox weak = truck;
+  weak.translation = {1.0, 1.0, 1.0};
+  weak.name = DetectionClass::Car;
+  weak.score = 0.1;
+  const OccupancyVolume boxes = voxelizeBoxes({truck, weak}, SE3(), g, VolumeFrame::Ego, 0.3);
+  EXPECT_EQ(boxes.classCounts()[openocc::kTruck], 16);
+  EXPECT_EQ(boxes.classCounts()[openocc::kCar], 0);
+  OccupancyVolume gt(g, VolumeFrame::Ego, ClassScheme::OpenOcc);
+  for (int x = 2; x <= 5; ++x) {
+    for (int y = 3; y <= 4; ++y) gt.setLabel(x, y, 1, openocc::kTruck);
+  }
+  gt.setLabel(0, 7, 0, openocc::kTrailer);
+  OccupancyConfusion c(ClassScheme::OpenOcc);
+  c.add(boxes, gt, false);
+  const IrregularObjectScores open = irregularObjectScores(c, "openocc");
+  EXPECT_NEAR(open.iou[0], 0.5, 1e-6);
+  EXPECT_NEAR(open.iou[1], 0.0, 1e-9);
+  EXPECT_NEAR(open.miou, 0.5 / 3, 1e-6);
+  OccupancyConfusion c3(ClassScheme::Occ3D);
+  c3.add(boxes.withScheme(ClassScheme::Occ3D), gt.withScheme(ClassScheme::Occ3D), false);
+  const IrregularObjectScores o3 = irregularObjectScores(c3, "occ3d");
+  EXPECT_NEAR(o3.iou[0], 0.5, 1e-9);
+  EXPECT_TRUE(std::isnan(o3.iou[2]));
+  EXPECT_NEAR(o3.miou, 0.25, 1e-9);
 }
 
 // Intervals over scenes: the scenes' matrices are resampled whole. Two scenes, one predicted

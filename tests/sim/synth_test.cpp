@@ -207,3 +207,39 @@ TEST_F(SynthTest, LidarsegLabelsOutsideTheCategoriesAreRefused) {
 
 }  // namespace
 }  // namespace occloop
+
+namespace occloop {
+namespace {
+
+// The exact occupancy on a second grid (0.25 m, for the voxel-size study): indexed like the first,
+// on its own grid, about 4-8 times as many occupied voxels; the default set's resolved text (its
+// cache key) does not name the option.
+TEST(SynthGrids, TheExactOccupancyIsWrittenOnEveryConfiguredGrid) {
+  auto cfg = loadYamlFile<SynthConfig>(testing::projectRoot() / "configs/synth/tiny.yaml");
+  EXPECT_EQ(synthResolvedText(cfg).find("occupancy_grids"), std::string::npos);
+  cfg.scenes = 1;
+  cfg.scene_seconds = 1.0;
+  cfg.occupancy_grids = {"openocc_v1", "openocc_v1_0.25"};
+  EXPECT_NE(synthResolvedText(cfg).find("openocc_v1_0.25"), std::string::npos);
+  EXPECT_EQ(synthGridsProblem(cfg), "");
+  testing::TempDir dir;
+  generateSynthLogs(cfg, dir.path(), testing::projectRoot());
+  const auto coarse_file = dir.path() / "occupancy/openocc_v1/occ_gt_val.json";
+  const auto fine_file = dir.path() / "occupancy/openocc_v1_0.25/occ_gt_val.json";
+  const OpenOccIndex coarse = readOpenOccIndex(coarse_file), fine = readOpenOccIndex(fine_file);
+  ASSERT_EQ(coarse.entries.size(), fine.entries.size());
+  ASSERT_FALSE(fine.entries.empty());
+  EXPECT_EQ(fine.entries[0].sample_token, coarse.entries[0].sample_token);
+  EXPECT_TRUE(fine.spec.sameGrid(VoxelGridSpec::preset("openocc_v1_0.25")));
+  const double ratio = double(readOpenOccV1Entry(fine_file, fine, fine.entries[0]).numOccupied()) /
+                       double(readOpenOccV1Entry(coarse_file, coarse, coarse.entries[0]).numOccupied());
+  EXPECT_GT(ratio, 3.0);
+  EXPECT_LT(ratio, 9.0);
+  cfg.occupancy_grids = {"openocc_v1_0.25"};
+  EXPECT_NE(synthGridsProblem(cfg).find("must hold openocc_v1"), std::string::npos);
+  cfg.occupancy_grids = {"openocc_v1", "occ3d"};
+  EXPECT_NE(synthGridsProblem(cfg).find("'occ3d' is not one of"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace occloop
