@@ -45,6 +45,7 @@ IrregularObjectScores irregularObjectScores(const OccupancyConfusion& confusion,
     }
   }
   s.miou = n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
+  s.car = confusion.iou(confusion.scheme() == ClassScheme::OpenOcc ? openocc::kCar : openOccToOcc3d(openocc::kCar), convention);
   return s;
 }
 

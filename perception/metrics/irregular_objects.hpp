@@ -29,6 +29,7 @@ OccupancyVolume voxelizeBoxes(const std::vector<DetectionBox>& boxes, const SE3&
 struct IrregularObjectScores {
   std::array<double, 3> iou{};  // truck, trailer, construction vehicle
   double miou = 0.0;
+  double car = 0.0;  // a regular object's IoU, for reference
 };
 // The three classes' IoU in the convention's formula (occupancy_metrics.hpp) from a confusion
 // matrix of either class scheme, and their mean (nanmean in the occ3d convention).

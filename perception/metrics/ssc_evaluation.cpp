@@ -172,19 +172,20 @@ nlohmann::ordered_json irregularObjectsJson(const SscEvaluation& e) {
   nlohmann::ordered_json j = {{"boxes", e.boxes_source}};
   for (const IrregularRow& r : irregularRows(e)) {
     j[r.voxels][r.what] = {{"truck", percent(r.s.iou[0])}, {"trailer", percent(r.s.iou[1])},
-                           {"construction_vehicle", percent(r.s.iou[2])}, {"miou", percent(r.s.miou)}};
+                           {"construction_vehicle", percent(r.s.iou[2])}, {"miou", percent(r.s.miou)},
+                           {"car_for_reference", percent(r.s.car)}};
   }
   return j;
 }
 
 std::string irregularObjectsMarkdown(const SscEvaluation& e) {
   std::string md = fmt::format("\n## Irregular objects (the OccNet paper's table)\n\nBoxes: {}, voxelized on the ground "
-                               "truth's grid (a voxel whose centre lies in a box).\n\n| | voxels | truck | trailer | "
-                               "construction_vehicle | mIoU |\n|---|---|---|---|---|---|\n",
+                               "truth's grid (a voxel whose centre lies in a box); car, a regular object, for reference.\n\n| | voxels | "
+                               "truck | trailer | construction_vehicle | mIoU | car |\n|---|---|---|---|---|---|---|\n",
                                e.boxes_source);
   for (const IrregularRow& r : irregularRows(e)) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r.what, r.voxels, cell(r.s.iou[0]), cell(r.s.iou[1]),
-                      cell(r.s.iou[2]), cell(r.s.miou));
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", r.what, r.voxels, cell(r.s.iou[0]), cell(r.s.iou[1]),
+                      cell(r.s.iou[2]), cell(r.s.miou), cell(r.s.car));
   }
   return md;
 }
