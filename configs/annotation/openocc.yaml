@@ -1,7 +1,11 @@
 # The OpenOcc annotation pipeline (`occloop annotate-occ`, perception/annotation/): dense occupancy
 # and flow labels from LiDAR sweeps and boxes. Every step can be switched off by name (steps:) for
 # the ablation of what it buys; the distances and neighbourhoods are stated here.
-grid: openocc_v1           # the OpenOcc v1 output's grid preset (openocc_v1: 0.5 m; openocc_v1_0.25: 0.25 m)
+grid: openocc_v1           # the OpenOcc v1 output's grid: a preset (openocc_v1: 0.5 m; openocc_v1_0.25: 0.25 m) or custom
+custom_grid:               # grid: custom, in the key frame's LiDAR frame; it must hold the ego's box
+  min: [-50.0, -50.0, -5.0]
+  max: [50.0, 50.0, 3.0]
+  voxel_size: [0.5, 0.5, 0.5]
 outputs: [openocc_v1, occ3d]
 box_margin_m: 0.2          # boxes enlarged by this on every side for the foreground/background split
 box_hold_s: 0.25           # sweeps this close before the first / after the last annotation take that box

@@ -86,6 +86,21 @@ std::size_t sweepIndexOf(const SceneSweeps& sweeps, const ns::SampleData& key, c
                                      key.token.str()));
 }
 
+// A grid that does not hold the ego's box (in the key frame's LiDAR frame) is a ConfigError naming
+// the scene and the LiDAR token.
+void requireGridHoldsTheEgo(const VoxelGridSpec& spec, const ns::Dataset& ds, const ns::Scene& scene,
+                            const ns::SampleData& lidar) {
+  const auto corners = egoBoxInEgoFrame(0.0).transformed(ds.egoFromSensor(lidar).inverse()).corners();
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d c = corners.col(k);
+    if ((c.array() < spec.min.array()).any() || (c.array() > spec.max().array()).any()) {
+      throw ConfigError(fmt::format("scene {}, LIDAR_TOP {}: the grid {} does not hold the ego's box (corner {:.2f}, "
+                                    "{:.2f}, {:.2f} m in the LiDAR frame)",
+                                    scene.name, lidar.token.str(), spec.describe(), c.x(), c.y(), c.z()));
+    }
+  }
+}
+
 // The labels of every key frame of a scene, written under `part` in the output layout.
 SceneRecord annotateScene(const ns::Dataset& ds, const ns::Scene& scene, const AnnotationConfig& cfg, const fs::path& part,
                           const std::function<void()>& key_frame_done) {
@@ -102,6 +117,7 @@ SceneRecord annotateScene(const ns::Dataset& ds, const ns::Scene& scene, const A
   const auto samples = ds.samplesOf(scene);
   for (std::size_t f = 0; f < samples.size(); ++f) {
     const ns::SampleData* lidar = ds.sampleDataOf(*samples[f], "LIDAR_TOP");
+    if (lidar != nullptr && v1) requireGridHoldsTheEgo(annotationGrid(cfg), ds, scene, *lidar);
     if (lidar == nullptr) {
       rec.warnings.push_back(fmt::format("scene {}: sample {} has no LIDAR_TOP: skipped", scene.name, samples[f]->token.str()));
       continue;
@@ -109,7 +125,7 @@ SceneRecord annotateScene(const ns::Dataset& ds, const ns::Scene& scene, const A
     const KeyFrameInput in = keyFrameInput(ds, *samples[f], sweepIndexOf(sweeps, *lidar, scene));
     const std::string token = samples[f]->token.str();
     if (v1) {
-      const AnnotationTarget target{VoxelGridSpec::preset(cfg.grid), VolumeFrame::Lidar, ds.globalFromSensor(*lidar)};
+      const AnnotationTarget target{annotationGrid(cfg), VolumeFrame::Lidar, ds.globalFromSensor(*lidar)};
       const OccupancyVolume volume = annotator.annotate(in, target);
       rec.occupied_voxels += volume.numOccupied();
       const fs::path rel = fs::path(scene.name) / fmt::format("{:03d}", f);
@@ -162,14 +178,27 @@ std::vector<const ns::Scene*> requestedScenes(const ns::Dataset& ds, const std::
 
 std::string annotationConfigProblem(const AnnotationConfig& cfg) {
   const auto presets = VoxelGridSpec::presetNames();
-  if (std::find(presets.begin(), presets.end(), cfg.grid) == presets.end()) {
-    return fmt::format("grid '{}' is not a grid preset ({})", cfg.grid, fmt::join(presets, ", "));
+  if (cfg.grid == "custom") {
+    for (int a = 0; a < 3; ++a) {
+      if (!(cfg.custom_grid.max[a] > cfg.custom_grid.min[a])) {
+        return fmt::format("custom_grid: max[{}] ({}) is not above min[{}] ({})", a, cfg.custom_grid.max[a], a,
+                           cfg.custom_grid.min[a]);
+      }
+    }
+  } else if (std::find(presets.begin(), presets.end(), cfg.grid) == presets.end()) {
+    return fmt::format("grid '{}' is neither custom nor a grid preset ({})", cfg.grid, fmt::join(presets, ", "));
   }
   if (cfg.outputs.empty()) return "outputs is empty (openocc_v1, occ3d)";
   for (const std::string& o : cfg.outputs) {
     if (o != "openocc_v1" && o != "occ3d") return fmt::format("outputs: unknown layout '{}' (openocc_v1, occ3d)", o);
   }
   return "";
+}
+
+VoxelGridSpec annotationGrid(const AnnotationConfig& cfg) {
+  if (cfg.grid != "custom") return VoxelGridSpec::preset(cfg.grid);
+  const auto v = [](const std::array<double, 3>& a) { return Eigen::Vector3d(a[0], a[1], a[2]); };
+  return VoxelGridSpec::fromRange(v(cfg.custom_grid.min), v(cfg.custom_grid.max), v(cfg.custom_grid.voxel_size), "custom");
 }
 
 AnnotationSummary annotateDataset(const ns::Dataset& ds, const AnnotationConfig& cfg, const AnnotationRequest& req) {
@@ -220,7 +249,7 @@ AnnotationSummary annotateDataset(const ns::Dataset& ds, const AnnotationConfig&
 
   AnnotationSummary summary;
   OpenOccIndex index;
-  index.spec = VoxelGridSpec::preset(cfg.grid);
+  index.spec = annotationGrid(cfg);
   index.frame = VolumeFrame::Lidar;
   for (std::size_t i = 0; i < records.size(); ++i) {
     (reused[i] ? summary.scenes_reused : summary.scenes_done) += 1;

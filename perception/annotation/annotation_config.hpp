@@ -3,10 +3,12 @@
 // which steps run (each switchable by name, for the ablation of what each step buys) and their
 // distances and neighbourhoods. The pipeline is perception/annotation/annotate_occ.hpp.
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "core/grid/voxel_grid.hpp"
 
 namespace occloop {
 
@@ -35,9 +37,22 @@ struct AnnotationSteps {
   }
 };
 
+// A grid of one's own (grid: custom), in the key frame's LiDAR frame.
+struct CustomGrid {
+  std::array<double, 3> min{-50, -50, -5}, max{50, 50, 3}, voxel_size{0.5, 0.5, 0.5};
+  template <class A>
+  void visit(A& a) {
+    a("min", min);
+    a("max", max);
+    a("voxel_size", voxel_size, Domain::positive());
+  }
+};
+
 struct AnnotationConfig {
-  // The OpenOcc v1 output's grid (a VoxelGridSpec preset) in the key frame's LiDAR frame.
+  // The OpenOcc v1 output's grid in the key frame's LiDAR frame: a VoxelGridSpec preset, or
+  // "custom" for custom_grid. It must hold the ego's box.
   std::string grid = "openocc_v1";
+  CustomGrid custom_grid;
   // Which layouts to write: openocc_v1 (on `grid`, with its index JSON) and occ3d (labels.npz on
   // Occ3D's own grid, ego frame, with mask_lidar and mask_camera).
   std::vector<std::string> outputs = {"openocc_v1", "occ3d"};
@@ -57,6 +72,7 @@ struct AnnotationConfig {
   template <class A>
   void visit(A& a) {
     a("grid", grid);
+    a("custom_grid", custom_grid);
     a("outputs", outputs);
     a("box_margin_m", box_margin_m, Domain::closed(0, 5));
     a("box_hold_s", box_hold_s, Domain::closed(0, 10));
@@ -74,7 +90,9 @@ struct AnnotationConfig {
 };
 
 // What is wrong with the config's grid or outputs ("" when nothing is): an unknown preset or
-// output layout, named with the known ones.
+// output layout, named with the known ones, or a custom grid whose max is not above its min.
 std::string annotationConfigProblem(const AnnotationConfig& config);
+// The OpenOcc v1 output's grid (valid config).
+VoxelGridSpec annotationGrid(const AnnotationConfig& config);
 
 }  // namespace occloop

@@ -57,14 +57,17 @@ std::vector<SceneObject> sceneObjects(const ns::Dataset& ds, const ns::Scene& sc
   return objects;
 }
 
-// The ego's own box in the ego frame (rear axle at the origin), enlarged by `margin`.
-Box3D egoBox(double margin) {
+}  // namespace
+
+Box3D egoBoxInEgoFrame(double margin) {
   const VehicleParams& v = egoVehicle();
   Box3D b;
   b.center = {v.center_ahead_of_rear_axle, 0.0, 0.5 * v.height};
   b.size = Eigen::Vector3d(v.length, v.width, v.height) + Eigen::Vector3d::Constant(2 * margin);
   return b;
 }
+
+namespace {
 
 // Reads one sweep into the scene frame; drops the ego's own points and those nearer than min_range.
 SweepPoints readSweep(const ns::Dataset& ds, const ns::Scene& scene, const ns::SampleData& sd, const SE3& scene_from_global,
@@ -80,7 +83,7 @@ SweepPoints readSweep(const ns::Dataset& ds, const ns::Scene& scene, const ns::S
   }
   const SE3 ego_from_sensor = ds.egoFromSensor(sd);
   const SE3 scene_from_ego = scene_from_global * ds.globalFromEgo(sd);
-  const Box3D ego = egoBox(cfg.ego_margin_m);
+  const Box3D ego = egoBoxInEgoFrame(cfg.ego_margin_m);
   SweepPoints s;
   s.token = sd.token.str();
   s.timestamp_us = sd.timestamp;

@@ -56,6 +56,10 @@ struct SceneSweeps {
 SceneSweeps loadSceneSweeps(const nuscenes::Dataset& dataset, const nuscenes::Scene& scene,
                             const AnnotationConfig& config);
 
+// The ego's box in the ego frame (rear axle at the origin; the vehicle file's size), enlarged by
+// `margin_m` on every side.
+Box3D egoBoxInEgoFrame(double margin_m);
+
 // The OpenOcc label of a lidarseg category index (kIgnoredLabel for the ignored ones).
 std::uint8_t openOccLabelOfLidarseg(std::uint8_t category_index);
 

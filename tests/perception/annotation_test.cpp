@@ -324,6 +324,34 @@ TEST(AnnotateOcc, ResumesFinishedScenesAndRefusesAFolderOfAnotherConfig) {
   EXPECT_THROW(annotateDataset(ds, other, req), std::runtime_error);
 }
 
+TEST(AnnotateOcc, AGridThatDoesNotHoldTheEgoNamesTheSceneAndTheTokenAndFinishesNothing) {
+  testing::TempDir dir;
+  writeMovingCarLog(dir / "data");
+  const ns::Dataset ds = ns::Dataset::load(dir / "data", "v1.0-test");
+  AnnotationConfig cfg = testConfig();
+  cfg.grid = "custom";
+  cfg.custom_grid.min = {5, -10, -3};
+  cfg.custom_grid.max = {30, 10, 3};
+  EXPECT_EQ(annotationConfigProblem(cfg), "");
+  AnnotationRequest req;
+  req.out = dir / "out";
+  try {
+    annotateDataset(ds, cfg, req);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("scene-0001"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(ns::Token::fromName("sd0").str()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("does not hold the ego"), std::string::npos) << msg;
+  }
+  EXPECT_FALSE(fs::exists(req.out / "scenes" / "scene-0001.json"));
+  EXPECT_FALSE(fs::exists(req.out / "openocc_v1" / "scene-0001"));
+  cfg.custom_grid.max = {5, 10, 3};
+  EXPECT_NE(annotationConfigProblem(cfg).find("max[0]"), std::string::npos);
+  cfg.grid = "openocc_v2_fine";
+  EXPECT_NE(annotationConfigProblem(cfg).find("neither custom nor a grid preset"), std::string::npos);
+}
+
 TEST(AnnotateOcc, TheFixtureFrameGetsForegroundFromItsBoxesAndRoundTrips) {
   const auto root = testing::fixture("nuscenes-1frame");
   if (!root) GTEST_SKIP() << testing::fixtureMissingMessage("nuscenes-1frame");
