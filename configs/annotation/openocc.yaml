@@ -7,7 +7,8 @@ custom_grid:               # grid: custom, in the key frame's LiDAR frame; it mu
   max: [50.0, 50.0, 3.0]
   voxel_size: [0.5, 0.5, 0.5]
 outputs: [openocc_v1, occ3d]
-box_margin_m: 0.2          # boxes enlarged by this on every side for the foreground/background split
+box_margin_m: 0.2          # boxes enlarged by this on every side but the bottom for the foreground/background split
+box_margin_below_m: 0.0    # and by this below the bottom face (points within 2 cm above it are the ground's)
 box_hold_s: 0.25           # sweeps this close before the first / after the last annotation take that box
 ego_margin_m: 0.3          # points in the ego's box enlarged by this are the ego's own
 min_range_m: 1.0

@@ -56,7 +56,9 @@ struct AnnotationConfig {
   // Which layouts to write: openocc_v1 (on `grid`, with its index JSON) and occ3d (labels.npz on
   // Occ3D's own grid, ego frame, with mask_lidar and mask_camera).
   std::vector<std::string> outputs = {"openocc_v1", "occ3d"};
-  double box_margin_m = 0.2;    // boxes are enlarged by this on every side for the split
+  double box_margin_m = 0.2;    // boxes are enlarged by this on every side but the bottom for the split
+  // ... and by this under the bottom face (the ground beside the wheels would otherwise join the object).
+  double box_margin_below_m = 0.0;
   // A sweep up to this long before an instance's first or after its last annotation takes that box.
   double box_hold_s = 0.25;
   double ego_margin_m = 0.3;    // points within the ego's box enlarged by this are the ego's own
@@ -75,6 +77,7 @@ struct AnnotationConfig {
     a("custom_grid", custom_grid);
     a("outputs", outputs);
     a("box_margin_m", box_margin_m, Domain::closed(0, 5));
+    a("box_margin_below_m", box_margin_below_m, Domain::closed(0, 5));
     a("box_hold_s", box_hold_s, Domain::closed(0, 10));
     a("ego_margin_m", ego_margin_m, Domain::closed(0, 5));
     a("min_range_m", min_range_m, Domain::closed(0, 100));

@@ -119,8 +119,10 @@ class BoxLookup {
       Entry e;
       e.object = std::int32_t(k);
       e.local_from_scene = (scene_from_global * box->pose()).inverse();
-      e.half = (0.5 * box->size + Eigen::Vector3d::Constant(cfg.box_margin_m)).cast<float>();
-      const double r = e.half.head<2>().cast<double>().norm();
+      e.hi = (0.5 * box->size + Eigen::Vector3d::Constant(cfg.box_margin_m)).cast<float>();
+      e.lo = -e.hi;
+      e.lo.z() = float(-0.5 * box->size.z() - cfg.box_margin_below_m + kGroundClearanceM);
+      const double r = e.hi.head<2>().cast<double>().norm();
       const Eigen::Vector3d c = scene_from_global * box->center;
       const int i0 = cellOf(c.x() - r), i1 = cellOf(c.x() + r), j0 = cellOf(c.y() - r), j1 = cellOf(c.y() + r);
       for (int i = i0; i <= i1; ++i) {
@@ -137,7 +139,7 @@ class BoxLookup {
     for (std::size_t k : it->second) {
       const Entry& e = entries_[k];
       const Eigen::Vector3f q = (e.local_from_scene * p.cast<double>()).cast<float>();
-      if ((q.cwiseAbs().array() <= e.half.array()).all()) {
+      if ((q.array() >= e.lo.array()).all() && (q.array() <= e.hi.array()).all()) {
         local = q;
         return e.object;
       }
@@ -149,9 +151,12 @@ class BoxLookup {
   struct Entry {
     std::int32_t object;
     SE3 local_from_scene;
-    Eigen::Vector3f half;
+    Eigen::Vector3f lo, hi;  // the enlarged box, box frame
   };
   static constexpr double kCell = 4.0;
+  // Points this close above a box's bottom face (with no margin below it: the ground the box stands
+  // on) are the ground's, not the object's.
+  static constexpr double kGroundClearanceM = 0.02;
   static int cellOf(double v) { return int(std::floor(v / kCell)); }
   static std::int64_t key(int i, int j) { return (std::int64_t(i) << 32) ^ std::uint32_t(j); }
   std::vector<Entry> entries_;

@@ -172,7 +172,7 @@ void writeMovingCarLog(const fs::path& root, bool wrong_lidarseg = false) {
     std::vector<std::uint8_t> seg;
     for (double x = 4.0; x < 22.0; x += 0.5) {
       for (double y = 2.0; y < 8.0; y += 0.5) {
-        pts.emplace_back(x + 0.05 * i, y, 0.1);
+        pts.emplace_back(x + 0.05 * i, y, 0.0);  // the ground the car's box stands on
         seg.push_back(kSegRoad);
       }
     }
@@ -280,6 +280,37 @@ TEST(AnnotateOcc, KeyFrameLidarAloneIsSparserAndRoadLabelsComeFromLidarseg) {
   const OccupancyVolume sparse = annotateLastKeyFrame(ds, cfg);
   EXPECT_LT(sparse.numOccupied(), full.numOccupied());
   EXPECT_GT(full.classCounts()[openocc::kDriveableSurface], 100);
+}
+
+// The box's margin does not reach below its bottom face: the road under and beside the car stays
+// background (it would join the car and fill its footprint's ring with car voxels).
+TEST(AnnotateOcc, TheGroundUnderABoxStaysBackground) {
+  testing::TempDir dir;
+  writeMovingCarLog(dir.path());
+  const ns::Dataset ds = ns::Dataset::load(dir.path(), "v1.0-test");
+  const SceneSweeps sweeps = loadSceneSweeps(ds, ds.tables().scene.front(), testConfig());
+  int road = 0, car = 0;
+  for (const SweepPoints& s : sweeps.sweeps) {
+    for (std::size_t i = 0; i < s.label.size(); ++i) {
+      if (s.label[i] == openocc::kDriveableSurface) {
+        ++road;
+        EXPECT_LT(s.object[i], 0) << "a road point at " << s.xyz.col(Eigen::Index(i)).transpose() << " joined the car";
+      } else if (s.label[i] == openocc::kCar) {
+        car += s.object[i] >= 0;
+      }
+    }
+  }
+  EXPECT_GT(road, 500);
+  EXPECT_GT(car, 50);  // the car's own points are the car's
+  // With a margin below the box too, the road around the wheels joins the car.
+  AnnotationConfig below = testConfig();
+  below.box_margin_below_m = 0.2;
+  const SceneSweeps wide = loadSceneSweeps(ds, ds.tables().scene.front(), below);
+  int joined = 0;
+  for (const SweepPoints& s : wide.sweeps) {
+    for (std::size_t i = 0; i < s.label.size(); ++i) joined += s.label[i] == openocc::kDriveableSurface && s.object[i] >= 0;
+  }
+  EXPECT_GT(joined, 10);
 }
 
 TEST(AnnotateOcc, ALidarsegFileOfTheWrongLengthNamesTheSceneAndTheToken) {
