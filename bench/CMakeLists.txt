@@ -30,3 +30,8 @@ target_compile_definitions(occloop_bench_startup PRIVATE OCCLOOP_BINARY="$<TARGE
 occloop_target_defaults(occloop_bench_startup)
 set_target_properties(occloop_bench_startup PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 add_dependencies(occloop_bench_startup occloop)
+
+add_executable(occloop_bench_annotation annotation_bench.cpp)
+target_link_libraries(occloop_bench_annotation PRIVATE occloop_annotation benchmark::benchmark)
+occloop_target_defaults(occloop_bench_annotation)
+set_target_properties(occloop_bench_annotation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
