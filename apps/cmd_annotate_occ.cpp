@@ -58,8 +58,7 @@ int runAnnotate(const AnnotateArgs& args) {
       "frames/s); largest scene's points {:.0f} MB\n",
       s.scenes_done + s.scenes_reused, s.scenes_reused, s.key_frames, s.points, s.occupied_voxels, s.seconds,
       s.seconds > 0 ? double(s.key_frames) / s.seconds : 0.0, s.largest_scene_point_mb);
-  std::cout << "wrote " << (fs::path(args.out) / "openocc_v1").string() << " and " << (fs::path(args.out) / "occ3d").string()
-            << "\n";
+  for (const std::string& layout : cfg.outputs) std::cout << "wrote " << (fs::path(args.out) / layout).string() << "\n";
   return 0;
 }
 
