@@ -19,9 +19,41 @@ namespace {
 struct BaselineOccArgs {
   std::string train, gt, kind = "majority";
   std::string out = "results/baseline_occ";
+  std::vector<int> oracle_dims = {50, 50, 8};
+  std::string resample = "majority";
+  double min_foreground_fraction = 0.125;
 };
 
+// coarse_oracle: every frame of GT through the coarse grid and back, one file per frame.
+int runCoarseOracle(const BaselineOccArgs& args) {
+  const fs::path out = args.out, dir = out / "openocc_v1";
+  const OutputFolderLock lock(out, "baseline-occ");
+  const OpenOccIndex gt = readOpenOccIndex(args.gt);
+  const Eigen::Vector3i dims(args.oracle_dims[0], args.oracle_dims[1], args.oracle_dims[2]);
+  ResampleRule rule;
+  rule.kind = resampleRuleKindFromString(args.resample);
+  rule.min_foreground_fraction = args.min_foreground_fraction;
+  OpenOccIndex pred;
+  pred.spec = gt.spec;
+  pred.frame = gt.frame;
+  Progress progress("baseline-occ coarse_oracle", static_cast<std::int64_t>(gt.entries.size()));
+  for (std::size_t i = 0; i < gt.entries.size(); ++i) {
+    const auto& e = gt.entries[i];
+    const auto files = writeOpenOccV1(dir / e.scene / fmt::format("{:04d}", i),
+                                      coarseOracle(readOpenOccV1Entry(args.gt, gt, e), dims, rule));
+    pred.entries.push_back({e.scene, e.sample_token, fs::relative(files.occ, dir), {}, {}});
+    progress.advance();
+  }
+  progress.finish();
+  writeOpenOccIndex(dir / "occ_pred.json", pred);
+  std::cout << fmt::format("baseline-occ: the {} frames of {} through a {} x {} x {} grid ({}): {}\n", gt.entries.size(),
+                           args.gt, dims.x(), dims.y(), dims.z(), args.resample, (dir / "occ_pred.json").string());
+  return 0;
+}
+
 int runBaselineOcc(const BaselineOccArgs& args) {
+  if (args.kind == "coarse_oracle") return runCoarseOracle(args);
+  if (args.train.empty()) throw std::invalid_argument("--kind " + args.kind + " needs --train (the fit)");
   const fs::path out = args.out;
   const OutputFolderLock lock(out, "baseline-occ");
   const OpenOccIndex train = readOpenOccIndex(args.train);
@@ -57,9 +89,24 @@ int runBaselineOcc(const BaselineOccArgs& args) {
 Command addBaselineOccCommand(CLI::App& app) {
   auto args = std::make_shared<BaselineOccArgs>();
   CLI::App* sub = app.add_subcommand("baseline-occ", "A trivial occupancy predictor (all ground, per-voxel majority) for eval-occ");
-  sub->add_option("--train", args->train, "The training split's OpenOcc v1 index (the fit)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--train", args->train, "The training split's OpenOcc v1 index (the fit; not for coarse_oracle)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--gt", args->gt, "The OpenOcc v1 index of the frames to predict")->required()->check(CLI::ExistingFile);
-  sub->add_option("--kind", args->kind, "ground or majority")->capture_default_str()->check(CLI::IsMember(occupancyBaselineKinds()));
+  std::vector<std::string> kinds = occupancyBaselineKinds();
+  kinds.push_back("coarse_oracle");
+  sub->add_option("--kind", args->kind, "ground, majority, or coarse_oracle (the ground truth through a coarser grid: a "
+                                        "model's ceiling on it)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(kinds));
+  sub->add_option("--oracle-dims", args->oracle_dims, "coarse_oracle: the coarse grid's voxels x y z (tiny models: 50 50 8)")
+      ->expected(3)
+      ->capture_default_str();
+  sub->add_option("--resample", args->resample, "coarse_oracle: the rule onto the coarse grid")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"majority", "foreground_priority"}));
+  sub->add_option("--min-foreground-fraction", args->min_foreground_fraction,
+                  "coarse_oracle with foreground_priority: the share of foreground samples that makes a voxel foreground")
+      ->capture_default_str();
   sub->add_option("--out", args->out, "Results folder (openocc_v1/occ_pred.json)")->capture_default_str();
   return {sub, [args] { return runBaselineOcc(*args); }};
 }

@@ -97,8 +97,41 @@ OccupancyVolume OccupancyVolume::withScheme(ClassScheme target, std::int64_t* un
   return out;
 }
 
+ResampleRule::Kind resampleRuleKindFromString(std::string_view name) {
+  if (name == "majority") return ResampleRule::Kind::Majority;
+  if (name == "foreground_priority") return ResampleRule::Kind::ForegroundPriority;
+  throw std::invalid_argument("unknown resampling rule '" + std::string(name) + "' (known: majority, foreground_priority)");
+}
+
+namespace {
+
+bool isForegroundLabel(ClassScheme scheme, int label) {
+  return scheme == ClassScheme::OpenOcc ? label < openocc::kFirstBackground : label >= 1 && label <= 10;
+}
+
+// The label a target voxel's sample votes give by `rule` (see ResampleRule).
+int votedLabel(const std::vector<int>& votes, int free, int samples, ClassScheme scheme, const ResampleRule& rule) {
+  if (rule.kind == ResampleRule::Kind::ForegroundPriority) {
+    int best = -1, foreground = 0;
+    for (int l = 0; l < int(votes.size()); ++l) {
+      if (!isForegroundLabel(scheme, l)) continue;
+      foreground += votes[std::size_t(l)];
+      if (votes[std::size_t(l)] > 0 && (best < 0 || votes[std::size_t(l)] > votes[std::size_t(best)])) best = l;
+    }
+    if (best >= 0 && foreground >= rule.min_foreground_fraction * samples) return best;
+  }
+  int best = -1;
+  for (int l = 0; l < int(votes.size()); ++l) {
+    if (l != free && votes[std::size_t(l)] > 0 && (best < 0 || votes[std::size_t(l)] > votes[std::size_t(best)])) best = l;
+  }
+  if (best < 0 || votes[std::size_t(best)] < votes[std::size_t(free)]) best = free;
+  return best;
+}
+
+}  // namespace
+
 OccupancyVolume OccupancyVolume::resampled(const VoxelGridSpec& target_spec, VolumeFrame target_frame,
-                                           const SE3& target_from_source) const {
+                                           const SE3& target_from_source, const ResampleRule& rule) const {
   OccupancyVolume out(target_spec, target_frame, scheme_);
   const SE3 source_from_target = target_from_source.inverse();
   const double ratio = (target_spec.voxel_size.cwiseQuotient(spec_.voxel_size)).maxCoeff();
@@ -128,11 +161,7 @@ OccupancyVolume OccupancyVolume::resampled(const VoxelGridSpec& target_spec, Vol
             }
           }
         }
-        int best = -1;
-        for (int l = 0; l < n_labels; ++l) {
-          if (l != free && votes[l] > 0 && (best < 0 || votes[l] > votes[best])) best = l;
-        }
-        if (best < 0 || votes[best] < votes[free]) best = free;
+        const int best = votedLabel(votes, free, s, scheme_, rule);
         const std::int64_t flat = target_spec.flatIndex(x, y, z);
         out.labels_[flat] = static_cast<std::uint8_t>(best);
         if (flow_ && best != free) {

@@ -18,6 +18,19 @@ namespace occloop {
 // The frame a volume is expressed in: OpenOcc v1 uses the LiDAR frame of the key frame, Occ3D
 // and OpenOcc v2 the ego frame.
 enum class VolumeFrame { Lidar, Ego };
+
+// How resampled() picks a target voxel's label from its samples.
+//  - Majority: the most frequent label, free included (occupied labels win ties against free).
+//  - ForegroundPriority: where at least `min_foreground_fraction` of the samples are foreground
+//    (an object class), the most frequent foreground label (ties: the lower); elsewhere Majority.
+//    Small objects (a pedestrian in a 2 x 2 x 1 m voxel) survive a coarse grid.
+struct ResampleRule {
+  enum class Kind { Majority, ForegroundPriority };
+  Kind kind = Kind::Majority;
+  double min_foreground_fraction = 0.125;
+};
+// "majority" | "foreground_priority"; std::invalid_argument naming the known ones otherwise.
+ResampleRule::Kind resampleRuleKindFromString(std::string_view name);
 std::string_view toString(VolumeFrame frame);
 VolumeFrame volumeFrameFromString(std::string_view name);  // "lidar" | "ego"
 
@@ -59,13 +72,14 @@ class OccupancyVolume {
   // become free; `unmapped` (if given) receives how many voxels that affected.
   OccupancyVolume withScheme(ClassScheme target, std::int64_t* unmapped = nullptr) const;
 
-  // Resamples onto another grid by majority vote per target voxel: each target voxel samples
-  // k x k x k points (k from the ratio of voxel sizes, at least 2), looks each up in this volume
-  // (outside = free) and takes the most frequent label; occupied labels win ties against free.
+  // Resamples onto another grid by a vote per target voxel: each target voxel samples k x k x k
+  // points (k from the ratio of voxel sizes, at least 2), looks each up in this volume (outside =
+  // free) and takes a label by `rule` (default: the most frequent; occupied labels win ties
+  // against free).
   // `target_from_source` maps source-frame coordinates into the target frame. Flow is averaged
   // over the samples of the winning label and rotated into the target frame; masks are dropped.
   OccupancyVolume resampled(const VoxelGridSpec& target_spec, VolumeFrame target_frame,
-                            const SE3& target_from_source) const;
+                            const SE3& target_from_source, const ResampleRule& rule = {}) const;
 
  private:
   VoxelGridSpec spec_;

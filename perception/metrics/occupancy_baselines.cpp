@@ -80,4 +80,11 @@ OccupancyVolume OccupancyBaselineFit::majority() const {
   return v;
 }
 
+OccupancyVolume coarseOracle(const OccupancyVolume& gt, const Eigen::Vector3i& coarse_dims, const ResampleRule& rule) {
+  const VoxelGridSpec& fine = gt.spec();
+  const Eigen::Vector3d size = (fine.max() - fine.min).cwiseQuotient(coarse_dims.cast<double>());
+  const VoxelGridSpec coarse = VoxelGridSpec::fromRange(fine.min, fine.max(), size);
+  return gt.resampled(coarse, gt.frame(), SE3(), rule).resampled(fine, gt.frame(), SE3());
+}
+
 }  // namespace occloop

@@ -44,4 +44,9 @@ inline const std::vector<std::string>& occupancyBaselineKinds() {
   return kinds;
 }
 
+// The ceiling of a model that predicts on a coarser grid: the ground truth resampled onto a grid of
+// `coarse_dims` voxels (x, y, z) over the same range by `rule`, and back onto its own grid (each
+// fine voxel takes its coarse voxel's label). A perfect model on that grid scores exactly this.
+OccupancyVolume coarseOracle(const OccupancyVolume& ground_truth, const Eigen::Vector3i& coarse_dims, const ResampleRule& rule);
+
 }  // namespace occloop

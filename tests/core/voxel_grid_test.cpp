@@ -80,6 +80,26 @@ TEST(OccupancyVolume, CountsAndResamplesByMajority) {
   EXPECT_EQ(shifted.numOccupied(), 1);  // the truck block moved out of the grid
 }
 
+// Foreground priority: a car in 1 of a coarse voxel's 8 fine voxels (12.5% of its samples) keeps
+// it a car where the majority makes it free; below the threshold, or for a background class, the
+// majority rules.
+TEST(OccupancyVolume, ForegroundPriorityKeepsASmallObjectThatTheMajorityDrops) {
+  const auto fine = VoxelGridSpec::fromRange({0, 0, 0}, {4, 2, 2}, {1, 1, 1});
+  OccupancyVolume v(fine, VolumeFrame::Ego, ClassScheme::OpenOcc);
+  v.setLabel(1, 1, 1, openocc::kPedestrian);  // coarse voxel (0,0,0)
+  v.setLabel(2, 0, 0, openocc::kVegetation);  // coarse voxel (1,0,0): one background voxel
+  const auto coarse = VoxelGridSpec::fromRange({0, 0, 0}, {4, 2, 2}, {2, 2, 2});
+  EXPECT_EQ(v.resampled(coarse, VolumeFrame::Ego, SE3()).label(0, 0, 0), openocc::kFree);
+  ResampleRule rule;
+  rule.kind = resampleRuleKindFromString("foreground_priority");
+  const auto kept = v.resampled(coarse, VolumeFrame::Ego, SE3(), rule);
+  EXPECT_EQ(kept.label(0, 0, 0), openocc::kPedestrian);
+  EXPECT_EQ(kept.label(1, 0, 0), openocc::kFree);  // background keeps the majority rule
+  rule.min_foreground_fraction = 0.2;
+  EXPECT_EQ(v.resampled(coarse, VolumeFrame::Ego, SE3(), rule).label(0, 0, 0), openocc::kFree);
+  EXPECT_THROW(resampleRuleKindFromString("mode"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace occloop
 

@@ -63,5 +63,30 @@ TEST(OccupancyBaselines, ClearErrors) {
   EXPECT_THROW(fit.predict("median"), std::invalid_argument);
 }
 
+// The coarse oracle: a pedestrian in one fine voxel of a 2 x 2 x 2 block. Through the coarse grid by
+// the majority it is gone; by foreground priority the whole block comes back a pedestrian (8 fine
+// voxels); the free and the rest are as they were.
+TEST(CoarseOracle, IsTheGroundTruthThroughTheCoarseGridAndBack) {
+  const auto fine = VoxelGridSpec::fromRange({0, 0, 0}, {4, 4, 2}, {1, 1, 1});
+  OccupancyVolume gt(fine, VolumeFrame::Ego, ClassScheme::OpenOcc);
+  gt.setLabel(0, 0, 0, openocc::kPedestrian);
+  for (int x = 2; x < 4; ++x) {
+    for (int y = 2; y < 4; ++y) {
+      for (int z = 0; z < 2; ++z) gt.setLabel(x, y, z, openocc::kManmade);  // a whole coarse voxel
+    }
+  }
+  const Eigen::Vector3i dims(2, 2, 1);
+  const OccupancyVolume majority = coarseOracle(gt, dims, ResampleRule{});
+  EXPECT_TRUE(majority.spec().sameGrid(fine));
+  EXPECT_EQ(majority.classCounts()[openocc::kPedestrian], 0);
+  EXPECT_EQ(majority.classCounts()[openocc::kManmade], 8);
+  ResampleRule priority;
+  priority.kind = ResampleRule::Kind::ForegroundPriority;
+  const OccupancyVolume kept = coarseOracle(gt, dims, priority);
+  EXPECT_EQ(kept.classCounts()[openocc::kPedestrian], 8);
+  EXPECT_EQ(kept.classCounts()[openocc::kManmade], 8);
+  EXPECT_EQ(kept.numOccupied(), 16);
+}
+
 }  // namespace
 }  // namespace occloop
