@@ -1,6 +1,7 @@
 #include "core/grid/camera_visibility.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 
@@ -18,8 +19,7 @@ void markCameraVisibility(OccupancyVolume& volume, const std::vector<PinholeCame
     const SE3 volume_from_camera = volume_from_ego * cam.ego_from_camera;
     const Eigen::Vector3d o = volume_from_camera.translation();
     const int rows = (cam.height + stride - 1) / stride;
-    // Rows in parallel: rays write only 1s into the mask, so concurrent writes agree.
-    tbb::parallel_for(0, rows, [&](int r) {
+    auto mark_row = [&](int r) {
       const double v = r * stride + 0.5 * stride;
       for (int u = stride / 2; u < cam.width; u += stride) {
         const Eigen::Vector3d d = volume_from_camera.rotate(cam.rayThrough({u, v}));
@@ -29,7 +29,11 @@ void markCameraVisibility(OccupancyVolume& volume, const std::vector<PinholeCame
           return labels[flat] == free;
         });
       }
-    });
+    };
+    // Rows in parallel: rays write only 1s into the mask, so concurrent writes agree. Isolated: a
+    // caller that runs this inside a parallel loop of its own (annotate-occ's scenes) must not have
+    // this thread take up another of its iterations while it waits for the rows.
+    tbb::this_task_arena::isolate([&] { tbb::parallel_for(0, rows, mark_row); });
   }
 }
 

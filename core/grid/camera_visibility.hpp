@@ -2,7 +2,7 @@
 // The camera-visibility mask of an occupancy volume with Occ3D's meaning: a voxel is visible when
 // a camera ray reaches it — the free voxels the ray passes through and the first occupied voxel it
 // hits. Rays go through every `pixel_stride`-th pixel of each camera and walk the voxel grid
-// (3-D DDA, core/grid/voxel_traversal.hpp), in parallel over cameras and image rows.
+// (3-D DDA, core/grid/voxel_traversal.hpp), camera after camera, the image rows in parallel.
 
 #include <vector>
 

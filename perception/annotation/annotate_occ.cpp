@@ -30,7 +30,7 @@ struct SceneRecord {
   std::string scene;
   std::int64_t key_frames = 0, points = 0, occupied_voxels = 0;
   double seconds = 0;
-  double mb = 0;  // the size of its points (coordinates, label, object), which dominates its memory
+  double mb = 0;  // the size of its points (coordinates, label, object); the annotator's copies double it
   std::vector<OpenOccIndexEntry> entries;
   std::vector<std::string> warnings;
 };
@@ -120,6 +120,7 @@ SceneRecord annotateScene(const ns::Dataset& ds, const ns::Scene& scene, const A
     if (lidar != nullptr && v1) requireGridHoldsTheEgo(annotationGrid(cfg), ds, scene, *lidar);
     if (lidar == nullptr) {
       rec.warnings.push_back(fmt::format("scene {}: sample {} has no LIDAR_TOP: skipped", scene.name, samples[f]->token.str()));
+      key_frame_done();
       continue;
     }
     const KeyFrameInput in = keyFrameInput(ds, *samples[f], sweepIndexOf(sweeps, *lidar, scene));
@@ -165,7 +166,9 @@ std::vector<const ns::Scene*> requestedScenes(const ns::Dataset& ds, const std::
     for (const ns::Scene& s : ds.tables().scene) out.push_back(&s);
     return out;
   }
+  std::set<std::string> seen;
   for (const std::string& name : names) {
+    if (!seen.insert(name).second) continue;  // a scene named twice is annotated once
     const auto& rows = ds.tables().scene;
     const auto it = std::find_if(rows.begin(), rows.end(), [&](const ns::Scene& s) { return s.name == name; });
     if (it == rows.end()) throw ns::DatasetError("scene: no scene named '" + name + "' in " + ds.version());

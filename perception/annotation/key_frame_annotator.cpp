@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kTileM = 8.0;
 int tileOf(double v) { return int(std::floor(v / kTileM)); }
-std::int64_t tileKey(int i, int j) { return (std::int64_t(i) << 32) ^ std::uint32_t(j); }
+std::int64_t tileKey(int i, int j) { return std::int64_t((std::uint64_t(std::uint32_t(i)) << 32) | std::uint32_t(j)); }
 
 // Whether a point of a sweep is accumulated as background: not in a box (where the split runs),
 // not ignored, and, where the split runs, not labelled as a foreground class (an object nobody

@@ -119,7 +119,11 @@ class BoxLookup {
       Entry e;
       e.object = std::int32_t(k);
       e.local_from_scene = (scene_from_global * box->pose()).inverse();
-      e.hi = (0.5 * box->size + Eigen::Vector3d::Constant(cfg.box_margin_m)).cast<float>();
+      e.half = (0.5 * box->size).cast<float>();
+      // An ignored object (no OpenOcc class) claims only what its own box holds: its margin would
+      // drop the points of whatever stands beside it.
+      const double margin = objects[k].label == kIgnoredLabel ? 0.0 : cfg.box_margin_m;
+      e.hi = (0.5 * box->size + Eigen::Vector3d::Constant(margin)).cast<float>();
       e.lo = -e.hi;
       e.lo.z() = float(-0.5 * box->size.z() - cfg.box_margin_below_m + kGroundClearanceM);
       const double r = e.hi.head<2>().cast<double>().norm();
@@ -131,20 +135,26 @@ class BoxLookup {
       entries_.push_back(e);
     }
   }
-  // The object whose (enlarged) box holds p, with p in its box frame; -1 when none does. The
-  // first box in scene order wins where enlarged boxes overlap.
+  // The object whose box holds p, with p in its box frame; -1 when none does. A box that holds p
+  // itself wins over one whose margin does; among margins, the first box in scene order.
   std::int32_t find(const Eigen::Vector3f& p, Eigen::Vector3f& local) const {
     const auto it = cells_.find(key(cellOf(p.x()), cellOf(p.y())));
     if (it == cells_.end()) return -1;
+    std::int32_t in_margin = -1;
     for (std::size_t k : it->second) {
       const Entry& e = entries_[k];
       const Eigen::Vector3f q = (e.local_from_scene * p.cast<double>()).cast<float>();
-      if ((q.array() >= e.lo.array()).all() && (q.array() <= e.hi.array()).all()) {
+      if (!((q.array() >= e.lo.array()).all() && (q.array() <= e.hi.array()).all())) continue;
+      if ((q.cwiseAbs().array() <= e.half.array()).all()) {
         local = q;
         return e.object;
       }
+      if (in_margin < 0) {
+        in_margin = e.object;
+        local = q;
+      }
     }
-    return -1;
+    return in_margin;
   }
 
  private:
@@ -152,13 +162,16 @@ class BoxLookup {
     std::int32_t object;
     SE3 local_from_scene;
     Eigen::Vector3f lo, hi;  // the enlarged box, box frame
+    Eigen::Vector3f half;    // the box itself
   };
   static constexpr double kCell = 4.0;
   // Points this close above a box's bottom face (with no margin below it: the ground the box stands
   // on) are the ground's, not the object's.
   static constexpr double kGroundClearanceM = 0.02;
   static int cellOf(double v) { return int(std::floor(v / kCell)); }
-  static std::int64_t key(int i, int j) { return (std::int64_t(i) << 32) ^ std::uint32_t(j); }
+  static std::int64_t key(int i, int j) {
+    return std::int64_t((std::uint64_t(std::uint32_t(i)) << 32) | std::uint32_t(j));
+  }
   std::vector<Entry> entries_;
   std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
 };
@@ -207,6 +220,7 @@ void warnAboutGaps(SceneSweeps& out, const std::vector<const ns::SampleData*>& l
 }  // namespace
 
 std::uint8_t openOccLabelOfLidarseg(std::uint8_t category_index) {
+  if (category_index >= lidarseg::kNumCategories) return kIgnoredLabel;  // a category nuScenes does not have
   const auto label = lidarsegEvalToOpenOcc(lidarseg::toEvalLabel(category_index));
   return label ? *label : kIgnoredLabel;
 }
