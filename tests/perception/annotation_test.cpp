@@ -117,7 +117,7 @@ TEST(VoxelVotes, HoleFillingFillsAOneVoxelHoleAndNotAKerb) {
 // ---- A hand-built log: a static ego, a car passing at 10 m/s, sweeps at 10 Hz between key frames
 // at 1.0 s and 1.5 s; lidarseg at the key frames only.
 
-constexpr std::uint8_t kSegCar = 17, kSegRoad = 24;
+constexpr std::uint8_t kSegCar = 17, kSegRoad = 24, kSegManmade = 28;
 const Eigen::Vector3d kLidar(0.94, 0.0, 1.84);
 
 // Points on the car's faces towards the LiDAR (its -y side and its top), box frame; each sweep
@@ -132,7 +132,9 @@ std::vector<Eigen::Vector3d> carSurface(int sweep) {
   return pts;
 }
 
-void writeMovingCarLog(const fs::path& root, bool wrong_lidarseg = false) {
+// `with_animal`: an animal (a category no class evaluates) standing 0.15 m from the car's path,
+// annotated before the car.
+void writeMovingCarLog(const fs::path& root, bool wrong_lidarseg = false, bool with_animal = false) {
   ns::Tables t;
   using ns::Token;
   const Token log = Token::fromName("log"), scene = Token::fromName("scene"), sensor = Token::fromName("lidar"),
@@ -148,6 +150,17 @@ void writeMovingCarLog(const fs::path& root, bool wrong_lidarseg = false) {
   t.sample.push_back({s1, 1'500'000, s0, Token{}, scene});
   t.scene.push_back({scene, log, 2, s0, s1, "scene-0001", "a passing car"});
   const Token a0 = Token::fromName("a0"), a1 = Token::fromName("a1");
+  if (with_animal) {
+    const Token animal = Token::fromName("animal"), dog = Token::fromName("dog"), d0 = Token::fromName("d0"),
+                d1 = Token::fromName("d1");
+    t.category.push_back({animal, "animal", "animals", 1});
+    t.category.push_back({Token::fromName("manmade"), "static.manmade", "a post", kSegManmade});
+    t.instance.push_back({dog, animal, 2, d0, d1});
+    for (int k = 0; k < 2; ++k) {
+      t.sample_annotation.push_back({k ? d1 : d0, k ? s1 : s0, dog, Token::fromString("4"), {}, {15.0, 3.6, 0.25},
+                                     {0.5, 1.0, 0.5}, {1, 0, 0, 0}, k ? d0 : Token{}, k ? Token{} : d1, 0, 0});
+    }
+  }
   t.instance.push_back({inst, car, 2, a0, a1});
   for (int k = 0; k < 2; ++k) {
     const Box3D b = carBox(10.0 + 5.0 * k);
@@ -180,6 +193,10 @@ void writeMovingCarLog(const fs::path& root, bool wrong_lidarseg = false) {
     for (const auto& p : carSurface(i)) {
       pts.push_back(box.pose() * p);
       seg.push_back(kSegCar);
+    }
+    if (with_animal) {  // a post 0.1 m beside the animal's box
+      pts.emplace_back(15.0, 3.25, 0.3);
+      seg.push_back(kSegManmade);
     }
     LidarPointCloud cloud;
     cloud.xyz.resize(3, Eigen::Index(pts.size()));
@@ -311,6 +328,33 @@ TEST(AnnotateOcc, TheGroundUnderABoxStaysBackground) {
     for (std::size_t i = 0; i < s.label.size(); ++i) joined += s.label[i] == openocc::kDriveableSurface && s.object[i] >= 0;
   }
   EXPECT_GT(joined, 10);
+}
+
+// An object of no evaluated class claims no margin: a post 0.1 m beside the animal's box stays
+// background, and the car's side, 0.15 m from it, stays the car's (a point in a box itself goes to
+// that box before another's margin).
+TEST(AnnotateOcc, AnIgnoredObjectDoesNotTakeTheCarsPointsBesideIt) {
+  testing::TempDir dir;
+  writeMovingCarLog(dir.path(), false, /*with_animal=*/true);
+  const ns::Dataset ds = ns::Dataset::load(dir.path(), "v1.0-test");
+  const SceneSweeps sweeps = loadSceneSweeps(ds, ds.tables().scene.front(), testConfig());
+  ASSERT_EQ(sweeps.objects.size(), 2u);
+  ASSERT_EQ(sweeps.objects[0].label, kIgnoredLabel);  // the animal, first in scene order
+  int car_points = 0, posts = 0;
+  for (const SweepPoints& s : sweeps.sweeps) {
+    for (std::size_t i = 0; i < s.label.size(); ++i) {
+      if (s.label[i] == openocc::kManmade) {
+        EXPECT_LT(s.object[i], 0) << "the post went to object " << s.object[i];
+        ++posts;
+      }
+      if (s.label[i] != openocc::kCar) continue;
+      EXPECT_EQ(s.object[i], 1) << "a car point at " << s.xyz.col(Eigen::Index(i)).transpose() << " went to object "
+                                << s.object[i];
+      ++car_points;
+    }
+  }
+  EXPECT_GT(car_points, 50);
+  EXPECT_EQ(posts, 2);  // the two key frames' (the sweeps between have no lidarseg)
 }
 
 TEST(AnnotateOcc, ALidarsegFileOfTheWrongLengthNamesTheSceneAndTheToken) {
