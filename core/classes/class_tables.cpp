@@ -172,6 +172,11 @@ std::optional<std::uint8_t> lidarsegEvalToOpenOcc(std::uint8_t eval_label) {
   return indexOfName(openocc::kNames, lidarseg::kEvalNames[eval_label]);
 }
 
+bool isForegroundLabel(ClassScheme scheme, std::uint8_t label) {
+  const int first = scheme == ClassScheme::OpenOcc ? 0 : 1;  // Occ3D's 0 is "others"
+  return label >= first && label < first + openocc::kFirstBackground;
+}
+
 int numLabels(ClassScheme scheme) {
   return scheme == ClassScheme::OpenOcc ? openocc::kNumLabels : occ3d::kNumLabels;
 }

@@ -92,6 +92,8 @@ bool isPedestrianCategory(std::string_view category);
 // Number of labels (classes + free) and the free label of a scheme.
 int numLabels(ClassScheme scheme);
 std::uint8_t freeLabel(ClassScheme scheme);
+// Whether a label of the scheme is one of the ten object classes (OpenOcc 0-9, Occ3D 1-10).
+bool isForegroundLabel(ClassScheme scheme, std::uint8_t label);
 std::string_view labelName(ClassScheme scheme, std::uint8_t label);
 
 }  // namespace occloop

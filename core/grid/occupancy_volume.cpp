@@ -105,16 +105,12 @@ ResampleRule::Kind resampleRuleKindFromString(std::string_view name) {
 
 namespace {
 
-bool isForegroundLabel(ClassScheme scheme, int label) {
-  return scheme == ClassScheme::OpenOcc ? label < openocc::kFirstBackground : label >= 1 && label <= 10;
-}
-
 // The label a target voxel's sample votes give by `rule` (see ResampleRule).
 int votedLabel(const std::vector<int>& votes, int free, int samples, ClassScheme scheme, const ResampleRule& rule) {
   if (rule.kind == ResampleRule::Kind::ForegroundPriority) {
     int best = -1, foreground = 0;
     for (int l = 0; l < int(votes.size()); ++l) {
-      if (!isForegroundLabel(scheme, l)) continue;
+      if (!isForegroundLabel(scheme, std::uint8_t(l))) continue;
       foreground += votes[std::size_t(l)];
       if (votes[std::size_t(l)] > 0 && (best < 0 || votes[std::size_t(l)] > votes[std::size_t(best)])) best = l;
     }

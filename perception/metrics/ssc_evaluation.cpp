@@ -87,16 +87,12 @@ void addDatasetMetrics(SscEvaluation& e, const nuscenes::Dataset& ds, const std:
   ++e.lidarseg_frames;
 }
 
-bool isForegroundIn(ClassScheme scheme, std::uint8_t label) {
-  return scheme == ClassScheme::OpenOcc ? openocc::isForeground(label) : label >= 1 && label <= 10;
-}
-
 void addFlow(FlowEndPointError& f, const OccupancyVolume& pred, const OccupancyVolume& gt) {
   if (!pred.hasFlow() || !gt.hasFlow()) return;
   const bool masked = gt.hasCameraMask();
   for (std::size_t i = 0; i < gt.labels().size(); ++i) {
     if (masked && gt.cameraMask()[i] == 0) continue;
-    if (!isForegroundIn(gt.scheme(), gt.labels()[i]) || !isForegroundIn(pred.scheme(), pred.labels()[i])) continue;
+    if (!isForegroundLabel(gt.scheme(), gt.labels()[i]) || !isForegroundLabel(pred.scheme(), pred.labels()[i])) continue;
     f.sum += double((pred.flow()[i] - gt.flow()[i]).norm());
     ++f.voxels;
   }

@@ -19,6 +19,19 @@ TEST(ClassTables, Occ3dAndOpenOccConvertByName) {
   EXPECT_THROW(occ3dToOpenOcc(18), std::out_of_range);
 }
 
+TEST(ClassTables, ForegroundLabelsAreTheTenObjectClassesInEitherScheme) {
+  EXPECT_TRUE(isForegroundLabel(ClassScheme::OpenOcc, openocc::kCar));
+  EXPECT_TRUE(isForegroundLabel(ClassScheme::OpenOcc, openocc::kBarrier));
+  EXPECT_FALSE(isForegroundLabel(ClassScheme::OpenOcc, openocc::kDriveableSurface));
+  EXPECT_FALSE(isForegroundLabel(ClassScheme::OpenOcc, openocc::kFree));
+  EXPECT_FALSE(isForegroundLabel(ClassScheme::Occ3D, occ3d::kOthers));
+  for (int l = 0; l < openocc::kFirstBackground; ++l) {
+    EXPECT_TRUE(isForegroundLabel(ClassScheme::Occ3D, openOccToOcc3d(std::uint8_t(l)))) << l;
+  }
+  EXPECT_FALSE(isForegroundLabel(ClassScheme::Occ3D, openOccToOcc3d(openocc::kDriveableSurface)));
+  EXPECT_FALSE(isForegroundLabel(ClassScheme::Occ3D, occ3d::kFree));
+}
+
 TEST(ClassTables, LidarsegMapsTo16EvaluationClasses) {
   EXPECT_EQ(lidarseg::kCategoryNames[17], "vehicle.car");
   EXPECT_EQ(lidarseg::kEvalNames[lidarseg::toEvalLabel(17)], "car");

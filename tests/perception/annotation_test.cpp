@@ -132,8 +132,54 @@ std::vector<Eigen::Vector3d> carSurface(int sweep) {
   return pts;
 }
 
-// `with_animal`: an animal (a category no class evaluates) standing 0.15 m from the car's path,
-// annotated before the car.
+// An animal (a category no class evaluates) standing 0.15 m from the car's path, annotated at both
+// samples; it comes before the car in the tables.
+void addAnimalBesideThePath(ns::Tables& t, const ns::Token& s0, const ns::Token& s1) {
+  using ns::Token;
+  const Token animal = Token::fromName("animal"), dog = Token::fromName("dog"), d0 = Token::fromName("d0"),
+              d1 = Token::fromName("d1");
+  t.category.push_back({animal, "animal", "animals", 1});
+  t.category.push_back({Token::fromName("manmade"), "static.manmade", "a post", kSegManmade});
+  t.instance.push_back({dog, animal, 2, d0, d1});
+  for (int k = 0; k < 2; ++k) {
+    t.sample_annotation.push_back({k ? d1 : d0, k ? s1 : s0, dog, Token::fromString("4"), {}, {15.0, 3.6, 0.25},
+                                   {0.5, 1.0, 0.5}, {1, 0, 0, 0}, k ? d0 : Token{}, k ? Token{} : d1, 0, 0});
+  }
+}
+
+// Sweep `i`'s points (global frame = the static ego's frame) and their lidarseg categories: the
+// road under the car's path, the car at the sweep's time and, with the animal, a post 0.1 m beside
+// its box.
+void sweepPoints(int i, const BoxTrack& car, bool with_animal, std::vector<Eigen::Vector3d>& pts,
+                 std::vector<std::uint8_t>& seg) {
+  for (double x = 4.0; x < 22.0; x += 0.5) {
+    for (double y = 2.0; y < 8.0; y += 0.5) {
+      pts.emplace_back(x + 0.05 * i, y, 0.0);  // the ground the car's box stands on
+      seg.push_back(kSegRoad);
+    }
+  }
+  const Box3D box = *car.at(1'000'000 + 100'000 * i, 0);
+  for (const auto& p : carSurface(i)) {
+    pts.push_back(box.pose() * p);
+    seg.push_back(kSegCar);
+  }
+  if (with_animal) {
+    pts.emplace_back(15.0, 3.25, 0.3);
+    seg.push_back(kSegManmade);
+  }
+}
+
+void writeSweepFiles(const fs::path& root, const std::string& file, const std::vector<Eigen::Vector3d>& pts) {
+  LidarPointCloud cloud;
+  cloud.xyz.resize(3, Eigen::Index(pts.size()));
+  for (std::size_t k = 0; k < pts.size(); ++k) cloud.xyz.col(Eigen::Index(k)) = (pts[k] - kLidar).cast<float>();
+  cloud.intensity.assign(pts.size(), 10.f);
+  cloud.ring.assign(pts.size(), 0);
+  fs::create_directories(root / "samples" / "LIDAR_TOP");
+  writePcdBin(root / file, cloud);
+}
+
+// `with_animal`: addAnimalBesideThePath.
 void writeMovingCarLog(const fs::path& root, bool wrong_lidarseg = false, bool with_animal = false) {
   ns::Tables t;
   using ns::Token;
@@ -150,17 +196,7 @@ void writeMovingCarLog(const fs::path& root, bool wrong_lidarseg = false, bool w
   t.sample.push_back({s1, 1'500'000, s0, Token{}, scene});
   t.scene.push_back({scene, log, 2, s0, s1, "scene-0001", "a passing car"});
   const Token a0 = Token::fromName("a0"), a1 = Token::fromName("a1");
-  if (with_animal) {
-    const Token animal = Token::fromName("animal"), dog = Token::fromName("dog"), d0 = Token::fromName("d0"),
-                d1 = Token::fromName("d1");
-    t.category.push_back({animal, "animal", "animals", 1});
-    t.category.push_back({Token::fromName("manmade"), "static.manmade", "a post", kSegManmade});
-    t.instance.push_back({dog, animal, 2, d0, d1});
-    for (int k = 0; k < 2; ++k) {
-      t.sample_annotation.push_back({k ? d1 : d0, k ? s1 : s0, dog, Token::fromString("4"), {}, {15.0, 3.6, 0.25},
-                                     {0.5, 1.0, 0.5}, {1, 0, 0, 0}, k ? d0 : Token{}, k ? Token{} : d1, 0, 0});
-    }
-  }
+  if (with_animal) addAnimalBesideThePath(t, s0, s1);
   t.instance.push_back({inst, car, 2, a0, a1});
   for (int k = 0; k < 2; ++k) {
     const Box3D b = carBox(10.0 + 5.0 * k);
@@ -180,38 +216,16 @@ void writeMovingCarLog(const fs::path& root, bool wrong_lidarseg = false, bool w
     t.sample_data.push_back({sd, i == 0 ? s0 : s1, ego, calib, ts, "pcd", key, 0, 0, file,
                              i ? Token::fromName("sd" + std::to_string(i - 1)) : Token{},
                              i < 5 ? Token::fromName("sd" + std::to_string(i + 1)) : Token{}});
-    // The road under the car's path and the car at this sweep's time, sensor frame.
     std::vector<Eigen::Vector3d> pts;
     std::vector<std::uint8_t> seg;
-    for (double x = 4.0; x < 22.0; x += 0.5) {
-      for (double y = 2.0; y < 8.0; y += 0.5) {
-        pts.emplace_back(x + 0.05 * i, y, 0.0);  // the ground the car's box stands on
-        seg.push_back(kSegRoad);
-      }
-    }
-    const Box3D box = *track.at(ts, 0);
-    for (const auto& p : carSurface(i)) {
-      pts.push_back(box.pose() * p);
-      seg.push_back(kSegCar);
-    }
-    if (with_animal) {  // a post 0.1 m beside the animal's box
-      pts.emplace_back(15.0, 3.25, 0.3);
-      seg.push_back(kSegManmade);
-    }
-    LidarPointCloud cloud;
-    cloud.xyz.resize(3, Eigen::Index(pts.size()));
-    for (std::size_t k = 0; k < pts.size(); ++k) cloud.xyz.col(Eigen::Index(k)) = (pts[k] - kLidar).cast<float>();
-    cloud.intensity.assign(pts.size(), 10.f);
-    cloud.ring.assign(pts.size(), 0);
-    fs::create_directories(root / "samples" / "LIDAR_TOP");
-    writePcdBin(root / file, cloud);
-    if (key) {
-      const std::string seg_file = "lidarseg/v1.0-test/" + sd.str() + "_lidarseg.bin";
-      fs::create_directories(root / "lidarseg" / "v1.0-test");
-      if (wrong_lidarseg && i == 5) seg.pop_back();
-      writeLidarseg(root / seg_file, seg);
-      t.lidarseg.push_back({Token::fromName("seg" + std::to_string(i)), sd, seg_file});
-    }
+    sweepPoints(i, track, with_animal, pts, seg);
+    writeSweepFiles(root, file, pts);
+    if (!key) continue;
+    const std::string seg_file = "lidarseg/v1.0-test/" + sd.str() + "_lidarseg.bin";
+    fs::create_directories(root / "lidarseg" / "v1.0-test");
+    if (wrong_lidarseg && i == 5) seg.pop_back();
+    writeLidarseg(root / seg_file, seg);
+    t.lidarseg.push_back({Token::fromName("seg" + std::to_string(i)), sd, seg_file});
   }
   ns::writeTables(t, root / "v1.0-test");
 }
