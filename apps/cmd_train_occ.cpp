@@ -32,6 +32,7 @@ struct TrainOccArgs {
   std::string out = "results/train_occ";
   TorchArgs torch;
   bool restart = false;
+  int64_t stop_after_steps = 0;
   int processes = 1;
   std::string backend = "gloo";   // of --processes: gloo or nccl
   int rank = -1, world_size = 1;  // a worker of --processes
@@ -51,7 +52,7 @@ int trainProcess(const TrainOccArgs& args, const OccExperimentConfig& cfg, const
   }
   requireVersionFolder(dataroot, cfg.data.version, args.config);
   const auto ds = nuscenes::Dataset::load(dataroot, cfg.data.version);
-  trainOccNet({args.config, args.out, args.restart}, cfg, ds, dataroot, device, group);
+  trainOccNet({args.config, args.out, args.restart, args.stop_after_steps}, cfg, ds, dataroot, device, group);
   return 0;
 }
 
@@ -72,6 +73,7 @@ int launchProcesses(const TrainOccArgs& args, const fs::path& dataroot) {
                 "--rank", std::to_string(rank), "--world-size", std::to_string(args.processes),
                 "--rendezvous", store.string()};
     if (args.restart) job.argv.push_back("--restart");
+    if (args.stop_after_steps > 0) job.argv.insert(job.argv.end(), {"--stop-after-steps", std::to_string(args.stop_after_steps)});
     job.log = out / fmt::format("rank{}.log", rank);
     jobs.push_back(std::move(job));
   }
@@ -100,7 +102,9 @@ int runTrainOcc(const TrainOccArgs& args) {
     throw std::runtime_error("train-occ --backend nccl: " + std::to_string(args.processes) + " processes, " +
                              std::to_string(torch::cuda::device_count()) + " GPUs (NCCL needs one GPU a process)");
   }
-  const fs::path dataroot = resolveDataroot(args.dataset);  // once, before any worker starts
+  DatasetArgs dataset = args.dataset;
+  if (dataset.synth_config.empty()) dataset.synth_config = cfg.data.synth_config;
+  const fs::path dataroot = resolveDataroot(dataset);  // once, before any worker starts
   if (args.processes > 1 && args.rank < 0) return launchProcesses(args, dataroot);
   std::unique_ptr<DataParallelGroup> group;
   if (args.world_size > 1) {
@@ -114,7 +118,7 @@ int runTrainOcc(const TrainOccArgs& args) {
 
 Command addTrainOccCommand(CLI::App& app) {
   auto args = std::make_shared<TrainOccArgs>();
-  args->dataset.synth_config = "configs/synth/perception.yaml";  // the set with cameras
+  args->dataset.synth_config.clear();  // the config's data.synth_config unless given
   CLI::App* sub = app.add_subcommand("train-occ", "Train an OccNet-family model on occupancy labels; validate per epoch");
   sub->add_option("--config", args->config, "Model and training config (configs/perception/)")
       ->capture_default_str()
@@ -123,6 +127,10 @@ Command addTrainOccCommand(CLI::App& app) {
   sub->add_option("--out", args->out, "Results folder")->capture_default_str();
   addTorchOptions(sub, args->torch);
   sub->add_flag("--restart", args->restart, "Start again even where resume.pt exists");
+  sub->add_option("--stop-after-steps", args->stop_after_steps,
+                  "Stop after this many steps, writing a resume point (time-sliced training; 0: run to the end)")
+      ->capture_default_str()
+      ->check(inDomain(Domain::closed(0, 100000000)));
   sub->add_option("--processes", args->processes, "Data-parallel training over this many processes")
       ->capture_default_str()
       ->check(inDomain(Domain::closed(1, 64)));

@@ -127,8 +127,8 @@ add_dependencies(occloop_apps_tests occloop)
 # The tests that make and run OccNet-family models in both loops and through the command line:
 # apart, so that only their processes load libtorch (about half a second each).
 occloop_test(occloop_loop_torch_tests
-  SOURCES sim/openloop_test.cpp sim/closedloop_test.cpp apps/train_occ_cli_test.cpp
-  LINK occloop_openloop occloop_closedloop occloop_occnet nlohmann_json::nlohmann_json
+  SOURCES sim/openloop_test.cpp sim/closedloop_test.cpp apps/train_occ_cli_test.cpp sim/occnet_epoch_order_test.cpp
+  LINK occloop_openloop occloop_closedloop occloop_occnet occloop_learn nlohmann_json::nlohmann_json
 )
 target_compile_definitions(occloop_loop_torch_tests PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")
 add_dependencies(occloop_loop_torch_tests occloop)

@@ -66,3 +66,31 @@ rows:
      source_options: {path: models/occnet_tiny/model.pt}}
   - {name: "Segmentation pred (OccNet)", source: occnet, rasterizer: segmentation,
      source_options: {path: models/occnet_tiny/model.pt, score_threshold: 0.5}}
+  # The same three with the whole ST-P3 planner (as the paper's table): each with the GRU of its
+  # representation's GT row (trained on GT inputs, as the paper's planner is trained once).
+  - {name: "Bbox pred (OccNet), GRU-refined", source: occnet, rasterizer: boxes, planner: configs/planners/stp3_gru.yaml,
+     source_options: {path: models/occnet_tiny/model.pt, score_threshold: 0.3}}
+  - {name: "Occupancy pred (OccNet), GRU-refined", source: occnet, rasterizer: occupancy, classes: vehicle_pedestrian,
+     planner: configs/planners/stp3_gru_occupancy.yaml, source_options: {path: models/occnet_tiny/model.pt}}
+  - {name: "Segmentation pred (OccNet), GRU-refined", source: occnet, rasterizer: segmentation,
+     planner: configs/planners/stp3_gru_segmentation.yaml,
+     source_options: {path: models/occnet_tiny/model.pt, score_threshold: 0.5}}
+# The paired differences (same samples): each representation against boxes for the whole planner,
+# its argmin and the noisy inputs; OccNet's occupancy against its ground truth (what the model
+# loses) and against the same model's boxes and segmentation (the paper's claim), argmin and
+# whole planner.
+paired:
+  - {row: "Occupancy GT, GRU-refined", versus: "Bbox GT, GRU-refined"}
+  - {row: "Occupancy GT (full), GRU-refined", versus: "Bbox GT, GRU-refined"}
+  - {row: "Segmentation GT, GRU-refined", versus: "Bbox GT, GRU-refined"}
+  - {row: "Occupancy GT", versus: "Bbox GT"}
+  - {row: "Occupancy GT (full)", versus: "Bbox GT"}
+  - {row: "Segmentation GT", versus: "Bbox GT"}
+  - {row: "Bbox GT, lane-keeping", versus: "Bbox GT"}
+  - {row: "PDM-like", versus: "Bbox GT"}
+  - {row: "Occupancy pred (OccNet)", versus: "Occupancy GT"}
+  - {row: "Occupancy pred (OccNet)", versus: "Bbox pred (OccNet)"}
+  - {row: "Occupancy pred (OccNet)", versus: "Segmentation pred (OccNet)"}
+  - {row: "Occupancy pred (OccNet), GRU-refined", versus: "Occupancy GT, GRU-refined"}
+  - {row: "Occupancy pred (OccNet), GRU-refined", versus: "Bbox pred (OccNet), GRU-refined"}
+  - {row: "Occupancy pred (OccNet), GRU-refined", versus: "Segmentation pred (OccNet), GRU-refined"}

@@ -124,7 +124,73 @@ int votedLabel(const std::vector<int>& votes, int free, int samples, ClassScheme
   return best;
 }
 
+// Where resampled()'s sample votes reduce to equal votes of whole source voxels: no motion between
+// the frames, target voxels that are whole multiples r of the source's on a shared lattice, and k
+// samples an axis that split evenly over the r source voxels. Then each source voxel of a target
+// voxel's block (those outside the source grid count as free) gets k^3 / (rx ry rz) votes: the same
+// votes, in a loop over 20 to 50 times fewer points. Returns the block size r, or nothing.
+std::optional<Eigen::Vector3i> alignedBlocks(const VoxelGridSpec& source, const VoxelGridSpec& target,
+                                             const SE3& target_from_source, int k) {
+  constexpr double kTol = 1e-6;
+  if (target_from_source.translation().norm() > kTol ||
+      !target_from_source.rotationMatrix().isIdentity(kTol)) {
+    return std::nullopt;
+  }
+  Eigen::Vector3i r;
+  for (int a = 0; a < 3; ++a) {
+    const double ratio = target.voxel_size[a] / source.voxel_size[a];
+    const double offset = (target.min[a] - source.min[a]) / source.voxel_size[a];
+    r[a] = static_cast<int>(std::lround(ratio));
+    if (r[a] < 1 || std::abs(ratio - r[a]) > kTol || std::abs(offset - std::round(offset)) > kTol || k % r[a] != 0) {
+      return std::nullopt;
+    }
+  }
+  return r;
+}
+
 }  // namespace
+
+void OccupancyVolume::resampleBlocks(OccupancyVolume& out, const Eigen::Vector3i& r, int k, const ResampleRule& rule) const {
+  const VoxelGridSpec& t = out.spec_;
+  const int weight = (k / r.x()) * (k / r.y()) * (k / r.z()), samples = k * k * k;
+  const std::uint8_t free = freeLabel();
+  Eigen::Vector3i offset;
+  for (int a = 0; a < 3; ++a) offset[a] = static_cast<int>(std::lround((t.min[a] - spec_.min[a]) / spec_.voxel_size[a]));
+  std::vector<int> votes(numLabels(scheme_));
+  std::vector<std::int64_t> block;  // source voxels of the target voxel inside the source grid
+  for (int z = 0; z < t.dims.z(); ++z) {
+    for (int y = 0; y < t.dims.y(); ++y) {
+      for (int x = 0; x < t.dims.x(); ++x) {
+        std::fill(votes.begin(), votes.end(), 0);
+        block.clear();
+        const Eigen::Vector3i first = offset + Eigen::Vector3i(x, y, z).cwiseProduct(r);
+        for (int dz = 0; dz < r.z(); ++dz) {
+          for (int dy = 0; dy < r.y(); ++dy) {
+            for (int dx = 0; dx < r.x(); ++dx) {
+              const Eigen::Vector3i i = first + Eigen::Vector3i(dx, dy, dz);
+              if (!spec_.contains(i)) {
+                votes[free] += weight;
+                continue;
+              }
+              block.push_back(spec_.flatIndex(i));
+              votes[labels_[std::size_t(block.back())]] += weight;
+            }
+          }
+        }
+        const int best = votedLabel(votes, free, samples, scheme_, rule);
+        const std::int64_t flat = t.flatIndex(x, y, z);
+        out.labels_[std::size_t(flat)] = static_cast<std::uint8_t>(best);
+        if (!flow_ || best == free) continue;
+        Eigen::Vector2f sum = Eigen::Vector2f::Zero();
+        int n = 0;
+        for (const std::int64_t b : block) {
+          if (labels_[std::size_t(b)] == best) sum += (*flow_)[std::size_t(b)], ++n;
+        }
+        if (n > 0) (*out.flow_)[std::size_t(flat)] = sum / static_cast<float>(n);
+      }
+    }
+  }
+}
 
 OccupancyVolume OccupancyVolume::resampled(const VoxelGridSpec& target_spec, VolumeFrame target_frame,
                                            const SE3& target_from_source, const ResampleRule& rule) const {
@@ -137,6 +203,10 @@ OccupancyVolume OccupancyVolume::resampled(const VoxelGridSpec& target_spec, Vol
   if (flow_) out.enableFlow();
   const Eigen::Matrix2f rot2 = target_from_source.rotationMatrix().topLeftCorner<2, 2>().cast<float>();
 
+  if (const auto blocks = alignedBlocks(spec_, target_spec, target_from_source, k)) {
+    resampleBlocks(out, *blocks, k, rule);
+    return out;
+  }
   std::vector<int> votes(n_labels);
   std::vector<std::int64_t> sample_flat(static_cast<std::size_t>(k) * k * k);
   std::vector<std::uint8_t> sample_label(sample_flat.size());

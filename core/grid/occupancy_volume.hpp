@@ -82,6 +82,10 @@ class OccupancyVolume {
                             const SE3& target_from_source, const ResampleRule& rule = {}) const;
 
  private:
+  // resampled() where each target voxel is a whole block of r source voxels (no motion between
+  // the frames): the same votes counted per source voxel.
+  void resampleBlocks(OccupancyVolume& out, const Eigen::Vector3i& r, int k, const ResampleRule& rule) const;
+
   VoxelGridSpec spec_;
   VolumeFrame frame_ = VolumeFrame::Ego;
   ClassScheme scheme_ = ClassScheme::OpenOcc;

@@ -13,6 +13,7 @@ occloop_library(occloop_occnet
     occnet_model.cpp
     occ_training_data.cpp
     occ_trainer.cpp
+    part_times.cpp
     data_parallel.cpp
     occnet_source.cpp
   PUBLIC

@@ -55,11 +55,12 @@ torch::Tensor TemporalSelfAttentionImpl::forward(const torch::Tensor& query, con
   const auto weights =
       attention_weights->forward(offset_query).view({n, q, o.heads, kQueue, 1, o.temporal_points}).softmax(-1);
   const auto ref = gridReferencePoints(shape).to(query.options()).unsqueeze(0).expand({n, q, d});
+  const auto queue_offsets = offsets.unbind(3), queue_weights = weights.unbind(3);  // one gradient copy, not one per select
   torch::Tensor sum;
-  int64_t b = 0;
+  std::size_t b = 0;
   for (const auto& map : {prev_map, current_map}) {
     const auto projected = value_proj->forward(map.flatten(2).transpose(1, 2)).transpose(1, 2).reshape(map_shape);
-    const auto out = deformableSample({projected}, ref, offsets.select(3, b), weights.select(3, b));
+    const auto out = deformableSample({projected}, ref, queue_offsets[b], queue_weights[b]);
     sum = b == 0 ? out : sum + out;
     ++b;
   }

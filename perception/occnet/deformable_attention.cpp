@@ -96,6 +96,9 @@ torch::Tensor deformableSample(const std::vector<torch::Tensor>& values,
     }
     ref = reference_points.repeat({1, 1, points / groups, 1}).view({n, q, 1, points, d});
   }
+  // unbind, not select: its gradient is one stack, where each select's is a zero-filled copy of
+  // the whole tensor.
+  const auto level_offsets = offsets.unbind(3), level_weights = weights.unbind(3);
   torch::Tensor out;
   for (int64_t l = 0; l < levels; ++l) {
     const torch::Tensor& value = values[static_cast<std::size_t>(l)];
@@ -110,9 +113,9 @@ torch::Tensor deformableSample(const std::vector<torch::Tensor>& values,
     const auto scale = torch::tensor(size_xyz, offsets.options());
     std::vector<int64_t> head_shape = {n * heads, head_dims};  // (N * heads, head_dims, [Z,] H, W)
     for (int64_t i = 2; i < value.dim(); ++i) head_shape.push_back(value.size(i));
-    const auto locations = ref + offsets.select(3, l) / scale;               // (N, Q, heads, K, D)
+    const auto locations = ref + level_offsets[l] / scale;                   // (N, Q, heads, K, D)
     const auto sampled = sampleLevel(value.reshape(head_shape), locations);  // (N * heads, hd, Q, K)
-    const auto w = weights.select(3, l).permute({0, 2, 1, 3}).reshape({n * heads, 1, q, points});
+    const auto w = level_weights[l].permute({0, 2, 1, 3}).reshape({n * heads, 1, q, points});
     const auto level_out = (sampled * w).sum(-1);  // (N * heads, hd, Q)
     out = l == 0 ? level_out : out + level_out;
   }

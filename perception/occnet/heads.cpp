@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace occloop {
 namespace nn = torch::nn;
@@ -38,7 +39,15 @@ torch::Tensor sigmoidFocalLoss(const torch::Tensor& logits, const torch::Tensor&
       logits, target, nn::functional::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone));
   const auto p_t = p * target + (1 - p) * (1 - target);
   const auto alpha_t = o.alpha * target + (1 - o.alpha) * (1 - target);
-  const auto loss = alpha_t * ce * (1 - p_t).pow(o.gamma);
+  auto loss = alpha_t * ce * (1 - p_t).pow(o.gamma);
+  if (o.label_weights.defined()) {
+    if (o.label_weights.numel() != k + 1) {
+      throw std::invalid_argument("focal loss: " + std::to_string(o.label_weights.numel()) + " label weights for " +
+                                  std::to_string(k) + " classes and free");
+    }
+    const auto w = o.label_weights.to(logits.options()).index_select(0, labels.clamp(0, k).flatten()).view_as(labels);
+    loss = loss * w.unsqueeze(1);
+  }
   const double n = avg_factor > 0 ? avg_factor : std::max<double>(1.0, (labels < k).sum().item<double>());
   return loss.sum() / n;
 }

@@ -36,6 +36,9 @@ TORCH_MODULE(VoxelMlp);
 struct FocalLossOptions {
   double gamma = 2.0;
   double alpha = 0.25;
+  // Optional (K + 1) weights by label, free last: each voxel's loss (over every channel) is
+  // multiplied by its label's weight (class balance, occ_trainer.hpp). Undefined: all 1.
+  torch::Tensor label_weights;
 };
 
 // logits (N, K, ...) against labels (N, ...) with values 0..K (K = free: no positive channel).

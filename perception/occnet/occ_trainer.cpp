@@ -1,5 +1,6 @@
 #include "perception/occnet/occ_trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -18,6 +19,7 @@ namespace F = torch::nn::functional;
 namespace {
 
 constexpr double kFocalGamma = 2.0, kFocalAlpha = 0.25;  // reference.md section 3
+constexpr std::size_t kMaxKeptStates = 4096;               // data.temporal streams: states kept at most
 
 // The parameter groups of AdamW: the backbone (at backbone_lr_multiplier) and the rest.
 std::vector<torch::optim::OptimizerParamGroup> parameterGroups(OccNet& model, const OccTrainConfig& t) {
@@ -63,17 +65,20 @@ std::string configDifference(const OccNetConfig& here, const OccNetConfig& saved
 
 }  // namespace
 
-OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& t, int64_t row, const OccNetConfig& c) {
+OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& t, int64_t row, const OccNetConfig& c,
+                        const OccLossBalance& balance) {
   OccLossSums s;
   const auto labels = t.labels.narrow(0, row, 1);
-  s.occupancy = sigmoidFocalLoss(out.occupancy, labels, {kFocalGamma, kFocalAlpha}, 1.0);
+  s.occupancy = sigmoidFocalLoss(out.occupancy, labels, {kFocalGamma, kFocalAlpha, balance.label_weights}, 1.0);
   if (out.flow.defined()) {
     s.flow = foregroundFlowL1(out.flow, t.flow.narrow(0, row, 1), labels < openocc::kFirstBackground, 1.0);
   }
   if (out.segmentation.defined() && c.heads.segmentation_classes > 0) {
-    s.segmentation = F::binary_cross_entropy_with_logits(
-        out.segmentation, t.segmentation.narrow(0, row, 1),
-        F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kSum));
+    auto options = F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kSum);
+    if (balance.segmentation_pos_weight.defined()) {
+      options.pos_weight(balance.segmentation_pos_weight.to(out.segmentation.options()).view({-1, 1, 1}));
+    }
+    s.segmentation = F::binary_cross_entropy_with_logits(out.segmentation, t.segmentation.narrow(0, row, 1), options);
   }
   if (out.detection.defined() && row < static_cast<int64_t>(t.detection.size())) {
     const DetectionLossSums d = detectionLossSums(out.detection, 0, t.detection[static_cast<std::size_t>(row)]);
@@ -81,6 +86,18 @@ OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& t, int64_t ro
     s.detection_boxes = d.regression;
   }
   return s;
+}
+
+torch::Tensor occupancyLabelWeights(const std::vector<int64_t>& counts, double max_weight) {
+  if (counts.size() < 2) throw std::invalid_argument("occupancyLabelWeights: counts of the classes and free needed");
+  const double most = static_cast<double>(*std::max_element(counts.begin(), counts.end() - 1));
+  std::vector<float> w;
+  for (std::size_t l = 0; l + 1 < counts.size(); ++l) {
+    const double ratio = counts[l] > 0 ? std::sqrt(most / static_cast<double>(counts[l])) : max_weight;
+    w.push_back(static_cast<float>(std::clamp(ratio, 1.0, max_weight)));
+  }
+  w.push_back(1.0f);  // free
+  return torch::tensor(w);
 }
 
 double occLearningRateFactor(const OccTrainConfig& t, int64_t iteration, int64_t total_iterations) {
@@ -100,19 +117,88 @@ OccTrainer::OccTrainer(const OccExperimentConfig& config, const torch::Device& d
   if (group_) group_->broadcast(model_->parameters());  // one start for every process
   optimizer_ = std::make_unique<torch::optim::AdamW>(parameterGroups(model_, config.train));
   learning_rate_ = config.train.learning_rate;
+  const auto& pos = config.train.losses.segmentation_pos_weight;
+  if (!pos.empty()) balance_.segmentation_pos_weight = torch::tensor(pos, torch::kFloat32);
 }
 
-OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>& batch, bool backward) {
-  const auto& c = config_.model;
+OccBatch OccTrainer::prepare(const OccFrameSet& set, const std::vector<std::size_t>& batch, PartTimes* times) const {
   std::vector<std::size_t> frames;  // this process's share of the batch
   const int rank = group_ ? group_->rank() : 0, world = group_ ? group_->world() : 1;
   for (std::size_t i = static_cast<std::size_t>(rank); i < batch.size(); i += static_cast<std::size_t>(world)) {
     frames.push_back(batch[i]);
   }
-  OccTargets targets;
+  OccBatch out;
+  if (frames.empty()) return out;
+  {
+    const TimedPart timed(times, "data: images");
+    const auto& size = config_.model.input.image_size;
+    const bool streams = config_.data.temporal == "streams";  // the state is kept, not rebuilt
+    for (const std::size_t f : frames) {
+      const auto queue = set.queueOf(f, streams ? 1 : config_.data.queue);
+      std::vector<OccNetInput> history;
+      for (std::size_t q = 0; q + 1 < queue.size(); ++q) history.push_back(set.input({queue[q]}, size));
+      out.history.push_back(std::move(history));
+      out.inputs.push_back(set.input({queue.back()}, size));
+      out.frames.push_back(f);
+      out.previous.push_back(set.frames()[f].previous);
+    }
+  }
+  const TimedPart timed(times, "data: targets");
+  out.targets = set.targets(frames, config_.model, resampleRuleOf(config_.data));
+  return out;
+}
+
+void OccTrainer::setPartTimes(PartTimes* times) {
+  times_ = times;
+  model_->setPartTimes(times);
+}
+
+namespace {
+OccNetInput onDevice(const OccNetInput& in, const torch::Device& device) {
+  return {in.images.to(device), in.img_from_frame.to(device), in.world_from_frame.to(device)};
+}
+}  // namespace
+
+OccNetState OccTrainer::historyState(const OccBatch& batch, std::size_t sample) {
+  OccNetState state;
+  if (config_.data.temporal == "streams") {
+    if (batch.previous.size() != batch.size() || batch.frames.size() != batch.size()) {
+      throw std::invalid_argument("data.temporal streams: a batch needs its frames and their previous frames");
+    }
+    const int previous = batch.previous[sample];
+    const auto it = previous < 0 ? stream_states_.end() : stream_states_.find(static_cast<std::size_t>(previous));
+    if (it == stream_states_.end()) {
+      stream_misses_ += previous >= 0;
+      return state;
+    }
+    state = std::move(it->second);
+    stream_states_.erase(it);
+    return state;
+  }
+  const auto& history = batch.history[sample];
+  if (history.empty()) return state;
+  const TimedPart timed(times_, "history frames (no gradient)");
+  torch::NoGradGuard no_grad;
+  const bool training = model_->is_training();
+  model_->eval();
+  model_->setPartTimes(nullptr);  // counted as a whole
+  for (const auto& in : history) state = model_->forward(onDevice(in, device_), state).state.detached();
+  model_->setPartTimes(times_);
+  model_->train(training);
+  return state;
+}
+
+int64_t OccTrainer::takeStreamMisses() {
+  const int64_t n = stream_misses_;
+  stream_misses_ = 0;
+  return n;
+}
+
+OccLosses OccTrainer::run(const OccBatch& batch, bool backward) {
+  const auto& c = config_.model;
   std::vector<double> counts = {0.0, 0.0, 0.0, 0.0};
-  if (!frames.empty()) {
-    targets = set.targets(frames, c);
+  const OccTargets& targets = batch.targets;
+  if (batch.size() > 0) {
     double boxes = 0.0;
     for (const auto& d : targets.detection) boxes += static_cast<double>(d.size());
     counts = {(targets.labels < c.heads.classes).sum().item<double>(),
@@ -123,46 +209,43 @@ OccLosses OccTrainer::run(const OccFrameSet& set, const std::vector<std::size_t>
   if (group_) counts = group_->sum(counts);
   const double occupied = std::max(1.0, counts[0]), foreground = std::max(1.0, counts[1]), cells = std::max(1.0, counts[2]),
                boxes = std::max(1.0, counts[3]);
-  if (frames.empty()) return reduced({});
+  if (batch.size() == 0) return reduced({});
   const OccTargets on_device{targets.labels.to(device_), targets.flow.to(device_),
                              targets.segmentation.to(device_), targets.detection};
   const auto& w = config_.train.losses;
   OccLosses sum;
-  for (std::size_t b = 0; b < frames.size(); ++b) {
-    OccNetState state;
-    const auto queue = set.queueOf(frames[b], config_.data.queue);
+  for (std::size_t b = 0; b < batch.size(); ++b) {
+    const OccNetState state = historyState(batch, b);
+    const auto out = model_->forward(onDevice(batch.inputs[b], device_), state);
+    if (config_.data.temporal == "streams") {
+      if (stream_states_.size() > kMaxKeptStates) stream_states_.clear();  // streams that never came back
+      stream_states_[batch.frames[b]] = out.state.detached();
+    }
+    torch::Tensor loss;
     {
-      torch::NoGradGuard no_grad;  // the history only builds the state (in eval mode, as BEVFormer)
-      const bool training = model_->is_training();
-      model_->eval();
-      for (std::size_t q = 0; q + 1 < queue.size(); ++q) {
-        auto in = set.input({queue[q]}, config_.model.input.image_size);
-        state = model_->forward({in.images.to(device_), in.img_from_frame.to(device_), in.world_from_frame.to(device_)},
-                                state).state.detached();
+      const TimedPart timed(times_, "losses (+ detection matching)");
+      const OccLossSums s = occLossSums(out, on_device, static_cast<int64_t>(b), c, balance_);
+      loss = s.occupancy * (w.occupancy / occupied);
+      sum.occupancy += s.occupancy.item<double>() / occupied;
+      if (s.flow.defined()) {
+        loss = loss + s.flow * (w.flow / foreground);
+        sum.flow += s.flow.item<double>() / foreground;
       }
-      model_->train(training);
+      if (s.segmentation.defined()) {
+        loss = loss + s.segmentation * (w.segmentation / cells);
+        sum.segmentation += s.segmentation.item<double>() / cells;
+      }
+      if (s.detection_classes.defined()) {
+        const auto detection = (s.detection_classes * w.detection_classes + s.detection_boxes * w.detection_boxes) / boxes;
+        loss = loss + detection;
+        sum.detection += detection.item<double>();
+      }
+      sum.total += loss.item<double>();
     }
-    auto in = set.input({queue.back()}, config_.model.input.image_size);
-    const auto out = model_->forward(
-        {in.images.to(device_), in.img_from_frame.to(device_), in.world_from_frame.to(device_)}, state);
-    const OccLossSums s = occLossSums(out, on_device, static_cast<int64_t>(b), c);
-    torch::Tensor loss = s.occupancy * (w.occupancy / occupied);
-    sum.occupancy += s.occupancy.item<double>() / occupied;
-    if (s.flow.defined()) {
-      loss = loss + s.flow * (w.flow / foreground);
-      sum.flow += s.flow.item<double>() / foreground;
+    if (backward) {
+      const TimedPart timed(times_, "backward");
+      loss.backward();
     }
-    if (s.segmentation.defined()) {
-      loss = loss + s.segmentation * (w.segmentation / cells);
-      sum.segmentation += s.segmentation.item<double>() / cells;
-    }
-    if (s.detection_classes.defined()) {
-      const auto detection = (s.detection_classes * w.detection_classes + s.detection_boxes * w.detection_boxes) / boxes;
-      loss = loss + detection;
-      sum.detection += detection.item<double>();
-    }
-    sum.total += loss.item<double>();
-    if (backward) loss.backward();
   }
   return reduced(sum);
 }
@@ -173,7 +256,7 @@ OccLosses OccTrainer::reduced(const OccLosses& local) {
   return {s[0], s[1], s[2], s[3], s[4]};
 }
 
-OccLosses OccTrainer::step(const OccFrameSet& set, const std::vector<std::size_t>& frames, int64_t total_iterations) {
+OccLosses OccTrainer::step(const OccBatch& batch, int64_t total_iterations) {
   model_->train();
   const double factor = occLearningRateFactor(config_.train, iteration_, total_iterations);
   learning_rate_ = config_.train.learning_rate * factor;
@@ -183,7 +266,8 @@ OccLosses OccTrainer::step(const OccFrameSet& set, const std::vector<std::size_t
     static_cast<torch::optim::AdamWOptions&>(groups[g].options()).lr(learning_rate_ * multipliers[g]);
   }
   optimizer_->zero_grad();
-  const OccLosses losses = run(set, frames, true);
+  const OccLosses losses = run(batch, true);
+  const TimedPart timed(times_, "gradients: all-reduce, clip, AdamW");
   if (group_) group_->sumGradients(model_->parameters());
   torch::nn::utils::clip_grad_norm_(model_->parameters(), config_.train.grad_clip);
   optimizer_->step();
@@ -191,27 +275,31 @@ OccLosses OccTrainer::step(const OccFrameSet& set, const std::vector<std::size_t
   return losses;
 }
 
-OccLosses OccTrainer::evaluateLosses(const OccFrameSet& set, const std::vector<std::size_t>& frames) {
+OccLosses OccTrainer::evaluateLosses(const OccBatch& batch) {
   model_->eval();
   torch::NoGradGuard no_grad;
-  return run(set, frames, false);
+  return run(batch, false);
 }
 
-void OccTrainer::saveResume(const std::filesystem::path& file, int64_t epoch) const {
+void OccTrainer::saveResume(const std::filesystem::path& file, const OccResumePoint& point) const {
   torch::serialize::OutputArchive archive, weights, optimizer;
   model_->save(weights);
   optimizer_->save(optimizer);
   archive.write("model", weights);
   archive.write("optimizer", optimizer);
-  archive.write("epoch", torch::tensor(epoch));
+  archive.write("epoch", torch::tensor(point.epochs_done));
   archive.write("iteration", torch::tensor(iteration_));
+  archive.write("steps_into_epoch", torch::tensor(point.steps_into_epoch));
+  const auto& l = point.sums;
+  archive.write("epoch_loss_sums",
+                torch::tensor(std::vector<double>{l.occupancy, l.flow, l.segmentation, l.detection, l.total}, torch::kFloat64));
   archive.write("model_config", c10::IValue(emitYaml(toYaml(config_.model))));
   const auto partial = file.string() + ".partial";
   archive.save_to(partial);
   std::filesystem::rename(partial, file);  // a run stopped while saving keeps the previous one
 }
 
-int64_t OccTrainer::loadResume(const std::filesystem::path& file) {
+OccResumePoint OccTrainer::loadResume(const std::filesystem::path& file) {
   try {
     torch::serialize::InputArchive archive, weights, optimizer;
     archive.load_from(file.string(), device_);  // onto this process's device, wherever it was saved
@@ -224,11 +312,19 @@ int64_t OccTrainer::loadResume(const std::filesystem::path& file) {
     model_->load(weights);
     archive.read("optimizer", optimizer);
     optimizer_->load(optimizer);
-    torch::Tensor epoch, iteration;
+    torch::Tensor epoch, iteration, steps, sums;
     archive.read("epoch", epoch);
     archive.read("iteration", iteration);
     iteration_ = iteration.item<int64_t>();
-    return epoch.item<int64_t>();
+    OccResumePoint point;
+    point.epochs_done = epoch.item<int64_t>();
+    if (archive.try_read("steps_into_epoch", steps) && archive.try_read("epoch_loss_sums", sums)) {
+      point.steps_into_epoch = steps.item<int64_t>();
+      const auto l = sums.to(torch::kCPU, torch::kFloat64).contiguous();
+      const double* v = l.data_ptr<double>();
+      point.sums = {v[0], v[1], v[2], v[3], v[4]};
+    }
+    return point;
   } catch (const c10::Error& e) {
     throw std::runtime_error("resume " + file.string() + ": " + e.what_without_backtrace());
   } catch (const std::runtime_error& e) {

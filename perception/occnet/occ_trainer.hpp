@@ -29,6 +29,7 @@
 #include "perception/occnet/occ_training_data.hpp"
 #include "perception/occnet/occnet_config.hpp"
 #include "perception/occnet/occnet_model.hpp"
+#include "perception/occnet/part_times.hpp"
 
 namespace occloop {
 
@@ -42,7 +43,20 @@ struct OccLosses {
 struct OccLossSums {
   torch::Tensor occupancy, flow, segmentation, detection_classes, detection_boxes;
 };
-OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& targets, int64_t row, const OccNetConfig& model);
+// The losses' optional balance: the focal loss's weights by label (K + 1, free last; see
+// occupancyLabelWeights) and the segmentation BCE's positive weight per layer. Undefined: none.
+struct OccLossBalance {
+  torch::Tensor label_weights, segmentation_pos_weight;
+};
+OccLossSums occLossSums(const OccNetOutput& out, const OccTargets& targets, int64_t row, const OccNetConfig& model,
+                        const OccLossBalance& balance = {});
+
+// train.losses.occupancy_class_balance "inverse_sqrt_frequency" from the label counts of the
+// training frames (K + 1, free last): an occupied label's weight is sqrt(n_most / n_label), n_most
+// the count of the most frequent occupied label, clamped to [1, max_weight] (a label never seen:
+// max_weight); free 1. The classes are balanced among themselves, not against free, so the
+// geometry (occupied or free) keeps the reference's weighting.
+torch::Tensor occupancyLabelWeights(const std::vector<int64_t>& label_counts, double max_weight);
 
 // The learning-rate factor (of train.learning_rate) at `iteration` of `total_iterations`: mmcv's
 // cosine annealing to min_lr_ratio, multiplied during the warm-up by mmcv's linear warm-up
@@ -51,6 +65,25 @@ double occLearningRateFactor(const OccTrainConfig& train, int64_t iteration, int
 
 class DataParallelGroup;
 
+// The tensors of one training step on this process: per sample the inputs of its history frames
+// (oldest first; they only build the temporal state) and of its supervised frame, and the
+// supervised frames' targets, one row each.
+struct OccBatch {
+  std::vector<std::vector<OccNetInput>> history;
+  std::vector<OccNetInput> inputs;
+  OccTargets targets;
+  std::size_t size() const { return inputs.size(); }
+  std::vector<std::size_t> frames;  // the supervised frames (data.temporal streams: whose state to keep)
+  std::vector<int> previous;        // each one's previous frame in its scene, -1 for none
+};
+
+// Where a run stands: epochs done, and within the next one the steps done and their loss sums.
+struct OccResumePoint {
+  int64_t epochs_done = 0;
+  int64_t steps_into_epoch = 0;
+  OccLosses sums;
+};
+
 class OccTrainer {
  public:
   // With `group` (data-parallel training: it outlives the trainer), this process takes the
@@ -58,23 +91,44 @@ class OccTrainer {
   // whole batch's.
   OccTrainer(const OccExperimentConfig& config, const torch::Device& device, DataParallelGroup* group = nullptr);
 
-  // One optimisation step on the samples ending at `frames`; `total_iterations` sizes the schedule.
-  OccLosses step(const OccFrameSet& set, const std::vector<std::size_t>& frames, int64_t total_iterations);
-  // The losses of the samples without updating.
-  OccLosses evaluateLosses(const OccFrameSet& set, const std::vector<std::size_t>& frames);
+  // This process's share of the samples ending at `frames`, read from the set (images decoded,
+  // targets built; `times` gets "data: images" and "data: targets"). Safe to call from another
+  // thread while a step runs: train-occ reads the next batch during the current step.
+  OccBatch prepare(const OccFrameSet& set, const std::vector<std::size_t>& frames, PartTimes* times = nullptr) const;
+  // One optimisation step on a prepared batch; `total_iterations` sizes the schedule.
+  OccLosses step(const OccBatch& batch, int64_t total_iterations);
+  OccLosses step(const OccFrameSet& set, const std::vector<std::size_t>& frames, int64_t total_iterations) {
+    return step(prepare(set, frames), total_iterations);
+  }
+  // The losses of a batch without updating.
+  OccLosses evaluateLosses(const OccBatch& batch);
+
+  // The focal loss's label weights (occupancyLabelWeights; undefined: none).
+  void setOccupancyLabelWeights(const torch::Tensor& weights) { balance_.label_weights = weights; }
+  // data.temporal streams: samples whose previous frame has a kept state missed it (a stream's
+  // first turn after a resume, or a frame trained by another process), since the last call.
+  int64_t takeStreamMisses();
+
+  // Times the steps' parts into `times` (the model's forward parts, the history frames, losses,
+  // backward, optimizer); null: nothing timed.
+  void setPartTimes(PartTimes* times);
 
   OccNet& model() { return model_; }
   int64_t iteration() const { return iteration_; }
   double learningRate() const { return learning_rate_; }
 
-  // Everything a resumed run needs (weights, optimizer state, iteration, `epoch` done).
-  void saveResume(const std::filesystem::path& file, int64_t epoch) const;
-  // Returns the epochs done; throws std::runtime_error naming the file when it cannot be read or
-  // was written for another model config.
-  int64_t loadResume(const std::filesystem::path& file);
+  // Everything a resumed run needs (weights, optimizer state, iteration, where it stands).
+  void saveResume(const std::filesystem::path& file, const OccResumePoint& point) const;
+  // Where the saved run stood (a file from before mid-epoch points: at its epochs' end); throws
+  // std::runtime_error naming the file when it cannot be read or was written for another model
+  // config.
+  OccResumePoint loadResume(const std::filesystem::path& file);
 
  private:
-  OccLosses run(const OccFrameSet& set, const std::vector<std::size_t>& batch, bool backward);
+  OccLosses run(const OccBatch& batch, bool backward);
+  // The temporal state the history frames build (no gradients, in evaluation mode as BEVFormer),
+  // or with data.temporal streams the kept state of the sample's previous frame.
+  OccNetState historyState(const OccBatch& batch, std::size_t sample);
   // The whole batch's losses from this process's (summed over the group).
   OccLosses reduced(const OccLosses& local);
 
@@ -83,6 +137,10 @@ class OccTrainer {
   OccNet model_{nullptr};
   std::unique_ptr<torch::optim::AdamW> optimizer_;
   DataParallelGroup* group_ = nullptr;
+  PartTimes* times_ = nullptr;
+  OccLossBalance balance_;
+  std::map<std::size_t, OccNetState> stream_states_;  // by the frame whose forward left it
+  int64_t stream_misses_ = 0;
   int64_t iteration_ = 0;
   double learning_rate_ = 0.0;
 };

@@ -43,6 +43,13 @@ BevGridSpec modelSegmentationGrid(const OccNetConfig& c) {
   return g;
 }
 
+ResampleRule resampleRuleOf(const OccDataConfig& data) {
+  ResampleRule rule;
+  rule.kind = resampleRuleKindFromString(data.resample);
+  rule.min_foreground_fraction = data.min_foreground_fraction;
+  return rule;
+}
+
 VoxelGridSpec modelVoxelGrid(const OccNetConfig& c) {
   const auto& r = c.grid.range;
   const auto& d = c.grid.occupancy;  // Z, H, W
@@ -173,12 +180,13 @@ torch::Tensor OccFrameSet::segmentationTarget(std::size_t i, const OccNetConfig&
   return torch::stack(layers).narrow(0, 0, std::min<int64_t>(4, model.heads.segmentation_classes));
 }
 
-OccTargets OccFrameSet::targets(const std::vector<std::size_t>& frames, const OccNetConfig& model) const {
+OccTargets OccFrameSet::targets(const std::vector<std::size_t>& frames, const OccNetConfig& model,
+                                const ResampleRule& rule) const {
   std::vector<torch::Tensor> labels, flows, segs;
   const VoxelGridSpec grid = modelVoxelGrid(model);
   for (const std::size_t i : frames) {
     OccupancyVolume v = volume(i);
-    if (!v.spec().sameGrid(grid, 1e-6)) v = v.resampled(grid, v.frame(), SE3());
+    if (!v.spec().sameGrid(grid, 1e-6)) v = v.resampled(grid, v.frame(), SE3(), rule);
     const auto& d = v.spec().dims;
     labels.push_back(labelsToTensor(v));
     auto flow = torch::zeros({2, d.z(), d.y(), d.x()});

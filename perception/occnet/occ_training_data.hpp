@@ -5,8 +5,8 @@
 // The model's frame is the occupancy's (OpenOcc v1: the key frame's LiDAR frame): the cameras'
 // projections, the temporal alignment's poses and the BEV segmentation targets are all in it.
 // Targets: labels (Z, H, W) on the model's grid (model.grid: its range and occupancy dims; where
-// that is not the index's grid, the labels are resampled onto it by majority vote, flow averaged,
-// as a coarse model trains at its own resolution), flow (2, Z, H, W), and BEV segmentation (drivable area and
+// that is not the index's grid, the labels are resampled onto it, by majority vote or a rule that
+// keeps small objects, flow averaged, as a coarse model trains at its own resolution), flow (2, Z, H, W), and BEV segmentation (drivable area and
 // lane dividers from the map expansion, vehicle and pedestrian box footprints), each layer 0/1,
 // and with a detection head the frame's boxes (detectionTargets).
 
@@ -72,7 +72,8 @@ class OccFrameSet {
 
   // The model's input for frames (one batch row each), images resized to `image_size` (H, W).
   OccNetInput input(const std::vector<std::size_t>& frames, const std::array<int64_t, 2>& image_size) const;
-  OccTargets targets(const std::vector<std::size_t>& frames, const OccNetConfig& model) const;
+  // Labels finer than the model's grid are resampled onto it by `rule`.
+  OccTargets targets(const std::vector<std::size_t>& frames, const OccNetConfig& model, const ResampleRule& rule = {}) const;
   // One frame's BEV segmentation target (layers, H, W) on the model's segmentation grid.
   torch::Tensor segmentationTarget(std::size_t frame, const OccNetConfig& model) const;
   // A frame's annotated boxes in the model's frame (every category, with velocity where known).
@@ -89,6 +90,9 @@ class OccFrameSet {
   std::vector<const nuscenes::MapExpansion*> maps_;  // per frame, null without a map
   std::map<std::string, nuscenes::MapExpansion> map_by_location_;
 };
+
+// data.resample and data.min_foreground_fraction as a ResampleRule.
+ResampleRule resampleRuleOf(const OccDataConfig& data);
 
 // The model's occupancy grid: grid.range divided into grid.occupancy (Z, H, W) voxels.
 VoxelGridSpec modelVoxelGrid(const OccNetConfig& model);

@@ -39,6 +39,12 @@ OccExperimentConfig loadOccExperimentConfig(const std::string& path) {
     throw ConfigError(path + ": model.heads.classes: " + std::to_string(config.model.heads.classes) +
                       "; train-occ reads OpenOcc labels, " + std::to_string(kOpenOccClasses) + " classes and free");
   }
+  const auto& pos = config.train.losses.segmentation_pos_weight;
+  if (!pos.empty() && static_cast<int64_t>(pos.size()) != config.model.heads.segmentation_classes) {
+    throw ConfigError(path + ": train.losses.segmentation_pos_weight: " + std::to_string(pos.size()) +
+                      " weights for model.heads.segmentation_classes " +
+                      std::to_string(config.model.heads.segmentation_classes));
+  }
   return config;
 }
 

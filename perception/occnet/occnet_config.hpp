@@ -203,6 +203,21 @@ struct OccDataConfig {
   int64_t queue = 3;             // frames per training sample: the earlier ones only build the temporal state
   int64_t max_train_frames = 0;  // 0: all
   int64_t max_val_frames = 0;
+  // How labels finer than model.grid are resampled onto it for training (ResampleRule,
+  // core/grid/occupancy_volume.hpp): "majority" (free votes too) or "foreground_priority" (the
+  // most frequent object class wherever at least min_foreground_fraction of the samples are
+  // objects, so that pedestrians and cones survive a 2 m grid). Validation is on the labels' grid.
+  std::string resample = "majority";
+  double min_foreground_fraction = 0.125;
+  // Where a sample's temporal state comes from: "queue" (the reference: its queue - 1 earlier
+  // frames run first without gradients) or "streams" (`streams` scenes at a time, each in time
+  // order, their frames interleaved: a sample starts from the state its scene's previous frame
+  // left at that stream's last turn, so no frame runs twice and the state is a whole scene's, as at
+  // inference; a stream's first frame, or one after a resume, starts without a state).
+  std::string temporal = "queue";
+  int64_t streams = 16;
+  // The synthetic set train-occ generates (or reuses from the cache) when no --dataroot is given.
+  std::string synth_config = "configs/synth/perception.yaml";
   template <class A>
   void visit(A& a) {
     a.fileName("version", version);
@@ -213,6 +228,11 @@ struct OccDataConfig {
     a("queue", queue, Domain::closed(1, 16));
     a("max_train_frames", max_train_frames, Domain::closed(0, 10000000));
     a("max_val_frames", max_val_frames, Domain::closed(0, 10000000));
+    a.oneOf("resample", resample, {"majority", "foreground_priority"});
+    a("min_foreground_fraction", min_foreground_fraction, Domain::openClosed(0, 1));
+    a.oneOf("temporal", temporal, {"queue", "streams"});
+    a("streams", streams, Domain::closed(1, 4096));
+    a("synth_config", synth_config);
   }
 };
 
@@ -222,6 +242,16 @@ struct OccLossWeights {
   double segmentation = 1.0;
   double detection_classes = 2.0;  // BEVFormer's focal classification loss weight
   double detection_boxes = 0.25;   // and its L1 box loss weight
+  // Class balance of the occupancy focal loss: "none" (the reference), or
+  // "inverse_sqrt_frequency": each occupied voxel's loss weighted by sqrt(f_most / f_label), f_most
+  // the most frequent occupied label's frequency, at least 1 and at most
+  // occupancy_class_weight_max, counted on the training labels (on the model's grid) when training
+  // starts; free voxels weigh 1 (occupancyLabelWeights, occ_trainer.hpp).
+  std::string occupancy_class_balance = "none";
+  double occupancy_class_weight_max = 10.0;
+  // The BEV segmentation BCE's positive weight per layer (drivable area, lane divider, vehicle,
+  // pedestrian); empty: 1 for every layer (the reference).
+  std::vector<double> segmentation_pos_weight;
   template <class A>
   void visit(A& a) {
     a("occupancy", occupancy, Domain::closed(0, 1e3));
@@ -229,6 +259,9 @@ struct OccLossWeights {
     a("segmentation", segmentation, Domain::closed(0, 1e3));
     a("detection_classes", detection_classes, Domain::closed(0, 1e3));
     a("detection_boxes", detection_boxes, Domain::closed(0, 1e3));
+    a.oneOf("occupancy_class_balance", occupancy_class_balance, {"none", "inverse_sqrt_frequency"});
+    a("occupancy_class_weight_max", occupancy_class_weight_max, Domain::closed(1, 1e4));
+    a("segmentation_pos_weight", segmentation_pos_weight, Domain::closed(0, 1e4));
   }
 };
 
@@ -247,6 +280,7 @@ struct OccTrainConfig {
   std::uint64_t seed = 0;
   OccLossWeights losses;
   int64_t validate_every = 1;  // epochs
+  int64_t resume_every = 0;    // steps between mid-epoch resume points (0: at the epochs' ends only)
   template <class A>
   void visit(A& a) {
     a("epochs", epochs, Domain::closed(1, 100000));
@@ -261,6 +295,7 @@ struct OccTrainConfig {
     a("seed", seed);
     a("losses", losses);
     a("validate_every", validate_every, Domain::closed(1, 100000));
+    a("resume_every", resume_every, Domain::closed(0, 100000000));
   }
 };
 

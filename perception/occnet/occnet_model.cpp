@@ -167,6 +167,11 @@ CameraFeatures OccNetImpl::encodeImages(const OccNetInput& input) {
   return cameras;
 }
 
+void OccNetImpl::setPartTimes(PartTimes* times) {
+  times_ = times;
+  if (decoder_) decoder_->setPartTimes(times);
+}
+
 OccNetState OccNetImpl::alignPrevious(const OccNetState& previous, const torch::Tensor& world_from_frame) const {
   if (previous.empty()) return {};
   const auto& r = config_.grid.range;
@@ -189,6 +194,7 @@ torch::Tensor OccNetImpl::occupancyDescriptor(const CameraFeatures& cameras, con
                                               OccNetState& state, torch::Tensor& bev_features) {
   const auto& c = config_;
   if (c.kind == "voxelnet") {
+    const TimedPart timed(times_, "voxel queries (voxelnet)");
     const int64_t n = cameras.img_from_frame.size(0);
     const auto queries = (voxel_queries_->weight + voxel_positions_->forward()).unsqueeze(0).expand({n, -1, -1});
     const auto volume = runVoxelLayers(voxel_layers_, queries, {c.voxelnet_z, c.grid.bev_h, c.grid.bev_w},
@@ -198,30 +204,49 @@ torch::Tensor OccNetImpl::occupancyDescriptor(const CameraFeatures& cameras, con
     bev_features = compact_->forward(volume.flatten(1, 2));
     return lift_->forward(volume);
   }
-  const auto bev = encoder_->forward(cameras, aligned.bev);
+  torch::Tensor bev;
+  {
+    const TimedPart timed(times_, "BEV encoder");
+    bev = encoder_->forward(cameras, aligned.bev);
+  }
   state.bev = bev;
   bev_features = bev;
-  if (c.kind == "bevnet") return lift_->forward(bev);
+  if (c.kind == "bevnet") {
+    const TimedPart timed(times_, "column lift (bevnet)");
+    return lift_->forward(bev);
+  }
   state.voxels = decoder_->forward(bev, cameras, aligned.voxels);
   return state.voxels.back();
 }
 
 OccNetOutput OccNetImpl::forward(const OccNetInput& input, const OccNetState& previous) {
   const auto& c = config_;
-  const auto cameras = encodeImages(input);
+  CameraFeatures cameras;
+  {
+    const TimedPart timed(times_, "backbone + FPN");
+    cameras = encodeImages(input);
+  }
   OccNetOutput out;
   torch::Tensor bev_features;
-  const auto descriptor =
-      occupancyDescriptor(cameras, alignPrevious(previous, input.world_from_frame), out.state, bev_features);
+  OccNetState aligned;
+  {
+    const TimedPart timed(times_, "temporal alignment");
+    aligned = alignPrevious(previous, input.world_from_frame);
+  }
+  const auto descriptor = occupancyDescriptor(cameras, aligned, out.state, bev_features);
   out.state.world_from_frame = input.world_from_frame;
   const std::vector<int64_t> grid(c.grid.occupancy.begin(), c.grid.occupancy.end());
   auto toGrid = [&](torch::Tensor x) {  // the reference's use_fine_occ: trilinear to the label grid
     if (x.sizes().slice(2) == grid) return x;
     return F::interpolate(x, F::InterpolateFuncOptions().size(grid).mode(torch::kTrilinear).align_corners(false));
   };
-  out.occupancy = toGrid(occupancy_head_->forward(descriptor));
-  if (flow_head_) out.flow = toGrid(flow_head_->forward(descriptor));
+  {
+    const TimedPart timed(times_, "occupancy + flow heads");
+    out.occupancy = toGrid(occupancy_head_->forward(descriptor));
+    if (flow_head_) out.flow = toGrid(flow_head_->forward(descriptor));
+  }
   if (segmentation_head_) {
+    const TimedPart timed(times_, "segmentation head");
     auto seg = segmentation_head_->forward(bev_features);
     const std::vector<int64_t> seg_grid(c.grid.segmentation.begin(), c.grid.segmentation.end());
     if (seg.sizes().slice(2) != seg_grid) {
@@ -229,7 +254,10 @@ OccNetOutput OccNetImpl::forward(const OccNetInput& input, const OccNetState& pr
     }
     out.segmentation = seg;
   }
-  if (detection_head_) out.detection = detection_head_->forward(bev_features);
+  if (detection_head_) {
+    const TimedPart timed(times_, "detection head");
+    out.detection = detection_head_->forward(bev_features);
+  }
   return out;
 }
 

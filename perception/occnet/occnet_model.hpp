@@ -17,6 +17,7 @@
 #include "perception/occnet/detection_head.hpp"
 #include "perception/occnet/heads.hpp"
 #include "perception/occnet/occnet_config.hpp"
+#include "perception/occnet/part_times.hpp"
 #include "perception/occnet/voxel_decoder.hpp"
 
 namespace occloop {
@@ -56,6 +57,8 @@ class OccNetImpl : public torch::nn::Module {
   // The camera features the encoders read: FPN levels (N, cams, C, h, w) with the camera and
   // level embeddings added.
   CameraFeatures encodeImages(const OccNetInput& input);
+  // Times forward's parts into `times` (the benchmark's profile; null: nothing timed).
+  void setPartTimes(PartTimes* times);
 
   ResNet backbone{nullptr};
   Fpn neck{nullptr};
@@ -66,6 +69,7 @@ class OccNetImpl : public torch::nn::Module {
   OccNetState alignPrevious(const OccNetState& previous, const torch::Tensor& world_from_frame) const;
 
   OccNetConfig config_;
+  PartTimes* times_ = nullptr;
   torch::Tensor camera_embeds_, level_embeds_;
   BevEncoder encoder_{nullptr};
   VoxelDecoder decoder_{nullptr};

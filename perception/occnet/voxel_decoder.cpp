@@ -85,6 +85,7 @@ std::vector<torch::Tensor> VoxelDecoderImpl::forward(const torch::Tensor& bev, c
   std::vector<torch::Tensor> stages;
   torch::Tensor x = bev;
   for (std::size_t i = 0; i < o.z.size(); ++i) {
+    const TimedPart timed(times_, "voxel stage Z=" + std::to_string(o.z[i]));
     const auto volume = lifts_[i]->forward(x);  // (N, C_i, Z_i, H, W)
     const int64_t n = volume.size(0), c = volume.size(1);
     const auto queries = volume.reshape({n, c, -1}).transpose(1, 2) + positions_[i]->forward().unsqueeze(0);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "perception/occnet/bev_encoder.hpp"
+#include "perception/occnet/part_times.hpp"
 
 namespace occloop {
 
@@ -69,9 +70,12 @@ class VoxelDecoderImpl : public torch::nn::Module {
   // occupancy descriptor.
   std::vector<torch::Tensor> forward(const torch::Tensor& bev, const CameraFeatures& cameras,
                                      const std::vector<torch::Tensor>& previous);
+  // Times each stage ("voxel stage Z=z") into `times` (null: nothing timed).
+  void setPartTimes(PartTimes* times) { times_ = times; }
 
  private:
   VoxelDecoderOptions options_;
+  PartTimes* times_ = nullptr;
   std::vector<ColumnLift> lifts_;
   std::vector<VoxelPositionalEmbedding> positions_;
   std::vector<torch::nn::Linear> image_maps_;

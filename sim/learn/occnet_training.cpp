@@ -6,6 +6,8 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <future>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -191,44 +193,124 @@ EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExper
   return r;
 }
 
-// One epoch over the training frames in a seeded order; returns the mean losses.
-OccLosses trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccExperimentConfig& cfg, int64_t epoch,
-                     int64_t total_iterations, bool show_progress) {
-  std::vector<std::size_t> order(train.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+}  // namespace
+
+std::vector<std::size_t> occEpochOrder(const std::vector<OccFrame>& frames, const OccExperimentConfig& cfg, int64_t epoch) {
   std::mt19937_64 rng(cfg.train.seed * 1000003ULL + static_cast<std::uint64_t>(epoch));
-  std::shuffle(order.begin(), order.end(), rng);
-  const auto batch = static_cast<std::size_t>(cfg.train.batch_size);
-  Progress progress(fmt::format("epoch {}/{}", epoch + 1, cfg.train.epochs), show_progress ? static_cast<int64_t>(order.size()) : 0);
-  OccLosses sum;
-  int64_t steps = 0;
-  for (std::size_t i = 0; i < order.size(); i += batch) {
-    const std::vector<std::size_t> frames(order.begin() + static_cast<std::ptrdiff_t>(i),
-                                          order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), i + batch)));
-    const OccLosses l = trainer.step(train, frames, total_iterations);
-    sum.total += l.total, sum.occupancy += l.occupancy, sum.flow += l.flow, sum.segmentation += l.segmentation,
-        sum.detection += l.detection;
-    ++steps;
-    progress.advance(static_cast<int64_t>(frames.size()));
+  std::vector<std::size_t> order;
+  if (cfg.data.temporal != "streams") {
+    for (std::size_t i = 0; i < frames.size(); ++i) order.push_back(i);
+    std::shuffle(order.begin(), order.end(), rng);
+    return order;
   }
-  progress.finish();
-  const double n = static_cast<double>(std::max<int64_t>(1, steps));
-  return {sum.occupancy / n, sum.flow / n, sum.segmentation / n, sum.detection / n, sum.total / n};
+  std::vector<std::vector<std::size_t>> scenes;  // frames in time order
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].previous < 0 || scenes.empty()) scenes.emplace_back();
+    scenes.back().push_back(i);
+  }
+  std::shuffle(scenes.begin(), scenes.end(), rng);
+  std::size_t next_scene = 0;
+  struct Stream {
+    std::size_t scene, frame;
+  };
+  std::vector<Stream> streams;
+  while (static_cast<int64_t>(streams.size()) < cfg.data.streams && next_scene < scenes.size()) streams.push_back({next_scene++, 0});
+  while (!streams.empty()) {
+    for (std::size_t s = 0; s < streams.size();) {
+      Stream& st = streams[s];
+      order.push_back(scenes[st.scene][st.frame++]);
+      if (st.frame < scenes[st.scene].size()) {
+        ++s;
+      } else if (next_scene < scenes.size()) {
+        st = {next_scene++, 0};
+        ++s;
+      } else {
+        streams.erase(streams.begin() + static_cast<std::ptrdiff_t>(s));
+      }
+    }
+  }
+  return order;
 }
 
-// The epochs done (from resume.pt unless --restart) and their records.
-int64_t resumeOrStart(OccTrainer& trainer, const fs::path& out, bool restart, bool writer,
-                      std::vector<EpochRecord>& epochs) {
+namespace {
+
+struct EpochContext {
+  int64_t epoch = 0, total_iterations = 0;
+  bool writer = false;
+  std::function<void(const OccResumePoint&)> save_point;  // a mid-epoch resume point
+  int64_t* steps_left = nullptr;                          // --stop-after-steps: this run's steps left (-1: no limit)
+};
+
+struct EpochResult {
+  OccLosses mean;
+  bool stopped = false;  // --stop-after-steps ran out within the epoch (a resume point is written)
+};
+
+// One epoch over the training frames in occEpochOrder, from `start` (steps already done, with
+// their loss sums); the next batch is read from disk while a step runs.
+EpochResult trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccExperimentConfig& cfg,
+                       const EpochContext& ctx, const OccResumePoint& start) {
+  const std::vector<std::size_t> order = occEpochOrder(train.frames(), cfg, ctx.epoch);
+  const auto batch = static_cast<std::size_t>(cfg.train.batch_size);
+  const std::size_t steps = (order.size() + batch - 1) / batch;
+  auto framesOf = [&](std::size_t step) {
+    return std::vector<std::size_t>(order.begin() + static_cast<std::ptrdiff_t>(step * batch),
+                                    order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), (step + 1) * batch)));
+  };
+  auto read = [&](std::size_t step) {
+    return std::async(std::launch::async, [&trainer, &train, frames = framesOf(step)] { return trainer.prepare(train, frames); });
+  };
+  Progress progress(fmt::format("epoch {}/{}", ctx.epoch + 1, cfg.train.epochs), ctx.writer ? static_cast<int64_t>(order.size()) : 0);
+  OccResumePoint point = start;
+  point.epochs_done = ctx.epoch;
+  progress.set(std::min<int64_t>(static_cast<int64_t>(order.size()), point.steps_into_epoch * cfg.train.batch_size));
+  auto next = static_cast<std::size_t>(point.steps_into_epoch) < steps ? read(static_cast<std::size_t>(point.steps_into_epoch))
+                                                                         : std::future<OccBatch>();
+  for (auto step = static_cast<std::size_t>(point.steps_into_epoch); step < steps; ++step) {
+    if (*ctx.steps_left == 0) {
+      next.wait();  // the read in flight
+      ctx.save_point(point);
+      return {{}, true};
+    }
+    if (*ctx.steps_left > 0) --*ctx.steps_left;
+    const OccBatch b = next.get();
+    if (step + 1 < steps) next = read(step + 1);
+    const OccLosses l = trainer.step(b, ctx.total_iterations);
+    auto& sum = point.sums;
+    sum.total += l.total, sum.occupancy += l.occupancy, sum.flow += l.flow, sum.segmentation += l.segmentation,
+        sum.detection += l.detection;
+    ++point.steps_into_epoch;
+    progress.advance(static_cast<int64_t>(framesOf(step).size()));
+    if (cfg.train.resume_every > 0 && point.steps_into_epoch % cfg.train.resume_every == 0 && step + 1 < steps) ctx.save_point(point);
+  }
+  progress.finish();
+  const int64_t misses = trainer.takeStreamMisses();
+  if (ctx.writer && misses > 0) {
+    std::cout << fmt::format("  data.temporal streams: {} samples started without their scene's state (a resume, or "
+                             "another process trained the previous frame)\n", misses);
+  }
+  const double n = static_cast<double>(std::max<int64_t>(1, point.steps_into_epoch));
+  const auto& sum = point.sums;
+  return {{sum.occupancy / n, sum.flow / n, sum.segmentation / n, sum.detection / n, sum.total / n}, false};
+}
+
+// Where the run stands (resume.pt unless --restart) and the epochs it recorded.
+OccResumePoint resumeOrStart(OccTrainer& trainer, const fs::path& out, bool restart, bool writer,
+                             std::vector<EpochRecord>& epochs) {
   const fs::path resume = out / "resume.pt", epochs_file = out / "epochs.jsonl";
   if (restart || !fs::exists(resume)) {
     if (writer) fs::remove(epochs_file);
-    return 0;
+    return {};
   }
-  const int64_t done = trainer.loadResume(resume);
+  const OccResumePoint point = trainer.loadResume(resume);
   epochs = readEpochs(epochs_file);
-  epochs.resize(std::min<std::size_t>(epochs.size(), static_cast<std::size_t>(done)));
-  if (writer) std::cout << fmt::format("train-occ: resuming after epoch {} (iteration {})\n", done, trainer.iteration());
-  return done;
+  epochs.resize(std::min<std::size_t>(epochs.size(), static_cast<std::size_t>(point.epochs_done)));
+  if (writer) {
+    std::cout << fmt::format("train-occ: resuming after epoch {}{} (iteration {})\n", point.epochs_done,
+                             point.steps_into_epoch > 0 ? fmt::format(" and {} steps of the next", point.steps_into_epoch) : "",
+                             trainer.iteration());
+  }
+  return point;
 }
 
 void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epochs, const fs::path& out) {
@@ -236,8 +318,31 @@ void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epoc
   for (const auto& e : epochs) lines += toJson(e).dump() + "\n";
   writeFileAtomically(out / "epochs.jsonl", lines);
   saveOccNetCheckpoint(trainer.model(), out / "model.pt");
-  trainer.saveResume(out / "resume.pt", epochs.back().epoch);
+  trainer.saveResume(out / "resume.pt", {epochs.back().epoch, 0, {}});
   writeCurves(epochs, out / "curves.png");
+}
+
+// train.losses.occupancy_class_balance: the label counts of up to kBalanceFrames training frames,
+// evenly spaced, on the model's grid, and the weights they give (printed).
+void setClassBalance(OccTrainer& trainer, const OccFrameSet& train, const OccExperimentConfig& cfg, bool writer) {
+  constexpr std::size_t kBalanceFrames = 300;
+  const auto& l = cfg.train.losses;
+  if (l.occupancy_class_balance == "none") return;
+  std::vector<int64_t> counts(static_cast<std::size_t>(cfg.model.heads.classes) + 1, 0);
+  const std::size_t stride = std::max<std::size_t>(1, train.size() / kBalanceFrames);
+  for (std::size_t i = 0; i < train.size(); i += stride) {
+    const auto labels = train.targets({i}, cfg.model, resampleRuleOf(cfg.data)).labels.flatten();
+    const auto bins = torch::bincount(labels, {}, static_cast<int64_t>(counts.size()));
+    for (std::size_t c = 0; c < counts.size(); ++c) counts[c] += bins[static_cast<int64_t>(c)].item<int64_t>();
+  }
+  const auto weights = occupancyLabelWeights(counts, l.occupancy_class_weight_max);
+  trainer.setOccupancyLabelWeights(weights);
+  if (!writer) return;
+  std::string text;
+  for (int64_t c = 0; c + 1 < weights.numel(); ++c) {
+    text += fmt::format("{}{} {:.2f}", c ? ", " : "", openocc::kNames[static_cast<std::size_t>(c)], weights[c].item<double>());
+  }
+  std::cout << fmt::format("train-occ: occupancy class weights ({} frames): {}\n", (train.size() + stride - 1) / stride, text);
 }
 
 }  // namespace
@@ -257,12 +362,27 @@ void trainOccNet(const OccTrainingRun& run, const OccExperimentConfig& cfg, cons
                              cfg.data.train_split, val.size(), cfg.train.epochs, steps_per_epoch,
                              group ? fmt::format(", over {} processes", group->world()) : "");
   }
+  setClassBalance(trainer, train, cfg, writer);
   std::vector<EpochRecord> epochs;
-  for (int64_t epoch = resumeOrStart(trainer, out, run.restart, writer, epochs); epoch < cfg.train.epochs; ++epoch) {
+  OccResumePoint point = resumeOrStart(trainer, out, run.restart, writer, epochs);
+  int64_t steps_left = run.stop_after_steps > 0 ? run.stop_after_steps : -1;
+  for (int64_t epoch = point.epochs_done; epoch < cfg.train.epochs; ++epoch) {
     const Stopwatch watch;
     EpochRecord r;
     r.epoch = epoch + 1;
-    r.train = trainEpoch(trainer, train, cfg, epoch, steps_per_epoch * cfg.train.epochs, writer);
+    EpochContext ctx{epoch, steps_per_epoch * cfg.train.epochs, writer, [&](const OccResumePoint& p) {
+                       if (writer) trainer.saveResume(out / "resume.pt", p);
+                     }, &steps_left};
+    const EpochResult result = trainEpoch(trainer, train, cfg, ctx, point);
+    if (result.stopped) {
+      if (writer) {
+        std::cout << fmt::format("train-occ: stopped after {} steps (--stop-after-steps) in epoch {}; run again to resume\n",
+                                 run.stop_after_steps, r.epoch);
+      }
+      return;
+    }
+    r.train = result.mean;
+    point = {};
     r.learning_rate = trainer.learningRate();
     r.seconds = watch.seconds();
     if (writer) {

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/formats/nuscenes/dataset.hpp"
 #include "perception/occnet/data_parallel.hpp"
@@ -21,7 +22,14 @@ struct OccTrainingRun {
   std::string config_file;  // the model config, named in errors and the report
   std::filesystem::path out;
   bool restart = false;     // start again even where resume.pt exists
+  int64_t stop_after_steps = 0;  // stop after this many steps of this run, a resume point written (0: none)
 };
+
+// The order of an epoch's samples (indices of `frames`, a frame set's), from a generator seeded by the run's seed
+// and the epoch: data.temporal queue, the frames shuffled; streams, the scenes shuffled and dealt
+// to data.streams streams, which take turns, each giving its scene's next frame (a finished
+// scene's stream takes the next scene; none left: the stream ends).
+std::vector<std::size_t> occEpochOrder(const std::vector<OccFrame>& frames, const OccExperimentConfig& cfg, int64_t epoch);
 
 // Trains `cfg` on `ds` (its occupancy indices under `dataroot`) on `device`, one share of each
 // batch per process of `group` (null: alone); the first process validates and writes `run.out`,

@@ -89,6 +89,51 @@ TEST(TrainOccCli, TrainsRecordsAndResumes) {
   EXPECT_NE(refused.out.find("model.encoder.ffn_dims: 256 here, 128 in the checkpoint"), std::string::npos) << refused.out;
 }
 
+// Weights of two runs' checkpoints are equal, parameter by parameter.
+void expectSameWeights(const std::filesystem::path& a_file, const std::filesystem::path& b_file) {
+  OccNet a = loadOccNetCheckpoint(a_file);
+  OccNet b = loadOccNetCheckpoint(b_file);
+  const auto pa = a->named_parameters(), pb = b->named_parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (const auto& p : pa) EXPECT_TRUE(torch::equal(p.value(), pb[p.key()])) << p.key();
+}
+
+// --stop-after-steps 2 stops within the epoch with a resume point; run again, the epoch goes on
+// from its third step and ends with the uninterrupted run's weights and losses. With the state
+// carried in streams, foreground priority and class balance, a run trains to its end too.
+TEST(TrainOccCli, StopsAfterStepsAndResumesWithinTheEpoch) {
+  testing::TempDir dir;
+  const std::string root = testing::projectRoot().string();
+  testing::writeText(dir / "one.yaml", tinyTraining(1));
+  const std::string common = " --config " + (dir / "one.yaml").string() + " --synth-config " + root +
+                             "/configs/synth/tiny.yaml --cache " + (dir / "cache").string();
+  const auto whole = occloop("train-occ" + common + " --out " + (dir / "whole").string());
+  ASSERT_EQ(whole.code, 0) << whole.out;
+  const auto stopped = occloop("train-occ" + common + " --out " + (dir / "sliced").string() + " --stop-after-steps 2");
+  ASSERT_EQ(stopped.code, 0) << stopped.out;
+  EXPECT_NE(stopped.out.find("stopped after 2 steps"), std::string::npos) << stopped.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "sliced" / "epochs.jsonl"));
+  const auto resumed = occloop("train-occ" + common + " --out " + (dir / "sliced").string());
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find("resuming after epoch 0 and 2 steps of the next"), std::string::npos) << resumed.out;
+  expectSameWeights(dir / "whole" / "model.pt", dir / "sliced" / "model.pt");
+  const auto loss = [&](const char* run) {
+    return nlohmann::json::parse(testing::readText(dir / run / "epochs.jsonl"))["loss"].get<double>();
+  };
+  EXPECT_DOUBLE_EQ(loss("whole"), loss("sliced"));
+  std::string streams = tinyTraining(1);
+  streams.replace(streams.find("  queue: 2\n"), 11,
+                  "  queue: 2\n  temporal: streams\n  streams: 2\n  resample: foreground_priority\n");
+  streams.replace(streams.find("  grad_clip: 35\n"), 16,
+                  "  grad_clip: 35\n  losses: {occupancy_class_balance: inverse_sqrt_frequency, segmentation_pos_weight: [1, 2, 4, 4]}\n");
+  testing::writeText(dir / "streams.yaml", streams);
+  const auto r = occloop("train-occ --config " + (dir / "streams.yaml").string() + common.substr(common.find(" --synth-config")) +
+                         " --out " + (dir / "streams").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("occupancy class weights"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "streams" / "model.pt"));
+}
+
 TEST(TrainOccCli, InconsistentConfigsNameTheFileAndKey) {
   testing::TempDir dir;
   std::string cfg = tinyTraining(1);

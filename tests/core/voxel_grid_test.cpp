@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "core/grid/occupancy_volume.hpp"
 #include "core/grid/voxel_traversal.hpp"
 #include "tests/support/test_support.hpp"
@@ -98,6 +100,39 @@ TEST(OccupancyVolume, ForegroundPriorityKeepsASmallObjectThatTheMajorityDrops) {
   rule.min_foreground_fraction = 0.2;
   EXPECT_EQ(v.resampled(coarse, VolumeFrame::Ego, SE3(), rule).label(0, 0, 0), openocc::kFree);
   EXPECT_THROW(resampleRuleKindFromString("mode"), std::invalid_argument);
+}
+
+// A coarse grid made of whole blocks of the fine one (no motion) counts each fine voxel's votes
+// once instead of sampling: the labels are the sampling's, for both rules, with the target
+// reaching past the source (free there), and the flow the same average. The sampling path is
+// taken with a rotation of 1e-5 rad, which moves no sample across a fine voxel's face.
+TEST(OccupancyVolume, WholeBlockResamplingGivesTheSamplingsLabelsAndFlow) {
+  const auto fine = VoxelGridSpec::fromRange({-5, -5, -2}, {5, 5, 2}, {0.5, 0.5, 0.5});
+  OccupancyVolume v(fine, VolumeFrame::Lidar, ClassScheme::OpenOcc);
+  auto& flow = v.enableFlow();
+  std::mt19937 rng(5);
+  for (std::size_t i = 0; i < v.labels().size(); ++i) {  // regions of 3 x 3 x 3 fine voxels, across the coarse faces
+    const Eigen::Vector3i c = fine.unflatten(std::int64_t(i)) / 3;
+    std::mt19937 region(static_cast<unsigned>(c.x() * 7919 + c.y() * 104729 + c.z() * 13));
+    const auto u = (region() + rng() % 8) % 100;  // a few voxels of a region differ
+    v.labels()[i] = u < 40 ? openocc::kFree : u < 55 ? openocc::kDriveableSurface : static_cast<std::uint8_t>(u % 10);
+    if (v.labels()[i] < 10) flow[i] = {float(rng() % 7) - 3.0f, float(rng() % 5) - 2.0f};
+  }
+  const auto coarse = VoxelGridSpec::fromRange({-6, -6, -2}, {6, 6, 2}, {2, 2, 1});
+  const SE3 tilted(Eigen::Quaterniond(Eigen::AngleAxisd(1e-5, Eigen::Vector3d::UnitZ())), Eigen::Vector3d::Zero());
+  ResampleRule priority;
+  priority.kind = ResampleRule::Kind::ForegroundPriority;
+  for (const ResampleRule& rule : {ResampleRule{}, priority}) {
+    const auto blocks = v.resampled(coarse, VolumeFrame::Lidar, SE3(), rule);
+    const auto sampled = v.resampled(coarse, VolumeFrame::Lidar, tilted, rule);
+    EXPECT_EQ(blocks.labels(), sampled.labels());
+    EXPECT_GT(blocks.numOccupied(), 20);
+    EXPECT_EQ(blocks.label(0, 0, 0), openocc::kFree);  // wholly outside the fine grid
+    for (std::size_t i = 0; i < blocks.labels().size(); ++i) {
+      EXPECT_NEAR(blocks.flow()[i].x(), sampled.flow()[i].x(), 1e-3) << i;
+      EXPECT_NEAR(blocks.flow()[i].y(), sampled.flow()[i].y(), 1e-3) << i;
+    }
+  }
 }
 
 }  // namespace

@@ -38,6 +38,22 @@ TEST(OccNetHeads, FocalLossIsItsFormulaOverNonFreeVoxels) {
   EXPECT_NEAR(sigmoidFocalLoss(logits, labels, {}, 8.0).item<double>(), expected * 2.0 / 8.0, 1e-12);
 }
 
+// Label weights multiply each voxel's terms by its label's weight: class 0's voxel x 3, class 1's
+// x 0.5, the free voxel x 2; the divisor stays the count of non-free voxels. A weight list of the
+// wrong length is refused.
+TEST(OccNetHeads, LabelWeightsScaleEachVoxelsTerms) {
+  const auto logits = torch::tensor({{0.5, -1.0, 2.0}, {-0.3, 1.5, -2.0}}, torch::kFloat64).view({1, 2, 3});
+  const auto labels = torch::tensor({0, 1, 2}, torch::kInt64).view({1, 3});
+  FocalLossOptions o;
+  o.label_weights = torch::tensor({3.0, 0.5, 2.0});
+  const double expected = (3.0 * (focal(0.5, true) + focal(-0.3, false)) + 0.5 * (focal(-1.0, false) + focal(1.5, true)) +
+                           2.0 * (focal(2.0, false) + focal(-2.0, false))) /
+                          2.0;
+  EXPECT_NEAR(sigmoidFocalLoss(logits, labels, o).item<double>(), expected, 1e-6);
+  o.label_weights = torch::tensor({1.0, 1.0});
+  EXPECT_THROW(sigmoidFocalLoss(logits, labels, o), std::invalid_argument);
+}
+
 TEST(OccNetHeads, FlowLossCountsForegroundVoxelsOnly) {
   const auto flow = torch::tensor({1.0, 2.0, 3.0, -1.0, 0.0, 5.0}).view({1, 2, 3});
   const auto target = torch::zeros({1, 2, 3});

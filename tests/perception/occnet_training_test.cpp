@@ -115,6 +115,40 @@ TEST(OccNetTraining, TheScheduleWarmsUpThenFollowsTheCosine) {
   EXPECT_NEAR(occLearningRateFactor(t, 100, 100), 0.1, 1e-12);
 }
 
+// Class balance among the occupied classes: weight sqrt(n_most / n), clamped to [1, max]; a class
+// never seen gets the maximum, the most frequent class and free weigh 1.
+TEST(OccNetTraining, ClassWeightsBalanceTheOccupiedClasses) {
+  const auto w = occupancyLabelWeights({400, 25, 0, 10000, 90000}, 8.0);
+  ASSERT_EQ(w.numel(), 5);
+  EXPECT_FLOAT_EQ(w[0].item<float>(), 5.0f);  // sqrt(10000 / 400)
+  EXPECT_FLOAT_EQ(w[1].item<float>(), 8.0f);  // sqrt(10000 / 25) = 20, clamped
+  EXPECT_FLOAT_EQ(w[2].item<float>(), 8.0f);  // never seen
+  EXPECT_FLOAT_EQ(w[3].item<float>(), 1.0f);
+  EXPECT_FLOAT_EQ(w[4].item<float>(), 1.0f);  // free
+  EXPECT_THROW(occupancyLabelWeights({5}, 8.0), std::invalid_argument);
+}
+
+// The BEV segmentation's positive weight scales the positive cells' terms of its layer only: on
+// the tiny model's output, the sum with weights (1, 3, 1, 1) is the unweighted sum plus twice the
+// positive terms of layer 1, -log(sigmoid(x)) over its positive cells.
+TEST(OccNetTraining, SegmentationPosWeightScalesThePositiveCellsOfItsLayer) {
+  torch::manual_seed(4);
+  const auto config = tinyConfig("occnet");
+  OccNet model(config);
+  torch::NoGradGuard g;
+  const auto out = model->forward(tinyInput(1));
+  OccTargets t = sceneTargets(static_cast<int>(config.heads.classes));
+  t.segmentation.select(1, 1).narrow(1, 0, 3).fill_(1);  // lane dividers in three rows
+  const double plain = occLossSums(out, t, 0, config).segmentation.item<double>();
+  OccLossBalance balance;
+  balance.segmentation_pos_weight = torch::tensor({1.0, 3.0, 1.0, 1.0});
+  const double weighted = occLossSums(out, t, 0, config, balance).segmentation.item<double>();
+  const auto layer = out.segmentation.select(1, 1);
+  const double positive = (-torch::log_sigmoid(layer) * t.segmentation.select(1, 1)).sum().item<double>();
+  EXPECT_GT(positive, 1.0);
+  EXPECT_NEAR(weighted, plain + 2.0 * positive, 1e-3 * weighted);
+}
+
 TEST(OccNetTraining, ACheckpointReloadsToIdenticalOutputs) {
   testing::TempDir dir;
   torch::manual_seed(12);

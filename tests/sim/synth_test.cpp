@@ -10,6 +10,7 @@
 #include "core/formats/occupancy_io.hpp"
 #include "core/formats/bev_segmentation_io.hpp"
 #include "core/formats/npy.hpp"
+#include "core/math/hash.hpp"
 #include "perception/metrics/bev_segmentation_metrics.hpp"
 #include "perception/metrics/ssc_evaluation.hpp"
 #include "tests/support/test_support.hpp"
@@ -239,6 +240,26 @@ TEST(SynthGrids, TheExactOccupancyIsWrittenOnEveryConfiguredGrid) {
   EXPECT_NE(synthGridsProblem(cfg).find("must hold openocc_v1"), std::string::npos);
   cfg.occupancy_grids = {"openocc_v1", "occ3d"};
   EXPECT_NE(synthGridsProblem(cfg).find("'occ3d' is not one of"), std::string::npos);
+}
+
+// The set the tiny models train on (configs/synth/occnet_train.yaml) is a valid config of the
+// default set's world (its trips and static world resolve to the same text) with cameras in every
+// scene, under another seed: its cache key differs and no scene seed (seed x 1000003 + index) is
+// one of the default set's, so the main job's validation scenes stay unseen.
+TEST(SynthConfigs, TheTrainingSetIsTheDefaultWorldUnderOtherSeeds) {
+  const auto root = testing::projectRoot();
+  const auto train = loadYamlFile<SynthConfig>(root / "configs/synth/occnet_train.yaml");
+  const auto main = loadYamlFile<SynthConfig>(root / "configs/synth/default.yaml");
+  EXPECT_EQ(synthGridsProblem(train), "");
+  EXPECT_NE(fnv1a64(synthResolvedText(train)), fnv1a64(synthResolvedText(main)));
+  EXPECT_EQ(emitYaml(toYaml(train.trips)), emitYaml(toYaml(main.trips)));
+  EXPECT_EQ(emitYaml(toYaml(train.world)), emitYaml(toYaml(main.world)));
+  EXPECT_EQ(train.camera_scenes, "all");
+  EXPECT_GE(train.scenes * (1 + static_cast<int>(train.scene_seconds / train.keyframe_interval)), 5000);
+  for (int i = 0; i < train.scenes; ++i) {
+    const std::uint64_t seed = train.seed * 1000003ULL + static_cast<std::uint64_t>(i);
+    EXPECT_FALSE(seed >= main.seed * 1000003ULL && seed < main.seed * 1000003ULL + static_cast<std::uint64_t>(main.scenes)) << i;
+  }
 }
 
 }  // namespace
