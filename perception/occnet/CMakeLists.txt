@@ -3,6 +3,7 @@ occloop_library(occloop_occnet
   SOURCES
     volume_tensor.cpp
     deformable_attention.cpp
+    deformable_sampling.cpp
     backbone.cpp
     heads.cpp
     detection_head.cpp

@@ -1,5 +1,8 @@
 #include "perception/occnet/deformable_attention.hpp"
 
+#include "perception/occnet/deformable_sampling.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -74,39 +77,80 @@ torch::Tensor DeformableAttentionImpl::forward(const torch::Tensor& query,
   return forward(query, reference_points, std::vector<torch::Tensor>{value});
 }
 
+namespace {
+
+// Reference points per sampling point: (N, Q, 1, K, D); with G groups point k uses group k % G.
+torch::Tensor pointReferences(const torch::Tensor& reference_points, int64_t n, int64_t q, int64_t points, int64_t d) {
+  if (reference_points.dim() == 3) return reference_points.view({n, q, 1, 1, d});
+  const int64_t groups = reference_points.size(2);
+  if (points % groups != 0) {
+    throw std::invalid_argument("deformable attention: " + std::to_string(points) + " points do not split into " +
+                                std::to_string(groups) + " reference groups");
+  }
+  return reference_points.repeat({1, 1, points / groups, 1}).view({n, q, 1, points, d});
+}
+
+void checkValue(const torch::Tensor& value, int64_t heads, int64_t d) {
+  if (value.dim() != 2 + d || value.size(1) % heads != 0) {
+    throw std::invalid_argument("deformable attention: a value map must be (N, C, " + std::string(d == 3 ? "Z, " : "") +
+                                "H, W) with C a multiple of the heads");
+  }
+}
+
+}  // namespace
+
 torch::Tensor deformableSample(const std::vector<torch::Tensor>& values,
                                const torch::Tensor& reference_points, const torch::Tensor& offsets,
                                const torch::Tensor& weights) {
+  const bool fused = offsets.device().is_cpu() && offsets.scalar_type() == torch::kFloat32 &&
+                     std::all_of(values.begin(), values.end(), [](const torch::Tensor& v) {
+                       return v.device().is_cpu() && v.scalar_type() == torch::kFloat32;
+                     });
+  return fused ? deformableSampleFused(values, reference_points, offsets, weights)
+               : deformableSampleComposite(values, reference_points, offsets, weights);
+}
+
+torch::Tensor deformableSampleFused(const std::vector<torch::Tensor>& values, const torch::Tensor& reference_points,
+                                    const torch::Tensor& offsets, const torch::Tensor& weights) {
   const int64_t n = offsets.size(0), q = offsets.size(1), heads = offsets.size(2), levels = offsets.size(3);
   const int64_t points = offsets.size(4), d = offsets.size(5);
   if (static_cast<int64_t>(values.size()) != levels) {
     throw std::invalid_argument("deformable attention: " + std::to_string(levels) + " value maps needed, " +
                                 std::to_string(values.size()) + " given");
   }
-  // Reference points per sampling point: (N, Q, 1, K, D); with G groups point k uses group k % G.
-  torch::Tensor ref;
-  if (reference_points.dim() == 3) {
-    ref = reference_points.view({n, q, 1, 1, d});
-  } else {
-    const int64_t groups = reference_points.size(2);
-    if (points % groups != 0) {
-      throw std::invalid_argument("deformable attention: " + std::to_string(points) +
-                                  " points do not split into " + std::to_string(groups) +
-                                  " reference groups");
-    }
-    ref = reference_points.repeat({1, 1, points / groups, 1}).view({n, q, 1, points, d});
+  std::vector<torch::Tensor> per_head;  // (N, heads, cells, head_dims)
+  LevelShapes shapes;
+  std::vector<float> scale;  // per level, the map's size in (x, y[, z]) order: offsets are in cells
+  for (const auto& value : values) {
+    checkValue(value, heads, d);
+    const int64_t hd = value.size(1) / heads;
+    per_head.push_back(value.reshape({n, heads, hd, -1}).transpose(2, 3).contiguous());
+    shapes.push_back({value.size(-1), value.size(-2), d == 3 ? value.size(-3) : 1});
+    for (int64_t a = 0; a < d; ++a) scale.push_back(static_cast<float>(shapes.back()[static_cast<std::size_t>(a)]));
   }
+  const auto size = torch::tensor(scale, offsets.options()).view({1, 1, 1, levels, 1, d});
+  const auto locations = pointReferences(reference_points, n, q, points, d).unsqueeze(3) + offsets / size;
+  return fusedDeformableSample(per_head, shapes, locations, weights);
+}
+
+torch::Tensor deformableSampleComposite(const std::vector<torch::Tensor>& values,
+                                        const torch::Tensor& reference_points, const torch::Tensor& offsets,
+                                        const torch::Tensor& weights) {
+  const int64_t n = offsets.size(0), q = offsets.size(1), heads = offsets.size(2), levels = offsets.size(3);
+  const int64_t points = offsets.size(4), d = offsets.size(5);
+  if (static_cast<int64_t>(values.size()) != levels) {
+    throw std::invalid_argument("deformable attention: " + std::to_string(levels) + " value maps needed, " +
+                                std::to_string(values.size()) + " given");
+  }
+  const torch::Tensor ref = pointReferences(reference_points, n, q, points, d);
   // unbind, not select: its gradient is one stack, where each select's is a zero-filled copy of
   // the whole tensor.
   const auto level_offsets = offsets.unbind(3), level_weights = weights.unbind(3);
   torch::Tensor out;
   for (int64_t l = 0; l < levels; ++l) {
     const torch::Tensor& value = values[static_cast<std::size_t>(l)];
+    checkValue(value, heads, d);
     const int64_t c = value.size(1), head_dims = c / heads;
-    if (value.dim() != 2 + d || c % heads != 0) {
-      throw std::invalid_argument("deformable attention: a value map must be (N, C, " +
-                                  std::string(d == 3 ? "Z, " : "") + "H, W) with C a multiple of the heads");
-    }
     // Map sizes in the (x, y[, z]) order of the coordinates: W, H[, Z]; offsets are in cells.
     std::vector<float> size_xyz = {static_cast<float>(value.size(-1)), static_cast<float>(value.size(-2))};
     if (d == 3) size_xyz.push_back(static_cast<float>(value.size(-3)));

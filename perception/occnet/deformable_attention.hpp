@@ -62,9 +62,16 @@ void initDeformableSampling(torch::nn::Linear& sampling_offsets, torch::nn::Line
 // weights (temporal self-attention): `values` one per level, already projected, (N, C, [Z,] H, W);
 // `reference_points` (N, Q, D) or (N, Q, G, D); `offsets` (N, Q, heads, levels, K, D) in cells;
 // `weights` (N, Q, heads, levels, K), normalized. Returns (N, Q, C), the heads concatenated.
+// float32 on the CPU: the fused operator (deformable_sampling.hpp); elsewhere the composite of
+// grid_sample per level, weighting and sum. The two agree to float rounding.
 torch::Tensor deformableSample(const std::vector<torch::Tensor>& values,
                                const torch::Tensor& reference_points, const torch::Tensor& offsets,
                                const torch::Tensor& weights);
+torch::Tensor deformableSampleFused(const std::vector<torch::Tensor>& values, const torch::Tensor& reference_points,
+                                    const torch::Tensor& offsets, const torch::Tensor& weights);
+torch::Tensor deformableSampleComposite(const std::vector<torch::Tensor>& values,
+                                        const torch::Tensor& reference_points, const torch::Tensor& offsets,
+                                        const torch::Tensor& weights);
 
 // The features of the previous frame in the current frame's cells: each current cell centre is
 // moved by `previous_from_current` (a 4 x 4 rigid transform, metres) into the previous frame and

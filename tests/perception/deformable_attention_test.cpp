@@ -141,5 +141,43 @@ TEST(AlignToCurrentFrame, MovesFeaturesByTheEgoMotionInCells) {
   EXPECT_FLOAT_EQ(t.sum().item<float>(), 1.0f);
 }
 
+// The fused CPU operator against the composite of grid_sample, weighting and sum, in 2-D (two
+// levels of different sizes, grouped reference points) and 3-D, with points pushed off the maps
+// (zero padding): the same outputs and the same gradients of the values, reference points,
+// offsets and weights.
+TEST(DeformableAttention, TheFusedSamplingEqualsTheCompositeAndItsGradients) {
+  torch::manual_seed(3);
+  struct Case {
+    std::vector<std::vector<int64_t>> maps;  // value map shapes (N, C, [Z,] H, W)
+    int64_t d, groups;
+  };
+  for (const Case& c : {Case{{{2, 8, 5, 7}, {2, 8, 3, 4}}, 2, 2}, Case{{{1, 8, 3, 4, 6}}, 3, 1}}) {
+    const int64_t n = c.maps[0][0], q = 9, heads = 2, levels = static_cast<int64_t>(c.maps.size()), points = 4;
+    std::vector<torch::Tensor> values;
+    for (const auto& shape : c.maps) values.push_back(torch::randn(shape).requires_grad_(true));
+    const auto ref = (c.groups > 1 ? torch::rand({n, q, c.groups, c.d}) : torch::rand({n, q, c.d})).requires_grad_(true);
+    const auto offsets = (torch::randn({n, q, heads, levels, points, c.d}) * 2.5).requires_grad_(true);
+    const auto weights = torch::rand({n, q, heads, levels, points}).requires_grad_(true);
+    const auto probe = torch::randn({n, q, 8});
+    std::vector<torch::Tensor> outs, grads;
+    for (const bool fused : {true, false}) {
+      const auto out = fused ? deformableSampleFused(values, ref, offsets, weights)
+                             : deformableSampleComposite(values, ref, offsets, weights);
+      std::vector<torch::Tensor> inputs = values;
+      inputs.insert(inputs.end(), {ref, offsets, weights});
+      const auto g = torch::autograd::grad({(out * probe).sum()}, inputs);
+      outs.push_back(out);
+      grads.push_back(torch::cat([&] {
+        std::vector<torch::Tensor> flat;
+        for (const auto& t : g) flat.push_back(t.flatten());
+        return flat;
+      }()));
+    }
+    EXPECT_TRUE(torch::allclose(outs[0], outs[1], 1e-5, 1e-5)) << (outs[0] - outs[1]).abs().max().item<double>();
+    EXPECT_TRUE(torch::allclose(grads[0], grads[1], 1e-4, 1e-4)) << (grads[0] - grads[1]).abs().max().item<double>();
+    EXPECT_GT(grads[0].abs().sum().item<double>(), 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace occloop
