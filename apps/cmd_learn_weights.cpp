@@ -116,6 +116,7 @@ int runLearnWeights(const LearnWeightsArgs& args) {
   exp.rows = rows;
   exp.report.compare.clear();
   exp.sections.clear();  // captions of the full experiment's rows
+  exp.paired.clear();    // and its pairs: here every row is measured against the first
   const auto summary = runOpenLoop(exp, dataroot, out / "openloop");
   const std::string md = "# Learned cost weights\n\n" + table + "\n" + summaryMarkdown(summary);
   writeFileAtomically(out / "summary.md", md);

@@ -24,6 +24,11 @@ endif()
 occloop_target_defaults(occloop_bench_occnet)
 set_target_properties(occloop_bench_occnet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
+add_executable(occloop_bench_occnet_train occnet_train_bench.cpp)
+target_link_libraries(occloop_bench_occnet_train PRIVATE occloop_occnet CLI11::CLI11)
+occloop_target_defaults(occloop_bench_occnet_train)
+set_target_properties(occloop_bench_occnet_train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 add_executable(occloop_bench_startup startup_bench.cpp)
 target_link_libraries(occloop_bench_startup PRIVATE benchmark::benchmark)
 target_compile_definitions(occloop_bench_startup PRIVATE OCCLOOP_BINARY="$<TARGET_FILE:occloop>")

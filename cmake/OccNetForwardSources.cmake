@@ -14,9 +14,11 @@ set(OCCLOOP_OCCNET_FORWARD_SOURCES
   perception/occnet/bev_encoder.cpp
   perception/occnet/camera_projection.cpp
   perception/occnet/deformable_attention.cpp
+  perception/occnet/deformable_sampling.cpp
   perception/occnet/detection_head.cpp
   perception/occnet/heads.cpp
   perception/occnet/occnet_config.cpp
   perception/occnet/occnet_model.cpp
+  perception/occnet/part_times.cpp
   perception/occnet/voxel_decoder.cpp
 )

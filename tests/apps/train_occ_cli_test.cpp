@@ -28,6 +28,15 @@ std::string tinyTraining(int epochs) {
   return cfg;
 }
 
+// Weights of two runs' checkpoints are equal, parameter by parameter.
+void expectSameWeights(const std::filesystem::path& a_file, const std::filesystem::path& b_file) {
+  OccNet a = loadOccNetCheckpoint(a_file);
+  OccNet b = loadOccNetCheckpoint(b_file);
+  const auto pa = a->named_parameters(), pb = b->named_parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (const auto& p : pa) EXPECT_TRUE(torch::equal(p.value(), pb[p.key()])) << p.key();
+}
+
 // The same two-epoch training killed with SIGKILL once its first epoch is saved, then run
 // again: it resumes from resume.pt and ends with the weights of the uninterrupted run (`whole`).
 void expectAKilledRunResumesToTheSameWeights(const testing::TempDir& dir, std::string common,
@@ -44,11 +53,7 @@ void expectAKilledRunResumesToTheSameWeights(const testing::TempDir& dir, std::s
   const auto again = occloop(args);
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_NE(again.out.find("resuming after epoch 1"), std::string::npos) << again.out;
-  OccNet a = loadOccNetCheckpoint(whole);
-  OccNet b = loadOccNetCheckpoint(std::filesystem::path(killed) / "model.pt");
-  const auto pa = a->named_parameters(), pb = b->named_parameters();
-  ASSERT_EQ(pa.size(), pb.size());
-  for (const auto& p : pa) EXPECT_TRUE(torch::equal(p.value(), pb[p.key()])) << p.key();
+  expectSameWeights(whole, std::filesystem::path(killed) / "model.pt");
 }
 
 TEST(TrainOccCli, TrainsRecordsAndResumes) {
@@ -87,15 +92,6 @@ TEST(TrainOccCli, TrainsRecordsAndResumes) {
   const auto refused = occloop("train-occ --config " + (dir / "wider.yaml").string() + common);
   EXPECT_NE(refused.code, 0);
   EXPECT_NE(refused.out.find("model.encoder.ffn_dims: 256 here, 128 in the checkpoint"), std::string::npos) << refused.out;
-}
-
-// Weights of two runs' checkpoints are equal, parameter by parameter.
-void expectSameWeights(const std::filesystem::path& a_file, const std::filesystem::path& b_file) {
-  OccNet a = loadOccNetCheckpoint(a_file);
-  OccNet b = loadOccNetCheckpoint(b_file);
-  const auto pa = a->named_parameters(), pb = b->named_parameters();
-  ASSERT_EQ(pa.size(), pb.size());
-  for (const auto& p : pa) EXPECT_TRUE(torch::equal(p.value(), pb[p.key()])) << p.key();
 }
 
 // --stop-after-steps 2 stops within the epoch with a resume point; run again, the epoch goes on
