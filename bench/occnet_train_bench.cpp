@@ -62,7 +62,7 @@ OccBatch madeUpBatch(const OccExperimentConfig& config) {
   return batch;
 }
 
-// --train-steps: one untimed step, then `steps` timed ones; milliseconds a step by part.
+// --steps: one untimed step, then `steps` timed ones; milliseconds a step by part.
 void timeTrainSteps(const OccExperimentConfig& config, int steps, const torch::Device& device, const std::string& dataroot,
                     const std::string& profile) {
   OccTrainer trainer(config, device);
@@ -85,6 +85,7 @@ void timeTrainSteps(const OccExperimentConfig& config, int steps, const torch::D
     const std::size_t frame = set ? std::min(set->size() - 1, static_cast<std::size_t>(i + config.data.queue)) : 0;
     made_up.frames = {static_cast<std::size_t>(i) + 1};  // data.temporal streams: each step's state the last one's
     made_up.previous = {i};
+    made_up.has_next = {true};
     const OccBatch batch = set ? trainer.prepare(*set, {frame}, timed) : made_up;
     trainer.step(batch, 1000);
   }
@@ -98,6 +99,7 @@ void timeTrainSteps(const OccExperimentConfig& config, int steps, const torch::D
     trainer.setPartTimes(nullptr);
     made_up.frames = {static_cast<std::size_t>(steps) + 2};
     made_up.previous = {steps + 1};
+    made_up.has_next = {true};
     const OccBatch batch = set ? trainer.prepare(*set, {set->size() - 1}) : made_up;
     const torch::autograd::profiler::RecordProfile guard(profile);
     trainer.step(batch, 1000);

@@ -19,7 +19,7 @@ namespace F = torch::nn::functional;
 namespace {
 
 constexpr double kFocalGamma = 2.0, kFocalAlpha = 0.25;  // reference.md section 3
-constexpr std::size_t kMaxKeptStates = 4096;               // data.temporal streams: states kept at most
+constexpr std::size_t kMaxKeptStates = 256;                // data.temporal streams: states kept at most (a few MB each)
 
 // The parameter groups of AdamW: the backbone (at backbone_lr_multiplier) and the rest.
 std::vector<torch::optim::OptimizerParamGroup> parameterGroups(OccNet& model, const OccTrainConfig& t) {
@@ -141,6 +141,7 @@ OccBatch OccTrainer::prepare(const OccFrameSet& set, const std::vector<std::size
       out.inputs.push_back(set.input({queue.back()}, size));
       out.frames.push_back(f);
       out.previous.push_back(set.frames()[f].previous);
+      out.has_next.push_back(f + 1 < set.size() && set.frames()[f + 1].previous == static_cast<int>(f));
     }
   }
   const TimedPart timed(times, "data: targets");
@@ -162,7 +163,7 @@ OccNetInput onDevice(const OccNetInput& in, const torch::Device& device) {
 OccNetState OccTrainer::historyState(const OccBatch& batch, std::size_t sample) {
   OccNetState state;
   if (config_.data.temporal == "streams") {
-    if (batch.previous.size() != batch.size() || batch.frames.size() != batch.size()) {
+    if (batch.previous.size() != batch.size() || batch.frames.size() != batch.size() || batch.has_next.size() != batch.size()) {
       throw std::invalid_argument("data.temporal streams: a batch needs its frames and their previous frames");
     }
     const int previous = batch.previous[sample];
@@ -217,7 +218,7 @@ OccLosses OccTrainer::run(const OccBatch& batch, bool backward) {
   for (std::size_t b = 0; b < batch.size(); ++b) {
     const OccNetState state = historyState(batch, b);
     const auto out = model_->forward(onDevice(batch.inputs[b], device_), state);
-    if (config_.data.temporal == "streams") {
+    if (config_.data.temporal == "streams" && batch.has_next[b]) {
       if (stream_states_.size() > kMaxKeptStates) stream_states_.clear();  // streams that never came back
       stream_states_[batch.frames[b]] = out.state.detached();
     }

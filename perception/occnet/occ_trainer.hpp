@@ -75,6 +75,7 @@ struct OccBatch {
   std::size_t size() const { return inputs.size(); }
   std::vector<std::size_t> frames;  // the supervised frames (data.temporal streams: whose state to keep)
   std::vector<int> previous;        // each one's previous frame in its scene, -1 for none
+  std::vector<bool> has_next;       // whether its scene goes on (streams: only then is its state kept)
 };
 
 // Where a run stands: epochs done, and within the next one the steps done and their loss sums.
