@@ -30,9 +30,7 @@ int runCoarseOracle(const BaselineOccArgs& args) {
   const OutputFolderLock lock(out, "baseline-occ");
   const OpenOccIndex gt = readOpenOccIndex(args.gt);
   const Eigen::Vector3i dims(args.oracle_dims[0], args.oracle_dims[1], args.oracle_dims[2]);
-  ResampleRule rule;
-  rule.kind = resampleRuleKindFromString(args.resample);
-  rule.min_foreground_fraction = args.min_foreground_fraction;
+  const ResampleRule rule = resampleRuleNamed(args.resample, args.min_foreground_fraction);
   OpenOccIndex pred;
   pred.spec = gt.spec;
   pred.frame = gt.frame;

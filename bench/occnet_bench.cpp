@@ -24,7 +24,7 @@
 #include <c10/cuda/CUDACachingAllocator.h>
 #endif
 
-#include "bench/camera_ring.hpp"
+#include "bench/occnet_bench_support.hpp"
 #include "perception/occnet/occnet_config.hpp"
 #include "perception/occnet/occnet_model.hpp"
 
@@ -111,12 +111,9 @@ int main(int argc, char** argv) {
   std::string profile;
   app.add_option("--profile", profile, "after the timed passes, trace one more pass's operators into this file (chrome://tracing)");
   CLI11_PARSE(app, argc, argv);
-  if (threads > 0) torch::set_num_threads(threads);
-  if (device_name == "cuda" && !torch::cuda::is_available()) {
-    std::fprintf(stderr, "--device cuda: this libtorch has no CUDA device\n");
-    return 2;
-  }
-  const torch::Device device = device_name == "cuda" ? torch::Device(torch::kCUDA, 0) : torch::Device(torch::kCPU);
+  const auto chosen = bench::benchDevice(device_name, threads);
+  if (!chosen) return 2;
+  const torch::Device device = *chosen;
   for (const auto& path : configs) {
     try {
       const auto config = loadOccExperimentConfig(path);

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/camera_ring.hpp"
+#include "bench/occnet_bench_support.hpp"
 #include "core/classes/class_tables.hpp"
 #include "perception/occnet/occ_trainer.hpp"
 
@@ -121,12 +121,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "torch threads (0: torch's default)")->check(CLI::Range(0, 1024));
   app.add_option("--profile", profile, "trace one more step's operators into this file (chrome://tracing)");
   CLI11_PARSE(app, argc, argv);
-  if (threads > 0) torch::set_num_threads(threads);
-  if (device_name == "cuda" && !torch::cuda::is_available()) {
-    std::fprintf(stderr, "--device cuda: this libtorch has no CUDA device\n");
-    return 2;
-  }
-  const torch::Device device = device_name == "cuda" ? torch::Device(torch::kCUDA, 0) : torch::Device(torch::kCPU);
+  const auto chosen = bench::benchDevice(device_name, threads);
+  if (!chosen) return 2;
+  const torch::Device device = *chosen;
   try {
     const auto config = loadOccExperimentConfig(config_file);
     std::printf("%s (%s)\n", config_file.c_str(), config.model.kind.c_str());

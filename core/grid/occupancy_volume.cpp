@@ -103,6 +103,13 @@ ResampleRule::Kind resampleRuleKindFromString(std::string_view name) {
   throw std::invalid_argument("unknown resampling rule '" + std::string(name) + "' (known: majority, foreground_priority)");
 }
 
+ResampleRule resampleRuleNamed(std::string_view name, double min_foreground_fraction) {
+  ResampleRule rule;
+  rule.kind = resampleRuleKindFromString(name);
+  rule.min_foreground_fraction = min_foreground_fraction;
+  return rule;
+}
+
 namespace {
 
 // The label a target voxel's sample votes give by `rule` (see ResampleRule).

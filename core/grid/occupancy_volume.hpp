@@ -31,6 +31,8 @@ struct ResampleRule {
 };
 // "majority" | "foreground_priority"; std::invalid_argument naming the known ones otherwise.
 ResampleRule::Kind resampleRuleKindFromString(std::string_view name);
+// The rule named `name` with its foreground share (the configs' and the command line's form).
+ResampleRule resampleRuleNamed(std::string_view name, double min_foreground_fraction);
 std::string_view toString(VolumeFrame frame);
 VolumeFrame volumeFrameFromString(std::string_view name);  // "lidar" | "ego"
 

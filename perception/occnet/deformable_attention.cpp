@@ -90,6 +90,13 @@ torch::Tensor pointReferences(const torch::Tensor& reference_points, int64_t n, 
   return reference_points.repeat({1, 1, points / groups, 1}).view({n, q, 1, points, d});
 }
 
+void checkLevelCount(const std::vector<torch::Tensor>& values, int64_t levels) {
+  if (static_cast<int64_t>(values.size()) != levels) {
+    throw std::invalid_argument("deformable attention: " + std::to_string(levels) + " value maps needed, " +
+                                std::to_string(values.size()) + " given");
+  }
+}
+
 void checkValue(const torch::Tensor& value, int64_t heads, int64_t d) {
   if (value.dim() != 2 + d || value.size(1) % heads != 0) {
     throw std::invalid_argument("deformable attention: a value map must be (N, C, " + std::string(d == 3 ? "Z, " : "") +
@@ -114,10 +121,7 @@ torch::Tensor deformableSampleFused(const std::vector<torch::Tensor>& values, co
                                     const torch::Tensor& offsets, const torch::Tensor& weights) {
   const int64_t n = offsets.size(0), q = offsets.size(1), heads = offsets.size(2), levels = offsets.size(3);
   const int64_t points = offsets.size(4), d = offsets.size(5);
-  if (static_cast<int64_t>(values.size()) != levels) {
-    throw std::invalid_argument("deformable attention: " + std::to_string(levels) + " value maps needed, " +
-                                std::to_string(values.size()) + " given");
-  }
+  checkLevelCount(values, levels);
   std::vector<torch::Tensor> per_head;  // (N, heads, cells, head_dims)
   LevelShapes shapes;
   std::vector<float> scale;  // per level, the map's size in (x, y[, z]) order: offsets are in cells
@@ -138,10 +142,7 @@ torch::Tensor deformableSampleComposite(const std::vector<torch::Tensor>& values
                                         const torch::Tensor& weights) {
   const int64_t n = offsets.size(0), q = offsets.size(1), heads = offsets.size(2), levels = offsets.size(3);
   const int64_t points = offsets.size(4), d = offsets.size(5);
-  if (static_cast<int64_t>(values.size()) != levels) {
-    throw std::invalid_argument("deformable attention: " + std::to_string(levels) + " value maps needed, " +
-                                std::to_string(values.size()) + " given");
-  }
+  checkLevelCount(values, levels);
   const torch::Tensor ref = pointReferences(reference_points, n, q, points, d);
   // unbind, not select: its gradient is one stack, where each select's is a zero-filled copy of
   // the whole tensor.

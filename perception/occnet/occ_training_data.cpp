@@ -44,10 +44,7 @@ BevGridSpec modelSegmentationGrid(const OccNetConfig& c) {
 }
 
 ResampleRule resampleRuleOf(const OccDataConfig& data) {
-  ResampleRule rule;
-  rule.kind = resampleRuleKindFromString(data.resample);
-  rule.min_foreground_fraction = data.min_foreground_fraction;
-  return rule;
+  return resampleRuleNamed(data.resample, data.min_foreground_fraction);
 }
 
 VoxelGridSpec modelVoxelGrid(const OccNetConfig& c) {

@@ -1,9 +1,13 @@
 #pragma once
-// The benchmarks' camera rig: no dataset needed.
+// What the OccNet benchmarks share: a camera rig that needs no dataset, and the device and
+// threads of their --device / --threads options.
 
 #include <torch/torch.h>
 
 #include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace occloop::bench {
@@ -27,6 +31,17 @@ inline torch::Tensor cameraRing(int64_t cams, int64_t h, int64_t w) {
     out.push_back(torch::matmul(k, cam).to(torch::kFloat32));
   }
   return torch::stack(out).unsqueeze(0);
+}
+
+// The torch device named `name` ("cpu" or "cuda") with `threads` intra-op threads (0: torch's
+// default); nothing, with the reason printed, where this libtorch has no CUDA device.
+inline std::optional<torch::Device> benchDevice(const std::string& name, int threads) {
+  if (threads > 0) torch::set_num_threads(threads);
+  if (name == "cuda" && !torch::cuda::is_available()) {
+    std::fprintf(stderr, "--device cuda: this libtorch has no CUDA device\n");
+    return std::nullopt;
+  }
+  return name == "cuda" ? torch::Device(torch::kCUDA, 0) : torch::Device(torch::kCPU);
 }
 
 }  // namespace occloop::bench
