@@ -6,6 +6,9 @@
 //   BM_PlanSampling/2..4   the learned cost volume (its network on the BEV stack + the
 //                          learned_volume term), the GRU refiner, and both (the whole ST-P3
 //                          planner), with untrained weights (the same cost as trained ones).
+//   BM_PlanLaneKeeping     the closed loop's lane-keeping planner (configs/planners/stp3_lanekeeping.yaml)
+//                          on the same street with a route: 2160 ramped candidates, twelve terms;
+//                          counters: milliseconds of each stage and term per call.
 //   BM_SampleStp3          the ST-P3 sampler alone (1800 candidates x 6 poses).
 //   BM_RasterizeOccupancy  a 200 x 200 x 16 semantic volume with flow -> the 7-layer BEV stack.
 //   BM_RasterizeBoxes      60 boxes -> the BEV stack.
@@ -143,6 +146,24 @@ void BM_PlanSampling(benchmark::State& state) {
   state.SetLabel(labels[state.range(0)]);
 }
 BENCHMARK(BM_PlanSampling)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+
+// The lane-keeping planner (configs/planners/stp3_lanekeeping.yaml) on the street, a route along
+// its right lane, the ego accelerating: 1800 + 360 ramped candidates, twelve cost terms; the
+// planner keeps its previous plan between calls, as in the closed loop.
+void BM_PlanLaneKeeping(benchmark::State& state) {
+  const auto planner = makePlanner(loadPlannerConfig(std::filesystem::path(OCCLOOP_SOURCE_DIR) / "configs/planners/stp3_lanekeeping.yaml"));
+  PlanningInput in = streetInput();
+  for (double x = -5.0; x <= 80.0; x += 2.0) in.route_centreline.push_back({x, -1.75});
+  in.ego.acceleration = 0.5;
+  std::map<std::string, double> ms;
+  for (auto _ : state) {
+    const Plan plan = planner->plan(in);
+    benchmark::DoNotOptimize(plan.chosen);
+    for (const auto& [k, v] : plan.timings_ms) ms[k] += v;
+  }
+  for (const auto& [k, v] : ms) state.counters[k + "_ms"] = v / state.iterations();
+}
+BENCHMARK(BM_PlanLaneKeeping)->Unit(benchmark::kMillisecond);
 
 void BM_PlanPython(benchmark::State& state) {
   registerPythonPlanner();

@@ -27,6 +27,7 @@ occloop_test(occloop_core_tests
     core/fast_trig_test.cpp
     core/linear_assignment_test.cpp
     core/savitzky_golay_test.cpp
+    core/cell_index_test.cpp
     core/vehicle_params_test.cpp
   LINK occloop_core nlohmann_json::nlohmann_json
 )

@@ -67,6 +67,11 @@ void Progress::set(std::int64_t done) {
   }
 }
 
+void Progress::resumeAt(std::int64_t done) {
+  done_ = resumed_ = done;
+  last_line_done_ = done;
+}
+
 void Progress::finish() {
   if (finished_) return;
   finished_ = true;
@@ -79,7 +84,7 @@ void Progress::draw(bool final) {
   if (!enabled_) return;
   const double elapsed = std::chrono::duration<double>(last_draw_ - start_).count();
   const double frac = total_ > 0 ? std::min(1.0, double(done_) / double(total_)) : 1.0;
-  const double rate = elapsed > 0 ? done_ / elapsed : 0.0;
+  const double rate = elapsed > 0 ? double(done_ - resumed_) / elapsed : 0.0;
   const double eta = rate > 0 ? (total_ - done_) / rate : -1.0;
   if (tty_) {
     constexpr int kWidth = 30;

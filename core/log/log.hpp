@@ -27,6 +27,9 @@ class Progress {
 
   void advance(std::int64_t n = 1);
   void set(std::int64_t done);
+  // The loop goes on from `done` (a resumed run): counted as done, left out of the rate and the
+  // time still to go. Call before the first advance.
+  void resumeAt(std::int64_t done);
   void finish();
   std::int64_t done() const { return done_; }
 
@@ -36,6 +39,7 @@ class Progress {
   std::string label_;
   std::int64_t total_;
   std::int64_t done_ = 0;
+  std::int64_t resumed_ = 0;  // done before this run (resumeAt)
   bool tty_ = false;
   bool enabled_ = true;
   bool finished_ = false;

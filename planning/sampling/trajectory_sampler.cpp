@@ -201,31 +201,155 @@ __attribute__((target("avx2"))) void clothoidPoints4(const double* kappa0_in, co
 }
 #endif
 
+}  // namespace
+
 // Arc length and speed at t = dt .. steps * dt of a profile whose acceleration ramps from a0 to
 // accel at the profile's jerk: integrated exactly per sub-step (the acceleration is piecewise
 // linear in time; the sub-step holding the ramp's end is approximated), stopping rather than
-// reversing.
+// reversing. A sub-step's start takes the terms its predecessor computed for the same time, and
+// past the ramp the constant acceleration's, so divisions are left only within the ramp.
 void rampedSpeedProfile(const CurveProfile& p, int steps, double dt, double* s_out, float* v_out) {
   constexpr int kSub = 20;
   const double h = dt / kSub;
   const double ramp_s = std::abs(p.accel - p.a0) / p.jerk;
+  struct Terms {
+    double a, third, sixth;  // the acceleration at a time, a / 3, a / 6
+  };
+  const Terms settled{p.accel, p.accel / 3.0, p.accel / 6.0};
+  const auto termsAt = [&](double time) {
+    if (time >= ramp_s) return settled;
+    const double a = p.a0 + (p.accel - p.a0) * time / ramp_s;
+    return Terms{a, a / 3.0, a / 6.0};
+  };
   double t = 0.0, v = std::max(0.0, p.v0), s = 0.0;
-  const auto accelAt = [&](double time) { return time >= ramp_s ? p.accel : p.a0 + (p.accel - p.a0) * time / ramp_s; };
+  Terms start = termsAt(t);
   for (int k = 0; k < steps; ++k) {
-    for (int m = 0; m < kSub; ++m, t += h) {
-      const double a0 = accelAt(t), a1 = accelAt(t + h);
-      const double v1 = v + 0.5 * (a0 + a1) * h;
+    for (int m = 0; m < kSub; ++m) {
+      const double t_end = t + h;
+      const Terms end = termsAt(t_end);
+      const double v1 = v + 0.5 * (start.a + end.a) * h;
       if (v1 <= 0.0) {  // stops within the sub-step: the distance to the stop, then it stands
-        const double a = 0.5 * (a0 + a1);
+        const double a = 0.5 * (start.a + end.a);
         s += a < 0 ? v * v / (-2.0 * a) : 0.0;
         v = 0.0;
-        continue;
+      } else {
+        s += h * (v + h * (start.third + end.sixth));  // exact for a linear acceleration over the sub-step
+        v = v1;
       }
-      s += h * (v + h * (a0 / 3.0 + a1 / 6.0));  // exact for a linear acceleration over the sub-step
-      v = v1;
+      start = end;
+      t = t_end;
     }
     s_out[k] = s;
     v_out[k] = static_cast<float>(v);
+  }
+}
+
+namespace {
+
+#ifdef OCCLOOP_HAVE_AVX2_PATH
+// rampedSpeedProfile of four profiles at once, lane l writing s_out[l] and v_out[l]: the same
+// operations in the same order per lane (no fused multiply-add), so the same numbers. The lanes'
+// set-up is rampedSpeedProfile's, in scalar code.
+__attribute__((target("avx2"))) void rampedSpeedProfiles4(const CurveProfile* const* p, int steps, double dt,
+                                                          double* const* s_out, float* const* v_out) {
+  constexpr int kSub = 20;
+  const double h = dt / kSub;
+  alignas(32) double a0[4], delta[4], ramp[4], accel[4], third[4], sixth[4], v_start[4], a_start[4], third_start[4];
+  for (int l = 0; l < 4; ++l) {
+    a0[l] = p[l]->a0, accel[l] = p[l]->accel, delta[l] = p[l]->accel - p[l]->a0;
+    ramp[l] = std::abs(p[l]->accel - p[l]->a0) / p[l]->jerk;
+    third[l] = p[l]->accel / 3.0, sixth[l] = p[l]->accel / 6.0;
+    v_start[l] = std::max(0.0, p[l]->v0);
+    const bool settled = 0.0 >= ramp[l];  // the terms at t = 0
+    const double a = settled ? p[l]->accel : p[l]->a0 + (p[l]->accel - p[l]->a0) * 0.0 / ramp[l];
+    a_start[l] = a, third_start[l] = settled ? third[l] : a / 3.0;
+  }
+  const __m256d va0 = _mm256_load_pd(a0), vdelta = _mm256_load_pd(delta), vramp = _mm256_load_pd(ramp);
+  const __m256d vaccel = _mm256_load_pd(accel), vthird = _mm256_load_pd(third), vsixth = _mm256_load_pd(sixth);
+  const __m256d zero = _mm256_setzero_pd(), vh = _mm256_set1_pd(h), half = _mm256_set1_pd(0.5);
+  const __m256d three = _mm256_set1_pd(3.0), six = _mm256_set1_pd(6.0), minus_two = _mm256_set1_pd(-2.0);
+  __m256d v = _mm256_load_pd(v_start), s = zero, start_a = _mm256_load_pd(a_start), start_third = _mm256_load_pd(third_start);
+  double t = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    for (int m = 0; m < kSub; ++m) {
+      const double t_end = t + h;
+      const __m256d time = _mm256_set1_pd(t_end);
+      const __m256d settled = _mm256_cmp_pd(time, vramp, _CMP_GE_OQ);
+      __m256d end_a = vaccel, end_third = vthird, end_sixth = vsixth;
+      if (_mm256_movemask_pd(settled) != 0xF) {  // a lane still ramps: its terms need the divisions
+        const __m256d ramping = _mm256_add_pd(va0, _mm256_div_pd(_mm256_mul_pd(vdelta, time), vramp));
+        end_a = _mm256_blendv_pd(ramping, vaccel, settled);
+        end_third = _mm256_blendv_pd(_mm256_div_pd(ramping, three), vthird, settled);
+        end_sixth = _mm256_blendv_pd(_mm256_div_pd(ramping, six), vsixth, settled);
+      }
+      const __m256d mean_a = _mm256_mul_pd(half, _mm256_add_pd(start_a, end_a));
+      const __m256d v1 = _mm256_add_pd(v, _mm256_mul_pd(mean_a, vh));
+      const __m256d stops = _mm256_cmp_pd(v1, zero, _CMP_LE_OQ);
+      const __m256d moving =
+          _mm256_mul_pd(vh, _mm256_add_pd(v, _mm256_mul_pd(vh, _mm256_add_pd(start_third, end_sixth))));
+      __m256d step = moving;
+      if (_mm256_movemask_pd(stops) != 0) {  // a lane stops within the sub-step
+        const __m256d braking = _mm256_cmp_pd(mean_a, zero, _CMP_LT_OQ);
+        const __m256d to_stop = _mm256_and_pd(_mm256_div_pd(_mm256_mul_pd(v, v), _mm256_mul_pd(minus_two, mean_a)), braking);
+        step = _mm256_blendv_pd(moving, to_stop, stops);
+      }
+      s = _mm256_add_pd(s, step);
+      v = _mm256_blendv_pd(v1, zero, stops);
+      start_a = end_a, start_third = end_third;
+      t = t_end;
+    }
+    alignas(32) double ss[4], vv[4];
+    _mm256_store_pd(ss, s);
+    _mm256_store_pd(vv, v);
+    for (int l = 0; l < 4; ++l) s_out[l][k] = ss[l], v_out[l][k] = static_cast<float>(vv[l]);
+  }
+}
+#endif
+
+// Arc length (arc, steps per profile) and speed (v, from `first`) of every profile: ramped ones
+// four at a time with AVX2 where allowed, the rest one at a time; constant accelerations in
+// closed form. The vehicle stops rather than reverses.
+void speedProfiles(const std::vector<CurveProfile>& profiles, int steps, double dt, bool vectorised, double* arc,
+                   float* v) {
+  std::vector<std::size_t> ramped;
+  for (std::size_t c = 0; c < profiles.size(); ++c) {
+    const CurveProfile& p = profiles[c];
+    if (p.jerk > 0) {
+      ramped.push_back(c);
+      continue;
+    }
+    const double v_start = std::max(0.0, p.v0);
+    const double t_stop = p.accel < 0 ? v_start / -p.accel : std::numeric_limits<double>::infinity();
+    for (int k = 0; k < steps; ++k) {
+      const double t = std::min((k + 1) * dt, t_stop);
+      arc[c * steps + k] = v_start * t + 0.5 * p.accel * t * t;
+      v[c * steps + k] = static_cast<float>(std::max(0.0, v_start + p.accel * (k + 1) * dt));
+    }
+  }
+  std::size_t done = 0;
+#ifdef OCCLOOP_HAVE_AVX2_PATH
+  if (vectorised && __builtin_cpu_supports("avx2")) {
+    // Lanes of similar ramps side by side, so that a group stops dividing when its ramps end (each
+    // lane's numbers are its own, whatever its neighbours).
+    const auto rampOf = [&](std::size_t c) { return std::abs(profiles[c].accel - profiles[c].a0) / profiles[c].jerk; };
+    std::stable_sort(ramped.begin(), ramped.end(), [&](std::size_t a, std::size_t b) { return rampOf(a) < rampOf(b); });
+    for (; done + 4 <= ramped.size(); done += 4) {
+      const CurveProfile* lanes[4];
+      double* s_out[4];
+      float* v_out[4];
+      for (int l = 0; l < 4; ++l) {
+        const std::size_t c = ramped[done + l];
+        lanes[l] = &profiles[c], s_out[l] = arc + c * steps, v_out[l] = v + c * steps;
+      }
+      rampedSpeedProfiles4(lanes, steps, dt, s_out, v_out);
+    }
+  }
+#else
+  (void)vectorised;
+#endif
+  for (; done < ramped.size(); ++done) {
+    const std::size_t c = ramped[done];
+    rampedSpeedProfile(profiles[c], steps, dt, arc + c * steps, v + c * steps);
   }
 }
 
@@ -241,23 +365,13 @@ void appendCurvatureProfileCandidates(const std::vector<CurveProfile>& profiles,
   out.yaw.resize(total);
   out.v.resize(total);
   std::vector<double> arc(n * steps);
+  speedProfiles(profiles, steps, dt, vectorised, arc.data(), out.v.data() + first);
   std::vector<std::size_t> clothoids;
   for (std::size_t c = 0; c < n; ++c) {
     const CurveProfile& p = profiles[c];
-    // Arc length and speed at each output time; the vehicle stops rather than reverses.
     const double v_start = std::max(0.0, p.v0);
     const std::size_t o = first + c * steps;
-    double* s = arc.data() + c * steps;
-    if (p.jerk > 0) {
-      rampedSpeedProfile(p, steps, dt, s, out.v.data() + o);
-    } else {
-      const double t_stop = p.accel < 0 ? v_start / -p.accel : std::numeric_limits<double>::infinity();
-      for (int k = 0; k < steps; ++k) {
-        const double t = std::min((k + 1) * dt, t_stop);
-        s[k] = v_start * t + 0.5 * p.accel * t * t;
-        out.v[o + k] = static_cast<float>(std::max(0.0, v_start + p.accel * (k + 1) * dt));
-      }
-    }
+    const double* s = arc.data() + c * steps;
     for (int k = 0; k < steps; ++k) out.yaw[o + k] = static_cast<float>(p.kappa0 * s[k] + 0.5 * p.rate * s[k] * s[k]);
     out.initial_speed.push_back(static_cast<float>(v_start));
     if (p.rate != 0.0) {

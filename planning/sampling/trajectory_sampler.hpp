@@ -153,6 +153,9 @@ struct CurveProfile {
 // has it (`vectorised`), giving the same numbers as one at a time.
 void appendCurvatureProfileCandidates(const std::vector<CurveProfile>& profiles, int steps, double dt, CandidateSet& out,
                                       bool vectorised = true);
+// A profile with a jerk > 0: arc length (s_out) and speed (v_out) at t = dt .. steps * dt, 20
+// sub-steps per dt, stopping rather than reversing (exposed for tests).
+void rampedSpeedProfile(const CurveProfile& p, int steps, double dt, double* s_out, float* v_out);
 
 class TrajectorySampler {
  public:

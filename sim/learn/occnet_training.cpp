@@ -263,7 +263,7 @@ EpochResult trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccE
   Progress progress(fmt::format("epoch {}/{}", ctx.epoch + 1, cfg.train.epochs), ctx.writer ? static_cast<int64_t>(order.size()) : 0);
   OccResumePoint point = start;
   point.epochs_done = ctx.epoch;
-  progress.set(std::min<int64_t>(static_cast<int64_t>(order.size()), point.steps_into_epoch * cfg.train.batch_size));
+  progress.resumeAt(std::min<int64_t>(static_cast<int64_t>(order.size()), point.steps_into_epoch * cfg.train.batch_size));
   auto next = static_cast<std::size_t>(point.steps_into_epoch) < steps ? read(static_cast<std::size_t>(point.steps_into_epoch))
                                                                          : std::future<OccBatch>();
   for (auto step = static_cast<std::size_t>(point.steps_into_epoch); step < steps; ++step) {

@@ -12,6 +12,9 @@ namespace {
 
 // Overlaps thinner than this (m) are rounding noise of a box that touches a voxel's face.
 constexpr double kTouchTolerance = 1e-6;
+// Room (m) for rounding in the hollow test's centre bounds: far above the error of a transform
+// of coordinates within a grid (~1e-13 m), so a bound that decides agrees with the corner test.
+constexpr double kCentreTestMargin = 1e-7;
 
 // The voxel indices along one axis whose half-open range [lo, lo + size) lies within [a, b] of
 // the grid (clamped), as a first bound; the exact overlap test follows per voxel.
@@ -31,6 +34,7 @@ bool overlaps(double lo, double size, double a, double b) {
 struct PartBox {
   Eigen::Vector3d center, half, inner;  // inner: half extents of the hollow, <= 0 where none
   Eigen::Matrix3d volume_from_box;      // columns: the box's axes in the volume frame
+  Eigen::Vector3d corner_reach = Eigen::Vector3d::Zero();  // see setVoxelSize
   bool hollow = false;
 
   PartBox(const WorldPart& part, const SE3& volume_from_world) {
@@ -43,9 +47,19 @@ struct PartBox {
   }
   // Its box axis z is the volume's (up to sign): the box is an upright prism in the volume.
   bool upright() const { return std::abs(volume_from_box(2, 2)) > 1.0 - 1e-14; }
-  // Whether the closed voxel [lo, lo + size] lies inside the hollow (closed), so it holds no wall.
+  // How far, along each of the box's axes, a corner of a voxel of `size` lies from the voxel's
+  // centre at most (|R^T| size / 2); set once per grid before voxelInHollow.
+  void setVoxelSize(const Eigen::Vector3d& size) { corner_reach = volume_from_box.transpose().cwiseAbs() * (0.5 * size); }
+  // Whether the closed voxel [lo, lo + size] lies inside the hollow (closed), so it holds no wall:
+  // all 8 corners inside. The centre decides first wherever it lies farther than a corner can
+  // reach from the hollow's faces (the answer of the corner test, at an eighth of the cost); only
+  // voxels about a face take the corner test.
   bool voxelInHollow(const Eigen::Vector3d& lo, const Eigen::Vector3d& size) const {
     if (!hollow) return false;
+    const Eigen::Array3d centre = (volume_from_box.transpose() * (lo + 0.5 * size - center)).cwiseAbs().array();
+    const Eigen::Array3d reach = corner_reach.array() + kCentreTestMargin;
+    if ((centre + reach < inner.array()).all()) return true;   // every corner inside
+    if ((centre - reach > inner.array()).any()) return false;  // every corner outside one face pair
     for (int corner = 0; corner < 8; ++corner) {
       const Eigen::Vector3d p(lo.x() + ((corner & 1) ? size.x() : 0.0), lo.y() + ((corner & 2) ? size.y() : 0.0),
                               lo.z() + ((corner & 4) ? size.z() : 0.0));
@@ -106,8 +120,9 @@ std::optional<std::pair<double, double>> footprintInStrip(const std::array<Eigen
 // Calls mark(x, y, z) for every voxel the box overlaps with positive volume (by the separating
 // axes alone where `general`, else by a prism's rows for an upright box).
 template <class Mark>
-void forOverlappedVoxels(const PartBox& box, const VoxelGridSpec& spec, bool general, Mark&& mark) {
+void forOverlappedVoxels(PartBox& box, const VoxelGridSpec& spec, bool general, Mark&& mark) {
   const Eigen::Vector3d& size = spec.voxel_size;
+  box.setVoxelSize(size);
   const Eigen::Vector3d reach = box.volume_from_box.cwiseAbs() * box.half;
   const Eigen::Vector3d lo = box.center - reach, hi = box.center + reach;
   const auto [x0, x1] = indexSpan(lo.x(), hi.x(), spec.min.x(), size.x(), spec.dims.x());
@@ -157,13 +172,14 @@ void forOverlappedVoxels(const PartBox& box, const VoxelGridSpec& spec, bool gen
 void voxelizeParts(const std::vector<WorldPart>& parts, const SE3& volume_from_world, const Eigen::Vector2f& flow,
                    OccupancyVolume& volume) {
   const VoxelGridSpec& spec = volume.spec();
-  const bool with_flow = volume.hasFlow();
+  auto& labels = volume.labels();
+  Eigen::Vector2f* flows = volume.hasFlow() ? volume.enableFlow().data() : nullptr;
   for (const WorldPart& part : parts) {
-    const PartBox box(part, volume_from_world);
+    PartBox box(part, volume_from_world);
     forOverlappedVoxels(box, spec, /*general=*/false, [&](int x, int y, int z) {
       const std::int64_t flat = spec.flatIndex(x, y, z);
-      volume.labels()[flat] = part.label;
-      if (with_flow) volume.enableFlow()[flat] = flow;
+      labels[static_cast<std::size_t>(flat)] = part.label;
+      if (flows) flows[flat] = flow;
     });
   }
 }
@@ -171,7 +187,8 @@ void voxelizeParts(const std::vector<WorldPart>& parts, const SE3& volume_from_w
 std::vector<std::int64_t> overlappedVoxels(const WorldPart& part, const SE3& volume_from_world, const VoxelGridSpec& spec,
                                            bool separating_axes_only) {
   std::vector<std::int64_t> out;
-  forOverlappedVoxels(PartBox(part, volume_from_world), spec, separating_axes_only,
+  PartBox box(part, volume_from_world);
+  forOverlappedVoxels(box, spec, separating_axes_only,
                       [&](int x, int y, int z) { out.push_back(spec.flatIndex(x, y, z)); });
   std::sort(out.begin(), out.end());
   return out;
@@ -208,6 +225,57 @@ OccupancyVolume voxelize(const World& world, const std::vector<ActorShape>& acto
 
 namespace {
 
+// The world (x, y) at height 0 under every column centre of a volume turned about z alone, bit for
+// bit what world_from_volume * (cx, cy, 0) gives: Eigen's quaternion rotation (v + 2w (q x v) +
+// q x 2(q x v)) with the quaternion's x and y zero splits into terms of the column and terms of the
+// row, so a column costs four additions instead of a rotation (and a function call).
+class LevelColumns {
+ public:
+  LevelColumns(const VoxelGridSpec& spec, const SE3& world_from_volume) {
+    const Eigen::Quaterniond& q = world_from_volume.rotation();
+    const double w = q.w(), qz = q.z();
+    for (int x = 0; x < spec.dims.x(); ++x) {
+      const double cx = spec.centerOf({x, 0, 0}).x();
+      double u1 = qz * cx - 0.0 * 0.0;  // (q x v).y, doubled as Eigen does (uv += uv)
+      u1 += u1;
+      cx_.push_back(cx), w1_.push_back(w * u1), b0_.push_back(0.0 - qz * u1);
+    }
+    for (int y = 0; y < spec.dims.y(); ++y) {
+      const double cy = spec.centerOf({0, y, 0}).y();
+      double u0 = 0.0 * 0.0 - qz * cy;  // (q x v).x, doubled
+      u0 += u0;
+      cy_.push_back(cy), w0_.push_back(w * u0), d1_.push_back(qz * u0 - 0.0);
+    }
+    t_ = world_from_volume.translation().head<2>();
+  }
+  Eigen::Vector2d at(int x, int y) const {
+    const auto i = static_cast<std::size_t>(x), j = static_cast<std::size_t>(y);
+    return {((cx_[i] + w0_[j]) + b0_[i]) + t_.x(), ((cy_[j] + w1_[i]) + d1_[j]) + t_.y()};
+  }
+
+ private:
+  std::vector<double> cx_, w1_, b0_;  // per column x: centre, w (q x v).y, the cross term of x
+  std::vector<double> cy_, w0_, d1_;  // per row y: centre, w (q x v).x, the cross term of y
+  Eigen::Vector2d t_;
+};
+
+// Ground of a volume turned about z alone, in the layer `iz` of every column. The loop runs along
+// whichever volume axis lies nearer the world's x, so the lookups walk the ground raster's rows.
+void voxelizeLevelGround(const World& world, const VoxelizeRequest& r, int iz, OccupancyVolume& volume) {
+  const VoxelGridSpec& spec = r.spec;
+  const LevelColumns columns(spec, r.world_from_volume);
+  const Eigen::Vector3d x_axis = r.world_from_volume.rotate(Eigen::Vector3d::UnitX());
+  const bool along_x = std::abs(x_axis.x()) >= std::abs(x_axis.y());
+  const int outer = along_x ? spec.dims.y() : spec.dims.x(), inner = along_x ? spec.dims.x() : spec.dims.y();
+  for (int a = 0; a < outer; ++a) {
+    for (int b = 0; b < inner; ++b) {
+      const int x = along_x ? b : a, y = along_x ? a : b;
+      const Eigen::Vector2d g = columns.at(x, y);
+      volume.setLabel(x, y, iz, world.ground.at(g.x(), g.y()));
+    }
+  }
+}
+
 // Ground: in every column, the voxel whose height range holds the ground plane (z = 0 in the world).
 void voxelizeGround(const World& world, const VoxelizeRequest& r, OccupancyVolume& volume) {
   const VoxelGridSpec& spec = r.spec;
@@ -217,20 +285,16 @@ void voxelizeGround(const World& world, const VoxelizeRequest& r, OccupancyVolum
     return static_cast<int>(std::floor((z_ground - spec.min.z()) / spec.voxel_size.z()));
   };
   // A volume turned about z alone (an ego or a level sensor): the rotation leaves heights as they
-  // are, so the plane lies at the same height under every column, and the ground point's x and y
-  // are those of the column centre at height 0 (bit for bit: the rotation's x and y do not read z).
+  // are, so the plane lies at the same height under every column.
   const Eigen::Quaterniond& q = world_from_volume.rotation();
-  const bool level = q.x() == 0.0 && q.y() == 0.0 && dz_world == 1.0;
-  const int level_iz = level ? layerOf(-world_from_volume.translation().z()) : -1;
-  if (level && (level_iz < 0 || level_iz >= spec.dims.z())) return;
+  if (q.x() == 0.0 && q.y() == 0.0 && dz_world == 1.0) {
+    const int iz = layerOf(-world_from_volume.translation().z());
+    if (iz >= 0 && iz < spec.dims.z()) voxelizeLevelGround(world, r, iz, volume);
+    return;
+  }
   for (int y = 0; y < spec.dims.y(); ++y) {
     for (int x = 0; x < spec.dims.x(); ++x) {
       const Eigen::Vector3d c = spec.centerOf({x, y, 0});
-      if (level) {
-        const Eigen::Vector3d g = world_from_volume * Eigen::Vector3d(c.x(), c.y(), 0.0);
-        volume.setLabel(x, y, level_iz, world.ground.at(g.x(), g.y()));
-        continue;
-      }
       // The ground point under the column: solve for z where the world height is 0.
       const Eigen::Vector3d w0 = world_from_volume * Eigen::Vector3d(c.x(), c.y(), 0.0);
       const double z_ground = dz_world != 0 ? -w0.z() / dz_world : 0.0;

@@ -12,15 +12,14 @@
 namespace occloop {
 
 GroundMap::GroundMap(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double resolution, std::uint8_t fill)
-    : min_(min), res_(resolution) {
+    : min_(min), res_(resolution), cell_x_(min.x(), resolution), cell_y_(min.y(), resolution) {
   nx_ = static_cast<int>(std::ceil((max.x() - min.x()) / resolution));
   ny_ = static_cast<int>(std::ceil((max.y() - min.y()) / resolution));
   labels_.assign(static_cast<std::size_t>(nx_) * ny_, fill);
 }
 
 std::uint8_t GroundMap::at(double x, double y) const {
-  const int i = static_cast<int>(std::floor((x - min_.x()) / res_));
-  const int j = static_cast<int>(std::floor((y - min_.y()) / res_));
+  const int i = cell_x_(x), j = cell_y_(y);
   if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return openocc::kTerrain;
   return labels_[static_cast<std::size_t>(j) * nx_ + i];
 }

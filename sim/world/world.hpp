@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/config/domain.hpp"
+#include "core/math/cell_index.hpp"
 #include "core/geometry/box.hpp"
 #include "sim/world/sumo_net.hpp"
 
@@ -54,6 +55,7 @@ class GroundMap {
  private:
   Eigen::Vector2d min_ = Eigen::Vector2d::Zero();
   double res_ = 0.2;
+  CellIndexer cell_x_{0.0, 0.2}, cell_y_{0.0, 0.2};  // floor((x - min) / res) per axis
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint8_t> labels_;
 };

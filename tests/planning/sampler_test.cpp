@@ -121,6 +121,50 @@ TEST(Stp3Sampler, RampedCandidatesStartFromTheEgosAcceleration) {
 // and then turns left by 90 degrees; the ego 0.6 m right of it. Each candidate's poses lie on the
 // line shifted by an offset between the ego's and its target, its last heading is the route's
 // after the turn, and the other candidates are those without route candidates.
+// The ramped profile equals, bit for bit, the integration that evaluates the acceleration at both
+// ends of every sub-step with its divisions (the form the speed-up replaced), on random profiles
+// that ramp up and down, settle within or past the horizon and stop on the way.
+TEST(Stp3Sampler, RampedProfilesEqualTheSubStepIntegrationTheyReplace) {
+  const auto reference = [](const CurveProfile& p, int steps, double dt, std::vector<double>& s_out, std::vector<float>& v_out) {
+    constexpr int kSub = 20;
+    const double h = dt / kSub, ramp_s = std::abs(p.accel - p.a0) / p.jerk;
+    double t = 0.0, v = std::max(0.0, p.v0), s = 0.0;
+    const auto accelAt = [&](double time) { return time >= ramp_s ? p.accel : p.a0 + (p.accel - p.a0) * time / ramp_s; };
+    for (int k = 0; k < steps; ++k) {
+      for (int m = 0; m < kSub; ++m, t += h) {
+        const double a0 = accelAt(t), a1 = accelAt(t + h);
+        const double v1 = v + 0.5 * (a0 + a1) * h;
+        if (v1 <= 0.0) {
+          const double a = 0.5 * (a0 + a1);
+          s += a < 0 ? v * v / (-2.0 * a) : 0.0;
+          v = 0.0;
+          continue;
+        }
+        s += h * (v + h * (a0 / 3.0 + a1 / 6.0));
+        v = v1;
+      }
+      s_out.push_back(s);
+      v_out.push_back(static_cast<float>(v));
+    }
+  };
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> speed(0.0, 15.0), accel(-6.0, 3.0), jerk(0.5, 8.0);
+  int stopped = 0;
+  for (int k = 0; k < 500; ++k) {
+    const CurveProfile p{speed(rng), accel(rng), 0.0, 0.0, k % 7 ? accel(rng) : -0.0, k % 11 ? jerk(rng) : 1.0};
+    std::vector<double> s_ref, s(6);
+    std::vector<float> v_ref, v(6);
+    reference(p, 6, 0.5, s_ref, v_ref);
+    rampedSpeedProfile(p, 6, 0.5, s.data(), v.data());
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_EQ(s[i], s_ref[i]) << "profile " << k << " step " << i;
+      ASSERT_EQ(v[i], v_ref[i]) << "profile " << k << " step " << i;
+    }
+    stopped += v.back() == 0.0f;
+  }
+  EXPECT_GT(stopped, 50);  // the stop within a sub-step is exercised
+}
+
 TEST(Stp3Sampler, RouteCandidatesFollowTheRouteThroughATurn) {
   Stp3SamplerParams p;
   p.seed = 2;
@@ -232,6 +276,11 @@ TEST(Sampler, BatchedCandidatesEqualThePortablePath) {
     const double kind = u(rng);
     const double rate = kind < 0.6 ? (u(rng) - 0.5) / 18.0 : 0.0;  // down to A = 4.2 m: sharp spirals too
     profiles.push_back({i % 17 == 0 ? 0.0 : 15 * u(rng), -3 + 10 * u(rng), kind < 0.8 ? 0.4 * (u(rng) - 0.5) : 0.0, rate});
+    if (i % 3 != 0) {  // two in three ramp from an acceleration of their own, some until they stop
+      profiles.back().accel = -6 + 7.5 * u(rng);
+      profiles.back().a0 = i % 7 == 0 ? profiles.back().accel : -2 + 3 * u(rng);
+      profiles.back().jerk = 0.5 + 5 * u(rng);
+    }
   }
   CandidateSet fast, portable;
   appendCurvatureProfileCandidates(profiles, 6, 0.5, fast, true);

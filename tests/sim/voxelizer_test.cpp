@@ -128,5 +128,87 @@ TEST(OverlapVoxelizer, AShellMarksItsWallsAndLeavesItsHollowFree) {
   EXPECT_EQ(overlappedVoxels(building, SE3(), spec).size(), 512u - 8u);
 }
 
+// A shell's hollow on random yawed boxes: its walls are the voxels the solid box overlaps but
+// for those whose 8 corners all lie inside the hollow (the voxelizer's centre bounds decide most
+// voxels without the corners and must agree with them everywhere).
+TEST(OverlapVoxelizer, AShellsHollowIsEveryVoxelWhoseCornersLieInside) {
+  VoxelGridSpec spec = smallGrid();
+  spec.dims = Eigen::Vector3i(24, 24, 12);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(3.0, 9.0), size(2.5, 8.0), yaw(-M_PI, M_PI), shell(0.2, 1.2);
+  std::size_t hollow_voxels = 0;
+  for (int k = 0; k < 60; ++k) {
+    WorldPart solid = part({pos(rng), pos(rng), 0.5 * pos(rng)}, {size(rng), size(rng), size(rng)}, k % 4 ? yaw(rng) : 0.0);
+    WorldPart building = solid;
+    building.shell = static_cast<float>(k % 5 ? shell(rng) : 0.5);
+    const Eigen::Vector3d inner = 0.5 * solid.box.size - Eigen::Vector3d::Constant(building.shell);
+    const Eigen::Matrix3d axes = solid.box.rotation.toRotationMatrix();
+    const auto inHollow = [&](std::int64_t flat) {
+      const Eigen::Vector3i i = spec.unflatten(flat);
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3d lo = spec.min + i.cast<double>().cwiseProduct(spec.voxel_size);
+        const Eigen::Vector3d p(lo.x() + ((corner & 1) ? spec.voxel_size.x() : 0.0), lo.y() + ((corner & 2) ? spec.voxel_size.y() : 0.0),
+                                lo.z() + ((corner & 4) ? spec.voxel_size.z() : 0.0));
+        if (((axes.transpose() * (p - solid.box.center)).cwiseAbs() - inner).maxCoeff() > 0) return false;
+      }
+      return true;
+    };
+    std::vector<std::int64_t> walls;
+    for (const std::int64_t flat : overlappedVoxels(solid, SE3(), spec)) {
+      if (inHollow(flat)) {
+        ++hollow_voxels;
+      } else {
+        walls.push_back(flat);
+      }
+    }
+    EXPECT_EQ(overlappedVoxels(building, SE3(), spec), walls) << "box " << k;
+    EXPECT_EQ(overlappedVoxels(building, SE3(), spec, /*separating_axes_only=*/true), walls) << "box " << k;
+  }
+  EXPECT_GT(hollow_voxels, 5000u);  // the hollows are there to be left out
+}
+
+// The ground of a volume turned about z alone takes, in every column, the label of the raster
+// cell under world_from_volume * (column centre at height 0). On a raster of 0.25 m cells (half a
+// voxel) with a pattern of three labels, column centres at a pose on the 0.125 m lattice fall on
+// cell edges, where a coordinate one ulp off would take the neighbouring cell's label.
+TEST(OverlapVoxelizer, TheGroundOfALevelVolumeIsTheCellUnderEveryColumnCentre) {
+  World world{GroundMap({-20, -20}, {20, 20}, 0.25, openocc::kTerrain), {}, {}, {}, {}};
+  const std::uint8_t pattern[3] = {openocc::kDriveableSurface, openocc::kSidewalk, openocc::kTerrain};
+  for (int j = 0; j < world.ground.ny(); ++j) {
+    for (int i = 0; i < world.ground.nx(); ++i) {
+      const Eigen::Vector2d c(-20 + (i + 0.5) * 0.25, -20 + (j + 0.5) * 0.25);
+      const Eigen::Vector2d h(0.1, 0.1);
+      world.ground.fillPolygon({c - h, {c.x() + 0.1, c.y() - 0.1}, c + h, {c.x() - 0.1, c.y() + 0.1}}, pattern[(i + 2 * j) % 3]);
+    }
+  }
+  VoxelizeRequest r;
+  r.spec = smallGrid();
+  r.spec.min = Eigen::Vector3d(-10, -10, -1);
+  r.spec.dims = Eigen::Vector3i(40, 40, 4);
+  r.with_flow = false;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> offset(-3.0, 3.0), yaw(-M_PI, M_PI);
+  std::vector<std::pair<double, Eigen::Vector2d>> poses;
+  for (const double a : {0.0, M_PI / 2, -M_PI / 2, M_PI, M_PI / 4, 0.3}) {
+    for (const Eigen::Vector2d& t : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.125, 0.375), Eigen::Vector2d(3.25, -1.75)}) {
+      poses.emplace_back(a, t);
+    }
+  }
+  for (int k = 0; k < 10; ++k) poses.emplace_back(yaw(rng), Eigen::Vector2d(offset(rng), offset(rng)));
+  for (const auto& [a, t] : poses) {
+    r.world_from_volume = SE3(quaternionFromYaw(a), Eigen::Vector3d(t.x(), t.y(), 0.0));
+    const OccupancyVolume v = voxelize(world, {}, r);
+    int mismatches = 0;
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 0; x < 40; ++x) {
+        const Eigen::Vector3d c = r.spec.centerOf({x, y, 0});
+        const Eigen::Vector3d g = r.world_from_volume * Eigen::Vector3d(c.x(), c.y(), 0.0);
+        mismatches += v.label(x, y, 2) != world.ground.at(g.x(), g.y());
+      }
+    }
+    EXPECT_EQ(mismatches, 0) << "yaw " << a << " at " << t.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace occloop
