@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <type_traits>
 
 #include "sim/traffic/sumo_environment.hpp"
@@ -54,58 +53,28 @@ std::vector<std::string> sumoCommand(const SumoScenarioFiles& files, const Traff
   return cmd;
 }
 
-// What an actor keeps while it is in the simulation: its type and dimensions (nothing of ours
-// changes a type or a size), read once instead of at every step.
-struct ActorType {
-  std::string type_id, vehicle_class;
-  double length = 0, width = 0, height = 0;
-};
-using ActorTypes = std::map<std::string, ActorType>;
-
-template <class Api>
-ActorType typeOf(const std::string& id) {
-  return {Api::getTypeID(id), Api::getVehicleClass(id), Api::getLength(id), Api::getWidth(id), Api::getHeight(id)};
-}
-
 // Vehicles and persons answer the same getters (libsumo::Vehicle, libsumo::Person). SUMO reports
 // the front of either; the body centre lies half a length behind it.
 template <class Api>
-ActorState stateOf(const std::string& id, ActorKind kind, const ActorType& type) {
+ActorState stateOf(const std::string& id, ActorKind kind) {
   ActorState s;
   s.id = id;
   s.kind = kind;
-  s.type_id = type.type_id;
-  s.vehicle_class = type.vehicle_class;
+  s.type_id = Api::getTypeID(id);
+  s.vehicle_class = Api::getVehicleClass(id);
   const auto p = Api::getPosition3D(id);
   s.yaw = yawFromSumoAngle(Api::getAngle(id));
-  s.length = type.length;
-  s.width = type.width;
-  s.height = type.height;
+  s.length = Api::getLength(id);
+  s.width = Api::getWidth(id);
+  s.height = Api::getHeight(id);
   s.speed = Api::getSpeed(id);
   if constexpr (std::is_same_v<Api, libsumo::Vehicle>) s.acceleration = Api::getAcceleration(id);
   const Eigen::Vector2d back = Eigen::Vector2d(p.x, p.y) - 0.5 * s.length * Eigen::Vector2d(std::cos(s.yaw), std::sin(s.yaw));
   s.center = Eigen::Vector3d(back.x(), back.y(), p.z);
   return s;
 }
-ActorState vehicleState(const std::string& id) {
-  return stateOf<libsumo::Vehicle>(id, ActorKind::Vehicle, typeOf<libsumo::Vehicle>(id));
-}
-ActorState personState(const std::string& id) {
-  return stateOf<libsumo::Person>(id, ActorKind::Person, typeOf<libsumo::Person>(id));
-}
-
-// The states of `ids` (sorted), their types from `known` where they were there at the last call;
-// `known` is left holding the types of `ids` alone, so an id that leaves and comes back is read anew.
-template <class Api>
-void appendStates(const std::vector<std::string>& ids, ActorKind kind, ActorTypes& known, std::vector<ActorState>& out) {
-  ActorTypes now;
-  for (const auto& id : ids) {
-    auto old = known.find(id);
-    const ActorType& type = now.emplace(id, old != known.end() ? std::move(old->second) : typeOf<Api>(id)).first->second;
-    out.push_back(stateOf<Api>(id, kind, type));
-  }
-  known = std::move(now);
-}
+ActorState vehicleState(const std::string& id) { return stateOf<libsumo::Vehicle>(id, ActorKind::Vehicle); }
+ActorState personState(const std::string& id) { return stateOf<libsumo::Person>(id, ActorKind::Person); }
 
 class LibsumoTrafficSim final : public TrafficSim {
  public:
@@ -137,9 +106,6 @@ class LibsumoTrafficSim final : public TrafficSim {
   std::vector<SignalAhead> signalsAhead(const std::string& vehicle_id) const override;
   std::string trafficLightState(const std::string& tls) const override;
   void setTrafficLightState(const std::string& tls, const std::string& state) override;
-
- private:
-  mutable ActorTypes vehicle_types_, person_types_;  // of the actors at the last actors() call
 };
 
 std::vector<ActorState> LibsumoTrafficSim::actors() const {
@@ -148,8 +114,8 @@ std::vector<ActorState> LibsumoTrafficSim::actors() const {
   std::sort(persons.begin(), persons.end());
   std::vector<ActorState> out;
   out.reserve(vehicles.size() + persons.size());
-  appendStates<libsumo::Vehicle>(vehicles, ActorKind::Vehicle, vehicle_types_, out);
-  appendStates<libsumo::Person>(persons, ActorKind::Person, person_types_, out);
+  for (const auto& id : vehicles) out.push_back(vehicleState(id));
+  for (const auto& id : persons) out.push_back(personState(id));
   return out;
 }
 
