@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace occloop {
@@ -34,7 +35,11 @@ TEST(CellIndexer, GivesTheCellOfTheDivisionEverywhere) {
   const CellIndexer cell(-10.0, 0.2);
   EXPECT_EQ(cell(-10.0), 0);
   EXPECT_EQ(cell(-10.1), -1);
-  EXPECT_EQ(cell(1e12), divided(1e12, -10.0, 0.2));  // beyond a billion cells: the division itself
+  EXPECT_EQ(cell(1e8), divided(1e8, -10.0, 0.2));  // 5e8 cells: the product
+  EXPECT_EQ(cell(3e8), divided(3e8, -10.0, 0.2));  // 1.5e9 cells: the division itself
+  EXPECT_EQ(cell(1e12), std::numeric_limits<int>::min());  // past int's range: outside every raster
+  EXPECT_EQ(cell(-1e12), std::numeric_limits<int>::min());
+  EXPECT_EQ(cell(std::nan("")), std::numeric_limits<int>::min());
 }
 
 }  // namespace
