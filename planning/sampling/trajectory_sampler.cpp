@@ -201,6 +201,20 @@ __attribute__((target("avx2"))) void clothoidPoints4(const double* kappa0_in, co
 }
 #endif
 
+constexpr int kRampSubSteps = 20;  // sub-steps per output step of a ramped profile
+
+// How long a profile's acceleration ramps from a0 to accel at its jerk (s).
+double rampSeconds(const CurveProfile& p) { return std::abs(p.accel - p.a0) / p.jerk; }
+
+// The acceleration at `time` of a ramp lasting ramp_s, with a / 3 and a / 6 (the sub-step's terms).
+struct RampTerms {
+  double a, third, sixth;
+};
+RampTerms rampTermsAt(const CurveProfile& p, double ramp_s, double time) {
+  const double a = time >= ramp_s ? p.accel : p.a0 + (p.accel - p.a0) * time / ramp_s;
+  return {a, a / 3.0, a / 6.0};
+}
+
 }  // namespace
 
 // Arc length and speed at t = dt .. steps * dt of a profile whose acceleration ramps from a0 to
@@ -209,24 +223,16 @@ __attribute__((target("avx2"))) void clothoidPoints4(const double* kappa0_in, co
 // reversing. A sub-step's start takes the terms its predecessor computed for the same time, and
 // past the ramp the constant acceleration's, so divisions are left only within the ramp.
 void rampedSpeedProfile(const CurveProfile& p, int steps, double dt, double* s_out, float* v_out) {
-  constexpr int kSub = 20;
-  const double h = dt / kSub;
-  const double ramp_s = std::abs(p.accel - p.a0) / p.jerk;
-  struct Terms {
-    double a, third, sixth;  // the acceleration at a time, a / 3, a / 6
-  };
-  const Terms settled{p.accel, p.accel / 3.0, p.accel / 6.0};
-  const auto termsAt = [&](double time) {
-    if (time >= ramp_s) return settled;
-    const double a = p.a0 + (p.accel - p.a0) * time / ramp_s;
-    return Terms{a, a / 3.0, a / 6.0};
-  };
+  const double h = dt / kRampSubSteps;
+  const double ramp_s = rampSeconds(p);
+  const RampTerms settled = rampTermsAt(p, ramp_s, ramp_s);
+  const auto termsAt = [&](double time) { return time >= ramp_s ? settled : rampTermsAt(p, ramp_s, time); };
   double t = 0.0, v = std::max(0.0, p.v0), s = 0.0;
-  Terms start = termsAt(t);
+  RampTerms start = termsAt(t);
   for (int k = 0; k < steps; ++k) {
-    for (int m = 0; m < kSub; ++m) {
+    for (int m = 0; m < kRampSubSteps; ++m) {
       const double t_end = t + h;
-      const Terms end = termsAt(t_end);
+      const RampTerms end = termsAt(t_end);
       const double v1 = v + 0.5 * (start.a + end.a) * h;
       if (v1 <= 0.0) {  // stops within the sub-step: the distance to the stop, then it stands
         const double a = 0.5 * (start.a + end.a);
@@ -252,17 +258,15 @@ namespace {
 // set-up is rampedSpeedProfile's, in scalar code.
 __attribute__((target("avx2"))) void rampedSpeedProfiles4(const CurveProfile* const* p, int steps, double dt,
                                                           double* const* s_out, float* const* v_out) {
-  constexpr int kSub = 20;
-  const double h = dt / kSub;
+  const double h = dt / kRampSubSteps;
   alignas(32) double a0[4], delta[4], ramp[4], accel[4], third[4], sixth[4], v_start[4], a_start[4], third_start[4];
   for (int l = 0; l < 4; ++l) {
     a0[l] = p[l]->a0, accel[l] = p[l]->accel, delta[l] = p[l]->accel - p[l]->a0;
-    ramp[l] = std::abs(p[l]->accel - p[l]->a0) / p[l]->jerk;
-    third[l] = p[l]->accel / 3.0, sixth[l] = p[l]->accel / 6.0;
+    ramp[l] = rampSeconds(*p[l]);
+    const RampTerms settled = rampTermsAt(*p[l], ramp[l], ramp[l]), start = rampTermsAt(*p[l], ramp[l], 0.0);
+    third[l] = settled.third, sixth[l] = settled.sixth;
+    a_start[l] = start.a, third_start[l] = start.third;
     v_start[l] = std::max(0.0, p[l]->v0);
-    const bool settled = 0.0 >= ramp[l];  // the terms at t = 0
-    const double a = settled ? p[l]->accel : p[l]->a0 + (p[l]->accel - p[l]->a0) * 0.0 / ramp[l];
-    a_start[l] = a, third_start[l] = settled ? third[l] : a / 3.0;
   }
   const __m256d va0 = _mm256_load_pd(a0), vdelta = _mm256_load_pd(delta), vramp = _mm256_load_pd(ramp);
   const __m256d vaccel = _mm256_load_pd(accel), vthird = _mm256_load_pd(third), vsixth = _mm256_load_pd(sixth);
@@ -271,7 +275,7 @@ __attribute__((target("avx2"))) void rampedSpeedProfiles4(const CurveProfile* co
   __m256d v = _mm256_load_pd(v_start), s = zero, start_a = _mm256_load_pd(a_start), start_third = _mm256_load_pd(third_start);
   double t = 0.0;
   for (int k = 0; k < steps; ++k) {
-    for (int m = 0; m < kSub; ++m) {
+    for (int m = 0; m < kRampSubSteps; ++m) {
       const double t_end = t + h;
       const __m256d time = _mm256_set1_pd(t_end);
       const __m256d settled = _mm256_cmp_pd(time, vramp, _CMP_GE_OQ);
@@ -331,8 +335,8 @@ void speedProfiles(const std::vector<CurveProfile>& profiles, int steps, double 
   if (vectorised && __builtin_cpu_supports("avx2")) {
     // Lanes of similar ramps side by side, so that a group stops dividing when its ramps end (each
     // lane's numbers are its own, whatever its neighbours).
-    const auto rampOf = [&](std::size_t c) { return std::abs(profiles[c].accel - profiles[c].a0) / profiles[c].jerk; };
-    std::stable_sort(ramped.begin(), ramped.end(), [&](std::size_t a, std::size_t b) { return rampOf(a) < rampOf(b); });
+    std::stable_sort(ramped.begin(), ramped.end(),
+                     [&](std::size_t a, std::size_t b) { return rampSeconds(profiles[a]) < rampSeconds(profiles[b]); });
     for (; done + 4 <= ramped.size(); done += 4) {
       const CurveProfile* lanes[4];
       double* s_out[4];

@@ -280,7 +280,7 @@ EpochResult trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccE
     sum.total += l.total, sum.occupancy += l.occupancy, sum.flow += l.flow, sum.segmentation += l.segmentation,
         sum.detection += l.detection;
     ++point.steps_into_epoch;
-    progress.advance(static_cast<int64_t>(framesOf(step).size()));
+    progress.advance(static_cast<int64_t>(b.size()));
     if (cfg.train.resume_every > 0 && point.steps_into_epoch % cfg.train.resume_every == 0 && step + 1 < steps) ctx.save_point(point);
   }
   progress.finish();
