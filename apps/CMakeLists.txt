@@ -20,6 +20,7 @@ add_library(occloop_torch MODULE
   torch_module.cpp
   cmd_train_gru.cpp
   cmd_train_occ.cpp
+  cmd_calibrate_occ.cpp
   cmd_infer.cpp
   torch_args.cpp
 )

@@ -31,6 +31,7 @@ Command addSweepCommand(CLI::App& app);
 Command addTrainGruCommand(CLI::App& app);
 Command addTrainOccCommand(CLI::App& app);
 Command addInferCommand(CLI::App& app);
+Command addCalibrateOccCommand(CLI::App& app);
 Command addLearnWeightsCommand(CLI::App& app);
 Command addClosedLoopCommand(CLI::App& app);
 Command addRenderEpisodeCommand(CLI::App& app);

@@ -31,7 +31,7 @@ std::string_view subcommandWord(int argc, char** argv) {
   return "";
 }
 
-// The commands in this binary; those that run torch (train-gru, train-occ, infer) come from the
+// The commands in this binary; those that run torch (train-gru, train-occ, calibrate-occ, infer) come from the
 // torch module, loaded only where the command line names none of these (one of its commands, a
 // typo, or none: the help lists them all).
 std::vector<occloop::apps::Command> addCommands(CLI::App& app, std::string_view word) {

@@ -12,7 +12,7 @@ namespace occloop::apps {
 namespace {
 
 std::vector<Command> addTorchCommands(CLI::App& app) {
-  return {addTrainGruCommand(app), addTrainOccCommand(app), addInferCommand(app)};
+  return {addTrainGruCommand(app), addTrainOccCommand(app), addCalibrateOccCommand(app), addInferCommand(app)};
 }
 
 }  // namespace

@@ -21,9 +21,37 @@ torch::Tensor VoxelMlpImpl::forward(const torch::Tensor& voxels) {
   return mlp->forward(x).movedim(-1, 1);
 }
 
+torch::Tensor VoxelMlpImpl::hidden(const torch::Tensor& voxels) {
+  auto x = voxels.movedim(1, -1);
+  for (auto layer = mlp->begin(); layer + 1 != mlp->end(); ++layer) x = layer->forward(x);
+  return x.movedim(-1, 1);
+}
+
+torch::Tensor VoxelMlpImpl::output(const torch::Tensor& hidden) {
+  return (mlp->end() - 1)->forward(hidden.movedim(1, -1)).movedim(-1, 1);
+}
+
 void VoxelMlpImpl::setOutputBias(double value) {
   torch::NoGradGuard no_grad;
   mlp->ptr<nn::LinearImpl>(mlp->size() - 1)->bias.fill_(value);
+}
+
+VoxelUpsampleImpl::VoxelUpsampleImpl(int64_t channels, const std::array<int64_t, 3>& factors)
+    : channels_(channels), factors_(factors) {
+  const int64_t blocks = factors[0] * factors[1] * factors[2];
+  linear_ = register_module("linear", nn::Linear(channels, blocks * channels));
+  torch::NoGradGuard no_grad;
+  linear_->weight.copy_(torch::eye(channels).repeat({blocks, 1}));
+  linear_->bias.zero_();
+}
+
+torch::Tensor VoxelUpsampleImpl::forward(const torch::Tensor& voxels) {
+  const int64_t n = voxels.size(0), z = voxels.size(2), h = voxels.size(3), w = voxels.size(4);
+  const auto [fz, fy, fx] = factors_;
+  const auto blocks = linear_->forward(voxels.movedim(1, -1));  // (N, Z, H, W, fz fy fx C)
+  return blocks.view({n, z, h, w, fz, fy, fx, channels_})
+      .permute({0, 7, 1, 4, 2, 5, 3, 6})  // (N, C, Z, fz, H, fy, W, fx)
+      .reshape({n, channels_, z * fz, h * fy, w * fx});
 }
 
 torch::Tensor sigmoidFocalLoss(const torch::Tensor& logits, const torch::Tensor& labels,

@@ -11,6 +11,8 @@
 
 #include <torch/torch.h>
 
+#include <array>
+
 namespace occloop {
 
 struct VoxelMlpOptions {
@@ -22,8 +24,11 @@ struct VoxelMlpOptions {
 class VoxelMlpImpl : public torch::nn::Module {
  public:
   explicit VoxelMlpImpl(const VoxelMlpOptions& options);
-  // (N, C, Z, H, W) -> (N, out, Z, H, W).
+  // (N, C, Z, H, W) -> (N, out, Z, H, W): output(hidden(voxels)).
   torch::Tensor forward(const torch::Tensor& voxels);
+  // Every layer but the last: (N, C, Z, H, W) -> (N, hidden, Z, H, W); and the last.
+  torch::Tensor hidden(const torch::Tensor& voxels);
+  torch::Tensor output(const torch::Tensor& hidden);
   // Sets the last layer's bias to `value` (the reference starts the occupancy logits at the
   // class prior, log(p / (1 - p))).
   void setOutputBias(double value);
@@ -32,6 +37,23 @@ class VoxelMlpImpl : public torch::nn::Module {
   torch::nn::Sequential mlp{nullptr};
 };
 TORCH_MODULE(VoxelMlp);
+
+// heads.upsample (occnet_config.hpp): (N, C, Z, H, W) -> (N, C, fz Z, fy H, fx W). Per voxel,
+// Linear(C -> fz fy fx C) channels last; output channel block (a, b, c) (row-major over the
+// factors) becomes sub-voxel (fz z + a, fy y + b, fx x + c), a voxel shuffle. It starts as the
+// nearest-neighbour copy (each block the identity, bias 0), so a model fine-tuned from one
+// without it starts from the same occupancy.
+class VoxelUpsampleImpl : public torch::nn::Module {
+ public:
+  VoxelUpsampleImpl(int64_t channels, const std::array<int64_t, 3>& factors);
+  torch::Tensor forward(const torch::Tensor& voxels);
+
+ private:
+  int64_t channels_;
+  std::array<int64_t, 3> factors_;
+  torch::nn::Linear linear_{nullptr};
+};
+TORCH_MODULE(VoxelUpsample);
 
 struct FocalLossOptions {
   double gamma = 2.0;

@@ -335,8 +335,13 @@ OccResumePoint OccTrainer::loadResume(const std::filesystem::path& file) {
 
 OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccNetConfig& model,
                                 const OccupancyVolume& like) {
+  return predictedVolume(out, row, model, like, model.heads.free_score);
+}
+
+OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccNetConfig& model,
+                                const OccupancyVolume& like, double free_score) {
   const auto labels =
-      occupancyLabels(out.occupancy.narrow(0, row, 1), model.heads.free_score).to(torch::kCPU, torch::kUInt8).contiguous();
+      occupancyLabels(out.occupancy.narrow(0, row, 1), free_score).to(torch::kCPU, torch::kUInt8).contiguous();
   OccupancyVolume v(modelVoxelGrid(model), like.frame(), like.scheme());
   if (static_cast<std::size_t>(labels.numel()) != v.labels().size()) {
     throw std::invalid_argument("predictedVolume: the prediction is not on model.grid");
@@ -396,6 +401,8 @@ OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExp
   model->eval();
   torch::NoGradGuard no_grad;
   OccValidation v(ClassScheme::OpenOcc);
+  v.free_scores = config.train.calibrate_free_score.candidates;
+  v.by_free_score.assign(v.free_scores.size(), OccupancyConfusion(ClassScheme::OpenOcc));
   const auto start = std::chrono::steady_clock::now();
   OccNetState state;
   for (std::size_t i = 0; i < set.size(); ++i) {
@@ -408,6 +415,9 @@ OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExp
     const OccupancyVolume pred = predictedVolume(out, 0, config.model, gt);
     v.masked.add(pred, gt, true);
     v.all.add(pred, gt, false);
+    for (std::size_t c = 0; c < v.free_scores.size(); ++c) {
+      v.by_free_score[c].add(predictedVolume(out, 0, config.model, gt, v.free_scores[c]), gt, false);
+    }
     v.per_scene.try_emplace(f.scene, ClassScheme::OpenOcc).first->second.add(pred, gt, true);
     if (out.segmentation.defined()) v.segmentation.add(torch::sigmoid(out.segmentation[0]), set.segmentationTarget(i, config.model));
     if (out.detection.defined()) addDetectionFrame(v, out, set, i, config.model);
@@ -424,11 +434,26 @@ OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExp
   return v;
 }
 
-void saveOccNetCheckpoint(OccNet& model, const std::filesystem::path& file) {
+double calibratedFreeScore(const OccValidation& v, const std::string& objective) {
+  if (v.free_scores.empty()) throw std::invalid_argument("calibratedFreeScore: no candidate free scores");
+  auto score = [&](const OccupancyConfusion& c) {
+    if (objective == "miou") return c.meanIoU("openocc");
+    if (objective == "iou_geo") return c.geometricIoU();
+    if (objective == "sum") return c.meanIoU("openocc") + c.geometricIoU();
+    throw std::invalid_argument("calibratedFreeScore: unknown objective " + objective);
+  };
+  std::size_t best = 0;
+  for (std::size_t c = 1; c < v.free_scores.size(); ++c) {
+    if (score(v.by_free_score[c]) > score(v.by_free_score[best])) best = c;
+  }
+  return v.free_scores[best];
+}
+
+void saveOccNetCheckpoint(OccNet& model, const std::filesystem::path& file, const OccNetConfig* config) {
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   const auto partial = file.string() + ".partial";
   torch::save(model, partial);
-  writeFileAtomically(file.string() + ".yaml", emitYaml(toYaml(model->config())) + "\n");
+  writeFileAtomically(file.string() + ".yaml", emitYaml(toYaml(config ? *config : model->config())) + "\n");
   std::filesystem::rename(partial, file);
 }
 
@@ -452,6 +477,31 @@ OccNet loadOccNetCheckpoint(const std::filesystem::path& file, const OccNetConfi
   }
   model->eval();
   return model;
+}
+
+OccInitReport initializeFromCheckpoint(OccNet& model, const std::filesystem::path& file) {
+  OccNet source = loadOccNetCheckpoint(file);
+  std::map<std::string, torch::Tensor> from;
+  for (const auto& item : source->named_parameters()) from.emplace(item.key(), item.value());
+  for (const auto& item : source->named_buffers()) from.emplace(item.key(), item.value());
+  OccInitReport report;
+  torch::NoGradGuard no_grad;
+  auto copy = [&](const std::string& name, torch::Tensor& to) {
+    ++report.tensors;
+    const auto it = from.find(name);
+    if (it == from.end()) {
+      report.fresh.push_back(name);
+    } else if (it->second.sizes() != to.sizes()) {
+      report.reshaped.push_back(name);
+    } else {
+      to.copy_(it->second);
+      ++report.copied;
+    }
+  };
+  for (auto& item : model->named_parameters()) copy(item.key(), item.value());
+  for (auto& item : model->named_buffers()) copy(item.key(), item.value());
+  if (report.copied == 0) throw std::runtime_error("train.init_from " + file.string() + ": no tensor of it fits this model");
+  return report;
 }
 
 }  // namespace occloop

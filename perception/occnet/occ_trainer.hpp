@@ -157,9 +157,13 @@ struct BevSegmentationCounts : BevSegmentationConfusion {
 // Detection (with a detection head): the devkit's evaluation (detection_eval.hpp) in the model's
 // frame, ego distances from its origin, without attributes or point counts (so without NDS:
 // eval-det on infer's results file gives the full protocol).
+// With train.calibrate_free_score candidates: per candidate the all-voxel confusion of the same
+// forward passes at that free score (by_free_score[i] for free_scores[i]).
 struct OccValidation {
   explicit OccValidation(ClassScheme scheme) : masked(scheme), all(scheme) {}
   OccupancyConfusion masked, all;
+  std::vector<double> free_scores;
+  std::vector<OccupancyConfusion> by_free_score;
   std::map<std::string, OccupancyConfusion> per_scene;
   BevSegmentationCounts segmentation;
   EvalBoxes detection_gt, detection_pred;
@@ -171,11 +175,17 @@ using OccProgress = std::function<void(std::size_t done, std::size_t total)>;
 OccValidation validateOccNet(OccNet& model, const OccFrameSet& set, const OccExperimentConfig& config,
                              const torch::Device& device, const OccProgress& progress = {});
 
+// The candidate of `v.free_scores` that scores best by `objective` (FreeScoreCalibration; the
+// first of equals); std::invalid_argument without candidates.
+double calibratedFreeScore(const OccValidation& v, const std::string& objective);
+
 // The predicted volume of one output row on the ground truth's grid, frame and scheme (resampled
 // from the model's grid where they differ: each ground-truth voxel takes the label of the model
-// voxel it lies in).
+// voxel it lies in), at the model's free score or at `free_score`.
 OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccNetConfig& model,
                                 const OccupancyVolume& like);
+OccupancyVolume predictedVolume(const OccNetOutput& out, int64_t row, const OccNetConfig& model,
+                                const OccupancyVolume& like, double free_score);
 
 // The detections of one output row as evaluation boxes of `sample_token`, in the model's frame
 // moved by `target_from_frame` (identity: the model's frame; the frame's pose: global), at most
@@ -185,9 +195,21 @@ std::vector<DetectionBox> predictedDetections(const OccNetOutput& out, int64_t r
 
 // Model checkpoints: the weights in `file` and the model config beside them in `file`.yaml, so a
 // checkpoint alone rebuilds its model.
-void saveOccNetCheckpoint(OccNet& model, const std::filesystem::path& file);
+// `config` (the model's own when null) is what model.pt.yaml says: the model's, but for a
+// calibrated heads.free_score.
+void saveOccNetCheckpoint(OccNet& model, const std::filesystem::path& file, const OccNetConfig* config = nullptr);
 // The model of a checkpoint in evaluation mode; std::runtime_error naming the file when it is
 // missing, corrupt, or (with `expected`) of another model config than `expected` (the keys that differ).
 OccNet loadOccNetCheckpoint(const std::filesystem::path& file, const OccNetConfig* expected = nullptr);
+
+// train.init_from: copies into `model` every parameter and buffer of the checkpoint `file` that
+// has the same name and shape. Returns what it did; std::runtime_error naming the file when the
+// checkpoint cannot be loaded or shares no tensor with the model.
+struct OccInitReport {
+  int64_t copied = 0, tensors = 0;   // of the model's
+  std::vector<std::string> fresh;    // the model's tensors the checkpoint does not have
+  std::vector<std::string> reshaped; // the ones it has with another shape (kept fresh)
+};
+OccInitReport initializeFromCheckpoint(OccNet& model, const std::filesystem::path& file);
 
 }  // namespace occloop

@@ -138,6 +138,14 @@ struct OccNetHeadsConfig {
   bool flow = false;
   double free_score = 0.25;   // the constant logit-free score appended before the argmax
   double class_prior = 0.01;  // the occupancy bias starts at log(p / (1 - p)), as the reference
+  // A learned upsampling inside the occupancy head, by these factors (Z, H, W; 1 1 1: none, the
+  // reference): each voxel's hidden features (the head's last hidden layer, `hidden` channels) go
+  // through Linear(hidden -> fz fy fx hidden) and are dealt to its fz x fy x fx sub-voxels (a
+  // voxel shuffle; heads.hpp, VoxelUpsample, which starts as a copy of the voxel), and the head's
+  // output layer classifies each sub-voxel. A sub-pixel head: the voxel stages and the head's
+  // hidden layers stay on the coarse grid. The flow head, whose field is smooth, is not upsampled.
+  // What still differs from grid.occupancy is interpolated trilinearly, as without it.
+  std::array<int64_t, 3> upsample{1, 1, 1};
   int64_t segmentation_classes = 4;  // drivable area, lane divider, vehicle, pedestrian
   OccNetDetectionConfig detection;
   template <class A>
@@ -147,6 +155,7 @@ struct OccNetHeadsConfig {
     a("flow", flow);
     a("free_score", free_score, Domain::closed(0, 1));
     a("class_prior", class_prior, Domain::openClosed(0, 0.5));
+    a("upsample", upsample, Domain::closed(1, 8));
     a("segmentation_classes", segmentation_classes, Domain::closed(0, 4));
     a("detection", detection);
   }
@@ -265,6 +274,23 @@ struct OccLossWeights {
   }
 };
 
+// The free score (heads.free_score) chosen on the validation split: every candidate scored at
+// once from the same forward passes (on all voxels, openocc convention), the best by `objective`
+// ("miou", "iou_geo" or "sum", their sum) written into the checkpoint's model config (model.pt.yaml;
+// the run's own config keeps its value). No candidates: the config's free score, as the reference.
+// The model's occupied-vs-free decision is max_k sigmoid(logit_k) >= free score, so the free score
+// sets its density; class-balanced losses, which weigh occupied labels up, make it too dense at
+// the reference's 0.25.
+struct FreeScoreCalibration {
+  std::vector<double> candidates;
+  std::string objective = "miou";
+  template <class A>
+  void visit(A& a) {
+    a("candidates", candidates, Domain::closed(0, 1));
+    a.oneOf("objective", objective, {"miou", "iou_geo", "sum"});
+  }
+};
+
 // The public code's schedule: AdamW, backbone lr x 0.1, cosine to min_lr_ratio after a linear
 // warm-up from warmup_ratio, gradient clipping.
 struct OccTrainConfig {
@@ -281,6 +307,11 @@ struct OccTrainConfig {
   OccLossWeights losses;
   int64_t validate_every = 1;  // epochs
   int64_t resume_every = 0;    // steps between mid-epoch resume points (0: at the epochs' ends only)
+  // A checkpoint (model.pt, its model config beside it) whose tensors start a fresh run wherever
+  // this model has a tensor of the same name and shape (fine-tuning; the others keep their
+  // initialization, and train-occ lists them); empty: from scratch. Not read on a resume.
+  std::string init_from;
+  FreeScoreCalibration calibrate_free_score;
   template <class A>
   void visit(A& a) {
     a("epochs", epochs, Domain::closed(1, 100000));
@@ -296,6 +327,8 @@ struct OccTrainConfig {
     a("losses", losses);
     a("validate_every", validate_every, Domain::closed(1, 100000));
     a("resume_every", resume_every, Domain::closed(0, 100000000));
+    a("init_from", init_from);
+    a("calibrate_free_score", calibrate_free_score);
   }
 };
 

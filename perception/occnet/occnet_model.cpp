@@ -117,6 +117,10 @@ OccNetImpl::OccNetImpl(const OccNetConfig& c) : config_(c) {
     const int64_t in_width = c.kind == "voxelnet" ? c.voxelnet_z * embed : embed;
     lift_ = register_module("lift", ColumnLift(in_width, c.lift.z, c.lift.channels));
   }
+  const auto& up = c.heads.upsample;
+  if (up[0] * up[1] * up[2] > 1) {
+    upsample_ = register_module("occupancy_upsample", VoxelUpsample(c.heads.hidden, up));
+  }
   VoxelMlpOptions head{descriptorChannels(c), c.heads.hidden, c.heads.classes};
   occupancy_head_ = register_module("occupancy_head", VoxelMlp(head));
   occupancy_head_->setOutputBias(std::log(c.heads.class_prior / (1.0 - c.heads.class_prior)));
@@ -242,7 +246,8 @@ OccNetOutput OccNetImpl::forward(const OccNetInput& input, const OccNetState& pr
   };
   {
     const TimedPart timed(times_, "occupancy + flow heads");
-    out.occupancy = toGrid(occupancy_head_->forward(descriptor));
+    out.occupancy = toGrid(upsample_ ? occupancy_head_->output(upsample_->forward(occupancy_head_->hidden(descriptor)))
+                                     : occupancy_head_->forward(descriptor));
     if (flow_head_) out.flow = toGrid(flow_head_->forward(descriptor));
   }
   if (segmentation_head_) {

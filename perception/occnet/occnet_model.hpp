@@ -78,6 +78,7 @@ class OccNetImpl : public torch::nn::Module {
   VoxelPositionalEmbedding voxel_positions_{nullptr};
   std::vector<QueryLayer> voxel_layers_;
   torch::nn::Conv2d compact_{nullptr};
+  VoxelUpsample upsample_{nullptr};  // heads.upsample; null: none
   VoxelMlp occupancy_head_{nullptr}, flow_head_{nullptr};
   torch::nn::Sequential segmentation_head_{nullptr};
   DetectionHead detection_head_{nullptr};

@@ -37,7 +37,27 @@ struct EpochRecord {
   // With a detection head: validation mAP and the TP errors but attributes (OccValidation).
   std::optional<double> detection_map;
   std::array<double, 4> detection_errors{};
+  // train.calibrate_free_score: the chosen free score and each candidate's all-voxel figures.
+  std::optional<double> free_score;
+  std::vector<FreeScoreRow> free_score_sweep;
 };
+
+nlohmann::json toJson(const std::vector<FreeScoreRow>& rows) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& r : rows) {
+    j.push_back({{"free_score", r.free_score}, {"miou", r.miou}, {"iou_geo", r.iou_geo},
+                 {"foreground_miou", r.foreground_miou}, {"relative_density", r.relative_density}});
+  }
+  return j;
+}
+
+std::vector<FreeScoreRow> freeScoreRowsFromJson(const nlohmann::json& j) {
+  std::vector<FreeScoreRow> rows;
+  for (const auto& r : j) {
+    rows.push_back({r.at("free_score"), r.at("miou"), r.at("iou_geo"), r.at("foreground_miou"), r.at("relative_density")});
+  }
+  return rows;
+}
 
 nlohmann::json toJson(const EpochRecord& r) {
   nlohmann::json j = {{"epoch", r.epoch},
@@ -60,6 +80,10 @@ nlohmann::json toJson(const EpochRecord& r) {
     if (r.detection_map) {
       j["val"]["detection_map"] = *r.detection_map;
       for (int e = 0; e < 4; ++e) j["val"][kTpMetricNames[static_cast<std::size_t>(e)]] = r.detection_errors[static_cast<std::size_t>(e)];
+    }
+    if (r.free_score) {
+      j["val"]["free_score"] = *r.free_score;
+      j["val"]["free_score_sweep"] = toJson(r.free_score_sweep);
     }
   }
   return j;
@@ -90,6 +114,10 @@ EpochRecord fromJson(const nlohmann::json& j) {
     if (v.contains("detection_map")) {
       r.detection_map = v["detection_map"].get<double>();
       for (int e = 0; e < 4; ++e) r.detection_errors[static_cast<std::size_t>(e)] = v.at(kTpMetricNames[static_cast<std::size_t>(e)]).get<double>();
+    }
+    if (v.contains("free_score")) {
+      r.free_score = v["free_score"].get<double>();
+      r.free_score_sweep = freeScoreRowsFromJson(v.at("free_score_sweep"));
     }
   }
   return r;
@@ -163,6 +191,17 @@ OccFrameSet frameSet(const nuscenes::Dataset& ds, const fs::path& dataroot, cons
   }
 }
 
+// The candidates as text: one line each, the chosen one marked.
+std::string freeScoreTable(const std::vector<FreeScoreRow>& rows, double chosen, const std::string& objective) {
+  std::string text = fmt::format("  free score calibration (all voxels; best {}): free score | mIoU | IoU_geo | foreground mIoU | "
+                                 "relative density\n", objective);
+  for (const auto& r : rows) {
+    text += fmt::format("    {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f}{}\n", r.free_score, 100 * r.miou, 100 * r.iou_geo,
+                        100 * r.foreground_miou, r.relative_density, r.free_score == chosen ? "  <- chosen" : "");
+  }
+  return text;
+}
+
 EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExperimentConfig& cfg,
                      const torch::Device& device, EpochRecord r) {
   Progress progress("validation", static_cast<int64_t>(val.size()));
@@ -190,6 +229,11 @@ EpochRecord validate(OccTrainer& trainer, const OccFrameSet& val, const OccExper
                            "(camera mask); all voxels: mIoU {:.2f}, IoU_geo {:.2f}{}\n",
                            v.frames, v.frames / std::max(1e-9, v.seconds), 100 * r.miou, 100 * r.iou_geo,
                            100 * r.foreground_miou, 100 * r.miou_all, 100 * r.iou_geo_all, seg);
+  if (!v.free_scores.empty()) {
+    r.free_score = calibratedFreeScore(v, cfg.train.calibrate_free_score.objective);
+    r.free_score_sweep = freeScoreSweep(v);
+    std::cout << freeScoreTable(r.free_score_sweep, *r.free_score, cfg.train.calibrate_free_score.objective);
+  }
   return r;
 }
 
@@ -317,9 +361,25 @@ void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epoc
   std::string lines;
   for (const auto& e : epochs) lines += toJson(e).dump() + "\n";
   writeFileAtomically(out / "epochs.jsonl", lines);
-  saveOccNetCheckpoint(trainer.model(), out / "model.pt");
+  OccNetConfig saved = trainer.model()->config();
+  if (epochs.back().free_score) saved.heads.free_score = *epochs.back().free_score;
+  saveOccNetCheckpoint(trainer.model(), out / "model.pt", &saved);
   trainer.saveResume(out / "resume.pt", {epochs.back().epoch, 0, {}});
   writeCurves(epochs, out / "curves.png");
+}
+
+// train.init_from on a fresh run: the checkpoint's tensors that fit, and what they do not cover.
+void initialize(OccTrainer& trainer, const fs::path& checkpoint, bool writer) {
+  const OccInitReport r = initializeFromCheckpoint(trainer.model(), checkpoint);
+  if (!writer) return;
+  auto names = [](const std::vector<std::string>& list) {
+    std::string text;
+    for (const auto& n : list) text += (text.empty() ? "" : ", ") + n;
+    return text;
+  };
+  std::cout << fmt::format("train-occ: started from {}: {} of {} tensors{}{}\n", checkpoint.string(), r.copied, r.tensors,
+                           r.fresh.empty() ? "" : "; new: " + names(r.fresh),
+                           r.reshaped.empty() ? "" : "; of another shape, new: " + names(r.reshaped));
 }
 
 // train.losses.occupancy_class_balance: the label counts of up to kBalanceFrames training frames,
@@ -365,6 +425,7 @@ void trainOccNet(const OccTrainingRun& run, const OccExperimentConfig& cfg, cons
   setClassBalance(trainer, train, cfg, writer);
   std::vector<EpochRecord> epochs;
   OccResumePoint point = resumeOrStart(trainer, out, run.restart, writer, epochs);
+  if (trainer.iteration() == 0 && !cfg.train.init_from.empty()) initialize(trainer, cfg.train.init_from, writer);
   int64_t steps_left = run.stop_after_steps > 0 ? run.stop_after_steps : -1;
   for (int64_t epoch = point.epochs_done; epoch < cfg.train.epochs; ++epoch) {
     const Stopwatch watch;
@@ -397,6 +458,52 @@ void trainOccNet(const OccTrainingRun& run, const OccExperimentConfig& cfg, cons
     if (group) group->barrier();
   }
   if (writer) std::cout << fmt::format("train-occ: written {}/ (model.pt + model.pt.yaml, epochs.jsonl, curves.png, resume.pt)\n", out.string());
+}
+
+std::vector<FreeScoreRow> freeScoreSweep(const OccValidation& v) {
+  std::vector<FreeScoreRow> rows;
+  for (std::size_t c = 0; c < v.free_scores.size(); ++c) {
+    const auto& m = v.by_free_score[c];
+    rows.push_back({v.free_scores[c], m.meanIoU("openocc"), m.geometricIoU(), m.foregroundMeanIoU("openocc"),
+                    m.relativeDensity()});
+  }
+  return rows;
+}
+
+double calibrateOccNetCheckpoint(const fs::path& checkpoint, const std::string& config_file,
+                                 const OccExperimentConfig& cfg, const nuscenes::Dataset& ds, const fs::path& dataroot,
+                                 const torch::Device& device, const fs::path& out) {
+  const auto& calibration = cfg.train.calibrate_free_score;
+  if (calibration.candidates.empty()) {
+    throw ConfigError(config_file + ": key 'train.calibrate_free_score.candidates': none to choose from");
+  }
+  OccNet model = loadOccNetCheckpoint(checkpoint);
+  model->to(device);
+  OccExperimentConfig run = cfg;
+  run.model = model->config();
+  const OccFrameSet val = frameSet(ds, dataroot, run, config_file, false);
+  Progress progress("calibrate-occ", static_cast<int64_t>(val.size()));
+  const OccValidation v = validateOccNet(model, val, run, device,
+                                         [&](std::size_t done, std::size_t) { progress.set(static_cast<int64_t>(done)); });
+  progress.finish();
+  const double chosen = calibratedFreeScore(v, calibration.objective);
+  const auto rows = freeScoreSweep(v);
+  const std::string table = freeScoreTable(rows, chosen, calibration.objective);
+  std::cout << fmt::format("calibrate-occ: {} on {} ({} frames of {})\n", checkpoint.string(), cfg.data.val_split, v.frames,
+                           dataroot.string())
+            << table;
+  OccNetConfig saved = model->config();
+  saved.heads.free_score = chosen;
+  model->to(torch::kCPU);
+  saveOccNetCheckpoint(model, out / "model.pt", &saved);
+  const nlohmann::json j = {{"checkpoint", checkpoint.string()}, {"dataroot", dataroot.string()},
+                            {"split", cfg.data.val_split}, {"frames", v.frames},
+                            {"objective", calibration.objective}, {"free_score", chosen},
+                            {"was", model->config().heads.free_score}, {"candidates", toJson(rows)}};
+  writeFileAtomically(out / "calibration.json", j.dump(2) + "\n");
+  writeFileAtomically(out / "calibration.md", "# calibrate-occ\n\n" + checkpoint.string() + " on " + cfg.data.val_split +
+                                                  "\n\n```\n" + table + "```\n");
+  return chosen;
 }
 
 }  // namespace occloop

@@ -23,13 +23,13 @@ namespace {
 using testing::CliRun;
 using testing::occloop;
 
-// The help lists the binary's own commands and the torch module's (train-gru, train-occ, infer;
+// The help lists the binary's own commands and the torch module's (train-gru, train-occ, calibrate-occ, infer;
 // apps/torch_module.hpp), and each kind's own help runs.
 TEST(Cli, HelpListsTheSubcommands) {
   const CliRun r = occloop("--help");
   EXPECT_EQ(r.code, 0);
   for (const char* cmd : {"info", "render", "convert-occ", "render-occ", "plan-viz", "openloop", "closedloop",
-                          "train-gru", "train-occ", "infer"}) {
+                          "train-gru", "train-occ", "calibrate-occ", "infer"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << r.out;
   }
   EXPECT_EQ(occloop("convert-occ --help").code, 0);

@@ -148,6 +148,51 @@ TEST(TrainOccCli, InconsistentConfigsNameTheFileAndKey) {
   EXPECT_NE(c.out.find("stages.yaml: model.decoder: z and channels need one entry per stage"), std::string::npos) << c.out;
 }
 
+// train.calibrate_free_score: the last validation scores every candidate from the same forward
+// passes (the one at the config's own free score gives the validation's all-voxel figures), and
+// model.pt.yaml carries the chosen one; calibrate-occ on that checkpoint finds the same sweep.
+// train.init_from then starts a model with heads.upsample from it, naming what is new.
+TEST(TrainOccCli, CalibratesTheFreeScoreAndFineTunesFromTheCheckpoint) {
+  testing::TempDir dir;
+  const std::string root = testing::projectRoot().string();
+  std::string cfg = tinyTraining(1);
+  cfg += "  calibrate_free_score: {candidates: [0.005, 0.25, 0.6], objective: sum}\n";
+  testing::writeText(dir / "calibrated.yaml", cfg);
+  const std::string data = " --synth-config " + root + "/configs/synth/tiny.yaml --cache " + (dir / "cache").string();
+  const auto r = occloop("train-occ --config " + (dir / "calibrated.yaml").string() + data + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("free score calibration (all voxels; best sum)"), std::string::npos) << r.out;
+  const auto val = nlohmann::json::parse(testing::readText(dir / "out" / "epochs.jsonl"))["val"];
+  const auto& sweep = val.at("free_score_sweep");
+  ASSERT_EQ(sweep.size(), 3u);
+  EXPECT_EQ(sweep[1]["free_score"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(sweep[1]["miou"].get<double>(), val["miou_all_voxels"].get<double>());
+  EXPECT_DOUBLE_EQ(sweep[1]["iou_geo"].get<double>(), val["iou_geo_all_voxels"].get<double>());
+  EXPECT_GT(sweep[0]["relative_density"].get<double>(), sweep[2]["relative_density"].get<double>());
+  const double chosen = val.at("free_score").get<double>();
+  EXPECT_EQ(loadOccNetCheckpoint(dir / "out" / "model.pt")->config().heads.free_score, chosen);
+  const auto c = occloop("calibrate-occ --config " + (dir / "calibrated.yaml").string() + data + " --checkpoint " +
+                         (dir / "out" / "model.pt").string() + " --out " + (dir / "cal").string());
+  ASSERT_EQ(c.code, 0) << c.out;
+  const auto cal = nlohmann::json::parse(testing::readText(dir / "cal" / "calibration.json"));
+  EXPECT_EQ(cal["free_score"].get<double>(), chosen);
+  EXPECT_EQ(cal["candidates"], sweep);
+  EXPECT_EQ(loadOccNetCheckpoint(dir / "cal" / "model.pt")->config().heads.free_score, chosen);
+  const auto none = occloop("calibrate-occ --config " + root + "/configs/perception/occnet_tiny.yaml" + data +
+                            " --checkpoint " + (dir / "out" / "model.pt").string() + " --out " + (dir / "none").string());
+  EXPECT_NE(none.code, 0);
+  EXPECT_NE(none.out.find("train.calibrate_free_score.candidates"), std::string::npos) << none.out;
+  std::string fine = tinyTraining(1);
+  fine.replace(fine.find("occupancy: [8, 50, 50]"), 22, "occupancy: [16, 100, 100]");
+  fine.replace(fine.find("free_score: 0.25,"), 17, "free_score: 0.25, upsample: [2, 2, 2],");
+  fine += "  init_from: " + (dir / "out" / "model.pt").string() + "\n";
+  testing::writeText(dir / "fine.yaml", fine);
+  const auto f = occloop("train-occ --config " + (dir / "fine.yaml").string() + data + " --out " + (dir / "fine").string());
+  ASSERT_EQ(f.code, 0) << f.out;
+  EXPECT_NE(f.out.find("new: occupancy_upsample.linear.weight, occupancy_upsample.linear.bias"), std::string::npos) << f.out;
+  EXPECT_EQ(loadOccNetCheckpoint(dir / "fine" / "model.pt")->config().heads.upsample, (std::array<int64_t, 3>{2, 2, 2}));
+}
+
 // --backend nccl is refused before any process starts: on a CPU device always, and on a build
 // without NCCL (Debian's libtorch has none) naming the CMake switch.
 TEST(TrainOccCli, NcclBackendNeedsAnNcclBuildAndCuda) {

@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
+#include "core/classes/class_tables.hpp"
 #include "perception/metrics/occupancy_metrics.hpp"
+#include "perception/occnet/heads.hpp"
 #include "perception/occnet/occ_trainer.hpp"
 #include "tests/perception/occnet_test_model.hpp"
 #include "tests/support/test_support.hpp"
@@ -187,5 +190,91 @@ TEST(OccNetTraining, TheWrongConfigOrACorruptFileIsAClearError) {
   EXPECT_THROW(loadOccNetCheckpoint(dir / "absent.pt"), std::runtime_error);
 }
 
+// The voxel shuffle deals output block (a, b, c) of each voxel to sub-voxel (2z + a, y, 3x + c):
+// with block k scaled by k + 1, each sub-voxel holds its block's multiple of its voxel.
+TEST(OccNetUpsample, EachBlockLandsOnItsSubVoxel) {
+  VoxelUpsample up(2, std::array<int64_t, 3>{2, 1, 3});
+  {
+    torch::NoGradGuard g;
+    for (int64_t k = 0; k < 6; ++k) up->named_parameters()["linear.weight"].narrow(0, 2 * k, 2).mul_(static_cast<double>(k + 1));
+  }
+  torch::manual_seed(5);
+  const auto x = torch::randn({1, 2, 2, 3, 4});
+  const auto y = up->forward(x);
+  ASSERT_EQ(y.sizes(), (std::vector<int64_t>{1, 2, 4, 3, 12}));
+  for (int64_t a = 0; a < 2; ++a) {
+    for (int64_t c = 0; c < 3; ++c) {
+      const auto sub = y.slice(2, a, 4, 2).slice(4, c, 12, 3);  // every voxel's sub-voxel (a, 0, c)
+      EXPECT_TRUE(torch::allclose(sub, x * static_cast<double>(a * 3 + c + 1), 1e-6, 1e-6)) << a << " " << c;
+    }
+  }
+}
+
+// train.init_from: a model with heads.upsample started from a checkpoint without it copies every
+// tensor the checkpoint has and predicts, before any training, the checkpoint's occupancy on the
+// finer grid, each voxel's copied to its sub-voxels (and its flow, interpolated as without
+// upsampling); a tensor of another shape stays fresh and is named.
+TEST(OccNetUpsample, AFineTunedModelStartsAsANearestNeighbourCopyOfItsCheckpoint) {
+  testing::TempDir dir;
+  auto coarse = tinyConfig("occnet");
+  coarse.grid.occupancy = {4, 4, 6};  // the descriptor's own grid: no interpolation
+  torch::manual_seed(13);
+  OccNet a(coarse);
+  a->eval();
+  saveOccNetCheckpoint(a, dir / "model.pt");
+  auto fine = coarse;
+  fine.heads.upsample = {1, 2, 2};
+  fine.grid.occupancy = {4, 8, 12};
+  OccNet b(fine);
+  b->eval();
+  const OccInitReport r = initializeFromCheckpoint(b, dir / "model.pt");
+  EXPECT_EQ(r.copied, r.tensors - 2);
+  EXPECT_EQ(r.fresh, (std::vector<std::string>{"occupancy_upsample.linear.weight", "occupancy_upsample.linear.bias"}));
+  EXPECT_TRUE(r.reshaped.empty());
+  torch::NoGradGuard g;
+  const auto in = tinyInput(1);
+  const auto oa = a->forward(in), ob = b->forward(in);
+  const auto nearest = [](const torch::Tensor& t) { return t.repeat_interleave(2, 3).repeat_interleave(2, 4); };
+  ASSERT_EQ(ob.occupancy.sizes(), (std::vector<int64_t>{1, 5, 4, 8, 12}));
+  EXPECT_TRUE(torch::allclose(ob.occupancy, nearest(oa.occupancy), 1e-5, 1e-5));
+  const auto trilinear = torch::nn::functional::interpolate(
+      oa.flow, torch::nn::functional::InterpolateFuncOptions().size(std::vector<int64_t>{4, 8, 12}).mode(torch::kTrilinear).align_corners(false));
+  EXPECT_TRUE(torch::allclose(ob.flow, trilinear, 1e-5, 1e-5));  // the flow head stays on the descriptor's grid
+  EXPECT_TRUE(torch::equal(ob.segmentation, oa.segmentation));
+  auto wider = fine;
+  wider.heads.hidden = 16;
+  OccNet c(wider);
+  const OccInitReport w = initializeFromCheckpoint(c, dir / "model.pt");
+  EXPECT_NE(std::find(w.reshaped.begin(), w.reshaped.end(), "occupancy_head.mlp.0.weight"), w.reshaped.end());
+  EXPECT_LT(w.copied, r.copied);
+  OCCLOOP_EXPECT_THROW_WITH(initializeFromCheckpoint(c, dir / "absent.pt"), std::runtime_error, "absent.pt");
+}
+
+// The free score chosen is the candidate best by the objective: a volume of one occupied class
+// predicted with one, two or three of its four voxels (a sweep of rising density), where a denser
+// prediction gains IoU_geo and a wrong class loses mIoU.
+TEST(OccNetCalibration, TheObjectiveChoosesAmongTheCandidates) {
+  const VoxelGridSpec spec = VoxelGridSpec::preset("openocc_v1");
+  OccupancyVolume gt(spec, VolumeFrame::Lidar, ClassScheme::OpenOcc);
+  std::fill(gt.labels().begin(), gt.labels().end(), openocc::kFree);
+  for (int i = 0; i < 4; ++i) gt.labels()[static_cast<std::size_t>(i)] = 0;  // barrier
+  OccValidation v(ClassScheme::OpenOcc);
+  v.free_scores = {0.5, 0.3, 0.1};
+  for (int k = 0; k < 3; ++k) {
+    OccupancyVolume p(spec, VolumeFrame::Lidar, ClassScheme::OpenOcc);
+    std::fill(p.labels().begin(), p.labels().end(), openocc::kFree);
+    for (int i = 0; i <= k; ++i) p.labels()[static_cast<std::size_t>(i)] = (k == 2 && i == 2) ? 1 : 0;
+    v.by_free_score.emplace_back(ClassScheme::OpenOcc);
+    v.by_free_score.back().add(p, gt, false);
+  }
+  // IoU_geo 1/4, 2/4, 3/4; barrier IoU 1/4, 2/4, 2/4 with a bicycle voxel (IoU 0) in the third.
+  EXPECT_EQ(calibratedFreeScore(v, "iou_geo"), 0.1);
+  EXPECT_EQ(calibratedFreeScore(v, "miou"), 0.3);
+  EXPECT_EQ(calibratedFreeScore(v, "sum"), 0.1);
+  v.free_scores.clear();
+  EXPECT_THROW(calibratedFreeScore(v, "miou"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace occloop
+
