@@ -99,10 +99,15 @@ class PlotFrame {
       x_lo_ = std::min(x_lo_, v.x()), x_hi_ = std::max(x_hi_, v.x());
       y_lo_ = std::min(y_lo_, v.y()), y_hi_ = std::max(y_hi_, v.y());
     }
-    const double px = std::max(1e-9, 0.08 * (x_hi_ - x_lo_)), py = std::max(1e-9, 0.08 * (y_hi_ - y_lo_));
-    x_lo_ -= px, x_hi_ += px, y_lo_ -= py, y_hi_ += py;
-    if (x_hi_ - x_lo_ < 1e-6) x_lo_ -= 1, x_hi_ += 1;
-    if (y_hi_ - y_lo_ < 1e-6) y_lo_ -= 1, y_hi_ += 1;
+    // A range of one value spans that value +- 1 (the ticks stay round: one epoch at x = 1 reads
+    // 0 ... 2); any other is padded by 8% each side.
+    const auto widen = [](double& lo, double& hi) {
+      const double pad = hi - lo < 1e-6 ? 1.0 : 0.08 * (hi - lo);
+      lo -= pad;
+      hi += pad;
+    };
+    widen(x_lo_, x_hi_);
+    widen(y_lo_, y_hi_);
   }
   Eigen::Vector2d toPx(double x, double y) const {
     return {left_ + (x - x_lo_) / (x_hi_ - x_lo_) * (right_ - left_), bottom_ - (y - y_lo_) / (y_hi_ - y_lo_) * (bottom_ - top_)};

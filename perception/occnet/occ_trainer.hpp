@@ -35,6 +35,11 @@ namespace occloop {
 
 struct OccLosses {
   double occupancy = 0.0, flow = 0.0, segmentation = 0.0, detection = 0.0, total = 0.0;
+  OccLosses& operator+=(const OccLosses& o) {
+    occupancy += o.occupancy, flow += o.flow, segmentation += o.segmentation, detection += o.detection, total += o.total;
+    return *this;
+  }
+  OccLosses dividedBy(double n) const { return {occupancy / n, flow / n, segmentation / n, detection / n, total / n}; }
 };
 
 // The unnormalized losses of one output row against row `row` of the targets: the focal-loss sum,

@@ -307,6 +307,7 @@ struct OccTrainConfig {
   OccLossWeights losses;
   int64_t validate_every = 1;  // epochs
   int64_t resume_every = 0;    // steps between mid-epoch resume points (0: at the epochs' ends only)
+  int64_t loss_log_steps = 50;  // steps.jsonl: the training loss's mean over each window of this many iterations
   // A checkpoint (model.pt, its model config beside it) whose tensors start a fresh run wherever
   // this model has a tensor of the same name and shape (fine-tuning; the others keep their
   // initialization, and train-occ lists them); empty: from scratch. Not read on a resume.
@@ -327,6 +328,7 @@ struct OccTrainConfig {
     a("losses", losses);
     a("validate_every", validate_every, Domain::closed(1, 100000));
     a("resume_every", resume_every, Domain::closed(0, 100000000));
+    a("loss_log_steps", loss_log_steps, Domain::closed(1, 100000000));
     a("init_from", init_from);
     a("calibrate_free_score", calibrate_free_score);
   }

@@ -141,16 +141,91 @@ std::vector<EpochRecord> readEpochs(const fs::path& file) {
   return out;
 }
 
-// Loss per epoch and the validation metrics (x 100) per validated epoch.
-void writeCurves(const std::vector<EpochRecord>& epochs, const fs::path& file) {
+// The training loss over windows of train.loss_log_steps iterations (steps.jsonl, a line per
+// window, its mean), so that the curves show a run of one or two long epochs descending. A window
+// that spans a resume point averages the steps after it; a resumed run drops the lines past its
+// resume point.
+
+struct StepRecord {
+  int64_t iteration = 0;
+  double epoch = 0.0;  // iteration / steps per epoch
+  OccLosses loss;
+  double learning_rate = 0.0;
+};
+
+class LossLog {
+ public:
+  LossLog(fs::path file, int64_t window, bool writer) : file_(std::move(file)), window_(window), writer_(writer) {}
+
+  // Reads the lines up to `iteration` (where the run resumes; 0: a fresh run, none) and keeps only them.
+  void keepUpTo(int64_t iteration) {
+    if (!writer_) return;
+    requireRegularFileIfPresent(file_);
+    std::ifstream in(file_);
+    std::string kept;
+    int line_no = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++line_no;
+      if (line.empty()) continue;
+      try {
+        const auto j = nlohmann::json::parse(line);
+        if (j.at("iteration").get<int64_t>() > iteration) break;
+        records_.push_back({j.at("iteration"), j.at("epoch"),
+                            {j.at("loss_occupancy"), j.at("loss_flow"), j.at("loss_segmentation"), j.at("loss_detection"),
+                             j.at("loss")}, j.at("learning_rate")});
+        kept += line + "\n";
+      } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(file_.string() + ":" + std::to_string(line_no) + ": " + e.what());
+      }
+    }
+    writeFileAtomically(file_, kept);
+  }
+
+  // After each step: its losses; at a window's last iteration, the window's mean written.
+  void add(int64_t iteration, double epoch, const OccLosses& l, double learning_rate) {
+    sum_ += l;
+    ++n_;
+    if (iteration % window_ != 0) return;
+    records_.push_back({iteration, epoch, sum_.dividedBy(static_cast<double>(n_)), learning_rate});
+    sum_ = {};
+    n_ = 0;
+    if (!writer_) return;
+    const auto& r = records_.back();
+    std::ofstream(file_, std::ios::app) << nlohmann::json{{"iteration", r.iteration}, {"epoch", r.epoch},
+                                                          {"loss", r.loss.total}, {"loss_occupancy", r.loss.occupancy},
+                                                          {"loss_flow", r.loss.flow},
+                                                          {"loss_segmentation", r.loss.segmentation},
+                                                          {"loss_detection", r.loss.detection},
+                                                          {"learning_rate", r.learning_rate}}.dump()
+                                       << "\n";
+  }
+
+  const std::vector<StepRecord>& records() const { return records_; }
+
+ private:
+  fs::path file_;
+  int64_t window_;
+  bool writer_;
+  std::vector<StepRecord> records_;
+  OccLosses sum_;
+  int64_t n_ = 0;
+};
+
+// The training loss (per steps.jsonl window where the run logged any, else per epoch) and the
+// validation metrics (x 100) per validated epoch.
+void writeCurves(const std::vector<EpochRecord>& epochs, const std::vector<StepRecord>& steps, const fs::path& file) {
   LineSeries loss{"training loss", {40, 90, 200}, {}, {}, {}}, occ{"occupancy (focal)", {220, 120, 50}, {}, {}, {}},
       det{"detection", {120, 120, 120}, {}, {}, {}};
   LineSeries miou{"mIoU", {40, 150, 80}, {}, {}, {}}, geo{"IoU_geo", {150, 60, 160}, {}, {}, {}},
       fg{"foreground mIoU", {200, 60, 60}, {}, {}, {}};
+  const auto addLoss = [&](double x, const OccLosses& l) {
+    loss.x.push_back(x), loss.y.push_back(l.total);
+    occ.x.push_back(x), occ.y.push_back(l.occupancy);
+    if (l.detection > 0) det.x.push_back(x), det.y.push_back(l.detection);
+  };
+  for (const auto& s : steps) addLoss(s.epoch, s.loss);
   for (const auto& e : epochs) {
-    loss.x.push_back(e.epoch), loss.y.push_back(e.train.total);
-    occ.x.push_back(e.epoch), occ.y.push_back(e.train.occupancy);
-    if (e.train.detection > 0) det.x.push_back(e.epoch), det.y.push_back(e.train.detection);
+    if (steps.empty()) addLoss(static_cast<double>(e.epoch), e.train);
     if (!e.validated) continue;
     miou.x.push_back(e.epoch), miou.y.push_back(100 * e.miou);
     geo.x.push_back(e.epoch), geo.y.push_back(100 * e.iou_geo);
@@ -158,7 +233,9 @@ void writeCurves(const std::vector<EpochRecord>& epochs, const fs::path& file) {
   }
   std::vector<LineSeries> losses = {loss, occ};
   if (!det.x.empty()) losses.push_back(det);
-  const ImageRGB top = lineChart("train-occ: training loss per epoch", "epoch", "loss", losses);
+  const ImageRGB top = lineChart(steps.empty() ? "train-occ: training loss per epoch"
+                                               : "train-occ: training loss (steps.jsonl: a window's mean)",
+                                 "epoch", "loss", losses);
   const ImageRGB bottom = lineChart("validation (camera mask)", "epoch", "%", {miou, geo, fg});
   ImageRGB both(top.width, top.height + bottom.height);
   std::copy(top.pixels.begin(), top.pixels.end(), both.pixels.begin());
@@ -283,6 +360,7 @@ struct EpochContext {
   bool writer = false;
   std::function<void(const OccResumePoint&)> save_point;  // a mid-epoch resume point
   int64_t* steps_left = nullptr;                          // --stop-after-steps: this run's steps left (-1: no limit)
+  LossLog* log = nullptr;
 };
 
 struct EpochResult {
@@ -320,10 +398,10 @@ EpochResult trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccE
     const OccBatch b = next.get();
     if (step + 1 < steps) next = read(step + 1);
     const OccLosses l = trainer.step(b, ctx.total_iterations);
-    auto& sum = point.sums;
-    sum.total += l.total, sum.occupancy += l.occupancy, sum.flow += l.flow, sum.segmentation += l.segmentation,
-        sum.detection += l.detection;
+    point.sums += l;
     ++point.steps_into_epoch;
+    ctx.log->add(trainer.iteration(), static_cast<double>(trainer.iteration()) / static_cast<double>(steps), l,
+                 trainer.learningRate());
     progress.advance(static_cast<int64_t>(b.size()));
     if (cfg.train.resume_every > 0 && point.steps_into_epoch % cfg.train.resume_every == 0 && step + 1 < steps) ctx.save_point(point);
   }
@@ -333,9 +411,7 @@ EpochResult trainEpoch(OccTrainer& trainer, const OccFrameSet& train, const OccE
     std::cout << fmt::format("  data.temporal streams: {} samples started without their scene's state (a resume, or "
                              "another process trained the previous frame)\n", misses);
   }
-  const double n = static_cast<double>(std::max<int64_t>(1, point.steps_into_epoch));
-  const auto& sum = point.sums;
-  return {{sum.occupancy / n, sum.flow / n, sum.segmentation / n, sum.detection / n, sum.total / n}, false};
+  return {point.sums.dividedBy(static_cast<double>(std::max<int64_t>(1, point.steps_into_epoch))), false};
 }
 
 // Where the run stands (resume.pt unless --restart) and the epochs it recorded.
@@ -357,7 +433,7 @@ OccResumePoint resumeOrStart(OccTrainer& trainer, const fs::path& out, bool rest
   return point;
 }
 
-void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epochs, const fs::path& out) {
+void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epochs, const LossLog& log, const fs::path& out) {
   std::string lines;
   for (const auto& e : epochs) lines += toJson(e).dump() + "\n";
   writeFileAtomically(out / "epochs.jsonl", lines);
@@ -365,7 +441,7 @@ void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epoc
   if (epochs.back().free_score) saved.heads.free_score = *epochs.back().free_score;
   saveOccNetCheckpoint(trainer.model(), out / "model.pt", &saved);
   trainer.saveResume(out / "resume.pt", {epochs.back().epoch, 0, {}});
-  writeCurves(epochs, out / "curves.png");
+  writeCurves(epochs, log.records(), out / "curves.png");
 }
 
 // train.init_from on a fresh run: the checkpoint's tensors that fit, and what they do not cover.
@@ -426,14 +502,19 @@ void trainOccNet(const OccTrainingRun& run, const OccExperimentConfig& cfg, cons
   std::vector<EpochRecord> epochs;
   OccResumePoint point = resumeOrStart(trainer, out, run.restart, writer, epochs);
   if (trainer.iteration() == 0 && !cfg.train.init_from.empty()) initialize(trainer, cfg.train.init_from, writer);
+  LossLog log(out / "steps.jsonl", cfg.train.loss_log_steps, writer);
+  log.keepUpTo(trainer.iteration());
   int64_t steps_left = run.stop_after_steps > 0 ? run.stop_after_steps : -1;
   for (int64_t epoch = point.epochs_done; epoch < cfg.train.epochs; ++epoch) {
     const Stopwatch watch;
     EpochRecord r;
     r.epoch = epoch + 1;
-    EpochContext ctx{epoch, steps_per_epoch * cfg.train.epochs, writer, [&](const OccResumePoint& p) {
-                       if (writer) trainer.saveResume(out / "resume.pt", p);
-                     }, &steps_left};
+    const auto savePoint = [&](const OccResumePoint& p) {
+      if (!writer) return;
+      trainer.saveResume(out / "resume.pt", p);
+      writeCurves(epochs, log.records(), out / "curves.png");
+    };
+    EpochContext ctx{epoch, steps_per_epoch * cfg.train.epochs, writer, savePoint, &steps_left, &log};
     const EpochResult result = trainEpoch(trainer, train, cfg, ctx, point);
     if (result.stopped) {
       if (writer) {
@@ -453,11 +534,11 @@ void trainOccNet(const OccTrainingRun& run, const OccExperimentConfig& cfg, cons
                                r.train.segmentation, r.train.detection, r.learning_rate, r.seconds);
       if (r.epoch % cfg.train.validate_every == 0 || r.epoch == cfg.train.epochs) r = validate(trainer, val, cfg, device, r);
       epochs.push_back(r);
-      writeEpochOutputs(trainer, epochs, out);
+      writeEpochOutputs(trainer, epochs, log, out);
     }
     if (group) group->barrier();
   }
-  if (writer) std::cout << fmt::format("train-occ: written {}/ (model.pt + model.pt.yaml, epochs.jsonl, curves.png, resume.pt)\n", out.string());
+  if (writer) std::cout << fmt::format("train-occ: written {}/ (model.pt + model.pt.yaml, epochs.jsonl, steps.jsonl, curves.png, resume.pt)\n", out.string());
 }
 
 std::vector<FreeScoreRow> freeScoreSweep(const OccValidation& v) {

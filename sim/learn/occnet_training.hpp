@@ -5,7 +5,8 @@
 // chooses nothing but, with train.calibrate_free_score, the free score written into model.pt.yaml
 // (so its figures at that score are not held-out ones: another set's are, as eval-occ's). An interrupted run resumes from resume.pt
 // (written after every epoch) when started again with the same model config; epochs.jsonl and
-// curves.png grow an epoch at a time.
+// curves.png grow an epoch at a time, steps.jsonl (the loss per
+// train.loss_log_steps window) as it goes.
 
 #include <torch/torch.h>
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -20,11 +21,13 @@ namespace occloop {
 namespace {
 using testing::occloop;
 
-// The tiny OccNet config trained for `epochs` on a few frames of the tiny set.
+// The tiny OccNet config trained for `epochs` on a few frames of the tiny set, the loss logged
+// every step.
 std::string tinyTraining(int epochs) {
   std::string cfg = testing::readText(testing::projectRoot() / "configs/perception/occnet_tiny.yaml");
   cfg.replace(cfg.find("epochs: 6"), 9, "epochs: " + std::to_string(epochs));
   cfg.replace(cfg.find("  queue: 2\n"), 11, "  queue: 2\n  max_train_frames: 3\n  max_val_frames: 2\n");
+  cfg.replace(cfg.find("  min_lr_ratio: 0.001\n"), 22, "  min_lr_ratio: 0.001\n  loss_log_steps: 1\n");
   return cfg;
 }
 
@@ -109,6 +112,8 @@ TEST(TrainOccCli, StopsAfterStepsAndResumesWithinTheEpoch) {
   ASSERT_EQ(stopped.code, 0) << stopped.out;
   EXPECT_NE(stopped.out.find("stopped after 2 steps"), std::string::npos) << stopped.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "sliced" / "epochs.jsonl"));
+  const std::string two_steps = testing::readText(dir / "sliced" / "steps.jsonl");
+  EXPECT_EQ(std::count(two_steps.begin(), two_steps.end(), '\n'), 2) << two_steps;
   const auto resumed = occloop("train-occ" + common + " --out " + (dir / "sliced").string());
   ASSERT_EQ(resumed.code, 0) << resumed.out;
   EXPECT_NE(resumed.out.find("resuming after epoch 0 and 2 steps of the next"), std::string::npos) << resumed.out;
@@ -117,6 +122,10 @@ TEST(TrainOccCli, StopsAfterStepsAndResumesWithinTheEpoch) {
     return nlohmann::json::parse(testing::readText(dir / run / "epochs.jsonl"))["loss"].get<double>();
   };
   EXPECT_DOUBLE_EQ(loss("whole"), loss("sliced"));
+  // The per-step losses too (steps.jsonl, a window of one step): the resumed run's are the whole run's.
+  const std::string steps = testing::readText(dir / "whole" / "steps.jsonl");
+  EXPECT_EQ(std::count(steps.begin(), steps.end(), '\n'), 3) << steps;
+  EXPECT_EQ(testing::readText(dir / "sliced" / "steps.jsonl"), steps);
   std::string streams = tinyTraining(1);
   streams.replace(streams.find("  queue: 2\n"), 11,
                   "  queue: 2\n  temporal: streams\n  streams: 2\n  resample: foreground_priority\n");
