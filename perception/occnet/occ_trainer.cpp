@@ -479,7 +479,8 @@ OccNet loadOccNetCheckpoint(const std::filesystem::path& file, const OccNetConfi
   return model;
 }
 
-OccInitReport initializeFromCheckpoint(OccNet& model, const std::filesystem::path& file) {
+OccInitReport initializeFromCheckpoint(OccNet& model, const std::filesystem::path& file,
+                                       const std::vector<std::string>& prefixes) {
   OccNet source = loadOccNetCheckpoint(file);
   std::map<std::string, torch::Tensor> from;
   for (const auto& item : source->named_parameters()) from.emplace(item.key(), item.value());
@@ -487,6 +488,10 @@ OccInitReport initializeFromCheckpoint(OccNet& model, const std::filesystem::pat
   OccInitReport report;
   torch::NoGradGuard no_grad;
   auto copy = [&](const std::string& name, torch::Tensor& to) {
+    const bool taken = prefixes.empty() || std::any_of(prefixes.begin(), prefixes.end(), [&](const std::string& p) {
+                         return name.rfind(p, 0) == 0;
+                       });
+    if (!taken) return;
     ++report.tensors;
     const auto it = from.find(name);
     if (it == from.end()) {

@@ -208,13 +208,15 @@ void saveOccNetCheckpoint(OccNet& model, const std::filesystem::path& file, cons
 OccNet loadOccNetCheckpoint(const std::filesystem::path& file, const OccNetConfig* expected = nullptr);
 
 // train.init_from: copies into `model` every parameter and buffer of the checkpoint `file` that
-// has the same name and shape. Returns what it did; std::runtime_error naming the file when the
-// checkpoint cannot be loaded or shares no tensor with the model.
+// has the same name and shape, of those whose names start with one of `prefixes` (empty: all).
+// Returns what it did; std::runtime_error naming the file when the checkpoint cannot be loaded or
+// gives no tensor to the model.
 struct OccInitReport {
-  int64_t copied = 0, tensors = 0;   // of the model's
+  int64_t copied = 0, tensors = 0;   // of the model's (those the prefixes take)
   std::vector<std::string> fresh;    // the model's tensors the checkpoint does not have
   std::vector<std::string> reshaped; // the ones it has with another shape (kept fresh)
 };
-OccInitReport initializeFromCheckpoint(OccNet& model, const std::filesystem::path& file);
+OccInitReport initializeFromCheckpoint(OccNet& model, const std::filesystem::path& file,
+                                       const std::vector<std::string>& prefixes = {});
 
 }  // namespace occloop

@@ -311,7 +311,11 @@ struct OccTrainConfig {
   // A checkpoint (model.pt, its model config beside it) whose tensors start a fresh run wherever
   // this model has a tensor of the same name and shape (fine-tuning; the others keep their
   // initialization, and train-occ lists them); empty: from scratch. Not read on a resume.
+  // init_from_prefixes limits it to the tensors whose names start with one of them (e.g.
+  // [backbone., neck., camera_embeds, level_embeds]: only the image features, for another kind);
+  // empty: all.
   std::string init_from;
+  std::vector<std::string> init_from_prefixes;
   FreeScoreCalibration calibrate_free_score;
   template <class A>
   void visit(A& a) {
@@ -330,6 +334,7 @@ struct OccTrainConfig {
     a("resume_every", resume_every, Domain::closed(0, 100000000));
     a("loss_log_steps", loss_log_steps, Domain::closed(1, 100000000));
     a("init_from", init_from);
+    a("init_from_prefixes", init_from_prefixes);
     a("calibrate_free_score", calibrate_free_score);
   }
 };

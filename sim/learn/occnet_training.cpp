@@ -445,15 +445,17 @@ void writeEpochOutputs(OccTrainer& trainer, const std::vector<EpochRecord>& epoc
 }
 
 // train.init_from on a fresh run: the checkpoint's tensors that fit, and what they do not cover.
-void initialize(OccTrainer& trainer, const fs::path& checkpoint, bool writer) {
-  const OccInitReport r = initializeFromCheckpoint(trainer.model(), checkpoint);
+void initialize(OccTrainer& trainer, const OccTrainConfig& train, bool writer) {
+  const fs::path checkpoint = train.init_from;
+  const OccInitReport r = initializeFromCheckpoint(trainer.model(), checkpoint, train.init_from_prefixes);
   if (!writer) return;
   auto names = [](const std::vector<std::string>& list) {
     std::string text;
     for (const auto& n : list) text += (text.empty() ? "" : ", ") + n;
     return text;
   };
-  std::cout << fmt::format("train-occ: started from {}: {} of {} tensors{}{}\n", checkpoint.string(), r.copied, r.tensors,
+  std::cout << fmt::format("train-occ: started from {}: {} of {} tensors{}{}{}\n", checkpoint.string(), r.copied, r.tensors,
+                           train.init_from_prefixes.empty() ? "" : " (those under init_from_prefixes)",
                            r.fresh.empty() ? "" : "; new: " + names(r.fresh),
                            r.reshaped.empty() ? "" : "; of another shape, new: " + names(r.reshaped));
 }
@@ -501,7 +503,7 @@ void trainOccNet(const OccTrainingRun& run, const OccExperimentConfig& cfg, cons
   setClassBalance(trainer, train, cfg, writer);
   std::vector<EpochRecord> epochs;
   OccResumePoint point = resumeOrStart(trainer, out, run.restart, writer, epochs);
-  if (trainer.iteration() == 0 && !cfg.train.init_from.empty()) initialize(trainer, cfg.train.init_from, writer);
+  if (trainer.iteration() == 0 && !cfg.train.init_from.empty()) initialize(trainer, cfg.train, writer);
   LossLog log(out / "steps.jsonl", cfg.train.loss_log_steps, writer);
   log.keepUpTo(trainer.iteration());
   int64_t steps_left = run.stop_after_steps > 0 ? run.stop_after_steps : -1;

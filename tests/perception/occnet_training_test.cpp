@@ -248,6 +248,15 @@ TEST(OccNetUpsample, AFineTunedModelStartsAsANearestNeighbourCopyOfItsCheckpoint
   EXPECT_NE(std::find(w.reshaped.begin(), w.reshaped.end(), "occupancy_head.mlp.0.weight"), w.reshaped.end());
   EXPECT_LT(w.copied, r.copied);
   OCCLOOP_EXPECT_THROW_WITH(initializeFromCheckpoint(c, dir / "absent.pt"), std::runtime_error, "absent.pt");
+  // Only the image features, into another kind: the backbone and the FPN, nothing else.
+  OccNet bevnet(tinyConfig("bevnet"));
+  const OccInitReport f = initializeFromCheckpoint(bevnet, dir / "model.pt", {"backbone.", "neck."});
+  EXPECT_EQ(f.copied, f.tensors);
+  EXPECT_TRUE(torch::equal(bevnet->backbone->named_parameters().begin()->value(),
+                           a->backbone->named_parameters().begin()->value()));
+  EXPECT_FALSE(torch::equal(bevnet->named_parameters()["camera_embeds"], a->named_parameters()["camera_embeds"]));
+  OCCLOOP_EXPECT_THROW_WITH(initializeFromCheckpoint(bevnet, dir / "model.pt", {"no_such."}), std::runtime_error,
+                            "no tensor of it fits");
 }
 
 // The free score chosen is the candidate best by the objective: a volume of one occupied class
