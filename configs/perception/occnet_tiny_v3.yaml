@@ -1,7 +1,7 @@
 # OccNet tiny's third recipe, trained to replace models/occnet_tiny (it becomes occnet_tiny.yaml
 # with its checkpoint): occnet_tiny_v2.yaml's model and data with a finer output. The 2 x 2 x 1 m
 # grid caps what any model can score on the 0.5 m ground truth (its exact labels seen through that
-# grid: IoU_geo 54.8, below the per-voxel prior's 53.0 by less than two points), so the occupancy
+# grid: IoU_geo 54.8, only 1.8 points above the per-voxel prior's 53.0), so the occupancy
 # head upsamples x 2 in each axis (heads.upsample, a learned voxel shuffle of its hidden features)
 # and trains on the labels at 1 x 1 x 0.5 m (16 x 100 x 100; ceiling IoU_geo 89.8, mIoU 72.5, car
 # 74.8, pedestrian 47.3). Fine-tuned for one epoch from v2's first epoch
