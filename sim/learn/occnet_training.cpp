@@ -59,15 +59,19 @@ std::vector<FreeScoreRow> freeScoreRowsFromJson(const nlohmann::json& j) {
   return rows;
 }
 
+// The losses' keys of epochs.jsonl and steps.jsonl (loss_detection 0 where a file lacks it).
+void addLosses(nlohmann::json& j, const OccLosses& l) {
+  j["loss"] = l.total, j["loss_occupancy"] = l.occupancy, j["loss_flow"] = l.flow;
+  j["loss_segmentation"] = l.segmentation, j["loss_detection"] = l.detection;
+}
+
+OccLosses lossesFromJson(const nlohmann::json& j) {
+  return {j.at("loss_occupancy"), j.at("loss_flow"), j.at("loss_segmentation"), j.value("loss_detection", 0.0), j.at("loss")};
+}
+
 nlohmann::json toJson(const EpochRecord& r) {
-  nlohmann::json j = {{"epoch", r.epoch},
-                      {"loss", r.train.total},
-                      {"loss_occupancy", r.train.occupancy},
-                      {"loss_flow", r.train.flow},
-                      {"loss_segmentation", r.train.segmentation},
-                      {"loss_detection", r.train.detection},
-                      {"learning_rate", r.learning_rate},
-                      {"seconds", r.seconds}};
+  nlohmann::json j = {{"epoch", r.epoch}, {"learning_rate", r.learning_rate}, {"seconds", r.seconds}};
+  addLosses(j, r.train);
   if (r.validated) {
     j["val"] = {{"miou", r.miou}, {"iou_geo", r.iou_geo}, {"foreground_miou", r.foreground_miou},
                 {"miou_all_voxels", r.miou_all}, {"iou_geo_all_voxels", r.iou_geo_all}};
@@ -92,8 +96,7 @@ nlohmann::json toJson(const EpochRecord& r) {
 EpochRecord fromJson(const nlohmann::json& j) {
   EpochRecord r;
   r.epoch = j.at("epoch");
-  r.train = {j.at("loss_occupancy"), j.at("loss_flow"), j.at("loss_segmentation"), j.value("loss_detection", 0.0),
-             j.at("loss")};
+  r.train = lossesFromJson(j);
   r.learning_rate = j.at("learning_rate");
   r.seconds = j.at("seconds");
   if (j.contains("val")) {
@@ -170,9 +173,7 @@ class LossLog {
       try {
         const auto j = nlohmann::json::parse(line);
         if (j.at("iteration").get<int64_t>() > iteration) break;
-        records_.push_back({j.at("iteration"), j.at("epoch"),
-                            {j.at("loss_occupancy"), j.at("loss_flow"), j.at("loss_segmentation"), j.at("loss_detection"),
-                             j.at("loss")}, j.at("learning_rate")});
+        records_.push_back({j.at("iteration"), j.at("epoch"), lossesFromJson(j), j.at("learning_rate")});
         kept += line + "\n";
       } catch (const nlohmann::json::exception& e) {
         throw std::runtime_error(file_.string() + ":" + std::to_string(line_no) + ": " + e.what());
@@ -191,13 +192,9 @@ class LossLog {
     n_ = 0;
     if (!writer_) return;
     const auto& r = records_.back();
-    std::ofstream(file_, std::ios::app) << nlohmann::json{{"iteration", r.iteration}, {"epoch", r.epoch},
-                                                          {"loss", r.loss.total}, {"loss_occupancy", r.loss.occupancy},
-                                                          {"loss_flow", r.loss.flow},
-                                                          {"loss_segmentation", r.loss.segmentation},
-                                                          {"loss_detection", r.loss.detection},
-                                                          {"learning_rate", r.learning_rate}}.dump()
-                                       << "\n";
+    nlohmann::json j = {{"iteration", r.iteration}, {"epoch", r.epoch}, {"learning_rate", r.learning_rate}};
+    addLosses(j, r.loss);
+    std::ofstream(file_, std::ios::app) << j.dump() << "\n";
   }
 
   const std::vector<StepRecord>& records() const { return records_; }
