@@ -1,4 +1,4 @@
-# BEVNet at OccNet tiny's size (configs/perception/occnet_tiny.yaml), for the tiny comparison: the
+# BEVNet at OccNet tiny's size (configs/perception/occnet_tiny_v1.yaml), for the tiny comparison: the
 # same images, backbone, FPN, BEV and schedule; the paper's baseline's three BEV layers; each BEV
 # cell lifted to the 8 x 16 column by one Linear (no voxel decoder).
 model:

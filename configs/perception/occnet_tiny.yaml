@@ -1,31 +1,55 @@
-# OccNet at a size that trains on a 2-core CPU: the same architecture (BEV encoder, cascade voxel
-# decoder, temporal state, heads: occupancy + flow, BEV segmentation, and a 3-D detection head of
-# 100 queries and 2 layers) with a ResNet-18 of base width 16, a 50 x 50 BEV of 64 (2 m cells),
-# three voxel stages (Z 2/4/8), trained on the labels resampled to its 8 x 50 x 50 grid (2 x 2 x 1 m
-# voxels; evaluated on the 16 x 200 x 200 ground truth), images at 200 x 112. The shipped checkpoint is trained from it.
+# OccNet tiny, the shipped checkpoint's config (models/occnet_tiny), its third recipe:
+# occnet_tiny_v2.yaml's model and data with a finer output. The 2 x 2 x 1 m grid caps what any
+# model can score on the 0.5 m ground truth (its exact labels seen through that grid: IoU_geo 54.8,
+# only 1.8 points above the per-voxel prior's 53.0), so the occupancy head upsamples x 2 in each
+# axis (heads.upsample, a learned voxel shuffle of its hidden features) and trains on the labels
+# at 1 x 1 x 0.5 m (16 x 100 x 100; ceiling IoU_geo 89.8, mIoU 72.5, car 74.8, pedestrian 47.3).
+# Fine-tuned for one epoch from v2's first epoch (models/occnet_tiny_v2_epoch1), the upsampling
+# starting as a copy of each voxel. Its free score (heads.free_score) is the one the run chose on
+# the training set's validation split (train.calibrate_free_score; class-balanced losses make the
+# reference's 0.25 twice too dense); a rerun chooses again from the candidates.
 model:
   kind: occnet
   input:
     channels: [CAM_FRONT, CAM_FRONT_RIGHT, CAM_FRONT_LEFT, CAM_BACK, CAM_BACK_LEFT, CAM_BACK_RIGHT]
     image_size: [112, 200]
-  backbone: {depth: 18, base_width: 16, norm: group, out_stages: [2, 3]}
-  fpn: {channels: 64, levels: 2}
-  grid: {bev_h: 50, bev_w: 50, range: [-50, -50, -5, 50, 50, 3], occupancy: [8, 50, 50],
+  backbone: {depth: 18, base_width: 16, norm: group, out_stages: [1, 2, 3]}
+  fpn: {channels: 64, levels: 3}
+  grid: {bev_h: 50, bev_w: 50, range: [-50, -50, -5, 50, 50, 3], occupancy: [16, 100, 100],
          segmentation: [100, 100]}
   encoder: {embed_dims: 64, heads: 4, temporal_points: 4, spatial_points: 8, anchors: 4, ffn_dims: 128,
             layers: 1}
   decoder: {z: [2, 4, 8], channels: [32, 32, 16], layers_per_stage: 1, ffn_ratio: 2}
-  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4,
+  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.35, upsample: [2, 2, 2], class_prior: 0.01, segmentation_classes: 4,
           detection: {queries: 100, layers: 2, points: 4, max_boxes: 100}}
 data:
+  synth_config: configs/synth/occnet_train.yaml
   queue: 2
+  temporal: streams
+  streams: 16
+  resample: foreground_priority
+  min_foreground_fraction: 0.25
 train:
-  epochs: 6
+  epochs: 1
   batch_size: 1
-  learning_rate: 1.0e-3
-  backbone_lr_multiplier: 1.0   # from scratch: no ImageNet weights to preserve
+  learning_rate: 5.0e-4   # v2's rate where its first epoch ended
+  backbone_lr_multiplier: 1.0   # as v2 (trained from scratch: no ImageNet weights to preserve)
   weight_decay: 0.01
   grad_clip: 35
-  warmup_iterations: 50
+  warmup_iterations: 200
   warmup_ratio: 0.333333
   min_lr_ratio: 0.001
+  resume_every: 500
+  init_from: models/occnet_tiny_v2_epoch1/model.pt
+  calibrate_free_score:
+    candidates: [0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7]
+    objective: sum
+  losses:
+    occupancy: 4.0
+    occupancy_class_balance: inverse_sqrt_frequency
+    occupancy_class_weight_max: 10
+    flow: 0.25
+    segmentation: 1.0
+    segmentation_pos_weight: [1, 4, 10, 10]
+    detection_classes: 0.5
+    detection_boxes: 0.0625

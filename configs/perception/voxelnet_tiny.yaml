@@ -1,4 +1,4 @@
-# VoxelNet at OccNet tiny's size (configs/perception/occnet_tiny.yaml), for the tiny comparison: the
+# VoxelNet at OccNet tiny's size (configs/perception/occnet_tiny_v1.yaml), for the tiny comparison: the
 # same images, backbone, FPN and schedule; 2 x 50 x 50 voxel queries of 64 built from the images by
 # three 3-D query layers (the paper's baseline: 4 x 200 x 200 by three), lifted to the 8 x 16 column.
 model:

@@ -1,5 +1,5 @@
 occloop_version: 0.1.0
-git_commit: 43c8d9b473d7513d209f84a261acb3ac1315c881
+git_commit: b4bdf335ae1c90be3c5148b67b5669af81ff5e61
 git_dirty: true
 build_type: Release
 compiler: GNU 12.2.0

@@ -24,7 +24,7 @@ using testing::occloop;
 // The tiny OccNet config trained for `epochs` on a few frames of the tiny set, the loss logged
 // every step.
 std::string tinyTraining(int epochs) {
-  std::string cfg = testing::readText(testing::projectRoot() / "configs/perception/occnet_tiny.yaml");
+  std::string cfg = testing::readText(testing::projectRoot() / "configs/perception/occnet_tiny_v1.yaml");
   cfg.replace(cfg.find("epochs: 6"), 9, "epochs: " + std::to_string(epochs));
   cfg.replace(cfg.find("  queue: 2\n"), 11, "  queue: 2\n  max_train_frames: 3\n  max_val_frames: 2\n");
   cfg.replace(cfg.find("  min_lr_ratio: 0.001\n"), 22, "  min_lr_ratio: 0.001\n  loss_log_steps: 1\n");
@@ -187,7 +187,7 @@ TEST(TrainOccCli, CalibratesTheFreeScoreAndFineTunesFromTheCheckpoint) {
   EXPECT_EQ(cal["free_score"].get<double>(), chosen);
   EXPECT_EQ(cal["candidates"], sweep);
   EXPECT_EQ(loadOccNetCheckpoint(dir / "cal" / "model.pt")->config().heads.free_score, chosen);
-  const auto none = occloop("calibrate-occ --config " + root + "/configs/perception/occnet_tiny.yaml" + data +
+  const auto none = occloop("calibrate-occ --config " + root + "/configs/perception/occnet_tiny_v1.yaml" + data +
                             " --checkpoint " + (dir / "out" / "model.pt").string() + " --out " + (dir / "none").string());
   EXPECT_NE(none.code, 0);
   EXPECT_NE(none.out.find("train.calibrate_free_score.candidates"), std::string::npos) << none.out;
@@ -207,7 +207,7 @@ TEST(TrainOccCli, CalibratesTheFreeScoreAndFineTunesFromTheCheckpoint) {
 TEST(TrainOccCli, NcclBackendNeedsAnNcclBuildAndCuda) {
   testing::TempDir dir;
   const std::string root = testing::projectRoot().string();
-  const std::string common = " --config " + root + "/configs/perception/occnet_tiny.yaml --dataroot " +
+  const std::string common = " --config " + root + "/configs/perception/occnet_tiny_v1.yaml --dataroot " +
                              (dir / "none").string() + " --out " + (dir / "out").string() + " --processes 2 --backend nccl";
   const auto cpu = occloop("train-occ" + common);
   EXPECT_NE(cpu.code, 0);

@@ -1,15 +1,12 @@
-# OccNet tiny's third recipe, trained to replace models/occnet_tiny (it becomes occnet_tiny.yaml
-# with its checkpoint): occnet_tiny_v2.yaml's model and data with a finer output. The 2 x 2 x 1 m
-# grid caps what any model can score on the 0.5 m ground truth (its exact labels seen through that
-# grid: IoU_geo 54.8, only 1.8 points above the per-voxel prior's 53.0), so the occupancy
-# head upsamples x 2 in each axis (heads.upsample, a learned voxel shuffle of its hidden features)
-# and trains on the labels at 1 x 1 x 0.5 m (16 x 100 x 100; ceiling IoU_geo 89.8, mIoU 72.5, car
-# 74.8, pedestrian 47.3). Fine-tuned for one epoch from v2's first epoch
-# (models/occnet_tiny_v2_epoch1), the upsampling starting as a copy of each voxel, and its free
-# score chosen on the training set's validation split (train.calibrate_free_score): class-balanced
-# losses make the reference's 0.25 three times too dense.
+# BEVNet tiny's third recipe, trained to replace models/bevnet_tiny (it becomes bevnet_tiny.yaml
+# with its checkpoint): OccNet tiny's third recipe (configs/perception/occnet_tiny.yaml) on
+# bevnet_tiny_v2.yaml's model: the occupancy head upsamples x 2 in each axis to the 1 x 1 x 0.5 m
+# labels (16 x 100 x 100), fine-tuned for one epoch at lr 5e-4 from the end of v2's first epoch
+# (models/bevnet_tiny_v2_epoch1: `train-occ --config bevnet_tiny_v2.yaml --stop-after-steps 5812`),
+# its free score calibrated on the training set's validation split. The tiny comparison differs
+# in the model alone.
 model:
-  kind: occnet
+  kind: bevnet
   input:
     channels: [CAM_FRONT, CAM_FRONT_RIGHT, CAM_FRONT_LEFT, CAM_BACK, CAM_BACK_LEFT, CAM_BACK_RIGHT]
     image_size: [112, 200]
@@ -18,8 +15,8 @@ model:
   grid: {bev_h: 50, bev_w: 50, range: [-50, -50, -5, 50, 50, 3], occupancy: [16, 100, 100],
          segmentation: [100, 100]}
   encoder: {embed_dims: 64, heads: 4, temporal_points: 4, spatial_points: 8, anchors: 4, ffn_dims: 128,
-            layers: 1}
-  decoder: {z: [2, 4, 8], channels: [32, 32, 16], layers_per_stage: 1, ffn_ratio: 2}
+            layers: 3}
+  lift: {z: 8, channels: 16}   # Linear(64 -> 8 x 16) per BEV cell
   heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, upsample: [2, 2, 2], class_prior: 0.01, segmentation_classes: 4,
           detection: {queries: 100, layers: 2, points: 4, max_boxes: 100}}
 data:
@@ -40,7 +37,7 @@ train:
   warmup_ratio: 0.333333
   min_lr_ratio: 0.001
   resume_every: 500
-  init_from: models/occnet_tiny_v2_epoch1/model.pt
+  init_from: models/bevnet_tiny_v2_epoch1/model.pt
   calibrate_free_score:
     candidates: [0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7]
     objective: sum
