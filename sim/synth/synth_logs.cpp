@@ -149,8 +149,33 @@ class SceneGenerator {
   }
 
  private:
+  // The ego on the longest of up to 60 random routes. Where it cannot depart within 30 s (a queue
+  // fills its first edge), it is taken out and tried from another start edge, up to
+  // kEgoDepartureTries times; a scene whose first try departs draws what it always drew.
   void addEgo(TrafficSim& sim) {
+    constexpr int kEgoDepartureTries = 5;
+    constexpr double kDepartureWaitS = 30.0;
     Random rng(seed_ ^ 0xe90ULL);
+    std::vector<std::string> edges = egoEdges(sim);
+    for (int attempt = 1;; ++attempt) {
+      const TrafficSim::Route route = egoRoute(sim, edges, rng);
+      sim.addEgo("ego", route.edges, "ego", /*external=*/false);
+      const double give_up = sim.time() + kDepartureWaitS;
+      while (!sim.actor("ego") && sim.time() < give_up) sim.step();
+      if (sim.actor("ego")) return;
+      if (attempt == kEgoDepartureTries) {
+        throw std::runtime_error(fmt::format("{}: the ego could not depart within {:.0f} s from any of {} start edges", name_,
+                                             kDepartureWaitS, kEgoDepartureTries));
+      }
+      log().warn("{}: the ego could not depart from edge '{}' within {:.0f} s; trying another start edge", name_,
+                   route.edges.front(), kDepartureWaitS);
+      sim.removeVehicle("ego");
+      edges.erase(std::remove(edges.begin(), edges.end(), route.edges.front()), edges.end());
+    }
+  }
+
+  // The edges an ego route may use: those with a lane for vehicles.
+  std::vector<std::string> egoEdges(const TrafficSim& sim) const {
     std::vector<std::string> edges;
     for (const auto& id : sim.edgeIds()) {
       const SumoEdge* e = net_.edge(id);
@@ -158,6 +183,11 @@ class SceneGenerator {
         edges.push_back(id);
       }
     }
+    return edges;
+  }
+
+  // The longest of up to 60 random routes between the edges (the first long enough for the scene).
+  TrafficSim::Route egoRoute(const TrafficSim& sim, const std::vector<std::string>& edges, Random& rng) const {
     if (edges.size() < 2) throw std::runtime_error(name_ + ": the town has too few roads for an ego route");
     TrafficSim::Route best;
     for (int attempt = 0; attempt < 60; ++attempt) {
@@ -169,10 +199,7 @@ class SceneGenerator {
       if (best.length >= cfg_.scene_seconds * 10.0) break;
     }
     if (best.edges.empty()) throw std::runtime_error(name_ + ": no route for the ego");
-    sim.addEgo("ego", best.edges, "ego", /*external=*/false);
-    const double give_up = sim.time() + 30.0;
-    while (!sim.actor("ego") && sim.time() < give_up) sim.step();
-    if (!sim.actor("ego")) throw std::runtime_error(name_ + ": the ego could not depart within 30 s");
+    return best;
   }
 
   void writeStaticFiles() {

@@ -73,6 +73,11 @@ ActorState stateOf(const std::string& id, ActorKind kind) {
   s.center = Eigen::Vector3d(back.x(), back.y(), p.z);
   return s;
 }
+bool routeExists(const std::string& id) {
+  const std::vector<std::string> ids = libsumo::Route::getIDList();
+  return std::find(ids.begin(), ids.end(), id) != ids.end();
+}
+
 ActorState vehicleState(const std::string& id) { return stateOf<libsumo::Vehicle>(id, ActorKind::Vehicle); }
 ActorState personState(const std::string& id) { return stateOf<libsumo::Person>(id, ActorKind::Person); }
 
@@ -97,6 +102,7 @@ class LibsumoTrafficSim final : public TrafficSim {
   void addEgo(const std::string& id, const std::vector<std::string>& route_edges, const std::string& type_id,
               bool external) override;
   void addVehicle(const VehicleSpawn& spawn) override;
+  void removeVehicle(const std::string& id) override;
   void holdSpeed(const std::string& id, double speed) override;
   void stopAt(const std::string& id, const std::string& edge, double position, int lane) override;
   void forceLaneChange(const std::string& id, int lane, double duration) override;
@@ -155,7 +161,9 @@ std::vector<std::string> LibsumoTrafficSim::edgeIds() const {
 void LibsumoTrafficSim::addEgo(const std::string& id, const std::vector<std::string>& route_edges,
                                const std::string& type_id, bool external) {
   try {
-    const std::string route = id + "_route";
+    // A later ego of the same id (after removeVehicle) gets a route of its own.
+    std::string route = id + "_route";
+    for (int n = 2; routeExists(route); ++n) route = fmt::format("{}_route{}", id, n);
     libsumo::Route::add(route, route_edges);
     libsumo::Vehicle::add(id, route, type_id, "now");
     if (external) {
@@ -175,6 +183,14 @@ void LibsumoTrafficSim::addVehicle(const VehicleSpawn& v) {
                           fmt::format("{}", v.position), fmt::format("{}", v.speed));
   } catch (const libsumo::TraCIException& e) {
     throw std::runtime_error("TrafficSim: cannot add vehicle '" + v.id + "': " + e.what());
+  }
+}
+
+void LibsumoTrafficSim::removeVehicle(const std::string& id) {
+  try {
+    libsumo::Vehicle::remove(id);
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("TrafficSim: cannot remove '" + id + "': " + e.what());
   }
 }
 

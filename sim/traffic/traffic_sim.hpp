@@ -117,6 +117,8 @@ class TrafficSim {
     int lane = 0;
   };
   virtual void addVehicle(const VehicleSpawn& spawn) = 0;
+  // Takes a vehicle out, running or still waiting to depart (its id can then be added again).
+  virtual void removeVehicle(const std::string& id) = 0;
   // Holds a vehicle at `speed` from now on (0: it stops where it is and stays; SUMO's drivers
   // behind it brake or change lanes).
   virtual void holdSpeed(const std::string& id, double speed) = 0;

@@ -123,6 +123,32 @@ TEST_F(TrafficSimTest, EgoIsPlacedWhereItIsMovedAndCollisionsAreReported) {
   EXPECT_TRUE(collided);
 }
 
+// A vehicle standing at the start of the ego's first edge keeps the ego from departing; taken
+// out, the waiting ego can be added again under its id on another edge, and it departs.
+TEST_F(TrafficSimTest, RemovedVehiclesLeaveAndTheirIdCanBeAddedAgain) {
+  auto sim = TrafficSim::open(files());
+  const std::vector<std::string> edges = sim->edgeIds();
+  ASSERT_GE(edges.size(), 2u);
+  // Lane 1: the rightmost lane a vehicle may use (lane 0 is the sidewalk), where the ego departs.
+  sim->addVehicle({"blocker", "ego", {edges[0]}, sim->time(), 0.0, 0.0, 1});
+  sim->step();
+  ASSERT_TRUE(sim->actor("blocker"));
+  sim->holdSpeed("blocker", 0.0);
+  sim->addEgo("ego", {edges[0]}, "ego", /*external=*/false);
+  for (int k = 0; k < 30; ++k) sim->step();
+  EXPECT_FALSE(sim->actor("ego"));  // still waiting behind the blocker
+  sim->removeVehicle("ego");
+  sim->removeVehicle("blocker");
+  sim->step();
+  EXPECT_FALSE(sim->actor("blocker"));
+  sim->addEgo("ego", {edges[1]}, "ego", /*external=*/false);
+  sim->step();
+  sim->step();
+  const auto ego = sim->actor("ego");
+  ASSERT_TRUE(ego);
+  EXPECT_THROW(sim->removeVehicle("nobody"), std::runtime_error);
+}
+
 TEST(TrafficSimErrors, MissingAndMalformedFilesAreNamed) {
   testing::TempDir dir;
   OCCLOOP_EXPECT_THROW_WITH(TrafficSim::open({"", dir / "none.net.xml", {}, {}}), std::runtime_error,

@@ -1,0 +1,53 @@
+# The annotation issue's downstream study, the exact side: OccNet tiny fine-tuned on the exact
+# occupancy of the frames whose annotate-occ labels occnet_tiny_labels_annotated.yaml trains on,
+# the same frames (configs/synth/occnet_labels.yaml: 21 training scenes, 1,071 key frames, with
+# the 20 Hz sweeps the pipeline accumulates), both scored against the exact occupancy of the default
+# set's validation scenes. occnet_tiny.yaml's model and recipe (one epoch fine-tuned from
+# models/occnet_tiny_v2_epoch1, free score calibrated on the set's own validation labels); only
+# the labels differ between the two. The starting checkpoint was trained on exact labels (other
+# scenes), which both fine-tunes inherit.
+model:
+  kind: occnet
+  input:
+    channels: [CAM_FRONT, CAM_FRONT_RIGHT, CAM_FRONT_LEFT, CAM_BACK, CAM_BACK_LEFT, CAM_BACK_RIGHT]
+    image_size: [112, 200]
+  backbone: {depth: 18, base_width: 16, norm: group, out_stages: [1, 2, 3]}
+  fpn: {channels: 64, levels: 3}
+  grid: {bev_h: 50, bev_w: 50, range: [-50, -50, -5, 50, 50, 3], occupancy: [16, 100, 100],
+         segmentation: [100, 100]}
+  encoder: {embed_dims: 64, heads: 4, temporal_points: 4, spatial_points: 8, anchors: 4, ffn_dims: 128,
+            layers: 1}
+  decoder: {z: [2, 4, 8], channels: [32, 32, 16], layers_per_stage: 1, ffn_ratio: 2}
+  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.35, upsample: [2, 2, 2], class_prior: 0.01, segmentation_classes: 4,
+          detection: {queries: 100, layers: 2, points: 4, max_boxes: 100}}
+data:
+  synth_config: configs/synth/occnet_labels.yaml
+  queue: 2
+  temporal: streams
+  streams: 16
+  resample: foreground_priority
+  min_foreground_fraction: 0.25
+train:
+  epochs: 1
+  batch_size: 1
+  learning_rate: 5.0e-4   # v2's rate where its first epoch ended
+  backbone_lr_multiplier: 1.0   # as v2 (trained from scratch: no ImageNet weights to preserve)
+  weight_decay: 0.01
+  grad_clip: 35
+  warmup_iterations: 200
+  warmup_ratio: 0.333333
+  min_lr_ratio: 0.001
+  resume_every: 500
+  init_from: models/occnet_tiny_v2_epoch1/model.pt
+  calibrate_free_score:
+    candidates: [0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7]
+    objective: sum
+  losses:
+    occupancy: 4.0
+    occupancy_class_balance: inverse_sqrt_frequency
+    occupancy_class_weight_max: 10
+    flow: 0.25
+    segmentation: 1.0
+    segmentation_pos_weight: [1, 4, 10, 10]
+    detection_classes: 0.5
+    detection_boxes: 0.0625
