@@ -168,7 +168,7 @@ class SceneGenerator {
                                              kDepartureWaitS, kEgoDepartureTries));
       }
       log().warn("{}: the ego could not depart from edge '{}' within {:.0f} s; trying another start edge", name_,
-                   route.edges.front(), kDepartureWaitS);
+                 route.edges.front(), kDepartureWaitS);
       sim.removeVehicle("ego");
       edges.erase(std::remove(edges.begin(), edges.end(), route.edges.front()), edges.end());
     }

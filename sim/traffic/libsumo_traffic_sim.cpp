@@ -73,6 +73,7 @@ ActorState stateOf(const std::string& id, ActorKind kind) {
   s.center = Eigen::Vector3d(back.x(), back.y(), p.z);
   return s;
 }
+
 bool routeExists(const std::string& id) {
   const std::vector<std::string> ids = libsumo::Route::getIDList();
   return std::find(ids.begin(), ids.end(), id) != ids.end();
