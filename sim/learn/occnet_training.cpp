@@ -253,7 +253,8 @@ OccFrameSet frameSet(const nuscenes::Dataset& ds, const fs::path& dataroot, cons
   const fs::path index = dataroot / (train ? cfg.data.train_occupancy_index : cfg.data.val_occupancy_index);
   if (!fs::exists(index)) {
     throw ConfigError(fmt::format("{}: key 'data.{}_occupancy_index': {} does not exist (train-occ reads OpenOcc v1 "
-                                  "occupancy: the synthetic set writes it, convert-occ converts other layouts)",
+                                  "occupancy: the synthetic set writes it, annotate-occ makes it from LiDAR sweeps and boxes, "
+                                  "convert-occ converts other layouts)",
                                   config_file, train ? "train" : "val", index.string()));
   }
   try {
