@@ -1,13 +1,13 @@
-# The annotation issue's downstream study, the pipeline side: OccNet tiny fine-tuned on the labels
-# of `occloop annotate-occ DATAROOT --config configs/annotation/ablation/full.yaml --split
-# synth_train|synth_val --out DATAROOT/annotated` (the full pipeline, labels only) instead of the
-# exact occupancy of
-# the same frames (configs/synth/occnet_labels.yaml: 21 training scenes, 1,071 key frames, with
-# the 20 Hz sweeps the pipeline accumulates), both scored against the exact occupancy of the default
-# set's validation scenes. occnet_tiny.yaml's model and recipe (one epoch fine-tuned from
-# models/occnet_tiny_v2_epoch1, free score calibrated on the set's own validation labels); only
-# the labels differ between the two. The starting checkpoint was trained on exact labels (other
-# scenes), which both fine-tunes inherit.
+# The annotation issue's downstream study, the pipeline side: occnet_tiny.yaml fine-tuned on the
+# labels of `occloop annotate-occ DATAROOT --config configs/annotation/ablation/full.yaml --split
+# synth_train|synth_val --out DATAROOT/annotated` (the full pipeline, labels only) of
+# configs/synth/occnet_labels.yaml's frames (21 training scenes, 1,071 key frames, with the 20 Hz
+# sweeps the pipeline accumulates); the exact side is occnet_tiny.yaml itself with --dataroot on
+# that set. Both are scored against the exact occupancy of the default set's validation scenes.
+# occnet_tiny.yaml's model and recipe (one epoch fine-tuned from models/occnet_tiny_v2_epoch1,
+# free score calibrated on the set's own validation labels): only the two occupancy indexes differ
+# (and data.synth_config, which train-occ reads only without --dataroot). The starting checkpoint
+# was trained on exact labels (other scenes), which both fine-tunes inherit.
 model:
   kind: occnet
   input:

@@ -1,6 +1,7 @@
 # The set of the annotation issue's downstream study: OccNet tiny fine-tuned on the annotation
 # pipeline's labels (occloop annotate-occ) against the same model fine-tuned on the exact
-# occupancy of the same frames (configs/perception/occnet_tiny_labels_{exact,annotated}.yaml).
+# occupancy of the same frames (configs/perception/occnet_tiny_labels_annotated.yaml and
+# occnet_tiny.yaml with --dataroot on this set).
 # occnet_train.yaml's world and cameras (the models' input size) with 20 Hz LiDAR sweeps between
 # the key frames, which the pipeline accumulates, and fewer scenes: 24 scenes of 51 key frames
 # (1,224 key frames; 3 validation scenes). Seed 12: its scenes are neither occnet_train's (seed 11,
