@@ -8,7 +8,8 @@
 //                          planner), with untrained weights (the same cost as trained ones).
 //   BM_PlanLaneKeeping     the closed loop's lane-keeping planner (configs/planners/stp3_lanekeeping.yaml)
 //                          on the same street with a route: 2160 ramped candidates, twelve terms;
-//                          counters: milliseconds of each stage and term per call.
+//                          counters: milliseconds of each stage and term per call, candidates
+//                          scored in full; /1 as shipped (branch and bound), /0 scoring all.
 //   BM_SampleStp3          the ST-P3 sampler alone (1800 candidates x 6 poses).
 //   BM_RasterizeOccupancy  a 200 x 200 x 16 semantic volume with flow -> the 7-layer BEV stack.
 //   BM_RasterizeBoxes      60 boxes -> the BEV stack.
@@ -149,21 +150,28 @@ BENCHMARK(BM_PlanSampling)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 // The lane-keeping planner (configs/planners/stp3_lanekeeping.yaml) on the street, a route along
 // its right lane, the ego accelerating: 1800 + 360 ramped candidates, twelve cost terms; the
-// planner keeps its previous plan between calls, as in the closed loop.
+// planner keeps its previous plan between calls, as in the closed loop. /1 as shipped (pruning the
+// grid terms), /0 with every term on every candidate.
 void BM_PlanLaneKeeping(benchmark::State& state) {
-  const auto planner = makePlanner(loadPlannerConfig(std::filesystem::path(OCCLOOP_SOURCE_DIR) / "configs/planners/stp3_lanekeeping.yaml"));
+  YAML::Node yaml = loadPlannerYaml(std::filesystem::path(OCCLOOP_SOURCE_DIR) / "configs/planners/stp3_lanekeeping.yaml");
+  if (state.range(0) == 0) yaml["params"].remove("pruning");
+  const auto planner = makePlanner(plannerConfigFromYaml(yaml, "stp3_lanekeeping.yaml"));
   PlanningInput in = streetInput();
   for (double x = -5.0; x <= 80.0; x += 2.0) in.route_centreline.push_back({x, -1.75});
   in.ego.acceleration = 0.5;
   std::map<std::string, double> ms;
+  double scored = 0;
   for (auto _ : state) {
     const Plan plan = planner->plan(in);
     benchmark::DoNotOptimize(plan.chosen);
     for (const auto& [k, v] : plan.timings_ms) ms[k] += v;
+    scored += plan.costs.scored;
   }
   for (const auto& [k, v] : ms) state.counters[k + "_ms"] = v / state.iterations();
+  state.counters["scored"] = scored / state.iterations();
+  state.SetLabel(state.range(0) ? "pruning" : "every candidate scored");
 }
-BENCHMARK(BM_PlanLaneKeeping)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlanLaneKeeping)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_PlanPython(benchmark::State& state) {
   registerPythonPlanner();

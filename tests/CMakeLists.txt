@@ -81,6 +81,7 @@ occloop_test(occloop_planning_tests
     planning/pdm_planner_test.cpp
     planning/rasterizer_test.cpp
     planning/planner_test.cpp
+    planning/pruning_test.cpp
     planning/cost_weight_learning_test.cpp
     planning/open_loop_metrics_test.cpp
     planning/controller_test.cpp

@@ -49,3 +49,9 @@ params:
   normalization: {strategy: none, terms: [safety]}
   refiner: {name: none}
   command_selection: final_offset
+  # Branch and bound: the three terms that read the obstacle layers scored only on the candidates
+  # whose other terms leave them a chance; the same plan as scoring every candidate (PruningSpec in
+  # planning/planners/planner.hpp). drivable and lane_divider are not pruned: one pass gives both
+  # for every candidate, and on occupancy the chosen plan's lane_divider cost (about 6, its
+  # footprint near a painted line) would loosen the bound so far that nearly all are scored.
+  pruning: {terms: [safety, headway, stopping]}

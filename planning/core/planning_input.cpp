@@ -1,5 +1,6 @@
 #include "planning/core/planning_input.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -70,6 +71,22 @@ void CandidateSet::append(const Trajectory& t, float v0) {
     v.push_back(static_cast<float>(p.v));
   }
   initial_speed.push_back(v0);
+}
+
+CandidateSet CandidateSet::subset(const std::vector<int>& ids) const {
+  CandidateSet s;
+  s.steps = steps;
+  s.dt = dt;
+  s.resize(static_cast<int>(ids.size()));
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    s.initial_speed[j] = initial_speed.at(ids[j]);
+    const std::size_t from = static_cast<std::size_t>(index(ids[j], 0)), to = j * steps;
+    std::copy_n(x.begin() + from, steps, s.x.begin() + to);
+    std::copy_n(y.begin() + from, steps, s.y.begin() + to);
+    std::copy_n(yaw.begin() + from, steps, s.yaw.begin() + to);
+    std::copy_n(v.begin() + from, steps, s.v.begin() + to);
+  }
+  return s;
 }
 
 }  // namespace occloop

@@ -40,6 +40,8 @@ struct CandidateSet {
   int index(int c, int k) const { return c * steps + k; }
   Trajectory trajectory(int c) const;
   void append(const Trajectory& t, float v0);
+  // The candidates `ids` as a set of their own, in that order.
+  CandidateSet subset(const std::vector<int>& ids) const;
 };
 
 // Per-candidate costs broken down by term (after weighting and normalization), for inspection.
@@ -48,6 +50,7 @@ struct CostBreakdown {
   std::vector<std::vector<float>> values;  // [term][candidate]
   std::vector<float> total;                // [candidate]
   std::vector<double> term_ms;             // [term] evaluation time (ms), prefix sums included
+  int scored = 0;                          // candidates with every term scored (pruning: fewer)
 };
 
 struct Plan {

@@ -32,6 +32,7 @@ class SafetyCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "safety"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     const int n = c.size();
     out.assign(n, 0.f);
@@ -61,6 +62,7 @@ class HeadwayCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "headway"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     const int n = c.size();
     out.assign(n, 0.f);
@@ -85,6 +87,7 @@ class StaticLayerCost : public CostTerm {
   StaticLayerCost(std::string name, double clamp, Channel channel, double lane_radius = 0.0)
       : name_(std::move(name)), clamp_(clamp), channel_(channel), lane_radius_(lane_radius) {}
   std::string name() const override { return name_; }
+  bool nonNegative() const override { return true; }
   void prepare(CostContext& ctx) const override {
     if (lane_radius_ > 0) ctx.setLaneRadius(lane_radius_);
   }
@@ -120,6 +123,7 @@ class ComfortCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "comfort"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     const int n = c.size();
     out.assign(n, 0.f);
@@ -187,6 +191,7 @@ class BoxCollisionCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "box_collision"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     const int n = c.size();
     out.assign(n, 0.f);
@@ -237,6 +242,7 @@ class SpeedLimitCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "speed_limit"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext&, const CandidateSet& c, std::vector<float>& out) const override {
     const int n = c.size();
     out.assign(n, 0.f);
@@ -261,6 +267,7 @@ class LearnedVolumeCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "learned_volume"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     const CostVolume* volume = ctx.costVolume();
     if (!volume) {

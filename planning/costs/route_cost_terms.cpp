@@ -66,6 +66,7 @@ class RouteTrackingCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "route_tracking"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     out.assign(c.size(), 0.f);
     const auto& route = ctx.routeProjection(c);
@@ -93,6 +94,7 @@ class WrongSideCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "wrong_side"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     out.assign(c.size(), 0.f);
     const auto& route = ctx.routeProjection(c);
@@ -120,6 +122,7 @@ class CurveSpeedCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "curve_speed"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     out.assign(c.size(), 0.f);
     const auto& projection = ctx.routeProjection(c);
@@ -145,6 +148,7 @@ class ConsistencyCost : public CostTerm {
     ParamReader(params, "cost term 'consistency'").finish();
   }
   std::string name() const override { return "consistency"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     out.assign(c.size(), 0.f);
     const auto& previous = ctx.input().previous_plan;
@@ -192,6 +196,7 @@ class StoppingCost : public CostTerm {
     p.finish();
   }
   std::string name() const override { return "stopping"; }
+  bool nonNegative() const override { return true; }
   void evaluate(CostContext& ctx, const CandidateSet& c, std::vector<float>& out) const override {
     out.assign(c.size(), 0.f);
     if (c.steps < 1) return;

@@ -229,6 +229,7 @@ Plan PdmPlanner::plan(const PlanningInput& in) const {
     plan.costs.total.push_back(static_cast<float>(1.0 - score));  // a cost: lower is better
     plan.candidates.append(sampled(rollouts[i], p_), static_cast<float>(in.ego.speed));
     plan.allowed.push_back(static_cast<int>(i));
+    ++plan.costs.scored;
     if (mult > 0 && plan.costs.total.back() < best) {
       best = plan.costs.total.back();
       plan.chosen = static_cast<int>(i);

@@ -66,6 +66,25 @@ struct NormalizationSpec {
   }
 };
 
+// Branch and bound over the candidates: only the candidates the command allows are scored, and the
+// listed terms (the costly ones that read the BEV grid) only on those that can still win. Every
+// other term is scored on every allowed candidate; they are then taken in order of that partial
+// total (a lower bound of the total: the listed terms are >= 0) in batches of first_batch,
+// 2 first_batch, ..., and the rest is pruned once its bound exceeds the best total found. The
+// argmin and its total are those of scoring every candidate, bit for bit. Values not computed
+// (the listed terms of pruned candidates, every term of disallowed ones) and the totals of both
+// are NaN. Each listed term must be non-negative (CostTerm::nonNegative) and not normalized by a
+// strategy other than "none".
+struct PruningSpec {
+  std::vector<std::string> terms;  // empty: every term on every candidate
+  int first_batch = 64;
+  template <class A>
+  void visit(A& a) {
+    a("terms", terms);
+    a("first_batch", first_batch, Domain::closed(1, 1000000));
+  }
+};
+
 struct SamplingPlannerParams {
   SamplerSpec sampler;
   EgoFootprint footprint;
@@ -78,6 +97,7 @@ struct SamplingPlannerParams {
   // Which candidates a command allows: "thirds" (ST-P3: the thirds by final lateral offset) or
   // "final_offset" (each candidate's own final offset classified like a route's; closed loop)
   std::string command_selection = "thirds";
+  PruningSpec pruning;
   template <class A>
   void visit(A& a) {
     a("sampler", sampler);
@@ -87,6 +107,7 @@ struct SamplingPlannerParams {
     a("refiner", refiner);
     a("cost_volume", cost_volume);
     a.oneOf("command_selection", command_selection, {"thirds", "final_offset"});
+    a("pruning", pruning);
   }
 };
 
@@ -98,8 +119,13 @@ class SamplingPlanner : public Planner {
   void checkHorizon(const Horizon& horizon) const override;
   const SamplingPlannerParams& params() const { return params_; }
 
-  // Scores given candidates (used by plan() and by cost-weight learning): fills plan.costs.
+  // Scores given candidates (cost-weight learning; plan() without pruning): fills plan.costs with
+  // every term of every candidate.
   void score(CostContext& ctx, const CandidateSet& candidates, CostBreakdown& out) const;
+  // The same with params().pruning (what plan() calls): only `allowed` candidates, the pruning
+  // terms only on those that can still win.
+  void scorePruned(CostContext& ctx, const CandidateSet& candidates, const std::vector<int>& allowed,
+                   CostBreakdown& out) const;
   // Raw (unweighted, unnormalized) value of each term for one trajectory.
   std::vector<float> rawTermValues(CostContext& ctx, const Trajectory& t, float initial_speed) const;
   // Per-term values of every candidate after normalization, before weighting: [term][candidate].
@@ -115,9 +141,15 @@ class SamplingPlanner : public Planner {
   std::unique_ptr<TrajectorySampler> sampler_;
   std::vector<std::unique_ptr<CostTerm>> terms_;
   std::vector<bool> normalized_;
+  std::vector<bool> pruned_;  // [term]: named in params().pruning.terms
   std::unique_ptr<Normalization> normalization_;
   std::unique_ptr<Refiner> refiner_;
   std::unique_ptr<CostVolumeModel> cost_volume_model_;
+
+  // Term t's values on `c` into `v`, normalized and weighted; its time added to out.term_ms[t].
+  void scoreTerm(CostContext& ctx, std::size_t t, const CandidateSet& c, std::vector<float>& v, CostBreakdown& out) const;
+  // Candidate i's total over the terms scored for it (score()'s order of summation).
+  float sumTerms(const CostBreakdown& costs, int i, bool with_pruned) const;
 };
 
 // Kinematic roll-out of constant acceleration and yaw rate from the origin (baselines, tests).

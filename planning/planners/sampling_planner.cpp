@@ -16,6 +16,24 @@ namespace {
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// Why `p.pruning` cannot bound the total ("" where it can): each pruned term is configured, >= 0
+// and not scaled over all candidates by a normalization.
+std::string pruningProblem(const SamplingPlannerParams& p) {
+  for (const auto& name : p.pruning.terms) {
+    const auto spec = std::find_if(p.costs.begin(), p.costs.end(), [&](const auto& s) { return s.name == name; });
+    if (spec == p.costs.end()) return "pruning.terms names '" + name + "', not a configured cost term";
+    if (!makeCostTerm(*spec)->nonNegative()) {
+      return "pruning.terms names '" + name + "', which can be negative (a pruned term must be >= 0 to bound the total)";
+    }
+    const auto& normalized = p.normalization.terms;
+    if (p.normalization.strategy != "none" && std::find(normalized.begin(), normalized.end(), name) != normalized.end()) {
+      return "pruning.terms names '" + name + "', which normalization '" + p.normalization.strategy +
+             "' scales over all candidates (prune only unnormalized terms)";
+    }
+  }
+  return "";
+}
 }  // namespace
 
 SamplingPlanner::SamplingPlanner(SamplingPlannerParams params) : params_(std::move(params)) {
@@ -32,6 +50,11 @@ SamplingPlanner::SamplingPlanner(SamplingPlannerParams params) : params_(std::mo
     if (!configured) throw std::invalid_argument("sampling planner: normalization names '" + t + "', not a configured cost term");
   }
   normalization_ = makeNormalization(params_.normalization.strategy);
+  for (const auto& spec : params_.costs) {
+    const auto& p = params_.pruning.terms;
+    pruned_.push_back(std::find(p.begin(), p.end(), spec.name) != p.end());
+  }
+  if (const std::string why = pruningProblem(params_); !why.empty()) throw std::invalid_argument("sampling planner: " + why);
   refiner_ = makeRefiner(params_.refiner);
   const bool volume_term =
       std::any_of(params_.costs.begin(), params_.costs.end(), [](const auto& s) { return s.name == "learned_volume"; });
@@ -50,26 +73,84 @@ std::unique_ptr<CostVolume> SamplingPlanner::predictCostVolume(const PlanningInp
   return volume;
 }
 
+void SamplingPlanner::scoreTerm(CostContext& ctx, std::size_t t, const CandidateSet& c, std::vector<float>& v,
+                                CostBreakdown& out) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  terms_[t]->evaluate(ctx, c, v);
+  out.term_ms[t] += msSince(t0);
+  if (normalized_[t]) normalization_->apply(ctx, c, v);
+  const float w = static_cast<float>(params_.costs[t].weight);
+  for (float& x : v) x *= w;
+}
+
+float SamplingPlanner::sumTerms(const CostBreakdown& costs, int i, bool with_pruned) const {
+  float total = 0.f;
+  for (std::size_t t = 0; t < terms_.size(); ++t) {
+    if (with_pruned || !pruned_[t]) total += costs.values[t][i];
+  }
+  return total;
+}
+
 void SamplingPlanner::score(CostContext& ctx, const CandidateSet& c, CostBreakdown& out) const {
   const int n = c.size();
-  out.terms.clear();
+  out.terms = termNames();
   out.values.assign(terms_.size(), {});
-  out.total.assign(n, 0.f);
-  out.term_ms.clear();
+  out.term_ms.assign(terms_.size(), 0.0);
   for (const auto& term : terms_) term->prepare(ctx);
+  for (std::size_t t = 0; t < terms_.size(); ++t) scoreTerm(ctx, t, c, out.values[t], out);
+  out.total.assign(n, 0.f);
+  for (int i = 0; i < n; ++i) out.total[i] = sumTerms(out, i, true);
+  out.scored = n;
+}
+
+void SamplingPlanner::scorePruned(CostContext& ctx, const CandidateSet& c, const std::vector<int>& allowed,
+                                  CostBreakdown& out) const {
+  if (params_.pruning.terms.empty()) return score(ctx, c, out);
+  const int n = c.size();
+  constexpr float kNotScored = std::numeric_limits<float>::quiet_NaN();
+  out.terms = termNames();
+  out.values.assign(terms_.size(), std::vector<float>(n, kNotScored));
+  out.term_ms.assign(terms_.size(), 0.0);
+  for (const auto& term : terms_) term->prepare(ctx);
+  // Only the allowed candidates are scored: the other terms on all of them first.
+  std::vector<float> v;
+  const CandidateSet allowed_set = c.subset(allowed);
   for (std::size_t t = 0; t < terms_.size(); ++t) {
-    out.terms.push_back(terms_[t]->name());
-    std::vector<float>& v = out.values[t];
-    const auto t0 = std::chrono::steady_clock::now();
-    terms_[t]->evaluate(ctx, c, v);
-    out.term_ms.push_back(msSince(t0));
-    if (normalized_[t]) normalization_->apply(ctx, c, v);
-    const float w = static_cast<float>(params_.costs[t].weight);
-    for (int i = 0; i < n; ++i) {
-      v[i] *= w;
-      out.total[i] += v[i];
-    }
+    if (pruned_[t]) continue;
+    scoreTerm(ctx, t, allowed_set, v, out);
+    for (std::size_t j = 0; j < allowed.size(); ++j) out.values[t][allowed[j]] = v[j];
   }
+  // The total without the pruned terms bounds the total from below: they are >= 0, and adding a
+  // value >= 0, or the same value to a larger sum, never lowers a float sum. A NaN bound is a NaN
+  // total, which no argmin takes.
+  std::vector<float> bound(n);
+  std::vector<int> order;
+  for (int i : allowed) {
+    bound[i] = sumTerms(out, i, false);
+    if (!std::isnan(bound[i])) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return bound[a] < bound[b]; });
+  out.total.assign(n, kNotScored);
+  out.scored = 0;
+  float best = std::numeric_limits<float>::infinity();
+  std::size_t next = 0;
+  for (std::size_t batch = params_.pruning.first_batch; next < order.size() && !(bound[order[next]] > best); batch *= 2) {
+    std::vector<int> ids;
+    while (next < order.size() && ids.size() < batch && !(bound[order[next]] > best)) ids.push_back(order[next++]);
+    const CandidateSet part = c.subset(ids);
+    ctx.forgetCandidates();  // the caches hold the last set's poses
+    for (std::size_t t = 0; t < terms_.size(); ++t) {
+      if (!pruned_[t]) continue;
+      scoreTerm(ctx, t, part, v, out);
+      for (std::size_t j = 0; j < ids.size(); ++j) out.values[t][ids[j]] = v[j];
+    }
+    for (int i : ids) {
+      out.total[i] = sumTerms(out, i, true);
+      if (out.total[i] < best) best = out.total[i];
+    }
+    out.scored += static_cast<int>(ids.size());
+  }
+  ctx.forgetCandidates();
 }
 
 std::vector<float> SamplingPlanner::rawTermValues(CostContext& ctx, const Trajectory& t, float initial_speed) const {
@@ -116,6 +197,8 @@ Plan SamplingPlanner::plan(const PlanningInput& input) const {
   Plan plan;
   plan.candidates = sampler_->sample(input);
   plan.timings_ms["sample"] = msSince(t0);
+  plan.allowed = params_.command_selection == "final_offset" ? candidatesByFinalOffset(plan.candidates, input.command)
+                                                              : candidatesForCommand(plan.candidates, input.command);
   t0 = std::chrono::steady_clock::now();
   CostContext ctx(input, params_.footprint);
   const std::unique_ptr<CostVolume> volume = predictCostVolume(input);
@@ -124,13 +207,11 @@ Plan SamplingPlanner::plan(const PlanningInput& input) const {
     plan.timings_ms["cost_volume"] = msSince(t0);
     t0 = std::chrono::steady_clock::now();
   }
-  score(ctx, plan.candidates, plan.costs);
+  scorePruned(ctx, plan.candidates, plan.allowed, plan.costs);
   plan.timings_ms["score"] = msSince(t0);
   for (std::size_t t = 0; t < plan.costs.terms.size(); ++t) {
     plan.timings_ms["term:" + plan.costs.terms[t]] = plan.costs.term_ms[t];
   }
-  plan.allowed = params_.command_selection == "final_offset" ? candidatesByFinalOffset(plan.candidates, input.command)
-                                                              : candidatesForCommand(plan.candidates, input.command);
   float best = std::numeric_limits<float>::infinity();
   for (int i : plan.allowed) {
     if (std::isfinite(plan.costs.total[i]) && plan.costs.total[i] < best) {
@@ -284,6 +365,9 @@ void checkSamplingParams(const SamplingPlannerParams& p, const YAML::Node& node,
       throw ConfigError(yaml_detail::where(source, at) + "normalization.terms names '" + t +
                         "', not a configured cost term");
     }
+  }
+  if (const std::string why = pruningProblem(p); !why.empty()) {
+    throw ConfigError(yaml_detail::where(source, root && root.IsMap() && root["pruning"] ? root["pruning"] : root) + why);
   }
 }
 

@@ -47,16 +47,21 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
     }
   }
   Canvas canvas(img);
-  // Candidates by total cost: colour from the 5th to the 95th percentile, cheapest drawn last.
+  // Candidates by total cost: colour from the 5th to the 95th percentile of the scored ones,
+  // cheapest drawn last; those not scored (pruned, NaN total) in grey beneath them.
   const CandidateSet& c = plan.candidates;
   const int n = c.size();
   if (n > 0 && plan.costs.total.size() == static_cast<std::size_t>(n)) {
+    const std::vector<float>& total = plan.costs.total;
     std::vector<int> order(n);
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b2) { return plan.costs.total[a] > plan.costs.total[b2]; });
-    std::vector<float> sorted = plan.costs.total;
+    const auto unscored = std::stable_partition(order.begin(), order.end(), [&](int i) { return std::isnan(total[i]); });
+    std::sort(unscored, order.end(), [&](int a, int b2) { return total[a] > total[b2]; });
+    std::vector<float> sorted;
+    for (auto it = unscored; it != order.end(); ++it) sorted.push_back(total[*it]);
     std::sort(sorted.begin(), sorted.end());
-    const float lo = sorted[n / 20], hi = std::max(sorted[(19 * n) / 20], lo + 1e-6f);
+    const int m = static_cast<int>(sorted.size());
+    const float lo = m ? sorted[m / 20] : 0.f, hi = m ? std::max(sorted[(19 * m) / 20], lo + 1e-6f) : 1.f;
     std::vector<bool> allowed(n, false);
     for (int i : plan.allowed) allowed[i] = true;
     const int stride = std::max(1, n / std::max(1, options.max_candidates_drawn));
@@ -64,7 +69,11 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
       const int i = order[r];
       std::vector<Eigen::Vector2d> pts = {view.toPixel({0, 0})};
       for (int k = 0; k < c.steps; ++k) pts.push_back(view.toPixel({c.x[c.index(i, k)], c.y[c.index(i, k)]}));
-      const double t = std::clamp((plan.costs.total[i] - lo) / (hi - lo), 0.f, 1.f);
+      if (std::isnan(total[i])) {
+        canvas.polyline(pts, {150, 150, 150}, 0.6, false, 0.15);
+        continue;
+      }
+      const double t = std::clamp((total[i] - lo) / (hi - lo), 0.f, 1.f);
       canvas.polyline(pts, heightColor(t), allowed[i] ? 1.2 : 0.6, false, allowed[i] ? 0.55 : 0.15);
     }
   }
@@ -94,7 +103,7 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
   canvas.text(bar, y0 + 4, "low", {0, 0, 0}, 11);
   for (int k = 0; k < 100; ++k) canvas.fillRect(bar + 24 + k * 1.2, y0 - 6, 1.3, 12, heightColor(k / 99.0));
   canvas.text(bar + 148, y0 + 4, "high", {0, 0, 0}, 11);
-  canvas.text(bar + 24, y0 + 19, "faint: not allowed by the command", {90, 90, 90}, 10);
+  canvas.text(bar + 24, y0 + 19, "faint: not allowed by the command; grey: pruned (not scored)", {90, 90, 90}, 10);
   if (plan.chosen >= 0) {
     canvas.text(10, y0 + 24,
                 fmt::format("chosen #{} of {} candidates ({} allowed), total cost {:.2f}", plan.chosen, n,

@@ -38,7 +38,8 @@ py::dict planDict(Plan&& plan) {
   }
   d["costs"] = costs;
   const auto n = static_cast<py::ssize_t>(plan.costs.total.size());
-  d["total"] = arrayOwning(std::move(plan.costs.total), {n});
+  d["total"] = arrayOwning(std::move(plan.costs.total), {n});  // NaN: not scored (pruned or not allowed)
+  d["scored"] = plan.costs.scored;
   d["timings_ms"] = plan.timings_ms;
   return d;
 }

@@ -53,6 +53,7 @@ def test_the_plan_is_the_cheapest_candidate_and_its_costs_are_per_term(samples):
     allowed = plan["allowed"]
     assert plan["chosen"] in allowed
     assert total[plan["chosen"]] == np.min(total[allowed])
+    assert plan["scored"] == len(total)  # stp3.yaml prunes nothing: every candidate is scored
 
 
 def test_rasterize_gives_the_planners_bev_layers(samples):
