@@ -87,6 +87,8 @@ int runPlanViz(const PlanVizArgs& args) {
   for (const auto& [k, v] : plan.timings_ms) {
     if (k.rfind("term:", 0) != 0) std::cout << fmt::format("  {:<8} {:8.3f} ms\n", k, v);
   }
+  std::cout << fmt::format("  scored in full: {} of {} candidates ({} allowed)\n", plan.costs.scored,
+                           plan.candidates.size(), plan.allowed.size());
   const auto& end = plan.trajectory.points.back();
   std::cout << fmt::format("  end of plan: x {:.2f} m, y {:.2f} m, v {:.2f} m/s\n", end.x, end.y, end.v);
   return 0;

@@ -106,8 +106,8 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
   canvas.text(bar + 24, y0 + 19, "faint: not allowed by the command; grey: pruned (not scored)", {90, 90, 90}, 10);
   if (plan.chosen >= 0) {
     canvas.text(10, y0 + 24,
-                fmt::format("chosen #{} of {} candidates ({} allowed), total cost {:.2f}", plan.chosen, n,
-                            plan.allowed.size(), plan.costs.total[plan.chosen]),
+                fmt::format("chosen #{} of {} candidates ({} allowed, {} scored in full), total cost {:.2f}", plan.chosen,
+                            n, plan.allowed.size(), plan.costs.scored, plan.costs.total[plan.chosen]),
                 {0, 0, 0}, 11);
     std::string terms;
     for (std::size_t t = 0; t < plan.costs.terms.size(); ++t) {
