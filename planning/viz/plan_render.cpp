@@ -10,13 +10,49 @@
 
 namespace occloop {
 
+namespace {
+
+// Candidates by total cost: colour from the 5th to the 95th percentile of the scored ones,
+// cheapest drawn last; those not scored (pruned, NaN total) in grey beneath them.
+void drawCandidates(Canvas& canvas, const BevView& view, const Plan& plan, int max_drawn) {
+  const CandidateSet& c = plan.candidates;
+  const int n = c.size();
+  if (n == 0 || plan.costs.total.size() != static_cast<std::size_t>(n)) return;
+  const std::vector<float>& total = plan.costs.total;
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  const auto first_scored = std::stable_partition(order.begin(), order.end(), [&](int i) { return std::isnan(total[i]); });
+  std::sort(first_scored, order.end(), [&](int a, int b2) { return total[a] > total[b2]; });
+  std::vector<float> sorted;
+  for (auto it = first_scored; it != order.end(); ++it) sorted.push_back(total[*it]);
+  std::sort(sorted.begin(), sorted.end());
+  const int m = static_cast<int>(sorted.size());
+  const float lo = m ? sorted[m / 20] : 0.f, hi = m ? std::max(sorted[(19 * m) / 20], lo + 1e-6f) : 1.f;
+  std::vector<bool> allowed(n, false);
+  for (int i : plan.allowed) allowed[i] = true;
+  const int stride = std::max(1, n / std::max(1, max_drawn));
+  for (int r = 0; r < n; r += stride) {
+    const int i = order[r];
+    std::vector<Eigen::Vector2d> pts = {view.toPixel({0, 0})};
+    for (int k = 0; k < c.steps; ++k) pts.push_back(view.toPixel({c.x[c.index(i, k)], c.y[c.index(i, k)]}));
+    if (std::isnan(total[i])) {
+      canvas.polyline(pts, {150, 150, 150}, 0.6, false, 0.15);
+      continue;
+    }
+    const double t = std::clamp((total[i] - lo) / (hi - lo), 0.f, 1.f);
+    canvas.polyline(pts, heightColor(t), allowed[i] ? 1.2 : 0.6, false, allowed[i] ? 0.55 : 0.15);
+  }
+}
+
+}  // namespace
+
 ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::string& title,
                     const PlanRenderOptions& options) {
   BevView view;
   view.half_range_m = options.half_range_m;
   view.pixels_per_m = options.pixels_per_m;
   const int size = view.size();
-  const int legend_h = 70;
+  const int legend_h = 96;
   ImageRGB img(size, size + legend_h, {255, 255, 255});
   const BevLayers& b = input.bev;
   const BevGridSpec& g = b.grid;
@@ -47,36 +83,7 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
     }
   }
   Canvas canvas(img);
-  // Candidates by total cost: colour from the 5th to the 95th percentile of the scored ones,
-  // cheapest drawn last; those not scored (pruned, NaN total) in grey beneath them.
-  const CandidateSet& c = plan.candidates;
-  const int n = c.size();
-  if (n > 0 && plan.costs.total.size() == static_cast<std::size_t>(n)) {
-    const std::vector<float>& total = plan.costs.total;
-    std::vector<int> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    const auto unscored = std::stable_partition(order.begin(), order.end(), [&](int i) { return std::isnan(total[i]); });
-    std::sort(unscored, order.end(), [&](int a, int b2) { return total[a] > total[b2]; });
-    std::vector<float> sorted;
-    for (auto it = unscored; it != order.end(); ++it) sorted.push_back(total[*it]);
-    std::sort(sorted.begin(), sorted.end());
-    const int m = static_cast<int>(sorted.size());
-    const float lo = m ? sorted[m / 20] : 0.f, hi = m ? std::max(sorted[(19 * m) / 20], lo + 1e-6f) : 1.f;
-    std::vector<bool> allowed(n, false);
-    for (int i : plan.allowed) allowed[i] = true;
-    const int stride = std::max(1, n / std::max(1, options.max_candidates_drawn));
-    for (int r = 0; r < n; r += stride) {
-      const int i = order[r];
-      std::vector<Eigen::Vector2d> pts = {view.toPixel({0, 0})};
-      for (int k = 0; k < c.steps; ++k) pts.push_back(view.toPixel({c.x[c.index(i, k)], c.y[c.index(i, k)]}));
-      if (std::isnan(total[i])) {
-        canvas.polyline(pts, {150, 150, 150}, 0.6, false, 0.15);
-        continue;
-      }
-      const double t = std::clamp((total[i] - lo) / (hi - lo), 0.f, 1.f);
-      canvas.polyline(pts, heightColor(t), allowed[i] ? 1.2 : 0.6, false, allowed[i] ? 0.55 : 0.15);
-    }
-  }
+  drawCandidates(canvas, view, plan, options.max_candidates_drawn);
   auto drawTrajectory = [&](const Trajectory& t, Rgb color, double width, bool outline) {
     if (t.points.empty()) return;
     std::vector<Eigen::Vector2d> pts = {view.toPixel({0, 0})};
@@ -105,15 +112,17 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
   canvas.text(bar + 148, y0 + 4, "high", {0, 0, 0}, 11);
   canvas.text(bar + 24, y0 + 19, "faint: not allowed by the command; grey: pruned (not scored)", {90, 90, 90}, 10);
   if (plan.chosen >= 0) {
-    canvas.text(10, y0 + 24,
+    canvas.text(10, y0 + 36,
                 fmt::format("chosen #{} of {} candidates ({} allowed, {} scored in full), total cost {:.2f}", plan.chosen,
-                            n, plan.allowed.size(), plan.costs.scored, plan.costs.total[plan.chosen]),
+                            plan.candidates.size(), plan.allowed.size(), plan.costs.scored, plan.costs.total[plan.chosen]),
                 {0, 0, 0}, 11);
-    std::string terms;
+    std::string terms[2];  // the chosen candidate's terms, seven to a line
     for (std::size_t t = 0; t < plan.costs.terms.size(); ++t) {
-      terms += fmt::format("{}{} {:.2f}", t ? "   " : "", plan.costs.terms[t], plan.costs.values[t][plan.chosen]);
+      std::string& line = terms[std::min<std::size_t>(t / 7, 1)];
+      line += fmt::format("{}{} {:.2f}", line.empty() ? "" : "   ", plan.costs.terms[t], plan.costs.values[t][plan.chosen]);
     }
-    canvas.text(10, y0 + 42, terms, {0, 0, 0}, 11);
+    canvas.text(10, y0 + 54, terms[0], {0, 0, 0}, 11);
+    canvas.text(10, y0 + 70, terms[1], {0, 0, 0}, 11);
   }
   return canvas.toImage();
 }
