@@ -1,7 +1,8 @@
-# BEVNet tiny's second recipe, trained to replace models/bevnet_tiny (it becomes bevnet_tiny.yaml
-# with its checkpoint): bevnet_tiny.yaml's model with the image features also at stride 8, trained by
-# OccNet tiny's second recipe (configs/perception/occnet_tiny_v2.yaml: its set, labels, temporal
-# streams, losses and schedule), so that the tiny comparison differs in the model alone.
+# BEVNet tiny's second recipe, whose first epoch (models/bevnet_tiny_v2_epoch1) the third recipe
+# (bevnet_tiny.yaml) starts from: bevnet_tiny_v1.yaml's model with the image features also at
+# stride 8, trained by OccNet tiny's second recipe (configs/perception/occnet_tiny_v2.yaml: its
+# set, labels, temporal streams, losses and schedule), so that the tiny comparison differs in the
+# model alone.
 model:
   kind: bevnet
   input:
