@@ -68,8 +68,9 @@ class CostTerm {
   virtual std::string name() const = 0;
   // Raw value per candidate into `out` (resized to the number of candidates).
   virtual void evaluate(CostContext& ctx, const CandidateSet& candidates, std::vector<float>& out) const = 0;
-  // Whether every value evaluate() writes is >= 0 (whatever the input): a term the planner may
-  // prune candidates by (PruningSpec). Per-pose terms are, by their clamp to [0, clamp].
+  // Whether every value evaluate() writes for a finite input is >= 0 (NaN where the input is
+  // not): a term the planner may prune candidates by (PruningSpec). Per-pose terms are, by their
+  // clamp to [0, clamp].
   virtual bool nonNegative() const { return false; }
   // Declares what the term needs from the context before any evaluate() (e.g. a layer parameter).
   virtual void prepare(CostContext&) const {}

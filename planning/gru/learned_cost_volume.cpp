@@ -82,9 +82,10 @@ CostVolumeExample makeCostVolumeExample(const SamplingPlanner& planner, const Pl
   ex.input = costVolumeInput(input, params);
   const CostVolume shape = volumeShape(input.bev.grid, params);
   const CandidateSet& all = plan.candidates;
-  if (plan.costs.scored != all.size()) {
-    throw std::invalid_argument("learned cost volume: the plan scored " + std::to_string(plan.costs.scored) + " of " +
-                                std::to_string(all.size()) + " candidates (the planner's pruning.terms must be empty)");
+  if (!planner.params().pruning.terms.empty()) {
+    throw std::invalid_argument("learned cost volume: it needs every candidate's total, and the planner prunes (" +
+                                std::to_string(plan.costs.scored) + " of " + std::to_string(all.size()) +
+                                " candidates scored; pruning.terms must be empty)");
   }
   if (all.steps != params.steps || static_cast<int>(expert.size()) != params.steps) {
     throw std::invalid_argument("learned cost volume: " + std::to_string(params.steps) + " maps for candidates of " +

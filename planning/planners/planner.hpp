@@ -71,10 +71,14 @@ struct NormalizationSpec {
 // other term is scored on every allowed candidate; they are then taken in order of that partial
 // total (a lower bound of the total: the listed terms are >= 0) in batches of first_batch,
 // 2 first_batch, ..., and the rest is pruned once its bound exceeds the best total found. The
-// argmin and its total are those of scoring every candidate, bit for bit. Values not computed
-// (the listed terms of pruned candidates, every term of disallowed ones) and the totals of both
-// are NaN. Each listed term must be non-negative (CostTerm::nonNegative) and not normalized by a
-// strategy other than "none".
+// argmin and its total are those of scoring every candidate, bit for bit (a term's value for a
+// candidate does not depend on the set it is scored in: the batched sums and sines give the
+// scalar path's bits, which their own tests check; a build that fuses multiply-adds in one path
+// and not the other would break that, and the pruning test with it). A normalized term (a
+// strategy other than "none") is scored on every candidate, since it is scaled over all of them.
+// Values not computed (the listed terms of pruned candidates; the other terms of disallowed ones)
+// and the totals of both are NaN. Each listed term must be non-negative (CostTerm::nonNegative,
+// its weight >= 0) and not normalized by a strategy other than "none".
 struct PruningSpec {
   std::vector<std::string> terms;  // empty: every term on every candidate
   int first_batch = 64;

@@ -18,12 +18,12 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 
 // Why `p.pruning` cannot bound the total ("" where it can): each pruned term is configured, >= 0
-// and not scaled over all candidates by a normalization.
+// with a weight >= 0, and not scaled over all candidates by a normalization.
 std::string pruningProblem(const SamplingPlannerParams& p) {
   for (const auto& name : p.pruning.terms) {
     const auto spec = std::find_if(p.costs.begin(), p.costs.end(), [&](const auto& s) { return s.name == name; });
     if (spec == p.costs.end()) return "pruning.terms names '" + name + "', not a configured cost term";
-    if (!makeCostTerm(*spec)->nonNegative()) {
+    if (!makeCostTerm(*spec)->nonNegative() || !(spec->weight >= 0)) {
       return "pruning.terms names '" + name + "', which can be negative (a pruned term must be >= 0 to bound the total)";
     }
     const auto& normalized = p.normalization.terms;
@@ -43,6 +43,8 @@ SamplingPlanner::SamplingPlanner(SamplingPlannerParams params) : params_(std::mo
     terms_.push_back(makeCostTerm(spec));
     const auto& t = params_.normalization.terms;
     normalized_.push_back(std::find(t.begin(), t.end(), spec.name) != t.end());
+    const auto& p = params_.pruning.terms;
+    pruned_.push_back(std::find(p.begin(), p.end(), spec.name) != p.end());
   }
   for (const auto& t : params_.normalization.terms) {
     const bool configured =
@@ -50,10 +52,6 @@ SamplingPlanner::SamplingPlanner(SamplingPlannerParams params) : params_(std::mo
     if (!configured) throw std::invalid_argument("sampling planner: normalization names '" + t + "', not a configured cost term");
   }
   normalization_ = makeNormalization(params_.normalization.strategy);
-  for (const auto& spec : params_.costs) {
-    const auto& p = params_.pruning.terms;
-    pruned_.push_back(std::find(p.begin(), p.end(), spec.name) != p.end());
-  }
   if (const std::string why = pruningProblem(params_); !why.empty()) throw std::invalid_argument("sampling planner: " + why);
   refiner_ = makeRefiner(params_.refiner);
   const bool volume_term =
@@ -112,11 +110,17 @@ void SamplingPlanner::scorePruned(CostContext& ctx, const CandidateSet& c, const
   out.values.assign(terms_.size(), std::vector<float>(n, kNotScored));
   out.term_ms.assign(terms_.size(), 0.0);
   for (const auto& term : terms_) term->prepare(ctx);
-  // Only the allowed candidates are scored: the other terms on all of them first.
+  // Only the allowed candidates are scored: the other terms on all of them first, except that a
+  // term a normalization scales over the candidates is scored on every candidate, as score() does.
   std::vector<float> v;
   const CandidateSet allowed_set = c.subset(allowed);
+  const bool scaling = normalization_->name() != "none";
   for (std::size_t t = 0; t < terms_.size(); ++t) {
     if (pruned_[t]) continue;
+    if (normalized_[t] && scaling) {
+      scoreTerm(ctx, t, c, out.values[t], out);
+      continue;
+    }
     scoreTerm(ctx, t, allowed_set, v, out);
     for (std::size_t j = 0; j < allowed.size(); ++j) out.values[t][allowed[j]] = v[j];
   }
@@ -146,7 +150,7 @@ void SamplingPlanner::scorePruned(CostContext& ctx, const CandidateSet& c, const
     }
     for (int i : ids) {
       out.total[i] = sumTerms(out, i, true);
-      if (out.total[i] < best) best = out.total[i];
+      if (std::isfinite(out.total[i]) && out.total[i] < best) best = out.total[i];  // as plan()'s argmin
     }
     out.scored += static_cast<int>(ids.size());
   }

@@ -13,7 +13,8 @@ namespace occloop {
 namespace {
 
 // Candidates by total cost: colour from the 5th to the 95th percentile of the scored ones,
-// cheapest drawn last; those not scored (pruned, NaN total) in grey beneath them.
+// cheapest drawn last; those not scored (NaN total: pruned, or not allowed under pruning) in grey
+// beneath them, faint where the command did not allow them.
 void drawCandidates(Canvas& canvas, const BevView& view, const Plan& plan, int max_drawn) {
   const CandidateSet& c = plan.candidates;
   const int n = c.size();
@@ -35,12 +36,49 @@ void drawCandidates(Canvas& canvas, const BevView& view, const Plan& plan, int m
     const int i = order[r];
     std::vector<Eigen::Vector2d> pts = {view.toPixel({0, 0})};
     for (int k = 0; k < c.steps; ++k) pts.push_back(view.toPixel({c.x[c.index(i, k)], c.y[c.index(i, k)]}));
-    if (std::isnan(total[i])) {
-      canvas.polyline(pts, {150, 150, 150}, 0.6, false, 0.15);
+    if (std::isnan(total[i])) {  // not scored: pruned (allowed) or not allowed
+      canvas.polyline(pts, {150, 150, 150}, allowed[i] ? 0.9 : 0.6, false, allowed[i] ? 0.35 : 0.15);
       continue;
     }
     const double t = std::clamp((total[i] - lo) / (hi - lo), 0.f, 1.f);
     canvas.polyline(pts, heightColor(t), allowed[i] ? 1.2 : 0.6, false, allowed[i] ? 0.55 : 0.15);
+  }
+}
+
+constexpr std::size_t kTermsPerLine = 7;  // the chosen candidate's cost terms in the legend
+
+int termLines(const Plan& plan) {
+  return static_cast<int>(std::max<std::size_t>(1, (plan.costs.terms.size() + kTermsPerLine - 1) / kTermsPerLine));
+}
+int legendHeight(const Plan& plan) { return 64 + 16 * termLines(plan); }
+
+// Below the BEV (`size` pixels): the lines' meaning, the cost scale, the chosen candidate and its
+// cost terms.
+void drawLegend(Canvas& canvas, const Plan& plan, int size) {
+  const double y0 = size + 20;
+  canvas.fillRect(0, size, size, legendHeight(plan), {255, 255, 255});
+  canvas.line({10, y0}, {40, y0}, {220, 30, 30}, 6.0);
+  canvas.text(46, y0 + 4, "selected (argmin)", {0, 0, 0}, 12);
+  canvas.line({190, y0}, {220, y0}, {20, 170, 240}, 2.0);
+  canvas.text(226, y0 + 4, "refined", {0, 0, 0}, 12);
+  canvas.text(300, y0 + 4, "candidate cost", {0, 0, 0}, 12);
+  const double bar = 395;
+  canvas.text(bar, y0 + 4, "low", {0, 0, 0}, 11);
+  for (int k = 0; k < 100; ++k) canvas.fillRect(bar + 24 + k * 1.2, y0 - 6, 1.3, 12, heightColor(k / 99.0));
+  canvas.text(bar + 148, y0 + 4, "high", {0, 0, 0}, 11);
+  canvas.text(bar + 24, y0 + 19, "faint: not allowed by the command; grey: pruned (not scored in full)", {90, 90, 90}, 10);
+  if (plan.chosen >= 0) {
+    canvas.text(10, y0 + 36,
+                fmt::format("chosen #{} of {} candidates ({} allowed, {} scored in full), total cost {:.2f}", plan.chosen,
+                            plan.candidates.size(), plan.allowed.size(), plan.costs.scored, plan.costs.total[plan.chosen]),
+                {0, 0, 0}, 11);
+    const int term_lines = termLines(plan);
+    std::vector<std::string> lines(term_lines);
+    for (std::size_t t = 0; t < plan.costs.terms.size(); ++t) {
+      std::string& line = lines[t / kTermsPerLine];
+      line += fmt::format("{}{} {:.2f}", line.empty() ? "" : "   ", plan.costs.terms[t], plan.costs.values[t][plan.chosen]);
+    }
+    for (int l = 0; l < term_lines; ++l) canvas.text(10, y0 + 54 + 16 * l, lines[l], {0, 0, 0}, 11);
   }
 }
 
@@ -52,8 +90,7 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
   view.half_range_m = options.half_range_m;
   view.pixels_per_m = options.pixels_per_m;
   const int size = view.size();
-  const int legend_h = 96;
-  ImageRGB img(size, size + legend_h, {255, 255, 255});
+  ImageRGB img(size, size + legendHeight(plan), {255, 255, 255});
   const BevLayers& b = input.bev;
   const BevGridSpec& g = b.grid;
   // Layers, cell by cell: off-road grey, road white, dividers yellow, future obstacles faint red,
@@ -98,32 +135,7 @@ ImageRGB renderPlan(const PlanningInput& input, const Plan& plan, const std::str
   drawBevBoxes(canvas, view, input.boxes, 1.5);
   drawBevDecorations(canvas, view, title);
 
-  // Legend.
-  const double y0 = size + 20;
-  canvas.fillRect(0, size, size, legend_h, {255, 255, 255});
-  canvas.line({10, y0}, {40, y0}, {220, 30, 30}, 6.0);
-  canvas.text(46, y0 + 4, "selected (argmin)", {0, 0, 0}, 12);
-  canvas.line({190, y0}, {220, y0}, {20, 170, 240}, 2.0);
-  canvas.text(226, y0 + 4, "refined", {0, 0, 0}, 12);
-  canvas.text(300, y0 + 4, "candidate cost", {0, 0, 0}, 12);
-  const double bar = 395;
-  canvas.text(bar, y0 + 4, "low", {0, 0, 0}, 11);
-  for (int k = 0; k < 100; ++k) canvas.fillRect(bar + 24 + k * 1.2, y0 - 6, 1.3, 12, heightColor(k / 99.0));
-  canvas.text(bar + 148, y0 + 4, "high", {0, 0, 0}, 11);
-  canvas.text(bar + 24, y0 + 19, "faint: not allowed by the command; grey: pruned (not scored)", {90, 90, 90}, 10);
-  if (plan.chosen >= 0) {
-    canvas.text(10, y0 + 36,
-                fmt::format("chosen #{} of {} candidates ({} allowed, {} scored in full), total cost {:.2f}", plan.chosen,
-                            plan.candidates.size(), plan.allowed.size(), plan.costs.scored, plan.costs.total[plan.chosen]),
-                {0, 0, 0}, 11);
-    std::string terms[2];  // the chosen candidate's terms, seven to a line
-    for (std::size_t t = 0; t < plan.costs.terms.size(); ++t) {
-      std::string& line = terms[std::min<std::size_t>(t / 7, 1)];
-      line += fmt::format("{}{} {:.2f}", line.empty() ? "" : "   ", plan.costs.terms[t], plan.costs.values[t][plan.chosen]);
-    }
-    canvas.text(10, y0 + 54, terms[0], {0, 0, 0}, 11);
-    canvas.text(10, y0 + 70, terms[1], {0, 0, 0}, 11);
-  }
+  drawLegend(canvas, plan, size);
   return canvas.toImage();
 }
 

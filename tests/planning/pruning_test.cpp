@@ -58,30 +58,33 @@ SamplingPlannerParams laneKeeping() {
   return p;
 }
 
-TEST(Pruning, ChoosesWhatScoringEveryCandidateChoosesBitForBit) {
-  SamplingPlannerParams pruned = laneKeeping();
-  ASSERT_FALSE(pruned.pruning.terms.empty()) << "stp3_lanekeeping.yaml prunes";
+// Plans `trials` random streets with `pruned` and with the same params scoring every candidate:
+// the same choice and total bit for bit, the same values for every scored candidate, and no pruned
+// candidate whose bound reaches the chosen total. Returns in how many streets fewer candidates than
+// the allowed ones were scored.
+int expectTheSamePlans(const SamplingPlannerParams& pruned, int trials) {
   SamplingPlannerParams full = pruned;
   full.pruning.terms.clear();
   const SamplingPlanner with(pruned), without(full);
   std::mt19937 rng(7);
   int fewer = 0;
-  const int trials = 24;
   for (int trial = 0; trial < trials; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const PlanningInput in = randomStreet(rng);
     const Plan a = with.plan(in), b = without.plan(in);
-    ASSERT_EQ(a.chosen, b.chosen) << "trial " << trial;
-    ASSERT_EQ(a.costs.total[a.chosen], b.costs.total[b.chosen]) << "trial " << trial;
+    EXPECT_EQ(a.chosen, b.chosen);
+    if (a.chosen != b.chosen) continue;
+    EXPECT_EQ(a.costs.total[a.chosen], b.costs.total[b.chosen]);
     EXPECT_EQ(b.costs.scored, b.candidates.size());
     EXPECT_LE(a.costs.scored, static_cast<int>(a.allowed.size()));
     fewer += a.costs.scored < static_cast<int>(a.allowed.size());
-    // Every scored candidate has the values a full scoring gives it; the others are NaN.
+    // Every scored candidate has the values a full scoring gives it; the others' total is NaN.
     int scored = 0;
     for (int i = 0; i < a.candidates.size(); ++i) {
       if (std::isnan(a.costs.total[i])) continue;
       ++scored;
-      ASSERT_EQ(a.costs.total[i], b.costs.total[i]) << "trial " << trial << " candidate " << i;
-      for (std::size_t t = 0; t < a.costs.terms.size(); ++t) ASSERT_EQ(a.costs.values[t][i], b.costs.values[t][i]);
+      EXPECT_EQ(a.costs.total[i], b.costs.total[i]) << "candidate " << i;
+      for (std::size_t t = 0; t < a.costs.terms.size(); ++t) EXPECT_EQ(a.costs.values[t][i], b.costs.values[t][i]);
     }
     EXPECT_EQ(scored, a.costs.scored);
     // No pruned candidate could have won: its bound (the unpruned terms) is above the chosen total.
@@ -91,10 +94,25 @@ TEST(Pruning, ChoosesWhatScoringEveryCandidateChoosesBitForBit) {
       for (std::size_t t = 0; t < a.costs.terms.size(); ++t) {
         if (!std::isnan(a.costs.values[t][i])) bound += a.costs.values[t][i];
       }
-      ASSERT_GT(bound, a.costs.total[a.chosen]) << "trial " << trial << " candidate " << i;
+      EXPECT_GT(bound, a.costs.total[a.chosen]) << "candidate " << i;
     }
   }
-  EXPECT_GE(fewer, trials / 2) << "pruning scored every allowed candidate in most trials";
+  return fewer;
+}
+
+TEST(Pruning, ChoosesWhatScoringEveryCandidateChoosesBitForBit) {
+  const SamplingPlannerParams pruned = laneKeeping();
+  ASSERT_FALSE(pruned.pruning.terms.empty()) << "stp3_lanekeeping.yaml prunes";
+  const int trials = 24;
+  EXPECT_GE(expectTheSamePlans(pruned, trials), trials / 2) << "pruning scored every allowed candidate in most trials";
+}
+
+// A normalization that scales a term over the candidates (here max, on an unpruned term) sees all
+// of them, as without pruning.
+TEST(Pruning, ANormalizedTermIsScaledOverEveryCandidate) {
+  SamplingPlannerParams pruned = laneKeeping();
+  pruned.normalization = {"max", {"route_tracking", "consistency"}};
+  expectTheSamePlans(pruned, 12);
 }
 
 TEST(Pruning, RefusesTermsThatCannotBoundTheTotal) {
@@ -107,6 +125,10 @@ TEST(Pruning, RefusesTermsThatCannotBoundTheTotal) {
     EXPECT_NE(std::string(e.what()).find("'progress', which can be negative"), std::string::npos) << e.what();
   }
   p.pruning.terms = {"headway", "box_collision"};  // not configured
+  EXPECT_THROW(SamplingPlanner{p}, std::invalid_argument);
+  p.pruning.terms = {"safety"};
+  p.costs[0].weight = -1;  // a negative weight (the YAML's domain refuses it; code can set it)
+  ASSERT_EQ(p.costs[0].name, "safety");
   EXPECT_THROW(SamplingPlanner{p}, std::invalid_argument);
   p = laneKeeping();
   p.normalization = {"max", {"safety"}};
