@@ -150,6 +150,9 @@ class SamplingPlanner : public Planner {
   std::unique_ptr<Refiner> refiner_;
   std::unique_ptr<CostVolumeModel> cost_volume_model_;
 
+  // The breakdown's names, every term's values set to `values` and its time to 0; the terms
+  // prepared (the start of score() and scorePruned()).
+  void startScoring(CostContext& ctx, const std::vector<float>& values, CostBreakdown& out) const;
   // Term t's values on `c` into `v`, normalized and weighted; its time added to out.term_ms[t].
   void scoreTerm(CostContext& ctx, std::size_t t, const CandidateSet& c, std::vector<float>& v, CostBreakdown& out) const;
   // Candidate i's total over the terms scored for it (score()'s order of summation).

@@ -81,6 +81,13 @@ void SamplingPlanner::scoreTerm(CostContext& ctx, std::size_t t, const Candidate
   for (float& x : v) x *= w;
 }
 
+void SamplingPlanner::startScoring(CostContext& ctx, const std::vector<float>& values, CostBreakdown& out) const {
+  out.terms = termNames();
+  out.values.assign(terms_.size(), values);
+  out.term_ms.assign(terms_.size(), 0.0);
+  for (const auto& term : terms_) term->prepare(ctx);
+}
+
 float SamplingPlanner::sumTerms(const CostBreakdown& costs, int i, bool with_pruned) const {
   float total = 0.f;
   for (std::size_t t = 0; t < terms_.size(); ++t) {
@@ -91,10 +98,7 @@ float SamplingPlanner::sumTerms(const CostBreakdown& costs, int i, bool with_pru
 
 void SamplingPlanner::score(CostContext& ctx, const CandidateSet& c, CostBreakdown& out) const {
   const int n = c.size();
-  out.terms = termNames();
-  out.values.assign(terms_.size(), {});
-  out.term_ms.assign(terms_.size(), 0.0);
-  for (const auto& term : terms_) term->prepare(ctx);
+  startScoring(ctx, {}, out);
   for (std::size_t t = 0; t < terms_.size(); ++t) scoreTerm(ctx, t, c, out.values[t], out);
   out.total.assign(n, 0.f);
   for (int i = 0; i < n; ++i) out.total[i] = sumTerms(out, i, true);
@@ -106,10 +110,7 @@ void SamplingPlanner::scorePruned(CostContext& ctx, const CandidateSet& c, const
   if (params_.pruning.terms.empty()) return score(ctx, c, out);
   const int n = c.size();
   constexpr float kNotScored = std::numeric_limits<float>::quiet_NaN();
-  out.terms = termNames();
-  out.values.assign(terms_.size(), std::vector<float>(n, kNotScored));
-  out.term_ms.assign(terms_.size(), 0.0);
-  for (const auto& term : terms_) term->prepare(ctx);
+  startScoring(ctx, std::vector<float>(n, kNotScored), out);
   // Only the allowed candidates are scored: the other terms on all of them first, except that a
   // term a normalization scales over the candidates is scored on every candidate, as score() does.
   std::vector<float> v;
