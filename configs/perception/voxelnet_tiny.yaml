@@ -1,30 +1,53 @@
-# VoxelNet at OccNet tiny's size (configs/perception/occnet_tiny_v1.yaml), for the tiny comparison: the
-# same images, backbone, FPN and schedule; 2 x 50 x 50 voxel queries of 64 built from the images by
-# three 3-D query layers (the paper's baseline: 4 x 200 x 200 by three), lifted to the 8 x 16 column.
+# VoxelNet tiny, the shipped checkpoint's config (models/voxelnet_tiny), its third recipe: OccNet
+# tiny's third recipe (configs/perception/occnet_tiny.yaml) on voxelnet_tiny_v2.yaml's model: the
+# occupancy head upsamples x 2 in each axis to the 1 x 1 x 0.5 m labels (16 x 100 x 100), fine-tuned
+# for one epoch at lr 5e-4 from the end of v2's first epoch (models/voxelnet_tiny_v2_epoch1). Its
+# free score (heads.free_score) is the one the run chose on the training set's validation split
+# (train.calibrate_free_score); a rerun chooses again from the candidates. The tiny comparison
+# differs in the model alone.
 model:
   kind: voxelnet
   input:
     channels: [CAM_FRONT, CAM_FRONT_RIGHT, CAM_FRONT_LEFT, CAM_BACK, CAM_BACK_LEFT, CAM_BACK_RIGHT]
     image_size: [112, 200]
-  backbone: {depth: 18, base_width: 16, norm: group, out_stages: [2, 3]}
-  fpn: {channels: 64, levels: 2}
-  grid: {bev_h: 50, bev_w: 50, range: [-50, -50, -5, 50, 50, 3], occupancy: [8, 50, 50],
+  backbone: {depth: 18, base_width: 16, norm: group, out_stages: [1, 2, 3]}
+  fpn: {channels: 64, levels: 3}
+  grid: {bev_h: 50, bev_w: 50, range: [-50, -50, -5, 50, 50, 3], occupancy: [16, 100, 100],
          segmentation: [100, 100]}
   encoder: {embed_dims: 64, heads: 4, temporal_points: 4, spatial_points: 8, anchors: 4, ffn_dims: 128,
             layers: 3}
   voxelnet_z: 2                 # voxel queries 2 x 50 x 50 of 64
   lift: {z: 8, channels: 16}   # Linear(2 x 64 -> 8 x 16) per BEV cell
-  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.25, class_prior: 0.01, segmentation_classes: 4,
+  heads: {classes: 16, hidden: 32, flow: true, free_score: 0.35, upsample: [2, 2, 2], class_prior: 0.01, segmentation_classes: 4,
           detection: {queries: 100, layers: 2, points: 4, max_boxes: 100}}
 data:
+  synth_config: configs/synth/occnet_train.yaml
   queue: 2
+  temporal: streams
+  streams: 16
+  resample: foreground_priority
+  min_foreground_fraction: 0.25
 train:
-  epochs: 6
+  epochs: 1
   batch_size: 1
-  learning_rate: 1.0e-3
-  backbone_lr_multiplier: 1.0   # from scratch: no ImageNet weights to preserve
+  learning_rate: 5.0e-4   # v2's rate where its first epoch ended
+  backbone_lr_multiplier: 1.0   # as v2 (trained from scratch: no ImageNet weights to preserve)
   weight_decay: 0.01
   grad_clip: 35
-  warmup_iterations: 50
+  warmup_iterations: 200
   warmup_ratio: 0.333333
   min_lr_ratio: 0.001
+  resume_every: 500
+  init_from: models/voxelnet_tiny_v2_epoch1/model.pt
+  calibrate_free_score:
+    candidates: [0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7]
+    objective: sum
+  losses:
+    occupancy: 4.0
+    occupancy_class_balance: inverse_sqrt_frequency
+    occupancy_class_weight_max: 10
+    flow: 0.25
+    segmentation: 1.0
+    segmentation_pos_weight: [1, 4, 10, 10]
+    detection_classes: 0.5
+    detection_boxes: 0.0625

@@ -1,7 +1,8 @@
-# VoxelNet tiny's second recipe, trained to replace models/voxelnet_tiny (it becomes voxelnet_tiny.yaml
-# with its checkpoint): voxelnet_tiny.yaml's model with the image features also at stride 8, trained by
-# OccNet tiny's second recipe (configs/perception/occnet_tiny_v2.yaml: its set, labels, temporal
-# streams, losses and schedule), so that the tiny comparison differs in the model alone.
+# VoxelNet tiny's second recipe, whose first epoch (models/voxelnet_tiny_v2_epoch1) the third recipe
+# (voxelnet_tiny.yaml) starts from: voxelnet_tiny_v1.yaml's model with the image features also at
+# stride 8, trained by OccNet tiny's second recipe (configs/perception/occnet_tiny_v2.yaml: its
+# set, labels, temporal streams, losses and schedule), so that the tiny comparison differs in the
+# model alone.
 model:
   kind: voxelnet
   input:

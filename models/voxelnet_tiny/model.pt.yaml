@@ -15,12 +15,13 @@ backbone:
   base_width: 16
   norm: group
   out_stages:
+    - 1
     - 2
     - 3
   weights: ""
 fpn:
   channels: 64
-  levels: 2
+  levels: 3
 grid:
   frame: lidar
   bev_h: 50
@@ -33,9 +34,9 @@ grid:
     - 50
     - 3
   occupancy:
-    - 8
-    - 50
-    - 50
+    - 16
+    - 100
+    - 100
   segmentation:
     - 100
     - 100
@@ -68,8 +69,12 @@ heads:
   classes: 16
   hidden: 32
   flow: true
-  free_score: 0.25
+  free_score: 0.34999999999999998
   class_prior: 0.01
+  upsample:
+    - 2
+    - 2
+    - 2
   segmentation_classes: 4
   detection:
     queries: 100
