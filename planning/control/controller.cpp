@@ -33,12 +33,13 @@ class SpeedPid {
     previous_error_.reset();
   }
   double acceleration(const BicycleState& s, const Trajectory& ref, double t, double dt) {
-    const double ahead = t + p_.speed_lookahead_s;
-    const double v_ref = interpolateReference(ref, ahead).v;
-    if (v_ref < p_.stopping_speed && s.speed < p_.stopping_speed) {
+    const double v_stop = interpolateReference(ref, t + p_.stopping_lookahead_s).v;
+    if (v_stop < p_.stopping_speed && s.speed < p_.stopping_speed) {
       reset();
       return -p_.stopping_gain * s.speed;
     }
+    const double ahead = t + p_.speed_lookahead_s;
+    const double v_ref = interpolateReference(ref, ahead).v;
     const double a_ref = (interpolateReference(ref, ahead + 0.5 * dt).v - interpolateReference(ref, ahead - 0.5 * dt).v) / dt;
     const double error = v_ref - s.speed;
     integral_ = std::clamp(integral_ + error * dt, -5.0, 5.0);

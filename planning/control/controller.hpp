@@ -34,9 +34,17 @@ struct ControllerParams {
   // Longitudinal PID on the speed error at `speed_lookahead_s` ahead, plus the reference's acceleration.
   double kp_speed = 1.0, ki_speed = 0.05, kd_speed = 0.0;
   double speed_lookahead_s = 0.2;
-  double stopping_speed = 0.2;  // below it and a reference at rest: brake with `stopping_gain`; below it
-                                // the LQR holds the steering (no wind-up at rest)
+  // The stop: where the ego and the reference's speed `stopping_lookahead_s` ahead are both under
+  // `stopping_speed`, the ego brakes to rest at -stopping_gain * speed. Below `stopping_speed` the
+  // LQR also holds the steering (no wind-up at rest). nuPlan's LQR tracker decides its stop one
+  // tracking horizon ahead (10 steps of 0.1 s: stopping_lookahead_s 1), which frees a plan that
+  // pulls away too gently to pass the stopping speed within 0.2 s; but in a queue the ego then
+  // creeps at a few tenths of a m/s after plans whose curvature is near the sampler's limit and
+  // swerves off the road with that steering as it pulls away (README, "The closed loop on logs"),
+  // so 0.2 stays the default.
+  double stopping_speed = 0.2;
   double stopping_gain = 0.5;
+  double stopping_lookahead_s = 0.2;
   // pure_pursuit: look-ahead distance max(min, gain * speed).
   double lookahead_min_m = 3.0, lookahead_gain_s = 0.8;
   BicycleModelParams model;
@@ -54,6 +62,7 @@ struct ControllerParams {
     a("speed_lookahead_s", speed_lookahead_s, Domain::nonNegative());
     a("stopping_speed", stopping_speed, Domain::nonNegative());
     a("stopping_gain", stopping_gain, Domain::nonNegative());
+    a("stopping_lookahead_s", stopping_lookahead_s, Domain::nonNegative());
     a("lookahead_min_m", lookahead_min_m, Domain::positive());
     a("lookahead_gain_s", lookahead_gain_s, Domain::nonNegative());
     a("model", model);

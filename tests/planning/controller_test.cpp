@@ -114,6 +114,35 @@ TEST(Controllers, HoldTheReferenceSpeedAndStop) {
   EXPECT_LT(s.speed, 0.05);
 }
 
+// A plan that pulls away gently from rest (0.29 m/s^2: 0.06 m/s at 0.2 s, 0.29 m/s at 1 s), made
+// afresh from the ego's state every 0.1 s as the closed loop replans. With the stop decided 0.2 s
+// ahead (the default) the plan's speed there stays under the stopping speed at every replan and
+// the ego never moves; decided one tracking horizon (1 s) ahead, as nuPlan does, it pulls away.
+double creepFromRest(ControllerParams params) {
+  auto c = makeController("lqr_pid", params);
+  BicycleState s;
+  for (double t = 0; t < 3.0 - 1e-9; t += 0.1) {
+    Trajectory ref;
+    for (int k = 0; k <= 30; ++k) {
+      const double tau = 0.1 * k, a = 0.29;
+      TrajectoryPoint p;
+      p.t = t + tau;
+      p.v = s.speed + a * tau;
+      p.x = s.x + s.speed * tau + 0.5 * a * tau * tau;
+      ref.points.push_back(p);
+    }
+    s = c->step(s, ref, t, 0.1);
+  }
+  return s.x;
+}
+
+TEST(Controllers, AStopDecidedOneTrackingHorizonAheadFreesAPlanThatPullsAwayGently) {
+  EXPECT_LT(creepFromRest({}), 1e-6);
+  ControllerParams nuplan_horizon;
+  nuplan_horizon.stopping_lookahead_s = 1.0;
+  EXPECT_GT(creepFromRest(nuplan_horizon), 1.0);
+}
+
 TEST(Controllers, RegistryListsEveryController) {
   const auto names = controllerNames();
   for (const char* n : {"lqr_pid", "pure_pursuit", "perfect_tracking"}) {
