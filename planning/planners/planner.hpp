@@ -146,6 +146,7 @@ class SamplingPlanner : public Planner {
   std::vector<std::unique_ptr<CostTerm>> terms_;
   std::vector<bool> normalized_;
   std::vector<bool> pruned_;  // [term]: named in params().pruning.terms
+  std::vector<bool> scaled_;  // [term]: normalized by a strategy that scales it over the candidates (not "none")
   std::unique_ptr<Normalization> normalization_;
   std::unique_ptr<Refiner> refiner_;
   std::unique_ptr<CostVolumeModel> cost_volume_model_;

@@ -52,6 +52,7 @@ SamplingPlanner::SamplingPlanner(SamplingPlannerParams params) : params_(std::mo
     if (!configured) throw std::invalid_argument("sampling planner: normalization names '" + t + "', not a configured cost term");
   }
   normalization_ = makeNormalization(params_.normalization.strategy);
+  for (const bool normalized : normalized_) scaled_.push_back(normalized && normalization_->name() != "none");
   if (const std::string why = pruningProblem(params_); !why.empty()) throw std::invalid_argument("sampling planner: " + why);
   refiner_ = makeRefiner(params_.refiner);
   const bool volume_term =
@@ -115,10 +116,9 @@ void SamplingPlanner::scorePruned(CostContext& ctx, const CandidateSet& c, const
   // term a normalization scales over the candidates is scored on every candidate, as score() does.
   std::vector<float> v;
   const CandidateSet allowed_set = c.subset(allowed);
-  const bool scaling = normalization_->name() != "none";
   for (std::size_t t = 0; t < terms_.size(); ++t) {
     if (pruned_[t]) continue;
-    if (normalized_[t] && scaling) {
+    if (scaled_[t]) {
       scoreTerm(ctx, t, c, out.values[t], out);
       continue;
     }
